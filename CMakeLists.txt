@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.22)
+project(garmentsketch VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(GARMENTSKETCH_TOP_LEVEL ON)
+else()
+  set(GARMENTSKETCH_TOP_LEVEL OFF)
+endif()
+option(GARMENTSKETCH_BUILD_TESTS "Build the Catch2 test suite" ${GARMENTSKETCH_TOP_LEVEL})
+option(GARMENTSKETCH_BUILD_BENCH "Build garmentsketch-bench" ${GARMENTSKETCH_TOP_LEVEL})
+option(GARMENTSKETCH_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+option(GARMENTSKETCH_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
+option(GARMENTSKETCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Threads REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(Vulkan REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+# Warnings and shared flags live on INTERFACE targets, not global flags.
+add_library(garmentsketch_warnings INTERFACE)
+target_compile_options(garmentsketch_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual -Wimplicit-fallthrough)
+if(GARMENTSKETCH_WARNINGS_AS_ERRORS)
+  target_compile_options(garmentsketch_warnings INTERFACE -Werror)
+endif()
+
+add_library(garmentsketch_flags INTERFACE)
+target_compile_definitions(garmentsketch_flags INTERFACE GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
+if(GARMENTSKETCH_NATIVE)
+  target_compile_options(garmentsketch_flags INTERFACE -march=native)
+endif()
+if(GARMENTSKETCH_SANITIZE)
+  target_compile_options(garmentsketch_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(garmentsketch_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+include(cmake/Shaders.cmake)
+
+add_subdirectory(engine)
+add_subdirectory(compute)
+add_subdirectory(cli)
+
+if(GARMENTSKETCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GARMENTSKETCH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# garmentsketch-bench; filled in with the benchmarks.

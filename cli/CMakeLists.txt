@@ -1,0 +1,1 @@
+# The command line (garmentsketch); filled in with the CLI.

@@ -1,0 +1,43 @@
+#pragma once
+// Signed distance field of a body: the CPU reference.
+//
+// Every sample of the grid (engine/grid.h: nodes at origin + voxel * (i, j, k)) gets the signed
+// Euclidean distance in metres from its position to the nearest point of the mesh, negative
+// inside. The sign comes from a winding-number-robust inside test, so small holes and
+// overlapping shells do not flip large regions.
+#include <cstdint>
+#include <functional>
+
+#include "grid.h"
+#include "mesh.h"
+
+namespace gs {
+
+struct SdfOptions {
+  unsigned threads = 0; // 0 = all hardware threads
+  // Optional progress report, fraction in [0, 1]; called from the calling thread only.
+  std::function<void(float)> progress;
+};
+
+// Per-stage wall times in milliseconds, filled when non-null.
+struct SdfTimings {
+  double bandMs = 0.0;
+  double propagateMs = 0.0;
+  double signMs = 0.0;
+  double totalMs = 0.0;
+};
+
+// Throws InputError if the mesh has no triangles, an index past the vertex count, or a
+// non-finite position.
+ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid,
+                          const SdfOptions& options = {}, SdfTimings* timings = nullptr);
+
+// Exact reference for tests and accuracy reports: unsigned distance from p to the mesh by brute
+// force over all triangles (O(triangles) per call).
+float exactUnsignedDistance(const TriangleMesh& mesh, glm::vec3 p);
+
+// Generalized winding number of the mesh at p (Jacobson et al. 2013): ~1 inside a closed mesh,
+// ~0 outside, fractional near holes. O(triangles) per call.
+float windingNumber(const TriangleMesh& mesh, glm::vec3 p);
+
+} // namespace gs

@@ -1,0 +1,93 @@
+// Definitions shared by C++ and GLSL: written once, compiled by both. Include from C++ as
+// "shared/gs_shared.h" (inside namespace gs via the macros below) and from GLSL with
+// `#include "gs_shared.h"` after `#extension GL_GOOGLE_include_directive : require`.
+// Only 32-bit scalars, vec/ivec/uvec 2-4 and functions of them belong here.
+#ifndef GS_SHARED_H
+#define GS_SHARED_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/glm.hpp>
+#define GS_INOUT(T) T&
+#define GS_OUT(T) T&
+#define GS_INLINE inline
+namespace gs::shared {
+using namespace glm;
+using uint = uint32_t;
+#else
+#define GS_INOUT(T) inout T
+#define GS_OUT(T) out T
+#define GS_INLINE
+#endif
+
+// ---- Dense sample grids ------------------------------------------------------------------------
+// A grid has dims (nx, ny, nz) samples at nodes: sample (i, j, k) sits at
+// origin + voxel * (i, j, k) metres, flat index i + nx * (j + ny * k).
+
+// Trilinear set-up for world point p: the lower corner `cell` of the cell holding p (clamped so
+// that cell + 1 is inside the grid) and the fractional position `t` in [0, 1]^3 inside it.
+// Points outside the grid clamp to its border.
+GS_INLINE void trilinearSetup(vec3 p, vec3 origin, float voxel, ivec3 dims, GS_OUT(ivec3) cell,
+                              GS_OUT(vec3) t) {
+  vec3 g = clamp((p - origin) / voxel, vec3(0.0), vec3(dims - ivec3(1)));
+  cell = min(ivec3(floor(g)), max(dims - ivec3(2), ivec3(0)));
+  t = g - vec3(cell);
+}
+
+// Blends the eight corner samples c[ijk] (bit 0 = +x, bit 1 = +y, bit 2 = +z) at fraction t.
+GS_INLINE float trilinearBlend(float c000, float c100, float c010, float c110, float c001,
+                               float c101, float c011, float c111, vec3 t) {
+  float x00 = mix(c000, c100, t.x), x10 = mix(c010, c110, t.x);
+  float x01 = mix(c001, c101, t.x), x11 = mix(c011, c111, t.x);
+  return mix(mix(x00, x10, t.y), mix(x01, x11, t.y), t.z);
+}
+
+GS_INLINE uint gridIndex(ivec3 c, ivec3 dims) {
+  return uint(c.x) + uint(dims.x) * (uint(c.y) + uint(dims.y) * uint(c.z));
+}
+
+// ---- Point-triangle distance -------------------------------------------------------------------
+// Squared distance from p to triangle (a, b, c), by Ericson's region test (Real-Time Collision
+// Detection 5.1.5). Exact up to float rounding; degenerate triangles reduce to their edges.
+GS_INLINE float pointTriangleDistanceSquared(vec3 p, vec3 a, vec3 b, vec3 c) {
+  vec3 ab = b - a, ac = c - a, ap = p - a;
+  float d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0.0 && d2 <= 0.0)
+    return dot(ap, ap);
+  vec3 bp = p - b;
+  float d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0.0 && d4 <= d3)
+    return dot(bp, bp);
+  float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
+    vec3 q = ap - ab * (d1 / (d1 - d3));
+    return dot(q, q);
+  }
+  vec3 cp = p - c;
+  float d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0.0 && d5 <= d6)
+    return dot(cp, cp);
+  float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
+    vec3 q = ap - ac * (d2 / (d2 - d6));
+    return dot(q, q);
+  }
+  float va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
+    vec3 q = bp - (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    return dot(q, q);
+  }
+  float denom = va + vb + vc;
+  if (!(abs(denom) > 0.0)) { // degenerate triangle that failed every edge region
+    vec3 q = ap - ab * clamp(d1 / max(dot(ab, ab), 1e-30), 0.0, 1.0);
+    return dot(q, q);
+  }
+  vec3 q = ap - ab * (vb / denom) - ac * (vc / denom);
+  return dot(q, q);
+}
+
+#ifdef __cplusplus
+} // namespace gs::shared
+#endif
+
+#endif // GS_SHARED_H

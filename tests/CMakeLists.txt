@@ -1,0 +1,22 @@
+# One executable per tests/test_*.cpp, all sharing one compiled Catch2 main. A test file whose
+# name ends in _gpu runs on Vulkan (lavapipe here) with the validation layer on.
+find_package(Catch2 REQUIRED)
+add_library(garmentsketch_catch_main STATIC catch_main.cpp)
+target_link_libraries(garmentsketch_catch_main PUBLIC Catch2::Catch2)
+
+set(GS_SHARED_BODIES ${PROJECT_SOURCE_DIR}/../shared/bodies)
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${test_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE garmentsketch_catch_main garmentsketch_engine
+    garmentsketch_warnings)
+  if(name MATCHES "_gpu$")
+    target_link_libraries(${name} PRIVATE garmentsketch_compute)
+  endif()
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    GS_SHARED_BODIES="${GS_SHARED_BODIES}" GS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "VK_LOADER_DEBUG=none")
+endforeach()
