@@ -30,8 +30,10 @@ void writeFileAtomically(const std::string& path,
   fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   if (!fs::is_directory(folder))
     throw InputError(path + ": folder " + folder.string() + " does not exist");
-  fs::path temp =
-      folder / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  // Built with append: GCC 12 warns falsely (-Wrestrict) on a chain of string operator+.
+  std::string tempName(".");
+  tempName.append(target.filename().string()).append(".tmp").append(std::to_string(::getpid()));
+  fs::path temp = folder / tempName;
   try {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
     if (!out)

@@ -1,5 +1,7 @@
 #include "primitives.h"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <utility>
 

@@ -79,7 +79,7 @@ GS_INLINE float pointTriangleDistanceSquared(vec3 p, vec3 a, vec3 b, vec3 c) {
   }
   float denom = va + vb + vc;
   if (!(abs(denom) > 0.0)) { // degenerate triangle that failed every edge region
-    vec3 q = ap - ab * clamp(d1 / max(dot(ab, ab), 1e-30), 0.0, 1.0);
+    vec3 q = ap - ab * clamp(d1 / max(dot(ab, ab), 1e-30f), 0.0f, 1.0f);
     return dot(q, q);
   }
   vec3 q = ap - ab * (vb / denom) - ac * (vc / denom);
