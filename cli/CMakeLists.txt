@@ -1,1 +1,6 @@
-# The command line (garmentsketch); filled in with the CLI.
+# garmentsketch, the command line.
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(garmentsketch ${cli_sources})
+target_link_libraries(garmentsketch PRIVATE garmentsketch_compute garmentsketch_engine
+  garmentsketch_warnings TinyGLTF::TinyGLTF)
+target_compile_definitions(garmentsketch PRIVATE GS_VERSION="${PROJECT_VERSION}")

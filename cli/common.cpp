@@ -1,0 +1,77 @@
+#include <cstdio>
+#include <cstdlib>
+
+#include <unistd.h>
+
+#include "body_io.h"
+#include "commands.h"
+#include "error.h"
+#include "mannequin.h"
+#include "vk_context.h"
+
+namespace gs::cli {
+
+std::vector<OptionSpec> pathOptions() {
+  return {{"--gpu", "", "run the Vulkan path even on a software device (lavapipe)"},
+          {"--cpu", "", "run the CPU reference path"},
+          {"--device", "NAME|INDEX", "Vulkan device to use (or env GARMENTSKETCH_DEVICE)"}};
+}
+
+ComputePath::ComputePath() = default;
+ComputePath::ComputePath(ComputePath&&) noexcept = default;
+ComputePath::~ComputePath() = default;
+
+ComputePath chooseComputePath(const Args& args) {
+  ComputePath path;
+  bool forceGpu = args.flag("--gpu") || args.value("--device").has_value();
+  if (forceGpu && args.flag("--cpu"))
+    throw UsageError("--cpu cannot be combined with --gpu or --device");
+  if (args.flag("--cpu")) {
+    path.description = "CPU (--cpu)";
+    return path;
+  }
+  gpu::ContextOptions options;
+  options.allowSoftware = forceGpu;
+  options.device = args.valueOr("--device", "");
+  std::string whyNot;
+  path.gpu = gpu::Context::create(options, &whyNot);
+  if (path.gpu) {
+    const gpu::DeviceInfo& device = path.gpu->device();
+    path.description = "GPU, Vulkan on " + device.name + " (" + device.type + ")";
+  } else if (forceGpu) {
+    throw InputError("cannot run the Vulkan path: " + whyNot);
+  } else {
+    path.description = "CPU (" + whyNot + ")";
+  }
+  return path;
+}
+
+OptionSpec bodyOption() {
+  return {"--body", "FILE", "body mesh (.glb, .gltf, .obj); default: the built-in mannequin"};
+}
+
+Body loadBodyOrMannequin(const Args& args) {
+  if (auto file = args.value("--body"))
+    return loadBody(*file);
+  Body body = buildMannequin();
+  body.name = "mannequin";
+  return body;
+}
+
+Progress::Progress(std::string label) : label_(std::move(label)), tty_(::isatty(2) != 0) {}
+
+Progress::~Progress() {
+  if (tty_ && last_ >= 0)
+    std::fprintf(stderr, "\r%*s\r", int(label_.size()) + 6, "");
+}
+
+void Progress::operator()(float fraction) {
+  int percent = int(fraction * 100.0f);
+  if (!tty_ || percent == last_)
+    return;
+  last_ = percent;
+  std::fprintf(stderr, "\r%s %3d%%", label_.c_str(), percent);
+  std::fflush(stderr);
+}
+
+} // namespace gs::cli
