@@ -1,1 +1,5 @@
-# garmentsketch-bench; filled in with the benchmarks.
+# garmentsketch-bench: timings of every stage on the CPU and GPU paths, side by side.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(garmentsketch-bench ${bench_sources})
+target_link_libraries(garmentsketch-bench PRIVATE garmentsketch_compute garmentsketch_engine
+  garmentsketch_warnings nlohmann_json::nlohmann_json)

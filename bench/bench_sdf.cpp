@@ -1,0 +1,270 @@
+// The sdf case: dense signed distance on the built-in mannequin and given bodies at several grid
+// sizes, CPU reference against the GPU path, with accuracy measured against brute-force exact
+// distances and winding numbers at random samples.
+#include "bench_sdf.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "bench_util.h"
+#include "body_io.h"
+#include "error.h"
+#include "grid.h"
+#include "mannequin.h"
+#include "parallel.h"
+#include "sdf.h"
+#include "sdf_gpu.h"
+#include "vk_context.h"
+
+namespace gs::bench {
+
+namespace {
+
+struct Truth {
+  std::vector<size_t> index;     // sampled grid nodes
+  std::vector<float> distance;   // exact unsigned distance
+  std::vector<signed char> sign; // -1 inside, +1 outside, 0 when within one voxel (not judged)
+};
+
+Truth sampleTruth(const TriangleMesh& mesh, const GridSpec& grid, size_t count) {
+  Truth truth;
+  std::mt19937_64 random(12345);
+  std::uniform_int_distribution<size_t> pick(0, grid.sampleCount() - 1);
+  truth.index.resize(count);
+  for (size_t& i : truth.index)
+    i = pick(random);
+  truth.distance.resize(count);
+  truth.sign.resize(count);
+  parallelFor(count, 16, 0, [&](size_t s) {
+    size_t i = truth.index[s];
+    int x = int(i % size_t(grid.dims.x)), y = int(i / size_t(grid.dims.x) % size_t(grid.dims.y)),
+        z = int(i / (size_t(grid.dims.x) * size_t(grid.dims.y)));
+    glm::vec3 p = grid.position(x, y, z);
+    truth.distance[s] = exactUnsignedDistance(mesh, p);
+    truth.sign[s] = truth.distance[s] <= grid.voxel ? 0 : windingNumber(mesh, p) > 0.5f ? -1 : 1;
+  });
+  return truth;
+}
+
+struct Accuracy {
+  double within01 = 0.0; // fraction of samples within 0.1 voxel
+  double maxVoxels = 0.0;
+  size_t wrongSigns = 0; // farther than one voxel from the surface
+};
+
+Accuracy measure(const ScalarField& field, const Truth& truth) {
+  Accuracy a;
+  size_t good = 0;
+  for (size_t s = 0; s < truth.index.size(); ++s) {
+    float v = field.values[truth.index[s]];
+    double error = std::abs(std::abs(v) - truth.distance[s]) / field.grid.voxel;
+    good += error <= 0.1;
+    a.maxVoxels = std::max(a.maxVoxels, error);
+    if (truth.sign[s] != 0 && (v < 0.0f) != (truth.sign[s] < 0))
+      a.wrongSigns++;
+  }
+  a.within01 = truth.index.empty() ? 1.0 : double(good) / double(truth.index.size());
+  return a;
+}
+
+void printLastRow(const Report& report) {
+  std::string line = " ";
+  for (const std::string& cell : report.rows.back())
+    line += " " + cell + " |";
+  std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
+}
+
+std::vector<int> parseSizes(const std::string& text) {
+  std::vector<int> sizes;
+  std::stringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    char* end = nullptr;
+    long v = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end || v < 2 || v > 2048)
+      throw InputError("--sizes: '" + item + "' is not a size in [2, 2048]");
+    sizes.push_back(int(v));
+  }
+  return sizes;
+}
+
+} // namespace
+
+int runSdfBench(const std::vector<std::string>& args) {
+  std::vector<std::string> bodyFiles;
+  std::vector<int> sizes = {64, 128, 256, 512};
+  int runs = 5;
+  size_t accuracySamples = 10000;
+  std::string jsonFile, device;
+  bool cpu = true, gpu = true;
+  for (size_t i = 0; i < args.size(); ++i) {
+    auto next = [&]() -> std::string {
+      if (i + 1 >= args.size())
+        throw InputError(args[i] + " needs a value");
+      return args[++i];
+    };
+    if (args[i] == "--body")
+      bodyFiles.push_back(next());
+    else if (args[i] == "--sizes")
+      sizes = parseSizes(next());
+    else if (args[i] == "--runs")
+      runs = std::max(1, std::atoi(next().c_str()));
+    else if (args[i] == "--json")
+      jsonFile = next();
+    else if (args[i] == "--device")
+      device = next();
+    else if (args[i] == "--accuracy-samples")
+      accuracySamples = size_t(std::max(0, std::atoi(next().c_str())));
+    else if (args[i] == "--no-gpu")
+      gpu = false;
+    else if (args[i] == "--no-cpu")
+      cpu = false;
+    else if (args[i] == "--help") {
+      std::printf("garmentsketch-bench sdf [--body FILE]... [--sizes 64,128,256,512] [--runs 5]\n"
+                  "  [--json FILE] [--no-gpu] [--no-cpu] [--device NAME|INDEX]\n"
+                  "  [--accuracy-samples N (default 10000, 0 = skip)]\n"
+                  "Times the CPU and GPU distance fields on the mannequin and each --body at each\n"
+                  "size (samples along the longest side, margin 0.3 m): median of --runs after a\n"
+                  "warm-up. Accuracy against brute-force exact distances at random nodes.\n");
+      return 0;
+    } else
+      throw InputError("unknown option '" + args[i] + "'");
+  }
+
+  std::unique_ptr<gpu::Context> context;
+  if (gpu) {
+    gpu::ContextOptions options;
+    options.allowSoftware = true;
+    options.device = device;
+    std::string whyNot;
+    context = gpu::Context::create(options, &whyNot);
+    if (!context)
+      std::printf("GPU path skipped: %s\n", whyNot.c_str());
+    else
+      std::printf("GPU: %s (%s)\n", context->device().name.c_str(),
+                  context->device().type.c_str());
+  }
+  std::printf("CPU: %u threads\n", defaultThreadCount());
+
+  std::vector<Body> bodies;
+  bodies.push_back(buildMannequin());
+  bodies.back().name = "mannequin";
+  for (const std::string& file : bodyFiles)
+    bodies.push_back(loadBody(file));
+
+  Report report;
+  report.columns = {"body",        "tris",     "grid",      "path",       "median ms",
+                    "stages (ms)", "<=0.1 vx", "max err vx", "wrong sign", "cpu/gpu"};
+  for (const Body& body : bodies) {
+    for (int size : sizes) {
+      GridOptions gridOptions;
+      gridOptions.resolution = size;
+      GridSpec grid = makeGridSpec(computeBounds(body.mesh), gridOptions);
+      std::string gridText = std::to_string(grid.dims.x) + "x" + std::to_string(grid.dims.y) +
+                             "x" + std::to_string(grid.dims.z);
+      std::printf("%s %s: sampling exact distances...\n", body.name.c_str(), gridText.c_str());
+      std::fflush(stdout);
+      Truth truth = sampleTruth(body.mesh, grid, accuracySamples);
+      double cpuMedian = 0.0;
+      auto addRow = [&](const std::string& path, double ms, const std::string& stages,
+                        const Accuracy& a, double ratio, nlohmann::json extra) {
+        report.rows.push_back({body.name, std::to_string(body.mesh.triangleCount()), gridText,
+                               path, fixed(ms, 1), stages, fixed(100.0 * a.within01, 3) + "%",
+                               fixed(a.maxVoxels, 3), std::to_string(a.wrongSigns),
+                               ratio > 0 ? fixed(ratio, 2) : "-"});
+        nlohmann::json row = {{"body", body.name},
+                              {"triangles", body.mesh.triangleCount()},
+                              {"dims", {grid.dims.x, grid.dims.y, grid.dims.z}},
+                              {"voxel_m", grid.voxel},
+                              {"path", path},
+                              {"median_ms", ms},
+                              {"runs", runs},
+                              {"within_0_1_voxel", a.within01},
+                              {"max_error_voxels", a.maxVoxels},
+                              {"wrong_signs_beyond_1_voxel", a.wrongSigns},
+                              {"accuracy_samples", truth.index.size()}};
+        row.update(extra);
+        report.json.push_back(row);
+      };
+      if (cpu) {
+        std::vector<double> total, band, propagate, sign;
+        ScalarField field;
+        for (int r = 0; r <= runs; ++r) {
+          SdfTimings t;
+          field = computeSdfCpu(body.mesh, grid, {}, &t);
+          if (r == 0)
+            continue; // warm-up
+          total.push_back(t.totalMs);
+          band.push_back(t.bandMs);
+          propagate.push_back(t.propagateMs);
+          sign.push_back(t.signMs);
+        }
+        cpuMedian = median(total);
+        std::string stages = "band " + fixed(median(band), 1) + ", propagate " +
+                             fixed(median(propagate), 1) + ", sign " + fixed(median(sign), 1);
+        addRow("cpu", cpuMedian, stages, measure(field, truth), 0.0,
+               {{"band_ms", median(band)},
+                {"propagate_ms", median(propagate)},
+                {"sign_ms", median(sign)},
+                {"threads", defaultThreadCount()}});
+        printLastRow(report);
+      }
+      if (context) {
+        std::vector<double> gpuTotal, wall, upload, readback;
+        std::vector<std::vector<double>> stageMs;
+        std::vector<std::string> stageNames;
+        ScalarField field;
+        for (int r = 0; r <= runs; ++r) {
+          gpu::SdfGpuTimings t;
+          field = gpu::computeSdfGpu(*context, body.mesh, grid, &t);
+          if (r == 0)
+            continue;
+          gpuTotal.push_back(t.gpuTotalMs);
+          wall.push_back(t.wallMs);
+          upload.push_back(t.uploadMs);
+          readback.push_back(t.readbackMs);
+          stageMs.resize(t.stages.size());
+          stageNames.resize(t.stages.size());
+          for (size_t s = 0; s < t.stages.size(); ++s) {
+            stageNames[s] = t.stages[s].name;
+            stageMs[s].push_back(t.stages[s].ms);
+          }
+        }
+        std::string stages;
+        nlohmann::json stageJson = nlohmann::json::object();
+        for (size_t s = 0; s < stageNames.size(); ++s) {
+          stages += (s ? ", " : "") + stageNames[s] + " " + fixed(median(stageMs[s]), 1);
+          stageJson[stageNames[s]] = median(stageMs[s]);
+        }
+        stages += "; wall " + fixed(median(wall), 1) + " (upload " + fixed(median(upload), 1) +
+                  ", readback " + fixed(median(readback), 1) + ")";
+        double gpuMedian = median(gpuTotal);
+        addRow("gpu " + context->device().name, gpuMedian, stages, measure(field, truth),
+               cpuMedian > 0 && gpuMedian > 0 ? cpuMedian / gpuMedian : 0.0,
+               {{"stages_ms", stageJson},
+                {"wall_ms", median(wall)},
+                {"upload_ms", median(upload)},
+                {"readback_ms", median(readback)},
+                {"device", context->device().name}});
+        printLastRow(report);
+      }
+    }
+  }
+  std::printf("\nsdf benchmark, medians of %d runs after a warm-up\n", runs);
+  report.print();
+  if (!jsonFile.empty()) {
+    std::ofstream out(jsonFile);
+    out << report.json.dump(2) << '\n';
+    if (!out)
+      throw InputError(jsonFile + ": cannot write");
+    std::printf("wrote %s\n", jsonFile.c_str());
+  }
+  return 0;
+}
+
+} // namespace gs::bench

@@ -1,0 +1,38 @@
+#pragma once
+// Shared pieces of garmentsketch-bench: timing, statistics, and the table/JSON report.
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace gs::bench {
+
+inline double nowMs() {
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+inline double median(std::vector<double> v) {
+  if (v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// One printed row and one JSON object per measured case.
+struct Report {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+  nlohmann::json json = nlohmann::json::array();
+
+  void print() const;
+};
+
+std::string fixed(double v, int decimals);
+
+} // namespace gs::bench

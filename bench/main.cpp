@@ -1,0 +1,35 @@
+// garmentsketch-bench: times each stage on the CPU and GPU paths in one run on one machine.
+// Medians of several runs after a warm-up; GPU time from timestamps, kept apart from upload and
+// readback. Prints a table and, with --json FILE, writes the same figures as JSON.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "bench_sdf.h"
+#include "error.h"
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  const char* usage = "usage: garmentsketch-bench <case> [options]\n"
+                      "cases:\n"
+                      "  sdf    body signed distance field, CPU and GPU (--help for options)\n";
+  if (args.empty() || args[0] == "--help") {
+    std::fputs(usage, args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  std::string name = args[0];
+  args.erase(args.begin());
+  try {
+    if (name == "sdf")
+      return gs::bench::runSdfBench(args);
+    std::fprintf(stderr, "garmentsketch-bench: unknown case '%s'\n%s", name.c_str(), usage);
+    return 2;
+  } catch (const gs::InputError& e) {
+    std::fprintf(stderr, "garmentsketch-bench %s: %s\n", name.c_str(), e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "garmentsketch-bench %s: %s\n", name.c_str(), e.what());
+    return 1;
+  }
+}
