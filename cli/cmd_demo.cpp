@@ -61,6 +61,7 @@ int runDemo(const std::vector<std::string>& argv) {
   mesh.name = "mannequin";
   mesh.positions = body.mesh.positions;
   mesh.indices = body.mesh.indices;
+  mesh.normals = computeVertexNormals(body.mesh);
   mesh.baseColor = {0.80f, 0.62f, 0.52f, 1.0f};
   scene.meshes.push_back(std::move(mesh));
   scene.joints = body.joints;

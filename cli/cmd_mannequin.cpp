@@ -66,6 +66,7 @@ int runMannequin(const std::vector<std::string>& argv) {
   mesh.name = body.name;
   mesh.positions = body.mesh.positions;
   mesh.indices = body.mesh.indices;
+  mesh.normals = computeVertexNormals(body.mesh);
   mesh.baseColor = {0.80f, 0.62f, 0.52f, 1.0f};
   mesh.roughness = 0.6f;
   scene.meshes.push_back(std::move(mesh));

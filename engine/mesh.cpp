@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 namespace gs {
 
@@ -18,6 +19,24 @@ Bounds computeBounds(const TriangleMesh& mesh) {
   for (uint32_t index : mesh.indices)
     bounds.extend(mesh.positions[index]);
   return bounds;
+}
+
+std::vector<glm::vec3> computeVertexNormals(const TriangleMesh& mesh) {
+  std::vector<glm::vec3> normals(mesh.positions.size(), glm::vec3(0.0f));
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+    // The cross product's length is twice the area, so summing it weights by area.
+    glm::vec3 n = glm::cross(mesh.positions[b] - mesh.positions[a],
+                             mesh.positions[c] - mesh.positions[a]);
+    normals[a] += n;
+    normals[b] += n;
+    normals[c] += n;
+  }
+  for (glm::vec3& n : normals) {
+    float length = glm::length(n);
+    n = length > 0.0f ? n / length : glm::vec3(0.0f);
+  }
+  return normals;
 }
 
 int Body::findJoint(const std::string& jointName) const {

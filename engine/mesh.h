@@ -30,6 +30,9 @@ struct Bounds {
 
 Bounds computeBounds(const TriangleMesh& mesh);
 
+// Area-weighted vertex normals (unit length; zero for a vertex with no non-degenerate triangle).
+std::vector<glm::vec3> computeVertexNormals(const TriangleMesh& mesh);
+
 // Edge topology after welding vertices that share a position exactly.
 struct MeshTopology {
   size_t weldedVertices = 0;
