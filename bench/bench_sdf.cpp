@@ -137,6 +137,7 @@ int runSdfBench(const std::vector<std::string>& args) {
   }
 
   std::unique_ptr<gpu::Context> context;
+  std::unique_ptr<gpu::SdfGpuSolver> solver;
   if (gpu) {
     gpu::ContextOptions options;
     options.allowSoftware = true;
@@ -146,6 +147,8 @@ int runSdfBench(const std::vector<std::string>& args) {
     if (!context)
       std::printf("GPU path skipped: %s\n", whyNot.c_str());
     else
+      solver = std::make_unique<gpu::SdfGpuSolver>(*context);
+    if (context)
       std::printf("GPU: %s (%s)\n", context->device().name.c_str(),
                   context->device().type.c_str());
   }
@@ -221,7 +224,7 @@ int runSdfBench(const std::vector<std::string>& args) {
         ScalarField field;
         for (int r = 0; r <= runs; ++r) {
           gpu::SdfGpuTimings t;
-          field = gpu::computeSdfGpu(*context, body.mesh, grid, &t);
+          field = solver->compute(body.mesh, grid, {}, &t);
           if (r == 0)
             continue;
           gpuTotal.push_back(t.gpuTotalMs);
