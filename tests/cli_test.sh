@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# End-to-end checks of the garmentsketch command line: exit codes (0 ok, 1 bad input, 2 usage),
+# one-line errors naming the fault, the path report, and that no output is left on failure.
+# Usage: cli_test.sh PATH/TO/garmentsketch
+set -u
+exe=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+
+# expect CODE PATTERN -- command...: runs it, checks the exit code and that stdout+stderr match.
+expect() {
+  local code=$1 pattern=$2
+  shift 3
+  local out
+  out=$("$@" 2>&1)
+  local rc=$?
+  if [ "$rc" -eq "$code" ] && grep -qE -- "$pattern" <<<"$out"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $* -> exit $rc (want $code), output:"
+    echo "$out" | head -20
+    echo "  (wanted /$pattern/)"
+  fi
+}
+
+expect 2 "usage: garmentsketch" -- "$exe"
+expect 0 "commands:" -- "$exe" --help
+expect 2 "unknown command 'frobnicate'" -- "$exe" frobnicate
+expect 0 "usage: garmentsketch sdf" -- "$exe" sdf --help
+expect 0 "usage: garmentsketch mannequin" -- "$exe" mannequin --help
+expect 0 "usage: garmentsketch info" -- "$exe" info --help
+expect 0 "usage: garmentsketch demo" -- "$exe" demo --help
+expect 2 "unknown option '--bogus'" -- "$exe" sdf --bogus --out "$tmp/x.nrrd"
+expect 2 "--res: 'abc' is not an integer" -- "$exe" sdf --res abc --out "$tmp/x.nrrd"
+expect 2 "--res: 1 is outside" -- "$exe" sdf --res 1 --out "$tmp/x.nrrd"
+expect 2 "--out FIELD.nrrd is required" -- "$exe" sdf
+expect 2 "cannot be combined" -- "$exe" sdf --cpu --gpu --out "$tmp/x.nrrd"
+expect 1 "missing.glb" -- "$exe" sdf --body "$tmp/missing.glb" --out "$tmp/x.nrrd"
+printf 'v 0 0 0\nv 1 0 0\nf 1 2 9\n' >"$tmp/bad.obj"
+expect 1 "bad.obj: line 3" -- "$exe" sdf --body "$tmp/bad.obj" --out "$tmp/x.nrrd"
+[ ! -e "$tmp/x.nrrd" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: output left after errors"; }
+expect 0 "default path:" -- "$exe" info
+expect 0 "path: CPU \(--cpu\)" -- "$exe" sdf --res 24 --cpu --out "$tmp/cpu.nrrd"
+[ -s "$tmp/cpu.nrrd" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: no cpu.nrrd"; }
+expect 0 "path: GPU, Vulkan on" -- "$exe" sdf --res 24 --gpu --out "$tmp/gpu.nrrd"
+expect 1 "mannequin: waist" -- "$exe" mannequin --waist 9 --out "$tmp/m.glb"
+expect 2 "--pose: 'sitting'" -- "$exe" mannequin --pose sitting --out "$tmp/m.glb"
+expect 0 "closed" -- "$exe" mannequin --preset female --out "$tmp/m.glb"
+expect 0 "closed" -- "$exe" info --body "$tmp/m.glb"
+expect 0 "GPU vs CPU field" -- "$exe" demo --res 32 --out-dir "$tmp/demo"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
