@@ -140,8 +140,7 @@ std::string oneLine(std::string text) {
 std::string_view glbJson(const std::string& path, const std::string& bytes) {
   auto fail = [&](const std::string& what) { throw InputError(path + ": " + what); };
   if (bytes.size() < 12)
-    fail("truncated .glb: " + std::to_string(bytes.size()) +
-         " bytes, a GLB header needs 12");
+    fail("truncated .glb: " + std::to_string(bytes.size()) + " bytes, a GLB header needs 12");
   if (readU32(bytes, 0) != kGlbMagic)
     fail("not a binary glTF (the file does not start with 'glTF')");
   uint32_t version = readU32(bytes, 4);
@@ -161,10 +160,11 @@ std::string_view glbJson(const std::string& path, const std::string& bytes) {
     uint64_t chunkLength = readU32(bytes, offset);
     uint32_t chunkType = readU32(bytes, offset + 4);
     if (offset + 8 + chunkLength > bytes.size())
-      fail("truncated .glb: chunk " + std::to_string(chunk) + " (" +
-           std::to_string(chunkLength) + " bytes at byte " + std::to_string(offset + 8) +
-           ") runs past the end of the file (" + std::to_string(bytes.size()) + " bytes)");
-    if (chunkLength % 4 != 0)
+      fail("truncated .glb: chunk " + std::to_string(chunk) + " (" + std::to_string(chunkLength) +
+           " bytes at byte " + std::to_string(offset + 8) + ") runs past the end of the file (" +
+           std::to_string(bytes.size()) + " bytes)");
+    // tinygltf refuses a BIN chunk that is not padded; an unpadded JSON chunk is tolerated.
+    if (chunk == 1 && chunkLength % 4 != 0)
       fail("GLB chunk " + std::to_string(chunk) + " length " + std::to_string(chunkLength) +
            " is not a multiple of 4");
     if (chunk == 0) {
@@ -226,8 +226,8 @@ void checkUri(const std::string& path, const std::string& item, const std::strin
   if (colon != std::string::npos) {
     bool scheme = colon > 0 && std::isalpha((unsigned char)uri[0]);
     for (size_t i = 0; scheme && i < colon; ++i)
-      scheme = std::isalnum((unsigned char)uri[i]) || uri[i] == '+' || uri[i] == '-' ||
-               uri[i] == '.';
+      scheme =
+          std::isalnum((unsigned char)uri[i]) || uri[i] == '+' || uri[i] == '-' || uri[i] == '.';
     if (scheme && colon == 1)
       fail("is an absolute path; only paths relative to the file's folder are allowed");
     if (scheme)
@@ -273,6 +273,17 @@ void checkJson(const std::string& path, std::string_view text) {
   }
   if (!root.is_object())
     throw InputError(path + ": malformed JSON: the top level is not an object");
+  // Extensions that change where the geometry is: without them the accessors would be read wrong.
+  auto required = root.find("extensionsRequired");
+  if (required != root.end() && required->is_array())
+    for (const Json& name : *required)
+      if (name.is_string())
+        for (const char* geometry :
+             {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression",
+              "KHR_mesh_quantization", "EXT_mesh_gpu_instancing"})
+          if (name.get<std::string>() == geometry)
+            throw InputError(path + ": requires the extension " + geometry +
+                             ", which is not supported");
   for (const char* key : {"buffers", "images"}) {
     auto list = root.find(key);
     if (list == root.end() || !list->is_array())
@@ -300,7 +311,9 @@ bool guardFileExists(const std::string& file, void*) {
   return fs::is_regular_file(file, error);
 }
 
-std::string guardExpandFilePath(const std::string& file, void*) { return file; }
+std::string guardExpandFilePath(const std::string& file, void*) {
+  return file;
+}
 
 bool guardReadWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& file,
                         void* user) {
@@ -311,8 +324,8 @@ bool guardReadWholeFile(std::vector<unsigned char>* out, std::string* err, const
     *err += "cannot resolve '" + file + "'";
     return false;
   }
-  auto [folderEnd, realIt] = std::mismatch(guard->folder.begin(), guard->folder.end(),
-                                           real.begin(), real.end());
+  auto [folderEnd, realIt] =
+      std::mismatch(guard->folder.begin(), guard->folder.end(), real.begin(), real.end());
   if (folderEnd != guard->folder.end()) {
     *err += "'" + file + "' resolves outside the file's folder";
     return false;
@@ -382,9 +395,9 @@ private:
     bool fits = offset <= bytes.size() && count <= bytes.size() &&
                 uint64_t(offset) + uint64_t(count - 1) * stride + elementSize <= bytes.size();
     if (!fits)
-      fail(name + ": byteOffset " + std::to_string(offset) + " + count " +
-           std::to_string(count) + " * stride " + std::to_string(stride) +
-           " is past the end of " + viewName + " (" + std::to_string(bytes.size()) + " bytes)");
+      fail(name + ": byteOffset " + std::to_string(offset) + " + count " + std::to_string(count) +
+           " * stride " + std::to_string(stride) + " is past the end of " + viewName + " (" +
+           std::to_string(bytes.size()) + " bytes)");
   }
 
   // Element `i` component `c` of a packed or strided array, converted to double; normalized
@@ -440,9 +453,8 @@ private:
       std::string list;
       for (int type : allowed)
         list += (list.empty() ? "" : ", ") + componentTypeName(type);
-      fail(name + ": " + role + " component type " + std::to_string(accessor.componentType) +
-           " (" + componentTypeName(accessor.componentType) + ") is not supported (need " + list +
-           ")");
+      fail(name + ": " + role + " component type " + std::to_string(accessor.componentType) + " (" +
+           componentTypeName(accessor.componentType) + ") is not supported (need " + list + ")");
     }
     size_t elementSize = componentSize(accessor.componentType) * size_t(components);
     size_t count = accessor.count;
@@ -466,10 +478,9 @@ private:
       }
     } else {
       // No bufferView: all zeros unless sparse values replace some (spec 3.6.2.3).
-      if (!accessor.sparse.isSparse)
-        fail(name + ": " + role + " has neither a bufferView nor sparse values");
-      if (count > (size_t(1) << 28))
-        fail(name + ": count " + std::to_string(count) + " is too large for an accessor "
+      if (count > (size_t(1) << 24))
+        fail(name + ": count " + std::to_string(count) +
+             " is too large for an accessor "
              "without a bufferView");
       values.assign(count * size_t(components), 0.0);
     }
@@ -490,9 +501,8 @@ private:
                  elementSize, elementSize, valueBytes,
                  "bufferView " + std::to_string(sparse.values.bufferView));
       for (size_t k = 0; k < sparseCount; ++k) {
-        size_t target = size_t(component(indexBytes.data() + sparse.indices.byteOffset +
-                                             k * indexSize,
-                                         indexType, false, 0));
+        size_t target = size_t(component(
+            indexBytes.data() + sparse.indices.byteOffset + k * indexSize, indexType, false, 0));
         if (target >= count)
           fail(name + ": sparse index " + std::to_string(target) + " is past the count " +
                std::to_string(count));
@@ -541,8 +551,7 @@ glm::dmat4 GltfReader::localTransform(size_t nodeIndex) const {
   }
   glm::dmat4 m(1.0);
   if (!node.rotation.empty()) {
-    double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2],
-           w = node.rotation[3];
+    double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
     double length = std::sqrt(x * x + y * y + z * z + w * w);
     if (length > 0.0) {
       x /= length, y /= length, z /= length, w /= length;
@@ -626,8 +635,8 @@ void GltfReader::addPrimitive(size_t nodeIndex, size_t primitiveIndex, TriangleM
 
   std::vector<uint32_t> corners;
   if (primitive.indices >= 0) {
-    std::vector<double> values =
-        readAccessor(primitive.indices, 1, {kUnsignedByte, kUnsignedShort, kUnsignedInt}, "indices");
+    std::vector<double> values = readAccessor(
+        primitive.indices, 1, {kUnsignedByte, kUnsignedShort, kUnsignedInt}, "indices");
     corners.resize(values.size());
     for (size_t i = 0; i < values.size(); ++i) {
       if (values[i] >= double(vertexCount))
@@ -770,8 +779,8 @@ void GltfReader::readJoints(Body& body) const {
   for (size_t j = 0; j < nodeOfJoint.size(); ++j) {
     size_t node = size_t(nodeOfJoint[j]);
     Joint joint;
-    joint.name = model_.nodes[node].name.empty() ? "joint" + std::to_string(j)
-                                                 : model_.nodes[node].name;
+    joint.name =
+        model_.nodes[node].name.empty() ? "joint" + std::to_string(j) : model_.nodes[node].name;
     joint.position = glm::vec3(world_[node][3]);
     for (int up = parent_[node]; up >= 0; up = parent_[size_t(up)]) {
       auto found = jointOfNode.find(up);
@@ -837,11 +846,16 @@ Body GltfReader::read() {
 
 Body loadGltf(const std::string& path) {
   std::string bytes = readWholeFile(path);
+  // The first bytes decide, so a text glTF named .glb still loads; but a .glb that is neither
+  // is reported as a broken GLB, not as malformed JSON.
   bool binary = bytes.size() >= 4 && readU32(bytes, 0) == kGlbMagic;
   std::string extension = fs::path(path).extension().string();
-  if (!binary && (extension == ".glb" || extension == ".GLB") && bytes.size() < 4)
-    throw InputError(path + ": truncated .glb: " + std::to_string(bytes.size()) +
-                     " bytes, a GLB header needs 12");
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  size_t firstText = bytes.find_first_not_of(" \t\r\n");
+  bool looksLikeJson = firstText != std::string::npos && bytes[firstText] == '{';
+  if (!binary && extension == ".glb" && !looksLikeJson)
+    binary = true; // glbJson reports the short file or the missing magic
   std::string_view json = binary ? glbJson(path, bytes) : std::string_view(bytes);
   checkJson(path, json);
 
@@ -852,19 +866,20 @@ Body loadGltf(const std::string& path) {
   fs::path folder = fs::absolute(path, error).parent_path();
   guard.folder = fs::weakly_canonical(folder, error);
   tinygltf::TinyGLTF loader;
-  loader.SetFsCallbacks({guardFileExists, guardExpandFilePath, guardReadWholeFile,
-                         guardWriteWholeFile, &guard});
+  loader.SetFsCallbacks(
+      {guardFileExists, guardExpandFilePath, guardReadWholeFile, guardWriteWholeFile, &guard});
   loader.SetImageLoader(skipImage, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn,
-                                                 reinterpret_cast<const unsigned char*>(bytes.data()),
-                                                 (unsigned int)bytes.size(), folder.string())
-                   : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
-                                                (unsigned int)bytes.size(), folder.string());
+  bool ok = binary
+                ? loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                              reinterpret_cast<const unsigned char*>(bytes.data()),
+                                              (unsigned int)bytes.size(), folder.string())
+                : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
+                                             (unsigned int)bytes.size(), folder.string());
   if (!ok)
-    throw InputError(path + ": " + (err.empty() ? std::string("tinygltf cannot parse the file")
-                                                : oneLine(err)));
+    throw InputError(path + ": " +
+                     (err.empty() ? std::string("tinygltf cannot parse the file") : oneLine(err)));
   Body body = GltfReader(path, model).read();
   body.name = fs::path(path).stem().string();
   return body;
@@ -881,8 +896,7 @@ namespace gs {
 namespace {
 
 std::string base64(const std::string& bytes) {
-  static const char kDigits[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static const char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   out.reserve((bytes.size() + 2) / 3 * 4);
   size_t i = 0;
@@ -920,20 +934,20 @@ public:
         std::vector<glm::vec3> normals(mesh.normals.size());
         std::transform(mesh.normals.begin(), mesh.normals.end(), normals.begin(),
                        detail::exportNormal);
-        attributes["NORMAL"] = addArray(normals.data(), normals.size(), "VEC3", kFloat,
-                                        sizeof(glm::vec3), 34962);
+        attributes["NORMAL"] =
+            addArray(normals.data(), normals.size(), "VEC3", kFloat, sizeof(glm::vec3), 34962);
       }
       if (!mesh.uvs.empty())
-        attributes["TEXCOORD_0"] = addArray(mesh.uvs.data(), mesh.uvs.size(), "VEC2", kFloat,
-                                            sizeof(glm::vec2), 34962);
+        attributes["TEXCOORD_0"] =
+            addArray(mesh.uvs.data(), mesh.uvs.size(), "VEC2", kFloat, sizeof(glm::vec2), 34962);
       int indices = addArray(mesh.indices.data(), mesh.indices.size(), "SCALAR", kUnsignedInt,
                              sizeof(uint32_t), 34963);
       auto unit = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f; };
       Json material = {{"name", name},
                        {"pbrMetallicRoughness",
                         {{"baseColorFactor",
-                          {unit(mesh.baseColor.x), unit(mesh.baseColor.y),
-                           unit(mesh.baseColor.z), unit(mesh.baseColor.w)}},
+                          {unit(mesh.baseColor.x), unit(mesh.baseColor.y), unit(mesh.baseColor.z),
+                           unit(mesh.baseColor.w)}},
                          {"metallicFactor", unit(mesh.metallic)},
                          {"roughnessFactor", unit(mesh.roughness)}}},
                        {"doubleSided", mesh.doubleSided}};
@@ -1000,16 +1014,14 @@ private:
   int addArray(const void* data, size_t count, const char* type, int componentType,
                size_t elementSize, int target) {
     int view = addView(data, count * elementSize, target);
-    accessors_.push_back({{"bufferView", view},
-                          {"componentType", componentType},
-                          {"count", count},
-                          {"type", type}});
+    accessors_.push_back(
+        {{"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}});
     return int(accessors_.size() - 1);
   }
 
   int addPositions(const std::vector<glm::vec3>& positions) {
-    int accessor = addArray(positions.data(), positions.size(), "VEC3", kFloat,
-                            sizeof(glm::vec3), 34962);
+    int accessor =
+        addArray(positions.data(), positions.size(), "VEC3", kFloat, sizeof(glm::vec3), 34962);
     Bounds bounds;
     for (glm::vec3 p : positions)
       bounds.extend(p);
@@ -1052,9 +1064,8 @@ void saveGltf(const ExportScene& scene, const std::string& path) {
     if (root.contains("buffers"))
       root["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(binary);
     std::string text = dump(root);
-    writeFileAtomically(path, [&](std::ostream& out) {
-      out.write(text.data(), std::streamsize(text.size()));
-    });
+    writeFileAtomically(
+        path, [&](std::ostream& out) { out.write(text.data(), std::streamsize(text.size())); });
     return;
   }
   std::string json = dump(root);

@@ -16,7 +16,9 @@ namespace gs {
 
 namespace {
 
-bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+bool isSpace(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
 
 // Reads one file's statements. Every fault throws "<path>: line <n>: <fault>".
 class ObjReader {
@@ -25,7 +27,7 @@ public:
 
   TriangleMesh read() {
     TriangleMesh mesh;
-    size_t pos = 0;
+    size_t pos = text_.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0; // UTF-8 byte order mark
     while (pos < text_.size()) {
       size_t end = text_.find('\n', pos);
       if (end == std::string_view::npos)

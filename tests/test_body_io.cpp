@@ -76,10 +76,10 @@ struct TestGltf {
   std::string text() const {
     size_t positionBytes = positions.size() * 4;
     size_t indexBytes = indices.size() * 4;
-    std::string count = std::to_string(positionCount >= 0 ? size_t(positionCount)
-                                                          : positions.size() / 3);
-    std::string viewLength = std::to_string(
-        positionViewLength >= 0 ? size_t(positionViewLength) : positionBytes);
+    std::string count =
+        std::to_string(positionCount >= 0 ? size_t(positionCount) : positions.size() / 3);
+    std::string viewLength =
+        std::to_string(positionViewLength >= 0 ? size_t(positionViewLength) : positionBytes);
     std::string primitive = R"({"attributes":{"POSITION":0})" +
                             std::string(indexed ? R"(,"indices":1)" : "") +
                             ",\"mode\":" + std::to_string(mode) + "}";
@@ -167,12 +167,9 @@ TEST_CASE("shared bodies match SOURCES.md", "[body_io]") {
   // Bounds are given to 1 mm in SOURCES.md.
   const std::map<std::string, Facts> facts = {
       {"makehuman_male_tpose", {26756, {-0.903f, 0.0f, -0.100f}, {0.903f, 1.730f, 0.211f}, 104}},
-      {"makehuman_female_tpose",
-       {26756, {-0.759f, 0.0f, -0.091f}, {0.759f, 1.590f, 0.200f}, 104}},
-      {"makehuman_female_apose",
-       {26756, {-0.485f, 0.0f, -0.091f}, {0.485f, 1.590f, 0.292f}, 104}},
-      {"kenney_platformer_character",
-       {550, {-0.600f, 0.0f, -0.324f}, {0.600f, 1.100f, 0.311f}, 0}},
+      {"makehuman_female_tpose", {26756, {-0.759f, 0.0f, -0.091f}, {0.759f, 1.590f, 0.200f}, 104}},
+      {"makehuman_female_apose", {26756, {-0.485f, 0.0f, -0.091f}, {0.485f, 1.590f, 0.292f}, 104}},
+      {"kenney_platformer_character", {550, {-0.600f, 0.0f, -0.324f}, {0.600f, 1.100f, 0.311f}, 0}},
   };
   for (const std::string& path : bodies) {
     CAPTURE(path);
@@ -279,10 +276,10 @@ TEST_CASE("saved glTF holds what the validator needs", "[body_io]") {
   CHECK(header[4] == 0x4E4F534A);
   CHECK(bytes.size() % 4 == 0);
   std::string json = bytes.substr(20, header[3]);
-  for (const char* member : {"\"generator\":\"garmentsketch\"", "\"min\":", "\"max\":",
-                             "\"NORMAL\"", "\"TEXCOORD_0\"", "\"baseColorFactor\"",
-                             "\"metallicFactor\"", "\"roughnessFactor\"", "\"doubleSided\"",
-                             "\"name\":\"tip\"", "\"componentType\":5125"})
+  for (const char* member :
+       {"\"generator\":\"garmentsketch\"", "\"min\":", "\"max\":", "\"NORMAL\"", "\"TEXCOORD_0\"",
+        "\"baseColorFactor\"", "\"metallicFactor\"", "\"roughnessFactor\"", "\"doubleSided\"",
+        "\"name\":\"tip\"", "\"componentType\":5125"})
     CHECK(json.find(member) != std::string::npos);
 
   // Bad export input is refused before anything is written.
@@ -310,14 +307,13 @@ TEST_CASE("saved OBJ uses the slash form of the data present", "[body_io]") {
   gs::saveObj(scene, folder.file("forms.obj"));
   std::string text = readFile(folder.file("forms.obj"));
   CHECK(text.find("o a\n") != std::string::npos);
-  CHECK(text.find("f 1/1/1 3/3/3 2/2/2\n") != std::string::npos);    // v/vt/vn
-  CHECK(text.find("f 9//9 11//11 10//10\n") != std::string::npos);   // v//vn
-  CHECK(text.find("f 17 19 18\n") != std::string::npos);             // v
+  CHECK(text.find("f 1/1/1 3/3/3 2/2/2\n") != std::string::npos);  // v/vt/vn
+  CHECK(text.find("f 9//9 11//11 10//10\n") != std::string::npos); // v//vn
+  CHECK(text.find("f 17 19 18\n") != std::string::npos);           // v
   CHECK(text.find("vn 0.57735026 0.57735026 0.57735026") != std::string::npos);
 }
 
-TEST_CASE("glTF node hierarchy, strips, fans, mirroring and non-indexed primitives",
-          "[body_io]") {
+TEST_CASE("glTF node hierarchy, strips, fans, mirroring and non-indexed primitives", "[body_io]") {
   TempFolder folder;
   SECTION("parent translation then child rotation and scale") {
     // Child rotated 90 degrees about +Z and scaled 2, under a parent moved by (10, 0, 0):
@@ -405,9 +401,9 @@ TEST_CASE("glTF skin joints: names, parents, world positions, skinned vertices",
   std::vector<float> weights{1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   // Inverse bind matrices: joint 0 at (0, 1, 0) -> translate (0, -1, 0); joint 1 identity.
   std::vector<float> ibm{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1,
-                         1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-  std::string buffer = bytesOf(positions) + bytesOf(indices) + bytesOf(joints) +
-                       bytesOf(weights) + bytesOf(ibm);
+                         1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0,  0, 1};
+  std::string buffer =
+      bytesOf(positions) + bytesOf(indices) + bytesOf(joints) + bytesOf(weights) + bytesOf(ibm);
   std::string text = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,3]}],
     "nodes":[{"name":"hips","translation":[0,1,0],"children":[2]},
              {"translation":[0,0.25,0]},
@@ -486,7 +482,10 @@ TEST_CASE("glTF faults name the file and the item", "[body_io]") {
     std::string notGlb = bytes;
     notGlb[0] = 'x';
     writeFile(path, notGlb);
-    checkMessage(loadError(path), path, "malformed JSON"); // not GLB, so read as JSON text
+    checkMessage(loadError(path), path, "not a binary glTF");
+    // A text glTF named .glb is read by its content.
+    writeFile(path, TestGltf().text());
+    CHECK(gs::loadGltf(path).mesh.triangleCount() == 1);
   }
   SECTION("accessor past its bufferView, bufferView past its buffer") {
     TestGltf gltf;
@@ -505,7 +504,8 @@ TEST_CASE("glTF faults name the file and the item", "[body_io]") {
   SECTION("index past the vertex count") {
     TestGltf gltf;
     gltf.indices = {0, 1, 5};
-    checkMessage(gltfError(folder, gltf), gltfPath, "accessor 1: index 5 is past the vertex count 3");
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "accessor 1: index 5 is past the vertex count 3");
   }
   SECTION("no triangles") {
     TestGltf gltf;
@@ -525,6 +525,13 @@ TEST_CASE("glTF faults name the file and the item", "[body_io]") {
     gltf.positions[4] = INFINITY;
     checkMessage(gltfError(folder, gltf), gltfPath,
                  "mesh 'tri' primitive 0: vertex 1 has a non-finite position");
+  }
+  SECTION("required geometry compression extensions") {
+    TestGltf gltf;
+    gltf.extra = R"(,"extensionsUsed":["KHR_draco_mesh_compression"],)"
+                 R"("extensionsRequired":["KHR_draco_mesh_compression"])";
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "requires the extension KHR_draco_mesh_compression, which is not supported");
   }
   SECTION("unsupported component types") {
     TestGltf gltf;
@@ -603,7 +610,7 @@ TEST_CASE("glTF faults name the file and the item", "[body_io]") {
 TEST_CASE("OBJ reads polygons, negative indices and every corner form", "[body_io]") {
   TempFolder folder;
   std::string path = folder.file("shape.OBJ");
-  writeFile(path, "# a quad and a triangle\r\n"
+  writeFile(path, "\xEF\xBB\xBF# a quad and a triangle\r\n"
                   "mtllib shape.mtl\n"
                   "o first\n"
                   "v 0 0 0\nv 1 0 0\nv 1 1 0\nv +0 1 0 1.0\n"
@@ -635,14 +642,15 @@ TEST_CASE("OBJ faults name the line", "[body_io]") {
                "line 12: face index 40 is past the vertex count 8");
   checkMessage(objError(eight + "f 1 0 3\n"), path, "line 9: face index 0 is invalid");
   checkMessage(objError(eight + "f 1 2 -9\n"), path, "line 9: face index -9 reaches before");
-  checkMessage(objError("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 3 2 1\nv 0 0 0\nf 1 2 5\n"),
-               path, "line 7: face index 5 is past the vertex count 4");
+  checkMessage(objError("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 3 2 1\nv 0 0 0\nf 1 2 5\n"), path,
+               "line 7: face index 5 is past the vertex count 4");
   checkMessage(objError("v 0 0 0\nv 1 0.5.2 0\n"), path, "line 2: malformed number '0.5.2'");
   checkMessage(objError("v 0 0 0\nv 1 x 0\n"), path, "line 2: malformed number 'x'");
   checkMessage(objError("v 0 0\n"), path, "line 1: vertex 1 has 2 coordinates, needs 3");
   checkMessage(objError("v 0 0 0\nv 1 0 0\nv 0 nan 0\n"), path,
                "line 3: vertex 3 has a non-finite coordinate 'nan'");
-  checkMessage(objError("v 0 0 0\nv 1 0 0\nv 0 inf 0\n"), path, "line 3: vertex 3 has a non-finite");
+  checkMessage(objError("v 0 0 0\nv 1 0 0\nv 0 inf 0\n"), path,
+               "line 3: vertex 3 has a non-finite");
   checkMessage(objError(eight + "f 1/x 2 3\n"), path, "line 9: malformed face corner '1/x'");
   checkMessage(objError(eight + "f 1 2\n"), path, "line 9: face has 2 corners, needs at least 3");
   checkMessage(objError(eight), path, "no faces");
