@@ -187,6 +187,15 @@ TEST_CASE("shared bodies match SOURCES.md", "[body_io]") {
       CHECK(bounds.min[axis] == Approx(expected.min[axis]).margin(0.0006));
       CHECK(bounds.max[axis] == Approx(expected.max[axis]).margin(0.0006));
     }
+    // Saved again (positions and joints) and reloaded: same triangles, same positions.
+    TempFolder folder;
+    gs::ExportScene scene;
+    scene.meshes.push_back({body.name, body.mesh.positions, {}, {}, body.mesh.indices});
+    scene.joints = body.joints;
+    gs::saveGltf(scene, folder.file("again.glb"));
+    gs::Body again = gs::loadBody(folder.file("again.glb"));
+    CHECK(again.mesh.triangleCount() == body.mesh.triangleCount());
+    CHECK(again.mesh.positions == body.mesh.positions);
     REQUIRE(body.joints.size() == expected.joints);
     if (expected.joints > 0) {
       // Skin order from SOURCES.md: root first, head last; root is the only root joint.
@@ -571,6 +580,16 @@ TEST_CASE("glTF faults name the file and the item", "[body_io]") {
     checkMessage(gltfError(folder, gltf, "sub/body.gltf"), inner, "is a file: URI");
     gltf.uri = "https://example.com/tri.bin";
     checkMessage(gltfError(folder, gltf, "sub/body.gltf"), inner, "is not a relative file path");
+    // A symbolic link inside the folder that leads out of it passes the URI check but not the
+    // file callbacks, which compare canonical paths.
+    std::error_code linkError;
+    std::filesystem::create_symlink(folder.path / "tri.bin", folder.path / "sub" / "link.bin",
+                                    linkError);
+    if (!linkError) {
+      gltf.uri = "link.bin";
+      checkMessage(gltfError(folder, gltf, "sub/body.gltf"), inner,
+                   "resolves outside the file's folder");
+    }
     gltf = TestGltf();
     gltf.extra = R"(,"images":[{"uri":"../../secret.png"}])";
     checkMessage(gltfError(folder, gltf), gltfPath,
