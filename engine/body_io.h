@@ -21,7 +21,8 @@ namespace gs {
 // stem ("body" for "dir/body.glb").
 Body loadBody(const std::string& path);
 
-// glTF 2.0, text or binary (chosen by the file's first bytes, not its extension). Primitives of
+// glTF 2.0, text or binary (chosen by the file's first bytes: a text glTF named .glb loads, a .glb
+// that is neither is reported as a broken GLB). Primitives of
 // mode TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN are kept (strips and fans become triangle
 // lists), POINTS and LINES are skipped; non-indexed primitives get sequential indices; a node
 // transform with a negative determinant flips the winding back to counter-clockwise. The scene is
@@ -37,7 +38,8 @@ Body loadBody(const std::string& path);
 // of the joint node's world transform in the scene's node hierarchy (not inverse(IBM), which
 // differs when a file stores a pose other than the bind pose); Joint::parent is the nearest
 // ancestor node that is also a joint. A file without skins gives no joints, even with nodes.
-// Morph targets and KHR_* extensions are not applied.
+// Morph targets and KHR_* extensions are not applied; a file that requires a geometry extension
+// (Draco, meshopt, KHR_mesh_quantization, instancing) is refused. See docs/formats-bodies.md.
 Body loadGltf(const std::string& path);
 
 // Wavefront OBJ: `v` (extra numbers after x y z, such as w or vertex colours, are ignored) and `f`
@@ -75,7 +77,8 @@ struct ExportScene {
 // that passes the Khronos glTF validator with no errors. Written atomically (engine/file_util.h).
 // Each mesh becomes one node, one mesh with one primitive (POSITION with min/max, NORMAL and
 // TEXCOORD_0 when present, uint32 indices) and one metallic-roughness material (factors clamped
-// to [0, 1]). Joints become a node hierarchy (translation relative to the parent joint).
+// to [0, 1]; alphaMode BLEND when baseColor.a < 1). Joints become a node hierarchy (translation
+// relative to the parent joint).
 // Throws InputError "<path>: <fault>" for a mesh that would make an invalid file: no triangles,
 // an index past the vertex count, a non-finite position or uv, mismatched array sizes, or a joint
 // whose parent is out of range or forms a cycle.

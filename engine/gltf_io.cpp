@@ -193,7 +193,7 @@ std::string percentDecode(const std::string& uri) {
   };
   std::string out;
   for (size_t i = 0; i < uri.size(); ++i) {
-    if (uri[i] == '%' && i + 2 < uri.size() + 0 && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
+    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
       out += char(hex(uri[i + 1]) * 16 + hex(uri[i + 2]));
       i += 2;
     } else {
@@ -614,8 +614,9 @@ void GltfReader::addPrimitive(size_t nodeIndex, size_t primitiveIndex, TriangleM
   const tinygltf::Node& node = model_.nodes[nodeIndex];
   const tinygltf::Mesh& source = model_.meshes[size_t(node.mesh)];
   const tinygltf::Primitive& primitive = source.primitives[primitiveIndex];
-  std::string where = "mesh '" + (source.name.empty() ? std::to_string(node.mesh) : source.name) +
-                      "' primitive " + std::to_string(primitiveIndex);
+  std::string where =
+      (source.name.empty() ? "mesh " + std::to_string(node.mesh) : "mesh '" + source.name + "'") +
+      " primitive " + std::to_string(primitiveIndex);
   int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
   if (mode == TINYGLTF_MODE_POINTS || mode == TINYGLTF_MODE_LINE ||
       mode == TINYGLTF_MODE_LINE_LOOP || mode == 3 /* LINE_STRIP */)
