@@ -389,6 +389,36 @@ TEST_CASE("glTF node hierarchy, strips, fans, mirroring and non-indexed primitiv
     gs::Body body = gs::loadGltf(folder.file("plain.gltf"));
     CHECK(body.mesh.indices == std::vector<uint32_t>{0, 1, 2});
   }
+  SECTION("sparse positions over an accessor without a bufferView") {
+    // Three zero vertices; the sparse part sets vertex 1 to (1, 0, 0) and vertex 2 to (0, 1, 0).
+    std::vector<uint32_t> indices{0, 1, 2};
+    std::vector<uint8_t> sparseIndices{1, 2, 0, 0}; // 2 used, padded to 4 bytes
+    std::vector<float> sparseValues{1, 0, 0, 0, 1, 0};
+    std::string buffer = bytesOf(indices) + bytesOf(sparseIndices) + bytesOf(sparseValues);
+    std::string accessor = R"({"componentType":5126,"count":3,"type":"VEC3","sparse":{"count":2,
+        "indices":{"bufferView":1,"componentType":5121},"values":{"bufferView":2}}})";
+    auto text = [&](const std::string& positions) {
+      return R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],
+      "nodes":[{"mesh":0}],"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],
+      "accessors":[)" +
+             positions + R"(,{"bufferView":0,"componentType":5125,"count":3,"type":"SCALAR"}],
+      "bufferViews":[{"buffer":0,"byteLength":12},{"buffer":0,"byteOffset":12,"byteLength":4},
+        {"buffer":0,"byteOffset":16,"byteLength":24}],
+      "buffers":[{"byteLength":40,"uri":")" +
+             dataUri(buffer) + R"("}]})";
+    };
+    writeFile(folder.file("sparse.gltf"), text(accessor));
+    gs::Body body = gs::loadGltf(folder.file("sparse.gltf"));
+    REQUIRE(body.mesh.positions.size() == 3);
+    CHECK(body.mesh.positions[0] == glm::vec3(0, 0, 0));
+    CHECK(body.mesh.positions[1] == glm::vec3(1, 0, 0));
+    CHECK(body.mesh.positions[2] == glm::vec3(0, 1, 0));
+    // A sparse index past the count is a fault, not a write out of bounds.
+    accessor.replace(accessor.find("\"count\":3"), 9, "\"count\":2");
+    writeFile(folder.file("sparse.gltf"), text(accessor));
+    checkMessage(loadError(folder.file("sparse.gltf")), folder.file("sparse.gltf"),
+                 "accessor 0: sparse index 2 is past the count 2");
+  }
   SECTION("external .bin in the file's folder loads") {
     TestGltf gltf;
     std::filesystem::create_directories(folder.path / "data");
@@ -515,6 +545,10 @@ TEST_CASE("glTF faults name the file and the item", "[body_io]") {
     gltf.indices = {0, 1, 5};
     checkMessage(gltfError(folder, gltf), gltfPath,
                  "accessor 1: index 5 is past the vertex count 3");
+    gltf = TestGltf();
+    gltf.indices = {0, 1, 2, 0};
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "mesh 'tri' primitive 0: 4 corners is not a multiple of 3 for TRIANGLES");
   }
   SECTION("no triangles") {
     TestGltf gltf;
