@@ -64,6 +64,8 @@ struct Block {
   std::vector<uint32_t> triangles;       // vertex ids; kExtraFlag | i names extraPositions[i]
   uint32_t vertexBase = 0;
   uint32_t extraBase = 0;
+  int uniformSign = 0; // +1 or -1 when every sample took the centre's value, else 0
+  bool quiet = false;  // no owned edge or cube changes sign
 };
 
 class Mesher {
@@ -91,6 +93,13 @@ private:
     auto [slot, local] = locate(n);
     return slot < 0 ? kOutsideValue : blocks_[size_t(slot)].values[size_t(local)];
   }
+  // The sample at block-local position l of `block`, which may lie in a neighbouring block.
+  float valueNear(const Block& block, glm::ivec3 l) const {
+    if (l.x < kBlock && l.y < kBlock && l.z < kBlock)
+      return block.values[size_t(localIndex(l))];
+    return value(block.firstNode + l);
+  }
+  bool isQuiet(const Block& block) const;
   uint32_t edgeVertex(glm::ivec3 n, int axis) const {
     auto [slot, local] = locate(n);
     return slot < 0 ? kNone : blocks_[size_t(slot)].edgeVertex[size_t(3 * local + axis)];
@@ -103,7 +112,7 @@ private:
   glm::vec3 project(glm::vec3 start, const std::vector<uint32_t>& parts) const;
   void evaluateBlock(Block& block) const;
   uint32_t countCrossings(const Block& block) const;
-  void placeVertices(Block& block) const;
+  void placeVertices(Block& block, uint32_t count) const;
   void triangulateBlock(Block& block, const std::vector<glm::vec3>& positions) const;
 
   const ImplicitField& field_;
@@ -144,6 +153,24 @@ glm::vec3 Mesher::project(glm::vec3 start, const std::vector<uint32_t>& parts) c
 
 void Mesher::evaluateBlock(Block& block) const {
   block.values.assign(kBlockNodes, kOutsideValue);
+  if (options_.lipschitz > 0.0f) {
+    // Every sample of the block and of the neighbours its cubes and Newton steps reach lies
+    // within `radius` of the centre; if the surface is farther, they all share the centre's sign.
+    glm::ivec3 last = glm::min(block.firstNode + kBlock - 1, grid_.dims - 1);
+    glm::vec3 lo = grid_.position(block.firstNode.x, block.firstNode.y, block.firstNode.z);
+    glm::vec3 hi = grid_.position(last.x, last.y, last.z);
+    float radius = 0.5f * glm::distance(lo, hi) + 2.0f * grid_.voxel;
+    float centre = field_.evaluate(0.5f * (lo + hi), block.parts);
+    // An inside block on the grid's border is sampled anyway, as its border samples are outside.
+    bool onGridBorder = block.firstNode.x == 0 || block.firstNode.y == 0 ||
+                        block.firstNode.z == 0 || last.x == grid_.dims.x - 1 ||
+                        last.y == grid_.dims.y - 1 || last.z == grid_.dims.z - 1;
+    if (std::abs(centre) > options_.lipschitz * radius && !(centre < 0.0f && onGridBorder)) {
+      block.values.assign(kBlockNodes, centre);
+      block.uniformSign = centre < 0.0f ? -1 : 1;
+      return;
+    }
+  }
   for (int z = 0; z < kBlock; ++z)
     for (int y = 0; y < kBlock; ++y)
       for (int x = 0; x < kBlock; ++x) {
@@ -158,7 +185,25 @@ void Mesher::evaluateBlock(Block& block) const {
       }
 }
 
+bool Mesher::isQuiet(const Block& block) const {
+  if (block.uniformSign == 0)
+    return false;
+  glm::ivec3 b = block.firstNode / kBlock;
+  for (int c = 1; c < 8; ++c) {
+    glm::ivec3 nb = b + glm::ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+    if (nb.x >= blockDims_.x || nb.y >= blockDims_.y || nb.z >= blockDims_.z)
+      continue;
+    int slot = blockSlot_[blockIndex(nb)];
+    int sign = slot < 0 ? 1 : blocks_[size_t(slot)].uniformSign;
+    if (sign != block.uniformSign)
+      return false;
+  }
+  return true;
+}
+
 uint32_t Mesher::countCrossings(const Block& block) const {
+  if (block.quiet)
+    return 0;
   uint32_t count = 0;
   for (int z = 0; z < kBlock; ++z)
     for (int y = 0; y < kBlock; ++y)
@@ -168,18 +213,21 @@ uint32_t Mesher::countCrossings(const Block& block) const {
           continue;
         bool inside = block.values[size_t(localIndex({x, y, z}))] < 0.0f;
         for (int axis = 0; axis < 3; ++axis) {
-          glm::ivec3 m = n;
-          m[axis]++;
-          if (m[axis] < grid_.dims[axis] && (value(m) < 0.0f) != inside)
+          glm::ivec3 l{x, y, z};
+          l[axis]++;
+          if (n[axis] + 1 < grid_.dims[axis] && (valueNear(block, l) < 0.0f) != inside)
             count++;
         }
       }
   return count;
 }
 
-void Mesher::placeVertices(Block& block) const {
-  block.edgeVertex.assign(3 * kBlockNodes, kNone);
+void Mesher::placeVertices(Block& block, uint32_t count) const {
   block.edgePositions.clear();
+  if (count == 0)
+    return;
+  block.edgeVertex.assign(3 * kBlockNodes, kNone);
+  block.edgePositions.reserve(count);
   for (int z = 0; z < kBlock; ++z)
     for (int y = 0; y < kBlock; ++y)
       for (int x = 0; x < kBlock; ++x) {
@@ -189,11 +237,12 @@ void Mesher::placeVertices(Block& block) const {
         int local = localIndex({x, y, z});
         float a = block.values[size_t(local)];
         for (int axis = 0; axis < 3; ++axis) {
-          glm::ivec3 m = n;
+          glm::ivec3 m = n, l{x, y, z};
           m[axis]++;
+          l[axis]++;
           if (m[axis] >= grid_.dims[axis])
             continue;
-          float b = value(m);
+          float b = valueNear(block, l);
           if ((a < 0.0f) == (b < 0.0f))
             continue;
           // Keep off the nodes so that a sample lying on the surface cannot put the vertices of
@@ -210,6 +259,8 @@ void Mesher::placeVertices(Block& block) const {
 void Mesher::triangulateBlock(Block& block, const std::vector<glm::vec3>& positions) const {
   block.triangles.clear();
   block.extraPositions.clear();
+  if (block.quiet)
+    return;
   auto position = [&](uint32_t id) {
     return (id & kExtraFlag) ? block.extraPositions[id & ~kExtraFlag] : positions[id];
   };
@@ -222,8 +273,7 @@ void Mesher::triangulateBlock(Block& block, const std::vector<glm::vec3>& positi
         float v[8];
         int insideMask = 0;
         for (int c = 0; c < 8; ++c) {
-          glm::ivec3 n = base + glm::ivec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
-          v[c] = (c == 0) ? block.values[size_t(localIndex({x, y, z}))] : value(n);
+          v[c] = valueNear(block, glm::ivec3(x + (c & 1), y + ((c >> 1) & 1), z + ((c >> 2) & 1)));
           insideMask |= (v[c] < 0.0f) << c;
         }
         if (insideMask == 0 || insideMask == 255)
@@ -357,6 +407,8 @@ TriangleMesh Mesher::run() {
 
   // 2. Sample, 3. count sign changes and number the vertices, 4. place them.
   parallelFor(blocks_.size(), 1, threads, [&](size_t i) { evaluateBlock(blocks_[i]); });
+  for (Block& block : blocks_)
+    block.quiet = isQuiet(block);
   std::vector<uint32_t> counts(blocks_.size());
   parallelFor(blocks_.size(), 1, threads,
               [&](size_t i) { counts[i] = countCrossings(blocks_[i]); });
@@ -365,7 +417,7 @@ TriangleMesh Mesher::run() {
     blocks_[i].vertexBase = vertexCount;
     vertexCount += counts[i];
   }
-  parallelFor(blocks_.size(), 1, threads, [&](size_t i) { placeVertices(blocks_[i]); });
+  parallelFor(blocks_.size(), 1, threads, [&](size_t i) { placeVertices(blocks_[i], counts[i]); });
   std::vector<glm::vec3> positions(vertexCount);
   for (const Block& block : blocks_)
     std::copy(block.edgePositions.begin(), block.edgePositions.end(),

@@ -40,6 +40,10 @@ public:
 struct ImplicitMeshOptions {
   int newtonSteps = 2;  // projections onto the zero set per vertex
   unsigned threads = 0; // 0 = all hardware threads
+  // When > 0, a bound L on the field's slope (|f(p) - f(q)| <= L |p - q|, metres per metre). A
+  // block whose centre value shows the surface to be farther than its corners then takes that
+  // value at all its samples instead of being evaluated; with 0 every gathered block is sampled.
+  float lipschitz = 0.0f;
 };
 
 // Meshes the zero set of `field` over `grid` (dims >= 2 on every axis). Samples on the grid's

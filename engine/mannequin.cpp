@@ -79,8 +79,8 @@ Layout makeLayout(const MannequinParams& p) {
   l.waistY = l.hipJointY + 0.42f * torso;
   l.bustY = l.hipJointY + 0.72f * torso;
   l.armpitY = l.shoulderY - 0.075f * l.s;
-  l.neckBaseY = l.shoulderY + 0.05f * l.s;
-  l.chinY = p.height - 0.23f * l.s;
+  l.neckBaseY = l.shoulderY + 0.065f * l.s;
+  l.chinY = p.height - 0.225f * l.s;
   l.shoulderX = 0.5f * p.shoulderWidth;
   l.hipJointX = 0.092f * p.hips;
   l.kneeX = l.hipJointX + 0.004f * l.s;
@@ -184,54 +184,59 @@ private:
 
 void BodyBuilder::addLoft(const GirthScales& scales) {
   float femininity = p_.bustProminence;
-  auto [hipA, hipB] = ellipseForGirth(p_.hips * scales[0], 1.5f);
-  auto [waistA, waistB] = ellipseForGirth(p_.waist * scales[1], 1.38f + 0.08f * femininity);
+  auto [hipA, hipB] = ellipseForGirth(p_.hips * scales[0], 1.55f + 0.1f * femininity);
+  auto [waistA, waistB] = ellipseForGirth(p_.waist * scales[1], 1.3f + 0.08f * femininity);
   auto [bustA, bustB] = ellipseForGirth(p_.bust * scales[2], 1.4f);
-  float zc = -0.01f * s_;
+  float zc = -0.015f * s_;
   std::vector<LoftStation>& loft = field_.loft;
+  float chestA = std::max(bustA, l_.shoulderX - 0.04f * s_);
+  float highHip = 0.5f;
   loft = {
-      {l_.crotchY - 0.005f * s_, 0.3f * hipA, 0.3f * hipB, 0.35f * hipB, zc},
-      {l_.crotchY + 0.035f * s_, 0.82f * hipA, 0.8f * hipB, 0.85f * hipB, zc},
-      {l_.hipY, hipA, 0.95f * hipB, 1.0f * hipB, zc},
-      {l_.waistY, waistA, waistB, waistB, 0.0f},
-      {l_.bustY, bustA, bustB, bustB, 0.0f},
-      {l_.armpitY, std::max(bustA, l_.shoulderX - 0.035f * s_), 0.95f * bustB, bustB, -0.01f * s_},
-      {l_.shoulderY, l_.shoulderX - 0.035f * s_, 0.07f * s_, 0.065f * s_, -0.02f * s_},
-      {l_.neckBaseY, 0.06f * s_, 0.055f * s_, 0.055f * s_, -0.025f * s_},
+      {l_.crotchY - 0.005f * s_, 0.5f * hipA, 0.35f * hipB, 0.4f * hipB, zc},
+      {l_.crotchY + 0.035f * s_, 0.92f * hipA, 0.8f * hipB, 0.9f * hipB, zc},
+      {l_.hipY, hipA, 0.92f * hipB, 1.05f * hipB, zc},
+      {l_.hipY + highHip * (l_.waistY - l_.hipY), waistA + 0.6f * (hipA - waistA),
+       waistB + 0.5f * (0.95f * hipB - waistB), waistB + 0.5f * (hipB - waistB), 0.5f * zc},
+      {l_.waistY, waistA, 1.08f * waistB, 0.92f * waistB, 0.005f * s_},
+      {l_.bustY, bustA, bustB, bustB, 0.005f * s_},
+      {l_.armpitY, chestA, 0.95f * bustB, bustB, -0.008f * s_},
+      {l_.shoulderY, 0.85f * chestA, 0.075f * s_, 0.07f * s_, -0.02f * s_},
+      {l_.shoulderY + 0.045f * s_, 0.1f * s_, 0.06f * s_, 0.06f * s_, -0.025f * s_},
+      {l_.neckBaseY + 0.02f * s_, 0.05f * s_, 0.05f * s_, 0.05f * s_, -0.025f * s_},
   };
   MannequinPrimitive torso;
   torso.shape = MannequinShape::Loft;
   add(torso, 0.0f);
 
   // Bust: breasts for a prominent bust, flatter pectorals towards 0.
-  float protrusion = (0.008f + 0.05f * femininity) * s_;
-  glm::vec3 breastRadii = glm::vec3(0.068f, 0.052f + 0.01f * femininity, 0.05f) * s_;
-  glm::vec3 breast{0.4f * bustA + 0.02f * femininity * s_,
-                   l_.bustY + (0.02f - 0.015f * femininity) * s_,
+  float protrusion = (0.006f + 0.04f * femininity) * s_;
+  glm::vec3 breastRadii = glm::vec3(0.07f, 0.06f + 0.008f * femininity, 0.06f) * s_;
+  glm::vec3 breast{0.42f * bustA + 0.01f * s_, l_.bustY + (0.02f - 0.025f * femininity) * s_,
                    bustB + protrusion - breastRadii.z};
-  addPair(ellipsoid(breast, breastRadii), 0.045f * s_, 0.03f * s_);
+  addPair(ellipsoid(breast, breastRadii), 0.09f * s_, 0.04f * s_);
 
   // Buttocks.
-  glm::vec3 gluteRadii = glm::vec3(0.085f, 0.095f, 0.07f) * s_;
-  glm::vec3 glute{0.38f * hipA, l_.hipY + 0.005f * s_, zc - hipB - 0.02f * s_ + gluteRadii.z};
-  addPair(ellipsoid(glute, gluteRadii), 0.05f * s_, 0.03f * s_);
+  glm::vec3 gluteRadii = glm::vec3(0.085f, 0.1f, 0.075f) * s_;
+  glm::vec3 glute{0.4f * hipA, l_.hipY - 0.01f * s_,
+                  zc - 1.05f * hipB - (0.005f + 0.01f * femininity) * s_ + gluteRadii.z};
+  addPair(ellipsoid(glute, gluteRadii), 0.09f * s_, 0.04f * s_);
 
   // Trapezius and collarbone line from the neck to each shoulder.
-  addPair(cone({0.04f * s_, l_.neckBaseY - 0.012f * s_, -0.03f * s_}, 0.035f * s_,
-               {l_.shoulderX - 0.01f * s_, l_.shoulderY + 0.012f * s_, -0.02f * s_}, 0.04f * s_),
-          0.035f * s_, 0.03f * s_);
+  addPair(cone({0.035f * s_, l_.neckBaseY - 0.01f * s_, -0.03f * s_}, 0.035f * s_,
+               {l_.shoulderX - 0.02f * s_, l_.shoulderY + 0.015f * s_, -0.02f * s_}, 0.04f * s_),
+          0.04f * s_, 0.03f * s_);
 }
 
 void BodyBuilder::addHead() {
-  float neckR = (0.052f + 0.008f * (1.0f - p_.bustProminence)) * s_;
+  float neckR = (0.056f + 0.01f * (1.0f - p_.bustProminence)) * s_;
   add(cone({0, l_.neckBaseY - 0.04f * s_, -0.025f * s_}, neckR,
            {0, l_.chinY + 0.04f * s_, -0.015f * s_}, 0.92f * neckR),
       0.04f * s_);
   float top = l_.height;
-  glm::vec3 craniumRadii = glm::vec3(0.075f, 0.105f, 0.097f) * s_;
+  glm::vec3 craniumRadii = glm::vec3(0.077f, 0.105f, 0.1f) * s_;
   add(ellipsoid({0, top - craniumRadii.y, -0.005f * s_}, craniumRadii), 0.03f * s_);
-  add(ellipsoid({0, top - 0.16f * s_, 0.022f * s_}, glm::vec3(0.058f, 0.07f, 0.072f) * s_),
-      0.035f * s_);
+  add(ellipsoid({0, top - 0.155f * s_, 0.02f * s_}, glm::vec3(0.062f, 0.068f, 0.074f) * s_),
+      0.04f * s_);
   add(ellipsoid({0, top - 0.125f * s_, 0.094f * s_}, glm::vec3(0.012f, 0.024f, 0.016f) * s_),
       0.012f * s_);
   addPair(ellipsoid({0.074f * s_, top - 0.115f * s_, -0.01f * s_},
@@ -248,9 +253,9 @@ void BodyBuilder::addArm() {
   glm::mat3 toLocal = armToLocal();
   auto at = [&](glm::vec3 tPose) { return armPoint(tPose); };
 
-  addPair(ellipsoid(at(j + glm::vec3(0.012f, 0.006f, 0) * s_),
-                    glm::vec3(0.065f, 0.052f, 0.056f) * m, toLocal),
-          0.03f * s_);
+  addPair(ellipsoid(at(j + glm::vec3(0.015f, 0.005f, 0) * s_), glm::vec3(0.058f, 0.05f, 0.052f) * m,
+                    toLocal),
+          0.035f * s_);
   addPair(cone(at(j), 0.046f * m, at(elbow), 0.034f * m), 0.03f * s_);
   addPair(ellipsoid(at(j + glm::vec3(0.5f * upperArm(), -0.004f * s_, 0.004f * s_)),
                     glm::vec3(0.3f * upperArm(), 0.04f * m, 0.042f * m), toLocal),
@@ -274,13 +279,13 @@ void BodyBuilder::addArm() {
 }
 
 void BodyBuilder::addLeg() {
-  float thighR = 0.094f * s_ * std::sqrt(p_.hips / 0.98f);
+  float thighR = 0.088f * s_ * std::sqrt(p_.hips / 0.98f);
   glm::vec3 hip{l_.hipJointX, l_.hipJointY, 0};
   glm::vec3 knee{l_.kneeX, l_.kneeY, 0.005f * s_};
   glm::vec3 ankle{l_.ankleX, l_.ankleY, -0.01f * s_};
   float kneeR = 0.05f * s_;
-  addPair(cone(hip + glm::vec3(0.014f, -0.01f, -0.005f) * s_, thighR,
-               knee + glm::vec3(0, 0.02f * s_, 0), kneeR),
+  addPair(cone(hip + glm::vec3(-0.004f, -0.045f, -0.005f) * s_, thighR,
+               knee + glm::vec3(0, 0.03f * s_, 0), kneeR),
           0.05f * s_, 0.012f * s_);
   addPair(ellipsoid(knee, glm::vec3(0.048f, 0.055f, 0.05f) * s_), 0.03f * s_);
   addPair(cone(knee, 0.045f * s_, ankle, 0.029f * s_), 0.03f * s_);
@@ -312,6 +317,7 @@ MannequinField BodyBuilder::build(const GirthScales& scales) {
   addLeg();
   addHead();
   addArm();
+  field_.finish();
   return field_;
 }
 
@@ -481,7 +487,10 @@ Body buildMannequin(const MannequinParams& params) {
 
   Body body;
   body.name = "mannequin";
-  body.mesh = meshImplicit(field, grid);
+  ImplicitMeshOptions options;
+  // The blend and the distance estimates steepen the field a little beyond 1; 2 leaves room.
+  options.lipschitz = 2.0f;
+  body.mesh = meshImplicit(field, grid, options);
   body.joints = BodyBuilder(params, layout).joints();
   return body;
 }

@@ -57,12 +57,6 @@ float roundBoxDistance(glm::vec3 local, glm::vec3 halfExtent, float rounding) {
   return outside + inside - rounding;
 }
 
-// Monotone cubic Hermite (Fritsch-Carlson with Brodlie's tangents): no overshoot between
-// stations, so a torso that narrows monotonically from hips to waist does not bulge.
-struct Hermite {
-  float value, slope;
-};
-
 float stationValue(const LoftStation& s, int attribute) {
   switch (attribute) {
   case 0:
@@ -76,31 +70,19 @@ float stationValue(const LoftStation& s, int attribute) {
   }
 }
 
-float tangent(const std::vector<LoftStation>& loft, size_t i, int attribute) {
-  auto secant = [&](size_t j) {
-    return (stationValue(loft[j + 1], attribute) - stationValue(loft[j], attribute)) /
-           (loft[j + 1].y - loft[j].y);
-  };
-  if (i == 0)
-    return secant(0);
-  if (i + 1 == loft.size())
-    return secant(i - 1);
-  float d0 = secant(i - 1), d1 = secant(i);
-  if (d0 * d1 <= 0.0f)
-    return 0.0f;
-  float h0 = loft[i].y - loft[i - 1].y, h1 = loft[i + 1].y - loft[i].y;
-  return 3.0f * (h0 + h1) / ((2.0f * h1 + h0) / d0 + (h1 + 2.0f * h0) / d1);
-}
+struct SplineValue {
+  float value, slope;
+};
 
-Hermite interpolate(const std::vector<LoftStation>& loft, size_t i, float t, int attribute) {
-  float h = loft[i + 1].y - loft[i].y;
-  float v0 = stationValue(loft[i], attribute), v1 = stationValue(loft[i + 1], attribute);
-  float m0 = tangent(loft, i, attribute), m1 = tangent(loft, i + 1, attribute);
-  float t2 = t * t, t3 = t2 * t;
-  float value = (2 * t3 - 3 * t2 + 1) * v0 + (t3 - 2 * t2 + t) * h * m0 + (-2 * t3 + 3 * t2) * v1 +
-                (t3 - t2) * h * m1;
-  float slope =
-      (6 * t2 - 6 * t) * (v0 - v1) / h + (3 * t2 - 4 * t + 1) * m0 + (3 * t2 - 2 * t) * m1;
+// Natural cubic spline through the stations (second derivatives from finish()).
+SplineValue interpolate(const std::vector<LoftStation>& loft, size_t i, float t, int attribute) {
+  const LoftStation &s0 = loft[i], &s1 = loft[i + 1];
+  float h = s1.y - s0.y;
+  float v0 = stationValue(s0, attribute), v1 = stationValue(s1, attribute);
+  float c0 = s0.curvature[attribute], c1 = s1.curvature[attribute];
+  float u = 1.0f - t;
+  float value = u * v0 + t * v1 + h * h / 6.0f * ((u * u * u - u) * c0 + (t * t * t - t) * c1);
+  float slope = (v1 - v0) / h + h / 6.0f * (-(3 * u * u - 1) * c0 + (3 * t * t - 1) * c1);
   return {value, slope};
 }
 
@@ -114,11 +96,11 @@ float loftDistance(const std::vector<LoftStation>& loft, glm::vec3 p) {
   while (i + 2 < loft.size() && loft[i + 1].y < yc)
     ++i;
   float t = (yc - loft[i].y) / (loft[i + 1].y - loft[i].y);
-  Hermite a = interpolate(loft, i, t, 0), front = interpolate(loft, i, t, 1),
-          back = interpolate(loft, i, t, 2), zc = interpolate(loft, i, t, 3);
+  SplineValue a = interpolate(loft, i, t, 0), front = interpolate(loft, i, t, 1),
+              back = interpolate(loft, i, t, 2), zc = interpolate(loft, i, t, 3);
   bool clamped = p.y != yc;
   float x = p.x, z = p.z - zc.value;
-  Hermite b = z >= 0.0f ? front : back;
+  SplineValue b = z >= 0.0f ? front : back;
   float rho = std::sqrt(x * x + z * z);
   float c = rho > 1e-9f ? x / rho : 1.0f, s = rho > 1e-9f ? z / rho : 0.0f;
   float aa = a.value, bb = b.value;
@@ -138,13 +120,6 @@ float loftDistance(const std::vector<LoftStation>& loft, glm::vec3 p) {
   return std::max(side, std::max(y0 - p.y, p.y - y1));
 }
 
-float primitiveReach(const std::vector<MannequinPrimitive>& primitives, size_t i) {
-  float reach = std::max(primitives[i].blend, primitives[i].pairBlend);
-  if (i > 0 && primitives[i - 1].pairBlend > 0.0f)
-    reach = std::max(reach, primitives[i - 1].pairBlend);
-  return reach;
-}
-
 bool overlaps(const Bounds& a, const Bounds& b, float grow) {
   for (int axis = 0; axis < 3; ++axis)
     if (a.min[axis] - grow > b.max[axis] || a.max[axis] + grow < b.min[axis])
@@ -152,7 +127,62 @@ bool overlaps(const Bounds& a, const Bounds& b, float grow) {
   return true;
 }
 
+// How far beyond its true distance a shape's estimate may fall short: exact for cones and boxes;
+// the ellipsoid's first-order estimate is off by at most its radius ratio.
+float distanceSlack(const MannequinPrimitive& primitive) {
+  switch (primitive.shape) {
+  case MannequinShape::Ellipsoid: {
+    glm::vec3 r = primitive.size;
+    return std::max(r.x, std::max(r.y, r.z)) / std::min(r.x, std::min(r.y, r.z));
+  }
+  case MannequinShape::Loft:
+    return 1.5f;
+  default:
+    return 1.0f;
+  }
+}
+
 } // namespace
+
+void MannequinField::finish() {
+  // Natural cubic spline: tridiagonal system for the second derivatives, zero at both ends.
+  size_t n = loft.size();
+  for (int attribute = 0; attribute < 4 && n >= 3; ++attribute) {
+    std::vector<float> diag(n, 1.0f), rhs(n, 0.0f), upper(n, 0.0f), lower(n, 0.0f);
+    for (size_t i = 1; i + 1 < n; ++i) {
+      float h0 = loft[i].y - loft[i - 1].y, h1 = loft[i + 1].y - loft[i].y;
+      lower[i] = h0 / 6.0f;
+      diag[i] = (h0 + h1) / 3.0f;
+      upper[i] = h1 / 6.0f;
+      rhs[i] = (stationValue(loft[i + 1], attribute) - stationValue(loft[i], attribute)) / h1 -
+               (stationValue(loft[i], attribute) - stationValue(loft[i - 1], attribute)) / h0;
+    }
+    for (size_t i = 1; i < n; ++i) { // Thomas algorithm
+      float w = lower[i] / diag[i - 1];
+      diag[i] -= w * upper[i - 1];
+      rhs[i] -= w * rhs[i - 1];
+    }
+    for (size_t i = n; i-- > 0;)
+      loft[i].curvature[attribute] =
+          (rhs[i] - (i + 1 < n ? upper[i] * loft[i + 1].curvature[attribute] : 0.0f)) / diag[i];
+  }
+  // A shape left out at a point must change neither its own blend nor a later one there, so its
+  // reach is the largest blend radius of itself and of the later shapes that can come near it,
+  // stretched by how far its distance estimate may fall short.
+  float largest = 0.0f;
+  for (const MannequinPrimitive& primitive : primitives)
+    largest = std::max(largest, std::max(primitive.blend, primitive.pairBlend));
+  for (size_t i = 0; i < primitives.size(); ++i) {
+    MannequinPrimitive& primitive = primitives[i];
+    float radius = std::max(primitive.blend, primitive.pairBlend);
+    if (i > 0)
+      radius = std::max(radius, primitives[i - 1].pairBlend);
+    for (size_t j = i + 1; j < primitives.size(); ++j)
+      if (overlaps(primitive.bounds, primitives[j].bounds, 2.0f * largest))
+        radius = std::max(radius, primitives[j].blend);
+    primitive.reach = radius * distanceSlack(primitive);
+  }
+}
 
 void finishPrimitive(MannequinPrimitive& primitive, const std::vector<LoftStation>& loft) {
   Bounds bounds;
@@ -218,7 +248,7 @@ bool MannequinField::gatherParts(const Bounds& box, std::vector<uint32_t>& parts
   if (box.max.y < 0.0f) // below the floor everything is outside
     return false;
   for (size_t i = 0; i < primitives.size(); ++i)
-    if (overlaps(primitives[i].bounds, box, primitiveReach(primitives, i)))
+    if (overlaps(primitives[i].bounds, box, primitives[i].reach))
       parts.push_back(uint32_t(i));
   return !parts.empty();
 }
@@ -241,7 +271,7 @@ float MannequinField::evaluate(glm::vec3 p, const std::vector<uint32_t>& parts) 
 Bounds MannequinField::bounds() const {
   Bounds all;
   for (size_t i = 0; i < primitives.size(); ++i) {
-    float grow = primitiveReach(primitives, i);
+    float grow = primitives[i].reach;
     all.extend(primitives[i].bounds.min - grow);
     all.extend(primitives[i].bounds.max + grow);
   }

@@ -29,17 +29,19 @@ struct MannequinPrimitive {
                            // blended with each other by this radius before joining the rest
   bool arm = false;        // left out when the torso's girths are measured
   Bounds bounds;           // of the shape itself, filled by finishPrimitive
+  float reach = 0.0f;      // beyond bounds grown by this the shape changes nothing (finish())
 };
 
 // One horizontal section of the lofted torso: an ellipse of half width `halfWidth` (x) whose
 // front half (z > centreZ) has half depth `front` and back half `back`. Sections are blended
-// between stations by monotone cubic interpolation.
+// between stations by natural cubic splines (C2, so the shading shows no lines at stations).
 struct LoftStation {
   float y = 0.0f;
   float halfWidth = 0.0f;
   float front = 0.0f;
   float back = 0.0f;
   float centreZ = 0.0f;
+  float curvature[4] = {0, 0, 0, 0}; // d2/dy2 of the four values above, set by finish()
 };
 
 // Fills `bounds` from the shape's parameters; call after placing a primitive.
@@ -52,6 +54,9 @@ class MannequinField final : public ImplicitField {
 public:
   std::vector<MannequinPrimitive> primitives; // blended in order
   std::vector<LoftStation> loft;              // increasing y, at least two when a Loft is used
+
+  // Call once all shapes are in: fits the loft's splines and sets each shape's reach.
+  void finish();
 
   bool gatherParts(const Bounds& box, std::vector<uint32_t>& parts) const override;
   float evaluate(glm::vec3 p, const std::vector<uint32_t>& parts) const override;
