@@ -83,8 +83,8 @@ Layout makeLayout(const MannequinParams& p) {
   l.chinY = p.height - 0.225f * l.s;
   l.shoulderX = 0.5f * p.shoulderWidth;
   l.hipJointX = 0.092f * p.hips;
-  l.kneeX = l.hipJointX + 0.004f * l.s;
-  l.ankleX = l.hipJointX + 0.006f * l.s;
+  l.kneeX = l.hipJointX + 0.008f * l.s;
+  l.ankleX = l.hipJointX + 0.012f * l.s;
   float degrees = p.armAngleDegrees;
   if (p.pose == MannequinPose::APose && degrees == 0.0f)
     degrees = 45.0f;
@@ -189,11 +189,13 @@ void BodyBuilder::addLoft(const GirthScales& scales) {
   auto [bustA, bustB] = ellipseForGirth(p_.bust * scales[2], 1.4f);
   float zc = -0.015f * s_;
   std::vector<LoftStation>& loft = field_.loft;
-  float chestA = std::max(bustA, l_.shoulderX - 0.04f * s_);
+  // The chest under the arms: as wide as the ribs, or for broad shoulders a V to them.
+  float chestA = std::max(1.02f * bustA, l_.shoulderX - (0.02f + 0.02f * femininity) * s_);
   float highHip = 0.5f;
   loft = {
-      {l_.crotchY - 0.005f * s_, 0.5f * hipA, 0.35f * hipB, 0.4f * hipB, zc},
-      {l_.crotchY + 0.035f * s_, 0.92f * hipA, 0.8f * hipB, 0.9f * hipB, zc},
+      {l_.crotchY - 0.01f * s_, 0.2f * hipA, 0.2f * hipB, 0.2f * hipB, zc},
+      {l_.crotchY + 0.01f * s_, 0.62f * hipA, 0.55f * hipB, 0.6f * hipB, zc},
+      {l_.crotchY + 0.035f * s_, 0.9f * hipA, 0.8f * hipB, 0.9f * hipB, zc},
       {l_.hipY, hipA, 0.92f * hipB, 1.05f * hipB, zc},
       {l_.hipY + highHip * (l_.waistY - l_.hipY), waistA + 0.6f * (hipA - waistA),
        waistB + 0.5f * (0.95f * hipB - waistB), waistB + 0.5f * (hipB - waistB), 0.5f * zc},
@@ -279,7 +281,7 @@ void BodyBuilder::addArm() {
 }
 
 void BodyBuilder::addLeg() {
-  float thighR = 0.088f * s_ * std::sqrt(p_.hips / 0.98f);
+  float thighR = 0.086f * s_ * std::sqrt(p_.hips / 0.98f);
   glm::vec3 hip{l_.hipJointX, l_.hipJointY, 0};
   glm::vec3 knee{l_.kneeX, l_.kneeY, 0.005f * s_};
   glm::vec3 ankle{l_.ankleX, l_.ankleY, -0.01f * s_};

@@ -106,17 +106,16 @@ float loftDistance(const std::vector<LoftStation>& loft, glm::vec3 p) {
   float aa = a.value, bb = b.value;
   float dd = std::sqrt(bb * bb * c * c + aa * aa * s * s);
   float r = aa * bb / dd;
-  if (clamped) {
-    float dy = p.y < y0 ? y0 - p.y : p.y - y1;
-    float radial = rho - r;
-    return radial > 0.0f ? std::sqrt(radial * radial + dy * dy) : dy;
-  }
   float d3 = dd * dd * dd;
   float drdy = (bb * bb * bb * c * c * a.slope + aa * aa * aa * s * s * b.slope) / d3;
   float drdTheta = -aa * bb * c * s * (aa * aa - bb * bb) / d3;
   float gy = -s * zc.slope - drdy;
   float gTheta = drdTheta / std::max(rho, 0.5f * r);
   float side = (rho - r) / std::sqrt(1.0f + gy * gy + gTheta * gTheta);
+  if (clamped) { // beyond an end: continuous with the side's estimate at the end section
+    float dy = p.y < y0 ? y0 - p.y : p.y - y1;
+    return side > 0.0f ? std::sqrt(side * side + dy * dy) : dy;
+  }
   return std::max(side, std::max(y0 - p.y, p.y - y1));
 }
 
