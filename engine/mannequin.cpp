@@ -34,7 +34,9 @@ std::string formatNumber(float value) {
 
 void checkRange(const char* name, float value, float lo, float hi, const char* unit,
                 const std::string& note = {}) {
-  if (value >= lo && value <= hi) // false for NaN
+  // The small slack lets a bound computed as a fraction of the height itself be accepted.
+  float slack = 1e-6f * std::max(std::abs(lo), std::abs(hi));
+  if (value >= lo - slack && value <= hi + slack) // false for NaN
     return;
   throw InputError(std::string("mannequin: ") + name + " " + formatNumber(value) + unit +
                    " is outside [" + formatNumber(lo) + ", " + formatNumber(hi) + "]" + unit +
@@ -230,9 +232,9 @@ void BodyBuilder::addLoft(const GirthScales& scales) {
 }
 
 void BodyBuilder::addHead() {
-  float neckR = (0.056f + 0.01f * (1.0f - p_.bustProminence)) * s_;
+  float neckR = (0.058f + 0.01f * (1.0f - p_.bustProminence)) * s_;
   add(cone({0, l_.neckBaseY - 0.04f * s_, -0.025f * s_}, neckR,
-           {0, l_.chinY + 0.04f * s_, -0.015f * s_}, 0.92f * neckR),
+           {0, l_.chinY + 0.04f * s_, -0.015f * s_}, 0.95f * neckR),
       0.04f * s_);
   float top = l_.height;
   glm::vec3 craniumRadii = glm::vec3(0.077f, 0.105f, 0.1f) * s_;
@@ -241,6 +243,8 @@ void BodyBuilder::addHead() {
       0.04f * s_);
   add(ellipsoid({0, top - 0.125f * s_, 0.094f * s_}, glm::vec3(0.012f, 0.024f, 0.016f) * s_),
       0.012f * s_);
+  add(ellipsoid({0, l_.chinY + 0.022f * s_, 0.06f * s_}, glm::vec3(0.03f, 0.02f, 0.018f) * s_),
+      0.03f * s_);
   addPair(ellipsoid({0.074f * s_, top - 0.115f * s_, -0.01f * s_},
                     glm::vec3(0.012f, 0.03f, 0.02f) * s_),
           0.012f * s_);
@@ -271,12 +275,19 @@ void BodyBuilder::addArm() {
   addPair(roundBox(at(wrist + glm::vec3(0.045f, -0.003f, 0) * hs),
                    glm::vec3(0.045f, 0.015f, 0.04f) * hs, 0.013f * hs, toLocal),
           0.02f * s_);
-  addPair(ellipsoid(at(wrist + glm::vec3(0.125f, -0.006f, -0.002f) * hs),
-                    glm::vec3(0.06f, 0.011f, 0.037f) * hs, toLocal),
+  // Four fingers side by side, index (towards the thumb, +z) to little finger.
+  const float fingerLength[4] = {0.075f, 0.085f, 0.08f, 0.065f};
+  for (int finger = 0; finger < 4; ++finger) {
+    float z = (0.0255f - 0.017f * float(finger)) * hs;
+    addPair(
+        cone(at(wrist + glm::vec3(0.085f * hs, -0.004f * hs, z)), 0.0105f * hs,
+             at(wrist + glm::vec3((0.085f + fingerLength[finger]) * hs, -0.006f * hs, z * 1.05f)),
+             0.0085f * hs),
+        0.012f * s_);
+  }
+  addPair(cone(at(wrist + glm::vec3(0.022f, -0.008f, 0.028f) * hs), 0.016f * hs,
+               at(wrist + glm::vec3(0.075f, -0.016f, 0.06f) * hs), 0.011f * hs),
           0.015f * s_);
-  addPair(cone(at(wrist + glm::vec3(0.022f, -0.008f, 0.028f) * hs), 0.014f * hs,
-               at(wrist + glm::vec3(0.075f, -0.016f, 0.062f) * hs), 0.009f * hs),
-          0.012f * s_);
   addingArm_ = false;
 }
 
@@ -289,7 +300,7 @@ void BodyBuilder::addLeg() {
   addPair(cone(hip + glm::vec3(-0.004f, -0.045f, -0.005f) * s_, thighR,
                knee + glm::vec3(0, 0.03f * s_, 0), kneeR),
           0.05f * s_, 0.012f * s_);
-  addPair(ellipsoid(knee, glm::vec3(0.048f, 0.055f, 0.05f) * s_), 0.03f * s_);
+  addPair(ellipsoid(knee, glm::vec3(0.043f, 0.052f, 0.048f) * s_), 0.03f * s_);
   addPair(cone(knee, 0.045f * s_, ankle, 0.029f * s_), 0.03f * s_);
   addPair(ellipsoid(knee + glm::vec3(0.002f, -0.12f, -0.02f) * s_,
                     glm::vec3(0.043f, 0.1f, 0.045f) * s_),
