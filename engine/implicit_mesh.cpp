@@ -123,9 +123,10 @@ private:
   std::vector<Block> blocks_;
 };
 
-// Newton steps p -= f(p) grad f / |grad f|^2 with a central-difference gradient. A step that
-// would leave the voxel-sized ball around the start is refused, so thin places cannot pull a
-// vertex across to another sheet.
+// Newton steps p -= f(p) grad f / |grad f|^2 with a forward-difference gradient (its error,
+// a step of 2% of a voxel times the curvature, is far below the chord error of the facets). A
+// step that would leave the voxel-sized ball around the start is refused, so thin places cannot
+// pull a vertex across to another sheet.
 glm::vec3 Mesher::project(glm::vec3 start, const std::vector<uint32_t>& parts) const {
   const float h = grid_.voxel * 0.02f;
   glm::vec3 p = start;
@@ -133,13 +134,10 @@ glm::vec3 Mesher::project(glm::vec3 start, const std::vector<uint32_t>& parts) c
     float f = field_.evaluate(p, parts);
     if (f == 0.0f)
       break;
-    glm::vec3 g{field_.evaluate(p + glm::vec3(h, 0, 0), parts) -
-                    field_.evaluate(p - glm::vec3(h, 0, 0), parts),
-                field_.evaluate(p + glm::vec3(0, h, 0), parts) -
-                    field_.evaluate(p - glm::vec3(0, h, 0), parts),
-                field_.evaluate(p + glm::vec3(0, 0, h), parts) -
-                    field_.evaluate(p - glm::vec3(0, 0, h), parts)};
-    g /= 2.0f * h;
+    glm::vec3 g{field_.evaluate(p + glm::vec3(h, 0, 0), parts) - f,
+                field_.evaluate(p + glm::vec3(0, h, 0), parts) - f,
+                field_.evaluate(p + glm::vec3(0, 0, h), parts) - f};
+    g /= h;
     float g2 = glm::dot(g, g);
     if (!(g2 > 1e-12f))
       break;
