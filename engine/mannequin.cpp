@@ -186,7 +186,7 @@ private:
 
 void BodyBuilder::addLoft(const GirthScales& scales) {
   float femininity = p_.bustProminence;
-  auto [hipA, hipB] = ellipseForGirth(p_.hips * scales[0], 1.55f + 0.1f * femininity);
+  auto [hipA, hipB] = ellipseForGirth(p_.hips * scales[0], 1.4f + 0.25f * femininity);
   auto [waistA, waistB] = ellipseForGirth(p_.waist * scales[1], 1.3f + 0.08f * femininity);
   auto [bustA, bustB] = ellipseForGirth(p_.bust * scales[2], 1.4f);
   float zc = -0.015f * s_;
@@ -204,8 +204,8 @@ void BodyBuilder::addLoft(const GirthScales& scales) {
       {l_.waistY, waistA, 1.08f * waistB, 0.92f * waistB, 0.005f * s_},
       {l_.bustY, bustA, bustB, bustB, 0.005f * s_},
       {l_.armpitY, chestA, 0.95f * bustB, bustB, -0.008f * s_},
-      {l_.shoulderY, 0.85f * chestA, 0.075f * s_, 0.07f * s_, -0.02f * s_},
-      {l_.shoulderY + 0.045f * s_, 0.1f * s_, 0.06f * s_, 0.06f * s_, -0.025f * s_},
+      {l_.shoulderY, 0.85f * chestA, 0.078f * s_, 0.085f * s_, -0.02f * s_},
+      {l_.shoulderY + 0.045f * s_, 0.1f * s_, 0.06f * s_, 0.068f * s_, -0.025f * s_},
       {l_.neckBaseY + 0.02f * s_, 0.05f * s_, 0.05f * s_, 0.05f * s_, -0.025f * s_},
   };
   MannequinPrimitive torso;
@@ -213,14 +213,16 @@ void BodyBuilder::addLoft(const GirthScales& scales) {
   add(torso, 0.0f);
 
   // Bust: breasts for a prominent bust, flatter pectorals towards 0.
-  float protrusion = (0.006f + 0.04f * femininity) * s_;
-  glm::vec3 breastRadii = glm::vec3(0.07f, 0.06f + 0.008f * femininity, 0.06f) * s_;
-  glm::vec3 breast{0.42f * bustA + 0.01f * s_, l_.bustY + (0.02f - 0.025f * femininity) * s_,
+  float protrusion = (0.01f + 0.036f * femininity) * s_;
+  glm::vec3 breastRadii = glm::vec3(0.08f - 0.01f * femininity, 0.055f + 0.013f * femininity,
+                                    0.035f + 0.025f * femininity) *
+                          s_;
+  glm::vec3 breast{0.42f * bustA + 0.01f * s_, l_.bustY + (0.03f - 0.035f * femininity) * s_,
                    bustB + protrusion - breastRadii.z};
   addPair(ellipsoid(breast, breastRadii), 0.09f * s_, 0.04f * s_);
 
   // Buttocks.
-  glm::vec3 gluteRadii = glm::vec3(0.085f, 0.1f, 0.075f) * s_;
+  glm::vec3 gluteRadii = glm::vec3(0.08f + 0.005f * femininity, 0.1f, 0.075f) * s_;
   glm::vec3 glute{0.4f * hipA, l_.hipY - 0.01f * s_,
                   zc - 1.05f * hipB - (0.005f + 0.01f * femininity) * s_ + gluteRadii.z};
   addPair(ellipsoid(glute, gluteRadii), 0.09f * s_, 0.04f * s_);
@@ -228,7 +230,7 @@ void BodyBuilder::addLoft(const GirthScales& scales) {
   // Trapezius and collarbone line from the neck to each shoulder.
   addPair(cone({0.035f * s_, l_.neckBaseY - 0.01f * s_, -0.03f * s_}, 0.035f * s_,
                {l_.shoulderX - 0.02f * s_, l_.shoulderY + 0.015f * s_, -0.02f * s_}, 0.04f * s_),
-          0.04f * s_, 0.03f * s_);
+          0.065f * s_, 0.03f * s_);
 }
 
 void BodyBuilder::addHead() {
