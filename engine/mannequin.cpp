@@ -247,6 +247,16 @@ void BodyBuilder::addHead() {
       0.012f * s_);
   add(ellipsoid({0, l_.chinY + 0.022f * s_, 0.06f * s_}, glm::vec3(0.03f, 0.02f, 0.018f) * s_),
       0.03f * s_);
+  // Jaw and cheekbones widen the lower face; a brow ridge overhangs the eyes.
+  float jaw = 0.026f + 0.006f * (1.0f - p_.bustProminence);
+  addPair(ellipsoid({0.034f * s_, l_.chinY + 0.045f * s_, 0.022f * s_},
+                    glm::vec3(jaw, 0.03f, 0.042f) * s_),
+          0.03f * s_, 0.03f * s_);
+  addPair(
+      ellipsoid({0.04f * s_, top - 0.13f * s_, 0.055f * s_}, glm::vec3(0.025f, 0.02f, 0.028f) * s_),
+      0.03f * s_, 0.03f * s_);
+  add(ellipsoid({0, top - 0.088f * s_, 0.07f * s_}, glm::vec3(0.058f, 0.022f, 0.028f) * s_),
+      0.03f * s_);
   addPair(ellipsoid({0.074f * s_, top - 0.115f * s_, -0.01f * s_},
                     glm::vec3(0.012f, 0.03f, 0.02f) * s_),
           0.012f * s_);
