@@ -172,7 +172,26 @@ std::vector<Corner> detectCorners(const Polyline2& input, bool closed,
   std::vector<float> angle(size_t(n), 0.0f);
   for (long i = first; i <= last; ++i) {
     float full = turning(i, k);
-    if (full < threshold || turning(i, half) < options.sharpness * full)
+    if (full < threshold)
+      continue;
+    // Sharpness: a corner turns as much over twice the window as over the window, an arc of
+    // constant curvature twice as much. Near the ends of an open stroke the larger window is cut
+    // to what fits on each side (before, after); an arc then turns (before + after) / (2 k) times
+    // as much, and the ratio asked of a corner is moved from `sharpness` toward 1 to match.
+    // Where even 1.5 times the window does not fit in all, the same ratio is taken between the
+    // window and half of it instead.
+    long before = closed ? std::min(2 * k, (n - 1) / 2) : std::min(2 * k, i);
+    long after = closed ? before : std::min(2 * k, n - 1 - i);
+    bool sharp;
+    if (before + after >= 3 * k) {
+      float wideTurn = angleBetween(at(i) - at(i - before), at(i + after) - at(i));
+      float growth = float(before + after) / float(2 * k); // in [1.5, 2]
+      float wanted = 1.0f - (1.0f - options.sharpness) * (growth - 1.0f);
+      sharp = full >= wanted * wideTurn;
+    } else {
+      sharp = turning(i, half) >= options.sharpness * full;
+    }
+    if (!sharp)
       continue;
     angle[size_t(i)] = full;
     candidates.push_back(i);

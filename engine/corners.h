@@ -41,11 +41,11 @@ Polyline2 smoothPolyline(const Polyline2& points, float sigmaSamples, bool close
 
 struct CornerOptions {
   float spacing = 0.002f;   // resampling step before measuring, metres
-  float smoothing = 0.002f; // Gaussian sigma along the curve against pen jitter, metres (0: none)
-  float window = 0.02f;     // arc length on each side of a point over which turning is measured
+  float smoothing = 0.003f; // Gaussian sigma along the curve against pen jitter, metres (0: none)
+  float window = 0.025f;    // arc length on each side of a point over which turning is measured
   float minAngleDegrees = 45.0f; // a corner turns at least this much (180 minus interior angle)
-  float sharpness = 0.65f;       // turning over half the window / turning over the window, at least
-  size_t maxSamples = 20000;     // bound on the resampled curve (spacing grows for longer strokes)
+  float sharpness = 0.7f;    // turning over the window / turning over twice the window, at least
+  size_t maxSamples = 20000; // bound on the resampled curve (spacing grows for longer strokes)
 };
 
 struct Corner {
@@ -63,9 +63,12 @@ struct Corner {
 //  2. at each sample, the turning angle is the angle between the chords to the samples
 //     options.window before and after it; a smooth arc of radius R turns by window / R radians
 //     there, a corner by its full angle;
-//  3. a sample is a candidate when its turning angle is at least minAngleDegrees and the turning
-//     over half the window is at least `sharpness` times it (a corner keeps its whole turn in the
-//     smaller window, an arc keeps only half; this rejects tight arcs and circles);
+//  3. a sample is a candidate when its turning angle is at least minAngleDegrees and at least
+//     `sharpness` times the turning over twice the window (a corner turns no more over the larger
+//     window, an arc of constant curvature twice as much; this rejects tight arcs and circles).
+//     Near the ends of an open stroke the larger window is cut to what fits on each side and
+//     the ratio asked is raised toward 1 in proportion; where not even 1.5 times the window fits
+//     in all, the test compares half the window with the window instead;
 //  4. non-maximum suppression: the strongest candidate wins and removes every other candidate
 //     within `window` of it along the curve, repeatedly;
 //  5. each corner is moved to the input vertex farthest from the chord between the curve points

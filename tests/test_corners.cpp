@@ -141,7 +141,7 @@ TEST_CASE("corners: a corner that is not exact (rounded with a 5 mm radius) is f
 TEST_CASE("corners: smooth arcs, circles and waves have none") {
   for (unsigned seed = 1; seed <= 10; ++seed) {
     CAPTURE(seed);
-    for (float radius : {0.04f, 0.1f, 0.3f}) {
+    for (float radius : {0.025f, 0.04f, 0.1f, 0.3f}) {
       CAPTURE(radius);
       Polyline2 ring = circle({0, 0}, radius, 0.0f, 360.0f, 200);
       ring.pop_back(); // the last point repeats the first
