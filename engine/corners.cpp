@@ -225,18 +225,20 @@ std::vector<Corner> detectCorners(const Polyline2& input, bool closed,
     glm::vec2 before = pointAt(points, s, wrap(t - reach));
     glm::vec2 after = pointAt(points, s, wrap(t + reach));
     float best = -1.0f;
-    for (size_t v = 0; v < points.size(); ++v) {
-      double d = s[v] - t;
-      if (closed)
-        d -= length * std::round(d / length);
-      if (std::abs(d) > reach)
-        continue;
-      float distance = distanceToLine(points[v], before, after);
-      if (distance > best) {
-        best = distance;
-        corner.vertex = v;
-        corner.position = points[v];
-        corner.arcLength = float(s[v]);
+    // Vertices within reach of t, found by bisection of the cumulative lengths; a closed curve
+    // also looks one turn before and after.
+    for (double shift :
+         closed ? std::vector<double>{-length, 0.0, length} : std::vector<double>{0.0}) {
+      auto from = std::lower_bound(s.begin(), s.begin() + long(points.size()), t - reach + shift);
+      for (size_t v = size_t(from - s.begin()); v < points.size() && s[v] <= t + reach + shift;
+           ++v) {
+        float distance = distanceToLine(points[v], before, after);
+        if (distance > best) {
+          best = distance;
+          corner.vertex = v;
+          corner.position = points[v];
+          corner.arcLength = float(s[v]);
+        }
       }
     }
     corners.push_back(corner);
