@@ -417,3 +417,62 @@ TEST_CASE("outline: a sketch file's strokes replay through the same path as live
   for (const auto& [id, s] : live.segments())
     CHECK(replayed.segment(id)->points == s.points);
 }
+
+TEST_CASE("sketch: the example in docs/sketch-format.md reads and replays to a closed outline") {
+  std::ifstream in(std::string(GS_SOURCE_DIR) + "/docs/sketch-format.md");
+  REQUIRE(in);
+  std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  size_t start = doc.find("```json\n");
+  REQUIRE(start != std::string::npos);
+  start += 8;
+  std::string example = doc.substr(start, doc.find("```", start) - start);
+  Sketch sketch = parseSketch(example, "sketch-format.md");
+  CHECK(sketch.name == "skirt");
+  REQUIRE(sketch.back);
+  Outline front(outlineOptions(sketch.settings));
+  front.replay(sketch.front.strokes);
+  CHECK(front.isClosed());
+  CHECK(front.closedOutline()->area > 0.1f);
+}
+
+TEST_CASE("sketch: damaged files are refused with InputError, never anything worse") {
+  Sketch sketch;
+  sketch.name = "fuzz";
+  sketch.front.strokes = {{{0, 0}, {0.1f, 0.2f}, {0.3f, -0.4f}}, {{1, 1}, {1.5f, 1e-3f}}};
+  sketch.back = SketchView{{{{-0.25f, 0.5f}, {0.25f, 0.5f}}}};
+  const std::string good = formatSketch(sketch);
+  const std::string alphabet = "[]{},:\"-+.eE0123456789 nul";
+  std::mt19937 rng(1234);
+  int refused = 0, accepted = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string text = good;
+    int edits = 1 + int(rng() % 4);
+    for (int e = 0; e < edits; ++e) {
+      size_t at = rng() % text.size();
+      switch (rng() % 4) {
+      case 0:
+        text[at] = alphabet[rng() % alphabet.size()];
+        break;
+      case 1:
+        text.erase(at, 1 + rng() % 8);
+        break;
+      case 2:
+        text.insert(at, 1, alphabet[rng() % alphabet.size()]);
+        break;
+      default:
+        text.resize(at); // truncated
+      }
+      if (text.empty())
+        text.push_back('{'); // not text = "{": GCC 12 warns falsely (-Wrestrict) on that
+    }
+    try {
+      parseSketch(text, "fuzz.json");
+      ++accepted;
+    } catch (const InputError& error) {
+      ++refused;
+      CHECK(std::string(error.what()).rfind("fuzz.json: ", 0) == 0);
+    }
+  }
+  CHECK(refused > 2000);
+  CHECK(refused + accepted == 3000);
+}
