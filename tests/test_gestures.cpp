@@ -358,3 +358,61 @@ TEST_CASE("gestures: a replayed stroke sequence builds, edits and closes the out
   CHECK(outline.chains().size() == 1);
   CHECK(!outline.isClosed());
 }
+
+TEST_CASE("gestures: random strokes keep the outline consistent") {
+  // Lines, zig-zags, ticks, loops and alphas at random over a small area, many of them crossing:
+  // after each stroke every invariant of the data model holds.
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<float> where(0.0f, 0.3f), unit(0.0f, 1.0f);
+  Outline outline;
+  std::vector<int> kinds(6, 0);
+  for (int stroke = 0; stroke < 300; ++stroke) {
+    CAPTURE(stroke);
+    glm::vec2 a{where(rng), where(rng)}, b{where(rng), where(rng)};
+    Polyline2 points;
+    switch (rng() % 5) {
+    case 0:
+      points = pen({a, b});
+      break;
+    case 1:
+      points = scribbleAcross(a.x, a.y, 3 + int(rng() % 8));
+      break;
+    case 2:
+      points = pen({a, a + 0.02f * glm::normalize(b - a + glm::vec2(1e-3f))});
+      break;
+    case 3:
+      points = alphaAround(a, b - a + glm::vec2(1e-3f), 0.02f + 0.05f * unit(rng));
+      break;
+    default:
+      points = pen({a, b, {where(rng), where(rng)}, a + glm::vec2(0.003f)});
+    }
+    EditResult r = outline.addStroke(jitter(points, 0.001f, unsigned(stroke)));
+    ++kinds[size_t(r.gesture.kind)];
+    for (const auto& [id, s] : outline.segments()) {
+      REQUIRE(s.points.size() >= 2);
+      REQUIRE(outline.breakpoint(s.start));
+      REQUIRE(outline.breakpoint(s.end));
+      CHECK(s.points.front() == outline.breakpoint(s.start)->position);
+      CHECK(s.points.back() == outline.breakpoint(s.end)->position);
+    }
+    size_t ends = 0;
+    for (const auto& [id, bp] : outline.breakpoints()) {
+      REQUIRE(bp.segments.size() >= 1);
+      REQUIRE(bp.segments.size() <= 2);
+      ends += bp.segments.size();
+      for (SegmentId s : bp.segments)
+        REQUIRE(outline.segment(s));
+    }
+    CHECK(ends == 2 * outline.segments().size());
+    size_t chained = 0;
+    for (const Chain& chain : outline.chains()) {
+      chained += chain.segments.size();
+      CHECK(chain.breakpoints.size() == chain.segments.size() + (chain.closed ? 0 : 1));
+    }
+    CHECK(chained == outline.segments().size());
+  }
+  // The mix exercised more than one kind of gesture.
+  CHECK(kinds[size_t(GestureKind::AddSegment)] > 0);
+  CHECK(kinds[size_t(GestureKind::DeleteSegments)] + kinds[size_t(GestureKind::ClearAll)] > 0);
+  CHECK(kinds[size_t(GestureKind::Ignored)] > 0);
+}
