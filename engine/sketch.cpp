@@ -670,6 +670,20 @@ EditResult Outline::deleteSegments(std::span<const SegmentId> ids) {
   return result;
 }
 
+EditResult Outline::deleteChain(SegmentId id) {
+  if (!segment(id))
+    throw InputError("segment " + std::to_string(id) + " does not exist");
+  for (const Chain& chain : chains())
+    for (const OrientedSegment& o : chain.segments)
+      if (o.id == id) {
+        std::vector<SegmentId> ids;
+        for (const OrientedSegment& member : chain.segments)
+          ids.push_back(member.id);
+        return deleteSegments(ids);
+      }
+  return {}; // unreachable: every segment is in a chain
+}
+
 EditResult Outline::clearAll() {
   EditResult result;
   for (const auto& [id, s] : segments_)
@@ -869,6 +883,15 @@ std::vector<SegmentCrossing> Outline::crossings() const {
       }
     }
   return out;
+}
+
+Outline replayView(const SketchView& view, const SketchSettings& settings,
+                   std::vector<EditResult>* results) {
+  Outline outline(outlineOptions(settings));
+  std::vector<EditResult> all = outline.replay(view.strokes);
+  if (results)
+    *results = std::move(all);
+  return outline;
 }
 
 bool Outline::isClosed() const {

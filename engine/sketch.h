@@ -189,6 +189,8 @@ public:
   EditResult deleteSegment(SegmentId id);
   // Deletes all listed segments (duplicates allowed) and the breakpoints left without one.
   EditResult deleteSegments(std::span<const SegmentId> ids);
+  // Deletes the whole chain that segment `id` belongs to.
+  EditResult deleteChain(SegmentId id);
   EditResult clearAll();
   // Splits segment `id` at the point of it nearest `position`; both pieces must be at least
   // minSegmentLength long. Returns the new breakpoint in breakpointsAdded.
@@ -233,5 +235,10 @@ private:
   SegmentId nextSegment_ = 0;
   BreakpointId nextBreakpoint_ = 0;
 };
+
+// The outline of one view of a sketch file, built by replaying its strokes with the file's
+// settings (outlineOptions); each stroke's result goes to `results` when given.
+Outline replayView(const SketchView& view, const SketchSettings& settings,
+                   std::vector<EditResult>* results = nullptr);
 
 } // namespace gs

@@ -379,6 +379,17 @@ TEST_CASE("outline: direct edits split, merge, delete and refuse precisely") {
   outline.addStroke(pen({{0.004f, 0.003f}, {0.296f, -0.003f}}));
   CHECK(outline.isClosed());
 
+  // deleteChain takes every segment of the chain, and its breakpoints.
+  Outline two;
+  two.addStroke(pen({{0, 1}, {0.1f, 1}}));
+  SegmentId first = two.addStroke(pen({{0.104f, 1}, {0.2f, 1.1f}})).segmentsAdded.at(0);
+  two.addStroke(pen({{0, 2}, {0.1f, 2}}));
+  EditResult chainGone = two.deleteChain(first);
+  CHECK(chainGone.segmentsRemoved.size() == 2);
+  CHECK(chainGone.breakpointsRemoved.size() == 3);
+  CHECK(two.segments().size() == 1);
+  CHECK_THROWS_WITH(two.deleteChain(first), Catch::Contains("does not exist"));
+
   // clearAll empties the outline; ids are not reused afterwards.
   SegmentId highest = outline.segments().rbegin()->first;
   EditResult cleared = outline.clearAll();
@@ -406,8 +417,8 @@ TEST_CASE("outline: a sketch file's strokes replay through the same path as live
   sketch.front.strokes = {pen({{0, 0}, {0.3f, 0.003f}}), pen({{0.305f, 0.004f}, {0.3f, 0.3f}}),
                           pen({{0.297f, 0.302f}, {0.0f, 0.3f}, {0.004f, 0.005f}})};
   Sketch read = parseSketch(formatSketch(sketch));
-  Outline replayed(outlineOptions(read.settings));
-  std::vector<EditResult> results = replayed.replay(read.front.strokes);
+  std::vector<EditResult> results;
+  Outline replayed = replayView(read.front, read.settings, &results);
   CHECK(results.size() == 3);
   CHECK(replayed.isClosed());
   Outline live;
