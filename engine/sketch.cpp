@@ -285,6 +285,38 @@ double signedArea(const Polyline2& polygon) {
   return 0.5 * twice;
 }
 
+// Polyline a ends where b starts, at p. Where they cross within `radius` of p (a fishtail that
+// jitter leaves at a corner), drops the points of a and b nearest p, a step farther each time,
+// until they do not. Each keeps at least its two end points.
+void untangle(Polyline2& a, Polyline2& b, float radius, float step) {
+  glm::vec2 p = b.front();
+  // The parts of a and b within 2 * radius of p, both starting at p.
+  auto nearP = [&](const Polyline2& line, bool fromEnd) {
+    Polyline2 part;
+    for (size_t k = 0; k < line.size(); ++k) {
+      glm::vec2 q = line[fromEnd ? line.size() - 1 - k : k];
+      part.push_back(q);
+      if (glm::distance(q, p) > 2.0f * radius)
+        break;
+    }
+    return part;
+  };
+  auto tangled = [&] {
+    for (const PolylineCrossing& c : polylineCrossings(nearP(a, true), nearP(b, false))) {
+      float d = glm::distance(c.point, p);
+      if (d > 1e-5f && d <= radius)
+        return true;
+    }
+    return false;
+  };
+  for (float d = step; d <= radius + step && tangled(); d += step) {
+    while (a.size() > 2 && glm::distance(a[a.size() - 2], p) < d)
+      a.erase(a.end() - 2);
+    while (b.size() > 2 && glm::distance(b[1], p) < d)
+      b.erase(b.begin() + 1);
+  }
+}
+
 Gesture directEdit(GestureKind kind, std::string reason) {
   Gesture g;
   g.kind = kind;
@@ -600,6 +632,10 @@ EditResult Outline::addSegment(const Polyline2& stroke, bool splitAtCorners) {
   if (splitAtCorners)
     corners = detectCorners(points, closed, options_.corners);
 
+  // The pieces between consecutive breakpoints, and those breakpoints (ids[i] starts
+  // pieces[i]; for a closed stroke the last piece ends at ids[0]).
+  std::vector<Polyline2> pieces;
+  std::vector<BreakpointId> ids;
   if (!closed) {
     std::vector<double> s = cumulative(points);
     std::vector<double> cuts{0.0};
@@ -610,20 +646,18 @@ EditResult Outline::addSegment(const Polyline2& stroke, bool splitAtCorners) {
     }
     cuts.push_back(s.back());
     at.push_back(points.back());
-    std::vector<BreakpointId> ids;
     ids.push_back(startEnd ? startEnd->id : newBreakpoint(points.front(), result));
     for (const Corner& c : corners)
       ids.push_back(newBreakpoint(c.position, result));
     ids.push_back(endEnd ? endEnd->id : newBreakpoint(points.back(), result));
     for (size_t i = 0; i + 1 < cuts.size(); ++i)
-      newSegment(ids[i], ids[i + 1],
-                 finishPiece(pieceBetween(points, s, cuts[i], cuts[i + 1], at[i], at[i + 1])),
-                 result);
+      pieces.push_back(
+          finishPiece(pieceBetween(points, s, cuts[i], cuts[i + 1], at[i], at[i + 1])));
   } else if (corners.empty()) {
     Polyline2 loop = points;
     loop.push_back(points.front());
-    BreakpointId id = newBreakpoint(points.front(), result);
-    newSegment(id, id, finishPiece(loop), result);
+    ids.push_back(newBreakpoint(points.front(), result));
+    pieces.push_back(finishPiece(loop));
   } else {
     // Go round twice so that the piece from the last corner to the first is contiguous.
     Polyline2 path = points;
@@ -631,7 +665,6 @@ EditResult Outline::addSegment(const Polyline2& stroke, bool splitAtCorners) {
     path.insert(path.end(), points.begin() + 1, points.end());
     path.push_back(points.front());
     std::vector<double> s = cumulative(path);
-    std::vector<BreakpointId> ids;
     for (const Corner& c : corners)
       ids.push_back(newBreakpoint(c.position, result));
     for (size_t i = 0; i < corners.size(); ++i) {
@@ -639,12 +672,42 @@ EditResult Outline::addSegment(const Polyline2& stroke, bool splitAtCorners) {
       double a = double(corners[i].arcLength), b = double(corners[next].arcLength);
       if (next == 0)
         b += double(length);
-      newSegment(
-          ids[i], ids[next],
-          finishPiece(pieceBetween(path, s, a, b, corners[i].position, corners[next].position)),
-          result);
+      pieces.push_back(
+          finishPiece(pieceBetween(path, s, a, b, corners[i].position, corners[next].position)));
     }
   }
+
+  // Fishtails: jitter at a corner, or a hook at the end of the segment joined, can leave the two
+  // pieces meeting at a breakpoint crossing each other within a few millimetres of it; drop
+  // points next to the breakpoint, of the new pieces and, at a join, of the old segment's end.
+  float radius = options_.joinDistance, step = options_.sampleSpacing;
+  for (size_t i = 1; i < pieces.size(); ++i)
+    untangle(pieces[i - 1], pieces[i], radius, step);
+  if (closed && pieces.size() > 1)
+    untangle(pieces.back(), pieces.front(), radius, step);
+  // The old segment at a join, oriented to end (atStart) or start there, and written back.
+  auto untangleJoin = [&](const Breakpoint* end, Polyline2& piece, bool atStart) {
+    Segment& old = segments_.at(end->segments.front());
+    bool reversed = (old.end == end->id) != atStart;
+    size_t before = old.points.size();
+    if (reversed)
+      std::reverse(old.points.begin(), old.points.end());
+    if (atStart)
+      untangle(old.points, piece, radius, step);
+    else
+      untangle(piece, old.points, radius, step);
+    if (reversed)
+      std::reverse(old.points.begin(), old.points.end());
+    if (old.points.size() != before)
+      result.segmentsModified.push_back(old.id);
+  };
+  if (startEnd)
+    untangleJoin(startEnd, pieces.front(), true);
+  if (endEnd)
+    untangleJoin(endEnd, pieces.back(), false);
+  for (size_t i = 0; i < pieces.size(); ++i)
+    newSegment(ids[i], closed ? ids[(i + 1) % ids.size()] : ids[i + 1], std::move(pieces[i]),
+               result);
   result.gesture =
       directEdit(GestureKind::AddSegment,
                  "added " + std::to_string(result.segmentsAdded.size()) + " segment(s)");

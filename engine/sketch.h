@@ -142,11 +142,12 @@ struct ClosedOutline {
 struct EditResult {
   Gesture gesture; // for addStroke, what the stroke was recognised as; for direct calls, the edit
   std::vector<SegmentId> segmentsAdded, segmentsRemoved;
+  std::vector<SegmentId> segmentsModified; // kept their id, but their points changed
   std::vector<BreakpointId> breakpointsAdded, breakpointsRemoved;
 
   bool changed() const {
-    return !segmentsAdded.empty() || !segmentsRemoved.empty() || !breakpointsAdded.empty() ||
-           !breakpointsRemoved.empty();
+    return !segmentsAdded.empty() || !segmentsRemoved.empty() || !segmentsModified.empty() ||
+           !breakpointsAdded.empty() || !breakpointsRemoved.empty();
   }
 };
 
@@ -182,7 +183,12 @@ public:
   //  - with splitAtCorners, the stroke is split at its corners (detectCorners); a closed stroke
   //    with corners has its breakpoints at the corners only, one without has one breakpoint at
   //    its first point;
-  //  - each piece is resampled to sampleSpacing and smoothed by segmentSmoothing, ends fixed.
+  //  - each piece is resampled to sampleSpacing and smoothed by segmentSmoothing, ends fixed;
+  //  - where two pieces meeting at a breakpoint cross within joinDistance of it (a fishtail
+  //    left by jitter, or by a hook at the end of the segment joined), their points nearest the
+  //    breakpoint are dropped until they do not. This is the only change a new stroke makes to
+  //    an existing segment (at most its points within joinDistance of the join; it is then
+  //    listed in segmentsModified).
   // A stroke that is shorter than 2 points or of zero length after joining adds nothing (the
   // result's gesture is Ignored, with a reason).
   EditResult addSegment(const Polyline2& stroke, bool splitAtCorners = true);

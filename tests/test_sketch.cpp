@@ -298,6 +298,37 @@ TEST_CASE("outline: one closed stroke becomes segments between its corners") {
   CHECK(ring.closedOutline()->area == Approx(kPi * 0.01f).epsilon(0.01));
 }
 
+TEST_CASE("outline: jitter at corners and joins leaves no fishtail crossings") {
+  // +-2 mm jitter on a pen sampling every 3 mm: the pieces meeting at a corner or a join can
+  // cross next to it (with libstdc++'s generator, seed 86 does for the one-stroke square and 51
+  // for the four strokes); the outline must still close.
+  auto shake = [](Polyline2 points, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> noise(-0.002f, 0.002f);
+    for (glm::vec2& p : points)
+      p += glm::vec2(noise(rng), noise(rng));
+    return points;
+  };
+  for (unsigned seed = 1; seed <= 200; ++seed) {
+    CAPTURE(seed);
+    Outline one;
+    one.addStroke(shake(pen({{0, 0}, {0.3f, 0}, {0.3f, 0.3f}, {0, 0.3f}, {0, 0.004f}}), seed));
+    CHECK(one.segments().size() == 4);
+    CHECK(one.crossings().empty());
+    CHECK(one.isClosed());
+    Outline four;
+    four.addStroke(shake(pen({{0, 0}, {0.3f, 0}}), seed));
+    four.addStroke(shake(pen({{0.3f, 0}, {0.3f, 0.3f}}), seed + 1000));
+    EditResult third = four.addStroke(shake(pen({{0.3f, 0.3f}, {0, 0.3f}}), seed + 2000));
+    for (SegmentId id : third.segmentsModified) // a hook of the right side cut at the join
+      CHECK(four.segment(id));
+    four.addStroke(shake(pen({{0, 0.3f}, {0, 0}}), seed + 3000));
+    CHECK(four.segments().size() == 4);
+    CHECK(four.crossings().empty());
+    CHECK(four.isClosed());
+  }
+}
+
 TEST_CASE("outline: self-crossings are found and reported by segment") {
   // A figure eight drawn as one closed stroke: not a simple closed curve.
   Outline eight;
