@@ -6,6 +6,9 @@
 // The recogniser is pure geometry: it reads the outline through a GestureScene and returns what
 // the stroke means; Outline::addStroke (sketch.h) applies it.
 //
+// The thresholds 5 and 40 and the shapes (scribble, tick, alpha) are the paper's; the exact
+// rules below, the order they are tried in and the other limits are this implementation's.
+//
 // The rules, tried in this order. L is the stroke's length, n(s) the number of times it crosses
 // segment s, N the sum of n(s), X the number of times it crosses itself. Crossings are counted on
 // a copy of the stroke resampled to `spacing` and smoothed by `smoothing` (pen jitter does not
@@ -13,19 +16,20 @@
 // counted; a crossing within the join distance of one of the stroke's ends and of a free chain
 // end is the overlap of a stroke that joins that end, and not counted either.
 //  1. Tap: L < minStrokeLength. Ignored.
-//  2. Clear all (figure 4d): N >= clearCrossings (40). Every segment and breakpoint goes.
-//  3. Delete segments (figure 4b, 4c): some n(s) >= deleteCrossings (5). Every segment crossed at
-//     least that often is deleted; a chain whose segments are all scribbled over goes whole.
-//     Breakpoints left without a segment go too.
-//  4. Delete a breakpoint (figure 4f, the alpha): X == 1; the loop that the self-crossing closes
+//  2. Clear all: N >= clearCrossings (40). Every segment and breakpoint goes.
+//  3. Delete one or several segments: some n(s) >= deleteCrossings (5). Every segment crossed at
+//     least that often is deleted; a chain whose segments are all scribbled over goes whole
+//     (one scribble may run over a whole chain). Breakpoints left without a segment go too.
+//     Outline::deleteChain is the direct call for a whole chain.
+//  4. Delete a breakpoint (the alpha): X == 1; the loop that the self-crossing closes
 //     contains exactly one breakpoint, that breakpoint joins two different segments, the stroke
 //     crosses each of those two at least once and no other segment. The two segments merge.
-//  5. Add a breakpoint (figure 4e, a tick): L <= tickMaxLength, X == 0, N == 1, and the crossing
+//  5. Add a breakpoint (a tick): L <= tickMaxLength, X == 0, N == 1, and the crossing
 //     is at least breakpointClearance along the crossed segment from both of its ends. The
 //     segment is split at the crossing point.
-//  6. Add a segment (figure 4a): N == 0, or N <= 2 with X == 0 and L > tickMaxLength (a new piece
-//     that runs over the outline; Outline::crossings reports it). Joining and corner splitting
-//     are then done by Outline::addSegment.
+//  6. Add a segment (an ordinary stroke): N == 0, or N <= 2 with X == 0 and L > tickMaxLength
+//     (a new piece that runs over the outline; Outline::crossings reports it). Joining and
+//     corner splitting are then done by Outline::addSegment.
 //  7. Anything else crosses the outline without matching a gesture (a scribble with too few
 //     crossings, an alpha around no breakpoint, a tick too near a breakpoint) and is ignored, so
 //     that a failed gesture never becomes a zig-zag piece of outline.
