@@ -377,10 +377,21 @@ TEST_CASE("gestures: random strokes keep the outline consistent") {
     case 1:
       points = scribbleAcross(a.x, a.y, 3 + int(rng() % 8));
       break;
-    case 2:
-      points = pen({a, a + 0.02f * glm::normalize(b - a + glm::vec2(1e-3f))});
+    case 2: // a tick, across the middle of a segment when there is one
+      if (!outline.empty()) {
+        auto it = std::next(outline.segments().begin(), long(rng() % outline.segments().size()));
+        const Polyline2& on = it->second.points;
+        a = on[on.size() / 2];
+        glm::vec2 along = on[std::min(on.size() / 2 + 1, on.size() - 1)] - on[on.size() / 2 - 1];
+        b = a + glm::vec2(-along.y, along.x);
+      }
+      points = pen({a - 0.01f * glm::normalize(b - a + glm::vec2(1e-3f)),
+                    a + 0.01f * glm::normalize(b - a + glm::vec2(1e-3f))});
       break;
-    case 3:
+    case 3: // an alpha, around a breakpoint when there is one
+      if (!outline.breakpoints().empty())
+        a = std::next(outline.breakpoints().begin(), long(rng() % outline.breakpoints().size()))
+                ->second.position;
       points = alphaAround(a, b - a + glm::vec2(1e-3f), 0.02f + 0.05f * unit(rng));
       break;
     default:
@@ -411,8 +422,10 @@ TEST_CASE("gestures: random strokes keep the outline consistent") {
     }
     CHECK(chained == outline.segments().size());
   }
-  // The mix exercised more than one kind of gesture.
+  // The mix exercised every kind of gesture.
   CHECK(kinds[size_t(GestureKind::AddSegment)] > 0);
   CHECK(kinds[size_t(GestureKind::DeleteSegments)] + kinds[size_t(GestureKind::ClearAll)] > 0);
   CHECK(kinds[size_t(GestureKind::Ignored)] > 0);
+  CHECK(kinds[size_t(GestureKind::AddBreakpoint)] > 0);
+  CHECK(kinds[size_t(GestureKind::DeleteBreakpoint)] > 0);
 }
