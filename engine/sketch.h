@@ -9,7 +9,6 @@
 // the body), y is up (+Y). Back-view strokes are stored in the same body coordinates, NOT in the
 // back image's own mirrored coordinates: a point on the character's left has positive x in both
 // views. The viewer mirrors x of its back-view screen points before handing them over.
-#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
