@@ -15,6 +15,11 @@ namespace gs {
 
 struct SdfOptions {
   unsigned threads = 0; // 0 = all hardware threads
+  // Nodes within this many voxels of the surface get the exact distance directly; the rest is
+  // propagated from them. At least 1.
+  float bandVoxels = 1.5f;
+  // Repetitions of the six propagation sweeps; more close the rare gaps near concave creases.
+  int propagationRounds = 1;
   // Optional progress report, fraction in [0, 1]; called from the calling thread only.
   std::function<void(float)> progress;
 };

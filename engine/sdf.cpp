@@ -1,0 +1,705 @@
+// Dense signed distance field, CPU reference.
+//
+// Three stages, each linear in the grid size (no per-sample tree or brute-force queries):
+//
+// 1. Band. Every triangle visits the nodes in its bounding box grown by `bandVoxels` and keeps,
+//    per node, the smallest exact point-triangle distance and that triangle's index. A node whose
+//    true distance is at most the band radius lies in the grown box of its nearest triangle, so
+//    every such node is exact. Work is split into z-slabs with triangles binned per slab, so each
+//    thread writes only its own slab and no locks are needed.
+// 2. Propagation. The nearest-triangle index is swept along +x, -x, then +y, -y, then +z, -z
+//    (the separable order of vector distance transforms): each node evaluates the exact distance
+//    to its neighbour's triangle and keeps it if closer. Since the stored distance is always the
+//    exact distance to a real triangle, it is an upper bound of the true distance; it is exact
+//    whenever the nearest triangle of a node reaches it along some x-then-y-then-z path of nodes
+//    that all keep that triangle, which fails only in thin wedges near the medial axis of concave
+//    regions, where the error is the gap between two nearly tied triangles. `propagationRounds`
+//    repeats the sweep set to close those gaps. A node skips its neighbour's triangle when the
+//    triangle inequality proves it cannot win (dist(q) - voxel >= dist(p)), which removes most
+//    evaluations in the sweeps that move towards the surface.
+// 3. Sign. For each axis and both directions along it, the signed crossings of rays through the
+//    node lines with the mesh are counted: each triangle's projection is rasterised onto the
+//    lines it covers, and +1 / -1 (by facing) is added to a per-line delta at the first node past
+//    the crossing; a prefix sum gives the winding number seen from -infinity, and that minus the
+//    line's total gives it from +infinity. Edge tests are evaluated in double with each edge's
+//    endpoints in one canonical order, so the two triangles sharing an edge always agree and a
+//    ray through an edge or vertex of a closed mesh is counted exactly once (a consistent
+//    symbolic perturbation of the ray). The six directional votes (winding > 0 = inside) are
+//    summed: 5 or 6 inside, 0 or 1 outside. A ray that leaves through a hole is wrong along part
+//    of its line only, so one dissenting direction is outvoted; where two to four directions
+//    dissent (near holes or open borders) the exact generalized winding number decides
+//    (Jacobson et al. 2013, solid angles by Van Oosterom and Strackee 1983).
+//
+// Error bound: band nodes within bandVoxels of the surface are exact to float rounding; the sign
+// of any node of a closed, consistently oriented mesh equals the parity of its winding number.
+// Elsewhere the distance is never below the truth, and its excess is measured by tests against
+// exactUnsignedDistance (99.9% of samples within 0.1 voxel, at most 0.5 voxel).
+#include "sdf.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <glm/geometric.hpp>
+
+#include "error.h"
+#include "parallel.h"
+#include "shared/gs_shared.h"
+
+namespace gs {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr uint32_t kNoTriangle = std::numeric_limits<uint32_t>::max();
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+double millisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+std::string formatVec3(glm::vec3 v) {
+  std::ostringstream out;
+  out << "(" << v.x << ", " << v.y << ", " << v.z << ")";
+  return out.str();
+}
+
+void validateMesh(const TriangleMesh& mesh) {
+  if (mesh.indices.empty())
+    throw InputError("sdf: the mesh has no triangles");
+  if (mesh.indices.size() % 3 != 0)
+    throw InputError("sdf: the mesh has " + std::to_string(mesh.indices.size()) +
+                     " indices, which is not a multiple of 3");
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    glm::vec3 p = mesh.positions[v];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw InputError("sdf: vertex " + std::to_string(v) + " has a non-finite position " +
+                       formatVec3(p));
+  }
+  for (size_t i = 0; i < mesh.indices.size(); ++i)
+    if (mesh.indices[i] >= mesh.positions.size())
+      throw InputError("sdf: triangle " + std::to_string(i / 3) + " has index " +
+                       std::to_string(mesh.indices[i]) + ", past the vertex count " +
+                       std::to_string(mesh.positions.size()));
+  if (mesh.triangleCount() >= size_t(kNoTriangle))
+    throw InputError("sdf: the mesh has " + std::to_string(mesh.triangleCount()) +
+                     " triangles, more than the limit " + std::to_string(kNoTriangle - 1));
+}
+
+void validateGrid(const GridSpec& grid) {
+  glm::ivec3 n = grid.dims;
+  if (n.x < 1 || n.y < 1 || n.z < 1)
+    throw InputError("sdf: grid dims " + std::to_string(n.x) + "x" + std::to_string(n.y) + "x" +
+                     std::to_string(n.z) + " must be at least 1 on every axis");
+  if (!(grid.voxel > 0.0f) || !std::isfinite(grid.voxel))
+    throw InputError("sdf: grid voxel " + std::to_string(grid.voxel) +
+                     " m must be positive and finite");
+  glm::vec3 o = grid.origin;
+  if (!std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.z))
+    throw InputError("sdf: grid origin " + formatVec3(o) + " is not finite");
+  if (grid.sampleCount() > (size_t(1) << 31))
+    throw InputError("sdf: grid of " + std::to_string(grid.sampleCount()) +
+                     " samples is more than the limit 2^31");
+}
+
+struct Triangle {
+  glm::vec3 a, b, c;
+};
+
+std::vector<Triangle> gatherTriangles(const TriangleMesh& mesh) {
+  std::vector<Triangle> tris(mesh.triangleCount());
+  for (size_t t = 0; t < tris.size(); ++t)
+    tris[t] = {mesh.positions[mesh.indices[3 * t]], mesh.positions[mesh.indices[3 * t + 1]],
+               mesh.positions[mesh.indices[3 * t + 2]]};
+  return tris;
+}
+
+// A triangle prepared for many distance queries. The query is branch-free: it computes both
+// the distance to the plane (valid when the projection falls inside, tested with precomputed
+// dual vectors that give barycentric coordinates as two dot products) and the distance to the
+// three edges (valid otherwise, since the nearest point of a triangle to a point whose
+// projection is outside lies on its boundary), then selects. This is what the propagation
+// spends its time in: a predictable select beats the branchy region test of
+// shared::pointTriangleDistanceSquared by avoiding mispredictions on near-tied candidates.
+struct PreparedTriangle {
+  glm::vec3 a, ab, ac;
+  glm::vec3 dualB, dualC; // dot(p - a, dualB) = barycentric weight of b
+  glm::vec3 normal;       // unit, or zero for a degenerate triangle
+  float invAB, invAC, invBC; // 1 / squared edge length, 0 for a zero-length edge
+};
+
+PreparedTriangle prepare(const Triangle& t) {
+  PreparedTriangle p;
+  p.a = t.a;
+  p.ab = t.b - t.a;
+  p.ac = t.c - t.a;
+  glm::vec3 bc = t.c - t.b;
+  float d00 = glm::dot(p.ab, p.ab), d01 = glm::dot(p.ab, p.ac), d11 = glm::dot(p.ac, p.ac);
+  float det = d00 * d11 - d01 * d01;
+  glm::vec3 n = glm::cross(p.ab, p.ac);
+  float area2 = glm::length(n);
+  if (det > 0.0f && area2 > 0.0f && std::isfinite(1.0f / det)) {
+    p.dualB = (p.ab * d11 - p.ac * d01) / det;
+    p.dualC = (p.ac * d00 - p.ab * d01) / det;
+    p.normal = n / area2;
+  } else {
+    // Degenerate: NaN duals fail the inside test, so only the edges count.
+    p.dualB = p.dualC = glm::vec3(std::numeric_limits<float>::quiet_NaN());
+    p.normal = glm::vec3(0.0f);
+  }
+  auto inverse = [](glm::vec3 e) {
+    float l = glm::dot(e, e);
+    return l > 0.0f ? 1.0f / l : 0.0f;
+  };
+  p.invAB = inverse(p.ab);
+  p.invAC = inverse(p.ac);
+  p.invBC = inverse(bc);
+  return p;
+}
+
+inline float segmentDistanceSquared(glm::vec3 v, glm::vec3 e, float along, float invLength2) {
+  float t = std::min(std::max(along * invLength2, 0.0f), 1.0f);
+  glm::vec3 q = v - e * t;
+  return glm::dot(q, q);
+}
+
+inline float triangleDistanceSquared(glm::vec3 p, const PreparedTriangle& t) {
+  glm::vec3 v = p - t.a;
+  float u = glm::dot(v, t.dualB), w = glm::dot(v, t.dualC);
+  float plane = glm::dot(v, t.normal);
+  float alongAB = glm::dot(v, t.ab), alongAC = glm::dot(v, t.ac);
+  glm::vec3 vb = v - t.ab, bc = t.ac - t.ab;
+  float edges = std::min(std::min(segmentDistanceSquared(v, t.ab, alongAB, t.invAB),
+                                  segmentDistanceSquared(v, t.ac, alongAC, t.invAC)),
+                         segmentDistanceSquared(vb, bc, glm::dot(vb, bc), t.invBC));
+  bool inside = u >= 0.0f && w >= 0.0f && u + w <= 1.0f;
+  return inside ? plane * plane : edges;
+}
+
+// Node coordinates use the same float expression as GridSpec::position, so the field agrees
+// bit for bit with references evaluated at grid.position(i, j, k).
+struct Lattice {
+  int nx, ny, nz;
+  glm::vec3 origin;
+  float h;
+  size_t count;
+  float x(int i) const { return origin.x + h * float(i); }
+  float y(int j) const { return origin.y + h * float(j); }
+  float z(int k) const { return origin.z + h * float(k); }
+  size_t index(int i, int j, int k) const {
+    return size_t(i) + size_t(nx) * (size_t(j) + size_t(ny) * size_t(k));
+  }
+};
+
+// Inclusive node ranges, empty when lo > hi on any axis.
+// Inclusive node ranges, empty when lo > hi on any axis. `beyond` marks a triangle whose grown
+// box lies past the grid on some axis: its box is flattened onto the grid's boundary layer on
+// that axis, so that a triangle outside the grid still seeds the propagation from the boundary
+// nodes it faces.
+struct NodeBox {
+  glm::ivec3 lo, hi;
+  bool beyond = false;
+  bool empty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
+};
+
+NodeBox nodesNear(const Triangle& t, const Lattice& lat, float radius) {
+  glm::vec3 lo = glm::min(t.a, glm::min(t.b, t.c)) - radius;
+  glm::vec3 hi = glm::max(t.a, glm::max(t.b, t.c)) + radius;
+  glm::vec3 glo = glm::ceil((lo - lat.origin) / lat.h);
+  glm::vec3 ghi = glm::floor((hi - lat.origin) / lat.h);
+  glm::vec3 top(float(lat.nx - 1), float(lat.ny - 1), float(lat.nz - 1));
+  NodeBox box;
+  for (int a = 0; a < 3; ++a) {
+    if (ghi[a] < 0.0f || glo[a] > top[a]) {
+      box.beyond = true;
+      glo[a] = ghi[a] = ghi[a] < 0.0f ? 0.0f : top[a];
+    }
+    // Clamp in float first so that boxes far outside the grid cannot overflow int.
+    box.lo[a] = int(std::clamp(glo[a], 0.0f, top[a]));
+    box.hi[a] = int(std::clamp(ghi[a], 0.0f, top[a]));
+  }
+  return box;
+}
+
+// Lists, for each slab of `slabSize` consecutive values along `axis`, the items whose inclusive
+// range [lo, hi] on that axis overlaps it (a counting sort, so lists stay in item order).
+struct SlabBins {
+  std::vector<uint32_t> offsets; // slabs + 1
+  std::vector<uint32_t> items;
+};
+
+template <typename RangeOf>
+SlabBins binBySlab(size_t itemCount, int slabs, int slabSize, const RangeOf& rangeOf) {
+  SlabBins bins;
+  bins.offsets.assign(size_t(slabs) + 1, 0);
+  for (size_t t = 0; t < itemCount; ++t) {
+    auto [lo, hi] = rangeOf(t);
+    if (lo > hi)
+      continue;
+    for (int s = lo / slabSize; s <= hi / slabSize; ++s)
+      ++bins.offsets[size_t(s) + 1];
+  }
+  for (int s = 0; s < slabs; ++s)
+    bins.offsets[size_t(s) + 1] += bins.offsets[size_t(s)];
+  bins.items.resize(bins.offsets.back());
+  std::vector<uint32_t> fill(bins.offsets.begin(), bins.offsets.end() - 1);
+  for (size_t t = 0; t < itemCount; ++t) {
+    auto [lo, hi] = rangeOf(t);
+    if (lo > hi)
+      continue;
+    for (int s = lo / slabSize; s <= hi / slabSize; ++s)
+      bins.items[fill[size_t(s)]++] = uint32_t(t);
+  }
+  return bins;
+}
+
+// Stage 1: writes squared distances into `dist` and triangle indices into `nearest` for the
+// nodes near each triangle.
+void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTriangle>& prepared,
+                 const Lattice& lat, float radius, unsigned threads, float* dist,
+                 uint32_t* nearest) {
+  constexpr int kSlab = 4;
+  int slabs = (lat.nz + kSlab - 1) / kSlab;
+  std::vector<NodeBox> boxes(tris.size());
+  for (size_t t = 0; t < tris.size(); ++t)
+    boxes[t] = nodesNear(tris[t], lat, radius);
+  SlabBins bins = binBySlab(tris.size(), slabs, kSlab, [&](size_t t) {
+    const NodeBox& b = boxes[t];
+    return b.empty() ? std::pair<int, int>(1, 0) : std::pair<int, int>(b.lo.z, b.hi.z);
+  });
+  float radius2 = radius * radius;
+  parallelFor(size_t(slabs), 1, threads, [&](size_t slab) {
+    int kBegin = int(slab) * kSlab, kEnd = std::min(lat.nz, kBegin + kSlab);
+    for (uint32_t b = bins.offsets[slab]; b < bins.offsets[slab + 1]; ++b) {
+      uint32_t t = bins.items[b];
+      const PreparedTriangle& tri = prepared[t];
+      const NodeBox& box = boxes[t];
+      // Nodes farther than the radius from the triangle's plane are left to propagation.
+      glm::vec3 normal = tri.normal;
+      for (int k = std::max(kBegin, box.lo.z); k < std::min(kEnd, box.hi.z + 1); ++k)
+        for (int j = box.lo.y; j <= box.hi.y; ++j) {
+          size_t row = lat.index(0, j, k);
+          glm::vec3 p(0.0f, lat.y(j), lat.z(k));
+          // The plane distance is linear along the row: solve for the nodes within the
+          // radius (widened by one node against rounding) instead of testing the whole box.
+          int iBegin = box.lo.x, iEnd = box.hi.x;
+          float slope = normal.x * lat.h;
+          if (std::abs(slope) > 1e-6f * lat.h && !box.beyond) {
+            float base = glm::dot(glm::vec3(lat.x(0), p.y, p.z) - tri.a, normal);
+            float i0 = (-radius - base) / slope, i1 = (radius - base) / slope;
+            if (i0 > i1)
+              std::swap(i0, i1);
+            float top = float(lat.nx);
+            iBegin = std::max(iBegin, int(std::clamp(std::floor(i0), -1.0f, top)));
+            iEnd = std::min(iEnd, int(std::clamp(std::ceil(i1), -1.0f, top)));
+          }
+          for (int i = iBegin; i <= iEnd; ++i) {
+            p.x = lat.x(i);
+            float planeDistance = glm::dot(p - tri.a, normal);
+            float plane2 = planeDistance * planeDistance;
+            if ((plane2 > radius2 && !box.beyond) || plane2 >= dist[row + size_t(i)])
+              continue;
+            float d2 = triangleDistanceSquared(p, tri);
+            if (d2 < dist[row + size_t(i)]) {
+              dist[row + size_t(i)] = d2;
+              nearest[row + size_t(i)] = t;
+            }
+          }
+        }
+    }
+  });
+}
+
+// Offers node p its neighbour q's triangle. dist holds exact distances to the stored triangles,
+// so dist(p, tri(q)) >= dist[q] - voxel and the evaluation is skipped when that cannot win.
+// `changed` holds the pass in which each node's triangle last changed (0 for the band): when q
+// has not changed since `offeredIn`, the pass that last offered q to p from the same side, p
+// has already seen this triangle, and since dist[p] only decreases it cannot win now either.
+struct Relaxer {
+  float* dist;
+  uint32_t* nearest;
+  uint8_t* changed;
+  const PreparedTriangle* tris;
+  float h;
+  uint8_t pass;
+
+  void operator()(size_t p, size_t q, glm::vec3 position, uint8_t offeredIn) const {
+    if (changed[q] < offeredIn)
+      return;
+    uint32_t t = nearest[q];
+    if (t == nearest[p] || t == kNoTriangle)
+      return;
+    float dp = dist[p];
+    if (dist[q] - h >= dp)
+      return;
+    float d2 = triangleDistanceSquared(position, tris[t]);
+    if (d2 < dp * dp) {
+      dist[p] = std::sqrt(d2);
+      nearest[p] = t;
+      changed[p] = pass;
+    }
+  }
+};
+
+// One raster pass of the propagation: planes in z order `zStep`, rows in y order `yStep`, and
+// within each row a forward and a backward run along x. Row (j, k) first takes candidates from
+// row (j, k - zStep), the previous plane, and row (j - yStep, k), the previous row; so a
+// triangle can reach a node along any path that is monotone in y and z and free in x, which
+// can follow the straight segment from a surface point to the node within a voxel. The four
+// (yStep, zStep) quadrants together cover every direction.
+//
+// Rows of different planes are independent once their predecessors are done, so planes are
+// handed out in order and each worker waits for the previous plane's row counter (a wavefront);
+// a worker only waits on planes taken earlier by workers that are running, so it cannot
+// deadlock whatever the thread count.
+struct PassOffers {
+  uint8_t plane, row, x; // the passes that last made the same offers (0 = none)
+};
+
+void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zStep,
+                   PassOffers offered, bool squaredInput, unsigned threads) {
+  std::vector<std::atomic<int>> rowsDone(size_t(lat.nz));
+  for (std::atomic<int>& done : rowsDone)
+    done.store(0, std::memory_order_relaxed);
+  std::atomic<int> nextPlane{0};
+  parallelFor(threads, 1, threads, [&](size_t) {
+    for (;;) {
+      int order = nextPlane.fetch_add(1, std::memory_order_relaxed);
+      if (order >= lat.nz)
+        break;
+      int k = zStep > 0 ? order : lat.nz - 1 - order;
+      for (int r = 0; r < lat.ny; ++r) {
+        int j = yStep > 0 ? r : lat.ny - 1 - r;
+        if (order > 0)
+          while (rowsDone[size_t(order - 1)].load(std::memory_order_acquire) <= r)
+            std::this_thread::yield();
+        size_t row = lat.index(0, j, k);
+        if (squaredInput)
+          for (int i = 0; i < lat.nx; ++i)
+            relax.dist[row + size_t(i)] = std::sqrt(relax.dist[row + size_t(i)]);
+        glm::vec3 p(0.0f, lat.y(j), lat.z(k));
+        if (order > 0) {
+          size_t below = lat.index(0, j, k - zStep);
+          for (int i = 0; i < lat.nx; ++i) {
+            p.x = lat.x(i);
+            relax(row + size_t(i), below + size_t(i), p, offered.plane);
+          }
+        }
+        if (r > 0) {
+          size_t before = lat.index(0, j - yStep, k);
+          for (int i = 0; i < lat.nx; ++i) {
+            p.x = lat.x(i);
+            relax(row + size_t(i), before + size_t(i), p, offered.row);
+          }
+        }
+        for (int i = 1; i < lat.nx; ++i) {
+          p.x = lat.x(i);
+          relax(row + size_t(i), row + size_t(i - 1), p, offered.x);
+        }
+        for (int i = lat.nx - 2; i >= 0; --i) {
+          p.x = lat.x(i);
+          relax(row + size_t(i), row + size_t(i + 1), p, offered.x);
+        }
+        rowsDone[size_t(order)].store(r + 1, std::memory_order_release);
+      }
+    }
+  });
+}
+
+// Exact nearest triangle by brute force, for seeding grids that the band never reaches.
+uint32_t nearestTriangle(const std::vector<PreparedTriangle>& tris, glm::vec3 p, float& distance) {
+  float best = kInfinity;
+  uint32_t bestIndex = 0;
+  for (size_t t = 0; t < tris.size(); ++t) {
+    float d2 = triangleDistanceSquared(p, tris[t]);
+    if (d2 < best) {
+      best = d2;
+      bestIndex = uint32_t(t);
+    }
+  }
+  distance = std::sqrt(best);
+  return bestIndex;
+}
+
+// Solid angle of triangle (a, b, c) seen from the origin (Van Oosterom and Strackee 1983).
+double solidAngle(glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
+  double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
+  double numerator = glm::dot(a, glm::cross(b, c));
+  double denominator = la * lb * lc + glm::dot(a, b) * lc + glm::dot(a, c) * lb + glm::dot(b, c) * la;
+  return 2.0 * std::atan2(numerator, denominator);
+}
+
+double windingNumberOf(const std::vector<Triangle>& tris, glm::vec3 p) {
+  glm::dvec3 q(p);
+  double sum = 0.0;
+  for (const Triangle& t : tris)
+    sum += solidAngle(glm::dvec3(t.a) - q, glm::dvec3(t.b) - q, glm::dvec3(t.c) - q);
+  return sum / (4.0 * std::numbers::pi);
+}
+
+// Stage 3 helpers. Rays run along axis w; the other two axes u < v index the lines, line id
+// iu + n_u * iv. v is z for x- and y-rays and y for z-rays, so that binning triangles by v gives
+// each worker whole x-rows of the delta array.
+struct RayAxes {
+  int w, u, v;
+  // +1 when (u, v, w) is a right-handed permutation of (x, y, z).
+  double handedness() const { return (u + 1) % 3 == v ? 1.0 : -1.0; }
+};
+
+// The signed crossings of the lines along axis `w` with the mesh, as deltas at the first node
+// past each crossing plus each line's total (crossings beyond either end included).
+void scatterCrossings(const std::vector<Triangle>& tris, const Lattice& lat, RayAxes ax,
+                      unsigned threads, int8_t* delta, int32_t* lineTotal) {
+  glm::ivec3 dims(lat.nx, lat.ny, lat.nz);
+  int nu = dims[ax.u], nv = dims[ax.v], nw = dims[ax.w];
+  glm::dvec3 origin(lat.origin);
+  double h = lat.h;
+  glm::ivec3 strides(1, lat.nx, lat.nx * lat.ny);
+  size_t su = size_t(strides[ax.u]), sv = size_t(strides[ax.v]), sw = size_t(strides[ax.w]);
+  // Bin by v so that each worker owns whole v-slabs of lines, hence of delta and lineTotal.
+  constexpr int kSlab = 4;
+  int slabs = (nv + kSlab - 1) / kSlab;
+  auto vRange = [&](size_t t) {
+    const Triangle& tri = tris[t];
+    double lo = std::min({tri.a[ax.v], tri.b[ax.v], tri.c[ax.v]});
+    double hi = std::max({tri.a[ax.v], tri.b[ax.v], tri.c[ax.v]});
+    double glo = std::ceil((lo - origin[ax.v]) / h), ghi = std::floor((hi - origin[ax.v]) / h);
+    int vlo = int(std::clamp(glo, 0.0, double(nv))), vhi = int(std::clamp(ghi, -1.0, nv - 1.0));
+    return std::pair<int, int>(vlo, vhi);
+  };
+  SlabBins bins = binBySlab(tris.size(), slabs, kSlab, vRange);
+  parallelFor(size_t(slabs), 1, threads, [&](size_t slab) {
+    int vBegin = int(slab) * kSlab, vEnd = std::min(nv, vBegin + kSlab);
+    for (uint32_t b = bins.offsets[slab]; b < bins.offsets[slab + 1]; ++b) {
+      const Triangle& tri = tris[bins.items[b]];
+      glm::dvec3 corner[3] = {glm::dvec3(tri.a), glm::dvec3(tri.b), glm::dvec3(tri.c)};
+      glm::dvec2 q[3];
+      double wv[3];
+      for (int c = 0; c < 3; ++c) {
+        q[c] = {(corner[c][ax.u] - origin[ax.u]) / h, (corner[c][ax.v] - origin[ax.v]) / h};
+        wv[c] = (corner[c][ax.w] - origin[ax.w]) / h;
+      }
+      // Twice the signed projected area; > 0 means counter-clockwise in (u, v). Times the
+      // handedness, > 0 means the outward normal points along +w, so a ray moving along +w
+      // leaves the solid here.
+      double area = (q[1].x - q[0].x) * (q[2].y - q[0].y) - (q[1].y - q[0].y) * (q[2].x - q[0].x);
+      if (area == 0.0)
+        continue;
+      int crossing = area * ax.handedness() > 0.0 ? -1 : 1;
+      double sense = area > 0.0 ? 1.0 : -1.0;
+      double ulo = std::min({q[0].x, q[1].x, q[2].x}), uhi = std::max({q[0].x, q[1].x, q[2].x});
+      double vlo = std::min({q[0].y, q[1].y, q[2].y}), vhi = std::max({q[0].y, q[1].y, q[2].y});
+      int iu0 = int(std::clamp(std::ceil(ulo), 0.0, double(nu)));
+      int iu1 = int(std::clamp(std::floor(uhi), -1.0, nu - 1.0));
+      int iv0 = std::max(vBegin, int(std::clamp(std::ceil(vlo), 0.0, double(nv))));
+      int iv1 = std::min(vEnd - 1, int(std::clamp(std::floor(vhi), -1.0, nv - 1.0)));
+      for (int iv = iv0; iv <= iv1; ++iv)
+        for (int iu = iu0; iu <= iu1; ++iu) {
+          glm::dvec2 p(iu, iv);
+          double e[3];
+          bool inside = true;
+          for (int c = 0; c < 3 && inside; ++c) {
+            // Edge from corner c+1 to corner c+2, opposite corner c; e[c] is the barycentric
+            // weight of corner c (times area). Evaluate with the endpoints in lexicographic
+            // order so that both triangles sharing the edge compute the same number.
+            glm::dvec2 s = q[(c + 1) % 3], t = q[(c + 2) % 3];
+            bool flip = t.x < s.x || (t.x == s.x && t.y < s.y);
+            if (flip)
+              std::swap(s, t);
+            double f = (t.x - s.x) * (p.y - s.y) - (t.y - s.y) * (p.x - s.x);
+            double oriented = flip ? -f : f; // edge function in this triangle's own order
+            e[c] = oriented;
+            // A point on the edge's line counts as left of the canonical direction, the same
+            // for every triangle: the fixed symbolic perturbation (-eps^2, eps) of the ray, so
+            // exactly one of the triangles around an edge or vertex claims it.
+            bool triangleIsLeft = (sense > 0.0) != flip;
+            inside = f != 0.0 ? oriented * sense > 0.0 : triangleIsLeft;
+          }
+          if (!inside)
+            continue;
+          double sum = e[0] + e[1] + e[2];
+          double wHit = (e[0] * wv[0] + e[1] * wv[1] + e[2] * wv[2]) / sum;
+          size_t line = size_t(iu) * su + size_t(iv) * sv;
+          size_t lineId = size_t(iu) + size_t(nu) * size_t(iv);
+          lineTotal[lineId] += crossing;
+          double first = std::floor(wHit) + 1.0;
+          if (first >= double(nw))
+            continue;
+          int node = first < 0.0 ? 0 : int(first);
+          delta[line + size_t(node) * sw] = int8_t(delta[line + size_t(node) * sw] + crossing);
+        }
+    }
+  });
+}
+
+} // namespace
+
+ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid,
+                          const SdfOptions& options, SdfTimings* timings) {
+  Clock::time_point start = Clock::now();
+  validateMesh(mesh);
+  validateGrid(grid);
+  if (!(options.bandVoxels >= 1.0f) || !std::isfinite(options.bandVoxels))
+    throw InputError("sdf: bandVoxels " + std::to_string(options.bandVoxels) +
+                     " must be at least 1");
+  auto report = [&](float fraction) {
+    if (options.progress)
+      options.progress(fraction);
+  };
+  report(0.0f);
+  unsigned threads = options.threads ? options.threads : defaultThreadCount();
+  Lattice lat{grid.dims.x, grid.dims.y, grid.dims.z, grid.origin, grid.voxel, grid.sampleCount()};
+  std::vector<Triangle> tris = gatherTriangles(mesh);
+  std::vector<PreparedTriangle> prepared(tris.size());
+  parallelFor(tris.size(), 4096, threads, [&](size_t t) { prepared[t] = prepare(tris[t]); });
+
+  ScalarField field;
+  field.grid = grid;
+  field.values.assign(lat.count, kInfinity);
+  float* dist = field.values.data();
+  std::vector<uint32_t> nearest(lat.count, kNoTriangle);
+
+  computeBand(tris, prepared, lat, options.bandVoxels * lat.h, threads, dist, nearest.data());
+  double bandMs = millisecondsSince(start);
+  report(0.2f);
+
+  Clock::time_point propagateStart = Clock::now();
+  // A grid that no triangle comes near gets a seed at its centre and corners.
+  bool seeded = std::any_of(nearest.begin(), nearest.end(),
+                            [](uint32_t t) { return t != kNoTriangle; });
+  if (!seeded) {
+    for (int c = 0; c < 9; ++c) {
+      glm::ivec3 n = c == 8 ? grid.dims / 2
+                            : glm::ivec3((c & 1) ? lat.nx - 1 : 0, (c & 2) ? lat.ny - 1 : 0,
+                                         (c & 4) ? lat.nz - 1 : 0);
+      float d = 0.0f;
+      size_t index = lat.index(n.x, n.y, n.z);
+      nearest[index] = nearestTriangle(prepared, grid.position(n.x, n.y, n.z), d);
+      dist[index] = d * d;
+    }
+  }
+  int rounds = std::clamp(options.propagationRounds, 1, 63);
+  std::vector<uint8_t> changed(lat.count, 0);
+  Relaxer relax{dist, nearest.data(), changed.data(), prepared.data(), lat.h, 0};
+  for (int r = 0; r < rounds; ++r) {
+    for (int quadrant = 0; quadrant < 4; ++quadrant) {
+      // Passes are numbered from 1. The plane offer (from k - zStep) repeats the one made by
+      // the quadrant with the other yStep; the row offer the one with the other zStep.
+      int pass = 4 * r + quadrant + 1;
+      auto earlier = [&](int otherQuadrant) {
+        int p = otherQuadrant < quadrant ? 4 * r + otherQuadrant + 1
+                                         : 4 * (r - 1) + otherQuadrant + 1;
+        return uint8_t(std::max(p, 0));
+      };
+      PassOffers offered{earlier(quadrant ^ 1), earlier(quadrant ^ 2), uint8_t(pass - 1)};
+      relax.pass = uint8_t(pass);
+      sweepQuadrant(relax, lat, (quadrant & 1) ? -1 : 1, (quadrant & 2) ? -1 : 1, offered,
+                    r == 0 && quadrant == 0, threads);
+    }
+    report(0.2f + 0.5f * float(r + 1) / float(rounds));
+  }
+  nearest.clear();
+  nearest.shrink_to_fit();
+  changed.clear();
+  changed.shrink_to_fit();
+  double propagateMs = millisecondsSince(propagateStart);
+
+  Clock::time_point signStart = Clock::now();
+  std::vector<int8_t> delta(lat.count);
+  std::vector<uint8_t> votes(lat.count, 0);
+  glm::ivec3 dims = grid.dims;
+  for (int w = 0; w < 3; ++w) {
+    RayAxes ax{w, w == 0 ? 1 : 0, w == 2 ? 1 : 2};
+    int nu = dims[ax.u], nv = dims[ax.v], nw = dims[ax.w];
+    std::fill(delta.begin(), delta.end(), int8_t(0));
+    std::vector<int32_t> lineTotal(size_t(nu) * size_t(nv), 0);
+    scatterCrossings(tris, lat, ax, threads, delta.data(), lineTotal.data());
+    // Prefix sums along w. For w = x, whole lines are contiguous; otherwise walk x-rows.
+    if (w == 0) {
+      parallelFor(size_t(lat.ny) * size_t(lat.nz), 64, threads, [&](size_t line) {
+        // line = j + ny * k; lines here are indexed by (u, v) = (y, z).
+        size_t row = line * size_t(lat.nx);
+        int total = lineTotal[line];
+        int winding = 0;
+        for (int i = 0; i < lat.nx; ++i) {
+          winding += delta[row + size_t(i)];
+          votes[row + size_t(i)] = uint8_t(votes[row + size_t(i)] + (winding > 0) +
+                                           (winding - total > 0));
+        }
+      });
+    } else {
+      // w = y: (u, v) = (x, z); w = z: (u, v) = (x, y). Parallel over v, walking x-rows.
+      int outer = nv;
+      parallelFor(size_t(outer), 1, threads, [&](size_t o) {
+        std::vector<int> winding(size_t(lat.nx), 0);
+        for (int s = 0; s < nw; ++s) {
+          size_t row = w == 1 ? lat.index(0, s, int(o)) : lat.index(0, int(o), s);
+          for (int i = 0; i < lat.nx; ++i) {
+            winding[size_t(i)] += delta[row + size_t(i)];
+            size_t lineId = size_t(i) + size_t(nu) * o;
+            int wf = winding[size_t(i)];
+            votes[row + size_t(i)] =
+                uint8_t(votes[row + size_t(i)] + (wf > 0) + (wf - lineTotal[lineId] > 0));
+          }
+        }
+      });
+    }
+    report(0.7f + 0.1f * float(w + 1));
+  }
+  delta.clear();
+  delta.shrink_to_fit();
+  // Finalise: majority where at least five of six directions agree, the exact winding number
+  // where two or more dissent.
+  parallelFor(size_t(lat.ny) * size_t(lat.nz), 16, threads, [&](size_t line) {
+    int j = int(line % size_t(lat.ny)), k = int(line / size_t(lat.ny));
+    size_t row = line * size_t(lat.nx);
+    for (int i = 0; i < lat.nx; ++i) {
+      uint8_t v = votes[row + size_t(i)];
+      bool inside = v >= 5;
+      if (v >= 2 && v <= 4)
+        inside = windingNumberOf(tris, grid.position(i, j, k)) > 0.5;
+      if (inside)
+        dist[row + size_t(i)] = -dist[row + size_t(i)];
+    }
+  });
+  double signMs = millisecondsSince(signStart);
+  report(1.0f);
+  if (timings) {
+    timings->bandMs = bandMs;
+    timings->propagateMs = propagateMs;
+    timings->signMs = signMs;
+    timings->totalMs = millisecondsSince(start);
+  }
+  return field;
+}
+
+float exactUnsignedDistance(const TriangleMesh& mesh, glm::vec3 p) {
+  float best = kInfinity;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    float d2 = shared::pointTriangleDistanceSquared(p, mesh.positions[mesh.indices[t]],
+                                                    mesh.positions[mesh.indices[t + 1]],
+                                                    mesh.positions[mesh.indices[t + 2]]);
+    best = std::min(best, d2);
+  }
+  return std::sqrt(best);
+}
+
+float windingNumber(const TriangleMesh& mesh, glm::vec3 p) {
+  glm::dvec3 q(p);
+  double sum = 0.0;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+    sum += solidAngle(glm::dvec3(mesh.positions[mesh.indices[t]]) - q,
+                      glm::dvec3(mesh.positions[mesh.indices[t + 1]]) - q,
+                      glm::dvec3(mesh.positions[mesh.indices[t + 2]]) - q);
+  return float(sum / (4.0 * std::numbers::pi));
+}
+
+} // namespace gs
