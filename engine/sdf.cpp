@@ -131,8 +131,8 @@ std::vector<Triangle> gatherTriangles(const TriangleMesh& mesh) {
 // shared::pointTriangleDistanceSquared by avoiding mispredictions on near-tied candidates.
 struct PreparedTriangle {
   glm::vec3 a, ab, ac;
-  glm::vec3 dualB, dualC; // dot(p - a, dualB) = barycentric weight of b
-  glm::vec3 normal;       // unit, or zero for a degenerate triangle
+  glm::vec3 dualB, dualC;    // dot(p - a, dualB) = barycentric weight of b
+  glm::vec3 normal;          // unit, or zero for a degenerate triangle
   float invAB, invAC, invBC; // 1 / squared edge length, 0 for a zero-length edge
 };
 
@@ -433,7 +433,8 @@ uint32_t nearestTriangle(const std::vector<PreparedTriangle>& tris, glm::vec3 p,
 double solidAngle(glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
   double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
   double numerator = glm::dot(a, glm::cross(b, c));
-  double denominator = la * lb * lc + glm::dot(a, b) * lc + glm::dot(a, c) * lb + glm::dot(b, c) * la;
+  double denominator =
+      la * lb * lc + glm::dot(a, b) * lc + glm::dot(a, c) * lb + glm::dot(b, c) * la;
   return 2.0 * std::atan2(numerator, denominator);
 }
 
@@ -542,8 +543,8 @@ void scatterCrossings(const std::vector<Triangle>& tris, const Lattice& lat, Ray
 
 } // namespace
 
-ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid,
-                          const SdfOptions& options, SdfTimings* timings) {
+ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const SdfOptions& options,
+                          SdfTimings* timings) {
   Clock::time_point start = Clock::now();
   validateMesh(mesh);
   validateGrid(grid);
@@ -573,8 +574,8 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid,
 
   Clock::time_point propagateStart = Clock::now();
   // A grid that no triangle comes near gets a seed at its centre and corners.
-  bool seeded = std::any_of(nearest.begin(), nearest.end(),
-                            [](uint32_t t) { return t != kNoTriangle; });
+  bool seeded =
+      std::any_of(nearest.begin(), nearest.end(), [](uint32_t t) { return t != kNoTriangle; });
   if (!seeded) {
     for (int c = 0; c < 9; ++c) {
       glm::ivec3 n = c == 8 ? grid.dims / 2
@@ -595,8 +596,8 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid,
       // the quadrant with the other yStep; the row offer the one with the other zStep.
       int pass = 4 * r + quadrant + 1;
       auto earlier = [&](int otherQuadrant) {
-        int p = otherQuadrant < quadrant ? 4 * r + otherQuadrant + 1
-                                         : 4 * (r - 1) + otherQuadrant + 1;
+        int p =
+            otherQuadrant < quadrant ? 4 * r + otherQuadrant + 1 : 4 * (r - 1) + otherQuadrant + 1;
         return uint8_t(std::max(p, 0));
       };
       PassOffers offered{earlier(quadrant ^ 1), earlier(quadrant ^ 2), uint8_t(pass - 1)};
@@ -631,8 +632,8 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid,
         int winding = 0;
         for (int i = 0; i < lat.nx; ++i) {
           winding += delta[row + size_t(i)];
-          votes[row + size_t(i)] = uint8_t(votes[row + size_t(i)] + (winding > 0) +
-                                           (winding - total > 0));
+          votes[row + size_t(i)] =
+              uint8_t(votes[row + size_t(i)] + (winding > 0) + (winding - total > 0));
         }
       });
     } else {

@@ -329,9 +329,9 @@ TEST_CASE("sdf: bad input is rejected with a message naming the fault", "[sdf]")
 
   TriangleMesh pastEnd = box;
   pastEnd.indices[7] = 8;
-  CHECK_THROWS_WITH(computeSdfCpu(pastEnd, grid),
-                    Catch::Contains("triangle 2") && Catch::Contains("index 8") &&
-                        Catch::Contains("vertex count 8"));
+  CHECK_THROWS_WITH(computeSdfCpu(pastEnd, grid), Catch::Contains("triangle 2") &&
+                                                      Catch::Contains("index 8") &&
+                                                      Catch::Contains("vertex count 8"));
 
   TriangleMesh notFinite = box;
   notFinite.positions[3].y = std::nanf("");
