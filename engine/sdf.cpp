@@ -46,8 +46,13 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <unordered_map>
 
 #include <glm/geometric.hpp>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "error.h"
 #include "parallel.h"
@@ -114,27 +119,62 @@ struct Triangle {
   glm::vec3 a, b, c;
 };
 
-std::vector<Triangle> gatherTriangles(const TriangleMesh& mesh) {
-  std::vector<Triangle> tris(mesh.triangleCount());
-  for (size_t t = 0; t < tris.size(); ++t)
-    tris[t] = {mesh.positions[mesh.indices[3 * t]], mesh.positions[mesh.indices[3 * t + 1]],
-               mesh.positions[mesh.indices[3 * t + 2]]};
+// Spreads the low 10 bits of x to every third bit.
+uint32_t spreadBits(uint32_t x) {
+  x &= 0x3ffu;
+  x = (x | (x << 16)) & 0x030000ffu;
+  x = (x | (x << 8)) & 0x0300f00fu;
+  x = (x | (x << 4)) & 0x030c30c3u;
+  x = (x | (x << 2)) & 0x09249249u;
+  return x;
+}
+
+// The mesh's triangles in Morton order of their centroids: neighbouring nodes ask for nearby
+// triangles, so this keeps the triangles propagation touches together in cache.
+// order[t] is the mesh's index of triangle t.
+std::vector<Triangle> gatherTriangles(const TriangleMesh& mesh, std::vector<uint32_t>& order) {
+  size_t count = mesh.triangleCount();
+  std::vector<Triangle> source(count);
+  Bounds bounds;
+  for (size_t t = 0; t < count; ++t) {
+    source[t] = {mesh.positions[mesh.indices[3 * t]], mesh.positions[mesh.indices[3 * t + 1]],
+                 mesh.positions[mesh.indices[3 * t + 2]]};
+    bounds.extend((source[t].a + source[t].b + source[t].c) / 3.0f);
+  }
+  glm::vec3 scale = 1023.0f / glm::max(bounds.extent(), glm::vec3(1e-30f));
+  std::vector<std::pair<uint32_t, uint32_t>> keys(count);
+  for (size_t t = 0; t < count; ++t) {
+    glm::vec3 c = ((source[t].a + source[t].b + source[t].c) / 3.0f - bounds.min) * scale;
+    glm::uvec3 q = glm::uvec3(glm::clamp(c, glm::vec3(0.0f), glm::vec3(1023.0f)));
+    keys[t] = {spreadBits(q.x) | (spreadBits(q.y) << 1) | (spreadBits(q.z) << 2), uint32_t(t)};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<Triangle> tris(count);
+  order.resize(count);
+  for (size_t t = 0; t < count; ++t) {
+    order[t] = keys[t].second;
+    tris[t] = source[order[t]];
+  }
   return tris;
 }
 
-// A triangle prepared for many distance queries. The query is branch-free: it computes both
-// the distance to the plane (valid when the projection falls inside, tested with precomputed
-// dual vectors that give barycentric coordinates as two dot products) and the distance to the
-// three edges (valid otherwise, since the nearest point of a triangle to a point whose
-// projection is outside lies on its boundary), then selects. This is what the propagation
-// spends its time in: a predictable select beats the branchy region test of
-// shared::pointTriangleDistanceSquared by avoiding mispredictions on near-tied candidates.
-struct PreparedTriangle {
+// A triangle prepared for many distance queries, one 64-byte cache line. The query is
+// branch-free: it computes both the distance to the plane (valid when the projection falls
+// inside, found from the barycentric coordinates, which come from the two edge dot products and
+// three precomputed factors) and the distance to the three edges (valid otherwise, since the
+// nearest point of a triangle to a point whose projection is outside lies on its boundary),
+// then selects. Propagation spends its time here: a select beats the branchy region test of
+// shared::pointTriangleDistanceSquared by avoiding mispredictions on near-tied candidates, and
+// one line per triangle halves the cache misses.
+struct alignas(64) PreparedTriangle {
   glm::vec3 a, ab, ac;
-  glm::vec3 dualB, dualC;    // dot(p - a, dualB) = barycentric weight of b
-  glm::vec3 normal;          // unit, or zero for a degenerate triangle
+  // Barycentric weights of b and c: u = kB * dot(v, ab) - kBC * dot(v, ac),
+  // w = kC * dot(v, ac) - kBC * dot(v, ab), for v = p - a. NaN for a degenerate triangle, so
+  // that only its edges count.
+  float kB, kC, kBC;
   float invAB, invAC, invBC; // 1 / squared edge length, 0 for a zero-length edge
 };
+static_assert(sizeof(PreparedTriangle) == 64);
 
 PreparedTriangle prepare(const Triangle& t) {
   PreparedTriangle p;
@@ -144,16 +184,13 @@ PreparedTriangle prepare(const Triangle& t) {
   glm::vec3 bc = t.c - t.b;
   float d00 = glm::dot(p.ab, p.ab), d01 = glm::dot(p.ab, p.ac), d11 = glm::dot(p.ac, p.ac);
   float det = d00 * d11 - d01 * d01;
-  glm::vec3 n = glm::cross(p.ab, p.ac);
-  float area2 = glm::length(n);
-  if (det > 0.0f && area2 > 0.0f && std::isfinite(1.0f / det)) {
-    p.dualB = (p.ab * d11 - p.ac * d01) / det;
-    p.dualC = (p.ac * d00 - p.ab * d01) / det;
-    p.normal = n / area2;
+  float inverseDet = det > 0.0f ? 1.0f / det : 0.0f;
+  if (det > 0.0f && std::isfinite(inverseDet) && glm::length(glm::cross(p.ab, p.ac)) > 0.0f) {
+    p.kB = d11 * inverseDet;
+    p.kC = d00 * inverseDet;
+    p.kBC = d01 * inverseDet;
   } else {
-    // Degenerate: NaN duals fail the inside test, so only the edges count.
-    p.dualB = p.dualC = glm::vec3(std::numeric_limits<float>::quiet_NaN());
-    p.normal = glm::vec3(0.0f);
+    p.kB = p.kC = p.kBC = std::numeric_limits<float>::quiet_NaN();
   }
   auto inverse = [](glm::vec3 e) {
     float l = glm::dot(e, e);
@@ -173,15 +210,15 @@ inline float segmentDistanceSquared(glm::vec3 v, glm::vec3 e, float along, float
 
 inline float triangleDistanceSquared(glm::vec3 p, const PreparedTriangle& t) {
   glm::vec3 v = p - t.a;
-  float u = glm::dot(v, t.dualB), w = glm::dot(v, t.dualC);
-  float plane = glm::dot(v, t.normal);
   float alongAB = glm::dot(v, t.ab), alongAC = glm::dot(v, t.ac);
+  float u = t.kB * alongAB - t.kBC * alongAC, w = t.kC * alongAC - t.kBC * alongAB;
+  glm::vec3 offPlane = v - t.ab * u - t.ac * w;
   glm::vec3 vb = v - t.ab, bc = t.ac - t.ab;
   float edges = std::min(std::min(segmentDistanceSquared(v, t.ab, alongAB, t.invAB),
                                   segmentDistanceSquared(v, t.ac, alongAC, t.invAC)),
                          segmentDistanceSquared(vb, bc, glm::dot(vb, bc), t.invBC));
   bool inside = u >= 0.0f && w >= 0.0f && u + w <= 1.0f;
-  return inside ? plane * plane : edges;
+  return inside ? glm::dot(offPlane, offPlane) : edges;
 }
 
 // Node coordinates use the same float expression as GridSpec::position, so the field agrees
@@ -283,7 +320,9 @@ void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTr
       const PreparedTriangle& tri = prepared[t];
       const NodeBox& box = boxes[t];
       // Nodes farther than the radius from the triangle's plane are left to propagation.
-      glm::vec3 normal = tri.normal;
+      glm::vec3 normal = glm::cross(tri.ab, tri.ac);
+      float area2 = glm::length(normal);
+      normal = area2 > 0.0f ? normal / area2 : glm::vec3(0.0f);
       for (int k = std::max(kBegin, box.lo.z); k < std::min(kEnd, box.hi.z + 1); ++k)
         for (int j = box.lo.y; j <= box.hi.y; ++j) {
           size_t row = lat.index(0, j, k);
@@ -331,23 +370,55 @@ struct Relaxer {
   float h;
   uint8_t pass;
 
-  void operator()(size_t p, size_t q, glm::vec3 position, uint8_t offeredIn) const {
+  // Returns whether p took q's triangle.
+  bool operator()(size_t p, size_t q, glm::vec3 position, uint8_t offeredIn) const {
     if (changed[q] < offeredIn)
-      return;
+      return false;
     uint32_t t = nearest[q];
     if (t == nearest[p] || t == kNoTriangle)
-      return;
+      return false;
     float dp = dist[p];
     if (dist[q] - h >= dp)
-      return;
+      return false;
     float d2 = triangleDistanceSquared(position, tris[t]);
     if (d2 < dp * dp) {
       dist[p] = std::sqrt(d2);
       nearest[p] = t;
       changed[p] = pass;
+      return true;
     }
+    return false;
+  }
+
+  // The same tests for a whole row p[i] <- q[i], branch-free so that they vectorise: most
+  // offers fail them, and a mispredicted branch per offer would cost more than the test.
+  // (An unset q has dist infinity, so the distance test also rejects it.)
+  void screen(size_t p, size_t q, int count, uint8_t offeredIn, uint8_t* need) const {
+    const float* dp = dist + p;
+    const float* dq = dist + q;
+    const uint32_t* tp = nearest + p;
+    const uint32_t* tq = nearest + q;
+    const uint8_t* cq = changed + q;
+    for (int i = 0; i < count; ++i)
+      need[i] = uint8_t((cq[i] >= offeredIn) & (tq[i] != tp[i]) & (dq[i] - h < dp[i]));
   }
 };
+
+// Offers rows p[i] <- q[i] for i in [0, count) where the screen passed (independent offers).
+inline void offerScreened(const Relaxer& relax, size_t p, size_t q, int count, uint8_t offeredIn,
+                          const uint8_t* need, const Lattice& lat, glm::vec3 position) {
+  for (int i = 0; i < count; i += 8) {
+    uint64_t word = 0;
+    std::memcpy(&word, need + i, 8); // need has count + 8 bytes, zero past count
+    if (word == 0)
+      continue;
+    for (int b = i; b < std::min(count, i + 8); ++b)
+      if (need[b]) {
+        position.x = lat.x(b);
+        relax(p + size_t(b), q + size_t(b), position, offeredIn);
+      }
+  }
+}
 
 // One raster pass of the propagation: planes in z order `zStep`, rows in y order `yStep`, and
 // within each row a forward and a backward run along x. Row (j, k) first takes candidates from
@@ -371,6 +442,7 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
     done.store(0, std::memory_order_relaxed);
   std::atomic<int> nextPlane{0};
   parallelFor(threads, 1, threads, [&](size_t) {
+    std::vector<uint8_t> needBuffer(size_t(lat.nx) + 8, 0);
     for (;;) {
       int order = nextPlane.fetch_add(1, std::memory_order_relaxed);
       if (order >= lat.nz)
@@ -386,29 +458,124 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
           for (int i = 0; i < lat.nx; ++i)
             relax.dist[row + size_t(i)] = std::sqrt(relax.dist[row + size_t(i)]);
         glm::vec3 p(0.0f, lat.y(j), lat.z(k));
+        uint8_t* need = needBuffer.data();
+        int nx = lat.nx;
         if (order > 0) {
           size_t below = lat.index(0, j, k - zStep);
-          for (int i = 0; i < lat.nx; ++i) {
-            p.x = lat.x(i);
-            relax(row + size_t(i), below + size_t(i), p, offered.plane);
-          }
+          relax.screen(row, below, nx, offered.plane, need);
+          offerScreened(relax, row, below, nx, offered.plane, need, lat, p);
         }
         if (r > 0) {
           size_t before = lat.index(0, j - yStep, k);
-          for (int i = 0; i < lat.nx; ++i) {
+          relax.screen(row, before, nx, offered.row, need);
+          offerScreened(relax, row, before, nx, offered.row, need, lat, p);
+        }
+        // The runs along x chain: node i's screen, taken before the run, stays valid unless
+        // node i - 1 (or i + 1) changed during the run, in which case it is offered anyway.
+        if (nx > 1) {
+          relax.screen(row + 1, row, nx - 1, offered.x, need);
+          bool previousChanged = false;
+          for (int i = 1; i < nx; ++i) {
+            if (!(need[i - 1] | previousChanged))
+              continue;
             p.x = lat.x(i);
-            relax(row + size_t(i), before + size_t(i), p, offered.row);
+            previousChanged = relax(row + size_t(i), row + size_t(i - 1), p, offered.x);
+          }
+          relax.screen(row, row + 1, nx - 1, offered.x, need);
+          previousChanged = false;
+          for (int i = nx - 2; i >= 0; --i) {
+            if (!(need[i] | previousChanged))
+              continue;
+            p.x = lat.x(i);
+            previousChanged = relax(row + size_t(i), row + size_t(i + 1), p, offered.x);
           }
         }
-        for (int i = 1; i < lat.nx; ++i) {
-          p.x = lat.x(i);
-          relax(row + size_t(i), row + size_t(i - 1), p, offered.x);
-        }
-        for (int i = lat.nx - 2; i >= 0; --i) {
-          p.x = lat.x(i);
-          relax(row + size_t(i), row + size_t(i + 1), p, offered.x);
-        }
         rowsDone[size_t(order)].store(r + 1, std::memory_order_release);
+      }
+    }
+  });
+}
+
+// Triangles around each vertex, vertices welded by exact position (glTF meshes split vertices
+// at UV and normal seams, which would otherwise cut the walk below).
+struct VertexStars {
+  std::vector<uint32_t> corners; // 3 welded vertex ids per triangle
+  std::vector<uint32_t> offsets; // welded vertices + 1
+  std::vector<uint32_t> triangles;
+};
+
+// Triangle t is the mesh's triangle order[t].
+VertexStars buildVertexStars(const TriangleMesh& mesh, const std::vector<uint32_t>& order) {
+  struct Hash {
+    size_t operator()(const glm::vec3& v) const {
+      uint32_t bits[3];
+      std::memcpy(bits, &v, sizeof bits);
+      return size_t(bits[0]) * 73856093u ^ size_t(bits[1]) * 19349663u ^
+             size_t(bits[2]) * 83492791u;
+    }
+  };
+  std::unordered_map<glm::vec3, uint32_t, Hash> welded;
+  welded.reserve(mesh.positions.size());
+  std::vector<uint32_t> weldedOf(mesh.positions.size());
+  for (size_t v = 0; v < mesh.positions.size(); ++v)
+    weldedOf[v] = welded.try_emplace(mesh.positions[v], uint32_t(welded.size())).first->second;
+  VertexStars stars;
+  stars.corners.resize(mesh.indices.size());
+  stars.offsets.assign(welded.size() + 1, 0);
+  for (size_t i = 0; i < mesh.indices.size(); ++i) {
+    stars.corners[i] = weldedOf[mesh.indices[3 * size_t(order[i / 3]) + i % 3]];
+    ++stars.offsets[stars.corners[i] + 1];
+  }
+  for (size_t v = 0; v < welded.size(); ++v)
+    stars.offsets[v + 1] += stars.offsets[v];
+  stars.triangles.resize(mesh.indices.size());
+  std::vector<uint32_t> fill(stars.offsets.begin(), stars.offsets.end() - 1);
+  for (size_t i = 0; i < mesh.indices.size(); ++i)
+    stars.triangles[fill[stars.corners[i]]++] = uint32_t(i / 3);
+  return stars;
+}
+
+// Propagation keeps one triangle per node, so where triangles are smaller than a voxel or the
+// surface is concave, a node's nearest triangle may be nobody's neighbour's and the node keeps a
+// near miss. Near the surface, where that happens, a greedy walk over the triangles sharing a
+// vertex with the current one finds the local minimum, which on a smooth surface is the nearest.
+void refineNearSurface(const std::vector<PreparedTriangle>& tris, const VertexStars& stars,
+                       const Lattice& lat, float exactBelow, float refineBelow, unsigned threads,
+                       float* dist, uint32_t* nearest) {
+  constexpr int kMaxSteps = 16;
+  parallelFor(size_t(lat.ny) * size_t(lat.nz), 16, threads, [&](size_t line) {
+    int j = int(line % size_t(lat.ny)), k = int(line / size_t(lat.ny));
+    size_t row = line * size_t(lat.nx);
+    glm::vec3 p(0.0f, lat.y(j), lat.z(k));
+    for (int i = 0; i < lat.nx; ++i) {
+      float d = dist[row + size_t(i)];
+      if (d <= exactBelow || d >= refineBelow)
+        continue;
+      p.x = lat.x(i);
+      uint32_t t = nearest[row + size_t(i)];
+      float best = d * d;
+      for (int step = 0; step < kMaxSteps; ++step) {
+        uint32_t next = t;
+        for (int c = 0; c < 3; ++c) {
+          uint32_t v = stars.corners[3 * size_t(t) + size_t(c)];
+          for (uint32_t s = stars.offsets[v]; s < stars.offsets[v + 1]; ++s) {
+            uint32_t candidate = stars.triangles[s];
+            if (candidate == t)
+              continue;
+            float d2 = triangleDistanceSquared(p, tris[candidate]);
+            if (d2 < best) {
+              best = d2;
+              next = candidate;
+            }
+          }
+        }
+        if (next == t)
+          break;
+        t = next;
+      }
+      if (t != nearest[row + size_t(i)]) {
+        dist[row + size_t(i)] = std::sqrt(best);
+        nearest[row + size_t(i)] = t;
       }
     }
   });
@@ -458,7 +625,7 @@ struct RayAxes {
 // The signed crossings of the lines along axis `w` with the mesh, as deltas at the first node
 // past each crossing plus each line's total (crossings beyond either end included).
 void scatterCrossings(const std::vector<Triangle>& tris, const Lattice& lat, RayAxes ax,
-                      unsigned threads, int8_t* delta, int32_t* lineTotal) {
+                      unsigned threads, uint8_t* delta, int32_t* lineTotal) {
   glm::ivec3 dims(lat.nx, lat.ny, lat.nz);
   int nu = dims[ax.u], nv = dims[ax.v], nw = dims[ax.w];
   glm::dvec3 origin(lat.origin);
@@ -535,10 +702,26 @@ void scatterCrossings(const std::vector<Triangle>& tris, const Lattice& lat, Ray
           if (first >= double(nw))
             continue;
           int node = first < 0.0 ? 0 : int(first);
-          delta[line + size_t(node) * sw] = int8_t(delta[line + size_t(node) * sw] + crossing);
+          // Bytes hold int8 deltas, wrapping modulo 256 like the int8 they are read back as.
+          delta[line + size_t(node) * sw] = uint8_t(delta[line + size_t(node) * sw] + crossing);
         }
     }
   });
+}
+
+// Fills v with count copies of value, asking the kernel for transparent huge pages first: a
+// 512^3 field is half a gigabyte, and faulting it in 4 KiB pages costs more than computing it.
+template <typename T>
+void allocateHuge(std::vector<T>& v, size_t count, T value) {
+  v.clear();
+  v.reserve(count);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + 4095) & ~uintptr_t(4095);
+  uintptr_t end = (reinterpret_cast<uintptr_t>(v.data() + count)) & ~uintptr_t(4095);
+  if (end > begin)
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // a hint: may fail
+#endif
+  v.assign(count, value);
 }
 
 } // namespace
@@ -558,15 +741,17 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   report(0.0f);
   unsigned threads = options.threads ? options.threads : defaultThreadCount();
   Lattice lat{grid.dims.x, grid.dims.y, grid.dims.z, grid.origin, grid.voxel, grid.sampleCount()};
-  std::vector<Triangle> tris = gatherTriangles(mesh);
+  std::vector<uint32_t> order;
+  std::vector<Triangle> tris = gatherTriangles(mesh, order);
   std::vector<PreparedTriangle> prepared(tris.size());
   parallelFor(tris.size(), 4096, threads, [&](size_t t) { prepared[t] = prepare(tris[t]); });
 
   ScalarField field;
   field.grid = grid;
-  field.values.assign(lat.count, kInfinity);
+  allocateHuge(field.values, lat.count, kInfinity);
   float* dist = field.values.data();
-  std::vector<uint32_t> nearest(lat.count, kNoTriangle);
+  std::vector<uint32_t> nearest;
+  allocateHuge(nearest, lat.count, kNoTriangle);
 
   computeBand(tris, prepared, lat, options.bandVoxels * lat.h, threads, dist, nearest.data());
   double bandMs = millisecondsSince(start);
@@ -588,7 +773,8 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
     }
   }
   int rounds = std::clamp(options.propagationRounds, 1, 63);
-  std::vector<uint8_t> changed(lat.count, 0);
+  std::vector<uint8_t> changed;
+  allocateHuge(changed, lat.count, uint8_t(0));
   Relaxer relax{dist, nearest.data(), changed.data(), prepared.data(), lat.h, 0};
   for (int r = 0; r < rounds; ++r) {
     for (int quadrant = 0; quadrant < 4; ++quadrant) {
@@ -607,22 +793,27 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
     }
     report(0.2f + 0.5f * float(r + 1) / float(rounds));
   }
-  nearest.clear();
-  nearest.shrink_to_fit();
-  changed.clear();
-  changed.shrink_to_fit();
+  if (options.refineVoxels > options.bandVoxels) {
+    VertexStars stars = buildVertexStars(mesh, order);
+    refineNearSurface(prepared, stars, lat, options.bandVoxels * lat.h,
+                      options.refineVoxels * lat.h, threads, dist, nearest.data());
+  }
   double propagateMs = millisecondsSince(propagateStart);
 
+  // The sign stage reuses the propagation's buffers (fresh pages cost more than filling old
+  // ones): the triangle indices' bytes hold the per-node crossing deltas, and the pass stamps
+  // become the vote counts.
   Clock::time_point signStart = Clock::now();
-  std::vector<int8_t> delta(lat.count);
-  std::vector<uint8_t> votes(lat.count, 0);
+  uint8_t* delta = reinterpret_cast<uint8_t*>(nearest.data());
+  uint8_t* votes = changed.data();
+  std::memset(votes, 0, lat.count);
   glm::ivec3 dims = grid.dims;
   for (int w = 0; w < 3; ++w) {
     RayAxes ax{w, w == 0 ? 1 : 0, w == 2 ? 1 : 2};
     int nu = dims[ax.u], nv = dims[ax.v], nw = dims[ax.w];
-    std::fill(delta.begin(), delta.end(), int8_t(0));
+    std::memset(delta, 0, lat.count);
     std::vector<int32_t> lineTotal(size_t(nu) * size_t(nv), 0);
-    scatterCrossings(tris, lat, ax, threads, delta.data(), lineTotal.data());
+    scatterCrossings(tris, lat, ax, threads, delta, lineTotal.data());
     // Prefix sums along w. For w = x, whole lines are contiguous; otherwise walk x-rows.
     if (w == 0) {
       parallelFor(size_t(lat.ny) * size_t(lat.nz), 64, threads, [&](size_t line) {
@@ -631,7 +822,7 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
         int total = lineTotal[line];
         int winding = 0;
         for (int i = 0; i < lat.nx; ++i) {
-          winding += delta[row + size_t(i)];
+          winding += int8_t(delta[row + size_t(i)]);
           votes[row + size_t(i)] =
               uint8_t(votes[row + size_t(i)] + (winding > 0) + (winding - total > 0));
         }
@@ -644,7 +835,7 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
         for (int s = 0; s < nw; ++s) {
           size_t row = w == 1 ? lat.index(0, s, int(o)) : lat.index(0, int(o), s);
           for (int i = 0; i < lat.nx; ++i) {
-            winding[size_t(i)] += delta[row + size_t(i)];
+            winding[size_t(i)] += int8_t(delta[row + size_t(i)]);
             size_t lineId = size_t(i) + size_t(nu) * o;
             int wf = winding[size_t(i)];
             votes[row + size_t(i)] =
@@ -655,8 +846,8 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
     }
     report(0.7f + 0.1f * float(w + 1));
   }
-  delta.clear();
-  delta.shrink_to_fit();
+  nearest.clear();
+  nearest.shrink_to_fit();
   // Finalise: majority where at least five of six directions agree, the exact winding number
   // where two or more dissent.
   parallelFor(size_t(lat.ny) * size_t(lat.nz), 16, threads, [&](size_t line) {
