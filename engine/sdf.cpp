@@ -1,23 +1,27 @@
 // Dense signed distance field, CPU reference.
 //
-// Three stages, each linear in the grid size (no per-sample tree or brute-force queries):
+// Four stages, each linear in the grid size (no per-sample tree or brute-force queries):
 //
-// 1. Band. Every triangle visits the nodes in its bounding box grown by `bandVoxels` and keeps,
-//    per node, the smallest exact point-triangle distance and that triangle's index. A node whose
-//    true distance is at most the band radius lies in the grown box of its nearest triangle, so
-//    every such node is exact. Work is split into z-slabs with triangles binned per slab, so each
-//    thread writes only its own slab and no locks are needed.
-// 2. Propagation. The nearest-triangle index is swept along +x, -x, then +y, -y, then +z, -z
-//    (the separable order of vector distance transforms): each node evaluates the exact distance
-//    to its neighbour's triangle and keeps it if closer. Since the stored distance is always the
-//    exact distance to a real triangle, it is an upper bound of the true distance; it is exact
-//    whenever the nearest triangle of a node reaches it along some x-then-y-then-z path of nodes
-//    that all keep that triangle, which fails only in thin wedges near the medial axis of concave
-//    regions, where the error is the gap between two nearly tied triangles. `propagationRounds`
-//    repeats the sweep set to close those gaps. A node skips its neighbour's triangle when the
-//    triangle inequality proves it cannot win (dist(q) - voxel >= dist(p)), which removes most
-//    evaluations in the sweeps that move towards the surface.
-// 3. Sign. For each axis and both directions along it, the signed crossings of rays through the
+// 1. Band. Every triangle visits the nodes in its bounding box grown by `bandVoxels` (and,
+//    along each row, only those within that radius of its plane) and keeps, per node, the
+//    smallest exact point-triangle distance and that triangle's index. A node whose true
+//    distance is at most the band radius lies in the grown box of its nearest triangle, so every
+//    such node is exact. Triangles are binned into z-slabs, so each thread writes only its own
+//    slab and no locks are needed.
+// 2. Propagation. Four raster passes carry nearest-triangle indices outwards, in the manner of
+//    Danielsson's vector distance transform but with exact point-triangle distances: planes in
+//    +z or -z order, rows in +y or -y order, and a forward and backward run along each row, so
+//    a triangle can reach a node along any path monotone in y and z and free in x; such a path
+//    follows the straight segment from the surface to the node within a voxel, and the segment
+//    lies in the triangle's nearest region. Each node keeps the closest of the triangles its
+//    neighbours offer. The stored distance is always the exact distance to a real triangle, so it
+//    never falls below the truth. Offers are screened per row without branches and skipped when
+//    the triangle inequality (dist(q) - voxel >= dist(p)) or the pass stamps prove they cannot
+//    win. Planes run as a wavefront over the threads.
+// 3. Refinement. One triangle per node misses where the nearest triangle is nobody's
+//    neighbour's: triangles smaller than a voxel, concave valleys. Nodes between the band and
+//    `refineVoxels` walk greedily over the triangles sharing a vertex with their current one.
+// 4. Sign. For each axis and both directions along it, the signed crossings of rays through the
 //    node lines with the mesh are counted: each triangle's projection is rasterised onto the
 //    lines it covers, and +1 / -1 (by facing) is added to a per-line delta at the first node past
 //    the crossing; a prefix sum gives the winding number seen from -infinity, and that minus the
@@ -30,10 +34,13 @@
 //    dissent (near holes or open borders) the exact generalized winding number decides
 //    (Jacobson et al. 2013, solid angles by Van Oosterom and Strackee 1983).
 //
-// Error bound: band nodes within bandVoxels of the surface are exact to float rounding; the sign
-// of any node of a closed, consistently oriented mesh equals the parity of its winding number.
-// Elsewhere the distance is never below the truth, and its excess is measured by tests against
-// exactUnsignedDistance (99.9% of samples within 0.1 voxel, at most 0.5 voxel).
+// Error bound: nodes within bandVoxels of the surface are exact to float rounding, and no node
+// is ever below the exact distance. Beyond the band the excess is not bounded a priori; measured
+// against exactUnsignedDistance on the MakeHuman bodies (128^3 to 512^3) and a bumpy sphere, all
+// but a few samples in 10^4 are within 0.1 voxel and the worst is about 0.1 voxel. The sign of
+// every node of a closed, consistently oriented mesh is its exact winding-number parity; with
+// holes it is the six-ray majority or the generalized winding number.
+
 #include "sdf.h"
 
 #include <algorithm>
@@ -158,67 +165,22 @@ std::vector<Triangle> gatherTriangles(const TriangleMesh& mesh, std::vector<uint
   return tris;
 }
 
-// A triangle prepared for many distance queries, one 64-byte cache line. The query is
-// branch-free: it computes both the distance to the plane (valid when the projection falls
-// inside, found from the barycentric coordinates, which come from the two edge dot products and
-// three precomputed factors) and the distance to the three edges (valid otherwise, since the
-// nearest point of a triangle to a point whose projection is outside lies on its boundary),
-// then selects. Propagation spends its time here: a select beats the branchy region test of
-// shared::pointTriangleDistanceSquared by avoiding mispredictions on near-tied candidates, and
-// one line per triangle halves the cache misses.
-struct alignas(64) PreparedTriangle {
-  glm::vec3 a, ab, ac;
-  // Barycentric weights of b and c: u = kB * dot(v, ab) - kBC * dot(v, ac),
-  // w = kC * dot(v, ac) - kBC * dot(v, ab), for v = p - a. NaN for a degenerate triangle, so
-  // that only its edges count.
-  float kB, kC, kBC;
-  float invAB, invAC, invBC; // 1 / squared edge length, 0 for a zero-length edge
+// A triangle as the distance queries read it: 16-byte aligned corners, Morton-ordered. The
+// query is the shared region test (gs_shared.h), which measured fewer instructions and fewer
+// branch mispredictions in the propagation than a branch-free variant that evaluates the plane
+// and all three edges and then selects.
+struct alignas(16) PreparedTriangle {
+  glm::vec3 a, b, c;
+  float unused = 0.0f;
 };
-static_assert(sizeof(PreparedTriangle) == 64);
+static_assert(sizeof(PreparedTriangle) == 48);
 
 PreparedTriangle prepare(const Triangle& t) {
-  PreparedTriangle p;
-  p.a = t.a;
-  p.ab = t.b - t.a;
-  p.ac = t.c - t.a;
-  glm::vec3 bc = t.c - t.b;
-  float d00 = glm::dot(p.ab, p.ab), d01 = glm::dot(p.ab, p.ac), d11 = glm::dot(p.ac, p.ac);
-  float det = d00 * d11 - d01 * d01;
-  float inverseDet = det > 0.0f ? 1.0f / det : 0.0f;
-  if (det > 0.0f && std::isfinite(inverseDet) && glm::length(glm::cross(p.ab, p.ac)) > 0.0f) {
-    p.kB = d11 * inverseDet;
-    p.kC = d00 * inverseDet;
-    p.kBC = d01 * inverseDet;
-  } else {
-    p.kB = p.kC = p.kBC = std::numeric_limits<float>::quiet_NaN();
-  }
-  auto inverse = [](glm::vec3 e) {
-    float l = glm::dot(e, e);
-    return l > 0.0f ? 1.0f / l : 0.0f;
-  };
-  p.invAB = inverse(p.ab);
-  p.invAC = inverse(p.ac);
-  p.invBC = inverse(bc);
-  return p;
-}
-
-inline float segmentDistanceSquared(glm::vec3 v, glm::vec3 e, float along, float invLength2) {
-  float t = std::min(std::max(along * invLength2, 0.0f), 1.0f);
-  glm::vec3 q = v - e * t;
-  return glm::dot(q, q);
+  return {t.a, t.b, t.c};
 }
 
 inline float triangleDistanceSquared(glm::vec3 p, const PreparedTriangle& t) {
-  glm::vec3 v = p - t.a;
-  float alongAB = glm::dot(v, t.ab), alongAC = glm::dot(v, t.ac);
-  float u = t.kB * alongAB - t.kBC * alongAC, w = t.kC * alongAC - t.kBC * alongAB;
-  glm::vec3 offPlane = v - t.ab * u - t.ac * w;
-  glm::vec3 vb = v - t.ab, bc = t.ac - t.ab;
-  float edges = std::min(std::min(segmentDistanceSquared(v, t.ab, alongAB, t.invAB),
-                                  segmentDistanceSquared(v, t.ac, alongAC, t.invAC)),
-                         segmentDistanceSquared(vb, bc, glm::dot(vb, bc), t.invBC));
-  bool inside = u >= 0.0f && w >= 0.0f && u + w <= 1.0f;
-  return inside ? glm::dot(offPlane, offPlane) : edges;
+  return shared::pointTriangleDistanceSquared(p, t.a, t.b, t.c);
 }
 
 // Node coordinates use the same float expression as GridSpec::position, so the field agrees
@@ -320,7 +282,7 @@ void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTr
       const PreparedTriangle& tri = prepared[t];
       const NodeBox& box = boxes[t];
       // Nodes farther than the radius from the triangle's plane are left to propagation.
-      glm::vec3 normal = glm::cross(tri.ab, tri.ac);
+      glm::vec3 normal = glm::cross(tri.b - tri.a, tri.c - tri.a);
       float area2 = glm::length(normal);
       normal = area2 > 0.0f ? normal / area2 : glm::vec3(0.0f);
       for (int k = std::max(kBegin, box.lo.z); k < std::min(kEnd, box.hi.z + 1); ++k)
@@ -404,19 +366,26 @@ struct Relaxer {
   }
 };
 
-// Offers rows p[i] <- q[i] for i in [0, count) where the screen passed (independent offers).
+// Bit b of the result is bytes[b], for eight bytes that are each 0 or 1 (the multiplier moves
+// byte b to bit 56 + b, and no two partial products share a bit, so nothing carries).
+inline uint32_t byteMask8(const uint8_t* bytes) {
+  uint64_t word;
+  std::memcpy(&word, bytes, 8);
+  return uint32_t((word * 0x0102040810204080ull) >> 56);
+}
+
+// Offers rows p[i] <- q[i] for i in [0, count) where the screen passed (independent offers),
+// visiting set bits only: a branch per node would mispredict wherever offers are sparse.
 inline void offerScreened(const Relaxer& relax, size_t p, size_t q, int count, uint8_t offeredIn,
                           const uint8_t* need, const Lattice& lat, glm::vec3 position) {
   for (int i = 0; i < count; i += 8) {
-    uint64_t word = 0;
-    std::memcpy(&word, need + i, 8); // need has count + 8 bytes, zero past count
-    if (word == 0)
-      continue;
-    for (int b = i; b < std::min(count, i + 8); ++b)
-      if (need[b]) {
-        position.x = lat.x(b);
-        relax(p + size_t(b), q + size_t(b), position, offeredIn);
-      }
+    uint32_t mask = byteMask8(need + i); // need has count + 8 bytes, zero past count
+    while (mask) {
+      int b = i + __builtin_ctz(mask);
+      mask &= mask - 1;
+      position.x = lat.x(b);
+      relax(p + size_t(b), q + size_t(b), position, offeredIn);
+    }
   }
 }
 
@@ -475,19 +444,30 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
         if (nx > 1) {
           relax.screen(row + 1, row, nx - 1, offered.x, need);
           bool previousChanged = false;
-          for (int i = 1; i < nx; ++i) {
-            if (!(need[i - 1] | previousChanged))
+          for (int i = 1; i < nx;) {
+            // need[i - 1] screens node i; skip eight quiet nodes at a time.
+            if (!previousChanged && i + 8 <= nx && byteMask8(need + i - 1) == 0) {
+              i += 8;
               continue;
-            p.x = lat.x(i);
-            previousChanged = relax(row + size_t(i), row + size_t(i - 1), p, offered.x);
+            }
+            if (need[i - 1] | previousChanged) {
+              p.x = lat.x(i);
+              previousChanged = relax(row + size_t(i), row + size_t(i - 1), p, offered.x);
+            }
+            ++i;
           }
           relax.screen(row, row + 1, nx - 1, offered.x, need);
           previousChanged = false;
-          for (int i = nx - 2; i >= 0; --i) {
-            if (!(need[i] | previousChanged))
+          for (int i = nx - 2; i >= 0;) {
+            if (!previousChanged && i >= 7 && byteMask8(need + i - 7) == 0) {
+              i -= 8;
               continue;
-            p.x = lat.x(i);
-            previousChanged = relax(row + size_t(i), row + size_t(i + 1), p, offered.x);
+            }
+            if (need[i] | previousChanged) {
+              p.x = lat.x(i);
+              previousChanged = relax(row + size_t(i), row + size_t(i + 1), p, offered.x);
+            }
+            --i;
           }
         }
         rowsDone[size_t(order)].store(r + 1, std::memory_order_release);

@@ -20,7 +20,7 @@ struct SdfOptions {
   float bandVoxels = 1.5f;
   // Nodes between bandVoxels and refineVoxels from the surface walk the mesh from their
   // propagated triangle to a locally nearest one (fixes near misses in concave regions).
-  float refineVoxels = 8.0f;
+  float refineVoxels = 6.0f;
   // Repetitions of the six propagation sweeps; more close the rare gaps near concave creases.
   int propagationRounds = 1;
   // Optional progress report, fraction in [0, 1]; called from the calling thread only.
