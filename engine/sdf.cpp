@@ -260,8 +260,8 @@ SlabBins binBySlab(size_t itemCount, int slabs, int slabSize, const RangeOf& ran
   return bins;
 }
 
-// Stage 1: writes squared distances into `dist` and triangle indices into `nearest` for the
-// nodes near each triangle.
+// Stage 1: writes distances into `dist` and triangle indices into `nearest` for the nodes near
+// each triangle.
 void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTriangle>& prepared,
                  const Lattice& lat, float radius, unsigned threads, float* dist,
                  uint32_t* nearest) {
@@ -306,11 +306,12 @@ void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTr
             p.x = lat.x(i);
             float planeDistance = glm::dot(p - tri.a, normal);
             float plane2 = planeDistance * planeDistance;
-            if ((plane2 > radius2 && !box.beyond) || plane2 >= dist[row + size_t(i)])
+            float current = dist[row + size_t(i)];
+            if ((plane2 > radius2 && !box.beyond) || plane2 >= current * current)
               continue;
             float d2 = triangleDistanceSquared(p, tri);
-            if (d2 < dist[row + size_t(i)]) {
-              dist[row + size_t(i)] = d2;
+            if (d2 < current * current) {
+              dist[row + size_t(i)] = std::sqrt(d2);
               nearest[row + size_t(i)] = t;
             }
           }
@@ -355,12 +356,14 @@ struct Relaxer {
   // The same tests for a whole row p[i] <- q[i], branch-free so that they vectorise: most
   // offers fail them, and a mispredicted branch per offer would cost more than the test.
   // (An unset q has dist infinity, so the distance test also rejects it.)
-  void screen(size_t p, size_t q, int count, uint8_t offeredIn, uint8_t* need) const {
-    const float* dp = dist + p;
-    const float* dq = dist + q;
-    const uint32_t* tp = nearest + p;
-    const uint32_t* tq = nearest + q;
-    const uint8_t* cq = changed + q;
+  void screen(size_t p, size_t q, int count, uint8_t offeredIn, uint8_t* __restrict need) const {
+    // __restrict: need is a byte array, which C++ lets alias anything; without the promise
+    // the loop does not vectorise.
+    const float* __restrict dp = dist + p;
+    const float* __restrict dq = dist + q;
+    const uint32_t* __restrict tp = nearest + p;
+    const uint32_t* __restrict tq = nearest + q;
+    const uint8_t* __restrict cq = changed + q;
     for (int i = 0; i < count; ++i)
       need[i] = uint8_t((cq[i] >= offeredIn) & (tq[i] != tp[i]) & (dq[i] - h < dp[i]));
   }
@@ -405,7 +408,7 @@ struct PassOffers {
 };
 
 void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zStep,
-                   PassOffers offered, bool squaredInput, unsigned threads) {
+                   PassOffers offered, unsigned threads) {
   std::vector<std::atomic<int>> rowsDone(size_t(lat.nz));
   for (std::atomic<int>& done : rowsDone)
     done.store(0, std::memory_order_relaxed);
@@ -423,9 +426,6 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
           while (rowsDone[size_t(order - 1)].load(std::memory_order_acquire) <= r)
             std::this_thread::yield();
         size_t row = lat.index(0, j, k);
-        if (squaredInput)
-          for (int i = 0; i < lat.nx; ++i)
-            relax.dist[row + size_t(i)] = std::sqrt(relax.dist[row + size_t(i)]);
         glm::vec3 p(0.0f, lat.y(j), lat.z(k));
         uint8_t* need = needBuffer.data();
         int nx = lat.nx;
@@ -749,7 +749,7 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
       float d = 0.0f;
       size_t index = lat.index(n.x, n.y, n.z);
       nearest[index] = nearestTriangle(prepared, grid.position(n.x, n.y, n.z), d);
-      dist[index] = d * d;
+      dist[index] = d;
     }
   }
   int rounds = std::clamp(options.propagationRounds, 1, 63);
@@ -768,8 +768,7 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
       };
       PassOffers offered{earlier(quadrant ^ 1), earlier(quadrant ^ 2), uint8_t(pass - 1)};
       relax.pass = uint8_t(pass);
-      sweepQuadrant(relax, lat, (quadrant & 1) ? -1 : 1, (quadrant & 2) ? -1 : 1, offered,
-                    r == 0 && quadrant == 0, threads);
+      sweepQuadrant(relax, lat, (quadrant & 1) ? -1 : 1, (quadrant & 2) ? -1 : 1, offered, threads);
     }
     report(0.2f + 0.5f * float(r + 1) / float(rounds));
   }

@@ -4,7 +4,13 @@
 // Every sample of the grid (engine/grid.h: nodes at origin + voxel * (i, j, k)) gets the signed
 // Euclidean distance in metres from its position to the nearest point of the mesh, negative
 // inside. The sign comes from a winding-number-robust inside test, so small holes and
-// overlapping shells do not flip large regions.
+// overlapping shells do not flip large regions. Nodes exactly on the surface may be -0.
+//
+// Accuracy (engine/sdf.cpp has the algorithm): samples within bandVoxels of the surface are
+// exact to float rounding and no sample is below the exact distance; elsewhere, measured on the
+// test bodies, 99.9% of samples are within 0.1 voxel of it and none beyond 0.5 voxel, for meshes
+// inside the grid. Parts of the mesh outside the grid only seed its boundary nodes. The result
+// does not depend on the thread count.
 #include <cstdint>
 #include <functional>
 
@@ -21,13 +27,15 @@ struct SdfOptions {
   // Nodes between bandVoxels and refineVoxels from the surface walk the mesh from their
   // propagated triangle to a locally nearest one (fixes near misses in concave regions).
   float refineVoxels = 6.0f;
-  // Repetitions of the six propagation sweeps; more close the rare gaps near concave creases.
+  // Repetitions of the four propagation passes (1 to 63); more rarely help once refineVoxels
+  // covers the near field.
   int propagationRounds = 1;
   // Optional progress report, fraction in [0, 1]; called from the calling thread only.
   std::function<void(float)> progress;
 };
 
-// Per-stage wall times in milliseconds, filled when non-null.
+// Per-stage wall times in milliseconds, filled when non-null. bandMs includes validation and
+// allocating the field; propagateMs includes the near-surface refinement.
 struct SdfTimings {
   double bandMs = 0.0;
   double propagateMs = 0.0;
@@ -35,8 +43,10 @@ struct SdfTimings {
   double totalMs = 0.0;
 };
 
-// Throws InputError if the mesh has no triangles, an index past the vertex count, or a
-// non-finite position.
+// Throws InputError naming the fault if the mesh has no triangles, an index count that is not a
+// multiple of 3, an index past the vertex count or a non-finite position; or if the grid has a
+// dimension below 1, a non-positive or non-finite voxel, a non-finite origin or more than 2^31
+// samples; or if options.bandVoxels is below 1. Memory: the field plus 5 bytes per sample.
 ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid,
                           const SdfOptions& options = {}, SdfTimings* timings = nullptr);
 
