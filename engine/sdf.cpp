@@ -379,17 +379,20 @@ inline uint32_t byteMask8(const uint8_t* bytes) {
 
 // Offers rows p[i] <- q[i] for i in [0, count) where the screen passed (independent offers),
 // visiting set bits only: a branch per node would mispredict wherever offers are sparse.
-inline void offerScreened(const Relaxer& relax, size_t p, size_t q, int count, uint8_t offeredIn,
+// Returns whether any node changed.
+inline bool offerScreened(const Relaxer& relax, size_t p, size_t q, int count, uint8_t offeredIn,
                           const uint8_t* need, const Lattice& lat, glm::vec3 position) {
+  bool any = false;
   for (int i = 0; i < count; i += 8) {
     uint32_t mask = byteMask8(need + i); // need has count + 8 bytes, zero past count
     while (mask) {
       int b = i + __builtin_ctz(mask);
       mask &= mask - 1;
       position.x = lat.x(b);
-      relax(p + size_t(b), q + size_t(b), position, offeredIn);
+      any |= relax(p + size_t(b), q + size_t(b), position, offeredIn);
     }
   }
+  return any;
 }
 
 // One raster pass of the propagation: planes in z order `zStep`, rows in y order `yStep`, and
@@ -407,8 +410,11 @@ struct PassOffers {
   uint8_t plane, row, x; // the passes that last made the same offers (0 = none)
 };
 
+//
+// rowChanged (line j + ny * k) holds the last pass that changed any node of the row: the pass
+// stamps of a whole row at once, so that rows whose sources are quiet skip even the screens.
 void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zStep,
-                   PassOffers offered, unsigned threads) {
+                   PassOffers offered, unsigned threads, uint8_t* rowChanged) {
   std::vector<std::atomic<int>> rowsDone(size_t(lat.nz));
   for (std::atomic<int>& done : rowsDone)
     done.store(0, std::memory_order_relaxed);
@@ -429,19 +435,21 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
         glm::vec3 p(0.0f, lat.y(j), lat.z(k));
         uint8_t* need = needBuffer.data();
         int nx = lat.nx;
-        if (order > 0) {
+        size_t line = size_t(j) + size_t(lat.ny) * size_t(k);
+        bool any = false;
+        if (order > 0 && rowChanged[line - size_t(zStep) * size_t(lat.ny)] >= offered.plane) {
           size_t below = lat.index(0, j, k - zStep);
           relax.screen(row, below, nx, offered.plane, need);
-          offerScreened(relax, row, below, nx, offered.plane, need, lat, p);
+          any |= offerScreened(relax, row, below, nx, offered.plane, need, lat, p);
         }
-        if (r > 0) {
+        if (r > 0 && rowChanged[line - size_t(yStep)] >= offered.row) {
           size_t before = lat.index(0, j - yStep, k);
           relax.screen(row, before, nx, offered.row, need);
-          offerScreened(relax, row, before, nx, offered.row, need, lat, p);
+          any |= offerScreened(relax, row, before, nx, offered.row, need, lat, p);
         }
         // The runs along x chain: node i's screen, taken before the run, stays valid unless
         // node i - 1 (or i + 1) changed during the run, in which case it is offered anyway.
-        if (nx > 1) {
+        if (nx > 1 && (any || rowChanged[line] >= offered.x)) {
           relax.screen(row + 1, row, nx - 1, offered.x, need);
           bool previousChanged = false;
           for (int i = 1; i < nx;) {
@@ -453,6 +461,7 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
             if (need[i - 1] | previousChanged) {
               p.x = lat.x(i);
               previousChanged = relax(row + size_t(i), row + size_t(i - 1), p, offered.x);
+              any |= previousChanged;
             }
             ++i;
           }
@@ -466,10 +475,13 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
             if (need[i] | previousChanged) {
               p.x = lat.x(i);
               previousChanged = relax(row + size_t(i), row + size_t(i + 1), p, offered.x);
+              any |= previousChanged;
             }
             --i;
           }
         }
+        if (any)
+          rowChanged[line] = relax.pass;
         rowsDone[size_t(order)].store(r + 1, std::memory_order_release);
       }
     }
@@ -755,6 +767,7 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   int rounds = std::clamp(options.propagationRounds, 1, 63);
   std::vector<uint8_t> changed;
   allocateHuge(changed, lat.count, uint8_t(0));
+  std::vector<uint8_t> rowChanged(size_t(lat.ny) * size_t(lat.nz), 0);
   Relaxer relax{dist, nearest.data(), changed.data(), prepared.data(), lat.h, 0};
   for (int r = 0; r < rounds; ++r) {
     for (int quadrant = 0; quadrant < 4; ++quadrant) {
@@ -768,7 +781,8 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
       };
       PassOffers offered{earlier(quadrant ^ 1), earlier(quadrant ^ 2), uint8_t(pass - 1)};
       relax.pass = uint8_t(pass);
-      sweepQuadrant(relax, lat, (quadrant & 1) ? -1 : 1, (quadrant & 2) ? -1 : 1, offered, threads);
+      sweepQuadrant(relax, lat, (quadrant & 1) ? -1 : 1, (quadrant & 2) ? -1 : 1, offered, threads,
+                    rowChanged.data());
     }
     report(0.2f + 0.5f * float(r + 1) / float(rounds));
   }
