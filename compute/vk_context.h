@@ -1,0 +1,159 @@
+#pragma once
+// The Vulkan runtime: device discovery, the Context that owns a logical device, and buffers.
+//
+// Ownership: a Context owns the instance, the device, its queue and a command pool; Buffers and
+// Programs (vk_program.h) are move-only owners created from a Context and must be destroyed
+// before it. There is no global device: every GPU stage takes a Context&. Every VkResult is
+// checked (vk_check.h); a failed call throws VulkanError.
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "vk_check.h"
+
+namespace gs::gpu {
+
+struct ContextOptions {
+  bool allowSoftware = false; // accept a CPU or virtual device (lavapipe) when no GPU is found
+  bool validation = false;    // enable VK_LAYER_KHRONOS_validation and record its messages
+  // A device name substring (case-insensitive) or an index into listDevices(); when empty the
+  // environment variable GARMENTSKETCH_DEVICE is used. An explicit choice overrides the type rules
+  // (a software device named here is used even without allowSoftware).
+  std::string device;
+};
+
+struct DeviceInfo {
+  uint32_t index = 0; // position in vkEnumeratePhysicalDevices order
+  std::string name;
+  std::string type; // "discrete", "integrated", "virtual", "cpu" or "other"
+  std::string apiVersion, driverVersion;
+  uint64_t maxStorageBufferRange = 0; // bytes one storage-buffer binding may cover
+  uint64_t maxAllocationSize = 0;     // bytes one allocation may have, 0 if unknown
+  uint64_t deviceLocalBytes = 0;      // sum of the device-local heaps
+  uint32_t maxComputeWorkGroupInvocations = 0;
+  uint32_t maxComputeWorkGroupCount[3] = {0, 0, 0};
+  uint32_t subgroupSize = 0;
+  float timestampPeriodNs = 0.0f;
+  bool timestamps = false;         // the compute queue can write timestamps
+  bool int64Atomics = false;       // shaderInt64 + shaderBufferInt64Atomics
+  bool dynamicBufferIndex = false; // shaderStorageBufferArrayDynamicIndexing
+};
+
+// Every physical device the loader reports. On failure (no loader or driver) returns an empty
+// list and sets *error (when non-null) to a one-line reason.
+std::vector<DeviceInfo> listDevices(std::string* error);
+
+enum class MemoryKind {
+  DeviceLocal, // fastest for the GPU; mapped directly when the device-local memory is also
+               // host visible (integrated GPUs, lavapipe), else reached through staging copies
+  HostVisible, // mapped, coherent; for staging and small parameter blocks
+};
+
+class Context;
+
+// A VkBuffer with its own memory allocation. Usage is always storage + transfer source and
+// destination. Move-only; destroys its handles when it goes.
+class Buffer {
+public:
+  Buffer() = default;
+  Buffer(Buffer&& other) noexcept;
+  Buffer& operator=(Buffer&& other) noexcept;
+  Buffer(const Buffer&) = delete;
+  Buffer& operator=(const Buffer&) = delete;
+  ~Buffer();
+
+  VkBuffer handle() const { return buffer_; }
+  uint64_t size() const { return size_; }
+  const std::string& name() const { return name_; }
+  // Host pointer to the whole buffer when its memory is host visible, else null.
+  void* mapped() const { return mapped_; }
+  explicit operator bool() const { return buffer_ != VK_NULL_HANDLE; }
+
+private:
+  friend class Context;
+  void release();
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkBuffer buffer_ = VK_NULL_HANDLE;
+  VkDeviceMemory memory_ = VK_NULL_HANDLE;
+  uint64_t size_ = 0;
+  void* mapped_ = nullptr;
+  std::string name_;
+};
+
+class Context {
+public:
+  // The context on the device chosen by options: with options.device (or GARMENTSKETCH_DEVICE)
+  // the named one, else the first discrete GPU, else the first integrated one, else (only with
+  // allowSoftware) a CPU or virtual device. Returns null and sets *whyNot to one line when no
+  // device fits, naming why each was rejected, or starting "no Vulkan loader/driver: " when
+  // Vulkan itself is unavailable. Throws VulkanError if a chosen device then fails to start.
+  static std::unique_ptr<Context> create(const ContextOptions& options, std::string* whyNot);
+
+  Context(Context&& other) noexcept;
+  Context& operator=(Context&&) = delete;
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+  ~Context();
+
+  const DeviceInfo& device() const { return info_; }
+  // Validation-layer warnings and errors recorded so far (empty without validation).
+  std::vector<std::string> validationMessages() const;
+  void clearValidationMessages();
+
+  // A buffer of `bytes` (> 0, <= maxAllocationSize) named `name` in debuggers and errors.
+  Buffer createBuffer(uint64_t bytes, MemoryKind kind, const std::string& name);
+  // Copies host data into / out of buffer[offset, offset + bytes); direct memcpy when mapped,
+  // else through a temporary staging buffer and one submitted copy. Blocks until done.
+  void upload(Buffer& buffer, const void* data, uint64_t bytes, uint64_t offset = 0);
+  void readback(const Buffer& buffer, void* data, uint64_t bytes, uint64_t offset = 0);
+  // Runs `record` on a fresh primary command buffer, submits it once and waits.
+  template <typename Record>
+  void submitNow(const Record& record) {
+    VkCommandBuffer cmd = beginOneShot();
+    try {
+      record(cmd);
+    } catch (...) {
+      abandonOneShot(cmd);
+      throw;
+    }
+    endOneShot(cmd);
+  }
+
+  // Attaches a debug name to a handle when VK_EXT_debug_utils is on (no-op otherwise).
+  void setName(VkObjectType type, uint64_t handle, const std::string& name) const;
+
+  VkDevice vkDevice() const { return device_; }
+  VkQueue queue() const { return queue_; }
+  uint32_t queueFamily() const { return queueFamily_; }
+  VkCommandPool commandPool() const { return commandPool_; }
+
+  struct MessageLog {
+    std::mutex mutex;
+    std::vector<std::string> messages;
+  };
+
+private:
+  Context() = default;
+  VkCommandBuffer beginOneShot();
+  void endOneShot(VkCommandBuffer cmd);
+  void abandonOneShot(VkCommandBuffer cmd);
+  uint32_t findMemoryType(uint32_t typeBits, MemoryKind kind, bool* hostVisible) const;
+
+  VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  VkPhysicalDevice physical_ = VK_NULL_HANDLE;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  uint32_t queueFamily_ = 0;
+  VkCommandPool commandPool_ = VK_NULL_HANDLE;
+  VkPhysicalDeviceMemoryProperties memory_{};
+  PFN_vkSetDebugUtilsObjectNameEXT setObjectName_ = nullptr;
+  DeviceInfo info_;
+  std::unique_ptr<MessageLog> log_; // stable address: the messenger's user data
+};
+
+} // namespace gs::gpu
