@@ -381,28 +381,41 @@ void CommandBatch::dispatch(const Program& program, const Bindings& bindings, co
   if (groups.x == 0 || groups.y == 0 || groups.z == 0)
     return;
 
-  VkDescriptorSet set = allocateSet(program);
+  // Consecutive dispatches of one program on the same buffers (plane sweeps: thousands) reuse
+  // the bound pipeline and descriptor set; only the push constants change.
   std::vector<VkDescriptorBufferInfo> infos;
   for (const auto& binding : bindings)
     for (const BufferView& view : binding)
       infos.push_back(
           {view.buffer->handle(), view.offset, view.range ? view.range : VK_WHOLE_SIZE});
-  std::vector<VkWriteDescriptorSet> writes;
-  size_t next = 0;
-  for (uint32_t b = 0; b < bindings.size(); ++b) {
-    auto write = vkStruct<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
-    write.dstSet = set;
-    write.dstBinding = b;
-    write.descriptorCount = uint32_t(bindings[b].size());
-    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    write.pBufferInfo = infos.data() + next;
-    next += bindings[b].size();
-    writes.push_back(write);
+  auto sameInfo = [](const VkDescriptorBufferInfo& a, const VkDescriptorBufferInfo& b) {
+    return a.buffer == b.buffer && a.offset == b.offset && a.range == b.range;
+  };
+  bool reuse = lastProgram_ == &program && lastInfos_.size() == infos.size() &&
+               std::equal(infos.begin(), infos.end(), lastInfos_.begin(), sameInfo);
+  if (!reuse) {
+    VkDescriptorSet set = allocateSet(program);
+    std::vector<VkWriteDescriptorSet> writes;
+    size_t next = 0;
+    for (uint32_t b = 0; b < bindings.size(); ++b) {
+      if (bindings[b].empty())
+        continue;
+      auto write = vkStruct<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
+      write.dstSet = set;
+      write.dstBinding = b;
+      write.descriptorCount = uint32_t(bindings[b].size());
+      write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      write.pBufferInfo = infos.data() + next;
+      next += bindings[b].size();
+      writes.push_back(write);
+    }
+    vkUpdateDescriptorSets(ctx_.vkDevice(), uint32_t(writes.size()), writes.data(), 0, nullptr);
+    vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, program.pipeline());
+    vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, program.layout(), 0, 1, &set, 0,
+                            nullptr);
+    lastProgram_ = &program;
+    lastInfos_ = std::move(infos);
   }
-  vkUpdateDescriptorSets(ctx_.vkDevice(), uint32_t(writes.size()), writes.data(), 0, nullptr);
-  vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, program.pipeline());
-  vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, program.layout(), 0, 1, &set, 0,
-                          nullptr);
   if (pushBytes)
     vkCmdPushConstants(cmd_, program.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes, push);
   vkCmdDispatch(cmd_, groups.x, groups.y, groups.z);

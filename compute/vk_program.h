@@ -130,6 +130,8 @@ private:
   bool inStage_ = false;
   bool submitted_ = false;
   std::vector<uint64_t> stamps_;
+  const Program* lastProgram_ = nullptr; // what the last dispatch bound
+  std::vector<VkDescriptorBufferInfo> lastInfos_;
 };
 
 } // namespace gs::gpu

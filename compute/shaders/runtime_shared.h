@@ -24,5 +24,7 @@ GS_PUSH_BLOCK(FillSequencePush) {
 
 #ifdef __cplusplus
 } // namespace gs::gpu
+#undef GS_PUSH_BLOCK
+#undef GS_PUSH_END
 #endif
 #endif // GS_RUNTIME_SHARED_H

@@ -86,6 +86,20 @@ GS_INLINE float pointTriangleDistanceSquared(vec3 p, vec3 a, vec3 b, vec3 c) {
   return dot(q, q);
 }
 
+// ---- Solid angle -------------------------------------------------------------------------------
+// Signed solid angle (steradians, in [-2 pi, 2 pi]) that triangle (a, b, c) subtends at p, by
+// Van Oosterom and Strackee (IEEE Trans. Biomed. Eng. 30(2), 1983). Positive when p is on the
+// side the counter-clockwise winding faces away from, so that summed over a closed mesh wound
+// counter-clockwise seen from outside it is 4 pi inside and 0 outside: the generalized winding
+// number (Jacobson et al. 2013) is the sum over triangles divided by 4 pi.
+GS_INLINE float triangleSolidAngle(vec3 p, vec3 a, vec3 b, vec3 c) {
+  vec3 x = a - p, y = b - p, z = c - p;
+  float lx = length(x), ly = length(y), lz = length(z);
+  float det = dot(x, cross(y, z));
+  float den = lx * ly * lz + dot(x, y) * lz + dot(y, z) * lx + dot(z, x) * ly;
+  return 2.0f * atan(det, den);
+}
+
 #ifdef __cplusplus
 } // namespace gs::shared
 #endif

@@ -1,0 +1,427 @@
+// GPU signed distance field: exact narrow band, closest-triangle propagation along grid lines,
+// and a sign from per-axis ray-crossing winding numbers with a generalized-winding-number
+// fallback.
+//
+// 1. Band (sdf_band.comp). Every triangle is scattered over the nodes of the bricks (4^3 nodes)
+//    of its bounding box grown by bandVoxels whose centre lies within bandVoxels + the brick's
+//    half diagonal of the triangle (culled here on the CPU, exact test). Each node keeps
+//    min over those triangles of (squared distance, id) with a 64-bit atomicMin, so a node whose
+//    true distance d is <= bandVoxels gets exactly its nearest triangle: the true nearest one's
+//    brick list contains the node's brick because |centre - node| <= half diagonal.
+// 2. Propagation (sdf_propagate.comp). Lines along x, then y, then z, each swept forward and
+//    backward; a node adopts the triangle carried from its predecessor when it is closer, computing
+//    the exact point-triangle distance (the "closest feature" flavour of Danielsson's sweeps, with
+//    exact triangle distances rather than vectors, as in Mauch's and Bærentzen's work). After one
+//    round every node has seen, along the x-then-y-then-z path, each band node's triangle unless a
+//    nearer triangle intercepted it on the way; a second round repairs most of those cases.
+//    Error bound: the stored value is always the exact distance to some real triangle, so it is
+//    never below the true distance; it exceeds the true distance only where the true nearest
+//    triangle's Voronoi region reaches the node by no axis-aligned path of nodes that all prefer
+//    it, which confines errors to thin wedges near medial-axis ridges. Measured against brute
+//    force (tests/test_sdf_gpu.cpp): >= 99.9% of nodes within 0.1 voxel, max < 0.5 voxel.
+// 3. Sign (sdf_crossings.comp, sdf_winding.comp, sdf_finalize.comp). Along every grid line of
+//    each axis (shifted by a tiny fixed fraction of a voxel so no ray meets a vertex), each
+//    triangle crossing adds +1 (entering) or -1 at the first node past it; a prefix sum per line
+//    is the winding number along that axis. The three axes vote; split votes, which happen where
+//    a ray went through a hole or grazed a sliver, are settled by the generalized winding number
+//    (Jacobson et al. 2013) over all triangles, > 0.5 meaning inside.
+//
+// Intermediate data stays on the device; one command buffer runs all stages; only the field is
+// read back. The field is split into z-slabs to fit maxStorageBufferRange (sdf_shared.h).
+#include "sdf_gpu.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+
+#include "error.h"
+#include "shaders/sdf_shared.h"
+#include "shared/gs_shared.h"
+
+#include "sdf_band.spv.h"
+#include "sdf_clear.spv.h"
+#include "sdf_crossings.spv.h"
+#include "sdf_finalize.spv.h"
+#include "sdf_propagate.spv.h"
+#include "sdf_propagate_plane.spv.h"
+#include "sdf_winding.spv.h"
+
+namespace gs::gpu {
+
+static_assert(sizeof(SdfPush) == 64);
+static_assert(offsetof(SdfPush, originVoxel) == 0 && offsetof(SdfPush, dims) == 16 &&
+              offsetof(SdfPush, work) == 32 && offsetof(SdfPush, params) == 48);
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+ProgramDesc desc(const char* name, const uint32_t* spirv, size_t bytes,
+                 std::vector<uint32_t> bindings, std::vector<uint32_t> specialization = {}) {
+  ProgramDesc d;
+  d.name = name;
+  d.spirv = spirv;
+  d.spirvBytes = bytes;
+  d.bindings = std::move(bindings);
+  d.pushConstantBytes = sizeof(SdfPush);
+  d.specialization = std::move(specialization);
+  return d;
+}
+
+void checkInputs(const TriangleMesh& mesh, const GridSpec& grid) {
+  if (mesh.triangleCount() == 0)
+    throw InputError("mesh: no triangles");
+  for (size_t i = 0; i < mesh.indices.size(); ++i)
+    if (mesh.indices[i] >= mesh.positions.size())
+      throw InputError("mesh: triangle " + std::to_string(i / 3) + " index " +
+                       std::to_string(mesh.indices[i]) + " is past the vertex count " +
+                       std::to_string(mesh.positions.size()));
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    glm::vec3 p = mesh.positions[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw InputError("mesh: vertex " + std::to_string(i) + " is not finite");
+  }
+  if (grid.dims.x < 1 || grid.dims.y < 1 || grid.dims.z < 1 || !(grid.voxel > 0.0f) ||
+      !std::isfinite(grid.voxel))
+    throw InputError("grid: dims " + std::to_string(grid.dims.x) + "x" +
+                     std::to_string(grid.dims.y) + "x" + std::to_string(grid.dims.z) + ", voxel " +
+                     std::to_string(grid.voxel) + " is empty or invalid");
+  if (grid.dims.x > 65535 || grid.dims.y > 65535 || grid.dims.z > 65535)
+    throw InputError("grid: a side over 65535 samples");
+}
+
+// Work items of one kind, bucketed by the slab they write.
+using SlabItems = std::vector<std::vector<glm::uvec4>>;
+
+uint32_t pack16(int lo, int hi) {
+  return uint32_t(lo) | (uint32_t(hi) << 16);
+}
+
+// Band items (triangle, i0 | j0 << 16, k0 | k1 << 16, i1 | j1 << 16): bricks near the triangle.
+void bandItems(const std::vector<glm::vec3>& tri, const GridSpec& grid, float band, int layers,
+               SlabItems& out) {
+  const glm::ivec3 dims = grid.dims;
+  const float voxel = grid.voxel;
+  const int brick = int(kSdfBrick);
+  for (uint32_t t = 0; t * 3 < tri.size(); ++t) {
+    glm::vec3 a = tri[3 * t], b = tri[3 * t + 1], c = tri[3 * t + 2];
+    // Clamped to just outside the grid before converting, so far-away meshes stay in range.
+    glm::vec3 lo = glm::clamp((glm::min(a, glm::min(b, c)) - band - grid.origin) / voxel,
+                              glm::vec3(-1.0f), glm::vec3(dims));
+    glm::vec3 hi = glm::clamp((glm::max(a, glm::max(b, c)) + band - grid.origin) / voxel,
+                              glm::vec3(-1.0f), glm::vec3(dims));
+    glm::ivec3 n0 = glm::max(glm::ivec3(glm::ceil(lo)), glm::ivec3(0));
+    glm::ivec3 n1 = glm::min(glm::ivec3(glm::floor(hi)), dims - 1);
+    if (glm::any(glm::greaterThan(n0, n1)))
+      continue;
+    for (int k0 = n0.z; k0 <= n1.z;) {
+      // Bricks never cross a slab boundary.
+      int slab = k0 / layers;
+      int k1 = std::min({k0 + brick, n1.z + 1, (slab + 1) * layers});
+      for (int j0 = n0.y; j0 <= n1.y; j0 += brick)
+        for (int i0 = n0.x; i0 <= n1.x; i0 += brick) {
+          int i1 = std::min(i0 + brick, n1.x + 1), j1 = std::min(j0 + brick, n1.y + 1);
+          glm::vec3 first(i0, j0, k0), last(i1 - 1, j1 - 1, k1 - 1);
+          glm::vec3 centre = grid.origin + voxel * 0.5f * (first + last);
+          float reach = band + 0.5f * voxel * glm::length(last - first);
+          if (shared::pointTriangleDistanceSquared(centre, a, b, c) <= reach * reach)
+            out[size_t(slab)].push_back(
+                glm::uvec4(t, pack16(i0, j0), pack16(k0, k1), pack16(i1, j1)));
+        }
+      k0 = k1;
+    }
+  }
+}
+
+// Crossing items (triangle, axis, u0 | v0 << 16, u1 | v1 << 16): tiles of the lines along `axis`
+// whose shifted position falls in the triangle's projected bounds (one line of margin for
+// rounding; the shader's exact test decides), bucketed by the slab of the nodes they write.
+void crossingItems(const std::vector<glm::vec3>& tri, const GridSpec& grid, int layers,
+                   SlabItems& out) {
+  const glm::ivec3 dims = grid.dims;
+  const float voxel = grid.voxel;
+  const int tile = int(kSdfTile);
+  const float shift[2] = {kSdfRayShiftU, kSdfRayShiftV};
+  for (uint32_t t = 0; t * 3 < tri.size(); ++t) {
+    glm::vec3 a = tri[3 * t], b = tri[3 * t + 1], c = tri[3 * t + 2];
+    glm::vec3 lo = (glm::min(a, glm::min(b, c)) - grid.origin) / voxel;
+    glm::vec3 hi = (glm::max(a, glm::max(b, c)) - grid.origin) / voxel;
+    for (int axis = 0; axis < 3; ++axis) {
+      int au = axis == 0 ? 1 : 0, av = axis == 2 ? 1 : 2;
+      int range[2][2];
+      bool empty = false;
+      for (int w = 0; w < 2; ++w) {
+        int ax = w == 0 ? au : av;
+        float l = std::max(lo[ax] - shift[w], -1.0f),
+              h = std::min(hi[ax] - shift[w], float(dims[ax]));
+        range[w][0] = std::max(int(std::ceil(l)) - 1, 0);
+        range[w][1] = std::min(int(std::floor(h)) + 1, dims[ax] - 1);
+        empty = empty || range[w][0] > range[w][1];
+      }
+      // Nodes the crossings land on along the axis: first node past the crossing, clamped to 0.
+      float rl = std::max(lo[axis], -2.0f), rh = std::min(hi[axis], float(dims[axis]) + 2.0f);
+      int first = int(std::floor(rl)) + 1 - 1, last = int(std::floor(rh)) + 1 + 1;
+      if (empty || first > dims[axis] - 1)
+        continue;
+      first = std::clamp(first, 0, dims[axis] - 1);
+      last = std::clamp(last, 0, dims[axis] - 1);
+      auto emit = [&](int slab, int v0, int v1) {
+        for (int vs = v0; vs <= v1; vs += tile)
+          for (int us = range[0][0]; us <= range[0][1]; us += tile)
+            out[size_t(slab)].push_back(glm::uvec4(
+                t, uint32_t(axis), pack16(us, vs),
+                pack16(std::min(us + tile, range[0][1] + 1), std::min(vs + tile, v1 + 1))));
+      };
+      if (axis == 2) {
+        for (int slab = first / layers; slab <= last / layers; ++slab)
+          emit(slab, range[1][0], range[1][1]);
+      } else { // v is k: split the tiles at slab boundaries
+        for (int k0 = range[1][0]; k0 <= range[1][1];) {
+          int slab = k0 / layers;
+          int k1 = std::min(range[1][1], (slab + 1) * layers - 1);
+          emit(slab, k0, k1);
+          k0 = k1 + 1;
+        }
+      }
+    }
+  }
+}
+
+// Threads for `count` items: a 2D fold, as one axis is limited to 65535 workgroups.
+glm::uvec3 itemThreads(size_t count) {
+  const size_t row = size_t(4096) * 64;
+  size_t x = std::min(count, row);
+  return glm::uvec3(uint32_t(x), x ? uint32_t((count + x - 1) / x) : 0u, 1u);
+}
+
+} // namespace
+
+SdfGpuSolver::SdfGpuSolver(Context& ctx) : ctx_(ctx) {
+  const uint32_t slabs = kSdfMaxSlabs;
+  clear_ = Program(ctx, desc("sdf_clear", kSdfClearSpv, sizeof(kSdfClearSpv), {slabs, slabs}));
+  band_ = Program(ctx, desc("sdf_band", kSdfBandSpv, sizeof(kSdfBandSpv), {1, 1, slabs}));
+  crossings_ = Program(
+      ctx, desc("sdf_crossings", kSdfCrossingsSpv, sizeof(kSdfCrossingsSpv), {1, 1, slabs}));
+  for (uint32_t axis = 0; axis < 3; ++axis)
+    propagate_[axis] = Program(
+        ctx, desc("sdf_propagate", kSdfPropagateSpv, sizeof(kSdfPropagateSpv), {1, slabs}, {axis}));
+  for (uint32_t axis = 0; axis < 3; ++axis)
+    propagatePlane_[axis] = Program(ctx, desc("sdf_propagate_plane", kSdfPropagatePlaneSpv,
+                                              sizeof(kSdfPropagatePlaneSpv), {1, slabs}, {axis}));
+  for (uint32_t axis = 0; axis < 2; ++axis)
+    winding_[axis] =
+        Program(ctx, desc("sdf_winding", kSdfWindingSpv, sizeof(kSdfWindingSpv), {slabs}, {axis}));
+  finalize_ = Program(
+      ctx, desc("sdf_finalize", kSdfFinalizeSpv, sizeof(kSdfFinalizeSpv), {1, slabs, slabs}));
+}
+
+ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid,
+                                  const SdfGpuOptions& options, SdfGpuTimings* timings) {
+  Clock::time_point wallStart = Clock::now();
+  checkInputs(mesh, grid);
+  const DeviceInfo& device = ctx_.device();
+  if (!device.int64Atomics || !device.dynamicBufferIndex)
+    throw VulkanError(device.name +
+                      ": the GPU distance field needs shaderInt64, shaderBufferInt64Atomics and "
+                      "shaderStorageBufferArrayDynamicIndexing");
+
+  // Slab plan: whole z-layers of 8-byte state per binding.
+  const glm::ivec3 dims = grid.dims;
+  const uint64_t layerNodes = uint64_t(dims.x) * uint64_t(dims.y);
+  uint64_t limit = device.maxStorageBufferRange;
+  if (options.maxBindingBytes)
+    limit = std::min(limit, options.maxBindingBytes);
+  if (device.maxAllocationSize)
+    limit = std::min(limit, device.maxAllocationSize);
+  uint64_t layers = std::min<uint64_t>(limit / (layerNodes * 8), uint64_t(dims.z));
+  auto gridName = [&] {
+    return std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z);
+  };
+  if (layers == 0)
+    throw VulkanError("grid " + gridName() + ": one z-layer needs " +
+                      std::to_string(layerNodes * 8) + " bytes, over the binding limit " +
+                      std::to_string(limit));
+  const uint32_t slabs = uint32_t((uint64_t(dims.z) + layers - 1) / layers);
+  if (slabs > kSdfMaxSlabs)
+    throw VulkanError("grid " + gridName() + ": needs " + std::to_string(slabs) + " slabs of " +
+                      std::to_string(layers) + " layers (binding limit " + std::to_string(limit) +
+                      " bytes), over the " + std::to_string(kSdfMaxSlabs) + " this stage binds");
+
+  // Triangles and work items.
+  Clock::time_point prepareStart = Clock::now();
+  std::vector<glm::vec3> tri(mesh.indices.size());
+  for (size_t i = 0; i < mesh.indices.size(); ++i)
+    tri[i] = mesh.positions[mesh.indices[i]];
+  std::vector<glm::vec4> triData(tri.size());
+  for (size_t i = 0; i < tri.size(); ++i)
+    triData[i] = glm::vec4(tri[i], 0.0f);
+  SlabItems band(slabs), crossings(slabs);
+  bandItems(tri, grid, options.bandVoxels * grid.voxel, int(layers), band);
+  crossingItems(tri, grid, int(layers), crossings);
+  bool seeded = std::any_of(band.begin(), band.end(), [](const auto& v) { return !v.empty(); });
+  if (!seeded) { // the mesh lies outside the grid: seed propagation from one node
+    glm::ivec3 node = glm::clamp(glm::ivec3(glm::round((tri[0] - grid.origin) / grid.voxel)),
+                                 glm::ivec3(0), dims - 1);
+    band[size_t(node.z / int(layers))].push_back(glm::uvec4(
+        0, pack16(node.x, node.y), pack16(node.z, node.z + 1), pack16(node.x + 1, node.y + 1)));
+  }
+  auto flatten = [](const SlabItems& items, std::vector<glm::uvec4>& flat,
+                    std::vector<size_t>& begin) {
+    for (const auto& v : items) {
+      begin.push_back(flat.size());
+      flat.insert(flat.end(), v.begin(), v.end());
+    }
+    begin.push_back(flat.size());
+    if (flat.empty())
+      flat.push_back(glm::uvec4(0)); // buffers cannot be empty; no dispatch reads it
+  };
+  std::vector<glm::uvec4> bandFlat, crossFlat;
+  std::vector<size_t> bandBegin, crossBegin;
+  flatten(band, bandFlat, bandBegin);
+  flatten(crossings, crossFlat, crossBegin);
+  double prepareMs = msSince(prepareStart);
+
+  Clock::time_point uploadStart = Clock::now();
+  Buffer triangles = ctx_.createBuffer(triData.size() * sizeof(glm::vec4), MemoryKind::DeviceLocal,
+                                       "sdf triangles");
+  Buffer bandBuffer = ctx_.createBuffer(bandFlat.size() * sizeof(glm::uvec4),
+                                        MemoryKind::DeviceLocal, "sdf band items");
+  Buffer crossBuffer = ctx_.createBuffer(crossFlat.size() * sizeof(glm::uvec4),
+                                         MemoryKind::DeviceLocal, "sdf crossing items");
+  ctx_.upload(triangles, triData.data(), triangles.size());
+  ctx_.upload(bandBuffer, bandFlat.data(), bandBuffer.size());
+  ctx_.upload(crossBuffer, crossFlat.data(), crossBuffer.size());
+  double uploadMs = msSince(uploadStart);
+
+  std::vector<Buffer> state, scratch;
+  std::vector<uint64_t> slabNodes;
+  for (uint32_t s = 0; s < slabs; ++s) {
+    uint64_t slabLayers = std::min<uint64_t>(layers, uint64_t(dims.z) - s * layers);
+    slabNodes.push_back(slabLayers * layerNodes);
+    state.push_back(ctx_.createBuffer(slabNodes.back() * 8, MemoryKind::DeviceLocal,
+                                      "sdf state slab " + std::to_string(s)));
+    scratch.push_back(ctx_.createBuffer(slabNodes.back() * 4, MemoryKind::DeviceLocal,
+                                        "sdf scratch slab " + std::to_string(s)));
+  }
+  // Unused array entries repeat slab 0 (every descriptor must be valid); never accessed.
+  std::vector<BufferView> stateViews, scratchViews;
+  for (uint32_t s = 0; s < kSdfMaxSlabs; ++s) {
+    stateViews.emplace_back(state[s < slabs ? s : 0]);
+    scratchViews.emplace_back(scratch[s < slabs ? s : 0]);
+  }
+
+  SdfPush push{};
+  push.originVoxel = glm::vec4(grid.origin, grid.voxel);
+  push.dims = glm::uvec4(glm::uvec3(dims), uint32_t(layers));
+  const float bandRadius = options.bandVoxels * grid.voxel;
+  // The band keeps only writes within its radius, so that the result does not depend on how
+  // nodes were grouped into bricks; a lone seed (mesh outside the grid) is kept at any distance.
+  push.params = glm::vec4(seeded ? bandRadius * bandRadius : 3.0e38f, 0.0f, 0.0f, 0.0f);
+  const glm::uvec3 lineThreads[3] = {glm::uvec3(dims.y, dims.z, 1), glm::uvec3(dims.x, dims.z, 1),
+                                     glm::uvec3(dims.x, dims.y, 1)};
+
+  CommandBatch batch(ctx_, 8);
+  batch.beginStage("clear");
+  for (uint32_t s = 0; s < slabs; ++s) {
+    push.work = glm::uvec4(0, uint32_t(slabNodes[s]), s, 0);
+    batch.dispatch(clear_, {stateViews, scratchViews}, push, itemThreads((slabNodes[s] + 3) / 4));
+  }
+  batch.endStage();
+  batch.barrier();
+
+  batch.beginStage("band");
+  for (uint32_t s = 0; s < slabs; ++s) {
+    push.work = glm::uvec4(uint32_t(bandBegin[s]), uint32_t(bandBegin[s + 1] - bandBegin[s]), s, 0);
+    batch.dispatch(band_, {{triangles}, {bandBuffer}, stateViews}, push, itemThreads(push.work.y));
+  }
+  batch.endStage();
+  batch.beginStage("crossings"); // independent of the band: no barrier between them
+  for (uint32_t s = 0; s < slabs; ++s) {
+    push.work =
+        glm::uvec4(uint32_t(crossBegin[s]), uint32_t(crossBegin[s + 1] - crossBegin[s]), s, 0);
+    batch.dispatch(crossings_, {{triangles}, {crossBuffer}, scratchViews}, push,
+                   itemThreads(push.work.y));
+  }
+  batch.endStage();
+  batch.barrier();
+
+  batch.beginStage("propagate");
+  // Line rounds: x, y, z lines, each swept both ways, one dispatch per axis.
+  for (int round = 0; round < options.lineRounds; ++round)
+    for (int axis = 0; axis < 3; ++axis) {
+      batch.dispatch(propagate_[axis], {{triangles}, stateViews}, push, lineThreads[axis]);
+      batch.barrier();
+    }
+  // Plane rounds: planes along +x, -x, +y, -y, +z, -z, one dispatch and barrier per plane.
+  for (int round = 0; round < options.planeRounds; ++round)
+    for (int axis = 0; axis < 3; ++axis)
+      for (int direction = 0; direction < 2; ++direction) {
+        const uint32_t n = uint32_t(dims[axis]);
+        for (uint32_t s = 1; s < n; ++s) {
+          uint32_t t = direction == 0 ? s : n - 1 - s;
+          push.work = glm::uvec4(t, direction == 0 ? t - 1 : t + 1, 0, 0);
+          batch.dispatch(propagatePlane_[axis], {{triangles}, stateViews}, push, lineThreads[axis]);
+          batch.barrier();
+        }
+      }
+  batch.endStage();
+
+  batch.beginStage("winding");
+  for (int axis = 0; axis < 2; ++axis) {
+    batch.dispatch(winding_[axis], {scratchViews}, push, lineThreads[axis]);
+    batch.barrier();
+  }
+  batch.endStage();
+
+  batch.beginStage("finalize");
+  push.work = glm::uvec4(uint32_t(mesh.triangleCount()), 0, 0, 0);
+  batch.dispatch(finalize_, {{triangles}, stateViews, scratchViews}, push, lineThreads[2]);
+  batch.endStage();
+  batch.submit();
+
+  Clock::time_point readbackStart = Clock::now();
+  ScalarField field;
+  field.grid = grid;
+  field.values.resize(grid.sampleCount());
+  for (uint32_t s = 0; s < slabs; ++s)
+    ctx_.readback(scratch[s], field.values.data() + size_t(s) * layers * layerNodes,
+                  slabNodes[s] * 4);
+  double readbackMs = msSince(readbackStart);
+
+  if (timings) {
+    timings->stages = batch.stageTimes();
+    timings->gpuTotalMs = 0.0;
+    for (const StageTime& st : timings->stages)
+      timings->gpuTotalMs += st.ms;
+    timings->prepareMs = prepareMs;
+    timings->uploadMs = uploadMs;
+    timings->readbackMs = readbackMs;
+    timings->bandItems = bandBegin.back();
+    timings->crossingItems = crossBegin.back();
+    timings->slabs = slabs;
+    timings->layersPerSlab = uint32_t(layers);
+    timings->wallMs = msSince(wallStart);
+  }
+  return field;
+}
+
+ScalarField computeSdfGpu(Context& ctx, const TriangleMesh& mesh, const GridSpec& grid,
+                          SdfGpuTimings* timings) {
+  return computeSdfGpu(ctx, mesh, grid, SdfGpuOptions{}, timings);
+}
+
+ScalarField computeSdfGpu(Context& ctx, const TriangleMesh& mesh, const GridSpec& grid,
+                          const SdfGpuOptions& options, SdfGpuTimings* timings) {
+  Clock::time_point start = Clock::now();
+  SdfGpuSolver solver(ctx);
+  ScalarField field = solver.compute(mesh, grid, options, timings);
+  if (timings)
+    timings->wallMs = msSince(start); // pipelines included
+  return field;
+}
+
+} // namespace gs::gpu

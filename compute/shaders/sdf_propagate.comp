@@ -1,0 +1,53 @@
+// Propagation of closest triangles along grid lines: each node compares its triangle with the one
+// carried from its predecessor on the line (exact point-triangle distance), forward then backward.
+// Bindings: 0 = triangles (3 vec4 per triangle), 1 = state slabs[]. Spec constant 0 = AXIS.
+// Dispatch: one thread per line, threads = the two other axes' sizes (x-lines: (ny, nz), y-lines:
+// (nx, nz), z-lines: (nx, ny)), local size 64x1 so that k (hence the slab) is workgroup-uniform.
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#include "gs_shared.h"
+#include "sdf_shared.h"
+#include "sdf_common.glsl"
+
+layout(constant_id = 0) const uint AXIS = 0u;
+layout(local_size_x = 64) in;
+layout(std430, binding = 0) readonly buffer Triangles { vec4 triangles[]; };
+layout(std430, binding = 1) buffer State { uint64_t v[]; } state[kSdfMaxSlabs];
+
+void main() {
+  uvec3 dims = pc.dims.xyz;
+  uvec2 extent = AXIS == 0u ? dims.yz : (AXIS == 1u ? dims.xz : dims.xy);
+  uvec2 line = gl_GlobalInvocationID.xy;
+  if (line.x >= extent.x || line.y >= extent.y)
+    return;
+  uvec3 node = AXIS == 0u ? uvec3(0u, line) : (AXIS == 1u ? uvec3(line.x, 0u, line.y)
+                                                          : uvec3(line, 0u));
+  uint count = dims[AXIS];
+  for (uint pass = 0u; pass < 2u; ++pass) {
+    uint carried = kSdfEmptyId;
+    vec3 a = vec3(0.0), b = vec3(0.0), c = vec3(0.0);
+    for (uint s = 0u; s < count; ++s) {
+      node[AXIS] = pass == 0u ? s : count - 1u - s;
+      uint slab = sdfSlab(node.z); // uniform: k is fixed per workgroup, or the loop counter
+      uint index = sdfLocalIndex(node, slab);
+      uint64_t own = state[slab].v[index];
+      uint ownId = uint(own & 0xFFFFFFFFul);
+      if (ownId == carried)
+        continue;
+      if (carried != kSdfEmptyId) {
+        uint bits = floatBitsToUint(pointTriangleDistanceSquared(sdfNodePosition(node), a, b, c));
+        if (bits < uint(own >> 32)) {
+          state[slab].v[index] = (uint64_t(bits) << 32) | uint64_t(carried);
+          continue;
+        }
+      }
+      if (ownId != kSdfEmptyId) {
+        carried = ownId;
+        a = triangles[3u * carried].xyz;
+        b = triangles[3u * carried + 1u].xyz;
+        c = triangles[3u * carried + 2u].xyz;
+      }
+    }
+  }
+}

@@ -1,0 +1,62 @@
+// Constants and the push-constant block of the GPU signed distance field (compute/sdf_gpu.cpp,
+// shaders sdf_*.comp), shared by GLSL and C++: 32-bit scalars and vec4 only. The C++ side pins
+// the layout with static_assert in sdf_gpu.cpp.
+//
+// Field storage. The grid (engine/grid.h: node (i, j, k) at origin + voxel * (i, j, k), flat index
+// i + nx * (j + ny * k)) is cut along z into slabs of `layersPerSlab` whole z-layers, so that each
+// slab fits one storage-buffer binding (maxStorageBufferRange, 128 MiB on lavapipe). Node (i, j, k)
+// lives in slab k / layersPerSlab at local index i + nx * (j + ny * (k % layersPerSlab)). Two
+// fields use this layout:
+//   state   (uint64 per node): (floatBits(squared distance) << 32) | triangle id, the closest
+//           triangle found so far; kSdfEmpty when none. Non-negative floats order like their
+//           bits, so a 64-bit atomicMin keeps the nearest triangle, smallest id on ties.
+//   scratch (uint32 per node): first the signed ray-crossing deltas of the three axes packed as
+//           dx + dy * 2^10 + dz * 2^20 (each |d| < 512; see sdfUnpackField), then the per-axis
+//           inside votes replacing their field, and last the float result (its bits).
+// Shaders index the slab arrays only with workgroup-uniform slab numbers (lavapipe lacks
+// non-uniform descriptor indexing), which the dispatch rules of each shader guarantee.
+#ifndef GS_SDF_SHARED_H
+#define GS_SDF_SHARED_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/glm.hpp>
+namespace gs::gpu {
+using glm::uvec4;
+using glm::vec4;
+using uint = uint32_t;
+#define GS_CONST(type, name, value) constexpr type name = value
+#define GS_PUSH_BLOCK(Name) struct Name
+#define GS_PUSH_END(Name)
+#else
+#define GS_CONST(type, name, value) const type name = value
+#define GS_PUSH_BLOCK(Name) layout(push_constant) uniform Name
+#define GS_PUSH_END(Name) pc
+#endif
+
+GS_CONST(uint, kSdfMaxSlabs, 12u);     // slab bindings per field (2 fields + 2 = 26 <= 32)
+GS_CONST(uint, kSdfBrick, 4u);         // band items cover up to 4^3 nodes
+GS_CONST(uint, kSdfTile, 8u);          // crossing items cover up to 8^2 grid lines
+GS_CONST(uint, kSdfEmptyId, 0xFFFFFFFFu);
+GS_CONST(uint, kSdfFieldBits, 10u);    // bits per axis in the packed crossing deltas
+// Crossing rays run along grid lines shifted by this fraction of a voxel in their two other
+// coordinates, so that they never hit a vertex or edge placed exactly on a grid line.
+GS_CONST(float, kSdfRayShiftU, 0.00123457f);
+GS_CONST(float, kSdfRayShiftV, 0.00234568f);
+
+// One block for every SDF kernel.
+GS_PUSH_BLOCK(SdfPush) {
+  vec4 originVoxel; // xyz = grid origin (metres), w = voxel (metres)
+  uvec4 dims;       // xyz = samples per axis, w = layersPerSlab
+  uvec4 work;       // band/crossings: (first item, item count, slab, unused);
+                    // finalize: (triangle count, unused...)
+  vec4 params;      // x = squared band radius (metres^2), yzw unused
+} GS_PUSH_END(SdfPush);
+
+#ifdef __cplusplus
+} // namespace gs::gpu
+#undef GS_CONST
+#undef GS_PUSH_BLOCK
+#undef GS_PUSH_END
+#endif
+#endif // GS_SDF_SHARED_H
