@@ -237,7 +237,8 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
     limit = std::min(limit, options.maxBindingBytes);
   if (device.maxAllocationSize)
     limit = std::min(limit, device.maxAllocationSize);
-  uint64_t layers = std::min<uint64_t>(limit / (layerNodes * 8), uint64_t(dims.z));
+  // 16 bytes kept for the padding of each slab (see the clear shader).
+  uint64_t layers = std::min<uint64_t>((limit - 16) / (layerNodes * 8), uint64_t(dims.z));
   auto gridName = [&] {
     return std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z);
   };
@@ -302,9 +303,12 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   for (uint32_t s = 0; s < slabs; ++s) {
     uint64_t slabLayers = std::min<uint64_t>(layers, uint64_t(dims.z) - s * layers);
     slabNodes.push_back(slabLayers * layerNodes);
-    state.push_back(ctx_.createBuffer(slabNodes.back() * 8, MemoryKind::DeviceLocal,
+    // Sizes padded to 16 bytes for the clear shader's vector stores.
+    state.push_back(ctx_.createBuffer((slabNodes.back() * 8 + 15) / 16 * 16,
+                                      MemoryKind::DeviceLocal,
                                       "sdf state slab " + std::to_string(s)));
-    scratch.push_back(ctx_.createBuffer(slabNodes.back() * 4, MemoryKind::DeviceLocal,
+    scratch.push_back(ctx_.createBuffer((slabNodes.back() * 4 + 15) / 16 * 16,
+                                        MemoryKind::DeviceLocal,
                                         "sdf scratch slab " + std::to_string(s)));
   }
   // Unused array entries repeat slab 0 (every descriptor must be valid); never accessed.
@@ -328,7 +332,7 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   batch.beginStage("clear");
   for (uint32_t s = 0; s < slabs; ++s) {
     push.work = glm::uvec4(0, uint32_t(slabNodes[s]), s, 0);
-    batch.dispatch(clear_, {stateViews, scratchViews}, push, itemThreads((slabNodes[s] + 3) / 4));
+    batch.dispatch(clear_, {stateViews, scratchViews}, push, itemThreads((slabNodes[s] + 7) / 8));
   }
   batch.endStage();
   batch.barrier();

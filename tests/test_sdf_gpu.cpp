@@ -160,7 +160,7 @@ TEST_CASE("GPU SDF split into z-slabs equals the unsplit field", "[sdf][gpu]") {
   SdfGpuTimings whole, split;
   ScalarField reference = computeSdfGpu(*gpu, mesh, grid, &whole);
   SdfGpuOptions options;
-  options.maxBindingBytes = 37 * 41 * 8 * 3; // 3 layers per slab -> 10 slabs
+  options.maxBindingBytes = 37 * 41 * 8 * 3 + 16; // 3 layers (+ padding) per slab: 10 slabs
   ScalarField sliced = computeSdfGpu(*gpu, mesh, grid, options, &split);
   CHECK(whole.slabs == 1);
   CHECK(split.slabs == 10);
@@ -171,7 +171,7 @@ TEST_CASE("GPU SDF split into z-slabs equals the unsplit field", "[sdf][gpu]") {
   }
   checkAgainstBruteForce(mesh, sliced, 5000, 0.01f);
   // Over the stage's slab count the call refuses with the limits named.
-  options.maxBindingBytes = 37 * 41 * 8 * 2; // 15 slabs > 12
+  options.maxBindingBytes = 37 * 41 * 8 * 2 + 16; // 15 slabs > 12
   CHECK_THROWS_AS(computeSdfGpu(*gpu, mesh, grid, options), VulkanError);
 }
 

@@ -24,18 +24,48 @@ void main() {
   uvec3 node = AXIS == 0u ? uvec3(0u, line) : (AXIS == 1u ? uvec3(line.x, 0u, line.y)
                                                           : uvec3(line, 0u));
   uint count = dims[AXIS];
+  uint layers = pc.dims.w, layerNodes = dims.x * dims.y;
+  // Slab and in-slab index are tracked incrementally: no division in the loop.
+  uint step = AXIS == 0u ? 1u : (AXIS == 1u ? dims.x : layerNodes);
+  uint columnBase = node.x + dims.x * node.y; // z lines: index of layer 0 within a slab
   for (uint pass = 0u; pass < 2u; ++pass) {
     uint carried = kSdfEmptyId;
     vec3 a = vec3(0.0), b = vec3(0.0), c = vec3(0.0);
+    uint t = pass == 0u ? 0u : count - 1u;
+    node[AXIS] = t;
+    uint slab = sdfSlab(node.z); // uniform: k is fixed per workgroup, or the loop counter
+    uint index = sdfLocalIndex(node, slab);
+    uint layer = node.z - slab * layers; // z lines only
     for (uint s = 0u; s < count; ++s) {
-      node[AXIS] = pass == 0u ? s : count - 1u - s;
-      uint slab = sdfSlab(node.z); // uniform: k is fixed per workgroup, or the loop counter
-      uint index = sdfLocalIndex(node, slab);
+      if (s > 0u) {
+        if (pass == 0u) {
+          ++t;
+          if (AXIS == 2u && ++layer == layers) {
+            ++slab;
+            layer = 0u;
+            index = columnBase;
+          } else {
+            index += step;
+          }
+        } else {
+          --t;
+          if (AXIS == 2u && layer == 0u) {
+            --slab;
+            layer = layers - 1u;
+            index = columnBase + layer * layerNodes;
+          } else {
+            if (AXIS == 2u)
+              --layer;
+            index -= step;
+          }
+        }
+      }
       uint64_t own = state[slab].v[index];
       uint ownId = uint(own & 0xFFFFFFFFul);
       if (ownId == carried)
         continue;
       if (carried != kSdfEmptyId) {
+        node[AXIS] = t;
         uint bits = floatBitsToUint(pointTriangleDistanceSquared(sdfNodePosition(node), a, b, c));
         if (bits < uint(own >> 32)) {
           state[slab].v[index] = (uint64_t(bits) << 32) | uint64_t(carried);
