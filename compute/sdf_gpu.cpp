@@ -42,6 +42,7 @@
 #include "sdf_band.spv.h"
 #include "sdf_clear.spv.h"
 #include "sdf_crossings.spv.h"
+#include "sdf_fallback.spv.h"
 #include "sdf_finalize.spv.h"
 #include "sdf_propagate.spv.h"
 #include "sdf_propagate_plane.spv.h"
@@ -56,6 +57,10 @@ static_assert(offsetof(SdfPush, originVoxel) == 0 && offsetof(SdfPush, dims) == 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Split-vote nodes that get the generalized winding number; further ones keep the majority vote.
+constexpr uint32_t kFallbackCapacity = 1u << 16;
+constexpr uint32_t kPlaneRun = 8; // nodes per thread in sdf_propagate_plane.comp (kRun)
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
@@ -217,6 +222,8 @@ SdfGpuSolver::SdfGpuSolver(Context& ctx) : ctx_(ctx) {
         Program(ctx, desc("sdf_winding", kSdfWindingSpv, sizeof(kSdfWindingSpv), {slabs}, {axis}));
   finalize_ = Program(
       ctx, desc("sdf_finalize", kSdfFinalizeSpv, sizeof(kSdfFinalizeSpv), {1, slabs, slabs}));
+  fallback_ =
+      Program(ctx, desc("sdf_fallback", kSdfFallbackSpv, sizeof(kSdfFallbackSpv), {1, 1, 1}));
 }
 
 ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid,
@@ -354,12 +361,22 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   batch.barrier();
 
   batch.beginStage("propagate");
-  // Line rounds: x, y, z lines, each swept both ways, one dispatch per axis.
-  for (int round = 0; round < options.lineRounds; ++round)
-    for (int axis = 0; axis < 3; ++axis) {
-      batch.dispatch(propagate_[axis], {{triangles}, stateViews}, push, lineThreads[axis]);
-      batch.barrier();
-    }
+  // Line rounds, coarse to fine: on the sub-grid of every 2^L-th node first (coarseRounds), then
+  // lineRounds on each finer sub-grid down to the full grid. A coarse level moves candidates 2^L
+  // voxels per step for 1/8^L of the work; the finer rounds then only refine.
+  for (int level = options.coarseLevels; level >= 0; --level) {
+    const uint32_t stride = 1u << level;
+    const int rounds =
+        level == options.coarseLevels && level > 0 ? options.coarseRounds : options.lineRounds;
+    push.work = glm::uvec4(stride, 0, 0, 0);
+    for (int round = 0; round < rounds; ++round)
+      for (int axis = 0; axis < 3; ++axis) {
+        glm::uvec3 threads = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
+        threads.z = 1;
+        batch.dispatch(propagate_[axis], {{triangles}, stateViews}, push, threads);
+        batch.barrier();
+      }
+  }
   // Plane rounds: planes along +x, -x, +y, -y, +z, -z, one dispatch and barrier per plane.
   for (int round = 0; round < options.planeRounds; ++round)
     for (int axis = 0; axis < 3; ++axis)
@@ -368,7 +385,9 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
         for (uint32_t s = 1; s < n; ++s) {
           uint32_t t = direction == 0 ? s : n - 1 - s;
           push.work = glm::uvec4(t, direction == 0 ? t - 1 : t + 1, 0, 0);
-          batch.dispatch(propagatePlane_[axis], {{triangles}, stateViews}, push, lineThreads[axis]);
+          glm::uvec3 runs = lineThreads[axis];
+          runs.x = (runs.x + kPlaneRun - 1) / kPlaneRun;
+          batch.dispatch(propagatePlane_[axis], {{triangles}, stateViews}, push, runs);
           batch.barrier();
         }
       }
@@ -381,9 +400,27 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   }
   batch.endStage();
 
+  // Split-vote nodes: at most kFallbackCapacity of them get the winding number (the rest keep
+  // the majority vote, counted in timings); chunks of triangles keep each thread's loop short.
+  const uint32_t triangleCount = uint32_t(mesh.triangleCount());
+  const uint32_t chunkSize = std::max<uint32_t>(4096u, (triangleCount + 63u) / 64u);
+  const uint32_t chunks = (triangleCount + chunkSize - 1u) / chunkSize;
+  if (chunkSize > 60000u)
+    throw InputError("mesh: " + std::to_string(triangleCount) +
+                     " triangles, over the 3840000 the GPU sign fallback handles");
+  Buffer fallbackList =
+      ctx_.createBuffer(4 * (1 + kFallbackCapacity), MemoryKind::DeviceLocal, "sdf fallback nodes");
+  Buffer partials = ctx_.createBuffer(uint64_t(4) * kFallbackCapacity * chunks,
+                                      MemoryKind::DeviceLocal, "sdf fallback partial sums");
   batch.beginStage("finalize");
-  push.work = glm::uvec4(uint32_t(mesh.triangleCount()), 0, 0, 0);
-  batch.dispatch(finalize_, {{triangles}, stateViews, scratchViews}, push, lineThreads[2]);
+  batch.fill(fallbackList, 0u, 0, 4);
+  batch.barrier();
+  push.work = glm::uvec4(triangleCount, kFallbackCapacity, 0, 0);
+  batch.dispatch(finalize_, {{fallbackList}, stateViews, scratchViews}, push, lineThreads[2]);
+  batch.barrier();
+  push.work = glm::uvec4(triangleCount, chunkSize, chunks, kFallbackCapacity);
+  batch.dispatch(fallback_, {{triangles}, {fallbackList}, {partials}}, push,
+                 glm::uvec3(kFallbackCapacity, chunks, 1));
   batch.endStage();
   batch.submit();
 
@@ -394,6 +431,22 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   for (uint32_t s = 0; s < slabs; ++s)
     ctx_.readback(scratch[s], field.values.data() + size_t(s) * layers * layerNodes,
                   slabNodes[s] * 4);
+  uint32_t fallbackCount = 0;
+  ctx_.readback(fallbackList, &fallbackCount, 4);
+  const uint32_t listed = std::min(fallbackCount, kFallbackCapacity);
+  if (listed > 0) {
+    std::vector<uint32_t> nodes(listed);
+    std::vector<float> sums(size_t(listed) * chunks);
+    ctx_.readback(fallbackList, nodes.data(), 4 * uint64_t(listed), 4);
+    ctx_.readback(partials, sums.data(), 4 * sums.size());
+    for (uint32_t e = 0; e < listed; ++e) {
+      double total = 0.0;
+      for (uint32_t c = 0; c < chunks; ++c)
+        total += sums[size_t(e) * chunks + c];
+      float& value = field.values[nodes[e]];
+      value = total / (4.0 * M_PI) > 0.5 ? -std::abs(value) : std::abs(value);
+    }
+  }
   double readbackMs = msSince(readbackStart);
 
   if (timings) {
@@ -407,6 +460,7 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
     timings->bandItems = bandBegin.back();
     timings->crossingItems = crossBegin.back();
     timings->slabs = slabs;
+    timings->fallbackNodes = fallbackCount;
     timings->layersPerSlab = uint32_t(layers);
     timings->wallMs = msSince(wallStart);
   }

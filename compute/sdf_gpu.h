@@ -6,8 +6,8 @@
 //
 // Accuracy (see sdf_gpu.cpp for the argument): nodes within options.bandVoxels of the mesh get
 // the exact distance (float rounding); every other node gets the exact distance to *some*
-// triangle, never less than the true distance, and in the tests 99.9% of nodes are within 0.1
-// voxel of it and all within 0.5 voxel.
+// triangle, never less than the true distance; with the default schedule the tests find 99.9% of
+// nodes within 0.1 voxel of the truth and all within 0.5 voxel.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,13 +22,20 @@ namespace gs::gpu {
 struct SdfGpuOptions {
   // Nodes within this many voxels of a triangle get its exact distance in the band pass.
   float bandVoxels = 2.0f;
-  // Rounds of line sweeps (x, y, z lines, each forward and backward; one dispatch per axis) after
-  // the band, then rounds of plane sweeps (3x3 neighbours of the previous plane, planes along
-  // +-x, +-y, +-z; one dispatch per plane).
-  int lineRounds = 4;
-  int planeRounds = 0;
+  // Propagation schedule. First lineRounds of line sweeps (x, y, z lines, each forward and
+  // backward; one dispatch per axis, cheap), then planeRounds of plane sweeps (planes along +-x,
+  // +-y, +-z, each node testing the 3x3 neighbours of the previous plane; one dispatch per plane).
+  // Line sweeps move candidates only along axes, so diagonal directions need several rounds, and
+  // on finely tessellated meshes even 4 rounds left 2-4% of nodes over 0.1 voxel (max 0.3): the
+  // default adds one plane round, which measured 0 of 1000+ samples over 0.1 voxel (max 0.06).
+  int lineRounds = 1;
+  int planeRounds = 1;
+  // Coarse-to-fine: first coarseRounds of line sweeps on the sub-grid of every 2^coarseLevels-th
+  // node, then lineRounds on each finer sub-grid (0 = full grid only).
+  int coarseLevels = 0;
+  int coarseRounds = 4;
   // Largest storage-buffer binding to use, bytes; 0 = the device's maxStorageBufferRange. Tests
-  // set it small to exercise the z-slab split on small grids.
+  // set it small to exercise the z-slab split on small grids; 16 bytes of it are kept for padding.
   uint64_t maxBindingBytes = 0;
 };
 
@@ -41,6 +48,9 @@ struct SdfGpuTimings {
   double wallMs = 0.0;           // the whole call, pipelines included
   uint64_t bandItems = 0, crossingItems = 0;
   uint32_t slabs = 0, layersPerSlab = 0;
+  // Nodes whose three axis votes split (they get the generalized winding number; only the first
+  // 65536 do, the rest keep the majority vote).
+  uint32_t fallbackNodes = 0;
 };
 
 // Holds the compiled pipelines so that repeated fields skip shader compilation.
@@ -55,7 +65,8 @@ public:
 
 private:
   Context& ctx_;
-  Program clear_, band_, crossings_, propagate_[3], propagatePlane_[3], winding_[2], finalize_;
+  Program clear_, band_, crossings_, propagate_[3], propagatePlane_[3], winding_[2], finalize_,
+      fallback_;
 };
 
 ScalarField computeSdfGpu(Context& ctx, const TriangleMesh& mesh, const GridSpec& grid,

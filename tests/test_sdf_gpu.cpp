@@ -56,7 +56,7 @@ GridSpec gridAround(const TriangleMesh& mesh, glm::ivec3 dims, float margin) {
 // than float rounding; and the sign with the generalized winding number wherever the node is
 // more than `signMargin` voxels from the surface.
 void checkAgainstBruteForce(const TriangleMesh& mesh, const ScalarField& field, size_t samples,
-                            float signMargin) {
+                            float signMargin, double allowedOver01 = 0.001) {
   const GridSpec& g = field.grid;
   std::mt19937 rng(1234);
   std::uniform_int_distribution<size_t> pick(0, g.sampleCount() - 1);
@@ -81,7 +81,7 @@ void checkAgainstBruteForce(const TriangleMesh& mesh, const ScalarField& field, 
     }
   }
   INFO("worst error " << worst << " voxel, " << over01 << " of " << n << " over 0.1 voxel");
-  CHECK(double(over01) <= 0.001 * double(n));
+  CHECK(double(over01) <= allowedOver01 * double(n));
   CHECK(signChecked > n / 2);
 }
 
@@ -184,8 +184,29 @@ TEST_CASE("GPU SDF sign survives a small hole", "[sdf][gpu]") {
   TriangleMesh mesh = makeIcosphere(glm::vec3(0.0f, 0.5f, 0.0f), 0.45f, 2);
   mesh.indices.erase(mesh.indices.begin() + 30, mesh.indices.begin() + 33);
   GridSpec grid = gridAround(mesh, glm::ivec3(40, 40, 40), 0.2f);
-  ScalarField field = computeSdfGpu(*gpu, mesh, grid);
+  SdfGpuTimings timings;
+  ScalarField field = computeSdfGpu(*gpu, mesh, grid, &timings);
+  CHECK(timings.fallbackNodes > 0); // the hole splits some votes
   checkAgainstBruteForce(mesh, field, 4000, 1.0f);
+}
+
+// 81920 triangles: more than llvmpipe's 65535 loop iterations per invocation, so the winding-
+// number fallback must split its sum over threads (a single loop was silently cut short there).
+TEST_CASE("GPU SDF of a finely tessellated sphere", "[sdf][gpu]") {
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  TriangleMesh mesh = makeIcosphere(glm::vec3(0.0f, 1.0f, 0.0f), 0.5f, 6);
+  GridSpec grid = gridAround(mesh, glm::ivec3(33, 34, 35), 0.1f);
+  ScalarField field = computeSdfGpu(*gpu, mesh, grid);
+  checkAgainstBruteForce(mesh, field, 300, 0.01f);
+  for (int k = 0; k < grid.dims.z; ++k)
+    for (int j = 0; j < grid.dims.y; ++j)
+      for (int i = 0; i < grid.dims.x; ++i) {
+        float sphere = glm::length(grid.position(i, j, k) - glm::vec3(0.0f, 1.0f, 0.0f)) - 0.5f;
+        CAPTURE(i, j, k);
+        REQUIRE(std::abs(field.at(i, j, k) - sphere) <= 0.5f * grid.voxel);
+      }
 }
 
 TEST_CASE("GPU SDF refuses bad input like the CPU reference", "[sdf][gpu]") {
@@ -220,4 +241,26 @@ TEST_CASE("GPU SDF of a mesh outside the grid is positive everywhere", "[sdf][gp
     REQUIRE(field.values[i] > 0.0f);
   }
   checkAgainstBruteForce(mesh, field, 990, 0.01f);
+}
+
+// The faster schedules: line sweeps only, and coarse-to-fine line sweeps. They keep the bound
+// (never below the exact distance, never more than 0.5 voxel above) with more nodes over 0.1
+// voxel than the default, so this checks 99% rather than 99.9%.
+TEST_CASE("GPU SDF line-sweep schedules stay within half a voxel", "[sdf][gpu]") {
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  TriangleMesh mesh = makeIcosphere(glm::vec3(0.1f, 1.0f, -0.2f), 0.5f, 3);
+  GridSpec grid = gridAround(mesh, glm::ivec3(48, 50, 47), 0.3f);
+  SdfGpuOptions lines;
+  lines.lineRounds = 4;
+  lines.planeRounds = 0;
+  SdfGpuOptions coarse = lines;
+  coarse.coarseLevels = 1;
+  coarse.lineRounds = 2;
+  for (const SdfGpuOptions& options : {lines, coarse}) {
+    CAPTURE(options.lineRounds, options.coarseLevels);
+    ScalarField field = computeSdfGpu(*gpu, mesh, grid, options);
+    checkAgainstBruteForce(mesh, field, 5000, 0.01f, 0.01);
+  }
 }

@@ -1,8 +1,9 @@
 // Final signed distance: along each z line the z winding number (prefix sum of the z deltas) gives
-// the third inside vote; unanimous votes decide the sign, split votes fall back to the generalized
-// winding number over all triangles; the result sqrt(d2) * sign replaces the scratch word.
-// Bindings: 0 = triangles (3 vec4 per triangle), 1 = state slabs[], 2 = scratch slabs[].
-// Dispatch: one thread per z line, threads = (nx, ny), local 64x1 (k, hence slab, is uniform).
+// the third inside vote; the majority decides the sign of sqrt(d2), which replaces the scratch
+// word, and nodes with split votes are listed for the winding-number fallback (sdf_fallback.comp).
+// Bindings: 0 = fallback list (uint count, then flat node indices), 1 = state slabs[],
+// 2 = scratch slabs[]. Dispatch: one thread per z line, threads = (nx, ny), local 64x1 (k, hence
+// slab, is uniform); pc.work.y = list capacity.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
@@ -11,17 +12,12 @@
 #include "sdf_common.glsl"
 
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer Triangles { vec4 triangles[]; };
+layout(std430, binding = 0) buffer Fallback {
+  uint fallbackCount; // may pass the capacity: the caller reports the overflow
+  uint fallbackNodes[];
+};
 layout(std430, binding = 1) readonly buffer State { uint64_t v[]; } state[kSdfMaxSlabs];
 layout(std430, binding = 2) buffer Scratch { int v[]; } scratch[kSdfMaxSlabs];
-
-float windingNumberAt(vec3 p) {
-  float total = 0.0;
-  for (uint t = 0u; t < pc.work.x; ++t)
-    total += triangleSolidAngle(p, triangles[3u * t].xyz, triangles[3u * t + 1u].xyz,
-                                triangles[3u * t + 2u].xyz);
-  return total * (1.0 / (4.0 * 3.14159265358979));
-}
 
 void main() {
   uvec3 dims = pc.dims.xyz;
@@ -36,7 +32,12 @@ void main() {
     int packed = scratch[slab].v[index];
     winding += sdfUnpackField(packed, 2u);
     int votes = sdfUnpackField(packed, 0u) + sdfUnpackField(packed, 1u) + (winding > 0 ? 1 : 0);
-    bool inside = votes == 3 || (votes != 0 && windingNumberAt(sdfNodePosition(node)) > 0.5);
+    bool inside = votes >= 2;
+    if (votes == 1 || votes == 2) {
+      uint slot = atomicAdd(fallbackCount, 1u);
+      if (slot < pc.work.y)
+        fallbackNodes[slot] = line.x + dims.x * (line.y + dims.y * k);
+    }
     uint bits = uint(state[slab].v[index] >> 32);
     float distance = bits == kSdfEmptyId ? 3.0e38 : sqrt(uintBitsToFloat(bits));
     scratch[slab].v[index] = floatBitsToInt(inside ? -distance : distance);

@@ -1,9 +1,10 @@
 // Propagation of closest triangles by plane sweeps: every node of plane t (normal AXIS) compares
-// its triangle with those of its 3x3 neighbours in the previous plane t - direction (exact
-// point-triangle distance) and keeps the closest, so candidates travel in a 45-degree cone.
+// its triangle with those of its 3x3 neighbours in the previous plane (exact point-triangle
+// distance) and keeps the closest, so candidates travel in a 45-degree cone per sweep.
 // Bindings: 0 = triangles (3 vec4 per triangle), 1 = state slabs[]. Spec constant 0 = AXIS.
-// Dispatch: one per plane, pc.work = (t, previous plane); threads = the plane's sizes along the
-// two other axes (u = the lower axis, v = the higher), local 64x1 so v (hence slab) is uniform.
+// Dispatch: one per plane, pc.work = (t, previous plane); one thread per run of kRun nodes along u
+// (the lower of the two other axes), threads = (ceil(size_u / kRun), size_v), local 64x1 so that
+// v (hence the slab) is workgroup-uniform.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
@@ -16,42 +17,77 @@ layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Triangles { vec4 triangles[]; };
 layout(std430, binding = 1) buffer State { uint64_t v[]; } state[kSdfMaxSlabs];
 
+const uint kRun = 8u; // nodes per thread: the 3x3 window slides, 3 new reads per node
+
 uvec3 planeNode(uint t, uint u, uint v) {
   return AXIS == 0u ? uvec3(t, u, v) : (AXIS == 1u ? uvec3(u, t, v) : uvec3(u, v, t));
+}
+
+// Triangle ids of column u of the previous plane at rows v-1, v, v+1 (kSdfEmptyId outside).
+uvec3 previousColumn(uint u, uint v, uvec2 extent) {
+  uvec3 ids = uvec3(kSdfEmptyId);
+  if (u >= extent.x)
+    return ids;
+  for (uint r = 0u; r < 3u; ++r) {
+    uint row = v + r; // v - 1 + r, shifted to stay unsigned
+    if (row < 1u || row > extent.y)
+      continue;
+    uvec3 from = planeNode(pc.work.y, u, row - 1u);
+    uint slab = sdfSlab(from.z); // uniform: v is fixed per workgroup, or the plane is
+    ids[r] = uint(state[slab].v[sdfLocalIndex(from, slab)] & 0xFFFFFFFFul);
+  }
+  return ids;
+}
+
+// Tests candidate `id` unless it is the current best or equals one of three window entries tested
+// just before it (neighbouring ids repeat, so this leaves few duplicate distance evaluations).
+void consider(uint id, vec3 p, inout uint bestId, inout uint bestBits, inout bool improved,
+              uint seen0, uint seen1, uint seen2) {
+  if (id == kSdfEmptyId || id == bestId || id == seen0 || id == seen1 || id == seen2)
+    return;
+  uint bits = floatBitsToUint(pointTriangleDistanceSquared(
+      p, triangles[3u * id].xyz, triangles[3u * id + 1u].xyz, triangles[3u * id + 2u].xyz));
+  if (bits < bestBits) {
+    bestBits = bits;
+    bestId = id;
+    improved = true;
+  }
 }
 
 void main() {
   uvec3 dims = pc.dims.xyz;
   uvec2 extent = AXIS == 0u ? dims.yz : (AXIS == 1u ? dims.xz : dims.xy);
-  uvec2 uv = gl_GlobalInvocationID.xy;
-  if (uv.x >= extent.x || uv.y >= extent.y)
+  uint uBegin = gl_GlobalInvocationID.x * kRun, v = gl_GlobalInvocationID.y;
+  if (uBegin >= extent.x || v >= extent.y)
     return;
-  uvec3 node = planeNode(pc.work.x, uv.x, uv.y);
-  uint slab = sdfSlab(node.z); // uniform: v is fixed per workgroup, or t is the plane
+  uint uEnd = min(uBegin + kRun, extent.x);
+  uvec3 left = uBegin > 0u ? previousColumn(uBegin - 1u, v, extent) : uvec3(kSdfEmptyId);
+  uvec3 centre = previousColumn(uBegin, v, extent);
+  uvec3 node = planeNode(pc.work.x, uBegin, v);
+  uint slab = sdfSlab(node.z); // uniform as above
   uint index = sdfLocalIndex(node, slab);
-  uint64_t own = state[slab].v[index];
-  uint bestId = uint(own & 0xFFFFFFFFul), bestBits = uint(own >> 32);
-  uint tried = bestId;
-  vec3 p = sdfNodePosition(node);
-  bool improved = false;
-  uint v0 = max(uv.y, 1u) - 1u, v1 = min(uv.y + 1u, extent.y - 1u);
-  uint u0 = max(uv.x, 1u) - 1u, u1 = min(uv.x + 1u, extent.x - 1u);
-  for (uint v = v0; v <= v1; ++v)
-    for (uint u = u0; u <= u1; ++u) {
-      uvec3 from = planeNode(pc.work.y, u, v);
-      uint fromSlab = sdfSlab(from.z); // uniform as above
-      uint id = uint(state[fromSlab].v[sdfLocalIndex(from, fromSlab)] & 0xFFFFFFFFul);
-      if (id == kSdfEmptyId || id == bestId || id == tried)
-        continue;
-      tried = id;
-      uint bits = floatBitsToUint(pointTriangleDistanceSquared(
-          p, triangles[3u * id].xyz, triangles[3u * id + 1u].xyz, triangles[3u * id + 2u].xyz));
-      if (bits < bestBits) {
-        bestBits = bits;
-        bestId = id;
-        improved = true;
-      }
-    }
-  if (improved)
-    state[slab].v[index] = (uint64_t(bestBits) << 32) | uint64_t(bestId);
+  uint uStep = AXIS == 0u ? dims.x : 1u;
+  for (uint u = uBegin; u < uEnd; ++u, index += uStep) {
+    uvec3 right = previousColumn(u + 1u, v, extent);
+    node = planeNode(pc.work.x, u, v);
+    uint64_t own = state[slab].v[index];
+    uint bestId = uint(own & 0xFFFFFFFFul), bestBits = uint(own >> 32);
+    vec3 p = sdfNodePosition(node);
+    bool improved = false;
+    // The nine candidates, unrolled (a local array would live in slow scratch memory on
+    // lavapipe); each distinct id is evaluated once.
+    consider(left.x, p, bestId, bestBits, improved, kSdfEmptyId, kSdfEmptyId, kSdfEmptyId);
+    consider(left.y, p, bestId, bestBits, improved, left.x, kSdfEmptyId, kSdfEmptyId);
+    consider(left.z, p, bestId, bestBits, improved, left.y, left.x, kSdfEmptyId);
+    consider(centre.x, p, bestId, bestBits, improved, left.x, left.y, kSdfEmptyId);
+    consider(centre.y, p, bestId, bestBits, improved, centre.x, left.y, left.z);
+    consider(centre.z, p, bestId, bestBits, improved, centre.y, centre.x, left.z);
+    consider(right.x, p, bestId, bestBits, improved, centre.x, centre.y, kSdfEmptyId);
+    consider(right.y, p, bestId, bestBits, improved, right.x, centre.y, centre.z);
+    consider(right.z, p, bestId, bestBits, improved, right.y, right.x, centre.z);
+    if (improved)
+      state[slab].v[index] = (uint64_t(bestBits) << 32) | uint64_t(bestId);
+    left = centre;
+    centre = right;
+  }
 }
