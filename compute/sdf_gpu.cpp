@@ -361,6 +361,7 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   batch.barrier();
 
   batch.beginStage("propagate");
+  push.params.x = bandRadius * bandRadius; // the propagation skips nodes inside the band
   // Line rounds, coarse to fine: on the sub-grid of every 2^L-th node first (coarseRounds), then
   // lineRounds on each finer sub-grid down to the full grid. A coarse level moves candidates 2^L
   // voxels per step for 1/8^L of the work; the finer rounds then only refine.

@@ -63,7 +63,9 @@ void main() {
       uint ownId = uint(own & 0xFFFFFFFFul);
       if (ownId == carried)
         continue;
-      if (carried != kSdfEmptyId) {
+      // Nodes within the band radius (pc.params.x, squared) are exact: no search, but they
+      // still pass their triangle on.
+      if (carried != kSdfEmptyId && uint(own >> 32) > floatBitsToUint(pc.params.x)) {
         node[AXIS] = t;
         uint bits = floatBitsToUint(pointTriangleDistanceSquared(sdfNodePosition(node), a, b, c));
         if (bits < uint(own >> 32)) {

@@ -2,6 +2,7 @@
 // its triangle with those of its 3x3 neighbours in the previous plane (exact point-triangle
 // distance) and keeps the closest, so candidates travel in a 45-degree cone per sweep.
 // Bindings: 0 = triangles (3 vec4 per triangle), 1 = state slabs[]. Spec constant 0 = AXIS.
+// pc.params.x = squared band radius: nodes closer than that are exact and skip the search.
 // Dispatch: one per plane, pc.work = (t, previous plane); one thread per run of kRun nodes along u
 // (the lower of the two other axes), threads = (ceil(size_u / kRun), size_v), local 64x1 so that
 // v (hence the slab) is workgroup-uniform.
@@ -74,6 +75,12 @@ void main() {
     uint bestId = uint(own & 0xFFFFFFFFul), bestBits = uint(own >> 32);
     vec3 p = sdfNodePosition(node);
     bool improved = false;
+    // Nodes within the band radius (pc.params.x, squared) hold their exact nearest triangle.
+    if (bestBits <= floatBitsToUint(pc.params.x)) {
+      left = centre;
+      centre = right;
+      continue;
+    }
     // The nine candidates, unrolled (a local array would live in slow scratch memory on
     // lavapipe); each distinct id is evaluated once.
     consider(left.x, p, bestId, bestBits, improved, kSdfEmptyId, kSdfEmptyId, kSdfEmptyId);
