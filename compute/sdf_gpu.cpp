@@ -8,23 +8,34 @@
 //    min over those triangles of (squared distance, id) with a 64-bit atomicMin, so a node whose
 //    true distance d is <= bandVoxels gets exactly its nearest triangle: the true nearest one's
 //    brick list contains the node's brick because |centre - node| <= half diagonal.
-// 2. Propagation (sdf_propagate.comp). Lines along x, then y, then z, each swept forward and
-//    backward; a node adopts the triangle carried from its predecessor when it is closer, computing
-//    the exact point-triangle distance (the "closest feature" flavour of Danielsson's sweeps, with
-//    exact triangle distances rather than vectors, as in Mauch's and Bærentzen's work). After one
-//    round every node has seen, along the x-then-y-then-z path, each band node's triangle unless a
-//    nearer triangle intercepted it on the way; a second round repairs most of those cases.
+// 2. Propagation: closest-feature propagation in the manner of Danielsson's vector sweeps
+//    (Danielsson 1980, "Euclidean distance mapping"), carrying triangle ids instead of vectors
+//    and always comparing exact point-triangle distances.
+//    a. Line sweeps (sdf_propagate.comp): lines along x, then y, then z, each swept forward and
+//       backward; a node adopts the triangle carried from its predecessor when it is closer.
+//       One dispatch per axis and round, 512^2 independent lines at 512^3. Candidates move only
+//       along axes, so a diagonal direction needs several rounds.
+//    b. Plane sweeps (sdf_propagate_plane.comp): planes along +-x, +-y, +-z; each node tests the
+//       triangles of its 3x3 neighbours in the previous plane, so candidates travel in a
+//       45-degree pyramid per sweep and the six pyramids cover every direction. One dispatch per
+//       plane (a wavefront), 8 nodes per thread.
+//    The default schedule is one line round (cheap seeding of every node) and one plane round.
 //    Error bound: the stored value is always the exact distance to some real triangle, so it is
-//    never below the true distance; it exceeds the true distance only where the true nearest
-//    triangle's Voronoi region reaches the node by no axis-aligned path of nodes that all prefer
-//    it, which confines errors to thin wedges near medial-axis ridges. Measured against brute
-//    force (tests/test_sdf_gpu.cpp): >= 99.9% of nodes within 0.1 voxel, max < 0.5 voxel.
-// 3. Sign (sdf_crossings.comp, sdf_winding.comp, sdf_finalize.comp). Along every grid line of
-//    each axis (shifted by a tiny fixed fraction of a voxel so no ray meets a vertex), each
-//    triangle crossing adds +1 (entering) or -1 at the first node past it; a prefix sum per line
-//    is the winding number along that axis. The three axes vote; split votes, which happen where
-//    a ray went through a hole or grazed a sliver, are settled by the generalized winding number
-//    (Jacobson et al. 2013) over all triangles, > 0.5 meaning inside.
+//    never below the true distance (float rounding aside); it exceeds it only where the true
+//    nearest triangle's Voronoi region reaches the node along no chain of neighbours that all
+//    prefer it, i.e. thin wedges near medial-axis ridges. Not proven tight; measured against
+//    brute force: 0 of >= 1000 samples over 0.1 voxel (max 0.06 voxel) on spheres of 1280 and
+//    81920 triangles at 64^3-128^3; the tests require 99.9% within 0.1 voxel and all within 0.5.
+//    Line sweeps alone (4 rounds) measured max 0.3 voxel but 2-4% of nodes over 0.1 voxel on the
+//    81920-triangle sphere.
+// 3. Sign (sdf_crossings.comp, sdf_winding.comp, sdf_finalize.comp, sdf_fallback.comp). Along every
+//    grid line of each axis (shifted by a tiny fixed fraction of a voxel so no ray meets a vertex
+//    placed on a grid line), each triangle crossing adds +1 (entering) or -1 at the first node past
+//    it; a prefix sum per line is the winding number along that axis. The three axes vote; nodes
+//    with split votes (a ray through a hole, or a node within float rounding of the surface) are
+//    listed and get the generalized winding number (Jacobson et al. 2013) over all triangles,
+//    > 0.5 meaning inside, summed in chunks on the GPU and applied on the host. Beyond 65536
+//    such nodes the rest keep the majority vote (SdfGpuTimings::fallbackNodes reports the count).
 //
 // Intermediate data stays on the device; one command buffer runs all stages; only the field is
 // read back. The field is split into z-slabs to fit maxStorageBufferRange (sdf_shared.h).

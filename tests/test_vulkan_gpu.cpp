@@ -1,4 +1,5 @@
 // The Vulkan runtime on whatever device is here (lavapipe in CI), validation layer on.
+#include <cstdlib>
 #include <cstring>
 #include <numeric>
 #include <vector>
@@ -48,8 +49,8 @@ TEST_CASE("a software device is refused unless allowed", "[vulkan]") {
   bool hardware = false;
   for (const DeviceInfo& d : devices)
     hardware = hardware || d.type == "discrete" || d.type == "integrated";
-  if (devices.empty() || hardware)
-    return; // nothing to show here
+  if (devices.empty() || hardware || std::getenv("GARMENTSKETCH_DEVICE"))
+    return; // nothing to show here (or the environment names a device, overriding the rules)
   std::string whyNot;
   CHECK(!Context::create(ContextOptions{}, &whyNot));
   CAPTURE(whyNot);
@@ -175,12 +176,11 @@ TEST_CASE("a failed VkResult names the call, the place and the result", "[vulkan
   CHECK_NOTHROW(GS_VK_CHECK(VK_SUCCESS));
 }
 
-TEST_CASE("a real failing call is reported by name", "[vulkan]") {
+TEST_CASE("a buffer past the allocation limit is refused", "[vulkan]") {
   test::GpuTestContext gpu;
   if (!gpu)
     return;
-  // Asking for more than the allocation limit fails before Vulkan would; a query with an
-  // impossible size reaches the driver and comes back as a VulkanError naming the call.
+  // Refused with a VulkanError naming the buffer and the limit, before Vulkan is asked.
   if (gpu->device().maxAllocationSize)
     CHECK_THROWS_AS(
         gpu->createBuffer(gpu->device().maxAllocationSize + 1, MemoryKind::DeviceLocal, "too big"),
@@ -193,8 +193,7 @@ TEST_CASE("the validation layer reports misuse and the helper sees it", "[vulkan
     return;
   std::unique_ptr<Context> other = test::makeTestContext();
   REQUIRE(other);
-  // Destroying a null-handle-free object twice is not checked by the layer on every driver, so
-  // provoke a message the layer always checks: a buffer with zero usage flags.
+  // Provoke a message the layer always reports: a buffer with zero usage flags.
   auto info = vkStruct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
   info.size = 64;
   info.usage = 0;
