@@ -373,36 +373,41 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
 
   batch.beginStage("propagate");
   push.params.x = bandRadius * bandRadius; // the propagation skips nodes inside the band
-  // Line rounds, coarse to fine: on the sub-grid of every 2^L-th node first (coarseRounds), then
-  // lineRounds on each finer sub-grid down to the full grid. A coarse level moves candidates 2^L
-  // voxels per step for 1/8^L of the work; the finer rounds then only refine.
-  for (int level = options.coarseLevels; level >= 0; --level) {
+  // Coarse to fine: the full schedule (lineRounds, then planeRounds) on the sub-grid of every
+  // 2^coarseLevels-th node, then refineRounds of line sweeps on each finer sub-grid. A coarse
+  // level moves candidates 2^L voxels per step for 1/8^L of the work; the finer rounds refine.
+  const int coarseLevels = options.coarseLevels >= 0
+                               ? std::min(options.coarseLevels, 8)
+                               : (std::min({dims.x, dims.y, dims.z}) >= 128 ? 1 : 0);
+  for (int level = coarseLevels; level >= 0; --level) {
     const uint32_t stride = 1u << level;
-    const int rounds =
-        level == options.coarseLevels && level > 0 ? options.coarseRounds : options.lineRounds;
-    push.work = glm::uvec4(stride, 0, 0, 0);
-    for (int round = 0; round < rounds; ++round)
+    const bool coarsest = level == coarseLevels;
+    const int lineRounds = coarsest ? options.lineRounds : options.refineRounds;
+    const int planeRounds = coarsest ? options.planeRounds : 0;
+    for (int round = 0; round < lineRounds; ++round)
       for (int axis = 0; axis < 3; ++axis) {
+        push.work = glm::uvec4(stride, 0, 0, 0);
         glm::uvec3 threads = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
         threads.z = 1;
         batch.dispatch(propagate_[axis], {{triangles}, stateViews}, push, threads);
         batch.barrier();
       }
-  }
-  // Plane rounds: planes along +x, -x, +y, -y, +z, -z, one dispatch and barrier per plane.
-  for (int round = 0; round < options.planeRounds; ++round)
-    for (int axis = 0; axis < 3; ++axis)
-      for (int direction = 0; direction < 2; ++direction) {
-        const uint32_t n = uint32_t(dims[axis]);
-        for (uint32_t s = 1; s < n; ++s) {
-          uint32_t t = direction == 0 ? s : n - 1 - s;
-          push.work = glm::uvec4(t, direction == 0 ? t - 1 : t + 1, 0, 0);
-          glm::uvec3 runs = lineThreads[axis];
+    // Plane rounds: planes along +-x, +-y, +-z, one dispatch and barrier per plane.
+    for (int round = 0; round < planeRounds; ++round)
+      for (int axis = 0; axis < 3; ++axis)
+        for (int direction = 0; direction < 2; ++direction) {
+          const uint32_t planes = (uint32_t(dims[axis]) - 1) / stride + 1;
+          glm::uvec3 runs = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
           runs.x = (runs.x + kPlaneRun - 1) / kPlaneRun;
-          batch.dispatch(propagatePlane_[axis], {{triangles}, stateViews}, push, runs);
-          batch.barrier();
+          runs.z = 1;
+          for (uint32_t s = 1; s < planes; ++s) {
+            uint32_t t = (direction == 0 ? s : planes - 1 - s) * stride;
+            push.work = glm::uvec4(t, direction == 0 ? t - stride : t + stride, stride, 0);
+            batch.dispatch(propagatePlane_[axis], {{triangles}, stateViews}, push, runs);
+            batch.barrier();
+          }
         }
-      }
+  }
   batch.endStage();
 
   batch.beginStage("winding");

@@ -30,10 +30,13 @@ struct SdfGpuOptions {
   // default adds one plane round, which measured 0 of 1000+ samples over 0.1 voxel (max 0.06).
   int lineRounds = 1;
   int planeRounds = 1;
-  // Coarse-to-fine: first coarseRounds of line sweeps on the sub-grid of every 2^coarseLevels-th
-  // node, then lineRounds on each finer sub-grid (0 = full grid only).
-  int coarseLevels = 0;
-  int coarseRounds = 4;
+  // Coarse to fine: the schedule above runs on the sub-grid of every 2^coarseLevels-th node, then
+  // refineRounds of line sweeps on each finer sub-grid down to the full grid (0 = full grid only).
+  // -1 = automatic: 1 when every side has >= 128 samples, else 0. One coarse level cut the
+  // propagation time 2-5x at 128^3 and kept 0 of 1000 samples over 0.1 voxel there, but at 64^3
+  // the sub-grid is too coarse for the surface (0.1-0.6% of samples over 0.1 voxel).
+  int coarseLevels = -1;
+  int refineRounds = 2;
   // Largest storage-buffer binding to use, bytes; 0 = the device's maxStorageBufferRange. Tests
   // set it small to exercise the z-slab split on small grids; 16 bytes of it are kept for padding.
   uint64_t maxBindingBytes = 0;

@@ -243,8 +243,8 @@ TEST_CASE("GPU SDF of a mesh outside the grid is positive everywhere", "[sdf][gp
   checkAgainstBruteForce(mesh, field, 990, 0.01f);
 }
 
-// The faster schedules: line sweeps only, and coarse-to-fine line sweeps. They keep the bound
-// (never below the exact distance, never more than 0.5 voxel above) with more nodes over 0.1
+// The faster schedules: line sweeps only, and coarse to fine forced at a small grid. They keep the
+// bound (never below the exact distance, never more than 0.5 voxel above) with more nodes over 0.1
 // voxel than the default, so this checks 99% rather than 99.9%.
 TEST_CASE("GPU SDF line-sweep schedules stay within half a voxel", "[sdf][gpu]") {
   test::GpuTestContext gpu;
@@ -255,12 +255,23 @@ TEST_CASE("GPU SDF line-sweep schedules stay within half a voxel", "[sdf][gpu]")
   SdfGpuOptions lines;
   lines.lineRounds = 4;
   lines.planeRounds = 0;
-  SdfGpuOptions coarse = lines;
+  lines.coarseLevels = 0;
+  SdfGpuOptions coarse;
   coarse.coarseLevels = 1;
-  coarse.lineRounds = 2;
   for (const SdfGpuOptions& options : {lines, coarse}) {
-    CAPTURE(options.lineRounds, options.coarseLevels);
+    CAPTURE(options.lineRounds, options.planeRounds, options.coarseLevels);
     ScalarField field = computeSdfGpu(*gpu, mesh, grid, options);
     checkAgainstBruteForce(mesh, field, 5000, 0.01f, 0.01);
   }
+}
+
+// At 128^3 the default schedule goes coarse to fine (one level); it must stay accurate there.
+TEST_CASE("GPU SDF default coarse-to-fine schedule at 128^3", "[sdf][gpu]") {
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  TriangleMesh mesh = makeIcosphere(glm::vec3(0.1f, 1.0f, -0.2f), 0.5f, 3);
+  GridSpec grid = gridAround(mesh, glm::ivec3(128, 129, 130), 0.3f);
+  ScalarField field = computeSdfGpu(*gpu, mesh, grid);
+  checkAgainstBruteForce(mesh, field, 3000, 0.01f);
 }

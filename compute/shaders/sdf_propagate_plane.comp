@@ -3,9 +3,10 @@
 // distance) and keeps the closest, so candidates travel in a 45-degree cone per sweep.
 // Bindings: 0 = triangles (3 vec4 per triangle), 1 = state slabs[]. Spec constant 0 = AXIS.
 // pc.params.x = squared band radius: nodes closer than that are exact and skip the search.
-// Dispatch: one per plane, pc.work = (t, previous plane); one thread per run of kRun nodes along u
-// (the lower of the two other axes), threads = (ceil(size_u / kRun), size_v), local 64x1 so that
-// v (hence the slab) is workgroup-uniform.
+// Dispatch: one per plane, pc.work = (t, previous plane, stride); on the sub-grid of every
+// stride-th node, one thread per run of kRun sub-grid nodes along u (the lower of the two other
+// axes): threads = (ceil(ceil(size_u / stride) / kRun), ceil(size_v / stride)), local 64x1 so
+// that v (hence the slab) is workgroup-uniform.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
@@ -24,16 +25,17 @@ uvec3 planeNode(uint t, uint u, uint v) {
   return AXIS == 0u ? uvec3(t, u, v) : (AXIS == 1u ? uvec3(u, t, v) : uvec3(u, v, t));
 }
 
-// Triangle ids of column u of the previous plane at rows v-1, v, v+1 (kSdfEmptyId outside).
-uvec3 previousColumn(uint u, uint v, uvec2 extent) {
+// Triangle ids of column u of the previous plane at rows v - stride, v, v + stride (kSdfEmptyId
+// outside the grid).
+uvec3 previousColumn(uint u, uint v, uvec2 extent, uint stride) {
   uvec3 ids = uvec3(kSdfEmptyId);
   if (u >= extent.x)
     return ids;
   for (uint r = 0u; r < 3u; ++r) {
-    uint row = v + r; // v - 1 + r, shifted to stay unsigned
-    if (row < 1u || row > extent.y)
+    uint row = v + r * stride; // v - stride + r * stride, shifted to stay unsigned
+    if (row < stride || row - stride >= extent.y)
       continue;
-    uvec3 from = planeNode(pc.work.y, u, row - 1u);
+    uvec3 from = planeNode(pc.work.y, u, row - stride);
     uint slab = sdfSlab(from.z); // uniform: v is fixed per workgroup, or the plane is
     ids[r] = uint(state[slab].v[sdfLocalIndex(from, slab)] & 0xFFFFFFFFul);
   }
@@ -58,18 +60,20 @@ void consider(uint id, vec3 p, inout uint bestId, inout uint bestBits, inout boo
 void main() {
   uvec3 dims = pc.dims.xyz;
   uvec2 extent = AXIS == 0u ? dims.yz : (AXIS == 1u ? dims.xz : dims.xy);
-  uint uBegin = gl_GlobalInvocationID.x * kRun, v = gl_GlobalInvocationID.y;
+  uint stride = pc.work.z;
+  uint uBegin = gl_GlobalInvocationID.x * kRun * stride, v = gl_GlobalInvocationID.y * stride;
   if (uBegin >= extent.x || v >= extent.y)
     return;
-  uint uEnd = min(uBegin + kRun, extent.x);
-  uvec3 left = uBegin > 0u ? previousColumn(uBegin - 1u, v, extent) : uvec3(kSdfEmptyId);
-  uvec3 centre = previousColumn(uBegin, v, extent);
+  uint uEnd = min(uBegin + kRun * stride, extent.x);
+  uvec3 left = uBegin >= stride ? previousColumn(uBegin - stride, v, extent, stride)
+                                : uvec3(kSdfEmptyId);
+  uvec3 centre = previousColumn(uBegin, v, extent, stride);
   uvec3 node = planeNode(pc.work.x, uBegin, v);
   uint slab = sdfSlab(node.z); // uniform as above
   uint index = sdfLocalIndex(node, slab);
-  uint uStep = AXIS == 0u ? dims.x : 1u;
-  for (uint u = uBegin; u < uEnd; ++u, index += uStep) {
-    uvec3 right = previousColumn(u + 1u, v, extent);
+  uint uStep = (AXIS == 0u ? dims.x : 1u) * stride;
+  for (uint u = uBegin; u < uEnd; u += stride, index += uStep) {
+    uvec3 right = previousColumn(u + stride, v, extent, stride);
     node = planeNode(pc.work.x, u, v);
     uint64_t own = state[slab].v[index];
     uint bestId = uint(own & 0xFFFFFFFFul), bestBits = uint(own >> 32);
