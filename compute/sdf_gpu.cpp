@@ -19,7 +19,9 @@
 //       triangles of its 3x3 neighbours in the previous plane, so candidates travel in a
 //       45-degree pyramid per sweep and the six pyramids cover every direction. One dispatch per
 //       plane (a wavefront), 8 nodes per thread.
-//    The default schedule is one line round (cheap seeding of every node) and one plane round.
+//    The default schedule is one line round (cheap seeding of every node) and one plane round;
+//    on grids of 128+ samples per side it runs on the sub-grid of every other node (1/8 of the
+//    work) and two line rounds on the full grid then refine it (SdfGpuOptions::coarseLevels).
 //    Error bound: the stored value is always the exact distance to some real triangle, so it is
 //    never below the true distance (float rounding aside); it exceeds it only where the true
 //    nearest triangle's Voronoi region reaches the node along no chain of neighbours that all
@@ -316,19 +318,28 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   ctx_.upload(crossBuffer, crossFlat.data(), crossBuffer.size());
   double uploadMs = msSince(uploadStart);
 
-  std::vector<Buffer> state, scratch;
   std::vector<uint64_t> slabNodes;
-  for (uint32_t s = 0; s < slabs; ++s) {
-    uint64_t slabLayers = std::min<uint64_t>(layers, uint64_t(dims.z) - s * layers);
-    slabNodes.push_back(slabLayers * layerNodes);
-    // Sizes padded to 16 bytes for the clear shader's vector stores.
-    state.push_back(ctx_.createBuffer((slabNodes.back() * 8 + 15) / 16 * 16,
-                                      MemoryKind::DeviceLocal,
-                                      "sdf state slab " + std::to_string(s)));
-    scratch.push_back(ctx_.createBuffer((slabNodes.back() * 4 + 15) / 16 * 16,
-                                        MemoryKind::DeviceLocal,
-                                        "sdf scratch slab " + std::to_string(s)));
+  for (uint32_t s = 0; s < slabs; ++s)
+    slabNodes.push_back(std::min<uint64_t>(layers, uint64_t(dims.z) - s * layers) * layerNodes);
+  // The field buffers are kept for the next call of the same slab layout: fresh memory costs a
+  // page fault per 4 KiB on first touch (lavapipe: over a second at 512^3). Every call clears
+  // them, so reuse is invisible in the result.
+  if (slabNodes != cachedSlabNodes_) {
+    state_.clear();
+    scratch_.clear();
+    cachedSlabNodes_.clear();
+    for (uint32_t s = 0; s < slabs; ++s) {
+      // Sizes padded to 16 bytes for the clear shader's vector stores.
+      state_.push_back(ctx_.createBuffer((slabNodes[s] * 8 + 15) / 16 * 16, MemoryKind::DeviceLocal,
+                                         "sdf state slab " + std::to_string(s)));
+      scratch_.push_back(ctx_.createBuffer((slabNodes[s] * 4 + 15) / 16 * 16,
+                                           MemoryKind::DeviceLocal,
+                                           "sdf scratch slab " + std::to_string(s)));
+    }
+    cachedSlabNodes_ = slabNodes;
   }
+  const std::vector<Buffer>& state = state_;
+  const std::vector<Buffer>& scratch = scratch_;
   // Unused array entries repeat slab 0 (every descriptor must be valid); never accessed.
   std::vector<BufferView> stateViews, scratchViews;
   for (uint32_t s = 0; s < kSdfMaxSlabs; ++s) {

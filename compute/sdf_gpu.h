@@ -56,7 +56,8 @@ struct SdfGpuTimings {
   uint32_t fallbackNodes = 0;
 };
 
-// Holds the compiled pipelines so that repeated fields skip shader compilation.
+// Holds the compiled pipelines, and the field buffers of the last grid layout, so that repeated
+// fields skip shader compilation and fresh allocations. Not thread-safe; one per thread.
 class SdfGpuSolver {
 public:
   explicit SdfGpuSolver(Context& ctx);
@@ -68,6 +69,9 @@ public:
 
 private:
   Context& ctx_;
+  // Field buffers of the last call, reused while the slab layout stays the same.
+  std::vector<Buffer> state_, scratch_;
+  std::vector<uint64_t> cachedSlabNodes_;
   Program clear_, band_, crossings_, propagate_[3], propagatePlane_[3], winding_[2], finalize_,
       fallback_;
 };
