@@ -1,0 +1,513 @@
+// GPU signed distance field: exact narrow band, closest-triangle propagation along grid lines,
+// and a sign from per-axis ray-crossing winding numbers with a generalized-winding-number
+// fallback.
+//
+// 1. Band (sdf_band.comp). Every triangle is scattered over the nodes of the bricks (4^3 nodes)
+//    of its bounding box grown by bandVoxels whose centre lies within bandVoxels + the brick's
+//    half diagonal of the triangle (culled here on the CPU, exact test). Each node keeps
+//    min over those triangles of (squared distance, id) with a 64-bit atomicMin, so a node whose
+//    true distance d is <= bandVoxels gets exactly its nearest triangle: the true nearest one's
+//    brick list contains the node's brick because |centre - node| <= half diagonal.
+// 2. Propagation: closest-feature propagation in the manner of Danielsson's vector sweeps
+//    (Danielsson 1980, "Euclidean distance mapping"), carrying triangle ids instead of vectors
+//    and always comparing exact point-triangle distances.
+//    a. Line sweeps (sdf_propagate.comp): lines along x, then y, then z, each swept forward and
+//       backward; a node adopts the triangle carried from its predecessor when it is closer.
+//       One dispatch per axis and round, 512^2 independent lines at 512^3. Candidates move only
+//       along axes, so a diagonal direction needs several rounds.
+//    b. Plane sweeps (sdf_propagate_plane.comp): planes along +-x, +-y, +-z; each node tests the
+//       triangles of its 3x3 neighbours in the previous plane, so candidates travel in a
+//       45-degree pyramid per sweep and the six pyramids cover every direction. One dispatch per
+//       plane (a wavefront), 8 nodes per thread.
+//    The default schedule is one line round (cheap seeding of every node) and one plane round;
+//    on grids of 128+ samples per side it runs on the sub-grid of every other node (1/8 of the
+//    work) and two line rounds on the full grid then refine it (SdfGpuOptions::coarseLevels).
+//    Error bound: the stored value is always the exact distance to some real triangle, so it is
+//    never below the true distance (float rounding aside); it exceeds it only where the true
+//    nearest triangle's Voronoi region reaches the node along no chain of neighbours that all
+//    prefer it, i.e. thin wedges near medial-axis ridges. Not proven tight; measured against
+//    brute force: 0 of >= 1000 samples over 0.1 voxel (max 0.06 voxel) on spheres of 1280 and
+//    81920 triangles at 64^3-128^3; the tests require 99.9% within 0.1 voxel and all within 0.5.
+//    Line sweeps alone (4 rounds) measured max 0.3 voxel but 2-4% of nodes over 0.1 voxel on the
+//    81920-triangle sphere.
+// 3. Sign (sdf_crossings.comp, sdf_winding.comp, sdf_finalize.comp, sdf_fallback.comp). Along every
+//    grid line of each axis (shifted by a tiny fixed fraction of a voxel so no ray meets a vertex
+//    placed on a grid line), each triangle crossing adds +1 (entering) or -1 at the first node past
+//    it; a prefix sum per line is the winding number along that axis. The three axes vote; nodes
+//    with split votes (a ray through a hole, or a node within float rounding of the surface) are
+//    listed and get the generalized winding number (Jacobson et al. 2013) over all triangles,
+//    > 0.5 meaning inside, summed in chunks on the GPU and applied on the host. Beyond 65536
+//    such nodes the rest keep the majority vote (SdfGpuTimings::fallbackNodes reports the count).
+//
+// Intermediate data stays on the device; one command buffer runs all stages; only the field is
+// read back. The field is split into z-slabs to fit maxStorageBufferRange (sdf_shared.h).
+#include "sdf_gpu.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+
+#include "error.h"
+#include "shaders/sdf_shared.h"
+#include "shared/gs_shared.h"
+
+#include "sdf_band.spv.h"
+#include "sdf_clear.spv.h"
+#include "sdf_crossings.spv.h"
+#include "sdf_fallback.spv.h"
+#include "sdf_finalize.spv.h"
+#include "sdf_propagate.spv.h"
+#include "sdf_propagate_plane.spv.h"
+#include "sdf_winding.spv.h"
+
+namespace gs::gpu {
+
+static_assert(sizeof(SdfPush) == 64);
+static_assert(offsetof(SdfPush, originVoxel) == 0 && offsetof(SdfPush, dims) == 16 &&
+              offsetof(SdfPush, work) == 32 && offsetof(SdfPush, params) == 48);
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Split-vote nodes that get the generalized winding number; further ones keep the majority vote.
+constexpr uint32_t kFallbackCapacity = 1u << 16;
+constexpr uint32_t kPlaneRun = 8; // nodes per thread in sdf_propagate_plane.comp (kRun)
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+ProgramDesc desc(const char* name, const uint32_t* spirv, size_t bytes,
+                 std::vector<uint32_t> bindings, std::vector<uint32_t> specialization = {}) {
+  ProgramDesc d;
+  d.name = name;
+  d.spirv = spirv;
+  d.spirvBytes = bytes;
+  d.bindings = std::move(bindings);
+  d.pushConstantBytes = sizeof(SdfPush);
+  d.specialization = std::move(specialization);
+  return d;
+}
+
+void checkInputs(const TriangleMesh& mesh, const GridSpec& grid) {
+  if (mesh.triangleCount() == 0)
+    throw InputError("mesh: no triangles");
+  for (size_t i = 0; i < mesh.indices.size(); ++i)
+    if (mesh.indices[i] >= mesh.positions.size())
+      throw InputError("mesh: triangle " + std::to_string(i / 3) + " index " +
+                       std::to_string(mesh.indices[i]) + " is past the vertex count " +
+                       std::to_string(mesh.positions.size()));
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    glm::vec3 p = mesh.positions[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw InputError("mesh: vertex " + std::to_string(i) + " is not finite");
+  }
+  if (grid.dims.x < 1 || grid.dims.y < 1 || grid.dims.z < 1 || !(grid.voxel > 0.0f) ||
+      !std::isfinite(grid.voxel))
+    throw InputError("grid: dims " + std::to_string(grid.dims.x) + "x" +
+                     std::to_string(grid.dims.y) + "x" + std::to_string(grid.dims.z) + ", voxel " +
+                     std::to_string(grid.voxel) + " is empty or invalid");
+  if (grid.dims.x > 65535 || grid.dims.y > 65535 || grid.dims.z > 65535)
+    throw InputError("grid: a side over 65535 samples");
+}
+
+// Work items of one kind, bucketed by the slab they write.
+using SlabItems = std::vector<std::vector<glm::uvec4>>;
+
+uint32_t pack16(int lo, int hi) {
+  return uint32_t(lo) | (uint32_t(hi) << 16);
+}
+
+// Band items (triangle, i0 | j0 << 16, k0 | k1 << 16, i1 | j1 << 16): bricks near the triangle.
+void bandItems(const std::vector<glm::vec3>& tri, const GridSpec& grid, float band, int layers,
+               SlabItems& out) {
+  const glm::ivec3 dims = grid.dims;
+  const float voxel = grid.voxel;
+  const int brick = int(kSdfBrick);
+  for (uint32_t t = 0; t * 3 < tri.size(); ++t) {
+    glm::vec3 a = tri[3 * t], b = tri[3 * t + 1], c = tri[3 * t + 2];
+    // Clamped to just outside the grid before converting, so far-away meshes stay in range.
+    glm::vec3 lo = glm::clamp((glm::min(a, glm::min(b, c)) - band - grid.origin) / voxel,
+                              glm::vec3(-1.0f), glm::vec3(dims));
+    glm::vec3 hi = glm::clamp((glm::max(a, glm::max(b, c)) + band - grid.origin) / voxel,
+                              glm::vec3(-1.0f), glm::vec3(dims));
+    glm::ivec3 n0 = glm::max(glm::ivec3(glm::ceil(lo)), glm::ivec3(0));
+    glm::ivec3 n1 = glm::min(glm::ivec3(glm::floor(hi)), dims - 1);
+    if (glm::any(glm::greaterThan(n0, n1)))
+      continue;
+    for (int k0 = n0.z; k0 <= n1.z;) {
+      // Bricks never cross a slab boundary.
+      int slab = k0 / layers;
+      int k1 = std::min({k0 + brick, n1.z + 1, (slab + 1) * layers});
+      for (int j0 = n0.y; j0 <= n1.y; j0 += brick)
+        for (int i0 = n0.x; i0 <= n1.x; i0 += brick) {
+          int i1 = std::min(i0 + brick, n1.x + 1), j1 = std::min(j0 + brick, n1.y + 1);
+          glm::vec3 first(i0, j0, k0), last(i1 - 1, j1 - 1, k1 - 1);
+          glm::vec3 centre = grid.origin + voxel * 0.5f * (first + last);
+          float reach = band + 0.5f * voxel * glm::length(last - first);
+          if (shared::pointTriangleDistanceSquared(centre, a, b, c) <= reach * reach)
+            out[size_t(slab)].push_back(
+                glm::uvec4(t, pack16(i0, j0), pack16(k0, k1), pack16(i1, j1)));
+        }
+      k0 = k1;
+    }
+  }
+}
+
+// Crossing items (triangle, axis, u0 | v0 << 16, u1 | v1 << 16): tiles of the lines along `axis`
+// whose shifted position falls in the triangle's projected bounds (one line of margin for
+// rounding; the shader's exact test decides), bucketed by the slab of the nodes they write.
+void crossingItems(const std::vector<glm::vec3>& tri, const GridSpec& grid, int layers,
+                   SlabItems& out) {
+  const glm::ivec3 dims = grid.dims;
+  const float voxel = grid.voxel;
+  const int tile = int(kSdfTile);
+  const float shift[2] = {kSdfRayShiftU, kSdfRayShiftV};
+  for (uint32_t t = 0; t * 3 < tri.size(); ++t) {
+    glm::vec3 a = tri[3 * t], b = tri[3 * t + 1], c = tri[3 * t + 2];
+    glm::vec3 lo = (glm::min(a, glm::min(b, c)) - grid.origin) / voxel;
+    glm::vec3 hi = (glm::max(a, glm::max(b, c)) - grid.origin) / voxel;
+    for (int axis = 0; axis < 3; ++axis) {
+      int au = axis == 0 ? 1 : 0, av = axis == 2 ? 1 : 2;
+      int range[2][2];
+      bool empty = false;
+      for (int w = 0; w < 2; ++w) {
+        int ax = w == 0 ? au : av;
+        float l = std::max(lo[ax] - shift[w], -1.0f),
+              h = std::min(hi[ax] - shift[w], float(dims[ax]));
+        range[w][0] = std::max(int(std::ceil(l)) - 1, 0);
+        range[w][1] = std::min(int(std::floor(h)) + 1, dims[ax] - 1);
+        empty = empty || range[w][0] > range[w][1];
+      }
+      // Nodes the crossings land on along the axis: first node past the crossing, clamped to 0.
+      float rl = std::max(lo[axis], -2.0f), rh = std::min(hi[axis], float(dims[axis]) + 2.0f);
+      int first = int(std::floor(rl)) + 1 - 1, last = int(std::floor(rh)) + 1 + 1;
+      if (empty || first > dims[axis] - 1)
+        continue;
+      first = std::clamp(first, 0, dims[axis] - 1);
+      last = std::clamp(last, 0, dims[axis] - 1);
+      auto emit = [&](int slab, int v0, int v1) {
+        for (int vs = v0; vs <= v1; vs += tile)
+          for (int us = range[0][0]; us <= range[0][1]; us += tile)
+            out[size_t(slab)].push_back(glm::uvec4(
+                t, uint32_t(axis), pack16(us, vs),
+                pack16(std::min(us + tile, range[0][1] + 1), std::min(vs + tile, v1 + 1))));
+      };
+      if (axis == 2) {
+        for (int slab = first / layers; slab <= last / layers; ++slab)
+          emit(slab, range[1][0], range[1][1]);
+      } else { // v is k: split the tiles at slab boundaries
+        for (int k0 = range[1][0]; k0 <= range[1][1];) {
+          int slab = k0 / layers;
+          int k1 = std::min(range[1][1], (slab + 1) * layers - 1);
+          emit(slab, k0, k1);
+          k0 = k1 + 1;
+        }
+      }
+    }
+  }
+}
+
+// Threads for `count` items: a 2D fold, as one axis is limited to 65535 workgroups.
+glm::uvec3 itemThreads(size_t count) {
+  const size_t row = size_t(4096) * 64;
+  size_t x = std::min(count, row);
+  return glm::uvec3(uint32_t(x), x ? uint32_t((count + x - 1) / x) : 0u, 1u);
+}
+
+} // namespace
+
+SdfGpuSolver::SdfGpuSolver(Context& ctx) : ctx_(ctx) {
+  const uint32_t slabs = kSdfMaxSlabs;
+  clear_ = Program(ctx, desc("sdf_clear", kSdfClearSpv, sizeof(kSdfClearSpv), {slabs, slabs}));
+  band_ = Program(ctx, desc("sdf_band", kSdfBandSpv, sizeof(kSdfBandSpv), {1, 1, slabs}));
+  crossings_ = Program(
+      ctx, desc("sdf_crossings", kSdfCrossingsSpv, sizeof(kSdfCrossingsSpv), {1, 1, slabs}));
+  for (uint32_t axis = 0; axis < 3; ++axis)
+    propagate_[axis] = Program(
+        ctx, desc("sdf_propagate", kSdfPropagateSpv, sizeof(kSdfPropagateSpv), {1, slabs}, {axis}));
+  for (uint32_t axis = 0; axis < 3; ++axis)
+    propagatePlane_[axis] = Program(ctx, desc("sdf_propagate_plane", kSdfPropagatePlaneSpv,
+                                              sizeof(kSdfPropagatePlaneSpv), {1, slabs}, {axis}));
+  for (uint32_t axis = 0; axis < 2; ++axis)
+    winding_[axis] =
+        Program(ctx, desc("sdf_winding", kSdfWindingSpv, sizeof(kSdfWindingSpv), {slabs}, {axis}));
+  finalize_ = Program(
+      ctx, desc("sdf_finalize", kSdfFinalizeSpv, sizeof(kSdfFinalizeSpv), {1, slabs, slabs}));
+  fallback_ =
+      Program(ctx, desc("sdf_fallback", kSdfFallbackSpv, sizeof(kSdfFallbackSpv), {1, 1, 1}));
+}
+
+ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid,
+                                  const SdfGpuOptions& options, SdfGpuTimings* timings) {
+  Clock::time_point wallStart = Clock::now();
+  checkInputs(mesh, grid);
+  const DeviceInfo& device = ctx_.device();
+  if (!device.int64Atomics || !device.dynamicBufferIndex)
+    throw VulkanError(device.name +
+                      ": the GPU distance field needs shaderInt64, shaderBufferInt64Atomics and "
+                      "shaderStorageBufferArrayDynamicIndexing");
+
+  // Slab plan: whole z-layers of 8-byte state per binding.
+  const glm::ivec3 dims = grid.dims;
+  const uint64_t layerNodes = uint64_t(dims.x) * uint64_t(dims.y);
+  uint64_t limit = device.maxStorageBufferRange;
+  if (options.maxBindingBytes)
+    limit = std::min(limit, options.maxBindingBytes);
+  if (device.maxAllocationSize)
+    limit = std::min(limit, device.maxAllocationSize);
+  // 16 bytes kept for the padding of each slab (see the clear shader).
+  uint64_t layers = std::min<uint64_t>((limit - 16) / (layerNodes * 8), uint64_t(dims.z));
+  auto gridName = [&] {
+    return std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z);
+  };
+  if (layers == 0)
+    throw VulkanError("grid " + gridName() + ": one z-layer needs " +
+                      std::to_string(layerNodes * 8) + " bytes, over the binding limit " +
+                      std::to_string(limit));
+  const uint32_t slabs = uint32_t((uint64_t(dims.z) + layers - 1) / layers);
+  if (slabs > kSdfMaxSlabs)
+    throw VulkanError("grid " + gridName() + ": needs " + std::to_string(slabs) + " slabs of " +
+                      std::to_string(layers) + " layers (binding limit " + std::to_string(limit) +
+                      " bytes), over the " + std::to_string(kSdfMaxSlabs) + " this stage binds");
+
+  // Triangles and work items.
+  Clock::time_point prepareStart = Clock::now();
+  std::vector<glm::vec3> tri(mesh.indices.size());
+  for (size_t i = 0; i < mesh.indices.size(); ++i)
+    tri[i] = mesh.positions[mesh.indices[i]];
+  std::vector<glm::vec4> triData(tri.size());
+  for (size_t i = 0; i < tri.size(); ++i)
+    triData[i] = glm::vec4(tri[i], 0.0f);
+  SlabItems band(slabs), crossings(slabs);
+  bandItems(tri, grid, options.bandVoxels * grid.voxel, int(layers), band);
+  crossingItems(tri, grid, int(layers), crossings);
+  bool seeded = std::any_of(band.begin(), band.end(), [](const auto& v) { return !v.empty(); });
+  if (!seeded) { // the mesh lies outside the grid: seed propagation from one node
+    glm::ivec3 node = glm::clamp(glm::ivec3(glm::round((tri[0] - grid.origin) / grid.voxel)),
+                                 glm::ivec3(0), dims - 1);
+    band[size_t(node.z / int(layers))].push_back(glm::uvec4(
+        0, pack16(node.x, node.y), pack16(node.z, node.z + 1), pack16(node.x + 1, node.y + 1)));
+  }
+  auto flatten = [](const SlabItems& items, std::vector<glm::uvec4>& flat,
+                    std::vector<size_t>& begin) {
+    for (const auto& v : items) {
+      begin.push_back(flat.size());
+      flat.insert(flat.end(), v.begin(), v.end());
+    }
+    begin.push_back(flat.size());
+    if (flat.empty())
+      flat.push_back(glm::uvec4(0)); // buffers cannot be empty; no dispatch reads it
+  };
+  std::vector<glm::uvec4> bandFlat, crossFlat;
+  std::vector<size_t> bandBegin, crossBegin;
+  flatten(band, bandFlat, bandBegin);
+  flatten(crossings, crossFlat, crossBegin);
+  double prepareMs = msSince(prepareStart);
+
+  Clock::time_point uploadStart = Clock::now();
+  Buffer triangles = ctx_.createBuffer(triData.size() * sizeof(glm::vec4), MemoryKind::DeviceLocal,
+                                       "sdf triangles");
+  Buffer bandBuffer = ctx_.createBuffer(bandFlat.size() * sizeof(glm::uvec4),
+                                        MemoryKind::DeviceLocal, "sdf band items");
+  Buffer crossBuffer = ctx_.createBuffer(crossFlat.size() * sizeof(glm::uvec4),
+                                         MemoryKind::DeviceLocal, "sdf crossing items");
+  ctx_.upload(triangles, triData.data(), triangles.size());
+  ctx_.upload(bandBuffer, bandFlat.data(), bandBuffer.size());
+  ctx_.upload(crossBuffer, crossFlat.data(), crossBuffer.size());
+  double uploadMs = msSince(uploadStart);
+
+  std::vector<uint64_t> slabNodes;
+  for (uint32_t s = 0; s < slabs; ++s)
+    slabNodes.push_back(std::min<uint64_t>(layers, uint64_t(dims.z) - s * layers) * layerNodes);
+  // The field buffers are kept for the next call of the same slab layout: fresh memory costs a
+  // page fault per 4 KiB on first touch (lavapipe: over a second at 512^3). Every call clears
+  // them, so reuse is invisible in the result.
+  if (slabNodes != cachedSlabNodes_) {
+    state_.clear();
+    scratch_.clear();
+    cachedSlabNodes_.clear();
+    for (uint32_t s = 0; s < slabs; ++s) {
+      // Sizes padded to 16 bytes for the clear shader's vector stores.
+      state_.push_back(ctx_.createBuffer((slabNodes[s] * 8 + 15) / 16 * 16, MemoryKind::DeviceLocal,
+                                         "sdf state slab " + std::to_string(s)));
+      scratch_.push_back(ctx_.createBuffer((slabNodes[s] * 4 + 15) / 16 * 16,
+                                           MemoryKind::DeviceLocal,
+                                           "sdf scratch slab " + std::to_string(s)));
+    }
+    cachedSlabNodes_ = slabNodes;
+  }
+  const std::vector<Buffer>& state = state_;
+  const std::vector<Buffer>& scratch = scratch_;
+  // Unused array entries repeat slab 0 (every descriptor must be valid); never accessed.
+  std::vector<BufferView> stateViews, scratchViews;
+  for (uint32_t s = 0; s < kSdfMaxSlabs; ++s) {
+    stateViews.emplace_back(state[s < slabs ? s : 0]);
+    scratchViews.emplace_back(scratch[s < slabs ? s : 0]);
+  }
+
+  SdfPush push{};
+  push.originVoxel = glm::vec4(grid.origin, grid.voxel);
+  push.dims = glm::uvec4(glm::uvec3(dims), uint32_t(layers));
+  const float bandRadius = options.bandVoxels * grid.voxel;
+  // The band keeps only writes within its radius, so that the result does not depend on how
+  // nodes were grouped into bricks; a lone seed (mesh outside the grid) is kept at any distance.
+  push.params = glm::vec4(seeded ? bandRadius * bandRadius : 3.0e38f, 0.0f, 0.0f, 0.0f);
+  const glm::uvec3 lineThreads[3] = {glm::uvec3(dims.y, dims.z, 1), glm::uvec3(dims.x, dims.z, 1),
+                                     glm::uvec3(dims.x, dims.y, 1)};
+
+  CommandBatch batch(ctx_, 8);
+  batch.beginStage("clear");
+  for (uint32_t s = 0; s < slabs; ++s) {
+    push.work = glm::uvec4(0, uint32_t(slabNodes[s]), s, 0);
+    batch.dispatch(clear_, {stateViews, scratchViews}, push, itemThreads((slabNodes[s] + 7) / 8));
+  }
+  batch.endStage();
+  batch.barrier();
+
+  batch.beginStage("band");
+  for (uint32_t s = 0; s < slabs; ++s) {
+    push.work = glm::uvec4(uint32_t(bandBegin[s]), uint32_t(bandBegin[s + 1] - bandBegin[s]), s, 0);
+    batch.dispatch(band_, {{triangles}, {bandBuffer}, stateViews}, push, itemThreads(push.work.y));
+  }
+  batch.endStage();
+  batch.beginStage("crossings"); // independent of the band: no barrier between them
+  for (uint32_t s = 0; s < slabs; ++s) {
+    push.work =
+        glm::uvec4(uint32_t(crossBegin[s]), uint32_t(crossBegin[s + 1] - crossBegin[s]), s, 0);
+    batch.dispatch(crossings_, {{triangles}, {crossBuffer}, scratchViews}, push,
+                   itemThreads(push.work.y));
+  }
+  batch.endStage();
+  batch.barrier();
+
+  batch.beginStage("propagate");
+  push.params.x = bandRadius * bandRadius; // the propagation skips nodes inside the band
+  // Coarse to fine: the full schedule (lineRounds, then planeRounds) on the sub-grid of every
+  // 2^coarseLevels-th node, then refineRounds of line sweeps on each finer sub-grid. A coarse
+  // level moves candidates 2^L voxels per step for 1/8^L of the work; the finer rounds refine.
+  const int coarseLevels = options.coarseLevels >= 0
+                               ? std::min(options.coarseLevels, 8)
+                               : (std::min({dims.x, dims.y, dims.z}) >= 128 ? 1 : 0);
+  for (int level = coarseLevels; level >= 0; --level) {
+    const uint32_t stride = 1u << level;
+    const bool coarsest = level == coarseLevels;
+    const int lineRounds = coarsest ? options.lineRounds : options.refineRounds;
+    const int planeRounds = coarsest ? options.planeRounds : 0;
+    for (int round = 0; round < lineRounds; ++round)
+      for (int axis = 0; axis < 3; ++axis) {
+        push.work = glm::uvec4(stride, 0, 0, 0);
+        glm::uvec3 threads = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
+        threads.z = 1;
+        batch.dispatch(propagate_[axis], {{triangles}, stateViews}, push, threads);
+        batch.barrier();
+      }
+    // Plane rounds: planes along +-x, +-y, +-z, one dispatch and barrier per plane.
+    for (int round = 0; round < planeRounds; ++round)
+      for (int axis = 0; axis < 3; ++axis)
+        for (int direction = 0; direction < 2; ++direction) {
+          const uint32_t planes = (uint32_t(dims[axis]) - 1) / stride + 1;
+          glm::uvec3 runs = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
+          runs.x = (runs.x + kPlaneRun - 1) / kPlaneRun;
+          runs.z = 1;
+          for (uint32_t s = 1; s < planes; ++s) {
+            uint32_t t = (direction == 0 ? s : planes - 1 - s) * stride;
+            push.work = glm::uvec4(t, direction == 0 ? t - stride : t + stride, stride, 0);
+            batch.dispatch(propagatePlane_[axis], {{triangles}, stateViews}, push, runs);
+            batch.barrier();
+          }
+        }
+  }
+  batch.endStage();
+
+  batch.beginStage("winding");
+  for (int axis = 0; axis < 2; ++axis) {
+    batch.dispatch(winding_[axis], {scratchViews}, push, lineThreads[axis]);
+    batch.barrier();
+  }
+  batch.endStage();
+
+  // Split-vote nodes: at most kFallbackCapacity of them get the winding number (the rest keep
+  // the majority vote, counted in timings); chunks of triangles keep each thread's loop short.
+  const uint32_t triangleCount = uint32_t(mesh.triangleCount());
+  const uint32_t chunkSize = std::max<uint32_t>(4096u, (triangleCount + 63u) / 64u);
+  const uint32_t chunks = (triangleCount + chunkSize - 1u) / chunkSize;
+  if (chunkSize > 60000u)
+    throw InputError("mesh: " + std::to_string(triangleCount) +
+                     " triangles, over the 3840000 the GPU sign fallback handles");
+  Buffer fallbackList =
+      ctx_.createBuffer(4 * (1 + kFallbackCapacity), MemoryKind::DeviceLocal, "sdf fallback nodes");
+  Buffer partials = ctx_.createBuffer(uint64_t(4) * kFallbackCapacity * chunks,
+                                      MemoryKind::DeviceLocal, "sdf fallback partial sums");
+  batch.beginStage("finalize");
+  batch.fill(fallbackList, 0u, 0, 4);
+  batch.barrier();
+  push.work = glm::uvec4(triangleCount, kFallbackCapacity, 0, 0);
+  batch.dispatch(finalize_, {{fallbackList}, stateViews, scratchViews}, push, lineThreads[2]);
+  batch.barrier();
+  push.work = glm::uvec4(triangleCount, chunkSize, chunks, kFallbackCapacity);
+  batch.dispatch(fallback_, {{triangles}, {fallbackList}, {partials}}, push,
+                 glm::uvec3(kFallbackCapacity, chunks, 1));
+  batch.endStage();
+  batch.submit();
+
+  Clock::time_point readbackStart = Clock::now();
+  ScalarField field;
+  field.grid = grid;
+  field.values.resize(grid.sampleCount());
+  for (uint32_t s = 0; s < slabs; ++s)
+    ctx_.readback(scratch[s], field.values.data() + size_t(s) * layers * layerNodes,
+                  slabNodes[s] * 4);
+  uint32_t fallbackCount = 0;
+  ctx_.readback(fallbackList, &fallbackCount, 4);
+  const uint32_t listed = std::min(fallbackCount, kFallbackCapacity);
+  if (listed > 0) {
+    std::vector<uint32_t> nodes(listed);
+    std::vector<float> sums(size_t(listed) * chunks);
+    ctx_.readback(fallbackList, nodes.data(), 4 * uint64_t(listed), 4);
+    ctx_.readback(partials, sums.data(), 4 * sums.size());
+    for (uint32_t e = 0; e < listed; ++e) {
+      double total = 0.0;
+      for (uint32_t c = 0; c < chunks; ++c)
+        total += sums[size_t(e) * chunks + c];
+      float& value = field.values[nodes[e]];
+      value = total / (4.0 * M_PI) > 0.5 ? -std::abs(value) : std::abs(value);
+    }
+  }
+  double readbackMs = msSince(readbackStart);
+
+  if (timings) {
+    timings->stages = batch.stageTimes();
+    timings->gpuTotalMs = 0.0;
+    for (const StageTime& st : timings->stages)
+      timings->gpuTotalMs += st.ms;
+    timings->prepareMs = prepareMs;
+    timings->uploadMs = uploadMs;
+    timings->readbackMs = readbackMs;
+    timings->bandItems = bandBegin.back();
+    timings->crossingItems = crossBegin.back();
+    timings->slabs = slabs;
+    timings->fallbackNodes = fallbackCount;
+    timings->layersPerSlab = uint32_t(layers);
+    timings->wallMs = msSince(wallStart);
+  }
+  return field;
+}
+
+ScalarField computeSdfGpu(Context& ctx, const TriangleMesh& mesh, const GridSpec& grid,
+                          SdfGpuTimings* timings) {
+  return computeSdfGpu(ctx, mesh, grid, SdfGpuOptions{}, timings);
+}
+
+ScalarField computeSdfGpu(Context& ctx, const TriangleMesh& mesh, const GridSpec& grid,
+                          const SdfGpuOptions& options, SdfGpuTimings* timings) {
+  Clock::time_point start = Clock::now();
+  SdfGpuSolver solver(ctx);
+  ScalarField field = solver.compute(mesh, grid, options, timings);
+  if (timings)
+    timings->wallMs = msSince(start); // pipelines included
+  return field;
+}
+
+} // namespace gs::gpu

@@ -1,0 +1,84 @@
+#pragma once
+// Signed distance field of a body on the GPU: same inputs, outputs and semantics as
+// gs::computeSdfCpu (engine/sdf.h). Every node of the grid (engine/grid.h: origin + voxel * (i, j,
+// k), flat index i + nx * (j + ny * k)) gets the signed Euclidean distance in metres to the
+// nearest point of the mesh, negative inside; the sign is robust to small holes.
+//
+// Accuracy (see sdf_gpu.cpp for the argument): nodes within options.bandVoxels of the mesh get
+// the exact distance (float rounding); every other node gets the exact distance to *some*
+// triangle, never less than the true distance; with the default schedule the tests find 99.9% of
+// nodes within 0.1 voxel of the truth and all within 0.5 voxel.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "grid.h"
+#include "mesh.h"
+#include "vk_context.h"
+#include "vk_program.h"
+
+namespace gs::gpu {
+
+struct SdfGpuOptions {
+  // Nodes within this many voxels of a triangle get its exact distance in the band pass.
+  float bandVoxels = 2.0f;
+  // Propagation schedule. First lineRounds of line sweeps (x, y, z lines, each forward and
+  // backward; one dispatch per axis, cheap), then planeRounds of plane sweeps (planes along +-x,
+  // +-y, +-z, each node testing the 3x3 neighbours of the previous plane; one dispatch per plane).
+  // Line sweeps move candidates only along axes, so diagonal directions need several rounds, and
+  // on finely tessellated meshes even 4 rounds left 2-4% of nodes over 0.1 voxel (max 0.3): the
+  // default adds one plane round, which measured 0 of 1000+ samples over 0.1 voxel (max 0.06).
+  int lineRounds = 1;
+  int planeRounds = 1;
+  // Coarse to fine: the schedule above runs on the sub-grid of every 2^coarseLevels-th node, then
+  // refineRounds of line sweeps on each finer sub-grid down to the full grid (0 = full grid only).
+  // -1 = automatic: 1 when every side has >= 128 samples, else 0. One coarse level cut the
+  // propagation time 2-5x at 128^3 and kept 0 of 1000 samples over 0.1 voxel there, but at 64^3
+  // the sub-grid is too coarse for the surface (0.1-0.6% of samples over 0.1 voxel).
+  int coarseLevels = -1;
+  int refineRounds = 2;
+  // Largest storage-buffer binding to use, bytes; 0 = the device's maxStorageBufferRange. Tests
+  // set it small to exercise the z-slab split on small grids; 16 bytes of it are kept for padding.
+  uint64_t maxBindingBytes = 0;
+};
+
+struct SdfGpuTimings {
+  std::vector<StageTime> stages; // GPU timestamps per stage, in order (ms)
+  double gpuTotalMs = 0.0;       // sum of stages
+  double prepareMs = 0.0;        // CPU: mesh checks and work-item lists
+  double uploadMs = 0.0;         // triangles and items to the device
+  double readbackMs = 0.0;       // field to the host
+  double wallMs = 0.0;           // the whole call, pipelines included
+  uint64_t bandItems = 0, crossingItems = 0;
+  uint32_t slabs = 0, layersPerSlab = 0;
+  // Nodes whose three axis votes split (they get the generalized winding number; only the first
+  // 65536 do, the rest keep the majority vote).
+  uint32_t fallbackNodes = 0;
+};
+
+// Holds the compiled pipelines, and the field buffers of the last grid layout, so that repeated
+// fields skip shader compilation and fresh allocations. Not thread-safe; one per thread.
+class SdfGpuSolver {
+public:
+  explicit SdfGpuSolver(Context& ctx);
+  // Throws InputError for a mesh the CPU reference would refuse (no triangles, an index past the
+  // vertex count, a non-finite position) or an empty grid; VulkanError when the device cannot
+  // hold the grid (names the grid, the bytes needed and the limit) or lacks 64-bit atomics.
+  ScalarField compute(const TriangleMesh& mesh, const GridSpec& grid,
+                      const SdfGpuOptions& options = {}, SdfGpuTimings* timings = nullptr);
+
+private:
+  Context& ctx_;
+  // Field buffers of the last call, reused while the slab layout stays the same.
+  std::vector<Buffer> state_, scratch_;
+  std::vector<uint64_t> cachedSlabNodes_;
+  Program clear_, band_, crossings_, propagate_[3], propagatePlane_[3], winding_[2], finalize_,
+      fallback_;
+};
+
+ScalarField computeSdfGpu(Context& ctx, const TriangleMesh& mesh, const GridSpec& grid,
+                          SdfGpuTimings* timings = nullptr);
+ScalarField computeSdfGpu(Context& ctx, const TriangleMesh& mesh, const GridSpec& grid,
+                          const SdfGpuOptions& options, SdfGpuTimings* timings = nullptr);
+
+} // namespace gs::gpu
