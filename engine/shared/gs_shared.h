@@ -86,6 +86,40 @@ GS_INLINE float pointTriangleDistanceSquared(vec3 p, vec3 a, vec3 b, vec3 c) {
   return dot(q, q);
 }
 
+// ---- Outline propagation (Turquin et al. 2004, section 5) --------------------------------------
+// One step of the 3x3 weighted neighbour averaging that spreads contour distances inside the
+// outline. Edge neighbours weigh kPropagateEdgeWeight, diagonal ones kPropagateCornerWeight (the
+// isotropic "Mehrstellen" 9-point Laplacian 4:1, whose fixed point is a discrete harmonic
+// function exact for harmonic polynomials up to degree 3). Neighbours outside the domain are left
+// out and the weights renormalised: inverseWeight = 1 / (sum of the weights of the neighbours
+// inside), 0 for a pixel that is not free. edgeSum and cornerSum add the neighbours' values with
+// outside neighbours read as 0. rhs is 0 on the finest grid and the restricted residual on the
+// coarse grids of the multigrid correction; damping 1 is the paper's plain averaging.
+const float kPropagateEdgeWeight = 4.0f;
+const float kPropagateCornerWeight = 1.0f;
+
+GS_INLINE float propagateInverseWeight(float edgeNeighbours, float cornerNeighbours) {
+  float w = kPropagateEdgeWeight * edgeNeighbours + kPropagateCornerWeight * cornerNeighbours;
+  return w > 0.0f ? 1.0f / w : 0.0f;
+}
+
+GS_INLINE float propagateUpdate(float centre, float edgeSum, float cornerSum, float inverseWeight,
+                                float rhs, float damping) {
+  float mean =
+      (kPropagateEdgeWeight * edgeSum + kPropagateCornerWeight * cornerSum) * inverseWeight;
+  return centre + damping * (mean + rhs - centre);
+}
+
+// ---- Orthographic body view: exact rasterisation -----------------------------------------------
+// The fill rule for a pixel centre exactly on an edge of a triangle wound counter-clockwise in the
+// image (y up), where the edge function (b - a) x (p - a) is zero: the point belongs
+// to the triangle when the edge is a "left" edge (going down, dy < 0) or a "top" edge (horizontal,
+// going left). Two triangles sharing the edge see it in opposite directions, so exactly one owns
+// the point.
+GS_INLINE bool edgeOwnsBoundary(vec2 a, vec2 b) {
+  return (b.y < a.y) || (b.y == a.y && b.x < a.x);
+}
+
 #ifdef __cplusplus
 } // namespace gs::shared
 #endif

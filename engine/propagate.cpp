@@ -1,0 +1,475 @@
+// Distance propagation inside the outline: Turquin, Cani, Hughes, "Sketching garments for virtual
+// characters" (SBIM 2004), section 5. The paper fills the inside of the outline by starting every
+// inside pixel at the mean of the contour values and repeatedly replacing it by a weighted mean of
+// its 3x3 neighbourhood. That iteration is Jacobi on the 9-point Laplacian; its fixed point is a
+// discrete harmonic function. Jacobi's slowest mode decays by about 1 - 0.6 (pi / n)^2 per sweep
+// on an n-pixel-wide domain, so it needs O(n^2) sweeps (tens of thousands at 1024^2, and its
+// per-sweep change is then far smaller than its remaining error).
+//
+// propagate() reaches the same fixed point by full multigrid with the same smoother:
+// - Levels: cell-centred 2x2 coarsening, coarse pixel (I, J) covering fine (2I..2I+1, 2J..2J+1).
+//   A coarse pixel is Fixed when its block holds a Fixed pixel ("fixed dominates": the Dirichlet
+//   boundary never disappears, even where the contour is one pixel thin), else Free when it holds
+//   a Free pixel, else Outside. Outside pixels are left out of every average on every level.
+// - Coarse operator: the same 3x3 averaging, rediscretised on the coarse level. Since
+//   (I - average) ~ -c h^2 Laplacian, a fine residual r becomes a coarse right-hand side 4 r.
+// - Restriction: mean of the fine residuals over the Free pixels of the block (fused with the
+//   residual computation into one pass). Prolongation: bilinear (9:3:3:1) from the four nearest
+//   coarse centres, Outside ones left out and the weights renormalised; Fixed coarse pixels carry
+//   a zero correction. Constant prolongation with mean restriction would break the order rule
+//   (orders must sum to more than 2 for a second-order operator) and converge far slower.
+// - Schedule: the problem itself is restricted (fixed values averaged per block), solved on the
+//   coarsest level, then each level is started from the bilinear interpolation of the one below
+//   and given one V-cycle (full multigrid, "coarse-to-fine initialisation" followed by a cycle);
+//   then V-cycles on the finest level until the whole cycle changes no pixel by more than the
+//   tolerance. A V-cycle reduces the error by a roughly constant factor, so its change bounds the
+//   remaining error, unlike a single sweep's change.
+// Every level pads its arrays by one Outside pixel on each side, so the stencil never branches on
+// the image border; sweeps ping-pong between two arrays and run rows in parallel.
+#include "propagate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "error.h"
+#include "parallel.h"
+#include "shared/gs_shared.h"
+
+namespace gs {
+namespace {
+
+constexpr uint8_t kOutside = uint8_t(PixelClass::Outside);
+constexpr uint8_t kFixed = uint8_t(PixelClass::Fixed);
+constexpr uint8_t kFree = uint8_t(PixelClass::Free);
+
+struct Level {
+  int w = 0, h = 0;                 // pixels, without the padding
+  int pw = 0;                       // padded row length, w + 2
+  double cost = 1.0;                // pixel count relative to the finest level
+  std::vector<uint8_t> cls;         // padded, PixelClass
+  std::vector<float> inverseWeight; // 1 / (sum of in-domain neighbour weights); 0 if not Free
+  std::vector<float> step;          // the damping where Free, 0 elsewhere
+  std::vector<float> x, y, f;       // values (ping-pong with y) and right-hand side
+
+  size_t at(int i, int j) const { return size_t(i + 1) + size_t(pw) * size_t(j + 1); }
+  void allocate(int width, int height) {
+    w = width;
+    h = height;
+    pw = w + 2;
+    size_t n = size_t(pw) * size_t(h + 2);
+    cls.assign(n, kOutside);
+    inverseWeight.assign(n, 0.0f);
+    step.assign(n, 0.0f);
+    x.assign(n, 0.0f);
+    y.assign(n, 0.0f);
+    f.assign(n, 0.0f);
+  }
+};
+
+size_t rowGrain(int w) {
+  return std::max<size_t>(1, size_t(32768) / size_t(std::max(w, 1)));
+}
+
+// Stencil sums of the edge and corner neighbours of padded index p.
+inline void neighbourSums(const float* x, size_t p, size_t pw, float& edges, float& corners) {
+  edges = (x[p - 1] + x[p + 1]) + (x[p - pw] + x[p + pw]);
+  corners = (x[p - pw - 1] + x[p - pw + 1]) + (x[p + pw - 1] + x[p + pw + 1]);
+}
+
+// Fills inverseWeight and step from cls. A Free pixel with no in-domain neighbour cannot be
+// averaged; it becomes Fixed at its current value.
+void computeWeights(Level& level, float damping, unsigned threads) {
+  const size_t pw = size_t(level.pw);
+  parallelFor(size_t(level.h), rowGrain(level.w), threads, [&](size_t j) {
+    for (int i = 0; i < level.w; ++i) {
+      size_t p = level.at(i, int(j));
+      level.inverseWeight[p] = 0.0f;
+      level.step[p] = 0.0f;
+      if (level.cls[p] != kFree)
+        continue;
+      const uint8_t* c = level.cls.data();
+      float edges = float((c[p - 1] != kOutside) + (c[p + 1] != kOutside) +
+                          (c[p - pw] != kOutside) + (c[p + pw] != kOutside));
+      float corners = float((c[p - pw - 1] != kOutside) + (c[p - pw + 1] != kOutside) +
+                            (c[p + pw - 1] != kOutside) + (c[p + pw + 1] != kOutside));
+      float inv = shared::propagateInverseWeight(edges, corners);
+      if (inv == 0.0f) {
+        level.cls[p] = kFixed;
+        continue;
+      }
+      level.inverseWeight[p] = inv;
+      level.step[p] = damping;
+    }
+  });
+}
+
+// One smoothing sweep x -> y, then swap; returns the largest change. With write = false it only
+// measures the largest change a plain (undamped) sweep would make: the residual.
+float sweep(Level& level, unsigned threads, bool write = true) {
+  std::vector<float> rowMax(size_t(level.h), 0.0f);
+  const size_t pw = size_t(level.pw);
+  parallelFor(size_t(level.h), rowGrain(level.w), threads, [&](size_t j) {
+    const float* x = level.x.data();
+    const float* f = level.f.data();
+    const float* inv = level.inverseWeight.data();
+    const float* st = level.step.data();
+    float* y = level.y.data();
+    size_t row = level.at(0, int(j));
+    float largest = 0.0f;
+    for (size_t p = row; p < row + size_t(level.w); ++p) {
+      float edges, corners;
+      neighbourSums(x, p, pw, edges, corners);
+      float s = write ? st[p] : (st[p] != 0.0f ? 1.0f : 0.0f);
+      float value = shared::propagateUpdate(x[p], edges, corners, inv[p], f[p], s);
+      largest = std::max(largest, std::abs(value - x[p]));
+      if (write)
+        y[p] = value;
+    }
+    rowMax[j] = largest;
+  });
+  if (write)
+    std::swap(level.x, level.y);
+  return rowMax.empty() ? 0.0f : *std::max_element(rowMax.begin(), rowMax.end());
+}
+
+// Class of each coarse pixel from its 2x2 block; the coarse problem's values are the block means
+// of the fine Fixed values (Fixed) or Free values (Free).
+void coarsen(const Level& fine, Level& coarse, double finestCount) {
+  coarse.allocate((fine.w + 1) / 2, (fine.h + 1) / 2);
+  coarse.cost = double(coarse.w) * double(coarse.h) / finestCount;
+  for (int J = 0; J < coarse.h; ++J)
+    for (int I = 0; I < coarse.w; ++I) {
+      float fixedSum = 0.0f, freeSum = 0.0f;
+      int fixedCount = 0, freeCount = 0;
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di) {
+          int i = 2 * I + di, j = 2 * J + dj;
+          if (i >= fine.w || j >= fine.h)
+            continue;
+          size_t p = fine.at(i, j);
+          if (fine.cls[p] == kFixed) {
+            fixedSum += fine.x[p];
+            ++fixedCount;
+          } else if (fine.cls[p] == kFree) {
+            freeSum += fine.x[p];
+            ++freeCount;
+          }
+        }
+      size_t P = coarse.at(I, J);
+      if (fixedCount) {
+        coarse.cls[P] = kFixed;
+        coarse.x[P] = fixedSum / float(fixedCount);
+      } else if (freeCount) {
+        coarse.cls[P] = kFree;
+        coarse.x[P] = freeSum / float(freeCount);
+      }
+    }
+}
+
+// Coarse right-hand side = 4 * mean fine residual over the block's Free pixels; coarse values
+// (the correction) start at 0, Fixed ones included.
+void restrictResidual(const Level& fine, Level& coarse, unsigned threads) {
+  const size_t pw = size_t(fine.pw);
+  parallelFor(size_t(coarse.h), rowGrain(coarse.w), threads, [&](size_t J) {
+    for (int I = 0; I < coarse.w; ++I) {
+      size_t P = coarse.at(I, int(J));
+      coarse.x[P] = 0.0f;
+      coarse.f[P] = 0.0f;
+      if (coarse.cls[P] != kFree)
+        continue;
+      float sum = 0.0f;
+      int count = 0;
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di) {
+          int i = 2 * I + di, j = 2 * int(J) + dj;
+          if (i >= fine.w || j >= fine.h)
+            continue;
+          size_t p = fine.at(i, j);
+          if (fine.cls[p] != kFree)
+            continue;
+          float edges, corners;
+          neighbourSums(fine.x.data(), p, pw, edges, corners);
+          sum += shared::propagateUpdate(fine.x[p], edges, corners, fine.inverseWeight[p],
+                                         fine.f[p], 1.0f) -
+                 fine.x[p];
+          ++count;
+        }
+      coarse.f[P] = count ? 4.0f * sum / float(count) : 0.0f;
+    }
+  });
+}
+
+// Bilinear interpolation of coarse values at the fine Free pixels, added to (add) or replacing
+// the fine values. Returns the largest interpolated magnitude.
+float prolong(const Level& coarse, Level& fine, bool add, unsigned threads) {
+  std::vector<float> rowMax(size_t(fine.h), 0.0f);
+  parallelFor(size_t(fine.h), rowGrain(fine.w), threads, [&](size_t jj) {
+    int j = int(jj);
+    int J = j / 2, J2 = (j & 1) ? J + 1 : J - 1;
+    float largest = 0.0f;
+    for (int i = 0; i < fine.w; ++i) {
+      size_t p = fine.at(i, j);
+      if (fine.cls[p] != kFree)
+        continue;
+      int I = i / 2, I2 = (i & 1) ? I + 1 : I - 1;
+      const size_t cells[4] = {coarse.at(I, J), coarse.at(I2, J), coarse.at(I, J2),
+                               coarse.at(I2, J2)};
+      const float weights[4] = {9.0f, 3.0f, 3.0f, 1.0f};
+      float sum = 0.0f, weight = 0.0f;
+      for (int k = 0; k < 4; ++k)
+        if (coarse.cls[cells[k]] != kOutside) {
+          sum += weights[k] * coarse.x[cells[k]];
+          weight += weights[k];
+        }
+      // The block's own coarse pixel is never Outside when it holds a Free pixel.
+      float value = sum / weight;
+      largest = std::max(largest, std::abs(value));
+      fine.x[p] = add ? fine.x[p] + value : value;
+    }
+    rowMax[jj] = largest;
+  });
+  return rowMax.empty() ? 0.0f : *std::max_element(rowMax.begin(), rowMax.end());
+}
+
+struct Solver {
+  std::vector<Level> levels;
+  PropagateStats stats;
+  unsigned threads = 0;
+  int preSmooth = 2, postSmooth = 2;
+
+  void smooth(int l, int sweeps, float& change) {
+    for (int s = 0; s < sweeps; ++s) {
+      float c = sweep(levels[size_t(l)], threads);
+      if (l == 0) {
+        change += c;
+        ++stats.fineSweeps;
+      }
+      stats.sweepEquivalents += levels[size_t(l)].cost;
+    }
+  }
+
+  // The coarsest level is at most 4x4 pixels: sweep it to convergence.
+  void solveCoarsest(int l) {
+    Level& level = levels[size_t(l)];
+    for (int s = 0; s < 400; ++s) {
+      stats.sweepEquivalents += level.cost;
+      if (sweep(level, 1) == 0.0f)
+        break;
+    }
+  }
+
+  // One V-cycle on level l; returns an upper bound of the largest change it made on level 0.
+  float vCycle(int l) {
+    if (size_t(l) + 1 == levels.size()) {
+      solveCoarsest(l);
+      return 0.0f;
+    }
+    float change = 0.0f;
+    smooth(l, preSmooth, change);
+    restrictResidual(levels[size_t(l)], levels[size_t(l) + 1], threads);
+    stats.sweepEquivalents += levels[size_t(l)].cost;
+    vCycle(l + 1);
+    float correction = prolong(levels[size_t(l) + 1], levels[size_t(l)], true, threads);
+    stats.sweepEquivalents += levels[size_t(l)].cost;
+    if (l == 0)
+      change += correction;
+    smooth(l, postSmooth, change);
+    return change;
+  }
+};
+
+struct Prepared {
+  Level level;
+  float mean = 0.0f;        // of the fixed values, subtracted from every value while solving
+  float scale = 1.0f;       // max - min of the fixed values (1 when they are all equal)
+  std::vector<size_t> free; // padded indices of the caller's Free pixels
+};
+
+Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
+                 const PropagateOptions& options, PropagateStats& stats) {
+  const PixelGrid& grid = values.grid;
+  if (grid.width < 0 || grid.height < 0)
+    throw InputError("propagate: image size " + std::to_string(grid.width) + "x" +
+                     std::to_string(grid.height) + " is negative");
+  if (values.values.size() != grid.pixelCount())
+    throw InputError("propagate: image has " + std::to_string(values.values.size()) +
+                     " values, but its grid has " + std::to_string(grid.pixelCount()) + " pixels");
+  if (classes.size() != grid.pixelCount())
+    throw InputError("propagate: " + std::to_string(classes.size()) +
+                     " pixel classes, but the grid has " + std::to_string(grid.pixelCount()) +
+                     " pixels");
+  if (!(options.damping > 0.0f && options.damping <= 1.0f))
+    throw InputError("propagate: damping " + std::to_string(options.damping) +
+                     " is outside (0, 1]");
+
+  Prepared out;
+  Level& level = out.level;
+  level.allocate(grid.width, grid.height);
+  double sum = 0.0;
+  size_t fixedCount = 0;
+  float lo = INFINITY, hi = -INFINITY;
+  for (int j = 0; j < grid.height; ++j)
+    for (int i = 0; i < grid.width; ++i) {
+      size_t k = grid.index(i, j);
+      uint8_t c = classes[k];
+      if (c > kFree)
+        throw InputError("propagate: pixel (" + std::to_string(i) + ", " + std::to_string(j) +
+                         ") has class " + std::to_string(int(c)) + ", not 0, 1 or 2");
+      size_t p = level.at(i, j);
+      level.cls[p] = c;
+      if (c == kFixed) {
+        float v = values.values[k];
+        if (!std::isfinite(v))
+          throw InputError("propagate: fixed pixel (" + std::to_string(i) + ", " +
+                           std::to_string(j) + ") has value " + std::to_string(v));
+        sum += v;
+        ++fixedCount;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      } else if (c == kFree) {
+        out.free.push_back(p);
+      }
+    }
+  // Values are solved relative to the contour mean: the float rounding of the fixed point, which
+  // the O(n^2) condition number amplifies, then scales with the spread of the values rather than
+  // with their magnitude. Free pixels start at 0, i.e. at the mean.
+  const float mean = fixedCount ? float(sum / double(fixedCount)) : 0.0f;
+  out.mean = mean;
+  out.scale = fixedCount && hi > lo ? hi - lo : 1.0f;
+  for (int j = 0; j < grid.height; ++j)
+    for (int i = 0; i < grid.width; ++i)
+      if (classes[grid.index(i, j)] == kFixed)
+        level.x[level.at(i, j)] = values.values[grid.index(i, j)] - mean;
+  stats.freePixels = out.free.size();
+
+  // Free pixels reachable from a Fixed one through Free pixels (8-neighbours, as the stencil);
+  // the others are frozen at the mean by making them Fixed.
+  const size_t pw = size_t(level.pw);
+  const long offsets[8] = {
+      -1, 1, -long(pw), long(pw), -long(pw) - 1, -long(pw) + 1, long(pw) - 1, long(pw) + 1};
+  std::vector<uint8_t> reached(level.cls.size(), 0);
+  std::vector<size_t> stack;
+  for (size_t p : out.free) {
+    for (long o : offsets)
+      if (level.cls[size_t(long(p) + o)] == kFixed) {
+        reached[p] = 1;
+        stack.push_back(p);
+        break;
+      }
+  }
+  while (!stack.empty()) {
+    size_t p = stack.back();
+    stack.pop_back();
+    for (long o : offsets) {
+      size_t q = size_t(long(p) + o);
+      if (level.cls[q] == kFree && !reached[q]) {
+        reached[q] = 1;
+        stack.push_back(q);
+      }
+    }
+  }
+  for (size_t p : out.free)
+    if (!reached[p]) {
+      level.cls[p] = kFixed;
+      ++stats.unconnectedPixels;
+    }
+  stats.sweepEquivalents += 1.0; // the labelling pass
+  computeWeights(level, options.damping, options.threads);
+  return out;
+}
+
+void writeBack(const Prepared& prepared, Image& values) {
+  const Level& level = prepared.level;
+  for (size_t p : prepared.free) {
+    int i = int(p % size_t(level.pw)) - 1, j = int(p / size_t(level.pw)) - 1;
+    values.values[values.grid.index(i, j)] = level.x[p] + prepared.mean;
+  }
+}
+
+} // namespace
+
+PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& classes,
+                                    const PropagateOptions& options) {
+  PropagateStats stats;
+  Prepared prepared = prepare(values, classes, options, stats);
+  Level& level = prepared.level;
+  const float threshold = options.tolerance * prepared.scale;
+  if (stats.freePixels > stats.unconnectedPixels) {
+    while (stats.fineSweeps < options.maxSweepEquivalents) {
+      stats.lastChange = sweep(level, options.threads);
+      ++stats.fineSweeps;
+      stats.sweepEquivalents += 1.0;
+      if (stats.lastChange < threshold) {
+        stats.converged = true;
+        break;
+      }
+    }
+  } else {
+    stats.converged = true;
+  }
+  stats.residual = sweep(level, options.threads, false);
+  stats.sweepEquivalents += 1.0;
+  writeBack(prepared, values);
+  return stats;
+}
+
+PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
+                         const PropagateOptions& options) {
+  Solver solver;
+  solver.threads = options.threads;
+  solver.preSmooth = std::max(0, options.preSmooth);
+  solver.postSmooth = std::max(0, options.postSmooth);
+  PropagateStats& stats = solver.stats;
+  Prepared prepared = prepare(values, classes, options, stats);
+  if (stats.freePixels == stats.unconnectedPixels) {
+    stats.converged = true;
+    writeBack(prepared, values);
+    return stats;
+  }
+  const float threshold = options.tolerance * prepared.scale;
+
+  // The hierarchy, down to at most 4x4 pixels or until no Free pixel is left.
+  std::vector<Level>& levels = solver.levels;
+  levels.push_back(std::move(prepared.level));
+  const double finestCount = double(levels[0].w) * double(levels[0].h);
+  while (std::max(levels.back().w, levels.back().h) > 4) {
+    Level coarse;
+    coarsen(levels.back(), coarse, finestCount);
+    stats.sweepEquivalents += levels.back().cost;
+    computeWeights(coarse, options.damping, 1);
+    bool anyFree = std::find(coarse.cls.begin(), coarse.cls.end(), kFree) != coarse.cls.end();
+    if (!anyFree)
+      break;
+    levels.push_back(std::move(coarse));
+  }
+
+  // Full multigrid: solve the coarsest problem, then start each finer level from it and cycle.
+  const int coarsest = int(levels.size()) - 1;
+  solver.solveCoarsest(coarsest);
+  float change = INFINITY;
+  for (int l = coarsest - 1; l >= 0; --l) {
+    prolong(levels[size_t(l) + 1], levels[size_t(l)], false, options.threads);
+    stats.sweepEquivalents += levels[size_t(l)].cost;
+    change = solver.vCycle(l);
+  }
+  if (coarsest == 0) { // tiny image: the coarsest solve was the whole solve
+    change = 0.0f;
+  } else {
+    ++stats.cycles;
+  }
+  while (!(change < threshold) && stats.sweepEquivalents < options.maxSweepEquivalents) {
+    change = solver.vCycle(0);
+    ++stats.cycles;
+  }
+  stats.lastChange = change;
+  stats.converged = change < threshold;
+  stats.residual = sweep(levels[0], options.threads, false);
+  stats.sweepEquivalents += 1.0;
+  prepared.level = std::move(levels[0]);
+  writeBack(prepared, values);
+  return stats;
+}
+
+} // namespace gs

@@ -1,0 +1,79 @@
+#pragma once
+// Propagation of contour distances over the inside of a sketched outline (Turquin, Cani, Hughes,
+// "Sketching garments for virtual characters", SBIM 2004, section 5): the pixels on the outline
+// know their distance to the body; every inside pixel gets the value that repeated 3x3 weighted
+// neighbour averaging converges to, a discrete harmonic interpolation of the contour values.
+//
+// Inputs live on a PixelGrid (engine/pixel_grid.h: index i + width * j, row 0 at the bottom).
+// Values are in whatever unit the caller uses (metres for distances); nothing here depends on
+// the pixel size.
+//
+// The smoother (engine/shared/gs_shared.h, propagateUpdate): a free pixel becomes the weighted
+// mean of its 8 neighbours, edge neighbours weighing 4 and diagonal ones 1 (sum 20), neighbours
+// that are Outside (or past the image border) left out and the weights renormalised. Fixed and
+// Outside pixels are never changed.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "pixel_grid.h"
+
+namespace gs {
+
+// Per-pixel role, one byte per pixel in the PixelGrid layout.
+enum class PixelClass : uint8_t {
+  Outside = 0, // not part of the domain: never read, never written
+  Fixed = 1,   // known value (the contour): read, never written
+  Free = 2,    // unknown (inside): written
+};
+
+struct PropagateOptions {
+  // Stop when the largest change falls under tolerance * (max - min of the fixed values); when
+  // all fixed values are equal the scale is 1. The change is that of one sweep for plain Jacobi,
+  // of one whole cycle for the accelerated solver (a far better measure of the remaining error,
+  // see propagate.cpp).
+  float tolerance = 1e-5f;
+  // Cap on the work, in fine-grid sweep equivalents (plain Jacobi: sweeps). Plain Jacobi to
+  // convergence needs tens of thousands at 1024^2; multigrid stays under 100 at the default
+  // tolerance, but cannot push the change under float rounding of the values (about 1e-6 of
+  // them), so a far smaller tolerance runs to this cap.
+  int maxSweepEquivalents = 1000000;
+  // Damping of every averaging step: new = old + damping * (mean - old). 1 is the paper's plain
+  // averaging. propagatePlainJacobi uses it too.
+  float damping = 1.0f;
+  int preSmooth = 2;    // multigrid: smoothing sweeps before the coarse-grid correction
+  int postSmooth = 2;   // multigrid: smoothing sweeps after it
+  unsigned threads = 0; // 0 = all hardware threads
+};
+
+struct PropagateStats {
+  // Work done, in passes over the full-resolution image: a pass over a coarse level counts its
+  // pixel count over the fine one. Smoothing sweeps, residual/restriction, prolongation, the
+  // set-up of the coarse problems, the connectivity labelling and the final residual pass each
+  // count as one pass of the level they read.
+  double sweepEquivalents = 0.0;
+  int fineSweeps = 0;      // smoothing sweeps on the full-resolution image
+  int cycles = 0;          // multigrid cycles (0 for plain Jacobi)
+  float lastChange = 0.0f; // largest change of the last sweep (Jacobi) or cycle (multigrid)
+  float residual = 0.0f;   // largest change one more plain averaging sweep would make
+  bool converged = false;  // lastChange fell under the tolerance before the cap
+  size_t freePixels = 0;
+  size_t unconnectedPixels = 0; // free pixels with no path of free pixels to a fixed one
+};
+
+// Fills the Free pixels of `values` in place; Fixed pixels supply the boundary values, Outside
+// pixels are left untouched. `classes` holds one PixelClass per pixel of values.grid. Free pixels
+// start at the mean of all Fixed values (the paper's "contour mean"); Free pixels not
+// 8-connected through Free pixels to any Fixed pixel keep that mean. With no Fixed pixel at all,
+// Free pixels are set to 0. Throws InputError when classes.size() or values.values.size() differs
+// from values.grid.pixelCount(), a class byte is not a PixelClass, or a Fixed value is not finite.
+//
+// propagate: full multigrid (coarse-to-fine start, then V-cycles) with the same smoother on every
+// level. propagatePlainJacobi: the reference, plain Jacobi sweeps (ping-pong, the paper's
+// iteration) until the largest change of one sweep falls under the tolerance.
+PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
+                         const PropagateOptions& options = {});
+PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& classes,
+                                    const PropagateOptions& options = {});
+
+} // namespace gs

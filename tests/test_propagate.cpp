@@ -1,0 +1,237 @@
+// Contour-value propagation (section 5 of Turquin et al. 2004): the multigrid solver against
+// closed-form harmonic functions, against plain Jacobi run to convergence, and its work bound.
+#include <cmath>
+#include <functional>
+
+#include <catch2/catch.hpp>
+
+#include "error.h"
+#include "propagate.h"
+
+using namespace gs;
+
+namespace {
+
+using Region = std::function<bool(float x, float y)>;
+using Field = std::function<double(double x, double y)>;
+
+struct Problem {
+  Image image;
+  std::vector<uint8_t> classes;
+};
+
+// Pixels of a width x height grid over [-1, 1] (the longer side) inside `region`: those with a
+// neighbour outside it or past the image border are Fixed with value `boundary`, the rest Free
+// (value NaN, so a missed write shows). Pixels outside hold -7 to check they are left alone.
+Problem makeProblem(int width, int height, const Region& region, const Field& boundary) {
+  Problem p;
+  PixelGrid& g = p.image.grid;
+  g.width = width;
+  g.height = height;
+  g.pixel = 2.0f / float(std::max(width, height));
+  g.origin = {-1.0f + 0.5f * g.pixel, -1.0f + 0.5f * g.pixel};
+  p.image.values.assign(g.pixelCount(), -7.0f);
+  p.classes.assign(g.pixelCount(), uint8_t(PixelClass::Outside));
+  for (int j = 0; j < height; ++j)
+    for (int i = 0; i < width; ++i) {
+      glm::vec2 c = g.centre(i, j);
+      if (!region(c.x, c.y))
+        continue;
+      bool border = false;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          glm::vec2 q = g.centre(i + di, j + dj);
+          bool inImage = i + di >= 0 && i + di < width && j + dj >= 0 && j + dj < height;
+          border = border || !inImage || !region(q.x, q.y);
+        }
+      size_t k = g.index(i, j);
+      p.classes[k] = uint8_t(border ? PixelClass::Fixed : PixelClass::Free);
+      p.image.values[k] = border ? float(boundary(c.x, c.y)) : NAN;
+    }
+  return p;
+}
+
+// Largest |value - exact| over the Free pixels.
+double maxError(const Problem& p, const Field& exact) {
+  double worst = 0.0;
+  for (int j = 0; j < p.image.grid.height; ++j)
+    for (int i = 0; i < p.image.grid.width; ++i) {
+      size_t k = p.image.grid.index(i, j);
+      if (p.classes[k] != uint8_t(PixelClass::Free))
+        continue;
+      glm::vec2 c = p.image.grid.centre(i, j);
+      double e = std::abs(double(p.image.values[k]) - exact(c.x, c.y));
+      worst = std::isnan(e) ? INFINITY : std::max(worst, e);
+    }
+  return worst;
+}
+
+bool disk(float x, float y) {
+  return x * x + y * y < 0.9f * 0.9f;
+}
+
+// An annulus with two round holes and a square notch: several boundary pieces, thin necks.
+bool holedAnnulus(float x, float y) {
+  float r = std::hypot(x, y);
+  return r < 0.95f && r > 0.2f && std::hypot(x - 0.55f, y) > 0.13f &&
+         std::hypot(x + 0.3f, y + 0.45f) > 0.1f && !(x > -0.2f && x < 0.1f && y > 0.5f);
+}
+
+} // namespace
+
+TEST_CASE("propagate: x^2 - y^2 is a fixed point of the 4:1 stencil, so it is reproduced") {
+  // The 9-point average of x^2 - y^2 (and of every harmonic cubic) equals its centre value, so
+  // the discrete solution is the continuous one: only the solver's error remains.
+  Field f = [](double x, double y) { return x * x - y * y; };
+  for (int n : {37, 101, 203}) {
+    Problem p = makeProblem(n, n - 6, holedAnnulus, f);
+    PropagateStats stats = propagate(p.image, p.classes);
+    CAPTURE(n, stats.sweepEquivalents, stats.cycles);
+    CHECK(stats.converged);
+    CHECK(maxError(p, f) < 1e-4);
+  }
+}
+
+TEST_CASE("propagate: on a disk, exp(x) cos(y) is matched within its error model") {
+  // Two error sources, both stated in pixels: the stencil's discretisation error, O(pixel^2)
+  // (the boundary values sit on pixel centres; the 4:1 stencil is fourth order on harmonic
+  // functions, so this part is tiny), and float rounding of the fixed point, about one ulp of
+  // the value spread per pixel, amplified by the discrete Laplacian's condition number
+  // (radius / pixel)^2. The second dominates from about 50 pixels across; at 1024^2 it stays
+  // under 1e-3 of the range (next test). Measured: 1.1e-6, 3.7e-6, 1.7e-5 at 41, 83, 167.
+  Field f = [](double x, double y) { return std::exp(x) * std::cos(y); };
+  PropagateOptions tight;
+  tight.tolerance = 5e-6f;
+  tight.maxSweepEquivalents = 1000;
+  const double range = std::exp(0.9) - std::exp(-0.9) * std::cos(0.0);
+  for (int n : {41, 83, 167}) {
+    Problem p = makeProblem(n, n, disk, f);
+    PropagateStats stats = propagate(p.image, p.classes, tight);
+    double err = maxError(p, f);
+    double h = p.image.grid.pixel;
+    double bound = 0.05 * h * h + 0.05 * 1.19e-7 * range * (0.9 / h) * (0.9 / h);
+    CAPTURE(n, err, bound, stats.sweepEquivalents);
+    CHECK(stats.converged);
+    CHECK(err < bound);
+  }
+}
+
+TEST_CASE("propagate: multigrid matches plain Jacobi run to convergence on irregular domains") {
+  // Non-smooth boundary data (the angle, with its jump, plus |x|) on a holed annulus and an L with
+  // a hole; Jacobi is run until a sweep changes nothing by more than 1e-9 of the range.
+  Field angleAbs = [](double x, double y) { return std::atan2(y, x) + 2.0 * std::abs(x); };
+  Region lShape = [](float x, float y) {
+    bool l = (x > -0.9f && x < 0.9f && y > -0.9f && y < -0.1f) ||
+             (x > -0.9f && x < -0.1f && y > -0.9f && y < 0.9f);
+    return l && std::hypot(x + 0.5f, y + 0.5f) > 0.15f;
+  };
+  for (const Region& region : {Region(holedAnnulus), lShape}) {
+    Problem fast = makeProblem(77, 69, region, angleAbs);
+    Problem slow = fast;
+    PropagateStats fastStats = propagate(fast.image, fast.classes);
+    PropagateOptions reference;
+    reference.tolerance = 1e-9f;
+    PropagateStats slowStats = propagatePlainJacobi(slow.image, slow.classes, reference);
+    REQUIRE(slowStats.converged);
+    float lo = INFINITY, hi = -INFINITY;
+    double worst = 0.0;
+    for (size_t k = 0; k < fast.classes.size(); ++k) {
+      if (fast.classes[k] == uint8_t(PixelClass::Fixed)) {
+        lo = std::min(lo, fast.image.values[k]);
+        hi = std::max(hi, fast.image.values[k]);
+      }
+      if (fast.classes[k] == uint8_t(PixelClass::Free))
+        worst = std::max(worst, double(std::abs(fast.image.values[k] - slow.image.values[k])));
+      else
+        REQUIRE(fast.image.values[k] == slow.image.values[k]); // Fixed and Outside untouched
+    }
+    CAPTURE(fastStats.sweepEquivalents, slowStats.fineSweeps, worst, hi - lo);
+    CHECK(fastStats.converged);
+    CHECK(worst < 1e-3 * (hi - lo));
+    CHECK(fastStats.sweepEquivalents < 100.0);
+    CHECK(slowStats.fineSweeps > 20 * fastStats.fineSweeps);
+  }
+}
+
+TEST_CASE("propagate: at most 100 fine-sweep equivalents at 256^2 and 1024^2") {
+  // x^2 - y^2 on the holed annulus: the exact answer is known at every size, so the count is
+  // checked together with the accuracy it buys (1e-3 of the value range).
+  Field f = [](double x, double y) { return x * x - y * y; };
+  for (int n : {256, 1024}) {
+    Problem p = makeProblem(n + 3, n - 5, holedAnnulus, f);
+    PropagateStats stats = propagate(p.image, p.classes);
+    CAPTURE(n, stats.sweepEquivalents, stats.cycles, stats.fineSweeps, stats.residual);
+    CHECK(stats.converged);
+    CHECK(stats.sweepEquivalents <= 100.0);
+    CHECK(maxError(p, f) < 1e-3 * 0.95 * 0.95 * 2.0);
+  }
+}
+
+TEST_CASE("propagate: free pixels cut off from the contour keep the contour mean") {
+  // A 3x3 free island walled in by Outside pixels, beside a normal region with fixed values 1
+  // and 3 (mean 2). The island has no fixed neighbour: it must keep the mean, on every level.
+  Problem p;
+  p.image.grid.width = 13;
+  p.image.grid.height = 7;
+  p.image.grid.pixel = 1.0f;
+  p.image.values.assign(p.image.grid.pixelCount(), 0.0f);
+  p.classes.assign(p.image.grid.pixelCount(), uint8_t(PixelClass::Outside));
+  for (int j = 1; j <= 5; ++j)
+    for (int i = 1; i <= 5; ++i) {
+      bool border = i == 1 || i == 5 || j == 1 || j == 5;
+      size_t k = p.image.grid.index(i, j);
+      p.classes[k] = uint8_t(border ? PixelClass::Fixed : PixelClass::Free);
+      p.image.values[k] = border ? (i == 1 ? 1.0f : 3.0f) : 0.0f;
+    }
+  for (int j = 2; j <= 4; ++j)
+    for (int i = 8; i <= 10; ++i)
+      p.classes[p.image.grid.index(i, j)] = uint8_t(PixelClass::Free);
+  Problem jacobi = p;
+  PropagateStats stats = propagate(p.image, p.classes);
+  propagatePlainJacobi(jacobi.image, jacobi.classes);
+  CHECK(stats.unconnectedPixels == 9);
+  CHECK(stats.freePixels == 18);
+  double mean = (5.0 * 1.0 + 11.0 * 3.0) / 16.0; // the ring: 5 pixels at 1, 11 at 3
+  for (int j = 2; j <= 4; ++j)
+    for (int i = 8; i <= 10; ++i) {
+      CHECK(p.image.at(i, j) == Approx(mean));
+      CHECK(jacobi.image.at(i, j) == Approx(mean));
+    }
+  for (int j = 2; j <= 4; ++j)
+    for (int i = 2; i <= 4; ++i) {
+      CAPTURE(i, j);
+      CHECK(p.image.at(i, j) == Approx(jacobi.image.at(i, j)).margin(1e-4));
+      CHECK(p.image.at(i, j) > 1.0f);
+      CHECK(p.image.at(i, j) < 3.0f);
+    }
+}
+
+TEST_CASE("propagate: degenerate inputs") {
+  Image image;
+  image.grid.width = 5;
+  image.grid.height = 3;
+  image.grid.pixel = 0.01f;
+  image.values.assign(15, 0.5f);
+  std::vector<uint8_t> classes(15, uint8_t(PixelClass::Free));
+  SECTION("no fixed pixel: free pixels become 0") {
+    PropagateStats stats = propagate(image, classes);
+    CHECK(stats.unconnectedPixels == 15);
+    for (float v : image.values)
+      CHECK(v == 0.0f);
+  }
+  SECTION("an empty image") {
+    Image empty;
+    std::vector<uint8_t> none;
+    CHECK(propagate(empty, none).freePixels == 0);
+    CHECK(propagatePlainJacobi(empty, none).freePixels == 0);
+  }
+  SECTION("bad sizes, classes and values are refused") {
+    std::vector<uint8_t> shortClasses(14, 0);
+    CHECK_THROWS_AS(propagate(image, shortClasses), InputError);
+    classes[3] = 7;
+    CHECK_THROWS_AS(propagate(image, classes), InputError);
+    classes[3] = uint8_t(PixelClass::Fixed);
+    image.values[3] = NAN;
+    CHECK_THROWS_AS(propagatePlainJacobi(image, classes), InputError);
+  }
+}
