@@ -116,7 +116,8 @@ GS_INLINE float propagateUpdate(float centre, float edgeSum, float cornerSum, fl
 // to the triangle when the edge is a "left" edge (going down, dy < 0) or a "top" edge (horizontal,
 // going left). Two triangles sharing the edge see it in opposite directions, so exactly one owns
 // the point.
-GS_INLINE bool edgeOwnsBoundary(vec2 a, vec2 b) {
+// a and b are the edge's end points in fixed point (1/256 pixel, see body_view.cpp).
+GS_INLINE bool edgeOwnsBoundary(ivec2 a, ivec2 b) {
   return (b.y < a.y) || (b.y == a.y && b.x < a.x);
 }
 

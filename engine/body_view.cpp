@@ -1,0 +1,175 @@
+// Front view of the body for outline sketching: Turquin, Cani, Hughes, "Sketching garments for
+// virtual characters" (SBIM 2004), section 4, where the user draws over the character seen
+// orthographically and the outline's distances and depths are read from that view. Here the view
+// is an exact rasterisation, so that later stages can tell reliably which pixels lie over the
+// body and at what front and back depth.
+//
+// Why fixed point: with float edge functions, two triangles sharing an edge evaluate it with
+// different roundings, and a centre on the edge can be claimed by both or neither. Snapping the
+// projected vertices to 1/256 pixel makes every edge function an exact 64-bit integer, so the
+// top-left rule (gs_shared.h, edgeOwnsBoundary) hands each such centre to exactly one triangle.
+#include "body_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "error.h"
+#include "parallel.h"
+#include "shared/gs_shared.h"
+
+namespace gs {
+namespace {
+
+constexpr int kSubpixelBits = 8;
+constexpr int64_t kSubpixel = int64_t(1) << kSubpixelBits;
+constexpr double kMaxPixels = double(1 << 21);
+constexpr int kBandRows = 16;
+
+struct Fixed2 {
+  int64_t x = 0, y = 0;
+};
+
+// (b - a) x (p - a), exact: |coordinates| <= 2^29, so every product is below 2^61.
+inline int64_t edgeFunction(Fixed2 a, Fixed2 b, Fixed2 p) {
+  return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+}
+
+inline bool owns(Fixed2 a, Fixed2 b) {
+  // |coordinates| <= 2^29, so they fit the shader's 32-bit ivec2 exactly.
+  return shared::edgeOwnsBoundary(glm::ivec2(int(a.x), int(a.y)), glm::ivec2(int(b.x), int(b.y)));
+}
+
+inline bool covers(int64_t e, bool ownsBoundary) {
+  return e > 0 || (e == 0 && ownsBoundary);
+}
+
+struct Triangle {
+  Fixed2 v[3];
+  double z[3];
+  int64_t area2;      // twice the projected area, > 0 (counter-clockwise)
+  bool own[3];        // edge k (v[k] -> v[k+1]) owns centres on it
+  int i0, i1, j0, j1; // pixel-centre bounding box, clamped to the grid
+};
+
+} // namespace
+
+BodyView renderBodyView(const TriangleMesh& mesh, const PixelGrid& grid,
+                        const BodyViewOptions& options) {
+  if (grid.width < 0 || grid.height < 0)
+    throw InputError("body view: grid size " + std::to_string(grid.width) + "x" +
+                     std::to_string(grid.height) + " is negative");
+  if (!(grid.pixel > 0.0f) || !std::isfinite(grid.pixel))
+    throw InputError("body view: pixel size " + std::to_string(grid.pixel) +
+                     " m is not a positive number");
+  if (!std::isfinite(grid.origin.x) || !std::isfinite(grid.origin.y))
+    throw InputError("body view: grid origin is not finite");
+
+  BodyView view;
+  view.grid = grid;
+  const size_t count = grid.pixelCount();
+  view.mask.assign(count, 0);
+  view.crossings.assign(count, 0);
+  view.front.grid = view.back.grid = grid;
+  view.front.values.assign(count, -INFINITY);
+  view.back.values.assign(count, INFINITY);
+
+  // Snap every vertex once, so triangles sharing it see the same point.
+  std::vector<Fixed2> snapped(mesh.positions.size());
+  for (size_t k = 0; k < mesh.positions.size(); ++k) {
+    glm::vec3 p = mesh.positions[k];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw InputError("body view: vertex " + std::to_string(k) + " is not finite");
+    double px = (double(p.x) - double(grid.origin.x)) / double(grid.pixel);
+    double py = (double(p.y) - double(grid.origin.y)) / double(grid.pixel);
+    if (std::abs(px) > kMaxPixels || std::abs(py) > kMaxPixels)
+      throw InputError("body view: vertex " + std::to_string(k) + " projects to pixel (" +
+                       std::to_string(px) + ", " + std::to_string(py) +
+                       "), beyond the limit of 2^21 pixels from the grid origin");
+    snapped[k] = {int64_t(std::llround(px * double(kSubpixel))),
+                  int64_t(std::llround(py * double(kSubpixel)))};
+  }
+
+  // Set up the triangles and bin them into bands of rows, so each thread owns whole rows.
+  const size_t triangleCount = mesh.triangleCount();
+  std::vector<Triangle> triangles;
+  triangles.reserve(triangleCount);
+  const int bandCount = (grid.height + kBandRows - 1) / kBandRows;
+  std::vector<std::vector<uint32_t>> bands(size_t(std::max(bandCount, 0)));
+  auto floorPixel = [](int64_t a) {
+    return int(a >= 0 ? a / kSubpixel : -((-a + kSubpixel - 1) / kSubpixel));
+  };
+  auto ceilPixel = [&](int64_t a) { return -floorPixel(-a); };
+  for (size_t t = 0; t < triangleCount; ++t) {
+    uint32_t idx[3];
+    for (int k = 0; k < 3; ++k) {
+      idx[k] = mesh.indices[3 * t + size_t(k)];
+      if (idx[k] >= mesh.positions.size())
+        throw InputError("body view: triangle " + std::to_string(t) + " uses vertex " +
+                         std::to_string(idx[k]) + ", but only " +
+                         std::to_string(mesh.positions.size()) + " vertices exist");
+    }
+    Triangle tri;
+    for (int k = 0; k < 3; ++k) {
+      tri.v[k] = snapped[idx[k]];
+      tri.z[k] = double(mesh.positions[idx[k]].z);
+    }
+    tri.area2 = edgeFunction(tri.v[0], tri.v[1], tri.v[2]);
+    if (tri.area2 == 0)
+      continue; // seen edge-on
+    if (tri.area2 < 0) {
+      std::swap(tri.v[1], tri.v[2]);
+      std::swap(tri.z[1], tri.z[2]);
+      tri.area2 = -tri.area2;
+    }
+    for (int k = 0; k < 3; ++k)
+      tri.own[k] = owns(tri.v[k], tri.v[(k + 1) % 3]);
+    int64_t xmin = std::min({tri.v[0].x, tri.v[1].x, tri.v[2].x});
+    int64_t xmax = std::max({tri.v[0].x, tri.v[1].x, tri.v[2].x});
+    int64_t ymin = std::min({tri.v[0].y, tri.v[1].y, tri.v[2].y});
+    int64_t ymax = std::max({tri.v[0].y, tri.v[1].y, tri.v[2].y});
+    tri.i0 = std::max(0, ceilPixel(xmin));
+    tri.i1 = std::min(grid.width - 1, floorPixel(xmax));
+    tri.j0 = std::max(0, ceilPixel(ymin));
+    tri.j1 = std::min(grid.height - 1, floorPixel(ymax));
+    if (tri.i0 > tri.i1 || tri.j0 > tri.j1)
+      continue;
+    uint32_t index = uint32_t(triangles.size());
+    triangles.push_back(tri);
+    for (int b = tri.j0 / kBandRows; b <= tri.j1 / kBandRows; ++b)
+      bands[size_t(b)].push_back(index);
+  }
+
+  parallelFor(bands.size(), 1, options.threads, [&](size_t b) {
+    const int rowBegin = int(b) * kBandRows;
+    const int rowEnd = std::min(grid.height, rowBegin + kBandRows);
+    for (uint32_t index : bands[b]) {
+      const Triangle& tri = triangles[index];
+      const double inverseArea = 1.0 / double(tri.area2);
+      for (int j = std::max(tri.j0, rowBegin); j <= std::min(tri.j1, rowEnd - 1); ++j)
+        for (int i = tri.i0; i <= tri.i1; ++i) {
+          Fixed2 p{int64_t(i) * kSubpixel, int64_t(j) * kSubpixel};
+          int64_t e0 = edgeFunction(tri.v[1], tri.v[2], p); // weight of v[0]
+          int64_t e1 = edgeFunction(tri.v[2], tri.v[0], p); // weight of v[1]
+          int64_t e2 = edgeFunction(tri.v[0], tri.v[1], p); // weight of v[2]
+          if (!covers(e0, tri.own[1]) || !covers(e1, tri.own[2]) || !covers(e2, tri.own[0]))
+            continue;
+          double z =
+              (double(e0) * tri.z[0] + double(e1) * tri.z[1] + double(e2) * tri.z[2]) * inverseArea;
+          size_t k = grid.index(i, j);
+          view.mask[k] = 1;
+          if (view.crossings[k] < 65535)
+            ++view.crossings[k];
+          view.front.values[k] = std::max(view.front.values[k], float(z));
+          view.back.values[k] = std::min(view.back.values[k], float(z));
+        }
+    }
+  });
+
+  for (size_t k = 0; k < count; ++k)
+    if (!view.mask[k])
+      view.front.values[k] = view.back.values[k] = NAN;
+  return view;
+}
+
+} // namespace gs
