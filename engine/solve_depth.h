@@ -1,0 +1,50 @@
+#pragma once
+// Depth of the garment at each inside pixel of the outline (Turquin, Cani, Hughes, SBIM 2004,
+// section 5): the z along the pixel's view ray where the body's distance field equals the
+// propagated distance d of that pixel.
+//
+// Frames and units: the field is the body's signed distance in metres (negative inside) on the
+// node grid of engine/grid.h; pixel (i, j) of the front view (engine/pixel_grid.h) is the ray
+// x = origin.x + pixel * i, y = origin.y + pixel * j, z decreasing away from the viewer.
+#include <cstddef>
+
+#include "body_view.h"
+#include "grid.h"
+#include "pixel_grid.h"
+
+namespace gs {
+
+struct SolveDepthOptions {
+  // Roots are refined until their bracket is below tolerance voxels.
+  float tolerance = 1e-3f;
+  // Smallest step of the march, in voxels: a pair of roots closer than this along the ray
+  // (a d-surface grazed by the ray) may be stepped over; the pixel then gets its closest depth,
+  // where |field - d| is within about minStep voxels of zero anyway.
+  float minStep = 0.1f;
+  int maxSteps = 4096;  // per ray, before refinement
+  unsigned threads = 0; // 0 = all hardware threads
+};
+
+struct SolveDepthStats {
+  size_t solved = 0;  // pixels where field = d was found
+  size_t closest = 0; // pixels with no such depth: given the depth minimising |field - d|
+  size_t skipped = 0; // pixels whose d is NaN (not part of the garment): z is NaN
+};
+
+// Returns an Image on distance.grid (allocated here) holding, per pixel with a finite d, the
+// front-most z (largest, nearest the viewer) with field(x, y, z) = d, found by marching down the
+// ray with steps of |field - d| (safe: along z, the trilinear field changes by at most one unit
+// per metre when its samples do, as an exact distance's do) from a start above which no root can
+// lie, then refining the sign change by the Illinois (regula falsi) method. The start is
+// d + 2 voxels + 1 pixel above the highest front depth of the view (the body's distance grows at
+// least as fast as the height above its top), clamped to the top of the field's grid; with no
+// body in the view it is the top of the grid. A pixel with no such z gets the z minimising
+// |field - d| along the ray inside the grid (golden-section search around the best march
+// sample). The field is clamped at the grid border as ScalarField::sample does.
+//
+// Throws InputError when distance.grid and view.grid differ in size, or when the field is empty
+// or has fewer than 2 samples along z.
+Image solveDepth(const ScalarField& field, const BodyView& view, const Image& distance,
+                 const SolveDepthOptions& options = {}, SolveDepthStats* stats = nullptr);
+
+} // namespace gs
