@@ -49,7 +49,8 @@ struct Level {
   int pw = 0;                       // padded row length, w + 2
   double cost = 1.0;                // pixel count relative to the finest level
   std::vector<uint8_t> cls;         // padded, PixelClass
-  std::vector<float> inverseWeight; // 1 / (sum of in-domain neighbour weights); 0 if not Free
+  std::vector<float> weight;        // sum of in-domain neighbour weights (an exact integer)
+  std::vector<float> inverseWeight; // 1 / weight; 0 if not Free
   std::vector<float> step;          // the damping where Free, 0 elsewhere
   std::vector<float> x, y, f;       // values (ping-pong with y) and right-hand side
 
@@ -60,6 +61,7 @@ struct Level {
     pw = w + 2;
     size_t n = size_t(pw) * size_t(h + 2);
     cls.assign(n, kOutside);
+    weight.assign(n, 0.0f);
     inverseWeight.assign(n, 0.0f);
     step.assign(n, 0.0f);
     x.assign(n, 0.0f);
@@ -100,6 +102,8 @@ void computeWeights(Level& level, float damping, unsigned threads) {
         continue;
       }
       level.inverseWeight[p] = inv;
+      level.weight[p] =
+          shared::kPropagateEdgeWeight * edges + shared::kPropagateCornerWeight * corners;
       level.step[p] = damping;
     }
   });
@@ -168,6 +172,20 @@ void coarsen(const Level& fine, Level& coarse, double finestCount) {
     }
 }
 
+// The residual (weighted mean + rhs - value) in double with the exact weight sum. In float, a
+// residual below the rounding of the values (1e-7 of them) is invisible, and a smooth error mode
+// that small in residual is (radius / pixel)^2 times larger in value: at 2048^2 that is 1e-3 of
+// the range. Computed exactly, the coarse grids see and remove it; the float smoother only adds
+// per-pixel rounding, which it does not amplify.
+inline double residual(const float* x, size_t p, size_t pw, float weight, float rhs) {
+  double edges = (double(x[p - 1]) + double(x[p + 1])) + (double(x[p - pw]) + double(x[p + pw]));
+  double corners = (double(x[p - pw - 1]) + double(x[p - pw + 1])) +
+                   (double(x[p + pw - 1]) + double(x[p + pw + 1]));
+  double sum = double(shared::kPropagateEdgeWeight) * edges +
+               double(shared::kPropagateCornerWeight) * corners;
+  return sum / double(weight) + double(rhs) - double(x[p]);
+}
+
 // Coarse right-hand side = 4 * mean fine residual over the block's Free pixels; coarse values
 // (the correction) start at 0, Fixed ones included.
 void restrictResidual(const Level& fine, Level& coarse, unsigned threads) {
@@ -179,7 +197,7 @@ void restrictResidual(const Level& fine, Level& coarse, unsigned threads) {
       coarse.f[P] = 0.0f;
       if (coarse.cls[P] != kFree)
         continue;
-      float sum = 0.0f;
+      double sum = 0.0;
       int count = 0;
       for (int dj = 0; dj < 2; ++dj)
         for (int di = 0; di < 2; ++di) {
@@ -189,14 +207,10 @@ void restrictResidual(const Level& fine, Level& coarse, unsigned threads) {
           size_t p = fine.at(i, j);
           if (fine.cls[p] != kFree)
             continue;
-          float edges, corners;
-          neighbourSums(fine.x.data(), p, pw, edges, corners);
-          sum += shared::propagateUpdate(fine.x[p], edges, corners, fine.inverseWeight[p],
-                                         fine.f[p], 1.0f) -
-                 fine.x[p];
+          sum += residual(fine.x.data(), p, pw, fine.weight[p], fine.f[p]);
           ++count;
         }
-      coarse.f[P] = count ? 4.0f * sum / float(count) : 0.0f;
+      coarse.f[P] = count ? float(4.0 * sum / double(count)) : 0.0f;
     }
   });
 }

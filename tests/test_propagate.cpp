@@ -88,17 +88,15 @@ TEST_CASE("propagate: x^2 - y^2 is a fixed point of the 4:1 stencil, so it is re
     PropagateStats stats = propagate(p.image, p.classes);
     CAPTURE(n, stats.sweepEquivalents, stats.cycles);
     CHECK(stats.converged);
-    CHECK(maxError(p, f) < 1e-4);
+    CHECK(maxError(p, f) < 3e-5);
   }
 }
 
-TEST_CASE("propagate: on a disk, exp(x) cos(y) is matched within its error model") {
-  // Two error sources, both stated in pixels: the stencil's discretisation error, O(pixel^2)
-  // (the boundary values sit on pixel centres; the 4:1 stencil is fourth order on harmonic
-  // functions, so this part is tiny), and float rounding of the fixed point, about one ulp of
-  // the value spread per pixel, amplified by the discrete Laplacian's condition number
-  // (radius / pixel)^2. The second dominates from about 50 pixels across; at 1024^2 it stays
-  // under 1e-3 of the range (next test). Measured: 1.1e-6, 3.7e-6, 1.7e-5 at 41, 83, 167.
+TEST_CASE("propagate: on a disk, exp(x) cos(y) is matched within O(pixel^2) plus rounding") {
+  // Two error sources: the stencil's discretisation error, O(pixel^2) (boundary values sit on
+  // pixel centres; the 4:1 stencil is fourth order on harmonic functions, so this part is tiny),
+  // and float rounding of the values. The bound allows 0.05 pixel^2 (in units of the disk
+  // radius ~ 1) plus 8 float epsilons of the value range. Measured: about 3e-7 at every size.
   Field f = [](double x, double y) { return std::exp(x) * std::cos(y); };
   PropagateOptions tight;
   tight.tolerance = 5e-6f;
@@ -109,7 +107,7 @@ TEST_CASE("propagate: on a disk, exp(x) cos(y) is matched within its error model
     PropagateStats stats = propagate(p.image, p.classes, tight);
     double err = maxError(p, f);
     double h = p.image.grid.pixel;
-    double bound = 0.05 * h * h + 0.05 * 1.19e-7 * range * (0.9 / h) * (0.9 / h);
+    double bound = 0.05 * h * h + 8.0 * 1.19e-7 * range;
     CAPTURE(n, err, bound, stats.sweepEquivalents);
     CHECK(stats.converged);
     CHECK(err < bound);
