@@ -29,6 +29,7 @@
 #include "propagate.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -109,33 +110,43 @@ void computeWeights(Level& level, float damping, unsigned threads) {
   });
 }
 
+// The largest change over one row, as the bits of a non-negative float (ordered like the floats,
+// and an integer max is a reduction the compiler vectorises). Write: y = damped update of x.
+// Measure only (y null): the change a plain undamped sweep would make, i.e. the residual.
+template <bool kWrite>
+uint32_t sweepRow(const float* __restrict x, const float* __restrict f, const float* __restrict inv,
+                  const float* __restrict st, float* __restrict y, size_t begin, size_t end,
+                  size_t pw) {
+  uint32_t largest = 0;
+  for (size_t p = begin; p < end; ++p) {
+    float edges, corners;
+    neighbourSums(x, p, pw, edges, corners);
+    float s = kWrite ? st[p] : (st[p] != 0.0f ? 1.0f : 0.0f);
+    float value = shared::propagateUpdate(x[p], edges, corners, inv[p], f[p], s);
+    largest = std::max(largest, std::bit_cast<uint32_t>(std::abs(value - x[p])));
+    if constexpr (kWrite)
+      y[p] = value;
+  }
+  return largest;
+}
+
 // One smoothing sweep x -> y, then swap; returns the largest change. With write = false it only
 // measures the largest change a plain (undamped) sweep would make: the residual.
 float sweep(Level& level, unsigned threads, bool write = true) {
-  std::vector<float> rowMax(size_t(level.h), 0.0f);
+  std::vector<uint32_t> rowMax(size_t(level.h), 0);
   const size_t pw = size_t(level.pw);
   parallelFor(size_t(level.h), rowGrain(level.w), threads, [&](size_t j) {
-    const float* x = level.x.data();
-    const float* f = level.f.data();
-    const float* inv = level.inverseWeight.data();
-    const float* st = level.step.data();
-    float* y = level.y.data();
     size_t row = level.at(0, int(j));
-    float largest = 0.0f;
-    for (size_t p = row; p < row + size_t(level.w); ++p) {
-      float edges, corners;
-      neighbourSums(x, p, pw, edges, corners);
-      float s = write ? st[p] : (st[p] != 0.0f ? 1.0f : 0.0f);
-      float value = shared::propagateUpdate(x[p], edges, corners, inv[p], f[p], s);
-      largest = std::max(largest, std::abs(value - x[p]));
-      if (write)
-        y[p] = value;
-    }
-    rowMax[j] = largest;
+    rowMax[j] =
+        write ? sweepRow<true>(level.x.data(), level.f.data(), level.inverseWeight.data(),
+                               level.step.data(), level.y.data(), row, row + size_t(level.w), pw)
+              : sweepRow<false>(level.x.data(), level.f.data(), level.inverseWeight.data(),
+                                level.step.data(), nullptr, row, row + size_t(level.w), pw);
   });
   if (write)
     std::swap(level.x, level.y);
-  return rowMax.empty() ? 0.0f : *std::max_element(rowMax.begin(), rowMax.end());
+  return rowMax.empty() ? 0.0f
+                        : std::bit_cast<float>(*std::max_element(rowMax.begin(), rowMax.end()));
 }
 
 // Class of each coarse pixel from its 2x2 block; the coarse problem's values are the block means
