@@ -18,6 +18,7 @@
 
 #include "error.h"
 #include "parallel.h"
+#include "shared/gs_shared.h"
 
 namespace gs {
 namespace {
@@ -27,10 +28,49 @@ struct RayResult {
   bool solved;
 };
 
+// Samples the field along one view ray, with the same arithmetic as ScalarField::sample
+// (gs_shared.h trilinearSetup / trilinearBlend), so results match it bit for bit; the x and y
+// part of the set-up is done once per ray.
 struct Ray {
   const ScalarField& field;
   float x, y, d;
-  float g(float z) const { return field.sample({x, y, z}) - d; }
+  glm::ivec3 cell{0};
+  glm::vec2 txy{0.0f};
+  size_t columns[4] = {0, 0, 0, 0}; // flat index of (x, y) corners 00, 10, 01, 11 at k = 0
+  size_t layer = 0;                 // dims.x * dims.y
+
+  Ray(const ScalarField& f, float rx, float ry, float rd) : field(f), x(rx), y(ry), d(rd) {
+    const GridSpec& g = f.grid;
+    glm::ivec3 c;
+    glm::vec3 t;
+    shared::trilinearSetup(glm::vec3(x, y, g.origin.z), g.origin, g.voxel, g.dims, c, t);
+    cell = c;
+    txy = {t.x, t.y};
+    auto corner = [&](int dx, int dy) {
+      glm::ivec3 q = glm::min(c + glm::ivec3(dx, dy, 0), g.dims - 1);
+      return g.index(q.x, q.y, 0);
+    };
+    columns[0] = corner(0, 0);
+    columns[1] = corner(1, 0);
+    columns[2] = corner(0, 1);
+    columns[3] = corner(1, 1);
+    layer = size_t(g.dims.x) * size_t(g.dims.y);
+  }
+
+  float g(float z) const {
+    const GridSpec& grid = field.grid;
+    // trilinearSetup's z part.
+    float gz = glm::clamp((z - grid.origin.z) / grid.voxel, 0.0f, float(grid.dims.z - 1));
+    int k = glm::min(int(glm::floor(gz)), glm::max(grid.dims.z - 2, 0));
+    float tz = gz - float(k);
+    size_t k0 = size_t(k) * layer, k1 = size_t(glm::min(k + 1, grid.dims.z - 1)) * layer;
+    const float* v = field.values.data();
+    float value =
+        shared::trilinearBlend(v[columns[0] + k0], v[columns[1] + k0], v[columns[2] + k0],
+                               v[columns[3] + k0], v[columns[0] + k1], v[columns[1] + k1],
+                               v[columns[2] + k1], v[columns[3] + k1], glm::vec3(txy.x, txy.y, tz));
+    return value - d;
+  }
 };
 
 // Illinois regula falsi on [lo, hi] with g(lo) <= 0 < g(hi).
