@@ -49,10 +49,9 @@ struct Level {
   int w = 0, h = 0;                 // pixels, without the padding
   int pw = 0;                       // padded row length, w + 2
   double cost = 1.0;                // pixel count relative to the finest level
+  float damping = 1.0f;             // of the smoothing sweeps
   std::vector<uint8_t> cls;         // padded, PixelClass
-  std::vector<float> weight;        // sum of in-domain neighbour weights (an exact integer)
-  std::vector<float> inverseWeight; // 1 / weight; 0 if not Free
-  std::vector<float> step;          // the damping where Free, 0 elsewhere
+  std::vector<float> inverseWeight; // 1 / (sum of in-domain neighbour weights); 0 if not Free
   std::vector<float> x, y, f;       // values (ping-pong with y) and right-hand side
 
   size_t at(int i, int j) const { return size_t(i + 1) + size_t(pw) * size_t(j + 1); }
@@ -62,9 +61,7 @@ struct Level {
     pw = w + 2;
     size_t n = size_t(pw) * size_t(h + 2);
     cls.assign(n, kOutside);
-    weight.assign(n, 0.0f);
     inverseWeight.assign(n, 0.0f);
-    step.assign(n, 0.0f);
     x.assign(n, 0.0f);
     y.assign(n, 0.0f);
     f.assign(n, 0.0f);
@@ -81,15 +78,14 @@ inline void neighbourSums(const float* x, size_t p, size_t pw, float& edges, flo
   corners = (x[p - pw - 1] + x[p - pw + 1]) + (x[p + pw - 1] + x[p + pw + 1]);
 }
 
-// Fills inverseWeight and step from cls. A Free pixel with no in-domain neighbour cannot be
+// Fills inverseWeight from cls. A Free pixel with no in-domain neighbour cannot be
 // averaged; it becomes Fixed at its current value.
-void computeWeights(Level& level, float damping, unsigned threads) {
+void computeWeights(Level& level, unsigned threads) {
   const size_t pw = size_t(level.pw);
   parallelFor(size_t(level.h), rowGrain(level.w), threads, [&](size_t j) {
     for (int i = 0; i < level.w; ++i) {
       size_t p = level.at(i, int(j));
       level.inverseWeight[p] = 0.0f;
-      level.step[p] = 0.0f;
       if (level.cls[p] != kFree)
         continue;
       const uint8_t* c = level.cls.data();
@@ -103,9 +99,6 @@ void computeWeights(Level& level, float damping, unsigned threads) {
         continue;
       }
       level.inverseWeight[p] = inv;
-      level.weight[p] =
-          shared::kPropagateEdgeWeight * edges + shared::kPropagateCornerWeight * corners;
-      level.step[p] = damping;
     }
   });
 }
@@ -115,13 +108,12 @@ void computeWeights(Level& level, float damping, unsigned threads) {
 // Measure only (y null): the change a plain undamped sweep would make, i.e. the residual.
 template <bool kWrite>
 uint32_t sweepRow(const float* __restrict x, const float* __restrict f, const float* __restrict inv,
-                  const float* __restrict st, float* __restrict y, size_t begin, size_t end,
-                  size_t pw) {
+                  float damping, float* __restrict y, size_t begin, size_t end, size_t pw) {
   uint32_t largest = 0;
   for (size_t p = begin; p < end; ++p) {
     float edges, corners;
     neighbourSums(x, p, pw, edges, corners);
-    float s = kWrite ? st[p] : (st[p] != 0.0f ? 1.0f : 0.0f);
+    float s = inv[p] > 0.0f ? (kWrite ? damping : 1.0f) : 0.0f;
     float value = shared::propagateUpdate(x[p], edges, corners, inv[p], f[p], s);
     largest = std::max(largest, std::bit_cast<uint32_t>(std::abs(value - x[p])));
     if constexpr (kWrite)
@@ -137,11 +129,11 @@ float sweep(Level& level, unsigned threads, bool write = true) {
   const size_t pw = size_t(level.pw);
   parallelFor(size_t(level.h), rowGrain(level.w), threads, [&](size_t j) {
     size_t row = level.at(0, int(j));
-    rowMax[j] =
-        write ? sweepRow<true>(level.x.data(), level.f.data(), level.inverseWeight.data(),
-                               level.step.data(), level.y.data(), row, row + size_t(level.w), pw)
-              : sweepRow<false>(level.x.data(), level.f.data(), level.inverseWeight.data(),
-                                level.step.data(), nullptr, row, row + size_t(level.w), pw);
+    rowMax[j] = write
+                    ? sweepRow<true>(level.x.data(), level.f.data(), level.inverseWeight.data(),
+                                     level.damping, level.y.data(), row, row + size_t(level.w), pw)
+                    : sweepRow<false>(level.x.data(), level.f.data(), level.inverseWeight.data(),
+                                      1.0f, nullptr, row, row + size_t(level.w), pw);
   });
   if (write)
     std::swap(level.x, level.y);
@@ -153,6 +145,7 @@ float sweep(Level& level, unsigned threads, bool write = true) {
 // of the fine Fixed values (Fixed) or Free values (Free).
 void coarsen(const Level& fine, Level& coarse, double finestCount) {
   coarse.allocate((fine.w + 1) / 2, (fine.h + 1) / 2);
+  coarse.damping = fine.damping;
   coarse.cost = double(coarse.w) * double(coarse.h) / finestCount;
   for (int J = 0; J < coarse.h; ++J)
     for (int I = 0; I < coarse.w; ++I) {
@@ -188,13 +181,15 @@ void coarsen(const Level& fine, Level& coarse, double finestCount) {
 // that small in residual is (radius / pixel)^2 times larger in value: at 2048^2 that is 1e-3 of
 // the range. Computed exactly, the coarse grids see and remove it; the float smoother only adds
 // per-pixel rounding, which it does not amplify.
-inline double residual(const float* x, size_t p, size_t pw, float weight, float rhs) {
+inline double residual(const float* x, size_t p, size_t pw, float inverseWeight, float rhs) {
+  // The weight sum is an integer <= 20: rounding 1 / inverseWeight recovers it exactly.
+  double weight = std::round(1.0 / double(inverseWeight));
   double edges = (double(x[p - 1]) + double(x[p + 1])) + (double(x[p - pw]) + double(x[p + pw]));
   double corners = (double(x[p - pw - 1]) + double(x[p - pw + 1])) +
                    (double(x[p + pw - 1]) + double(x[p + pw + 1]));
   double sum = double(shared::kPropagateEdgeWeight) * edges +
                double(shared::kPropagateCornerWeight) * corners;
-  return sum / double(weight) + double(rhs) - double(x[p]);
+  return sum / weight + double(rhs) - double(x[p]);
 }
 
 // Coarse right-hand side = 4 * mean fine residual over the block's Free pixels; coarse values
@@ -218,7 +213,7 @@ void restrictResidual(const Level& fine, Level& coarse, unsigned threads) {
           size_t p = fine.at(i, j);
           if (fine.cls[p] != kFree)
             continue;
-          sum += residual(fine.x.data(), p, pw, fine.weight[p], fine.f[p]);
+          sum += residual(fine.x.data(), p, pw, fine.inverseWeight[p], fine.f[p]);
           ++count;
         }
       coarse.f[P] = count ? float(4.0 * sum / double(count)) : 0.0f;
@@ -332,6 +327,7 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
   Prepared out;
   Level& level = out.level;
   level.allocate(grid.width, grid.height);
+  level.damping = options.damping;
   double sum = 0.0;
   size_t fixedCount = 0;
   float lo = INFINITY, hi = -INFINITY;
@@ -401,7 +397,7 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
       ++stats.unconnectedPixels;
     }
   stats.sweepEquivalents += 1.0; // the labelling pass
-  computeWeights(level, options.damping, options.threads);
+  computeWeights(level, options.threads);
   return out;
 }
 
@@ -463,7 +459,7 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
     Level coarse;
     coarsen(levels.back(), coarse, finestCount);
     stats.sweepEquivalents += levels.back().cost;
-    computeWeights(coarse, options.damping, 1);
+    computeWeights(coarse, 1);
     bool anyFree = std::find(coarse.cls.begin(), coarse.cls.end(), kFree) != coarse.cls.end();
     if (!anyFree)
       break;

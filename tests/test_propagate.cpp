@@ -1,5 +1,6 @@
 // Contour-value propagation (section 5 of Turquin et al. 2004): the multigrid solver against
 // closed-form harmonic functions, against plain Jacobi run to convergence, and its work bound.
+#include <bit>
 #include <cmath>
 #include <functional>
 
@@ -162,6 +163,26 @@ TEST_CASE("propagate: at most 100 fine-sweep equivalents at 256^2 and 1024^2") {
     CHECK(stats.converged);
     CHECK(stats.sweepEquivalents <= 100.0);
     CHECK(maxError(p, f) < 1e-3 * 0.95 * 0.95 * 2.0);
+  }
+}
+
+TEST_CASE("propagate: the result does not depend on the thread count") {
+  // Jacobi sweeps and the grid transfers read only the previous iterate, so rows can run in any
+  // order: one thread and two must give the same bits.
+  Field f = [](double x, double y) { return std::sin(3.0 * x) + y * y; };
+  Problem one = makeProblem(213, 187, holedAnnulus, f);
+  Problem two = one;
+  PropagateOptions options;
+  options.threads = 1;
+  PropagateStats a = propagate(one.image, one.classes, options);
+  options.threads = 2;
+  PropagateStats b = propagate(two.image, two.classes, options);
+  CHECK(a.cycles == b.cycles);
+  CHECK(a.sweepEquivalents == b.sweepEquivalents);
+  for (size_t k = 0; k < one.image.values.size(); ++k) {
+    CAPTURE(k);
+    REQUIRE(std::bit_cast<uint32_t>(one.image.values[k]) ==
+            std::bit_cast<uint32_t>(two.image.values[k]));
   }
 }
 
