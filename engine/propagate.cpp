@@ -480,9 +480,21 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
   } else {
     ++stats.cycles;
   }
-  while (!(change < threshold) && stats.sweepEquivalents < options.maxSweepEquivalents) {
+  // A cycle shrinks the change by about 4x until float rounding of the values is reached; a
+  // tolerance below that floor would otherwise run to the cap. Four cycles in a row without a
+  // 10% gain on the best change so far mean the floor: stop, not converged.
+  float best = change;
+  int stalled = 0;
+  while (!(change < threshold) && stats.sweepEquivalents < options.maxSweepEquivalents &&
+         stalled < 4) {
     change = solver.vCycle(0);
     ++stats.cycles;
+    if (change < 0.9f * best) {
+      best = change;
+      stalled = 0;
+    } else {
+      ++stalled;
+    }
   }
   stats.lastChange = change;
   stats.converged = change < threshold;

@@ -35,8 +35,8 @@ struct PropagateOptions {
   float tolerance = 1e-5f;
   // Cap on the work, in fine-grid sweep equivalents (plain Jacobi: sweeps). Plain Jacobi to
   // convergence needs tens of thousands at 1024^2; multigrid stays under 100 at the default
-  // tolerance, but cannot push the change under float rounding of the values (about 1e-6 of
-  // them), so a far smaller tolerance runs to this cap.
+  // tolerance. Multigrid cannot push the change under the float rounding of the values (about
+  // 1e-6 of the range): it stops, not converged, after 4 cycles without a 10% gain.
   int maxSweepEquivalents = 1000000;
   // Damping of every averaging step: new = old + damping * (mean - old). 1 is the paper's plain
   // averaging. propagatePlainJacobi uses it too.
@@ -56,7 +56,7 @@ struct PropagateStats {
   int cycles = 0;          // multigrid cycles (0 for plain Jacobi)
   float lastChange = 0.0f; // largest change of the last sweep (Jacobi) or cycle (multigrid)
   float residual = 0.0f;   // largest change one more plain averaging sweep would make
-  bool converged = false;  // lastChange fell under the tolerance before the cap
+  bool converged = false;  // lastChange fell under the tolerance before the cap (or the stall)
   size_t freePixels = 0;
   size_t unconnectedPixels = 0; // free pixels with no path of free pixels to a fixed one
 };

@@ -166,6 +166,18 @@ TEST_CASE("propagate: at most 100 fine-sweep equivalents at 256^2 and 1024^2") {
   }
 }
 
+TEST_CASE("propagate: a tolerance under float rounding stops at the floor, not at the cap") {
+  Field f = [](double x, double y) { return x * x - y * y; };
+  Problem p = makeProblem(129, 121, holedAnnulus, f);
+  PropagateOptions options;
+  options.tolerance = 0.0f;
+  PropagateStats stats = propagate(p.image, p.classes, options);
+  CAPTURE(stats.sweepEquivalents, stats.cycles, stats.lastChange);
+  CHECK_FALSE(stats.converged);
+  CHECK(stats.sweepEquivalents < 400.0);
+  CHECK(maxError(p, f) < 1e-5);
+}
+
 TEST_CASE("propagate: the result does not depend on the thread count") {
   // Jacobi sweeps and the grid transfers read only the previous iterate, so rows can run in any
   // order: one thread and two must give the same bits.
