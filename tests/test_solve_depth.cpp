@@ -1,5 +1,6 @@
 // Garment depth along view rays: a sampled sphere distance field against the exact offset
 // sphere, the closest-value fallback, the front-most choice and the input checks.
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -7,6 +8,8 @@
 #include <glm/geometric.hpp>
 
 #include "error.h"
+#include "primitives.h"
+#include "propagate.h"
 #include "solve_depth.h"
 
 using namespace gs;
@@ -198,4 +201,59 @@ TEST_CASE("solve depth: NaN distances are skipped; mismatched inputs are refused
   distance.grid.width = 5;
   field.grid.dims.z = 1;
   CHECK_THROWS_AS(solveDepth(field, view, distance), InputError);
+}
+
+TEST_CASE("solve depth: body view, propagation and depth compose on a sphere") {
+  // The three stages end to end: an icosphere body seen from the front, an outline circle of
+  // radius R around it whose pixels carry the distance R - r, propagation inside (a constant
+  // stays constant), and the depth solve: the garment is the sphere of radius R.
+  const glm::vec3 c{0.004f, 0.011f, -0.02f};
+  const float r = 0.2f, R = 0.26f, voxel = 0.01f;
+  ScalarField field = sampleField({71, 67, 73}, {-0.35f, -0.33f, -0.38f}, voxel,
+                                  [&](glm::vec3 p) { return glm::length(p - c) - r; });
+  PixelGrid grid;
+  grid.width = 75;
+  grid.height = 69;
+  grid.pixel = 0.0081f;
+  grid.origin = {-0.3f, -0.27f};
+  BodyView view = renderBodyView(makeIcosphere(c, r, 4), grid);
+  Image distance;
+  distance.grid = grid;
+  distance.values.assign(grid.pixelCount(), NAN);
+  std::vector<uint8_t> classes(grid.pixelCount(), uint8_t(PixelClass::Outside));
+  for (int j = 0; j < grid.height; ++j)
+    for (int i = 0; i < grid.width; ++i) {
+      glm::vec2 p = grid.centre(i, j);
+      float rho = std::hypot(p.x - c.x, p.y - c.y);
+      if (rho > R)
+        continue;
+      size_t k = grid.index(i, j);
+      bool contour = rho > R - 1.5f * grid.pixel;
+      classes[k] = uint8_t(contour ? PixelClass::Fixed : PixelClass::Free);
+      distance.values[k] = contour ? R - r : 0.0f;
+    }
+  PropagateStats propagated = propagate(distance, classes);
+  CHECK(propagated.converged);
+  SolveDepthStats stats;
+  Image z = solveDepth(field, view, distance, {}, &stats);
+  CHECK(stats.skipped == size_t(std::count(classes.begin(), classes.end(), 0)));
+  int checked = 0;
+  for (int j = 0; j < grid.height; ++j)
+    for (int i = 0; i < grid.width; ++i) {
+      glm::vec2 p = grid.centre(i, j);
+      float rho = std::hypot(p.x - c.x, p.y - c.y);
+      size_t k = grid.index(i, j);
+      CAPTURE(i, j, rho);
+      if (classes[k] == 0) {
+        REQUIRE(std::isnan(z.values[k]));
+      } else if (rho < 0.9f * R) {
+        CHECK(distance.values[k] == Approx(R - r).margin(1e-5));
+        float exact = c.z + std::sqrt(R * R - rho * rho);
+        CHECK(std::abs(z.values[k] - exact) < 0.03f * voxel);
+        if (view.mask[k]) // in front of the body where over it
+          CHECK(z.values[k] > view.front.values[k]);
+        ++checked;
+      }
+    }
+  CHECK(checked > 1000);
 }
