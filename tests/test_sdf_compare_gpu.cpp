@@ -46,6 +46,7 @@ Agreement compare(const ScalarField& cpu, const ScalarField& gpu) {
 
 void checkBody(gpu::Context& ctx, const Body& body) {
   gpu::SdfGpuSolver solver(ctx);
+  bool closed = analyzeTopology(body.mesh).closed();
   for (int resolution : {64, 128, 75}) {
     GridOptions options;
     options.resolution = resolution;
@@ -59,9 +60,11 @@ void checkBody(gpu::Context& ctx, const Body& body) {
     CHECK(a.largestVoxels <= 0.5f);
     CHECK(a.within01 >= 0.999);
     CHECK(a.farSignDiffer == 0);
-    // Near the surface either sign is within a voxel of right; a few may differ at open or
-    // self-intersecting parts, but not a sheet of them.
-    CHECK(a.nearSignDiffer <= grid.sampleCount() / 10000 + 8);
+    // Within a voxel of the surface either sign is within a voxel of right. On a closed body the
+    // two paths must still agree almost everywhere; on an open one with overlapping shells (the
+    // Kenney character) inside and outside are ambiguous near the openings, so allow 0.5%.
+    size_t allowed = closed ? grid.sampleCount() / 10000 + 8 : grid.sampleCount() / 200;
+    CHECK(a.nearSignDiffer <= allowed);
   }
 }
 
