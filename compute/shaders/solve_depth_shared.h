@@ -1,0 +1,45 @@
+// Constants and the push-constant block of the GPU depth solve (compute/solve_depth_gpu.cpp,
+// shaders/solve_depth.comp), shared by GLSL and C++: 32-bit scalars and vec4 only. The C++ side
+// pins the layout with static_assert in solve_depth_gpu.cpp.
+//
+// The field (engine/grid.h: node (i, j, k) at origin + voxel * (i, j, k), index
+// i + nx * (j + ny * k)) is cut along z into slabs of `layersPerSlab` whole z-layers so that each
+// fits one storage-buffer binding: node (i, j, k) lives in slab k / layersPerSlab at local index
+// i + nx * (j + ny * (k % layersPerSlab)). Images are PixelGrid layout (i + width * j).
+#ifndef GS_SOLVE_DEPTH_SHARED_H
+#define GS_SOLVE_DEPTH_SHARED_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/glm.hpp>
+namespace gs::gpu {
+using glm::uvec4;
+using glm::vec4;
+using uint = uint32_t;
+#define GS_CONST(type, name, value) constexpr type name = value
+#define GS_PUSH_BLOCK(Name) struct Name
+#define GS_PUSH_END(Name)
+#else
+#define GS_CONST(type, name, value) const type name = value
+#define GS_PUSH_BLOCK(Name) layout(push_constant) uniform Name
+#define GS_PUSH_END(Name) pc
+#endif
+
+GS_CONST(uint, kSolveDepthMaxSlabs, 8u); // field slab bindings (8 x 128 MiB on lavapipe)
+
+GS_PUSH_BLOCK(SolveDepthPush) {
+  vec4 fieldOriginVoxel; // xyz = field node (0, 0, 0), w = voxel (metres)
+  uvec4 fieldDims;       // xyz = samples per axis, w = layersPerSlab
+  vec4 view;             // xy = centre of pixel (0, 0), z = pixel (metres), w = unused
+  uvec4 image;           // x = width, y = height (pixels), z = maxSteps, w = unused
+  vec4 params;           // x = minStep, y = refinement width (metres), z = zTop, w = zBottom
+}
+GS_PUSH_END(SolveDepthPush);
+
+#ifdef __cplusplus
+} // namespace gs::gpu
+#undef GS_CONST
+#undef GS_PUSH_BLOCK
+#undef GS_PUSH_END
+#endif
+#endif // GS_SOLVE_DEPTH_SHARED_H
