@@ -124,6 +124,19 @@ GS_INLINE float propagateUpdate(float centre, float edgeSum, float cornerSum, fl
   return centre + damping * (mean + rhs - centre);
 }
 
+// The residual (weighted mean + rhs - centre) of the same stencil, from the neighbours'
+// differences to the centre (edge and corner sums of (neighbour - centre) over the neighbours
+// inside the domain). Equal to the mean form in exact arithmetic, but free of its cancellation: in
+// float the mean form loses residuals below the rounding of the values themselves, which the
+// multigrid's coarse grids must see (see engine/propagate.cpp, residual).
+GS_INLINE float propagateResidual(float edgeDifferenceSum, float cornerDifferenceSum,
+                                  float inverseWeight, float rhs) {
+  return (kPropagateEdgeWeight * edgeDifferenceSum +
+          kPropagateCornerWeight * cornerDifferenceSum) *
+             inverseWeight +
+         rhs;
+}
+
 // ---- Orthographic body view: exact rasterisation -----------------------------------------------
 // The fill rule for a pixel centre exactly on an edge of a triangle wound counter-clockwise in the
 // image (y up), where the edge function (b - a) x (p - a) is zero: the point belongs

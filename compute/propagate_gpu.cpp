@@ -1,0 +1,509 @@
+// Distance propagation inside the outline on the GPU (Turquin et al. 2004, section 5): the full
+// multigrid of engine/propagate.cpp (whose header argues the method) with the same levels,
+// smoother, restriction, prolongation and stopping rule, recorded into one command buffer.
+//
+// Split of the work. The hierarchy depends only on the pixel classes: the host builds it once per
+// outline (connectivity labelling, coarse classes, stencil weights; linear, cheap next to the
+// solve) and uploads it; every solve then runs on the device: import, the full-multigrid pass
+// (coarsen the problem, solve the coarsest level, prolong and cycle each level), then up to
+// maxCycles V-cycles, and export. Each sweep ping-pongs between two copies of the values with a
+// barrier after it. The convergence test runs on the device: after every cycle a one-thread pass
+// sums the cycle's level-0 changes (atomicMax slots written by the sweeps and the correction) and
+// sets a flag once the change is under the threshold or has stalled; every later pass reads the
+// flag and returns, so no readback interrupts the batch. The copy holding the result is then
+// known from the number of cycles run (each moves level 0 by preSmooth + postSmooth copies).
+//
+// The coarsest level (at most 4x4 unless the hierarchy ended early) is swept to its fixed point
+// inside one workgroup, with barriers between sweeps: one dispatch instead of up to 400.
+//
+// The residual is computed in float from neighbour differences (gs_shared.h propagateResidual):
+// the CPU's double residual exists because the mean form cancels; the difference form does not,
+// so single precision suffices.
+#include "propagate_gpu.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <string>
+
+#include "error.h"
+#include "shaders/propagate_shared.h"
+#include "shared/gs_shared.h"
+
+#include "propagate_check.spv.h"
+#include "propagate_coarsen.spv.h"
+#include "propagate_coarsest.spv.h"
+#include "propagate_export.spv.h"
+#include "propagate_import.spv.h"
+#include "propagate_prolong.spv.h"
+#include "propagate_restrict.spv.h"
+#include "propagate_smooth.spv.h"
+
+namespace gs::gpu {
+
+static_assert(sizeof(PropagatePush) == 64);
+static_assert(offsetof(PropagatePush, level) == 0 && offsetof(PropagatePush, coarse) == 16 &&
+              offsetof(PropagatePush, select) == 32 && offsetof(PropagatePush, params) == 48);
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+constexpr uint8_t kOutside = 0, kFixed = 1, kFree = 2, kFrozen = 3;
+
+// One level's classes, padded by one Outside pixel per side.
+struct HostLevel {
+  int w = 0, h = 0, pw = 0;
+  std::vector<uint8_t> cls;
+  std::vector<float> inverseWeight;
+  size_t at(int i, int j) const { return size_t(i + 1) + size_t(pw) * size_t(j + 1); }
+  void allocate(int width, int height) {
+    w = width;
+    h = height;
+    pw = w + 2;
+    cls.assign(size_t(pw) * size_t(h + 2), kOutside);
+    inverseWeight.assign(cls.size(), 0.0f);
+  }
+};
+
+// As engine/propagate.cpp computeWeights: a Free pixel with no in-domain neighbour cannot be
+// averaged and is fixed at its current value (`frozen` marks it).
+void computeWeights(HostLevel& level, uint8_t frozen) {
+  const size_t pw = size_t(level.pw);
+  const uint8_t* c = level.cls.data();
+  for (int j = 0; j < level.h; ++j)
+    for (int i = 0; i < level.w; ++i) {
+      size_t p = level.at(i, j);
+      if (c[p] != kFree)
+        continue;
+      float edges = float((c[p - 1] != kOutside) + (c[p + 1] != kOutside) +
+                          (c[p - pw] != kOutside) + (c[p + pw] != kOutside));
+      float corners = float((c[p - pw - 1] != kOutside) + (c[p - pw + 1] != kOutside) +
+                            (c[p + pw - 1] != kOutside) + (c[p + pw + 1] != kOutside));
+      float inv = shared::propagateInverseWeight(edges, corners);
+      if (inv == 0.0f)
+        level.cls[p] = frozen;
+      level.inverseWeight[p] = inv;
+    }
+}
+
+ProgramDesc desc(const char* name, const uint32_t* spirv, size_t bytes, uint32_t bindings) {
+  ProgramDesc d;
+  d.name = name;
+  d.spirv = spirv;
+  d.spirvBytes = bytes;
+  d.bindings.assign(bindings, 1u);
+  d.pushConstantBytes = sizeof(PropagatePush);
+  return d;
+}
+
+void checkClasses(const std::vector<uint8_t>& classes, const PixelGrid& grid) {
+  if (grid.width < 0 || grid.height < 0)
+    throw InputError("propagate: image size " + std::to_string(grid.width) + "x" +
+                     std::to_string(grid.height) + " is negative");
+  if (classes.size() != grid.pixelCount())
+    throw InputError("propagate: " + std::to_string(classes.size()) +
+                     " pixel classes, but the grid has " + std::to_string(grid.pixelCount()) +
+                     " pixels");
+  for (size_t k = 0; k < classes.size(); ++k)
+    if (classes[k] > kFree)
+      throw InputError("propagate: pixel (" + std::to_string(k % size_t(grid.width)) + ", " +
+                       std::to_string(k / size_t(grid.width)) + ") has class " +
+                       std::to_string(int(classes[k])) + ", not 0, 1 or 2");
+}
+
+} // namespace
+
+PropagateGpuSolver::PropagateGpuSolver(Context& ctx) : ctx_(ctx) {
+#define GS_PROGRAM(member, name, Spv, bindings)                                                    \
+  member = Program(ctx, desc(name, Spv, sizeof(Spv), bindings))
+  GS_PROGRAM(import_, "propagate_import", kPropagateImportSpv, 3);
+  GS_PROGRAM(export_, "propagate_export", kPropagateExportSpv, 5);
+  GS_PROGRAM(smooth_, "propagate_smooth", kPropagateSmoothSpv, 4);
+  GS_PROGRAM(restrict_, "propagate_restrict", kPropagateRestrictSpv, 5);
+  GS_PROGRAM(prolong_, "propagate_prolong", kPropagateProlongSpv, 3);
+  GS_PROGRAM(coarsen_, "propagate_coarsen", kPropagateCoarsenSpv, 2);
+  GS_PROGRAM(coarsest_, "propagate_coarsest", kPropagateCoarsestSpv, 4);
+  GS_PROGRAM(check_, "propagate_check", kPropagateCheckSpv, 1);
+#undef GS_PROGRAM
+}
+
+uint32_t PropagateGpuSolver::copyOffset(int level, int copy) const {
+  return uint32_t(copy) * total_ + levels_[size_t(level)].base;
+}
+
+void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const PixelGrid& grid) {
+  checkClasses(classes, grid);
+  if (!levels_.empty() && classes == classes_ && grid.width == grid_.width &&
+      grid.height == grid_.height)
+    return; // same outline: keep the hierarchy
+  if (grid.width > 65535 || grid.height > 65535)
+    throw InputError("propagate: image " + std::to_string(grid.width) + "x" +
+                     std::to_string(grid.height) + " has a side over the GPU limit of 65535");
+  std::vector<HostLevel> host(1);
+  HostLevel& fine = host[0];
+  fine.allocate(grid.width, grid.height);
+  std::vector<size_t> free;
+  for (int j = 0; j < grid.height; ++j)
+    for (int i = 0; i < grid.width; ++i) {
+      uint8_t c = classes[grid.index(i, j)];
+      fine.cls[fine.at(i, j)] = c;
+      if (c == kFree)
+        free.push_back(fine.at(i, j));
+    }
+  // Free pixels 8-connected through Free pixels to a Fixed one; the others are frozen at the mean.
+  const long pw = long(fine.pw);
+  const long offsets[8] = {-1, 1, -pw, pw, -pw - 1, -pw + 1, pw - 1, pw + 1};
+  std::vector<uint8_t> reached(fine.cls.size(), 0);
+  std::vector<size_t> stack;
+  for (size_t p : free)
+    for (long o : offsets)
+      if (fine.cls[size_t(long(p) + o)] == kFixed) {
+        reached[p] = 1;
+        stack.push_back(p);
+        break;
+      }
+  while (!stack.empty()) {
+    size_t p = stack.back();
+    stack.pop_back();
+    for (long o : offsets) {
+      size_t q = size_t(long(p) + o);
+      if (fine.cls[q] == kFree && !reached[q]) {
+        reached[q] = 1;
+        stack.push_back(q);
+      }
+    }
+  }
+  unconnected_ = 0;
+  for (size_t p : free)
+    if (!reached[p]) {
+      fine.cls[p] = kFrozen;
+      ++unconnected_;
+    }
+  freePixels_ = free.size();
+  computeWeights(fine, kFrozen);
+
+  // Coarse levels down to at most 4x4 pixels or until no Free pixel is left; fixed dominates.
+  while (std::max(host.back().w, host.back().h) > 4) {
+    const HostLevel& f = host.back();
+    HostLevel coarse;
+    coarse.allocate((f.w + 1) / 2, (f.h + 1) / 2);
+    bool anyFree = false;
+    for (int J = 0; J < coarse.h; ++J)
+      for (int I = 0; I < coarse.w; ++I) {
+        bool fixed = false, freePixel = false;
+        for (int dj = 0; dj < 2; ++dj)
+          for (int di = 0; di < 2; ++di) {
+            int i = 2 * I + di, j = 2 * J + dj;
+            if (i >= f.w || j >= f.h)
+              continue;
+            uint8_t c = f.cls[f.at(i, j)];
+            fixed = fixed || c == kFixed || c == kFrozen;
+            freePixel = freePixel || c == kFree;
+          }
+        coarse.cls[coarse.at(I, J)] = fixed ? kFixed : freePixel ? kFree : kOutside;
+      }
+    computeWeights(coarse, kFixed);
+    for (uint8_t c : coarse.cls)
+      anyFree = anyFree || c == kFree;
+    if (!anyFree)
+      break;
+    host.push_back(std::move(coarse));
+  }
+
+  levels_.clear();
+  total_ = 0;
+  const double finest = std::max(1.0, double(grid.width) * double(grid.height));
+  for (const HostLevel& h : host) {
+    Level l;
+    l.w = h.w;
+    l.h = h.h;
+    l.pw = h.pw;
+    l.base = total_;
+    l.cost = double(h.w) * double(h.h) / finest;
+    total_ += uint32_t(h.cls.size());
+    levels_.push_back(l);
+  }
+  std::vector<uint32_t> cls(total_);
+  std::vector<float> inverseWeight(total_);
+  for (size_t l = 0; l < host.size(); ++l) {
+    std::copy(host[l].cls.begin(), host[l].cls.end(), cls.begin() + levels_[l].base);
+    std::copy(host[l].inverseWeight.begin(), host[l].inverseWeight.end(),
+              inverseWeight.begin() + levels_[l].base);
+  }
+  cls_ = ctx_.createBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate classes");
+  inverseWeight_ =
+      ctx_.createBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate weights");
+  rhs_ = ctx_.createBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate rhs");
+  values_ = ctx_.createBuffer(8 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate values");
+  ctx_.upload(cls_, cls.data(), cls_.size());
+  ctx_.upload(inverseWeight_, inverseWeight.data(), inverseWeight_.size());
+  classes_ = classes;
+  grid_ = grid;
+}
+
+void PropagateGpuSolver::record(CommandBatch& batch, const Buffer& image, float offset, float scale,
+                                const PropagateGpuOptions& options) {
+  if (levels_.empty())
+    throw InputError("propagate: record() before prepare()");
+  const PropagateOptions& solve = options.solve;
+  if (!(solve.damping > 0.0f && solve.damping <= 1.0f))
+    throw InputError("propagate: damping " + std::to_string(solve.damping) + " is outside (0, 1]");
+  const int L = int(levels_.size());
+  preSmooth_ = std::max(0, solve.preSmooth);
+  postSmooth_ = std::max(0, solve.postSmooth);
+  slotsPerCycle_ = preSmooth_ + 1 + postSmooth_;
+  singleLevel_ = L == 1;
+  // Cycles after the full-multigrid one, within both caps.
+  double cycleCost = 0.0;
+  for (int l = 0; l + 1 < L; ++l)
+    cycleCost += levels_[size_t(l)].cost * double(preSmooth_ + postSmooth_ + 2);
+  int cycles = std::max(0, options.maxCycles);
+  if (cycleCost > 0.0)
+    cycles = int(std::min<double>(
+        cycles, std::max(0.0, double(solve.maxSweepEquivalents) / cycleCost - 1.0)));
+  const bool nothingToSolve = freePixels_ == unconnected_;
+  if (nothingToSolve || singleLevel_)
+    cycles = 0;
+  recordedCycles_ = nothingToSolve ? -1 : cycles;
+  const uint32_t slots = kPropagateFirstSlot + uint32_t(slotsPerCycle_) * uint32_t(cycles + 1);
+  if (!stats_ || stats_.size() < 4 * uint64_t(slots))
+    stats_ = ctx_.createBuffer(4 * uint64_t(slots), MemoryKind::DeviceLocal, "propagate stats");
+
+  const float threshold = solve.tolerance * scale;
+  std::vector<int> cur(size_t(L), 0);
+  auto levelVec = [&](int l) {
+    const Level& v = levels_[size_t(l)];
+    return glm::uvec4(uint32_t(v.w), uint32_t(v.h), uint32_t(v.pw), v.base);
+  };
+  const glm::uvec3 fine(uint32_t(levels_[0].w), uint32_t(levels_[0].h), 1);
+  auto threadsOf = [&](int l) {
+    return glm::uvec3(uint32_t(levels_[size_t(l)].w), uint32_t(levels_[size_t(l)].h), 1);
+  };
+  const Bindings smoothBindings = {{values_}, {inverseWeight_}, {rhs_}, {stats_}};
+
+  auto smooth = [&](int l, int count, uint32_t firstSlot) {
+    for (int s = 0; s < count; ++s) {
+      PropagatePush push{};
+      push.level = levelVec(l);
+      push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), copyOffset(l, 1 - cur[size_t(l)]), 0,
+                               firstSlot == kPropagateNoSlot ? firstSlot : firstSlot + uint32_t(s));
+      push.params = glm::vec4(solve.damping, 0.0f, 0.0f, 0.0f);
+      batch.dispatch(smooth_, smoothBindings, push, threadsOf(l));
+      batch.barrier();
+      cur[size_t(l)] = 1 - cur[size_t(l)];
+    }
+  };
+  auto coarsest = [&](int l) {
+    PropagatePush push{};
+    push.level = levelVec(l);
+    push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), copyOffset(l, 1 - cur[size_t(l)]), 0,
+                             kPropagateNoSlot);
+    push.params = glm::vec4(solve.damping, 0.0f, 0.0f, float(std::max(1, options.coarsestSweeps)));
+    batch.dispatch(coarsest_, smoothBindings, push, glm::uvec3(kPropagateCoarsestThreads, 1, 1));
+    batch.barrier();
+  };
+  auto prolong = [&](int l, bool add, uint32_t slot) {
+    PropagatePush push{};
+    push.level = levelVec(l);
+    push.coarse = levelVec(l + 1);
+    push.select =
+        glm::uvec4(copyOffset(l, cur[size_t(l)]), 0, copyOffset(l + 1, cur[size_t(l) + 1]), slot);
+    push.params = glm::vec4(0.0f, 0.0f, add ? 1.0f : 0.0f, 0.0f);
+    batch.dispatch(prolong_, {{values_}, {cls_}, {stats_}}, push, threadsOf(l));
+    batch.barrier();
+  };
+  // One V-cycle on level l; `cycle` >= 0 gives level 0's measurements their slots.
+  auto vCycle = [&](auto& self, int l, int cycle) -> void {
+    if (l + 1 == L) {
+      coarsest(l);
+      return;
+    }
+    const uint32_t first =
+        cycle >= 0 ? kPropagateFirstSlot + uint32_t(cycle * slotsPerCycle_) : kPropagateNoSlot;
+    auto slot = [&](int k) { return first == kPropagateNoSlot ? first : first + uint32_t(k); };
+    smooth(l, preSmooth_, slot(0));
+    PropagatePush push{};
+    push.level = levelVec(l);
+    push.coarse = levelVec(l + 1);
+    push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), 0,
+                             copyOffset(l + 1, cur[size_t(l) + 1]), kPropagateNoSlot);
+    batch.dispatch(restrict_, {{values_}, {cls_}, {inverseWeight_}, {rhs_}, {stats_}}, push,
+                   threadsOf(l + 1));
+    batch.barrier();
+    self(self, l + 1, -1);
+    prolong(l, true, slot(preSmooth_));
+    smooth(l, postSmooth_, slot(preSmooth_ + 1));
+  };
+  auto check = [&](int cycle) {
+    PropagatePush push{};
+    push.level = glm::uvec4(kPropagateFirstSlot + uint32_t(cycle * slotsPerCycle_),
+                            uint32_t(slotsPerCycle_), 0, 0);
+    push.params = glm::vec4(threshold, 0.0f, 0.0f, 0.0f);
+    batch.dispatch(check_, {{stats_}}, push, glm::uvec3(1));
+    batch.barrier();
+  };
+
+  batch.beginStage("propagate");
+  batch.fill(values_, 0u);
+  batch.fill(rhs_, 0u);
+  batch.fill(stats_, 0u);
+  batch.barrier();
+  {
+    PropagatePush push{};
+    push.level = levelVec(0);
+    push.select = glm::uvec4(copyOffset(0, 0), 0, 0, kPropagateNoSlot);
+    push.params = glm::vec4(0.0f, offset, 0.0f, 0.0f);
+    batch.dispatch(import_, {{image}, {cls_}, {values_}}, push, fine);
+    batch.barrier();
+  }
+  if (!nothingToSolve) {
+    // Full multigrid: the problem restricted level by level, the coarsest solved, then each
+    // finer level started from the one below and given one V-cycle.
+    for (int l = 0; l + 1 < L; ++l) {
+      PropagatePush push{};
+      push.level = levelVec(l);
+      push.coarse = levelVec(l + 1);
+      push.select = glm::uvec4(copyOffset(l, 0), 0, copyOffset(l + 1, 0), kPropagateNoSlot);
+      batch.dispatch(coarsen_, {{values_}, {cls_}}, push, threadsOf(l + 1));
+      batch.barrier();
+    }
+    coarsest(L - 1);
+    for (int l = L - 2; l >= 0; --l) {
+      prolong(l, false, kPropagateNoSlot);
+      vCycle(vCycle, l, l == 0 ? 0 : -1);
+    }
+    if (L > 1)
+      check(0);
+  }
+  const int copyAfterFirst = cur[0];
+  for (int c = 1; c <= cycles; ++c) {
+    vCycle(vCycle, 0, c);
+    check(c);
+  }
+  {
+    PropagatePush push{};
+    push.level = levelVec(0);
+    push.coarse = glm::uvec4(total_, 0, 0, 0);
+    push.select = glm::uvec4(uint32_t(copyAfterFirst), uint32_t((preSmooth_ + postSmooth_) & 1), 0,
+                             kPropagateNoSlot);
+    push.params = glm::vec4(0.0f, offset, 0.0f, 0.0f);
+    batch.dispatch(export_, {{image}, {cls_}, {values_}, {inverseWeight_}, {stats_}}, push, fine);
+    batch.barrier();
+  }
+  batch.endStage();
+}
+
+PropagateStats PropagateGpuSolver::stats() const {
+  PropagateStats stats;
+  stats.freePixels = freePixels_;
+  stats.unconnectedPixels = unconnected_;
+  if (!stats_)
+    return stats;
+  std::vector<uint32_t> words(kPropagateFirstSlot);
+  ctx_.readback(stats_, words.data(), 4 * words.size());
+  auto asFloat = [](uint32_t u) {
+    float f;
+    std::memcpy(&f, &u, 4);
+    return f;
+  };
+  stats.residual = asFloat(words[kPropagateResidual]);
+  stats.sweepEquivalents = 2.0;              // labelling, final residual
+  if (recordedCycles_ < 0 || singleLevel_) { // nothing to solve, or the coarsest was all
+    stats.converged = true;
+    stats.sweepEquivalents += double(words[kPropagateCoarsestSweeps]) * levels_.back().cost;
+    return stats;
+  }
+  const int L = int(levels_.size());
+  const int sweeps = preSmooth_ + postSmooth_;
+  stats.cycles = int(words[kPropagateCycles]);
+  stats.fineSweeps = stats.cycles * sweeps;
+  stats.lastChange = asFloat(words[kPropagateLastChange]);
+  stats.converged = words[kPropagateConverged] != 0;
+  // Set-up (coarsening, prolongation per level) and every V-cycle's passes, as the CPU counts.
+  auto cycleCost = [&](int from) {
+    double c = 0.0;
+    for (int l = from; l + 1 < L; ++l)
+      c += levels_[size_t(l)].cost * double(sweeps + 2);
+    return c;
+  };
+  for (int l = 0; l + 1 < L; ++l)
+    stats.sweepEquivalents += 2.0 * levels_[size_t(l)].cost + cycleCost(l);
+  stats.sweepEquivalents += double(std::max(stats.cycles - 1, 0)) * cycleCost(0);
+  stats.sweepEquivalents += double(words[kPropagateCoarsestSweeps]) * levels_.back().cost;
+  return stats;
+}
+
+PropagateStats PropagateGpuSolver::solve(Image& values, const std::vector<uint8_t>& classes,
+                                         const PropagateGpuOptions& options,
+                                         PropagateGpuTimings* timings) {
+  Clock::time_point wallStart = Clock::now();
+  const PixelGrid& grid = values.grid;
+  if (values.values.size() != grid.pixelCount())
+    throw InputError("propagate: image has " + std::to_string(values.values.size()) +
+                     " values, but its grid has " + std::to_string(grid.pixelCount()) + " pixels");
+  checkClasses(classes, grid);
+  double sum = 0.0;
+  size_t fixedCount = 0;
+  float lo = INFINITY, hi = -INFINITY;
+  for (size_t k = 0; k < classes.size(); ++k)
+    if (classes[k] == kFixed) {
+      float v = values.values[k];
+      if (!std::isfinite(v))
+        throw InputError("propagate: fixed pixel (" + std::to_string(k % size_t(grid.width)) +
+                         ", " + std::to_string(k / size_t(grid.width)) + ") has value " +
+                         std::to_string(v));
+      sum += v;
+      ++fixedCount;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  const float mean = fixedCount ? float(sum / double(fixedCount)) : 0.0f;
+  const float scale = fixedCount && hi > lo ? hi - lo : 1.0f;
+  if (grid.pixelCount() == 0) {
+    PropagateStats empty;
+    empty.converged = true;
+    return empty;
+  }
+  Clock::time_point prepareStart = Clock::now();
+  prepare(classes, grid);
+  double prepareMs = msSince(prepareStart);
+
+  Clock::time_point uploadStart = Clock::now();
+  if (!image_ || image_.size() != 4 * grid.pixelCount())
+    image_ = ctx_.createBuffer(4 * grid.pixelCount(), MemoryKind::DeviceLocal, "propagate image");
+  ctx_.upload(image_, values.values.data(), image_.size());
+  double uploadMs = msSince(uploadStart);
+  CommandBatch batch(ctx_, 2);
+  record(batch, image_, mean, scale, options);
+  batch.submit();
+  Clock::time_point readbackStart = Clock::now();
+  ctx_.readback(image_, values.values.data(), image_.size());
+  PropagateStats stats = this->stats();
+  if (fixedCount == 0) // the CPU sets Free pixels to 0 (the mean of no values)
+    for (size_t k = 0; k < classes.size(); ++k)
+      if (classes[k] == kFree)
+        values.values[k] = 0.0f;
+  if (timings) {
+    timings->stages = batch.stageTimes();
+    timings->prepareMs = prepareMs;
+    timings->uploadMs = uploadMs;
+    timings->readbackMs = msSince(readbackStart);
+    timings->levels = uint32_t(levels_.size());
+    timings->wallMs = msSince(wallStart);
+  }
+  return stats;
+}
+
+PropagateStats propagateGpu(Context& ctx, Image& values, const std::vector<uint8_t>& classes,
+                            const PropagateGpuOptions& options) {
+  PropagateGpuSolver solver(ctx);
+  return solver.solve(values, classes, options);
+}
+
+} // namespace gs::gpu

@@ -1,0 +1,87 @@
+#pragma once
+// Contour-distance propagation inside the outline on the GPU: same inputs, outputs and semantics
+// as gs::propagate (engine/propagate.h): Free pixels of `values` become the discrete harmonic
+// interpolation of the Fixed ones under the 4:1 3x3 stencil (gs_shared.h), by the same full
+// multigrid (2x2 cell-centred levels, fixed dominates, same smoother, residual restriction,
+// bilinear prolongation, V-cycles until a cycle's change falls under the tolerance or stalls).
+// The converged result agrees with the CPU's within float rounding of the solve (the tests
+// require 1e-3 of the fixed values' range).
+//
+// Differences from the CPU: the residual is computed in float from neighbour differences
+// (gs_shared.h propagateResidual) instead of in double; every cycle up to maxCycles is recorded
+// into one command buffer and those after convergence return at once (a GPU-side flag), so the
+// work cap is maxCycles rather than maxSweepEquivalents.
+#include <cstdint>
+#include <vector>
+
+#include "propagate.h"
+#include "vk_context.h"
+#include "vk_program.h"
+
+namespace gs::gpu {
+
+struct PropagateGpuOptions {
+  PropagateOptions solve; // tolerance, damping, preSmooth, postSmooth; threads unused
+  // V-cycles recorded after the full-multigrid pass; those after convergence are skipped on the
+  // GPU (an empty dispatch each, 20-30 us on lavapipe). Capped further by maxSweepEquivalents.
+  int maxCycles = 16;
+  int coarsestSweeps = 400; // cap of the plain sweeps on the coarsest level (as the CPU)
+};
+
+struct PropagateGpuTimings {
+  std::vector<StageTime> stages;
+  double prepareMs = 0.0; // CPU: checks, connectivity, level classes and weights
+  double uploadMs = 0.0, readbackMs = 0.0, wallMs = 0.0;
+  uint32_t levels = 0;
+};
+
+// Holds the pipelines, the level hierarchy of the last classes (rebuilt only when the classes or
+// the size change) and its buffers. Not thread-safe; one per thread.
+class PropagateGpuSolver {
+public:
+  explicit PropagateGpuSolver(Context& ctx);
+
+  // propagate() on the GPU. Throws InputError where the CPU does.
+  PropagateStats solve(Image& values, const std::vector<uint8_t>& classes,
+                       const PropagateGpuOptions& options = {},
+                       PropagateGpuTimings* timings = nullptr);
+
+  // Buffer level. prepare() builds the hierarchy from the classes (one PixelClass byte per pixel
+  // of `grid`; CPU work: connectivity, coarse classes, weights) and uploads it. record() adds the
+  // whole solve to `batch`, in place on `image` (width * height floats, PixelGrid layout): Fixed
+  // pixels supply the boundary values, Free pixels are overwritten, others are left alone.
+  // `offset` is subtracted from every value while solving and is what Free pixels cut off from
+  // every Fixed one keep (pass the contour mean, as solve() does; float rounding then scales with
+  // the spread of the values, not their magnitude); `scale` is the
+  // spread of the fixed values the tolerance is relative to. After submit, stats() reads the
+  // result of the solve.
+  void prepare(const std::vector<uint8_t>& classes, const PixelGrid& grid);
+  void record(CommandBatch& batch, const Buffer& image, float offset, float scale,
+              const PropagateGpuOptions& options = {});
+  PropagateStats stats() const;
+
+private:
+  struct Level {
+    int w = 0, h = 0, pw = 0;
+    uint32_t base = 0; // offset of the padded level in the per-pixel arrays
+    double cost = 1.0; // pixels over the finest level's
+  };
+  uint32_t copyOffset(int level, int copy) const;
+
+  Context& ctx_;
+  Program import_, export_, smooth_, restrict_, prolong_, coarsen_, coarsest_, check_;
+  std::vector<uint8_t> classes_; // of the current hierarchy
+  PixelGrid grid_;
+  std::vector<Level> levels_;
+  uint32_t total_ = 0; // padded pixels over all levels
+  size_t freePixels_ = 0, unconnected_ = 0;
+  Buffer cls_, inverseWeight_, rhs_, values_, stats_, image_;
+  // Of the last record(): its schedule, to turn the GPU counters into PropagateStats.
+  int recordedCycles_ = 0, slotsPerCycle_ = 0, preSmooth_ = 0, postSmooth_ = 0;
+  bool singleLevel_ = false;
+};
+
+PropagateStats propagateGpu(Context& ctx, Image& values, const std::vector<uint8_t>& classes,
+                            const PropagateGpuOptions& options = {});
+
+} // namespace gs::gpu

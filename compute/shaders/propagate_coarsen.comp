@@ -1,0 +1,39 @@
+// Full-multigrid set-up: the coarse problem's values are the block means of the fine Fixed values
+// (Fixed or Frozen pixels), else of the fine Free ones, else 0 (engine/propagate.cpp, coarsen).
+// Bindings: 0 = values, 1 = cls. Dispatch: threads = the coarse level's (w, h).
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "gs_shared.h"
+#include "propagate_shared.h"
+#include "propagate_common.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(std430, binding = 0) buffer Values { float values[]; };
+layout(std430, binding = 1) readonly buffer Classes { uint cls[]; };
+
+void main() {
+  uvec2 id = gl_GlobalInvocationID.xy;
+  if (id.x >= pc.coarse.x || id.y >= pc.coarse.y)
+    return;
+  float fixedSum = 0.0, freeSum = 0.0;
+  int fixedCount = 0, freeCount = 0;
+  for (int dj = 0; dj < 2; ++dj)
+    for (int di = 0; di < 2; ++di) {
+      int i = 2 * int(id.x) + di, j = 2 * int(id.y) + dj;
+      if (i >= int(pc.level.x) || j >= int(pc.level.y))
+        continue;
+      uint p = padded(pc.level, i, j);
+      float v = values[pc.select.x + p - pc.level.w];
+      if (cls[p] == kFixed || cls[p] == kFrozen) {
+        fixedSum += v;
+        ++fixedCount;
+      } else if (cls[p] == kFree) {
+        freeSum += v;
+        ++freeCount;
+      }
+    }
+  uint P = padded(pc.coarse, int(id.x), int(id.y));
+  values[pc.select.z + P - pc.coarse.w] = fixedCount > 0 ? fixedSum / float(fixedCount)
+                                          : freeCount > 0 ? freeSum / float(freeCount)
+                                                          : 0.0;
+}

@@ -1,0 +1,60 @@
+// Constants and the push-constant block of the GPU propagation (compute/propagate_gpu.cpp, shaders
+// propagate*.comp), shared by GLSL and C++: 32-bit scalars and vec4 only. The C++ side pins the
+// layout with static_assert in propagate_gpu.cpp.
+//
+// Levels (engine/propagate.cpp: cell-centred 2x2 coarsening) are stored one after another, each
+// padded by one Outside pixel per side: pixel (i, j) of a level at `base` with padded row `pw`
+// sits at base + (i + 1) + pw * (j + 1). Per pixel: cls (uint: 0 Outside, 1 Fixed, 2 Free,
+// 3 Fixed at the contour mean: a caller's Free pixel frozen because it cannot be averaged),
+// inverseWeight and rhs (float), and values twice (ping-pong copies at 0 and `total`).
+// stats (uint): the words kPropagate* below, then one float-bits slot per recorded measurement.
+#ifndef GS_PROPAGATE_SHARED_H
+#define GS_PROPAGATE_SHARED_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/glm.hpp>
+namespace gs::gpu {
+using glm::uvec4;
+using glm::vec4;
+using uint = uint32_t;
+#define GS_CONST(type, name, value) constexpr type name = value
+#define GS_PUSH_BLOCK(Name) struct Name
+#define GS_PUSH_END(Name)
+#else
+#define GS_CONST(type, name, value) const type name = value
+#define GS_PUSH_BLOCK(Name) layout(push_constant) uniform Name
+#define GS_PUSH_END(Name) pc
+#endif
+
+GS_CONST(uint, kPropagateNoSlot, 0xFFFFFFFFu);
+// stats words
+GS_CONST(uint, kPropagateCoarsestSweeps, 0u); // sweeps run by the coarsest solves, summed
+GS_CONST(uint, kPropagateResidual, 1u);       // float bits: largest change of one more sweep
+GS_CONST(uint, kPropagateDone, 2u);           // 1 once converged or stalled: later work skips
+GS_CONST(uint, kPropagateCycles, 3u);         // cycles checked (the full-multigrid one included)
+GS_CONST(uint, kPropagateBest, 4u);           // float bits: best cycle change so far
+GS_CONST(uint, kPropagateStalled, 5u);        // cycles in a row without a 10% gain
+GS_CONST(uint, kPropagateLastChange, 6u);     // float bits: change of the last checked cycle
+GS_CONST(uint, kPropagateConverged, 7u);      // 1 when the last change fell under the threshold
+GS_CONST(uint, kPropagateFirstSlot, 8u);
+GS_CONST(uint, kPropagateCoarsestThreads, 256u); // local size of propagate_coarsest.comp
+
+GS_PUSH_BLOCK(PropagatePush) {
+  uvec4 level;  // (w, h, pw, base) of the level written; check: (first slot, slot count, 0, 0)
+  uvec4 coarse; // (w, h, pw, base) of the next coarser level; export: x = values per copy
+  uvec4 select; // x = values offset read, y = values offset written, z = coarse values offset,
+                // w = stats slot for the largest change (kPropagateNoSlot: none);
+                // export: x = level-0 copy after the first cycle, y = copy flip per cycle
+  vec4 params;  // x = damping, y = value offset (import, export), z = 1 to add (prolong),
+                // w = sweep cap (coarsest); check: x = threshold
+}
+GS_PUSH_END(PropagatePush);
+
+#ifdef __cplusplus
+} // namespace gs::gpu
+#undef GS_CONST
+#undef GS_PUSH_BLOCK
+#undef GS_PUSH_END
+#endif
+#endif // GS_PROPAGATE_SHARED_H
