@@ -112,6 +112,19 @@ Image SolveDepthGpuSolver::solve(const ScalarField& field, const BodyView& view,
                                  const Image& distance, const SolveDepthGpuOptions& options,
                                  SolveDepthStats* stats, SolveDepthGpuTimings* timings) {
   Clock::time_point wallStart = Clock::now();
+  setField(field, options.maxBindingBytes);
+  Image z = solve(view, distance, options.solve, stats, timings);
+  if (timings)
+    timings->wallMs = msSince(wallStart);
+  return z;
+}
+
+Image SolveDepthGpuSolver::solve(const BodyView& view, const Image& distance,
+                                 const SolveDepthOptions& options, SolveDepthStats* stats,
+                                 SolveDepthGpuTimings* timings) {
+  Clock::time_point wallStart = Clock::now();
+  if (slabs_.empty())
+    throw InputError("solve depth: no field loaded (setField)");
   const PixelGrid& grid = distance.grid;
   if (grid.width != view.grid.width || grid.height != view.grid.height ||
       distance.values.size() != grid.pixelCount() ||
@@ -124,7 +137,6 @@ Image SolveDepthGpuSolver::solve(const ScalarField& field, const BodyView& view,
     throw InputError("solve depth: image " + std::to_string(grid.width) + "x" +
                      std::to_string(grid.height) + " has a side over the GPU limit of 65535");
   Clock::time_point uploadStart = Clock::now();
-  setField(field, options.maxBindingBytes);
   // The top of the body as the body view's info word (order-preserving bits, 0 = none).
   float bodyTop = -INFINITY;
   for (size_t k = 0; k < view.front.values.size(); ++k)
@@ -147,7 +159,7 @@ Image SolveDepthGpuSolver::solve(const ScalarField& field, const BodyView& view,
   double uploadMs = msSince(uploadStart);
 
   CommandBatch batch(ctx_, 2);
-  record(batch, distance_, grid, info_, options.solve);
+  record(batch, distance_, grid, info_, options);
   batch.submit();
 
   Clock::time_point readbackStart = Clock::now();

@@ -24,7 +24,8 @@ struct SolveDepthGpuOptions {
 
 struct SolveDepthGpuTimings {
   std::vector<StageTime> stages;
-  double uploadMs = 0.0, readbackMs = 0.0, wallMs = 0.0;
+  double uploadMs = 0.0; // view info and distances (a field upload counts in wallMs only)
+  double readbackMs = 0.0, wallMs = 0.0;
   uint32_t slabs = 0, layersPerSlab = 0;
 };
 
@@ -39,6 +40,10 @@ public:
   Image solve(const ScalarField& field, const BodyView& view, const Image& distance,
               const SolveDepthGpuOptions& options = {}, SolveDepthStats* stats = nullptr,
               SolveDepthGpuTimings* timings = nullptr);
+  // The same on the field of the last setField() or solve(): after each stroke only the view and
+  // the distances travel.
+  Image solve(const BodyView& view, const Image& distance, const SolveDepthOptions& options = {},
+              SolveDepthStats* stats = nullptr, SolveDepthGpuTimings* timings = nullptr);
 
   // Buffer level. setField uploads the field into z-slabs (throws InputError for a field the CPU
   // refuses, VulkanError when it needs more than 8 slabs). record() adds the solve to `batch`:

@@ -11,6 +11,8 @@
 #include "error.h"
 #include "gpu_test_util.h"
 #include "primitives.h"
+#include "propagate.h"
+#include "propagate_gpu.h"
 #include "solve_depth.h"
 #include "solve_depth_gpu.h"
 
@@ -135,33 +137,60 @@ TEST_CASE("solve depth gpu: constant d gives the offset sphere; z-slabs change n
   CHECK_THROWS_AS(solver.solve(field, view, distance, options), gpu::VulkanError);
 }
 
-TEST_CASE("solve depth gpu: body view and depth chained on the device, one readback") {
-  // The body view is rendered on the GPU and its info buffer (the top front depth) bounds the
-  // rays without a readback; the result equals the host-level solve.
+TEST_CASE("solve depth gpu: body view, propagation and depth chained on the device") {
+  // The three stages in one command buffer, as test_solve_depth.cpp composes them on the CPU: the
+  // body view's info buffer (top front depth) bounds the rays, propagation fills the outline's
+  // inside in place on the distance buffer (Outside pixels stay NaN: skipped), the depth solve
+  // reads it; one readback. Against the CPU chain and the garment sphere of radius R.
   test::GpuTestContext gpu;
   if (!gpu)
     return;
   ScalarField field = sphereField();
   PixelGrid grid = viewGrid();
   TriangleMesh body = makeIcosphere(kCentre, kRadius, 4);
-  Image d = distanceImage(grid, 0.03f);
+  const float R = 0.23f;
+  Image d;
+  d.grid = grid;
+  d.values.assign(grid.pixelCount(), NAN);
+  std::vector<uint8_t> classes(grid.pixelCount(), uint8_t(PixelClass::Outside));
+  for (int j = 0; j < grid.height; ++j)
+    for (int i = 0; i < grid.width; ++i) {
+      glm::vec2 p = grid.centre(i, j);
+      float rho = std::hypot(p.x - kCentre.x, p.y - kCentre.y);
+      if (rho > R)
+        continue;
+      bool contour = rho > R - 1.5f * grid.pixel;
+      classes[grid.index(i, j)] = uint8_t(contour ? PixelClass::Fixed : PixelClass::Free);
+      if (contour) // the distance varies along the contour, so the inside is not constant
+        d.values[grid.index(i, j)] = R - kRadius + 0.01f * std::cos(3.0f * std::atan2(p.y, p.x));
+    }
   gpu::BodyViewGpuSolver viewSolver(*gpu);
+  gpu::PropagateGpuSolver propagateSolver(*gpu);
   gpu::SolveDepthGpuSolver depthSolver(*gpu);
   depthSolver.setField(field);
+  propagateSolver.prepare(classes, grid);
   gpu::Buffer distance =
       gpu->createBuffer(4 * grid.pixelCount(), gpu::MemoryKind::DeviceLocal, "test distance");
   gpu->upload(distance, d.values.data(), distance.size());
   gpu::CommandBatch batch(*gpu, 4);
   viewSolver.record(batch, body, grid);
+  propagateSolver.record(batch, distance, R - kRadius, 0.02f);
   depthSolver.record(batch, distance, grid, viewSolver.buffers().info);
   batch.submit();
+  CHECK(propagateSolver.stats().converged);
   Image chained;
   chained.grid = grid;
   chained.values.resize(grid.pixelCount());
   gpu->readback(depthSolver.depth(), chained.values.data(), distance.size());
-  compare(solveDepth(field, renderBodyView(body, grid), d), chained, 0.01f * kVoxel);
+
+  Image cpuDistance = d;
+  propagate(cpuDistance, classes);
+  BodyView view = renderBodyView(body, grid);
+  compare(solveDepth(field, view, cpuDistance), chained, 0.01f * kVoxel);
+  // The host-level solve on the loaded field (no re-upload) gives the same.
+  compare(depthSolver.solve(view, cpuDistance), chained, 0.01f * kVoxel);
 
   Image wrong = d;
   wrong.grid.width = 5;
-  CHECK_THROWS_AS(depthSolver.solve(field, renderBodyView(body, grid), wrong), InputError);
+  CHECK_THROWS_AS(depthSolver.solve(field, view, wrong), InputError);
 }
