@@ -1,6 +1,5 @@
-// Body view, finalize pass: turns the ordered depth bits into float bits (NaN where no triangle
-// covers the pixel centre) and keeps the largest front depth in info[0] (ordered bits).
-// Bindings: 0 = crossings, 1 = front, 2 = back, 3 = info (body_view_shared.h).
+// Body view finalize: ordered depth bits -> float bits (NaN if uncovered); top front z -> info[0].
+// Bindings: 0 = crossings, 1 = front, 2 = back, 3 = info (layouts in body_view_shared.h).
 // Dispatch: one thread per pixel, threads (width, height).
 #version 460
 #extension GL_GOOGLE_include_directive : require

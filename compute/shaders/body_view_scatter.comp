@@ -1,9 +1,6 @@
-// Exact orthographic rasterisation, scatter pass: each item (a triangle and a tile of its pixel
-// bounding box) tests its pixel centres with exact 64-bit fixed-point edge functions and the
-// top-left rule (gs_shared.h edgeOwnsBoundary, as engine/body_view.cpp), counts the crossing and
-// keeps the front (atomicMax) and back (atomicMin) depth as order-preserving bits.
-// Bindings: 0 = triangles (3 ivec4 each), 1 = items (uvec4), 2 = crossings, 3 = front, 4 = back
-// (body_view_shared.h). Dispatch: one thread per item (pc.dims.z items), 2D-folded.
+// Exact rasterisation scatter: 64-bit fixed-point edge tests, top-left rule (as body_view.cpp).
+// Bindings: 0 = triangles, 1 = items, 2 = crossings, 3 = front, 4 = back (body_view_shared.h).
+// Dispatch: one thread per (triangle, <= 16x16-pixel tile) item, pc.dims.z items, 2D-folded.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require

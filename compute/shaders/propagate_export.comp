@@ -32,6 +32,6 @@ void main() {
   float inv = inverseWeight[p];
   float change = abs(propagateUpdate(values[s], edges, corners, inv, 0.0, inv > 0.0 ? 1.0 : 0.0) -
                      values[s]);
-  if (change > 0.0)
+  if (floatBitsToUint(change) > stats[kPropagateResidual]) // read first: fewer atomics
     atomicMax(stats[kPropagateResidual], floatBitsToUint(change));
 }

@@ -34,6 +34,6 @@ void main() {
   float value = sum / weight; // the block's own coarse pixel is never Outside
   uint x = pc.select.x + p - pc.level.w;
   values[x] = pc.params.z > 0.5 ? values[x] + value : value;
-  if (pc.select.w != kPropagateNoSlot && value != 0.0)
-    atomicMax(stats[pc.select.w], floatBitsToUint(abs(value)));
+  if (pc.select.w != kPropagateNoSlot && floatBitsToUint(abs(value)) > stats[pc.select.w])
+    atomicMax(stats[pc.select.w], floatBitsToUint(abs(value))); // read first: fewer atomics
 }

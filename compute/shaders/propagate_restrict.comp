@@ -1,7 +1,6 @@
-// Residual restriction: coarse rhs = 4 * mean residual (gs_shared.h propagateResidual) over the
-// Free fine pixels of the 2x2 block, coarse values (the correction) = 0.
-// Bindings: 0 = values, 1 = cls, 2 = inverseWeight, 3 = rhs, 4 = stats. Dispatch: threads = the
-// coarse level's (w, h).
+// Restriction: coarse rhs = 4 * mean residual (gs_shared.h) of the block's Free pixels, values 0.
+// Bindings: 0 = values, 1 = cls, 2 = inverseWeight, 3 = rhs, 4 = stats (propagate_shared.h).
+// Dispatch: threads = the coarse level's (w, h).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "gs_shared.h"

@@ -28,6 +28,7 @@ void main() {
   float value = propagateUpdate(centre, edges, corners, inv, rhs[p], inv > 0.0 ? pc.params.x : 0.0);
   values[d] = value;
   float change = abs(value - centre);
-  if (pc.select.w != kPropagateNoSlot && change > 0.0)
+  // A plain read first skips most atomics: few changes beat the running maximum.
+  if (pc.select.w != kPropagateNoSlot && floatBitsToUint(change) > stats[pc.select.w])
     atomicMax(stats[pc.select.w], floatBitsToUint(change));
 }

@@ -1,9 +1,6 @@
-// Garment depth per pixel: marches the view ray down from a bound with steps |field - d|, refines
-// the first sign change by Illinois regula falsi, else golden-section on |field - d| (as
-// engine/solve_depth.cpp). Bindings: 0 = field slabs[] (float), 1 = distance d (float per pixel,
-// NaN = skip), 2 = body view info (uint[4], x = ordered bits of the top front z, 0 = no body),
-// 3 = z out (float per pixel), 4 = counts (uint[4]: solved, closest). Dispatch: one thread per
-// pixel, threads (width, height).
+// Garment depth per pixel: march down the ray by |field - d|, then regula falsi or golden section.
+// Bindings: 0 = field slabs[], 1 = distance d (NaN = skip), 2 = view info, 3 = z, 4 = counts.
+// Dispatch: one thread per pixel, threads (width, height); layouts in solve_depth_shared.h.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "gs_shared.h"

@@ -5,7 +5,10 @@
 // The field (engine/grid.h: node (i, j, k) at origin + voxel * (i, j, k), index
 // i + nx * (j + ny * k)) is cut along z into slabs of `layersPerSlab` whole z-layers so that each
 // fits one storage-buffer binding: node (i, j, k) lives in slab k / layersPerSlab at local index
-// i + nx * (j + ny * (k % layersPerSlab)). Images are PixelGrid layout (i + width * j).
+// i + nx * (j + ny * (k % layersPerSlab)). Images are PixelGrid layout (i + width * j): distance d
+// (float, NaN = skip) in, z (float, NaN where skipped) out. The view info is the body view's
+// (body_view_shared.h: uint[4], x = order-preserving bits of the top front z, 0 = no body); counts
+// (uint[4]) get x = pixels solved, y = pixels given the closest depth.
 #ifndef GS_SOLVE_DEPTH_SHARED_H
 #define GS_SOLVE_DEPTH_SHARED_H
 
