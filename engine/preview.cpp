@@ -292,11 +292,16 @@ void rasterise(glm::vec3 a, glm::vec3 b, glm::vec3 c, uint32_t id, DepthBuffer& 
     std::swap(b, c);
     area = -area;
   }
-  int x0 = std::max(0, int(std::ceil(std::min({a.x, b.x, c.x}) - 0.5f)));
-  int x1 = std::min(buffer.columns - 1, int(std::floor(std::max({a.x, b.x, c.x}) - 0.5f)));
-  int y0 = std::max(buffer.rowBegin, int(std::ceil(std::min({a.y, b.y, c.y}) - 0.5f)));
-  int y1 = std::min(buffer.rowBegin + buffer.rows - 1,
-                    int(std::floor(std::max({a.y, b.y, c.y}) - 0.5f)));
+  // The box comes from the fixed-point corners, the same numbers the edge tests use, so no
+  // sample that an edge test would accept falls outside it.
+  constexpr int64_t kHalf = int64_t(1) << (kSubpixelBits - 1);
+  auto firstSample = [](int64_t low) { return -((kHalf - low) >> kSubpixelBits); };
+  auto lastSample = [](int64_t high) { return (high - kHalf) >> kSubpixelBits; };
+  int x0 = int(std::max<int64_t>(0, firstSample(std::min({ax, bx, cx}))));
+  int x1 = int(std::min<int64_t>(buffer.columns - 1, lastSample(std::max({ax, bx, cx}))));
+  int y0 = int(std::max<int64_t>(buffer.rowBegin, firstSample(std::min({ay, by, cy}))));
+  int y1 =
+      int(std::min<int64_t>(buffer.rowBegin + buffer.rows - 1, lastSample(std::max({ay, by, cy}))));
   if (x0 > x1 || y0 > y1)
     return;
 
@@ -319,8 +324,11 @@ void rasterise(glm::vec3 a, glm::vec3 b, glm::vec3 c, uint32_t id, DepthBuffer& 
 
   // Depth as a plane over the sample grid (floats suffice: only the comparison needs it).
   float det = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-  float dzdx = ((b.z - a.z) * (c.y - a.y) - (c.z - a.z) * (b.y - a.y)) / det;
-  float dzdy = ((c.z - a.z) * (b.x - a.x) - (b.z - a.z) * (c.x - a.x)) / det;
+  float dzdx = 0.0f, dzdy = 0.0f;
+  if (det != 0.0f) {
+    dzdx = ((b.z - a.z) * (c.y - a.y) - (c.z - a.z) * (b.y - a.y)) / det;
+    dzdy = ((c.z - a.z) * (b.x - a.x) - (b.z - a.z) * (c.x - a.x)) / det;
+  }
   float rowDepth = a.z + (float(x0) + 0.5f - a.x) * dzdx + (float(y0) + 0.5f - a.y) * dzdy;
 
   for (int y = y0; y <= y1; ++y) {

@@ -328,3 +328,44 @@ TEST_CASE("preview: bad options and broken meshes are refused", "[preview]") {
   broken.meshes[0].normals.resize(3);
   CHECK_THROWS_WITH(gs::renderPreview(broken), Catch::Contains("3 normals for 8 positions"));
 }
+
+TEST_CASE("preview: samples on shared edges and corners are never lost", "[preview]") {
+  // A 1 m sheet framed exactly by a 370-pixel view (margin 0) at 1 sample per pixel, so sample
+  // x = 370 * x and y = 370 * (1 - y). Inside the border its grid lines run a thousandth of a
+  // sample past sample centres: every corner and edge of the interior triangles sits on a sample
+  // once snapped to the rasteriser's fixed point, where only the tie-breaking rule decides which
+  // triangle owns it. With the bounding boxes taken from the unsnapped floats, whole rows and
+  // columns went missing.
+  std::vector<float> lines{0.0f};
+  for (int i = 0; i < 185; ++i)
+    lines.push_back((2.0f * float(i) + 0.5f + 0.001f) / 370.0f);
+  lines.push_back(1.0f);
+  const uint32_t n = uint32_t(lines.size());
+  ExportMesh sheet;
+  sheet.name = "sheet";
+  for (uint32_t j = 0; j < n; ++j)
+    for (uint32_t i = 0; i < n; ++i)
+      sheet.positions.push_back({lines[i], 1.0f - lines[j], 0.0f});
+  for (uint32_t j = 0; j + 1 < n; ++j)
+    for (uint32_t i = 0; i + 1 < n; ++i) {
+      uint32_t v = j * n + i, right = v + 1, down = v + n;
+      // Alternate the diagonal so that edges run both ways.
+      if ((i + j) % 2 == 0)
+        sheet.indices.insert(sheet.indices.end(), {v, down, down + 1, v, down + 1, right});
+      else
+        sheet.indices.insert(sheet.indices.end(), {v, down, right, right, down, down + 1});
+    }
+  PreviewOptions options = coverageOptions();
+  options.width = 740;
+  options.height = 370;
+  options.margin = 0.0f;
+  options.antialiasing = 1;
+  PreviewImage image = gs::renderPreview(sceneOf({sheet}), options);
+  REQUIRE(image.pixelsPerMetre == Approx(370.0f));
+  int holes = 0;
+  for (int y = 0; y < 370; ++y)
+    for (int x = 0; x < 370; ++x)
+      if (pixel(image, x, y)[3] != 255)
+        ++holes;
+  CHECK(holes == 0);
+}
