@@ -405,7 +405,11 @@ uint8_t toSrgb(float linear) {
 class BandRenderer {
 public:
   BandRenderer(const Scene& scene, const PreviewOptions& options, float creaseDepth)
-      : scene_(scene), options_(options), creaseDepth_(creaseDepth) {}
+      : scene_(scene), options_(options), creaseDepth_(creaseDepth) {
+    backgroundBytes_ = {toSrgb(options.background.x), toSrgb(options.background.y),
+                        toSrgb(options.background.z),
+                        uint8_t(options.transparentBackground ? 0 : 255)};
+  }
 
   void render(const View& view, const std::vector<glm::vec3>& screen, const uint32_t* triangles,
               size_t triangleCount, int firstPixelRow, int pixelRows, PreviewImage& image) {
@@ -448,8 +452,10 @@ public:
                       (options_.outline <= 0.0f || !isOutline(px * ss + sx, py * ss + sy));
           }
         if (uniform && firstId == kNoTriangle && firstBody == kNoTriangle) {
-          // Background only.
-        } else if (uniform) {
+          std::copy(backgroundBytes_.begin(), backgroundBytes_.end(), out);
+          continue;
+        }
+        if (uniform) {
           glm::vec2 centre{(float(px) + 0.5f) * float(ss), (float(py) + 0.5f) * float(ss)};
           shadeSample(centre, firstSample, translucent, false, premultiplied, coverage);
         } else {
@@ -623,6 +629,7 @@ private:
   const std::vector<glm::vec3>* screen_ = nullptr;
   const PreviewOptions& options_;
   float creaseDepth_;
+  std::array<uint8_t, 4> backgroundBytes_;
   DepthBuffer opaque_, body_;
 };
 

@@ -30,7 +30,7 @@ struct PreviewOptions {
   float bodyAlpha = 1.0f;
   glm::vec3 bodyColor{0.80f, 0.62f, 0.52f}; // linear RGB, [0, 1]
 
-  glm::vec3 background{0.93f, 0.93f, 0.93f}; // linear RGB, [0, 1]
+  glm::vec3 background{0.55f, 0.55f, 0.55f}; // linear RGB, [0, 1]; sRGB 196
   bool transparentBackground = false;        // alpha = coverage instead of 255 everywhere
 
   // Fraction of the smaller of each view's sides left empty around the scene, [0, 0.45].
