@@ -689,12 +689,25 @@ void writePng(const PreviewImage& image, const std::string& path) {
     throw InputError(path + ": cannot write a " + std::to_string(image.width) + " x " +
                      std::to_string(image.height) + " image from " +
                      std::to_string(image.rgba.size()) + " bytes of RGBA");
+  // An image that is opaque everywhere is written as RGB: a quarter fewer bytes to compress.
+  bool opaque = true;
+  for (size_t i = 3; i < image.rgba.size() && opaque; i += 4)
+    opaque = image.rgba[i] == 255;
+  std::vector<uint8_t> rgb;
+  if (opaque) {
+    rgb.resize(image.rgba.size() / 4 * 3);
+    for (size_t p = 0, n = image.rgba.size() / 4; p < n; ++p)
+      for (size_t c = 0; c < 3; ++c)
+        rgb[3 * p + c] = image.rgba[4 * p + c];
+  }
+  int channels = opaque ? 3 : 4;
+  const uint8_t* pixels = opaque ? rgb.data() : image.rgba.data();
   writeFileAtomically(path, [&](std::ostream& out) {
     auto append = [](void* context, void* data, int size) {
       static_cast<std::ostream*>(context)->write(static_cast<const char*>(data), size);
     };
-    if (!stbi_write_png_to_func(append, &out, image.width, image.height, 4, image.rgba.data(),
-                                image.width * 4))
+    if (!stbi_write_png_to_func(append, &out, image.width, image.height, channels, pixels,
+                                image.width * channels))
       throw InputError(path + ": PNG encoding failed");
   });
 }

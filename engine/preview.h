@@ -60,7 +60,8 @@ struct PreviewImage {
 // count, a non-finite position, or a normal array of the wrong size.
 PreviewImage renderPreview(const ExportScene& scene, const PreviewOptions& options = {});
 
-// Writes the image as an 8-bit RGBA PNG through writeFileAtomically (engine/file_util.h).
+// Writes the image as an 8-bit PNG through writeFileAtomically (engine/file_util.h): RGB when
+// every alpha is 255, else RGBA.
 // Throws InputError naming the path when the image is empty or inconsistent or the write fails.
 void writePng(const PreviewImage& image, const std::string& path);
 

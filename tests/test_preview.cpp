@@ -271,7 +271,15 @@ TEST_CASE("preview: writePng writes a PNG with the image's size", "[preview]") {
   CHECK(bigEndian(16) == 123);
   CHECK(bigEndian(20) == 45);
   CHECK(int(bytes[24]) == 8); // bit depth
-  CHECK(int(bytes[25]) == 6); // colour type RGBA
+  CHECK(int(bytes[25]) == 2); // colour type RGB: the image is opaque
+
+  // With a transparent background the file keeps its alpha channel.
+  options.transparentBackground = true;
+  gs::writePng(gs::renderPreview(scene, options), path);
+  std::ifstream again(path, std::ios::binary);
+  std::string header(26, '\0');
+  again.read(header.data(), 26);
+  CHECK(int(header[25]) == 6); // colour type RGBA
 
   PreviewImage broken = image;
   broken.rgba.pop_back();
