@@ -39,8 +39,10 @@ namespace gs {
 namespace {
 
 constexpr uint32_t kNoTriangle = 0xffffffffu;
-constexpr int kBandPixelRows = 16; // rows of pixels per parallel job
-constexpr int kSubpixelBits = 8;   // fixed-point precision of vertex positions in samples
+constexpr int kBandPixelRows = 32;         // rows of pixels per parallel job
+constexpr float kOcclusionRadius = 0.025f; // of the scene's largest extent
+constexpr int kMaxOcclusionSamples = 32;   // cap on that radius in samples (the band's apron)
+constexpr int kSubpixelBits = 8;           // fixed-point precision of vertex positions in samples
 constexpr int kMaxSide = 16384;
 
 // One orthographic view. Sample coordinates: sx = dot(p, right) * k + offset.x, sy = -dot(p, up)
@@ -99,6 +101,7 @@ void checkOptions(const ExportScene& scene, const PreviewOptions& options) {
   checkUnit(options.bodyAlpha, "bodyAlpha", 0.0f, 1.0f);
   checkUnit(options.margin, "margin", 0.0f, 0.45f);
   checkUnit(options.outline, "outline", 0.0f, 1.0f);
+  checkUnit(options.ambientOcclusion, "ambientOcclusion", 0.0f, 1.0f);
   checkColor(options.bodyColor, "bodyColor");
   checkColor(options.background, "background");
 }
@@ -227,8 +230,8 @@ std::vector<glm::vec3> projectVertices(const Scene& scene, const View& view, flo
 }
 
 // Sorts the drawable triangles into bands of bandRows sample rows. A triangle joins every band
-// whose rows, widened by one apron row on each side, its bounding box touches.
-Bins binTriangles(const Scene& scene, const std::vector<glm::vec3>& screen, int bandRows,
+// whose rows, widened by `apron` rows on each side, its bounding box touches.
+Bins binTriangles(const Scene& scene, const std::vector<glm::vec3>& screen, int bandRows, int apron,
                   int bandCount, int sampleColumns) {
   size_t triangleCount = scene.triangleMesh.size();
   std::vector<int32_t> first(triangleCount), last(triangleCount);
@@ -245,8 +248,9 @@ Bins binTriangles(const Scene& scene, const std::vector<glm::vec3>& screen, int 
     if (maxX < 0.0f || minX > float(sampleColumns))
       continue;
     float minY = std::min({a.y, b.y, c.y}), maxY = std::max({a.y, b.y, c.y});
-    int b0 = std::max(0, int(std::floor((minY - 1.5f) / float(bandRows))));
-    int b1 = std::min(bandCount - 1, int(std::floor((maxY + 1.5f) / float(bandRows))));
+    float reach = float(apron) + 1.0f;
+    int b0 = std::max(0, int(std::floor((minY - reach) / float(bandRows))));
+    int b1 = std::min(bandCount - 1, int(std::floor((maxY + reach) / float(bandRows))));
     first[t] = b0;
     last[t] = b1;
     for (int band = b0; band <= b1; ++band)
@@ -404,8 +408,12 @@ uint8_t toSrgb(float linear) {
 // Renders one band of one view: rasterise the band's triangles, then shade and resolve its pixels.
 class BandRenderer {
 public:
-  BandRenderer(const Scene& scene, const PreviewOptions& options, float creaseDepth)
-      : scene_(scene), options_(options), creaseDepth_(creaseDepth) {
+  // creaseDepth and occlusionRadius in metres; occlusionSamples is the latter in samples and
+  // the number of extra rows rasterised above and below each band.
+  BandRenderer(const Scene& scene, const PreviewOptions& options, float creaseDepth,
+               float occlusionRadius, int occlusionSamples)
+      : scene_(scene), options_(options), creaseDepth_(creaseDepth),
+        occlusionRadius_(occlusionRadius), occlusionSamples_(occlusionSamples) {
     backgroundBytes_ = {toSrgb(options.background.x), toSrgb(options.background.y),
                         toSrgb(options.background.z),
                         uint8_t(options.transparentBackground ? 0 : 255)};
@@ -418,9 +426,11 @@ public:
     const int ss = options_.antialiasing;
     const int sampleColumns = view_->columns * ss;
     const int totalRows = image.height * ss;
-    // One apron row above and below so that the outline sees each sample's four neighbours.
-    int rowBegin = std::max(0, firstPixelRow * ss - 1);
-    int rowEnd = std::min(totalRows, (firstPixelRow + pixelRows) * ss + 1);
+    // Apron rows above and below, so that the outline sees each sample's four neighbours and
+    // the occlusion its whole radius.
+    int apron = std::max(1, occlusionSamples_);
+    int rowBegin = std::max(0, firstPixelRow * ss - apron);
+    int rowEnd = std::min(totalRows, (firstPixelRow + pixelRows) * ss + apron);
     opaque_.reset(rowBegin, rowEnd - rowBegin, sampleColumns);
     bool translucent = options_.bodyAlpha > 0.0f && options_.bodyAlpha < 1.0f;
     if (translucent)
@@ -545,7 +555,7 @@ private:
     alpha = 0.0f;
     uint32_t id = opaque_.id[s];
     if (id != kNoTriangle) {
-      color = shade(id, p);
+      color = shade(id, p, occlusion(s, id));
       if (outline)
         color *= 1.0f - options_.outline;
       alpha = 1.0f;
@@ -554,14 +564,53 @@ private:
       uint32_t bodyId = body_.id[s];
       if (bodyId != kNoTriangle && body_.depth[s] > opaque_.depth[s]) {
         float a = options_.bodyAlpha;
-        color = a * shade(bodyId, p) + (1.0f - a) * color;
+        color = a * shade(bodyId, p, 1.0f) + (1.0f - a) * color;
         alpha = a + (1.0f - a) * alpha;
       }
     }
   }
 
-  // Linear colour of triangle t at sample position p.
-  glm::vec3 shade(uint32_t t, glm::vec2 p) const {
+  // Ambient visibility in [1 - ambientOcclusion, 1] of the opaque sample s on triangle id: eight
+  // taps on two rings of the occlusion radius look for depth standing in front of the sample's
+  // own tangent plane (extended with the triangle's depth gradient), so convex and flat surfaces
+  // are never darkened, while creases, folds and a garment's edge over the body are. Occluders
+  // far in front (an arm before the torso) fade out rather than cast a broad halo.
+  float occlusion(size_t s, uint32_t id) const {
+    if (occlusionSamples_ <= 0 || options_.ambientOcclusion <= 0.0f)
+      return 1.0f;
+    static const std::array<glm::vec2, 8> kTaps = {
+        glm::vec2(1.0f, 0.0f),        glm::vec2(0.3536f, 0.3536f), glm::vec2(0.0f, 1.0f),
+        glm::vec2(-0.3536f, 0.3536f), glm::vec2(-1.0f, 0.0f),      glm::vec2(-0.3536f, -0.3536f),
+        glm::vec2(0.0f, -1.0f),       glm::vec2(0.3536f, -0.3536f)};
+    int x = int(s % size_t(opaque_.columns));
+    int y = int(s / size_t(opaque_.columns)) + opaque_.rowBegin;
+    float depth = opaque_.depth[s];
+    glm::vec2 gradient = depthGradient(id);
+    float bias = 0.1f * occlusionRadius_;
+    float occluded = 0.0f;
+    for (glm::vec2 tap : kTaps) {
+      int dx = int(std::lround(tap.x * float(occlusionSamples_)));
+      int dy = int(std::lround(tap.y * float(occlusionSamples_)));
+      int nx = x + dx, ny = y + dy;
+      if (nx < 0 || nx >= opaque_.columns || ny < opaque_.rowBegin ||
+          ny >= opaque_.rowBegin + opaque_.rows)
+        continue;
+      float neighbour = opaque_.depth[index(nx, ny)];
+      if (neighbour == -std::numeric_limits<float>::infinity())
+        continue;
+      float height = neighbour - (depth + gradient.x * float(dx) + gradient.y * float(dy));
+      if (!(height > bias))
+        continue;
+      float weight = std::min(1.0f, (height - bias) / occlusionRadius_);
+      if (height > 4.0f * occlusionRadius_)
+        weight *= std::max(0.0f, 1.0f - (height - 4.0f * occlusionRadius_) / occlusionRadius_);
+      occluded += weight;
+    }
+    return 1.0f - options_.ambientOcclusion * occluded / float(kTaps.size());
+  }
+
+  // Linear colour of triangle t at sample position p, ambient visibility `visibility`.
+  glm::vec3 shade(uint32_t t, glm::vec2 p, float visibility) const {
     uint32_t i0 = scene_.indices[3 * t], i1 = scene_.indices[3 * t + 1],
              i2 = scene_.indices[3 * t + 2];
     glm::vec3 a = (*screen_)[i0], b = (*screen_)[i1], c = (*screen_)[i2];
@@ -609,7 +658,8 @@ private:
     float skyWeight = 0.5f + 0.5f * n.y;
     glm::vec3 ambient =
         glm::mix(glm::vec3(0.05f, 0.045f, 0.04f), glm::vec3(0.16f, 0.17f, 0.19f), skyWeight);
-    glm::vec3 color = diffuse * ambient;
+    glm::vec3 color = diffuse * ambient * visibility;
+    glm::vec3 direct(0.0f);
     const glm::vec3 toViewer{0.0f, 0.0f, 1.0f};
     for (const Light& light : lights()) {
       float lambert = glm::dot(n, light.direction);
@@ -617,8 +667,10 @@ private:
         continue;
       glm::vec3 half = glm::normalize(light.direction + toViewer);
       float specular = normalisation * std::pow(std::max(0.0f, glm::dot(n, half)), shininess);
-      color += (diffuse + f0 * specular) * light.color * lambert;
+      direct += (diffuse + f0 * specular) * light.color * lambert;
     }
+    // Occlusion dims direct light by half as much: a crease is shadowed, not black.
+    color += direct * (0.5f + 0.5f * visibility);
     if (backFacing)
       color *= 0.8f; // the inside of a garment reads darker than its outside
     return {toneMap(color.x), toneMap(color.y), toneMap(color.z)};
@@ -629,6 +681,8 @@ private:
   const std::vector<glm::vec3>* screen_ = nullptr;
   const PreviewOptions& options_;
   float creaseDepth_;
+  float occlusionRadius_;
+  int occlusionSamples_;
   std::array<uint8_t, 4> backgroundBytes_;
   DepthBuffer opaque_, body_;
 };
@@ -656,12 +710,20 @@ PreviewImage renderPreview(const ExportScene& input, const PreviewOptions& optio
   float largest =
       bounds.empty() ? 0.0f : std::max({bounds.extent().x, bounds.extent().y, bounds.extent().z});
   float creaseDepth = 0.015f * largest;
+  float occlusionRadius = kOcclusionRadius * largest;
+  int occlusionSamples =
+      options.ambientOcclusion > 0.0f
+          ? std::clamp(int(std::lround(occlusionRadius * k)), 0, kMaxOcclusionSamples)
+          : 0;
+  if (occlusionSamples < 2)
+    occlusionSamples = 0; // too small to see
 
   std::array<std::vector<glm::vec3>, 2> screen;
   std::array<Bins, 2> bins;
   for (int v = 0; v < 2; ++v) {
     screen[v] = projectVertices(scene, views[v], k, options.threads);
-    bins[v] = binTriangles(scene, screen[v], kBandPixelRows * ss, bandCount, views[v].columns * ss);
+    bins[v] = binTriangles(scene, screen[v], kBandPixelRows * ss, std::max(1, occlusionSamples),
+                           bandCount, views[v].columns * ss);
   }
 
   // One renderer (and so one set of band buffers) per worker, each taking the next band of
@@ -670,7 +732,7 @@ PreviewImage renderPreview(const ExportScene& input, const PreviewOptions& optio
   std::atomic<size_t> nextJob{0};
   unsigned workers = options.threads ? options.threads : defaultThreadCount();
   parallelFor(std::min<size_t>(workers, jobCount), 1, workers, [&](size_t) {
-    BandRenderer renderer(scene, options, creaseDepth);
+    BandRenderer renderer(scene, options, creaseDepth, occlusionRadius, occlusionSamples);
     for (size_t job; (job = nextJob.fetch_add(1, std::memory_order_relaxed)) < jobCount;) {
       int v = int(job) / bandCount, band = int(job) % bandCount;
       const Bins& viewBins = bins[v];

@@ -39,6 +39,9 @@ struct PreviewOptions {
   int antialiasing = 2;
   // Darkening of silhouettes and depth creases, [0, 1]; 0 = no outline.
   float outline = 0.55f;
+  // Strength of screen-space ambient occlusion (darkening in folds, armpits and where a garment
+  // meets the body), [0, 1]; 0 = off.
+  float ambientOcclusion = 0.6f;
 
   unsigned threads = 0; // 0 = all cores
 };

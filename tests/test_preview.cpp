@@ -377,3 +377,36 @@ TEST_CASE("preview: samples on shared edges and corners are never lost", "[previ
         ++holes;
   CHECK(holes == 0);
 }
+
+TEST_CASE("preview: ambient occlusion darkens creases but never a convex surface", "[preview]") {
+  PreviewOptions options;
+  options.width = 600;
+  options.height = 300;
+  options.outline = 0.0f;
+  auto render = [&](const ExportScene& scene, float strength) {
+    options.ambientOcclusion = strength;
+    return gs::renderPreview(scene, options);
+  };
+  // A convex ball: every tap lies behind its tangent plane, so occlusion changes nothing.
+  ExportScene ball = sceneOf(
+      {toExport(gs::makeIcosphere({0.0f, 0.0f, 0.0f}, 0.5f, 3), {0.6f, 0.6f, 0.6f}, "ball")});
+  CHECK(render(ball, 0.0f).rgba == render(ball, 1.0f).rgba);
+
+  // A box standing 8 cm out of a 2 m wall (z = 0, facing the front view): the wall just beside
+  // the box is darker with occlusion (radius 0.025 * 2 m = 5 cm; occluders more than 4 radii in
+  // front fade out), the wall far from it is not.
+  ExportMesh wall;
+  wall.name = "wall";
+  wall.positions = {
+      {-1.0f, -1.0f, 0.0f}, {1.0f, -1.0f, 0.0f}, {1.0f, 1.0f, 0.0f}, {-1.0f, 1.0f, 0.0f}};
+  wall.indices = {0, 1, 2, 0, 2, 3};
+  ExportScene crease =
+      sceneOf({wall, toExport(gs::makeBox({-0.2f, -0.2f, 0.0f}, {0.2f, 0.2f, 0.08f}),
+                              {0.6f, 0.6f, 0.6f}, "box")});
+  PreviewImage off = render(crease, 0.0f), on = render(crease, 1.0f);
+  float k = on.pixelsPerMetre;
+  int besideBox = int(150 + 0.22f * k), farAway = int(150 + 0.8f * k);
+  CAPTURE(k, besideBox, farAway);
+  CHECK(int(pixel(on, besideBox, 150)[1]) < int(pixel(off, besideBox, 150)[1]) - 5);
+  CHECK(pixel(on, farAway, 150)[1] == pixel(off, farAway, 150)[1]);
+}
