@@ -56,8 +56,10 @@ struct PreviewImage {
 // Renders the scene as described at the top of this file: z-buffered triangles, per-pixel smooth
 // shading from the meshes' normals (area-weighted vertex normals where a mesh has none), a key and
 // a fill light with Lambert diffuse and Blinn-Phong specular from metallic and roughness, and
-// double-sided shading (a surface seen from behind is lit as if its normal faced the viewer).
-// Mesh colour is baseColor.rgb (alpha is ignored; every garment is drawn opaque).
+// double-sided shading (a surface seen from behind is lit as if its normal faced the viewer, a
+// little darker), screen-space ambient occlusion and a thin outline on silhouettes and overlaps.
+// Lights are fixed to the view, so both views are lit alike. Mesh colour is baseColor.rgb (alpha
+// is ignored; every garment is drawn opaque). The image does not depend on options.threads.
 // An empty scene gives a background-only image. Throws InputError "preview: <fault>" for an
 // option out of range, a bodyMesh past the mesh count, or a mesh with an index past its vertex
 // count, a non-finite position, or a normal array of the wrong size.
