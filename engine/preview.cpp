@@ -524,8 +524,14 @@ private:
       uint32_t other = opaque_.id[n];
       if (other == id)
         continue;
-      if (other == kNoTriangle || scene_.triangleMesh[other] != mesh)
+      if (other == kNoTriangle)
         return true;
+      if (scene_.triangleMesh[other] != mesh) {
+        // Only the nearer side of a boundary between meshes draws it, so the line stays thin.
+        if (depth > opaque_.depth[n])
+          return true;
+        continue;
+      }
       if (!haveGradient) {
         gradient = depthGradient(id);
         haveGradient = true;
