@@ -19,6 +19,7 @@
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 
 #include "error.h"
 #include "parallel.h"
@@ -144,6 +145,14 @@ void validateRim(const PixelGrid& grid, const Image& depth, const PanelRim& rim,
                        ", " + std::to_string(p.y) +
                        ") is outside the grid less one pixel on each side");
   }
+  double area = 0.0;
+  for (size_t k = 0; k < n; ++k) {
+    glm::dvec2 a(rim.points[k]), b(rim.points[(k + 1) % n]);
+    area += a.x * b.y - b.x * a.y;
+  }
+  if (!(area > 0.0))
+    throw InputError("panel mesh: rim encloses a signed area of " + std::to_string(0.5 * area) +
+                     " m^2; it must be counter-clockwise in body (x, y)");
   for (size_t k = 0; k < rim.pieces.size(); ++k) {
     size_t start = rim.pieces[k].start;
     if (start >= n || (k > 0 && start <= rim.pieces[k - 1].start))
@@ -426,7 +435,7 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
   const int width = grid.width, height = grid.height;
   const int cellsX = width - 1, cellsY = height - 1;
   const float spacing = options.rimSpacing > 0.0f ? options.rimSpacing : grid.pixel;
-  const float tolerance = options.rimTolerance * grid.pixel;
+  const float tolerance = options.rimTolerance * spacing;
   const unsigned threads = options.threads;
 
   // 1. The rim-vertex loop, piece by piece; each piece's end breakpoint is the next one's first

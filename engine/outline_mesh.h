@@ -37,9 +37,9 @@ struct RimPiece {
 };
 
 // The closed rim of a panel. points: counter-clockwise in body (x, y), metres, first point not
-// repeated, no two consecutive points equal, simple (not self-crossing). z: depth of each point,
-// metres (same size as points). pieces: sorted by strictly increasing start; empty means one Open
-// piece starting at points[0].
+// repeated, simple (not self-crossing; not checked, a crossing rim gives folded band triangles). z:
+// depth of each point, metres (same size as points). pieces: sorted by strictly increasing start;
+// empty means one Open piece starting at points[0].
 struct PanelRim {
   Polyline2 points;
   std::vector<float> z;
@@ -68,7 +68,9 @@ struct PanelMeshOptions {
   // back panels must use the same spacing to get the same vertices.
   float rimSpacing = 0.0f;
   // Rim vertices are added (polyline points, chosen by their distance to the chord, recursively)
-  // until every rim polyline point is within this many pixels of the mesh boundary.
+  // until every rim polyline point is within rimTolerance * spacing of the mesh boundary (a
+  // fraction of the spacing, not of the pixel, so that the seam vertices depend on the spacing
+  // only). With the default spacing that is 0.2 pixel.
   float rimTolerance = 0.2f;
   // Grid cells closer than this many pixels to the rim (as squares) are left out of the grid
   // part, so that the band between grid and rim has no slivers.
@@ -125,8 +127,12 @@ std::vector<glm::vec3> sampleRimPiece(const Polyline2& piece, const std::vector<
 // along the rim; a triangle that would be flipped or degenerate is replaced by the other choice.
 // So the mesh boundary is exactly the rim-vertex loop.
 //
+// Front and back panels that share seams must use the same rimSpacing and rimTolerance (the
+// defaults do when their pixels are the same size); their grids may differ otherwise.
+//
 // Throws InputError for a malformed rim (sizes, fewer than 3 points, non-finite values, pieces
-// out of order), a rim outside the grid, or an outline too small for the pixel size (no cell).
+// out of order or of zero length, clockwise), a rim outside the grid, or an outline too small
+// for the pixel size (no cell).
 PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelRim& rim,
                          const PanelMeshOptions& options = {});
 
