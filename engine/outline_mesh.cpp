@@ -257,11 +257,14 @@ struct RimLocator {
 // length (as in optimal contour tiling) among those whose triangles are all counter-clockwise
 // with a non-negligible area, searched only in a corridor of `corridor` rim vertices around the
 // order of the arc lengths, so the cost is linear. Returns the steps (1: rim, 0: inner), or
-// nothing when the corridor holds no valid path.
+// nothing when the corridor holds no valid path. With closed false the same zips two open chains
+// (both sides of a thin part), from rung (rim[0], inner[0]) to rung (rim[n], inner[m]).
 std::vector<uint8_t> zipBand(const std::vector<Vec2d>& rim, const std::vector<double>& rimArc,
                              const std::vector<Vec2d>& inner, const std::vector<double>& innerT,
-                             int corridor) {
-  const size_t n = rim.size(), m = inner.size();
+                             int corridor, bool closed = true) {
+  // Closed: both are loops, rim[n] is rim[0]. Open: two chains of n + 1 and m + 1 points.
+  const size_t n = closed ? rim.size() : rim.size() - 1;
+  const size_t m = closed ? inner.size() : inner.size() - 1;
   // rank[k]: rim vertices whose arc length comes before inner vertex k's (running maximum, so
   // that the corridor only moves forward).
   std::vector<size_t> rank(m + 2, n);
@@ -281,8 +284,8 @@ std::vector<uint8_t> zipBand(const std::vector<Vec2d>& rim, const std::vector<do
   constexpr double kInfinity = 1e300;
   std::vector<double> cost(offset[m + 1], kInfinity);
   std::vector<uint8_t> cameByRim(offset[m + 1], 0);
-  auto R = [&](size_t r) { return rim[r % n]; };
-  auto I = [&](size_t k) { return inner[k % m]; };
+  auto R = [&](size_t r) { return closed ? rim[r % n] : rim[r]; };
+  auto I = [&](size_t k) { return closed ? inner[k % m] : inner[k]; };
   auto rung = [&](size_t r, size_t k) {
     Vec2d a = R(r), b = I(k);
     return std::hypot(a.x - b.x, a.y - b.y);
@@ -350,6 +353,50 @@ std::vector<uint8_t> zipBandGreedy(const std::vector<Vec2d>& rim, const std::vec
       ++k;
   }
   return moves;
+}
+
+// True when segment ab properly crosses or touches a rim edge other than those ending at rim
+// vertices `skipA` and `skipB` (the chord's own ends).
+bool chordCrossesRim(const RimLocator& locator, Vec2d a, Vec2d b, uint32_t skipA, uint32_t skipB) {
+  const std::vector<Vec2d>& pts = *locator.loop;
+  const uint32_t n = uint32_t(pts.size());
+  int x0 = std::clamp(int(std::min(a.x, b.x) / locator.bucketSize), 0, locator.bucketsX - 1);
+  int x1 = std::clamp(int(std::max(a.x, b.x) / locator.bucketSize), 0, locator.bucketsX - 1);
+  int y0 = std::clamp(int(std::min(a.y, b.y) / locator.bucketSize), 0, locator.bucketsY - 1);
+  int y1 = std::clamp(int(std::max(a.y, b.y) / locator.bucketSize), 0, locator.bucketsY - 1);
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      size_t bucket = size_t(x) + size_t(locator.bucketsX) * size_t(y);
+      for (uint32_t e = locator.offsets[bucket]; e < locator.offsets[bucket + 1]; ++e) {
+        uint32_t r = locator.edges[e], s = (r + 1) % n;
+        if (r == skipA || s == skipA || r == skipB || s == skipB)
+          continue;
+        Vec2d c = pts[r], d = pts[s];
+        double d1 = cross(a, b, c), d2 = cross(a, b, d), d3 = cross(c, d, a), d4 = cross(c, d, b);
+        if ((d1 > 0.0) != (d2 > 0.0) && (d3 > 0.0) != (d4 > 0.0))
+          return true;
+        // Touching counts too: an end of one segment on the other.
+        auto within = [](Vec2d p, Vec2d q0, Vec2d q1) {
+          return std::min(q0.x, q1.x) <= p.x && p.x <= std::max(q0.x, q1.x) &&
+                 std::min(q0.y, q1.y) <= p.y && p.y <= std::max(q0.y, q1.y);
+        };
+        if ((d1 == 0.0 && within(c, a, b)) || (d2 == 0.0 && within(d, a, b)) ||
+            (d3 == 0.0 && within(a, c, d)) || (d4 == 0.0 && within(b, c, d)))
+          return true;
+      }
+    }
+  return false;
+}
+
+// Even-odd point-in-polygon test.
+bool insidePolygon(const std::vector<Vec2d>& polygon, Vec2d p) {
+  bool inside = false;
+  for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    Vec2d a = polygon[i], b = polygon[j];
+    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y))
+      inside = !inside;
+  }
+  return inside;
 }
 
 size_t countEdgeLoops(std::vector<std::pair<uint32_t, uint32_t>> boundary);
@@ -778,48 +825,174 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
   std::vector<double> innerArc(innerCount);
   parallelFor(innerCount, 256, threads,
               [&](size_t k) { innerArc[k] = locator.closestArc(innerPx(k)); });
-  // Start at the inner vertex nearest rim vertex 0, and unwrap the arc lengths from there.
-  size_t first = 0;
+  // Rotate the rim to start at the rim vertex nearest inner vertex 0, and the inner loop to
+  // start at the inner vertex nearest that one, so that the start lies on the band and not on a
+  // thin part of the outline; then unwrap the inner arc lengths from there.
+  size_t rimFirst = 0, first = 0;
   {
     double best = 1e300;
-    for (size_t k = 0; k < innerCount; ++k) {
-      Vec2d p = innerPx(k);
-      double d = std::hypot(p.x - rimPx[0].x, p.y - rimPx[0].y);
-      if (d < best) {
-        best = d;
-        first = k;
-      }
+    Vec2d p = innerPx(0);
+    for (size_t rr = 0; rr < rimCount; ++rr) {
+      double d = std::hypot(p.x - rimPx[rr].x, p.y - rimPx[rr].y);
+      if (d < best)
+        best = d, rimFirst = rr;
+    }
+    best = 1e300;
+    for (size_t kk = 0; kk < innerCount; ++kk) {
+      Vec2d q = innerPx(kk);
+      double d = std::hypot(q.x - rimPx[rimFirst].x, q.y - rimPx[rimFirst].y);
+      if (d < best)
+        best = d, first = kk;
     }
   }
+  const double arcFirst = locator.arc[rimFirst];
+  auto wrap = [rimLength](double t) {
+    while (t > 0.5 * rimLength)
+      t -= rimLength;
+    while (t <= -0.5 * rimLength)
+      t += rimLength;
+    return t;
+  };
   std::vector<double> innerT(innerCount + 1);
-  innerT[0] = innerArc[first] > 0.5 * rimLength ? innerArc[first] - rimLength : innerArc[first];
-  for (size_t k = 1; k <= innerCount; ++k) {
-    double d = innerArc[(first + k) % innerCount] - innerArc[(first + k - 1) % innerCount];
-    if (d > 0.5 * rimLength)
-      d -= rimLength;
-    else if (d < -0.5 * rimLength)
-      d += rimLength;
-    innerT[k] = innerT[k - 1] + d;
-  }
+  innerT[0] = wrap(innerArc[first] - arcFirst);
+  for (size_t kk = 1; kk <= innerCount; ++kk)
+    innerT[kk] = innerT[kk - 1] + wrap(innerArc[(first + kk) % innerCount] -
+                                       innerArc[(first + kk - 1) % innerCount]);
   std::vector<Vec2d> innerLoop(innerCount);
   for (size_t kk = 0; kk < innerCount; ++kk)
     innerLoop[kk] = innerPx((first + kk) % innerCount);
+  // The rotated rim: rimPx[rimOrder[i]], arc length rimArc[i] from the start (rimArc[n] = L).
+  std::vector<uint32_t> rimOrder(rimCount);
+  std::vector<double> rimArc(rimCount + 1);
+  for (size_t i = 0; i < rimCount; ++i) {
+    rimOrder[i] = uint32_t((rimFirst + i) % rimCount);
+    double t = locator.arc[rimOrder[i]] - arcFirst;
+    rimArc[i] = t < 0.0 ? t + rimLength : t;
+  }
+  rimArc[0] = 0.0;
+  rimArc[rimCount] = rimLength;
+
+  // Thin parts of the outline (straps, tips) that no kept cell reaches show up as a long run of
+  // rim vertices between two neighbouring inner vertices. Zipping would fan them all from one
+  // inner vertex, which folds where the part bends, so each such run is cut off by a chord
+  // across its base and triangulated on its own by zipping its two sides together (the same
+  // least-rung-length path); the chord then stands in for the run in the band's zip.
+  std::vector<uint8_t> cutAway(rimCount, 0);
+  {
+    std::vector<size_t> rank(innerCount + 1);
+    double running = -1e300;
+    for (size_t kk = 0; kk <= innerCount; ++kk) {
+      running = std::max(running, innerT[kk]);
+      rank[kk] = std::min<size_t>(
+          rimCount,
+          size_t(std::lower_bound(rimArc.begin(), rimArc.end(), running) - rimArc.begin()));
+    }
+    auto R = [&](size_t i) { return rimPx[rimOrder[i % rimCount]]; };
+    std::vector<Vec2d> piece;
+    auto tryCut = [&](size_t kk, size_t ia, size_t ib) {
+      // Rim vertices (nearly) on the chord would leave slivers in the cut part: move the chord's
+      // ends past them.
+      auto nearChord = [&](size_t i) { return pointSegmentDistance2(R(i), R(ia), R(ib)) < 0.0625; };
+      while (ib > ia + 3 && nearChord(ia + 1))
+        ++ia;
+      while (ib > ia + 3 && nearChord(ib - 1))
+        --ib;
+      Vec2d a = R(ia), b = R(ib);
+      double chord = std::hypot(b.x - a.x, b.y - a.y);
+      if (rimArc[ib] - rimArc[ia] < 3.0 * chord + 4.0)
+        return false;
+      if (chordCrossesRim(locator, a, b, rimOrder[ia], rimOrder[ib % rimCount]))
+        return false;
+      // The cut part must not hold nearby grid vertices.
+      piece.clear();
+      for (size_t i = ia; i <= ib; ++i)
+        piece.push_back(R(i));
+      bool clear = true;
+      for (size_t d = 0; d < 33 && clear; ++d) {
+        Vec2d q = innerLoop[(kk + 2 * innerCount - 16 + d) % innerCount];
+        clear = !insidePolygon(piece, q) && pointSegmentDistance2(q, a, b) > 1e-4;
+      }
+      if (!clear)
+        return false;
+      // Both sides of the part, from the chord to the point halfway along it, zipped together.
+      size_t tip = ia + 1;
+      double half = 0.5 * (rimArc[ia] + rimArc[ib]);
+      while (tip + 1 < ib && rimArc[tip + 1] <= half)
+        ++tip;
+      std::vector<Vec2d> sideA(piece.begin(), piece.begin() + (tip - ia) + 1);
+      std::vector<Vec2d> sideB(piece.rbegin(), piece.rend() - (tip - ia) - 1);
+      std::vector<double> arcA, arcB;
+      for (size_t i = ia; i <= tip; ++i)
+        arcA.push_back(rimArc[i] - rimArc[ia]);
+      for (size_t i = ib; i > tip; --i)
+        arcB.push_back(rimArc[ib] - rimArc[i]);
+      std::vector<uint8_t> steps;
+      for (int corridor : {8, 32})
+        if (steps.empty())
+          steps = zipBand(sideA, arcA, sideB, arcB, corridor, false);
+      if (steps.empty())
+        return false;
+      size_t ra = 0, kb = 0;
+      auto vertexA = [&](size_t i) {
+        return uint32_t(gridVertices + rimOrder[(ia + i) % rimCount]);
+      };
+      auto vertexB = [&](size_t j) {
+        return uint32_t(gridVertices + rimOrder[(ib - j) % rimCount]);
+      };
+      for (uint8_t stepA : steps) {
+        if (stepA) {
+          mesh.indices.insert(mesh.indices.end(), {vertexA(ra), vertexA(ra + 1), vertexB(kb)});
+          ++ra;
+        } else {
+          mesh.indices.insert(mesh.indices.end(), {vertexB(kb + 1), vertexB(kb), vertexA(ra)});
+          ++kb;
+        }
+      }
+      result.stats.cutTriangles += steps.size();
+      for (size_t i = ia + 1; i < ib; ++i)
+        cutAway[i] = 1;
+      return true;
+    };
+    for (size_t kk = 0; kk < innerCount; ++kk) {
+      if (rank[kk] == 0 || rank[kk + 1] <= rank[kk] + 2)
+        continue;
+      // The chord goes across the part's base; where grid vertices poke into the part, it is
+      // moved a few rim vertices out along both sides.
+      for (size_t shift : {0, 1, 2, 4, 8}) {
+        if (rank[kk + 1] < rank[kk] + 2 * shift + 4)
+          break;
+        if (tryCut(kk, rank[kk] - 1 + shift, rank[kk + 1] - shift))
+          break;
+      }
+    }
+  }
+  std::vector<Vec2d> zipRim;
+  std::vector<double> zipArc;
+  std::vector<uint32_t> zipVertex;
+  for (size_t i = 0; i < rimCount; ++i)
+    if (!cutAway[i]) {
+      zipRim.push_back(rimPx[rimOrder[i]]);
+      zipArc.push_back(rimArc[i]);
+      zipVertex.push_back(uint32_t(gridVertices + rimOrder[i]));
+    }
+  zipArc.push_back(rimLength);
+  const size_t zipCount = zipRim.size();
+
   std::vector<uint8_t> moves;
   for (int corridor : {8, 32, 128}) {
-    moves = zipBand(rimPx, locator.arc, innerLoop, innerT, corridor);
+    moves = zipBand(zipRim, zipArc, innerLoop, innerT, corridor);
     if (!moves.empty())
       break;
   }
   if (moves.empty())
-    moves = zipBandGreedy(rimPx, locator.arc, innerLoop, innerT, result.stats.foldedTriangles);
+    moves = zipBandGreedy(zipRim, zipArc, innerLoop, innerT, result.stats.foldedTriangles);
   mesh.indices.reserve(mesh.indices.size() + 3 * moves.size());
   auto innerMesh = [&](size_t kk) { return vertexIndex[inner[(first + kk) % innerCount]]; };
   size_t r = 0, k = 0;
   for (uint8_t rimStep : moves) {
-    uint32_t rimA = uint32_t(gridVertices + r % rimCount);
+    uint32_t rimA = zipVertex[r % zipCount];
     if (rimStep) {
-      uint32_t rimB = uint32_t(gridVertices + (r + 1) % rimCount);
-      mesh.indices.insert(mesh.indices.end(), {rimA, rimB, innerMesh(k)});
+      mesh.indices.insert(mesh.indices.end(), {rimA, zipVertex[(r + 1) % zipCount], innerMesh(k)});
       ++r;
     } else {
       mesh.indices.insert(mesh.indices.end(), {innerMesh(k + 1), innerMesh(k), rimA});

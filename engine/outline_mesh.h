@@ -86,6 +86,7 @@ struct PanelMeshStats {
   size_t droppedComponents = 0; // grid parts not connected to the largest one (left to the band)
   size_t droppedCells = 0;      // cells in those parts
   size_t holes = 0;             // inner boundaries of the grid part (0 for a simple rim)
+  size_t cutTriangles = 0;      // triangles of thin parts cut off the band and zipped alone
   size_t foldedTriangles = 0;   // band triangles that had to be emitted with wrong orientation
 };
 

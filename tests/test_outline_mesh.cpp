@@ -140,11 +140,13 @@ std::vector<std::pair<uint32_t, uint32_t>> boundaryEdges(const TriangleMesh& mes
 }
 
 // The invariants of one panel against the rim polyline it was built from.
-void checkPanel(const PanelMesh& panel, const PanelRim& rim, const PixelGrid& grid) {
+// maxDroppedCells: grid cells cut off from the main grid part that may be left to the band.
+void checkPanel(const PanelMesh& panel, const PanelRim& rim, const PixelGrid& grid,
+                size_t maxDroppedCells = 8) {
   const TriangleMesh& mesh = panel.mesh;
   CAPTURE(grid.pixel, grid.width, grid.height, mesh.positions.size(), mesh.triangleCount());
   CHECK(panel.stats.foldedTriangles == 0);
-  CHECK(panel.stats.droppedCells <= 8); // a few cells cut off near a jittery tip at most
+  CHECK(panel.stats.droppedCells <= maxDroppedCells);
   CHECK(panel.stats.holes == 0);
   // analyzeTopology is slow on big meshes and the directed-edge check below implies manifold
   // edges, so it runs on the smaller panels only (and on every stitched garment).
@@ -501,4 +503,44 @@ TEST_CASE("A clockwise rim is refused") {
   auto z = [](glm::vec2) { return 0.0f; };
   CHECK_THROWS_AS(buildPanelMesh(grid, depthImage(grid, z), makeRim(shape.points, z, {})),
                   InputError);
+}
+
+TEST_CASE("Thin curved straps that no grid cell reaches") {
+  // A 0.2 m square with a quarter-circle strap on top, 2 to 10 mm wide (half a pixel to a few
+  // pixels): no kept cell lies in the strap, so the strap is cut off the band and its two sides
+  // are zipped together. The strap bends through 90 degrees, so a fan from the strap's base
+  // would fold.
+  auto z = [](glm::vec2 p) { return 0.05f + 0.1f * p.x; };
+  for (float pixel : {0.004f, 0.002f})
+    for (float width : {0.002f, 0.004f, 0.006f, 0.01f}) {
+      CAPTURE(pixel, width);
+      Polyline2 points;
+      auto line = [&](glm::vec2 a, glm::vec2 b) {
+        int steps = int(std::ceil(glm::distance(a, b) / 0.002f));
+        for (int s = 0; s < steps; ++s)
+          points.push_back(glm::mix(a, b, float(s) / float(steps)));
+      };
+      auto arc = [&](float radius, bool outward) {
+        for (int k = 0; k <= 100; ++k) {
+          float t = float(outward ? k : 100 - k) / 100.0f, angle = kPi * (1.0f - 0.5f * t);
+          points.push_back(glm::vec2(0.1f, 0.1f) +
+                           radius * glm::vec2(std::cos(angle), std::sin(angle)));
+        }
+      };
+      line({-0.1f, -0.1f}, {0.1f, -0.1f});
+      line({0.1f, -0.1f}, {0.1f, 0.1f});
+      line({0.1f, 0.1f}, {0.5f * width, 0.1f});
+      arc(0.1f - 0.5f * width, true);
+      arc(0.1f + 0.5f * width, false);
+      points.pop_back(); // (-width / 2, 0.1) starts the next line
+      line({-0.5f * width, 0.1f}, {-0.1f, 0.1f});
+      line({-0.1f, 0.1f}, {-0.1f, -0.1f});
+      PixelGrid grid = gridAround(points, pixel);
+      PanelRim rim = makeRim(points, z, {});
+      PanelMesh panel = buildPanelMesh(grid, depthImage(grid, z), rim);
+      // Cells in the middle of a strap a few pixels wide are cut off from the rest and dropped.
+      checkPanel(panel, rim, grid, 100);
+      if (width <= 2.0f * pixel)
+        CHECK(panel.stats.cutTriangles > 0);
+    }
 }
