@@ -1,5 +1,5 @@
 // Panel meshes and their stitching: Turquin, Cani, Hughes, "Sketching garments for virtual
-// characters", SBIM 2004, section 4.3 ("Mesh generation") and figure 8. The paper splits the
+// characters", SBIM 2004, the mesh generation from the pixel grid (figure 8). The paper splits the
 // pixel grid along diagonals, removes the vertices outside the outline and moves the grid's
 // boundary vertices onto the outline; front and back panels are then sewn along the silhouettes.
 //
@@ -7,7 +7,9 @@
 // arc-length samples of each outline piece (sampleRimPiece), independent of the grid, so that a
 // silhouette shared by the front and back panels gets the same vertices in both and the panels
 // weld without T-junctions even when their grids differ. The grid's boundary is then joined to
-// that rim by a band of triangles zipped between the two loops, in place of moving grid vertices.
+// that rim by a band of triangles zipped between the two loops, in place of moving grid vertices
+// (the zip is the least-total-rung-length path of optimal contour tiling, Fuchs, Kedem and
+// Uselton 1977, restricted to a corridor and to unflipped triangles).
 #include "outline_mesh.h"
 
 #include <algorithm>
@@ -257,11 +259,13 @@ struct RimLocator {
 // length (as in optimal contour tiling) among those whose triangles are all counter-clockwise
 // with a non-negligible area, searched only in a corridor of `corridor` rim vertices around the
 // order of the arc lengths, so the cost is linear. Returns the steps (1: rim, 0: inner), or
-// nothing when the corridor holds no valid path. With closed false the same zips two open chains
+// nothing when the corridor holds no valid path. With foldPenalty > 0, invalid triangles are
+// allowed at that cost each instead, so that a path always exists and has the fewest of them.
+// With closed false the same zips two open chains
 // (both sides of a thin part), from rung (rim[0], inner[0]) to rung (rim[n], inner[m]).
 std::vector<uint8_t> zipBand(const std::vector<Vec2d>& rim, const std::vector<double>& rimArc,
                              const std::vector<Vec2d>& inner, const std::vector<double>& innerT,
-                             int corridor, bool closed = true) {
+                             int corridor, bool closed = true, double foldPenalty = 0.0) {
   // Closed: both are loops, rim[n] is rim[0]. Open: two chains of n + 1 and m + 1 points.
   const size_t n = closed ? rim.size() : rim.size() - 1;
   const size_t m = closed ? inner.size() : inner.size() - 1;
@@ -296,14 +300,18 @@ std::vector<uint8_t> zipBand(const std::vector<Vec2d>& rim, const std::vector<do
       uint8_t byRim = 0;
       if (r > lo[k]) {
         double before = cost[offset[k] + (r - 1 - lo[k])];
-        if (before < best && cross(R(r - 1), R(r), I(k)) > kMinDoubleArea) {
+        if (before < kInfinity && !(cross(R(r - 1), R(r), I(k)) > kMinDoubleArea))
+          before = foldPenalty > 0.0 ? before + foldPenalty : kInfinity;
+        if (before < best) {
           best = before;
           byRim = 1;
         }
       }
       if (k > 0 && r >= lo[k - 1] && r <= hi[k - 1]) {
         double before = cost[offset[k - 1] + (r - lo[k - 1])];
-        if (before < best && cross(I(k), I(k - 1), R(r)) > kMinDoubleArea) {
+        if (before < kInfinity && !(cross(I(k), I(k - 1), R(r)) > kMinDoubleArea))
+          before = foldPenalty > 0.0 ? before + foldPenalty : kInfinity;
+        if (before < best) {
           best = before;
           byRim = 0;
         }
@@ -316,15 +324,15 @@ std::vector<uint8_t> zipBand(const std::vector<Vec2d>& rim, const std::vector<do
   std::vector<uint8_t> moves;
   if (cost[offset[m] + (n - lo[m])] >= kInfinity)
     return moves;
-  moves.resize(n + m);
-  for (size_t r = n, k = m, at = n + m; at > 0;) {
+  for (size_t r = n, k = m; r > 0 || k > 0;) {
     uint8_t byRim = cameByRim[offset[k] + (r - lo[k])];
-    moves[--at] = byRim;
+    moves.push_back(byRim);
     if (byRim)
       --r;
     else
       --k;
   }
+  std::reverse(moves.begin(), moves.end());
   return moves;
 }
 
@@ -984,6 +992,20 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
     if (!moves.empty())
       break;
   }
+  if (moves.empty()) {
+    // No valid path: the one with the fewest flipped triangles (each costs more than any path's
+    // length), which are counted.
+    moves = zipBand(zipRim, zipArc, innerLoop, innerT, 32, true, 1e9);
+    size_t rr = 0, kk = 0;
+    for (uint8_t rimStep : moves) {
+      bool valid = (rimStep ? cross(zipRim[rr % zipCount], zipRim[(rr + 1) % zipCount],
+                                    innerLoop[kk % innerCount]) > kMinDoubleArea
+                            : cross(innerLoop[(kk + 1) % innerCount], innerLoop[kk % innerCount],
+                                    zipRim[rr % zipCount]) > kMinDoubleArea);
+      result.stats.foldedTriangles += !valid;
+      rimStep ? ++rr : ++kk;
+    }
+  }
   if (moves.empty())
     moves = zipBandGreedy(zipRim, zipArc, innerLoop, innerT, result.stats.foldedTriangles);
   mesh.indices.reserve(mesh.indices.size() + 3 * moves.size());
@@ -999,7 +1021,7 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
       ++k;
     }
   }
-  result.stats.bandTriangles = moves.size();
+  result.stats.bandTriangles += moves.size();
 
   if (options.side == PanelSide::Back)
     parallelFor(mesh.triangleCount(), 1 << 14, threads,

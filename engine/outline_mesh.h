@@ -1,6 +1,6 @@
 #pragma once
 // Garment panels from a sketched outline (Turquin, Cani, Hughes, "Sketching garments for virtual
-// characters", SBIM 2004, section 4.3 and figure 8): the pixel grid inside the outline becomes a
+// characters", SBIM 2004, figure 8): the pixel grid inside the outline becomes a
 // triangle mesh whose rim lies exactly on the drawn strokes, and the front and back panels are
 // welded along their silhouettes into one garment.
 //
@@ -103,29 +103,38 @@ struct PanelMesh {
   PanelMeshStats stats;
 };
 
-// The rim vertices of one piece (the points from points[first] to points[last], both included,
-// with their z): uniform arc-length samples at `spacing` metres (n = max(1, round(length /
-// spacing)) intervals, both ends exact), then polyline points inserted recursively wherever some
-// point lies farther than `tolerance` metres from the chord between neighbouring vertices. The
-// result depends only on the piece's points, z, spacing and tolerance, and not on the direction
-// it is walked in (it is computed from the lexicographically smaller end and reversed if needed),
-// so two panels sharing a seam get bit-identical vertices. Output: (x, y, z), in piece order.
+// The rim vertices of one piece (its polyline, metres, and a z per point): uniform arc-length
+// samples at `spacing` metres (n = max(1, round(length / spacing)) intervals, both ends exact),
+// then polyline points inserted recursively wherever some point lies farther than `tolerance`
+// metres from the chord between neighbouring vertices. The result depends only on the piece's
+// points, z, spacing and tolerance, and not on the direction it is walked in (it is computed from
+// the lexicographically smaller end and reversed if needed), so two panels sharing a seam get
+// bit-identical vertices. Output: (x, y, z), in piece order.
 std::vector<glm::vec3> sampleRimPiece(const Polyline2& piece, const std::vector<float>& z,
                                       float spacing, float tolerance);
 
 // The panel mesh of figure 8. depth: z per pixel on `grid`, metres, read at every pixel centre
 // inside the rim at least rimMargin pixels from it. The rim must lie inside the grid at least
-// two pixels from its border.
+// one pixel from its border (two leave room for the depth solver's stencils).
 //
 // Boundary rule (our version of the paper's "grid vertices outside the contour are moved onto
-// it"): the rim is first replaced by its rim vertices (sampleRimPiece per piece). Grid cells (the
-// squares between four pixel centres, split along the diagonal from (i, j) to (i + 1, j + 1))
-// are kept when their centre is inside that rim and the square is at least rimMargin pixels from
-// it; cells touching only at a corner are separated and only the largest connected part is
-// kept. Instead of moving the grid's boundary vertices onto the rim (which would make the rim
-// depend on the grid), the band between the kept cells' boundary and the rim is zipped with one
-// triangle per boundary edge of either loop, in the order of the grid vertices' closest points
-// along the rim; a triangle that would be flipped or degenerate is replaced by the other choice.
+// it"): the rim is first replaced by its rim vertices (sampleRimPiece per piece), a polygon P.
+// Grid cells (the squares between four pixel centres, split along the diagonal from (i, j) to
+// (i + 1, j + 1)) are kept when their centre is inside P and the whole square is at least
+// rimMargin pixels from P's edges; where two kept cells touch at a corner only, one is dropped,
+// and only the largest edge-connected part is kept. No grid vertex is moved (moving them would
+// make the rim depend on the grid); instead the band between the kept cells' boundary loop and P
+// is triangulated:
+//  - each grid boundary vertex gets the arc length of its closest point on P;
+//  - a run of rim vertices that falls between two neighbouring grid boundary vertices and is much
+//    longer than the gap between them (a strap or tip no kept cell reaches) is cut off by a chord
+//    across its base, if that chord crosses no rim edge and leaves the nearby grid vertices
+//    outside; its two sides are zipped together as below, and the chord stands in for the run;
+//  - the two loops are zipped: one triangle per edge of either loop, along the monotone path of
+//    least total rung length among those whose triangles all have the panel's orientation and
+//    an area of at least 1e-3 pixel^2, searched in a corridor around the arc-length order;
+//  - should no corridor hold such a path, the loops are merged in arc-length order and each
+//    triangle that is flipped either way is counted in stats.foldedTriangles (0 in all tests).
 // So the mesh boundary is exactly the rim-vertex loop.
 //
 // Front and back panels that share seams must use the same rimSpacing and rimTolerance (the
