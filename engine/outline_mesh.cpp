@@ -1047,6 +1047,7 @@ StitchedGarment stitchPanels(const PanelMesh& front, const PanelMesh& back) {
       frontSeam.emplace(key(front.mesh.positions[front.rimVertices[k]]), front.rimVertices[k]);
 
   TriangleMesh& mesh = garment.mesh;
+  mesh.positions.reserve(frontCount + backCount);
   mesh.positions = front.mesh.positions;
   std::vector<uint32_t> remap(backCount, kNone);
   size_t matched = 0;
