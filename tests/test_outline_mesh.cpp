@@ -2,7 +2,8 @@
 // quarter pixel, triangles are never flipped, degenerate or overlapping, panels are manifold with
 // one boundary loop, and front and back panels weld along their seams into one manifold garment
 // whose open borders are its only boundary loops. Shapes: a tube, a closed disk, a star, pants
-// with a gap between the legs, with and without pen jitter, at 4, 2 and 1 mm pixels.
+// with a gap between the legs, with and without pen jitter, at 4, 2 and 1 mm pixels; thin curved
+// straps; grids of odd sizes and a back grid shifted against the front one.
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -223,7 +224,7 @@ Shape tube(float halfWidth, float halfHeight, float step) {
 
 // Pants: a waist on top, two legs with a gap between them, counter-clockwise from the outer
 // bottom of the left leg. Hems and waist are open, the outer sides and the inseam are seams.
-Shape pants(float step, float jitterAmount, unsigned seed) {
+Shape pants(float jitterAmount, unsigned seed) {
   std::vector<size_t> corners;
   Shape shape;
   shape.points = densify({{-0.25f, -0.5f},
@@ -235,7 +236,6 @@ Shape pants(float step, float jitterAmount, unsigned seed) {
                           {0.22f, 0.4f},
                           {-0.22f, 0.4f}},
                          0.002f, &corners);
-  (void)step;
   if (jitterAmount > 0.0f)
     jitter(shape.points, jitterAmount, corners, seed);
   shape.pieces = {{corners[0], RimKind::Open}, {corners[1], RimKind::Seam},
@@ -419,7 +419,7 @@ TEST_CASE("Star and pants rims, clean and jittery, at 4, 2 and 1 mm") {
         checkGarment(g, 0);
       }
       SECTION("pants " + std::to_string(pixel) + " " + std::to_string(noise)) {
-        Garment g = buildGarment(pants(0.002f, noise, 11), pixel, frontZ, 5);
+        Garment g = buildGarment(pants(noise, 11), pixel, frontZ, 5);
         checkGarment(g, 3); // waist and two hems
       }
     }
