@@ -1,0 +1,317 @@
+// Turquin, Cani, Hughes, "Sketching garments for virtual characters", SBIM 2004, sections 3 to 5:
+// the pipeline from a closed outline to the front and back surfaces of the garment, run against
+// a body whose distance field (section 4's data structure) is computed once. The back panel is
+// solved exactly like the front one, in a frame mirrored in z, so that "front-most" searches
+// toward -Z.
+#include "outline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "error.h"
+#include "parallel.h"
+
+namespace gs {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+std::string point(glm::vec2 p) {
+  char text[64];
+  std::snprintf(text, sizeof text, "(%.4g, %.4g)", double(p.x), double(p.y));
+  return text;
+}
+
+// The view `full` cut (or padded) to `grid`; both grids on the same lattice and pixel size.
+BodyView viewWindow(const BodyView& full, const PixelGrid& grid) {
+  BodyView out;
+  out.grid = grid;
+  const size_t count = grid.pixelCount();
+  out.mask.assign(count, 0);
+  out.crossings.assign(count, 0);
+  out.front.grid = out.back.grid = grid;
+  out.front.values.assign(count, NAN);
+  out.back.values.assign(count, NAN);
+  const int di = int(std::lround((grid.origin.x - full.grid.origin.x) / grid.pixel));
+  const int dj = int(std::lround((grid.origin.y - full.grid.origin.y) / grid.pixel));
+  const int i0 = std::max(0, -di), i1 = std::min(grid.width, full.grid.width - di);
+  if (i1 <= i0)
+    return out;
+  for (int j = 0; j < grid.height; ++j) {
+    int fj = j + dj;
+    if (fj < 0 || fj >= full.grid.height)
+      continue;
+    size_t to = grid.index(i0, j), from = full.grid.index(i0 + di, fj), n = size_t(i1 - i0);
+    std::copy_n(full.mask.begin() + ptrdiff_t(from), n, out.mask.begin() + ptrdiff_t(to));
+    std::copy_n(full.crossings.begin() + ptrdiff_t(from), n, out.crossings.begin() + ptrdiff_t(to));
+    std::copy_n(full.front.values.begin() + ptrdiff_t(from), n,
+                out.front.values.begin() + ptrdiff_t(to));
+    std::copy_n(full.back.values.begin() + ptrdiff_t(from), n,
+                out.back.values.begin() + ptrdiff_t(to));
+  }
+  return out;
+}
+
+} // namespace
+
+ClosedOutline closedOutlineOrThrow(const Outline& outline, const std::string& name) {
+  if (outline.empty())
+    throw InputError(name + ": there is no outline; draw a closed one");
+  std::vector<Chain> chains = outline.chains();
+  for (const Chain& chain : chains)
+    if (!chain.closed) {
+      glm::vec2 a = outline.breakpoint(chain.breakpoints.front())->position;
+      glm::vec2 b = outline.breakpoint(chain.breakpoints.back())->position;
+      throw InputError(name + ": the outline is open: its chain has free ends at " + point(a) +
+                       " and " + point(b) + "; join them to close it");
+    }
+  if (chains.size() > 1)
+    throw InputError(name + ": the outline has " + std::to_string(chains.size()) +
+                     " separate closed chains; a garment outline is one");
+  std::vector<SegmentCrossing> crossings = outline.crossings();
+  if (!crossings.empty())
+    throw InputError(name + ": the outline crosses itself at " + point(crossings.front().point));
+  std::optional<ClosedOutline> closed = outline.closedOutline();
+  if (!closed)
+    throw InputError(name + ": the outline encloses no area");
+  return *closed;
+}
+
+OutlineSolver::OutlineSolver(const TriangleMesh& body, const OutlineSolverOptions& options)
+    : OutlineSolver(
+          body,
+          [&] {
+            SdfOptions sdf = options.sdf;
+            if (options.threads)
+              sdf.threads = options.threads;
+            return computeSdfCpu(body, makeGridSpec(computeBounds(body), options.field), sdf);
+          }(),
+          options) {}
+
+OutlineSolver::OutlineSolver(const TriangleMesh& body, ScalarField field,
+                             const OutlineSolverOptions& options)
+    : body_(body), options_(options), field_(std::move(field)) {
+  const glm::ivec3 d = field_.grid.dims;
+  if (d.x < 2 || d.y < 2 || d.z < 2 || field_.values.size() != field_.grid.sampleCount())
+    throw InputError("outline solver: the distance field needs at least 2 samples per axis");
+  mirroredField_ = mirrorFieldZ(field_);
+}
+
+const BodyView& OutlineSolver::bodyView(float pixel) {
+  if (pixel != viewPixel_) {
+    if (!(pixel > 0.0f) || !std::isfinite(pixel))
+      throw InputError("outline solver: pixel = " + std::to_string(pixel) +
+                       " m; it must be positive and finite");
+    Bounds bounds = computeBounds(body_);
+    PixelGrid grid;
+    grid.pixel = pixel;
+    double i0 = std::floor(double(bounds.min.x) / pixel) - 2.0;
+    double j0 = std::floor(double(bounds.min.y) / pixel) - 2.0;
+    double i1 = std::ceil(double(bounds.max.x) / pixel) + 2.0;
+    double j1 = std::ceil(double(bounds.max.y) / pixel) + 2.0;
+    if ((i1 - i0 + 1.0) * (j1 - j0 + 1.0) > double(size_t(1) << 28))
+      throw InputError("outline solver: the body's view at pixel " + std::to_string(pixel) +
+                       " m would exceed 2^28 pixels");
+    grid.width = int(i1 - i0 + 1.0);
+    grid.height = int(j1 - j0 + 1.0);
+    grid.origin = glm::vec2(float(i0 * pixel), float(j0 * pixel));
+    view_ = renderBodyView(body_, grid, BodyViewOptions{options_.threads});
+    mirroredView_ = mirrorViewZ(view_);
+    viewPixel_ = pixel;
+  }
+  return view_;
+}
+
+Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutline& inferred,
+                                const ScalarField& field, const BodyView& fullView,
+                                const PanelOptions& options, const std::string& name,
+                                PanelStats stats) {
+  const auto totalStart = Clock::now();
+  auto start = Clock::now();
+  OutlinePixelsOptions pixelOptions;
+  pixelOptions.pixel = options.pixel;
+  pixelOptions.marginPixels = options.marginPixels;
+  pixelOptions.maxPixels = options.maxPixels;
+  pixelOptions.threads = options.threads;
+  OutlinePixels pixels = outlinePixels(inferred.points, pixelOptions);
+  stats.pixelsMs = msSince(start);
+
+  start = Clock::now();
+  BodyView view = viewWindow(fullView, pixels.grid);
+  stats.viewMs += msSince(start);
+  const size_t count = pixels.grid.pixelCount();
+  bool touches = false;
+  for (size_t k = 0; k < count && !touches; ++k)
+    touches = view.mask[k] && pixels.classes[k] != uint8_t(PixelClass::Outside);
+  if (!touches) {
+    glm::vec2 lo = pixels.grid.origin;
+    glm::vec2 hi = pixels.grid.centre(pixels.grid.width - 1, pixels.grid.height - 1);
+    glm::vec2 bLo = fullView.grid.origin;
+    glm::vec2 bHi = fullView.grid.centre(fullView.grid.width - 1, fullView.grid.height - 1);
+    throw InputError(name + ": no part of the outline lies over the body: the outline spans " +
+                     point(lo) + " to " + point(hi) + ", the body " + point(bLo) + " to " +
+                     point(bHi));
+  }
+
+  start = Clock::now();
+  PropagateOptions propagateOptions = options.propagate;
+  propagateOptions.threads = options.threads;
+  stats.propagate = propagate(pixels.distance, pixels.classes, propagateOptions);
+  stats.propagateMs = msSince(start);
+
+  start = Clock::now();
+  Image unknown = pixels.distance;
+  for (size_t k = 0; k < count; ++k)
+    if (pixels.classes[k] != uint8_t(PixelClass::Free))
+      unknown.values[k] = NAN;
+  SolveDepthOptions solveOptions = options.solveDepth;
+  solveOptions.threads = options.threads;
+  Image depth = solveDepth(field, view, unknown, solveOptions, &stats.solveDepth);
+  for (size_t k = 0; k < count; ++k)
+    if (pixels.classes[k] == uint8_t(PixelClass::Fixed))
+      depth.values[k] = pixels.depth.values[k];
+  stats.solveMs = msSince(start);
+
+  Panel panel;
+  if (options.tension) {
+    start = Clock::now();
+    TensionOptions tensionOptions = options.tensionOptions;
+    tensionOptions.threads = options.threads;
+    tensionOptions.propagate = propagateOptions;
+    tensionOptions.solveDepth = solveOptions;
+    stats.tension = applyTension(field, view, pixels.classes, pixels.distance, depth,
+                                 tensionOptions, &panel.bridged);
+    stats.tensionMs = msSince(start);
+  } else {
+    panel.bridged.assign(count, 0);
+  }
+
+  panel.grid = pixels.grid;
+  panel.inside.resize(count);
+  for (size_t k = 0; k < count; ++k)
+    panel.inside[k] = pixels.classes[k] != uint8_t(PixelClass::Outside);
+  panel.classes = std::move(pixels.classes);
+  panel.depth = std::move(depth);
+  panel.distance = std::move(pixels.distance);
+  const size_t n = inferred.points.size();
+  panel.rim.resize(n);
+  panel.rimDistance.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    panel.rim[k] = glm::vec3(inferred.points[k]);
+    panel.rimDistance[k] = inferred.points[k].w;
+  }
+  std::vector<SegmentSpan> spans = segmentSpans(outline, name);
+  panel.pieces.resize(spans.size());
+  for (size_t s = 0; s < spans.size(); ++s) {
+    RimPiece& piece = panel.pieces[s];
+    piece.kind = inferred.classes[s];
+    piece.seam = piece.kind == SegmentClass::Silhouette;
+    piece.open = piece.kind == SegmentClass::Border;
+    piece.begin = spans[s].begin;
+    piece.count = spans[s].count;
+  }
+  stats.totalMs += msSince(totalStart);
+  panel.stats = stats;
+  return panel;
+}
+
+Panel OutlineSolver::solveFront(const ClosedOutline& outline, const PanelOptions& options,
+                                const std::string& name) {
+  const auto start = Clock::now();
+  segmentSpans(outline, name);
+  PanelStats stats;
+  auto t = Clock::now();
+  const BodyView& view = bodyView(options.pixel);
+  stats.viewMs = msSince(t);
+  t = Clock::now();
+  std::vector<SegmentClass> classes = classifySegments(outline, view, options.classify);
+  stats.classifyMs = msSince(t);
+  t = Clock::now();
+  InferredOutline inferred = inferOutline(outline, classes, field_, view, options.infer);
+  stats.inferMs = msSince(t);
+  stats.totalMs = msSince(start);
+  return solvePanel(outline, inferred, field_, view, options, name, stats);
+}
+
+Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& front,
+                               const ClosedOutline* backOutline, const PanelOptions& options,
+                               const std::string& name) {
+  const auto start = Clock::now();
+  const ClosedOutline& outline = backOutline ? *backOutline : frontOutline;
+  std::vector<SegmentSpan> spans = segmentSpans(outline, name);
+  if (front.rim.size() != frontOutline.points.size())
+    throw InputError(name + ": the front panel has " + std::to_string(front.rim.size()) +
+                     " rim points but its outline " + std::to_string(frontOutline.points.size()));
+  PanelStats stats;
+  auto t = Clock::now();
+  bodyView(options.pixel);
+  const BodyView& view = mirroredView_;
+  stats.viewMs = msSince(t);
+  t = Clock::now();
+  std::vector<SegmentClass> classes;
+  if (backOutline)
+    classes = classifySegments(outline, view, options.classify);
+  else
+    for (const RimPiece& piece : front.pieces)
+      classes.push_back(piece.kind);
+  stats.classifyMs = msSince(t);
+
+  t = Clock::now();
+  // Mirrored frame: z' = -z.
+  InferredOutline inferred = inferOutline(outline, classes, mirroredField_, view, options.infer);
+  const size_t n = outline.points.size();
+  // Front silhouette points, for the seams.
+  std::vector<size_t> frontSeam;
+  for (const RimPiece& piece : front.pieces)
+    if (piece.seam)
+      for (size_t k = 0; k < piece.count; ++k)
+        frontSeam.push_back((piece.begin + k) % front.rim.size());
+  for (size_t s = 0; s < spans.size(); ++s) {
+    if (classes[s] != SegmentClass::Silhouette)
+      continue;
+    for (size_t k = 0; k < spans[s].count; ++k) {
+      size_t index = (spans[s].begin + k) % n;
+      size_t source = index;
+      if (backOutline) {
+        if (frontSeam.empty())
+          break;
+        float best = std::numeric_limits<float>::max();
+        glm::vec2 p = outline.points[index];
+        for (size_t f : frontSeam) {
+          float d2 = glm::dot(glm::vec2(front.rim[f]) - p, glm::vec2(front.rim[f]) - p);
+          if (d2 < best)
+            best = d2, source = f;
+        }
+      }
+      inferred.points[index].z = -front.rim[source].z;
+      inferred.points[index].w = front.rimDistance[source];
+    }
+  }
+  stats.inferMs = msSince(t);
+  stats.totalMs = msSince(start);
+  Panel panel = solvePanel(outline, inferred, mirroredField_, view, options, name, stats);
+  for (float& z : panel.depth.values)
+    z = -z;
+  for (glm::vec3& p : panel.rim)
+    p.z = -p.z;
+  return panel;
+}
+
+Garment OutlineSolver::solve(const ClosedOutline& front, const ClosedOutline* back,
+                             const PanelOptions& options) {
+  Garment garment;
+  garment.front = solveFront(front, options);
+  garment.back = solveBack(front, garment.front, back, options);
+  return garment;
+}
+
+} // namespace gs

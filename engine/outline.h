@@ -1,0 +1,146 @@
+#pragma once
+// From a closed outline to the front and back panels of a garment (Turquin, Cani, Hughes, SBIM
+// 2004, sections 3 to 5): the stages classify (classify.h), infer (infer.h), outline pixels
+// (outline_pixels.h), propagate (propagate.h), solve depth (solve_depth.h) and tension
+// (tension.h), run against a body whose distance field and views are computed once and kept.
+//
+// Frames and units: metres, body frame (Y up, facing +Z). Every image is on the panel's
+// PixelGrid (engine/pixel_grid.h: pixel (i, j) centred at origin + pixel * (i, j), index
+// i + width * j, row 0 at the bottom; centres on the lattice pixel * integers). Both panels are in
+// body (x, y): the back panel is NOT mirrored in x. Front-panel z is the garment's front surface
+// (the largest z found), back-panel z its back surface (the smallest).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "body_view.h"
+#include "classify.h"
+#include "grid.h"
+#include "infer.h"
+#include "mesh.h"
+#include "outline_pixels.h"
+#include "propagate.h"
+#include "sdf.h"
+#include "sketch.h"
+#include "solve_depth.h"
+#include "tension.h"
+
+namespace gs {
+
+struct OutlineSolverOptions {
+  GridOptions field{128, 0.0f, 0.3f}; // the body's distance field grid
+  SdfOptions sdf;
+  unsigned threads = 0; // 0 = all hardware threads; also used for the body views
+};
+
+struct PanelOptions {
+  float pixel = 0.002f; // metres
+  int marginPixels = 2; // around the outline's bounding box
+  bool tension = true;  // run the tension stage
+  ClassifyOptions classify;
+  InferOptions infer;
+  PropagateOptions propagate;
+  SolveDepthOptions solveDepth;
+  TensionOptions tensionOptions;
+  size_t maxPixels = size_t(1) << 26;
+  unsigned threads = 0; // 0 = all hardware threads (overrides the stages' own)
+};
+
+// Wall times of one panel's stages, milliseconds.
+struct PanelStats {
+  double viewMs = 0.0; // body view for a new pixel size (0 when cached) and its window
+  double classifyMs = 0.0;
+  double inferMs = 0.0;
+  double pixelsMs = 0.0; // outline pixels
+  double propagateMs = 0.0;
+  double solveMs = 0.0; // solveDepth
+  double tensionMs = 0.0;
+  double totalMs = 0.0;
+  PropagateStats propagate;
+  SolveDepthStats solveDepth;
+  TensionStats tension;
+};
+
+// A piece of the rim between two breakpoints.
+struct RimPiece {
+  SegmentClass kind = SegmentClass::Silhouette;
+  bool seam = false;           // silhouette: sewn to the other panel
+  bool open = false;           // border: a free edge of the garment
+  size_t begin = 0, count = 0; // rim points begin .. begin + count - 1, wrapping; ends shared
+};
+
+// One panel: everything the panel mesher needs.
+struct Panel {
+  PixelGrid grid;
+  std::vector<uint8_t> classes; // PixelClass: Fixed = the rim's pixels, Free = inside, Outside
+  std::vector<uint8_t> inside;  // 1 on Fixed and Free pixels (the garment), else 0
+  Image depth;                  // z, metres: finite where inside, NaN elsewhere
+  Image distance;               // d, metres: finite where inside, NaN elsewhere
+  std::vector<uint8_t> bridged; // 1 where tension bridged the pixel
+  // The rim: the outline's points in order (counter-clockwise in body (x, y)), first not
+  // repeated, with their z; d per point; pieces per segment, in outline order.
+  std::vector<glm::vec3> rim;
+  std::vector<float> rimDistance;
+  std::vector<RimPiece> pieces;
+  PanelStats stats;
+};
+
+struct Garment {
+  Panel front, back;
+};
+
+// The outline of `outline`, or InputError saying why it is not closed: no segments, free chain
+// ends (named with their positions), several chains, or a self-crossing (with its position).
+// `name` starts the message ("front outline").
+ClosedOutline closedOutlineOrThrow(const Outline& outline, const std::string& name);
+
+// Keeps the body's distance field (built once, the slow part) and its views at the last pixel
+// size asked for, so that re-solving after each stroke costs only the per-outline stages.
+class OutlineSolver {
+public:
+  // Computes the field of `body` on makeGridSpec(bounds, options.field). Throws InputError as
+  // makeGridSpec and computeSdfCpu do.
+  OutlineSolver(const TriangleMesh& body, const OutlineSolverOptions& options = {});
+  // Uses a given field of the same body (tests: analytic fields; or a field read from disk).
+  OutlineSolver(const TriangleMesh& body, ScalarField field,
+                const OutlineSolverOptions& options = {});
+
+  const ScalarField& field() const { return field_; }
+  // The body's front view over the whole body at pixel size `pixel` (rendered on first use).
+  const BodyView& bodyView(float pixel);
+
+  // The front panel of a closed outline. Throws InputError naming what is wrong: an outline
+  // with fewer than 3 points or non-finite ones, one lying wholly off the body (with its
+  // bounding box and the body's), a panel over maxPixels; `name` starts each message.
+  Panel solveFront(const ClosedOutline& outline, const PanelOptions& options = {},
+                   const std::string& name = "front outline");
+  // The back panel. Without `backOutline`: the front outline seen from the back, its silhouettes
+  // (and their end breakpoints) taking the front panel's rim z and d exactly, so the seams
+  // coincide, its borders re-inferred against the body's back (z searched toward -Z). With a
+  // back outline: that outline, classified and inferred the same way; each of its silhouette
+  // points takes the z and d of the nearest front silhouette point.
+  // `frontOutline` is the outline `front` was solved from.
+  Panel solveBack(const ClosedOutline& frontOutline, const Panel& front,
+                  const ClosedOutline* backOutline = nullptr, const PanelOptions& options = {},
+                  const std::string& name = "back outline");
+  // Both panels.
+  Garment solve(const ClosedOutline& front, const ClosedOutline* back = nullptr,
+                const PanelOptions& options = {});
+
+private:
+  // Solves the panel of an inferred outline against field and view in the front orientation
+  // (for the back: the mirrored ones, with mirrored z in `inferred`).
+  Panel solvePanel(const ClosedOutline& outline, const InferredOutline& inferred,
+                   const ScalarField& field, const BodyView& fullView, const PanelOptions& options,
+                   const std::string& name, PanelStats stats);
+
+  TriangleMesh body_;
+  OutlineSolverOptions options_;
+  ScalarField field_, mirroredField_;
+  float viewPixel_ = 0.0f;
+  BodyView view_, mirroredView_;
+};
+
+} // namespace gs
