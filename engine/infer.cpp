@@ -45,7 +45,6 @@ float frontDepthAtLevel(const ScalarField& field, glm::vec2 p, float level,
   const float zLow = field.grid.origin.z, zTop = gridTopZ(field.grid);
   auto g = [&](float z) { return field.sample({p.x, p.y, z}) - level; };
   float z = zTop, gz = g(z);
-  float bestZ = z, bestAbs = std::abs(gz);
   while (z > zLow) {
     if (gz <= 0.0f) {
       if (z == zTop)
@@ -54,8 +53,6 @@ float frontDepthAtLevel(const ScalarField& field, glm::vec2 p, float level,
     }
     float zNext = std::max(zLow, z - std::max(gz, options.minStep * voxel));
     float gNext = g(zNext);
-    if (std::abs(gNext) < bestAbs)
-      bestAbs = std::abs(gNext), bestZ = zNext;
     if (gNext <= 0.0f) {
       // Sign change in [zNext, z]: bisection (the bracket is at most one march step).
       float hi = z, lo = zNext; // g(hi) > 0 >= g(lo)
@@ -67,10 +64,9 @@ float frontDepthAtLevel(const ScalarField& field, glm::vec2 p, float level,
     }
     z = zNext, gz = gNext;
   }
-  // No crossing: refine the closest sample.
-  float step = options.minStep * voxel * 4.0f;
-  return goldenMinimum([&](float t) { return std::abs(g(t)); }, std::max(zLow, bestZ - step),
-                       std::min(zTop, bestZ + step), options.tolerance * voxel);
+  // No crossing: field > level all along the ray, so |field - level| is smallest where the
+  // field is.
+  return closestApproach(field, p, options).x;
 }
 
 glm::vec2 closestApproach(const ScalarField& field, glm::vec2 p, const InferOptions& options) {
