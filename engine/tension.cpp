@@ -155,9 +155,41 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     stats.solveMs = msSince(start);
   }
 
-  // 4: distance-weighted Jacobi smoothing of z, border fixed.
-  if (options.smoothingIterations > 0) {
+  // 4: distance-weighted Jacobi smoothing of z near the bridges, border fixed.
+  if (options.smoothingIterations > 0 && stats.bridgedPixels > 0) {
     start = Clock::now();
+    // Pixels within smoothingReach of a bridged one: separable dilation, rows then columns.
+    const int reach = std::max(0, options.smoothingReach);
+    std::vector<uint8_t> rowNear(count, 0), near(count, 0);
+    parallelFor(size_t(height), 8, options.threads, [&](size_t jj) {
+      const size_t row = grid.index(0, int(jj));
+      int lastBridged = -1 - reach;
+      for (int i = 0; i < width; ++i) {
+        if (bridged[row + size_t(i)])
+          lastBridged = i;
+        rowNear[row + size_t(i)] = i - lastBridged <= reach;
+      }
+      lastBridged = width + reach;
+      for (int i = width - 1; i >= 0; --i) {
+        if (bridged[row + size_t(i)])
+          lastBridged = i;
+        rowNear[row + size_t(i)] |= uint8_t(lastBridged - i <= reach);
+      }
+    });
+    parallelFor(size_t(width), 64, options.threads, [&](size_t ii) {
+      int last = -1 - reach;
+      for (int j = 0; j < height; ++j) {
+        if (rowNear[grid.index(int(ii), j)])
+          last = j;
+        near[grid.index(int(ii), j)] = j - last <= reach;
+      }
+      last = height + reach;
+      for (int j = height - 1; j >= 0; --j) {
+        if (rowNear[grid.index(int(ii), j)])
+          last = j;
+        near[grid.index(int(ii), j)] |= uint8_t(last - j <= reach);
+      }
+    });
     const float inverseDistance =
         options.smoothingDistance > 0.0f ? 1.0f / options.smoothingDistance : 1e30f;
     std::vector<float> a(depth.values), b(depth.values);
@@ -166,7 +198,7 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
         const int j = int(jj);
         for (int i = 0; i < width; ++i) {
           size_t idx = grid.index(i, j);
-          if (classes[idx] != kFree) {
+          if (classes[idx] != kFree || !near[idx]) {
             b[idx] = a[idx];
             continue;
           }

@@ -20,11 +20,15 @@
 //     the border as fixed pixels; propagate() spreads d again over the other inside pixels and
 //     solveDepth() re-solves their z. Border pixels are never changed (the rim stays where the
 //     outline inference put it).
-//  4. Distance-weighted smoothing of z: smoothingIterations Jacobi sweeps of the 3x3 average of
-//     the garment neighbours (weights 4 edge, 1 corner, as propagate), moving each inside pixel
-//     by w = min(1, d / smoothingDistance) of the way: the garment stays put where it touches the
-//     body and relaxes where it is loose. A smoothed z that would put the pixel inside the body
-//     (field < 0) is undone for that pixel.
+//  4. Distance-weighted smoothing of z, where the bridges changed the surface: on the inside
+//     pixels within smoothingReach pixels (Chebyshev) of a bridged pixel, smoothingIterations
+//     Jacobi sweeps of the 3x3 average of the garment neighbours (weights 4 edge, 1 corner, as
+//     propagate), moving each pixel by w = min(1, d / smoothingDistance) of the way: the garment
+//     stays put where it touches the body and relaxes where it is loose, and the seam between
+//     bridged rows and the rows above (the crotch) is softened. It is kept local because the
+//     untensioned surface is already smooth, and because near a silhouette z rises like a square
+//     root (the fold to the back panel), which global averaging would flatten. A smoothed z that
+//     would put the pixel inside the body (field < 0) is undone for that pixel.
 //
 // Arrays are on one PixelGrid (engine/pixel_grid.h: index i + width * j); z as for the front
 // view (larger z nearer the viewer). For the back panel use the z-mirrored field and view
@@ -43,6 +47,7 @@ namespace gs {
 struct TensionOptions {
   float erosion = 0.5f;            // body runs shrink by erosion * d at each end (0: no erosion)
   int smoothingIterations = 8;     // z smoothing sweeps (0: none)
+  int smoothingReach = 8;          // pixels around the bridged ones that are smoothed
   float smoothingDistance = 0.03f; // metres: d at which the smoothing weight reaches 1
   PropagateOptions propagate;
   SolveDepthOptions solveDepth;
