@@ -21,22 +21,6 @@ float gridTopZ(const GridSpec& grid) {
   return grid.origin.z + grid.voxel * float(grid.dims.z - 1);
 }
 
-// Golden-section minimum of f on [a, b] to a bracket below tol.
-template <typename F>
-float goldenMinimum(const F& f, float a, float b, float tol) {
-  const float r = 0.618034f;
-  float c = b - r * (b - a), d = a + r * (b - a);
-  float fc = f(c), fd = f(d);
-  for (int it = 0; it < 60 && b - a > tol; ++it) {
-    if (fc < fd) {
-      b = d, d = c, fd = fc, c = b - r * (b - a), fc = f(c);
-    } else {
-      a = c, c = d, fc = fd, d = a + r * (b - a), fd = f(d);
-    }
-  }
-  return 0.5f * (a + b);
-}
-
 } // namespace
 
 float frontDepthAtLevel(const ScalarField& field, glm::vec2 p, float level,
@@ -70,19 +54,30 @@ float frontDepthAtLevel(const ScalarField& field, glm::vec2 p, float level,
 }
 
 glm::vec2 closestApproach(const ScalarField& field, glm::vec2 p, const InferOptions& options) {
-  const float voxel = field.grid.voxel;
-  const float zLow = field.grid.origin.z, zTop = gridTopZ(field.grid);
-  const float step = options.searchStep * voxel;
-  auto f = [&](float z) { return field.sample({p.x, p.y, z}); };
-  float bestZ = zTop, best = f(zTop);
-  for (float z = zTop - step; z >= zLow; z -= step) {
-    float v = f(z);
-    if (v < best)
-      best = v, bestZ = z;
+  // Along a ray parallel to z the trilinear field is piecewise linear between the node layers,
+  // so its minimum is on a layer: scan the layers. That minimum is where the sampled field is
+  // smallest, but its position snaps to the layers, and where the minimum is flat (a ray grazing
+  // between two limbs) the front and back searches could pick different layers. The depth is
+  // therefore the vertex of the parabola through the smallest layer and its two neighbours:
+  // the smooth distance's minimum, the same from either side.
+  (void)options;
+  const GridSpec& grid = field.grid;
+  auto f = [&](int k) { return field.sample({p.x, p.y, grid.origin.z + grid.voxel * float(k)}); };
+  int best = grid.dims.z - 1;
+  float bestValue = f(best);
+  for (int k = grid.dims.z - 2; k >= 0; --k) {
+    float v = f(k);
+    if (v < bestValue)
+      bestValue = v, best = k;
   }
-  float z = goldenMinimum(f, std::max(zLow, bestZ - step), std::min(zTop, bestZ + step),
-                          options.tolerance * voxel);
-  return {z, std::min(best, f(z))};
+  float z = grid.origin.z + grid.voxel * float(best);
+  if (best > 0 && best < grid.dims.z - 1) {
+    float below = f(best - 1), above = f(best + 1);
+    float curvature = below - 2.0f * bestValue + above;
+    if (curvature > 0.0f)
+      z += grid.voxel * std::clamp(0.5f * (below - above) / curvature, -0.5f, 0.5f);
+  }
+  return {z, bestValue};
 }
 
 ScalarField mirrorFieldZ(const ScalarField& field) {

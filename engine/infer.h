@@ -29,7 +29,6 @@
 namespace gs {
 
 struct InferOptions {
-  float searchStep = 0.5f; // voxels: sampling step of the closest-approach search along a ray
   float tolerance = 1e-3f; // voxels: root and minimum refinement stop under this bracket
   float minStep = 0.1f;    // voxels: smallest step of the root march (as SolveDepthOptions)
 };
@@ -50,8 +49,9 @@ InferredOutline inferOutline(const ClosedOutline& outline, std::span<const Segme
 float frontDepthAtLevel(const ScalarField& field, glm::vec2 p, float level,
                         const InferOptions& options = {});
 
-// The z where the ray through p passes closest to the body (smallest field value) and that
-// value, searched over the field's grid.
+// The z where the ray through p passes closest to the body and the smallest field value on it,
+// searched over the field's node layers; z is refined between layers by a parabola through the
+// three smallest samples (the smooth distance's minimum), identically for the mirrored field.
 glm::vec2 closestApproach(const ScalarField& field, glm::vec2 p, const InferOptions& options = {});
 
 // The field mirrored in z: mirrored.sample(x, y, z) == field.sample(x, y, -z).

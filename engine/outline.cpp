@@ -153,8 +153,9 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   for (size_t k = 0; k < count && !touches; ++k)
     touches = view.mask[k] && pixels.classes[k] != uint8_t(PixelClass::Outside);
   if (!touches) {
-    glm::vec2 lo = pixels.grid.origin;
-    glm::vec2 hi = pixels.grid.centre(pixels.grid.width - 1, pixels.grid.height - 1);
+    glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const glm::vec4& q : inferred.points)
+      lo = glm::min(lo, glm::vec2(q)), hi = glm::max(hi, glm::vec2(q));
     glm::vec2 bLo = fullView.grid.origin;
     glm::vec2 bHi = fullView.grid.centre(fullView.grid.width - 1, fullView.grid.height - 1);
     throw InputError(name + ": no part of the outline lies over the body: the outline spans " +
