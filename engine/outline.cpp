@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -166,7 +167,27 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   start = Clock::now();
   PropagateOptions propagateOptions = options.propagate;
   propagateOptions.threads = options.threads;
-  stats.propagate = propagate(pixels.distance, pixels.classes, propagateOptions);
+  // The back panel of the front outline has the same pixels and, since its rim distances are
+  // interpolated between the same breakpoint distances, usually bit-identical contour values:
+  // then the front's propagated distances are reused instead of propagating again.
+  const bool reuse = lastContour_.grid.width == pixels.grid.width &&
+                     lastContour_.grid.height == pixels.grid.height &&
+                     lastContour_.grid.origin == pixels.grid.origin &&
+                     lastContour_.grid.pixel == pixels.grid.pixel &&
+                     lastClasses_ == pixels.classes &&
+                     std::memcmp(lastContour_.values.data(), pixels.distance.values.data(),
+                                 count * sizeof(float)) == 0;
+  if (reuse) {
+    pixels.distance.values = lastPropagated_.values;
+    stats.propagate = lastPropagateStats_;
+    stats.propagateReused = true;
+  } else {
+    lastContour_ = pixels.distance;
+    lastClasses_ = pixels.classes;
+    stats.propagate = propagate(pixels.distance, pixels.classes, propagateOptions);
+    lastPropagated_ = pixels.distance;
+    lastPropagateStats_ = stats.propagate;
+  }
   stats.propagateMs = msSince(start);
 
   start = Clock::now();

@@ -55,7 +55,8 @@ struct PanelStats {
   double inferMs = 0.0;
   double pixelsMs = 0.0; // outline pixels
   double propagateMs = 0.0;
-  double solveMs = 0.0; // solveDepth
+  bool propagateReused = false; // the previous panel's propagation was reused (same contour)
+  double solveMs = 0.0;         // solveDepth
   double tensionMs = 0.0;
   double totalMs = 0.0;
   PropagateStats propagate;
@@ -141,6 +142,11 @@ private:
   ScalarField field_, mirroredField_;
   float viewPixel_ = 0.0f;
   BodyView view_, mirroredView_;
+  // The last propagation: its contour (the rasterised distances before propagation), classes and
+  // result, reused when the next panel has the same (the back of the same outline).
+  Image lastContour_, lastPropagated_;
+  std::vector<uint8_t> lastClasses_;
+  PropagateStats lastPropagateStats_;
 };
 
 } // namespace gs

@@ -122,36 +122,78 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     stats.bridgedPixels += bridged[k];
   stats.bridgeMs = msSince(start);
 
-  // 3: bridged pixels become fixed with their own distance; the rest is propagated and re-solved.
+  // 3: bridged pixels become fixed with their own distance; the rest is propagated and re-solved,
+  // within a window around the bridges (see tension.h: the harmonic correction decays away from
+  // them, and the window keeps regeneration cheap).
+  int bi0 = width, bi1 = -1, bj0 = height, bj1 = -1; // bounding box of the bridged pixels
   if (stats.bridgedPixels > 0) {
     start = Clock::now();
-    std::vector<uint8_t> classes2(classes);
-    parallelFor(size_t(height), 8, options.threads, [&](size_t j) {
+    for (int j = 0; j < height; ++j)
       for (int i = 0; i < width; ++i) {
-        size_t idx = grid.index(i, int(j));
+        size_t idx = grid.index(i, j);
         if (!bridged[idx])
           continue;
-        glm::vec2 p = grid.centre(i, int(j));
+        bi0 = std::min(bi0, i), bi1 = std::max(bi1, i);
+        bj0 = std::min(bj0, j), bj1 = std::max(bj1, j);
+        glm::vec2 p = grid.centre(i, j);
         distance.values[idx] = std::max(0.0f, field.sample({p.x, p.y, depth.values[idx]}));
-        classes2[idx] = kFixed;
       }
-    });
+    const int margin =
+        options.windowMargin > 0.0f ? int(std::ceil(options.windowMargin / pixel)) : width + height;
+    const int wi0 = std::max(0, bi0 - margin), wi1 = std::min(width - 1, bi1 + margin);
+    const int wj0 = std::max(0, bj0 - margin), wj1 = std::min(height - 1, bj1 + margin);
+    PixelGrid window;
+    window.width = wi1 - wi0 + 1;
+    window.height = wj1 - wj0 + 1;
+    window.pixel = pixel;
+    window.origin = grid.centre(wi0, wj0);
+    const size_t windowCount = window.pixelCount();
+    std::vector<uint8_t> windowClasses(windowCount);
+    Image windowDistance{window, std::vector<float>(windowCount)};
+    for (int j = 0; j < window.height; ++j)
+      for (int i = 0; i < window.width; ++i) {
+        size_t from = grid.index(wi0 + i, wj0 + j), to = window.index(i, j);
+        uint8_t c = classes[from];
+        // The window's edge keeps the first propagation's distances, unless it is the image's.
+        bool edge = (i == 0 && wi0 > 0) || (j == 0 && wj0 > 0) ||
+                    (i == window.width - 1 && wi1 < width - 1) ||
+                    (j == window.height - 1 && wj1 < height - 1);
+        if (c == kFree && (bridged[from] || edge))
+          c = kFixed;
+        windowClasses[to] = c;
+        windowDistance.values[to] = distance.values[from];
+      }
     PropagateOptions propagateOptions = options.propagate;
     propagateOptions.threads = options.threads;
-    propagate(distance, classes2, propagateOptions);
+    propagate(windowDistance, windowClasses, propagateOptions);
     stats.propagateMs = msSince(start);
 
     start = Clock::now();
-    Image unknown = distance;
-    for (size_t k = 0; k < count; ++k)
-      if (classes2[k] != kFree)
-        unknown.values[k] = NAN;
+    BodyView windowView;
+    windowView.grid = window;
+    windowView.mask.resize(windowCount);
+    windowView.front.grid = window;
+    windowView.front.values.resize(windowCount);
+    Image unknown{window, std::vector<float>(windowCount, NAN)};
+    for (int j = 0; j < window.height; ++j)
+      for (int i = 0; i < window.width; ++i) {
+        size_t from = grid.index(wi0 + i, wj0 + j), to = window.index(i, j);
+        windowView.mask[to] = view.mask[from];
+        windowView.front.values[to] = view.front.values[from];
+        if (windowClasses[to] == kFree)
+          unknown.values[to] = windowDistance.values[to];
+      }
     SolveDepthOptions solveOptions = options.solveDepth;
     solveOptions.threads = options.threads;
-    Image solved = solveDepth(field, view, unknown, solveOptions);
-    for (size_t k = 0; k < count; ++k)
-      if (classes2[k] == kFree)
-        depth.values[k] = solved.values[k];
+    Image solved = solveDepth(field, windowView, unknown, solveOptions);
+    for (int j = 0; j < window.height; ++j)
+      for (int i = 0; i < window.width; ++i) {
+        size_t from = grid.index(wi0 + i, wj0 + j), to = window.index(i, j);
+        if (windowClasses[to] != kFree)
+          continue;
+        distance.values[from] = windowDistance.values[to];
+        depth.values[from] = solved.values[to];
+      }
     stats.solveMs = msSince(start);
   }
 
@@ -192,11 +234,13 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     });
     const float inverseDistance =
         options.smoothingDistance > 0.0f ? 1.0f / options.smoothingDistance : 1e30f;
+    const int si0 = std::max(0, bi0 - reach), si1 = std::min(width - 1, bi1 + reach);
+    const int sj0 = std::max(0, bj0 - reach), sj1 = std::min(height - 1, bj1 + reach);
     std::vector<float> a(depth.values), b(depth.values);
     for (int iteration = 0; iteration < options.smoothingIterations; ++iteration) {
-      parallelFor(size_t(height), 8, options.threads, [&](size_t jj) {
-        const int j = int(jj);
-        for (int i = 0; i < width; ++i) {
+      parallelFor(size_t(sj1 - sj0 + 1), 8, options.threads, [&](size_t jj) {
+        const int j = sj0 + int(jj);
+        for (int i = si0; i <= si1; ++i) {
           size_t idx = grid.index(i, j);
           if (classes[idx] != kFree || !near[idx]) {
             b[idx] = a[idx];
@@ -228,8 +272,9 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
       std::swap(a, b);
     }
     std::vector<size_t> undone(size_t(height), 0);
-    parallelFor(size_t(height), 8, options.threads, [&](size_t jj) {
-      for (int i = 0; i < width; ++i) {
+    parallelFor(size_t(sj1 - sj0 + 1), 8, options.threads, [&](size_t row) {
+      const size_t jj = size_t(sj0) + row;
+      for (int i = si0; i <= si1; ++i) {
         size_t idx = grid.index(i, int(jj));
         if (classes[idx] != kFree || a[idx] == depth.values[idx])
           continue;

@@ -18,8 +18,11 @@
 //     is on the d-surface, so the pixel stays outside the body).
 //  3. Re-derived distances. Bridged pixels take d = field(x, y, z_bridge) (at least 0) and join
 //     the border as fixed pixels; propagate() spreads d again over the other inside pixels and
-//     solveDepth() re-solves their z. Border pixels are never changed (the rim stays where the
-//     outline inference put it).
+//     solveDepth() re-solves their z. This is done in a window: the bounding box of the bridged
+//     pixels grown by windowMargin, whose edge pixels (where not the image's edge) keep the first
+//     propagation's d as fixed values; the change a bridge makes to the harmonic d decays away
+//     from it, and the window keeps regeneration cheap. Border pixels are never changed (the rim
+//     stays where the outline inference put it).
 //  4. Distance-weighted smoothing of z, where the bridges changed the surface: on the inside
 //     pixels within smoothingReach pixels (Chebyshev) of a bridged pixel, smoothingIterations
 //     Jacobi sweeps of the 3x3 average of the garment neighbours (weights 4 edge, 1 corner, as
@@ -46,6 +49,7 @@ namespace gs {
 
 struct TensionOptions {
   float erosion = 0.5f;            // body runs shrink by erosion * d at each end (0: no erosion)
+  float windowMargin = 0.05f;      // metres around the bridged pixels re-propagated (<= 0: all)
   int smoothingIterations = 8;     // z smoothing sweeps (0: none)
   int smoothingReach = 8;          // pixels around the bridged ones that are smoothed
   float smoothingDistance = 0.03f; // metres: d at which the smoothing weight reaches 1

@@ -127,6 +127,8 @@ TEST_CASE("outline: the skirt's panels lie outside the body, front before back")
   // Front rim on the body's front where it is a border over the body: d = 0 at the waistband's
   // breakpoints, z in front of the back rim there.
   CHECK(front.stats.totalMs > 0.0);
+  // The back of the same outline has the same contour distances: the propagation is reused.
+  CHECK(back.stats.propagateReused);
 }
 
 TEST_CASE("outline: solving again reuses the cached views and gives the same panel") {
