@@ -297,6 +297,16 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
     if (piece.seam)
       for (size_t k = 0; k < piece.count; ++k)
         frontSeam.push_back((piece.begin + k) % front.rim.size());
+  if (!backOutline) {
+    // The same outline: every rim distance is the front's (borders interpolate the same
+    // breakpoint distances; copying makes them bit-identical, so the propagation is reused), and
+    // a breakpoint off the body is the one point where its ray passes closest to the body.
+    for (size_t k = 0; k < n; ++k)
+      inferred.points[k].w = front.rimDistance[k];
+    for (size_t index : outline.breakpointIndices)
+      if (!overBody(view, outline.points[index]))
+        inferred.points[index].z = -front.rim[index].z;
+  }
   for (size_t s = 0; s < spans.size(); ++s) {
     if (classes[s] != SegmentClass::Silhouette)
       continue;

@@ -119,7 +119,9 @@ public:
                    const std::string& name = "front outline");
   // The back panel. Without `backOutline`: the front outline seen from the back, its silhouettes
   // (and their end breakpoints) taking the front panel's rim z and d exactly, so the seams
-  // coincide, its borders re-inferred against the body's back (z searched toward -Z). With a
+  // coincide, every rim point the front's d, breakpoints off the body the front's z (the point
+  // of closest approach), and the borders' z re-solved against the body's back (searched toward
+  // -Z). The front's propagated distances are then reused (same contour, same options). With a
   // back outline: that outline, classified and inferred the same way; each of its silhouette
   // points takes the z and d of the nearest front silhouette point.
   // `frontOutline` is the outline `front` was solved from.

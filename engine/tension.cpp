@@ -165,7 +165,8 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
       }
     PropagateOptions propagateOptions = options.propagate;
     propagateOptions.threads = options.threads;
-    propagate(windowDistance, windowClasses, propagateOptions);
+    stats.windowPixels = windowCount;
+    stats.propagate = propagate(windowDistance, windowClasses, propagateOptions);
     stats.propagateMs = msSince(start);
 
     start = Clock::now();

@@ -62,6 +62,8 @@ struct TensionStats {
   size_t bridges = 0;       // row gaps bridged
   size_t bridgedPixels = 0; // inside pixels given a bridge z
   size_t smoothUndone = 0;  // pixels whose smoothed z was undone (it entered the body)
+  size_t windowPixels = 0;  // pixels of the re-propagated window
+  PropagateStats propagate; // of the second propagation
   double bridgeMs = 0.0;    // erosion and bridges
   double propagateMs = 0.0; // second propagation
   double solveMs = 0.0;     // re-solved depth
