@@ -3,6 +3,7 @@
 // silhouette line otherwise.
 #include "classify.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -73,15 +74,18 @@ std::vector<SegmentClass> classifySegments(const ClosedOutline& outline, const B
       total += length[k];
       overTotal += over[k] ? length[k] : 0.0;
     }
-    // Over-body runs touching the start and the end of the segment.
+    // Over-body runs touching the start and the end of the segment: their first endAllowance
+    // metres do not count.
     size_t lead = 0, trail = 0;
+    double leadLength = 0.0, trailLength = 0.0;
     while (lead < edges && over[lead])
-      ++lead;
+      leadLength += length[lead++];
     while (trail < edges - lead && over[edges - 1 - trail])
-      ++trail;
-    double interior = 0.0;
-    for (size_t k = lead; k < edges - trail; ++k)
-      interior += over[k] ? length[k] : 0.0;
+      trailLength += length[edges - 1 - trail++];
+    const double allowance = options.endAllowance;
+    double interior = overTotal - std::min(leadLength, allowance);
+    if (lead < edges) // a segment wholly over the body has one run touching both ends
+      interior -= std::min(trailLength, allowance);
     if (total > 0.0 && (overTotal >= double(options.borderFraction) * total ||
                         interior >= double(options.interiorFraction) * total))
       classes[s] = SegmentClass::Border;

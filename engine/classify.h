@@ -38,13 +38,14 @@ std::vector<SegmentSpan> segmentSpans(const ClosedOutline& outline,
 
 struct ClassifyOptions {
   // A segment is a border when at least borderFraction of its length lies over the body mask
-  // (a waistband, whose ends are on the body too), or when the parts of it over the body that
-  // touch neither of its ends add up to at least interiorFraction of its length (a hem crossing
-  // the legs, a cuff crossing the arm). Parts over the body at an end alone do not make a border:
-  // a silhouette starts at a breakpoint on the body (a sleeve's top at the neck, a skirt's side
-  // at the waist).
+  // (a waistband, whose ends are on the body too), or when its length over the body, not counting
+  // the first endAllowance metres of the over-body runs that start at either of its ends, is at
+  // least interiorFraction of its length (a hem crossing the legs, a cuff crossing the arm, a
+  // poncho's hem running onto the torso). The allowance lets a silhouette start at a breakpoint
+  // on the body and leave it (a sleeve's top at the neck, a skirt's side at the waist).
   float borderFraction = 0.5f;
   float interiorFraction = 0.1f;
+  float endAllowance = 0.1f; // metres
 };
 
 // The class of each segment of `outline`, in outline.segments order. An edge of the segment's

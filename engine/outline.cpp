@@ -291,31 +291,45 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
   // Mirrored frame: z' = -z.
   InferredOutline inferred = inferOutline(outline, classes, mirroredField_, view, options.infer);
   const size_t n = outline.points.size();
-  // Front silhouette points, for the seams.
-  std::vector<size_t> frontSeam;
-  for (const RimPiece& piece : front.pieces)
-    if (piece.seam)
-      for (size_t k = 0; k < piece.count; ++k)
-        frontSeam.push_back((piece.begin + k) % front.rim.size());
   if (!backOutline) {
-    // The same outline: every rim distance is the front's (borders interpolate the same
-    // breakpoint distances; copying makes them bit-identical, so the propagation is reused), and
-    // a breakpoint off the body is the one point where its ray passes closest to the body.
-    for (size_t k = 0; k < n; ++k)
-      inferred.points[k].w = front.rimDistance[k];
+    // The same outline. A breakpoint off the body is the point where its ray passes closest to
+    // the body, one point for both panels: it takes the front's values. A silhouette between two
+    // such breakpoints is then the front's, exactly (the seam is shared); one ending on the body
+    // runs to the body's back surface there (the front's runs to the front surface, and the rim
+    // of each panel stays continuous). Borders interpolate the same breakpoint distances; copying
+    // the front's makes them bit-identical, so the front's propagation is reused when no
+    // silhouette ends on the body.
     for (size_t index : outline.breakpointIndices)
-      if (!overBody(view, outline.points[index]))
+      if (!overBody(view, outline.points[index])) {
         inferred.points[index].z = -front.rim[index].z;
-  }
-  for (size_t s = 0; s < spans.size(); ++s) {
-    if (classes[s] != SegmentClass::Silhouette)
-      continue;
-    for (size_t k = 0; k < spans[s].count; ++k) {
-      size_t index = (spans[s].begin + k) % n;
-      size_t source = index;
-      if (backOutline) {
-        if (frontSeam.empty())
-          break;
+        inferred.points[index].w = front.rimDistance[index];
+      }
+    for (size_t s = 0; s < spans.size(); ++s) {
+      const size_t first = spans[s].begin, last = (first + spans[s].count - 1) % n;
+      const bool sharedEnds =
+          !overBody(view, outline.points[first]) && !overBody(view, outline.points[last]);
+      if (classes[s] == SegmentClass::Silhouette && !sharedEnds)
+        continue;
+      for (size_t k = 1; k + 1 < spans[s].count; ++k) {
+        size_t index = (first + k) % n;
+        inferred.points[index].w = front.rimDistance[index];
+        if (classes[s] == SegmentClass::Silhouette)
+          inferred.points[index].z = -front.rim[index].z;
+      }
+    }
+  } else {
+    // A back outline of its own: each silhouette point takes the nearest front seam point's
+    // values.
+    std::vector<size_t> frontSeam;
+    for (const RimPiece& piece : front.pieces)
+      if (piece.seam)
+        for (size_t k = 0; k < piece.count; ++k)
+          frontSeam.push_back((piece.begin + k) % front.rim.size());
+    for (size_t s = 0; s < spans.size() && !frontSeam.empty(); ++s) {
+      if (classes[s] != SegmentClass::Silhouette)
+        continue;
+      for (size_t k = 0; k < spans[s].count; ++k) {
+        size_t index = (spans[s].begin + k) % n, source = frontSeam.front();
         float best = std::numeric_limits<float>::max();
         glm::vec2 p = outline.points[index];
         for (size_t f : frontSeam) {
@@ -323,9 +337,9 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
           if (d2 < best)
             best = d2, source = f;
         }
+        inferred.points[index].z = -front.rim[source].z;
+        inferred.points[index].w = front.rimDistance[source];
       }
-      inferred.points[index].z = -front.rim[source].z;
-      inferred.points[index].w = front.rimDistance[source];
     }
   }
   stats.inferMs = msSince(t);
@@ -335,6 +349,16 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
     z = -z;
   for (glm::vec3& p : panel.rim)
     p.z = -p.z;
+  // Where the asked distance is beyond the ray's closest approach to the body both panels take
+  // that closest depth: they meet (a pinched, flat double layer, e.g. a poncho hanging between arm
+  // and torso). The two searches run from opposite sides and may differ there by rounding; the
+  // back is kept from passing in front of the front.
+  const PixelGrid& a = panel.grid;
+  const PixelGrid& b = front.grid;
+  if (a.width == b.width && a.height == b.height && a.origin == b.origin && a.pixel == b.pixel)
+    for (size_t k = 0; k < a.pixelCount(); ++k)
+      if (panel.inside[k] && front.inside[k])
+        panel.depth.values[k] = std::min(panel.depth.values[k], front.depth.values[k]);
   return panel;
 }
 

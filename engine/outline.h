@@ -117,13 +117,18 @@ public:
   // bounding box and the body's), a panel over maxPixels; `name` starts each message.
   Panel solveFront(const ClosedOutline& outline, const PanelOptions& options = {},
                    const std::string& name = "front outline");
-  // The back panel. Without `backOutline`: the front outline seen from the back, its silhouettes
-  // (and their end breakpoints) taking the front panel's rim z and d exactly, so the seams
-  // coincide, every rim point the front's d, breakpoints off the body the front's z (the point
-  // of closest approach), and the borders' z re-solved against the body's back (searched toward
-  // -Z). The front's propagated distances are then reused (same contour, same options). With a
-  // back outline: that outline, classified and inferred the same way; each of its silhouette
-  // points takes the z and d of the nearest front silhouette point.
+  // The back panel. Without `backOutline`: the front outline seen from the back, with z searched
+  // toward -Z (the body's back). Breakpoints off the body take the front's z and d (the point
+  // where their ray passes closest to the body, one point for both panels); a silhouette between
+  // two of them is the front's exactly (a shared seam); a silhouette ending on the body runs to
+  // the body's back surface there (the front one to the front surface: the two seams part
+  // toward that end, and both rims stay continuous). Borders take the front's d (the same
+  // interpolation) and their own z. When no silhouette ends on the body the contour is
+  // bit-identical to the front's and the front's propagation is reused. On the pixels of both
+  // panels the back z is at most the front z (they meet where the asked distance is beyond the
+  // ray's closest approach to the body; this removes rounding there). With a back outline:
+  // that outline, classified and inferred the same way; each of its silhouette points takes the
+  // z and d of the nearest front silhouette point.
   // `frontOutline` is the outline `front` was solved from.
   Panel solveBack(const ClosedOutline& frontOutline, const Panel& front,
                   const ClosedOutline* backOutline = nullptr, const PanelOptions& options = {},
