@@ -87,6 +87,54 @@ ClosedOutline closedOutlineOrThrow(const Outline& outline, const std::string& na
   return *closed;
 }
 
+ClosedOutline backViewOutline(const Outline& front, const SketchView& back,
+                              const SketchSettings& settings, const std::string& name) {
+  Outline outline = front;
+  for (size_t s = 0; s < back.strokes.size(); ++s) {
+    const Polyline2& stroke = back.strokes[s];
+    std::vector<Chain> chains = outline.chains();
+    if (chains.size() != 1 || !chains[0].closed)
+      closedOutlineOrThrow(outline, name); // throws, saying why
+    const Chain& chain = chains[0];
+    auto nearest = [&](glm::vec2 p) {
+      size_t best = chain.breakpoints.size();
+      float bestDistance = settings.joinDistance;
+      for (size_t i = 0; i < chain.breakpoints.size(); ++i) {
+        float d = glm::distance(outline.breakpoint(chain.breakpoints[i])->position, p);
+        if (d <= bestDistance)
+          bestDistance = d, best = i;
+      }
+      return best;
+    };
+    const size_t m = chain.breakpoints.size();
+    size_t a = stroke.empty() ? m : nearest(stroke.front());
+    size_t b = stroke.empty() ? m : nearest(stroke.back());
+    if (a == m || b == m || a == b)
+      throw InputError(name + " stroke " + std::to_string(s) + ": its ends " +
+                       point(stroke.empty() ? glm::vec2(0.0f) : stroke.front()) + " and " +
+                       point(stroke.empty() ? glm::vec2(0.0f) : stroke.back()) +
+                       " must lie within " + std::to_string(settings.joinDistance) +
+                       " m of two different breakpoints of the front outline");
+    // Segments from a forward to b, and from b forward to a; the shorter way is replaced.
+    auto path = [&](size_t from, size_t to) {
+      std::vector<SegmentId> ids;
+      for (size_t i = from; i != to; i = (i + 1) % m)
+        ids.push_back(chain.segments[i].id);
+      return ids;
+    };
+    auto length = [&](const std::vector<SegmentId>& ids) {
+      float sum = 0.0f;
+      for (SegmentId id : ids)
+        sum += polylineLength(outline.segment(id)->points);
+      return sum;
+    };
+    std::vector<SegmentId> forward = path(a, b), backward = path(b, a);
+    outline.deleteSegments(length(forward) <= length(backward) ? forward : backward);
+    outline.addSegment(stroke);
+  }
+  return closedOutlineOrThrow(outline, name + " outline");
+}
+
 OutlineSolver::OutlineSolver(const TriangleMesh& body, const OutlineSolverOptions& options)
     : OutlineSolver(
           body,

@@ -97,6 +97,15 @@ struct Garment {
 // `name` starts the message ("front outline").
 ClosedOutline closedOutlineOrThrow(const Outline& outline, const std::string& name);
 
+// The back view's outline: the front outline with parts redrawn from the back (a higher
+// neckline). Each back stroke must start and end within settings.joinDistance of two different
+// breakpoints of the front outline; the shorter way (in length) between them along the outline
+// is replaced by the stroke (Outline::deleteSegments, then addSegment joining both free ends).
+// Throws InputError naming the stroke whose ends are not on two breakpoints, or a result that
+// is not closed (closedOutlineOrThrow's message).
+ClosedOutline backViewOutline(const Outline& front, const SketchView& back,
+                              const SketchSettings& settings, const std::string& name = "back");
+
 // Keeps the body's distance field (built once, the slow part) and its views at the last pixel
 // size asked for, so that re-solving after each stroke costs only the per-outline stages.
 class OutlineSolver {

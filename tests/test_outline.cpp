@@ -204,3 +204,41 @@ TEST_CASE("outline: bad sketches are refused with what is wrong and where") {
   bad.pixel = -1.0f;
   CHECK_THROWS_WITH(s.solveFront(exampleOutline("skirt"), bad), Catch::Contains("pixel = -1"));
 }
+
+TEST_CASE("outline: the pullover's back view redraws the neckline higher") {
+  // examples/pullover.json: the back view holds one stroke between the two neck breakpoints; it
+  // replaces the front's vee neckline (two segments) on the back panel.
+  Sketch sketch = readSketch(std::string(GS_SOURCE_DIR) + "/examples/pullover.json");
+  REQUIRE(sketch.back);
+  Outline frontOutline = replayView(sketch.front, sketch.settings);
+  ClosedOutline front = closedOutlineOrThrow(frontOutline, "pullover front");
+  ClosedOutline back = backViewOutline(frontOutline, *sketch.back, sketch.settings);
+  CHECK(back.segments.size() + 1 == front.segments.size());
+  OutlineSolver& s = solver();
+  Garment garment = s.solve(front, &back, coarse());
+  auto neckY = [](const Panel& panel) {
+    float y = 10.0f;
+    for (const glm::vec3& p : panel.rim)
+      if (std::abs(p.x) < 0.02f && p.y > 1.2f)
+        y = std::min(y, p.y);
+    return y;
+  };
+  CHECK(neckY(garment.front) < 1.39f);
+  CHECK(neckY(garment.back) > 1.41f);
+  const ScalarField& field = s.field();
+  for (const Panel* panel : {&garment.front, &garment.back})
+    for (int j = 0; j < panel->grid.height; ++j)
+      for (int i = 0; i < panel->grid.width; ++i) {
+        size_t k = panel->grid.index(i, j);
+        if (!panel->inside[k])
+          continue;
+        glm::vec2 p = panel->grid.centre(i, j);
+        CAPTURE(panel == &garment.front, p.x, p.y);
+        CHECK(field.sample({p.x, p.y, panel->depth.values[k]}) >= -0.5f * field.grid.voxel);
+      }
+  // A back stroke that does not start and end on breakpoints is refused, naming it.
+  SketchView stray;
+  stray.strokes = {{{0.3f, 0.2f}, {0.4f, 0.2f}}};
+  CHECK_THROWS_WITH(backViewOutline(frontOutline, stray, sketch.settings),
+                    Catch::Contains("back stroke 0: its ends (0.3, 0.2) and (0.4, 0.2)"));
+}
