@@ -366,16 +366,18 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
       }
     }
   } else {
-    // A back outline of its own: each silhouette point takes the nearest front seam point's
-    // values.
+    // A back outline of its own: each point of a silhouette between breakpoints off the body
+    // takes the nearest front seam point's values.
     std::vector<size_t> frontSeam;
     for (const RimPiece& piece : front.pieces)
       if (piece.seam)
         for (size_t k = 0; k < piece.count; ++k)
           frontSeam.push_back((piece.begin + k) % front.rim.size());
     for (size_t s = 0; s < spans.size() && !frontSeam.empty(); ++s) {
-      if (classes[s] != SegmentClass::Silhouette)
-        continue;
+      const size_t first = spans[s].begin, last = (first + spans[s].count - 1) % n;
+      if (classes[s] != SegmentClass::Silhouette || overBody(view, outline.points[first]) ||
+          overBody(view, outline.points[last]))
+        continue; // as above: a silhouette ending on the body keeps its own, back-side values
       for (size_t k = 0; k < spans[s].count; ++k) {
         size_t index = (spans[s].begin + k) % n, source = frontSeam.front();
         float best = std::numeric_limits<float>::max();

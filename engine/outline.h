@@ -136,8 +136,8 @@ public:
   // bit-identical to the front's and the front's propagation is reused. On the pixels of both
   // panels the back z is at most the front z (they meet where the asked distance is beyond the
   // ray's closest approach to the body; this removes rounding there). With a back outline:
-  // that outline, classified and inferred the same way; each of its silhouette points takes the
-  // z and d of the nearest front silhouette point.
+  // that outline, classified and inferred the same way; each point of a silhouette between
+  // breakpoints off the body takes the z and d of the nearest front silhouette point.
   // `frontOutline` is the outline `front` was solved from.
   Panel solveBack(const ClosedOutline& frontOutline, const Panel& front,
                   const ClosedOutline* backOutline = nullptr, const PanelOptions& options = {},
