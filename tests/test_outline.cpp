@@ -3,6 +3,7 @@
 // shared seams; bad sketches refused with what is wrong and where.
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include <catch2/catch.hpp>
 #include <glm/geometric.hpp>
@@ -241,4 +242,51 @@ TEST_CASE("outline: the pullover's back view redraws the neckline higher") {
   stray.strokes = {{{0.3f, 0.2f}, {0.4f, 0.2f}}};
   CHECK_THROWS_WITH(backViewOutline(frontOutline, stray, sketch.settings),
                     Catch::Contains("back stroke 0: its ends (0.3, 0.2) and (0.4, 0.2)"));
+}
+
+TEST_CASE("outline: every example sketch gives panels outside the body, front before back") {
+  // The corpus of examples/: both panels (the back from its own view where the sketch has one)
+  // lie outside the body within half a voxel; the front is never behind the back on a shared
+  // grid; consecutive rim points (2 mm apart) differ in z by under 2.5 voxels (1.96 measured, on
+  // the robe's rim where it leaves the body at a pinch).
+  OutlineSolver& s = solver();
+  const ScalarField& field = s.field();
+  const float voxel = field.grid.voxel;
+  for (const char* name : {"dress", "poncho", "pullover", "robe", "scarf", "skirt",
+                           "skirt_added_corners", "trousers"}) {
+    CAPTURE(name);
+    Sketch sketch = readSketch(std::string(GS_SOURCE_DIR) + "/examples/" + name + ".json");
+    Outline frontOutline = replayView(sketch.front, sketch.settings);
+    ClosedOutline front = closedOutlineOrThrow(frontOutline, "front");
+    std::optional<ClosedOutline> back;
+    if (sketch.back)
+      back = backViewOutline(frontOutline, *sketch.back, sketch.settings);
+    Garment garment = s.solve(front, back ? &*back : nullptr, coarse());
+    for (const Panel* panel : {&garment.front, &garment.back}) {
+      size_t inside = 0, below = 0;
+      for (int j = 0; j < panel->grid.height; ++j)
+        for (int i = 0; i < panel->grid.width; ++i) {
+          size_t k = panel->grid.index(i, j);
+          if (!panel->inside[k])
+            continue;
+          ++inside;
+          glm::vec2 p = panel->grid.centre(i, j);
+          below += field.sample({p.x, p.y, panel->depth.values[k]}) < -0.5f * voxel;
+        }
+      CHECK(inside > 1000);
+      CHECK(below == 0);
+      float jump = 0.0f;
+      for (size_t k = 0; k < panel->rim.size(); ++k)
+        jump =
+            std::max(jump, std::abs(panel->rim[k].z - panel->rim[(k + 1) % panel->rim.size()].z));
+      CHECK(jump < 2.5f * voxel);
+    }
+    if (!back) {
+      size_t behind = 0;
+      for (size_t k = 0; k < garment.front.depth.values.size(); ++k)
+        behind +=
+            garment.front.inside[k] && garment.front.depth.values[k] < garment.back.depth.values[k];
+      CHECK(behind == 0);
+    }
+  }
 }
