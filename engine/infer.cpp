@@ -12,6 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include "error.h"
+#include "shared/gs_shared.h"
 
 namespace gs {
 
@@ -72,10 +73,7 @@ glm::vec2 closestApproach(const ScalarField& field, glm::vec2 p, const InferOpti
   }
   float z = grid.origin.z + grid.voxel * float(best);
   if (best > 0 && best < grid.dims.z - 1) {
-    float below = f(best - 1), above = f(best + 1);
-    float curvature = below - 2.0f * bestValue + above;
-    if (curvature > 0.0f)
-      z += grid.voxel * std::clamp(0.5f * (below - above) / curvature, -0.5f, 0.5f);
+    z += grid.voxel * shared::parabolaVertexOffset(f(best - 1), bestValue, f(best + 1));
   }
   return {z, bestValue};
 }

@@ -12,32 +12,9 @@
 
 #include "error.h"
 #include "parallel.h"
+#include "shared/gs_shared.h"
 
 namespace gs {
-
-namespace {
-
-// Liang-Barsky: does the segment a + t (b - a), t in [0, 1], meet the closed box [lo, hi]?
-bool segmentMeetsBox(glm::vec2 a, glm::vec2 b, glm::vec2 lo, glm::vec2 hi) {
-  float t0 = 0.0f, t1 = 1.0f;
-  glm::vec2 d = b - a;
-  for (int axis = 0; axis < 2; ++axis) {
-    if (d[axis] == 0.0f) {
-      if (a[axis] < lo[axis] || a[axis] > hi[axis])
-        return false;
-      continue;
-    }
-    float ta = (lo[axis] - a[axis]) / d[axis], tb = (hi[axis] - a[axis]) / d[axis];
-    if (ta > tb)
-      std::swap(ta, tb);
-    t0 = std::max(t0, ta), t1 = std::min(t1, tb);
-    if (t0 > t1)
-      return false;
-  }
-  return true;
-}
-
-} // namespace
 
 PixelGrid outlinePixelGrid(std::span<const glm::vec4> points, const OutlinePixelsOptions& options) {
   if (!(options.pixel > 0.0f) || !std::isfinite(options.pixel))
@@ -109,7 +86,7 @@ OutlinePixels outlinePixels(std::span<const glm::vec4> points,
       for (int j = jLo; j <= jHi; ++j)
         for (int i = iLo; i <= iHi; ++i) {
           glm::vec2 c{float(i), float(j)};
-          if (!segmentMeetsBox(p, q, c - 0.5f, c + 0.5f))
+          if (!shared::outlineSegmentMeetsPixel(p, q, c))
             continue;
           float t = length2 > 0.0f ? std::clamp(glm::dot(c - a, ab) / length2, 0.0f, 1.0f) : 0.0f;
           glm::vec2 foot = a + t * ab;

@@ -92,20 +92,18 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
             const float chord = (zb - za) / length;
             float sa = a > s ? (za - depth.values[row + size_t(a - 1)]) / pixel : chord;
             float sb = b < e ? (depth.values[row + size_t(b + 1)] - zb) / pixel : chord;
-            float excessA = std::isfinite(sa) ? std::max(0.0f, sa - chord) : 0.0f;
-            float excessB = std::isfinite(sb) ? std::max(0.0f, chord - sb) : 0.0f;
-            excessA = std::min(excessA, 2.0f * excessB);
-            excessB = std::min(excessB, 2.0f * excessA);
+            if (!std::isfinite(sa))
+              sa = chord;
+            if (!std::isfinite(sb))
+              sb = chord;
+            const glm::vec2 excess = shared::tensionBridgeExcess(sa, sb, chord);
             ++rowBridges[jj];
             for (int m = a + 1; m < b; ++m) {
               size_t idx = row + size_t(m);
               if (classes[idx] != kFree)
                 continue;
               float t = float(m - a) / float(b - a);
-              // Cubic Bezier with x linear in t: z = chord line + L (A t (1-t)^2 + B t^2 (1-t)).
-              float bulge =
-                  length * (excessA * t * (1.0f - t) * (1.0f - t) + excessB * t * t * (1.0f - t));
-              float z = za + chord * (t * length) + bulge;
+              float z = shared::tensionBridgeZ(za, chord, length, excess, t);
               float solved = depth.values[idx];
               depth.values[idx] = std::isfinite(solved) ? std::max(z, solved) : z;
               bridged[idx] = 1;

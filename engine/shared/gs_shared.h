@@ -121,6 +121,52 @@ GS_INLINE bool edgeOwnsBoundary(ivec2 a, ivec2 b) {
   return (b.y < a.y) || (b.y == a.y && b.x < a.x);
 }
 
+// ---- Outline pixels (Turquin et al. 2004, figure 5) ---------------------------------------------
+// Does the segment from a to b meet the closed square of side 1 centred on c (all in pixel
+// units)? Liang-Barsky clipping against the square's two slabs; a border pixel is one whose
+// square an outline edge meets (engine/outline_pixels.h).
+GS_INLINE bool outlineSegmentMeetsPixel(vec2 a, vec2 b, vec2 c) {
+  vec2 lo = c - vec2(0.5), hi = c + vec2(0.5), d = b - a;
+  float t0 = 0.0, t1 = 1.0;
+  for (int axis = 0; axis < 2; ++axis) {
+    if (d[axis] == 0.0) {
+      if (a[axis] < lo[axis] || a[axis] > hi[axis])
+        return false;
+      continue;
+    }
+    float ta = (lo[axis] - a[axis]) / d[axis], tb = (hi[axis] - a[axis]) / d[axis];
+    t0 = max(t0, min(ta, tb));
+    t1 = min(t1, max(ta, tb));
+    if (t0 > t1)
+      return false;
+  }
+  return true;
+}
+
+// ---- Tension bridges (Turquin et al. 2004, figure 7; engine/tension.h) --------------------------
+// The bridge across a row gap is a cubic Bezier curve in (x, z) with x linear in t: z = the chord
+// + length * (A t (1-t)^2 + B t^2 (1-t)), A and B the end slopes' excesses over the chord
+// (slope at a = chord + A, slope at b = chord - B). Clamped to A, B >= 0 and each at most twice
+// the other, the bulge is >= 0 and concave: no dip toward the back.
+GS_INLINE vec2 tensionBridgeExcess(float slopeA, float slopeB, float chord) {
+  float excessA = max(0.0f, slopeA - chord), excessB = max(0.0f, chord - slopeB);
+  float a = min(excessA, 2.0f * excessB), b = min(excessB, 2.0f * excessA);
+  return vec2(a, b);
+}
+
+GS_INLINE float tensionBridgeZ(float za, float chord, float length, vec2 excess, float t) {
+  float s = 1.0f - t;
+  return za + chord * (t * length) + length * (excess.x * t * s * s + excess.y * t * t * s);
+}
+
+// ---- Closest approach of a view ray (engine/infer.h) ---------------------------------------------
+// Offset, in voxels in [-0.5, 0.5], of the vertex of the parabola through three samples one voxel
+// apart whose middle one is the smallest: the smooth distance's minimum between node layers.
+GS_INLINE float parabolaVertexOffset(float below, float centre, float above) {
+  float curvature = below - 2.0f * centre + above;
+  return curvature > 0.0f ? clamp(0.5f * (below - above) / curvature, -0.5f, 0.5f) : 0.0f;
+}
+
 #ifdef __cplusplus
 } // namespace gs::shared
 #endif
