@@ -174,12 +174,16 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     windowView.front.grid = window;
     windowView.front.values.resize(windowCount);
     Image unknown{window, std::vector<float>(windowCount, NAN)};
+    const float resolveThreshold = options.solveDepth.tolerance * field.grid.voxel;
     for (int j = 0; j < window.height; ++j)
       for (int i = 0; i < window.width; ++i) {
         size_t from = grid.index(wi0 + i, wj0 + j), to = window.index(i, j);
         windowView.mask[to] = view.mask[from];
         windowView.front.values[to] = view.front.values[from];
-        if (windowClasses[to] == kFree)
+        // Only pixels whose d moved by more than the depth solver's tolerance are re-solved: a
+        // smaller change moves z by less than that tolerance (|dz / dd| ~ 1 off grazing rays).
+        if (windowClasses[to] == kFree &&
+            std::abs(windowDistance.values[to] - distance.values[from]) > resolveThreshold)
           unknown.values[to] = windowDistance.values[to];
       }
     SolveDepthOptions solveOptions = options.solveDepth;
@@ -191,7 +195,8 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
         if (windowClasses[to] != kFree)
           continue;
         distance.values[from] = windowDistance.values[to];
-        depth.values[from] = solved.values[to];
+        if (std::isfinite(unknown.values[to]))
+          depth.values[from] = solved.values[to];
       }
     stats.solveMs = msSince(start);
   }

@@ -18,7 +18,8 @@
 //     is on the d-surface, so the pixel stays outside the body).
 //  3. Re-derived distances. Bridged pixels take d = field(x, y, z_bridge) (at least 0) and join
 //     the border as fixed pixels; propagate() spreads d again over the other inside pixels and
-//     solveDepth() re-solves their z. This is done in a window: the bounding box of the bridged
+//     solveDepth() re-solves the z of those whose d changed by more than its tolerance (in
+//     metres: tolerance * voxel). This is done in a window: the bounding box of the bridged
 //     pixels grown by windowMargin, whose edge pixels (where not the image's edge) keep the first
 //     propagation's d as fixed values; the change a bridge makes to the harmonic d decays away
 //     from it, and the window keeps regeneration cheap. Border pixels are never changed (the rim
