@@ -159,7 +159,8 @@ private:
   float viewPixel_ = 0.0f;
   BodyView view_, mirroredView_;
   // The last propagation: its contour (the rasterised distances before propagation), classes and
-  // result, reused when the next panel has the same (the back of the same outline).
+  // result, reused when the next panel has the same (the back of the same outline, or the same
+  // outline solved again). The propagation options are assumed unchanged between such calls.
   Image lastContour_, lastPropagated_;
   std::vector<uint8_t> lastClasses_;
   PropagateStats lastPropagateStats_;
