@@ -290,3 +290,21 @@ TEST_CASE("outline: every example sketch gives panels outside the body, front be
     }
   }
 }
+
+TEST_CASE("outline: the panel does not depend on the thread count") {
+  OutlineSolver& s = solver();
+  ClosedOutline skirt = exampleOutline("skirt");
+  ClosedOutline other = exampleOutline("skirt_added_corners");
+  PanelOptions one = coarse(), two = coarse();
+  one.threads = 1;
+  two.threads = 2;
+  Panel a = s.solveFront(skirt, one);
+  s.solveFront(other, one); // so that the next solve propagates again instead of reusing
+  Panel b = s.solveFront(skirt, two);
+  CHECK_FALSE(b.stats.propagateReused);
+  REQUIRE(a.depth.values.size() == b.depth.values.size());
+  CHECK(std::memcmp(a.depth.values.data(), b.depth.values.data(),
+                    a.depth.values.size() * sizeof(float)) == 0);
+  CHECK(std::memcmp(a.distance.values.data(), b.distance.values.data(),
+                    a.distance.values.size() * sizeof(float)) == 0);
+}
