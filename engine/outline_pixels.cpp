@@ -67,12 +67,16 @@ OutlinePixels outlinePixels(std::span<const glm::vec4> points,
   out.depth.values.assign(count, NAN);
   const size_t n = points.size();
 
+  std::vector<glm::vec2> inPixels(n);
+  for (size_t k = 0; k < n; ++k)
+    inPixels[k] = grid.toPixel(glm::vec2(points[k]));
+
   // Border: walk each edge in pieces of at most one pixel, testing the squares around each piece
   // (at most 3 x 3 of them), and keep per pixel the nearest point of the edges meeting it.
   std::vector<float> nearest(count, std::numeric_limits<float>::infinity());
   for (size_t e = 0; e < n; ++e) {
     glm::vec4 A = points[e], B = points[(e + 1) % n];
-    glm::vec2 a = grid.toPixel(glm::vec2(A)), b = grid.toPixel(glm::vec2(B));
+    glm::vec2 a = inPixels[e], b = inPixels[(e + 1) % n];
     glm::vec2 ab = b - a;
     float length2 = glm::dot(ab, ab);
     int pieces = std::max(1, int(std::ceil(std::sqrt(length2))));
@@ -117,8 +121,7 @@ OutlinePixels outlinePixels(std::span<const glm::vec4> points,
       const float y = float(j);
       xs.clear();
       for (size_t e = 0; e < n; ++e) {
-        glm::vec2 a = grid.toPixel(glm::vec2(points[e])),
-                  b = grid.toPixel(glm::vec2(points[(e + 1) % n]));
+        glm::vec2 a = inPixels[e], b = inPixels[(e + 1) % n];
         if ((a.y > y) == (b.y > y))
           continue;
         xs.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
