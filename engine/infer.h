@@ -29,7 +29,7 @@
 namespace gs {
 
 struct InferOptions {
-  float tolerance = 1e-3f; // voxels: root and minimum refinement stop under this bracket
+  float tolerance = 1e-3f; // voxels: the root bisection stops under this bracket
   float minStep = 0.1f;    // voxels: smallest step of the root march (as SolveDepthOptions)
 };
 
@@ -45,13 +45,15 @@ InferredOutline inferOutline(const ClosedOutline& outline, std::span<const Segme
                              const InferOptions& options = {});
 
 // The front-most z on the ray through p where field = level, marching down from the top of the
-// field's grid; where none, the z minimising |field - level| (inside the grid).
+// field's grid (steps of max(field - level, minStep voxels), then bisection); where the field
+// stays above the level all along the ray, closestApproach's z (which minimises |field - level|).
 float frontDepthAtLevel(const ScalarField& field, glm::vec2 p, float level,
                         const InferOptions& options = {});
 
 // The z where the ray through p passes closest to the body and the smallest field value on it,
 // searched over the field's node layers; z is refined between layers by a parabola through the
-// three smallest samples (the smooth distance's minimum), identically for the mirrored field.
+// smallest layer sample and its two neighbours (the smooth distance's minimum), identically for the
+// mirrored field.
 glm::vec2 closestApproach(const ScalarField& field, glm::vec2 p, const InferOptions& options = {});
 
 // The field mirrored in z: mirrored.sample(x, y, z) == field.sample(x, y, -z).
