@@ -1,0 +1,302 @@
+// Turquin, Cani, Hughes, "Sketching garments for virtual characters", SBIM 2004, section 5,
+// figure 7 (tension): the body mask is eroded in proportion to the garment's distance, the gaps
+// between body parts are bridged row by row with Bezier curves, the distances re-derived and
+// propagated again, and z is finally smoothed with weights growing with the distance. tension.h
+// states the exact rules; here is why they are what they are.
+#include "tension.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "error.h"
+#include "parallel.h"
+#include "shared/gs_shared.h"
+
+namespace gs {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+constexpr uint8_t kOutside = uint8_t(PixelClass::Outside);
+constexpr uint8_t kFixed = uint8_t(PixelClass::Fixed);
+constexpr uint8_t kFree = uint8_t(PixelClass::Free);
+
+} // namespace
+
+TensionStats applyTension(const ScalarField& field, const BodyView& view,
+                          const std::vector<uint8_t>& classes, Image& distance, Image& depth,
+                          const TensionOptions& options, std::vector<uint8_t>* bridgedOut) {
+  const PixelGrid& grid = depth.grid;
+  const size_t count = grid.pixelCount();
+  if (classes.size() != count || distance.values.size() != count || depth.values.size() != count ||
+      view.mask.size() != count || distance.grid.width != grid.width ||
+      distance.grid.height != grid.height || view.grid.width != grid.width ||
+      view.grid.height != grid.height)
+    throw InputError("tension: the classes, distance, depth and view must share one " +
+                     std::to_string(grid.width) + "x" + std::to_string(grid.height) + " grid");
+  TensionStats stats;
+  auto start = Clock::now();
+  const int width = grid.width, height = grid.height;
+  const float pixel = grid.pixel;
+  std::vector<uint8_t> bridged(count, 0);
+  std::vector<size_t> rowBridges(size_t(height), 0);
+
+  // 1 and 2: per row, erosion then bridges. Erosion is horizontal only because the bridges are:
+  // a pixel's vertical neighbours never decide whether its row has a gap.
+  parallelForChunks(size_t(height), 8, options.threads, [&](size_t begin, size_t end) {
+    std::vector<uint8_t> eroded(static_cast<size_t>(width));
+    for (size_t jj = begin; jj < end; ++jj) {
+      const int j = int(jj);
+      const size_t row = grid.index(0, j);
+      std::fill(eroded.begin(), eroded.end(), 0);
+      for (int i = 0; i < width;) {
+        if (!view.mask[row + size_t(i)]) {
+          ++i;
+          continue;
+        }
+        int s = i;
+        while (i < width && view.mask[row + size_t(i)])
+          ++i;
+        int e = i - 1; // body run [s, e]; its edges half a pixel past the end pixels
+        for (int k = s; k <= e; ++k) {
+          float reach = (float(std::min(k - s, e - k)) + 0.5f) * pixel;
+          float d = distance.values[row + size_t(k)];
+          if (!(classes[row + size_t(k)] != kOutside && std::isfinite(d)))
+            d = 0.0f;
+          eroded[size_t(k)] = reach > options.erosion * d;
+        }
+      }
+      for (int i = 0; i < width;) {
+        if (classes[row + size_t(i)] == kOutside) {
+          ++i;
+          continue;
+        }
+        int s = i;
+        while (i < width && classes[row + size_t(i)] != kOutside)
+          ++i;
+        int e = i - 1; // garment run [s, e]
+        int last = -1; // last eroded-body pixel seen in this run
+        for (int k = s; k <= e; ++k) {
+          if (!eroded[size_t(k)])
+            continue;
+          if (last >= 0 && k - last >= 2) {
+            const int a = last, b = k;
+            const float za = depth.values[row + size_t(a)], zb = depth.values[row + size_t(b)];
+            const float length = float(b - a) * pixel;
+            const float chord = (zb - za) / length;
+            float sa = a > s ? (za - depth.values[row + size_t(a - 1)]) / pixel : chord;
+            float sb = b < e ? (depth.values[row + size_t(b + 1)] - zb) / pixel : chord;
+            if (!std::isfinite(sa))
+              sa = chord;
+            if (!std::isfinite(sb))
+              sb = chord;
+            const glm::vec2 excess = shared::tensionBridgeExcess(sa, sb, chord);
+            ++rowBridges[jj];
+            for (int m = a + 1; m < b; ++m) {
+              size_t idx = row + size_t(m);
+              if (classes[idx] != kFree)
+                continue;
+              float t = float(m - a) / float(b - a);
+              float z = shared::tensionBridgeZ(za, chord, length, excess, t);
+              float solved = depth.values[idx];
+              depth.values[idx] = std::isfinite(solved) ? std::max(z, solved) : z;
+              bridged[idx] = 1;
+            }
+          }
+          last = k;
+        }
+      }
+    }
+  });
+  for (size_t j = 0; j < size_t(height); ++j)
+    stats.bridges += rowBridges[j];
+  for (size_t k = 0; k < count; ++k)
+    stats.bridgedPixels += bridged[k];
+  stats.bridgeMs = msSince(start);
+
+  // 3: bridged pixels become fixed with their own distance; the rest is propagated and re-solved,
+  // within a window around the bridges (see tension.h: the harmonic correction decays away from
+  // them, and the window keeps regeneration cheap).
+  int bi0 = width, bi1 = -1, bj0 = height, bj1 = -1; // bounding box of the bridged pixels
+  if (stats.bridgedPixels > 0) {
+    start = Clock::now();
+    for (int j = 0; j < height; ++j)
+      for (int i = 0; i < width; ++i) {
+        size_t idx = grid.index(i, j);
+        if (!bridged[idx])
+          continue;
+        bi0 = std::min(bi0, i), bi1 = std::max(bi1, i);
+        bj0 = std::min(bj0, j), bj1 = std::max(bj1, j);
+        glm::vec2 p = grid.centre(i, j);
+        distance.values[idx] = std::max(0.0f, field.sample({p.x, p.y, depth.values[idx]}));
+      }
+    const int margin =
+        options.windowMargin > 0.0f ? int(std::ceil(options.windowMargin / pixel)) : width + height;
+    const int wi0 = std::max(0, bi0 - margin), wi1 = std::min(width - 1, bi1 + margin);
+    const int wj0 = std::max(0, bj0 - margin), wj1 = std::min(height - 1, bj1 + margin);
+    PixelGrid window;
+    window.width = wi1 - wi0 + 1;
+    window.height = wj1 - wj0 + 1;
+    window.pixel = pixel;
+    window.origin = grid.centre(wi0, wj0);
+    const size_t windowCount = window.pixelCount();
+    std::vector<uint8_t> windowClasses(windowCount);
+    Image windowDistance{window, std::vector<float>(windowCount)};
+    for (int j = 0; j < window.height; ++j)
+      for (int i = 0; i < window.width; ++i) {
+        size_t from = grid.index(wi0 + i, wj0 + j), to = window.index(i, j);
+        uint8_t c = classes[from];
+        // The window's edge keeps the first propagation's distances, unless it is the image's.
+        bool edge = (i == 0 && wi0 > 0) || (j == 0 && wj0 > 0) ||
+                    (i == window.width - 1 && wi1 < width - 1) ||
+                    (j == window.height - 1 && wj1 < height - 1);
+        if (c == kFree && (bridged[from] || edge))
+          c = kFixed;
+        windowClasses[to] = c;
+        windowDistance.values[to] = distance.values[from];
+      }
+    PropagateOptions propagateOptions = options.propagate;
+    propagateOptions.threads = options.threads;
+    stats.windowPixels = windowCount;
+    stats.propagate = propagate(windowDistance, windowClasses, propagateOptions);
+    stats.propagateMs = msSince(start);
+
+    start = Clock::now();
+    BodyView windowView;
+    windowView.grid = window;
+    windowView.mask.resize(windowCount);
+    windowView.front.grid = window;
+    windowView.front.values.resize(windowCount);
+    Image unknown{window, std::vector<float>(windowCount, NAN)};
+    const float resolveThreshold = options.solveDepth.tolerance * field.grid.voxel;
+    for (int j = 0; j < window.height; ++j)
+      for (int i = 0; i < window.width; ++i) {
+        size_t from = grid.index(wi0 + i, wj0 + j), to = window.index(i, j);
+        windowView.mask[to] = view.mask[from];
+        windowView.front.values[to] = view.front.values[from];
+        // Only pixels whose d moved by more than the depth solver's tolerance are re-solved: a
+        // smaller change moves z by less than that tolerance (|dz / dd| ~ 1 off grazing rays).
+        if (windowClasses[to] == kFree &&
+            std::abs(windowDistance.values[to] - distance.values[from]) > resolveThreshold)
+          unknown.values[to] = windowDistance.values[to];
+      }
+    SolveDepthOptions solveOptions = options.solveDepth;
+    solveOptions.threads = options.threads;
+    Image solved = solveDepth(field, windowView, unknown, solveOptions);
+    for (int j = 0; j < window.height; ++j)
+      for (int i = 0; i < window.width; ++i) {
+        size_t from = grid.index(wi0 + i, wj0 + j), to = window.index(i, j);
+        if (windowClasses[to] != kFree)
+          continue;
+        distance.values[from] = windowDistance.values[to];
+        if (std::isfinite(unknown.values[to]))
+          depth.values[from] = solved.values[to];
+      }
+    stats.solveMs = msSince(start);
+  }
+
+  // 4: distance-weighted Jacobi smoothing of z near the bridges, border fixed.
+  if (options.smoothingIterations > 0 && stats.bridgedPixels > 0) {
+    start = Clock::now();
+    // Pixels within smoothingReach of a bridged one: separable dilation, rows then columns.
+    const int reach = std::max(0, options.smoothingReach);
+    std::vector<uint8_t> rowNear(count, 0), near(count, 0);
+    parallelFor(size_t(height), 8, options.threads, [&](size_t jj) {
+      const size_t row = grid.index(0, int(jj));
+      int lastBridged = -1 - reach;
+      for (int i = 0; i < width; ++i) {
+        if (bridged[row + size_t(i)])
+          lastBridged = i;
+        rowNear[row + size_t(i)] = i - lastBridged <= reach;
+      }
+      lastBridged = width + reach;
+      for (int i = width - 1; i >= 0; --i) {
+        if (bridged[row + size_t(i)])
+          lastBridged = i;
+        rowNear[row + size_t(i)] |= uint8_t(lastBridged - i <= reach);
+      }
+    });
+    parallelFor(size_t(width), 64, options.threads, [&](size_t ii) {
+      int last = -1 - reach;
+      for (int j = 0; j < height; ++j) {
+        if (rowNear[grid.index(int(ii), j)])
+          last = j;
+        near[grid.index(int(ii), j)] = j - last <= reach;
+      }
+      last = height + reach;
+      for (int j = height - 1; j >= 0; --j) {
+        if (rowNear[grid.index(int(ii), j)])
+          last = j;
+        near[grid.index(int(ii), j)] |= uint8_t(last - j <= reach);
+      }
+    });
+    const float inverseDistance =
+        options.smoothingDistance > 0.0f ? 1.0f / options.smoothingDistance : 1e30f;
+    const int si0 = std::max(0, bi0 - reach), si1 = std::min(width - 1, bi1 + reach);
+    const int sj0 = std::max(0, bj0 - reach), sj1 = std::min(height - 1, bj1 + reach);
+    std::vector<float> a(depth.values), b(depth.values);
+    for (int iteration = 0; iteration < options.smoothingIterations; ++iteration) {
+      parallelFor(size_t(sj1 - sj0 + 1), 8, options.threads, [&](size_t jj) {
+        const int j = sj0 + int(jj);
+        for (int i = si0; i <= si1; ++i) {
+          size_t idx = grid.index(i, j);
+          if (classes[idx] != kFree || !near[idx]) {
+            b[idx] = a[idx];
+            continue;
+          }
+          float edgeSum = 0.0f, cornerSum = 0.0f, edges = 0.0f, corners = 0.0f;
+          for (int dj = -1; dj <= 1; ++dj)
+            for (int di = -1; di <= 1; ++di) {
+              if (!di && !dj)
+                continue;
+              int ni = i + di, nj = j + dj;
+              if (ni < 0 || nj < 0 || ni >= width || nj >= height)
+                continue;
+              size_t n = grid.index(ni, nj);
+              if (classes[n] == kOutside)
+                continue;
+              if (di && dj)
+                cornerSum += a[n], corners += 1.0f;
+              else
+                edgeSum += a[n], edges += 1.0f;
+            }
+          float inverseWeight = shared::propagateInverseWeight(edges, corners);
+          float w = std::clamp(distance.values[idx] * inverseDistance, 0.0f, 1.0f);
+          b[idx] = inverseWeight > 0.0f
+                       ? shared::propagateUpdate(a[idx], edgeSum, cornerSum, inverseWeight, 0.0f, w)
+                       : a[idx];
+        }
+      });
+      std::swap(a, b);
+    }
+    std::vector<size_t> undone(size_t(height), 0);
+    parallelFor(size_t(sj1 - sj0 + 1), 8, options.threads, [&](size_t row) {
+      const size_t jj = size_t(sj0) + row;
+      for (int i = si0; i <= si1; ++i) {
+        size_t idx = grid.index(i, int(jj));
+        if (classes[idx] != kFree || a[idx] == depth.values[idx])
+          continue;
+        glm::vec2 p = grid.centre(i, int(jj));
+        if (field.sample({p.x, p.y, a[idx]}) < 0.0f) {
+          ++undone[jj];
+          continue;
+        }
+        depth.values[idx] = a[idx];
+      }
+    });
+    for (size_t u : undone)
+      stats.smoothUndone += u;
+    stats.smoothMs = msSince(start);
+  }
+  if (bridgedOut)
+    *bridgedOut = std::move(bridged);
+  return stats;
+}
+
+} // namespace gs
