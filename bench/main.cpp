@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_outline.h"
 #include "bench_sdf.h"
 #include "error.h"
 
@@ -13,7 +14,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   const char* usage = "usage: garmentsketch-bench <case> [options]\n"
                       "cases:\n"
-                      "  sdf    body signed distance field, CPU and GPU (--help for options)\n";
+                      "  sdf      body signed distance field, CPU and GPU (--help for options)\n"
+                      "  outline  outline garments regenerated after a stroke, per stage\n";
   if (args.empty() || args[0] == "--help") {
     std::fputs(usage, args.empty() ? stderr : stdout);
     return args.empty() ? 2 : 0;
@@ -23,6 +25,8 @@ int main(int argc, char** argv) {
   try {
     if (name == "sdf")
       return gs::bench::runSdfBench(args);
+    if (name == "outline")
+      return gs::bench::runOutlineBench(args);
     std::fprintf(stderr, "garmentsketch-bench: unknown case '%s'\n%s", name.c_str(), usage);
     return 2;
   } catch (const gs::InputError& e) {

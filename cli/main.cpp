@@ -20,7 +20,8 @@ const char* kUsage =
     "  info        Vulkan devices, their limits, and versions\n"
     "  mannequin   build the built-in mannequin body and export it (.glb, .gltf, .obj)\n"
     "  sdf         the signed distance field of a body, written as NRRD\n"
-    "  demo        mannequin and its field on the GPU and the CPU, into out/demo/\n"
+    "  outline     a garment from an outline sketch (Turquin et al. 2004), front and back\n"
+    "  demo        mannequin, its field on the GPU and the CPU, and the example garments\n"
     "\n"
     "Run 'garmentsketch <command> --help' for a command's options.\n";
 
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
       return gs::cli::runMannequin(args);
     if (command == "sdf")
       return gs::cli::runSdf(args);
+    if (command == "outline")
+      return gs::cli::runOutline(args);
     if (command == "demo")
       return gs::cli::runDemo(args);
     std::fprintf(stderr, "garmentsketch: unknown command '%s'\n%s", command.c_str(), kUsage);

@@ -282,7 +282,7 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   std::vector<SegmentSpan> spans = segmentSpans(outline, name);
   panel.pieces.resize(spans.size());
   for (size_t s = 0; s < spans.size(); ++s) {
-    RimPiece& piece = panel.pieces[s];
+    OutlineRimPiece& piece = panel.pieces[s];
     piece.kind = inferred.classes[s];
     piece.seam = piece.kind == SegmentClass::Silhouette;
     piece.open = piece.kind == SegmentClass::Border;
@@ -331,7 +331,7 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
   if (backOutline)
     classes = classifySegments(outline, view, options.classify);
   else
-    for (const RimPiece& piece : front.pieces)
+    for (const OutlineRimPiece& piece : front.pieces)
       classes.push_back(piece.kind);
   stats.classifyMs = msSince(t);
 
@@ -369,7 +369,7 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
     // A back outline of its own: each point of a silhouette between breakpoints off the body
     // takes the nearest front seam point's values.
     std::vector<size_t> frontSeam;
-    for (const RimPiece& piece : front.pieces)
+    for (const OutlineRimPiece& piece : front.pieces)
       if (piece.seam)
         for (size_t k = 0; k < piece.count; ++k)
           frontSeam.push_back((piece.begin + k) % front.rim.size());

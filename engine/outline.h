@@ -65,7 +65,7 @@ struct PanelStats {
 };
 
 // A piece of the rim between two breakpoints.
-struct RimPiece {
+struct OutlineRimPiece {
   SegmentClass kind = SegmentClass::Silhouette;
   bool seam = false;           // silhouette: sewn to the other panel
   bool open = false;           // border: a free edge of the garment
@@ -84,7 +84,7 @@ struct Panel {
   // repeated, with their z; d per point; pieces per segment, in outline order.
   std::vector<glm::vec3> rim;
   std::vector<float> rimDistance;
-  std::vector<RimPiece> pieces;
+  std::vector<OutlineRimPiece> pieces;
   PanelStats stats;
 };
 

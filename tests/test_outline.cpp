@@ -53,7 +53,7 @@ TEST_CASE("outline: the skirt's panels lie outside the body, front before back")
   // Figure 2: the waistband and both halves of the vee hem are borders, the sides silhouettes.
   REQUIRE(garment.front.pieces.size() == 5);
   size_t open = 0, seams = 0;
-  for (const RimPiece& piece : garment.front.pieces) {
+  for (const OutlineRimPiece& piece : garment.front.pieces) {
     CHECK(piece.seam != piece.open);
     open += piece.open;
     seams += piece.seam;
@@ -116,7 +116,7 @@ TEST_CASE("outline: the skirt's panels lie outside the body, front before back")
     }
   }
   for (size_t p = 0; p < front.pieces.size(); ++p) {
-    const RimPiece& piece = front.pieces[p];
+    const OutlineRimPiece& piece = front.pieces[p];
     if (!piece.seam)
       continue;
     for (size_t k = 0; k < piece.count; ++k) {
@@ -153,7 +153,7 @@ TEST_CASE("outline: a back outline replaces the borders, seams follow the front"
   OutlineSolver& s = solver();
   Garment garment = s.solve(front, &back, coarse());
   CHECK(garment.back.grid.height >= garment.front.grid.height);
-  for (const RimPiece& piece : garment.back.pieces)
+  for (const OutlineRimPiece& piece : garment.back.pieces)
     if (piece.seam)
       for (size_t k = 0; k < piece.count; ++k) {
         size_t index = (piece.begin + k) % garment.back.rim.size();

@@ -1,0 +1,186 @@
+// The outline case: regeneration of each example garment after a stroke, stage by stage, with
+// the body's distance field cached (as the viewer keeps it), at several pixel sizes; and the
+// check that the accelerated propagation reaches plain Jacobi's converged solution.
+#include "bench_outline.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "bench_util.h"
+#include "error.h"
+#include "mannequin.h"
+#include "outline_garment.h"
+#include "propagate.h"
+
+namespace gs::bench {
+
+namespace {
+
+// Propagation on a solved panel's own domain: multigrid from the contour mean against plain
+// Jacobi run to convergence. Returns the largest difference relative to the largest distance.
+struct JacobiCheck {
+  double relativeDifference = 0.0;
+  double multigridSweeps = 0.0;
+  int jacobiSweeps = 0;
+  bool jacobiConverged = false;
+};
+
+JacobiCheck checkAgainstJacobi(const Panel& panel) {
+  Image start = panel.distance;
+  float largest = 0.0f;
+  for (size_t i = 0; i < start.values.size(); ++i) {
+    if (panel.classes[i] == uint8_t(PixelClass::Outside))
+      start.values[i] = 0.0f;
+    else if (std::isfinite(start.values[i]))
+      largest = std::max(largest, std::abs(start.values[i]));
+  }
+  Image multigrid = start, jacobi = start;
+  PropagateStats a = propagate(multigrid, panel.classes);
+  PropagateOptions plain;
+  plain.tolerance = 1e-7f;
+  PropagateStats b = propagatePlainJacobi(jacobi, panel.classes, plain);
+  JacobiCheck check;
+  for (size_t i = 0; i < start.values.size(); ++i)
+    if (panel.classes[i] == uint8_t(PixelClass::Free))
+      check.relativeDifference = std::max(
+          check.relativeDifference,
+          double(std::abs(multigrid.values[i] - jacobi.values[i]) / std::max(largest, 1e-9f)));
+  check.multigridSweeps = a.sweepEquivalents;
+  check.jacobiSweeps = b.fineSweeps;
+  check.jacobiConverged = b.converged;
+  return check;
+}
+
+} // namespace
+
+int runOutlineBench(const std::vector<std::string>& args) {
+  std::string examples = std::string(GS_SOURCE_DIR) + "/examples";
+  std::vector<std::string> names = {
+      "skirt", "skirt_added_corners", "pullover", "robe", "poncho", "scarf", "trousers", "dress"};
+  std::vector<float> pixels = {0.004f, 0.002f, 0.001f, 0.0005f};
+  int runs = 5;
+  std::string jsonFile;
+  bool jacobi = true;
+  for (size_t i = 0; i < args.size(); ++i) {
+    auto next = [&]() -> std::string {
+      if (i + 1 >= args.size())
+        throw InputError(args[i] + " needs a value");
+      return args[++i];
+    };
+    if (args[i] == "--examples") {
+      names.clear();
+      std::stringstream s(next());
+      for (std::string item; std::getline(s, item, ',');)
+        names.push_back(item);
+    } else if (args[i] == "--pixels-mm") {
+      pixels.clear();
+      std::stringstream s(next());
+      for (std::string item; std::getline(s, item, ',');)
+        pixels.push_back(float(std::atof(item.c_str())) * 0.001f);
+    } else if (args[i] == "--runs") {
+      runs = std::max(1, std::atoi(next().c_str()));
+    } else if (args[i] == "--json") {
+      jsonFile = next();
+    } else if (args[i] == "--no-jacobi") {
+      jacobi = false;
+    } else if (args[i] == "--help") {
+      std::printf(
+          "garmentsketch-bench outline [--examples skirt,dress,...] [--pixels-mm 4,2,1,0.5]\n"
+          "  [--runs 5] [--json FILE] [--no-jacobi]\n"
+          "Regenerates each example garment (front and back, stitched) on the mannequin\n"
+          "with the distance field cached; median of --runs after a warm-up, per stage.\n"
+          "At the coarsest pixel size, also checks propagation against plain Jacobi run\n"
+          "to convergence on the skirt's front panel.\n");
+      return 0;
+    } else {
+      throw InputError("unknown option '" + args[i] + "'");
+    }
+  }
+  Body body = buildMannequin();
+  double fieldStart = nowMs();
+  OutlineSolverOptions solverOptions;
+  solverOptions.field.voxel = 0.01f;
+  OutlineSolver solver(body.mesh, solverOptions);
+  std::printf("mannequin field %dx%dx%d at %.0f mm: %.0f ms (cached for every case below)\n",
+              solver.field().grid.dims.x, solver.field().grid.dims.y, solver.field().grid.dims.z,
+              solver.field().grid.voxel * 1000.0f, nowMs() - fieldStart);
+
+  Report report;
+  report.columns = {"garment", "pixel mm",  "pixels",    "path",  "regen ms",
+                    "infer",   "pixels ms", "propagate", "depth", "tension",
+                    "mesh",    "MG sweeps", "triangles"};
+  for (const std::string& name : names) {
+    Sketch sketch = readSketch(examples + "/" + name + ".json");
+    for (float pixel : pixels) {
+      OutlineGarmentOptions options;
+      options.panel.pixel = pixel;
+      std::vector<double> total, infer, pix, prop, depth, tension, mesh, sweeps;
+      OutlineGarment garment;
+      solver.bodyView(pixel); // the body view at a new pixel size is made once, like the field
+      for (int r = 0; r <= runs; ++r) {
+        garment = buildOutlineGarment(solver, sketch, nullptr, options, name);
+        if (r == 0)
+          continue;
+        const OutlineGarmentStats& s = garment.stats;
+        total.push_back(s.totalMs);
+        infer.push_back(s.front.classifyMs + s.front.inferMs + s.back.classifyMs + s.back.inferMs);
+        pix.push_back(s.front.pixelsMs + s.back.pixelsMs);
+        prop.push_back(s.front.propagateMs + s.back.propagateMs);
+        depth.push_back(s.front.solveMs + s.back.solveMs);
+        tension.push_back(s.front.tensionMs + s.back.tensionMs);
+        mesh.push_back(s.meshMs);
+        sweeps.push_back(s.front.propagate.sweepEquivalents);
+      }
+      size_t panelPixels = garment.panels.front.grid.pixelCount();
+      report.rows.push_back({name, fixed(pixel * 1000.0, 1), std::to_string(panelPixels), "cpu",
+                             fixed(median(total), 1), fixed(median(infer), 1),
+                             fixed(median(pix), 1), fixed(median(prop), 1), fixed(median(depth), 1),
+                             fixed(median(tension), 1), fixed(median(mesh), 1),
+                             fixed(median(sweeps), 0),
+                             std::to_string(garment.mesh.triangleCount())});
+      report.json.push_back({{"garment", name},
+                             {"pixel_m", pixel},
+                             {"panel_pixels", panelPixels},
+                             {"path", "cpu"},
+                             {"regenerate_ms", median(total)},
+                             {"infer_ms", median(infer)},
+                             {"outline_pixels_ms", median(pix)},
+                             {"propagate_ms", median(prop)},
+                             {"solve_depth_ms", median(depth)},
+                             {"tension_ms", median(tension)},
+                             {"mesh_ms", median(mesh)},
+                             {"propagate_sweep_equivalents", median(sweeps)},
+                             {"triangles", garment.mesh.triangleCount()},
+                             {"runs", runs}});
+      std::printf("  %s %.1f mm: %.1f ms\n", name.c_str(), pixel * 1000.0f, median(total));
+      std::fflush(stdout);
+      if (jacobi && name == names.front() && pixel == pixels.front()) {
+        JacobiCheck check = checkAgainstJacobi(garment.panels.front);
+        std::printf("propagation check on %s's front panel at %.1f mm: multigrid %.0f sweep "
+                    "equivalents, plain Jacobi %d sweeps (%s), largest difference %.2e of the "
+                    "largest distance\n",
+                    name.c_str(), pixel * 1000.0f, check.multigridSweeps, check.jacobiSweeps,
+                    check.jacobiConverged ? "converged" : "not converged",
+                    check.relativeDifference);
+      }
+    }
+  }
+  std::printf(
+      "\noutline benchmark (regeneration after a stroke, field cached), medians of %d runs\n",
+      runs);
+  report.print();
+  if (!jsonFile.empty()) {
+    std::ofstream out(jsonFile);
+    out << report.json.dump(2) << '\n';
+    if (!out)
+      throw InputError(jsonFile + ": cannot write");
+    std::printf("wrote %s\n", jsonFile.c_str());
+  }
+  return 0;
+}
+
+} // namespace gs::bench

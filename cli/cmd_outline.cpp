@@ -1,0 +1,100 @@
+// garmentsketch outline: a garment from an outline sketch (Turquin, Cani, Hughes, SBIM 2004),
+// front and back panels stitched along the silhouettes, exported as glTF (and OBJ, PNG).
+#include <chrono>
+#include <cstdio>
+#include <optional>
+
+#include "body_report.h"
+#include "commands.h"
+#include "error.h"
+#include "outline_garment.h"
+#include "preview.h"
+
+namespace gs::cli {
+
+int runOutline(const std::vector<std::string>& argv) {
+  CommandSpec spec{"outline",
+                   "Builds a garment from an outline sketch drawn over the body's front view "
+                   "(docs/sketch-format.md): front and back panels, stitched along the "
+                   "silhouettes, written as glTF with a PBR material.",
+                   {{"--sketch", "FILE.json", "the sketch; required"},
+                    {"--back", "FILE.json", "a back-view sketch (its back view, else its front)"},
+                    bodyOption(),
+                    {"--pixel", "M", "pixel size of the sketch plane, metres (default 0.002)"},
+                    {"--voxel", "M", "voxel of the body's distance field, metres (default 0.01)"},
+                    {"--front-only", "", "only the front panel, as in the paper"},
+                    {"--no-tension", "", "skip the tension step between limbs"},
+                    {"--with-body", "", "also write the body into the glTF"},
+                    {"--out", "GARMENT.glb", "output glTF (.glb or .gltf); required"},
+                    {"--obj", "GARMENT.obj", "also write OBJ"},
+                    {"--png", "PREVIEW.png", "also write a shaded front and side view"},
+                    {"--cpu", "", "run the CPU reference path (the only outline path so far)"}}};
+  Args args(spec, argv);
+  if (args.helpRequested()) {
+    std::fputs(helpText(spec).c_str(), stdout);
+    return 0;
+  }
+  auto sketchFile = args.value("--sketch");
+  auto out = args.value("--out");
+  if (!sketchFile)
+    throw UsageError("outline: --sketch FILE.json is required");
+  if (!out)
+    throw UsageError("outline: --out GARMENT.glb is required");
+  Sketch sketch = readSketch(*sketchFile);
+  std::optional<Sketch> backSketch;
+  if (auto back = args.value("--back"))
+    backSketch = readSketch(*back);
+  Body body = loadBodyOrMannequin(args);
+
+  OutlineSolverOptions solverOptions;
+  solverOptions.field.voxel = args.floatValue("--voxel", 0.001f, 0.1f).value_or(0.01f);
+  OutlineGarmentOptions options;
+  options.panel.pixel = args.floatValue("--pixel", 0.0002f, 0.05f).value_or(0.002f);
+  options.panel.tension = !args.flag("--no-tension");
+  options.frontOnly = args.flag("--front-only");
+
+  std::printf("%s\n", describeBody(body).c_str());
+  std::printf("path: CPU (the outline stages have no GPU path yet)\n");
+  std::fflush(stdout);
+  auto start = std::chrono::steady_clock::now();
+  OutlineSolver solver(body.mesh, solverOptions);
+  double fieldMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  std::printf("%s (distance field %.0f ms)\n", describeGrid(solver.field().grid).c_str(), fieldMs);
+  OutlineGarment garment = buildOutlineGarment(solver, sketch, backSketch ? &*backSketch : nullptr,
+                                               options, *sketchFile);
+  const OutlineGarmentStats& s = garment.stats;
+  std::printf("garment '%s': %s triangles, %zu open boundary loops, lowest vertex %.1f mm from "
+              "the body\n",
+              garment.exportMesh.name.c_str(), withThousands(garment.mesh.triangleCount()).c_str(),
+              s.boundaryLoops, s.lowestBodyDistance * 1000.0f);
+  if (s.projectedVertices)
+    std::printf("  %zu vertices were inside the body and were pushed out onto its surface\n",
+                s.projectedVertices);
+  std::printf("time: %.1f ms after the field (front panel %.1f ms, back panel %.1f ms, meshing "
+              "%.1f ms)\n",
+              s.totalMs, s.front.totalMs, s.back.totalMs, s.meshMs);
+
+  ExportScene scene;
+  scene.meshes.push_back(garment.exportMesh);
+  if (args.flag("--with-body"))
+    scene.meshes.push_back(bodyExportMesh(body));
+  saveGltf(scene, *out);
+  std::printf("wrote %s\n", out->c_str());
+  if (auto obj = args.value("--obj")) {
+    saveObj(scene, *obj);
+    std::printf("wrote %s\n", obj->c_str());
+  }
+  if (auto png = args.value("--png")) {
+    ExportScene view = scene;
+    if (!args.flag("--with-body"))
+      view.meshes.push_back(bodyExportMesh(body));
+    PreviewOptions preview;
+    preview.bodyMesh = int(view.meshes.size()) - 1;
+    writePng(renderPreview(view, preview), *png);
+    std::printf("wrote %s\n", png->c_str());
+  }
+  return 0;
+}
+
+} // namespace gs::cli

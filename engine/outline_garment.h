@@ -1,0 +1,60 @@
+#pragma once
+// The whole outline-sketching pipeline from a sketch file to a garment mesh (Turquin, Cani,
+// Hughes, SBIM 2004, sections 3-5, and past the paper: a back panel stitched to the front along
+// the silhouettes), and its conversion to an exportable mesh. The command line and the viewer
+// both call buildOutlineGarment, so neither owns any of the algorithm.
+#include <string>
+
+#include "body_io.h"
+#include "outline.h"
+#include "outline_mesh.h"
+#include "sketch.h"
+
+namespace gs {
+
+struct OutlineGarmentOptions {
+  PanelOptions panel;     // pixel size and the stages' options
+  bool frontOnly = false; // the paper's single front panel, open at its silhouettes
+  float minGap = 0.0f;    // metres; vertices closer to the body than this are pushed out
+};
+
+struct OutlineGarmentStats {
+  PanelStats front, back;
+  double meshMs = 0.0;  // panel meshes and stitching
+  double totalMs = 0.0; // everything after the cached field and views
+  size_t boundaryLoops = 0;
+  size_t unmatchedSeamVertices = 0;
+  size_t projectedVertices = 0; // vertices pushed out of the body (OutlineGarmentOptions::minGap)
+  float lowestBodyDistance = 0.0f; // smallest signed distance of a garment vertex to the body, m
+};
+
+struct OutlineGarment {
+  Garment panels;    // front and back panels as solved (back empty when frontOnly)
+  TriangleMesh mesh; // welded: one manifold mesh with the open ends as boundary loops
+  std::vector<glm::vec3> normals;
+  ExportMesh exportMesh; // split at UV seams, ready for saveGltf / saveObj
+  OutlineGarmentStats stats;
+};
+
+// Replays `sketch` (its front view, and its back view when present, or `backSketch`'s when
+// given: its back view, else its front view), solves the panels against the solver's body and
+// builds the garment. Throws InputError naming what is wrong with the sketch (open outline,
+// self-crossing, wholly off the body, ...), each message starting with `source`.
+OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
+                                   const Sketch* backSketch, const OutlineGarmentOptions& options,
+                                   const std::string& source);
+
+// The garment as one ExportMesh named `name`. Seam vertices are shared in the welded garment but
+// have one UV on the front panel and another on the back, so a vertex is split where its corners
+// disagree on the UV; split copies keep the welded normal, so the seams shade without a crease.
+ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& name,
+                             glm::vec4 baseColor = {0.55f, 0.18f, 0.20f, 1.0f});
+
+// A single panel (front-only garments) as an ExportMesh.
+ExportMesh panelExportMesh(const PanelMesh& panel, const std::string& name,
+                           glm::vec4 baseColor = {0.55f, 0.18f, 0.20f, 1.0f});
+
+// The body as an ExportMesh with area-weighted normals and a skin material.
+ExportMesh bodyExportMesh(const Body& body);
+
+} // namespace gs
