@@ -1,0 +1,140 @@
+// The whole outline pipeline (engine/outline_garment.h) on the shipped examples over the
+// mannequin: one manifold mesh, the expected open ends, the rim on the drawn strokes, nothing
+// inside the body, and an exported file that loads back. Coarse field and pixels keep it fast.
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <catch2/catch.hpp>
+#include <glm/geometric.hpp>
+
+#include "body_io.h"
+#include "mannequin.h"
+#include "outline_garment.h"
+#include "test_util.h"
+
+using namespace gs;
+
+namespace {
+
+OutlineSolver& mannequinSolver() {
+  static Body body = buildMannequin();
+  static OutlineSolver solver = [] {
+    OutlineSolverOptions options;
+    options.field.voxel = 0.015f;
+    return OutlineSolver(body.mesh, options);
+  }();
+  return solver;
+}
+
+float distanceToPolyline(glm::vec2 p, const Polyline2& loop) {
+  float best = std::numeric_limits<float>::max();
+  for (size_t i = 0; i < loop.size(); ++i) {
+    glm::vec2 a = loop[i], b = loop[(i + 1) % loop.size()];
+    glm::vec2 ab = b - a;
+    float t = std::clamp(glm::dot(p - a, ab) / std::max(glm::dot(ab, ab), 1e-20f), 0.0f, 1.0f);
+    best = std::min(best, glm::length(p - (a + t * ab)));
+  }
+  return best;
+}
+
+// Vertices on boundary edges (edges used by one triangle) of a welded mesh.
+std::vector<uint32_t> boundaryVertices(const TriangleMesh& mesh) {
+  std::map<std::pair<uint32_t, uint32_t>, int> uses;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+    for (int e = 0; e < 3; ++e) {
+      uint32_t a = mesh.indices[t + e], b = mesh.indices[t + (e + 1) % 3];
+      uses[std::minmax(a, b)]++;
+    }
+  std::vector<uint32_t> out;
+  for (const auto& [edge, count] : uses)
+    if (count == 1) {
+      out.push_back(edge.first);
+      out.push_back(edge.second);
+    }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+} // namespace
+
+TEST_CASE("outline garment: every example becomes one manifold garment outside the body") {
+  struct Expected {
+    const char* name;
+    size_t openEnds; // boundary loops: waist, hem, neck, cuffs, ...
+  };
+  // skirt: waist and hem; pullover: neck, hem, two cuffs; trousers: waist and two hems.
+  for (Expected e : {Expected{"skirt", 2}, Expected{"skirt_added_corners", 2},
+                     Expected{"pullover", 4}, Expected{"trousers", 3}, Expected{"dress", 2}}) {
+    CAPTURE(e.name);
+    Sketch sketch = readSketch(std::string(GS_SOURCE_DIR) + "/examples/" + e.name + ".json");
+    OutlineGarmentOptions options;
+    options.panel.pixel = 0.004f;
+    OutlineGarment garment =
+        buildOutlineGarment(mannequinSolver(), sketch, nullptr, options, e.name);
+    // Manifold as a mesh: every edge in at most two triangles, once in each direction. (Welding
+    // by position would join front and back where the garment pinches to zero thickness, which
+    // is a known defect of the back panel's solve, not of the mesh.)
+    std::map<std::pair<uint32_t, uint32_t>, int> directed;
+    for (size_t t = 0; t + 2 < garment.mesh.indices.size(); t += 3)
+      for (int k = 0; k < 3; ++k)
+        directed[{garment.mesh.indices[t + k], garment.mesh.indices[t + (k + 1) % 3]}]++;
+    size_t repeated = 0;
+    for (const auto& [edge, count] : directed)
+      repeated += count > 1;
+    CHECK(repeated == 0);
+    CHECK(garment.stats.boundaryLoops == e.openEnds);
+    CHECK(garment.stats.unmatchedSeamVertices == 0);
+    // Nothing inside the body: at least -0.5 voxel of the body's field.
+    CHECK(garment.stats.lowestBodyDistance >= -0.5f * mannequinSolver().field().grid.voxel);
+
+    // The open ends lie on the drawn outline (borders of front and back panels).
+    Outline front = replayView(sketch.front, sketch.settings);
+    ClosedOutline outline = closedOutlineOrThrow(front, "front");
+    Polyline2 backLoop = outline.points;
+    if (sketch.back)
+      backLoop = backViewOutline(front, *sketch.back, sketch.settings).points;
+    size_t near = 0, total = 0;
+    float worst = 0.0f;
+    for (uint32_t v : boundaryVertices(garment.mesh)) {
+      glm::vec2 p(garment.mesh.positions[v].x, garment.mesh.positions[v].y);
+      float d = std::min(distanceToPolyline(p, outline.points), distanceToPolyline(p, backLoop));
+      worst = std::max(worst, d);
+      near += d <= 0.25f * options.panel.pixel;
+      total++;
+    }
+    CAPTURE(worst, near, total);
+    CHECK(total > 0);
+    // Vertices the body pushed out of itself may leave the stroke; all others sit on it.
+    CHECK(total - near <= garment.stats.projectedVertices);
+  }
+}
+
+TEST_CASE("outline garment: the exported glTF loads back with the same triangles") {
+  test::TempFolder folder;
+  Sketch sketch = readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
+  OutlineGarmentOptions options;
+  options.panel.pixel = 0.004f;
+  OutlineGarment garment =
+      buildOutlineGarment(mannequinSolver(), sketch, nullptr, options, "skirt");
+  ExportScene scene;
+  scene.meshes.push_back(garment.exportMesh);
+  saveGltf(scene, folder.file("skirt.glb"));
+  Body back = loadGltf(folder.file("skirt.glb"));
+  CHECK(back.mesh.triangleCount() == garment.mesh.triangleCount());
+  CHECK(garment.exportMesh.uvs.size() == garment.exportMesh.positions.size());
+  CHECK(garment.exportMesh.normals.size() == garment.exportMesh.positions.size());
+}
+
+TEST_CASE("outline garment: bad sketches are refused with what and where") {
+  Sketch open;
+  open.front.strokes.push_back({{-0.1f, 1.0f}, {0.1f, 1.0f}, {0.1f, 0.8f}});
+  CHECK_THROWS_WITH(buildOutlineGarment(mannequinSolver(), open, nullptr, {}, "open.json"),
+                    Catch::Contains("open.json") && Catch::Contains("open"));
+  Sketch offBody;
+  offBody.front.strokes.push_back(
+      {{1.5f, 1.5f}, {1.8f, 1.5f}, {1.8f, 1.8f}, {1.5f, 1.8f}, {1.5f, 1.5f}});
+  CHECK_THROWS_WITH(buildOutlineGarment(mannequinSolver(), offBody, nullptr, {}, "off.json"),
+                    Catch::Contains("off.json") && Catch::Contains("over the body"));
+}
