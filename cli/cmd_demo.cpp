@@ -12,6 +12,8 @@
 #include "commands.h"
 #include "error.h"
 #include "mannequin.h"
+#include "outline_garment.h"
+#include "preview.h"
 #include "vk_context.h"
 
 namespace gs::cli {
@@ -27,11 +29,13 @@ double msSince(std::chrono::steady_clock::time_point start) {
 
 int runDemo(const std::vector<std::string>& argv) {
   CommandSpec spec{"demo",
-                   "Builds the mannequin and its distance field on the GPU and the CPU, writes "
-                   "them to the output folder, and prints a table of times.",
+                   "Builds the mannequin and its distance field on the GPU and the CPU, then the "
+                   "example outline garments on it, writes everything (glb, nrrd, png) to the "
+                   "output folder, and prints tables of times.",
                    {{"--out-dir", "DIR", "output folder (default out/demo)"},
                     {"--res", "N", "distance field samples along the longest side (default 128)"},
                     {"--cpu", "", "skip the Vulkan path"},
+                    {"--examples", "DIR", "example sketches (default: the source tree's)"},
                     {"--device", "NAME|INDEX", "Vulkan device to use"}}};
   Args args(spec, argv);
   if (args.helpRequested()) {
@@ -122,6 +126,43 @@ int runDemo(const std::vector<std::string>& argv) {
                 row.output.c_str());
   if (!agreement.empty())
     std::printf("\n%s\n", agreement.c_str());
+
+  // The example garments of outline sketching, on the same mannequin.
+  std::string examples = args.valueOr("--examples", GS_EXAMPLES_DIR);
+  if (!std::filesystem::is_directory(examples)) {
+    std::printf("\nexample garments skipped: %s is not a folder (use --examples DIR)\n",
+                examples.c_str());
+    return 0;
+  }
+  auto fieldStart = std::chrono::steady_clock::now();
+  OutlineSolverOptions solverOptions;
+  solverOptions.field.voxel = 0.01f;
+  OutlineSolver solver(body.mesh, solverOptions);
+  std::printf("\noutline garments (CPU path; body field %.0f ms at 10 mm, cached)\n",
+              msSince(fieldStart));
+  std::printf("%-22s  %10s  %12s  %10s  %s\n", "garment", "triangles", "open ends", "time (ms)",
+              "output");
+  ExportMesh bodyMesh = bodyExportMesh(body);
+  for (const char* name : {"skirt", "skirt_added_corners", "pullover", "robe", "poncho", "scarf",
+                           "trousers", "dress"}) {
+    std::string file = examples + "/" + name + ".json";
+    if (!std::filesystem::exists(file))
+      continue;
+    OutlineGarmentOptions options;
+    options.panel.pixel = 0.002f;
+    OutlineGarment garment = buildOutlineGarment(solver, readSketch(file), nullptr, options, file);
+    ExportScene garmentScene;
+    garmentScene.meshes.push_back(garment.exportMesh);
+    garmentScene.meshes.push_back(bodyMesh);
+    std::string out = dir + "/" + name + ".glb", png = dir + "/" + name + ".png";
+    saveGltf(garmentScene, out);
+    PreviewOptions preview;
+    preview.bodyMesh = 1;
+    writePng(renderPreview(garmentScene, preview), png);
+    std::printf("%-22s  %10s  %12zu  %10.1f  %s, %s\n", name,
+                withThousands(garment.mesh.triangleCount()).c_str(), garment.stats.boundaryLoops,
+                garment.stats.totalMs, out.c_str(), png.c_str());
+  }
   return 0;
 }
 
