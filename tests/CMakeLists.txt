@@ -21,4 +21,5 @@ foreach(src ${test_sources})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "VK_LOADER_DEBUG=none")
 endforeach()
 
-add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:garmentsketch>)
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:garmentsketch>
+  ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 # Usage: cli_test.sh PATH/TO/garmentsketch
 set -u
 exe=$1
+src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 passed=0
@@ -51,6 +52,13 @@ expect 2 "--pose: 'sitting'" -- "$exe" mannequin --pose sitting --out "$tmp/m.gl
 expect 0 "closed" -- "$exe" mannequin --preset female --out "$tmp/m.glb"
 expect 0 "closed" -- "$exe" info --body "$tmp/m.glb"
 expect 0 "GPU vs CPU field" -- "$exe" demo --res 32 --out-dir "$tmp/demo"
+expect 0 "usage: garmentsketch outline" -- "$exe" outline --help
+expect 2 "--sketch FILE.json is required" -- "$exe" outline --out "$tmp/g.glb"
+printf '{"format": "garmentsketch-sketch", "version": 1, "front": {"strokes": [[[0, 1], [0.1, nan]]]}}' >"$tmp/bad.json"
+expect 1 "bad.json" -- "$exe" outline --sketch "$tmp/bad.json" --out "$tmp/g.glb"
+[ ! -e "$tmp/g.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: g.glb left after an error"; }
+expect 0 "garment 'skirt': .* 2 open boundary loops" -- "$exe" outline --sketch "$src/examples/skirt.json" --pixel 0.004 --voxel 0.015 --out "$tmp/skirt.glb" --obj "$tmp/skirt.obj" --png "$tmp/skirt.png"
+[ -s "$tmp/skirt.glb" ] && [ -s "$tmp/skirt.obj" ] && [ -s "$tmp/skirt.png" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: outline outputs missing"; }
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
