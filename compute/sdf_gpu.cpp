@@ -357,7 +357,7 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   const glm::uvec3 lineThreads[3] = {glm::uvec3(dims.y, dims.z, 1), glm::uvec3(dims.x, dims.z, 1),
                                      glm::uvec3(dims.x, dims.y, 1)};
 
-  CommandBatch batch(ctx_, 8);
+  CommandBatch batch(ctx_, 16);
   batch.beginStage("clear");
   for (uint32_t s = 0; s < slabs; ++s) {
     push.work = glm::uvec4(0, uint32_t(slabNodes[s]), s, 0);
@@ -387,10 +387,18 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   // Coarse to fine: the full schedule (lineRounds, then planeRounds) on the sub-grid of every
   // 2^coarseLevels-th node, then refineRounds of line sweeps on each finer sub-grid. A coarse
   // level moves candidates 2^L voxels per step for 1/8^L of the work; the finer rounds refine.
+  // Automatic: one level once the shortest side has 96+ samples, so the sub-grid keeps 48+ on
+  // every side (a 32-sample sub-grid, from 64^3, was too coarse for the surface: 0.1-0.6% of
+  // samples over 0.1 voxel). Flat body boxes such as 256x239x99 missed the old rule (every side
+  // >= 128) and ran the plane sweeps on the full grid, 2-3x slower.
   const int coarseLevels = options.coarseLevels >= 0
                                ? std::min(options.coarseLevels, 8)
-                               : (std::min({dims.x, dims.y, dims.z}) >= 128 ? 1 : 0);
+                               : (std::min({dims.x, dims.y, dims.z}) >= 96 ? 1 : 0);
   for (int level = coarseLevels; level >= 0; --level) {
+    if (level != coarseLevels) { // a stage per level, so the bench shows where the time goes
+      batch.endStage();
+      batch.beginStage(level == 0 ? "propagate fine" : "propagate level " + std::to_string(level));
+    }
     const uint32_t stride = 1u << level;
     const bool coarsest = level == coarseLevels;
     const int lineRounds = coarsest ? options.lineRounds : options.refineRounds;
