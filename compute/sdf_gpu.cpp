@@ -19,6 +19,12 @@
 //       triangles of its 3x3 neighbours in the previous plane, so candidates travel in a
 //       45-degree pyramid per sweep and the six pyramids cover every direction. One dispatch per
 //       plane (a wavefront), 8 nodes per thread.
+//    c. Opt-in (SdfGpuOptions::upsample, walkSteps): the new nodes of each finer sub-grid test
+//       the triangles of their coarse cell's corners (sdf_upsample.comp), and after propagation
+//       each node walks greedily over the triangles around the vertex of its triangle nearest to
+//       it while one is closer (sdf_walk.comp; the idea of the CPU reference's refinement, with
+//       corners welded by exact position). Both are one dispatch, per node, no chains; they only
+//       ever replace a node's triangle by a closer one, so the bound below still holds.
 //    The default schedule is one line round (cheap seeding of every node) and one plane round;
 //    on grids of 128+ samples per side it runs on the sub-grid of every other node (1/8 of the
 //    work) and two line rounds on the full grid then refine it (SdfGpuOptions::coarseLevels).
@@ -59,6 +65,8 @@
 #include "sdf_finalize.spv.h"
 #include "sdf_propagate.spv.h"
 #include "sdf_propagate_plane.spv.h"
+#include "sdf_upsample.spv.h"
+#include "sdf_walk.spv.h"
 #include "sdf_winding.spv.h"
 
 namespace gs::gpu {
@@ -209,6 +217,42 @@ void crossingItems(const std::vector<glm::vec3>& tri, const GridSpec& grid, int 
   }
 }
 
+// Vertex stars for sdf_walk.comp: corners welded by exact position (glTF bodies split vertices
+// at seams), then (welded vertex of each corner, CSR offsets per vertex, star triangle ids).
+std::vector<uint32_t> vertexStars(const std::vector<glm::vec3>& tri, uint32_t& offsetsBase,
+                                  uint32_t& starBase) {
+  const uint32_t corners = uint32_t(tri.size());
+  std::vector<uint32_t> order(corners);
+  for (uint32_t i = 0; i < corners; ++i)
+    order[i] = i;
+  auto less = [&](uint32_t a, uint32_t b) {
+    const glm::vec3 &p = tri[a], &q = tri[b];
+    return p.x != q.x ? p.x < q.x : (p.y != q.y ? p.y < q.y : p.z < q.z);
+  };
+  std::sort(order.begin(), order.end(), less);
+  std::vector<uint32_t> out(size_t(corners) * 2 + corners + 1);
+  uint32_t vertices = 0;
+  for (uint32_t i = 0; i < corners; ++i) {
+    if (i > 0 && less(order[i - 1], order[i]))
+      ++vertices;
+    out[order[i]] = vertices;
+  }
+  vertices += corners > 0;
+  offsetsBase = corners;
+  starBase = corners + vertices + 1;
+  out.resize(size_t(starBase) + corners);
+  uint32_t* offsets = out.data() + offsetsBase;
+  std::fill(offsets, offsets + vertices + 1, 0u);
+  for (uint32_t c = 0; c < corners; ++c)
+    ++offsets[out[c] + 1];
+  for (uint32_t v = 0; v < vertices; ++v)
+    offsets[v + 1] += offsets[v];
+  std::vector<uint32_t> fill(offsets, offsets + vertices);
+  for (uint32_t c = 0; c < corners; ++c)
+    out[starBase + fill[out[c]]++] = c / 3;
+  return out;
+}
+
 // Threads for `count` items: a 2D fold, as one axis is limited to 65535 workgroups.
 glm::uvec3 itemThreads(size_t count) {
   const size_t row = size_t(4096) * 64;
@@ -237,6 +281,9 @@ SdfGpuSolver::SdfGpuSolver(Context& ctx) : ctx_(ctx) {
       ctx, desc("sdf_finalize", kSdfFinalizeSpv, sizeof(kSdfFinalizeSpv), {1, slabs, slabs}));
   fallback_ =
       Program(ctx, desc("sdf_fallback", kSdfFallbackSpv, sizeof(kSdfFallbackSpv), {1, 1, 1}));
+  upsample_ =
+      Program(ctx, desc("sdf_upsample", kSdfUpsampleSpv, sizeof(kSdfUpsampleSpv), {1, slabs}));
+  walk_ = Program(ctx, desc("sdf_walk", kSdfWalkSpv, sizeof(kSdfWalkSpv), {1, 1, slabs}));
 }
 
 ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid,
@@ -300,6 +347,12 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
     if (flat.empty())
       flat.push_back(glm::uvec4(0)); // buffers cannot be empty; no dispatch reads it
   };
+  uint32_t starOffsets = 0, starTriangles = 0;
+  std::vector<uint32_t> stars;
+  if (options.walkSteps > 0)
+    stars = vertexStars(tri, starOffsets, starTriangles);
+  else
+    stars.push_back(0u);
   std::vector<glm::uvec4> bandFlat, crossFlat;
   std::vector<size_t> bandBegin, crossBegin;
   flatten(band, bandFlat, bandBegin);
@@ -316,6 +369,9 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   ctx_.upload(triangles, triData.data(), triangles.size());
   ctx_.upload(bandBuffer, bandFlat.data(), bandBuffer.size());
   ctx_.upload(crossBuffer, crossFlat.data(), crossBuffer.size());
+  Buffer starBuffer =
+      ctx_.createBuffer(stars.size() * sizeof(uint32_t), MemoryKind::DeviceLocal, "sdf stars");
+  ctx_.upload(starBuffer, stars.data(), starBuffer.size());
   double uploadMs = msSince(uploadStart);
 
   std::vector<uint64_t> slabNodes;
@@ -401,6 +457,12 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
     }
     const uint32_t stride = 1u << level;
     const bool coarsest = level == coarseLevels;
+    if (!coarsest && options.upsample) {
+      push.work = glm::uvec4(2 * stride, 0, 0, 0);
+      batch.dispatch(upsample_, {{triangles}, stateViews}, push,
+                     (glm::uvec3(dims) + glm::uvec3(stride - 1)) / stride);
+      batch.barrier();
+    }
     const int lineRounds = coarsest ? options.lineRounds : options.refineRounds;
     const int planeRounds = coarsest ? options.planeRounds : 0;
     for (int round = 0; round < lineRounds; ++round)
@@ -428,6 +490,19 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
         }
   }
   batch.endStage();
+
+  if (options.walkSteps > 0) {
+    batch.beginStage("walk");
+    const float walkRadius = options.walkVoxels * grid.voxel;
+    push.params.y = options.walkVoxels > 0.0f ? walkRadius * walkRadius : 3.0e38f;
+    for (uint32_t s = 0; s < slabs; ++s) {
+      push.work = glm::uvec4(starOffsets, starTriangles, s, uint32_t(options.walkSteps));
+      batch.dispatch(walk_, {{triangles}, {starBuffer}, stateViews}, push,
+                     itemThreads((slabNodes[s] + kSdfWalkRun - 1) / kSdfWalkRun));
+    }
+    batch.barrier();
+    batch.endStage();
+  }
 
   batch.beginStage("winding");
   for (int axis = 0; axis < 2; ++axis) {

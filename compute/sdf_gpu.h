@@ -38,6 +38,18 @@ struct SdfGpuOptions {
   // but at 64^3 the sub-grid is too coarse for the surface (0.1-0.6% of samples over 0.1 voxel).
   int coarseLevels = -1;
   int refineRounds = 2;
+  // Before the refine rounds of a finer sub-grid, each of its new nodes tests the triangles of
+  // the corners of the coarse cell holding it (sdf_upsample.comp, one dispatch).
+  bool upsample = false;
+  // Vertex-star walk after propagation (sdf_walk.comp, one dispatch per slab): each node outside
+  // the band and within walkVoxels of the surface (0 = everywhere) moves greedily, up to walkSteps
+  // times, to a closer triangle around the current one's vertex nearest to it; 0 = off. Opt-in:
+  // on the 72796-triangle mannequin at 256x239x99 (lavapipe) upsample + walkSteps 3 with no
+  // refine rounds measured 100% of 3000 samples within 0.1 voxel, max 0.06, against 99.97% and
+  // max 0.11 for the default, but took ~1.3x the default's fine propagation time. It does not
+  // replace the plane sweeps: with line rounds only on the coarse grid, 97.5-99.9% (max 1.0).
+  int walkSteps = 0;
+  float walkVoxels = 0.0f;
   // Largest storage-buffer binding to use, bytes; 0 = the device's maxStorageBufferRange. Tests
   // set it small to exercise the z-slab split on small grids; 16 bytes of it are kept for padding.
   uint64_t maxBindingBytes = 0;
@@ -74,7 +86,7 @@ private:
   std::vector<Buffer> state_, scratch_;
   std::vector<uint64_t> cachedSlabNodes_;
   Program clear_, band_, crossings_, propagate_[3], propagatePlane_[3], winding_[2], finalize_,
-      fallback_;
+      fallback_, walk_, upsample_;
 };
 
 ScalarField computeSdfGpu(Context& ctx, const TriangleMesh& mesh, const GridSpec& grid,

@@ -265,6 +265,36 @@ TEST_CASE("GPU SDF line-sweep schedules stay within half a voxel", "[sdf][gpu]")
   }
 }
 
+// The opt-in refinement: coarse to fine with the coarse-cell upsample instead of refine rounds,
+// then the vertex-star walk, everywhere and within a radius. Same bound as the default; the welded
+// stars are checked on a mesh whose corners are all split (no shared vertex indices).
+TEST_CASE("GPU SDF upsample and vertex-star walk keep the accuracy", "[sdf][gpu]") {
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  TriangleMesh mesh = makeIcosphere(glm::vec3(0.1f, 1.0f, -0.2f), 0.5f, 3);
+  TriangleMesh split;
+  for (uint32_t index : mesh.indices) {
+    split.indices.push_back(uint32_t(split.positions.size()));
+    split.positions.push_back(mesh.positions[index]);
+  }
+  GridSpec grid = gridAround(mesh, glm::ivec3(48, 50, 47), 0.3f);
+  SdfGpuOptions walk;
+  walk.coarseLevels = 1;
+  walk.refineRounds = 0;
+  walk.upsample = true;
+  walk.walkSteps = 3;
+  SdfGpuOptions near = walk;
+  near.refineRounds = 1;
+  near.walkVoxels = 6.0f;
+  for (const TriangleMesh* m : {&mesh, &split})
+    for (const SdfGpuOptions& options : {walk, near}) {
+      CAPTURE(m->positions.size(), options.refineRounds, options.walkVoxels);
+      ScalarField field = computeSdfGpu(*gpu, *m, grid, options);
+      checkAgainstBruteForce(*m, field, 5000, 0.01f);
+    }
+}
+
 // At 128^3 the default schedule goes coarse to fine (one level); it must stay accurate there.
 TEST_CASE("GPU SDF default coarse-to-fine schedule at 128^3", "[sdf][gpu]") {
   test::GpuTestContext gpu;

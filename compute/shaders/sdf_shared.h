@@ -37,6 +37,7 @@ using uint = uint32_t;
 GS_CONST(uint, kSdfMaxSlabs, 12u);     // slab bindings per field (2 fields + 2 = 26 <= 32)
 GS_CONST(uint, kSdfBrick, 4u);         // band items cover up to 4^3 nodes
 GS_CONST(uint, kSdfTile, 8u);          // crossing items cover up to 8^2 grid lines
+GS_CONST(uint, kSdfWalkRun, 4u);       // nodes per thread of the vertex-star walk
 GS_CONST(uint, kSdfEmptyId, 0xFFFFFFFFu);
 GS_CONST(uint, kSdfFieldBits, 10u);    // bits per axis in the packed crossing deltas
 // Crossing rays run along grid lines shifted by this fraction of a voxel in their two other
@@ -49,8 +50,9 @@ GS_PUSH_BLOCK(SdfPush) {
   vec4 originVoxel; // xyz = grid origin (metres), w = voxel (metres)
   uvec4 dims;       // xyz = samples per axis, w = layersPerSlab
   uvec4 work;       // band/crossings: (first item, item count, slab, unused);
-                    // finalize: (triangle count, unused...)
-  vec4 params;      // x = squared band radius (metres^2), yzw unused
+                    // finalize: (triangle count, unused...);
+                    // walk: (star offsets, star triangles, slab, max steps)
+  vec4 params;      // x = squared band radius (metres^2), y = squared walk radius, zw unused
 } GS_PUSH_END(SdfPush);
 
 #ifdef __cplusplus
