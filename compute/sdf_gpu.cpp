@@ -443,13 +443,13 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   // Coarse to fine: the full schedule (lineRounds, then planeRounds) on the sub-grid of every
   // 2^coarseLevels-th node, then refineRounds of line sweeps on each finer sub-grid. A coarse
   // level moves candidates 2^L voxels per step for 1/8^L of the work; the finer rounds refine.
-  // Automatic: one level once the shortest side has 96+ samples, so the sub-grid keeps 48+ on
-  // every side (a 32-sample sub-grid, from 64^3, was too coarse for the surface: 0.1-0.6% of
-  // samples over 0.1 voxel). Flat body boxes such as 256x239x99 missed the old rule (every side
-  // >= 128) and ran the plane sweeps on the full grid, 2-3x slower.
+  // Automatic: one level once every side has 128+ samples. Not lower: at 96+ (one coarse level on
+  // the bench's 256x239x99 and 248x256x105 body grids) the female T-pose body measured 98.8% of
+  // 5000 samples within 0.1 voxel (max 0.22), under the 99.9% goal, though the mannequin kept
+  // 99.98% (max 0.11).
   const int coarseLevels = options.coarseLevels >= 0
                                ? std::min(options.coarseLevels, 8)
-                               : (std::min({dims.x, dims.y, dims.z}) >= 96 ? 1 : 0);
+                               : (std::min({dims.x, dims.y, dims.z}) >= 128 ? 1 : 0);
   for (int level = coarseLevels; level >= 0; --level) {
     if (level != coarseLevels) { // a stage per level, so the bench shows where the time goes
       batch.endStage();

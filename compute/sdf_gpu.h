@@ -32,10 +32,10 @@ struct SdfGpuOptions {
   int planeRounds = 1;
   // Coarse to fine: the schedule above runs on the sub-grid of every 2^coarseLevels-th node, then
   // refineRounds of line sweeps on each finer sub-grid down to the full grid (0 = full grid only).
-  // -1 = automatic: 1 when every side has >= 96 samples, else 0.
-  // One coarse level cut the propagation time 2-5x at 128^3 and kept 0 of 1000 samples over 0.1
-  // voxel there, and on the 72796-triangle mannequin at 256x239x99 1 of 3000 (max 0.11 voxel),
-  // but at 64^3 the sub-grid is too coarse for the surface (0.1-0.6% of samples over 0.1 voxel).
+  // -1 = automatic: 1 when every side has >= 128 samples, else 0. One coarse level cut the
+  // propagation time 2-5x at 128^3 and kept 0 of 1000 samples over 0.1 voxel there, but at 64^3
+  // the sub-grid is too coarse for the surface (0.1-0.6% of samples over 0.1 voxel), and on the
+  // female T-pose body at 248x256x105 it left 1.2% of samples over 0.1 voxel (max 0.22).
   int coarseLevels = -1;
   int refineRounds = 2;
   // Before the refine rounds of a finer sub-grid, each of its new nodes tests the triangles of
