@@ -16,20 +16,7 @@
 #ifndef GS_BODY_VIEW_SHARED_H
 #define GS_BODY_VIEW_SHARED_H
 
-#ifdef __cplusplus
-#include <cstdint>
-#include <glm/glm.hpp>
-namespace gs::gpu {
-using glm::uvec4;
-using uint = uint32_t;
-#define GS_CONST(type, name, value) constexpr type name = value
-#define GS_PUSH_BLOCK(Name) struct Name
-#define GS_PUSH_END(Name)
-#else
-#define GS_CONST(type, name, value) const type name = value
-#define GS_PUSH_BLOCK(Name) layout(push_constant) uniform Name
-#define GS_PUSH_END(Name) pc
-#endif
+#include "shared_begin.h"
 
 GS_CONST(uint, kBodyViewTile, 16u);        // pixels per side of a scatter item
 GS_CONST(uint, kBodyViewSubpixelBits, 8u); // fixed point: 1/256 pixel
@@ -39,10 +26,5 @@ GS_PUSH_BLOCK(BodyViewPush) {
 }
 GS_PUSH_END(BodyViewPush);
 
-#ifdef __cplusplus
-} // namespace gs::gpu
-#undef GS_CONST
-#undef GS_PUSH_BLOCK
-#undef GS_PUSH_END
-#endif
+#include "shared_end.h"
 #endif // GS_BODY_VIEW_SHARED_H

@@ -11,21 +11,7 @@
 #ifndef GS_PROPAGATE_SHARED_H
 #define GS_PROPAGATE_SHARED_H
 
-#ifdef __cplusplus
-#include <cstdint>
-#include <glm/glm.hpp>
-namespace gs::gpu {
-using glm::uvec4;
-using glm::vec4;
-using uint = uint32_t;
-#define GS_CONST(type, name, value) constexpr type name = value
-#define GS_PUSH_BLOCK(Name) struct Name
-#define GS_PUSH_END(Name)
-#else
-#define GS_CONST(type, name, value) const type name = value
-#define GS_PUSH_BLOCK(Name) layout(push_constant) uniform Name
-#define GS_PUSH_END(Name) pc
-#endif
+#include "shared_begin.h"
 
 GS_CONST(uint, kPropagateNoSlot, 0xFFFFFFFFu);
 // stats words
@@ -51,10 +37,5 @@ GS_PUSH_BLOCK(PropagatePush) {
 }
 GS_PUSH_END(PropagatePush);
 
-#ifdef __cplusplus
-} // namespace gs::gpu
-#undef GS_CONST
-#undef GS_PUSH_BLOCK
-#undef GS_PUSH_END
-#endif
+#include "shared_end.h"
 #endif // GS_PROPAGATE_SHARED_H

@@ -3,16 +3,7 @@
 #ifndef GS_RUNTIME_SHARED_H
 #define GS_RUNTIME_SHARED_H
 
-#ifdef __cplusplus
-#include <cstdint>
-namespace gs::gpu {
-#define GS_PUSH_BLOCK(Name) struct Name
-#define GS_PUSH_END(Name)
-using uint = uint32_t;
-#else
-#define GS_PUSH_BLOCK(Name) layout(push_constant) uniform Name
-#define GS_PUSH_END(Name) pc
-#endif
+#include "shared_begin.h"
 
 // fill_sequence.comp: values[i] = scale * i + offset for i < count.
 GS_PUSH_BLOCK(FillSequencePush) {
@@ -20,11 +11,8 @@ GS_PUSH_BLOCK(FillSequencePush) {
   uint scale;
   uint offset;
   uint pad;
-} GS_PUSH_END(FillSequencePush);
+}
+GS_PUSH_END(FillSequencePush);
 
-#ifdef __cplusplus
-} // namespace gs::gpu
-#undef GS_PUSH_BLOCK
-#undef GS_PUSH_END
-#endif
+#include "shared_end.h"
 #endif // GS_RUNTIME_SHARED_H

@@ -18,28 +18,14 @@
 #ifndef GS_SDF_SHARED_H
 #define GS_SDF_SHARED_H
 
-#ifdef __cplusplus
-#include <cstdint>
-#include <glm/glm.hpp>
-namespace gs::gpu {
-using glm::uvec4;
-using glm::vec4;
-using uint = uint32_t;
-#define GS_CONST(type, name, value) constexpr type name = value
-#define GS_PUSH_BLOCK(Name) struct Name
-#define GS_PUSH_END(Name)
-#else
-#define GS_CONST(type, name, value) const type name = value
-#define GS_PUSH_BLOCK(Name) layout(push_constant) uniform Name
-#define GS_PUSH_END(Name) pc
-#endif
+#include "shared_begin.h"
 
-GS_CONST(uint, kSdfMaxSlabs, 12u);     // slab bindings per field (2 fields + 2 = 26 <= 32)
-GS_CONST(uint, kSdfBrick, 4u);         // band items cover up to 4^3 nodes
-GS_CONST(uint, kSdfTile, 8u);          // crossing items cover up to 8^2 grid lines
-GS_CONST(uint, kSdfWalkRun, 4u);       // nodes per thread of the vertex-star walk
+GS_CONST(uint, kSdfMaxSlabs, 12u); // slab bindings per field (2 fields + 2 = 26 <= 32)
+GS_CONST(uint, kSdfBrick, 4u);     // band items cover up to 4^3 nodes
+GS_CONST(uint, kSdfTile, 8u);      // crossing items cover up to 8^2 grid lines
+GS_CONST(uint, kSdfWalkRun, 4u);   // nodes per thread of the vertex-star walk
 GS_CONST(uint, kSdfEmptyId, 0xFFFFFFFFu);
-GS_CONST(uint, kSdfFieldBits, 10u);    // bits per axis in the packed crossing deltas
+GS_CONST(uint, kSdfFieldBits, 10u); // bits per axis in the packed crossing deltas
 // Crossing rays run along grid lines shifted by this fraction of a voxel in their two other
 // coordinates, so that they never hit a vertex or edge placed exactly on a grid line.
 GS_CONST(float, kSdfRayShiftU, 0.00123457f);
@@ -53,12 +39,8 @@ GS_PUSH_BLOCK(SdfPush) {
                     // finalize: (triangle count, unused...);
                     // walk: (star offsets, star triangles, slab, max steps)
   vec4 params;      // x = squared band radius (metres^2), y = squared walk radius, zw unused
-} GS_PUSH_END(SdfPush);
+}
+GS_PUSH_END(SdfPush);
 
-#ifdef __cplusplus
-} // namespace gs::gpu
-#undef GS_CONST
-#undef GS_PUSH_BLOCK
-#undef GS_PUSH_END
-#endif
+#include "shared_end.h"
 #endif // GS_SDF_SHARED_H

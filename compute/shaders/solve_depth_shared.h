@@ -12,21 +12,7 @@
 #ifndef GS_SOLVE_DEPTH_SHARED_H
 #define GS_SOLVE_DEPTH_SHARED_H
 
-#ifdef __cplusplus
-#include <cstdint>
-#include <glm/glm.hpp>
-namespace gs::gpu {
-using glm::uvec4;
-using glm::vec4;
-using uint = uint32_t;
-#define GS_CONST(type, name, value) constexpr type name = value
-#define GS_PUSH_BLOCK(Name) struct Name
-#define GS_PUSH_END(Name)
-#else
-#define GS_CONST(type, name, value) const type name = value
-#define GS_PUSH_BLOCK(Name) layout(push_constant) uniform Name
-#define GS_PUSH_END(Name) pc
-#endif
+#include "shared_begin.h"
 
 GS_CONST(uint, kSolveDepthMaxSlabs, 8u); // field slab bindings (8 x 128 MiB on lavapipe)
 
@@ -39,10 +25,5 @@ GS_PUSH_BLOCK(SolveDepthPush) {
 }
 GS_PUSH_END(SolveDepthPush);
 
-#ifdef __cplusplus
-} // namespace gs::gpu
-#undef GS_CONST
-#undef GS_PUSH_BLOCK
-#undef GS_PUSH_END
-#endif
+#include "shared_end.h"
 #endif // GS_SOLVE_DEPTH_SHARED_H
