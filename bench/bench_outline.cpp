@@ -122,6 +122,9 @@ int runOutlineBench(const std::vector<std::string>& args) {
       OutlineGarment garment;
       solver.bodyView(pixel); // the body view at a new pixel size is made once, like the field
       for (int r = 0; r <= runs; ++r) {
+        // After a real stroke the contour differs, so no run may reuse the last propagation
+        // (within one run the back panel still reuses the front's when their contours agree).
+        solver.forgetPropagation();
         garment = buildOutlineGarment(solver, sketch, nullptr, options, name);
         if (r == 0)
           continue;

@@ -118,6 +118,9 @@ public:
                 const OutlineSolverOptions& options = {});
 
   const ScalarField& field() const { return field_; }
+  // Forgets the last propagated contour, so the next panel propagates even if its contour is
+  // the same (benchmarks of regeneration after a stroke, where the contour always changes).
+  void forgetPropagation() { lastClasses_.clear(); }
   // The body's front view over the whole body at pixel size `pixel` (rendered on first use).
   const BodyView& bodyView(float pixel);
 
