@@ -7,14 +7,14 @@
 #include "commands.h"
 #include "vk_context.h"
 
-#include <tiny_gltf.h>
-
 namespace gs::cli {
 
 int runInfo(const std::vector<std::string>& argv) {
-  CommandSpec spec{"info", "Lists Vulkan devices with their limits, says which path commands take "
-                           "by default, and prints versions. With --body, also reports the body.",
-                   {{"--body", "FILE", "also report this body's triangles, bounds, closure, joints"}}};
+  CommandSpec spec{
+      "info",
+      "Lists Vulkan devices with their limits, says which path commands take "
+      "by default, and prints versions. With --body, also reports the body.",
+      {{"--body", "FILE", "also report this body's triangles, bounds, closure, joints"}}};
   Args args(spec, argv);
   if (args.helpRequested()) {
     std::fputs(helpText(spec).c_str(), stdout);
@@ -22,7 +22,7 @@ int runInfo(const std::vector<std::string>& argv) {
   }
   std::printf("garmentsketch %s (C++%ld, Vulkan headers 1.%d.%d, tinygltf %s)\n", GS_VERSION,
               __cplusplus / 100 % 100, VK_API_VERSION_MINOR(VK_HEADER_VERSION_COMPLETE),
-              VK_API_VERSION_PATCH(VK_HEADER_VERSION_COMPLETE), "2.7");
+              VK_API_VERSION_PATCH(VK_HEADER_VERSION_COMPLETE), GS_TINYGLTF_VERSION);
   std::string error;
   std::vector<gpu::DeviceInfo> devices = gpu::listDevices(&error);
   if (devices.empty()) {
