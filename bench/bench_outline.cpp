@@ -176,13 +176,8 @@ int runOutlineBench(const std::vector<std::string>& args) {
       "\noutline benchmark (regeneration after a stroke, field cached), medians of %d runs\n",
       runs);
   report.print();
-  if (!jsonFile.empty()) {
-    std::ofstream out(jsonFile);
-    out << report.json.dump(2) << '\n';
-    if (!out)
-      throw InputError(jsonFile + ": cannot write");
-    std::printf("wrote %s\n", jsonFile.c_str());
-  }
+  if (!jsonFile.empty())
+    report.writeJson(jsonFile);
   return 0;
 }
 

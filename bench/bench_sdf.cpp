@@ -149,8 +149,7 @@ int runSdfBench(const std::vector<std::string>& args) {
     else
       solver = std::make_unique<gpu::SdfGpuSolver>(*context);
     if (context)
-      std::printf("GPU: %s (%s)\n", context->device().name.c_str(),
-                  context->device().type.c_str());
+      std::printf("GPU: %s (%s)\n", context->device().name.c_str(), context->device().type.c_str());
   }
   std::printf("CPU: %u threads\n", defaultThreadCount());
 
@@ -161,23 +160,23 @@ int runSdfBench(const std::vector<std::string>& args) {
     bodies.push_back(loadBody(file));
 
   Report report;
-  report.columns = {"body",        "tris",     "grid",      "path",       "median ms",
+  report.columns = {"body",        "tris",     "grid",       "path",       "median ms",
                     "stages (ms)", "<=0.1 vx", "max err vx", "wrong sign", "cpu/gpu"};
   for (const Body& body : bodies) {
     for (int size : sizes) {
       GridOptions gridOptions;
       gridOptions.resolution = size;
       GridSpec grid = makeGridSpec(computeBounds(body.mesh), gridOptions);
-      std::string gridText = std::to_string(grid.dims.x) + "x" + std::to_string(grid.dims.y) +
-                             "x" + std::to_string(grid.dims.z);
+      std::string gridText = std::to_string(grid.dims.x) + "x" + std::to_string(grid.dims.y) + "x" +
+                             std::to_string(grid.dims.z);
       std::printf("%s %s: sampling exact distances...\n", body.name.c_str(), gridText.c_str());
       std::fflush(stdout);
       Truth truth = sampleTruth(body.mesh, grid, accuracySamples);
       double cpuMedian = 0.0;
       auto addRow = [&](const std::string& path, double ms, const std::string& stages,
                         const Accuracy& a, double ratio, nlohmann::json extra) {
-        report.rows.push_back({body.name, std::to_string(body.mesh.triangleCount()), gridText,
-                               path, fixed(ms, 1), stages, fixed(100.0 * a.within01, 3) + "%",
+        report.rows.push_back({body.name, std::to_string(body.mesh.triangleCount()), gridText, path,
+                               fixed(ms, 1), stages, fixed(100.0 * a.within01, 3) + "%",
                                fixed(a.maxVoxels, 3), std::to_string(a.wrongSigns),
                                ratio > 0 ? fixed(ratio, 2) : "-"});
         nlohmann::json row = {{"body", body.name},
@@ -260,13 +259,8 @@ int runSdfBench(const std::vector<std::string>& args) {
   }
   std::printf("\nsdf benchmark, medians of %d runs after a warm-up\n", runs);
   report.print();
-  if (!jsonFile.empty()) {
-    std::ofstream out(jsonFile);
-    out << report.json.dump(2) << '\n';
-    if (!out)
-      throw InputError(jsonFile + ": cannot write");
-    std::printf("wrote %s\n", jsonFile.c_str());
-  }
+  if (!jsonFile.empty())
+    report.writeJson(jsonFile);
   return 0;
 }
 

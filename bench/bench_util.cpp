@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "file_util.h"
+
 namespace gs::bench {
 
 std::string fixed(double v, int decimals) {
@@ -31,6 +33,12 @@ void Report::print() const {
   for (const auto& row : rows)
     line(row);
   std::fflush(stdout);
+}
+
+void Report::writeJson(const std::string& path) const {
+  std::string text = json.dump(2) + "\n";
+  writeFileAtomically(path, [&](std::ostream& out) { out << text; });
+  std::printf("wrote %s\n", path.c_str());
 }
 
 } // namespace gs::bench

@@ -31,6 +31,8 @@ struct Report {
   nlohmann::json json = nlohmann::json::array();
 
   void print() const;
+  // Writes `json` to path (through writeFileAtomically) and says so on stdout.
+  void writeJson(const std::string& path) const;
 };
 
 std::string fixed(double v, int decimals);
