@@ -1,0 +1,42 @@
+#pragma once
+// Large arrays backed by transparent huge pages. On the virtual machines this engine is developed
+// and tested on, faulting in fresh memory 4 KiB at a time costs about 10 ms per MiB (measured:
+// 64 MiB first touched in 650 ms, against 20-30 ms with 2 MiB pages), more than most stages
+// spend computing; the kernel's THP mode there is `madvise`, so it has to be asked per range.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace gs {
+
+// Asks the kernel to back [data, data + bytes) with huge pages. A hint: ignored where unsupported.
+inline void adviseHugePages(const void* data, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr uintptr_t kPage = 4096;
+  uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kPage - 1) & ~(kPage - 1);
+  uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kPage - 1);
+  if (bytes >= (size_t(2) << 20) && end > begin)
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+// Makes v hold count copies of value, its storage advised onto huge pages before it is touched.
+// Reuses v's storage when it is already large enough.
+template <typename T>
+void allocateHuge(std::vector<T>& v, size_t count, const T& value) {
+  if (v.capacity() < count) {
+    v = std::vector<T>();
+    v.reserve(count);
+    adviseHugePages(v.data(), count * sizeof(T));
+  }
+  v.assign(count, value);
+}
+
+} // namespace gs
