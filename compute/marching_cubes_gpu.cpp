@@ -1,0 +1,200 @@
+// GPU marching cubes in two submissions: count every row's vertices and triangles and prefix-sum
+// them (three small scan dispatches over blocks of rows), read back the two totals to size the
+// outputs exactly, then emit. Rows are walked as the CPU walks them, which is what makes the
+// output order (and so the whole mesh) the CPU's.
+#include "marching_cubes_gpu.h"
+
+#include <chrono>
+#include <cstddef>
+#include <cstring>
+#include <string>
+
+#include "error.h"
+#include "marching_cubes_table.h"
+#include "shaders/marching_cubes_shared.h"
+
+#include "marching_cubes.spv.h"
+
+namespace gs::gpu {
+
+static_assert(sizeof(MarchingCubesPush) == 64);
+static_assert(offsetof(MarchingCubesPush, dims) == 16 &&
+              offsetof(MarchingCubesPush, counts) == 32 && offsetof(MarchingCubesPush, iso) == 48);
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// The case table packed for the shader: 16 bytes a case (marching_cubes_shared.h).
+std::vector<uint32_t> packCaseTable() {
+  static_assert(3 * mc::kMaxTriangles <= 15);
+  std::vector<uint32_t> words(4 * mc::kCases, 0);
+  for (int c = 0; c < mc::kCases; ++c) {
+    uint8_t bytes[16];
+    std::memset(bytes, 0xff, sizeof bytes);
+    for (int s = 0; s < 3 * mc::kCaseTable.triangleCount[c]; ++s)
+      bytes[s] = uint8_t(mc::kCaseTable.triangles[c][s]);
+    bytes[15] = mc::kCaseTable.triangleCount[c];
+    std::memcpy(&words[4 * c], bytes, sizeof bytes);
+  }
+  return words;
+}
+
+Program makeProgram(Context& ctx, uint32_t mode, const char* name) {
+  ProgramDesc d;
+  d.name = name;
+  d.spirv = kMarchingCubesSpv;
+  d.spirvBytes = sizeof(kMarchingCubesSpv);
+  d.bindings = {kMarchingCubesMaxSlabs, 1, 1, 1, 1, 1, 1, 1};
+  d.pushConstantBytes = sizeof(MarchingCubesPush);
+  d.specialization = {mode};
+  return Program(ctx, d);
+}
+
+} // namespace
+
+MarchingCubesGpu::MarchingCubesGpu(Context& ctx)
+    : ctx_(ctx), count_(makeProgram(ctx, kMarchingCubesCount, "marching cubes count")),
+      sumBlocks_(makeProgram(ctx, kMarchingCubesSumBlocks, "marching cubes sum blocks")),
+      scanBlocks_(makeProgram(ctx, kMarchingCubesScanBlocks, "marching cubes scan blocks")),
+      scanRows_(makeProgram(ctx, kMarchingCubesScanRows, "marching cubes scan rows")),
+      emit_(makeProgram(ctx, kMarchingCubesEmit, "marching cubes emit")) {
+  std::vector<uint32_t> table = packCaseTable();
+  table_ = ctx.createBuffer(4 * table.size(), MemoryKind::DeviceLocal, "marching cubes table");
+  ctx.upload(table_, table.data(), 4 * table.size());
+  dummy_ = ctx.createBuffer(16, MemoryKind::DeviceLocal, "marching cubes unused output");
+}
+
+void MarchingCubesGpu::setField(const ScalarField& field, uint64_t maxBindingBytes) {
+  const glm::ivec3 dims = field.grid.dims;
+  if (dims.x < 2 || dims.y < 2 || dims.z < 2)
+    throw InputError("marching cubes: grid " + std::to_string(dims.x) + "x" +
+                     std::to_string(dims.y) + "x" + std::to_string(dims.z) +
+                     " needs at least 2 samples on every axis");
+  if (dims.y > 65535 * 64 || dims.z > 65535)
+    throw InputError("marching cubes: grid " + std::to_string(dims.x) + "x" +
+                     std::to_string(dims.y) + "x" + std::to_string(dims.z) +
+                     " passes the GPU dispatch limits");
+  uploadFieldSlabs(ctx_, field, kMarchingCubesMaxSlabs, maxBindingBytes, "marching cubes", slabs_);
+}
+
+IsoSurface MarchingCubesGpu::extract(const ScalarField& field, const MarchingCubesOptions& options,
+                                     MarchingCubesGpuTimings* timings) {
+  Clock::time_point start = Clock::now();
+  setField(field);
+  double uploadMs = msSince(start);
+  IsoSurface surface = extract(options, timings);
+  if (timings) {
+    timings->uploadMs = uploadMs;
+    timings->wallMs = msSince(start);
+  }
+  return surface;
+}
+
+IsoSurface MarchingCubesGpu::extract(const MarchingCubesOptions& options,
+                                     MarchingCubesGpuTimings* timings) {
+  Clock::time_point start = Clock::now();
+  if (slabs_.empty())
+    throw InputError("marching cubes: extract() before setField()");
+  const GridSpec& grid = slabs_.grid;
+  const uint32_t rows = uint32_t(grid.dims.y) * uint32_t(grid.dims.z);
+  const uint32_t blockCount = (rows + kMarchingCubesScanBlock - 1) / kMarchingCubesScanBlock;
+  if (!rowCounts_ || rowCounts_.size() != 8ull * rows) {
+    rowCounts_ =
+        ctx_.createBuffer(8ull * rows, MemoryKind::DeviceLocal, "marching cubes row counts");
+    rowStarts_ =
+        ctx_.createBuffer(8ull * rows, MemoryKind::DeviceLocal, "marching cubes row starts");
+    blocks_ = ctx_.createBuffer(8ull * (blockCount + 1), MemoryKind::DeviceLocal,
+                                "marching cubes blocks");
+  }
+  MarchingCubesPush push{};
+  push.originVoxel = glm::vec4(grid.origin, grid.voxel);
+  push.dims = glm::uvec4(glm::uvec3(grid.dims), slabs_.layersPerSlab);
+  push.counts = glm::uvec4(rows, blockCount, options.normals ? 1u : 0u, 0u);
+  push.iso = glm::vec4(options.isoValue, 0.0f, 0.0f, 0.0f);
+  const std::vector<BufferView> field = slabs_.views(kMarchingCubesMaxSlabs);
+  const glm::uvec3 rowThreads(uint32_t(grid.dims.y), uint32_t(grid.dims.z), 1);
+
+  CommandBatch countBatch(ctx_, 1);
+  {
+    Bindings b = {field,     {table_}, {rowCounts_}, {rowStarts_},
+                  {blocks_}, {dummy_}, {dummy_},     {dummy_}};
+    countBatch.beginStage("count + scan");
+    countBatch.dispatch(count_, b, push, rowThreads);
+    countBatch.barrier();
+    countBatch.dispatch(sumBlocks_, b, push, glm::uvec3(blockCount, 1, 1));
+    countBatch.barrier();
+    countBatch.dispatch(scanBlocks_, b, push, glm::uvec3(1, 1, 1));
+    countBatch.barrier();
+    countBatch.dispatch(scanRows_, b, push, glm::uvec3(blockCount, 1, 1));
+    countBatch.barrier();
+    countBatch.endStage();
+  }
+  countBatch.submit();
+  Clock::time_point readStart = Clock::now();
+  uint32_t totals[2] = {0, 0};
+  ctx_.readback(blocks_, totals, sizeof totals, 8ull * blockCount);
+  double readbackMs = msSince(readStart);
+  const uint64_t vertices = totals[0], triangles = totals[1];
+
+  const uint64_t limit = ctx_.device().maxStorageBufferRange;
+  auto sized = [&](Buffer& buffer, uint64_t bytes, const char* what) {
+    if (bytes > limit)
+      throw InputError("marching cubes: the " + std::string(what) + " need " +
+                       std::to_string(bytes) + " bytes, over the device's binding limit of " +
+                       std::to_string(limit) + "; use a coarser voxel");
+    bytes = std::max<uint64_t>(bytes, 16);
+    if (!buffer || buffer.size() < bytes)
+      buffer =
+          ctx_.createBuffer(bytes, MemoryKind::DeviceLocal, std::string("marching cubes ") + what);
+  };
+  sized(positions_, 12 * vertices, "positions");
+  if (options.normals)
+    sized(normals_, 12 * vertices, "normals");
+  sized(indices_, 12 * triangles, "indices");
+
+  IsoSurface surface;
+  std::vector<StageTime> stages = countBatch.stageTimes();
+  if (vertices > 0) {
+    CommandBatch emitBatch(ctx_, 1);
+    Bindings b = {field,
+                  {table_},
+                  {rowCounts_},
+                  {rowStarts_},
+                  {blocks_},
+                  {positions_},
+                  {options.normals ? normals_ : dummy_},
+                  {indices_}};
+    emitBatch.beginStage("emit");
+    emitBatch.dispatch(emit_, b, push, rowThreads);
+    emitBatch.barrier();
+    emitBatch.endStage();
+    emitBatch.submit();
+    for (const StageTime& t : emitBatch.stageTimes())
+      stages.push_back(t);
+    readStart = Clock::now();
+    surface.mesh.positions.resize(vertices);
+    surface.mesh.indices.resize(3 * triangles);
+    ctx_.readback(positions_, surface.mesh.positions.data(), 12 * vertices);
+    if (triangles)
+      ctx_.readback(indices_, surface.mesh.indices.data(), 12 * triangles);
+    if (options.normals) {
+      surface.normals.resize(vertices);
+      ctx_.readback(normals_, surface.normals.data(), 12 * vertices);
+    }
+    readbackMs += msSince(readStart);
+  }
+  if (timings) {
+    timings->stages = stages;
+    timings->readbackMs = readbackMs;
+    timings->uploadMs = 0.0;
+    timings->slabs = uint32_t(slabs_.buffers.size());
+    timings->wallMs = msSince(start);
+  }
+  return surface;
+}
+
+} // namespace gs::gpu

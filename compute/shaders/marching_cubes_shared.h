@@ -1,0 +1,35 @@
+// Constants and the push-constant block of GPU marching cubes (compute/marching_cubes_gpu.cpp,
+// shaders/marching_cubes.comp), shared by GLSL and C++: 32-bit scalars and vec4 only. The C++
+// side pins the layout with static_assert.
+//
+// The field (engine/grid.h layout, NaN = undefined) is cut along z into slabs of layersPerSlab
+// whole layers, one storage binding each: node (i, j, k) lives in slab k / layersPerSlab at local
+// index i + nx * (j + ny * (k % layersPerSlab)). A node row is (j, k), numbered j + ny * k. The
+// case table is engine/marching_cubes_table.h packed 16 bytes a case: bytes 0..14 the edge of each
+// triangle corner (0xff unused), byte 15 the triangle count. Row counts and starts are uvec2
+// (vertices, triangles); blocks of kMarchingCubesScanBlock rows are summed, scanned, and the
+// block array's entry blockCount holds the totals.
+#ifndef GS_MARCHING_CUBES_SHARED_H
+#define GS_MARCHING_CUBES_SHARED_H
+
+#include "shared_begin.h"
+
+GS_CONST(uint, kMarchingCubesMaxSlabs, 8u);
+GS_CONST(uint, kMarchingCubesScanBlock, 256u);
+// Values of the shader's mode specialization constant, in dispatch order.
+GS_CONST(uint, kMarchingCubesCount, 0u);
+GS_CONST(uint, kMarchingCubesSumBlocks, 1u);
+GS_CONST(uint, kMarchingCubesScanBlocks, 2u);
+GS_CONST(uint, kMarchingCubesScanRows, 3u);
+GS_CONST(uint, kMarchingCubesEmit, 4u);
+
+GS_PUSH_BLOCK(MarchingCubesPush) {
+  vec4 originVoxel; // xyz = node (0, 0, 0), w = voxel (metres)
+  uvec4 dims;       // xyz = samples per axis, w = layersPerSlab
+  uvec4 counts;     // x = rows (ny * nz), y = blockCount, z = 1 to write normals, w = unused
+  vec4 iso;         // x = iso value, yzw = unused
+}
+GS_PUSH_END(MarchingCubesPush);
+
+#include "shared_end.h"
+#endif // GS_MARCHING_CUBES_SHARED_H
