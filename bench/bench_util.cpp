@@ -1,7 +1,10 @@
 #include "bench_util.h"
 
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
 
+#include "error.h"
 #include "file_util.h"
 
 namespace gs::bench {
@@ -39,6 +42,23 @@ void Report::writeJson(const std::string& path) const {
   std::string text = json.dump(2) + "\n";
   writeFileAtomically(path, [&](std::ostream& out) { out << text; });
   std::printf("wrote %s\n", path.c_str());
+}
+
+std::vector<int> parseIntList(const std::string& option, const std::string& text, int lo, int hi) {
+  std::vector<int> values;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    char* end = nullptr;
+    long v = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end || v < lo || v > hi)
+      throw InputError(option + ": '" + item + "' is not a whole number in [" + std::to_string(lo) +
+                       ", " + std::to_string(hi) + "]");
+    values.push_back(int(v));
+  }
+  if (values.empty())
+    throw InputError(option + ": no values given");
+  return values;
 }
 
 } // namespace gs::bench

@@ -37,4 +37,7 @@ struct Report {
 
 std::string fixed(double v, int decimals);
 
+// A comma-separated list of integers, each in [lo, hi]; throws InputError naming `option`.
+std::vector<int> parseIntList(const std::string& option, const std::string& text, int lo, int hi);
+
 } // namespace gs::bench

@@ -6,16 +6,19 @@
 #include <string>
 #include <vector>
 
+#include "bench_marching_cubes.h"
 #include "bench_outline.h"
 #include "bench_sdf.h"
 #include "error.h"
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  const char* usage = "usage: garmentsketch-bench <case> [options]\n"
-                      "cases:\n"
-                      "  sdf      body signed distance field, CPU and GPU (--help for options)\n"
-                      "  outline  outline garments regenerated after a stroke, per stage\n";
+  const char* usage =
+      "usage: garmentsketch-bench <case> [options]\n"
+      "cases:\n"
+      "  sdf      body signed distance field, CPU and GPU (--help for options)\n"
+      "  outline  outline garments regenerated after a stroke, per stage\n"
+      "  marching_cubes  offset surface of a body field: CPU, GPU, VTK flying edges\n";
   if (args.empty() || args[0] == "--help") {
     std::fputs(usage, args.empty() ? stderr : stdout);
     return args.empty() ? 2 : 0;
@@ -27,6 +30,8 @@ int main(int argc, char** argv) {
       return gs::bench::runSdfBench(args);
     if (name == "outline")
       return gs::bench::runOutlineBench(args);
+    if (name == "marching_cubes")
+      return gs::bench::runMarchingCubesBench(args);
     std::fprintf(stderr, "garmentsketch-bench: unknown case '%s'\n%s", name.c_str(), usage);
     return 2;
   } catch (const gs::InputError& e) {

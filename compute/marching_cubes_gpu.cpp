@@ -1,7 +1,9 @@
-// GPU marching cubes in two submissions: count every row's vertices and triangles and prefix-sum
-// them (three small scan dispatches over blocks of rows), read back the two totals to size the
-// outputs exactly, then emit. Rows are walked as the CPU walks them, which is what makes the
-// output order (and so the whole mesh) the CPU's.
+// GPU marching cubes in two submissions: count the vertices and triangles of every chunk of 32
+// nodes along a row and prefix-sum them (three small scan dispatches over blocks of chunks), read
+// back the two totals to size the outputs exactly, then emit, skipping empty chunks. Chunks are
+// walked as the CPU walks rows and numbered in node order, which is what makes the output order
+// (and so the whole mesh) the CPU's; chunks rather than whole rows give the GPU 1/32 of the nodes
+// as threads instead of one per row.
 #include "marching_cubes_gpu.h"
 
 #include <chrono>
@@ -74,7 +76,9 @@ void MarchingCubesGpu::setField(const ScalarField& field, uint64_t maxBindingByt
     throw InputError("marching cubes: grid " + std::to_string(dims.x) + "x" +
                      std::to_string(dims.y) + "x" + std::to_string(dims.z) +
                      " needs at least 2 samples on every axis");
-  if (dims.y > 65535 * 64 || dims.z > 65535)
+  if (uint64_t((dims.x + kMarchingCubesChunk - 1) / kMarchingCubesChunk) * uint64_t(dims.y) >
+          65535ull * 64 ||
+      dims.z > 65535)
     throw InputError("marching cubes: grid " + std::to_string(dims.x) + "x" +
                      std::to_string(dims.y) + "x" + std::to_string(dims.z) +
                      " passes the GPU dispatch limits");
@@ -100,30 +104,33 @@ IsoSurface MarchingCubesGpu::extract(const MarchingCubesOptions& options,
   if (slabs_.empty())
     throw InputError("marching cubes: extract() before setField()");
   const GridSpec& grid = slabs_.grid;
-  const uint32_t rows = uint32_t(grid.dims.y) * uint32_t(grid.dims.z);
-  const uint32_t blockCount = (rows + kMarchingCubesScanBlock - 1) / kMarchingCubesScanBlock;
-  if (!rowCounts_ || rowCounts_.size() != 8ull * rows) {
-    rowCounts_ =
-        ctx_.createBuffer(8ull * rows, MemoryKind::DeviceLocal, "marching cubes row counts");
-    rowStarts_ =
-        ctx_.createBuffer(8ull * rows, MemoryKind::DeviceLocal, "marching cubes row starts");
+  const uint32_t chunksPerRow =
+      (uint32_t(grid.dims.x) + kMarchingCubesChunk - 1) / kMarchingCubesChunk;
+  const uint64_t chunks = uint64_t(chunksPerRow) * uint32_t(grid.dims.y) * uint32_t(grid.dims.z);
+  const uint32_t blockCount =
+      uint32_t((chunks + kMarchingCubesScanBlock - 1) / kMarchingCubesScanBlock);
+  if (!chunkCounts_ || chunkCounts_.size() != 8 * chunks) {
+    chunkCounts_ =
+        ctx_.createBuffer(8 * chunks, MemoryKind::DeviceLocal, "marching cubes chunk counts");
+    chunkStarts_ =
+        ctx_.createBuffer(8 * chunks, MemoryKind::DeviceLocal, "marching cubes chunk starts");
     blocks_ = ctx_.createBuffer(8ull * (blockCount + 1), MemoryKind::DeviceLocal,
                                 "marching cubes blocks");
   }
   MarchingCubesPush push{};
   push.originVoxel = glm::vec4(grid.origin, grid.voxel);
   push.dims = glm::uvec4(glm::uvec3(grid.dims), slabs_.layersPerSlab);
-  push.counts = glm::uvec4(rows, blockCount, options.normals ? 1u : 0u, 0u);
+  push.counts = glm::uvec4(uint32_t(chunks), blockCount, options.normals ? 1u : 0u, chunksPerRow);
   push.iso = glm::vec4(options.isoValue, 0.0f, 0.0f, 0.0f);
   const std::vector<BufferView> field = slabs_.views(kMarchingCubesMaxSlabs);
-  const glm::uvec3 rowThreads(uint32_t(grid.dims.y), uint32_t(grid.dims.z), 1);
+  const glm::uvec3 chunkThreads(chunksPerRow * uint32_t(grid.dims.y), uint32_t(grid.dims.z), 1);
 
   CommandBatch countBatch(ctx_, 1);
   {
-    Bindings b = {field,     {table_}, {rowCounts_}, {rowStarts_},
-                  {blocks_}, {dummy_}, {dummy_},     {dummy_}};
+    Bindings b = {field,     {table_}, {chunkCounts_}, {chunkStarts_},
+                  {blocks_}, {dummy_}, {dummy_},       {dummy_}};
     countBatch.beginStage("count + scan");
-    countBatch.dispatch(count_, b, push, rowThreads);
+    countBatch.dispatch(count_, b, push, chunkThreads);
     countBatch.barrier();
     countBatch.dispatch(sumBlocks_, b, push, glm::uvec3(blockCount, 1, 1));
     countBatch.barrier();
@@ -162,14 +169,14 @@ IsoSurface MarchingCubesGpu::extract(const MarchingCubesOptions& options,
     CommandBatch emitBatch(ctx_, 1);
     Bindings b = {field,
                   {table_},
-                  {rowCounts_},
-                  {rowStarts_},
+                  {chunkCounts_},
+                  {chunkStarts_},
                   {blocks_},
                   {positions_},
                   {options.normals ? normals_ : dummy_},
                   {indices_}};
     emitBatch.beginStage("emit");
-    emitBatch.dispatch(emit_, b, push, rowThreads);
+    emitBatch.dispatch(emit_, b, push, chunkThreads);
     emitBatch.barrier();
     emitBatch.endStage();
     emitBatch.submit();

@@ -1,19 +1,21 @@
-// Marching cubes, one invocation per node row (j, k), in five modes (specialization constant 0):
-// count a row's vertices and triangles, sum blocks of rows, scan the blocks, scan rows within
-// blocks, and emit. Each row is walked along x exactly as engine/marching_cubes.cpp walks it, so
-// vertex and triangle order match the CPU's. Bindings: 0 field slabs[], 1 case table, 2 row counts,
-// 3 row starts, 4 blocks (+ totals), 5 positions, 6 normals, 7 indices (marching_cubes_shared.h).
-// Dispatch: count and emit (ny, nz) threads; sum and scan-rows blockCount threads; scan-blocks 1.
+// Marching cubes, one invocation per chunk of kMarchingCubesChunk nodes of a row, in five modes
+// (specialization constant 0): count a chunk's vertices and triangles, sum blocks of chunks, scan
+// the blocks, scan chunks within blocks, emit. Chunks are walked along x as engine/marching_cubes.cpp
+// walks rows, and numbered in node order, so vertex and triangle order match the CPU's. Bindings:
+// 0 field slabs[], 1 case table, 2 chunk counts, 3 chunk starts, 4 blocks (+ totals), 5 positions,
+// 6 normals, 7 indices (marching_cubes_shared.h). Dispatch: count and emit (chunksPerRow * ny, nz)
+// threads; sum and scan-chunks blockCount threads; scan-blocks 1.
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "marching_cubes_shared.h"
 
 layout(constant_id = 0) const uint kMode = 0;
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Field { float v[]; } field[kMarchingCubesMaxSlabs];
 layout(std430, binding = 1) readonly buffer Table { uint table[]; };
-layout(std430, binding = 2) buffer RowCounts { uvec2 rowCounts[]; };
-layout(std430, binding = 3) buffer RowStarts { uvec2 rowStarts[]; };
+layout(std430, binding = 2) buffer ChunkCounts { uvec2 chunkCounts[]; };
+layout(std430, binding = 3) buffer ChunkStarts { uvec2 chunkStarts[]; };
 layout(std430, binding = 4) buffer Blocks { uvec2 blocks[]; };
 layout(std430, binding = 5) writeonly buffer Positions { float positions[]; };
 layout(std430, binding = 6) writeonly buffer Normals { float normals[]; };
@@ -52,11 +54,11 @@ float window[3][kColumns];
 
 int column(int dj, int dk) { return dj + 3 * dk; }
 
-void loadSlot(int slot, int i, int j, int k) {
-  for (int dk = 0; dk < 3; ++dk)
-    for (int dj = 0; dj < 3; ++dj)
-      if (dj + 3 * dk < kColumns)
-        window[slot][column(dj, dk)] = sampleAt(ivec3(i, j + dj, k + dk));
+// Loads window slot `slot` with the first `columns` columns at x = i.
+void loadSlot(int slot, int i, int j, int k, int columns) {
+  [[unroll]] for (int c = 0; c < kColumns; ++c)
+    if (c < columns)
+      window[slot][c] = sampleAt(ivec3(i, j + c % 3, k + c / 3));
 }
 
 // Crossing mask (bit a = edge towards +axis a) of the node at window slot s in the row of cube
@@ -111,26 +113,42 @@ void writeVertex(uint id, ivec3 node, int axis, float f0, float f1) {
   }
 }
 
-// Walks row (j, k): counts (emit false) or writes (emit true) its vertices and the triangles of
-// its cubes.
-uvec2 walkRow(int j, int k, uint row, bool emit) {
+// Walks chunk `chunk` (nodes [i0, i0 + kMarchingCubesChunk) of row (j, k)): counts (emit false)
+// or writes (emit true) the vertices of its nodes and the triangles of its cubes.
+uvec2 walkChunk(int i0, int j, int k, uint chunk, bool emit) {
   const int nx = int(pc.dims.x);
+  const int i1 = min(nx, i0 + int(kMarchingCubesChunk));
   const bool hasCubes = j + 1 < int(pc.dims.y) && k + 1 < int(pc.dims.z);
-  uint rowOf[4] = uint[4](row, row + 1u, row + pc.dims.y, row + pc.dims.y + 1u);
-  uint cursor[4] = uint[4](0u, 0u, 0u, 0u); // vertex id of the first crossing of node i
+  // The counting pass needs the four columns around the cube row; emitting also needs the masks
+  // of the three rows above and behind, and so their neighbours.
+  const int columns = emit ? kColumns : 5; // columns 0, 1, 3, 4 (and 2, unused) suffice to count
+  uint cursor[4] = uint[4](0u, 0u, 0u, 0u); // vertex id of the first crossing of node i, per row
   uint nextVertex = 0u, nextTriangle = 0u;
   if (emit) {
-    for (int r = 0; r < (hasCubes ? 4 : 0); ++r)
-      cursor[r] = rowStarts[rowOf[r]].x;
-    nextVertex = rowStarts[row].x;
-    nextTriangle = rowStarts[row].y;
+    const uint chunksPerRow = pc.counts.w;
+    const uint rowChunks[4] = uint[4](0u, chunksPerRow, chunksPerRow * pc.dims.y,
+                                      chunksPerRow * (pc.dims.y + 1u));
+    for (int r = 0; r < (hasCubes ? 4 : 1); ++r)
+      cursor[r] = chunkStarts[chunk + rowChunks[r]].x;
+    nextVertex = chunkStarts[chunk].x;
+    nextTriangle = chunkStarts[chunk].y;
   }
-  loadSlot(0, 0, j, k);
-  loadSlot(1, 1, j, k);
+  loadSlot(0, i0, j, k, columns);
+  loadSlot(1, i0 + 1, j, k, columns);
+  // Crossing masks of the four rows at node i (low) and i + 1 (high); high becomes the next low.
+  uint lowMasks[4] = uint[4](0u, 0u, 0u, 0u), highMasks[4] = uint[4](0u, 0u, 0u, 0u);
   uint vertices = 0u, triangles = 0u;
-  for (int i = 0; i < nx; ++i) {
-    loadSlot(2, i + 2, j, k);
-    uint mask0 = maskAt(0, 0);
+  for (int i = i0; i < i1; ++i) {
+    loadSlot(2, i + 2, j, k, columns);
+    if (i == i0 || !emit)
+      lowMasks[0] = maskAt(0, 0);
+    if (emit && hasCubes)
+      for (int r = 0; r < 4; ++r) {
+        if (i == i0)
+          lowMasks[r] = maskAt(0, r);
+        highMasks[r] = maskAt(1, r);
+      }
+    uint mask0 = lowMasks[0];
     vertices += bitCount(mask0);
     if (emit && mask0 != 0u) {
       float f0 = window[0][column(0, 0)];
@@ -144,7 +162,7 @@ uvec2 walkRow(int j, int k, uint row, bool emit) {
     if (hasCubes && i + 1 < nx) {
       uint c = 0u;
       bool defined = true;
-      for (uint corner = 0u; corner < 8u; ++corner) {
+      [[unroll]] for (uint corner = 0u; corner < 8u; ++corner) {
         int r = int(corner >> 1);
         float v = window[corner & 1u][column(r & 1, r >> 1)];
         defined = defined && !isnan(v);
@@ -153,11 +171,6 @@ uvec2 walkRow(int j, int k, uint row, bool emit) {
       uint count = defined ? tableByte(c, 15u) : 0u;
       triangles += count;
       if (emit && count > 0u) {
-        uint lowMasks[4], highMasks[4];
-        for (int r = 0; r < 4; ++r) {
-          lowMasks[r] = maskAt(0, r);
-          highMasks[r] = maskAt(1, r);
-        }
         for (uint s = 0u; s < 3u * count; ++s) {
           uint e = tableByte(c, s);
           uint corner = kEdgeLowerCorner[e];
@@ -175,11 +188,17 @@ uvec2 walkRow(int j, int k, uint row, bool emit) {
       }
     }
     if (emit && hasCubes)
-      for (int r = 0; r < 4; ++r)
-        cursor[r] += bitCount(maskAt(0, r));
-    for (int col = 0; col < kColumns; ++col) {
-      window[0][col] = window[1][col];
-      window[1][col] = window[2][col];
+      for (int r = 0; r < 4; ++r) {
+        cursor[r] += bitCount(lowMasks[r]);
+        lowMasks[r] = highMasks[r];
+      }
+    else if (emit)
+      lowMasks[0] = maskAt(1, 0);
+    [[unroll]] for (int col = 0; col < kColumns; ++col) {
+      if (col < columns) {
+        window[0][col] = window[1][col];
+        window[1][col] = window[2][col];
+      }
     }
   }
   return uvec2(vertices, triangles);
@@ -187,17 +206,22 @@ uvec2 walkRow(int j, int k, uint row, bool emit) {
 
 void main() {
   if (kMode == kMarchingCubesCount || kMode == kMarchingCubesEmit) {
-    uvec2 id = gl_GlobalInvocationID.xy;
-    if (id.x >= pc.dims.y || id.y >= pc.dims.z)
+    // Threads (chunksPerRow * ny, nz): x = chunk + chunksPerRow * j, y = k.
+    const uint chunksPerRow = pc.counts.w;
+    uint x = gl_GlobalInvocationID.x, k = gl_GlobalInvocationID.y;
+    if (x >= chunksPerRow * pc.dims.y || k >= pc.dims.z)
       return;
-    uint row = id.x + pc.dims.y * id.y;
-    uvec2 counts = walkRow(int(id.x), int(id.y), row, kMode == kMarchingCubesEmit);
-    if (kMode == kMarchingCubesCount)
-      rowCounts[row] = counts;
+    uint j = x / chunksPerRow, c = x - j * chunksPerRow;
+    uint chunk = x + chunksPerRow * pc.dims.y * k;
+    if (kMode == kMarchingCubesCount) {
+      chunkCounts[chunk] = walkChunk(int(c * kMarchingCubesChunk), int(j), int(k), chunk, false);
+    } else if (chunkCounts[chunk] != uvec2(0u)) {
+      walkChunk(int(c * kMarchingCubesChunk), int(j), int(k), chunk, true);
+    }
     return;
   }
   uint block = gl_GlobalInvocationID.x;
-  uint rows = pc.counts.x, blockCount = pc.counts.y;
+  uint chunks = pc.counts.x, blockCount = pc.counts.y;
   if (kMode == kMarchingCubesScanBlocks) {
     if (block != 0u)
       return;
@@ -213,17 +237,17 @@ void main() {
   if (block >= blockCount)
     return;
   uint first = block * kMarchingCubesScanBlock;
-  uint last = min(rows, first + kMarchingCubesScanBlock);
+  uint last = min(chunks, first + kMarchingCubesScanBlock);
   if (kMode == kMarchingCubesSumBlocks) {
     uvec2 sum = uvec2(0u);
     for (uint r = first; r < last; ++r)
-      sum += rowCounts[r];
+      sum += chunkCounts[r];
     blocks[block] = sum;
   } else { // kMarchingCubesScanRows
     uvec2 running = blocks[block];
     for (uint r = first; r < last; ++r) {
-      rowStarts[r] = running;
-      running += rowCounts[r];
+      chunkStarts[r] = running;
+      running += chunkCounts[r];
     }
   }
 }
