@@ -1,9 +1,8 @@
-// GPU marching cubes in two submissions: count the vertices and triangles of every chunk of 32
-// nodes along a row and prefix-sum them (three small scan dispatches over blocks of chunks), read
-// back the two totals to size the outputs exactly, then emit, skipping empty chunks. Chunks are
-// walked as the CPU walks rows and numbered in node order, which is what makes the output order
-// (and so the whole mesh) the CPU's; chunks rather than whole rows give the GPU 1/32 of the nodes
-// as threads instead of one per row.
+// GPU marching cubes in two submissions: classify nodes into below/defined bit words of 32 nodes,
+// count the vertices and triangles of every word and prefix-sum them (three small scan dispatches
+// over blocks of words), read back the two totals to size the outputs exactly, then emit,
+// skipping empty words. The word logic is the CPU's (engine/shared/marching_cubes_words.h) and
+// words are numbered in node order, which is what makes the output (the whole mesh) the CPU's.
 #include "marching_cubes_gpu.h"
 
 #include <chrono>
@@ -14,10 +13,13 @@
 #include "error.h"
 #include "marching_cubes_table.h"
 #include "shaders/marching_cubes_shared.h"
+#include "shared/marching_cubes_words.h"
 
 #include "marching_cubes.spv.h"
 
 namespace gs::gpu {
+
+using shared::kMcWordBits;
 
 static_assert(sizeof(MarchingCubesPush) == 64);
 static_assert(offsetof(MarchingCubesPush, dims) == 16 &&
@@ -50,7 +52,7 @@ Program makeProgram(Context& ctx, uint32_t mode, const char* name) {
   d.name = name;
   d.spirv = kMarchingCubesSpv;
   d.spirvBytes = sizeof(kMarchingCubesSpv);
-  d.bindings = {kMarchingCubesMaxSlabs, 1, 1, 1, 1, 1, 1, 1};
+  d.bindings = {kMarchingCubesMaxSlabs, 1, 1, 1, 1, 1, 1, 1, 1};
   d.pushConstantBytes = sizeof(MarchingCubesPush);
   d.specialization = {mode};
   return Program(ctx, d);
@@ -59,10 +61,11 @@ Program makeProgram(Context& ctx, uint32_t mode, const char* name) {
 } // namespace
 
 MarchingCubesGpu::MarchingCubesGpu(Context& ctx)
-    : ctx_(ctx), count_(makeProgram(ctx, kMarchingCubesCount, "marching cubes count")),
+    : ctx_(ctx), classify_(makeProgram(ctx, kMarchingCubesClassify, "marching cubes classify")),
+      count_(makeProgram(ctx, kMarchingCubesCount, "marching cubes count")),
       sumBlocks_(makeProgram(ctx, kMarchingCubesSumBlocks, "marching cubes sum blocks")),
       scanBlocks_(makeProgram(ctx, kMarchingCubesScanBlocks, "marching cubes scan blocks")),
-      scanRows_(makeProgram(ctx, kMarchingCubesScanRows, "marching cubes scan rows")),
+      scanWords_(makeProgram(ctx, kMarchingCubesScanWords, "marching cubes scan words")),
       emit_(makeProgram(ctx, kMarchingCubesEmit, "marching cubes emit")) {
   std::vector<uint32_t> table = packCaseTable();
   table_ = ctx.createBuffer(4 * table.size(), MemoryKind::DeviceLocal, "marching cubes table");
@@ -76,8 +79,7 @@ void MarchingCubesGpu::setField(const ScalarField& field, uint64_t maxBindingByt
     throw InputError("marching cubes: grid " + std::to_string(dims.x) + "x" +
                      std::to_string(dims.y) + "x" + std::to_string(dims.z) +
                      " needs at least 2 samples on every axis");
-  if (uint64_t((dims.x + kMarchingCubesChunk - 1) / kMarchingCubesChunk) * uint64_t(dims.y) >
-          65535ull * 64 ||
+  if (uint64_t((dims.x + kMcWordBits - 1) / kMcWordBits) * uint64_t(dims.y) > 65535ull * 64 ||
       dims.z > 65535)
     throw InputError("marching cubes: grid " + std::to_string(dims.x) + "x" +
                      std::to_string(dims.y) + "x" + std::to_string(dims.z) +
@@ -104,39 +106,46 @@ IsoSurface MarchingCubesGpu::extract(const MarchingCubesOptions& options,
   if (slabs_.empty())
     throw InputError("marching cubes: extract() before setField()");
   const GridSpec& grid = slabs_.grid;
-  const uint32_t chunksPerRow =
-      (uint32_t(grid.dims.x) + kMarchingCubesChunk - 1) / kMarchingCubesChunk;
-  const uint64_t chunks = uint64_t(chunksPerRow) * uint32_t(grid.dims.y) * uint32_t(grid.dims.z);
+  const uint32_t wordsPerRow = (uint32_t(grid.dims.x) + kMcWordBits - 1) / kMcWordBits;
+  const uint64_t words = uint64_t(wordsPerRow) * uint32_t(grid.dims.y) * uint32_t(grid.dims.z);
   const uint32_t blockCount =
-      uint32_t((chunks + kMarchingCubesScanBlock - 1) / kMarchingCubesScanBlock);
-  if (!chunkCounts_ || chunkCounts_.size() != 8 * chunks) {
-    chunkCounts_ =
-        ctx_.createBuffer(8 * chunks, MemoryKind::DeviceLocal, "marching cubes chunk counts");
-    chunkStarts_ =
-        ctx_.createBuffer(8 * chunks, MemoryKind::DeviceLocal, "marching cubes chunk starts");
+      uint32_t((words + kMarchingCubesScanBlock - 1) / kMarchingCubesScanBlock);
+  if (8 * words > ctx_.device().maxStorageBufferRange)
+    throw InputError("marching cubes: grid " + std::to_string(grid.dims.x) + "x" +
+                     std::to_string(grid.dims.y) + "x" + std::to_string(grid.dims.z) + " needs " +
+                     std::to_string(8 * words) + "-byte word buffers, over the binding limit of " +
+                     std::to_string(ctx_.device().maxStorageBufferRange));
+  if (!wordCounts_ || wordCounts_.size() != 8 * words) {
+    words_ = ctx_.createBuffer(8 * words, MemoryKind::DeviceLocal, "marching cubes words");
+    wordCounts_ =
+        ctx_.createBuffer(8 * words, MemoryKind::DeviceLocal, "marching cubes word counts");
+    wordStarts_ =
+        ctx_.createBuffer(8 * words, MemoryKind::DeviceLocal, "marching cubes word starts");
     blocks_ = ctx_.createBuffer(8ull * (blockCount + 1), MemoryKind::DeviceLocal,
                                 "marching cubes blocks");
   }
   MarchingCubesPush push{};
   push.originVoxel = glm::vec4(grid.origin, grid.voxel);
   push.dims = glm::uvec4(glm::uvec3(grid.dims), slabs_.layersPerSlab);
-  push.counts = glm::uvec4(uint32_t(chunks), blockCount, options.normals ? 1u : 0u, chunksPerRow);
+  push.counts = glm::uvec4(uint32_t(words), blockCount, options.normals ? 1u : 0u, wordsPerRow);
   push.iso = glm::vec4(options.isoValue, 0.0f, 0.0f, 0.0f);
   const std::vector<BufferView> field = slabs_.views(kMarchingCubesMaxSlabs);
-  const glm::uvec3 chunkThreads(chunksPerRow * uint32_t(grid.dims.y), uint32_t(grid.dims.z), 1);
+  const glm::uvec3 wordThreads(wordsPerRow * uint32_t(grid.dims.y), uint32_t(grid.dims.z), 1);
 
   CommandBatch countBatch(ctx_, 1);
   {
-    Bindings b = {field,     {table_}, {chunkCounts_}, {chunkStarts_},
-                  {blocks_}, {dummy_}, {dummy_},       {dummy_}};
-    countBatch.beginStage("count + scan");
-    countBatch.dispatch(count_, b, push, chunkThreads);
+    Bindings b = {field,    {table_}, {wordCounts_}, {wordStarts_}, {blocks_},
+                  {dummy_}, {dummy_}, {dummy_},      {words_}};
+    countBatch.beginStage("classify + count + scan");
+    countBatch.dispatch(classify_, b, push, wordThreads);
+    countBatch.barrier();
+    countBatch.dispatch(count_, b, push, wordThreads);
     countBatch.barrier();
     countBatch.dispatch(sumBlocks_, b, push, glm::uvec3(blockCount, 1, 1));
     countBatch.barrier();
     countBatch.dispatch(scanBlocks_, b, push, glm::uvec3(1, 1, 1));
     countBatch.barrier();
-    countBatch.dispatch(scanRows_, b, push, glm::uvec3(blockCount, 1, 1));
+    countBatch.dispatch(scanWords_, b, push, glm::uvec3(blockCount, 1, 1));
     countBatch.barrier();
     countBatch.endStage();
   }
@@ -169,14 +178,15 @@ IsoSurface MarchingCubesGpu::extract(const MarchingCubesOptions& options,
     CommandBatch emitBatch(ctx_, 1);
     Bindings b = {field,
                   {table_},
-                  {chunkCounts_},
-                  {chunkStarts_},
+                  {wordCounts_},
+                  {wordStarts_},
                   {blocks_},
                   {positions_},
                   {options.normals ? normals_ : dummy_},
-                  {indices_}};
+                  {indices_},
+                  {words_}};
     emitBatch.beginStage("emit");
-    emitBatch.dispatch(emit_, b, push, chunkThreads);
+    emitBatch.dispatch(emit_, b, push, wordThreads);
     emitBatch.barrier();
     emitBatch.endStage();
     emitBatch.submit();

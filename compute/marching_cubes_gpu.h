@@ -2,7 +2,7 @@
 // Marching cubes on the GPU: same inputs, outputs and contract as gs::marchingCubes
 // (engine/marching_cubes.h) — the same case table, the same vertex and triangle order, the same
 // undefined-sample rule — so the two meshes agree index for index and in positions to float
-// rounding. Chunks of node rows are counted, prefix-summed and emitted
+// rounding. Words of 32 nodes are classified, counted, prefix-summed and emitted
 // (shaders/marching_cubes.comp).
 #include <cstdint>
 #include <vector>
@@ -39,9 +39,9 @@ public:
 
 private:
   Context& ctx_;
-  Program count_, sumBlocks_, scanBlocks_, scanRows_, emit_;
+  Program classify_, count_, sumBlocks_, scanBlocks_, scanWords_, emit_;
   FieldSlabs slabs_;
-  Buffer table_, chunkCounts_, chunkStarts_, blocks_, positions_, normals_, indices_, dummy_;
+  Buffer table_, words_, wordCounts_, wordStarts_, blocks_, positions_, normals_, indices_, dummy_;
 };
 
 } // namespace gs::gpu

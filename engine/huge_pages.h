@@ -5,6 +5,7 @@
 // spend computing; the kernel's THP mode there is `madvise`, so it has to be asked per range.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #if defined(__linux__)
@@ -38,5 +39,25 @@ void allocateHuge(std::vector<T>& v, size_t count, const T& value) {
   }
   v.assign(count, value);
 }
+
+// A fixed-size array of trivially constructible T left uninitialised (for scratch that is
+// written before it is read), advised onto huge pages.
+template <typename T>
+class HugeArray {
+public:
+  HugeArray() = default;
+  explicit HugeArray(size_t count) : data_(new T[count]), size_(count) {
+    adviseHugePages(data_.get(), count * sizeof(T));
+  }
+  T& operator[](size_t i) { return data_[i]; }
+  const T& operator[](size_t i) const { return data_[i]; }
+  T* data() { return data_.get(); }
+  const T* data() const { return data_.get(); }
+  size_t size() const { return size_; }
+
+private:
+  std::unique_ptr<T[]> data_;
+  size_t size_ = 0;
+};
 
 } // namespace gs

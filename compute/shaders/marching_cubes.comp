@@ -1,30 +1,32 @@
-// Marching cubes, one invocation per chunk of kMarchingCubesChunk nodes of a row, in five modes
-// (specialization constant 0): count a chunk's vertices and triangles, sum blocks of chunks, scan
-// the blocks, scan chunks within blocks, emit. Chunks are walked along x as engine/marching_cubes.cpp
-// walks rows, and numbered in node order, so vertex and triangle order match the CPU's. Bindings:
-// 0 field slabs[], 1 case table, 2 chunk counts, 3 chunk starts, 4 blocks (+ totals), 5 positions,
-// 6 normals, 7 indices (marching_cubes_shared.h). Dispatch: count and emit (chunksPerRow * ny, nz)
-// threads; sum and scan-chunks blockCount threads; scan-blocks 1.
+// Marching cubes, bit-parallel over words of 32 nodes of a row (marching_cubes_words.h, the logic
+// engine/marching_cubes.cpp runs too), one invocation per word, in six modes (specialization
+// constant 0): classify a word's nodes into below/defined bits, count its vertices and triangles,
+// sum blocks of words, scan the blocks, scan words within blocks, emit. Words are numbered in node
+// order, so vertex and triangle order match the CPU's. Bindings: 0 field slabs[], 1 case table,
+// 2 word counts, 3 word starts, 4 blocks (+ totals), 5 positions, 6 normals, 7 indices, 8 words
+// (marching_cubes_shared.h). Dispatch: classify, count and emit (wordsPerRow * ny, nz) threads;
+// sum and scan-words blockCount threads; scan-blocks 1.
 #version 460
 #extension GL_GOOGLE_include_directive : require
-#extension GL_EXT_control_flow_attributes : require
 #include "marching_cubes_shared.h"
+#include "marching_cubes_words.h"
 
 layout(constant_id = 0) const uint kMode = 0;
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Field { float v[]; } field[kMarchingCubesMaxSlabs];
 layout(std430, binding = 1) readonly buffer Table { uint table[]; };
-layout(std430, binding = 2) buffer ChunkCounts { uvec2 chunkCounts[]; };
-layout(std430, binding = 3) buffer ChunkStarts { uvec2 chunkStarts[]; };
+layout(std430, binding = 2) buffer WordCounts { uvec2 wordCounts[]; };
+layout(std430, binding = 3) buffer WordStarts { uvec2 wordStarts[]; };
 layout(std430, binding = 4) buffer Blocks { uvec2 blocks[]; };
 layout(std430, binding = 5) writeonly buffer Positions { float positions[]; };
 layout(std430, binding = 6) writeonly buffer Normals { float normals[]; };
 layout(std430, binding = 7) writeonly buffer Indices { uint indices[]; };
+layout(std430, binding = 8) buffer Words { uvec2 words[]; }; // (below, defined)
 
 float nanValue() { return uintBitsToFloat(0x7fc00000u); }
 
-// The sample at node (i, j, k), NaN outside the grid. Each branch indexes the slab array with a
-// constant, so no non-uniform descriptor indexing is needed.
+// The sample at node n, NaN outside the grid. Each branch indexes the slab array with a constant,
+// so no non-uniform descriptor indexing is needed.
 float sampleAt(ivec3 n) {
   ivec3 dims = ivec3(pc.dims.xyz);
   if (any(lessThan(n, ivec3(0))) || any(greaterThanEqual(n, dims)))
@@ -41,35 +43,36 @@ float sampleAt(ivec3 n) {
   return nanValue();
 }
 
-bool below(float v) { return v < pc.iso.x; }
-// 1 when the edge between samples a and b changes side with both defined.
-uint crosses(float a, float b) {
-  return (!isnan(a) && !isnan(b) && below(a) != below(b)) ? 1u : 0u;
+uint wordsPerRow() { return pc.counts.w; }
+uint rowCount() { return pc.dims.y * pc.dims.z; }
+
+// Word w of a row, (0, 0) (all undefined) past the row's end or for rows outside the grid.
+uvec2 wordAt(uint row, uint w, bool rowExists) {
+  return (rowExists && w < wordsPerRow()) ? words[row * wordsPerRow() + w] : uvec2(0u);
 }
 
-// Eight columns along x around row (j, k): column c = (dj, dk) for dj in 0..2, dk in 0..2 but
-// (2, 2), numbered dj + 3 * dk. Window slot s holds the columns at i + s.
-const int kColumns = 8;
-float window[3][kColumns];
-
-int column(int dj, int dk) { return dj + 3 * dk; }
-
-// Loads window slot `slot` with the first `columns` columns at x = i.
-void loadSlot(int slot, int i, int j, int k, int columns) {
-  [[unroll]] for (int c = 0; c < kColumns; ++c)
-    if (c < columns)
-      window[slot][c] = sampleAt(ivec3(i, j + c % 3, k + c / 3));
+// Crossing masks (x, y, z) of word w of row (j, k).
+uvec3 crossingsAt(uint row, uint j, uint k, uint w) {
+  uvec2 here = wordAt(row, w, true), next = wordAt(row, w + 1u, true);
+  uvec2 above = wordAt(row + 1u, w, j + 1u < pc.dims.y);
+  uvec2 behind = wordAt(row + pc.dims.y, w, k + 1u < pc.dims.z);
+  return uvec3(mcCrossings(here.x, here.y, mcNextNode(here.x, next.x), mcNextNode(here.y, next.y)),
+               mcCrossings(here.x, here.y, above.x, above.y),
+               mcCrossings(here.x, here.y, behind.x, behind.y));
 }
 
-// Crossing mask (bit a = edge towards +axis a) of the node at window slot s in the row of cube
-// corner rows r = 0..3 (bit 0 = +y, bit 1 = +z).
-uint maskAt(int s, int r) {
-  int dj = r & 1, dk = r >> 1;
-  float centre = window[s][column(dj, dk)];
-  uint m = crosses(centre, window[s + 1][column(dj, dk)]);
-  m |= crosses(centre, window[s][column(dj + 1, dk)]) << 1;
-  m |= crosses(centre, window[s][column(dj, dk + 1)]) << 2;
-  return m;
+// Busy cubes of word w of cube row `row` (which has cubes) and the below words of the corners.
+uint busyCubesAt(uint row, uint w, out uint corners[8]) {
+  uint rows[4] = uint[4](row, row + 1u, row + pc.dims.y, row + pc.dims.y + 1u);
+  uint allDefined = 0xffffffffu;
+  for (int r = 0; r < 4; ++r) {
+    uvec2 here = wordAt(rows[r], w, true), next = wordAt(rows[r], w + 1u, true);
+    corners[2 * r] = here.x;
+    corners[2 * r + 1] = mcNextNode(here.x, next.x);
+    allDefined &= here.y & mcNextNode(here.y, next.y);
+  }
+  return mcBusyCubes(corners[0], corners[1], corners[2], corners[3], corners[4], corners[5],
+                     corners[6], corners[7], allDefined);
 }
 
 uint tableByte(uint c, uint slot) { return (table[4u * c + slot / 4u] >> (8u * (slot % 4u))) & 0xffu; }
@@ -94,7 +97,10 @@ vec3 gradientAt(ivec3 n) {
   return g;
 }
 
-void writeVertex(uint id, ivec3 node, int axis, float f0, float f1) {
+void writeVertex(uint id, ivec3 node, int axis) {
+  ivec3 next = node;
+  next[axis] += 1;
+  float f0 = sampleAt(node), f1 = sampleAt(next);
   float t = (pc.iso.x - f0) / (f1 - f0);
   vec3 p = pc.originVoxel.xyz + pc.originVoxel.w * vec3(node);
   p[axis] += t * pc.originVoxel.w;
@@ -102,8 +108,6 @@ void writeVertex(uint id, ivec3 node, int axis, float f0, float f1) {
   positions[3u * id + 1u] = p.y;
   positions[3u * id + 2u] = p.z;
   if (pc.counts.z != 0u) {
-    ivec3 next = node;
-    next[axis] += 1;
     vec3 g = gradientAt(node) * (1.0 - t) + gradientAt(next) * t;
     float len = length(g);
     vec3 n = len > 0.0 ? g / len : vec3(0.0);
@@ -113,115 +117,99 @@ void writeVertex(uint id, ivec3 node, int axis, float f0, float f1) {
   }
 }
 
-// Walks chunk `chunk` (nodes [i0, i0 + kMarchingCubesChunk) of row (j, k)): counts (emit false)
-// or writes (emit true) the vertices of its nodes and the triangles of its cubes.
-uvec2 walkChunk(int i0, int j, int k, uint chunk, bool emit) {
-  const int nx = int(pc.dims.x);
-  const int i1 = min(nx, i0 + int(kMarchingCubesChunk));
-  const bool hasCubes = j + 1 < int(pc.dims.y) && k + 1 < int(pc.dims.z);
-  // The counting pass needs the four columns around the cube row; emitting also needs the masks
-  // of the three rows above and behind, and so their neighbours.
-  const int columns = emit ? kColumns : 5; // columns 0, 1, 3, 4 (and 2, unused) suffice to count
-  uint cursor[4] = uint[4](0u, 0u, 0u, 0u); // vertex id of the first crossing of node i, per row
-  uint nextVertex = 0u, nextTriangle = 0u;
-  if (emit) {
-    const uint chunksPerRow = pc.counts.w;
-    const uint rowChunks[4] = uint[4](0u, chunksPerRow, chunksPerRow * pc.dims.y,
-                                      chunksPerRow * (pc.dims.y + 1u));
-    for (int r = 0; r < (hasCubes ? 4 : 1); ++r)
-      cursor[r] = chunkStarts[chunk + rowChunks[r]].x;
-    nextVertex = chunkStarts[chunk].x;
-    nextTriangle = chunkStarts[chunk].y;
+void classifyWord(uint row, uint j, uint k, uint w) {
+  uint first = w * kMcWordBits;
+  uint n = min(kMcWordBits, pc.dims.x - first);
+  uint below = 0u, defined = 0u;
+  for (uint b = 0u; b < n; ++b) {
+    float v = sampleAt(ivec3(int(first + b), int(j), int(k)));
+    below |= (v < pc.iso.x ? 1u : 0u) << b;
+    defined |= (isnan(v) ? 0u : 1u) << b;
   }
-  loadSlot(0, i0, j, k, columns);
-  loadSlot(1, i0 + 1, j, k, columns);
-  // Crossing masks of the four rows at node i (low) and i + 1 (high); high becomes the next low.
-  uint lowMasks[4] = uint[4](0u, 0u, 0u, 0u), highMasks[4] = uint[4](0u, 0u, 0u, 0u);
-  uint vertices = 0u, triangles = 0u;
-  for (int i = i0; i < i1; ++i) {
-    loadSlot(2, i + 2, j, k, columns);
-    if (i == i0 || !emit)
-      lowMasks[0] = maskAt(0, 0);
-    if (emit && hasCubes)
-      for (int r = 0; r < 4; ++r) {
-        if (i == i0)
-          lowMasks[r] = maskAt(0, r);
-        highMasks[r] = maskAt(1, r);
-      }
-    uint mask0 = lowMasks[0];
-    vertices += bitCount(mask0);
-    if (emit && mask0 != 0u) {
-      float f0 = window[0][column(0, 0)];
-      if ((mask0 & 1u) != 0u)
-        writeVertex(nextVertex++, ivec3(i, j, k), 0, f0, window[1][column(0, 0)]);
-      if ((mask0 & 2u) != 0u)
-        writeVertex(nextVertex++, ivec3(i, j, k), 1, f0, window[0][column(1, 0)]);
-      if ((mask0 & 4u) != 0u)
-        writeVertex(nextVertex++, ivec3(i, j, k), 2, f0, window[0][column(0, 1)]);
-    }
-    if (hasCubes && i + 1 < nx) {
-      uint c = 0u;
-      bool defined = true;
-      [[unroll]] for (uint corner = 0u; corner < 8u; ++corner) {
-        int r = int(corner >> 1);
-        float v = window[corner & 1u][column(r & 1, r >> 1)];
-        defined = defined && !isnan(v);
-        c |= (below(v) ? 1u : 0u) << corner;
-      }
-      uint count = defined ? tableByte(c, 15u) : 0u;
-      triangles += count;
-      if (emit && count > 0u) {
-        for (uint s = 0u; s < 3u * count; ++s) {
-          uint e = tableByte(c, s);
-          uint corner = kEdgeLowerCorner[e];
-          uint r = corner >> 1, axis = e / 4u;
-          uint id = cursor[r];
-          uint m = lowMasks[r];
-          if ((corner & 1u) != 0u) {
-            id += bitCount(m);
-            m = highMasks[r];
-          }
-          id += bitCount(m & ((1u << axis) - 1u));
-          indices[3u * nextTriangle + s] = id;
-        }
-        nextTriangle += count;
-      }
-    }
-    if (emit && hasCubes)
-      for (int r = 0; r < 4; ++r) {
-        cursor[r] += bitCount(lowMasks[r]);
-        lowMasks[r] = highMasks[r];
-      }
-    else if (emit)
-      lowMasks[0] = maskAt(1, 0);
-    [[unroll]] for (int col = 0; col < kColumns; ++col) {
-      if (col < columns) {
-        window[0][col] = window[1][col];
-        window[1][col] = window[2][col];
-      }
+  words[row * wordsPerRow() + w] = uvec2(below, defined);
+}
+
+uvec2 countWord(uint row, uint j, uint k, uint w) {
+  uvec3 c = crossingsAt(row, j, k, w);
+  uint vertices = mcBitCount(c.x) + mcBitCount(c.y) + mcBitCount(c.z);
+  uint triangles = 0u;
+  if (j + 1u < pc.dims.y && k + 1u < pc.dims.z) {
+    uint corners[8];
+    for (uint busy = busyCubesAt(row, w, corners); busy != 0u; busy &= busy - 1u) {
+      uint cube = mcCubeCase(corners[0], corners[1], corners[2], corners[3], corners[4],
+                             corners[5], corners[6], corners[7], uint(findLSB(busy)));
+      triangles += tableByte(cube, 15u);
     }
   }
   return uvec2(vertices, triangles);
 }
 
-void main() {
-  if (kMode == kMarchingCubesCount || kMode == kMarchingCubesEmit) {
-    // Threads (chunksPerRow * ny, nz): x = chunk + chunksPerRow * j, y = k.
-    const uint chunksPerRow = pc.counts.w;
-    uint x = gl_GlobalInvocationID.x, k = gl_GlobalInvocationID.y;
-    if (x >= chunksPerRow * pc.dims.y || k >= pc.dims.z)
-      return;
-    uint j = x / chunksPerRow, c = x - j * chunksPerRow;
-    uint chunk = x + chunksPerRow * pc.dims.y * k;
-    if (kMode == kMarchingCubesCount) {
-      chunkCounts[chunk] = walkChunk(int(c * kMarchingCubesChunk), int(j), int(k), chunk, false);
-    } else if (chunkCounts[chunk] != uvec2(0u)) {
-      walkChunk(int(c * kMarchingCubesChunk), int(j), int(k), chunk, true);
+void emitWord(uint row, uint j, uint k, uint w, uint wordIndex) {
+  uvec2 start = wordStarts[wordIndex];
+  uvec3 c = crossingsAt(row, j, k, w);
+  uint vertex = start.x;
+  for (uint any = c.x | c.y | c.z; any != 0u; any &= any - 1u) {
+    uint bit = uint(findLSB(any));
+    ivec3 node = ivec3(int(w * kMcWordBits + bit), int(j), int(k));
+    for (int axis = 0; axis < 3; ++axis)
+      if (((c[axis] >> bit) & 1u) != 0u)
+        writeVertex(vertex++, node, axis);
+  }
+  if (!(j + 1u < pc.dims.y && k + 1u < pc.dims.z))
+    return;
+  uint corners[8];
+  uint busy = busyCubesAt(row, w, corners);
+  if (busy == 0u)
+    return;
+  uint rows[4] = uint[4](row, row + 1u, row + pc.dims.y, row + pc.dims.y + 1u);
+  uvec3 here[4], next[4];
+  uint hereStart[4], nextStart[4];
+  for (int r = 0; r < 4; ++r) {
+    uint rj = rows[r] % pc.dims.y, rk = rows[r] / pc.dims.y;
+    here[r] = crossingsAt(rows[r], rj, rk, w);
+    hereStart[r] = wordStarts[rows[r] * wordsPerRow() + w].x;
+    // The next word's first node, for the cube at bit 31 (its start is valid only when w + 1 is).
+    next[r] = w + 1u < wordsPerRow() ? crossingsAt(rows[r], rj, rk, w + 1u) : uvec3(0u);
+    nextStart[r] = hereStart[r] + mcBitCount(here[r].x) + mcBitCount(here[r].y) + mcBitCount(here[r].z);
+  }
+  uint triangle = start.y;
+  for (; busy != 0u; busy &= busy - 1u) {
+    uint bit = uint(findLSB(busy));
+    uint cube = mcCubeCase(corners[0], corners[1], corners[2], corners[3], corners[4], corners[5],
+                           corners[6], corners[7], bit);
+    uint count = tableByte(cube, 15u);
+    for (uint s = 0u; s < 3u * count; ++s) {
+      uint e = tableByte(cube, s);
+      uint corner = kEdgeLowerCorner[e];
+      uint r = corner >> 1, axis = e / 4u, nodeBit = bit + (corner & 1u);
+      uint id = nodeBit < kMcWordBits
+                    ? hereStart[r] + mcVertexRank(here[r].x, here[r].y, here[r].z, nodeBit, axis)
+                    : nextStart[r] + mcVertexRank(next[r].x, next[r].y, next[r].z, 0u, axis);
+      indices[3u * triangle + s] = id;
     }
+    triangle += count;
+  }
+}
+
+void main() {
+  if (kMode == kMarchingCubesClassify || kMode == kMarchingCubesCount || kMode == kMarchingCubesEmit) {
+    // Threads (wordsPerRow * ny, nz): x = w + wordsPerRow * j, y = k.
+    uint x = gl_GlobalInvocationID.x, k = gl_GlobalInvocationID.y;
+    if (x >= wordsPerRow() * pc.dims.y || k >= pc.dims.z)
+      return;
+    uint j = x / wordsPerRow(), w = x - j * wordsPerRow();
+    uint row = j + pc.dims.y * k;
+    uint wordIndex = row * wordsPerRow() + w;
+    if (kMode == kMarchingCubesClassify)
+      classifyWord(row, j, k, w);
+    else if (kMode == kMarchingCubesCount)
+      wordCounts[wordIndex] = countWord(row, j, k, w);
+    else if (wordCounts[wordIndex] != uvec2(0u))
+      emitWord(row, j, k, w, wordIndex);
     return;
   }
   uint block = gl_GlobalInvocationID.x;
-  uint chunks = pc.counts.x, blockCount = pc.counts.y;
+  uint total = pc.counts.x, blockCount = pc.counts.y;
   if (kMode == kMarchingCubesScanBlocks) {
     if (block != 0u)
       return;
@@ -237,17 +225,17 @@ void main() {
   if (block >= blockCount)
     return;
   uint first = block * kMarchingCubesScanBlock;
-  uint last = min(chunks, first + kMarchingCubesScanBlock);
+  uint last = min(total, first + kMarchingCubesScanBlock);
   if (kMode == kMarchingCubesSumBlocks) {
     uvec2 sum = uvec2(0u);
-    for (uint r = first; r < last; ++r)
-      sum += chunkCounts[r];
+    for (uint i = first; i < last; ++i)
+      sum += wordCounts[i];
     blocks[block] = sum;
-  } else { // kMarchingCubesScanRows
+  } else { // kMarchingCubesScanWords
     uvec2 running = blocks[block];
-    for (uint r = first; r < last; ++r) {
-      chunkStarts[r] = running;
-      running += chunkCounts[r];
+    for (uint i = first; i < last; ++i) {
+      wordStarts[i] = running;
+      running += wordCounts[i];
     }
   }
 }

@@ -6,10 +6,11 @@
 // whole layers, one storage binding each: node (i, j, k) lives in slab k / layersPerSlab at local
 // index i + nx * (j + ny * (k % layersPerSlab)). A node row is (j, k), numbered j + ny * k. The
 // case table is engine/marching_cubes_table.h packed 16 bytes a case: bytes 0..14 the edge of each
-// triangle corner (0xff unused), byte 15 the triangle count. Each row is cut into chunks of
-// kMarchingCubesChunk nodes, numbered c + chunksPerRow * row (node order); chunk counts and starts
-// are uvec2 (vertices, triangles); blocks of kMarchingCubesScanBlock chunks are summed, scanned,
-// and the block array's entry blockCount holds the totals.
+// triangle corner (0xff unused), byte 15 the triangle count. Each row is cut into words of 32
+// nodes (engine/shared/marching_cubes_words.h), numbered w + wordsPerRow * row (node order); the
+// words buffer holds uvec2 (below, defined) bits per word, word counts and starts are uvec2
+// (vertices, triangles); blocks of kMarchingCubesScanBlock words are summed, scanned, and the
+// block array's entry blockCount holds the totals.
 #ifndef GS_MARCHING_CUBES_SHARED_H
 #define GS_MARCHING_CUBES_SHARED_H
 
@@ -17,18 +18,18 @@
 
 GS_CONST(uint, kMarchingCubesMaxSlabs, 8u);
 GS_CONST(uint, kMarchingCubesScanBlock, 256u);
-GS_CONST(uint, kMarchingCubesChunk, 32u);
 // Values of the shader's mode specialization constant, in dispatch order.
-GS_CONST(uint, kMarchingCubesCount, 0u);
-GS_CONST(uint, kMarchingCubesSumBlocks, 1u);
-GS_CONST(uint, kMarchingCubesScanBlocks, 2u);
-GS_CONST(uint, kMarchingCubesScanRows, 3u);
-GS_CONST(uint, kMarchingCubesEmit, 4u);
+GS_CONST(uint, kMarchingCubesClassify, 0u);
+GS_CONST(uint, kMarchingCubesCount, 1u);
+GS_CONST(uint, kMarchingCubesSumBlocks, 2u);
+GS_CONST(uint, kMarchingCubesScanBlocks, 3u);
+GS_CONST(uint, kMarchingCubesScanWords, 4u);
+GS_CONST(uint, kMarchingCubesEmit, 5u);
 
 GS_PUSH_BLOCK(MarchingCubesPush) {
   vec4 originVoxel; // xyz = node (0, 0, 0), w = voxel (metres)
   uvec4 dims;       // xyz = samples per axis, w = layersPerSlab
-  uvec4 counts;     // x = chunks, y = blockCount, z = 1 to write normals, w = chunksPerRow
+  uvec4 counts;     // x = words, y = blockCount, z = 1 to write normals, w = wordsPerRow
   vec4 iso;         // x = iso value, yzw = unused
 }
 GS_PUSH_END(MarchingCubesPush);
