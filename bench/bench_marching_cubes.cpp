@@ -75,7 +75,7 @@ int runMarchingCubesBench(const std::vector<std::string>& args) {
   std::vector<int> sizes = {128, 256, 512};
   float offset = 0.02f;
   int runs = 5;
-  bool cpu = true, gpu = true, peer = true;
+  bool cpu = true, gpu = true, peer = true, normals = true;
   for (size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> std::string {
       if (i + 1 >= args.size())
@@ -100,10 +100,13 @@ int runMarchingCubesBench(const std::vector<std::string>& args) {
       cpu = false;
     else if (args[i] == "--no-peer")
       peer = false;
+    else if (args[i] == "--no-normals")
+      normals = false;
     else if (args[i] == "--help") {
       std::printf(
           "garmentsketch-bench marching_cubes [--body FILE] [--sizes 128,256,512] [--offset 0.02]\n"
-          "  [--runs 5] [--json FILE] [--no-gpu] [--no-cpu] [--no-peer] [--device NAME|INDEX]\n"
+          "  [--runs 5] [--json FILE] [--no-gpu] [--no-cpu] [--no-peer] [--no-normals]\n"
+          "  [--device NAME|INDEX]\n"
           "Extracts the surface --offset metres from the body (default: the mannequin) from its\n"
           "distance field (sizes = samples along the longest side, margin 0.3 m): CPU, GPU and\n"
           "VTK's vtkFlyingEdges3D (python3-vtk9) on the same field; medians of --runs after a\n"
@@ -144,7 +147,7 @@ int runMarchingCubesBench(const std::vector<std::string>& args) {
     std::printf("%s %s: computing the distance field...\n", body.name.c_str(), gridText.c_str());
     std::fflush(stdout);
     ScalarField field = computeSdfCpu(body.mesh, grid);
-    MarchingCubesOptions options{.isoValue = offset};
+    MarchingCubesOptions options{.isoValue = offset, .normals = normals};
     IsoSurface reference;
     double cpuMs = 0.0;
     auto addRow = [&](const std::string& path, double ms, const std::string& detail,

@@ -31,6 +31,8 @@ float sampleAt(ivec3 n) {
   ivec3 dims = ivec3(pc.dims.xyz);
   if (any(lessThan(n, ivec3(0))) || any(greaterThanEqual(n, dims)))
     return nanValue();
+  if (pc.dims.w >= pc.dims.z) // one slab: a uniform branch around the switch
+    return field[0].v[uint(n.x) + pc.dims.x * (uint(n.y) + pc.dims.y * uint(n.z))];
   uint slab = uint(n.z) / pc.dims.w;
   uint local = uint(n.x) + pc.dims.x * (uint(n.y) + pc.dims.y * (uint(n.z) - slab * pc.dims.w));
   switch (slab) {
