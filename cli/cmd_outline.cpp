@@ -1,5 +1,7 @@
 // garmentsketch outline: a garment from an outline sketch (Turquin, Cani, Hughes, SBIM 2004),
-// front and back panels stitched along the silhouettes, exported as glTF (and OBJ, PNG).
+// front and back panels stitched along the silhouettes, exported as glTF (and OBJ, PNG). The GPU
+// path (compute/outline_gpu.h) computes the field on the device and chains propagation and the
+// depth solve there; the choice of path is chooseComputePath's (cli/commands.h).
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -8,7 +10,9 @@
 #include "commands.h"
 #include "error.h"
 #include "outline_garment.h"
+#include "outline_gpu.h"
 #include "preview.h"
+#include "vk_context.h"
 
 namespace gs::cli {
 
@@ -27,8 +31,9 @@ int runOutline(const std::vector<std::string>& argv) {
                     {"--with-body", "", "also write the body into the glTF"},
                     {"--out", "GARMENT.glb", "output glTF (.glb or .gltf); required"},
                     {"--obj", "GARMENT.obj", "also write OBJ"},
-                    {"--png", "PREVIEW.png", "also write a shaded front and side view"},
-                    {"--cpu", "", "run the CPU reference path (the only outline path so far)"}}};
+                    {"--png", "PREVIEW.png", "also write a shaded front and side view"}}};
+  for (auto& o : pathOptions())
+    spec.options.push_back(o);
   Args args(spec, argv);
   if (args.helpRequested()) {
     std::fputs(helpText(spec).c_str(), stdout);
@@ -53,16 +58,44 @@ int runOutline(const std::vector<std::string>& argv) {
   options.panel.tension = !args.flag("--no-tension");
   options.frontOnly = args.flag("--front-only");
 
+  ComputePath path = chooseComputePath(args);
   std::printf("%s\n", describeBody(body).c_str());
-  std::printf("path: CPU (the outline stages have no GPU path yet)\n");
+  std::printf("path: %s\n", path.description.c_str());
   std::fflush(stdout);
-  auto start = std::chrono::steady_clock::now();
-  OutlineSolver solver(body.mesh, solverOptions);
-  double fieldMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  std::printf("%s (distance field %.0f ms)\n", describeGrid(solver.field().grid).c_str(), fieldMs);
-  OutlineGarment garment = buildOutlineGarment(solver, sketch, backSketch ? &*backSketch : nullptr,
-                                               options, *sketchFile);
+  OutlineGarment garment;
+  if (path.gpu) {
+    // Field, body view, propagation and depth on the device; tension and meshing on the CPU.
+    GridSpec grid = makeGridSpec(computeBounds(body.mesh), solverOptions.field);
+    SdfRun field = computeSdfOnPath(path, body.mesh, grid);
+    std::printf("%s (distance field %.0f ms: %s)\n", describeGrid(grid).c_str(), field.wallMs,
+                field.stages.c_str());
+    gpu::OutlineGpuSolver solver(*path.gpu, body.mesh, std::move(field.field), solverOptions);
+    garment = gpu::buildOutlineGarmentGpu(solver, sketch, backSketch ? &*backSketch : nullptr,
+                                          options, *sketchFile);
+    auto report = [](const char* panel, const gpu::OutlineGpuPanelTimings& t) {
+      std::string stages;
+      char text[128];
+      for (const gpu::StageTime& stage : t.stages) {
+        std::snprintf(text, sizeof text, " %s %.1f ms,", stage.name.c_str(), stage.ms);
+        stages += text;
+      }
+      std::printf("  %s panel on the gpu:%s hierarchy %.1f ms, upload %.1f ms, batch %.1f ms, "
+                  "readback %.1f ms\n",
+                  panel, stages.c_str(), t.prepareMs, t.uploadMs, t.submitMs, t.readbackMs);
+    };
+    report("front", solver.frontTimings());
+    if (!options.frontOnly)
+      report("back", solver.backTimings());
+  } else {
+    auto start = std::chrono::steady_clock::now();
+    OutlineSolver solver(body.mesh, solverOptions);
+    double fieldMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    std::printf("%s (distance field %.0f ms)\n", describeGrid(solver.field().grid).c_str(),
+                fieldMs);
+    garment = buildOutlineGarment(solver, sketch, backSketch ? &*backSketch : nullptr, options,
+                                  *sketchFile);
+  }
   const OutlineGarmentStats& s = garment.stats;
   std::printf("garment '%s': %s triangles, %zu open boundary loops, lowest vertex %.1f mm from "
               "the body\n",

@@ -1,0 +1,562 @@
+// The outline-sketching garment (Turquin, Cani, Hughes, SBIM 2004, sections 3 to 5) with
+// propagation and the depth solve chained on the GPU in one command batch per panel; the CPU
+// reference and the argument for each stage are engine/outline.cpp and the stage files it names.
+//
+// The flow mirrors OutlineSolver (engine/outline.cpp) step for step: the same classify and infer
+// calls, the same back-panel rules for the inferred rim (copied from solveBack, whose comments
+// argue them), the same reuse of the front's propagation when the back's contour is bit-identical,
+// the same merge of the back depth under the front. Only the per-pixel stages in the middle
+// differ: instead of propagate() and solveDepth() on host images, the contour is uploaded once and
+// propagation, the selection of the Free distances, the depth solve on the resident field and the
+// rim-depth merge run back to back on the device, with one readback of d and z at the end.
+// tests/test_outline_gpu.cpp holds both paths to the same meshes on every shipped example, which
+// is what keeps the copied rules in step with the engine's.
+#include "outline_gpu.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <limits>
+#include <optional>
+
+#include <glm/geometric.hpp>
+
+#include "error.h"
+#include "infer.h"
+#include "shaders/outline_shared.h"
+
+#include "outline_select.spv.h"
+
+namespace gs::gpu {
+
+static_assert(sizeof(OutlineSelectPush) == 16 && offsetof(OutlineSelectPush, size) == 0);
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+std::string point(glm::vec2 p) {
+  char text[64];
+  std::snprintf(text, sizeof text, "(%.4g, %.4g)", double(p.x), double(p.y));
+  return text;
+}
+
+// The view `full` cut (or padded) to `grid`; both grids on the same lattice and pixel size.
+BodyView viewWindow(const BodyView& full, const PixelGrid& grid) {
+  BodyView out;
+  out.grid = grid;
+  const size_t count = grid.pixelCount();
+  out.mask.assign(count, 0);
+  out.crossings.assign(count, 0);
+  out.front.grid = out.back.grid = grid;
+  out.front.values.assign(count, NAN);
+  out.back.values.assign(count, NAN);
+  const int di = int(std::lround((grid.origin.x - full.grid.origin.x) / grid.pixel));
+  const int dj = int(std::lround((grid.origin.y - full.grid.origin.y) / grid.pixel));
+  const int i0 = std::max(0, -di), i1 = std::min(grid.width, full.grid.width - di);
+  if (i1 <= i0)
+    return out;
+  for (int j = 0; j < grid.height; ++j) {
+    const int fj = j + dj;
+    if (fj < 0 || fj >= full.grid.height)
+      continue;
+    const size_t to = grid.index(i0, j), from = full.grid.index(i0 + di, fj);
+    const size_t n = size_t(i1 - i0);
+    std::copy_n(full.mask.begin() + ptrdiff_t(from), n, out.mask.begin() + ptrdiff_t(to));
+    std::copy_n(full.crossings.begin() + ptrdiff_t(from), n, out.crossings.begin() + ptrdiff_t(to));
+    std::copy_n(full.front.values.begin() + ptrdiff_t(from), n,
+                out.front.values.begin() + ptrdiff_t(to));
+    std::copy_n(full.back.values.begin() + ptrdiff_t(from), n,
+                out.back.values.begin() + ptrdiff_t(to));
+  }
+  return out;
+}
+
+// The body view info word of solve_depth_shared.h for a view: the order-preserving bits of its
+// highest front depth, 0 when nothing is covered. solveDepth bounds the rays by this window's top,
+// so the device gets the window's, not the whole body's.
+uint32_t viewTopBits(const BodyView& view) {
+  float top = -INFINITY;
+  for (size_t k = 0; k < view.front.values.size(); ++k)
+    if (view.mask[k])
+      top = std::max(top, view.front.values[k]);
+  if (!(top > -INFINITY))
+    return 0u;
+  uint32_t u;
+  std::memcpy(&u, &top, 4);
+  return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+
+ProgramDesc selectDesc() {
+  ProgramDesc d;
+  d.name = "outline_select";
+  d.spirv = kOutlineSelectSpv;
+  d.spirvBytes = sizeof(kOutlineSelectSpv);
+  d.bindings = {1, 1, 1, 1};
+  d.pushConstantBytes = sizeof(OutlineSelectPush);
+  return d;
+}
+
+// A device-local buffer of at least `bytes`, reallocated only when it must grow.
+void ensure(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name) {
+  bytes = std::max<uint64_t>(bytes, 16);
+  if (!buffer || buffer.size() < bytes)
+    buffer = ctx.createBuffer(bytes, MemoryKind::DeviceLocal, name);
+}
+
+} // namespace
+
+OutlineGpuSolver::OutlineGpuSolver(Context& ctx, const TriangleMesh& body, ScalarField field,
+                                   const OutlineSolverOptions& options)
+    : ctx_(ctx), body_(body), options_(options), field_(std::move(field)), viewSolver_(ctx),
+      propagateSolver_(ctx), depthSolver_(ctx), mirroredDepthSolver_(ctx),
+      select_(ctx, selectDesc()) {
+  const glm::ivec3 d = field_.grid.dims;
+  if (d.x < 2 || d.y < 2 || d.z < 2 || field_.values.size() != field_.grid.sampleCount())
+    throw InputError("outline solver: the distance field needs at least 2 samples per axis");
+  mirroredField_ = mirrorFieldZ(field_);
+  depthSolver_.setField(field_);
+  mirroredDepthSolver_.setField(mirroredField_);
+}
+
+const BodyView& OutlineGpuSolver::bodyView(float pixel) {
+  bodyViewMs_ = 0.0;
+  if (pixel != viewPixel_) {
+    const auto start = Clock::now();
+    if (!(pixel > 0.0f) || !std::isfinite(pixel))
+      throw InputError("outline solver: pixel = " + std::to_string(pixel) +
+                       " m; it must be positive and finite");
+    // The grid of OutlineSolver::bodyView: the body's box on the pixel lattice, 2 pixels margin.
+    Bounds bounds = computeBounds(body_);
+    PixelGrid grid;
+    grid.pixel = pixel;
+    double i0 = std::floor(double(bounds.min.x) / pixel) - 2.0;
+    double j0 = std::floor(double(bounds.min.y) / pixel) - 2.0;
+    double i1 = std::ceil(double(bounds.max.x) / pixel) + 2.0;
+    double j1 = std::ceil(double(bounds.max.y) / pixel) + 2.0;
+    if ((i1 - i0 + 1.0) * (j1 - j0 + 1.0) > double(size_t(1) << 28))
+      throw InputError("outline solver: the body's view at pixel " + std::to_string(pixel) +
+                       " m would exceed 2^28 pixels");
+    grid.width = int(i1 - i0 + 1.0);
+    grid.height = int(j1 - j0 + 1.0);
+    grid.origin = glm::vec2(float(i0 * pixel), float(j0 * pixel));
+    view_ = viewSolver_.render(body_, grid);
+    mirroredView_ = mirrorViewZ(view_);
+    viewPixel_ = pixel;
+    bodyViewMs_ = msSince(start);
+  }
+  return view_;
+}
+
+Panel OutlineGpuSolver::solvePanel(const ClosedOutline& outline, const InferredOutline& inferred,
+                                   bool mirrored, const BodyView& fullView,
+                                   const PanelOptions& options, const std::string& name,
+                                   PanelStats stats, OutlineGpuPanelTimings& timings) {
+  const auto totalStart = Clock::now();
+  timings = {};
+  auto start = Clock::now();
+  OutlinePixelsOptions pixelOptions;
+  pixelOptions.pixel = options.pixel;
+  pixelOptions.marginPixels = options.marginPixels;
+  pixelOptions.maxPixels = options.maxPixels;
+  pixelOptions.threads = options.threads;
+  OutlinePixels pixels = outlinePixels(inferred.points, pixelOptions);
+  stats.pixelsMs = msSince(start);
+
+  start = Clock::now();
+  BodyView view = viewWindow(fullView, pixels.grid);
+  stats.viewMs += msSince(start);
+  const PixelGrid& grid = pixels.grid;
+  const size_t count = grid.pixelCount();
+  bool touches = false;
+  for (size_t k = 0; k < count && !touches; ++k)
+    touches = view.mask[k] && pixels.classes[k] != uint8_t(PixelClass::Outside);
+  if (!touches) {
+    glm::vec2 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const glm::vec4& q : inferred.points)
+      lo = glm::min(lo, glm::vec2(q)), hi = glm::max(hi, glm::vec2(q));
+    glm::vec2 bLo = fullView.grid.origin;
+    glm::vec2 bHi = fullView.grid.centre(fullView.grid.width - 1, fullView.grid.height - 1);
+    throw InputError(name + ": no part of the outline lies over the body: the outline spans " +
+                     point(lo) + " to " + point(hi) + ", the body " + point(bLo) + " to " +
+                     point(bHi));
+  }
+  if (grid.width > 65535 || grid.height > 65535)
+    throw InputError(name + ": panel " + std::to_string(grid.width) + "x" +
+                     std::to_string(grid.height) + " has a side over the GPU limit of 65535");
+
+  // As OutlineSolver: the back panel of the front outline usually has a bit-identical contour.
+  const bool reuse = lastContour_.grid.width == grid.width &&
+                     lastContour_.grid.height == grid.height &&
+                     lastContour_.grid.origin == grid.origin &&
+                     lastContour_.grid.pixel == grid.pixel && lastClasses_ == pixels.classes &&
+                     std::memcmp(lastContour_.values.data(), pixels.distance.values.data(),
+                                 count * sizeof(float)) == 0;
+  float mean = 0.0f, scale = 1.0f;
+  if (!reuse) {
+    double sum = 0.0;
+    size_t fixedCount = 0;
+    float lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; k < count; ++k)
+      if (pixels.classes[k] == uint8_t(PixelClass::Fixed)) {
+        const float v = pixels.distance.values[k];
+        sum += v;
+        ++fixedCount;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    mean = fixedCount ? float(sum / double(fixedCount)) : 0.0f;
+    scale = fixedCount && hi > lo ? hi - lo : 1.0f;
+    start = Clock::now();
+    propagateSolver_.prepare(pixels.classes, grid);
+    timings.prepareMs = msSince(start);
+  }
+
+  start = Clock::now();
+  const uint64_t bytes = 4 * uint64_t(std::max<size_t>(count, 1));
+  ensure(ctx_, classes_, bytes, "outline classes");
+  ensure(ctx_, contour_, bytes, "outline distance");
+  ensure(ctx_, rimDepth_, bytes, "outline rim depth");
+  ensure(ctx_, free_, bytes, "outline free distance");
+  ensure(ctx_, depth_, bytes, "outline depth");
+  ensure(ctx_, info_, 16, "outline view info");
+  {
+    std::vector<uint32_t> words(pixels.classes.begin(), pixels.classes.end());
+    ctx_.upload(classes_, words.data(), 4 * count);
+  }
+  ctx_.upload(contour_, reuse ? lastPropagated_.values.data() : pixels.distance.values.data(),
+              4 * count);
+  ctx_.upload(rimDepth_, pixels.depth.values.data(), 4 * count);
+  const uint32_t info[4] = {viewTopBits(view), 0u, 0u, 0u};
+  ctx_.upload(info_, info, sizeof info);
+  timings.uploadMs = msSince(start);
+
+  start = Clock::now();
+  PropagateGpuOptions propagateOptions;
+  propagateOptions.solve = options.propagate;
+  SolveDepthGpuSolver& depthSolver = mirrored ? mirroredDepthSolver_ : depthSolver_;
+  const uint32_t threads =
+      uint32_t((count + kOutlineSelectPerThread - 1) / kOutlineSelectPerThread);
+  CommandBatch batch(ctx_, 4);
+  if (!reuse)
+    propagateSolver_.record(batch, contour_, mean, scale, propagateOptions);
+  batch.beginStage("select free");
+  batch.dispatch(select_, {{classes_}, {contour_}, {contour_}, {free_}},
+                 OutlineSelectPush{glm::uvec4(uint32_t(count), kOutlineSelectFree, 0u, 0u)},
+                 glm::uvec3(threads, 1, 1));
+  batch.barrier();
+  batch.endStage();
+  depthSolver.record(batch, free_, grid, info_, options.solveDepth);
+  batch.beginStage("rim depth");
+  batch.dispatch(select_, {{classes_}, {depthSolver.depth()}, {rimDepth_}, {depth_}},
+                 OutlineSelectPush{glm::uvec4(uint32_t(count), kOutlineSelectFixed, 0u, 0u)},
+                 glm::uvec3(threads, 1, 1));
+  batch.barrier();
+  batch.endStage();
+  batch.submit();
+  timings.submitMs = msSince(start);
+  timings.stages = batch.stageTimes();
+
+  start = Clock::now();
+  Image distance;
+  distance.grid = grid;
+  distance.values.resize(count);
+  ctx_.readback(contour_, distance.values.data(), 4 * count);
+  Image depth;
+  depth.grid = grid;
+  depth.values.resize(count);
+  ctx_.readback(depth_, depth.values.data(), 4 * count);
+  uint32_t counts[4] = {};
+  ctx_.readback(depthSolver.counts(), counts, sizeof counts);
+  if (reuse) {
+    stats.propagate = lastPropagateStats_;
+    stats.propagateReused = true;
+  } else {
+    stats.propagate = propagateSolver_.stats();
+    lastContour_ = pixels.distance;
+    lastClasses_ = pixels.classes;
+    lastPropagated_ = distance;
+    lastPropagateStats_ = stats.propagate;
+  }
+  timings.readbackMs = msSince(start);
+  stats.solveDepth.solved = counts[0];
+  stats.solveDepth.closest = counts[1];
+  stats.solveDepth.skipped = count - counts[0] - counts[1];
+  for (const StageTime& s : timings.stages)
+    (s.name == "propagate" ? stats.propagateMs : stats.solveMs) += s.ms;
+
+  Panel panel;
+  if (options.tension) {
+    start = Clock::now();
+    TensionOptions tensionOptions = options.tensionOptions;
+    tensionOptions.threads = options.threads;
+    tensionOptions.propagate = options.propagate;
+    tensionOptions.propagate.threads = options.threads;
+    tensionOptions.solveDepth = options.solveDepth;
+    tensionOptions.solveDepth.threads = options.threads;
+    stats.tension = applyTension(mirrored ? mirroredField_ : field_, view, pixels.classes, distance,
+                                 depth, tensionOptions, &panel.bridged);
+    stats.tensionMs = msSince(start);
+  } else {
+    panel.bridged.assign(count, 0);
+  }
+
+  panel.grid = grid;
+  panel.inside.resize(count);
+  for (size_t k = 0; k < count; ++k)
+    panel.inside[k] = pixels.classes[k] != uint8_t(PixelClass::Outside);
+  panel.classes = std::move(pixels.classes);
+  panel.depth = std::move(depth);
+  panel.distance = std::move(distance);
+  const size_t n = inferred.points.size();
+  panel.rim.resize(n);
+  panel.rimDistance.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    panel.rim[k] = glm::vec3(inferred.points[k]);
+    panel.rimDistance[k] = inferred.points[k].w;
+  }
+  std::vector<SegmentSpan> spans = segmentSpans(outline, name);
+  panel.pieces.resize(spans.size());
+  for (size_t s = 0; s < spans.size(); ++s) {
+    OutlineRimPiece& piece = panel.pieces[s];
+    piece.kind = inferred.classes[s];
+    piece.seam = piece.kind == SegmentClass::Silhouette;
+    piece.open = piece.kind == SegmentClass::Border;
+    piece.begin = spans[s].begin;
+    piece.count = spans[s].count;
+  }
+  stats.totalMs += msSince(totalStart);
+  panel.stats = stats;
+  return panel;
+}
+
+Panel OutlineGpuSolver::solveFront(const ClosedOutline& outline, const PanelOptions& options,
+                                   const std::string& name) {
+  const auto start = Clock::now();
+  segmentSpans(outline, name);
+  PanelStats stats;
+  auto t = Clock::now();
+  const BodyView& view = bodyView(options.pixel);
+  stats.viewMs = msSince(t);
+  t = Clock::now();
+  std::vector<SegmentClass> classes = classifySegments(outline, view, options.classify);
+  stats.classifyMs = msSince(t);
+  t = Clock::now();
+  InferredOutline inferred = inferOutline(outline, classes, field_, view, options.infer);
+  stats.inferMs = msSince(t);
+  stats.totalMs = msSince(start);
+  return solvePanel(outline, inferred, false, view, options, name, stats, frontTimings_);
+}
+
+Panel OutlineGpuSolver::solveBack(const ClosedOutline& frontOutline, const Panel& front,
+                                  const ClosedOutline* backOutline, const PanelOptions& options,
+                                  const std::string& name) {
+  const auto start = Clock::now();
+  const ClosedOutline& outline = backOutline ? *backOutline : frontOutline;
+  std::vector<SegmentSpan> spans = segmentSpans(outline, name);
+  if (front.rim.size() != frontOutline.points.size())
+    throw InputError(name + ": the front panel has " + std::to_string(front.rim.size()) +
+                     " rim points but its outline " + std::to_string(frontOutline.points.size()));
+  PanelStats stats;
+  auto t = Clock::now();
+  bodyView(options.pixel);
+  const BodyView& view = mirroredView_;
+  stats.viewMs = msSince(t);
+  t = Clock::now();
+  std::vector<SegmentClass> classes;
+  if (backOutline)
+    classes = classifySegments(outline, view, options.classify);
+  else
+    for (const OutlineRimPiece& piece : front.pieces)
+      classes.push_back(piece.kind);
+  stats.classifyMs = msSince(t);
+
+  t = Clock::now();
+  // The rules of OutlineSolver::solveBack, in the mirrored frame z' = -z (see its comments).
+  InferredOutline inferred = inferOutline(outline, classes, mirroredField_, view, options.infer);
+  const size_t n = outline.points.size();
+  if (!backOutline) {
+    for (size_t index : outline.breakpointIndices)
+      if (!overBody(view, outline.points[index])) {
+        inferred.points[index].z = -front.rim[index].z;
+        inferred.points[index].w = front.rimDistance[index];
+      }
+    for (size_t s = 0; s < spans.size(); ++s) {
+      const size_t first = spans[s].begin, last = (first + spans[s].count - 1) % n;
+      const bool sharedEnds =
+          !overBody(view, outline.points[first]) && !overBody(view, outline.points[last]);
+      if (classes[s] == SegmentClass::Silhouette && !sharedEnds)
+        continue;
+      for (size_t k = 1; k + 1 < spans[s].count; ++k) {
+        size_t index = (first + k) % n;
+        inferred.points[index].w = front.rimDistance[index];
+        if (classes[s] == SegmentClass::Silhouette)
+          inferred.points[index].z = -front.rim[index].z;
+      }
+    }
+  } else {
+    std::vector<size_t> frontSeam;
+    for (const OutlineRimPiece& piece : front.pieces)
+      if (piece.seam)
+        for (size_t k = 0; k < piece.count; ++k)
+          frontSeam.push_back((piece.begin + k) % front.rim.size());
+    for (size_t s = 0; s < spans.size() && !frontSeam.empty(); ++s) {
+      const size_t first = spans[s].begin, last = (first + spans[s].count - 1) % n;
+      if (classes[s] != SegmentClass::Silhouette || overBody(view, outline.points[first]) ||
+          overBody(view, outline.points[last]))
+        continue;
+      for (size_t k = 0; k < spans[s].count; ++k) {
+        size_t index = (spans[s].begin + k) % n, source = frontSeam.front();
+        float best = std::numeric_limits<float>::max();
+        glm::vec2 p = outline.points[index];
+        for (size_t f : frontSeam) {
+          float d2 = glm::dot(glm::vec2(front.rim[f]) - p, glm::vec2(front.rim[f]) - p);
+          if (d2 < best)
+            best = d2, source = f;
+        }
+        inferred.points[index].z = -front.rim[source].z;
+        inferred.points[index].w = front.rimDistance[source];
+      }
+    }
+  }
+  stats.inferMs = msSince(t);
+  stats.totalMs = msSince(start);
+  Panel panel = solvePanel(outline, inferred, true, view, options, name, stats, backTimings_);
+  for (float& z : panel.depth.values)
+    z = -z;
+  for (glm::vec3& p : panel.rim)
+    p.z = -p.z;
+  const PixelGrid& a = panel.grid;
+  const PixelGrid& b = front.grid;
+  if (a.width == b.width && a.height == b.height && a.origin == b.origin && a.pixel == b.pixel)
+    for (size_t k = 0; k < a.pixelCount(); ++k)
+      if (panel.inside[k] && front.inside[k])
+        panel.depth.values[k] = std::min(panel.depth.values[k], front.depth.values[k]);
+  return panel;
+}
+
+Garment OutlineGpuSolver::solve(const ClosedOutline& front, const ClosedOutline* back,
+                                const PanelOptions& options) {
+  Garment garment;
+  garment.front = solveFront(front, options);
+  garment.back = solveBack(front, garment.front, back, options);
+  return garment;
+}
+
+namespace {
+
+// As engine/outline_garment.cpp: the panel's rim for the mesher, pieces sorted by start.
+PanelRim panelRim(const Panel& panel) {
+  PanelRim rim;
+  rim.points.reserve(panel.rim.size());
+  rim.z.reserve(panel.rim.size());
+  for (const glm::vec3& p : panel.rim) {
+    rim.points.push_back({p.x, p.y});
+    rim.z.push_back(p.z);
+  }
+  for (const OutlineRimPiece& piece : panel.pieces)
+    rim.pieces.push_back({piece.begin, piece.seam ? RimKind::Seam : RimKind::Open});
+  std::sort(rim.pieces.begin(), rim.pieces.end(),
+            [](const RimPiece& a, const RimPiece& b) { return a.start < b.start; });
+  return rim;
+}
+
+// As engine/outline_garment.cpp: vertices closer to the body than minGap are moved out along the
+// field's gradient (a few Newton steps on the trilinear field). Returns how many moved.
+size_t pushOutOfBody(const ScalarField& field, TriangleMesh& mesh, float minGap) {
+  size_t moved = 0;
+  const float h = 0.5f * field.grid.voxel;
+  for (glm::vec3& p : mesh.positions) {
+    float d = field.sample(p);
+    if (d >= minGap)
+      continue;
+    moved++;
+    for (int step = 0; step < 4 && d < minGap; ++step) {
+      glm::vec3 g(field.sample(p + glm::vec3(h, 0, 0)) - field.sample(p - glm::vec3(h, 0, 0)),
+                  field.sample(p + glm::vec3(0, h, 0)) - field.sample(p - glm::vec3(0, h, 0)),
+                  field.sample(p + glm::vec3(0, 0, h)) - field.sample(p - glm::vec3(0, 0, h)));
+      const float length = glm::length(g);
+      if (!(length > 0.0f))
+        break;
+      p += (minGap - d + 1e-4f * field.grid.voxel) * (g / length);
+      d = field.sample(p);
+    }
+  }
+  return moved;
+}
+
+} // namespace
+
+OutlineGarment buildOutlineGarmentGpu(OutlineGpuSolver& solver, const Sketch& sketch,
+                                      const Sketch* backSketch,
+                                      const OutlineGarmentOptions& options,
+                                      const std::string& source) {
+  // The flow of buildOutlineGarment (engine/outline_garment.cpp), with the GPU solver.
+  const auto start = Clock::now();
+  OutlineGarment garment;
+  Outline front = replayView(sketch.front, sketch.settings);
+  ClosedOutline frontOutline = closedOutlineOrThrow(front, source + ": front outline");
+  garment.panels.front = solver.solveFront(frontOutline, options.panel, source + ": front outline");
+
+  std::optional<ClosedOutline> backOutline;
+  const SketchView* backView = nullptr;
+  const SketchSettings* backSettings = &sketch.settings;
+  if (backSketch) {
+    backView = backSketch->back ? &*backSketch->back : &backSketch->front;
+    backSettings = &backSketch->settings;
+  } else if (sketch.back && !sketch.back->strokes.empty()) {
+    backView = &*sketch.back;
+  }
+  if (!options.frontOnly && backView && !backView->strokes.empty())
+    backOutline = backViewOutline(front, *backView, *backSettings, source + ": back outline");
+
+  const auto meshStart = Clock::now();
+  PanelMeshOptions frontOptions;
+  frontOptions.side = PanelSide::Front;
+  PanelMesh frontMesh = buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
+                                       panelRim(garment.panels.front), frontOptions);
+  const std::string name = sketch.name.empty() ? "garment" : sketch.name;
+  if (options.frontOnly) {
+    garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap);
+    garment.mesh = frontMesh.mesh;
+    garment.normals = computeVertexNormals(frontMesh.mesh);
+    garment.exportMesh = panelExportMesh(frontMesh, name);
+    garment.stats.boundaryLoops = countBoundaryLoops(frontMesh.mesh);
+  } else {
+    const auto backStart = Clock::now();
+    garment.panels.back =
+        solver.solveBack(frontOutline, garment.panels.front, backOutline ? &*backOutline : nullptr,
+                         options.panel, source + ": back outline");
+    const double backMs = msSince(backStart);
+    PanelMeshOptions backOptions;
+    backOptions.side = PanelSide::Back;
+    PanelMesh backMesh = buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
+                                        panelRim(garment.panels.back), backOptions);
+    StitchedGarment stitched = stitchPanels(frontMesh, backMesh);
+    garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap);
+    if (garment.stats.projectedVertices)
+      stitched.normals = computeVertexNormals(stitched.mesh);
+    garment.mesh = stitched.mesh;
+    garment.normals = stitched.normals;
+    garment.exportMesh = garmentExportMesh(stitched, name);
+    garment.stats.boundaryLoops = stitched.boundaryLoops;
+    garment.stats.unmatchedSeamVertices = stitched.unmatchedSeamVertices;
+    garment.stats.meshMs -= backMs;
+  }
+  garment.stats.meshMs += msSince(meshStart);
+  garment.stats.front = garment.panels.front.stats;
+  garment.stats.back = garment.panels.back.stats;
+  float lowest = std::numeric_limits<float>::max();
+  for (const glm::vec3& p : garment.mesh.positions)
+    lowest = std::min(lowest, solver.field().sample(p));
+  garment.stats.lowestBodyDistance = lowest;
+  garment.stats.totalMs = msSince(start);
+  return garment;
+}
+
+} // namespace gs::gpu

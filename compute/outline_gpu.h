@@ -1,0 +1,116 @@
+#pragma once
+// The outline-sketching garment (Turquin, Cani, Hughes, SBIM 2004, sections 3 to 5) with its
+// per-pixel stages chained on the GPU: same inputs, outputs and semantics as gs::OutlineSolver and
+// gs::buildOutlineGarment (engine/outline.h, engine/outline_garment.h), checked against them on
+// every shipped example (tests/test_outline_gpu.cpp).
+//
+// What runs where, per regeneration (one panel):
+//  - CPU: classify, infer and outline pixels (per stroke point and per rim pixel: sequential,
+//    cheap); the multigrid hierarchy of the pixel classes (propagate_gpu.h prepare(), cached while
+//    the classes do not change); tension and smoothing; the panel mesh and the stitching.
+//  - GPU, one command batch: propagation (in place on the contour image), the selection of the
+//    Free distances, the depth solve on the resident distance field, and the rim depths laid over
+//    the solved ones. Uploaded per panel: the contour image (d on the rim, the rim mean inside),
+//    the rim depths and the classes; read back: the propagated d, the depth and the counters.
+//  - Cached on the device between regenerations: the distance field and its z-mirror (uploaded
+//    once, at construction) and every pipeline. The body's view at a pixel size is rendered on the
+//    GPU (body_view_gpu.h) once per pixel size and kept on the host for classify and infer.
+//
+// Frames, units and layouts are those of engine/outline.h (metres, body frame, Y up, panels on
+// their PixelGrid, index i + width * j).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "body_view_gpu.h"
+#include "outline.h"
+#include "outline_garment.h"
+#include "propagate_gpu.h"
+#include "solve_depth_gpu.h"
+#include "vk_context.h"
+#include "vk_program.h"
+
+namespace gs::gpu {
+
+// Device-side timings of one panel, milliseconds.
+struct OutlineGpuPanelTimings {
+  std::vector<StageTime> stages; // GPU timestamps per stage, in recording order
+  double prepareMs = 0.0;        // CPU: propagation hierarchy (0 when the classes were cached)
+  double uploadMs = 0.0;         // contour, rim depths, classes, view top
+  double submitMs = 0.0;         // wall time of the batch (record, submit, wait)
+  double readbackMs = 0.0;       // propagated d, depth, counters
+  double gpuMs() const {
+    double sum = 0.0;
+    for (const StageTime& s : stages)
+      sum += s.ms;
+    return sum;
+  }
+};
+
+// Holds the device copies of the body's field (and its z-mirror), the pipelines and the buffers of
+// the last panel size, for reuse between regenerations. Not thread-safe; one per thread. The
+// Context must outlive it.
+class OutlineGpuSolver {
+public:
+  // Uses `field`, the body's distance field (engine/grid.h layout; e.g. computeSdfGpu's or
+  // computeSdfCpu's): uploads it and its z-mirror. Throws InputError for a field with fewer than 2
+  // samples per axis, VulkanError when the device cannot hold it.
+  OutlineGpuSolver(Context& ctx, const TriangleMesh& body, ScalarField field,
+                   const OutlineSolverOptions& options = {});
+
+  const ScalarField& field() const { return field_; }
+  // As OutlineSolver::forgetPropagation.
+  void forgetPropagation() { lastClasses_.clear(); }
+  // The body's front view over the whole body at pixel size `pixel`, rendered on the GPU on first
+  // use (the grid is OutlineSolver::bodyView's).
+  const BodyView& bodyView(float pixel);
+
+  // As OutlineSolver::solveFront, solveBack and solve (same rules, same InputErrors).
+  Panel solveFront(const ClosedOutline& outline, const PanelOptions& options = {},
+                   const std::string& name = "front outline");
+  Panel solveBack(const ClosedOutline& frontOutline, const Panel& front,
+                  const ClosedOutline* backOutline = nullptr, const PanelOptions& options = {},
+                  const std::string& name = "back outline");
+  Garment solve(const ClosedOutline& front, const ClosedOutline* back = nullptr,
+                const PanelOptions& options = {});
+
+  // Of the last solveFront / solveBack.
+  const OutlineGpuPanelTimings& frontTimings() const { return frontTimings_; }
+  const OutlineGpuPanelTimings& backTimings() const { return backTimings_; }
+  // Time of the last body view render (0 when it was cached), milliseconds.
+  double bodyViewMs() const { return bodyViewMs_; }
+
+private:
+  Panel solvePanel(const ClosedOutline& outline, const InferredOutline& inferred, bool mirrored,
+                   const BodyView& fullView, const PanelOptions& options, const std::string& name,
+                   PanelStats stats, OutlineGpuPanelTimings& timings);
+
+  Context& ctx_;
+  TriangleMesh body_;
+  OutlineSolverOptions options_;
+  ScalarField field_, mirroredField_;
+  BodyViewGpuSolver viewSolver_;
+  PropagateGpuSolver propagateSolver_;
+  SolveDepthGpuSolver depthSolver_, mirroredDepthSolver_;
+  Program select_;
+  Buffer classes_, contour_, rimDepth_, free_, depth_, info_;
+  float viewPixel_ = 0.0f;
+  double bodyViewMs_ = 0.0;
+  BodyView view_, mirroredView_;
+  // The last propagation, reused when the next panel has the same contour and classes (as
+  // OutlineSolver does: the back panel of the front outline).
+  Image lastContour_, lastPropagated_;
+  std::vector<uint8_t> lastClasses_;
+  PropagateStats lastPropagateStats_;
+  OutlineGpuPanelTimings frontTimings_, backTimings_;
+};
+
+// buildOutlineGarment (engine/outline_garment.h) with the panels solved by `solver`; the meshing,
+// stitching and push-out run on the CPU as there. Same InputErrors.
+OutlineGarment buildOutlineGarmentGpu(OutlineGpuSolver& solver, const Sketch& sketch,
+                                      const Sketch* backSketch,
+                                      const OutlineGarmentOptions& options,
+                                      const std::string& source);
+
+} // namespace gs::gpu
