@@ -1,19 +1,25 @@
 // The outline case: regeneration of each example garment after a stroke, stage by stage, with
-// the body's distance field cached (as the viewer keeps it), at several pixel sizes; and the
-// check that the accelerated propagation reaches plain Jacobi's converged solution.
+// the body's distance field cached (as the viewer keeps it), at several pixel sizes, on the CPU
+// path and on the GPU path (compute/outline_gpu.h) side by side; and the check that the
+// accelerated propagation reaches plain Jacobi's converged solution. GPU rows give propagate and
+// depth as GPU timestamps (depth: the selection, the solve and the rim merge), the whole device
+// part apart from upload and readback ("gpu", "xfer"), and the wall time of the batch ("batch").
 #include "bench_outline.h"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 #include "bench_util.h"
 #include "error.h"
 #include "mannequin.h"
 #include "outline_garment.h"
+#include "outline_gpu.h"
 #include "propagate.h"
+#include "vk_context.h"
 
 namespace gs::bench {
 
@@ -63,7 +69,8 @@ int runOutlineBench(const std::vector<std::string>& args) {
   std::vector<float> pixels = {0.004f, 0.002f, 0.001f, 0.0005f};
   int runs = 5;
   std::string jsonFile;
-  bool jacobi = true;
+  bool jacobi = true, cpu = true, gpu = true;
+  std::string device;
   for (size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> std::string {
       if (i + 1 >= args.size())
@@ -86,12 +93,19 @@ int runOutlineBench(const std::vector<std::string>& args) {
       jsonFile = next();
     } else if (args[i] == "--no-jacobi") {
       jacobi = false;
+    } else if (args[i] == "--no-gpu") {
+      gpu = false;
+    } else if (args[i] == "--no-cpu") {
+      cpu = false;
+    } else if (args[i] == "--device") {
+      device = next();
     } else if (args[i] == "--help") {
       std::printf(
           "garmentsketch-bench outline [--examples skirt,dress,...] [--pixels-mm 4,2,1,0.5]\n"
-          "  [--runs 5] [--json FILE] [--no-jacobi]\n"
+          "  [--runs 5] [--json FILE] [--no-jacobi] [--no-gpu] [--no-cpu] [--device NAME|INDEX]\n"
           "Regenerates each example garment (front and back, stitched) on the mannequin\n"
-          "with the distance field cached; median of --runs after a warm-up, per stage.\n"
+          "with the distance field cached; median of --runs after a warm-up, per stage,\n"
+          "on the CPU path and on the GPU path (any Vulkan device, lavapipe included).\n"
           "At the coarsest pixel size, also checks propagation against plain Jacobi run\n"
           "to convergence on the skirt's front panel.\n");
       return 0;
@@ -108,66 +122,117 @@ int runOutlineBench(const std::vector<std::string>& args) {
               solver.field().grid.dims.x, solver.field().grid.dims.y, solver.field().grid.dims.z,
               solver.field().grid.voxel * 1000.0f, nowMs() - fieldStart);
 
+  std::unique_ptr<gpu::Context> context;
+  std::unique_ptr<gpu::OutlineGpuSolver> gpuSolver;
+  if (gpu) {
+    gpu::ContextOptions contextOptions;
+    contextOptions.allowSoftware = true;
+    contextOptions.device = device;
+    std::string whyNot;
+    context = gpu::Context::create(contextOptions, &whyNot);
+    if (context) {
+      std::printf("GPU path on %s (%s)\n", context->device().name.c_str(),
+                  context->device().type.c_str());
+      gpuSolver = std::make_unique<gpu::OutlineGpuSolver>(*context, body.mesh, solver.field(),
+                                                          solverOptions);
+    } else {
+      std::printf("GPU path skipped: %s\n", whyNot.c_str());
+    }
+  }
+
   Report report;
-  report.columns = {"garment", "pixel mm",  "pixels",    "path",  "regen ms",
-                    "infer",   "pixels ms", "propagate", "depth", "tension",
-                    "mesh",    "MG sweeps", "triangles"};
+  report.columns = {"garment",   "pixel mm",  "pixels",    "path",     "regen ms", "infer",
+                    "pixels ms", "propagate", "depth",     "tension",  "mesh",     "gpu",
+                    "xfer",      "batch",     "MG sweeps", "triangles"};
   for (const std::string& name : names) {
     Sketch sketch = readSketch(examples + "/" + name + ".json");
     for (float pixel : pixels) {
       OutlineGarmentOptions options;
       options.panel.pixel = pixel;
-      std::vector<double> total, infer, pix, prop, depth, tension, mesh, sweeps;
-      OutlineGarment garment;
-      solver.bodyView(pixel); // the body view at a new pixel size is made once, like the field
-      for (int r = 0; r <= runs; ++r) {
-        // After a real stroke the contour differs, so no run may reuse the last propagation
-        // (within one run the back panel still reuses the front's when their contours agree).
-        solver.forgetPropagation();
-        garment = buildOutlineGarment(solver, sketch, nullptr, options, name);
-        if (r == 0)
+      for (const char* path : {"cpu", "gpu"}) {
+        const bool onGpu = path == std::string("gpu");
+        if (onGpu ? !gpuSolver : !cpu)
           continue;
-        const OutlineGarmentStats& s = garment.stats;
-        total.push_back(s.totalMs);
-        infer.push_back(s.front.classifyMs + s.front.inferMs + s.back.classifyMs + s.back.inferMs);
-        pix.push_back(s.front.pixelsMs + s.back.pixelsMs);
-        prop.push_back(s.front.propagateMs + s.back.propagateMs);
-        depth.push_back(s.front.solveMs + s.back.solveMs);
-        tension.push_back(s.front.tensionMs + s.back.tensionMs);
-        mesh.push_back(s.meshMs);
-        sweeps.push_back(s.front.propagate.sweepEquivalents);
-      }
-      size_t panelPixels = garment.panels.front.grid.pixelCount();
-      report.rows.push_back({name, fixed(pixel * 1000.0, 1), std::to_string(panelPixels), "cpu",
-                             fixed(median(total), 1), fixed(median(infer), 1),
-                             fixed(median(pix), 1), fixed(median(prop), 1), fixed(median(depth), 1),
-                             fixed(median(tension), 1), fixed(median(mesh), 1),
-                             fixed(median(sweeps), 0),
-                             std::to_string(garment.mesh.triangleCount())});
-      report.json.push_back({{"garment", name},
-                             {"pixel_m", pixel},
-                             {"panel_pixels", panelPixels},
-                             {"path", "cpu"},
-                             {"regenerate_ms", median(total)},
-                             {"infer_ms", median(infer)},
-                             {"outline_pixels_ms", median(pix)},
-                             {"propagate_ms", median(prop)},
-                             {"solve_depth_ms", median(depth)},
-                             {"tension_ms", median(tension)},
-                             {"mesh_ms", median(mesh)},
-                             {"propagate_sweep_equivalents", median(sweeps)},
-                             {"triangles", garment.mesh.triangleCount()},
-                             {"runs", runs}});
-      std::printf("  %s %.1f mm: %.1f ms\n", name.c_str(), pixel * 1000.0f, median(total));
-      std::fflush(stdout);
-      if (jacobi && name == names.front() && pixel == pixels.front()) {
-        JacobiCheck check = checkAgainstJacobi(garment.panels.front);
-        std::printf("propagation check on %s's front panel at %.1f mm: multigrid %.0f sweep "
-                    "equivalents, plain Jacobi %d sweeps (%s), largest difference %.2e of the "
-                    "largest distance\n",
-                    name.c_str(), pixel * 1000.0f, check.multigridSweeps, check.jacobiSweeps,
-                    check.jacobiConverged ? "converged" : "not converged",
-                    check.relativeDifference);
+        std::vector<double> total, infer, pix, prop, depth, tension, mesh, sweeps, onDevice, xfer,
+            batch;
+        OutlineGarment garment;
+        // The body view at a new pixel size is made once, like the field.
+        if (onGpu)
+          gpuSolver->bodyView(pixel);
+        else
+          solver.bodyView(pixel);
+        for (int r = 0; r <= runs; ++r) {
+          // After a real stroke the contour differs, so no run may reuse the last propagation
+          // (within one run the back panel still reuses the front's when their contours agree).
+          if (onGpu) {
+            gpuSolver->forgetPropagation();
+            garment = gpu::buildOutlineGarmentGpu(*gpuSolver, sketch, nullptr, options, name);
+          } else {
+            solver.forgetPropagation();
+            garment = buildOutlineGarment(solver, sketch, nullptr, options, name);
+          }
+          if (r == 0)
+            continue;
+          const OutlineGarmentStats& s = garment.stats;
+          total.push_back(s.totalMs);
+          infer.push_back(s.front.classifyMs + s.front.inferMs + s.back.classifyMs +
+                          s.back.inferMs);
+          pix.push_back(s.front.pixelsMs + s.back.pixelsMs);
+          prop.push_back(s.front.propagateMs + s.back.propagateMs);
+          depth.push_back(s.front.solveMs + s.back.solveMs);
+          tension.push_back(s.front.tensionMs + s.back.tensionMs);
+          mesh.push_back(s.meshMs);
+          sweeps.push_back(s.front.propagate.sweepEquivalents);
+          if (onGpu) {
+            const gpu::OutlineGpuPanelTimings& f = gpuSolver->frontTimings();
+            const gpu::OutlineGpuPanelTimings& b = gpuSolver->backTimings();
+            onDevice.push_back(f.gpuMs() + b.gpuMs());
+            xfer.push_back(f.uploadMs + f.readbackMs + b.uploadMs + b.readbackMs);
+            batch.push_back(f.submitMs + b.submitMs);
+          }
+        }
+        auto gpuFigure = [&](const std::vector<double>& v) {
+          return onGpu ? fixed(median(v), 1) : std::string("-");
+        };
+        size_t panelPixels = garment.panels.front.grid.pixelCount();
+        report.rows.push_back(
+            {name, fixed(pixel * 1000.0, 1), std::to_string(panelPixels), path,
+             fixed(median(total), 1), fixed(median(infer), 1), fixed(median(pix), 1),
+             fixed(median(prop), 1), fixed(median(depth), 1), fixed(median(tension), 1),
+             fixed(median(mesh), 1), gpuFigure(onDevice), gpuFigure(xfer), gpuFigure(batch),
+             fixed(median(sweeps), 0), std::to_string(garment.mesh.triangleCount())});
+        nlohmann::json row = {{"garment", name},
+                              {"pixel_m", pixel},
+                              {"panel_pixels", panelPixels},
+                              {"path", path},
+                              {"regenerate_ms", median(total)},
+                              {"infer_ms", median(infer)},
+                              {"outline_pixels_ms", median(pix)},
+                              {"propagate_ms", median(prop)},
+                              {"solve_depth_ms", median(depth)},
+                              {"tension_ms", median(tension)},
+                              {"mesh_ms", median(mesh)},
+                              {"propagate_sweep_equivalents", median(sweeps)},
+                              {"triangles", garment.mesh.triangleCount()},
+                              {"runs", runs}};
+        if (onGpu) {
+          row["gpu_ms"] = median(onDevice);
+          row["transfer_ms"] = median(xfer);
+          row["batch_ms"] = median(batch);
+        }
+        report.json.push_back(row);
+        std::printf("  %s %.1f mm %s: %.1f ms\n", name.c_str(), pixel * 1000.0f, path,
+                    median(total));
+        std::fflush(stdout);
+        if (!onGpu && jacobi && name == names.front() && pixel == pixels.front()) {
+          JacobiCheck check = checkAgainstJacobi(garment.panels.front);
+          std::printf("propagation check on %s's front panel at %.1f mm: multigrid %.0f sweep "
+                      "equivalents, plain Jacobi %d sweeps (%s), largest difference %.2e of the "
+                      "largest distance\n",
+                      name.c_str(), pixel * 1000.0f, check.multigridSweeps, check.jacobiSweeps,
+                      check.jacobiConverged ? "converged" : "not converged",
+                      check.relativeDifference);
+        }
       }
     }
   }
