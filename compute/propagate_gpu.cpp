@@ -294,7 +294,10 @@ void PropagateGpuSolver::record(CommandBatch& batch, const Buffer& image, float 
       push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), copyOffset(l, 1 - cur[size_t(l)]), 0,
                                firstSlot == kPropagateNoSlot ? firstSlot : firstSlot + uint32_t(s));
       push.params = glm::vec4(solve.damping, 0.0f, 0.0f, 0.0f);
-      batch.dispatch(smooth_, smoothBindings, push, threadsOf(l));
+      const Level& v = levels_[size_t(l)];
+      batch.dispatch(smooth_, smoothBindings, push,
+                     glm::uvec3((uint32_t(v.w) + kPropagateSmoothRun - 1) / kPropagateSmoothRun,
+                                uint32_t(v.h), 1));
       batch.barrier();
       cur[size_t(l)] = 1 - cur[size_t(l)];
     }

@@ -25,6 +25,7 @@ GS_CONST(uint, kPropagateLastChange, 6u);     // float bits: change of the last 
 GS_CONST(uint, kPropagateConverged, 7u);      // 1 when the last change fell under the threshold
 GS_CONST(uint, kPropagateFirstSlot, 8u);
 GS_CONST(uint, kPropagateCoarsestThreads, 256u); // local size of propagate_coarsest.comp
+GS_CONST(uint, kPropagateSmoothRun, 4u); // pixels of a row per invocation of propagate_smooth.comp
 
 GS_PUSH_BLOCK(PropagatePush) {
   uvec4 level;  // (w, h, pw, base) of the level written; check: (first slot, slot count, 0, 0)
