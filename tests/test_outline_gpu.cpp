@@ -227,6 +227,33 @@ TEST_CASE("outline gpu: a back sketch, front-only panels and regeneration on the
   CHECK(first.mesh.positions == fresh.mesh.positions);
 }
 
+TEST_CASE("outline gpu: the body view rendered on the device is the CPU's") {
+  // classify and infer read the cached view: its mask and crossings must be the CPU's exactly (the
+  // same fixed point and fill rule), its depths equal to float rounding. A second pixel size
+  // replaces the cached view; asking again for it renders nothing.
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  gpu::OutlineGpuSolver solver(*gpu, mannequin().mesh, cpuSolver().field(), solverOptions());
+  for (float pixel : {0.006f, 0.0045f}) {
+    CAPTURE(pixel);
+    const BodyView& cpu = cpuSolver().bodyView(pixel);
+    const BodyView& view = solver.bodyView(pixel);
+    REQUIRE(view.grid.width == cpu.grid.width);
+    REQUIRE(view.grid.height == cpu.grid.height);
+    CHECK(view.grid.origin == cpu.grid.origin);
+    CHECK(view.mask == cpu.mask);
+    CHECK(view.crossings == cpu.crossings);
+    float worst = 0.0f;
+    for (size_t k = 0; k < cpu.mask.size(); ++k)
+      if (cpu.mask[k])
+        worst = std::max(worst, std::abs(view.front.values[k] - cpu.front.values[k]));
+    CHECK(worst <= 1e-6f);
+    solver.bodyView(pixel);
+    CHECK(solver.bodyViewMs() == 0.0);
+  }
+}
+
 TEST_CASE("outline gpu: bad sketches are refused like the CPU's") {
   test::GpuTestContext gpu;
   if (!gpu)
