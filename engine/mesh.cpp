@@ -7,6 +7,8 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "parallel.h"
+
 namespace gs {
 
 void Bounds::extend(glm::vec3 p) {
@@ -22,20 +24,42 @@ Bounds computeBounds(const TriangleMesh& mesh) {
 }
 
 std::vector<glm::vec3> computeVertexNormals(const TriangleMesh& mesh) {
-  std::vector<glm::vec3> normals(mesh.positions.size(), glm::vec3(0.0f));
-  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-    uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
-    // The cross product's length is twice the area, so summing it weights by area.
-    glm::vec3 n = glm::cross(mesh.positions[b] - mesh.positions[a],
-                             mesh.positions[c] - mesh.positions[a]);
-    normals[a] += n;
-    normals[b] += n;
-    normals[c] += n;
-  }
-  for (glm::vec3& n : normals) {
-    float length = glm::length(n);
-    n = length > 0.0f ? n / length : glm::vec3(0.0f);
-  }
+  const size_t vertexCount = mesh.positions.size(), corners = mesh.indices.size() / 3 * 3;
+  std::vector<glm::vec3> normals(vertexCount, glm::vec3(0.0f));
+  // Each thread owns a range of vertices and walks all triangles in order, adding only to the
+  // vertices it owns: every vertex then sums its triangles in triangle order, as a serial loop
+  // would, so the result does not depend on the thread count. The walk over the indices is cheap
+  // next to the cross products, which a thread computes only for triangles it touches.
+  const unsigned threads =
+      unsigned(std::min<size_t>(defaultThreadCount(), std::max<size_t>(1, corners / (3 << 16))));
+  const size_t share = (vertexCount + threads - 1) / std::max(1u, threads);
+  parallelFor(threads, 1, threads, [&](size_t part) {
+    const uint32_t lo = uint32_t(std::min(vertexCount, part * share));
+    const uint32_t hi = uint32_t(std::min(vertexCount, (part + 1) * share));
+    const uint32_t span = hi - lo;
+    const uint32_t* index = mesh.indices.data();
+    const glm::vec3* p = mesh.positions.data();
+    glm::vec3* out = normals.data();
+    for (size_t t = 0; t < corners; t += 3) {
+      uint32_t a = index[t], b = index[t + 1], c = index[t + 2];
+      // Unsigned wrap-around makes each test one comparison.
+      bool ownA = a - lo < span, ownB = b - lo < span, ownC = c - lo < span;
+      if (!(ownA | ownB | ownC))
+        continue;
+      // The cross product's length is twice the area, so summing it weights by area.
+      glm::vec3 n = glm::cross(p[b] - p[a], p[c] - p[a]);
+      if (ownA)
+        out[a] += n;
+      if (ownB)
+        out[b] += n;
+      if (ownC)
+        out[c] += n;
+    }
+    for (uint32_t v = lo; v < hi; ++v) {
+      float length = glm::length(out[v]);
+      out[v] = length > 0.0f ? out[v] / length : glm::vec3(0.0f);
+    }
+  });
   return normals;
 }
 

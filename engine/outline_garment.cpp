@@ -1,25 +1,31 @@
 #include "outline_garment.h"
 
 #include <algorithm>
-
+#include <atomic>
 #include <chrono>
-#include <glm/geometric.hpp>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <unordered_map>
 
+#include <glm/geometric.hpp>
+
+#include "error.h"
+#include "parallel.h"
+
 namespace gs {
 
-ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& name,
-                             glm::vec4 baseColor) {
-  ExportMesh out;
-  out.name = name;
-  out.baseColor = baseColor;
-  out.roughness = 0.85f;
-  out.doubleSided = true; // open garments show their inside at hems and necklines
-  // One output vertex per distinct (position, uv) pair, in first-use order.
+namespace {
+
+// The export mesh by a hash map on (position, uv) pairs, in first-use order: the general case,
+// used when some uv index goes with more than one position.
+void exportByPairs(const StitchedGarment& garment, ExportMesh& out) {
   std::unordered_map<uint64_t, uint32_t> vertexOf;
   const TriangleMesh& mesh = garment.mesh;
+  out.positions.clear();
+  out.normals.clear();
+  out.uvs.clear();
+  out.indices.clear();
   out.indices.reserve(mesh.indices.size());
   for (size_t corner = 0; corner < mesh.indices.size(); ++corner) {
     uint32_t p = mesh.indices[corner], t = garment.uvIndices[corner];
@@ -32,6 +38,120 @@ ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& 
     }
     out.indices.push_back(it->second);
   }
+}
+
+} // namespace
+
+ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& name,
+                             glm::vec4 baseColor) {
+  ExportMesh out;
+  out.name = name;
+  out.baseColor = baseColor;
+  out.roughness = 0.85f;
+  out.doubleSided = true; // open garments show their inside at hems and necklines
+  // One output vertex per distinct (position, uv) pair, in first-use order. In a stitched garment
+  // each uv index belongs to one panel vertex and so to one position, which makes the uv index
+  // alone the key: flat arrays indexed by it replace the hash map, and the first-use order comes
+  // from a prefix sum over corner ranges, so all threads share the work. Should a uv index turn
+  // up with two positions, the general hash map takes over (same result).
+  const TriangleMesh& mesh = garment.mesh;
+  const std::vector<uint32_t>& uvIndex = garment.uvIndices;
+  const size_t corners = mesh.indices.size(), uvCount = garment.uvs.size();
+  constexpr uint32_t kNone = ~0u;
+  if (uvIndex.size() != corners)
+    throw InputError("garment export: " + std::to_string(uvIndex.size()) + " uv indices for " +
+                     std::to_string(corners) + " triangle corners");
+  const size_t parts = std::min<size_t>(defaultThreadCount(), std::max<size_t>(1, corners >> 16));
+  const size_t partSize = (corners + parts - 1) / parts;
+  // firstIn[part][t]: the first corner of that part with uv index t.
+  std::vector<std::vector<uint32_t>> firstIn(parts);
+  std::atomic<bool> general{false}, outOfRange{false};
+  parallelFor(parts, 1, unsigned(parts), [&](size_t part) {
+    std::vector<uint32_t>& first = firstIn[part];
+    first.assign(uvCount, kNone);
+    size_t end = std::min(corners, (part + 1) * partSize);
+    bool mixed = false;
+    for (size_t c = part * partSize; c < end; ++c) {
+      uint32_t t = uvIndex[c];
+      if (t >= uvCount) {
+        outOfRange = true;
+        continue;
+      }
+      if (first[t] == kNone)
+        first[t] = uint32_t(c);
+      else
+        mixed |= mesh.indices[first[t]] != mesh.indices[c];
+    }
+    if (mixed)
+      general = true;
+  });
+  if (outOfRange)
+    throw InputError("garment export: a uv index is not below the " + std::to_string(uvCount) +
+                     " uvs");
+  // firstIn[0][t] becomes the first corner overall; firstCount[part]: uv indices first used in
+  // that part, counted per merging chunk and summed.
+  std::vector<std::atomic<size_t>> firstCount(parts);
+  parallelForChunks(uvCount, 1 << 16, 0, [&](size_t begin, size_t end) {
+    std::vector<size_t> counts(parts, 0);
+    bool mixed = false;
+    for (size_t t = begin; t < end; ++t) {
+      uint32_t f = kNone;
+      size_t owner = 0;
+      for (size_t part = 0; part < parts; ++part) {
+        uint32_t g = firstIn[part][t];
+        if (g == kNone)
+          continue;
+        if (f == kNone)
+          f = g, owner = part;
+        else
+          mixed |= mesh.indices[f] != mesh.indices[g];
+      }
+      firstIn[0][t] = f;
+      if (f != kNone)
+        counts[owner]++;
+    }
+    for (size_t part = 0; part < parts; ++part)
+      firstCount[part] += counts[part];
+    if (mixed)
+      general = true;
+  });
+  if (general) {
+    exportByPairs(garment, out);
+    return out;
+  }
+  std::vector<size_t> partStart(parts + 1, 0);
+  for (size_t part = 0; part < parts; ++part)
+    partStart[part + 1] = partStart[part] + firstCount[part];
+  const size_t vertexCount = partStart[parts];
+  out.positions.resize(vertexCount);
+  out.normals.resize(vertexCount);
+  out.uvs.resize(vertexCount);
+  out.indices.resize(corners);
+  // The output vertex of each uv index, in the order of their first corners. It reuses a part's
+  // array that is no longer needed; with one part that is `first` itself, which stays correct
+  // because each entry is overwritten at its own first corner c with a value at most c, below
+  // every later corner it is compared with.
+  std::vector<uint32_t>& vertexOf = parts > 1 ? firstIn[1] : firstIn[0];
+  const std::vector<uint32_t>& first = firstIn[0];
+  parallelFor(parts, 1, unsigned(parts), [&](size_t part) {
+    uint32_t next = uint32_t(partStart[part]);
+    size_t end = std::min(corners, (part + 1) * partSize);
+    std::vector<uint32_t>& target = vertexOf;
+    for (size_t c = part * partSize; c < end; ++c) {
+      uint32_t t = uvIndex[c];
+      if (first[t] != uint32_t(c))
+        continue;
+      uint32_t p = mesh.indices[c];
+      out.positions[next] = mesh.positions[p];
+      out.normals[next] = garment.normals[p];
+      out.uvs[next] = garment.uvs[t];
+      target[t] = next++;
+    }
+  });
+  parallelForChunks(corners, 1 << 16, 0, [&](size_t begin, size_t end) {
+    for (size_t c = begin; c < end; ++c)
+      out.indices[c] = vertexOf[uvIndex[c]];
+  });
   return out;
 }
 
@@ -85,30 +205,52 @@ PanelRim panelRim(const Panel& panel) {
   return rim;
 }
 
+// One vertex of pushOutOfBody; returns whether it was closer than minGap.
+bool pushOut(const ScalarField& field, glm::vec3& p, float minGap, float h) {
+  float d = field.sample(p);
+  if (d >= minGap)
+    return false;
+  for (int step = 0; step < 4 && d < minGap; ++step) {
+    glm::vec3 g(field.sample(p + glm::vec3(h, 0, 0)) - field.sample(p - glm::vec3(h, 0, 0)),
+                field.sample(p + glm::vec3(0, h, 0)) - field.sample(p - glm::vec3(0, h, 0)),
+                field.sample(p + glm::vec3(0, 0, h)) - field.sample(p - glm::vec3(0, 0, h)));
+    float length = glm::length(g);
+    if (!(length > 0.0f))
+      break;
+    p += (minGap - d + 1e-4f * field.grid.voxel) * (g / length);
+    d = field.sample(p);
+  }
+  return true;
+}
+
 // Moves every vertex closer to the body than minGap out along the field's gradient until it is
 // minGap away (a few Newton steps on the trilinear field). Returns how many moved. The panels'
 // depth solve keeps nearly all vertices outside already; this catches the rest (rim vertices
 // interpolated between breakpoints, zipped band triangles, averaged seams).
 size_t pushOutOfBody(const ScalarField& field, TriangleMesh& mesh, float minGap) {
-  size_t moved = 0;
+  std::atomic<size_t> moved{0};
   float h = 0.5f * field.grid.voxel;
-  for (glm::vec3& p : mesh.positions) {
-    float d = field.sample(p);
-    if (d >= minGap)
-      continue;
-    moved++;
-    for (int step = 0; step < 4 && d < minGap; ++step) {
-      glm::vec3 g(field.sample(p + glm::vec3(h, 0, 0)) - field.sample(p - glm::vec3(h, 0, 0)),
-                  field.sample(p + glm::vec3(0, h, 0)) - field.sample(p - glm::vec3(0, h, 0)),
-                  field.sample(p + glm::vec3(0, 0, h)) - field.sample(p - glm::vec3(0, 0, h)));
-      float length = glm::length(g);
-      if (!(length > 0.0f))
-        break;
-      p += (minGap - d + 1e-4f * field.grid.voxel) * (g / length);
-      d = field.sample(p);
-    }
-  }
+  parallelForChunks(mesh.positions.size(), 1 << 14, 0, [&](size_t begin, size_t end) {
+    size_t movedHere = 0;
+    for (size_t v = begin; v < end; ++v)
+      movedHere += pushOut(field, mesh.positions[v], minGap, h);
+    moved += movedHere;
+  });
   return moved;
+}
+
+// The lowest signed distance to the body over the vertices (float max for none).
+float lowestDistance(const ScalarField& field, const std::vector<glm::vec3>& positions) {
+  std::mutex mutex;
+  float lowest = std::numeric_limits<float>::max();
+  parallelForChunks(positions.size(), 1 << 14, 0, [&](size_t begin, size_t end) {
+    float here = std::numeric_limits<float>::max();
+    for (size_t v = begin; v < end; ++v)
+      here = std::min(here, field.sample(positions[v]));
+    std::lock_guard<std::mutex> lock(mutex);
+    lowest = std::min(lowest, here);
+  });
+  return lowest;
 }
 
 } // namespace
@@ -144,10 +286,10 @@ OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
   std::string name = sketch.name.empty() ? "garment" : sketch.name;
   if (options.frontOnly) {
     garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap);
-    garment.mesh = frontMesh.mesh;
     garment.normals = computeVertexNormals(frontMesh.mesh);
     garment.exportMesh = panelExportMesh(frontMesh, name);
     garment.stats.boundaryLoops = countBoundaryLoops(frontMesh.mesh);
+    garment.mesh = std::move(frontMesh.mesh);
   } else {
     auto backStart = std::chrono::steady_clock::now();
     garment.panels.back =
@@ -162,9 +304,9 @@ OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
     garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap);
     if (garment.stats.projectedVertices)
       stitched.normals = computeVertexNormals(stitched.mesh);
-    garment.mesh = stitched.mesh;
-    garment.normals = stitched.normals;
     garment.exportMesh = garmentExportMesh(stitched, name);
+    garment.mesh = std::move(stitched.mesh);
+    garment.normals = std::move(stitched.normals);
     garment.stats.boundaryLoops = stitched.boundaryLoops;
     garment.stats.unmatchedSeamVertices = stitched.unmatchedSeamVertices;
     garment.stats.meshMs -= backMs;
@@ -172,10 +314,7 @@ OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
   garment.stats.meshMs += msSince(meshStart);
   garment.stats.front = garment.panels.front.stats;
   garment.stats.back = garment.panels.back.stats;
-  float lowest = std::numeric_limits<float>::max();
-  for (const glm::vec3& p : garment.mesh.positions)
-    lowest = std::min(lowest, solver.field().sample(p));
-  garment.stats.lowestBodyDistance = lowest;
+  garment.stats.lowestBodyDistance = lowestDistance(solver.field(), garment.mesh.positions);
   garment.stats.totalMs = msSince(start);
   return garment;
 }

@@ -409,6 +409,14 @@ bool insidePolygon(const std::vector<Vec2d>& polygon, Vec2d p) {
 
 size_t countEdgeLoops(std::vector<std::pair<uint32_t, uint32_t>> boundary);
 
+// dst[i] = src[i] for i in [0, count), from all threads.
+template <typename T>
+void copyParallel(const T* src, size_t count, T* dst) {
+  parallelForChunks(count, size_t(1) << 16, 0, [&](size_t begin, size_t end) {
+    std::copy(src + begin, src + end, dst + begin);
+  });
+}
+
 } // namespace
 
 UvRect defaultUvRect(PanelSide side) {
@@ -750,11 +758,12 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
   const size_t gridVertices = rowVertices.back(), gridCells = rowCells.back();
   result.stats.gridCells = gridCells;
 
-  // Band triangles: one per boundary edge of either loop.
   TriangleMesh& mesh = result.mesh;
   mesh.positions.resize(gridVertices + rimCount);
   result.uvs.resize(gridVertices + rimCount);
-  mesh.indices.resize(gridCells * 6);
+  // The cut parts' and the band's triangles, in order, are gathered here first, so that the
+  // index array is allocated once at its final size (the grid's triangles come first in it).
+  std::vector<uint32_t> bandIndices;
 
   // UVs from the sketch plane, the rim's (or the given) bounding box onto the UV rectangle.
   UvRect uvRect = options.uv ? *options.uv : defaultUvRect(options.side);
@@ -788,21 +797,6 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
       mesh.positions[index] = glm::vec3(p, depth.values[pixel]);
       result.uvs[index] = uvOf(p);
       ++index;
-    }
-  });
-  // Each cell is split along its diagonal from (i, j) to (i + 1, j + 1), counter-clockwise.
-  parallelFor(size_t(cellsY), 16, threads, [&](size_t jj) {
-    int j = int(jj);
-    uint32_t* out = mesh.indices.data() + size_t(rowCells[jj]) * 6;
-    for (int i = 0; i < cellsX; ++i) {
-      if (!keep[cellIndex(i, j)])
-        continue;
-      uint32_t v00 = vertexIndex[grid.index(i, j)], v10 = vertexIndex[grid.index(i + 1, j)];
-      uint32_t v01 = vertexIndex[grid.index(i, j + 1)];
-      uint32_t v11 = vertexIndex[grid.index(i + 1, j + 1)];
-      out[0] = v00, out[1] = v10, out[2] = v11;
-      out[3] = v00, out[4] = v11, out[5] = v01;
-      out += 6;
     }
   });
   for (size_t r = 0; r < rimCount; ++r) {
@@ -949,10 +943,10 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
       };
       for (uint8_t stepA : steps) {
         if (stepA) {
-          mesh.indices.insert(mesh.indices.end(), {vertexA(ra), vertexA(ra + 1), vertexB(kb)});
+          bandIndices.insert(bandIndices.end(), {vertexA(ra), vertexA(ra + 1), vertexB(kb)});
           ++ra;
         } else {
-          mesh.indices.insert(mesh.indices.end(), {vertexB(kb + 1), vertexB(kb), vertexA(ra)});
+          bandIndices.insert(bandIndices.end(), {vertexB(kb + 1), vertexB(kb), vertexA(ra)});
           ++kb;
         }
       }
@@ -1008,24 +1002,54 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
   }
   if (moves.empty())
     moves = zipBandGreedy(zipRim, zipArc, innerLoop, innerT, result.stats.foldedTriangles);
-  mesh.indices.reserve(mesh.indices.size() + 3 * moves.size());
+  bandIndices.reserve(bandIndices.size() + 3 * moves.size());
   auto innerMesh = [&](size_t kk) { return vertexIndex[inner[(first + kk) % innerCount]]; };
   size_t r = 0, k = 0;
   for (uint8_t rimStep : moves) {
     uint32_t rimA = zipVertex[r % zipCount];
     if (rimStep) {
-      mesh.indices.insert(mesh.indices.end(), {rimA, zipVertex[(r + 1) % zipCount], innerMesh(k)});
+      bandIndices.insert(bandIndices.end(), {rimA, zipVertex[(r + 1) % zipCount], innerMesh(k)});
       ++r;
     } else {
-      mesh.indices.insert(mesh.indices.end(), {innerMesh(k + 1), innerMesh(k), rimA});
+      bandIndices.insert(bandIndices.end(), {innerMesh(k + 1), innerMesh(k), rimA});
       ++k;
     }
   }
   result.stats.bandTriangles += moves.size();
 
-  if (options.side == PanelSide::Back)
-    parallelFor(mesh.triangleCount(), 1 << 14, threads,
-                [&](size_t t) { std::swap(mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]); });
+  // The grid's triangles, then the band's. Each cell is split along its diagonal from (i, j) to
+  // (i + 1, j + 1), counter-clockwise for the front; the back swaps each triangle's last two
+  // corners.
+  const bool back = options.side == PanelSide::Back;
+  mesh.indices.resize(gridCells * 6 + bandIndices.size());
+  parallelFor(size_t(cellsY), 16, threads, [&](size_t jj) {
+    int j = int(jj);
+    uint32_t* out = mesh.indices.data() + size_t(rowCells[jj]) * 6;
+    const uint8_t* keepRow = keep.data() + cellIndex(0, j);
+    const uint32_t* below = vertexIndex.data() + grid.index(0, j);
+    const uint32_t* above = vertexIndex.data() + grid.index(0, j + 1);
+    for (int i = 0; i < cellsX; ++i) {
+      if (!keepRow[i])
+        continue;
+      uint32_t v00 = below[i], v10 = below[i + 1], v01 = above[i], v11 = above[i + 1];
+      if (back) {
+        out[0] = v00, out[1] = v11, out[2] = v10;
+        out[3] = v00, out[4] = v01, out[5] = v11;
+      } else {
+        out[0] = v00, out[1] = v10, out[2] = v11;
+        out[3] = v00, out[4] = v11, out[5] = v01;
+      }
+      out += 6;
+    }
+  });
+  {
+    uint32_t* out = mesh.indices.data() + gridCells * 6;
+    for (size_t t = 0; t < bandIndices.size(); t += 3) {
+      out[t] = bandIndices[t];
+      out[t + 1] = bandIndices[back ? t + 2 : t + 1];
+      out[t + 2] = bandIndices[back ? t + 1 : t + 2];
+    }
+  }
   result.rimVertices.resize(rimCount);
   std::iota(result.rimVertices.begin(), result.rimVertices.end(), uint32_t(gridVertices));
   result.rimSeam = std::move(rimSeam);
@@ -1046,11 +1070,12 @@ StitchedGarment stitchPanels(const PanelMesh& front, const PanelMesh& back) {
     if (front.rimSeam[k])
       frontSeam.emplace(key(front.mesh.positions[front.rimVertices[k]]), front.rimVertices[k]);
 
-  TriangleMesh& mesh = garment.mesh;
-  mesh.positions.reserve(frontCount + backCount);
-  mesh.positions = front.mesh.positions;
+  // Every array is allocated once at its final size and filled from all threads: at millions of
+  // vertices, growing or copying them twice costs more than the welding itself.
+  constexpr unsigned kAllThreads = 0;
   std::vector<uint32_t> remap(backCount, kNone);
   size_t matched = 0;
+  std::vector<std::pair<uint32_t, uint32_t>> welds; // (back vertex, front vertex) in rim order
   for (size_t k = 0; k < back.rimVertices.size(); ++k) {
     if (!back.rimSeam[k])
       continue;
@@ -1063,27 +1088,54 @@ StitchedGarment stitchPanels(const PanelMesh& front, const PanelMesh& back) {
     if (remap[v] != kNone)
       continue;
     remap[v] = it->second;
-    glm::vec3& p = mesh.positions[it->second];
-    p.z = 0.5f * (p.z + back.mesh.positions[v].z);
+    welds.push_back({v, it->second});
     ++matched;
   }
   garment.unmatchedSeamVertices += frontSeam.size() - matched;
-  for (size_t v = 0; v < backCount; ++v)
-    if (remap[v] == kNone) {
-      remap[v] = uint32_t(mesh.positions.size());
-      mesh.positions.push_back(back.mesh.positions[v]);
-    }
-  mesh.indices = front.mesh.indices;
-  mesh.indices.reserve(front.mesh.indices.size() + back.mesh.indices.size());
-  for (uint32_t v : back.mesh.indices)
-    mesh.indices.push_back(remap[v]);
 
-  garment.uvs = front.uvs;
-  garment.uvs.insert(garment.uvs.end(), back.uvs.begin(), back.uvs.end());
-  garment.uvIndices = front.mesh.indices;
-  garment.uvIndices.reserve(mesh.indices.size());
-  for (uint32_t v : back.mesh.indices)
-    garment.uvIndices.push_back(uint32_t(v + frontCount));
+  // The back's other vertices follow the front's in their order: a prefix sum over parts.
+  constexpr size_t kParts = 16;
+  const size_t partSize = (backCount + kParts - 1) / kParts;
+  std::vector<size_t> partStart(kParts + 1, 0);
+  parallelFor(kParts, 1, kAllThreads, [&](size_t part) {
+    size_t begin = std::min(backCount, part * partSize);
+    size_t end = std::min(backCount, begin + partSize);
+    partStart[part + 1] = size_t(std::count(remap.begin() + begin, remap.begin() + end, kNone));
+  });
+  std::partial_sum(partStart.begin(), partStart.end(), partStart.begin());
+  TriangleMesh& mesh = garment.mesh;
+  mesh.positions.resize(frontCount + partStart[kParts]);
+  copyParallel(front.mesh.positions.data(), frontCount, mesh.positions.data());
+  parallelFor(kParts, 1, kAllThreads, [&](size_t part) {
+    size_t begin = std::min(backCount, part * partSize);
+    size_t end = std::min(backCount, begin + partSize);
+    uint32_t next = uint32_t(frontCount + partStart[part]);
+    for (size_t v = begin; v < end; ++v)
+      if (remap[v] == kNone) {
+        mesh.positions[next] = back.mesh.positions[v];
+        remap[v] = next++;
+      }
+  });
+  // A welded vertex's z is the mean of both panels' (in rim order, as each weld was found).
+  for (auto [v, f] : welds) {
+    glm::vec3& p = mesh.positions[f];
+    p.z = 0.5f * (p.z + back.mesh.positions[v].z);
+  }
+  const size_t frontCorners = front.mesh.indices.size(), backCorners = back.mesh.indices.size();
+  mesh.indices.resize(frontCorners + backCorners);
+  garment.uvIndices.resize(frontCorners + backCorners);
+  copyParallel(front.mesh.indices.data(), frontCorners, mesh.indices.data());
+  copyParallel(front.mesh.indices.data(), frontCorners, garment.uvIndices.data());
+  parallelForChunks(backCorners, 1 << 16, kAllThreads, [&](size_t begin, size_t end) {
+    for (size_t c = begin; c < end; ++c) {
+      uint32_t v = back.mesh.indices[c];
+      mesh.indices[frontCorners + c] = remap[v];
+      garment.uvIndices[frontCorners + c] = uint32_t(v + frontCount);
+    }
+  });
+  garment.uvs.resize(front.uvs.size() + back.uvs.size());
+  copyParallel(front.uvs.data(), front.uvs.size(), garment.uvs.data());
+  copyParallel(back.uvs.data(), back.uvs.size(), garment.uvs.data() + front.uvs.size());
   garment.normals = computeVertexNormals(mesh);
   // Only rim edges can stay on the boundary: those whose welded ends are not also a rim edge of
   // the other panel. Each is listed in the direction its triangle uses it (the back's triangles

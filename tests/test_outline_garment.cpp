@@ -1,14 +1,18 @@
 // The whole outline pipeline (engine/outline_garment.h) on the shipped examples over the
 // mannequin: one manifold mesh, the expected open ends, the rim on the drawn strokes, nothing
 // inside the body, and an exported file that loads back. Coarse field and pixels keep it fast.
+// The export split and the vertex normals are also checked against their plain definitions on
+// meshes large enough to be split across threads.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include <catch2/catch.hpp>
 #include <glm/geometric.hpp>
 
 #include "body_io.h"
+#include "error.h"
 #include "mannequin.h"
 #include "outline_garment.h"
 #include "test_util.h"
@@ -137,4 +141,121 @@ TEST_CASE("outline garment: bad sketches are refused with what and where") {
       {{1.5f, 1.5f}, {1.8f, 1.5f}, {1.8f, 1.8f}, {1.5f, 1.8f}, {1.5f, 1.5f}});
   CHECK_THROWS_WITH(buildOutlineGarment(mannequinSolver(), offBody, nullptr, {}, "off.json"),
                     Catch::Contains("off.json") && Catch::Contains("over the body"));
+}
+
+namespace {
+
+// The export mesh by its definition: one vertex per distinct (position, uv) pair, numbered in
+// the order of first use over the triangle corners.
+ExportMesh referenceExport(const StitchedGarment& garment) {
+  ExportMesh out;
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> vertexOf;
+  for (size_t c = 0; c < garment.mesh.indices.size(); ++c) {
+    uint32_t p = garment.mesh.indices[c], t = garment.uvIndices[c];
+    auto [it, inserted] = vertexOf.try_emplace({p, t}, uint32_t(out.positions.size()));
+    if (inserted) {
+      out.positions.push_back(garment.mesh.positions[p]);
+      out.normals.push_back(garment.normals[p]);
+      out.uvs.push_back(garment.uvs[t]);
+    }
+    out.indices.push_back(it->second);
+  }
+  return out;
+}
+
+// A strip of n x n quads, two triangles each, whose corners take uv indices from `uvOf`
+// (position, corner) -> uv index; positions and uvs are distinct values so that any mix-up shows.
+StitchedGarment stripGarment(int n, const std::function<uint32_t(uint32_t, size_t)>& uvOf,
+                             size_t uvCount) {
+  StitchedGarment g;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      g.mesh.positions.push_back({float(i), float(j), 0.01f * float(i * j)});
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      uint32_t v00 = uint32_t(i + (n + 1) * j), v10 = v00 + 1, v01 = v00 + uint32_t(n + 1);
+      uint32_t v11 = v01 + 1;
+      g.mesh.indices.insert(g.mesh.indices.end(), {v00, v10, v11, v00, v11, v01});
+    }
+  for (size_t c = 0; c < g.mesh.indices.size(); ++c)
+    g.uvIndices.push_back(uvOf(g.mesh.indices[c], c));
+  for (size_t t = 0; t < uvCount; ++t)
+    g.uvs.push_back({float(t), -float(t)});
+  g.normals = computeVertexNormals(g.mesh);
+  return g;
+}
+
+void checkSameExport(const ExportMesh& a, const ExportMesh& b) {
+  CHECK(a.positions == b.positions);
+  CHECK(a.normals == b.normals);
+  CHECK(a.uvs == b.uvs);
+  CHECK(a.indices == b.indices);
+}
+
+} // namespace
+
+TEST_CASE(
+    "outline garment: the export split matches its definition, on the fast and general path") {
+  // 300 x 300 quads (540,000 corners, enough for every thread to take part).
+  const int n = 300;
+  const uint32_t positions = uint32_t((n + 1) * (n + 1));
+  SECTION("each uv index belongs to one position (stitched garments), some positions have two") {
+    // Positions in every seventh column get a second uv on the corners of odd triangles, and uv
+    // indices are a shuffled numbering, so first use and index order differ.
+    auto uvOf = [&](uint32_t p, size_t c) {
+      uint32_t t = (p * 7919u) % positions;
+      return (p % 7 == 0 && (c / 3) % 2 == 1) ? positions + t : t;
+    };
+    StitchedGarment g = stripGarment(n, uvOf, 2 * positions);
+    ExportMesh out = garmentExportMesh(g, "strip");
+    checkSameExport(out, referenceExport(g));
+    CHECK(out.positions.size() > positions);
+  }
+  SECTION("a uv index shared by two positions (the general path)") {
+    auto uvOf = [&](uint32_t p, size_t) { return p == positions - 1 ? 0u : p; };
+    StitchedGarment g = stripGarment(n, uvOf, positions);
+    ExportMesh out = garmentExportMesh(g, "strip");
+    checkSameExport(out, referenceExport(g));
+    CHECK(out.positions.size() == positions);
+  }
+  SECTION("a tiny garment") {
+    StitchedGarment g = stripGarment(
+        1, [](uint32_t p, size_t c) { return c == 5 ? 4u : p; }, 5);
+    checkSameExport(garmentExportMesh(g, "quad"), referenceExport(g));
+  }
+  SECTION("a uv index out of range is refused") {
+    StitchedGarment g = stripGarment(
+        2, [](uint32_t p, size_t) { return p; }, 3);
+    CHECK_THROWS_AS(garmentExportMesh(g, "bad"), InputError);
+  }
+}
+
+TEST_CASE("outline garment: vertex normals sum each vertex's triangles in order, any mesh size") {
+  // The parallel sum must equal the plain serial one bit for bit, on meshes big enough to be
+  // split across threads, with vertices shared across the split and a repeated-corner triangle.
+  for (int n : {3, 400}) {
+    CAPTURE(n);
+    StitchedGarment g = stripGarment(
+        n, [](uint32_t p, size_t) { return p; }, size_t(n + 1) * (n + 1));
+    TriangleMesh& mesh = g.mesh;
+    for (glm::vec3& p : mesh.positions)
+      p.z = std::sin(3.0f * p.x) * std::cos(2.0f * p.y);
+    // Triangles joining the first and last vertices, so that they are shared far apart.
+    uint32_t last = uint32_t(mesh.positions.size() - 1);
+    mesh.indices.insert(mesh.indices.end(), {0, last, last / 2, 0, 0, last});
+    std::vector<glm::vec3> reference(mesh.positions.size(), glm::vec3(0.0f));
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+      uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+      glm::vec3 normal =
+          glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]);
+      reference[a] += normal;
+      reference[b] += normal;
+      reference[c] += normal;
+    }
+    for (glm::vec3& v : reference) {
+      float length = glm::length(v);
+      v = length > 0.0f ? v / length : glm::vec3(0.0f);
+    }
+    CHECK(computeVertexNormals(mesh) == reference);
+  }
 }
