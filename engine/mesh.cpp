@@ -7,6 +7,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "big_array.h"
 #include "parallel.h"
 
 namespace gs {
@@ -25,7 +26,8 @@ Bounds computeBounds(const TriangleMesh& mesh) {
 
 std::vector<glm::vec3> computeVertexNormals(const TriangleMesh& mesh) {
   const size_t vertexCount = mesh.positions.size(), corners = mesh.indices.size() / 3 * 3;
-  std::vector<glm::vec3> normals(vertexCount, glm::vec3(0.0f));
+  std::vector<glm::vec3> normals;
+  resizeLarge(normals, vertexCount);
   // Each thread owns a range of vertices and walks all triangles in order, adding only to the
   // vertices it owns: every vertex then sums its triangles in triangle order, as a serial loop
   // would, so the result does not depend on the thread count. The walk over the indices is cheap
@@ -40,6 +42,7 @@ std::vector<glm::vec3> computeVertexNormals(const TriangleMesh& mesh) {
     const uint32_t* index = mesh.indices.data();
     const glm::vec3* p = mesh.positions.data();
     glm::vec3* out = normals.data();
+    std::fill(out + lo, out + hi, glm::vec3(0.0f));
     for (size_t t = 0; t < corners; t += 3) {
       uint32_t a = index[t], b = index[t + 1], c = index[t + 2];
       // Unsigned wrap-around makes each test one comparison.

@@ -10,6 +10,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "big_array.h"
 #include "error.h"
 #include "parallel.h"
 
@@ -40,15 +41,11 @@ void exportByPairs(const StitchedGarment& garment, ExportMesh& out) {
   }
 }
 
-} // namespace
-
-ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& name,
-                             glm::vec4 baseColor) {
-  ExportMesh out;
-  out.name = name;
-  out.baseColor = baseColor;
-  out.roughness = 0.85f;
-  out.doubleSided = true; // open garments show their inside at hems and necklines
+// The geometry of garmentExportMesh into `out`. With spareUvIndices (which must be
+// &garment.uvIndices) the uv index array is taken over as the output's index array and rewritten
+// in place, which saves allocating another array of that size (the garment is left without it).
+void splitAtUvSeams(const StitchedGarment& garment, std::vector<uint32_t>* spareUvIndices,
+                    ExportMesh& out) {
   // One output vertex per distinct (position, uv) pair, in first-use order. In a stitched garment
   // each uv index belongs to one panel vertex and so to one position, which makes the uv index
   // alone the key: flat arrays indexed by it replace the hash map, and the first-use order comes
@@ -68,7 +65,8 @@ ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& 
   std::atomic<bool> general{false}, outOfRange{false};
   parallelFor(parts, 1, unsigned(parts), [&](size_t part) {
     std::vector<uint32_t>& first = firstIn[part];
-    first.assign(uvCount, kNone);
+    resizeLarge(first, uvCount);
+    std::fill(first.begin(), first.end(), kNone);
     size_t end = std::min(corners, (part + 1) * partSize);
     bool mixed = false;
     for (size_t c = part * partSize; c < end; ++c) {
@@ -117,16 +115,20 @@ ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& 
   });
   if (general) {
     exportByPairs(garment, out);
-    return out;
+    return;
   }
   std::vector<size_t> partStart(parts + 1, 0);
   for (size_t part = 0; part < parts; ++part)
     partStart[part + 1] = partStart[part] + firstCount[part];
   const size_t vertexCount = partStart[parts];
-  out.positions.resize(vertexCount);
-  out.normals.resize(vertexCount);
-  out.uvs.resize(vertexCount);
-  out.indices.resize(corners);
+  resizeLarge(out.positions, vertexCount);
+  resizeLarge(out.normals, vertexCount);
+  resizeLarge(out.uvs, vertexCount);
+  if (spareUvIndices)
+    out.indices = std::move(*spareUvIndices);
+  else
+    resizeLarge(out.indices, corners);
+  const uint32_t* uvOfCorner = spareUvIndices ? out.indices.data() : uvIndex.data();
   // The output vertex of each uv index, in the order of their first corners. It reuses a part's
   // array that is no longer needed; with one part that is `first` itself, which stays correct
   // because each entry is overwritten at its own first corner c with a value at most c, below
@@ -138,7 +140,7 @@ ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& 
     size_t end = std::min(corners, (part + 1) * partSize);
     std::vector<uint32_t>& target = vertexOf;
     for (size_t c = part * partSize; c < end; ++c) {
-      uint32_t t = uvIndex[c];
+      uint32_t t = uvOfCorner[c];
       if (first[t] != uint32_t(c))
         continue;
       uint32_t p = mesh.indices[c];
@@ -150,8 +152,25 @@ ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& 
   });
   parallelForChunks(corners, 1 << 16, 0, [&](size_t begin, size_t end) {
     for (size_t c = begin; c < end; ++c)
-      out.indices[c] = vertexOf[uvIndex[c]];
+      out.indices[c] = vertexOf[uvOfCorner[c]];
   });
+}
+
+ExportMesh garmentShell(const std::string& name, glm::vec4 baseColor) {
+  ExportMesh out;
+  out.name = name;
+  out.baseColor = baseColor;
+  out.roughness = 0.85f;
+  out.doubleSided = true; // open garments show their inside at hems and necklines
+  return out;
+}
+
+} // namespace
+
+ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& name,
+                             glm::vec4 baseColor) {
+  ExportMesh out = garmentShell(name, baseColor);
+  splitAtUvSeams(garment, nullptr, out);
   return out;
 }
 
@@ -304,7 +323,9 @@ OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
     garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap);
     if (garment.stats.projectedVertices)
       stitched.normals = computeVertexNormals(stitched.mesh);
-    garment.exportMesh = garmentExportMesh(stitched, name);
+    // The same as garmentExportMesh(stitched, name), reusing the uv index array.
+    garment.exportMesh = garmentShell(name, kGarmentColour);
+    splitAtUvSeams(stitched, &stitched.uvIndices, garment.exportMesh);
     garment.mesh = std::move(stitched.mesh);
     garment.normals = std::move(stitched.normals);
     garment.stats.boundaryLoops = stitched.boundaryLoops;

@@ -44,15 +44,18 @@ OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
                                    const Sketch* backSketch, const OutlineGarmentOptions& options,
                                    const std::string& source);
 
+// The colour garments are exported with unless told otherwise (linear RGBA).
+inline const glm::vec4 kGarmentColour{0.55f, 0.18f, 0.20f, 1.0f};
+
 // The garment as one ExportMesh named `name`. Seam vertices are shared in the welded garment but
 // have one UV on the front panel and another on the back, so a vertex is split where its corners
 // disagree on the UV; split copies keep the welded normal, so the seams shade without a crease.
 ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& name,
-                             glm::vec4 baseColor = {0.55f, 0.18f, 0.20f, 1.0f});
+                             glm::vec4 baseColor = kGarmentColour);
 
 // A single panel (front-only garments) as an ExportMesh.
 ExportMesh panelExportMesh(const PanelMesh& panel, const std::string& name,
-                           glm::vec4 baseColor = {0.55f, 0.18f, 0.20f, 1.0f});
+                           glm::vec4 baseColor = kGarmentColour);
 
 // The body as an ExportMesh with area-weighted normals and a skin material.
 ExportMesh bodyExportMesh(const Body& body);
