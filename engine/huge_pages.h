@@ -5,6 +5,7 @@
 // spend computing; the kernel's THP mode there is `madvise`, so it has to be asked per range.
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <memory>
 #include <vector>
 
@@ -26,6 +27,20 @@ inline void adviseHugePages(const void* data, size_t bytes) {
   (void)data;
   (void)bytes;
 #endif
+}
+
+// v.resize(count), with new storage advised onto huge pages before it is touched when v has to
+// grow (its contents are moved over).
+template <typename T>
+void resizeHuge(std::vector<T>& v, size_t count) {
+  if (v.capacity() < count) {
+    std::vector<T> grown;
+    grown.reserve(count);
+    adviseHugePages(grown.data(), count * sizeof(T));
+    grown.insert(grown.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
+    v.swap(grown);
+  }
+  v.resize(count);
 }
 
 // Makes v hold count copies of value, its storage advised onto huge pages before it is touched.

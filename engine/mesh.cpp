@@ -7,7 +7,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
-#include "big_array.h"
+#include "huge_pages.h"
 #include "parallel.h"
 
 namespace gs {
@@ -27,7 +27,7 @@ Bounds computeBounds(const TriangleMesh& mesh) {
 std::vector<glm::vec3> computeVertexNormals(const TriangleMesh& mesh) {
   const size_t vertexCount = mesh.positions.size(), corners = mesh.indices.size() / 3 * 3;
   std::vector<glm::vec3> normals;
-  resizeLarge(normals, vertexCount);
+  resizeHuge(normals, vertexCount);
   // Each thread owns a range of vertices and walks all triangles in order, adding only to the
   // vertices it owns: every vertex then sums its triangles in triangle order, as a serial loop
   // would, so the result does not depend on the thread count. The walk over the indices is cheap

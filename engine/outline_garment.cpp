@@ -10,8 +10,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "big_array.h"
 #include "error.h"
+#include "huge_pages.h"
 #include "parallel.h"
 
 namespace gs {
@@ -65,7 +65,7 @@ void splitAtUvSeams(const StitchedGarment& garment, std::vector<uint32_t>* spare
   std::atomic<bool> general{false}, outOfRange{false};
   parallelFor(parts, 1, unsigned(parts), [&](size_t part) {
     std::vector<uint32_t>& first = firstIn[part];
-    resizeLarge(first, uvCount);
+    resizeHuge(first, uvCount);
     std::fill(first.begin(), first.end(), kNone);
     size_t end = std::min(corners, (part + 1) * partSize);
     bool mixed = false;
@@ -121,13 +121,13 @@ void splitAtUvSeams(const StitchedGarment& garment, std::vector<uint32_t>* spare
   for (size_t part = 0; part < parts; ++part)
     partStart[part + 1] = partStart[part] + firstCount[part];
   const size_t vertexCount = partStart[parts];
-  resizeLarge(out.positions, vertexCount);
-  resizeLarge(out.normals, vertexCount);
-  resizeLarge(out.uvs, vertexCount);
+  resizeHuge(out.positions, vertexCount);
+  resizeHuge(out.normals, vertexCount);
+  resizeHuge(out.uvs, vertexCount);
   if (spareUvIndices)
     out.indices = std::move(*spareUvIndices);
   else
-    resizeLarge(out.indices, corners);
+    resizeHuge(out.indices, corners);
   const uint32_t* uvOfCorner = spareUvIndices ? out.indices.data() : uvIndex.data();
   // The output vertex of each uv index, in the order of their first corners. It reuses a part's
   // array that is no longer needed; with one part that is `first` itself, which stays correct

@@ -23,8 +23,8 @@
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 
-#include "big_array.h"
 #include "error.h"
+#include "huge_pages.h"
 #include "parallel.h"
 
 namespace gs {
@@ -635,7 +635,7 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
   // the boundary edge leaving pixel v (unique once no cells touch at a corner only).
   const size_t pixelCount = grid.pixelCount();
   std::vector<uint32_t> next;
-  resizeLarge(next, pixelCount);
+  resizeHuge(next, pixelCount);
   auto vertexId = [width](int i, int j) { return uint32_t(i + width * j); };
   auto traceBoundary = [&] {
     std::fill(next.begin(), next.end(), kNone);
@@ -739,7 +739,7 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
   // 6. Vertex numbering: a pixel centre is a vertex when a kept cell has it as a corner. Counts
   // per row, a prefix sum over rows, then indices in row-major order.
   std::vector<uint32_t> vertexIndex;
-  resizeLarge(vertexIndex, pixelCount);
+  resizeHuge(vertexIndex, pixelCount);
   std::fill(vertexIndex.begin(), vertexIndex.end(), kNone);
   std::vector<uint32_t> rowVertices(size_t(height) + 1, 0), rowCells(size_t(cellsY) + 1, 0);
   auto used = [&](int i, int j) {
@@ -763,8 +763,8 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
   result.stats.gridCells = gridCells;
 
   TriangleMesh& mesh = result.mesh;
-  resizeLarge(mesh.positions, gridVertices + rimCount);
-  resizeLarge(result.uvs, gridVertices + rimCount);
+  resizeHuge(mesh.positions, gridVertices + rimCount);
+  resizeHuge(result.uvs, gridVertices + rimCount);
   // The cut parts' and the band's triangles, in order, are gathered here first, so that the
   // index array is allocated once at its final size (the grid's triangles come first in it).
   std::vector<uint32_t> bandIndices;
@@ -1025,7 +1025,7 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
   // (i + 1, j + 1), counter-clockwise for the front; the back swaps each triangle's last two
   // corners.
   const bool back = options.side == PanelSide::Back;
-  resizeLarge(mesh.indices, gridCells * 6 + bandIndices.size());
+  resizeHuge(mesh.indices, gridCells * 6 + bandIndices.size());
   parallelFor(size_t(cellsY), 16, threads, [&](size_t jj) {
     int j = int(jj);
     uint32_t* out = mesh.indices.data() + size_t(rowCells[jj]) * 6;
@@ -1108,7 +1108,7 @@ StitchedGarment stitchPanels(const PanelMesh& front, const PanelMesh& back) {
   });
   std::partial_sum(partStart.begin(), partStart.end(), partStart.begin());
   TriangleMesh& mesh = garment.mesh;
-  resizeLarge(mesh.positions, frontCount + partStart[kParts]);
+  resizeHuge(mesh.positions, frontCount + partStart[kParts]);
   copyParallel(front.mesh.positions.data(), frontCount, mesh.positions.data());
   parallelFor(kParts, 1, kAllThreads, [&](size_t part) {
     size_t begin = std::min(backCount, part * partSize);
@@ -1126,8 +1126,8 @@ StitchedGarment stitchPanels(const PanelMesh& front, const PanelMesh& back) {
     p.z = 0.5f * (p.z + back.mesh.positions[v].z);
   }
   const size_t frontCorners = front.mesh.indices.size(), backCorners = back.mesh.indices.size();
-  resizeLarge(mesh.indices, frontCorners + backCorners);
-  resizeLarge(garment.uvIndices, frontCorners + backCorners);
+  resizeHuge(mesh.indices, frontCorners + backCorners);
+  resizeHuge(garment.uvIndices, frontCorners + backCorners);
   copyParallel(front.mesh.indices.data(), frontCorners, mesh.indices.data());
   copyParallel(front.mesh.indices.data(), frontCorners, garment.uvIndices.data());
   parallelForChunks(backCorners, 1 << 16, kAllThreads, [&](size_t begin, size_t end) {
@@ -1137,7 +1137,7 @@ StitchedGarment stitchPanels(const PanelMesh& front, const PanelMesh& back) {
       garment.uvIndices[frontCorners + c] = uint32_t(v + frontCount);
     }
   });
-  resizeLarge(garment.uvs, front.uvs.size() + back.uvs.size());
+  resizeHuge(garment.uvs, front.uvs.size() + back.uvs.size());
   copyParallel(front.uvs.data(), front.uvs.size(), garment.uvs.data());
   copyParallel(back.uvs.data(), back.uvs.size(), garment.uvs.data() + front.uvs.size());
   garment.normals = computeVertexNormals(mesh);
