@@ -5,11 +5,19 @@
 //
 // Departure from the paper's sweep: the paper starts each pixel's search from an already solved
 // neighbour's z. A neighbour start cannot guarantee the front-most root (a body part can rise in
-// front between two pixels), so every ray here marches from a bound above which no root exists,
+// front between two pixels), so every ray here walks down from a bound above which no root exists,
 // independently: rows run in parallel, the result does not depend on the order, and the GPU stage
-// can run one invocation per ray. The march is cheap where it matters: steps are |field - d|, so
-// far from the d-surface they are long. Along a ray (x, y fixed) the trilinear field is
-// piecewise linear in z, so regula falsi lands on the root in a step or two once bracketed.
+// can run one invocation per ray.
+//
+// The walk uses the structure of the trilinear field: along a view ray (x, y fixed) it is the
+// bilinear blend of four node columns, so it is linear in z between two node layers. The ray is
+// therefore known exactly from its values at the node layers (4 samples each, not 8), and the
+// front-most root is the linear root in the first cell whose lower layer is <= d. Layers are
+// skipped as a sphere tracer skips space: node values of a distance field change by at most one
+// voxel per layer, so below a point with field - d = g > 0 the next g / voxel layers cannot reach
+// d. Far from the d-surface this jumps many layers at once; near it, it costs one layer per
+// voxel. Unlike a march with a minimum step, no root is ever stepped over, and no refinement
+// iterations are needed.
 #include "solve_depth.h"
 
 #include <algorithm>
@@ -24,139 +32,109 @@ namespace gs {
 namespace {
 
 struct RayResult {
-  float z;
-  bool solved;
+  float z;     // in layer units (see solveRay); unused when atTop
+  bool solved; // a root was found (else the closest depth)
+  bool atTop;  // the result is the start itself
 };
 
-// Samples the field along one view ray, with the same arithmetic as ScalarField::sample
-// (gs_shared.h trilinearSetup / trilinearBlend), so results match it bit for bit; the x and y
-// part of the set-up is done once per ray.
-struct Ray {
-  const ScalarField& field;
-  float x, y, d;
-  glm::ivec3 cell{0};
-  glm::vec2 txy{0.0f};
-  size_t columns[4] = {0, 0, 0, 0}; // flat index of (x, y) corners 00, 10, 01, 11 at k = 0
+// The field along one view ray as its four node columns, blended in x then y with the same
+// arithmetic as ScalarField::sample (gs_shared.h trilinearSetup / trilinearBlend): at a node layer
+// the blend equals the field's sample there bit for bit, and between layers the sample is the
+// linear blend of the two layers (trilinearBlend's last mix).
+struct Column {
+  const float* values = nullptr;
+  size_t corners[4] = {0, 0, 0, 0}; // flat index of the (x, y) corners 00, 10, 01, 11 at k = 0
   size_t layer = 0;                 // dims.x * dims.y
+  float tx = 0.0f, ty = 0.0f;
 
-  Ray(const ScalarField& f, float rx, float ry, float rd) : field(f), x(rx), y(ry), d(rd) {
-    const GridSpec& g = f.grid;
+  Column(const ScalarField& field, float x, float y) : values(field.values.data()) {
+    const GridSpec& g = field.grid;
     glm::ivec3 c;
     glm::vec3 t;
     shared::trilinearSetup(glm::vec3(x, y, g.origin.z), g.origin, g.voxel, g.dims, c, t);
-    cell = c;
-    txy = {t.x, t.y};
+    tx = t.x;
+    ty = t.y;
     auto corner = [&](int dx, int dy) {
       glm::ivec3 q = glm::min(c + glm::ivec3(dx, dy, 0), g.dims - 1);
       return g.index(q.x, q.y, 0);
     };
-    columns[0] = corner(0, 0);
-    columns[1] = corner(1, 0);
-    columns[2] = corner(0, 1);
-    columns[3] = corner(1, 1);
+    corners[0] = corner(0, 0);
+    corners[1] = corner(1, 0);
+    corners[2] = corner(0, 1);
+    corners[3] = corner(1, 1);
     layer = size_t(g.dims.x) * size_t(g.dims.y);
   }
 
-  float g(float z) const {
-    const GridSpec& grid = field.grid;
-    // trilinearSetup's z part.
-    float gz = glm::clamp((z - grid.origin.z) / grid.voxel, 0.0f, float(grid.dims.z - 1));
-    int k = glm::min(int(glm::floor(gz)), glm::max(grid.dims.z - 2, 0));
-    float tz = gz - float(k);
-    size_t k0 = size_t(k) * layer, k1 = size_t(glm::min(k + 1, grid.dims.z - 1)) * layer;
-    const float* v = field.values.data();
-    float value =
-        shared::trilinearBlend(v[columns[0] + k0], v[columns[1] + k0], v[columns[2] + k0],
-                               v[columns[3] + k0], v[columns[0] + k1], v[columns[1] + k1],
-                               v[columns[2] + k1], v[columns[3] + k1], glm::vec3(txy.x, txy.y, tz));
-    return value - d;
+  // The field at node layer k (0 <= k < dims.z).
+  float at(int k) const {
+    const float* v = values + size_t(k) * layer;
+    float x0 = glm::mix(v[corners[0]], v[corners[1]], tx);
+    float x1 = glm::mix(v[corners[2]], v[corners[3]], tx);
+    return glm::mix(x0, x1, ty);
   }
 };
 
-// Illinois regula falsi on [lo, hi] with g(lo) <= 0 < g(hi).
-float refineRoot(const Ray& ray, float lo, float glo, float hi, float ghi, float width) {
-  int side = 0;
-  float z = lo;
-  for (int iteration = 0; iteration < 100 && hi - lo > width; ++iteration) {
-    z = (glo * hi - ghi * lo) / (glo - ghi);
-    if (!(z > lo && z < hi))
-      z = 0.5f * (lo + hi);
-    float gz = ray.g(z);
-    if (gz == 0.0f)
-      return z;
-    if (gz < 0.0f) {
-      lo = z;
-      glo = gz;
-      if (side == -1)
-        ghi *= 0.5f;
-      side = -1;
-    } else {
-      hi = z;
-      ghi = gz;
-      if (side == 1)
-        glo *= 0.5f;
-      side = 1;
-    }
-  }
-  // The secant estimate inside the final bracket.
-  z = (glo * hi - ghi * lo) / (glo - ghi);
-  return (z >= lo && z <= hi) ? z : 0.5f * (lo + hi);
+// The z (in layer units, from the grid's first layer) of the root of the linear function with
+// values a at layer k and b at layer k + 1, where a <= 0 < b after subtracting d, clamped to
+// [k, kMax].
+float cellRoot(int k, float a, float b, float kMax) {
+  float t = a / (a - b); // a - b < 0 <= a: t in [0, 1] up to rounding
+  return std::min(float(k) + glm::clamp(t, 0.0f, 1.0f), kMax);
 }
 
-// Golden-section search for the minimum of |g| on [lo, hi].
-float refineClosest(const Ray& ray, float lo, float hi, float width) {
-  const float invPhi = 0.6180339887f;
-  float a = lo, b = hi;
-  float c = b - invPhi * (b - a), e = a + invPhi * (b - a);
-  float gc = std::abs(ray.g(c)), ge = std::abs(ray.g(e));
-  for (int iteration = 0; iteration < 100 && b - a > width; ++iteration) {
-    if (gc <= ge) {
-      b = e;
-      e = c;
-      ge = gc;
-      c = b - invPhi * (b - a);
-      gc = std::abs(ray.g(c));
-    } else {
-      a = c;
-      c = e;
-      gc = ge;
-      e = a + invPhi * (b - a);
-      ge = std::abs(ray.g(e));
+// The front-most layer-unit z minimising |field - d| on [0, top] (layer units), when the field
+// stays above d there. The ray is linear between layers, so the minimum is at a layer or at top.
+float closestLayer(const Column& column, float d, float top, float gTop, int kTop) {
+  float best = gTop, bestZ = top;
+  for (int k = kTop; k >= 0; --k) {
+    float g = std::abs(column.at(k) - d);
+    if (g < best) {
+      best = g;
+      bestZ = float(k);
     }
   }
-  return gc <= ge ? c : e;
+  return bestZ;
 }
 
-RayResult solveRay(const Ray& ray, float zStart, float zBottom, float voxel,
-                   const SolveDepthOptions& options) {
-  const float minStep = std::max(options.minStep, 1e-4f) * voxel;
-  const float width = std::max(options.tolerance, 1e-7f) * voxel;
-  float z = zStart, g = ray.g(z);
+// Walks the ray down from `top`, in layer units ((z - origin.z) / voxel, 0 <= top <= layers - 1),
+// and returns the front-most root of field = d in those units. invVoxel converts metres of field
+// to layers.
+RayResult solveRay(const Column& column, float d, float top, int layers, float invVoxel,
+                   int maxSteps) {
+  int k = std::min(int(std::floor(top)), layers - 2); // cell [k, k + 1] holds top
+  float below = column.at(k) - d, above = column.at(k + 1) - d;
+  float g = glm::mix(below + d, above + d, top - float(k)) - d; // = ScalarField::sample - d
   if (g <= 0.0f) // the d-surface reaches past the top of the grid: nothing nearer is known
-    return {z, g == 0.0f};
-  // Best (smallest |g|) sample and the samples either side of it, for the closest search.
-  float bestG = g, bestZ = z, aboveBest = z, belowBest = z;
-  bool bestIsLast = true;
-  for (int step = 0; step < options.maxSteps && z > zBottom; ++step) {
-    float zn = std::max(zBottom, z - std::max(g, minStep));
-    float gn = ray.g(zn);
-    if (bestIsLast)
-      belowBest = zn;
-    bestIsLast = false;
-    if (gn <= 0.0f)
-      return {refineRoot(ray, zn, gn, z, g, width), true};
-    if (gn < bestG) {
-      bestG = gn;
-      aboveBest = z;
-      bestZ = belowBest = zn;
-      bestIsLast = true;
+    return {top, g == 0.0f, true};
+  if (below <= 0.0f)
+    return {cellRoot(k, below, above, top), true, false};
+  // Invariant: layer k is above d (value `below`), and so is the whole ray from layer k to top.
+  // Slightly less than one layer per voxel of g, so that rounding never skips the root's layer.
+  const float skipScale = 0.999f * invVoxel;
+  float gk = below;
+  for (int step = 0; step < maxSteps && k > 0; ++step) {
+    int m = k - std::max(1, int(gk * skipScale));
+    m = std::max(m, 0);
+    float gm = column.at(m) - d;
+    if (gm > 0.0f) {
+      k = m;
+      gk = gm;
+      continue;
     }
-    z = zn;
-    g = gn;
+    // The root is in cell [m, m + 1]: the layers skipped above m are above d by the bound.
+    float gUpper = m + 1 == k ? gk : column.at(m + 1) - d;
+    if (gUpper > 0.0f)
+      return {cellRoot(m, gm, gUpper, top), true, false};
+    // The bound failed (a field that is not a distance): find the first layer at or below d.
+    for (int l = k - 1; l > m; --l) {
+      float gl = column.at(l) - d;
+      if (gl <= 0.0f)
+        return {cellRoot(l, gl, column.at(l + 1) - d, top), true, false};
+    }
+    return {cellRoot(m, gm, gk, top), true, false}; // not reached for a consistent field
   }
-  if (belowBest >= aboveBest)
-    return {bestZ, false};
-  return {refineClosest(ray, belowBest, aboveBest, width), false};
+  float closest = closestLayer(column, d, top, g, std::min(int(std::floor(top)), layers - 1));
+  return {closest, false, closest == top};
 }
 
 } // namespace
@@ -181,6 +159,7 @@ Image solveDepth(const ScalarField& field, const BodyView& view, const Image& di
 
   const float zBottom = spec.origin.z;
   const float zTop = spec.origin.z + spec.voxel * float(spec.dims.z - 1);
+  const float invVoxel = 1.0f / spec.voxel;
   float bodyTop = -INFINITY;
   for (size_t k = 0; k < view.front.values.size(); ++k)
     if (!view.mask.empty() && view.mask[k])
@@ -202,8 +181,11 @@ Image solveDepth(const ScalarField& field, const BodyView& view, const Image& di
       if (bodyTop > -INFINITY)
         start = std::min(zTop, bodyTop + std::max(d, 0.0f) + 2.0f * spec.voxel + grid.pixel);
       start = std::max(start, zBottom);
-      RayResult r = solveRay(Ray{field, c.x, c.y, d}, start, zBottom, spec.voxel, options);
-      z.values[k] = r.z;
+      // trilinearSetup's z part: the start in layer units.
+      const float top = glm::clamp((start - zBottom) * invVoxel, 0.0f, float(spec.dims.z - 1));
+      RayResult r =
+          solveRay(Column(field, c.x, c.y), d, top, spec.dims.z, invVoxel, options.maxSteps);
+      z.values[k] = r.atTop ? start : zBottom + spec.voxel * r.z;
       ++(r.solved ? solvedRows : closestRows)[jj];
     }
   });

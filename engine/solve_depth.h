@@ -15,13 +15,17 @@
 namespace gs {
 
 struct SolveDepthOptions {
-  // Roots are refined until their bracket is below tolerance voxels.
+  // Accuracy asked of a root, in voxels. The CPU solver finds the root of the trilinear field
+  // exactly (up to float rounding), so it always meets it; the GPU march refines its bracket until
+  // it is below tolerance voxels. Tension uses it (in metres: tolerance * voxel) as the change of
+  // d worth re-solving.
   float tolerance = 1e-3f;
-  // Smallest step of the march, in voxels: a pair of roots closer than this along the ray
+  // GPU march only: its smallest step, in voxels. A pair of roots closer than this along the ray
   // (a d-surface grazed by the ray) may be stepped over; the pixel then gets its closest depth,
-  // where |field - d| is within about minStep voxels of zero anyway.
+  // where |field - d| is within about minStep voxels of zero anyway. The CPU walk visits every
+  // cell it cannot rule out and never steps over a root.
   float minStep = 0.1f;
-  int maxSteps = 4096;  // per ray, before refinement
+  int maxSteps = 4096;  // per ray: march steps (GPU) or layer jumps (CPU) before giving up
   unsigned threads = 0; // 0 = all hardware threads
 };
 
@@ -32,15 +36,20 @@ struct SolveDepthStats {
 };
 
 // Returns an Image on distance.grid (allocated here) holding, per pixel with a finite d, the
-// front-most z (largest, nearest the viewer) with field(x, y, z) = d, found by marching down the
-// ray with steps of |field - d| (safe: along z, the trilinear field changes by at most one unit
-// per metre when its samples do, as an exact distance's do) from a start above which no root can
-// lie, then refining the sign change by the Illinois (regula falsi) method. The start is
+// front-most z (largest, nearest the viewer) with field(x, y, z) = d, found by walking down the
+// ray from a start above which no root can lie. Along the ray the trilinear field is linear
+// between node layers, so the CPU walk evaluates it at layers only, skipping (field - d) / voxel
+// layers at a time (safe: the samples of an exact distance change by at most one voxel per
+// layer), and returns the exact linear root in the first cell that reaches d. (The GPU stage
+// marches with steps of |field - d| and refines the sign change by the Illinois method; both
+// agree within tolerance voxels.) The start is
 // d + 2 voxels + 1 pixel above the highest front depth of the view (the body's distance grows at
 // least as fast as the height above its top), clamped to the top of the field's grid; with no
 // body in the view it is the top of the grid. A pixel with no such z gets the z minimising
-// |field - d| along the ray inside the grid (golden-section search around the best march
-// sample). The field is clamped at the grid border as ScalarField::sample does.
+// |field - d| along the ray inside the grid (CPU: the front-most node layer, or the start, with
+// the smallest |field - d|: the minimum of a piecewise-linear function; GPU: golden-section
+// search around the best march sample). The field is clamped at the grid border as
+// ScalarField::sample does.
 //
 // Throws InputError when distance.grid and view.grid differ in size, or when the field is empty
 // or has fewer than 2 samples along z.
