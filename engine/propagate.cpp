@@ -29,9 +29,11 @@
 #include "propagate.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "error.h"
@@ -45,6 +47,92 @@ constexpr uint8_t kOutside = uint8_t(PixelClass::Outside);
 constexpr uint8_t kFixed = uint8_t(PixelClass::Fixed);
 constexpr uint8_t kFree = uint8_t(PixelClass::Free);
 
+// Threads kept for the whole solve. A V-cycle is a few dozen short parallel loops (a sweep of a
+// 600^2 level takes ~0.1 ms); spawning threads for each (parallel.h) would cost a sizeable part
+// of it. The workers sleep on an atomic between loops (C++20 wait / notify).
+class Team {
+public:
+  explicit Team(unsigned threads) {
+    unsigned n = threads ? threads : defaultThreadCount();
+    for (unsigned t = 1; t < n; ++t)
+      workers_.emplace_back([this] { work(); });
+  }
+  Team(const Team&) = delete;
+  Team& operator=(const Team&) = delete;
+  ~Team() {
+    stop_ = true;
+    generation_.fetch_add(1, std::memory_order_release);
+    generation_.notify_all();
+    for (std::thread& t : workers_)
+      t.join();
+  }
+
+  // As parallelForChunks: body(begin, end) on chunks of `grain` items covering [0, count), handed
+  // out dynamically. Runs inline when there is a single chunk. body must not throw.
+  template <typename Body>
+  void forChunks(size_t count, size_t grain, const Body& body) {
+    grain = std::max<size_t>(1, grain);
+    if (count == 0)
+      return;
+    if (workers_.empty() || count <= grain) {
+      body(size_t(0), count);
+      return;
+    }
+    job_ = [](const void* context, size_t begin, size_t end) {
+      (*static_cast<const Body*>(context))(begin, end);
+    };
+    context_ = &body;
+    count_ = count;
+    grain_ = grain;
+    next_.store(0, std::memory_order_relaxed);
+    busy_.store(unsigned(workers_.size()), std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_release);
+    generation_.notify_all();
+    runChunks();
+    for (unsigned busy = busy_.load(std::memory_order_acquire); busy != 0;
+         busy = busy_.load(std::memory_order_acquire))
+      busy_.wait(busy, std::memory_order_acquire);
+  }
+  template <typename Body>
+  void forEach(size_t count, size_t grain, const Body& body) {
+    forChunks(count, grain, [&](size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i)
+        body(i);
+    });
+  }
+
+private:
+  void runChunks() {
+    for (;;) {
+      size_t begin = next_.fetch_add(grain_, std::memory_order_relaxed);
+      if (begin >= count_)
+        return;
+      job_(context_, begin, std::min(count_, begin + grain_));
+    }
+  }
+  void work() {
+    uint32_t seen = 0;
+    for (;;) {
+      generation_.wait(seen, std::memory_order_acquire);
+      seen = generation_.load(std::memory_order_acquire);
+      if (stop_)
+        return;
+      runChunks();
+      if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1)
+        busy_.notify_one();
+    }
+  }
+
+  std::vector<std::thread> workers_;
+  std::atomic<uint32_t> generation_{0};
+  std::atomic<unsigned> busy_{0};
+  std::atomic<size_t> next_{0};
+  void (*job_)(const void*, size_t, size_t) = nullptr;
+  const void* context_ = nullptr;
+  size_t count_ = 0, grain_ = 1;
+  bool stop_ = false;
+};
+
 struct Level {
   int w = 0, h = 0;                 // pixels, without the padding
   int pw = 0;                       // padded row length, w + 2
@@ -52,6 +140,8 @@ struct Level {
   float damping = 1.0f;             // of the smoothing sweeps
   std::vector<uint8_t> cls;         // padded, PixelClass
   std::vector<float> inverseWeight; // 1 / (sum of in-domain neighbour weights); 0 if not Free
+  std::vector<float> weight;        // that sum (an integer <= 20) where Free, else 1
+  std::vector<float> inDomain;      // 1 where not Outside, else 0 (prolongation weights)
   std::vector<float> x, y, f;       // values (ping-pong with y) and right-hand side
 
   size_t at(int i, int j) const { return size_t(i + 1) + size_t(pw) * size_t(j + 1); }
@@ -62,6 +152,8 @@ struct Level {
     size_t n = size_t(pw) * size_t(h + 2);
     cls.assign(n, kOutside);
     inverseWeight.assign(n, 0.0f);
+    weight.assign(n, 1.0f);
+    inDomain.assign(n, 0.0f);
     x.assign(n, 0.0f);
     y.assign(n, 0.0f);
     f.assign(n, 0.0f);
@@ -80,12 +172,13 @@ inline void neighbourSums(const float* x, size_t p, size_t pw, float& edges, flo
 
 // Fills inverseWeight from cls. A Free pixel with no in-domain neighbour cannot be
 // averaged; it becomes Fixed at its current value.
-void computeWeights(Level& level, unsigned threads) {
+void computeWeights(Level& level, Team& team) {
   const size_t pw = size_t(level.pw);
-  parallelFor(size_t(level.h), rowGrain(level.w), threads, [&](size_t j) {
+  team.forEach(size_t(level.h), rowGrain(level.w), [&](size_t j) {
     for (int i = 0; i < level.w; ++i) {
       size_t p = level.at(i, int(j));
       level.inverseWeight[p] = 0.0f;
+      level.weight[p] = 1.0f;
       if (level.cls[p] != kFree)
         continue;
       const uint8_t* c = level.cls.data();
@@ -99,8 +192,13 @@ void computeWeights(Level& level, unsigned threads) {
         continue;
       }
       level.inverseWeight[p] = inv;
+      level.weight[p] =
+          shared::kPropagateEdgeWeight * edges + shared::kPropagateCornerWeight * corners;
     }
   });
+  // After the loop above: it may turn Free pixels Fixed, which are still in the domain.
+  for (size_t p = 0; p < level.cls.size(); ++p)
+    level.inDomain[p] = level.cls[p] != kOutside ? 1.0f : 0.0f;
 }
 
 // The largest change over one row, as the bits of a non-negative float (ordered like the floats,
@@ -124,10 +222,10 @@ uint32_t sweepRow(const float* __restrict x, const float* __restrict f, const fl
 
 // One smoothing sweep x -> y, then swap; returns the largest change. With write = false it only
 // measures the largest change a plain (undamped) sweep would make: the residual.
-float sweep(Level& level, unsigned threads, bool write = true) {
+float sweep(Level& level, Team& team, bool write = true) {
   std::vector<uint32_t> rowMax(size_t(level.h), 0);
   const size_t pw = size_t(level.pw);
-  parallelFor(size_t(level.h), rowGrain(level.w), threads, [&](size_t j) {
+  team.forEach(size_t(level.h), rowGrain(level.w), [&](size_t j) {
     size_t row = level.at(0, int(j));
     rowMax[j] = write
                     ? sweepRow<true>(level.x.data(), level.f.data(), level.inverseWeight.data(),
@@ -180,73 +278,89 @@ void coarsen(const Level& fine, Level& coarse, double finestCount) {
 // residual below the rounding of the values (1e-7 of them) is invisible, and a smooth error mode
 // that small in residual is (radius / pixel)^2 times larger in value: at 2048^2 that is 1e-3 of
 // the range. Computed exactly, the coarse grids see and remove it; the float smoother only adds
-// per-pixel rounding, which it does not amplify.
-inline double residual(const float* x, size_t p, size_t pw, float inverseWeight, float rhs) {
-  // The weight sum is an integer <= 20: rounding 1 / inverseWeight recovers it exactly.
-  double weight = std::round(1.0 / double(inverseWeight));
-  double edges = (double(x[p - 1]) + double(x[p + 1])) + (double(x[p - pw]) + double(x[p + pw]));
-  double corners = (double(x[p - pw - 1]) + double(x[p - pw + 1])) +
-                   (double(x[p + pw - 1]) + double(x[p + pw + 1]));
-  double sum = double(shared::kPropagateEdgeWeight) * edges +
-               double(shared::kPropagateCornerWeight) * corners;
-  return sum / weight + double(rhs) - double(x[p]);
+// per-pixel rounding, which it does not amplify. Written for a whole row without branches (the
+// weight is 1 off Free pixels, whose residuals are never read), so that it vectorises.
+void residualRow(const Level& level, int j, double* __restrict out) {
+  const size_t pw = size_t(level.pw);
+  const size_t row = level.at(0, j);
+  const float* __restrict x = level.x.data() + row;
+  const float* __restrict f = level.f.data() + row;
+  const float* __restrict weight = level.weight.data() + row;
+  const long w = long(pw);
+  for (int i = 0; i < level.w; ++i) {
+    double edges = (double(x[i - 1]) + double(x[i + 1])) + (double(x[i - w]) + double(x[i + w]));
+    double corners = (double(x[i - w - 1]) + double(x[i - w + 1])) +
+                     (double(x[i + w - 1]) + double(x[i + w + 1]));
+    double sum = double(shared::kPropagateEdgeWeight) * edges +
+                 double(shared::kPropagateCornerWeight) * corners;
+    out[i] = sum / double(weight[i]) + double(f[i]) - double(x[i]);
+  }
 }
 
 // Coarse right-hand side = 4 * mean fine residual over the block's Free pixels; coarse values
 // (the correction) start at 0, Fixed ones included.
-void restrictResidual(const Level& fine, Level& coarse, unsigned threads) {
-  const size_t pw = size_t(fine.pw);
-  parallelFor(size_t(coarse.h), rowGrain(coarse.w), threads, [&](size_t J) {
-    for (int I = 0; I < coarse.w; ++I) {
-      size_t P = coarse.at(I, int(J));
-      coarse.x[P] = 0.0f;
-      coarse.f[P] = 0.0f;
-      if (coarse.cls[P] != kFree)
-        continue;
-      double sum = 0.0;
-      int count = 0;
-      for (int dj = 0; dj < 2; ++dj)
-        for (int di = 0; di < 2; ++di) {
-          int i = 2 * I + di, j = 2 * int(J) + dj;
-          if (i >= fine.w || j >= fine.h)
-            continue;
-          size_t p = fine.at(i, j);
-          if (fine.cls[p] != kFree)
-            continue;
-          sum += residual(fine.x.data(), p, pw, fine.inverseWeight[p], fine.f[p]);
-          ++count;
-        }
-      coarse.f[P] = count ? float(4.0 * sum / double(count)) : 0.0f;
+void restrictResidual(const Level& fine, Level& coarse, Team& team) {
+  team.forChunks(size_t(coarse.h), rowGrain(coarse.w), [&](size_t J0, size_t J1) {
+    std::vector<double> residuals(2 * size_t(fine.w));
+    for (size_t J = J0; J < J1; ++J) {
+      const int rows = std::min(2, fine.h - 2 * int(J));
+      for (int dj = 0; dj < rows; ++dj)
+        residualRow(fine, 2 * int(J) + dj, residuals.data() + size_t(dj) * size_t(fine.w));
+      for (int I = 0; I < coarse.w; ++I) {
+        size_t P = coarse.at(I, int(J));
+        coarse.x[P] = 0.0f;
+        coarse.f[P] = 0.0f;
+        if (coarse.cls[P] != kFree)
+          continue;
+        double sum = 0.0;
+        int count = 0;
+        for (int dj = 0; dj < rows; ++dj)
+          for (int di = 0; di < 2; ++di) {
+            int i = 2 * I + di;
+            if (i >= fine.w)
+              continue;
+            if (fine.cls[fine.at(i, 2 * int(J) + dj)] != kFree)
+              continue;
+            sum += residuals[size_t(dj) * size_t(fine.w) + size_t(i)];
+            ++count;
+          }
+        coarse.f[P] = count ? float(4.0 * sum / double(count)) : 0.0f;
+      }
     }
   });
 }
 
 // Bilinear interpolation of coarse values at the fine Free pixels, added to (add) or replacing
-// the fine values. Returns the largest interpolated magnitude.
-float prolong(const Level& coarse, Level& fine, bool add, unsigned threads) {
+// the fine values. Returns the largest interpolated magnitude. Outside coarse pixels hold 0 and
+// weigh 0 (inDomain), so the sum skips them without a branch, with the same rounding as skipping.
+float prolong(const Level& coarse, Level& fine, bool add, Team& team) {
   std::vector<float> rowMax(size_t(fine.h), 0.0f);
-  parallelFor(size_t(fine.h), rowGrain(fine.w), threads, [&](size_t jj) {
+  team.forEach(size_t(fine.h), rowGrain(fine.w), [&](size_t jj) {
     int j = int(jj);
     int J = j / 2, J2 = (j & 1) ? J + 1 : J - 1;
+    const size_t rowA = coarse.at(0, J), rowB = coarse.at(0, J2);
+    const float* __restrict cx = coarse.x.data();
+    const float* __restrict cm = coarse.inDomain.data();
+    const size_t row = fine.at(0, j);
+    float* __restrict fx = fine.x.data() + row;
+    const uint8_t* __restrict fc = fine.cls.data() + row;
     float largest = 0.0f;
     for (int i = 0; i < fine.w; ++i) {
-      size_t p = fine.at(i, j);
-      if (fine.cls[p] != kFree)
-        continue;
       int I = i / 2, I2 = (i & 1) ? I + 1 : I - 1;
-      const size_t cells[4] = {coarse.at(I, J), coarse.at(I2, J), coarse.at(I, J2),
-                               coarse.at(I2, J2)};
-      const float weights[4] = {9.0f, 3.0f, 3.0f, 1.0f};
-      float sum = 0.0f, weight = 0.0f;
-      for (int k = 0; k < 4; ++k)
-        if (coarse.cls[cells[k]] != kOutside) {
-          sum += weights[k] * coarse.x[cells[k]];
-          weight += weights[k];
-        }
+      const size_t a = rowA + size_t(I), b = rowA + size_t(I2), c = rowB + size_t(I),
+                   e = rowB + size_t(I2);
+      float sum = 0.0f;
+      sum += (9.0f * cm[a]) * cx[a];
+      sum += (3.0f * cm[b]) * cx[b];
+      sum += (3.0f * cm[c]) * cx[c];
+      sum += (1.0f * cm[e]) * cx[e];
+      float weight = ((9.0f * cm[a] + 3.0f * cm[b]) + 3.0f * cm[c]) + cm[e];
       // The block's own coarse pixel is never Outside when it holds a Free pixel.
-      float value = sum / weight;
-      largest = std::max(largest, std::abs(value));
-      fine.x[p] = add ? fine.x[p] + value : value;
+      bool isFree = fc[i] == kFree;
+      float value = sum / (isFree ? weight : 1.0f);
+      largest = isFree ? std::max(largest, std::abs(value)) : largest;
+      float updated = add ? fx[i] + value : value;
+      fx[i] = isFree ? updated : fx[i];
     }
     rowMax[jj] = largest;
   });
@@ -256,12 +370,12 @@ float prolong(const Level& coarse, Level& fine, bool add, unsigned threads) {
 struct Solver {
   std::vector<Level> levels;
   PropagateStats stats;
-  unsigned threads = 0;
+  Team* team = nullptr;
   int preSmooth = 2, postSmooth = 2;
 
   void smooth(int l, int sweeps, float& change) {
     for (int s = 0; s < sweeps; ++s) {
-      float c = sweep(levels[size_t(l)], threads);
+      float c = sweep(levels[size_t(l)], *team);
       if (l == 0) {
         change += c;
         ++stats.fineSweeps;
@@ -275,7 +389,7 @@ struct Solver {
     Level& level = levels[size_t(l)];
     for (int s = 0; s < 400; ++s) {
       stats.sweepEquivalents += level.cost;
-      if (sweep(level, 1) == 0.0f)
+      if (sweep(level, *team) == 0.0f) // one chunk: runs inline
         break;
     }
   }
@@ -288,10 +402,10 @@ struct Solver {
     }
     float change = 0.0f;
     smooth(l, preSmooth, change);
-    restrictResidual(levels[size_t(l)], levels[size_t(l) + 1], threads);
+    restrictResidual(levels[size_t(l)], levels[size_t(l) + 1], *team);
     stats.sweepEquivalents += levels[size_t(l)].cost;
     vCycle(l + 1);
-    float correction = prolong(levels[size_t(l) + 1], levels[size_t(l)], true, threads);
+    float correction = prolong(levels[size_t(l) + 1], levels[size_t(l)], true, *team);
     stats.sweepEquivalents += levels[size_t(l)].cost;
     if (l == 0)
       change += correction;
@@ -308,7 +422,7 @@ struct Prepared {
 };
 
 Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
-                 const PropagateOptions& options, PropagateStats& stats) {
+                 const PropagateOptions& options, PropagateStats& stats, Team& team) {
   const PixelGrid& grid = values.grid;
   if (grid.width < 0 || grid.height < 0)
     throw InputError("propagate: image size " + std::to_string(grid.width) + "x" +
@@ -397,7 +511,7 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
       ++stats.unconnectedPixels;
     }
   stats.sweepEquivalents += 1.0; // the labelling pass
-  computeWeights(level, options.threads);
+  computeWeights(level, team);
   return out;
 }
 
@@ -414,12 +528,13 @@ void writeBack(const Prepared& prepared, Image& values) {
 PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& classes,
                                     const PropagateOptions& options) {
   PropagateStats stats;
-  Prepared prepared = prepare(values, classes, options, stats);
+  Team team(options.threads);
+  Prepared prepared = prepare(values, classes, options, stats, team);
   Level& level = prepared.level;
   const float threshold = options.tolerance * prepared.scale;
   if (stats.freePixels > stats.unconnectedPixels) {
     while (stats.fineSweeps < options.maxSweepEquivalents) {
-      stats.lastChange = sweep(level, options.threads);
+      stats.lastChange = sweep(level, team);
       ++stats.fineSweeps;
       stats.sweepEquivalents += 1.0;
       if (stats.lastChange < threshold) {
@@ -430,7 +545,7 @@ PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& c
   } else {
     stats.converged = true;
   }
-  stats.residual = sweep(level, options.threads, false);
+  stats.residual = sweep(level, team, false);
   stats.sweepEquivalents += 1.0;
   writeBack(prepared, values);
   return stats;
@@ -439,11 +554,12 @@ PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& c
 PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
                          const PropagateOptions& options) {
   Solver solver;
-  solver.threads = options.threads;
+  Team team(options.threads);
+  solver.team = &team;
   solver.preSmooth = std::max(0, options.preSmooth);
   solver.postSmooth = std::max(0, options.postSmooth);
   PropagateStats& stats = solver.stats;
-  Prepared prepared = prepare(values, classes, options, stats);
+  Prepared prepared = prepare(values, classes, options, stats, team);
   if (stats.freePixels == stats.unconnectedPixels) {
     stats.converged = true;
     writeBack(prepared, values);
@@ -459,7 +575,7 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
     Level coarse;
     coarsen(levels.back(), coarse, finestCount);
     stats.sweepEquivalents += levels.back().cost;
-    computeWeights(coarse, 1);
+    computeWeights(coarse, team);
     bool anyFree = std::find(coarse.cls.begin(), coarse.cls.end(), kFree) != coarse.cls.end();
     if (!anyFree)
       break;
@@ -471,7 +587,7 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
   solver.solveCoarsest(coarsest);
   float change = INFINITY;
   for (int l = coarsest - 1; l >= 0; --l) {
-    prolong(levels[size_t(l) + 1], levels[size_t(l)], false, options.threads);
+    prolong(levels[size_t(l) + 1], levels[size_t(l)], false, team);
     stats.sweepEquivalents += levels[size_t(l)].cost;
     change = solver.vCycle(l);
   }
@@ -498,7 +614,7 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
   }
   stats.lastChange = change;
   stats.converged = change < threshold;
-  stats.residual = sweep(levels[0], options.threads, false);
+  stats.residual = sweep(levels[0], team, false);
   stats.sweepEquivalents += 1.0;
   prepared.level = std::move(levels[0]);
   writeBack(prepared, values);
