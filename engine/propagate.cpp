@@ -338,30 +338,38 @@ float prolong(const Level& coarse, Level& fine, bool add, Team& team) {
   team.forEach(size_t(fine.h), rowGrain(fine.w), [&](size_t jj) {
     int j = int(jj);
     int J = j / 2, J2 = (j & 1) ? J + 1 : J - 1;
-    const size_t rowA = coarse.at(0, J), rowB = coarse.at(0, J2);
-    const float* __restrict cx = coarse.x.data();
-    const float* __restrict cm = coarse.inDomain.data();
+    // Coarse rows J (the block's own) and J2 (the nearer neighbour row) at column 0; column -1
+    // is padding.
+    const float* __restrict xa = coarse.x.data() + coarse.at(0, J);
+    const float* __restrict xb = coarse.x.data() + coarse.at(0, J2);
+    const float* __restrict ma = coarse.inDomain.data() + coarse.at(0, J);
+    const float* __restrict mb = coarse.inDomain.data() + coarse.at(0, J2);
     const size_t row = fine.at(0, j);
     float* __restrict fx = fine.x.data() + row;
     const uint8_t* __restrict fc = fine.cls.data() + row;
     float largest = 0.0f;
-    for (int i = 0; i < fine.w; ++i) {
-      int I = i / 2, I2 = (i & 1) ? I + 1 : I - 1;
-      const size_t a = rowA + size_t(I), b = rowA + size_t(I2), c = rowB + size_t(I),
-                   e = rowB + size_t(I2);
+    // Fine pixel i = 2I + s takes coarse columns I and I + (s ? 1 : -1).
+    auto one = [&](int i, int I, int I2) {
       float sum = 0.0f;
-      sum += (9.0f * cm[a]) * cx[a];
-      sum += (3.0f * cm[b]) * cx[b];
-      sum += (3.0f * cm[c]) * cx[c];
-      sum += (1.0f * cm[e]) * cx[e];
-      float weight = ((9.0f * cm[a] + 3.0f * cm[b]) + 3.0f * cm[c]) + cm[e];
+      sum += (9.0f * ma[I]) * xa[I];
+      sum += (3.0f * ma[I2]) * xa[I2];
+      sum += (3.0f * mb[I]) * xb[I];
+      sum += (1.0f * mb[I2]) * xb[I2];
+      float weight = ((9.0f * ma[I] + 3.0f * ma[I2]) + 3.0f * mb[I]) + mb[I2];
       // The block's own coarse pixel is never Outside when it holds a Free pixel.
       bool isFree = fc[i] == kFree;
       float value = sum / (isFree ? weight : 1.0f);
       largest = isFree ? std::max(largest, std::abs(value)) : largest;
       float updated = add ? fx[i] + value : value;
       fx[i] = isFree ? updated : fx[i];
+    };
+    const int pairs = fine.w / 2;
+    for (int I = 0; I < pairs; ++I) {
+      one(2 * I, I, I - 1);
+      one(2 * I + 1, I, I + 1);
     }
+    if (fine.w & 1)
+      one(fine.w - 1, pairs, pairs - 1);
     rowMax[jj] = largest;
   });
   return rowMax.empty() ? 0.0f : *std::max_element(rowMax.begin(), rowMax.end());

@@ -204,90 +204,117 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
   // 4: distance-weighted Jacobi smoothing of z near the bridges, border fixed.
   if (options.smoothingIterations > 0 && stats.bridgedPixels > 0) {
     start = Clock::now();
-    // Pixels within smoothingReach of a bridged one: separable dilation, rows then columns.
+    // The smoothed box: the bridged pixels' bounding box grown by the reach, clipped to the image.
     const int reach = std::max(0, options.smoothingReach);
-    std::vector<uint8_t> rowNear(count, 0), near(count, 0);
-    parallelFor(size_t(height), 8, options.threads, [&](size_t jj) {
-      const size_t row = grid.index(0, int(jj));
-      int lastBridged = -1 - reach;
-      for (int i = 0; i < width; ++i) {
-        if (bridged[row + size_t(i)])
-          lastBridged = i;
-        rowNear[row + size_t(i)] = i - lastBridged <= reach;
-      }
-      lastBridged = width + reach;
-      for (int i = width - 1; i >= 0; --i) {
-        if (bridged[row + size_t(i)])
-          lastBridged = i;
-        rowNear[row + size_t(i)] |= uint8_t(lastBridged - i <= reach);
-      }
-    });
-    parallelFor(size_t(width), 64, options.threads, [&](size_t ii) {
-      int last = -1 - reach;
-      for (int j = 0; j < height; ++j) {
-        if (rowNear[grid.index(int(ii), j)])
-          last = j;
-        near[grid.index(int(ii), j)] = j - last <= reach;
-      }
-      last = height + reach;
-      for (int j = height - 1; j >= 0; --j) {
-        if (rowNear[grid.index(int(ii), j)])
-          last = j;
-        near[grid.index(int(ii), j)] |= uint8_t(last - j <= reach);
-      }
-    });
-    const float inverseDistance =
-        options.smoothingDistance > 0.0f ? 1.0f / options.smoothingDistance : 1e30f;
     const int si0 = std::max(0, bi0 - reach), si1 = std::min(width - 1, bi1 + reach);
     const int sj0 = std::max(0, bj0 - reach), sj1 = std::min(height - 1, bj1 + reach);
-    std::vector<float> a(depth.values), b(depth.values);
+    const int boxWidth = si1 - si0 + 1, boxHeight = sj1 - sj0 + 1;
+    // Box arrays are padded by one pixel on each side (index (i - si0 + 1) + pw * (j - sj0 + 1)),
+    // so that the stencil needs no border tests: a neighbour off the image or Outside holds 0 and
+    // weighs 0, which sums exactly as leaving it out does.
+    const int pw = boxWidth + 2;
+    const size_t padded = size_t(pw) * size_t(boxHeight + 2);
+    auto boxIndex = [&](int i, int j) {
+      return size_t(i - si0 + 1) + size_t(pw) * size_t(j - sj0 + 1);
+    };
+    // Pixels within smoothingReach (Chebyshev) of a bridged one: separable dilation, rows (only
+    // those of the bridged pixels have any) then columns.
+    std::vector<uint8_t> rowNear(size_t(boxWidth) * size_t(bj1 - bj0 + 1), 0);
+    parallelFor(size_t(bj1 - bj0 + 1), 8, options.threads, [&](size_t jj) {
+      const size_t row = grid.index(0, bj0 + int(jj));
+      uint8_t* out = rowNear.data() + jj * size_t(boxWidth);
+      int lastBridged = -1 - reach;
+      for (int i = si0; i <= si1; ++i) {
+        if (bridged[row + size_t(i)])
+          lastBridged = i;
+        out[i - si0] = i - lastBridged <= reach;
+      }
+      lastBridged = width + reach;
+      for (int i = si1; i >= si0; --i) {
+        if (bridged[row + size_t(i)])
+          lastBridged = i;
+        out[i - si0] |= uint8_t(lastBridged - i <= reach);
+      }
+    });
+    // Per box pixel: the smoothed value (a, b ping-pong), 1 in the garment (mask), and for the
+    // pixels smoothed (Free and near a bridge: active) the stencil's inverse weight and the
+    // distance weight of the move.
+    const float inverseDistance =
+        options.smoothingDistance > 0.0f ? 1.0f / options.smoothingDistance : 1e30f;
+    std::vector<float> a(padded, 0.0f), mask(padded, 0.0f), inverseWeight(padded, 0.0f),
+        moveWeight(padded, 0.0f);
+    std::vector<uint8_t> active(padded, 0);
+    parallelFor(size_t(boxHeight + 2), 8, options.threads, [&](size_t row) {
+      const int j = sj0 - 1 + int(row);
+      if (j < 0 || j >= height)
+        return;
+      for (int i = std::max(0, si0 - 1); i <= std::min(width - 1, si1 + 1); ++i) {
+        size_t idx = grid.index(i, j), q = boxIndex(i, j);
+        if (classes[idx] == kOutside)
+          continue;
+        a[q] = depth.values[idx];
+        mask[q] = 1.0f;
+      }
+    });
+    parallelFor(size_t(boxHeight), 8, options.threads, [&](size_t row) {
+      const int j = sj0 + int(row);
+      const int r0 = std::max(bj0, j - reach) - bj0, r1 = std::min(bj1, j + reach) - bj0;
+      const size_t pwz = size_t(pw);
+      for (int i = si0; i <= si1; ++i) {
+        size_t idx = grid.index(i, j), q = boxIndex(i, j);
+        if (classes[idx] != kFree)
+          continue;
+        uint8_t isNear = 0;
+        for (int r = r0; r <= r1 && !isNear; ++r)
+          isNear = rowNear[size_t(r) * size_t(boxWidth) + size_t(i - si0)];
+        if (!isNear)
+          continue;
+        const float* m = mask.data();
+        float edges = ((m[q - pwz] + m[q - 1]) + m[q + 1]) + m[q + pwz];
+        float corners = ((m[q - pwz - 1] + m[q - pwz + 1]) + m[q + pwz - 1]) + m[q + pwz + 1];
+        float inv = shared::propagateInverseWeight(edges, corners);
+        if (!(inv > 0.0f))
+          continue;
+        active[q] = 1;
+        inverseWeight[q] = inv;
+        moveWeight[q] = std::clamp(distance.values[idx] * inverseDistance, 0.0f, 1.0f);
+      }
+    });
+    // The sums run in the order of the original 3x3 scan (row below first, left to right), so the
+    // result is the same to the bit.
+    std::vector<float> b(a);
     for (int iteration = 0; iteration < options.smoothingIterations; ++iteration) {
-      parallelFor(size_t(sj1 - sj0 + 1), 8, options.threads, [&](size_t jj) {
-        const int j = sj0 + int(jj);
-        for (int i = si0; i <= si1; ++i) {
-          size_t idx = grid.index(i, j);
-          if (classes[idx] != kFree || !near[idx]) {
-            b[idx] = a[idx];
-            continue;
-          }
-          float edgeSum = 0.0f, cornerSum = 0.0f, edges = 0.0f, corners = 0.0f;
-          for (int dj = -1; dj <= 1; ++dj)
-            for (int di = -1; di <= 1; ++di) {
-              if (!di && !dj)
-                continue;
-              int ni = i + di, nj = j + dj;
-              if (ni < 0 || nj < 0 || ni >= width || nj >= height)
-                continue;
-              size_t n = grid.index(ni, nj);
-              if (classes[n] == kOutside)
-                continue;
-              if (di && dj)
-                cornerSum += a[n], corners += 1.0f;
-              else
-                edgeSum += a[n], edges += 1.0f;
-            }
-          float inverseWeight = shared::propagateInverseWeight(edges, corners);
-          float w = std::clamp(distance.values[idx] * inverseDistance, 0.0f, 1.0f);
-          b[idx] = inverseWeight > 0.0f
-                       ? shared::propagateUpdate(a[idx], edgeSum, cornerSum, inverseWeight, 0.0f, w)
-                       : a[idx];
+      parallelFor(size_t(boxHeight), 8, options.threads, [&](size_t row) {
+        const size_t pwz = size_t(pw);
+        const size_t first = size_t(1) + pwz * (row + 1);
+        const float* __restrict x = a.data();
+        float* __restrict y = b.data();
+        const uint8_t* __restrict act = active.data();
+        const float* __restrict inv = inverseWeight.data();
+        const float* __restrict w = moveWeight.data();
+        for (size_t q = first; q < first + size_t(boxWidth); ++q) {
+          float edgeSum = ((x[q - pwz] + x[q - 1]) + x[q + 1]) + x[q + pwz];
+          float cornerSum = ((x[q - pwz - 1] + x[q - pwz + 1]) + x[q + pwz - 1]) + x[q + pwz + 1];
+          float smoothed = shared::propagateUpdate(x[q], edgeSum, cornerSum, inv[q], 0.0f, w[q]);
+          y[q] = act[q] ? smoothed : x[q];
         }
       });
       std::swap(a, b);
     }
     std::vector<size_t> undone(size_t(height), 0);
-    parallelFor(size_t(sj1 - sj0 + 1), 8, options.threads, [&](size_t row) {
+    parallelFor(size_t(boxHeight), 8, options.threads, [&](size_t row) {
       const size_t jj = size_t(sj0) + row;
       for (int i = si0; i <= si1; ++i) {
         size_t idx = grid.index(i, int(jj));
-        if (classes[idx] != kFree || a[idx] == depth.values[idx])
+        const float smoothed = a[boxIndex(i, int(jj))];
+        if (classes[idx] != kFree || smoothed == depth.values[idx])
           continue;
         glm::vec2 p = grid.centre(i, int(jj));
-        if (field.sample({p.x, p.y, a[idx]}) < 0.0f) {
+        if (field.sample({p.x, p.y, smoothed}) < 0.0f) {
           ++undone[jj];
           continue;
         }
-        depth.values[idx] = a[idx];
+        depth.values[idx] = smoothed;
       }
     });
     for (size_t u : undone)
