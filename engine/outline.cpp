@@ -232,7 +232,8 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   } else {
     lastContour_ = pixels.distance;
     lastClasses_ = pixels.classes;
-    stats.propagate = propagate(pixels.distance, pixels.classes, propagateOptions);
+    stats.propagate =
+        propagate(pixels.distance, pixels.classes, propagateOptions, propagateWorkspace_);
     lastPropagated_ = pixels.distance;
     lastPropagateStats_ = stats.propagate;
   }
@@ -258,6 +259,7 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
     tensionOptions.threads = options.threads;
     tensionOptions.propagate = propagateOptions;
     tensionOptions.solveDepth = solveOptions;
+    tensionOptions.workspace = &propagateWorkspace_;
     stats.tension = applyTension(field, view, pixels.classes, pixels.distance, depth,
                                  tensionOptions, &panel.bridged);
     stats.tensionMs = msSince(start);

@@ -167,6 +167,8 @@ private:
   Image lastContour_, lastPropagated_;
   std::vector<uint8_t> lastClasses_;
   PropagateStats lastPropagateStats_;
+  // Scratch memory of every propagation (the panel's and tension's), reused between panels.
+  PropagateWorkspace propagateWorkspace_;
 };
 
 } // namespace gs

@@ -376,7 +376,9 @@ float prolong(const Level& coarse, Level& fine, bool add, Team& team) {
 }
 
 struct Solver {
-  std::vector<Level> levels;
+  explicit Solver(std::vector<Level>& workspaceLevels) : levels(workspaceLevels) {}
+  std::vector<Level>& levels; // of the workspace; the first `count` are in use
+  int count = 1;
   PropagateStats stats;
   Team* team = nullptr;
   int preSmooth = 2, postSmooth = 2;
@@ -404,7 +406,7 @@ struct Solver {
 
   // One V-cycle on level l; returns an upper bound of the largest change it made on level 0.
   float vCycle(int l) {
-    if (size_t(l) + 1 == levels.size()) {
+    if (l + 1 == count) {
       solveCoarsest(l);
       return 0.0f;
     }
@@ -422,15 +424,40 @@ struct Solver {
   }
 };
 
+} // namespace
+
+// The hierarchy's arrays and the labelling's, kept between calls: assign() on a vector that
+// already has the capacity writes warm memory instead of faulting in fresh pages (a 600^2 level
+// is 10 MB over its arrays).
+struct PropagateWorkspace::Impl {
+  std::vector<Level> levels = std::vector<Level>(32); // never resized: levels stay in place
+  std::vector<size_t> free;                           // padded indices of the caller's Free pixels
+  std::vector<size_t> stack;
+  std::vector<uint8_t> reached;
+};
+
+PropagateWorkspace::PropagateWorkspace() : impl_(std::make_unique<Impl>()) {}
+PropagateWorkspace::~PropagateWorkspace() = default;
+PropagateWorkspace::PropagateWorkspace(PropagateWorkspace&&) noexcept = default;
+PropagateWorkspace& PropagateWorkspace::operator=(PropagateWorkspace&&) noexcept = default;
+PropagateWorkspace::PropagateWorkspace(const PropagateWorkspace&) : PropagateWorkspace() {}
+PropagateWorkspace& PropagateWorkspace::operator=(const PropagateWorkspace&) {
+  impl_ = std::make_unique<Impl>();
+  return *this;
+}
+
+namespace {
+
 struct Prepared {
-  Level level;
-  float mean = 0.0f;        // of the fixed values, subtracted from every value while solving
-  float scale = 1.0f;       // max - min of the fixed values (1 when they are all equal)
-  std::vector<size_t> free; // padded indices of the caller's Free pixels
+  Level& level;                    // the workspace's finest level
+  const std::vector<size_t>& free; // padded indices of the caller's Free pixels
+  float mean = 0.0f;               // of the fixed values, subtracted from every value while solving
+  float scale = 1.0f;              // max - min of the fixed values (1 when they are all equal)
 };
 
 Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
-                 const PropagateOptions& options, PropagateStats& stats, Team& team) {
+                 const PropagateOptions& options, PropagateStats& stats, Team& team,
+                 PropagateWorkspace::Impl& workspace) {
   const PixelGrid& grid = values.grid;
   if (grid.width < 0 || grid.height < 0)
     throw InputError("propagate: image size " + std::to_string(grid.width) + "x" +
@@ -446,8 +473,10 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
     throw InputError("propagate: damping " + std::to_string(options.damping) +
                      " is outside (0, 1]");
 
-  Prepared out;
+  Prepared out{workspace.levels[0], workspace.free};
   Level& level = out.level;
+  std::vector<size_t>& free = workspace.free;
+  free.clear();
   level.allocate(grid.width, grid.height);
   level.damping = options.damping;
   double sum = 0.0;
@@ -472,7 +501,7 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
         lo = std::min(lo, v);
         hi = std::max(hi, v);
       } else if (c == kFree) {
-        out.free.push_back(p);
+        free.push_back(p);
       }
     }
   // Values are solved relative to the contour mean: the float rounding of the fixed point, which
@@ -492,8 +521,10 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
   const size_t pw = size_t(level.pw);
   const long offsets[8] = {
       -1, 1, -long(pw), long(pw), -long(pw) - 1, -long(pw) + 1, long(pw) - 1, long(pw) + 1};
-  std::vector<uint8_t> reached(level.cls.size(), 0);
-  std::vector<size_t> stack;
+  std::vector<uint8_t>& reached = workspace.reached;
+  reached.assign(level.cls.size(), 0);
+  std::vector<size_t>& stack = workspace.stack;
+  stack.clear();
   for (size_t p : out.free) {
     for (long o : offsets)
       if (level.cls[size_t(long(p) + o)] == kFixed) {
@@ -537,7 +568,8 @@ PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& c
                                     const PropagateOptions& options) {
   PropagateStats stats;
   Team team(options.threads);
-  Prepared prepared = prepare(values, classes, options, stats, team);
+  PropagateWorkspace workspace;
+  Prepared prepared = prepare(values, classes, options, stats, team, workspace.impl());
   Level& level = prepared.level;
   const float threshold = options.tolerance * prepared.scale;
   if (stats.freePixels > stats.unconnectedPixels) {
@@ -561,13 +593,19 @@ PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& c
 
 PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
                          const PropagateOptions& options) {
-  Solver solver;
+  PropagateWorkspace workspace;
+  return propagate(values, classes, options, workspace);
+}
+
+PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
+                         const PropagateOptions& options, PropagateWorkspace& workspace) {
+  Solver solver(workspace.impl().levels);
   Team team(options.threads);
   solver.team = &team;
   solver.preSmooth = std::max(0, options.preSmooth);
   solver.postSmooth = std::max(0, options.postSmooth);
   PropagateStats& stats = solver.stats;
-  Prepared prepared = prepare(values, classes, options, stats, team);
+  Prepared prepared = prepare(values, classes, options, stats, team, workspace.impl());
   if (stats.freePixels == stats.unconnectedPixels) {
     stats.converged = true;
     writeBack(prepared, values);
@@ -577,21 +615,22 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
 
   // The hierarchy, down to at most 4x4 pixels or until no Free pixel is left.
   std::vector<Level>& levels = solver.levels;
-  levels.push_back(std::move(prepared.level));
   const double finestCount = double(levels[0].w) * double(levels[0].h);
-  while (std::max(levels.back().w, levels.back().h) > 4) {
-    Level coarse;
-    coarsen(levels.back(), coarse, finestCount);
-    stats.sweepEquivalents += levels.back().cost;
+  while (std::max(levels[size_t(solver.count) - 1].w, levels[size_t(solver.count) - 1].h) > 4 &&
+         size_t(solver.count) < levels.size()) {
+    const Level& fine = levels[size_t(solver.count) - 1];
+    Level& coarse = levels[size_t(solver.count)];
+    coarsen(fine, coarse, finestCount);
+    stats.sweepEquivalents += fine.cost;
     computeWeights(coarse, team);
     bool anyFree = std::find(coarse.cls.begin(), coarse.cls.end(), kFree) != coarse.cls.end();
     if (!anyFree)
       break;
-    levels.push_back(std::move(coarse));
+    ++solver.count;
   }
 
   // Full multigrid: solve the coarsest problem, then start each finer level from it and cycle.
-  const int coarsest = int(levels.size()) - 1;
+  const int coarsest = solver.count - 1;
   solver.solveCoarsest(coarsest);
   float change = INFINITY;
   for (int l = coarsest - 1; l >= 0; --l) {
@@ -624,7 +663,6 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
   stats.converged = change < threshold;
   stats.residual = sweep(levels[0], team, false);
   stats.sweepEquivalents += 1.0;
-  prepared.level = std::move(levels[0]);
   writeBack(prepared, values);
   return stats;
 }

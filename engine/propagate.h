@@ -14,6 +14,7 @@
 // Outside pixels are never changed.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "pixel_grid.h"
@@ -75,5 +76,28 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
                          const PropagateOptions& options = {});
 PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& classes,
                                     const PropagateOptions& options = {});
+
+// Memory that propagate() reuses between calls (its grid hierarchy), for callers that propagate
+// again and again (OutlineSolver, tension): fresh arrays of a 600^2 image cost ~10 MB of page
+// faults per call. It holds no state that changes a result. One call at a time per workspace.
+class PropagateWorkspace {
+public:
+  PropagateWorkspace();
+  ~PropagateWorkspace();
+  PropagateWorkspace(PropagateWorkspace&&) noexcept;
+  PropagateWorkspace& operator=(PropagateWorkspace&&) noexcept;
+  // A copy is a fresh workspace: scratch memory is not worth copying.
+  PropagateWorkspace(const PropagateWorkspace&);
+  PropagateWorkspace& operator=(const PropagateWorkspace&);
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// propagate() with the hierarchy's memory taken from (and left in) `workspace`; the same result.
+PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
+                         const PropagateOptions& options, PropagateWorkspace& workspace);
 
 } // namespace gs

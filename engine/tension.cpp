@@ -164,7 +164,10 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     PropagateOptions propagateOptions = options.propagate;
     propagateOptions.threads = options.threads;
     stats.windowPixels = windowCount;
-    stats.propagate = propagate(windowDistance, windowClasses, propagateOptions);
+    stats.propagate =
+        options.workspace
+            ? propagate(windowDistance, windowClasses, propagateOptions, *options.workspace)
+            : propagate(windowDistance, windowClasses, propagateOptions);
     stats.propagateMs = msSince(start);
 
     start = Clock::now();

@@ -57,6 +57,9 @@ struct TensionOptions {
   PropagateOptions propagate;
   SolveDepthOptions solveDepth;
   unsigned threads = 0; // 0 = all hardware threads
+  // Scratch memory for the window's propagation (engine/propagate.h), kept by the caller between
+  // calls; null: a fresh one per call. Either gives the same result.
+  PropagateWorkspace* workspace = nullptr;
 };
 
 struct TensionStats {
