@@ -49,7 +49,9 @@ constexpr uint8_t kFree = uint8_t(PixelClass::Free);
 
 // Threads kept for the whole solve. A V-cycle is a few dozen short parallel loops (a sweep of a
 // 600^2 level takes ~0.1 ms); spawning threads for each (parallel.h) would cost a sizeable part
-// of it. The workers sleep on an atomic between loops (C++20 wait / notify).
+// of it. Workers sleep on an atomic between loops (C++20 wait / notify) and claim chunks with a
+// ticket that carries the loop's number, so the caller never waits for a worker that has not
+// started: on a busy machine a descheduled worker costs nothing, the caller just does its chunks.
 class Team {
 public:
   explicit Team(unsigned threads) {
@@ -60,7 +62,7 @@ public:
   Team(const Team&) = delete;
   Team& operator=(const Team&) = delete;
   ~Team() {
-    stop_ = true;
+    stop_.store(true, std::memory_order_relaxed);
     generation_.fetch_add(1, std::memory_order_release);
     generation_.notify_all();
     for (std::thread& t : workers_)
@@ -74,7 +76,8 @@ public:
     grain = std::max<size_t>(1, grain);
     if (count == 0)
       return;
-    if (workers_.empty() || count <= grain) {
+    const size_t chunks = (count + grain - 1) / grain;
+    if (workers_.empty() || chunks <= 1 || chunks >= (uint64_t(1) << 31)) {
       body(size_t(0), count);
       return;
     }
@@ -84,14 +87,17 @@ public:
     context_ = &body;
     count_ = count;
     grain_ = grain;
-    next_.store(0, std::memory_order_relaxed);
-    busy_.store(unsigned(workers_.size()), std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);
+    chunks_.store(uint32_t(chunks), std::memory_order_relaxed);
+    pending_.store(uint32_t(chunks), std::memory_order_relaxed);
+    const uint32_t generation = generation_.load(std::memory_order_relaxed) + 1;
+    ticket_.store(uint64_t(generation) << 32, std::memory_order_release);
+    generation_.store(generation, std::memory_order_release);
     generation_.notify_all();
-    runChunks();
-    for (unsigned busy = busy_.load(std::memory_order_acquire); busy != 0;
-         busy = busy_.load(std::memory_order_acquire))
-      busy_.wait(busy, std::memory_order_acquire);
+    runChunks(generation);
+    // Only chunks already claimed can still be running.
+    for (uint32_t left = pending_.load(std::memory_order_acquire); left != 0;
+         left = pending_.load(std::memory_order_acquire))
+      pending_.wait(left, std::memory_order_acquire);
   }
   template <typename Body>
   void forEach(size_t count, size_t grain, const Body& body) {
@@ -102,12 +108,22 @@ public:
   }
 
 private:
-  void runChunks() {
+  // Claims and runs chunks of loop `generation` until none is left (or a later loop started).
+  void runChunks(uint32_t generation) {
+    uint64_t ticket = ticket_.load(std::memory_order_acquire);
     for (;;) {
-      size_t begin = next_.fetch_add(grain_, std::memory_order_relaxed);
-      if (begin >= count_)
+      if (uint32_t(ticket >> 32) != generation ||
+          uint32_t(ticket) >= chunks_.load(std::memory_order_relaxed))
         return;
+      if (!ticket_.compare_exchange_weak(ticket, ticket + 1, std::memory_order_acq_rel,
+                                         std::memory_order_acquire))
+        continue;
+      // A claimed chunk keeps pending_ above 0, so the loop's fields stay as they are.
+      const size_t begin = size_t(uint32_t(ticket)) * grain_;
       job_(context_, begin, std::min(count_, begin + grain_));
+      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1)
+        pending_.notify_one();
+      ticket = ticket_.load(std::memory_order_acquire);
     }
   }
   void work() {
@@ -115,22 +131,21 @@ private:
     for (;;) {
       generation_.wait(seen, std::memory_order_acquire);
       seen = generation_.load(std::memory_order_acquire);
-      if (stop_)
+      if (stop_.load(std::memory_order_relaxed))
         return;
-      runChunks();
-      if (busy_.fetch_sub(1, std::memory_order_acq_rel) == 1)
-        busy_.notify_one();
+      runChunks(seen);
     }
   }
 
   std::vector<std::thread> workers_;
   std::atomic<uint32_t> generation_{0};
-  std::atomic<unsigned> busy_{0};
-  std::atomic<size_t> next_{0};
+  std::atomic<uint64_t> ticket_{0};  // loop number << 32 | next chunk
+  std::atomic<uint32_t> chunks_{0};  // of the current loop
+  std::atomic<uint32_t> pending_{0}; // its chunks not finished
+  std::atomic<bool> stop_{false};
   void (*job_)(const void*, size_t, size_t) = nullptr;
   const void* context_ = nullptr;
   size_t count_ = 0, grain_ = 1;
-  bool stop_ = false;
 };
 
 struct Level {
