@@ -321,25 +321,33 @@ void restrictResidual(const Level& fine, Level& coarse, Team& team) {
       const int rows = std::min(2, fine.h - 2 * int(J));
       for (int dj = 0; dj < rows; ++dj)
         residualRow(fine, 2 * int(J) + dj, residuals.data() + size_t(dj) * size_t(fine.w));
+      // Sums over the block's Free pixels, in the block's order (row by row, left to right); a
+      // pixel that is not Free adds an exact 0 (its residual is finite), as skipping it would.
+      const uint8_t* c0 = fine.cls.data() + fine.at(0, 2 * int(J));
+      const uint8_t* c1 = fine.cls.data() + fine.at(0, 2 * int(J) + 1);
+      const double* r0 = residuals.data();
+      const double* r1 = residuals.data() + size_t(fine.w);
+      const size_t P0 = coarse.at(0, int(J));
+      const uint8_t* C = coarse.cls.data() + P0;
+      float* X = coarse.x.data() + P0;
+      float* F = coarse.f.data() + P0;
+      // Columns past the fine image's edge (odd widths) and a missing second row count as not Free.
+      const int fullBlocks = fine.w / 2;
       for (int I = 0; I < coarse.w; ++I) {
-        size_t P = coarse.at(I, int(J));
-        coarse.x[P] = 0.0f;
-        coarse.f[P] = 0.0f;
-        if (coarse.cls[P] != kFree)
-          continue;
+        const int i0 = 2 * I, i1 = 2 * I + 1;
+        const bool hasRight = I < fullBlocks;
+        const double m00 = c0[i0] == kFree ? 1.0 : 0.0;
+        const double m10 = hasRight && c0[i1] == kFree ? 1.0 : 0.0;
+        const double m01 = rows > 1 && c1[i0] == kFree ? 1.0 : 0.0;
+        const double m11 = rows > 1 && hasRight && c1[i1] == kFree ? 1.0 : 0.0;
         double sum = 0.0;
-        int count = 0;
-        for (int dj = 0; dj < rows; ++dj)
-          for (int di = 0; di < 2; ++di) {
-            int i = 2 * I + di;
-            if (i >= fine.w)
-              continue;
-            if (fine.cls[fine.at(i, 2 * int(J) + dj)] != kFree)
-              continue;
-            sum += residuals[size_t(dj) * size_t(fine.w) + size_t(i)];
-            ++count;
-          }
-        coarse.f[P] = count ? float(4.0 * sum / double(count)) : 0.0f;
+        sum += m00 * r0[i0];
+        sum += m10 * (hasRight ? r0[i1] : 0.0);
+        sum += m01 * (rows > 1 ? r1[i0] : 0.0);
+        sum += m11 * (rows > 1 && hasRight ? r1[i1] : 0.0);
+        const double count = ((m00 + m10) + m01) + m11;
+        X[I] = 0.0f;
+        F[I] = C[I] == kFree && count > 0.0 ? float(4.0 * sum / count) : 0.0f;
       }
     }
   });
@@ -439,6 +447,13 @@ struct Solver {
   }
 };
 
+// A run of Free pixels on one row, for the connectivity labelling.
+struct Run {
+  int row = 0, begin = 0, end = 0; // pixels begin .. end of row
+  uint32_t parent = 0;             // union-find
+  bool seeded = false;             // touches a Fixed pixel
+};
+
 } // namespace
 
 // The hierarchy's arrays and the labelling's, kept between calls: assign() on a vector that
@@ -446,9 +461,8 @@ struct Solver {
 // is 10 MB over its arrays).
 struct PropagateWorkspace::Impl {
   std::vector<Level> levels = std::vector<Level>(32); // never resized: levels stay in place
-  std::vector<size_t> free;                           // padded indices of the caller's Free pixels
-  std::vector<size_t> stack;
-  std::vector<uint8_t> reached;
+  std::vector<Run> runs;                              // the labelling's, row by row
+  std::vector<uint32_t> rowStart;                     // first run of each row, and the end
 };
 
 PropagateWorkspace::PropagateWorkspace() : impl_(std::make_unique<Impl>()) {}
@@ -464,10 +478,9 @@ PropagateWorkspace& PropagateWorkspace::operator=(const PropagateWorkspace&) {
 namespace {
 
 struct Prepared {
-  Level& level;                    // the workspace's finest level
-  const std::vector<size_t>& free; // padded indices of the caller's Free pixels
-  float mean = 0.0f;               // of the fixed values, subtracted from every value while solving
-  float scale = 1.0f;              // max - min of the fixed values (1 when they are all equal)
+  Level& level;       // the workspace's finest level
+  float mean = 0.0f;  // of the fixed values, subtracted from every value while solving
+  float scale = 1.0f; // max - min of the fixed values (1 when they are all equal)
 };
 
 Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
@@ -488,10 +501,9 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
     throw InputError("propagate: damping " + std::to_string(options.damping) +
                      " is outside (0, 1]");
 
-  Prepared out{workspace.levels[0], workspace.free};
+  Prepared out{workspace.levels[0]};
   Level& level = out.level;
-  std::vector<size_t>& free = workspace.free;
-  free.clear();
+  size_t freeCount = 0;
   level.allocate(grid.width, grid.height);
   level.damping = options.damping;
   double sum = 0.0;
@@ -516,7 +528,7 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
         lo = std::min(lo, v);
         hi = std::max(hi, v);
       } else if (c == kFree) {
-        free.push_back(p);
+        ++freeCount;
       }
     }
   // Values are solved relative to the contour mean: the float rounding of the fixed point, which
@@ -529,51 +541,94 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
     for (int i = 0; i < grid.width; ++i)
       if (classes[grid.index(i, j)] == kFixed)
         level.x[level.at(i, j)] = values.values[grid.index(i, j)] - mean;
-  stats.freePixels = out.free.size();
+  stats.freePixels = freeCount;
 
   // Free pixels reachable from a Fixed one through Free pixels (8-neighbours, as the stencil);
-  // the others are frozen at the mean by making them Fixed.
-  const size_t pw = size_t(level.pw);
-  const long offsets[8] = {
-      -1, 1, -long(pw), long(pw), -long(pw) - 1, -long(pw) + 1, long(pw) - 1, long(pw) + 1};
-  std::vector<uint8_t>& reached = workspace.reached;
-  reached.assign(level.cls.size(), 0);
-  std::vector<size_t>& stack = workspace.stack;
-  stack.clear();
-  for (size_t p : out.free) {
-    for (long o : offsets)
-      if (level.cls[size_t(long(p) + o)] == kFixed) {
-        reached[p] = 1;
-        stack.push_back(p);
-        break;
+  // the others are frozen at the mean by making them Fixed. Labelled by row runs of Free pixels
+  // (union-find): two runs on adjacent rows touch when their spans, each grown by one pixel,
+  // overlap; a run touches the contour when a Fixed pixel lies in its span grown by one pixel on
+  // its own row or on either neighbour row. A few thousand runs instead of a flood fill over
+  // every pixel.
+  std::vector<Run>& runs = workspace.runs;
+  std::vector<uint32_t>& rowStart = workspace.rowStart;
+  runs.clear();
+  rowStart.assign(size_t(grid.height) + 1, 0);
+  for (int j = 0; j < grid.height; ++j) {
+    rowStart[size_t(j)] = uint32_t(runs.size());
+    const uint8_t* c = level.cls.data() + level.at(0, j);
+    for (int i = 0; i < grid.width;) {
+      if (c[i] != kFree) {
+        ++i;
+        continue;
       }
-  }
-  while (!stack.empty()) {
-    size_t p = stack.back();
-    stack.pop_back();
-    for (long o : offsets) {
-      size_t q = size_t(long(p) + o);
-      if (level.cls[q] == kFree && !reached[q]) {
-        reached[q] = 1;
-        stack.push_back(q);
+      Run run;
+      run.row = j;
+      run.begin = i;
+      while (i < grid.width && c[i] == kFree)
+        ++i;
+      run.end = i - 1;
+      // The span grown by one, on rows j - 1, j and j + 1 (the padding is Outside).
+      for (int dj = -1; dj <= 1 && !run.seeded; ++dj) {
+        const uint8_t* r = level.cls.data() + level.at(run.begin - 1, j + dj);
+        const size_t n = size_t(run.end - run.begin + 3);
+        uint8_t any = 0;
+        for (size_t k = 0; k < n; ++k)
+          any |= uint8_t(r[k] == kFixed);
+        run.seeded = any != 0;
       }
+      run.parent = uint32_t(runs.size());
+      runs.push_back(run);
     }
   }
-  for (size_t p : out.free)
-    if (!reached[p]) {
-      level.cls[p] = kFixed;
-      ++stats.unconnectedPixels;
+  rowStart[size_t(grid.height)] = uint32_t(runs.size());
+  auto find = [&](uint32_t r) {
+    while (runs[r].parent != r) {
+      runs[r].parent = runs[runs[r].parent].parent;
+      r = runs[r].parent;
     }
+    return r;
+  };
+  for (int j = 0; j + 1 < grid.height; ++j) {
+    uint32_t a = rowStart[size_t(j)], aEnd = rowStart[size_t(j) + 1];
+    uint32_t b = aEnd, bEnd = rowStart[size_t(j) + 2];
+    while (a < aEnd && b < bEnd) {
+      if (runs[a].begin <= runs[b].end + 1 && runs[b].begin <= runs[a].end + 1) {
+        uint32_t ra = find(a), rb = find(b);
+        if (ra != rb) {
+          runs[std::max(ra, rb)].parent = std::min(ra, rb);
+          runs[std::min(ra, rb)].seeded |= runs[std::max(ra, rb)].seeded;
+        }
+      }
+      // Advance the run that ends first; the other may still touch the next one.
+      if (runs[a].end < runs[b].end)
+        ++a;
+      else
+        ++b;
+    }
+  }
+  for (uint32_t r = 0; r < uint32_t(runs.size()); ++r) {
+    if (runs[find(r)].seeded)
+      continue;
+    const Run& run = runs[r];
+    for (int i = run.begin; i <= run.end; ++i)
+      level.cls[level.at(i, run.row)] = kFixed;
+    stats.unconnectedPixels += size_t(run.end - run.begin + 1);
+  }
   stats.sweepEquivalents += 1.0; // the labelling pass
   computeWeights(level, team);
   return out;
 }
 
-void writeBack(const Prepared& prepared, Image& values) {
+// The solved values of the caller's Free pixels (unconnected ones included: they hold 0).
+void writeBack(const Prepared& prepared, const std::vector<uint8_t>& classes, Image& values) {
   const Level& level = prepared.level;
-  for (size_t p : prepared.free) {
-    int i = int(p % size_t(level.pw)) - 1, j = int(p / size_t(level.pw)) - 1;
-    values.values[values.grid.index(i, j)] = level.x[p] + prepared.mean;
+  const PixelGrid& grid = values.grid;
+  for (int j = 0; j < grid.height; ++j) {
+    const size_t row = grid.index(0, j);
+    const float* x = level.x.data() + level.at(0, j);
+    for (int i = 0; i < grid.width; ++i)
+      if (classes[row + size_t(i)] == kFree)
+        values.values[row + size_t(i)] = x[i] + prepared.mean;
   }
 }
 
@@ -602,7 +657,7 @@ PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& c
   }
   stats.residual = sweep(level, team, false);
   stats.sweepEquivalents += 1.0;
-  writeBack(prepared, values);
+  writeBack(prepared, classes, values);
   return stats;
 }
 
@@ -623,7 +678,7 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
   Prepared prepared = prepare(values, classes, options, stats, team, workspace.impl());
   if (stats.freePixels == stats.unconnectedPixels) {
     stats.converged = true;
-    writeBack(prepared, values);
+    writeBack(prepared, classes, values);
     return stats;
   }
   const float threshold = options.tolerance * prepared.scale;
@@ -678,7 +733,7 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
   stats.converged = change < threshold;
   stats.residual = sweep(levels[0], team, false);
   stats.sweepEquivalents += 1.0;
-  writeBack(prepared, values);
+  writeBack(prepared, classes, values);
   return stats;
 }
 
