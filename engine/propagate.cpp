@@ -29,16 +29,15 @@
 #include "propagate.h"
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cmath>
 #include <string>
-#include <thread>
 #include <utility>
 
 #include "error.h"
 #include "parallel.h"
 #include "shared/gs_shared.h"
+#include "thread_team.h"
 
 namespace gs {
 namespace {
@@ -46,107 +45,6 @@ namespace {
 constexpr uint8_t kOutside = uint8_t(PixelClass::Outside);
 constexpr uint8_t kFixed = uint8_t(PixelClass::Fixed);
 constexpr uint8_t kFree = uint8_t(PixelClass::Free);
-
-// Threads kept for the whole solve. A V-cycle is a few dozen short parallel loops (a sweep of a
-// 600^2 level takes ~0.1 ms); spawning threads for each (parallel.h) would cost a sizeable part
-// of it. Workers sleep on an atomic between loops (C++20 wait / notify) and claim chunks with a
-// ticket that carries the loop's number, so the caller never waits for a worker that has not
-// started: on a busy machine a descheduled worker costs nothing, the caller just does its chunks.
-class Team {
-public:
-  explicit Team(unsigned threads) {
-    unsigned n = threads ? threads : defaultThreadCount();
-    for (unsigned t = 1; t < n; ++t)
-      workers_.emplace_back([this] { work(); });
-  }
-  Team(const Team&) = delete;
-  Team& operator=(const Team&) = delete;
-  ~Team() {
-    stop_.store(true, std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);
-    generation_.notify_all();
-    for (std::thread& t : workers_)
-      t.join();
-  }
-
-  // As parallelForChunks: body(begin, end) on chunks of `grain` items covering [0, count), handed
-  // out dynamically. Runs inline when there is a single chunk. body must not throw.
-  template <typename Body>
-  void forChunks(size_t count, size_t grain, const Body& body) {
-    grain = std::max<size_t>(1, grain);
-    if (count == 0)
-      return;
-    const size_t chunks = (count + grain - 1) / grain;
-    if (workers_.empty() || chunks <= 1 || chunks >= (uint64_t(1) << 31)) {
-      body(size_t(0), count);
-      return;
-    }
-    job_ = [](const void* context, size_t begin, size_t end) {
-      (*static_cast<const Body*>(context))(begin, end);
-    };
-    context_ = &body;
-    count_ = count;
-    grain_ = grain;
-    chunks_.store(uint32_t(chunks), std::memory_order_relaxed);
-    pending_.store(uint32_t(chunks), std::memory_order_relaxed);
-    const uint32_t generation = generation_.load(std::memory_order_relaxed) + 1;
-    ticket_.store(uint64_t(generation) << 32, std::memory_order_release);
-    generation_.store(generation, std::memory_order_release);
-    generation_.notify_all();
-    runChunks(generation);
-    // Only chunks already claimed can still be running.
-    for (uint32_t left = pending_.load(std::memory_order_acquire); left != 0;
-         left = pending_.load(std::memory_order_acquire))
-      pending_.wait(left, std::memory_order_acquire);
-  }
-  template <typename Body>
-  void forEach(size_t count, size_t grain, const Body& body) {
-    forChunks(count, grain, [&](size_t begin, size_t end) {
-      for (size_t i = begin; i < end; ++i)
-        body(i);
-    });
-  }
-
-private:
-  // Claims and runs chunks of loop `generation` until none is left (or a later loop started).
-  void runChunks(uint32_t generation) {
-    uint64_t ticket = ticket_.load(std::memory_order_acquire);
-    for (;;) {
-      if (uint32_t(ticket >> 32) != generation ||
-          uint32_t(ticket) >= chunks_.load(std::memory_order_relaxed))
-        return;
-      if (!ticket_.compare_exchange_weak(ticket, ticket + 1, std::memory_order_acq_rel,
-                                         std::memory_order_acquire))
-        continue;
-      // A claimed chunk keeps pending_ above 0, so the loop's fields stay as they are.
-      const size_t begin = size_t(uint32_t(ticket)) * grain_;
-      job_(context_, begin, std::min(count_, begin + grain_));
-      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1)
-        pending_.notify_one();
-      ticket = ticket_.load(std::memory_order_acquire);
-    }
-  }
-  void work() {
-    uint32_t seen = 0;
-    for (;;) {
-      generation_.wait(seen, std::memory_order_acquire);
-      seen = generation_.load(std::memory_order_acquire);
-      if (stop_.load(std::memory_order_relaxed))
-        return;
-      runChunks(seen);
-    }
-  }
-
-  std::vector<std::thread> workers_;
-  std::atomic<uint32_t> generation_{0};
-  std::atomic<uint64_t> ticket_{0};  // loop number << 32 | next chunk
-  std::atomic<uint32_t> chunks_{0};  // of the current loop
-  std::atomic<uint32_t> pending_{0}; // its chunks not finished
-  std::atomic<bool> stop_{false};
-  void (*job_)(const void*, size_t, size_t) = nullptr;
-  const void* context_ = nullptr;
-  size_t count_ = 0, grain_ = 1;
-};
 
 struct Level {
   int w = 0, h = 0;                 // pixels, without the padding
@@ -187,7 +85,7 @@ inline void neighbourSums(const float* x, size_t p, size_t pw, float& edges, flo
 
 // Fills inverseWeight from cls. A Free pixel with no in-domain neighbour cannot be
 // averaged; it becomes Fixed at its current value.
-void computeWeights(Level& level, Team& team) {
+void computeWeights(Level& level, ThreadTeam& team) {
   const size_t pw = size_t(level.pw);
   team.forEach(size_t(level.h), rowGrain(level.w), [&](size_t j) {
     for (int i = 0; i < level.w; ++i) {
@@ -237,7 +135,7 @@ uint32_t sweepRow(const float* __restrict x, const float* __restrict f, const fl
 
 // One smoothing sweep x -> y, then swap; returns the largest change. With write = false it only
 // measures the largest change a plain (undamped) sweep would make: the residual.
-float sweep(Level& level, Team& team, bool write = true) {
+float sweep(Level& level, ThreadTeam& team, bool write = true) {
   std::vector<uint32_t> rowMax(size_t(level.h), 0);
   const size_t pw = size_t(level.pw);
   team.forEach(size_t(level.h), rowGrain(level.w), [&](size_t j) {
@@ -314,7 +212,7 @@ void residualRow(const Level& level, int j, double* __restrict out) {
 
 // Coarse right-hand side = 4 * mean fine residual over the block's Free pixels; coarse values
 // (the correction) start at 0, Fixed ones included.
-void restrictResidual(const Level& fine, Level& coarse, Team& team) {
+void restrictResidual(const Level& fine, Level& coarse, ThreadTeam& team) {
   team.forChunks(size_t(coarse.h), rowGrain(coarse.w), [&](size_t J0, size_t J1) {
     std::vector<double> residuals(2 * size_t(fine.w));
     for (size_t J = J0; J < J1; ++J) {
@@ -356,7 +254,7 @@ void restrictResidual(const Level& fine, Level& coarse, Team& team) {
 // Bilinear interpolation of coarse values at the fine Free pixels, added to (add) or replacing
 // the fine values. Returns the largest interpolated magnitude. Outside coarse pixels hold 0 and
 // weigh 0 (inDomain), so the sum skips them without a branch, with the same rounding as skipping.
-float prolong(const Level& coarse, Level& fine, bool add, Team& team) {
+float prolong(const Level& coarse, Level& fine, bool add, ThreadTeam& team) {
   std::vector<float> rowMax(size_t(fine.h), 0.0f);
   team.forEach(size_t(fine.h), rowGrain(fine.w), [&](size_t jj) {
     int j = int(jj);
@@ -403,7 +301,7 @@ struct Solver {
   std::vector<Level>& levels; // of the workspace; the first `count` are in use
   int count = 1;
   PropagateStats stats;
-  Team* team = nullptr;
+  ThreadTeam* team = nullptr;
   int preSmooth = 2, postSmooth = 2;
 
   void smooth(int l, int sweeps, float& change) {
@@ -484,7 +382,7 @@ struct Prepared {
 };
 
 Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
-                 const PropagateOptions& options, PropagateStats& stats, Team& team,
+                 const PropagateOptions& options, PropagateStats& stats, ThreadTeam& team,
                  PropagateWorkspace::Impl& workspace) {
   const PixelGrid& grid = values.grid;
   if (grid.width < 0 || grid.height < 0)
@@ -637,7 +535,7 @@ void writeBack(const Prepared& prepared, const std::vector<uint8_t>& classes, Im
 PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& classes,
                                     const PropagateOptions& options) {
   PropagateStats stats;
-  Team team(options.threads);
+  ThreadTeam team(options.threads);
   PropagateWorkspace workspace;
   Prepared prepared = prepare(values, classes, options, stats, team, workspace.impl());
   Level& level = prepared.level;
@@ -670,7 +568,7 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
 PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
                          const PropagateOptions& options, PropagateWorkspace& workspace) {
   Solver solver(workspace.impl().levels);
-  Team team(options.threads);
+  ThreadTeam team(options.threads);
   solver.team = &team;
   solver.preSmooth = std::max(0, options.preSmooth);
   solver.postSmooth = std::max(0, options.postSmooth);

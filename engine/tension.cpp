@@ -11,8 +11,8 @@
 #include <string>
 
 #include "error.h"
-#include "parallel.h"
 #include "shared/gs_shared.h"
+#include "thread_team.h"
 
 namespace gs {
 
@@ -42,6 +42,8 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
                      std::to_string(grid.width) + "x" + std::to_string(grid.height) + " grid");
   TensionStats stats;
   auto start = Clock::now();
+  // The stage runs a dozen short parallel loops (smoothing sweeps among them): one team for all.
+  ThreadTeam team(options.threads);
   const int width = grid.width, height = grid.height;
   const float pixel = grid.pixel;
   std::vector<uint8_t> bridged(count, 0);
@@ -49,7 +51,7 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
 
   // 1 and 2: per row, erosion then bridges. Erosion is horizontal only because the bridges are:
   // a pixel's vertical neighbours never decide whether its row has a gap.
-  parallelForChunks(size_t(height), 8, options.threads, [&](size_t begin, size_t end) {
+  team.forChunks(size_t(height), 8, [&](size_t begin, size_t end) {
     std::vector<uint8_t> eroded(static_cast<size_t>(width));
     for (size_t jj = begin; jj < end; ++jj) {
       const int j = int(jj);
@@ -223,7 +225,7 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     // Pixels within smoothingReach (Chebyshev) of a bridged one: separable dilation, rows (only
     // those of the bridged pixels have any) then columns.
     std::vector<uint8_t> rowNear(size_t(boxWidth) * size_t(bj1 - bj0 + 1), 0);
-    parallelFor(size_t(bj1 - bj0 + 1), 8, options.threads, [&](size_t jj) {
+    team.forEach(size_t(bj1 - bj0 + 1), 8, [&](size_t jj) {
       const size_t row = grid.index(0, bj0 + int(jj));
       uint8_t* out = rowNear.data() + jj * size_t(boxWidth);
       int lastBridged = -1 - reach;
@@ -247,7 +249,7 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     std::vector<float> a(padded, 0.0f), mask(padded, 0.0f), inverseWeight(padded, 0.0f),
         moveWeight(padded, 0.0f);
     std::vector<uint8_t> active(padded, 0);
-    parallelFor(size_t(boxHeight + 2), 8, options.threads, [&](size_t row) {
+    team.forEach(size_t(boxHeight + 2), 8, [&](size_t row) {
       const int j = sj0 - 1 + int(row);
       if (j < 0 || j >= height)
         return;
@@ -259,7 +261,7 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
         mask[q] = 1.0f;
       }
     });
-    parallelFor(size_t(boxHeight), 8, options.threads, [&](size_t row) {
+    team.forEach(size_t(boxHeight), 8, [&](size_t row) {
       const int j = sj0 + int(row);
       const int r0 = std::max(bj0, j - reach) - bj0, r1 = std::min(bj1, j + reach) - bj0;
       const size_t pwz = size_t(pw);
@@ -287,7 +289,7 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     // result is the same to the bit.
     std::vector<float> b(a);
     for (int iteration = 0; iteration < options.smoothingIterations; ++iteration) {
-      parallelFor(size_t(boxHeight), 8, options.threads, [&](size_t row) {
+      team.forEach(size_t(boxHeight), 8, [&](size_t row) {
         const size_t pwz = size_t(pw);
         const size_t first = size_t(1) + pwz * (row + 1);
         const float* __restrict x = a.data();
@@ -305,7 +307,7 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
       std::swap(a, b);
     }
     std::vector<size_t> undone(size_t(height), 0);
-    parallelFor(size_t(boxHeight), 8, options.threads, [&](size_t row) {
+    team.forEach(size_t(boxHeight), 8, [&](size_t row) {
       const size_t jj = size_t(sj0) + row;
       for (int i = si0; i <= si1; ++i) {
         size_t idx = grid.index(i, int(jj));
