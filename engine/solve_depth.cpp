@@ -32,9 +32,8 @@ namespace gs {
 namespace {
 
 struct RayResult {
-  float z;     // in layer units (see solveRay); unused when atTop
+  float z;     // in layer units (see solveRay)
   bool solved; // a root was found (else the closest depth)
-  bool atTop;  // the result is the start itself
 };
 
 // The field along one view ray as its four node columns, blended in x then y with the same
@@ -75,43 +74,37 @@ struct Column {
 };
 
 // The z (in layer units, from the grid's first layer) of the root of the linear function with
-// values a at layer k and b at layer k + 1, where a <= 0 < b after subtracting d, clamped to
-// [k, kMax].
-float cellRoot(int k, float a, float b, float kMax) {
+// values a at layer k and b at layer k + 1, where a <= 0 < b after subtracting d.
+float cellRoot(int k, float a, float b) {
   float t = a / (a - b); // a - b < 0 <= a: t in [0, 1] up to rounding
-  return std::min(float(k) + glm::clamp(t, 0.0f, 1.0f), kMax);
+  return float(k) + glm::clamp(t, 0.0f, 1.0f);
 }
 
-// The front-most layer-unit z minimising |field - d| on [0, top] (layer units), when the field
-// stays above d there. The ray is linear between layers, so the minimum is at a layer or at top.
-float closestLayer(const Column& column, float d, float top, float gTop, int kTop) {
-  float best = gTop, bestZ = top;
-  for (int k = kTop; k >= 0; --k) {
+// The front-most layer minimising |field - d| on layers top .. 0, when the field stays above d
+// there: the ray is linear between layers, so the minimum is at a layer.
+float closestLayer(const Column& column, float d, int top) {
+  float best = INFINITY;
+  int bestLayer = top;
+  for (int k = top; k >= 0; --k) {
     float g = std::abs(column.at(k) - d);
     if (g < best) {
       best = g;
-      bestZ = float(k);
+      bestLayer = k;
     }
   }
-  return bestZ;
+  return float(bestLayer);
 }
 
-// Walks the ray down from `top`, in layer units ((z - origin.z) / voxel, 0 <= top <= layers - 1),
-// and returns the front-most root of field = d in those units. invVoxel converts metres of field
-// to layers.
-RayResult solveRay(const Column& column, float d, float top, int layers, float invVoxel,
-                   int maxSteps) {
-  int k = std::min(int(std::floor(top)), layers - 2); // cell [k, k + 1] holds top
-  float below = column.at(k) - d, above = column.at(k + 1) - d;
-  float g = glm::mix(below + d, above + d, top - float(k)) - d; // = ScalarField::sample - d
-  if (g <= 0.0f) // the d-surface reaches past the top of the grid: nothing nearer is known
-    return {top, g == 0.0f, true};
-  if (below <= 0.0f)
-    return {cellRoot(k, below, above, top), true, false};
-  // Invariant: layer k is above d (value `below`), and so is the whole ray from layer k to top.
+// Walks the ray down from node layer `top` (0 <= top < layers) and returns the front-most root of
+// field = d in layer units ((z - origin.z) / voxel). invVoxel converts metres of field to layers.
+RayResult solveRay(const Column& column, float d, int top, float invVoxel, int maxSteps) {
+  int k = top;
+  float gk = column.at(k) - d;
+  if (gk <= 0.0f) // the d-surface reaches past the start: nothing nearer is known
+    return {float(k), gk == 0.0f};
+  // Invariant: layer k is above d (by gk), and so is the whole ray from layer k to the start.
   // Slightly less than one layer per voxel of g, so that rounding never skips the root's layer.
   const float skipScale = 0.999f * invVoxel;
-  float gk = below;
   for (int step = 0; step < maxSteps && k > 0; ++step) {
     int m = k - std::max(1, int(gk * skipScale));
     m = std::max(m, 0);
@@ -124,17 +117,16 @@ RayResult solveRay(const Column& column, float d, float top, int layers, float i
     // The root is in cell [m, m + 1]: the layers skipped above m are above d by the bound.
     float gUpper = m + 1 == k ? gk : column.at(m + 1) - d;
     if (gUpper > 0.0f)
-      return {cellRoot(m, gm, gUpper, top), true, false};
+      return {cellRoot(m, gm, gUpper), true};
     // The bound failed (a field that is not a distance): find the first layer at or below d.
     for (int l = k - 1; l > m; --l) {
       float gl = column.at(l) - d;
       if (gl <= 0.0f)
-        return {cellRoot(l, gl, column.at(l + 1) - d, top), true, false};
+        return {cellRoot(l, gl, column.at(l + 1) - d), true};
     }
-    return {cellRoot(m, gm, gk, top), true, false}; // not reached for a consistent field
+    return {cellRoot(m, gm, gk), true}; // not reached for a consistent field
   }
-  float closest = closestLayer(column, d, top, g, std::min(int(std::floor(top)), layers - 1));
-  return {closest, false, closest == top};
+  return {closestLayer(column, d, top), false};
 }
 
 } // namespace
@@ -181,11 +173,12 @@ Image solveDepth(const ScalarField& field, const BodyView& view, const Image& di
       if (bodyTop > -INFINITY)
         start = std::min(zTop, bodyTop + std::max(d, 0.0f) + 2.0f * spec.voxel + grid.pixel);
       start = std::max(start, zBottom);
-      // trilinearSetup's z part: the start in layer units.
-      const float top = glm::clamp((start - zBottom) * invVoxel, 0.0f, float(spec.dims.z - 1));
-      RayResult r =
-          solveRay(Column(field, c.x, c.y), d, top, spec.dims.z, invVoxel, options.maxSteps);
-      z.values[k] = r.atTop ? start : zBottom + spec.voxel * r.z;
+      // The start rounded up to a node layer (a higher start is as safe), so that the walk
+      // samples layers only.
+      const float layer = std::ceil((start - zBottom) * invVoxel);
+      const int top = int(glm::clamp(layer, 0.0f, float(spec.dims.z - 1)));
+      RayResult r = solveRay(Column(field, c.x, c.y), d, top, invVoxel, options.maxSteps);
+      z.values[k] = zBottom + spec.voxel * r.z;
       ++(r.solved ? solvedRows : closestRows)[jj];
     }
   });

@@ -45,9 +45,10 @@ struct SolveDepthStats {
 // agree within tolerance voxels.) The start is
 // d + 2 voxels + 1 pixel above the highest front depth of the view (the body's distance grows at
 // least as fast as the height above its top), clamped to the top of the field's grid; with no
-// body in the view it is the top of the grid. A pixel with no such z gets the z minimising
-// |field - d| along the ray inside the grid (CPU: the front-most node layer, or the start, with
-// the smallest |field - d|: the minimum of a piecewise-linear function; GPU: golden-section
+// body in the view it is the top of the grid. (The CPU walk rounds it up to the next node layer,
+// which is as safe.) A pixel with no such z gets the z minimising
+// |field - d| along the ray inside the grid (CPU: the front-most node layer at or below the start
+// with the smallest |field - d|: the minimum of a piecewise-linear function; GPU: golden-section
 // search around the best march sample). The field is clamped at the grid border as
 // ScalarField::sample does.
 //
