@@ -32,9 +32,9 @@ std::string point(glm::vec2 p) {
   return text;
 }
 
-// The view `full` cut (or padded) to `grid`; both grids on the same lattice and pixel size.
-BodyView viewWindow(const BodyView& full, const PixelGrid& grid) {
-  BodyView out;
+// The view `full` cut (or padded) to `grid`, written into `out` (whose arrays keep their capacity
+// between calls: no fresh pages per panel); both grids on the same lattice and pixel size.
+void viewWindow(const BodyView& full, const PixelGrid& grid, BodyView& out) {
   out.grid = grid;
   const size_t count = grid.pixelCount();
   out.mask.assign(count, 0);
@@ -46,7 +46,7 @@ BodyView viewWindow(const BodyView& full, const PixelGrid& grid) {
   const int dj = int(std::lround((grid.origin.y - full.grid.origin.y) / grid.pixel));
   const int i0 = std::max(0, -di), i1 = std::min(grid.width, full.grid.width - di);
   if (i1 <= i0)
-    return out;
+    return;
   for (int j = 0; j < grid.height; ++j) {
     int fj = j + dj;
     if (fj < 0 || fj >= full.grid.height)
@@ -59,7 +59,6 @@ BodyView viewWindow(const BodyView& full, const PixelGrid& grid) {
     std::copy_n(full.back.values.begin() + ptrdiff_t(from), n,
                 out.back.values.begin() + ptrdiff_t(to));
   }
-  return out;
 }
 
 } // namespace
@@ -195,7 +194,8 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   stats.pixelsMs = msSince(start);
 
   start = Clock::now();
-  BodyView view = viewWindow(fullView, pixels.grid);
+  viewWindow(fullView, pixels.grid, viewScratch_);
+  const BodyView& view = viewScratch_;
   stats.viewMs += msSince(start);
   const size_t count = pixels.grid.pixelCount();
   bool touches = false;
@@ -240,10 +240,12 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   stats.propagateMs = msSince(start);
 
   start = Clock::now();
-  Image unknown = pixels.distance;
+  Image& unknown = unknownScratch_;
+  unknown.grid = pixels.distance.grid;
+  unknown.values.resize(count);
   for (size_t k = 0; k < count; ++k)
-    if (pixels.classes[k] != uint8_t(PixelClass::Free))
-      unknown.values[k] = NAN;
+    unknown.values[k] =
+        pixels.classes[k] == uint8_t(PixelClass::Free) ? pixels.distance.values[k] : NAN;
   SolveDepthOptions solveOptions = options.solveDepth;
   solveOptions.threads = options.threads;
   Image depth = solveDepth(field, view, unknown, solveOptions, &stats.solveDepth);

@@ -169,6 +169,10 @@ private:
   PropagateStats lastPropagateStats_;
   // Scratch memory of every propagation (the panel's and tension's), reused between panels.
   PropagateWorkspace propagateWorkspace_;
+  // Per-panel scratch reused between panels (its arrays keep their capacity): the body view cut
+  // to the panel's grid and the depth solver's input.
+  BodyView viewScratch_;
+  Image unknownScratch_;
 };
 
 } // namespace gs
