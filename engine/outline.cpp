@@ -32,9 +32,9 @@ std::string point(glm::vec2 p) {
   return text;
 }
 
-// The view `full` cut (or padded) to `grid`; both grids on the same lattice and pixel size.
-BodyView viewWindow(const BodyView& full, const PixelGrid& grid) {
-  BodyView out;
+// The view `full` cut (or padded) to `grid`, written into `out` (whose arrays keep their capacity
+// between calls: no fresh pages per panel); both grids on the same lattice and pixel size.
+void viewWindow(const BodyView& full, const PixelGrid& grid, BodyView& out) {
   out.grid = grid;
   const size_t count = grid.pixelCount();
   out.mask.assign(count, 0);
@@ -46,7 +46,7 @@ BodyView viewWindow(const BodyView& full, const PixelGrid& grid) {
   const int dj = int(std::lround((grid.origin.y - full.grid.origin.y) / grid.pixel));
   const int i0 = std::max(0, -di), i1 = std::min(grid.width, full.grid.width - di);
   if (i1 <= i0)
-    return out;
+    return;
   for (int j = 0; j < grid.height; ++j) {
     int fj = j + dj;
     if (fj < 0 || fj >= full.grid.height)
@@ -59,7 +59,6 @@ BodyView viewWindow(const BodyView& full, const PixelGrid& grid) {
     std::copy_n(full.back.values.begin() + ptrdiff_t(from), n,
                 out.back.values.begin() + ptrdiff_t(to));
   }
-  return out;
 }
 
 } // namespace
@@ -195,7 +194,8 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   stats.pixelsMs = msSince(start);
 
   start = Clock::now();
-  BodyView view = viewWindow(fullView, pixels.grid);
+  viewWindow(fullView, pixels.grid, viewScratch_);
+  const BodyView& view = viewScratch_;
   stats.viewMs += msSince(start);
   const size_t count = pixels.grid.pixelCount();
   bool touches = false;
@@ -232,17 +232,20 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   } else {
     lastContour_ = pixels.distance;
     lastClasses_ = pixels.classes;
-    stats.propagate = propagate(pixels.distance, pixels.classes, propagateOptions);
+    stats.propagate =
+        propagate(pixels.distance, pixels.classes, propagateOptions, propagateWorkspace_);
     lastPropagated_ = pixels.distance;
     lastPropagateStats_ = stats.propagate;
   }
   stats.propagateMs = msSince(start);
 
   start = Clock::now();
-  Image unknown = pixels.distance;
+  Image& unknown = unknownScratch_;
+  unknown.grid = pixels.distance.grid;
+  unknown.values.resize(count);
   for (size_t k = 0; k < count; ++k)
-    if (pixels.classes[k] != uint8_t(PixelClass::Free))
-      unknown.values[k] = NAN;
+    unknown.values[k] =
+        pixels.classes[k] == uint8_t(PixelClass::Free) ? pixels.distance.values[k] : NAN;
   SolveDepthOptions solveOptions = options.solveDepth;
   solveOptions.threads = options.threads;
   Image depth = solveDepth(field, view, unknown, solveOptions, &stats.solveDepth);
@@ -258,6 +261,7 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
     tensionOptions.threads = options.threads;
     tensionOptions.propagate = propagateOptions;
     tensionOptions.solveDepth = solveOptions;
+    tensionOptions.workspace = &propagateWorkspace_;
     stats.tension = applyTension(field, view, pixels.classes, pixels.distance, depth,
                                  tensionOptions, &panel.bridged);
     stats.tensionMs = msSince(start);

@@ -37,6 +37,7 @@
 #include "error.h"
 #include "parallel.h"
 #include "shared/gs_shared.h"
+#include "thread_team.h"
 
 namespace gs {
 namespace {
@@ -52,6 +53,8 @@ struct Level {
   float damping = 1.0f;             // of the smoothing sweeps
   std::vector<uint8_t> cls;         // padded, PixelClass
   std::vector<float> inverseWeight; // 1 / (sum of in-domain neighbour weights); 0 if not Free
+  std::vector<float> weight;        // that sum (an integer <= 20) where Free, else 1
+  std::vector<float> inDomain;      // 1 where not Outside, else 0 (prolongation weights)
   std::vector<float> x, y, f;       // values (ping-pong with y) and right-hand side
 
   size_t at(int i, int j) const { return size_t(i + 1) + size_t(pw) * size_t(j + 1); }
@@ -62,6 +65,8 @@ struct Level {
     size_t n = size_t(pw) * size_t(h + 2);
     cls.assign(n, kOutside);
     inverseWeight.assign(n, 0.0f);
+    weight.assign(n, 1.0f);
+    inDomain.assign(n, 0.0f);
     x.assign(n, 0.0f);
     y.assign(n, 0.0f);
     f.assign(n, 0.0f);
@@ -80,12 +85,13 @@ inline void neighbourSums(const float* x, size_t p, size_t pw, float& edges, flo
 
 // Fills inverseWeight from cls. A Free pixel with no in-domain neighbour cannot be
 // averaged; it becomes Fixed at its current value.
-void computeWeights(Level& level, unsigned threads) {
+void computeWeights(Level& level, ThreadTeam& team) {
   const size_t pw = size_t(level.pw);
-  parallelFor(size_t(level.h), rowGrain(level.w), threads, [&](size_t j) {
+  team.forEach(size_t(level.h), rowGrain(level.w), [&](size_t j) {
     for (int i = 0; i < level.w; ++i) {
       size_t p = level.at(i, int(j));
       level.inverseWeight[p] = 0.0f;
+      level.weight[p] = 1.0f;
       if (level.cls[p] != kFree)
         continue;
       const uint8_t* c = level.cls.data();
@@ -99,8 +105,13 @@ void computeWeights(Level& level, unsigned threads) {
         continue;
       }
       level.inverseWeight[p] = inv;
+      level.weight[p] =
+          shared::kPropagateEdgeWeight * edges + shared::kPropagateCornerWeight * corners;
     }
   });
+  // After the loop above: it may turn Free pixels Fixed, which are still in the domain.
+  for (size_t p = 0; p < level.cls.size(); ++p)
+    level.inDomain[p] = level.cls[p] != kOutside ? 1.0f : 0.0f;
 }
 
 // The largest change over one row, as the bits of a non-negative float (ordered like the floats,
@@ -124,10 +135,10 @@ uint32_t sweepRow(const float* __restrict x, const float* __restrict f, const fl
 
 // One smoothing sweep x -> y, then swap; returns the largest change. With write = false it only
 // measures the largest change a plain (undamped) sweep would make: the residual.
-float sweep(Level& level, unsigned threads, bool write = true) {
+float sweep(Level& level, ThreadTeam& team, bool write = true) {
   std::vector<uint32_t> rowMax(size_t(level.h), 0);
   const size_t pw = size_t(level.pw);
-  parallelFor(size_t(level.h), rowGrain(level.w), threads, [&](size_t j) {
+  team.forEach(size_t(level.h), rowGrain(level.w), [&](size_t j) {
     size_t row = level.at(0, int(j));
     rowMax[j] = write
                     ? sweepRow<true>(level.x.data(), level.f.data(), level.inverseWeight.data(),
@@ -180,88 +191,122 @@ void coarsen(const Level& fine, Level& coarse, double finestCount) {
 // residual below the rounding of the values (1e-7 of them) is invisible, and a smooth error mode
 // that small in residual is (radius / pixel)^2 times larger in value: at 2048^2 that is 1e-3 of
 // the range. Computed exactly, the coarse grids see and remove it; the float smoother only adds
-// per-pixel rounding, which it does not amplify.
-inline double residual(const float* x, size_t p, size_t pw, float inverseWeight, float rhs) {
-  // The weight sum is an integer <= 20: rounding 1 / inverseWeight recovers it exactly.
-  double weight = std::round(1.0 / double(inverseWeight));
-  double edges = (double(x[p - 1]) + double(x[p + 1])) + (double(x[p - pw]) + double(x[p + pw]));
-  double corners = (double(x[p - pw - 1]) + double(x[p - pw + 1])) +
-                   (double(x[p + pw - 1]) + double(x[p + pw + 1]));
-  double sum = double(shared::kPropagateEdgeWeight) * edges +
-               double(shared::kPropagateCornerWeight) * corners;
-  return sum / weight + double(rhs) - double(x[p]);
+// per-pixel rounding, which it does not amplify. Written for a whole row without branches (the
+// weight is 1 off Free pixels, whose residuals are never read), so that it vectorises.
+void residualRow(const Level& level, int j, double* __restrict out) {
+  const size_t pw = size_t(level.pw);
+  const size_t row = level.at(0, j);
+  const float* __restrict x = level.x.data() + row;
+  const float* __restrict f = level.f.data() + row;
+  const float* __restrict weight = level.weight.data() + row;
+  const long w = long(pw);
+  for (int i = 0; i < level.w; ++i) {
+    double edges = (double(x[i - 1]) + double(x[i + 1])) + (double(x[i - w]) + double(x[i + w]));
+    double corners = (double(x[i - w - 1]) + double(x[i - w + 1])) +
+                     (double(x[i + w - 1]) + double(x[i + w + 1]));
+    double sum = double(shared::kPropagateEdgeWeight) * edges +
+                 double(shared::kPropagateCornerWeight) * corners;
+    out[i] = sum / double(weight[i]) + double(f[i]) - double(x[i]);
+  }
 }
 
 // Coarse right-hand side = 4 * mean fine residual over the block's Free pixels; coarse values
 // (the correction) start at 0, Fixed ones included.
-void restrictResidual(const Level& fine, Level& coarse, unsigned threads) {
-  const size_t pw = size_t(fine.pw);
-  parallelFor(size_t(coarse.h), rowGrain(coarse.w), threads, [&](size_t J) {
-    for (int I = 0; I < coarse.w; ++I) {
-      size_t P = coarse.at(I, int(J));
-      coarse.x[P] = 0.0f;
-      coarse.f[P] = 0.0f;
-      if (coarse.cls[P] != kFree)
-        continue;
-      double sum = 0.0;
-      int count = 0;
-      for (int dj = 0; dj < 2; ++dj)
-        for (int di = 0; di < 2; ++di) {
-          int i = 2 * I + di, j = 2 * int(J) + dj;
-          if (i >= fine.w || j >= fine.h)
-            continue;
-          size_t p = fine.at(i, j);
-          if (fine.cls[p] != kFree)
-            continue;
-          sum += residual(fine.x.data(), p, pw, fine.inverseWeight[p], fine.f[p]);
-          ++count;
-        }
-      coarse.f[P] = count ? float(4.0 * sum / double(count)) : 0.0f;
+void restrictResidual(const Level& fine, Level& coarse, ThreadTeam& team) {
+  team.forChunks(size_t(coarse.h), rowGrain(coarse.w), [&](size_t J0, size_t J1) {
+    std::vector<double> residuals(2 * size_t(fine.w));
+    for (size_t J = J0; J < J1; ++J) {
+      const int rows = std::min(2, fine.h - 2 * int(J));
+      for (int dj = 0; dj < rows; ++dj)
+        residualRow(fine, 2 * int(J) + dj, residuals.data() + size_t(dj) * size_t(fine.w));
+      // Sums over the block's Free pixels, in the block's order (row by row, left to right); a
+      // pixel that is not Free adds an exact 0 (its residual is finite), as skipping it would.
+      const uint8_t* c0 = fine.cls.data() + fine.at(0, 2 * int(J));
+      const uint8_t* c1 = fine.cls.data() + fine.at(0, 2 * int(J) + 1);
+      const double* r0 = residuals.data();
+      const double* r1 = residuals.data() + size_t(fine.w);
+      const size_t P0 = coarse.at(0, int(J));
+      const uint8_t* C = coarse.cls.data() + P0;
+      float* X = coarse.x.data() + P0;
+      float* F = coarse.f.data() + P0;
+      // Columns past the fine image's edge (odd widths) and a missing second row count as not Free.
+      const int fullBlocks = fine.w / 2;
+      for (int I = 0; I < coarse.w; ++I) {
+        const int i0 = 2 * I, i1 = 2 * I + 1;
+        const bool hasRight = I < fullBlocks;
+        const double m00 = c0[i0] == kFree ? 1.0 : 0.0;
+        const double m10 = hasRight && c0[i1] == kFree ? 1.0 : 0.0;
+        const double m01 = rows > 1 && c1[i0] == kFree ? 1.0 : 0.0;
+        const double m11 = rows > 1 && hasRight && c1[i1] == kFree ? 1.0 : 0.0;
+        double sum = 0.0;
+        sum += m00 * r0[i0];
+        sum += m10 * (hasRight ? r0[i1] : 0.0);
+        sum += m01 * (rows > 1 ? r1[i0] : 0.0);
+        sum += m11 * (rows > 1 && hasRight ? r1[i1] : 0.0);
+        const double count = ((m00 + m10) + m01) + m11;
+        X[I] = 0.0f;
+        F[I] = C[I] == kFree && count > 0.0 ? float(4.0 * sum / count) : 0.0f;
+      }
     }
   });
 }
 
 // Bilinear interpolation of coarse values at the fine Free pixels, added to (add) or replacing
-// the fine values. Returns the largest interpolated magnitude.
-float prolong(const Level& coarse, Level& fine, bool add, unsigned threads) {
+// the fine values. Returns the largest interpolated magnitude. Outside coarse pixels hold 0 and
+// weigh 0 (inDomain), so the sum skips them without a branch, with the same rounding as skipping.
+float prolong(const Level& coarse, Level& fine, bool add, ThreadTeam& team) {
   std::vector<float> rowMax(size_t(fine.h), 0.0f);
-  parallelFor(size_t(fine.h), rowGrain(fine.w), threads, [&](size_t jj) {
+  team.forEach(size_t(fine.h), rowGrain(fine.w), [&](size_t jj) {
     int j = int(jj);
     int J = j / 2, J2 = (j & 1) ? J + 1 : J - 1;
+    // Coarse rows J (the block's own) and J2 (the nearer neighbour row) at column 0; column -1
+    // is padding.
+    const float* __restrict xa = coarse.x.data() + coarse.at(0, J);
+    const float* __restrict xb = coarse.x.data() + coarse.at(0, J2);
+    const float* __restrict ma = coarse.inDomain.data() + coarse.at(0, J);
+    const float* __restrict mb = coarse.inDomain.data() + coarse.at(0, J2);
+    const size_t row = fine.at(0, j);
+    float* __restrict fx = fine.x.data() + row;
+    const uint8_t* __restrict fc = fine.cls.data() + row;
     float largest = 0.0f;
-    for (int i = 0; i < fine.w; ++i) {
-      size_t p = fine.at(i, j);
-      if (fine.cls[p] != kFree)
-        continue;
-      int I = i / 2, I2 = (i & 1) ? I + 1 : I - 1;
-      const size_t cells[4] = {coarse.at(I, J), coarse.at(I2, J), coarse.at(I, J2),
-                               coarse.at(I2, J2)};
-      const float weights[4] = {9.0f, 3.0f, 3.0f, 1.0f};
-      float sum = 0.0f, weight = 0.0f;
-      for (int k = 0; k < 4; ++k)
-        if (coarse.cls[cells[k]] != kOutside) {
-          sum += weights[k] * coarse.x[cells[k]];
-          weight += weights[k];
-        }
+    // Fine pixel i = 2I + s takes coarse columns I and I + (s ? 1 : -1).
+    auto one = [&](int i, int I, int I2) {
+      float sum = 0.0f;
+      sum += (9.0f * ma[I]) * xa[I];
+      sum += (3.0f * ma[I2]) * xa[I2];
+      sum += (3.0f * mb[I]) * xb[I];
+      sum += (1.0f * mb[I2]) * xb[I2];
+      float weight = ((9.0f * ma[I] + 3.0f * ma[I2]) + 3.0f * mb[I]) + mb[I2];
       // The block's own coarse pixel is never Outside when it holds a Free pixel.
-      float value = sum / weight;
-      largest = std::max(largest, std::abs(value));
-      fine.x[p] = add ? fine.x[p] + value : value;
+      bool isFree = fc[i] == kFree;
+      float value = sum / (isFree ? weight : 1.0f);
+      largest = isFree ? std::max(largest, std::abs(value)) : largest;
+      float updated = add ? fx[i] + value : value;
+      fx[i] = isFree ? updated : fx[i];
+    };
+    const int pairs = fine.w / 2;
+    for (int I = 0; I < pairs; ++I) {
+      one(2 * I, I, I - 1);
+      one(2 * I + 1, I, I + 1);
     }
+    if (fine.w & 1)
+      one(fine.w - 1, pairs, pairs - 1);
     rowMax[jj] = largest;
   });
   return rowMax.empty() ? 0.0f : *std::max_element(rowMax.begin(), rowMax.end());
 }
 
 struct Solver {
-  std::vector<Level> levels;
+  explicit Solver(std::vector<Level>& workspaceLevels) : levels(workspaceLevels) {}
+  std::vector<Level>& levels; // of the workspace; the first `count` are in use
+  int count = 1;
   PropagateStats stats;
-  unsigned threads = 0;
+  ThreadTeam* team = nullptr;
   int preSmooth = 2, postSmooth = 2;
 
   void smooth(int l, int sweeps, float& change) {
     for (int s = 0; s < sweeps; ++s) {
-      float c = sweep(levels[size_t(l)], threads);
+      float c = sweep(levels[size_t(l)], *team);
       if (l == 0) {
         change += c;
         ++stats.fineSweeps;
@@ -275,23 +320,23 @@ struct Solver {
     Level& level = levels[size_t(l)];
     for (int s = 0; s < 400; ++s) {
       stats.sweepEquivalents += level.cost;
-      if (sweep(level, 1) == 0.0f)
+      if (sweep(level, *team) == 0.0f) // one chunk: runs inline
         break;
     }
   }
 
   // One V-cycle on level l; returns an upper bound of the largest change it made on level 0.
   float vCycle(int l) {
-    if (size_t(l) + 1 == levels.size()) {
+    if (l + 1 == count) {
       solveCoarsest(l);
       return 0.0f;
     }
     float change = 0.0f;
     smooth(l, preSmooth, change);
-    restrictResidual(levels[size_t(l)], levels[size_t(l) + 1], threads);
+    restrictResidual(levels[size_t(l)], levels[size_t(l) + 1], *team);
     stats.sweepEquivalents += levels[size_t(l)].cost;
     vCycle(l + 1);
-    float correction = prolong(levels[size_t(l) + 1], levels[size_t(l)], true, threads);
+    float correction = prolong(levels[size_t(l) + 1], levels[size_t(l)], true, *team);
     stats.sweepEquivalents += levels[size_t(l)].cost;
     if (l == 0)
       change += correction;
@@ -300,15 +345,45 @@ struct Solver {
   }
 };
 
+// A run of Free pixels on one row, for the connectivity labelling.
+struct Run {
+  int row = 0, begin = 0, end = 0; // pixels begin .. end of row
+  uint32_t parent = 0;             // union-find
+  bool seeded = false;             // touches a Fixed pixel
+};
+
+} // namespace
+
+// The hierarchy's arrays and the labelling's, kept between calls: assign() on a vector that
+// already has the capacity writes warm memory instead of faulting in fresh pages (a 600^2 level
+// is 10 MB over its arrays).
+struct PropagateWorkspace::Impl {
+  std::vector<Level> levels = std::vector<Level>(32); // never resized: levels stay in place
+  std::vector<Run> runs;                              // the labelling's, row by row
+  std::vector<uint32_t> rowStart;                     // first run of each row, and the end
+};
+
+PropagateWorkspace::PropagateWorkspace() : impl_(std::make_unique<Impl>()) {}
+PropagateWorkspace::~PropagateWorkspace() = default;
+PropagateWorkspace::PropagateWorkspace(PropagateWorkspace&&) noexcept = default;
+PropagateWorkspace& PropagateWorkspace::operator=(PropagateWorkspace&&) noexcept = default;
+PropagateWorkspace::PropagateWorkspace(const PropagateWorkspace&) : PropagateWorkspace() {}
+PropagateWorkspace& PropagateWorkspace::operator=(const PropagateWorkspace&) {
+  impl_ = std::make_unique<Impl>();
+  return *this;
+}
+
+namespace {
+
 struct Prepared {
-  Level level;
-  float mean = 0.0f;        // of the fixed values, subtracted from every value while solving
-  float scale = 1.0f;       // max - min of the fixed values (1 when they are all equal)
-  std::vector<size_t> free; // padded indices of the caller's Free pixels
+  Level& level;       // the workspace's finest level
+  float mean = 0.0f;  // of the fixed values, subtracted from every value while solving
+  float scale = 1.0f; // max - min of the fixed values (1 when they are all equal)
 };
 
 Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
-                 const PropagateOptions& options, PropagateStats& stats) {
+                 const PropagateOptions& options, PropagateStats& stats, ThreadTeam& team,
+                 PropagateWorkspace::Impl& workspace) {
   const PixelGrid& grid = values.grid;
   if (grid.width < 0 || grid.height < 0)
     throw InputError("propagate: image size " + std::to_string(grid.width) + "x" +
@@ -324,8 +399,9 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
     throw InputError("propagate: damping " + std::to_string(options.damping) +
                      " is outside (0, 1]");
 
-  Prepared out;
+  Prepared out{workspace.levels[0]};
   Level& level = out.level;
+  size_t freeCount = 0;
   level.allocate(grid.width, grid.height);
   level.damping = options.damping;
   double sum = 0.0;
@@ -350,7 +426,7 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
         lo = std::min(lo, v);
         hi = std::max(hi, v);
       } else if (c == kFree) {
-        out.free.push_back(p);
+        ++freeCount;
       }
     }
   // Values are solved relative to the contour mean: the float rounding of the fixed point, which
@@ -363,49 +439,94 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
     for (int i = 0; i < grid.width; ++i)
       if (classes[grid.index(i, j)] == kFixed)
         level.x[level.at(i, j)] = values.values[grid.index(i, j)] - mean;
-  stats.freePixels = out.free.size();
+  stats.freePixels = freeCount;
 
   // Free pixels reachable from a Fixed one through Free pixels (8-neighbours, as the stencil);
-  // the others are frozen at the mean by making them Fixed.
-  const size_t pw = size_t(level.pw);
-  const long offsets[8] = {
-      -1, 1, -long(pw), long(pw), -long(pw) - 1, -long(pw) + 1, long(pw) - 1, long(pw) + 1};
-  std::vector<uint8_t> reached(level.cls.size(), 0);
-  std::vector<size_t> stack;
-  for (size_t p : out.free) {
-    for (long o : offsets)
-      if (level.cls[size_t(long(p) + o)] == kFixed) {
-        reached[p] = 1;
-        stack.push_back(p);
-        break;
+  // the others are frozen at the mean by making them Fixed. Labelled by row runs of Free pixels
+  // (union-find): two runs on adjacent rows touch when their spans, each grown by one pixel,
+  // overlap; a run touches the contour when a Fixed pixel lies in its span grown by one pixel on
+  // its own row or on either neighbour row. A few thousand runs instead of a flood fill over
+  // every pixel.
+  std::vector<Run>& runs = workspace.runs;
+  std::vector<uint32_t>& rowStart = workspace.rowStart;
+  runs.clear();
+  rowStart.assign(size_t(grid.height) + 1, 0);
+  for (int j = 0; j < grid.height; ++j) {
+    rowStart[size_t(j)] = uint32_t(runs.size());
+    const uint8_t* c = level.cls.data() + level.at(0, j);
+    for (int i = 0; i < grid.width;) {
+      if (c[i] != kFree) {
+        ++i;
+        continue;
       }
-  }
-  while (!stack.empty()) {
-    size_t p = stack.back();
-    stack.pop_back();
-    for (long o : offsets) {
-      size_t q = size_t(long(p) + o);
-      if (level.cls[q] == kFree && !reached[q]) {
-        reached[q] = 1;
-        stack.push_back(q);
+      Run run;
+      run.row = j;
+      run.begin = i;
+      while (i < grid.width && c[i] == kFree)
+        ++i;
+      run.end = i - 1;
+      // The span grown by one, on rows j - 1, j and j + 1 (the padding is Outside).
+      for (int dj = -1; dj <= 1 && !run.seeded; ++dj) {
+        const uint8_t* r = level.cls.data() + level.at(run.begin - 1, j + dj);
+        const size_t n = size_t(run.end - run.begin + 3);
+        uint8_t any = 0;
+        for (size_t k = 0; k < n; ++k)
+          any |= uint8_t(r[k] == kFixed);
+        run.seeded = any != 0;
       }
+      run.parent = uint32_t(runs.size());
+      runs.push_back(run);
     }
   }
-  for (size_t p : out.free)
-    if (!reached[p]) {
-      level.cls[p] = kFixed;
-      ++stats.unconnectedPixels;
+  rowStart[size_t(grid.height)] = uint32_t(runs.size());
+  auto find = [&](uint32_t r) {
+    while (runs[r].parent != r) {
+      runs[r].parent = runs[runs[r].parent].parent;
+      r = runs[r].parent;
     }
+    return r;
+  };
+  for (int j = 0; j + 1 < grid.height; ++j) {
+    uint32_t a = rowStart[size_t(j)], aEnd = rowStart[size_t(j) + 1];
+    uint32_t b = aEnd, bEnd = rowStart[size_t(j) + 2];
+    while (a < aEnd && b < bEnd) {
+      if (runs[a].begin <= runs[b].end + 1 && runs[b].begin <= runs[a].end + 1) {
+        uint32_t ra = find(a), rb = find(b);
+        if (ra != rb) {
+          runs[std::max(ra, rb)].parent = std::min(ra, rb);
+          runs[std::min(ra, rb)].seeded |= runs[std::max(ra, rb)].seeded;
+        }
+      }
+      // Advance the run that ends first; the other may still touch the next one.
+      if (runs[a].end < runs[b].end)
+        ++a;
+      else
+        ++b;
+    }
+  }
+  for (uint32_t r = 0; r < uint32_t(runs.size()); ++r) {
+    if (runs[find(r)].seeded)
+      continue;
+    const Run& run = runs[r];
+    for (int i = run.begin; i <= run.end; ++i)
+      level.cls[level.at(i, run.row)] = kFixed;
+    stats.unconnectedPixels += size_t(run.end - run.begin + 1);
+  }
   stats.sweepEquivalents += 1.0; // the labelling pass
-  computeWeights(level, options.threads);
+  computeWeights(level, team);
   return out;
 }
 
-void writeBack(const Prepared& prepared, Image& values) {
+// The solved values of the caller's Free pixels (unconnected ones included: they hold 0).
+void writeBack(const Prepared& prepared, const std::vector<uint8_t>& classes, Image& values) {
   const Level& level = prepared.level;
-  for (size_t p : prepared.free) {
-    int i = int(p % size_t(level.pw)) - 1, j = int(p / size_t(level.pw)) - 1;
-    values.values[values.grid.index(i, j)] = level.x[p] + prepared.mean;
+  const PixelGrid& grid = values.grid;
+  for (int j = 0; j < grid.height; ++j) {
+    const size_t row = grid.index(0, j);
+    const float* x = level.x.data() + level.at(0, j);
+    for (int i = 0; i < grid.width; ++i)
+      if (classes[row + size_t(i)] == kFree)
+        values.values[row + size_t(i)] = x[i] + prepared.mean;
   }
 }
 
@@ -414,12 +535,14 @@ void writeBack(const Prepared& prepared, Image& values) {
 PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& classes,
                                     const PropagateOptions& options) {
   PropagateStats stats;
-  Prepared prepared = prepare(values, classes, options, stats);
+  ThreadTeam team(options.threads);
+  PropagateWorkspace workspace;
+  Prepared prepared = prepare(values, classes, options, stats, team, workspace.impl());
   Level& level = prepared.level;
   const float threshold = options.tolerance * prepared.scale;
   if (stats.freePixels > stats.unconnectedPixels) {
     while (stats.fineSweeps < options.maxSweepEquivalents) {
-      stats.lastChange = sweep(level, options.threads);
+      stats.lastChange = sweep(level, team);
       ++stats.fineSweeps;
       stats.sweepEquivalents += 1.0;
       if (stats.lastChange < threshold) {
@@ -430,48 +553,56 @@ PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& c
   } else {
     stats.converged = true;
   }
-  stats.residual = sweep(level, options.threads, false);
+  stats.residual = sweep(level, team, false);
   stats.sweepEquivalents += 1.0;
-  writeBack(prepared, values);
+  writeBack(prepared, classes, values);
   return stats;
 }
 
 PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
                          const PropagateOptions& options) {
-  Solver solver;
-  solver.threads = options.threads;
+  PropagateWorkspace workspace;
+  return propagate(values, classes, options, workspace);
+}
+
+PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
+                         const PropagateOptions& options, PropagateWorkspace& workspace) {
+  Solver solver(workspace.impl().levels);
+  ThreadTeam team(options.threads);
+  solver.team = &team;
   solver.preSmooth = std::max(0, options.preSmooth);
   solver.postSmooth = std::max(0, options.postSmooth);
   PropagateStats& stats = solver.stats;
-  Prepared prepared = prepare(values, classes, options, stats);
+  Prepared prepared = prepare(values, classes, options, stats, team, workspace.impl());
   if (stats.freePixels == stats.unconnectedPixels) {
     stats.converged = true;
-    writeBack(prepared, values);
+    writeBack(prepared, classes, values);
     return stats;
   }
   const float threshold = options.tolerance * prepared.scale;
 
   // The hierarchy, down to at most 4x4 pixels or until no Free pixel is left.
   std::vector<Level>& levels = solver.levels;
-  levels.push_back(std::move(prepared.level));
   const double finestCount = double(levels[0].w) * double(levels[0].h);
-  while (std::max(levels.back().w, levels.back().h) > 4) {
-    Level coarse;
-    coarsen(levels.back(), coarse, finestCount);
-    stats.sweepEquivalents += levels.back().cost;
-    computeWeights(coarse, 1);
+  while (std::max(levels[size_t(solver.count) - 1].w, levels[size_t(solver.count) - 1].h) > 4 &&
+         size_t(solver.count) < levels.size()) {
+    const Level& fine = levels[size_t(solver.count) - 1];
+    Level& coarse = levels[size_t(solver.count)];
+    coarsen(fine, coarse, finestCount);
+    stats.sweepEquivalents += fine.cost;
+    computeWeights(coarse, team);
     bool anyFree = std::find(coarse.cls.begin(), coarse.cls.end(), kFree) != coarse.cls.end();
     if (!anyFree)
       break;
-    levels.push_back(std::move(coarse));
+    ++solver.count;
   }
 
   // Full multigrid: solve the coarsest problem, then start each finer level from it and cycle.
-  const int coarsest = int(levels.size()) - 1;
+  const int coarsest = solver.count - 1;
   solver.solveCoarsest(coarsest);
   float change = INFINITY;
   for (int l = coarsest - 1; l >= 0; --l) {
-    prolong(levels[size_t(l) + 1], levels[size_t(l)], false, options.threads);
+    prolong(levels[size_t(l) + 1], levels[size_t(l)], false, team);
     stats.sweepEquivalents += levels[size_t(l)].cost;
     change = solver.vCycle(l);
   }
@@ -498,10 +629,9 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
   }
   stats.lastChange = change;
   stats.converged = change < threshold;
-  stats.residual = sweep(levels[0], options.threads, false);
+  stats.residual = sweep(levels[0], team, false);
   stats.sweepEquivalents += 1.0;
-  prepared.level = std::move(levels[0]);
-  writeBack(prepared, values);
+  writeBack(prepared, classes, values);
   return stats;
 }
 
