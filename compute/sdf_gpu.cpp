@@ -25,6 +25,22 @@
 //       it while one is closer (sdf_walk.comp; the idea of the CPU reference's refinement, with
 //       corners welded by exact position). Both are one dispatch, per node, no chains; they only
 //       ever replace a node's triangle by a closer one, so the bound below still holds.
+//    d. Opt-in (SdfGpuOptions::jumpFlood), in place of a-c: jump flooding (Rong and Tan 2006,
+//       sdf_jump.comp) on the full grid, each node testing the triangles of its 26 neighbours at
+//       jumps of half the longest side halving down to 1, then jumpExtraPasses passes at 1
+//       ("JFA+1"). One dispatch per pass (log2 n + 1: 10 at 512^3) over the whole grid, ping-pong
+//       between two state buffers (deterministic), no CPU work lists: the shape for a real GPU.
+//       Candidates are culled by the triangle's bounding sphere before the exact distance. Same
+//       bound as below. Measured on lavapipe (loaded 2-core machine, female T-pose body at
+//       124x128x53): 100% of 4000 samples within 0.1 voxel, max 0.068, but 14-17 s against 1.7 s
+//       for the default: while the jumps are long nearly all 26 candidates differ and need a
+//       distance evaluation, which lavapipe runs about as fast as the CPU runs a whole line step
+//       of the sweeps. Coarse-to-fine variants (jump flooding on every 2nd node, then 1-3 one-node
+//       passes on the full grid, or line rounds, or the vertex-star walk) were 3-20x cheaper but
+//       left 0.6-4.6% of nodes over 0.1 voxel (max 0.17-0.62): near the surface the nearest
+//       triangles' regions are thinner than the coarse spacing, and one-node passes carry them
+//       outwards one node per pass. Coarse line sweeps plus one-node passes without the plane
+//       sweeps left coarse nodes 1.6 voxels off far from the surface.
 //    The default schedule is one line round (cheap seeding of every node) and one plane round;
 //    on grids of 128+ samples per side it runs on the sub-grid of every other node (1/8 of the
 //    work) and two line rounds on the full grid then refine it (SdfGpuOptions::coarseLevels).
@@ -50,6 +66,7 @@
 #include "sdf_gpu.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -63,6 +80,7 @@
 #include "sdf_crossings.spv.h"
 #include "sdf_fallback.spv.h"
 #include "sdf_finalize.spv.h"
+#include "sdf_jump.spv.h"
 #include "sdf_propagate.spv.h"
 #include "sdf_propagate_plane.spv.h"
 #include "sdf_upsample.spv.h"
@@ -82,6 +100,7 @@ using Clock = std::chrono::steady_clock;
 // Split-vote nodes that get the generalized winding number; further ones keep the majority vote.
 constexpr uint32_t kFallbackCapacity = 1u << 16;
 constexpr uint32_t kPlaneRun = 8; // nodes per thread in sdf_propagate_plane.comp (kRun)
+constexpr uint32_t kJumpRun = 8;  // nodes per thread in sdf_jump.comp (kRun)
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
@@ -283,6 +302,7 @@ SdfGpuSolver::SdfGpuSolver(Context& ctx) : ctx_(ctx) {
       Program(ctx, desc("sdf_fallback", kSdfFallbackSpv, sizeof(kSdfFallbackSpv), {1, 1, 1}));
   upsample_ =
       Program(ctx, desc("sdf_upsample", kSdfUpsampleSpv, sizeof(kSdfUpsampleSpv), {1, slabs}));
+  jump_ = Program(ctx, desc("sdf_jump", kSdfJumpSpv, sizeof(kSdfJumpSpv), {1, slabs, slabs, 1}));
   walk_ = Program(ctx, desc("sdf_walk", kSdfWalkSpv, sizeof(kSdfWalkSpv), {1, 1, slabs}));
 }
 
@@ -324,9 +344,16 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   std::vector<glm::vec3> tri(mesh.indices.size());
   for (size_t i = 0; i < mesh.indices.size(); ++i)
     tri[i] = mesh.positions[mesh.indices[i]];
-  std::vector<glm::vec4> triData(tri.size());
+  std::vector<glm::vec4> triData(tri.size()), sphereData(tri.size() / 3);
   for (size_t i = 0; i < tri.size(); ++i)
     triData[i] = glm::vec4(tri[i], 0.0f);
+  // Bounding spheres (centroid, radius grown for rounding) for the jump flooding's culling.
+  for (size_t t = 0; t < sphereData.size(); ++t) {
+    glm::vec3 centre = (tri[3 * t] + tri[3 * t + 1] + tri[3 * t + 2]) / 3.0f;
+    float radius = std::max({glm::length(tri[3 * t] - centre), glm::length(tri[3 * t + 1] - centre),
+                             glm::length(tri[3 * t + 2] - centre)});
+    sphereData[t] = glm::vec4(centre, radius * (1.0f + 1e-5f));
+  }
   SlabItems band(slabs), crossings(slabs);
   bandItems(tri, grid, options.bandVoxels * grid.voxel, int(layers), band);
   crossingItems(tri, grid, int(layers), crossings);
@@ -367,6 +394,9 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   Buffer crossBuffer = ctx_.createBuffer(crossFlat.size() * sizeof(glm::uvec4),
                                          MemoryKind::DeviceLocal, "sdf crossing items");
   ctx_.upload(triangles, triData.data(), triangles.size());
+  Buffer spheres = ctx_.createBuffer(sphereData.size() * sizeof(glm::vec4), MemoryKind::DeviceLocal,
+                                     "sdf triangle spheres");
+  ctx_.upload(spheres, sphereData.data(), spheres.size());
   ctx_.upload(bandBuffer, bandFlat.data(), bandBuffer.size());
   ctx_.upload(crossBuffer, crossFlat.data(), crossBuffer.size());
   Buffer starBuffer =
@@ -382,6 +412,7 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   // them, so reuse is invisible in the result.
   if (slabNodes != cachedSlabNodes_) {
     state_.clear();
+    stateNext_.clear();
     scratch_.clear();
     cachedSlabNodes_.clear();
     for (uint32_t s = 0; s < slabs; ++s) {
@@ -394,12 +425,19 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
     }
     cachedSlabNodes_ = slabNodes;
   }
+  if (options.jumpFlood && stateNext_.empty())
+    for (uint32_t s = 0; s < slabs; ++s)
+      stateNext_.push_back(ctx_.createBuffer((slabNodes[s] * 8 + 15) / 16 * 16,
+                                             MemoryKind::DeviceLocal,
+                                             "sdf state ping-pong slab " + std::to_string(s)));
   const std::vector<Buffer>& state = state_;
   const std::vector<Buffer>& scratch = scratch_;
   // Unused array entries repeat slab 0 (every descriptor must be valid); never accessed.
-  std::vector<BufferView> stateViews, scratchViews;
+  std::vector<BufferView> stateViews, nextViews, scratchViews;
   for (uint32_t s = 0; s < kSdfMaxSlabs; ++s) {
     stateViews.emplace_back(state[s < slabs ? s : 0]);
+    if (options.jumpFlood)
+      nextViews.emplace_back(stateNext_[s < slabs ? s : 0]);
     scratchViews.emplace_back(scratch[s < slabs ? s : 0]);
   }
 
@@ -447,47 +485,71 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   // the bench's 256x239x99 and 248x256x105 body grids) the female T-pose body measured 98.8% of
   // 5000 samples within 0.1 voxel (max 0.22), under the 99.9% goal, though the mannequin kept
   // 99.98% (max 0.11).
-  const int coarseLevels = options.coarseLevels >= 0
-                               ? std::min(options.coarseLevels, 8)
-                               : (std::min({dims.x, dims.y, dims.z}) >= 128 ? 1 : 0);
-  for (int level = coarseLevels; level >= 0; --level) {
-    if (level != coarseLevels) { // a stage per level, so the bench shows where the time goes
-      batch.endStage();
-      batch.beginStage(level == 0 ? "propagate fine" : "propagate level " + std::to_string(level));
-    }
-    const uint32_t stride = 1u << level;
-    const bool coarsest = level == coarseLevels;
-    if (!coarsest && options.upsample) {
-      push.work = glm::uvec4(2 * stride, 0, 0, 0);
-      batch.dispatch(upsample_, {{triangles}, stateViews}, push,
-                     (glm::uvec3(dims) + glm::uvec3(stride - 1)) / stride);
+  const std::vector<BufferView>* finalViews = &stateViews;
+  if (options.jumpFlood) {
+    // Jump flooding: each pass reads one buffer of the pair and writes every node of the other,
+    // so the result does not depend on thread order (or on the slab split).
+    const std::vector<BufferView>* views[2] = {&stateViews, &nextViews};
+    int current = 0;
+    auto pass = [&](uint32_t step) {
+      push.work = glm::uvec4(1, step, 0, 0);
+      batch.dispatch(
+          jump_, {{triangles}, *views[current], *views[1 - current], {spheres}}, push,
+          glm::uvec3(step * ((uint32_t(dims.x) + kJumpRun * step - 1) / (kJumpRun * step)),
+                     uint32_t(dims.y), uint32_t(dims.z)));
       batch.barrier();
-    }
-    const int lineRounds = coarsest ? options.lineRounds : options.refineRounds;
-    const int planeRounds = coarsest ? options.planeRounds : 0;
-    for (int round = 0; round < lineRounds; ++round)
-      for (int axis = 0; axis < 3; ++axis) {
-        push.work = glm::uvec4(stride, 0, 0, 0);
-        glm::uvec3 threads = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
-        threads.z = 1;
-        batch.dispatch(propagate_[axis], {{triangles}, stateViews}, push, threads);
+      current = 1 - current;
+    };
+    const uint32_t longest = uint32_t(std::max({dims.x, dims.y, dims.z}));
+    for (uint32_t step = longest > 1 ? std::bit_floor(longest - 1) : 0; step >= 1; step /= 2)
+      pass(step);
+    for (int e = 0; e < options.jumpExtraPasses; ++e)
+      pass(1);
+    finalViews = views[current];
+  } else {
+    const int coarseLevels = options.coarseLevels >= 0
+                                 ? std::min(options.coarseLevels, 8)
+                                 : (std::min({dims.x, dims.y, dims.z}) >= 128 ? 1 : 0);
+    for (int level = coarseLevels; level >= 0; --level) {
+      if (level != coarseLevels) { // a stage per level, so the bench shows where the time goes
+        batch.endStage();
+        batch.beginStage(level == 0 ? "propagate fine"
+                                    : "propagate level " + std::to_string(level));
+      }
+      const uint32_t stride = 1u << level;
+      const bool coarsest = level == coarseLevels;
+      if (!coarsest && options.upsample) {
+        push.work = glm::uvec4(2 * stride, 0, 0, 0);
+        batch.dispatch(upsample_, {{triangles}, stateViews}, push,
+                       (glm::uvec3(dims) + glm::uvec3(stride - 1)) / stride);
         batch.barrier();
       }
-    // Plane rounds: planes along +-x, +-y, +-z, one dispatch and barrier per plane.
-    for (int round = 0; round < planeRounds; ++round)
-      for (int axis = 0; axis < 3; ++axis)
-        for (int direction = 0; direction < 2; ++direction) {
-          const uint32_t planes = (uint32_t(dims[axis]) - 1) / stride + 1;
-          glm::uvec3 runs = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
-          runs.x = (runs.x + kPlaneRun - 1) / kPlaneRun;
-          runs.z = 1;
-          for (uint32_t s = 1; s < planes; ++s) {
-            uint32_t t = (direction == 0 ? s : planes - 1 - s) * stride;
-            push.work = glm::uvec4(t, direction == 0 ? t - stride : t + stride, stride, 0);
-            batch.dispatch(propagatePlane_[axis], {{triangles}, stateViews}, push, runs);
-            batch.barrier();
-          }
+      const int lineRounds = coarsest ? options.lineRounds : options.refineRounds;
+      const int planeRounds = coarsest ? options.planeRounds : 0;
+      for (int round = 0; round < lineRounds; ++round)
+        for (int axis = 0; axis < 3; ++axis) {
+          push.work = glm::uvec4(stride, 0, 0, 0);
+          glm::uvec3 threads = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
+          threads.z = 1;
+          batch.dispatch(propagate_[axis], {{triangles}, stateViews}, push, threads);
+          batch.barrier();
         }
+      // Plane rounds: planes along +-x, +-y, +-z, one dispatch and barrier per plane.
+      for (int round = 0; round < planeRounds; ++round)
+        for (int axis = 0; axis < 3; ++axis)
+          for (int direction = 0; direction < 2; ++direction) {
+            const uint32_t planes = (uint32_t(dims[axis]) - 1) / stride + 1;
+            glm::uvec3 runs = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
+            runs.x = (runs.x + kPlaneRun - 1) / kPlaneRun;
+            runs.z = 1;
+            for (uint32_t s = 1; s < planes; ++s) {
+              uint32_t t = (direction == 0 ? s : planes - 1 - s) * stride;
+              push.work = glm::uvec4(t, direction == 0 ? t - stride : t + stride, stride, 0);
+              batch.dispatch(propagatePlane_[axis], {{triangles}, stateViews}, push, runs);
+              batch.barrier();
+            }
+          }
+    }
   }
   batch.endStage();
 
@@ -497,7 +559,7 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
     push.params.y = options.walkVoxels > 0.0f ? walkRadius * walkRadius : 3.0e38f;
     for (uint32_t s = 0; s < slabs; ++s) {
       push.work = glm::uvec4(starOffsets, starTriangles, s, uint32_t(options.walkSteps));
-      batch.dispatch(walk_, {{triangles}, {starBuffer}, stateViews}, push,
+      batch.dispatch(walk_, {{triangles}, {starBuffer}, *finalViews}, push,
                      itemThreads((slabNodes[s] + kSdfWalkRun - 1) / kSdfWalkRun));
     }
     batch.barrier();
@@ -527,7 +589,7 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   batch.fill(fallbackList, 0u, 0, 4);
   batch.barrier();
   push.work = glm::uvec4(triangleCount, kFallbackCapacity, 0, 0);
-  batch.dispatch(finalize_, {{fallbackList}, stateViews, scratchViews}, push, lineThreads[2]);
+  batch.dispatch(finalize_, {{fallbackList}, *finalViews, scratchViews}, push, lineThreads[2]);
   batch.barrier();
   push.work = glm::uvec4(triangleCount, chunkSize, chunks, kFallbackCapacity);
   batch.dispatch(fallback_, {{triangles}, {fallbackList}, {partials}}, push,

@@ -38,6 +38,16 @@ struct SdfGpuOptions {
   // female T-pose body at 248x256x105 it left 1.2% of samples over 0.1 voxel (max 0.22).
   int coarseLevels = -1;
   int refineRounds = 2;
+  // Opt-in alternative to all of the above (which it then ignores): jump flooding on the full
+  // grid (sdf_jump.comp; Rong and Tan 2006), jumps of half the longest side halving down to one
+  // node, then jumpExtraPasses more one-node passes; one dispatch per pass (10 at 512^3), each
+  // node testing the triangles of its 26 neighbours at the jump. Needs a second state buffer
+  // (ping-pong, 8 bytes per node). Meant for real GPUs: on lavapipe a pass costs about one
+  // distance evaluation per neighbour while the jumps are long, and measured several times
+  // slower than the default schedule (see sdf_gpu.cpp); the female T-pose body at 124x128x53
+  // measured 100% of 4000 samples within 0.1 voxel (max 0.068) with one extra pass.
+  bool jumpFlood = false;
+  int jumpExtraPasses = 1;
   // Before the refine rounds of a finer sub-grid, each of its new nodes tests the triangles of
   // the corners of the coarse cell holding it (sdf_upsample.comp, one dispatch).
   bool upsample = false;
@@ -84,9 +94,10 @@ private:
   Context& ctx_;
   // Field buffers of the last call, reused while the slab layout stays the same.
   std::vector<Buffer> state_, scratch_;
+  std::vector<Buffer> stateNext_; // ping-pong partner of state_ for jumpFlood, made on first use
   std::vector<uint64_t> cachedSlabNodes_;
   Program clear_, band_, crossings_, propagate_[3], propagatePlane_[3], winding_[2], finalize_,
-      fallback_, walk_, upsample_;
+      fallback_, walk_, upsample_, jump_;
 };
 
 ScalarField computeSdfGpu(Context& ctx, const TriangleMesh& mesh, const GridSpec& grid,

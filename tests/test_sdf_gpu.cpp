@@ -305,3 +305,36 @@ TEST_CASE("GPU SDF default coarse-to-fine schedule at 128^3", "[sdf][gpu]") {
   ScalarField field = computeSdfGpu(*gpu, mesh, grid);
   checkAgainstBruteForce(mesh, field, 3000, 0.01f);
 }
+
+// The opt-in jump-flooding schedule: the same bound and accuracy as the default on a sphere and a
+// box, and, being a ping-pong of whole passes, the same field whether or not it is split into
+// z-slabs.
+TEST_CASE("GPU SDF jump flooding keeps the accuracy and is slab-independent", "[sdf][gpu]") {
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  SdfGpuOptions jump;
+  jump.jumpFlood = true;
+  TriangleMesh sphere = makeIcosphere(glm::vec3(0.1f, 1.0f, -0.2f), 0.5f, 3);
+  TriangleMesh box = makeBox(glm::vec3(-0.4f, 0.1f, -0.25f), glm::vec3(0.35f, 1.3f, 0.3f));
+  for (const TriangleMesh* mesh : {&sphere, &box})
+    for (glm::ivec3 dims : {glm::ivec3(64), glm::ivec3(37, 41, 29)}) {
+      CAPTURE(mesh->triangleCount(), dims.x, dims.y, dims.z);
+      GridSpec grid = gridAround(*mesh, dims, 0.3f);
+      SdfGpuTimings timings;
+      ScalarField field = computeSdfGpu(*gpu, *mesh, grid, jump, &timings);
+      CHECK(timings.stages.size() == 6);
+      checkAgainstBruteForce(*mesh, field, 5000, 0.01f);
+    }
+  GridSpec grid = gridAround(sphere, glm::ivec3(37, 41, 29), 0.15f);
+  ScalarField whole = computeSdfGpu(*gpu, sphere, grid, jump);
+  SdfGpuOptions split = jump;
+  split.maxBindingBytes = 37 * 41 * 8 * 3 + 16; // 10 slabs
+  SdfGpuTimings timings;
+  ScalarField sliced = computeSdfGpu(*gpu, sphere, grid, split, &timings);
+  CHECK(timings.slabs == 10);
+  for (size_t i = 0; i < whole.values.size(); ++i) {
+    CAPTURE(i);
+    REQUIRE(std::abs(sliced.values[i] - whole.values[i]) <= 1e-6f * grid.voxel);
+  }
+}
