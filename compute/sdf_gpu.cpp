@@ -34,13 +34,13 @@
 //       bound as below. Measured on lavapipe (loaded 2-core machine, female T-pose body at
 //       124x128x53): 100% of 4000 samples within 0.1 voxel, max 0.068, but 14-17 s against 1.7 s
 //       for the default: while the jumps are long nearly all 26 candidates differ and need a
-//       distance evaluation, which lavapipe runs about as fast as the CPU runs a whole line step
-//       of the sweeps. Coarse-to-fine variants (jump flooding on every 2nd node, then 1-3 one-node
-//       passes on the full grid, or line rounds, or the vertex-star walk) were 3-20x cheaper but
-//       left 0.6-4.6% of nodes over 0.1 voxel (max 0.17-0.62): near the surface the nearest
-//       triangles' regions are thinner than the coarse spacing, and one-node passes carry them
-//       outwards one node per pass. Coarse line sweeps plus one-node passes without the plane
-//       sweeps left coarse nodes 1.6 voxels off far from the surface.
+//       distance evaluation (a line step of the sweeps tests one). Coarse-to-fine variants (jump
+//       flooding on every 2nd node, then 1-3 one-node passes on the full grid, or line rounds, or
+//       the vertex-star walk) were 5-10x cheaper but left 0.6-4.6% of nodes over 0.1 voxel (max
+//       0.17-0.62): near the surface the nearest triangles' regions are thinner than the coarse
+//       spacing, and one-node passes carry them outwards one node per pass. Coarse line sweeps plus
+//       one-node passes without the plane sweeps left coarse nodes 1.6 voxels off far from the
+//       surface.
 //    The default schedule is one line round (cheap seeding of every node) and one plane round;
 //    on grids of 128+ samples per side it runs on the sub-grid of every other node (1/8 of the
 //    work) and two line rounds on the full grid then refine it (SdfGpuOptions::coarseLevels).
