@@ -60,6 +60,9 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "error.h"
 #include "parallel.h"
@@ -165,23 +168,140 @@ std::vector<Triangle> gatherTriangles(const TriangleMesh& mesh, std::vector<uint
   return tris;
 }
 
-// A triangle as the distance queries read it: 16-byte aligned corners, Morton-ordered. The
-// query is the shared region test (gs_shared.h), which measured fewer instructions and fewer
-// branch mispredictions in the propagation than a branch-free variant that evaluates the plane
-// and all three edges and then selects.
+// A triangle as the distance queries read it: Morton-ordered, five 16-byte rows so that four
+// of them transpose into SIMD lanes with aligned loads.
+//
+// The distance is branch-free, so that it evaluates four (point, triangle) pairs at once: the
+// smallest of the three edge-segment distances and, when the point projects inside, the
+// distance to its projection a + s ab + t ac, where (s, t) come from the dual basis (u, v) of
+// (ab, ac) in the triangle's plane. Every candidate is the distance to a point of the triangle
+// (up to float rounding: the edge points are clamped to their segments, and the projection is
+// only used when 0 <= s, t and s + t <= 1), so the result is never below the exact distance by
+// more than rounding; and the closest point is one of the candidates, so it is the exact
+// distance to rounding. A degenerate triangle (zero area) has uBias = -1, so it is never
+// "inside" and reduces to its edges, which cover it. The scalar and four-lane versions perform
+// the same float operations in the same order and agree bit for bit.
 struct alignas(16) PreparedTriangle {
-  glm::vec3 a, b, c;
-  float unused = 0.0f;
+  glm::vec3 a;
+  float invAb2; // 1 / |b - a|^2, 0 for a zero-length edge
+  glm::vec3 ab;
+  float invAc2;
+  glm::vec3 ac;
+  float invBc2;
+  glm::vec3 u;
+  float uBias; // 0, or -1 for a degenerate triangle
+  glm::vec3 v;
+  float unused;
 };
-static_assert(sizeof(PreparedTriangle) == 48);
+static_assert(sizeof(PreparedTriangle) == 80);
+
+float inverseOrZero(double x) {
+  return x > 0.0 ? float(std::min(1.0 / x, double(std::numeric_limits<float>::max()))) : 0.0f;
+}
 
 PreparedTriangle prepare(const Triangle& t) {
-  return {t.a, t.b, t.c};
+  PreparedTriangle p{};
+  p.a = t.a;
+  p.ab = t.b - t.a;
+  p.ac = t.c - t.a;
+  glm::dvec3 ab(p.ab), ac(p.ac), bc(p.ac - p.ab);
+  p.invAb2 = inverseOrZero(glm::dot(ab, ab));
+  p.invAc2 = inverseOrZero(glm::dot(ac, ac));
+  p.invBc2 = inverseOrZero(glm::dot(bc, bc));
+  double aa = glm::dot(ab, ab), cc = glm::dot(ac, ac), ac2 = glm::dot(ab, ac);
+  double det = aa * cc - ac2 * ac2; // |ab x ac|^2
+  if (det > 1e-12 * aa * cc && det > 0.0) {
+    p.u = glm::vec3((cc * ab - ac2 * ac) / det);
+    p.v = glm::vec3((aa * ac - ac2 * ab) / det);
+  } else {
+    p.uBias = -1.0f;
+  }
+  return p;
+}
+
+inline float clamp01(float x) {
+  return std::min(std::max(x, 0.0f), 1.0f);
 }
 
 inline float triangleDistanceSquared(glm::vec3 p, const PreparedTriangle& t) {
-  return shared::pointTriangleDistanceSquared(p, t.a, t.b, t.c);
+  float apx = p.x - t.a.x, apy = p.y - t.a.y, apz = p.z - t.a.z;
+  float s = apx * t.u.x + apy * t.u.y + apz * t.u.z + t.uBias;
+  float w = apx * t.v.x + apy * t.v.y + apz * t.v.z;
+  bool inside = (s >= 0.0f) & (w >= 0.0f) & (s + w <= 1.0f);
+  float qx = apx - s * t.ab.x - w * t.ac.x;
+  float qy = apy - s * t.ab.y - w * t.ac.y;
+  float qz = apz - s * t.ab.z - w * t.ac.z;
+  float plane = qx * qx + qy * qy + qz * qz;
+  float f = clamp01((apx * t.ab.x + apy * t.ab.y + apz * t.ab.z) * t.invAb2);
+  float ex = apx - f * t.ab.x, ey = apy - f * t.ab.y, ez = apz - f * t.ab.z;
+  float edge = ex * ex + ey * ey + ez * ez;
+  f = clamp01((apx * t.ac.x + apy * t.ac.y + apz * t.ac.z) * t.invAc2);
+  ex = apx - f * t.ac.x, ey = apy - f * t.ac.y, ez = apz - f * t.ac.z;
+  edge = std::min(edge, ex * ex + ey * ey + ez * ez);
+  float bpx = apx - t.ab.x, bpy = apy - t.ab.y, bpz = apz - t.ab.z;
+  float bcx = t.ac.x - t.ab.x, bcy = t.ac.y - t.ab.y, bcz = t.ac.z - t.ab.z;
+  f = clamp01((bpx * bcx + bpy * bcy + bpz * bcz) * t.invBc2);
+  ex = bpx - f * bcx, ey = bpy - f * bcy, ez = bpz - f * bcz;
+  edge = std::min(edge, ex * ex + ey * ey + ez * ez);
+  return inside ? std::min(plane, edge) : edge;
 }
+
+// Squared distances from four points to four triangles (lane l: point l, triangle *t[l]), the
+// same operations as triangleDistanceSquared in SSE2, which every x86-64 CPU has.
+struct Points4 {
+  alignas(16) float x[4], y[4], z[4];
+};
+
+#if defined(__SSE2__)
+inline void triangleDistanceSquared4(const Points4& p, const PreparedTriangle* const t[4],
+                                     float* out) {
+  __m128 r[5][4];
+  for (int row = 0; row < 5; ++row)
+    for (int l = 0; l < 4; ++l)
+      r[row][l] = _mm_load_ps(&t[l]->a.x + 4 * row);
+  for (int row = 0; row < 5; ++row)
+    _MM_TRANSPOSE4_PS(r[row][0], r[row][1], r[row][2], r[row][3]);
+  // r[row][c] now holds component c of that row for the four lanes.
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  auto dot3 = [](__m128 ax, __m128 ay, __m128 az, __m128 bx, __m128 by, __m128 bz) {
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz));
+  };
+  auto clamp = [&](__m128 x) { return _mm_min_ps(_mm_max_ps(x, zero), one); };
+  __m128 abx = r[1][0], aby = r[1][1], abz = r[1][2];
+  __m128 acx = r[2][0], acy = r[2][1], acz = r[2][2];
+  __m128 apx = _mm_sub_ps(_mm_load_ps(p.x), r[0][0]);
+  __m128 apy = _mm_sub_ps(_mm_load_ps(p.y), r[0][1]);
+  __m128 apz = _mm_sub_ps(_mm_load_ps(p.z), r[0][2]);
+  __m128 s = _mm_add_ps(dot3(apx, apy, apz, r[3][0], r[3][1], r[3][2]), r[3][3]);
+  __m128 w = dot3(apx, apy, apz, r[4][0], r[4][1], r[4][2]);
+  __m128 inside = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(s, zero), _mm_cmpge_ps(w, zero)),
+                             _mm_cmple_ps(_mm_add_ps(s, w), one));
+  auto residual = [](__m128 x, __m128 f, __m128 e) { return _mm_sub_ps(x, _mm_mul_ps(f, e)); };
+  __m128 qx = residual(residual(apx, s, abx), w, acx);
+  __m128 qy = residual(residual(apy, s, aby), w, acy);
+  __m128 qz = residual(residual(apz, s, abz), w, acz);
+  __m128 plane = dot3(qx, qy, qz, qx, qy, qz);
+  auto segment = [&](__m128 x, __m128 y, __m128 z, __m128 ex, __m128 ey, __m128 ez, __m128 inv) {
+    __m128 f = clamp(_mm_mul_ps(dot3(x, y, z, ex, ey, ez), inv));
+    __m128 dx = residual(x, f, ex), dy = residual(y, f, ey), dz = residual(z, f, ez);
+    return dot3(dx, dy, dz, dx, dy, dz);
+  };
+  __m128 edge = segment(apx, apy, apz, abx, aby, abz, r[0][3]);
+  edge = _mm_min_ps(edge, segment(apx, apy, apz, acx, acy, acz, r[1][3]));
+  __m128 bpx = _mm_sub_ps(apx, abx), bpy = _mm_sub_ps(apy, aby), bpz = _mm_sub_ps(apz, abz);
+  __m128 bcx = _mm_sub_ps(acx, abx), bcy = _mm_sub_ps(acy, aby), bcz = _mm_sub_ps(acz, abz);
+  edge = _mm_min_ps(edge, segment(bpx, bpy, bpz, bcx, bcy, bcz, r[2][3]));
+  __m128 result =
+      _mm_or_ps(_mm_and_ps(inside, _mm_min_ps(plane, edge)), _mm_andnot_ps(inside, edge));
+  _mm_storeu_ps(out, result);
+}
+#else
+inline void triangleDistanceSquared4(const Points4& p, const PreparedTriangle* const t[4],
+                                     float* out) {
+  for (int l = 0; l < 4; ++l)
+    out[l] = triangleDistanceSquared(glm::vec3(p.x[l], p.y[l], p.z[l]), *t[l]);
+}
+#endif
 
 // Node coordinates use the same float expression as GridSpec::position, so the field agrees
 // bit for bit with references evaluated at grid.position(i, j, k).
@@ -282,7 +402,7 @@ void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTr
       const PreparedTriangle& tri = prepared[t];
       const NodeBox& box = boxes[t];
       // Nodes farther than the radius from the triangle's plane are left to propagation.
-      glm::vec3 normal = glm::cross(tri.b - tri.a, tri.c - tri.a);
+      glm::vec3 normal = glm::cross(tri.ab, tri.ac);
       float area2 = glm::length(normal);
       normal = area2 > 0.0f ? normal / area2 : glm::vec3(0.0f);
       for (int k = std::max(kBegin, box.lo.z); k < std::min(kEnd, box.hi.z + 1); ++k)
@@ -377,19 +497,49 @@ inline uint32_t byteMask8(const uint8_t* bytes) {
   return uint32_t((word * 0x0102040810204080ull) >> 56);
 }
 
-// Offers rows p[i] <- q[i] for i in [0, count) where the screen passed (independent offers),
-// visiting set bits only: a branch per node would mispredict wherever offers are sparse.
-// Returns whether any node changed.
-inline bool offerScreened(const Relaxer& relax, size_t p, size_t q, int count, uint8_t offeredIn,
-                          const uint8_t* need, const Lattice& lat, glm::vec3 position) {
-  bool any = false;
+// Offers rows p[i] <- q[i] for i in [0, count) where the screen passed. The offers are
+// independent (each node is offered one triangle), so the screened nodes are listed (visiting
+// set bits only: a branch per node would mispredict wherever offers are sparse) and their
+// distances evaluated four at a time. Same result as offering them one by one. `slots` has room
+// for count + 4 entries. Returns whether any node changed.
+inline bool offerScreened(const Relaxer& relax, size_t p, size_t q, int count, const uint8_t* need,
+                          const Lattice& lat, glm::vec3 position, uint32_t* slots) {
+  int listed = 0;
   for (int i = 0; i < count; i += 8) {
     uint32_t mask = byteMask8(need + i); // need has count + 8 bytes, zero past count
     while (mask) {
-      int b = i + __builtin_ctz(mask);
+      slots[listed++] = uint32_t(i + __builtin_ctz(mask));
       mask &= mask - 1;
-      position.x = lat.x(b);
-      any |= relax(p + size_t(b), q + size_t(b), position, offeredIn);
+    }
+  }
+  if (listed == 0)
+    return false;
+  for (int pad = listed; pad < (listed + 3) / 4 * 4; ++pad)
+    slots[pad] = slots[listed - 1]; // repeated lanes are evaluated and ignored
+  Points4 points;
+  for (int l = 0; l < 4; ++l) {
+    points.y[l] = position.y;
+    points.z[l] = position.z;
+  }
+  const PreparedTriangle* tri[4];
+  float d2[4];
+  bool any = false;
+  for (int g = 0; g < listed; g += 4) {
+    for (int l = 0; l < 4; ++l) {
+      uint32_t i = slots[g + l];
+      points.x[l] = lat.x(int(i));
+      tri[l] = relax.tris + relax.nearest[q + i];
+    }
+    triangleDistanceSquared4(points, tri, d2);
+    for (int l = 0; l < std::min(4, listed - g); ++l) {
+      size_t node = p + slots[g + l];
+      float dp = relax.dist[node];
+      if (d2[l] < dp * dp) {
+        relax.dist[node] = std::sqrt(d2[l]);
+        relax.nearest[node] = relax.nearest[q + slots[g + l]];
+        relax.changed[node] = relax.pass;
+        any = true;
+      }
     }
   }
   return any;
@@ -421,6 +571,7 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
   std::atomic<int> nextPlane{0};
   parallelFor(threads, 1, threads, [&](size_t) {
     std::vector<uint8_t> needBuffer(size_t(lat.nx) + 8, 0);
+    std::vector<uint32_t> slots(size_t(lat.nx) + 4);
     for (;;) {
       int order = nextPlane.fetch_add(1, std::memory_order_relaxed);
       if (order >= lat.nz)
@@ -440,12 +591,12 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
         if (order > 0 && rowChanged[line - size_t(zStep) * size_t(lat.ny)] >= offered.plane) {
           size_t below = lat.index(0, j, k - zStep);
           relax.screen(row, below, nx, offered.plane, need);
-          any |= offerScreened(relax, row, below, nx, offered.plane, need, lat, p);
+          any |= offerScreened(relax, row, below, nx, need, lat, p, slots.data());
         }
         if (r > 0 && rowChanged[line - size_t(yStep)] >= offered.row) {
           size_t before = lat.index(0, j - yStep, k);
           relax.screen(row, before, nx, offered.row, need);
-          any |= offerScreened(relax, row, before, nx, offered.row, need, lat, p);
+          any |= offerScreened(relax, row, before, nx, need, lat, p, slots.data());
         }
         // The runs along x chain: node i's screen, taken before the run, stays valid unless
         // node i - 1 (or i + 1) changed during the run, in which case it is offered anyway.
@@ -527,39 +678,77 @@ VertexStars buildVertexStars(const TriangleMesh& mesh, const std::vector<uint32_
   return stars;
 }
 
+// The triangles sharing a vertex with each triangle, itself left out, each listed once in the
+// order of the vertex stars (so a walk over them picks the same triangle as one over the stars),
+// and each list padded to a multiple of four by repeating its last entry (a repeat never wins a
+// strict comparison) so that it evaluates in whole SIMD groups.
+struct TriangleRings {
+  std::vector<uint32_t> offsets; // triangles + 1
+  std::vector<uint32_t> triangles;
+};
+
+TriangleRings buildTriangleRings(const VertexStars& stars) {
+  size_t count = stars.corners.size() / 3;
+  TriangleRings rings;
+  rings.offsets.assign(count + 1, 0);
+  rings.triangles.reserve(count * 16);
+  for (size_t t = 0; t < count; ++t) {
+    size_t begin = rings.triangles.size();
+    for (int c = 0; c < 3; ++c) {
+      uint32_t v = stars.corners[3 * t + size_t(c)];
+      for (uint32_t s = stars.offsets[v]; s < stars.offsets[v + 1]; ++s) {
+        uint32_t candidate = stars.triangles[s];
+        if (candidate != t && std::find(rings.triangles.begin() + std::ptrdiff_t(begin),
+                                        rings.triangles.end(), candidate) == rings.triangles.end())
+          rings.triangles.push_back(candidate);
+      }
+    }
+    if (rings.triangles.size() == begin)
+      rings.triangles.push_back(uint32_t(t)); // an isolated triangle: its own distance never wins
+    while ((rings.triangles.size() - begin) % 4 != 0)
+      rings.triangles.push_back(rings.triangles.back());
+    rings.offsets[t + 1] = uint32_t(rings.triangles.size());
+  }
+  return rings;
+}
+
 // Propagation keeps one triangle per node, so where triangles are smaller than a voxel or the
 // surface is concave, a node's nearest triangle may be nobody's neighbour's and the node keeps a
 // near miss. Near the surface, where that happens, a greedy walk over the triangles sharing a
 // vertex with the current one finds the local minimum, which on a smooth surface is the nearest.
-void refineNearSurface(const std::vector<PreparedTriangle>& tris, const VertexStars& stars,
+void refineNearSurface(const std::vector<PreparedTriangle>& tris, const TriangleRings& rings,
                        const Lattice& lat, float exactBelow, float refineBelow, unsigned threads,
                        float* dist, uint32_t* nearest) {
   constexpr int kMaxSteps = 16;
   parallelFor(size_t(lat.ny) * size_t(lat.nz), 16, threads, [&](size_t line) {
     int j = int(line % size_t(lat.ny)), k = int(line / size_t(lat.ny));
     size_t row = line * size_t(lat.nx);
-    glm::vec3 p(0.0f, lat.y(j), lat.z(k));
+    Points4 points;
+    for (int l = 0; l < 4; ++l) {
+      points.y[l] = lat.y(j);
+      points.z[l] = lat.z(k);
+    }
     for (int i = 0; i < lat.nx; ++i) {
       float d = dist[row + size_t(i)];
       if (d <= exactBelow || d >= refineBelow)
         continue;
-      p.x = lat.x(i);
+      for (int l = 0; l < 4; ++l)
+        points.x[l] = lat.x(i);
       uint32_t t = nearest[row + size_t(i)];
       float best = d * d;
       for (int step = 0; step < kMaxSteps; ++step) {
         uint32_t next = t;
-        for (int c = 0; c < 3; ++c) {
-          uint32_t v = stars.corners[3 * size_t(t) + size_t(c)];
-          for (uint32_t s = stars.offsets[v]; s < stars.offsets[v + 1]; ++s) {
-            uint32_t candidate = stars.triangles[s];
-            if (candidate == t)
-              continue;
-            float d2 = triangleDistanceSquared(p, tris[candidate]);
-            if (d2 < best) {
-              best = d2;
-              next = candidate;
+        const PreparedTriangle* candidate[4];
+        float d2[4];
+        for (uint32_t r = rings.offsets[t]; r < rings.offsets[t + 1]; r += 4) {
+          for (int l = 0; l < 4; ++l)
+            candidate[l] = &tris[rings.triangles[r + uint32_t(l)]];
+          triangleDistanceSquared4(points, candidate, d2);
+          for (int l = 0; l < 4; ++l)
+            if (d2[l] < best) {
+              best = d2[l];
+              next = rings.triangles[r + uint32_t(l)];
             }
-          }
         }
         if (next == t)
           break;
@@ -787,8 +976,8 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
     report(0.2f + 0.5f * float(r + 1) / float(rounds));
   }
   if (options.refineVoxels > options.bandVoxels) {
-    VertexStars stars = buildVertexStars(mesh, order);
-    refineNearSurface(prepared, stars, lat, options.bandVoxels * lat.h,
+    TriangleRings rings = buildTriangleRings(buildVertexStars(mesh, order));
+    refineNearSurface(prepared, rings, lat, options.bandVoxels * lat.h,
                       options.refineVoxels * lat.h, threads, dist, nearest.data());
   }
   double propagateMs = millisecondsSince(propagateStart);
