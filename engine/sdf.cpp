@@ -382,7 +382,8 @@ SlabBins binBySlab(size_t itemCount, int slabs, int slabSize, const RangeOf& ran
 
 // Stage 1: writes distances into `dist` and triangle indices into `nearest` for the nodes near
 // each triangle.
-void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTriangle>& prepared,
+// Returns whether any node was written.
+bool computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTriangle>& prepared,
                  const Lattice& lat, float radius, unsigned threads, float* dist,
                  uint32_t* nearest) {
   constexpr int kSlab = 4;
@@ -395,11 +396,15 @@ void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTr
     return b.empty() ? std::pair<int, int>(1, 0) : std::pair<int, int>(b.lo.z, b.hi.z);
   });
   float radius2 = radius * radius;
+  std::atomic<bool> wroteAny{false};
   parallelFor(size_t(slabs), 1, threads, [&](size_t slab) {
     int kBegin = int(slab) * kSlab, kEnd = std::min(lat.nz, kBegin + kSlab);
+    std::vector<uint32_t> slots(size_t(lat.nx) + 4);
+    bool wrote = false;
     for (uint32_t b = bins.offsets[slab]; b < bins.offsets[slab + 1]; ++b) {
       uint32_t t = bins.items[b];
       const PreparedTriangle& tri = prepared[t];
+      const PreparedTriangle* const corners[4] = {&tri, &tri, &tri, &tri};
       const NodeBox& box = boxes[t];
       // Nodes farther than the radius from the triangle's plane are left to propagation.
       glm::vec3 normal = glm::cross(tri.ab, tri.ac);
@@ -409,6 +414,11 @@ void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTr
         for (int j = box.lo.y; j <= box.hi.y; ++j) {
           size_t row = lat.index(0, j, k);
           glm::vec3 p(0.0f, lat.y(j), lat.z(k));
+          Points4 points;
+          for (int l = 0; l < 4; ++l) {
+            points.y[l] = p.y;
+            points.z[l] = p.z;
+          }
           // The plane distance is linear along the row: solve for the nodes within the
           // radius (widened by one node against rounding) instead of testing the whole box.
           int iBegin = box.lo.x, iEnd = box.hi.x;
@@ -422,6 +432,9 @@ void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTr
             iBegin = std::max(iBegin, int(std::clamp(std::floor(i0), -1.0f, top)));
             iEnd = std::min(iEnd, int(std::clamp(std::ceil(i1), -1.0f, top)));
           }
+          // List the nodes the plane test keeps, then evaluate them four at a time (each
+          // node once, so the order does not matter).
+          int listed = 0;
           for (int i = iBegin; i <= iEnd; ++i) {
             p.x = lat.x(i);
             float planeDistance = glm::dot(p - tri.a, normal);
@@ -429,15 +442,33 @@ void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTr
             float current = dist[row + size_t(i)];
             if ((plane2 > radius2 && !box.beyond) || plane2 >= current * current)
               continue;
-            float d2 = triangleDistanceSquared(p, tri);
-            if (d2 < current * current) {
-              dist[row + size_t(i)] = std::sqrt(d2);
-              nearest[row + size_t(i)] = t;
+            slots[size_t(listed++)] = uint32_t(i);
+          }
+          if (listed == 0)
+            continue;
+          for (int pad = listed; pad % 4 != 0; ++pad)
+            slots[size_t(pad)] = slots[size_t(listed - 1)];
+          for (int g = 0; g < listed; g += 4) {
+            for (int l = 0; l < 4; ++l)
+              points.x[l] = lat.x(int(slots[size_t(g + l)]));
+            float d2[4];
+            triangleDistanceSquared4(points, corners, d2);
+            for (int l = 0; l < std::min(4, listed - g); ++l) {
+              size_t node = row + slots[size_t(g + l)];
+              float current = dist[node];
+              if (d2[l] < current * current) {
+                dist[node] = std::sqrt(d2[l]);
+                nearest[node] = t;
+                wrote = true;
+              }
             }
           }
         }
     }
+    if (wrote)
+      wroteAny.store(true, std::memory_order_relaxed);
   });
+  return wroteAny.load();
 }
 
 // Offers node p its neighbour q's triangle. dist holds exact distances to the stored triangles,
@@ -890,19 +921,36 @@ void scatterCrossings(const std::vector<Triangle>& tris, const Lattice& lat, Ray
   });
 }
 
-// Fills v with count copies of value, asking the kernel for transparent huge pages first: a
-// 512^3 field is half a gigabyte, and faulting it in 4 KiB pages costs more than computing it.
+// Fills v with count copies of value. A 512^3 field is half a gigabyte, and faulting it in costs
+// more than computing it, all on the thread that first writes it: so the kernel is asked for
+// transparent huge pages, and the pages are faulted in from all threads at once
+// (MADV_POPULATE_WRITE, Linux 5.14; older kernels refuse it and the fill faults them in).
 template <typename T>
-void allocateHuge(std::vector<T>& v, size_t count, T value) {
+void allocateHuge(std::vector<T>& v, size_t count, T value, unsigned threads) {
   v.clear();
   v.reserve(count);
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + 4095) & ~uintptr_t(4095);
   uintptr_t end = (reinterpret_cast<uintptr_t>(v.data() + count)) & ~uintptr_t(4095);
-  if (end > begin)
+  if (end > begin) {
     madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // a hint: may fail
+#if defined(MADV_POPULATE_WRITE)
+    constexpr size_t kChunk = size_t(16) << 20; // a multiple of the 2 MiB huge page
+    parallelFor((end - begin + kChunk - 1) / kChunk, 1, threads, [&](size_t c) {
+      uintptr_t from = begin + c * kChunk;
+      madvise(reinterpret_cast<void*>(from), std::min<size_t>(kChunk, end - from),
+              MADV_POPULATE_WRITE); // a hint too
+    });
+#endif
+  }
 #endif
   v.assign(count, value);
+}
+
+// memset(bytes, 0, count) split over threads.
+void clearBytes(uint8_t* bytes, size_t count, unsigned threads) {
+  parallelForChunks(count, size_t(4) << 20, threads,
+                    [&](size_t begin, size_t end) { std::memset(bytes + begin, 0, end - begin); });
 }
 
 } // namespace
@@ -929,19 +977,18 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
 
   ScalarField field;
   field.grid = grid;
-  allocateHuge(field.values, lat.count, kInfinity);
+  allocateHuge(field.values, lat.count, kInfinity, threads);
   float* dist = field.values.data();
   std::vector<uint32_t> nearest;
-  allocateHuge(nearest, lat.count, kNoTriangle);
+  allocateHuge(nearest, lat.count, kNoTriangle, threads);
 
-  computeBand(tris, prepared, lat, options.bandVoxels * lat.h, threads, dist, nearest.data());
+  bool seeded =
+      computeBand(tris, prepared, lat, options.bandVoxels * lat.h, threads, dist, nearest.data());
   double bandMs = millisecondsSince(start);
   report(0.2f);
 
   Clock::time_point propagateStart = Clock::now();
   // A grid that no triangle comes near gets a seed at its centre and corners.
-  bool seeded =
-      std::any_of(nearest.begin(), nearest.end(), [](uint32_t t) { return t != kNoTriangle; });
   if (!seeded) {
     for (int c = 0; c < 9; ++c) {
       glm::ivec3 n = c == 8 ? grid.dims / 2
@@ -955,7 +1002,7 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   }
   int rounds = std::clamp(options.propagationRounds, 1, 63);
   std::vector<uint8_t> changed;
-  allocateHuge(changed, lat.count, uint8_t(0));
+  allocateHuge(changed, lat.count, uint8_t(0), threads);
   std::vector<uint8_t> rowChanged(size_t(lat.ny) * size_t(lat.nz), 0);
   Relaxer relax{dist, nearest.data(), changed.data(), prepared.data(), lat.h, 0};
   for (int r = 0; r < rounds; ++r) {
@@ -988,12 +1035,12 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   Clock::time_point signStart = Clock::now();
   uint8_t* delta = reinterpret_cast<uint8_t*>(nearest.data());
   uint8_t* votes = changed.data();
-  std::memset(votes, 0, lat.count);
+  clearBytes(votes, lat.count, threads);
   glm::ivec3 dims = grid.dims;
   for (int w = 0; w < 3; ++w) {
     RayAxes ax{w, w == 0 ? 1 : 0, w == 2 ? 1 : 2};
     int nu = dims[ax.u], nv = dims[ax.v], nw = dims[ax.w];
-    std::memset(delta, 0, lat.count);
+    clearBytes(delta, lat.count, threads);
     std::vector<int32_t> lineTotal(size_t(nu) * size_t(nv), 0);
     scatterCrossings(tris, lat, ax, threads, delta, lineTotal.data());
     // Prefix sums along w. For w = x, whole lines are contiguous; otherwise walk x-rows.
