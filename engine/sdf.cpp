@@ -504,6 +504,18 @@ struct Relaxer {
     return false;
   }
 
+  // Gives p q's triangle if its squared distance d2 from p beats p's.
+  bool take(size_t p, size_t q, float d2) const {
+    float dp = dist[p];
+    if (d2 < dp * dp) {
+      dist[p] = std::sqrt(d2);
+      nearest[p] = nearest[q];
+      changed[p] = pass;
+      return true;
+    }
+    return false;
+  }
+
   // The same tests for a whole row p[i] <- q[i], branch-free so that they vectorise: most
   // offers fail them, and a mispredicted branch per offer would cost more than the test.
   // (An unset q has dist infinity, so the distance test also rejects it.)
@@ -528,51 +540,56 @@ inline uint32_t byteMask8(const uint8_t* bytes) {
   return uint32_t((word * 0x0102040810204080ull) >> 56);
 }
 
-// Offers rows p[i] <- q[i] for i in [0, count) where the screen passed. The offers are
-// independent (each node is offered one triangle), so the screened nodes are listed (visiting
-// set bits only: a branch per node would mispredict wherever offers are sparse) and their
-// distances evaluated four at a time. Same result as offering them one by one. `slots` has room
-// for count + 4 entries. Returns whether any node changed.
-inline bool offerScreened(const Relaxer& relax, size_t p, size_t q, int count, const uint8_t* need,
-                          const Lattice& lat, glm::vec3 position, uint32_t* slots) {
+// Lists the i in [0, count) where need[i] is set, visiting set bits only (a branch per node
+// would mispredict wherever offers are sparse), and pads the list to a multiple of four by
+// repeating its last entry. need has count + 8 readable bytes (those past count are ignored);
+// slots has room for count + 4. Returns the unpadded length.
+inline int listScreened(const uint8_t* need, int count, uint32_t* slots) {
   int listed = 0;
   for (int i = 0; i < count; i += 8) {
-    uint32_t mask = byteMask8(need + i); // need has count + 8 bytes, zero past count
+    uint32_t mask = byteMask8(need + i);
+    if (count - i < 8)
+      mask &= (1u << (count - i)) - 1u;
     while (mask) {
       slots[listed++] = uint32_t(i + __builtin_ctz(mask));
       mask &= mask - 1;
     }
   }
-  if (listed == 0)
-    return false;
-  for (int pad = listed; pad < (listed + 3) / 4 * 4; ++pad)
-    slots[pad] = slots[listed - 1]; // repeated lanes are evaluated and ignored
+  for (int pad = listed; listed > 0 && pad % 4 != 0; ++pad)
+    slots[pad] = slots[listed - 1];
+  return listed;
+}
+
+// d2[n] = squared distance from the node at x index slots[n] + xOffset of the row through
+// `position` to the triangle held by node q + slots[n], four at a time.
+inline void distancesToListed(const Relaxer& relax, size_t q, int xOffset, const uint32_t* slots,
+                              int listed, const Lattice& lat, glm::vec3 position, float* d2) {
   Points4 points;
   for (int l = 0; l < 4; ++l) {
     points.y[l] = position.y;
     points.z[l] = position.z;
   }
   const PreparedTriangle* tri[4];
-  float d2[4];
-  bool any = false;
   for (int g = 0; g < listed; g += 4) {
     for (int l = 0; l < 4; ++l) {
       uint32_t i = slots[g + l];
-      points.x[l] = lat.x(int(i));
+      points.x[l] = lat.x(int(i) + xOffset);
       tri[l] = relax.tris + relax.nearest[q + i];
     }
-    triangleDistanceSquared4(points, tri, d2);
-    for (int l = 0; l < std::min(4, listed - g); ++l) {
-      size_t node = p + slots[g + l];
-      float dp = relax.dist[node];
-      if (d2[l] < dp * dp) {
-        relax.dist[node] = std::sqrt(d2[l]);
-        relax.nearest[node] = relax.nearest[q + slots[g + l]];
-        relax.changed[node] = relax.pass;
-        any = true;
-      }
-    }
+    triangleDistanceSquared4(points, tri, d2 + g);
   }
+}
+
+// Offers rows p[i] <- q[i] for i in [0, count) where the screen passed. The offers are
+// independent (each node is offered one triangle), so their distances are evaluated four at a
+// time; the same result as offering them one by one. Returns whether any node changed.
+inline bool offerScreened(const Relaxer& relax, size_t p, size_t q, int count, const uint8_t* need,
+                          const Lattice& lat, glm::vec3 position, uint32_t* slots, float* d2) {
+  int listed = listScreened(need, count, slots);
+  distancesToListed(relax, q, 0, slots, listed, lat, position, d2);
+  bool any = false;
+  for (int n = 0; n < listed; ++n)
+    any |= relax.take(p + slots[n], q + slots[n], d2[n]);
   return any;
 }
 
@@ -603,6 +620,7 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
   parallelFor(threads, 1, threads, [&](size_t) {
     std::vector<uint8_t> needBuffer(size_t(lat.nx) + 8, 0);
     std::vector<uint32_t> slots(size_t(lat.nx) + 4);
+    std::vector<float> d2(size_t(lat.nx) + 4), fresh(size_t(lat.nx) + 8);
     for (;;) {
       int order = nextPlane.fetch_add(1, std::memory_order_relaxed);
       if (order >= lat.nz)
@@ -622,17 +640,25 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
         if (order > 0 && rowChanged[line - size_t(zStep) * size_t(lat.ny)] >= offered.plane) {
           size_t below = lat.index(0, j, k - zStep);
           relax.screen(row, below, nx, offered.plane, need);
-          any |= offerScreened(relax, row, below, nx, need, lat, p, slots.data());
+          any |= offerScreened(relax, row, below, nx, need, lat, p, slots.data(), d2.data());
         }
         if (r > 0 && rowChanged[line - size_t(yStep)] >= offered.row) {
           size_t before = lat.index(0, j - yStep, k);
           relax.screen(row, before, nx, offered.row, need);
-          any |= offerScreened(relax, row, before, nx, need, lat, p, slots.data());
+          any |= offerScreened(relax, row, before, nx, need, lat, p, slots.data(), d2.data());
         }
         // The runs along x chain: node i's screen, taken before the run, stays valid unless
         // node i - 1 (or i + 1) changed during the run, in which case it is offered anyway.
         if (nx > 1 && (any || rowChanged[line] >= offered.x)) {
+          // Most screened offers meet a neighbour that has not changed during the run (about
+          // five in six, on the MakeHuman bodies), and for those the distance is what it was
+          // before the run: so they are evaluated four at a time beforehand into `fresh`, and
+          // only offers behind a change are evaluated in the run. Same result as the plain run.
           relax.screen(row + 1, row, nx - 1, offered.x, need);
+          int listed = listScreened(need, nx - 1, slots.data());
+          distancesToListed(relax, row, 1, slots.data(), listed, lat, p, d2.data());
+          for (int n = 0; n < listed; ++n)
+            fresh[slots[size_t(n)]] = d2[size_t(n)];
           bool previousChanged = false;
           for (int i = 1; i < nx;) {
             // need[i - 1] screens node i; skip eight quiet nodes at a time.
@@ -640,25 +666,34 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
               i += 8;
               continue;
             }
-            if (need[i - 1] | previousChanged) {
+            if (previousChanged) {
               p.x = lat.x(i);
               previousChanged = relax(row + size_t(i), row + size_t(i - 1), p, offered.x);
-              any |= previousChanged;
+            } else if (need[i - 1]) {
+              previousChanged =
+                  relax.take(row + size_t(i), row + size_t(i - 1), fresh[size_t(i - 1)]);
             }
+            any |= previousChanged;
             ++i;
           }
           relax.screen(row, row + 1, nx - 1, offered.x, need);
+          listed = listScreened(need, nx - 1, slots.data());
+          distancesToListed(relax, row + 1, 0, slots.data(), listed, lat, p, d2.data());
+          for (int n = 0; n < listed; ++n)
+            fresh[slots[size_t(n)]] = d2[size_t(n)];
           previousChanged = false;
           for (int i = nx - 2; i >= 0;) {
             if (!previousChanged && i >= 7 && byteMask8(need + i - 7) == 0) {
               i -= 8;
               continue;
             }
-            if (need[i] | previousChanged) {
+            if (previousChanged) {
               p.x = lat.x(i);
               previousChanged = relax(row + size_t(i), row + size_t(i + 1), p, offered.x);
-              any |= previousChanged;
+            } else if (need[i]) {
+              previousChanged = relax.take(row + size_t(i), row + size_t(i + 1), fresh[size_t(i)]);
             }
+            any |= previousChanged;
             --i;
           }
         }
