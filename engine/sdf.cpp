@@ -516,48 +516,85 @@ struct Relaxer {
     return false;
   }
 
-  // The same tests for a whole row p[i] <- q[i], branch-free so that they vectorise: most
-  // offers fail them, and a mispredicted branch per offer would cost more than the test.
-  // (An unset q has dist infinity, so the distance test also rejects it.)
-  void screen(size_t p, size_t q, int count, uint8_t offeredIn, uint8_t* __restrict need) const {
-    // __restrict: need is a byte array, which C++ lets alias anything; without the promise
-    // the loop does not vectorise.
-    const float* __restrict dp = dist + p;
-    const float* __restrict dq = dist + q;
-    const uint32_t* __restrict tp = nearest + p;
-    const uint32_t* __restrict tq = nearest + q;
-    const uint8_t* __restrict cq = changed + q;
-    for (int i = 0; i < count; ++i)
-      need[i] = uint8_t((cq[i] >= offeredIn) & (tq[i] != tp[i]) & (dq[i] - h < dp[i]));
+  // The same tests for a whole row p[i] <- q[i], branch-free and four at a time: most offers
+  // fail them, and a mispredicted branch per offer would cost more than the test. Bit i % 64 of
+  // need[i / 64] is set where node p + i should be offered q + i's triangle; the words are
+  // written whole, with zeros past count. (An unset q has dist infinity, so the distance test
+  // also rejects it.)
+  void screen(size_t p, size_t q, int count, uint8_t offeredIn, uint64_t* need) const {
+    const float* dp = dist + p;
+    const float* dq = dist + q;
+    const uint32_t* tp = nearest + p;
+    const uint32_t* tq = nearest + q;
+    const uint8_t* cq = changed + q;
+    for (int word = 0; word * 64 < count; ++word) {
+      int begin = word * 64, end = std::min(count, begin + 64);
+      uint64_t bits = 0;
+      int i = begin;
+#if defined(__SSE2__)
+      const __m128 hv = _mm_set1_ps(h);
+      const __m128i since = _mm_set1_epi32(int(offeredIn) - 1), zero = _mm_setzero_si128();
+      for (; i + 4 <= end; i += 4) {
+        __m128 near = _mm_cmplt_ps(_mm_sub_ps(_mm_loadu_ps(dq + i), hv), _mm_loadu_ps(dp + i));
+        __m128i same = _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(tp + i)),
+                                       _mm_loadu_si128(reinterpret_cast<const __m128i*>(tq + i)));
+        int32_t stamps;
+        std::memcpy(&stamps, cq + i, 4);
+        __m128i c = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(stamps), zero), zero);
+        __m128i fresh = _mm_cmpgt_epi32(c, since);
+        __m128 offer =
+            _mm_and_ps(_mm_andnot_ps(_mm_castsi128_ps(same), near), _mm_castsi128_ps(fresh));
+        bits |= uint64_t(_mm_movemask_ps(offer)) << (i - begin);
+      }
+#endif
+      for (; i < end; ++i)
+        bits |= uint64_t((cq[i] >= offeredIn) & (tq[i] != tp[i]) & (dq[i] - h < dp[i]))
+                << (i - begin);
+      need[word] = bits;
+    }
   }
 };
 
-// Bit b of the result is bytes[b], for eight bytes that are each 0 or 1 (the multiplier moves
-// byte b to bit 56 + b, and no two partial products share a bit, so nothing carries).
-inline uint32_t byteMask8(const uint8_t* bytes) {
-  uint64_t word;
-  std::memcpy(&word, bytes, 8);
-  return uint32_t((word * 0x0102040810204080ull) >> 56);
-}
-
-// Lists the i in [0, count) where need[i] is set, visiting set bits only (a branch per node
-// would mispredict wherever offers are sparse), and pads the list to a multiple of four by
-// repeating its last entry. need has count + 8 readable bytes (those past count are ignored);
-// slots has room for count + 4. Returns the unpadded length.
-inline int listScreened(const uint8_t* need, int count, uint32_t* slots) {
+// Lists the i in [0, count) whose bit is set in need (Relaxer::screen), visiting set bits only
+// (a branch per node would mispredict wherever offers are sparse), and pads the list to a
+// multiple of four by repeating its last entry. slots has room for count + 4. Returns the
+// unpadded length.
+inline int listScreened(const uint64_t* need, int count, uint32_t* slots) {
   int listed = 0;
-  for (int i = 0; i < count; i += 8) {
-    uint32_t mask = byteMask8(need + i);
-    if (count - i < 8)
-      mask &= (1u << (count - i)) - 1u;
-    while (mask) {
-      slots[listed++] = uint32_t(i + __builtin_ctz(mask));
-      mask &= mask - 1;
-    }
-  }
+  for (int word = 0; word * 64 < count; ++word)
+    for (uint64_t bits = need[word]; bits; bits &= bits - 1)
+      slots[listed++] = uint32_t(word * 64 + __builtin_ctzll(bits));
   for (int pad = listed; listed > 0 && pad % 4 != 0; ++pad)
     slots[pad] = slots[listed - 1];
   return listed;
+}
+
+// The first set bit of need at or after `from`, or `count` if none.
+inline int nextScreened(const uint64_t* need, int from, int count) {
+  if (from >= count)
+    return count;
+  int word = from / 64;
+  uint64_t bits = need[word] & (~uint64_t(0) << (from % 64));
+  while (!bits) {
+    if (++word * 64 >= count)
+      return count;
+    bits = need[word];
+  }
+  return word * 64 + __builtin_ctzll(bits);
+}
+
+// The last set bit of need at or before `from`, or -1 if none.
+inline int previousScreened(const uint64_t* need, int from) {
+  if (from < 0)
+    return -1;
+  int word = from / 64;
+  uint64_t bits = need[word] & (~uint64_t(0) >> (63 - from % 64));
+  while (!bits) {
+    if (word == 0)
+      return -1;
+    bits = need[--word];
+  }
+  return word * 64 + 63 - __builtin_clzll(bits);
 }
 
 // d2[n] = squared distance from the node at x index slots[n] + xOffset of the row through
@@ -583,7 +620,7 @@ inline void distancesToListed(const Relaxer& relax, size_t q, int xOffset, const
 // Offers rows p[i] <- q[i] for i in [0, count) where the screen passed. The offers are
 // independent (each node is offered one triangle), so their distances are evaluated four at a
 // time; the same result as offering them one by one. Returns whether any node changed.
-inline bool offerScreened(const Relaxer& relax, size_t p, size_t q, int count, const uint8_t* need,
+inline bool offerScreened(const Relaxer& relax, size_t p, size_t q, int count, const uint64_t* need,
                           const Lattice& lat, glm::vec3 position, uint32_t* slots, float* d2) {
   int listed = listScreened(need, count, slots);
   distancesToListed(relax, q, 0, slots, listed, lat, position, d2);
@@ -618,7 +655,7 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
     done.store(0, std::memory_order_relaxed);
   std::atomic<int> nextPlane{0};
   parallelFor(threads, 1, threads, [&](size_t) {
-    std::vector<uint8_t> needBuffer(size_t(lat.nx) + 8, 0);
+    std::vector<uint64_t> needBuffer(size_t(lat.nx + 63) / 64, 0);
     std::vector<uint32_t> slots(size_t(lat.nx) + 4);
     std::vector<float> d2(size_t(lat.nx) + 4), fresh(size_t(lat.nx) + 8);
     for (;;) {
@@ -633,7 +670,7 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
             std::this_thread::yield();
         size_t row = lat.index(0, j, k);
         glm::vec3 p(0.0f, lat.y(j), lat.z(k));
-        uint8_t* need = needBuffer.data();
+        uint64_t* need = needBuffer.data();
         int nx = lat.nx;
         size_t line = size_t(j) + size_t(lat.ny) * size_t(k);
         bool any = false;
@@ -660,21 +697,19 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
           for (int n = 0; n < listed; ++n)
             fresh[slots[size_t(n)]] = d2[size_t(n)];
           bool previousChanged = false;
-          for (int i = 1; i < nx;) {
-            // need[i - 1] screens node i; skip eight quiet nodes at a time.
-            if (!previousChanged && i + 8 <= nx && byteMask8(need + i - 1) == 0) {
-              i += 8;
-              continue;
-            }
-            if (previousChanged) {
-              p.x = lat.x(i);
-              previousChanged = relax(row + size_t(i), row + size_t(i - 1), p, offered.x);
-            } else if (need[i - 1]) {
+          for (int i = 1; i < nx; ++i) {
+            if (!previousChanged) {
+              // Bit i - 1 screens node i: jump to the next screened node.
+              i = nextScreened(need, i - 1, nx - 1) + 1;
+              if (i >= nx)
+                break;
               previousChanged =
                   relax.take(row + size_t(i), row + size_t(i - 1), fresh[size_t(i - 1)]);
+            } else {
+              p.x = lat.x(i);
+              previousChanged = relax(row + size_t(i), row + size_t(i - 1), p, offered.x);
             }
             any |= previousChanged;
-            ++i;
           }
           relax.screen(row, row + 1, nx - 1, offered.x, need);
           listed = listScreened(need, nx - 1, slots.data());
@@ -682,19 +717,17 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
           for (int n = 0; n < listed; ++n)
             fresh[slots[size_t(n)]] = d2[size_t(n)];
           previousChanged = false;
-          for (int i = nx - 2; i >= 0;) {
-            if (!previousChanged && i >= 7 && byteMask8(need + i - 7) == 0) {
-              i -= 8;
-              continue;
-            }
-            if (previousChanged) {
+          for (int i = nx - 2; i >= 0; --i) {
+            if (!previousChanged) {
+              i = previousScreened(need, i);
+              if (i < 0)
+                break;
+              previousChanged = relax.take(row + size_t(i), row + size_t(i + 1), fresh[size_t(i)]);
+            } else {
               p.x = lat.x(i);
               previousChanged = relax(row + size_t(i), row + size_t(i + 1), p, offered.x);
-            } else if (need[i]) {
-              previousChanged = relax.take(row + size_t(i), row + size_t(i + 1), fresh[size_t(i)]);
             }
             any |= previousChanged;
-            --i;
           }
         }
         if (any)
