@@ -15,12 +15,18 @@
 //    follows the straight segment from the surface to the node within a voxel, and the segment
 //    lies in the triangle's nearest region. Each node keeps the closest of the triangles its
 //    neighbours offer. The stored distance is always the exact distance to a real triangle, so it
-//    never falls below the truth. Offers are screened per row without branches and skipped when
-//    the triangle inequality (dist(q) - voxel >= dist(p)) or the pass stamps prove they cannot
-//    win. Planes run as a wavefront over the threads.
+//    never falls below the truth. Offers are screened per row into bit masks (SSE2, four nodes
+//    at a time) and skipped when the triangle inequality (dist(q) - voxel >= dist(p)) or the
+//    pass stamps prove they cannot win. The offers that survive are independent within a row
+//    for the plane and row neighbours, and for the x neighbours wherever that neighbour has not
+//    changed during the run, so their distances are evaluated four at a time with a branch-free
+//    point-triangle distance; only offers behind a change in an x run are evaluated one by one.
+//    This is the same computation as offering node by node, bit for bit. Planes run as a
+//    wavefront over the threads.
 // 3. Refinement. One triangle per node misses where the nearest triangle is nobody's
 //    neighbour's: triangles smaller than a voxel, concave valleys. Nodes between the band and
-//    `refineVoxels` walk greedily over the triangles sharing a vertex with their current one.
+//    `refineVoxels` walk greedily over the triangles sharing a vertex with their current one
+//    (each such ring listed once, evaluated four at a time).
 // 4. Sign. For each axis and both directions along it, the signed crossings of rays through the
 //    node lines with the mesh are counted: each triangle's projection is rasterised onto the
 //    lines it covers, and +1 / -1 (by facing) is added to a per-line delta at the first node past
@@ -34,10 +40,13 @@
 //    dissent (near holes or open borders) the exact generalized winding number decides
 //    (Jacobson et al. 2013, solid angles by Van Oosterom and Strackee 1983).
 //
-// Error bound: nodes within bandVoxels of the surface are exact to float rounding, and no node
-// is ever below the exact distance. Beyond the band the excess is not bounded a priori; measured
-// against exactUnsignedDistance on the MakeHuman bodies (128^3 to 512^3) and a bumpy sphere, all
-// but a few samples in 10^4 are within 0.1 voxel and the worst is about 0.1 voxel. The sign of
+// Error bound: every stored distance is the distance to a point of a real triangle (see
+// PreparedTriangle), so no node is below the exact distance by more than float rounding, and
+// nodes within bandVoxels of the surface are exact to float rounding. Beyond the band the excess
+// is not bounded a priori; measured against exactUnsignedDistance on the MakeHuman bodies (128^3
+// to 512^3) and a bumpy sphere, all but a few samples in 10^4 are within 0.1 voxel and the worst
+// is about 0.1 voxel (female T-pose, 4000 to 20000 samples at 256^3 and 512^3: 100% within 0.1
+// voxel, worst 0.061). The sign of
 // every node of a closed, consistently oriented mesh is its exact winding-number parity; with
 // holes it is the six-ray majority or the generalized winding number.
 

@@ -108,6 +108,35 @@ TEST_CASE("sdf: box is exact everywhere, including grids that are not multiples 
   }
 }
 
+TEST_CASE("sdf: degenerate triangles count as their edges and corners", "[sdf]") {
+  // A box with a needle (three collinear corners) and a point (three equal corners) outside
+  // it: the branch-free distance must fall back to the edges for zero-area triangles and to the
+  // corner for zero-length edges. Near the surface the field is exact; everywhere it is never
+  // below the brute-force distance and within half a voxel of it.
+  TriangleMesh mesh = makeBox(glm::vec3(-0.2f), glm::vec3(0.2f));
+  uint32_t base = uint32_t(mesh.positions.size());
+  mesh.positions.push_back({0.25f, -0.1f, 0.05f});
+  mesh.positions.push_back({0.45f, 0.1f, 0.05f});
+  mesh.positions.push_back({0.35f, 0.0f, 0.05f}); // on the segment between the two before
+  mesh.positions.push_back({-0.3f, 0.31f, -0.27f});
+  for (uint32_t i : {base, base + 1, base + 2, base + 3, base + 3, base + 3})
+    mesh.indices.push_back(i);
+  GridSpec grid = cubeGrid(31, -0.5f, 0.5f);
+  ScalarField field = computeSdfCpu(mesh, grid);
+  for (int k = 0; k < 31; ++k)
+    for (int j = 0; j < 31; ++j)
+      for (int i = 0; i < 31; ++i) {
+        float exact = exactUnsignedDistance(mesh, grid.position(i, j, k));
+        float value = std::abs(field.at(i, j, k));
+        bool nearSurface = exact <= 1.4f * grid.voxel;
+        if (value < exact - 1e-3f * grid.voxel - 1e-6f ||
+            value - exact > (nearSurface ? 1e-3f : 0.5f) * grid.voxel + 1e-6f) {
+          CAPTURE(i, j, k, value, exact, nearSurface);
+          FAIL("sample is off the brute-force distance");
+        }
+      }
+}
+
 TEST_CASE("sdf: thin plate keeps its sign and exact distance", "[sdf]") {
   // A 2 mm plate between the nodes of a 64^3 grid over 1 m (voxel 15.9 mm): rays cross both of
   // its faces inside one voxel, so their crossings cancel; a sign method that rounds the faces
