@@ -15,12 +15,18 @@
 //    follows the straight segment from the surface to the node within a voxel, and the segment
 //    lies in the triangle's nearest region. Each node keeps the closest of the triangles its
 //    neighbours offer. The stored distance is always the exact distance to a real triangle, so it
-//    never falls below the truth. Offers are screened per row without branches and skipped when
-//    the triangle inequality (dist(q) - voxel >= dist(p)) or the pass stamps prove they cannot
-//    win. Planes run as a wavefront over the threads.
+//    never falls below the truth. Offers are screened per row into bit masks (SSE2, four nodes
+//    at a time) and skipped when the triangle inequality (dist(q) - voxel >= dist(p)) or the
+//    pass stamps prove they cannot win. The offers that survive are independent within a row
+//    for the plane and row neighbours, and for the x neighbours wherever that neighbour has not
+//    changed during the run, so their distances are evaluated four at a time with a branch-free
+//    point-triangle distance; only offers behind a change in an x run are evaluated one by one.
+//    This is the same computation as offering node by node, bit for bit. Planes run as a
+//    wavefront over the threads.
 // 3. Refinement. One triangle per node misses where the nearest triangle is nobody's
 //    neighbour's: triangles smaller than a voxel, concave valleys. Nodes between the band and
-//    `refineVoxels` walk greedily over the triangles sharing a vertex with their current one.
+//    `refineVoxels` walk greedily over the triangles sharing a vertex with their current one
+//    (each such ring listed once, evaluated four at a time).
 // 4. Sign. For each axis and both directions along it, the signed crossings of rays through the
 //    node lines with the mesh are counted: each triangle's projection is rasterised onto the
 //    lines it covers, and +1 / -1 (by facing) is added to a per-line delta at the first node past
@@ -34,10 +40,13 @@
 //    dissent (near holes or open borders) the exact generalized winding number decides
 //    (Jacobson et al. 2013, solid angles by Van Oosterom and Strackee 1983).
 //
-// Error bound: nodes within bandVoxels of the surface are exact to float rounding, and no node
-// is ever below the exact distance. Beyond the band the excess is not bounded a priori; measured
-// against exactUnsignedDistance on the MakeHuman bodies (128^3 to 512^3) and a bumpy sphere, all
-// but a few samples in 10^4 are within 0.1 voxel and the worst is about 0.1 voxel. The sign of
+// Error bound: every stored distance is the distance to a point of a real triangle (see
+// PreparedTriangle), so no node is below the exact distance by more than float rounding, and
+// nodes within bandVoxels of the surface are exact to float rounding. Beyond the band the excess
+// is not bounded a priori; measured against exactUnsignedDistance on the MakeHuman bodies (128^3
+// to 512^3) and a bumpy sphere, all but a few samples in 10^4 are within 0.1 voxel and the worst
+// is about 0.1 voxel (female T-pose, 4000 to 20000 samples at 256^3 and 512^3: 100% within 0.1
+// voxel, worst 0.061). The sign of
 // every node of a closed, consistently oriented mesh is its exact winding-number parity; with
 // holes it is the six-ray majority or the generalized winding number.
 
@@ -59,6 +68,9 @@
 
 #if defined(__linux__)
 #include <sys/mman.h>
+#endif
+#if defined(__SSE2__)
+#include <emmintrin.h>
 #endif
 
 #include "error.h"
@@ -165,23 +177,140 @@ std::vector<Triangle> gatherTriangles(const TriangleMesh& mesh, std::vector<uint
   return tris;
 }
 
-// A triangle as the distance queries read it: 16-byte aligned corners, Morton-ordered. The
-// query is the shared region test (gs_shared.h), which measured fewer instructions and fewer
-// branch mispredictions in the propagation than a branch-free variant that evaluates the plane
-// and all three edges and then selects.
+// A triangle as the distance queries read it: Morton-ordered, five 16-byte rows so that four
+// of them transpose into SIMD lanes with aligned loads.
+//
+// The distance is branch-free, so that it evaluates four (point, triangle) pairs at once: the
+// smallest of the three edge-segment distances and, when the point projects inside, the
+// distance to its projection a + s ab + t ac, where (s, t) come from the dual basis (u, v) of
+// (ab, ac) in the triangle's plane. Every candidate is the distance to a point of the triangle
+// (up to float rounding: the edge points are clamped to their segments, and the projection is
+// only used when 0 <= s, t and s + t <= 1), so the result is never below the exact distance by
+// more than rounding; and the closest point is one of the candidates, so it is the exact
+// distance to rounding. A degenerate triangle (zero area) has uBias = -1, so it is never
+// "inside" and reduces to its edges, which cover it. The scalar and four-lane versions perform
+// the same float operations in the same order and agree bit for bit.
 struct alignas(16) PreparedTriangle {
-  glm::vec3 a, b, c;
-  float unused = 0.0f;
+  glm::vec3 a;
+  float invAb2; // 1 / |b - a|^2, 0 for a zero-length edge
+  glm::vec3 ab;
+  float invAc2;
+  glm::vec3 ac;
+  float invBc2;
+  glm::vec3 u;
+  float uBias; // 0, or -1 for a degenerate triangle
+  glm::vec3 v;
+  float unused;
 };
-static_assert(sizeof(PreparedTriangle) == 48);
+static_assert(sizeof(PreparedTriangle) == 80);
+
+float inverseOrZero(double x) {
+  return x > 0.0 ? float(std::min(1.0 / x, double(std::numeric_limits<float>::max()))) : 0.0f;
+}
 
 PreparedTriangle prepare(const Triangle& t) {
-  return {t.a, t.b, t.c};
+  PreparedTriangle p{};
+  p.a = t.a;
+  p.ab = t.b - t.a;
+  p.ac = t.c - t.a;
+  glm::dvec3 ab(p.ab), ac(p.ac), bc(p.ac - p.ab);
+  p.invAb2 = inverseOrZero(glm::dot(ab, ab));
+  p.invAc2 = inverseOrZero(glm::dot(ac, ac));
+  p.invBc2 = inverseOrZero(glm::dot(bc, bc));
+  double aa = glm::dot(ab, ab), cc = glm::dot(ac, ac), ac2 = glm::dot(ab, ac);
+  double det = aa * cc - ac2 * ac2; // |ab x ac|^2
+  if (det > 1e-12 * aa * cc && det > 0.0) {
+    p.u = glm::vec3((cc * ab - ac2 * ac) / det);
+    p.v = glm::vec3((aa * ac - ac2 * ab) / det);
+  } else {
+    p.uBias = -1.0f;
+  }
+  return p;
+}
+
+inline float clamp01(float x) {
+  return std::min(std::max(x, 0.0f), 1.0f);
 }
 
 inline float triangleDistanceSquared(glm::vec3 p, const PreparedTriangle& t) {
-  return shared::pointTriangleDistanceSquared(p, t.a, t.b, t.c);
+  float apx = p.x - t.a.x, apy = p.y - t.a.y, apz = p.z - t.a.z;
+  float s = apx * t.u.x + apy * t.u.y + apz * t.u.z + t.uBias;
+  float w = apx * t.v.x + apy * t.v.y + apz * t.v.z;
+  bool inside = (s >= 0.0f) & (w >= 0.0f) & (s + w <= 1.0f);
+  float qx = apx - s * t.ab.x - w * t.ac.x;
+  float qy = apy - s * t.ab.y - w * t.ac.y;
+  float qz = apz - s * t.ab.z - w * t.ac.z;
+  float plane = qx * qx + qy * qy + qz * qz;
+  float f = clamp01((apx * t.ab.x + apy * t.ab.y + apz * t.ab.z) * t.invAb2);
+  float ex = apx - f * t.ab.x, ey = apy - f * t.ab.y, ez = apz - f * t.ab.z;
+  float edge = ex * ex + ey * ey + ez * ez;
+  f = clamp01((apx * t.ac.x + apy * t.ac.y + apz * t.ac.z) * t.invAc2);
+  ex = apx - f * t.ac.x, ey = apy - f * t.ac.y, ez = apz - f * t.ac.z;
+  edge = std::min(edge, ex * ex + ey * ey + ez * ez);
+  float bpx = apx - t.ab.x, bpy = apy - t.ab.y, bpz = apz - t.ab.z;
+  float bcx = t.ac.x - t.ab.x, bcy = t.ac.y - t.ab.y, bcz = t.ac.z - t.ab.z;
+  f = clamp01((bpx * bcx + bpy * bcy + bpz * bcz) * t.invBc2);
+  ex = bpx - f * bcx, ey = bpy - f * bcy, ez = bpz - f * bcz;
+  edge = std::min(edge, ex * ex + ey * ey + ez * ez);
+  return inside ? std::min(plane, edge) : edge;
 }
+
+// Squared distances from four points to four triangles (lane l: point l, triangle *t[l]), the
+// same operations as triangleDistanceSquared in SSE2, which every x86-64 CPU has.
+struct Points4 {
+  alignas(16) float x[4], y[4], z[4];
+};
+
+#if defined(__SSE2__)
+inline void triangleDistanceSquared4(const Points4& p, const PreparedTriangle* const t[4],
+                                     float* out) {
+  __m128 r[5][4];
+  for (int row = 0; row < 5; ++row)
+    for (int l = 0; l < 4; ++l)
+      r[row][l] = _mm_load_ps(&t[l]->a.x + 4 * row);
+  for (int row = 0; row < 5; ++row)
+    _MM_TRANSPOSE4_PS(r[row][0], r[row][1], r[row][2], r[row][3]);
+  // r[row][c] now holds component c of that row for the four lanes.
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  auto dot3 = [](__m128 ax, __m128 ay, __m128 az, __m128 bx, __m128 by, __m128 bz) {
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz));
+  };
+  auto clamp = [&](__m128 x) { return _mm_min_ps(_mm_max_ps(x, zero), one); };
+  __m128 abx = r[1][0], aby = r[1][1], abz = r[1][2];
+  __m128 acx = r[2][0], acy = r[2][1], acz = r[2][2];
+  __m128 apx = _mm_sub_ps(_mm_load_ps(p.x), r[0][0]);
+  __m128 apy = _mm_sub_ps(_mm_load_ps(p.y), r[0][1]);
+  __m128 apz = _mm_sub_ps(_mm_load_ps(p.z), r[0][2]);
+  __m128 s = _mm_add_ps(dot3(apx, apy, apz, r[3][0], r[3][1], r[3][2]), r[3][3]);
+  __m128 w = dot3(apx, apy, apz, r[4][0], r[4][1], r[4][2]);
+  __m128 inside = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(s, zero), _mm_cmpge_ps(w, zero)),
+                             _mm_cmple_ps(_mm_add_ps(s, w), one));
+  auto residual = [](__m128 x, __m128 f, __m128 e) { return _mm_sub_ps(x, _mm_mul_ps(f, e)); };
+  __m128 qx = residual(residual(apx, s, abx), w, acx);
+  __m128 qy = residual(residual(apy, s, aby), w, acy);
+  __m128 qz = residual(residual(apz, s, abz), w, acz);
+  __m128 plane = dot3(qx, qy, qz, qx, qy, qz);
+  auto segment = [&](__m128 x, __m128 y, __m128 z, __m128 ex, __m128 ey, __m128 ez, __m128 inv) {
+    __m128 f = clamp(_mm_mul_ps(dot3(x, y, z, ex, ey, ez), inv));
+    __m128 dx = residual(x, f, ex), dy = residual(y, f, ey), dz = residual(z, f, ez);
+    return dot3(dx, dy, dz, dx, dy, dz);
+  };
+  __m128 edge = segment(apx, apy, apz, abx, aby, abz, r[0][3]);
+  edge = _mm_min_ps(edge, segment(apx, apy, apz, acx, acy, acz, r[1][3]));
+  __m128 bpx = _mm_sub_ps(apx, abx), bpy = _mm_sub_ps(apy, aby), bpz = _mm_sub_ps(apz, abz);
+  __m128 bcx = _mm_sub_ps(acx, abx), bcy = _mm_sub_ps(acy, aby), bcz = _mm_sub_ps(acz, abz);
+  edge = _mm_min_ps(edge, segment(bpx, bpy, bpz, bcx, bcy, bcz, r[2][3]));
+  __m128 result =
+      _mm_or_ps(_mm_and_ps(inside, _mm_min_ps(plane, edge)), _mm_andnot_ps(inside, edge));
+  _mm_storeu_ps(out, result);
+}
+#else
+inline void triangleDistanceSquared4(const Points4& p, const PreparedTriangle* const t[4],
+                                     float* out) {
+  for (int l = 0; l < 4; ++l)
+    out[l] = triangleDistanceSquared(glm::vec3(p.x[l], p.y[l], p.z[l]), *t[l]);
+}
+#endif
 
 // Node coordinates use the same float expression as GridSpec::position, so the field agrees
 // bit for bit with references evaluated at grid.position(i, j, k).
@@ -262,7 +391,8 @@ SlabBins binBySlab(size_t itemCount, int slabs, int slabSize, const RangeOf& ran
 
 // Stage 1: writes distances into `dist` and triangle indices into `nearest` for the nodes near
 // each triangle.
-void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTriangle>& prepared,
+// Returns whether any node was written.
+bool computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTriangle>& prepared,
                  const Lattice& lat, float radius, unsigned threads, float* dist,
                  uint32_t* nearest) {
   constexpr int kSlab = 4;
@@ -275,20 +405,29 @@ void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTr
     return b.empty() ? std::pair<int, int>(1, 0) : std::pair<int, int>(b.lo.z, b.hi.z);
   });
   float radius2 = radius * radius;
+  std::atomic<bool> wroteAny{false};
   parallelFor(size_t(slabs), 1, threads, [&](size_t slab) {
     int kBegin = int(slab) * kSlab, kEnd = std::min(lat.nz, kBegin + kSlab);
+    std::vector<uint32_t> slots(size_t(lat.nx) + 4);
+    bool wrote = false;
     for (uint32_t b = bins.offsets[slab]; b < bins.offsets[slab + 1]; ++b) {
       uint32_t t = bins.items[b];
       const PreparedTriangle& tri = prepared[t];
+      const PreparedTriangle* const corners[4] = {&tri, &tri, &tri, &tri};
       const NodeBox& box = boxes[t];
       // Nodes farther than the radius from the triangle's plane are left to propagation.
-      glm::vec3 normal = glm::cross(tri.b - tri.a, tri.c - tri.a);
+      glm::vec3 normal = glm::cross(tri.ab, tri.ac);
       float area2 = glm::length(normal);
       normal = area2 > 0.0f ? normal / area2 : glm::vec3(0.0f);
       for (int k = std::max(kBegin, box.lo.z); k < std::min(kEnd, box.hi.z + 1); ++k)
         for (int j = box.lo.y; j <= box.hi.y; ++j) {
           size_t row = lat.index(0, j, k);
           glm::vec3 p(0.0f, lat.y(j), lat.z(k));
+          Points4 points;
+          for (int l = 0; l < 4; ++l) {
+            points.y[l] = p.y;
+            points.z[l] = p.z;
+          }
           // The plane distance is linear along the row: solve for the nodes within the
           // radius (widened by one node against rounding) instead of testing the whole box.
           int iBegin = box.lo.x, iEnd = box.hi.x;
@@ -302,6 +441,9 @@ void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTr
             iBegin = std::max(iBegin, int(std::clamp(std::floor(i0), -1.0f, top)));
             iEnd = std::min(iEnd, int(std::clamp(std::ceil(i1), -1.0f, top)));
           }
+          // List the nodes the plane test keeps, then evaluate them four at a time (each
+          // node once, so the order does not matter).
+          int listed = 0;
           for (int i = iBegin; i <= iEnd; ++i) {
             p.x = lat.x(i);
             float planeDistance = glm::dot(p - tri.a, normal);
@@ -309,15 +451,33 @@ void computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTr
             float current = dist[row + size_t(i)];
             if ((plane2 > radius2 && !box.beyond) || plane2 >= current * current)
               continue;
-            float d2 = triangleDistanceSquared(p, tri);
-            if (d2 < current * current) {
-              dist[row + size_t(i)] = std::sqrt(d2);
-              nearest[row + size_t(i)] = t;
+            slots[size_t(listed++)] = uint32_t(i);
+          }
+          if (listed == 0)
+            continue;
+          for (int pad = listed; pad % 4 != 0; ++pad)
+            slots[size_t(pad)] = slots[size_t(listed - 1)];
+          for (int g = 0; g < listed; g += 4) {
+            for (int l = 0; l < 4; ++l)
+              points.x[l] = lat.x(int(slots[size_t(g + l)]));
+            float d2[4];
+            triangleDistanceSquared4(points, corners, d2);
+            for (int l = 0; l < std::min(4, listed - g); ++l) {
+              size_t node = row + slots[size_t(g + l)];
+              float current = dist[node];
+              if (d2[l] < current * current) {
+                dist[node] = std::sqrt(d2[l]);
+                nearest[node] = t;
+                wrote = true;
+              }
             }
           }
         }
     }
+    if (wrote)
+      wroteAny.store(true, std::memory_order_relaxed);
   });
+  return wroteAny.load();
 }
 
 // Offers node p its neighbour q's triangle. dist holds exact distances to the stored triangles,
@@ -353,45 +513,129 @@ struct Relaxer {
     return false;
   }
 
-  // The same tests for a whole row p[i] <- q[i], branch-free so that they vectorise: most
-  // offers fail them, and a mispredicted branch per offer would cost more than the test.
-  // (An unset q has dist infinity, so the distance test also rejects it.)
-  void screen(size_t p, size_t q, int count, uint8_t offeredIn, uint8_t* __restrict need) const {
-    // __restrict: need is a byte array, which C++ lets alias anything; without the promise
-    // the loop does not vectorise.
-    const float* __restrict dp = dist + p;
-    const float* __restrict dq = dist + q;
-    const uint32_t* __restrict tp = nearest + p;
-    const uint32_t* __restrict tq = nearest + q;
-    const uint8_t* __restrict cq = changed + q;
-    for (int i = 0; i < count; ++i)
-      need[i] = uint8_t((cq[i] >= offeredIn) & (tq[i] != tp[i]) & (dq[i] - h < dp[i]));
+  // Gives p q's triangle if its squared distance d2 from p beats p's.
+  bool take(size_t p, size_t q, float d2) const {
+    float dp = dist[p];
+    if (d2 < dp * dp) {
+      dist[p] = std::sqrt(d2);
+      nearest[p] = nearest[q];
+      changed[p] = pass;
+      return true;
+    }
+    return false;
+  }
+
+  // The same tests for a whole row p[i] <- q[i], branch-free and four at a time: most offers
+  // fail them, and a mispredicted branch per offer would cost more than the test. Bit i % 64 of
+  // need[i / 64] is set where node p + i should be offered q + i's triangle; the words are
+  // written whole, with zeros past count. (An unset q has dist infinity, so the distance test
+  // also rejects it.)
+  void screen(size_t p, size_t q, int count, uint8_t offeredIn, uint64_t* need) const {
+    const float* dp = dist + p;
+    const float* dq = dist + q;
+    const uint32_t* tp = nearest + p;
+    const uint32_t* tq = nearest + q;
+    const uint8_t* cq = changed + q;
+    for (int word = 0; word * 64 < count; ++word) {
+      int begin = word * 64, end = std::min(count, begin + 64);
+      uint64_t bits = 0;
+      int i = begin;
+#if defined(__SSE2__)
+      const __m128 hv = _mm_set1_ps(h);
+      const __m128i since = _mm_set1_epi32(int(offeredIn) - 1), zero = _mm_setzero_si128();
+      for (; i + 4 <= end; i += 4) {
+        __m128 near = _mm_cmplt_ps(_mm_sub_ps(_mm_loadu_ps(dq + i), hv), _mm_loadu_ps(dp + i));
+        __m128i same = _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(tp + i)),
+                                       _mm_loadu_si128(reinterpret_cast<const __m128i*>(tq + i)));
+        int32_t stamps;
+        std::memcpy(&stamps, cq + i, 4);
+        __m128i c = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(stamps), zero), zero);
+        __m128i fresh = _mm_cmpgt_epi32(c, since);
+        __m128 offer =
+            _mm_and_ps(_mm_andnot_ps(_mm_castsi128_ps(same), near), _mm_castsi128_ps(fresh));
+        bits |= uint64_t(_mm_movemask_ps(offer)) << (i - begin);
+      }
+#endif
+      for (; i < end; ++i)
+        bits |= uint64_t((cq[i] >= offeredIn) & (tq[i] != tp[i]) & (dq[i] - h < dp[i]))
+                << (i - begin);
+      need[word] = bits;
+    }
   }
 };
 
-// Bit b of the result is bytes[b], for eight bytes that are each 0 or 1 (the multiplier moves
-// byte b to bit 56 + b, and no two partial products share a bit, so nothing carries).
-inline uint32_t byteMask8(const uint8_t* bytes) {
-  uint64_t word;
-  std::memcpy(&word, bytes, 8);
-  return uint32_t((word * 0x0102040810204080ull) >> 56);
+// Lists the i in [0, count) whose bit is set in need (Relaxer::screen), visiting set bits only
+// (a branch per node would mispredict wherever offers are sparse), and pads the list to a
+// multiple of four by repeating its last entry. slots has room for count + 4. Returns the
+// unpadded length.
+inline int listScreened(const uint64_t* need, int count, uint32_t* slots) {
+  int listed = 0;
+  for (int word = 0; word * 64 < count; ++word)
+    for (uint64_t bits = need[word]; bits; bits &= bits - 1)
+      slots[listed++] = uint32_t(word * 64 + __builtin_ctzll(bits));
+  for (int pad = listed; listed > 0 && pad % 4 != 0; ++pad)
+    slots[pad] = slots[listed - 1];
+  return listed;
 }
 
-// Offers rows p[i] <- q[i] for i in [0, count) where the screen passed (independent offers),
-// visiting set bits only: a branch per node would mispredict wherever offers are sparse.
-// Returns whether any node changed.
-inline bool offerScreened(const Relaxer& relax, size_t p, size_t q, int count, uint8_t offeredIn,
-                          const uint8_t* need, const Lattice& lat, glm::vec3 position) {
-  bool any = false;
-  for (int i = 0; i < count; i += 8) {
-    uint32_t mask = byteMask8(need + i); // need has count + 8 bytes, zero past count
-    while (mask) {
-      int b = i + __builtin_ctz(mask);
-      mask &= mask - 1;
-      position.x = lat.x(b);
-      any |= relax(p + size_t(b), q + size_t(b), position, offeredIn);
-    }
+// The first set bit of need at or after `from`, or `count` if none.
+inline int nextScreened(const uint64_t* need, int from, int count) {
+  if (from >= count)
+    return count;
+  int word = from / 64;
+  uint64_t bits = need[word] & (~uint64_t(0) << (from % 64));
+  while (!bits) {
+    if (++word * 64 >= count)
+      return count;
+    bits = need[word];
   }
+  return word * 64 + __builtin_ctzll(bits);
+}
+
+// The last set bit of need at or before `from`, or -1 if none.
+inline int previousScreened(const uint64_t* need, int from) {
+  if (from < 0)
+    return -1;
+  int word = from / 64;
+  uint64_t bits = need[word] & (~uint64_t(0) >> (63 - from % 64));
+  while (!bits) {
+    if (word == 0)
+      return -1;
+    bits = need[--word];
+  }
+  return word * 64 + 63 - __builtin_clzll(bits);
+}
+
+// d2[n] = squared distance from the node at x index slots[n] + xOffset of the row through
+// `position` to the triangle held by node q + slots[n], four at a time.
+inline void distancesToListed(const Relaxer& relax, size_t q, int xOffset, const uint32_t* slots,
+                              int listed, const Lattice& lat, glm::vec3 position, float* d2) {
+  Points4 points;
+  for (int l = 0; l < 4; ++l) {
+    points.y[l] = position.y;
+    points.z[l] = position.z;
+  }
+  const PreparedTriangle* tri[4];
+  for (int g = 0; g < listed; g += 4) {
+    for (int l = 0; l < 4; ++l) {
+      uint32_t i = slots[g + l];
+      points.x[l] = lat.x(int(i) + xOffset);
+      tri[l] = relax.tris + relax.nearest[q + i];
+    }
+    triangleDistanceSquared4(points, tri, d2 + g);
+  }
+}
+
+// Offers rows p[i] <- q[i] for i in [0, count) where the screen passed. The offers are
+// independent (each node is offered one triangle), so their distances are evaluated four at a
+// time; the same result as offering them one by one. Returns whether any node changed.
+inline bool offerScreened(const Relaxer& relax, size_t p, size_t q, int count, const uint64_t* need,
+                          const Lattice& lat, glm::vec3 position, uint32_t* slots, float* d2) {
+  int listed = listScreened(need, count, slots);
+  distancesToListed(relax, q, 0, slots, listed, lat, position, d2);
+  bool any = false;
+  for (int n = 0; n < listed; ++n)
+    any |= relax.take(p + slots[n], q + slots[n], d2[n]);
   return any;
 }
 
@@ -420,7 +664,9 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
     done.store(0, std::memory_order_relaxed);
   std::atomic<int> nextPlane{0};
   parallelFor(threads, 1, threads, [&](size_t) {
-    std::vector<uint8_t> needBuffer(size_t(lat.nx) + 8, 0);
+    std::vector<uint64_t> needBuffer(size_t(lat.nx + 63) / 64, 0);
+    std::vector<uint32_t> slots(size_t(lat.nx) + 4);
+    std::vector<float> d2(size_t(lat.nx) + 4), fresh(size_t(lat.nx) + 8);
     for (;;) {
       int order = nextPlane.fetch_add(1, std::memory_order_relaxed);
       if (order >= lat.nz)
@@ -433,51 +679,64 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
             std::this_thread::yield();
         size_t row = lat.index(0, j, k);
         glm::vec3 p(0.0f, lat.y(j), lat.z(k));
-        uint8_t* need = needBuffer.data();
+        uint64_t* need = needBuffer.data();
         int nx = lat.nx;
         size_t line = size_t(j) + size_t(lat.ny) * size_t(k);
         bool any = false;
         if (order > 0 && rowChanged[line - size_t(zStep) * size_t(lat.ny)] >= offered.plane) {
           size_t below = lat.index(0, j, k - zStep);
           relax.screen(row, below, nx, offered.plane, need);
-          any |= offerScreened(relax, row, below, nx, offered.plane, need, lat, p);
+          any |= offerScreened(relax, row, below, nx, need, lat, p, slots.data(), d2.data());
         }
         if (r > 0 && rowChanged[line - size_t(yStep)] >= offered.row) {
           size_t before = lat.index(0, j - yStep, k);
           relax.screen(row, before, nx, offered.row, need);
-          any |= offerScreened(relax, row, before, nx, offered.row, need, lat, p);
+          any |= offerScreened(relax, row, before, nx, need, lat, p, slots.data(), d2.data());
         }
         // The runs along x chain: node i's screen, taken before the run, stays valid unless
         // node i - 1 (or i + 1) changed during the run, in which case it is offered anyway.
         if (nx > 1 && (any || rowChanged[line] >= offered.x)) {
+          // Most screened offers meet a neighbour that has not changed during the run (about
+          // five in six, on the MakeHuman bodies), and for those the distance is what it was
+          // before the run: so they are evaluated four at a time beforehand into `fresh`, and
+          // only offers behind a change are evaluated in the run. Same result as the plain run.
           relax.screen(row + 1, row, nx - 1, offered.x, need);
+          int listed = listScreened(need, nx - 1, slots.data());
+          distancesToListed(relax, row, 1, slots.data(), listed, lat, p, d2.data());
+          for (int n = 0; n < listed; ++n)
+            fresh[slots[size_t(n)]] = d2[size_t(n)];
           bool previousChanged = false;
-          for (int i = 1; i < nx;) {
-            // need[i - 1] screens node i; skip eight quiet nodes at a time.
-            if (!previousChanged && i + 8 <= nx && byteMask8(need + i - 1) == 0) {
-              i += 8;
-              continue;
-            }
-            if (need[i - 1] | previousChanged) {
+          for (int i = 1; i < nx; ++i) {
+            if (!previousChanged) {
+              // Bit i - 1 screens node i: jump to the next screened node.
+              i = nextScreened(need, i - 1, nx - 1) + 1;
+              if (i >= nx)
+                break;
+              previousChanged =
+                  relax.take(row + size_t(i), row + size_t(i - 1), fresh[size_t(i - 1)]);
+            } else {
               p.x = lat.x(i);
               previousChanged = relax(row + size_t(i), row + size_t(i - 1), p, offered.x);
-              any |= previousChanged;
             }
-            ++i;
+            any |= previousChanged;
           }
           relax.screen(row, row + 1, nx - 1, offered.x, need);
+          listed = listScreened(need, nx - 1, slots.data());
+          distancesToListed(relax, row + 1, 0, slots.data(), listed, lat, p, d2.data());
+          for (int n = 0; n < listed; ++n)
+            fresh[slots[size_t(n)]] = d2[size_t(n)];
           previousChanged = false;
-          for (int i = nx - 2; i >= 0;) {
-            if (!previousChanged && i >= 7 && byteMask8(need + i - 7) == 0) {
-              i -= 8;
-              continue;
-            }
-            if (need[i] | previousChanged) {
+          for (int i = nx - 2; i >= 0; --i) {
+            if (!previousChanged) {
+              i = previousScreened(need, i);
+              if (i < 0)
+                break;
+              previousChanged = relax.take(row + size_t(i), row + size_t(i + 1), fresh[size_t(i)]);
+            } else {
               p.x = lat.x(i);
               previousChanged = relax(row + size_t(i), row + size_t(i + 1), p, offered.x);
-              any |= previousChanged;
             }
-            --i;
+            any |= previousChanged;
           }
         }
         if (any)
@@ -527,39 +786,77 @@ VertexStars buildVertexStars(const TriangleMesh& mesh, const std::vector<uint32_
   return stars;
 }
 
+// The triangles sharing a vertex with each triangle, itself left out, each listed once in the
+// order of the vertex stars (so a walk over them picks the same triangle as one over the stars),
+// and each list padded to a multiple of four by repeating its last entry (a repeat never wins a
+// strict comparison) so that it evaluates in whole SIMD groups.
+struct TriangleRings {
+  std::vector<uint32_t> offsets; // triangles + 1
+  std::vector<uint32_t> triangles;
+};
+
+TriangleRings buildTriangleRings(const VertexStars& stars) {
+  size_t count = stars.corners.size() / 3;
+  TriangleRings rings;
+  rings.offsets.assign(count + 1, 0);
+  rings.triangles.reserve(count * 16);
+  for (size_t t = 0; t < count; ++t) {
+    size_t begin = rings.triangles.size();
+    for (int c = 0; c < 3; ++c) {
+      uint32_t v = stars.corners[3 * t + size_t(c)];
+      for (uint32_t s = stars.offsets[v]; s < stars.offsets[v + 1]; ++s) {
+        uint32_t candidate = stars.triangles[s];
+        if (candidate != t && std::find(rings.triangles.begin() + std::ptrdiff_t(begin),
+                                        rings.triangles.end(), candidate) == rings.triangles.end())
+          rings.triangles.push_back(candidate);
+      }
+    }
+    if (rings.triangles.size() == begin)
+      rings.triangles.push_back(uint32_t(t)); // an isolated triangle: its own distance never wins
+    while ((rings.triangles.size() - begin) % 4 != 0)
+      rings.triangles.push_back(rings.triangles.back());
+    rings.offsets[t + 1] = uint32_t(rings.triangles.size());
+  }
+  return rings;
+}
+
 // Propagation keeps one triangle per node, so where triangles are smaller than a voxel or the
 // surface is concave, a node's nearest triangle may be nobody's neighbour's and the node keeps a
 // near miss. Near the surface, where that happens, a greedy walk over the triangles sharing a
 // vertex with the current one finds the local minimum, which on a smooth surface is the nearest.
-void refineNearSurface(const std::vector<PreparedTriangle>& tris, const VertexStars& stars,
+void refineNearSurface(const std::vector<PreparedTriangle>& tris, const TriangleRings& rings,
                        const Lattice& lat, float exactBelow, float refineBelow, unsigned threads,
                        float* dist, uint32_t* nearest) {
   constexpr int kMaxSteps = 16;
   parallelFor(size_t(lat.ny) * size_t(lat.nz), 16, threads, [&](size_t line) {
     int j = int(line % size_t(lat.ny)), k = int(line / size_t(lat.ny));
     size_t row = line * size_t(lat.nx);
-    glm::vec3 p(0.0f, lat.y(j), lat.z(k));
+    Points4 points;
+    for (int l = 0; l < 4; ++l) {
+      points.y[l] = lat.y(j);
+      points.z[l] = lat.z(k);
+    }
     for (int i = 0; i < lat.nx; ++i) {
       float d = dist[row + size_t(i)];
       if (d <= exactBelow || d >= refineBelow)
         continue;
-      p.x = lat.x(i);
+      for (int l = 0; l < 4; ++l)
+        points.x[l] = lat.x(i);
       uint32_t t = nearest[row + size_t(i)];
       float best = d * d;
       for (int step = 0; step < kMaxSteps; ++step) {
         uint32_t next = t;
-        for (int c = 0; c < 3; ++c) {
-          uint32_t v = stars.corners[3 * size_t(t) + size_t(c)];
-          for (uint32_t s = stars.offsets[v]; s < stars.offsets[v + 1]; ++s) {
-            uint32_t candidate = stars.triangles[s];
-            if (candidate == t)
-              continue;
-            float d2 = triangleDistanceSquared(p, tris[candidate]);
-            if (d2 < best) {
-              best = d2;
-              next = candidate;
+        const PreparedTriangle* candidate[4];
+        float d2[4];
+        for (uint32_t r = rings.offsets[t]; r < rings.offsets[t + 1]; r += 4) {
+          for (int l = 0; l < 4; ++l)
+            candidate[l] = &tris[rings.triangles[r + uint32_t(l)]];
+          triangleDistanceSquared4(points, candidate, d2);
+          for (int l = 0; l < 4; ++l)
+            if (d2[l] < best) {
+              best = d2[l];
+              next = rings.triangles[r + uint32_t(l)];
             }
-          }
         }
         if (next == t)
           break;
@@ -701,19 +998,36 @@ void scatterCrossings(const std::vector<Triangle>& tris, const Lattice& lat, Ray
   });
 }
 
-// Fills v with count copies of value, asking the kernel for transparent huge pages first: a
-// 512^3 field is half a gigabyte, and faulting it in 4 KiB pages costs more than computing it.
+// Fills v with count copies of value. A 512^3 field is half a gigabyte, and faulting it in costs
+// more than computing it, all on the thread that first writes it: so the kernel is asked for
+// transparent huge pages, and the pages are faulted in from all threads at once
+// (MADV_POPULATE_WRITE, Linux 5.14; older kernels refuse it and the fill faults them in).
 template <typename T>
-void allocateHuge(std::vector<T>& v, size_t count, T value) {
+void allocateHuge(std::vector<T>& v, size_t count, T value, unsigned threads) {
   v.clear();
   v.reserve(count);
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + 4095) & ~uintptr_t(4095);
   uintptr_t end = (reinterpret_cast<uintptr_t>(v.data() + count)) & ~uintptr_t(4095);
-  if (end > begin)
+  if (end > begin) {
     madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // a hint: may fail
+#if defined(MADV_POPULATE_WRITE)
+    constexpr size_t kChunk = size_t(16) << 20; // a multiple of the 2 MiB huge page
+    parallelFor((end - begin + kChunk - 1) / kChunk, 1, threads, [&](size_t c) {
+      uintptr_t from = begin + c * kChunk;
+      madvise(reinterpret_cast<void*>(from), std::min<size_t>(kChunk, end - from),
+              MADV_POPULATE_WRITE); // a hint too
+    });
+#endif
+  }
 #endif
   v.assign(count, value);
+}
+
+// memset(bytes, 0, count) split over threads.
+void clearBytes(uint8_t* bytes, size_t count, unsigned threads) {
+  parallelForChunks(count, size_t(4) << 20, threads,
+                    [&](size_t begin, size_t end) { std::memset(bytes + begin, 0, end - begin); });
 }
 
 } // namespace
@@ -740,19 +1054,18 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
 
   ScalarField field;
   field.grid = grid;
-  allocateHuge(field.values, lat.count, kInfinity);
+  allocateHuge(field.values, lat.count, kInfinity, threads);
   float* dist = field.values.data();
   std::vector<uint32_t> nearest;
-  allocateHuge(nearest, lat.count, kNoTriangle);
+  allocateHuge(nearest, lat.count, kNoTriangle, threads);
 
-  computeBand(tris, prepared, lat, options.bandVoxels * lat.h, threads, dist, nearest.data());
+  bool seeded =
+      computeBand(tris, prepared, lat, options.bandVoxels * lat.h, threads, dist, nearest.data());
   double bandMs = millisecondsSince(start);
   report(0.2f);
 
   Clock::time_point propagateStart = Clock::now();
   // A grid that no triangle comes near gets a seed at its centre and corners.
-  bool seeded =
-      std::any_of(nearest.begin(), nearest.end(), [](uint32_t t) { return t != kNoTriangle; });
   if (!seeded) {
     for (int c = 0; c < 9; ++c) {
       glm::ivec3 n = c == 8 ? grid.dims / 2
@@ -766,7 +1079,7 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   }
   int rounds = std::clamp(options.propagationRounds, 1, 63);
   std::vector<uint8_t> changed;
-  allocateHuge(changed, lat.count, uint8_t(0));
+  allocateHuge(changed, lat.count, uint8_t(0), threads);
   std::vector<uint8_t> rowChanged(size_t(lat.ny) * size_t(lat.nz), 0);
   Relaxer relax{dist, nearest.data(), changed.data(), prepared.data(), lat.h, 0};
   for (int r = 0; r < rounds; ++r) {
@@ -787,8 +1100,8 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
     report(0.2f + 0.5f * float(r + 1) / float(rounds));
   }
   if (options.refineVoxels > options.bandVoxels) {
-    VertexStars stars = buildVertexStars(mesh, order);
-    refineNearSurface(prepared, stars, lat, options.bandVoxels * lat.h,
+    TriangleRings rings = buildTriangleRings(buildVertexStars(mesh, order));
+    refineNearSurface(prepared, rings, lat, options.bandVoxels * lat.h,
                       options.refineVoxels * lat.h, threads, dist, nearest.data());
   }
   double propagateMs = millisecondsSince(propagateStart);
@@ -799,12 +1112,12 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   Clock::time_point signStart = Clock::now();
   uint8_t* delta = reinterpret_cast<uint8_t*>(nearest.data());
   uint8_t* votes = changed.data();
-  std::memset(votes, 0, lat.count);
+  clearBytes(votes, lat.count, threads);
   glm::ivec3 dims = grid.dims;
   for (int w = 0; w < 3; ++w) {
     RayAxes ax{w, w == 0 ? 1 : 0, w == 2 ? 1 : 2};
     int nu = dims[ax.u], nv = dims[ax.v], nw = dims[ax.w];
-    std::memset(delta, 0, lat.count);
+    clearBytes(delta, lat.count, threads);
     std::vector<int32_t> lineTotal(size_t(nu) * size_t(nv), 0);
     scatterCrossings(tris, lat, ax, threads, delta, lineTotal.data());
     // Prefix sums along w. For w = x, whole lines are contiguous; otherwise walk x-rows.
