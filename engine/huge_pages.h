@@ -3,6 +3,7 @@
 // and tested on, faulting in fresh memory 4 KiB at a time costs about 10 ms per MiB (measured:
 // 64 MiB first touched in 650 ms, against 20-30 ms with 2 MiB pages), more than most stages
 // spend computing; the kernel's THP mode there is `madvise`, so it has to be asked per range.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
@@ -12,6 +13,8 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+
+#include "parallel.h"
 
 namespace gs {
 
@@ -43,14 +46,28 @@ void resizeHuge(std::vector<T>& v, size_t count) {
   v.resize(count);
 }
 
-// Makes v hold count copies of value, its storage advised onto huge pages before it is touched.
-// Reuses v's storage when it is already large enough.
+// Makes v hold count copies of value, reusing v's storage when it is large enough. Fresh storage
+// is advised onto huge pages and then faulted in from `threads` threads at once
+// (MADV_POPULATE_WRITE, Linux 5.14; older kernels refuse it and the fill faults the pages in on
+// one thread): for a 512^3 field, half a gigabyte, the faults cost more than computing it.
 template <typename T>
-void allocateHuge(std::vector<T>& v, size_t count, const T& value) {
+void allocateHuge(std::vector<T>& v, size_t count, const T& value, unsigned threads = 1) {
   if (v.capacity() < count) {
     v = std::vector<T>();
     v.reserve(count);
     adviseHugePages(v.data(), count * sizeof(T));
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+    constexpr uintptr_t kPage = 4096;
+    constexpr size_t kChunk = size_t(16) << 20; // a multiple of the 2 MiB huge page
+    uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + kPage - 1) & ~(kPage - 1);
+    uintptr_t end = reinterpret_cast<uintptr_t>(v.data() + count) & ~(kPage - 1);
+    if (threads != 1 && end > begin)
+      parallelFor((end - begin + kChunk - 1) / kChunk, 1, threads, [&](size_t c) {
+        uintptr_t from = begin + c * kChunk;
+        madvise(reinterpret_cast<void*>(from), std::min<size_t>(kChunk, end - from),
+                MADV_POPULATE_WRITE); // a hint too
+      });
+#endif
   }
   v.assign(count, value);
 }

@@ -66,14 +66,12 @@
 
 #include <glm/geometric.hpp>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
 #include "error.h"
+#include "huge_pages.h"
 #include "parallel.h"
 #include "shared/gs_shared.h"
 
@@ -996,32 +994,6 @@ void scatterCrossings(const std::vector<Triangle>& tris, const Lattice& lat, Ray
         }
     }
   });
-}
-
-// Fills v with count copies of value. A 512^3 field is half a gigabyte, and faulting it in costs
-// more than computing it, all on the thread that first writes it: so the kernel is asked for
-// transparent huge pages, and the pages are faulted in from all threads at once
-// (MADV_POPULATE_WRITE, Linux 5.14; older kernels refuse it and the fill faults them in).
-template <typename T>
-void allocateHuge(std::vector<T>& v, size_t count, T value, unsigned threads) {
-  v.clear();
-  v.reserve(count);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + 4095) & ~uintptr_t(4095);
-  uintptr_t end = (reinterpret_cast<uintptr_t>(v.data() + count)) & ~uintptr_t(4095);
-  if (end > begin) {
-    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE); // a hint: may fail
-#if defined(MADV_POPULATE_WRITE)
-    constexpr size_t kChunk = size_t(16) << 20; // a multiple of the 2 MiB huge page
-    parallelFor((end - begin + kChunk - 1) / kChunk, 1, threads, [&](size_t c) {
-      uintptr_t from = begin + c * kChunk;
-      madvise(reinterpret_cast<void*>(from), std::min<size_t>(kChunk, end - from),
-              MADV_POPULATE_WRITE); // a hint too
-    });
-#endif
-  }
-#endif
-  v.assign(count, value);
 }
 
 // memset(bytes, 0, count) split over threads.
