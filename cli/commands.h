@@ -20,6 +20,8 @@ int runMannequin(const std::vector<std::string>& argv);
 int runSdf(const std::vector<std::string>& argv);
 int runDemo(const std::vector<std::string>& argv);
 int runOutline(const std::vector<std::string>& argv);
+int runAxes(const std::vector<std::string>& argv);
+int runProfile(const std::vector<std::string>& argv);
 
 // The options every command that computes shares: --gpu, --cpu, --device.
 std::vector<OptionSpec> pathOptions();

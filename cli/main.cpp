@@ -21,6 +21,8 @@ const char* kUsage =
     "  mannequin   build the built-in mannequin body and export it (.glb, .gltf, .obj)\n"
     "  sdf         the signed distance field of a body, written as NRRD\n"
     "  outline     a garment from an outline sketch (Turquin et al. 2004), front and back\n"
+    "  axes        the body and arm axes that profile garments are drawn along\n"
+    "  profile     garments from profile strokes along the body's axes (marching cubes)\n"
     "  demo        mannequin, its field on the GPU and the CPU, and the example garments\n"
     "\n"
     "Run 'garmentsketch <command> --help' for a command's options.\n";
@@ -52,6 +54,10 @@ int main(int argc, char** argv) {
       return gs::cli::runSdf(args);
     if (command == "outline")
       return gs::cli::runOutline(args);
+    if (command == "axes")
+      return gs::cli::runAxes(args);
+    if (command == "profile")
+      return gs::cli::runProfile(args);
     if (command == "demo")
       return gs::cli::runDemo(args);
     std::fprintf(stderr, "garmentsketch: unknown command '%s'\n%s", command.c_str(), kUsage);

@@ -1,0 +1,97 @@
+// garmentsketch profile: garments from profile strokes along the body's axes ("Garment Design
+// System Based on Body Model"), extracted by marching cubes from the body's distance field with
+// a per-node threshold (engine/profile.h), written as glTF with one node per garment.
+#include <cstdio>
+
+#include "axes.h"
+#include "body_report.h"
+#include "commands.h"
+#include "design.h"
+#include "error.h"
+#include "outline_garment.h"
+#include "preview.h"
+#include "profile.h"
+
+namespace gs::cli {
+
+int runProfile(const std::vector<std::string>& argv) {
+  std::vector<OptionSpec> options = {
+      {"--design", "FILE.json", "the design (docs/design-format.md); required"},
+      bodyOption(),
+      {"--voxel", "M", "marching-cubes grid spacing, metres (default 0.02)"},
+      {"--with-body", "", "also write the body into the glTF"},
+      {"--out", "OUT.glb", "output glTF (.glb or .gltf); required"},
+      {"--obj", "OUT.obj", "also write OBJ"},
+      {"--png", "PREVIEW.png", "also write a shaded front and side view"}};
+  for (const OptionSpec& o : pathOptions())
+    options.push_back(o);
+  CommandSpec spec{"profile",
+                   "Builds the garments of a profile design: each is where the distance to the "
+                   "body equals the threshold its strokes give along the body and arm axes, cut "
+                   "exactly at its openings; written as glTF, one node per garment.",
+                   options};
+  Args args(spec, argv);
+  if (args.helpRequested()) {
+    std::fputs(helpText(spec).c_str(), stdout);
+    return 0;
+  }
+  auto designFile = args.value("--design");
+  auto out = args.value("--out");
+  if (!designFile)
+    throw UsageError("profile: --design FILE.json is required");
+  if (!out)
+    throw UsageError("profile: --out OUT.glb is required");
+  float voxel = args.floatValue("--voxel", 0.0025f, 0.1f).value_or(0.02f);
+  ComputePath path = chooseComputePath(args);
+  Design design = readDesign(*designFile);
+  Body body = loadBodyOrMannequin(args);
+  std::string bodySource = args.valueOr("--body", "mannequin");
+  std::printf("%s\n", describeBody(body).c_str());
+  BodyAxes axes = design.axes ? *design.axes : fitAxes(body, bodySource);
+  std::printf("%s\n", describeAxes(axes).c_str());
+
+  GridOptions gridOptions;
+  gridOptions.voxel = voxel;
+  gridOptions.margin = profileGridMargin(design, voxel);
+  GridSpec grid = makeGridSpec(computeBounds(body.mesh), gridOptions);
+  std::printf("%s\npath: %s (distance field); CPU (profile stages)\n", describeGrid(grid).c_str(),
+              path.description.c_str());
+  std::fflush(stdout);
+  SdfRun sdf = computeSdfOnPath(path, body.mesh, grid);
+  std::printf("distance field: %.0f ms (%s)\n", sdf.wallMs, sdf.stages.c_str());
+
+  ProfileTimings timings;
+  std::vector<ProfileGarment> garments =
+      buildProfileGarments(sdf.field, axes, design, *designFile, {}, &timings);
+  ExportScene scene;
+  for (size_t i = 0; i < garments.size(); ++i) {
+    const ProfileGarment& g = garments[i];
+    MeshTopology topology = analyzeTopology(g.mesh);
+    std::printf("garment '%s': %s triangles, %zu openings, %s\n", g.name.c_str(),
+                withThousands(g.mesh.triangleCount()).c_str(), g.openings,
+                topology.nonManifoldEdges ? "NOT manifold" : "manifold");
+    scene.meshes.push_back(profileExportMesh(g, design.garments[i].material));
+  }
+  std::printf("time: threshold %.1f ms, marching cubes %.1f ms, openings %.1f ms\n",
+              timings.thresholdMs, timings.marchMs, timings.clipMs);
+  if (args.flag("--with-body"))
+    scene.meshes.push_back(bodyExportMesh(body));
+  saveGltf(scene, *out);
+  std::printf("wrote %s\n", out->c_str());
+  if (auto obj = args.value("--obj")) {
+    saveObj(scene, *obj);
+    std::printf("wrote %s\n", obj->c_str());
+  }
+  if (auto png = args.value("--png")) {
+    ExportScene view = scene;
+    if (!args.flag("--with-body"))
+      view.meshes.push_back(bodyExportMesh(body));
+    PreviewOptions preview;
+    preview.bodyMesh = int(view.meshes.size()) - 1;
+    writePng(renderPreview(view, preview), *png);
+    std::printf("wrote %s\n", png->c_str());
+  }
+  return 0;
+}
+
+} // namespace gs::cli

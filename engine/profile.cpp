@@ -1,0 +1,504 @@
+// Profile garments, CPU reference: "Garment Design System Based on Body Model" (a garment is the
+// level set distance-to-body = threshold, the threshold read per grid node from the strokes of
+// the axis region the node belongs to, extracted by marching cubes), with the additions stated in
+// engine/profile.h: a blended armhole, openings cut exactly on their planes, skirt mode's hip
+// prism and layers that enclose the layers under them.
+#include "profile.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+#include <glm/geometric.hpp>
+
+#include "error.h"
+#include "huge_pages.h"
+#include "marching_cubes.h"
+#include "parallel.h"
+
+namespace gs {
+
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr float kFar = 1e6f; // clip value of a node no stroke of its region reaches
+
+double msSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+float smoothstep(float edge0, float edge1, float x) {
+  float s = std::clamp((x - edge0) / (edge1 - edge0), 0.0f, 1.0f);
+  return s * s * (3.0f - 2.0f * s);
+}
+
+struct AxisFrame {
+  glm::vec3 start{0.0f};
+  glm::vec3 dir{0.0f, 1.0f, 0.0f}; // unit
+  float length = 1.0f;
+
+  explicit AxisFrame(const Axis& axis)
+      : start(axis.start), dir(glm::normalize(axis.end - axis.start)), length(axis.length()) {}
+  float along(glm::vec3 p) const { return glm::dot(p - start, dir); } // metres from start
+  float radial(glm::vec3 p, float alongValue) const {
+    return glm::length(p - start - alongValue * dir);
+  }
+};
+
+// The value of a stroke at t, t inside its range.
+float strokeValue(const ProfileStroke& stroke, float t) {
+  auto it = std::upper_bound(stroke.begin(), stroke.end(), t,
+                             [](float v, const ProfilePoint& p) { return v < p.t; });
+  if (it == stroke.begin())
+    return stroke.front().d;
+  if (it == stroke.end())
+    return stroke.back().d;
+  const ProfilePoint& a = *(it - 1);
+  const ProfilePoint& b = *it;
+  float s = (t - a.t) / (b.t - a.t);
+  return a.d + s * (b.d - a.d);
+}
+
+struct AxisValue {
+  float threshold = kNaN; // NaN: no stroke within the clip margin
+  float clip = kFar;      // metres past the nearest range end
+};
+
+// The strokes of one axis at parameter t. joinedStart: a stroke starting at t = 0 is held
+// inwards (the sleeve's join at the shoulder) instead of ending there.
+AxisValue axisValue(const std::vector<ProfileStroke>& strokes, float t, float length, float margin,
+                    bool joinedStart) {
+  AxisValue out;
+  for (const ProfileStroke& stroke : strokes) {
+    float t0 = stroke.front().t, t1 = stroke.back().t;
+    float beyondEnd = (t - t1) * length;
+    float beforeStart = (joinedStart && t0 <= 0.0f) ? -kFar : (t0 - t) * length;
+    float clip = std::max(beyondEnd, beforeStart);
+    out.clip = std::min(out.clip, clip);
+    if (clip <= margin) {
+      float d = strokeValue(stroke, std::clamp(t, t0, t1));
+      if (!(d <= out.threshold)) // also replaces NaN
+        out.threshold = d;
+    }
+  }
+  return out;
+}
+
+// Signed distance in the xz plane to a convex polygon (counter-clockwise), negative inside.
+float polygonDistance(const std::vector<glm::vec2>& poly, glm::vec2 q) {
+  float best = std::numeric_limits<float>::max();
+  bool inside = true;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    glm::vec2 a = poly[j], b = poly[i];
+    glm::vec2 e = b - a, w = q - a;
+    float cross = e.x * w.y - e.y * w.x;
+    if (cross < 0.0f)
+      inside = false;
+    float s = std::clamp(glm::dot(w, e) / std::max(glm::dot(e, e), 1e-20f), 0.0f, 1.0f);
+    best = std::min(best, glm::length(w - s * e));
+  }
+  return inside ? -best : best;
+}
+
+std::vector<glm::vec2> convexHull(std::vector<glm::vec2> points) {
+  std::sort(points.begin(), points.end(),
+            [](glm::vec2 a, glm::vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  if (points.size() < 3)
+    return {};
+  auto cross = [](glm::vec2 o, glm::vec2 a, glm::vec2 b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+  };
+  std::vector<glm::vec2> hull(2 * points.size());
+  size_t k = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0f)
+      --k;
+    hull[k++] = points[i];
+  }
+  for (size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0f)
+      --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+// The body's section at height y as the convex hull of its marching-squares crossings, in (x, z).
+// Counter-clockwise in (x, z) as convexHull makes it.
+std::vector<glm::vec2> hipHull(const ScalarField& field, float y) {
+  const GridSpec& g = field.grid;
+  std::vector<float> slice(size_t(g.dims.x) * size_t(g.dims.z));
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int i = 0; i < g.dims.x; ++i) {
+      glm::vec3 p = g.position(i, 0, k);
+      p.y = y;
+      slice[size_t(i) + size_t(g.dims.x) * size_t(k)] = field.sample(p);
+    }
+  std::vector<glm::vec2> points;
+  auto at = [&](int i, int k) { return slice[size_t(i) + size_t(g.dims.x) * size_t(k)]; };
+  auto crossing = [&](int i0, int k0, int i1, int k1) {
+    float a = at(i0, k0), b = at(i1, k1);
+    if ((a < 0.0f) == (b < 0.0f))
+      return;
+    float s = a / (a - b);
+    glm::vec3 p0 = g.position(i0, 0, k0), p1 = g.position(i1, 0, k1);
+    points.emplace_back(p0.x + s * (p1.x - p0.x), p0.z + s * (p1.z - p0.z));
+  };
+  for (int k = 0; k < g.dims.z; ++k)
+    for (int i = 0; i < g.dims.x; ++i) {
+      if (i + 1 < g.dims.x)
+        crossing(i, k, i + 1, k);
+      if (k + 1 < g.dims.z)
+        crossing(i, k, i, k + 1);
+    }
+  return convexHull(std::move(points));
+}
+
+// The per-point evaluation behind sampleProfile, with the axes' frames prepared once.
+class ProfileEvaluator {
+public:
+  ProfileEvaluator(const GarmentDesign& garment, const BodyAxes& axes, float voxel,
+                   const ProfileOptions& options)
+      : garment_(garment), body_(axes.body), margin_(kClipMarginVoxels * voxel),
+        blend_(options.blendWidth) {
+    for (int a = 0; a < 2; ++a)
+      if (axes.arms[a])
+        arms_.push_back({AxisFrame(*axes.arms[a]), a});
+  }
+
+  float bodyT(glm::vec3 p) const { return body_.along(p) / body_.length; }
+
+  ProfileSample operator()(glm::vec3 p) const {
+    float bAlong = body_.along(p);
+    float rBody = body_.radial(p, bAlong);
+    AxisValue b =
+        axisValue(garment_.strokes[0], bAlong / body_.length, body_.length, margin_, false);
+    // The arm side with the largest g (engine/profile.h).
+    float g = -kFar;
+    const ArmFrame* arm = nullptr;
+    float armAlong = 0.0f;
+    for (const ArmFrame& a : arms_) {
+      float along = a.frame.along(p);
+      float ga = std::min(along, rBody - a.frame.radial(p, along));
+      if (ga > g) {
+        g = ga;
+        arm = &a;
+        armAlong = along;
+      }
+    }
+    ProfileSample out;
+    out.region = (arm && g > 0.0f) ? arm->side + 1 : 0;
+    if (!arm || g <= -blend_ - margin_) {
+      out.threshold = b.threshold;
+      out.clip = b.clip;
+      return out;
+    }
+    const std::vector<ProfileStroke>& armStrokes = garment_.strokes[arm->side + 1];
+    if (armStrokes.empty()) {
+      // Sleeveless on this side: the body's surface is cut at g = 0.
+      out.threshold = g < margin_ ? b.threshold : kNaN;
+      out.clip = std::max(b.clip, g);
+      return out;
+    }
+    AxisValue a =
+        axisValue(armStrokes, armAlong / arm->frame.length, arm->frame.length, margin_, true);
+    float w = smoothstep(-blend_, blend_, g);
+    bool hasB = !std::isnan(b.threshold), hasA = !std::isnan(a.threshold);
+    if (hasB && hasA)
+      out.threshold = (1.0f - w) * b.threshold + w * a.threshold;
+    else if (hasB)
+      out.threshold = g < margin_ ? b.threshold : kNaN;
+    else if (hasA)
+      out.threshold = g > -margin_ ? a.threshold : kNaN;
+    else
+      out.threshold = kNaN;
+    out.clip = g < 0.0f ? b.clip : a.clip;
+    return out;
+  }
+
+private:
+  struct ArmFrame {
+    AxisFrame frame;
+    int side;
+  };
+  const GarmentDesign& garment_;
+  AxisFrame body_;
+  std::vector<ArmFrame> arms_;
+  float margin_;
+  float blend_;
+};
+
+// Cuts the surface at clip value 0 (engine/profile.h), keeping c <= 0. Split vertices are shared
+// between the two triangles of their edge; unused vertices are dropped.
+void clipSurface(const IsoSurface& in, const std::vector<float>& clip, float eps,
+                 TriangleMesh& mesh, std::vector<glm::vec3>& normals) {
+  std::vector<float> c(clip);
+  for (float& v : c)
+    if (std::abs(v) <= eps)
+      v = 0.0f; // on the plane: kept, and no sliver triangle is made next to it
+  std::vector<uint32_t> remap(in.mesh.positions.size(), UINT32_MAX);
+  std::unordered_map<uint64_t, uint32_t> splits;
+  mesh.positions.clear();
+  mesh.indices.clear();
+  normals.clear();
+  auto keep = [&](uint32_t v) {
+    if (remap[v] == UINT32_MAX) {
+      remap[v] = uint32_t(mesh.positions.size());
+      mesh.positions.push_back(in.mesh.positions[v]);
+      normals.push_back(in.normals.empty() ? glm::vec3(0.0f) : in.normals[v]);
+    }
+    return remap[v];
+  };
+  // The point where edge (a inside, b outside) crosses c = 0.
+  auto split = [&](uint32_t a, uint32_t b) {
+    if (c[a] == 0.0f)
+      return keep(a);
+    uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+    auto it = splits.find(key);
+    if (it != splits.end())
+      return it->second;
+    float s = c[a] / (c[a] - c[b]);
+    uint32_t index = uint32_t(mesh.positions.size());
+    mesh.positions.push_back(in.mesh.positions[a] +
+                             s * (in.mesh.positions[b] - in.mesh.positions[a]));
+    glm::vec3 n{0.0f};
+    if (!in.normals.empty()) {
+      n = in.normals[a] + s * (in.normals[b] - in.normals[a]);
+      float len = glm::length(n);
+      n = len > 0.0f ? n / len : glm::vec3(0.0f);
+    }
+    normals.push_back(n);
+    splits.emplace(key, index);
+    return index;
+  };
+  auto emit = [&](uint32_t a, uint32_t b, uint32_t d) {
+    if (a != b && b != d && a != d) {
+      mesh.indices.push_back(a);
+      mesh.indices.push_back(b);
+      mesh.indices.push_back(d);
+    }
+  };
+  const std::vector<uint32_t>& idx = in.mesh.indices;
+  for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+    uint32_t v[3] = {idx[t], idx[t + 1], idx[t + 2]};
+    bool inside[3] = {c[v[0]] <= 0.0f, c[v[1]] <= 0.0f, c[v[2]] <= 0.0f};
+    int count = int(inside[0]) + int(inside[1]) + int(inside[2]);
+    if (count == 3) {
+      emit(keep(v[0]), keep(v[1]), keep(v[2]));
+      continue;
+    }
+    if (count == 0)
+      continue;
+    // Rotate (keeping the winding) so that v[0] is the odd one out.
+    int odd = 0;
+    for (int i = 0; i < 3; ++i)
+      if ((count == 1) == inside[i])
+        odd = i;
+    uint32_t a = v[odd], b = v[(odd + 1) % 3], d = v[(odd + 2) % 3];
+    if (count == 1) {
+      uint32_t ab = split(a, b), ad = split(a, d);
+      emit(keep(a), ab, ad);
+    } else {
+      uint32_t ba = split(b, a), da = split(d, a);
+      uint32_t kb = keep(b), kd = keep(d);
+      emit(kb, kd, da);
+      emit(kb, da, ba);
+    }
+  }
+}
+
+} // namespace
+
+ProfileSample sampleProfile(const GarmentDesign& garment, const BodyAxes& axes, glm::vec3 p,
+                            float voxel, const ProfileOptions& options) {
+  return ProfileEvaluator(garment, axes, voxel, options)(p);
+}
+
+std::vector<std::vector<uint32_t>> boundaryLoops(const TriangleMesh& mesh) {
+  std::unordered_map<uint64_t, int> uses;
+  auto key = [](uint32_t a, uint32_t b) {
+    return (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+  };
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+    for (int e = 0; e < 3; ++e)
+      ++uses[key(mesh.indices[t + e], mesh.indices[t + (e + 1) % 3])];
+  std::unordered_map<uint32_t, std::vector<uint32_t>> next;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+    for (int e = 0; e < 3; ++e) {
+      uint32_t a = mesh.indices[t + e], b = mesh.indices[t + (e + 1) % 3];
+      if (uses[key(a, b)] == 1)
+        next[a].push_back(b);
+    }
+  std::vector<std::vector<uint32_t>> loops;
+  for (auto& [start, outs] : next) {
+    while (!outs.empty()) {
+      std::vector<uint32_t> loop{start};
+      uint32_t v = outs.back();
+      outs.pop_back();
+      while (v != start) {
+        loop.push_back(v);
+        auto it = next.find(v);
+        if (it == next.end() || it->second.empty())
+          break;
+        uint32_t w = it->second.back();
+        it->second.pop_back();
+        v = w;
+      }
+      loops.push_back(std::move(loop));
+    }
+  }
+  return loops;
+}
+
+std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance,
+                                                 const BodyAxes& axes, const Design& design,
+                                                 const std::string& source,
+                                                 const ProfileOptions& options,
+                                                 ProfileTimings* timings) {
+  const GridSpec& grid = bodyDistance.grid;
+  if (bodyDistance.values.size() != grid.sampleCount() || grid.dims.x < 2 || grid.dims.y < 2 ||
+      grid.dims.z < 2)
+    throw InputError(source + ": the body's distance field does not match its grid");
+  if (!(options.blendWidth > 0.0f) || !(options.skirtBlend > 0.0f))
+    throw InputError(source + ": blend widths must be positive");
+  validateAxes(axes, "");
+  ProfileTimings local;
+  ProfileTimings& time = timings ? *timings : local;
+  time = {};
+
+  // Nodes farther from the body than any threshold (plus every gap and the clip margin) can hold
+  // no surface: their F is just positive, not evaluated.
+  float maxD = 0.0f;
+  bool anySkirt = false;
+  for (const GarmentDesign& g : design.garments) {
+    anySkirt = anySkirt || g.mode == LowerMode::Skirt;
+    for (const auto& list : g.strokes)
+      for (const ProfileStroke& s : list)
+        for (const ProfilePoint& p : s)
+          maxD = std::max(maxD, p.d);
+  }
+  float far = maxD + design.gap * float(design.garments.size()) + 3.0f * grid.voxel;
+
+  float hipT = axes.hipT;
+  AxisFrame bodyFrame(axes.body);
+  // Skirt mode's prism: 2D distance per (i, k) column to the hull of the hip section.
+  std::vector<float> prism;
+  if (anySkirt) {
+    std::vector<glm::vec2> hull = hipHull(bodyDistance, axes.body.at(hipT).y);
+    if (hull.size() < 3)
+      throw InputError(source + ": skirt mode: the body has no section at the hip line (y = " +
+                       std::to_string(axes.body.at(hipT).y) + " m)");
+    prism.resize(size_t(grid.dims.x) * size_t(grid.dims.z));
+    parallelFor(size_t(grid.dims.z), 1, options.threads, [&](size_t k) {
+      for (int i = 0; i < grid.dims.x; ++i) {
+        glm::vec3 p = grid.position(i, 0, int(k));
+        prism[size_t(i) + size_t(grid.dims.x) * k] = polygonDistance(hull, {p.x, p.z});
+      }
+    });
+  }
+
+  std::vector<ProfileGarment> out;
+  for (size_t gi = 0; gi < design.garments.size(); ++gi) {
+    const GarmentDesign& garment = design.garments[gi];
+    std::string label = source + ": garment " + std::to_string(gi) + " '" + garment.name + "'";
+    bool armStrokes = !garment.strokes[1].empty() || !garment.strokes[2].empty();
+    if (armStrokes && !axes.hasArms())
+      throw InputError(label + " has arm strokes, but the body has no arm axes (" + axes.source +
+                       ")");
+    auto start = std::chrono::steady_clock::now();
+    ProfileEvaluator evaluate(garment, axes, grid.voxel, options);
+    bool skirt = garment.mode == LowerMode::Skirt;
+    ProfileGarment result;
+    result.name = garment.name;
+    result.field.grid = grid;
+    allocateHuge(result.field.values, grid.sampleCount(), 0.0f);
+    std::vector<float>& F = result.field.values;
+    parallelFor(size_t(grid.dims.z), 1, options.threads, [&](size_t k) {
+      for (int j = 0; j < grid.dims.y; ++j)
+        for (int i = 0; i < grid.dims.x; ++i) {
+          size_t n = grid.index(i, j, int(k));
+          glm::vec3 p = grid.position(i, j, int(k));
+          float d = bodyDistance.values[n];
+          float depth = (hipT - evaluate.bodyT(p)) * bodyFrame.length; // metres below the hips
+          // Lowest distance measure any garment uses here (inner skirts count for outer layers).
+          float lowest = anySkirt && depth > 0.0f
+                             ? std::min(d, prism[size_t(i) + size_t(grid.dims.x) * k])
+                             : d;
+          if (lowest > far) {
+            F[n] = lowest - maxD; // positive: no surface can pass here
+            continue;
+          }
+          ProfileSample s = evaluate(p);
+          if (std::isnan(s.threshold)) {
+            F[n] = kNaN;
+            continue;
+          }
+          float measure = d;
+          if (skirt && depth > 0.0f) {
+            float w = smoothstep(0.0f, options.skirtBlend, depth);
+            measure = d + w * (lowest - d);
+          }
+          float f = measure - s.threshold;
+          for (const ProfileGarment& inner : out) {
+            float fi = inner.field.values[n];
+            if (!std::isnan(fi))
+              f = std::min(f, fi - design.gap);
+          }
+          F[n] = f;
+        }
+    });
+    time.thresholdMs += msSince(start);
+
+    start = std::chrono::steady_clock::now();
+    MarchingCubesOptions mc;
+    mc.threads = options.threads;
+    IsoSurface surface = marchingCubes(result.field, mc);
+    time.marchMs += msSince(start);
+
+    start = std::chrono::steady_clock::now();
+    std::vector<float> clip(surface.mesh.positions.size());
+    parallelFor(clip.size(), 4096, options.threads,
+                [&](size_t v) { clip[v] = evaluate(surface.mesh.positions[v]).clip; });
+    clipSurface(surface, clip, 1e-4f * grid.voxel, result.mesh, result.normals);
+    result.openings = boundaryLoops(result.mesh).size();
+    time.clipMs += msSince(start);
+    if (result.mesh.indices.empty())
+      throw InputError(label + " makes no surface inside the grid (do its strokes reach the "
+                               "body?)");
+    out.push_back(std::move(result));
+  }
+  return out;
+}
+
+} // namespace gs
+
+namespace gs {
+
+ExportMesh profileExportMesh(const ProfileGarment& garment, const Material& material) {
+  ExportMesh m;
+  m.name = garment.name;
+  m.positions = garment.mesh.positions;
+  m.normals = garment.normals;
+  m.indices = garment.mesh.indices;
+  m.baseColor = material.baseColor;
+  m.metallic = material.metallic;
+  m.roughness = material.roughness;
+  m.doubleSided = true;
+  return m;
+}
+
+float profileGridMargin(const Design& design, float voxel) {
+  float maxD = 0.0f;
+  for (const GarmentDesign& g : design.garments)
+    for (const auto& list : g.strokes)
+      for (const ProfileStroke& s : list)
+        for (const ProfilePoint& p : s)
+          maxD = std::max(maxD, p.d);
+  return maxD + design.gap * float(design.garments.size()) + 0.03f + 6.0f * voxel;
+}
+
+} // namespace gs

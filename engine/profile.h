@@ -1,0 +1,113 @@
+#pragma once
+// Profile garments ("Garment Design System Based on Body Model"): each garment is the surface
+// where the distance to the body equals a threshold that varies over space, taken from the
+// design's (t, d) strokes along the body and arm axes (engine/design.h, engine/axes.h) and
+// extracted by marching cubes (engine/marching_cubes.h); this is the CPU reference.
+//
+// Threshold field. Every grid node p is assigned to the body axis or to one arm:
+// - arm a's "arm side" value is g_a(p) = min(s_a, r_body - r_a): s_a is p's signed distance past
+//   the plane through the shoulder joint perpendicular to the arm axis, r_body and r_a its
+//   distances from the body-axis and arm-axis lines. p belongs to the arm with the largest g when
+//   that is positive (beyond the shoulder plane and nearer the arm than the body's centre line),
+//   else to the body. Around the shoulder and armpit this boundary is where the torso's
+//   threshold hands over to the sleeve's.
+// - The sleeve meets the torso without a step: within blendWidth of the boundary (|g| <
+//   blendWidth) the threshold is the smoothstep blend (1 - w) d_body(t_body) + w d_arm(t_arm),
+//   w = smoothstep(-blendWidth, blendWidth, g), so the threshold, and with it the surface, is
+//   continuous and smooth across the armhole; both surfaces are level sets of one field, so they
+//   join into one surface with no gap or fold.
+// - d_axis(t) is the stroke's linear interpolation at p's projection t onto that axis (the
+//   largest d where several strokes of one axis cover t). Beyond a stroke's range the node has no
+//   threshold (NaN: no surface) except within kClipMarginVoxels of the range's end, where the end
+//   value is held so that the surface extends past the end and can be cut there exactly. The
+//   start of an arm stroke at t = 0 is the sleeve's join, not an opening: it is held inwards.
+// - Sleeveless: an arm without strokes has no threshold on its side (no tube along the arm); the
+//   body's surface is cut where g = 0 (the shoulder plane above the armpit).
+//
+// Distance measure: the body's signed distance field; in skirt mode, below the hip line
+// (BodyAxes::hipT) it fades within skirtBlend into min(body distance, distance to the prism
+// extruded downwards from the convex hull of the body's section at the hip line), so sections
+// below the hips are one convex loop around both legs.
+//
+// Layers: garment k's field is min(D - threshold, F_j - gap) over the garments j < k wherever
+// both are defined (F_j their final fields), so it encloses every inner layer grown by the gap:
+// this is the paper's clamp of the outer stroke to the inner one plus gap, per node and in 3D.
+//
+// Surface: marching cubes of F = D - threshold (iso 0; normals from F's gradient), then each
+// opening is cut exactly: every vertex gets the clip value c (metres past the nearest range end,
+// measured along the axis of its region; negative inside the range), triangles are clipped at
+// c = 0, so each opening lies on the plane perpendicular to its axis at the range's end t, and
+// split edges are shared, keeping the mesh welded. The result is manifold and closed except at
+// the openings, as long as the surface stays inside the grid.
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "axes.h"
+#include "design.h"
+#include "grid.h"
+#include "mesh.h"
+
+namespace gs {
+
+constexpr float kClipMarginVoxels = 3.0f;
+
+struct ProfileOptions {
+  float blendWidth = 0.03f; // metres each side of the body/arm boundary; > 0
+  float skirtBlend = 0.05f; // metres below the hip line over which skirt mode fades in; > 0
+  unsigned threads = 0;     // 0 = all hardware threads
+};
+
+struct ProfileTimings {
+  double thresholdMs = 0.0; // threshold field and F, all garments
+  double marchMs = 0.0;     // marching cubes
+  double clipMs = 0.0;      // cutting the openings and compacting
+};
+
+struct ProfileGarment {
+  std::string name;
+  TriangleMesh mesh;              // welded, indexed, counter-clockwise seen from outside
+  std::vector<glm::vec3> normals; // one per vertex, unit, outwards
+  ScalarField field;              // F on the body field's grid: < 0 inside, NaN where undefined
+  size_t openings = 0;            // boundary loops
+};
+
+// Where a node of the grid falls: the values the threshold field is built from (for tests and
+// tools; the stage evaluates the same function).
+struct ProfileSample {
+  float threshold = 0.0f; // metres, NaN where no stroke covers p
+  float clip = 0.0f;      // metres past the nearest range end (<= 0 keeps)
+  int region = 0;         // 0 body, 1 left arm, 2 right arm (largest-g side when g > 0)
+};
+ProfileSample sampleProfile(const GarmentDesign& garment, const BodyAxes& axes, glm::vec3 p,
+                            float voxel, const ProfileOptions& options = {});
+
+// Builds every garment of the design, innermost first, on the grid of `bodyDistance` (the
+// body's signed distance field, engine/sdf.h). Throws InputError "<source>: garment 1 'shirt':
+// ..." for a garment with arm strokes on a body without arm axes, for bad options, or for a
+// garment that makes no surface inside the grid (all its strokes miss the body).
+std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance,
+                                                 const BodyAxes& axes, const Design& design,
+                                                 const std::string& source,
+                                                 const ProfileOptions& options = {},
+                                                 ProfileTimings* timings = nullptr);
+
+// Boundary loops of a welded mesh (edges used by one triangle, followed into loops).
+std::vector<std::vector<uint32_t>> boundaryLoops(const TriangleMesh& mesh);
+
+} // namespace gs
+
+#include "body_io.h"
+
+namespace gs {
+
+// The garment as an ExportMesh named as in the design, with its material's PBR values; double
+// sided, since an open garment's inside is seen through its openings.
+ExportMesh profileExportMesh(const ProfileGarment& garment, const Material& material);
+
+// Grid margin (metres) that keeps every garment of the design inside a grid around the body:
+// the largest stroke distance, every layer's gap, and room for the clip margin and blends.
+float profileGridMargin(const Design& design, float voxel);
+
+} // namespace gs
