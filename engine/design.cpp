@@ -33,6 +33,13 @@ std::string showNumber(double v) {
   return buffer;
 }
 
+// A float limit as written in the source ("0.05", not "0.0500000007").
+std::string showLimit(float v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", double(v));
+  return buffer;
+}
+
 std::string typeOf(const json& value) {
   std::string name = value.type_name();
   return (name == "array" || name == "object" ? "an " : "a ") + name;
@@ -224,7 +231,7 @@ std::vector<ProfileStroke> readStrokes(const json& value, const std::string& whe
         throw InputError(at + ": d = " + showNumber(d) + " m is negative");
       if (!(d <= double(DesignLimits::kMaxDistance)))
         throw InputError(at + ": d = " + showNumber(d) + " m is above the limit " +
-                         showNumber(double(DesignLimits::kMaxDistance)) + " m");
+                         showLimit(DesignLimits::kMaxDistance) + " m");
       drawn.push_back({float(t), float(d)});
     }
     strokes.push_back(makeFunctionOfT(drawn, label));
@@ -374,7 +381,7 @@ Design parseDesign(const std::string& text, const std::string& source) {
     double gap = readNumber(*it, where + "gap");
     if (!(gap >= 0.0 && gap <= double(DesignLimits::kMaxGap)))
       throw InputError(where + "gap = " + showNumber(gap) + " m is outside [0, " +
-                       showNumber(double(DesignLimits::kMaxGap)) + "] m");
+                       showLimit(DesignLimits::kMaxGap) + "] m");
     design.gap = float(gap);
   }
   if (auto it = root.find("axes"); it != root.end())
