@@ -60,5 +60,22 @@ expect 1 "bad.json" -- "$exe" outline --sketch "$tmp/bad.json" --out "$tmp/g.glb
 expect 0 "garment 'skirt': .* 2 open boundary loops" -- "$exe" outline --sketch "$src/examples/skirt.json" --pixel 0.004 --voxel 0.015 --out "$tmp/skirt.glb" --obj "$tmp/skirt.obj" --png "$tmp/skirt.png"
 [ -s "$tmp/skirt.glb" ] && [ -s "$tmp/skirt.obj" ] && [ -s "$tmp/skirt.png" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: outline outputs missing"; }
 
+expect 0 "usage: garmentsketch profile" -- "$exe" profile --help
+expect 0 "usage: garmentsketch axes" -- "$exe" axes --help
+expect 0 "left arm .* 0.0 degrees from horizontal" -- "$exe" axes
+expect 2 "--design FILE.json is required" -- "$exe" profile --out "$tmp/p.glb"
+printf '{"format": "garmentsketch-design", "version": 1, "garments": [{"name": "g", "strokes": {"body": [[[0.2, 0.01], [1.5, 0.01]]]}}]}' >"$tmp/badt.json"
+expect 1 "badt.json: garment 0 'g': body stroke 0, point 1: t = 1.5 is outside" -- "$exe" profile --design "$tmp/badt.json" --out "$tmp/p.glb"
+printf '{"format": "garmentsketch-design", "version": 1, "garments": [{"name": "g", "mode": "kilt", "strokes": {"body": [[[0.2, 0.01], [0.5, 0.01]]]}}]}' >"$tmp/badm.json"
+expect 1 "unknown mode \"kilt\"" -- "$exe" profile --design "$tmp/badm.json" --out "$tmp/p.glb" --png "$tmp/p.png"
+[ ! -e "$tmp/p.glb" ] && [ ! -e "$tmp/p.png" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: profile output left after an error"; }
+if [ -e "$src/../shared/bodies/makehuman_female_apose.glb" ]; then
+  expect 1 "the left arm is [0-9.]+ degrees from horizontal" -- "$exe" axes --body "$src/../shared/bodies/makehuman_female_apose.glb"
+  expect 1 "arm is [0-9.]+ degrees" -- "$exe" profile --design "$src/examples/profile/t_shirt.json" --body "$src/../shared/bodies/makehuman_female_apose.glb" --out "$tmp/p.glb"
+  [ ! -e "$tmp/p.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: profile output left after an A-pose error"; }
+fi
+expect 0 "garment 't-shirt': .* 4 openings, manifold" -- "$exe" profile --cpu --design "$src/examples/profile/t_shirt.json" --voxel 0.03 --out "$tmp/p.glb" --obj "$tmp/p.obj" --png "$tmp/p.png"
+[ -s "$tmp/p.glb" ] && [ -s "$tmp/p.obj" ] && [ -s "$tmp/p.png" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: profile outputs missing"; }
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
