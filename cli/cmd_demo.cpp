@@ -7,13 +7,16 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "axes.h"
 #include "body_io.h"
 #include "body_report.h"
 #include "commands.h"
+#include "design.h"
 #include "error.h"
 #include "mannequin.h"
 #include "outline_garment.h"
 #include "preview.h"
+#include "profile.h"
 #include "vk_context.h"
 
 namespace gs::cli {
@@ -28,15 +31,16 @@ double msSince(std::chrono::steady_clock::time_point start) {
 } // namespace
 
 int runDemo(const std::vector<std::string>& argv) {
-  CommandSpec spec{"demo",
-                   "Builds the mannequin and its distance field on the GPU and the CPU, then the "
-                   "example outline garments on it, writes everything (glb, nrrd, png) to the "
-                   "output folder, and prints tables of times.",
-                   {{"--out-dir", "DIR", "output folder (default out/demo)"},
-                    {"--res", "N", "distance field samples along the longest side (default 128)"},
-                    {"--cpu", "", "skip the Vulkan path"},
-                    {"--examples", "DIR", "example sketches (default: the source tree's)"},
-                    {"--device", "NAME|INDEX", "Vulkan device to use"}}};
+  CommandSpec spec{
+      "demo",
+      "Builds the mannequin and its distance field on the GPU and the CPU, then the example "
+      "outline and profile garments on it, writes everything (glb, nrrd, png) to the output "
+      "folder, and prints tables of times.",
+      {{"--out-dir", "DIR", "output folder (default out/demo)"},
+       {"--res", "N", "distance field samples along the longest side (default 128)"},
+       {"--cpu", "", "skip the Vulkan path"},
+       {"--examples", "DIR", "example sketches (default: the source tree's)"},
+       {"--device", "NAME|INDEX", "Vulkan device to use"}}};
   Args args(spec, argv);
   if (args.helpRequested()) {
     std::fputs(helpText(spec).c_str(), stdout);
@@ -162,6 +166,53 @@ int runDemo(const std::vector<std::string>& argv) {
     std::printf("%-22s  %10s  %12zu  %10.1f  %s, %s\n", name,
                 withThousands(garment.mesh.triangleCount()).c_str(), garment.stats.boundaryLoops,
                 garment.stats.totalMs, out.c_str(), png.c_str());
+  }
+
+  // The profile examples (examples/profile): one field at the default 20 mm voxel, grown to hold
+  // the loosest design, shared by all of them.
+  std::string profileDir = examples + "/profile";
+  std::vector<std::pair<std::string, Design>> designs;
+  for (const char* name : {"long_sleeved_shirt", "t_shirt", "tank_top", "shorts", "trousers",
+                           "dress", "robe", "layered_outfit"}) {
+    std::string file = profileDir + "/" + name + ".json";
+    if (std::filesystem::exists(file))
+      designs.emplace_back(name, readDesign(file));
+  }
+  if (designs.empty())
+    return 0;
+  constexpr float kProfileVoxel = 0.02f;
+  GridOptions profileGrid;
+  profileGrid.voxel = kProfileVoxel;
+  profileGrid.margin = 0.0f;
+  for (const auto& [name, design] : designs)
+    profileGrid.margin = std::max(profileGrid.margin, profileGridMargin(design, kProfileVoxel));
+  SdfRun profileField =
+      computeSdfOnPath(cpuPath, body.mesh, makeGridSpec(computeBounds(body.mesh), profileGrid));
+  BodyAxes axes = fitAxes(body, "mannequin");
+  std::printf("\nprofile garments (CPU path; body field %.0f ms at 20 mm, cached)\n",
+              profileField.wallMs);
+  std::printf("%-22s  %10s  %12s  %10s  %s\n", "design", "triangles", "openings", "time (ms)",
+              "output");
+  for (const auto& [name, design] : designs) {
+    ProfileTimings timings;
+    std::vector<ProfileGarment> garments = buildProfileGarments(
+        profileField.field, design.axes ? *design.axes : axes, design, name, {}, &timings);
+    ExportScene profileScene;
+    size_t triangles = 0, openings = 0;
+    for (size_t i = 0; i < garments.size(); ++i) {
+      profileScene.meshes.push_back(profileExportMesh(garments[i], design.garments[i].material));
+      triangles += garments[i].mesh.triangleCount();
+      openings += garments[i].openings;
+    }
+    profileScene.meshes.push_back(bodyMesh);
+    std::string out = dir + "/profile_" + name + ".glb", png = dir + "/profile_" + name + ".png";
+    saveGltf(profileScene, out);
+    PreviewOptions preview;
+    preview.bodyMesh = int(profileScene.meshes.size()) - 1;
+    writePng(renderPreview(profileScene, preview), png);
+    std::printf("%-22s  %10s  %12zu  %10.1f  %s, %s\n", name.c_str(),
+                withThousands(triangles).c_str(), openings,
+                timings.thresholdMs + timings.marchMs + timings.clipMs, out.c_str(), png.c_str());
   }
   return 0;
 }
