@@ -31,7 +31,8 @@ TEST_CASE("a valid design reads its garments, modes, materials and strokes") {
       parseDesign(designWith(R"({"name": "shirt", "mode": "skirt", "material": {"preset": "denim",
         "color": "#ff0000"}, "strokes": {"body": [[[0.4, 0.02], [0.8, 0.01]]],
         "arms": [[[0, 0.02], [0.5, 0.03]]], "right_arm": [[[0, 0.01], [0.2, 0.01]]]}},
-        {"name": "coat", "material": "leather", "strokes": {"body": [[[0.3, 0.05], [0.85, 0.04]]]}})",
+        {"name": "coat", "material": "leather",
+         "strokes": {"body": [[[0.3, 0.05], [0.85, 0.04]]]}})",
                              R"("gap": 0.005, )"),
                   "d.json");
   REQUIRE(d.garments.size() == 2);
@@ -118,8 +119,8 @@ TEST_CASE("bad designs are refused, each naming what and where") {
             .rfind("d.json: not valid JSON", 0) == 0);
   CHECK(errorOf(R"({"format": "garmentsketch-sketch", "version": 1, "garments": []})") ==
         "d.json: format \"garmentsketch-sketch\" is not \"garmentsketch-design\"");
-  CHECK(errorOf(designWith(R"({"name": "a", "strokes": {"body": [[[0.2, 0.01], [0.5, 0.01]]]}},
-                              {"name": "a", "strokes": {"body": [[[0.2, 0.01], [0.5, 0.01]]]}})")) ==
+  CHECK(errorOf(designWith(R"({"name": "a", "strokes": {"body": [[[0.2, 0.01], [0.5, 0.1]]]}},
+                              {"name": "a", "strokes": {"body": [[[0.2, 0.01], [0.5, 0.1]]]}})")) ==
         "d.json: garments 0 and 1 are both named 'a'");
   CHECK(errorOf(designWith(R"({"name": "g", "strokes": {"body": [[[0.2, 0.01], [0.5, 0.01]]]}})",
                            R"("gap": 0.5, )")) == "d.json: gap = 0.5 m is outside [0, 0.05] m");
