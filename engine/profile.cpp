@@ -474,10 +474,6 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
   return out;
 }
 
-} // namespace gs
-
-namespace gs {
-
 ExportMesh profileExportMesh(const ProfileGarment& garment, const Material& material) {
   ExportMesh m;
   m.name = garment.name;

@@ -45,6 +45,7 @@
 #include <glm/vec3.hpp>
 
 #include "axes.h"
+#include "body_io.h"
 #include "design.h"
 #include "grid.h"
 #include "mesh.h"
@@ -95,12 +96,6 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
 
 // Boundary loops of a welded mesh (edges used by one triangle, followed into loops).
 std::vector<std::vector<uint32_t>> boundaryLoops(const TriangleMesh& mesh);
-
-} // namespace gs
-
-#include "body_io.h"
-
-namespace gs {
 
 // The garment as an ExportMesh named as in the design, with its material's PBR values; double
 // sided, since an open garment's inside is seen through its openings.

@@ -305,3 +305,35 @@ TEST_CASE("layers: an outer garment stays outside the inner one by the gap") {
     REQUIRE(sphere(p) >= 0.02f - 0.1f * kVoxel);
   }
 }
+
+TEST_CASE("region assignment: torso, sleeve, and a continuous blend across the armhole") {
+  GarmentDesign shirt =
+      garment("shirt", {constant(0.3f, 0.868f, 0.05f)}, {constant(0.0f, 0.7f, 0.01f)});
+  BodyAxes axes = torsoAxes();
+  ProfileSample sleeve = sampleProfile(shirt, axes, {0.4f, 1.0f, 0.05f}, kVoxel);
+  CHECK(sleeve.region == 1);
+  CHECK(sleeve.threshold == 0.01f);
+  ProfileSample right = sampleProfile(shirt, axes, {-0.4f, 1.0f, 0.05f}, kVoxel);
+  CHECK(right.region == 2);
+  ProfileSample torso = sampleProfile(shirt, axes, {0.0f, 0.6f, 0.12f}, kVoxel);
+  CHECK(torso.region == 0);
+  CHECK(torso.threshold == 0.05f);
+  CHECK(torso.clip < 0.0f);
+  // On the shoulder plane (g = 0) the blend is half way.
+  CHECK(std::abs(sampleProfile(shirt, axes, {0.13f, 1.0f, 0.15f}, kVoxel).threshold - 0.03f) <
+        1e-6f);
+  // Walking across the boundary in 1 mm steps the threshold never jumps: its slope is at most
+  // 1.5 (smoothstep's) times the difference over the blend's width.
+  float last = sampleProfile(shirt, axes, {0.05f, 1.0f, 0.15f}, kVoxel).threshold;
+  for (float x = 0.051f; x <= 0.25f; x += 0.001f) {
+    float now = sampleProfile(shirt, axes, {x, 1.0f, 0.15f}, kVoxel).threshold;
+    CAPTURE(x);
+    REQUIRE(std::abs(now - last) <= 1.5f * 0.04f / (2.0f * 0.03f) * 0.001f + 1e-6f);
+    last = now;
+  }
+  // Beyond the cuff: no threshold once past the clip margin, and the clip value is the distance
+  // past the cuff's plane.
+  ProfileSample hand = sampleProfile(shirt, axes, {0.13f + 0.9f * 0.51f, 1.0f, 0.0f}, kVoxel);
+  CHECK(std::isnan(hand.threshold));
+  CHECK(std::abs(hand.clip - 0.2f * 0.51f) < 1e-5f);
+}
