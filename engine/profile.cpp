@@ -319,38 +319,55 @@ ProfileSample sampleProfile(const GarmentDesign& garment, const BodyAxes& axes, 
 }
 
 std::vector<std::vector<uint32_t>> boundaryLoops(const TriangleMesh& mesh) {
-  std::unordered_map<uint64_t, int> uses;
-  auto key = [](uint32_t a, uint32_t b) {
-    return (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-  };
-  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+  // Directed edges grouped by their first vertex (counting sort), so that "is b -> a used?" is
+  // a scan of b's few edges: O(edges), no hashing. An edge a -> b is on the boundary when no
+  // triangle uses b -> a.
+  const std::vector<uint32_t>& idx = mesh.indices;
+  size_t n = mesh.positions.size();
+  std::vector<uint32_t> first(n + 1, 0);
+  for (size_t e = 0; e < idx.size(); ++e)
+    ++first[idx[e] + 1];
+  for (size_t v = 0; v < n; ++v)
+    first[v + 1] += first[v];
+  std::vector<uint32_t> target(idx.size());
+  std::vector<uint32_t> fill(first.begin(), first.end() - 1);
+  for (size_t t = 0; t + 2 < idx.size(); t += 3)
     for (int e = 0; e < 3; ++e)
-      ++uses[key(mesh.indices[t + e], mesh.indices[t + (e + 1) % 3])];
-  std::unordered_map<uint32_t, std::vector<uint32_t>> next;
-  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
-    for (int e = 0; e < 3; ++e) {
-      uint32_t a = mesh.indices[t + e], b = mesh.indices[t + (e + 1) % 3];
-      if (uses[key(a, b)] == 1)
-        next[a].push_back(b);
-    }
+      target[fill[idx[t + e]]++] = idx[t + (e + 1) % 3];
+  auto used = [&](uint32_t a, uint32_t b) {
+    for (uint32_t k = first[a]; k < first[a + 1]; ++k)
+      if (target[k] == b)
+        return true;
+    return false;
+  };
+  // next[a]: boundary edges leaving a (a vertex on two openings has two).
   std::vector<std::vector<uint32_t>> loops;
-  for (auto& [start, outs] : next) {
-    while (!outs.empty()) {
-      std::vector<uint32_t> loop{start};
-      uint32_t v = outs.back();
-      outs.pop_back();
-      while (v != start) {
+  std::vector<uint8_t> taken(target.size(), 0);
+  std::vector<uint8_t> boundary(target.size(), 0);
+  for (uint32_t a = 0; a < n; ++a)
+    for (uint32_t k = first[a]; k < first[a + 1]; ++k)
+      boundary[k] = !used(target[k], a);
+  auto nextEdge = [&](uint32_t a) -> int64_t {
+    for (uint32_t k = first[a]; k < first[a + 1]; ++k)
+      if (boundary[k] && !taken[k])
+        return k;
+    return -1;
+  };
+  for (uint32_t a = 0; a < n; ++a)
+    for (int64_t k = nextEdge(a); k >= 0; k = nextEdge(a)) {
+      std::vector<uint32_t> loop{a};
+      taken[size_t(k)] = 1;
+      uint32_t v = target[size_t(k)];
+      while (v != a) {
         loop.push_back(v);
-        auto it = next.find(v);
-        if (it == next.end() || it->second.empty())
+        int64_t step = nextEdge(v);
+        if (step < 0)
           break;
-        uint32_t w = it->second.back();
-        it->second.pop_back();
-        v = w;
+        taken[size_t(step)] = 1;
+        v = target[size_t(step)];
       }
       loops.push_back(std::move(loop));
     }
-  }
   return loops;
 }
 
