@@ -244,6 +244,7 @@ GarmentDesign readGarment(const json& value, size_t index, const std::string& so
   if (!value.is_object())
     throw InputError(label + " is " + typeOf(value) + ", expected an object");
   GarmentDesign g;
+  g.material = *materialPreset("cotton");
   if (auto it = value.find("name"); it != value.end()) {
     if (!it->is_string() || it->get<std::string>().empty())
       throw InputError(label + ": name is " + typeOf(*it) + ", expected a non-empty string");

@@ -399,6 +399,7 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
           maxD = std::max(maxD, p.d);
   }
   float far = maxD + design.gap * float(design.garments.size()) + 3.0f * grid.voxel;
+  float deep = -4.0f * grid.voxel;
 
   float hipT = axes.hipT;
   AxisFrame bodyFrame(axes.body);
@@ -447,6 +448,12 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
                              : d;
           if (lowest > far) {
             F[n] = lowest - maxD; // positive: no surface can pass here
+            continue;
+          }
+          if (d < deep) {
+            // Deep inside the body: every threshold is >= 0, so F is negative here and at every
+            // node of the cubes around, and no surface or gradient stencil reaches this node.
+            F[n] = d;
             continue;
           }
           ProfileSample s = evaluate(p);

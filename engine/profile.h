@@ -70,8 +70,11 @@ struct ProfileGarment {
   std::string name;
   TriangleMesh mesh;              // welded, indexed, counter-clockwise seen from outside
   std::vector<glm::vec3> normals; // one per vertex, unit, outwards
-  ScalarField field;              // F on the body field's grid: < 0 inside, NaN where undefined
-  size_t openings = 0;            // boundary loops
+  // F on the body field's grid: < 0 inside, NaN where no stroke covers the node; nodes more than
+  // 4 voxels inside the body hold their (negative) body distance instead, as no surface or
+  // gradient stencil can reach them.
+  ScalarField field;
+  size_t openings = 0; // boundary loops
 };
 
 // Where a node of the grid falls: the values the threshold field is built from (for tests and
