@@ -49,6 +49,7 @@ int runProfile(const std::vector<std::string>& argv) {
   std::printf("%s\n", describeBody(body).c_str());
   BodyAxes axes = design.axes ? *design.axes : fitAxes(body, bodySource);
   std::printf("%s\n", describeAxes(axes).c_str());
+  checkDesignAgainstAxes(design, axes, *designFile);
 
   GridOptions gridOptions;
   gridOptions.voxel = voxel;

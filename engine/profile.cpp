@@ -371,6 +371,16 @@ std::vector<std::vector<uint32_t>> boundaryLoops(const TriangleMesh& mesh) {
   return loops;
 }
 
+void checkDesignAgainstAxes(const Design& design, const BodyAxes& axes, const std::string& source) {
+  for (size_t gi = 0; gi < design.garments.size(); ++gi) {
+    const GarmentDesign& garment = design.garments[gi];
+    bool armStrokes = !garment.strokes[1].empty() || !garment.strokes[2].empty();
+    if (armStrokes && !axes.hasArms())
+      throw InputError(source + ": garment " + std::to_string(gi) + " '" + garment.name +
+                       "' has arm strokes, but the body has no arm axes (" + axes.source + ")");
+  }
+}
+
 std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance,
                                                  const BodyAxes& axes, const Design& design,
                                                  const std::string& source,
@@ -383,6 +393,7 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
   if (!(options.blendWidth > 0.0f) || !(options.skirtBlend > 0.0f))
     throw InputError(source + ": blend widths must be positive");
   validateAxes(axes, "");
+  checkDesignAgainstAxes(design, axes, source);
   ProfileTimings local;
   ProfileTimings& time = timings ? *timings : local;
   time = {};
@@ -423,10 +434,6 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
   for (size_t gi = 0; gi < design.garments.size(); ++gi) {
     const GarmentDesign& garment = design.garments[gi];
     std::string label = source + ": garment " + std::to_string(gi) + " '" + garment.name + "'";
-    bool armStrokes = !garment.strokes[1].empty() || !garment.strokes[2].empty();
-    if (armStrokes && !axes.hasArms())
-      throw InputError(label + " has arm strokes, but the body has no arm axes (" + axes.source +
-                       ")");
     auto start = std::chrono::steady_clock::now();
     ProfileEvaluator evaluate(garment, axes, grid.voxel, options);
     bool skirt = garment.mode == LowerMode::Skirt;

@@ -97,6 +97,11 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
                                                  const ProfileOptions& options = {},
                                                  ProfileTimings* timings = nullptr);
 
+// The checks buildProfileGarments makes before any work, for callers that want them before the
+// distance field is computed: every garment with arm strokes needs arm axes. Throws InputError
+// "<source>: garment 1 'shirt' has arm strokes, but the body has no arm axes (...)".
+void checkDesignAgainstAxes(const Design& design, const BodyAxes& axes, const std::string& source);
+
 // Boundary loops of a welded mesh (edges used by one triangle, followed into loops).
 std::vector<std::vector<uint32_t>> boundaryLoops(const TriangleMesh& mesh);
 

@@ -74,6 +74,10 @@ if [ -e "$src/../shared/bodies/makehuman_female_apose.glb" ]; then
   expect 1 "arm is [0-9.]+ degrees" -- "$exe" profile --design "$src/examples/profile/t_shirt.json" --body "$src/../shared/bodies/makehuman_female_apose.glb" --out "$tmp/p.glb"
   [ ! -e "$tmp/p.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: profile output left after an A-pose error"; }
 fi
+if [ -e "$src/../shared/bodies/kenney_platformer_character.glb" ]; then
+  expect 1 "garment 0 't-shirt' has arm strokes, but the body has no arm axes" -- "$exe" profile --design "$src/examples/profile/t_shirt.json" --body "$src/../shared/bodies/kenney_platformer_character.glb" --out "$tmp/p.glb"
+  [ ! -e "$tmp/p.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: profile output left for an armless body"; }
+fi
 expect 0 "garment 't-shirt': .* 4 openings, manifold" -- "$exe" profile --cpu --design "$src/examples/profile/t_shirt.json" --voxel 0.03 --out "$tmp/p.glb" --obj "$tmp/p.obj" --png "$tmp/p.png"
 [ -s "$tmp/p.glb" ] && [ -s "$tmp/p.obj" ] && [ -s "$tmp/p.png" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: profile outputs missing"; }
 
