@@ -1,10 +1,10 @@
 // Garment depth from the propagated distances on the GPU (Turquin et al. 2004, section 5; the CPU
-// reference and the argument for the march are in engine/solve_depth.cpp). Rays are independent,
-// so it is one invocation per pixel with the CPU's march (steps |field - d|, at most maxSteps)
-// and its bounded refinements (100 iterations each): every loop of an invocation stays far below
-// llvmpipe's ~65535-iteration cap. The field is split into z-slabs of whole layers (like
-// sdf_gpu); a sample reads two layers, each from one slab picked by a switch with constant
-// indices, so no non-uniform descriptor indexing is needed.
+// reference and the argument for its layer walk are in engine/solve_depth.cpp). Rays are
+// independent, so it is one invocation per pixel running the CPU's walk step for step (at most
+// maxSteps jumps, then at most one pass over the layers): every loop of an invocation stays far
+// below llvmpipe's ~65535-iteration cap. The field is split into z-slabs of whole layers (like
+// sdf_gpu); a layer is read from one slab picked by a switch with constant indices, so no
+// non-uniform descriptor indexing is needed.
 #include "solve_depth_gpu.h"
 
 #include <algorithm>
@@ -93,9 +93,8 @@ void SolveDepthGpuSolver::record(CommandBatch& batch, const Buffer& distance, co
   push.view = glm::vec4(grid.origin, grid.pixel, 0.0f);
   push.image = glm::uvec4(uint32_t(grid.width), uint32_t(grid.height),
                           uint32_t(std::clamp(options.maxSteps, 0, 60000)), 0u);
-  push.params = glm::vec4(std::max(options.minStep, 1e-4f) * spec.voxel,
-                          std::max(options.tolerance, 1e-7f) * spec.voxel,
-                          spec.origin.z + spec.voxel * float(spec.dims.z - 1), spec.origin.z);
+  push.params =
+      glm::vec4(0.0f, 0.0f, spec.origin.z + spec.voxel * float(spec.dims.z - 1), spec.origin.z);
   std::vector<BufferView> slabViews;
   for (uint32_t s = 0; s < kSolveDepthMaxSlabs; ++s) // unused entries repeat slab 0, never read
     slabViews.emplace_back(slabs_[s < slabs_.size() ? s : 0]);

@@ -2,9 +2,9 @@
 // Garment depth per outline pixel on the GPU: same inputs, outputs and semantics as
 // gs::solveDepth (engine/solve_depth.h): the front-most z on the pixel's view ray where the body's
 // signed distance field (metres, engine/grid.h layout) equals the propagated distance d, found by
-// the same march and refinement, one invocation per pixel; the z where |field - d| is smallest
-// where there is no root; NaN where d is NaN. Results agree with the CPU to float rounding of the
-// march (the tests require 0.01 voxel).
+// the same layer walk, one invocation per pixel; the front-most layer where |field - d| is
+// smallest where there is no root; NaN where d is NaN. Results agree with the CPU to float
+// rounding (the tests require 0.01 voxel).
 #include <cstdint>
 
 #include "body_view_gpu.h"
@@ -16,7 +16,7 @@
 namespace gs::gpu {
 
 struct SolveDepthGpuOptions {
-  SolveDepthOptions solve; // tolerance, minStep, maxSteps (capped at 60000); threads unused
+  SolveDepthOptions solve; // maxSteps (capped at 60000); tolerance and threads unused
   // Largest storage-buffer binding for a field slab, bytes; 0 = maxStorageBufferRange. Tests set
   // it small to exercise the z-slab split.
   uint64_t maxBindingBytes = 0;

@@ -15,17 +15,10 @@
 namespace gs {
 
 struct SolveDepthOptions {
-  // Accuracy asked of a root, in voxels. The CPU solver finds the root of the trilinear field
-  // exactly (up to float rounding), so it always meets it; the GPU march refines its bracket until
-  // it is below tolerance voxels. Tension uses it (in metres: tolerance * voxel) as the change of
-  // d worth re-solving.
+  // The change of d worth re-solving, in voxels (tension re-solves pixels whose d moved by more).
+  // The solvers themselves find the root of the trilinear field exactly, up to float rounding.
   float tolerance = 1e-3f;
-  // GPU march only: its smallest step, in voxels. A pair of roots closer than this along the ray
-  // (a d-surface grazed by the ray) may be stepped over; the pixel then gets its closest depth,
-  // where |field - d| is within about minStep voxels of zero anyway. The CPU walk visits every
-  // cell it cannot rule out and never steps over a root.
-  float minStep = 0.1f;
-  int maxSteps = 4096;  // per ray: march steps (GPU) or layer jumps (CPU) before giving up
+  int maxSteps = 4096;  // per ray: layer jumps before giving up (CPU and GPU walk alike)
   unsigned threads = 0; // 0 = all hardware threads
 };
 

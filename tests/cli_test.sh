@@ -59,6 +59,17 @@ expect 1 "bad.json" -- "$exe" outline --sketch "$tmp/bad.json" --out "$tmp/g.glb
 [ ! -e "$tmp/g.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: g.glb left after an error"; }
 expect 0 "garment 'skirt': .* 2 open boundary loops" -- "$exe" outline --sketch "$src/examples/skirt.json" --pixel 0.004 --voxel 0.015 --out "$tmp/skirt.glb" --obj "$tmp/skirt.obj" --png "$tmp/skirt.png"
 [ -s "$tmp/skirt.glb" ] && [ -s "$tmp/skirt.obj" ] && [ -s "$tmp/skirt.png" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: outline outputs missing"; }
+# The GPU path end to end (lavapipe here; skipped where there is no Vulkan device at all).
+out=$("$exe" outline --sketch "$src/examples/skirt.json" --gpu --pixel 0.006 --voxel 0.03 --out "$tmp/skirt-gpu.glb" 2>&1)
+if grep -q "no Vulkan" <<<"$out"; then
+  echo "skipped: outline --gpu (no Vulkan device)"
+elif grep -q "^path: GPU" <<<"$out" && grep -qE "garment 'skirt': .* 2 open boundary loops" <<<"$out" && [ -s "$tmp/skirt-gpu.glb" ]; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1))
+  echo "FAIL: outline --gpu, output:"
+  echo "$out" | head -20
+fi
 
 expect 0 "usage: garmentsketch profile" -- "$exe" profile --help
 expect 0 "usage: garmentsketch axes" -- "$exe" axes --help

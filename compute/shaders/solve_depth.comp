@@ -1,4 +1,4 @@
-// Garment depth per pixel: march down the ray by |field - d|, then regula falsi or golden section.
+// Garment depth per pixel: the layer walk of engine/solve_depth.cpp down the view ray.
 // Bindings: 0 = field slabs[], 1 = distance d (NaN = skip), 2 = view info, 3 = z, 4 = counts.
 // Dispatch: one thread per pixel, threads (width, height); layouts in solve_depth_shared.h.
 #version 460
@@ -14,7 +14,6 @@ layout(std430, binding = 3) writeonly buffer Depth { float depth[]; };
 layout(std430, binding = 4) buffer Counts { uint counts[]; };
 
 // The ray of this invocation: trilinear set-up of its x and y (gs_shared.h), done once.
-ivec3 rayCell;
 vec2 rayT;
 uint rayColumn[4]; // local index of the (x, y) corners 00, 10, 01, 11 in layer 0
 float rayD;
@@ -36,68 +35,15 @@ vec4 layerCorners(uint k) {
   return vec4(0.0);
 }
 
-// field - d at height z on the ray, the z part of trilinearSetup and trilinearBlend.
-float g(float z) {
-  ivec3 dims = ivec3(pc.fieldDims.xyz);
-  float gz = clamp((z - pc.fieldOriginVoxel.z) / pc.fieldOriginVoxel.w, 0.0, float(dims.z - 1));
-  int k = min(int(floor(gz)), max(dims.z - 2, 0));
-  float tz = gz - float(k);
-  vec4 c0 = layerCorners(uint(k)), c1 = layerCorners(uint(min(k + 1, dims.z - 1)));
-  return trilinearBlend(c0.x, c0.y, c0.z, c0.w, c1.x, c1.y, c1.z, c1.w, vec3(rayT, tz)) - rayD;
+// The field on the ray at node layer k: the four (x, y) corners blended in x then y, with the
+// arithmetic of engine/solve_depth.cpp's Column::at (and so of trilinearBlend at a layer).
+float columnAt(int k) {
+  vec4 c = layerCorners(uint(k));
+  return mix(mix(c.x, c.y, rayT.x), mix(c.z, c.w, rayT.x), rayT.y);
 }
 
-// Illinois regula falsi on [lo, hi] with g(lo) <= 0 < g(hi).
-float refineRoot(float lo, float glo, float hi, float ghi, float width) {
-  int side = 0;
-  float z = lo;
-  for (int iteration = 0; iteration < 100 && hi - lo > width; ++iteration) {
-    z = (glo * hi - ghi * lo) / (glo - ghi);
-    if (!(z > lo && z < hi))
-      z = 0.5 * (lo + hi);
-    float gz = g(z);
-    if (gz == 0.0)
-      return z;
-    if (gz < 0.0) {
-      lo = z;
-      glo = gz;
-      if (side == -1)
-        ghi *= 0.5;
-      side = -1;
-    } else {
-      hi = z;
-      ghi = gz;
-      if (side == 1)
-        glo *= 0.5;
-      side = 1;
-    }
-  }
-  z = (glo * hi - ghi * lo) / (glo - ghi);
-  return (z >= lo && z <= hi) ? z : 0.5 * (lo + hi);
-}
-
-// Golden-section search for the minimum of |g| on [lo, hi].
-float refineClosest(float lo, float hi, float width) {
-  const float invPhi = 0.6180339887;
-  float a = lo, b = hi;
-  float c = b - invPhi * (b - a), e = a + invPhi * (b - a);
-  float gc = abs(g(c)), ge = abs(g(e));
-  for (int iteration = 0; iteration < 100 && b - a > width; ++iteration) {
-    if (gc <= ge) {
-      b = e;
-      e = c;
-      ge = gc;
-      c = b - invPhi * (b - a);
-      gc = abs(g(c));
-    } else {
-      a = c;
-      c = e;
-      gc = ge;
-      e = a + invPhi * (b - a);
-      ge = abs(g(e));
-    }
-  }
-  return gc <= ge ? c : e;
-}
+// The root, in layer units, of the linear function with a at layer k and b at k + 1 (a <= 0 < b).
+float cellRoot(int k, float a, float b) { return float(k) + clamp(a / (a - b), 0.0, 1.0); }
 
 void main() {
   uvec2 id = gl_GlobalInvocationID.xy;
@@ -116,7 +62,6 @@ void main() {
   ivec3 cell;
   vec3 t;
   trilinearSetup(vec3(c, origin.z), origin, voxel, dims, cell, t);
-  rayCell = cell;
   rayT = t.xy;
   for (int corner = 0; corner < 4; ++corner) {
     ivec2 q = min(cell.xy + ivec2(corner & 1, corner >> 1), dims.xy - 1);
@@ -126,46 +71,63 @@ void main() {
 
   const float zTop = pc.params.z, zBottom = pc.params.w;
   float start = zTop;
-  uint top = info[0];
-  if (top != 0u) {
-    float bodyTop = uintBitsToFloat((top & 0x80000000u) != 0u ? (top & 0x7FFFFFFFu) : ~top);
+  uint topBits = info[0];
+  if (topBits != 0u) {
+    float bodyTop =
+        uintBitsToFloat((topBits & 0x80000000u) != 0u ? (topBits & 0x7FFFFFFFu) : ~topBits);
     start = min(zTop, bodyTop + max(d, 0.0) + 2.0 * voxel + pc.view.z);
   }
   start = max(start, zBottom);
 
-  const float minStep = pc.params.x, width = pc.params.y;
-  float z = start, gv = g(z);
+  // The CPU's layer walk (engine/solve_depth.cpp solveRay), step for step: from the start rounded
+  // up to a node layer, skip g / voxel layers while the field stays above d, then take the linear
+  // root in the first cell that reaches d; the front-most closest layer when none does.
+  const float invVoxel = 1.0 / voxel;
+  const int top = int(clamp(ceil((start - zBottom) * invVoxel), 0.0, float(dims.z - 1)));
+  int k = top;
+  float gk = columnAt(k) - rayD;
   bool solved = false;
-  float result = z;
-  if (gv <= 0.0) { // the d-surface reaches past the top of the grid
-    solved = gv == 0.0;
+  float layer = float(k);
+  if (gk <= 0.0) { // the d-surface reaches past the start: nothing nearer is known
+    solved = gk == 0.0;
   } else {
-    float bestG = gv, bestZ = z, aboveBest = z, belowBest = z;
-    bool bestIsLast = true, found = false;
-    for (uint step = 0u; step < pc.image.z && z > zBottom; ++step) {
-      float zn = max(zBottom, z - max(gv, minStep));
-      float gn = g(zn);
-      if (bestIsLast)
-        belowBest = zn;
-      bestIsLast = false;
-      if (gn <= 0.0) {
-        result = refineRoot(zn, gn, z, gv, width);
-        found = true;
-        break;
+    const float skipScale = 0.999 * invVoxel;
+    for (uint step = 0u; step < pc.image.z && k > 0 && !solved; ++step) {
+      int m = max(k - max(1, int(gk * skipScale)), 0);
+      float gm = columnAt(m) - rayD;
+      if (gm > 0.0) {
+        k = m;
+        gk = gm;
+        continue;
       }
-      if (gn < bestG) {
-        bestG = gn;
-        aboveBest = z;
-        bestZ = belowBest = zn;
-        bestIsLast = true;
+      float gUpper = m + 1 == k ? gk : columnAt(m + 1) - rayD;
+      solved = true;
+      if (gUpper > 0.0) {
+        layer = cellRoot(m, gm, gUpper);
+      } else { // the bound failed (a field that is not a distance): first layer at or below d
+        layer = cellRoot(m, gm, gk);
+        for (int l = k - 1; l > m; --l) {
+          float gl = columnAt(l) - rayD;
+          if (gl <= 0.0) {
+            layer = cellRoot(l, gl, columnAt(l + 1) - rayD);
+            break;
+          }
+        }
       }
-      z = zn;
-      gv = gn;
     }
-    solved = found;
-    if (!found)
-      result = belowBest >= aboveBest ? bestZ : refineClosest(belowBest, aboveBest, width);
+    if (!solved) { // linear between layers, so the closest approach is at a layer
+      float best = 1.0 / 0.0;
+      layer = float(top);
+      for (int l = top; l >= 0; --l) {
+        float gl = abs(columnAt(l) - rayD);
+        if (gl < best) {
+          best = gl;
+          layer = float(l);
+        }
+      }
+    }
   }
+  float result = zBottom + voxel * layer;
   depth[pixel] = result;
   atomicAdd(counts[solved ? 0 : 1], 1u);
 }

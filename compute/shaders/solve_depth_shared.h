@@ -21,7 +21,7 @@ GS_PUSH_BLOCK(SolveDepthPush) {
   uvec4 fieldDims;       // xyz = samples per axis, w = layersPerSlab
   vec4 view;             // xy = centre of pixel (0, 0), z = pixel (metres), w = unused
   uvec4 image;           // x = width, y = height (pixels), z = maxSteps, w = unused
-  vec4 params;           // x = minStep, y = refinement width (metres), z = zTop, w = zBottom
+  vec4 params;           // x, y = unused, z = zTop, w = zBottom
 }
 GS_PUSH_END(SolveDepthPush);
 
