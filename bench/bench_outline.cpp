@@ -169,7 +169,8 @@ int runOutlineBench(const std::vector<std::string>& args) {
             garment = gpu::buildOutlineGarmentGpu(*gpuSolver, sketch, nullptr, options, name);
           } else {
             solver.forgetPropagation();
-            garment = buildOutlineGarment(solver, sketch, nullptr, options, name);
+            // Into the same garment, as the viewer regenerates: its memory is reused.
+            buildOutlineGarment(solver, sketch, nullptr, options, name, garment);
           }
           if (r == 0)
             continue;

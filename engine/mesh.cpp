@@ -25,8 +25,13 @@ Bounds computeBounds(const TriangleMesh& mesh) {
 }
 
 std::vector<glm::vec3> computeVertexNormals(const TriangleMesh& mesh) {
-  const size_t vertexCount = mesh.positions.size(), corners = mesh.indices.size() / 3 * 3;
   std::vector<glm::vec3> normals;
+  computeVertexNormals(mesh, normals);
+  return normals;
+}
+
+void computeVertexNormals(const TriangleMesh& mesh, std::vector<glm::vec3>& normals) {
+  const size_t vertexCount = mesh.positions.size(), corners = mesh.indices.size() / 3 * 3;
   resizeHuge(normals, vertexCount);
   // Each thread owns a range of vertices and walks all triangles in order, adding only to the
   // vertices it owns: every vertex then sums its triangles in triangle order, as a serial loop
@@ -63,7 +68,6 @@ std::vector<glm::vec3> computeVertexNormals(const TriangleMesh& mesh) {
       out[v] = length > 0.0f ? out[v] / length : glm::vec3(0.0f);
     }
   });
-  return normals;
 }
 
 int Body::findJoint(const std::string& jointName) const {

@@ -32,6 +32,8 @@ Bounds computeBounds(const TriangleMesh& mesh);
 
 // Area-weighted vertex normals (unit length; zero for a vertex with no non-degenerate triangle).
 std::vector<glm::vec3> computeVertexNormals(const TriangleMesh& mesh);
+// The same into `normals`, reusing its storage (every entry is overwritten).
+void computeVertexNormals(const TriangleMesh& mesh, std::vector<glm::vec3>& normals);
 
 // Edge topology after welding vertices that share a position exactly.
 struct MeshTopology {

@@ -9,6 +9,7 @@
 // i + width * j, row 0 at the bottom; centres on the lattice pixel * integers). Both panels are in
 // body (x, y): the back panel is NOT mirrored in x. Front-panel z is the garment's front surface
 // (the largest z found), back-panel z its back surface (the smallest).
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -106,6 +107,8 @@ ClosedOutline closedOutlineOrThrow(const Outline& outline, const std::string& na
 ClosedOutline backViewOutline(const Outline& front, const SketchView& back,
                               const SketchSettings& settings, const std::string& name = "back");
 
+struct OutlineGarmentScratch; // outline_garment.h: buildOutlineGarment's reused intermediates
+
 // Keeps the body's distance field (built once, the slow part) and its views at the last pixel
 // size asked for, so that re-solving after each stroke costs only the per-outline stages.
 class OutlineSolver {
@@ -145,6 +148,10 @@ public:
   Panel solveBack(const ClosedOutline& frontOutline, const Panel& front,
                   const ClosedOutline* backOutline = nullptr, const PanelOptions& options = {},
                   const std::string& name = "back outline");
+  // Memory that buildOutlineGarment keeps between regenerations from this solver (its panel
+  // meshes and stitched garment); held here because the solver already is the per-body cache
+  // kept across strokes. Created and used by buildOutlineGarment only; empty until then.
+  std::shared_ptr<OutlineGarmentScratch>& garmentScratch() { return garmentScratch_; }
   // Both panels.
   Garment solve(const ClosedOutline& front, const ClosedOutline* back = nullptr,
                 const PanelOptions& options = {});
@@ -173,6 +180,7 @@ private:
   // to the panel's grid and the depth solver's input.
   BodyView viewScratch_;
   Image unknownScratch_;
+  std::shared_ptr<OutlineGarmentScratch> garmentScratch_;
 };
 
 } // namespace gs

@@ -41,11 +41,12 @@ void exportByPairs(const StitchedGarment& garment, ExportMesh& out) {
   }
 }
 
-// The geometry of garmentExportMesh into `out`. With spareUvIndices (which must be
-// &garment.uvIndices) the uv index array is taken over as the output's index array and rewritten
-// in place, which saves allocating another array of that size (the garment is left without it).
+// The geometry of garmentExportMesh into `out`, reusing the storage of out's arrays and of
+// `firstIn` (scratch, any contents). With spareUvIndices (which must be &garment.uvIndices) the uv
+// index array is swapped with the output's index array and rewritten in place, which saves
+// allocating another array of that size (the garment is left with out's old indices instead).
 void splitAtUvSeams(const StitchedGarment& garment, std::vector<uint32_t>* spareUvIndices,
-                    ExportMesh& out) {
+                    std::vector<std::vector<uint32_t>>& firstIn, ExportMesh& out) {
   // One output vertex per distinct (position, uv) pair, in first-use order. In a stitched garment
   // each uv index belongs to one panel vertex and so to one position, which makes the uv index
   // alone the key: flat arrays indexed by it replace the hash map, and the first-use order comes
@@ -61,7 +62,8 @@ void splitAtUvSeams(const StitchedGarment& garment, std::vector<uint32_t>* spare
   const size_t parts = std::min<size_t>(defaultThreadCount(), std::max<size_t>(1, corners >> 16));
   const size_t partSize = (corners + parts - 1) / parts;
   // firstIn[part][t]: the first corner of that part with uv index t.
-  std::vector<std::vector<uint32_t>> firstIn(parts);
+  if (firstIn.size() < parts)
+    firstIn.resize(parts);
   std::atomic<bool> general{false}, outOfRange{false};
   parallelFor(parts, 1, unsigned(parts), [&](size_t part) {
     std::vector<uint32_t>& first = firstIn[part];
@@ -125,7 +127,7 @@ void splitAtUvSeams(const StitchedGarment& garment, std::vector<uint32_t>* spare
   resizeHuge(out.normals, vertexCount);
   resizeHuge(out.uvs, vertexCount);
   if (spareUvIndices)
-    out.indices = std::move(*spareUvIndices);
+    out.indices.swap(*spareUvIndices);
   else
     resizeHuge(out.indices, corners);
   const uint32_t* uvOfCorner = spareUvIndices ? out.indices.data() : uvIndex.data();
@@ -165,12 +167,29 @@ ExportMesh garmentShell(const std::string& name, glm::vec4 baseColor) {
   return out;
 }
 
+// Resets out's material and name to garmentShell's, keeping its arrays' storage.
+void resetToShell(ExportMesh& out, const std::string& name, glm::vec4 baseColor) {
+  ExportMesh shell = garmentShell(name, baseColor);
+  shell.positions.swap(out.positions);
+  shell.normals.swap(out.normals);
+  shell.uvs.swap(out.uvs);
+  shell.indices.swap(out.indices);
+  out = std::move(shell);
+}
+
+template <typename T>
+void copyInto(std::vector<T>& dst, const std::vector<T>& src) {
+  resizeHuge(dst, src.size());
+  std::copy(src.begin(), src.end(), dst.begin());
+}
+
 } // namespace
 
 ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& name,
                              glm::vec4 baseColor) {
   ExportMesh out = garmentShell(name, baseColor);
-  splitAtUvSeams(garment, nullptr, out);
+  std::vector<std::vector<uint32_t>> firstIn;
+  splitAtUvSeams(garment, nullptr, firstIn, out);
   return out;
 }
 
@@ -277,8 +296,19 @@ float lowestDistance(const ScalarField& field, const std::vector<glm::vec3>& pos
 OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
                                    const Sketch* backSketch, const OutlineGarmentOptions& options,
                                    const std::string& source) {
-  auto start = std::chrono::steady_clock::now();
   OutlineGarment garment;
+  buildOutlineGarment(solver, sketch, backSketch, options, source, garment);
+  return garment;
+}
+
+void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sketch* backSketch,
+                         const OutlineGarmentOptions& options, const std::string& source,
+                         OutlineGarment& garment) {
+  auto start = std::chrono::steady_clock::now();
+  if (!solver.garmentScratch())
+    solver.garmentScratch() = std::make_shared<OutlineGarmentScratch>();
+  OutlineGarmentScratch& scratch = *solver.garmentScratch();
+  garment.stats = {};
   Outline front = replayView(sketch.front, sketch.settings);
   ClosedOutline frontOutline = closedOutlineOrThrow(front, source + ": front outline");
   garment.panels.front = solver.solveFront(frontOutline, options.panel, source + ": front outline");
@@ -300,15 +330,24 @@ OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
   auto meshStart = std::chrono::steady_clock::now();
   PanelMeshOptions frontOptions;
   frontOptions.side = PanelSide::Front;
-  PanelMesh frontMesh = buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
-                                       panelRim(garment.panels.front), frontOptions);
+  PanelMesh& frontMesh = scratch.front;
+  buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
+                 panelRim(garment.panels.front), frontOptions, frontMesh);
   std::string name = sketch.name.empty() ? "garment" : sketch.name;
+  // The results are swapped out of the scratch (rather than moved), so that both keep storage.
   if (options.frontOnly) {
+    garment.panels.back = Panel();
     garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap);
-    garment.normals = computeVertexNormals(frontMesh.mesh);
-    garment.exportMesh = panelExportMesh(frontMesh, name);
+    computeVertexNormals(frontMesh.mesh, garment.normals);
+    // As panelExportMesh(frontMesh, name).
+    resetToShell(garment.exportMesh, name, kGarmentColour);
+    copyInto(garment.exportMesh.positions, frontMesh.mesh.positions);
+    copyInto(garment.exportMesh.indices, frontMesh.mesh.indices);
+    copyInto(garment.exportMesh.normals, garment.normals);
+    copyInto(garment.exportMesh.uvs, frontMesh.uvs);
     garment.stats.boundaryLoops = countBoundaryLoops(frontMesh.mesh);
-    garment.mesh = std::move(frontMesh.mesh);
+    garment.mesh.positions.swap(frontMesh.mesh.positions);
+    garment.mesh.indices.swap(frontMesh.mesh.indices);
   } else {
     auto backStart = std::chrono::steady_clock::now();
     garment.panels.back =
@@ -317,17 +356,20 @@ OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
     double backMs = msSince(backStart);
     PanelMeshOptions backOptions;
     backOptions.side = PanelSide::Back;
-    PanelMesh backMesh = buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
-                                        panelRim(garment.panels.back), backOptions);
-    StitchedGarment stitched = stitchPanels(frontMesh, backMesh);
+    PanelMesh& backMesh = scratch.back;
+    buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
+                   panelRim(garment.panels.back), backOptions, backMesh);
+    StitchedGarment& stitched = scratch.stitched;
+    stitchPanels(frontMesh, backMesh, stitched);
     garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap);
     if (garment.stats.projectedVertices)
-      stitched.normals = computeVertexNormals(stitched.mesh);
+      computeVertexNormals(stitched.mesh, stitched.normals);
     // The same as garmentExportMesh(stitched, name), reusing the uv index array.
-    garment.exportMesh = garmentShell(name, kGarmentColour);
-    splitAtUvSeams(stitched, &stitched.uvIndices, garment.exportMesh);
-    garment.mesh = std::move(stitched.mesh);
-    garment.normals = std::move(stitched.normals);
+    resetToShell(garment.exportMesh, name, kGarmentColour);
+    splitAtUvSeams(stitched, &stitched.uvIndices, scratch.firstUse, garment.exportMesh);
+    garment.mesh.positions.swap(stitched.mesh.positions);
+    garment.mesh.indices.swap(stitched.mesh.indices);
+    garment.normals.swap(stitched.normals);
     garment.stats.boundaryLoops = stitched.boundaryLoops;
     garment.stats.unmatchedSeamVertices = stitched.unmatchedSeamVertices;
     garment.stats.meshMs -= backMs;
@@ -337,7 +379,6 @@ OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
   garment.stats.back = garment.panels.back.stats;
   garment.stats.lowestBodyDistance = lowestDistance(solver.field(), garment.mesh.positions);
   garment.stats.totalMs = msSince(start);
-  return garment;
 }
 
 } // namespace gs

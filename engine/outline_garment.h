@@ -44,6 +44,22 @@ OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
                                    const Sketch* backSketch, const OutlineGarmentOptions& options,
                                    const std::string& source);
 
+// The same into `out` (bit-identical to the by-value overload's result). Regenerating after each
+// stroke reuses memory instead of faulting in a fresh few hundred MiB: out's mesh, normals and
+// export mesh keep their storage, and the intermediates (panel meshes, stitched garment) live in
+// solver.garmentScratch() between calls. After a throw `out` is left in an unspecified state.
+void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sketch* backSketch,
+                         const OutlineGarmentOptions& options, const std::string& source,
+                         OutlineGarment& out);
+
+// buildOutlineGarment's intermediates, kept in OutlineSolver::garmentScratch() so that their
+// arrays keep their storage between regenerations. Contents between calls are meaningless.
+struct OutlineGarmentScratch {
+  PanelMesh front, back;
+  StitchedGarment stitched;
+  std::vector<std::vector<uint32_t>> firstUse; // the export split's per-thread first corners
+};
+
 // The colour garments are exported with unless told otherwise (linear RGBA).
 inline const glm::vec4 kGarmentColour{0.55f, 0.18f, 0.20f, 1.0f};
 

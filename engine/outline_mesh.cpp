@@ -495,6 +495,13 @@ std::vector<glm::vec3> sampleRimPiece(const Polyline2& piece, const std::vector<
 
 PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelRim& rim,
                          const PanelMeshOptions& options) {
+  PanelMesh result;
+  buildPanelMesh(grid, depth, rim, options, result);
+  return result;
+}
+
+void buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelRim& rim,
+                    const PanelMeshOptions& options, PanelMesh& result) {
   validateRim(grid, depth, rim, options);
   const int width = grid.width, height = grid.height;
   const int cellsX = width - 1, cellsY = height - 1;
@@ -681,8 +688,8 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
   };
   traceBoundary();
   std::vector<Loop> loops = findLoops();
-  PanelMesh result;
   result.side = options.side;
+  result.stats = {};
   {
     size_t outer = 0;
     const Loop* largest = nullptr;
@@ -1056,12 +1063,18 @@ PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelR
   }
   result.rimVertices.resize(rimCount);
   std::iota(result.rimVertices.begin(), result.rimVertices.end(), uint32_t(gridVertices));
-  result.rimSeam = std::move(rimSeam);
-  return result;
+  result.rimSeam.assign(rimSeam.begin(), rimSeam.end());
 }
 
 StitchedGarment stitchPanels(const PanelMesh& front, const PanelMesh& back) {
   StitchedGarment garment;
+  stitchPanels(front, back, garment);
+  return garment;
+}
+
+void stitchPanels(const PanelMesh& front, const PanelMesh& back, StitchedGarment& garment) {
+  garment.boundaryLoops = 0;
+  garment.unmatchedSeamVertices = 0;
   const size_t frontCount = front.mesh.positions.size(), backCount = back.mesh.positions.size();
   auto key = [](glm::vec3 p) {
     uint32_t x, y;
@@ -1140,7 +1153,7 @@ StitchedGarment stitchPanels(const PanelMesh& front, const PanelMesh& back) {
   resizeHuge(garment.uvs, front.uvs.size() + back.uvs.size());
   copyParallel(front.uvs.data(), front.uvs.size(), garment.uvs.data());
   copyParallel(back.uvs.data(), back.uvs.size(), garment.uvs.data() + front.uvs.size());
-  garment.normals = computeVertexNormals(mesh);
+  computeVertexNormals(mesh, garment.normals);
   // Only rim edges can stay on the boundary: those whose welded ends are not also a rim edge of
   // the other panel. Each is listed in the direction its triangle uses it (the back's triangles
   // run its counter-clockwise rim backwards).
@@ -1167,7 +1180,6 @@ StitchedGarment stitchPanels(const PanelMesh& front, const PanelMesh& back) {
       open.push_back({a, b});
   }
   garment.boundaryLoops = countEdgeLoops(std::move(open));
-  return garment;
 }
 
 size_t countBoundaryLoops(const TriangleMesh& mesh) {

@@ -145,6 +145,11 @@ std::vector<glm::vec3> sampleRimPiece(const Polyline2& piece, const std::vector<
 // for the pixel size (no cell).
 PanelMesh buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelRim& rim,
                          const PanelMeshOptions& options = {});
+// The same into `out`, whose arrays keep their storage and are overwritten (regenerating after
+// each stroke then reuses memory instead of faulting in fresh pages). The result is identical to
+// a fresh build's; after a throw `out` is left in an unspecified state.
+void buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelRim& rim,
+                    const PanelMeshOptions& options, PanelMesh& out);
 
 struct StitchedGarment {
   TriangleMesh mesh;                // welded: seam vertices are shared by both panels
@@ -161,6 +166,8 @@ struct StitchedGarment {
 // back's. Both panels must come from buildPanelMesh, `front` with PanelSide::Front and `back`
 // with PanelSide::Back.
 StitchedGarment stitchPanels(const PanelMesh& front, const PanelMesh& back);
+// The same into `out`, reusing its arrays' storage (the result is identical to a fresh one's).
+void stitchPanels(const PanelMesh& front, const PanelMesh& back, StitchedGarment& out);
 
 // Boundary loops of a mesh whose vertices are already welded (edges used by one triangle, chained
 // by their vertices). Non-manifold boundary vertices count each outgoing edge once.

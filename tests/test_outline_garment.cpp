@@ -21,12 +21,16 @@ using namespace gs;
 
 namespace {
 
-OutlineSolver& mannequinSolver() {
+const Body& mannequinBody() {
   static Body body = buildMannequin();
+  return body;
+}
+
+OutlineSolver& mannequinSolver() {
   static OutlineSolver solver = [] {
     OutlineSolverOptions options;
     options.field.voxel = 0.015f;
-    return OutlineSolver(body.mesh, options);
+    return OutlineSolver(mannequinBody().mesh, options);
   }();
   return solver;
 }
@@ -257,5 +261,57 @@ TEST_CASE("outline garment: vertex normals sum each vertex's triangles in order,
       v = length > 0.0f ? v / length : glm::vec3(0.0f);
     }
     CHECK(computeVertexNormals(mesh) == reference);
+  }
+}
+
+namespace {
+
+void checkSameGarment(const OutlineGarment& a, const OutlineGarment& b) {
+  CHECK(a.mesh.positions == b.mesh.positions);
+  CHECK(a.mesh.indices == b.mesh.indices);
+  CHECK(a.normals == b.normals);
+  checkSameExport(a.exportMesh, b.exportMesh);
+  CHECK(a.exportMesh.name == b.exportMesh.name);
+  CHECK(a.exportMesh.baseColor == b.exportMesh.baseColor);
+  CHECK(a.exportMesh.roughness == b.exportMesh.roughness);
+  CHECK(a.exportMesh.doubleSided == b.exportMesh.doubleSided);
+  CHECK(a.panels.front.grid.pixelCount() == b.panels.front.grid.pixelCount());
+  CHECK(a.panels.back.grid.pixelCount() == b.panels.back.grid.pixelCount());
+  CHECK(a.panels.back.rim.size() == b.panels.back.rim.size());
+  CHECK(a.stats.boundaryLoops == b.stats.boundaryLoops);
+  CHECK(a.stats.unmatchedSeamVertices == b.stats.unmatchedSeamVertices);
+  CHECK(a.stats.projectedVertices == b.stats.projectedVertices);
+  CHECK(a.stats.lowestBodyDistance == b.stats.lowestBodyDistance);
+}
+
+} // namespace
+
+TEST_CASE("outline garment: regenerating into the same garment gives a fresh build's result") {
+  // One solver and one garment regenerate a sequence of different garments (larger and smaller
+  // meshes, front-only and stitched, with and without pushing vertices out); each result must be
+  // exactly that of a fresh build on a fresh solver (same field), so no stale memory leaks in.
+  struct Step {
+    const char* name;
+    bool frontOnly;
+    float minGap;
+  };
+  OutlineSolver solver(mannequinBody().mesh, mannequinSolver().field());
+  OutlineGarment garment;
+  for (Step step :
+       {Step{"skirt", false, 0.0f}, Step{"skirt", false, 0.0f}, Step{"pullover", false, 0.01f},
+        Step{"skirt", false, 0.0f}, Step{"trousers", true, 0.0f}, Step{"dress", false, 0.0f}}) {
+    CAPTURE(step.name, step.frontOnly, step.minGap);
+    Sketch sketch = readSketch(std::string(GS_SOURCE_DIR) + "/examples/" + step.name + ".json");
+    OutlineGarmentOptions options;
+    options.panel.pixel = 0.004f;
+    options.frontOnly = step.frontOnly;
+    options.minGap = step.minGap;
+    buildOutlineGarment(solver, sketch, nullptr, options, step.name, garment);
+    OutlineSolver freshSolver(mannequinBody().mesh, mannequinSolver().field());
+    OutlineGarment fresh = buildOutlineGarment(freshSolver, sketch, nullptr, options, step.name);
+    CHECK(fresh.mesh.triangleCount() > 0);
+    checkSameGarment(garment, fresh);
+    if (step.minGap > 0.0f)
+      CHECK(fresh.stats.projectedVertices > 0);
   }
 }
