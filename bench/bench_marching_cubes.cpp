@@ -119,17 +119,9 @@ int runMarchingCubesBench(const std::vector<std::string>& args) {
   std::unique_ptr<gpu::Context> context;
   std::unique_ptr<gpu::MarchingCubesGpu> mesher;
   if (gpu) {
-    gpu::ContextOptions options;
-    options.allowSoftware = true;
-    options.device = device;
-    std::string whyNot;
-    context = gpu::Context::create(options, &whyNot);
-    if (!context)
-      std::printf("GPU path skipped: %s\n", whyNot.c_str());
-    else {
+    context = openBenchContext(device);
+    if (context)
       mesher = std::make_unique<gpu::MarchingCubesGpu>(*context);
-      std::printf("GPU: %s (%s)\n", context->device().name.c_str(), context->device().type.c_str());
-    }
   }
   std::printf("CPU: %u threads\n", defaultThreadCount());
   Body body = bodyFile.empty() ? buildMannequin() : loadBody(bodyFile);

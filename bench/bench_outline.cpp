@@ -125,19 +125,10 @@ int runOutlineBench(const std::vector<std::string>& args) {
   std::unique_ptr<gpu::Context> context;
   std::unique_ptr<gpu::OutlineGpuSolver> gpuSolver;
   if (gpu) {
-    gpu::ContextOptions contextOptions;
-    contextOptions.allowSoftware = true;
-    contextOptions.device = device;
-    std::string whyNot;
-    context = gpu::Context::create(contextOptions, &whyNot);
-    if (context) {
-      std::printf("GPU path on %s (%s)\n", context->device().name.c_str(),
-                  context->device().type.c_str());
+    context = openBenchContext(device);
+    if (context)
       gpuSolver = std::make_unique<gpu::OutlineGpuSolver>(*context, body.mesh, solver.field(),
                                                           solverOptions);
-    } else {
-      std::printf("GPU path skipped: %s\n", whyNot.c_str());
-    }
   }
 
   Report report;

@@ -138,17 +138,9 @@ int runSdfBench(const std::vector<std::string>& args) {
   std::unique_ptr<gpu::Context> context;
   std::unique_ptr<gpu::SdfGpuSolver> solver;
   if (gpu) {
-    gpu::ContextOptions options;
-    options.allowSoftware = true;
-    options.device = device;
-    std::string whyNot;
-    context = gpu::Context::create(options, &whyNot);
-    if (!context)
-      std::printf("GPU path skipped: %s\n", whyNot.c_str());
-    else
-      solver = std::make_unique<gpu::SdfGpuSolver>(*context);
+    context = openBenchContext(device);
     if (context)
-      std::printf("GPU: %s (%s)\n", context->device().name.c_str(), context->device().type.c_str());
+      solver = std::make_unique<gpu::SdfGpuSolver>(*context);
   }
   std::printf("CPU: %u threads\n", defaultThreadCount());
 

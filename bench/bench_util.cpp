@@ -44,6 +44,19 @@ void Report::writeJson(const std::string& path) const {
   std::printf("wrote %s\n", path.c_str());
 }
 
+std::unique_ptr<gpu::Context> openBenchContext(const std::string& device) {
+  gpu::ContextOptions options;
+  options.allowSoftware = true;
+  options.device = device;
+  std::string whyNot;
+  std::unique_ptr<gpu::Context> context = gpu::Context::create(options, &whyNot);
+  if (context)
+    std::printf("GPU: %s (%s)\n", context->device().name.c_str(), context->device().type.c_str());
+  else
+    std::printf("GPU path skipped: %s\n", whyNot.c_str());
+  return context;
+}
+
 std::vector<int> parseIntList(const std::string& option, const std::string& text, int lo, int hi) {
   std::vector<int> values;
   std::stringstream stream(text);

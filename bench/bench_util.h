@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "vk_context.h"
 
 namespace gs::bench {
 
@@ -36,6 +39,11 @@ struct Report {
 };
 
 std::string fixed(double v, int decimals);
+
+// The Vulkan device the bench times the GPU path on (any device, software ones included, since
+// the bench compares paths rather than picks one), and a line saying which; or null after a line
+// saying why the GPU path is skipped. `device` is a name substring or index, empty for the first.
+std::unique_ptr<gpu::Context> openBenchContext(const std::string& device);
 
 // A comma-separated list of integers, each in [lo, hi]; throws InputError naming `option`.
 std::vector<int> parseIntList(const std::string& option, const std::string& text, int lo, int hi);
