@@ -18,7 +18,17 @@
 //    b. Plane sweeps (sdf_propagate_plane.comp): planes along +-x, +-y, +-z; each node tests the
 //       triangles of its 3x3 neighbours in the previous plane, so candidates travel in a
 //       45-degree pyramid per sweep and the six pyramids cover every direction. One dispatch per
-//       plane (a wavefront), 8 nodes per thread.
+//       plane (a wavefront), 8 nodes per thread. Each node stamps the sweep that last changed it,
+//       so a later sweep skips a neighbour whose triangle an earlier sweep already offered (from
+//       the third sweep on, 20-60% fewer distance evaluations); each node lists its remaining
+//       candidates and evaluates them in one loop, so that on lavapipe (which runs every side of
+//       a branch under a lane mask, but leaves a loop when no lane is left) eight lanes pay for
+//       their longest list, not for nine candidates each. Triangles are read from a texel buffer
+//       in the CPU reference's prepared form (engine/prepared_triangle.h): lavapipe runs a
+//       storage-buffer load lane by lane and component by component, a texel fetch as one gather.
+//       Measured with callgrind at 124x128x53 on the female T-pose body: 3.68 G instructions for
+//       the whole field against 9.52 G before these changes (one line round and the plain
+//       nine-candidate sweep).
 //    c. Opt-in (SdfGpuOptions::upsample, walkSteps): the new nodes of each finer sub-grid test
 //       the triangles of their coarse cell's corners (sdf_upsample.comp), and after propagation
 //       each node walks greedily over the triangles around the vertex of its triangle nearest to
@@ -41,9 +51,8 @@
 //       spacing, and one-node passes carry them outwards one node per pass. Coarse line sweeps plus
 //       one-node passes without the plane sweeps left coarse nodes 1.6 voxels off far from the
 //       surface.
-//    The default schedule is one line round (cheap seeding of every node) and one plane round;
-//    on grids of 128+ samples per side it runs on the sub-grid of every other node (1/8 of the
-//    work) and two line rounds on the full grid then refine it (SdfGpuOptions::coarseLevels).
+//    The default schedule is one plane round on the full grid (SdfGpuOptions says why no line
+//    round and no coarse level).
 //    Error bound: the stored value is always the exact distance to some real triangle, so it is
 //    never below the true distance (float rounding aside); it exceeds it only where the true
 //    nearest triangle's Voronoi region reaches the node along no chain of neighbours that all
@@ -72,6 +81,7 @@
 #include <cstddef>
 
 #include "error.h"
+#include "prepared_triangle.h"
 #include "shaders/sdf_shared.h"
 #include "shared/gs_shared.h"
 
@@ -99,7 +109,7 @@ using Clock = std::chrono::steady_clock;
 
 // Split-vote nodes that get the generalized winding number; further ones keep the majority vote.
 constexpr uint32_t kFallbackCapacity = 1u << 16;
-constexpr uint32_t kPlaneRun = 8; // nodes per thread in sdf_propagate_plane.comp (kRun)
+constexpr uint32_t kPlaneRun = 8; // nodes per thread along v in sdf_propagate_plane.comp (kRun)
 constexpr uint32_t kJumpRun = 8;  // nodes per thread in sdf_jump.comp (kRun)
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -117,9 +127,39 @@ ProgramDesc desc(const char* name, const uint32_t* spirv, size_t bytes,
   return d;
 }
 
+// The offer limits of plane sweep `sweep` (numbered from 1 in the order +x, -x, +y, -y, +z, -z,
+// repeating per round), packed for sdf_propagate_plane.comp: byte e = 3 * column + row of the
+// result (x = bytes 0-3, y = 4-7, z = 8) is 1 + the last earlier sweep whose window also held
+// the neighbour at that entry's offset, or 0 if none did.
+glm::uvec3 planeOfferLimits(int sweep) {
+  auto axisOf = [](int s) { return ((s - 1) % 6) / 2; };
+  auto behind = [](int s) { return (s - 1) % 2 == 0 ? -1 : 1; }; // offset of the window plane
+  const int axis = axisOf(sweep), uAxis = axis == 0 ? 1 : 0, vAxis = axis == 2 ? 1 : 2;
+  uint32_t words[3] = {0, 0, 0};
+  for (int column = 0; column < 3; ++column)
+    for (int row = 0; row < 3; ++row) {
+      glm::ivec3 offset(0);
+      offset[axis] = behind(sweep);
+      offset[uAxis] = column - 1;
+      offset[vAxis] = row - 1;
+      uint32_t limit = 0;
+      for (int earlier = sweep - 1; earlier >= 1; --earlier)
+        if (offset[axisOf(earlier)] == behind(earlier)) {
+          limit = uint32_t(earlier + 1);
+          break;
+        }
+      const int e = 3 * column + row;
+      words[e / 4] |= limit << (8 * (e % 4));
+    }
+  return glm::uvec3(words[0], words[1], words[2]);
+}
+
 void checkInputs(const TriangleMesh& mesh, const GridSpec& grid) {
   if (mesh.triangleCount() == 0)
     throw InputError("mesh: no triangles");
+  if (mesh.triangleCount() > kSdfMaxTriangles)
+    throw InputError("mesh: " + std::to_string(mesh.triangleCount()) + " triangles, over the " +
+                     std::to_string(kSdfMaxTriangles) + " the GPU distance field numbers");
   for (size_t i = 0; i < mesh.indices.size(); ++i)
     if (mesh.indices[i] >= mesh.positions.size())
       throw InputError("mesh: triangle " + std::to_string(i / 3) + " index " +
@@ -354,6 +394,9 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
                              glm::length(tri[3 * t + 2] - centre)});
     sphereData[t] = glm::vec4(centre, radius * (1.0f + 1e-5f));
   }
+  std::vector<PreparedTriangle> preparedData(sphereData.size());
+  for (size_t t = 0; t < preparedData.size(); ++t)
+    preparedData[t] = prepareTriangle(tri[3 * t], tri[3 * t + 1], tri[3 * t + 2]);
   SlabItems band(slabs), crossings(slabs);
   bandItems(tri, grid, options.bandVoxels * grid.voxel, int(layers), band);
   crossingItems(tri, grid, int(layers), crossings);
@@ -397,6 +440,9 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   Buffer spheres = ctx_.createBuffer(sphereData.size() * sizeof(glm::vec4), MemoryKind::DeviceLocal,
                                      "sdf triangle spheres");
   ctx_.upload(spheres, sphereData.data(), spheres.size());
+  Buffer prepared = ctx_.createTexelBuffer(preparedData.size() * sizeof(PreparedTriangle),
+                                           MemoryKind::DeviceLocal, "sdf prepared triangles");
+  ctx_.upload(prepared, preparedData.data(), prepared.size());
   ctx_.upload(bandBuffer, bandFlat.data(), bandBuffer.size());
   ctx_.upload(crossBuffer, crossFlat.data(), crossBuffer.size());
   Buffer starBuffer =
@@ -481,10 +527,6 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   // Coarse to fine: the full schedule (lineRounds, then planeRounds) on the sub-grid of every
   // 2^coarseLevels-th node, then refineRounds of line sweeps on each finer sub-grid. A coarse
   // level moves candidates 2^L voxels per step for 1/8^L of the work; the finer rounds refine.
-  // Automatic: one level once every side has 128+ samples. Not lower: at 96+ (one coarse level on
-  // the bench's 256x239x99 and 248x256x105 body grids) the female T-pose body measured 98.8% of
-  // 5000 samples within 0.1 voxel (max 0.22), under the 99.9% goal, though the mannequin kept
-  // 99.98% (max 0.11).
   const std::vector<BufferView>* finalViews = &stateViews;
   if (options.jumpFlood) {
     // Jump flooding: each pass reads one buffer of the pair and writes every node of the other,
@@ -507,9 +549,7 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
       pass(1);
     finalViews = views[current];
   } else {
-    const int coarseLevels = options.coarseLevels >= 0
-                                 ? std::min(options.coarseLevels, 8)
-                                 : (std::min({dims.x, dims.y, dims.z}) >= 128 ? 1 : 0);
+    const int coarseLevels = std::clamp(options.coarseLevels, 0, 8);
     for (int level = coarseLevels; level >= 0; --level) {
       if (level != coarseLevels) { // a stage per level, so the bench shows where the time goes
         batch.endStage();
@@ -525,30 +565,39 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
         batch.barrier();
       }
       const int lineRounds = coarsest ? options.lineRounds : options.refineRounds;
-      const int planeRounds = coarsest ? options.planeRounds : 0;
+      // Stamps number at most kSdfMaxSweeps sweeps (6 per round).
+      const int planeRounds = coarsest ? std::clamp(options.planeRounds, 0, 42) : 0;
       for (int round = 0; round < lineRounds; ++round)
         for (int axis = 0; axis < 3; ++axis) {
           push.work = glm::uvec4(stride, 0, 0, 0);
           glm::uvec3 threads = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
           threads.z = 1;
-          batch.dispatch(propagate_[axis], {{triangles}, stateViews}, push, threads);
+          batch.dispatch(propagate_[axis], {{prepared}, stateViews}, push, threads);
           batch.barrier();
         }
-      // Plane rounds: planes along +-x, +-y, +-z, one dispatch and barrier per plane.
+      // Plane rounds: planes along +-x, +-y, +-z, one dispatch and barrier per plane; sweeps
+      // numbered from 1 for the stamps.
       for (int round = 0; round < planeRounds; ++round)
         for (int axis = 0; axis < 3; ++axis)
           for (int direction = 0; direction < 2; ++direction) {
+            const int sweep = 1 + 6 * round + 2 * axis + direction;
             const uint32_t planes = (uint32_t(dims[axis]) - 1) / stride + 1;
             glm::uvec3 runs = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
-            runs.x = (runs.x + kPlaneRun - 1) / kPlaneRun;
+            runs.y = (runs.y + kPlaneRun - 1) / kPlaneRun;
             runs.z = 1;
+            const glm::uvec3 limits = planeOfferLimits(sweep);
+            push.params.y = std::bit_cast<float>(limits.x);
+            push.params.z = std::bit_cast<float>(limits.y);
+            push.params.w = std::bit_cast<float>(limits.z);
             for (uint32_t s = 1; s < planes; ++s) {
               uint32_t t = (direction == 0 ? s : planes - 1 - s) * stride;
-              push.work = glm::uvec4(t, direction == 0 ? t - stride : t + stride, stride, 0);
-              batch.dispatch(propagatePlane_[axis], {{triangles}, stateViews}, push, runs);
+              push.work =
+                  glm::uvec4(t, direction == 0 ? t - stride : t + stride, stride, uint32_t(sweep));
+              batch.dispatch(propagatePlane_[axis], {{prepared}, stateViews}, push, runs);
               batch.barrier();
             }
           }
+      push.params = glm::vec4(push.params.x, 0.0f, 0.0f, 0.0f);
     }
   }
   batch.endStage();

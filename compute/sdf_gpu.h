@@ -23,20 +23,23 @@ struct SdfGpuOptions {
   // Nodes within this many voxels of a triangle get its exact distance in the band pass.
   float bandVoxels = 2.0f;
   // Propagation schedule. First lineRounds of line sweeps (x, y, z lines, each forward and
-  // backward; one dispatch per axis, cheap), then planeRounds of plane sweeps (planes along +-x,
-  // +-y, +-z, each node testing the 3x3 neighbours of the previous plane; one dispatch per plane).
+  // backward; one dispatch per axis), then planeRounds of plane sweeps (planes along +-x, +-y,
+  // +-z, each node testing the 3x3 neighbours of the previous plane; one dispatch per plane).
   // Line sweeps move candidates only along axes, so diagonal directions need several rounds, and
-  // on finely tessellated meshes even 4 rounds left 2-4% of nodes over 0.1 voxel (max 0.3): the
-  // default adds one plane round, which measured 0 of 1000+ samples over 0.1 voxel (max 0.06).
-  int lineRounds = 1;
+  // on finely tessellated meshes even 4 rounds left 2-4% of nodes over 0.1 voxel (max 0.3). One
+  // plane round alone seeds every node from the band and measured 99.9997% of nodes within 0.1
+  // voxel of the CPU reference on the female T-pose body at 248x256x105 (max 0.14), the same as
+  // with a line round before it, which (on lavapipe) only added cost: 19% more instructions at
+  // 124x128x53. Plane rounds are limited to 42 (stamps number the sweeps in 8 bits).
+  int lineRounds = 0;
   int planeRounds = 1;
   // Coarse to fine: the schedule above runs on the sub-grid of every 2^coarseLevels-th node, then
-  // refineRounds of line sweeps on each finer sub-grid down to the full grid (0 = full grid only).
-  // -1 = automatic: 1 when every side has >= 128 samples, else 0. One coarse level cut the
-  // propagation time 2-5x at 128^3 and kept 0 of 1000 samples over 0.1 voxel there, but at 64^3
-  // the sub-grid is too coarse for the surface (0.1-0.6% of samples over 0.1 voxel), and on the
-  // female T-pose body at 248x256x105 it left 1.2% of samples over 0.1 voxel (max 0.22).
-  int coarseLevels = -1;
+  // refineRounds of line sweeps on each finer sub-grid down to the full grid (0 = full grid
+  // only, the default). Cheaper, but near the surface the nearest triangles' regions are thinner
+  // than the coarse spacing: one level left 1.3% of nodes over 0.1 voxel on the female T-pose
+  // body at 248x256x105 (max 0.29) and 0.4% at 496x512x210, against the 0.1% the accuracy goal
+  // allows; at 64^3 0.1-0.6% of samples.
+  int coarseLevels = 0;
   int refineRounds = 2;
   // Opt-in alternative to all of the above (which it then ignores): jump flooding on the full
   // grid (sdf_jump.comp; Rong and Tan 2006), jumps of half the longest side halving down to one

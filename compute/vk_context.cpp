@@ -97,6 +97,7 @@ DeviceInfo describe(VkPhysicalDevice physical, uint32_t index) {
   info.apiVersion = versionString(props.properties.apiVersion);
   info.driverVersion = versionString(props.properties.driverVersion);
   info.maxStorageBufferRange = limits.maxStorageBufferRange;
+  info.maxTexelBufferElements = limits.maxTexelBufferElements;
   info.maxAllocationSize = has11 ? maintenance3.maxMemoryAllocationSize : 0;
   info.maxComputeWorkGroupInvocations = limits.maxComputeWorkGroupInvocations;
   for (int i = 0; i < 3; ++i)
@@ -449,8 +450,8 @@ Buffer Context::createBuffer(uint64_t bytes, MemoryKind kind, const std::string&
   buffer.name_ = name;
   auto info = vkStruct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
   info.size = bytes;
-  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
-               VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
+               VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   GS_VK_CHECK(vkCreateBuffer(device_, &info, nullptr, &buffer.buffer_));
   VkMemoryRequirements req;
@@ -464,6 +465,22 @@ Buffer Context::createBuffer(uint64_t bytes, MemoryKind kind, const std::string&
   if (hostVisible)
     GS_VK_CHECK(vkMapMemory(device_, buffer.memory_, 0, VK_WHOLE_SIZE, 0, &buffer.mapped_));
   setName(VK_OBJECT_TYPE_BUFFER, uint64_t(buffer.buffer_), name);
+  return buffer;
+}
+
+Buffer Context::createTexelBuffer(uint64_t bytes, MemoryKind kind, const std::string& name) {
+  if (bytes % 16 != 0 || bytes / 16 > info_.maxTexelBufferElements)
+    throw VulkanError("buffer \"" + name + "\": " + std::to_string(bytes) +
+                      " bytes is not a whole number of 16-byte texels within the device's " +
+                      std::to_string(info_.maxTexelBufferElements) + " (maxTexelBufferElements)");
+  Buffer buffer = createBuffer(bytes, kind, name);
+  auto info = vkStruct<VkBufferViewCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO);
+  info.buffer = buffer.buffer_;
+  info.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  info.offset = 0;
+  info.range = VK_WHOLE_SIZE;
+  GS_VK_CHECK(vkCreateBufferView(device_, &info, nullptr, &buffer.view_));
+  setName(VK_OBJECT_TYPE_BUFFER_VIEW, uint64_t(buffer.view_), name);
   return buffer;
 }
 
@@ -561,6 +578,7 @@ Buffer& Buffer::operator=(Buffer&& other) noexcept {
     device_ = std::exchange(other.device_, VK_NULL_HANDLE);
     buffer_ = std::exchange(other.buffer_, VK_NULL_HANDLE);
     memory_ = std::exchange(other.memory_, VK_NULL_HANDLE);
+    view_ = std::exchange(other.view_, VK_NULL_HANDLE);
     size_ = std::exchange(other.size_, 0);
     mapped_ = std::exchange(other.mapped_, nullptr);
     name_ = std::move(other.name_);
@@ -575,6 +593,8 @@ Buffer::~Buffer() {
 void Buffer::release() {
   if (!device_)
     return;
+  if (view_)
+    vkDestroyBufferView(device_, view_, nullptr);
   if (buffer_)
     vkDestroyBuffer(device_, buffer_, nullptr);
   if (memory_)
@@ -582,6 +602,7 @@ void Buffer::release() {
   device_ = VK_NULL_HANDLE;
   buffer_ = VK_NULL_HANDLE;
   memory_ = VK_NULL_HANDLE;
+  view_ = VK_NULL_HANDLE;
   mapped_ = nullptr;
   size_ = 0;
 }

@@ -31,9 +31,10 @@ struct DeviceInfo {
   std::string name;
   std::string type; // "discrete", "integrated", "virtual", "cpu" or "other"
   std::string apiVersion, driverVersion;
-  uint64_t maxStorageBufferRange = 0; // bytes one storage-buffer binding may cover
-  uint64_t maxAllocationSize = 0;     // bytes one allocation may have, 0 if unknown
-  uint64_t deviceLocalBytes = 0;      // sum of the device-local heaps
+  uint64_t maxStorageBufferRange = 0;  // bytes one storage-buffer binding may cover
+  uint64_t maxTexelBufferElements = 0; // texels one uniform texel buffer may cover
+  uint64_t maxAllocationSize = 0;      // bytes one allocation may have, 0 if unknown
+  uint64_t deviceLocalBytes = 0;       // sum of the device-local heaps
   uint32_t maxComputeWorkGroupInvocations = 0;
   uint32_t maxComputeWorkGroupCount[3] = {0, 0, 0};
   uint32_t subgroupSize = 0;
@@ -71,6 +72,9 @@ public:
   const std::string& name() const { return name_; }
   // Host pointer to the whole buffer when its memory is host visible, else null.
   void* mapped() const { return mapped_; }
+  // The whole buffer as texels, for uniform texel buffer bindings; null unless the buffer was
+  // made by Context::createTexelBuffer.
+  VkBufferView texelView() const { return view_; }
   explicit operator bool() const { return buffer_ != VK_NULL_HANDLE; }
 
 private:
@@ -79,6 +83,7 @@ private:
   VkDevice device_ = VK_NULL_HANDLE;
   VkBuffer buffer_ = VK_NULL_HANDLE;
   VkDeviceMemory memory_ = VK_NULL_HANDLE;
+  VkBufferView view_ = VK_NULL_HANDLE;
   uint64_t size_ = 0;
   void* mapped_ = nullptr;
   std::string name_;
@@ -106,6 +111,13 @@ public:
 
   // A buffer of `bytes` (> 0, <= maxAllocationSize) named `name` in debuggers and errors.
   Buffer createBuffer(uint64_t bytes, MemoryKind kind, const std::string& name);
+  // A buffer that shaders may also read as a uniform texel buffer of RGBA32F texels
+  // (textureBuffer and texelFetch), as well as bind as a storage buffer. On lavapipe every
+  // storage-buffer load runs lane by lane, component by component (Mesa's emit_load_mem), while
+  // a texel fetch gathers a whole texel for all lanes: for vec4 rows read at lane-varying
+  // indices (triangles) this measured about 2.5x fewer instructions per distance evaluation.
+  // bytes must be a multiple of 16, at most 16 * maxTexelBufferElements.
+  Buffer createTexelBuffer(uint64_t bytes, MemoryKind kind, const std::string& name);
   // Copies host data into / out of buffer[offset, offset + bytes); direct memcpy when mapped,
   // else through a temporary staging buffer and one submitted copy. Blocks until done.
   void upload(Buffer& buffer, const void* data, uint64_t bytes, uint64_t offset = 0);

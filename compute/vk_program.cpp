@@ -17,6 +17,7 @@ ShaderReflection reflectSpirv(const uint32_t* words, size_t bytes, const std::st
     OpTypeInt = 21,
     OpTypeFloat = 22,
     OpTypeVector = 23,
+    OpTypeImage = 25,
     OpTypeArray = 28,
     OpTypeStruct = 30,
     OpTypePointer = 32,
@@ -29,6 +30,7 @@ ShaderReflection reflectSpirv(const uint32_t* words, size_t bytes, const std::st
     DecorationDescriptorSet = 34,
     DecorationOffset = 35,
     ModeLocalSize = 17,
+    DimBuffer = 5,
     StorageClassPushConstant = 9
   };
   size_t count = bytes / 4;
@@ -38,6 +40,7 @@ ShaderReflection reflectSpirv(const uint32_t* words, size_t bytes, const std::st
   std::map<uint32_t, std::pair<uint32_t, uint32_t>> vector, array; // (element, count | length id)
   std::map<uint32_t, std::vector<uint32_t>> structMembers;
   std::map<std::pair<uint32_t, uint32_t>, uint32_t> memberOffset;
+  std::map<uint32_t, uint32_t> imageSampled; // image type -> its Sampled operand, Dim Buffer only
   std::vector<std::pair<uint32_t, uint32_t>> variables; // (pointer type, result)
   uint32_t pushPointer = 0;
   ShaderReflection out;
@@ -60,6 +63,12 @@ ShaderReflection reflectSpirv(const uint32_t* words, size_t bytes, const std::st
       break;
     case OpTypeArray:
       array[w[1]] = {w[2], w[3]};
+      break;
+    case OpTypeImage:
+      if (n >= 9 && w[3] == DimBuffer)
+        imageSampled[w[1]] = w[7];
+      else
+        throw VulkanError("program \"" + name + "\": declares an image other than a texel buffer");
       break;
     case OpTypeStruct:
       structMembers[w[1]] = std::vector<uint32_t>(w + 2, w + n);
@@ -103,12 +112,24 @@ ShaderReflection reflectSpirv(const uint32_t* words, size_t bytes, const std::st
     if (set.count(id) && set[id] != 0)
       throw VulkanError("program \"" + name + "\": uses descriptor set " + std::to_string(set[id]) +
                         "; the runtime binds set 0 only");
-    uint32_t slot = binding[id], descriptors = 1;
-    if (auto it = array.find(pointee[type]); it != array.end())
+    uint32_t slot = binding[id], descriptors = 1, element = pointee[type];
+    if (auto it = array.find(element); it != array.end()) {
       descriptors = constant.count(it->second.second) ? constant[it->second.second] : 0;
-    if (out.bindings.size() <= slot)
+      element = it->second.first;
+    }
+    DescriptorKind kind = DescriptorKind::StorageBuffer;
+    if (auto it = imageSampled.find(element); it != imageSampled.end()) {
+      if (it->second != 1)
+        throw VulkanError("program \"" + name + "\": binding " + std::to_string(slot) +
+                          " is a storage texel buffer, which this runtime does not bind");
+      kind = DescriptorKind::TexelBuffer;
+    }
+    if (out.bindings.size() <= slot) {
       out.bindings.resize(slot + 1, 0);
+      out.kinds.resize(slot + 1, DescriptorKind::StorageBuffer);
+    }
     out.bindings[slot] = descriptors;
+    out.kinds[slot] = kind;
   }
 
   if (pushPointer) {
@@ -155,6 +176,7 @@ Program::Program(Context& ctx, const ProgramDesc& desc)
                       " push-constant bytes but the shader's block has " +
                       std::to_string(shader.pushConstantBytes));
   localSize_ = shader.localSize;
+  kinds_ = shader.kinds;
   uint32_t invocations = localSize_.x * localSize_.y * localSize_.z;
   if (invocations > ctx.device().maxComputeWorkGroupInvocations)
     throw VulkanError("program \"" + name_ + "\": local size " + std::to_string(invocations) +
@@ -164,8 +186,11 @@ Program::Program(Context& ctx, const ProgramDesc& desc)
   try {
     std::vector<VkDescriptorSetLayoutBinding> layoutBindings;
     for (uint32_t b = 0; b < desc.bindings.size(); ++b)
-      layoutBindings.push_back({b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, desc.bindings[b],
-                                VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+      layoutBindings.push_back({b,
+                                kinds_[b] == DescriptorKind::TexelBuffer
+                                    ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
+                                    : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                desc.bindings[b], VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
     auto setInfo = vkStruct<VkDescriptorSetLayoutCreateInfo>(
         VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO);
     setInfo.bindingCount = uint32_t(layoutBindings.size());
@@ -227,6 +252,7 @@ Program& Program::operator=(Program&& other) noexcept {
     name_ = std::move(other.name_);
     localSize_ = other.localSize_;
     bindings_ = std::move(other.bindings_);
+    kinds_ = std::move(other.kinds_);
     pushConstantBytes_ = other.pushConstantBytes_;
   }
   return *this;
@@ -328,12 +354,14 @@ VkDescriptorSet CommandBatch::allocateSet(const Program& program) {
       if (result != VK_ERROR_OUT_OF_POOL_MEMORY && result != VK_ERROR_FRAGMENTED_POOL)
         GS_VK_CHECK(result);
     }
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kDescriptorsPerPool};
+    VkDescriptorPoolSize sizes[2] = {
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kDescriptorsPerPool},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kDescriptorsPerPool}};
     auto poolInfo =
         vkStruct<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
     poolInfo.maxSets = kSetsPerPool;
-    poolInfo.poolSizeCount = 1;
-    poolInfo.pPoolSizes = &size;
+    poolInfo.poolSizeCount = 2;
+    poolInfo.pPoolSizes = sizes;
     VkDescriptorPool pool = VK_NULL_HANDLE;
     GS_VK_CHECK(vkCreateDescriptorPool(ctx_.vkDevice(), &poolInfo, nullptr, &pool));
     pools_.push_back(pool);
@@ -362,6 +390,14 @@ void CommandBatch::dispatch(const Program& program, const Bindings& bindings, co
       if (!view.buffer || !*view.buffer)
         throw VulkanError("program \"" + program.name() + "\": binding " + std::to_string(b) +
                           " is an empty buffer");
+      if (program.kinds()[b] == DescriptorKind::TexelBuffer) {
+        if (!view.buffer->texelView() || view.offset != 0 || view.range != 0)
+          throw VulkanError("program \"" + program.name() + "\": binding " + std::to_string(b) +
+                            " is a texel buffer: it takes a whole buffer made by "
+                            "createTexelBuffer, not \"" +
+                            view.buffer->name() + "\"");
+        continue;
+      }
       uint64_t range = view.range ? view.range : view.buffer->size() - view.offset;
       if (range > ctx_.device().maxStorageBufferRange)
         throw VulkanError("program \"" + program.name() + "\": binding " + std::to_string(b) +
@@ -384,15 +420,20 @@ void CommandBatch::dispatch(const Program& program, const Bindings& bindings, co
   // Consecutive dispatches of one program on the same buffers (plane sweeps: thousands) reuse
   // the bound pipeline and descriptor set; only the push constants change.
   std::vector<VkDescriptorBufferInfo> infos;
-  for (const auto& binding : bindings)
-    for (const BufferView& view : binding)
+  std::vector<VkBufferView> texels; // per descriptor as infos; null for storage buffers
+  for (size_t b = 0; b < bindings.size(); ++b)
+    for (const BufferView& view : bindings[b]) {
       infos.push_back(
           {view.buffer->handle(), view.offset, view.range ? view.range : VK_WHOLE_SIZE});
+      texels.push_back(program.kinds()[b] == DescriptorKind::TexelBuffer ? view.buffer->texelView()
+                                                                         : VK_NULL_HANDLE);
+    }
   auto sameInfo = [](const VkDescriptorBufferInfo& a, const VkDescriptorBufferInfo& b) {
     return a.buffer == b.buffer && a.offset == b.offset && a.range == b.range;
   };
   bool reuse = lastProgram_ == &program && lastInfos_.size() == infos.size() &&
-               std::equal(infos.begin(), infos.end(), lastInfos_.begin(), sameInfo);
+               std::equal(infos.begin(), infos.end(), lastInfos_.begin(), sameInfo) &&
+               texels == lastTexels_;
   if (!reuse) {
     VkDescriptorSet set = allocateSet(program);
     std::vector<VkWriteDescriptorSet> writes;
@@ -404,8 +445,13 @@ void CommandBatch::dispatch(const Program& program, const Bindings& bindings, co
       write.dstSet = set;
       write.dstBinding = b;
       write.descriptorCount = uint32_t(bindings[b].size());
-      write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-      write.pBufferInfo = infos.data() + next;
+      if (program.kinds()[b] == DescriptorKind::TexelBuffer) {
+        write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+        write.pTexelBufferView = texels.data() + next;
+      } else {
+        write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        write.pBufferInfo = infos.data() + next;
+      }
       next += bindings[b].size();
       writes.push_back(write);
     }
@@ -415,6 +461,7 @@ void CommandBatch::dispatch(const Program& program, const Bindings& bindings, co
                             nullptr);
     lastProgram_ = &program;
     lastInfos_ = std::move(infos);
+    lastTexels_ = std::move(texels);
   }
   if (pushBytes)
     vkCmdPushConstants(cmd_, program.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes, push);

@@ -3,9 +3,11 @@
 //
 // A Program is one compute shader turned into a pipeline in one call, from SPIR-V embedded at
 // build time (cmake/Shaders.cmake). Its layout is descriptor set 0 holding bindings 0..N-1, each
-// a storage buffer or an array of them, plus one push-constant block; creation reflects the
-// SPIR-V and throws if the declared bindings, array sizes or push-constant size disagree with
-// the shader. Variants are specialization constants (constant_id 0, 1, ...).
+// a storage buffer or an array of them, or a uniform texel buffer (a `textureBuffer`, bound to a
+// buffer made by Context::createTexelBuffer), plus one push-constant block; creation reflects
+// the SPIR-V (which also tells each binding's kind) and throws if the declared bindings, array
+// sizes or push-constant size disagree with the shader. Variants are specialization constants
+// (constant_id 0, 1, ...).
 //
 // A CommandBatch records fills, dispatches, barriers and timestamped stages into ONE command
 // buffer that is submitted once. Dispatches take thread counts; the batch does the ceiling
@@ -19,6 +21,8 @@
 #include "vk_context.h"
 
 namespace gs::gpu {
+
+enum class DescriptorKind : uint8_t { StorageBuffer, TexelBuffer };
 
 struct ProgramDesc {
   std::string name; // debug name, used in errors
@@ -44,6 +48,7 @@ public:
   const std::string& name() const { return name_; }
   glm::uvec3 localSize() const { return localSize_; }
   const std::vector<uint32_t>& bindings() const { return bindings_; }
+  const std::vector<DescriptorKind>& kinds() const { return kinds_; } // per binding
   uint32_t pushConstantBytes() const { return pushConstantBytes_; }
   VkPipeline pipeline() const { return pipeline_; }
   VkPipelineLayout layout() const { return layout_; }
@@ -58,14 +63,16 @@ private:
   std::string name_;
   glm::uvec3 localSize_{1};
   std::vector<uint32_t> bindings_;
+  std::vector<DescriptorKind> kinds_;
   uint32_t pushConstantBytes_ = 0;
 };
 
 // What a shader declares, read from its SPIR-V (exposed for tests).
 struct ShaderReflection {
   glm::uvec3 localSize{0};
-  std::vector<uint32_t> bindings; // descriptorCount per binding number in set 0 (0 = unused)
-  uint32_t pushConstantBytes = 0; // end of the last push-constant member, 0 if none
+  std::vector<uint32_t> bindings;    // descriptorCount per binding number in set 0 (0 = unused)
+  std::vector<DescriptorKind> kinds; // per binding number, as bindings
+  uint32_t pushConstantBytes = 0;    // end of the last push-constant member, 0 if none
 };
 // Throws VulkanError naming `name` if the words are not a compute module this parser handles.
 ShaderReflection reflectSpirv(const uint32_t* words, size_t bytes, const std::string& name);
@@ -132,6 +139,7 @@ private:
   std::vector<uint64_t> stamps_;
   const Program* lastProgram_ = nullptr; // what the last dispatch bound
   std::vector<VkDescriptorBufferInfo> lastInfos_;
+  std::vector<VkBufferView> lastTexels_;
 };
 
 } // namespace gs::gpu

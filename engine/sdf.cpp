@@ -73,6 +73,7 @@
 #include "error.h"
 #include "huge_pages.h"
 #include "parallel.h"
+#include "prepared_triangle.h"
 #include "shared/gs_shared.h"
 
 namespace gs {
@@ -175,57 +176,8 @@ std::vector<Triangle> gatherTriangles(const TriangleMesh& mesh, std::vector<uint
   return tris;
 }
 
-// A triangle as the distance queries read it: Morton-ordered, five 16-byte rows so that four
-// of them transpose into SIMD lanes with aligned loads.
-//
-// The distance is branch-free, so that it evaluates four (point, triangle) pairs at once: the
-// smallest of the three edge-segment distances and, when the point projects inside, the
-// distance to its projection a + s ab + t ac, where (s, t) come from the dual basis (u, v) of
-// (ab, ac) in the triangle's plane. Every candidate is the distance to a point of the triangle
-// (up to float rounding: the edge points are clamped to their segments, and the projection is
-// only used when 0 <= s, t and s + t <= 1), so the result is never below the exact distance by
-// more than rounding; and the closest point is one of the candidates, so it is the exact
-// distance to rounding. A degenerate triangle (zero area) has uBias = -1, so it is never
-// "inside" and reduces to its edges, which cover it. The scalar and four-lane versions perform
-// the same float operations in the same order and agree bit for bit.
-struct alignas(16) PreparedTriangle {
-  glm::vec3 a;
-  float invAb2; // 1 / |b - a|^2, 0 for a zero-length edge
-  glm::vec3 ab;
-  float invAc2;
-  glm::vec3 ac;
-  float invBc2;
-  glm::vec3 u;
-  float uBias; // 0, or -1 for a degenerate triangle
-  glm::vec3 v;
-  float unused;
-};
-static_assert(sizeof(PreparedTriangle) == 80);
-
-float inverseOrZero(double x) {
-  return x > 0.0 ? float(std::min(1.0 / x, double(std::numeric_limits<float>::max()))) : 0.0f;
-}
-
-PreparedTriangle prepare(const Triangle& t) {
-  PreparedTriangle p{};
-  p.a = t.a;
-  p.ab = t.b - t.a;
-  p.ac = t.c - t.a;
-  glm::dvec3 ab(p.ab), ac(p.ac), bc(p.ac - p.ab);
-  p.invAb2 = inverseOrZero(glm::dot(ab, ab));
-  p.invAc2 = inverseOrZero(glm::dot(ac, ac));
-  p.invBc2 = inverseOrZero(glm::dot(bc, bc));
-  double aa = glm::dot(ab, ab), cc = glm::dot(ac, ac), ac2 = glm::dot(ab, ac);
-  double det = aa * cc - ac2 * ac2; // |ab x ac|^2
-  if (det > 1e-12 * aa * cc && det > 0.0) {
-    p.u = glm::vec3((cc * ab - ac2 * ac) / det);
-    p.v = glm::vec3((aa * ac - ac2 * ab) / det);
-  } else {
-    p.uBias = -1.0f;
-  }
-  return p;
-}
-
+// The distance to a PreparedTriangle (engine/prepared_triangle.h). The scalar and four-lane
+// versions perform the same float operations in the same order and agree bit for bit.
 inline float clamp01(float x) {
   return std::min(std::max(x, 0.0f), 1.0f);
 }
@@ -1022,7 +974,8 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   std::vector<uint32_t> order;
   std::vector<Triangle> tris = gatherTriangles(mesh, order);
   std::vector<PreparedTriangle> prepared(tris.size());
-  parallelFor(tris.size(), 4096, threads, [&](size_t t) { prepared[t] = prepare(tris[t]); });
+  parallelFor(tris.size(), 4096, threads,
+              [&](size_t t) { prepared[t] = prepareTriangle(tris[t].a, tris[t].b, tris[t].c); });
 
   ScalarField field;
   field.grid = grid;

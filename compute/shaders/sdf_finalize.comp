@@ -39,7 +39,7 @@ void main() {
         fallbackNodes[slot] = line.x + dims.x * (line.y + dims.y * k);
     }
     uint bits = uint(state[slab].v[index] >> 32);
-    float distance = bits == kSdfEmptyId ? 3.0e38 : sqrt(uintBitsToFloat(bits));
+    float distance = bits == kSdfEmptyBits ? 3.0e38 : sqrt(uintBitsToFloat(bits));
     scratch[slab].v[index] = floatBitsToInt(inside ? -distance : distance);
   }
 }

@@ -32,11 +32,11 @@ uvec3 row3(uint slab, bool layerOk, uvec3 rowBase, bvec3 rowOk, uint x, bool xOk
   if (!layerOk || !xOk)
     return ids;
   if (rowOk.x)
-    ids.x = uint(src[slab].v[rowBase.x + x] & 0xFFFFFFFFul);
+    ids.x = sdfStateId(uint(src[slab].v[rowBase.x + x]));
   if (rowOk.y)
-    ids.y = uint(src[slab].v[rowBase.y + x] & 0xFFFFFFFFul);
+    ids.y = sdfStateId(uint(src[slab].v[rowBase.y + x]));
   if (rowOk.z)
-    ids.z = uint(src[slab].v[rowBase.z + x] & 0xFFFFFFFFul);
+    ids.z = sdfStateId(uint(src[slab].v[rowBase.z + x]));
   return ids;
 }
 
@@ -110,7 +110,7 @@ void main() {
     uvec3 rightHigh = row3(slabHigh, highOk, baseHigh, rowOk, xr, rightOk);
     uint index = baseMid.y + x;
     uint64_t own = src[slabMid].v[index];
-    uint bestId = uint(own & 0xFFFFFFFFul), bestBits = uint(own >> 32);
+    uint bestId = sdfStateId(uint(own)), bestBits = uint(own >> 32);
     // Nodes within the band radius hold their exact nearest triangle: copied as they are.
     if (bestId == kSdfEmptyId || bestBits > bandBits) {
       vec3 p = sdfNodePosition(uvec3(x, j, k));

@@ -1,19 +1,21 @@
 // Propagation of closest triangles along grid lines: each node compares its triangle with the one
 // carried from its predecessor on the line (exact point-triangle distance), forward then backward.
-// Bindings: 0 = triangles (3 vec4 per triangle), 1 = state slabs[]. Spec constant 0 = AXIS.
+// Bindings: 0 = prepared triangles (texel buffer, 5 texels each: engine/prepared_triangle.h),
+// 1 = state slabs[]. Spec constant 0 = AXIS.
 // Dispatch: one thread per line of the sub-grid of every pc.work.x-th node (the stride, >= 1):
 // threads = the two other axes' sizes divided by the stride, rounded up (x-lines: (ny, nz),
 // y-lines: (nx, nz), z-lines: (nx, ny)), local 64x1 so that k (hence slab) is workgroup-uniform.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_samplerless_texture_functions : require
 #include "gs_shared.h"
 #include "sdf_shared.h"
 #include "sdf_common.glsl"
 
 layout(constant_id = 0) const uint AXIS = 0u;
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer Triangles { vec4 triangles[]; };
+layout(binding = 0) uniform textureBuffer prepared;
 layout(std430, binding = 1) buffer State { uint64_t v[]; } state[kSdfMaxSlabs];
 
 void main() {
@@ -30,9 +32,9 @@ void main() {
   // Slab and in-slab index are tracked incrementally: no division in the loop.
   uint step = stride * (AXIS == 0u ? 1u : (AXIS == 1u ? dims.x : layerNodes));
   uint columnBase = node.x + dims.x * node.y; // z lines: index of layer 0 within a slab
+  uint bandBits = floatBitsToUint(pc.params.x);
   for (uint pass = 0u; pass < 2u; ++pass) {
     uint carried = kSdfEmptyId;
-    vec3 a = vec3(0.0), b = vec3(0.0), c = vec3(0.0);
     uint t = pass == 0u ? 0u : (count - 1u) * stride;
     node[AXIS] = t;
     uint slab = sdfSlab(node.z); // uniform: k is fixed per workgroup, or the loop counter
@@ -60,25 +62,24 @@ void main() {
         }
       }
       uint64_t own = state[slab].v[index];
-      uint ownId = uint(own & 0xFFFFFFFFul);
-      if (ownId == carried)
-        continue;
+      uint ownId = sdfStateId(uint(own)), ownBits = uint(own >> 32);
       // Nodes within the band radius (pc.params.x, squared) are exact: no search, but they
-      // still pass their triangle on.
-      if (carried != kSdfEmptyId && uint(own >> 32) > floatBitsToUint(pc.params.x)) {
+      // still pass their triangle on. The test runs as a loop of zero or one trip: lavapipe
+      // runs a branch under a lane mask whatever the lanes want, but leaves a loop once no
+      // lane is left in it, so groups of lines that agree skip the distance altogether.
+      bool test = ownId != carried && carried != kSdfEmptyId && ownBits > bandBits;
+      bool took = false;
+      for (uint trip = test ? 1u : 0u; trip > 0u; --trip) {
         node[AXIS] = t;
-        uint bits = floatBitsToUint(pointTriangleDistanceSquared(sdfNodePosition(node), a, b, c));
-        if (bits < uint(own >> 32)) {
+        uint bits = floatBitsToUint(
+            SDF_PREPARED_DISTANCE_SQUARED(prepared, sdfNodePosition(node), carried));
+        if (bits < ownBits) {
           state[slab].v[index] = (uint64_t(bits) << 32) | uint64_t(carried);
-          continue;
+          took = true;
         }
       }
-      if (ownId != kSdfEmptyId) {
+      if (!took && ownId != kSdfEmptyId)
         carried = ownId;
-        a = triangles[3u * carried].xyz;
-        b = triangles[3u * carried + 1u].xyz;
-        c = triangles[3u * carried + 2u].xyz;
-      }
     }
   }
 }

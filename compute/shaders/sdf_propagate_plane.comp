@@ -1,104 +1,148 @@
 // Propagation of closest triangles by plane sweeps: every node of plane t (normal AXIS) compares
 // its triangle with those of its 3x3 neighbours in the previous plane (exact point-triangle
 // distance) and keeps the closest, so candidates travel in a 45-degree cone per sweep.
-// Bindings: 0 = triangles (3 vec4 per triangle), 1 = state slabs[]. Spec constant 0 = AXIS.
-// pc.params.x = squared band radius: nodes closer than that are exact and skip the search.
-// Dispatch: one per plane, pc.work = (t, previous plane, stride); on the sub-grid of every
-// stride-th node, one thread per run of kRun sub-grid nodes along u (the lower of the two other
-// axes): threads = (ceil(ceil(size_u / stride) / kRun), ceil(size_v / stride)), local 64x1 so
-// that v (hence the slab) is workgroup-uniform.
+// Bindings: 0 = prepared triangles (engine/prepared_triangle.h, a texel buffer of 5 RGBA32F texels
+// per triangle), 1 = state slabs[].
+// Spec constant 0 = AXIS. pc.params.x = squared band radius: nodes closer than that are exact and
+// skip the search. pc.work = (t, previous plane, stride, sweep number s >= 1); pc.params.yzw =
+// the window's offer limits (below).
+// Dispatch: one per plane, on the sub-grid of every stride-th node; one thread per run of kRun
+// sub-grid nodes along v (the higher of the two other axes), threads = (ceil(size_u / stride),
+// ceil(ceil(size_v / stride) / kRun)), local 64x1: neighbouring lanes hold neighbouring nodes
+// along u, and v (hence the slab of every row read or written) is workgroup-uniform.
+//
+// Offers already made are skipped. Window entry e = 3 * column + row (column, row = 0, 1, 2 for
+// u - stride, u, u + stride and v - stride, v, v + stride) sits at an offset from the node that
+// some earlier sweeps also had in their windows; the host packs, per entry, the limit L_e = 1 +
+// the last such sweep (0 if none) as byte e of params.yzw's bits. A neighbour whose stamp is
+// below L_e has not changed since that sweep offered its triangle to this node (in a sweep the
+// window's plane is done before the node's, so the node saw the neighbour's final value of
+// that sweep), and the node's distance has only fallen since: the offer cannot win again.
+//
+// Cost on lavapipe: a branch runs both sides under a lane mask unless all eight lanes skip it,
+// but a loop stops as soon as every lane is done. So each node first lists the window entries
+// worth evaluating (a triangle, not its own, not already offered, not a repeat of a neighbouring
+// entry) as bits of `pending`, and one loop evaluates them: a group of eight lanes pays for the
+// longest list among them, not for all nine candidates. Row addresses are computed once per node
+// row: no division in the inner work.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_samplerless_texture_functions : require
 #include "gs_shared.h"
 #include "sdf_shared.h"
 #include "sdf_common.glsl"
 
 layout(constant_id = 0) const uint AXIS = 0u;
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer Triangles { vec4 triangles[]; };
+layout(binding = 0) uniform textureBuffer prepared;
 layout(std430, binding = 1) buffer State { uint64_t v[]; } state[kSdfMaxSlabs];
 
-const uint kRun = 8u; // nodes per thread: the 3x3 window slides, 3 new reads per node
+const uint kRun = 8u; // nodes per thread: the 3x3 window slides along v, 3 new reads per node
 
 uvec3 planeNode(uint t, uint u, uint v) {
   return AXIS == 0u ? uvec3(t, u, v) : (AXIS == 1u ? uvec3(u, t, v) : uvec3(u, v, t));
 }
 
-// Triangle ids of column u of the previous plane at rows v - stride, v, v + stride (kSdfEmptyId
-// outside the grid).
-uvec3 previousColumn(uint u, uint v, uvec2 extent, uint stride) {
-  uvec3 ids = uvec3(kSdfEmptyId);
-  if (u >= extent.x)
-    return ids;
-  for (uint r = 0u; r < 3u; ++r) {
-    uint row = v + r * stride; // v - stride + r * stride, shifted to stay unsigned
-    if (row < stride || row - stride >= extent.y)
-      continue;
-    uvec3 from = planeNode(pc.work.y, u, row - stride);
-    uint slab = sdfSlab(from.z); // uniform: v is fixed per workgroup, or the plane is
-    ids[r] = uint(state[slab].v[sdfLocalIndex(from, slab)] & 0xFFFFFFFFul);
-  }
-  return ids;
+// Slab and local index of node u = 0 of row v of plane t; valid = false outside the grid.
+struct Row {
+  uint slab, base;
+  bool valid;
+};
+
+Row planeRow(uint t, int v, uint extentV) {
+  Row row;
+  row.valid = v >= 0 && uint(v) < extentV;
+  uvec3 node = planeNode(t, 0u, row.valid ? uint(v) : 0u);
+  row.slab = sdfSlab(node.z);
+  row.base = sdfLocalIndex(node, row.slab);
+  return row;
 }
 
-// Tests candidate `id` unless it is the current best or equals one of three window entries tested
-// just before it (neighbouring ids repeat, so this leaves few duplicate distance evaluations).
-void consider(uint id, vec3 p, inout uint bestId, inout uint bestBits, inout bool improved,
-              uint seen0, uint seen1, uint seen2) {
-  if (id == kSdfEmptyId || id == bestId || id == seen0 || id == seen1 || id == seen2)
-    return;
-  uint bits = floatBitsToUint(pointTriangleDistanceSquared(
-      p, triangles[3u * id].xyz, triangles[3u * id + 1u].xyz, triangles[3u * id + 2u].xyz));
-  if (bits < bestBits) {
-    bestBits = bits;
-    bestId = id;
-    improved = true;
-  }
+// Low words (id and stamp) of row `row` at columns u - stride, u, u + stride; kSdfEmptyId
+// outside the grid.
+uvec3 rowWords(uint u, uint uStep, uint extentU, Row row) {
+  uvec3 words = uvec3(kSdfEmptyId);
+  if (!row.valid)
+    return words;
+  uint stride = pc.work.z;
+  if (u >= stride)
+    words.x = uint(state[row.slab].v[row.base + (u - stride) * uStep]);
+  words.y = uint(state[row.slab].v[row.base + u * uStep]);
+  if (u + stride < extentU)
+    words.z = uint(state[row.slab].v[row.base + (u + stride) * uStep]);
+  return words;
+}
+
+uint offerLimit(uint e) {
+  uint word = floatBitsToUint(e < 4u ? pc.params.y : (e < 8u ? pc.params.z : pc.params.w));
+  return bitfieldExtract(word, int(8u * (e & 3u)), 8);
+}
+
+// Whether window entry `word` (at e) must be evaluated for a node holding triangle `own`;
+// `before` are the ids of neighbouring entries tested earlier (repeats are evaluated once).
+bool worthOffering(uint word, uint e, uint own, uint before0, uint before1) {
+  uint id = sdfStateId(word);
+  return id != kSdfEmptyId && id != own && id != before0 && id != before1 &&
+         sdfStateStamp(word) >= offerLimit(e);
 }
 
 void main() {
   uvec3 dims = pc.dims.xyz;
   uvec2 extent = AXIS == 0u ? dims.yz : (AXIS == 1u ? dims.xz : dims.xy);
   uint stride = pc.work.z;
-  uint uBegin = gl_GlobalInvocationID.x * kRun * stride, v = gl_GlobalInvocationID.y * stride;
-  if (uBegin >= extent.x || v >= extent.y)
+  uint u = gl_GlobalInvocationID.x * stride, vBegin = gl_GlobalInvocationID.y * kRun * stride;
+  if (u >= extent.x || vBegin >= extent.y)
     return;
-  uint uEnd = min(uBegin + kRun * stride, extent.x);
-  uvec3 left = uBegin >= stride ? previousColumn(uBegin - stride, v, extent, stride)
-                                : uvec3(kSdfEmptyId);
-  uvec3 centre = previousColumn(uBegin, v, extent, stride);
-  uvec3 node = planeNode(pc.work.x, uBegin, v);
-  uint slab = sdfSlab(node.z); // uniform as above
-  uint index = sdfLocalIndex(node, slab);
-  uint uStep = (AXIS == 0u ? dims.x : 1u) * stride;
-  for (uint u = uBegin; u < uEnd; u += stride, index += uStep) {
-    uvec3 right = previousColumn(u + stride, v, extent, stride);
-    node = planeNode(pc.work.x, u, v);
-    uint64_t own = state[slab].v[index];
-    uint bestId = uint(own & 0xFFFFFFFFul), bestBits = uint(own >> 32);
-    vec3 p = sdfNodePosition(node);
-    bool improved = false;
-    // Nodes within the band radius (pc.params.x, squared) hold their exact nearest triangle.
-    if (bestBits <= floatBitsToUint(pc.params.x)) {
-      left = centre;
-      centre = right;
-      continue;
+  uint vEnd = min(vBegin + kRun * stride, extent.y);
+  uint uStep = AXIS == 0u ? dims.x : 1u; // x planes run along y, the others along x
+  uint bandBits = floatBitsToUint(pc.params.x);
+  uint stamp = min(pc.work.w, kSdfMaxSweeps) << kSdfStampShift;
+  uvec3 below =
+      rowWords(u, uStep, extent.x, planeRow(pc.work.y, int(vBegin) - int(stride), extent.y));
+  uvec3 middle = rowWords(u, uStep, extent.x, planeRow(pc.work.y, int(vBegin), extent.y));
+  for (uint v = vBegin; v < vEnd; v += stride) {
+    uvec3 above = rowWords(u, uStep, extent.x, planeRow(pc.work.y, int(v + stride), extent.y));
+    Row own = planeRow(pc.work.x, int(v), extent.y);
+    uint index = own.base + u * uStep;
+    uint64_t packed = state[own.slab].v[index];
+    uint bestId = sdfStateId(uint(packed)), bestBits = uint(packed >> 32);
+    // Nodes within the band radius hold their exact nearest triangle.
+    if (bestBits > bandBits) {
+      uvec3 b = uvec3(sdfStateId(below.x), sdfStateId(below.y), sdfStateId(below.z));
+      uvec3 m = uvec3(sdfStateId(middle.x), sdfStateId(middle.y), sdfStateId(middle.z));
+      uvec3 a = uvec3(sdfStateId(above.x), sdfStateId(above.y), sdfStateId(above.z));
+      const uint none = kSdfEmptyId;
+      uint pending = 0u;
+      // Entry e = 3 * column + row; each compared with its left and lower neighbours.
+      pending |= worthOffering(below.x, 0u, bestId, none, none) ? 1u : 0u;
+      pending |= worthOffering(middle.x, 1u, bestId, b.x, none) ? 2u : 0u;
+      pending |= worthOffering(above.x, 2u, bestId, m.x, none) ? 4u : 0u;
+      pending |= worthOffering(below.y, 3u, bestId, b.x, none) ? 8u : 0u;
+      pending |= worthOffering(middle.y, 4u, bestId, b.y, m.x) ? 16u : 0u;
+      pending |= worthOffering(above.y, 5u, bestId, m.y, a.x) ? 32u : 0u;
+      pending |= worthOffering(below.z, 6u, bestId, b.y, none) ? 64u : 0u;
+      pending |= worthOffering(middle.z, 7u, bestId, b.z, m.y) ? 128u : 0u;
+      pending |= worthOffering(above.z, 8u, bestId, m.z, a.y) ? 256u : 0u;
+      uint startId = bestId;
+      vec3 p = sdfNodePosition(planeNode(pc.work.x, u, v));
+      while (pending != 0u) {
+        uint slot = uint(findLSB(pending));
+        pending &= pending - 1u;
+        uint column = slot / 3u, row = slot - 3u * column;
+        uvec3 ids = column == 0u ? uvec3(b.x, m.x, a.x)
+                                 : (column == 1u ? uvec3(b.y, m.y, a.y) : uvec3(b.z, m.z, a.z));
+        uint id = row == 0u ? ids.x : (row == 1u ? ids.y : ids.z);
+        uint bits = floatBitsToUint(SDF_PREPARED_DISTANCE_SQUARED(prepared, p, id));
+        if (bits < bestBits) {
+          bestBits = bits;
+          bestId = id;
+        }
+      }
+      if (bestId != startId)
+        state[own.slab].v[index] = (uint64_t(bestBits) << 32) | uint64_t(stamp | bestId);
     }
-    // The nine candidates, unrolled (a local array would live in slow scratch memory on
-    // lavapipe); each distinct id is evaluated once.
-    consider(left.x, p, bestId, bestBits, improved, kSdfEmptyId, kSdfEmptyId, kSdfEmptyId);
-    consider(left.y, p, bestId, bestBits, improved, left.x, kSdfEmptyId, kSdfEmptyId);
-    consider(left.z, p, bestId, bestBits, improved, left.y, left.x, kSdfEmptyId);
-    consider(centre.x, p, bestId, bestBits, improved, left.x, left.y, kSdfEmptyId);
-    consider(centre.y, p, bestId, bestBits, improved, centre.x, left.y, left.z);
-    consider(centre.z, p, bestId, bestBits, improved, centre.y, centre.x, left.z);
-    consider(right.x, p, bestId, bestBits, improved, centre.x, centre.y, kSdfEmptyId);
-    consider(right.y, p, bestId, bestBits, improved, right.x, centre.y, centre.z);
-    consider(right.z, p, bestId, bestBits, improved, right.y, right.x, centre.z);
-    if (improved)
-      state[slab].v[index] = (uint64_t(bestBits) << 32) | uint64_t(bestId);
-    left = centre;
-    centre = right;
+    below = middle;
+    middle = above;
   }
 }

@@ -7,9 +7,13 @@
 // slab fits one storage-buffer binding (maxStorageBufferRange, 128 MiB on lavapipe). Node (i, j, k)
 // lives in slab k / layersPerSlab at local index i + nx * (j + ny * (k % layersPerSlab)). Two
 // fields use this layout:
-//   state   (uint64 per node): (floatBits(squared distance) << 32) | triangle id, the closest
-//           triangle found so far; kSdfEmpty when none. Non-negative floats order like their
-//           bits, so a 64-bit atomicMin keeps the nearest triangle, smallest id on ties.
+//   state   (uint64 per node): (floatBits(squared distance) << 32) | (stamp << 24) | triangle
+//           id, the closest triangle found so far; all bits set when none (distance bits
+//           kSdfEmptyBits, id kSdfEmptyId). Non-negative floats order like their bits, so the
+//           band's 64-bit atomicMin (stamp 0) keeps the nearest triangle, smallest id on ties.
+//           The stamp is the number of the plane sweep that last changed the node (0: before
+//           any), which lets later sweeps skip offers a node has already been made
+//           (sdf_propagate_plane.comp). Ids have 24 bits: at most kSdfMaxTriangles triangles.
 //   scratch (uint32 per node): first the signed ray-crossing deltas of the three axes packed as
 //           dx + dy * 2^10 + dz * 2^20 (each |d| < 512; see sdfUnpackField), then the per-axis
 //           inside votes replacing their field, and last the float result (its bits).
@@ -20,12 +24,17 @@
 
 #include "shared_begin.h"
 
-GS_CONST(uint, kSdfMaxSlabs, 12u); // slab bindings per field (2 fields + 2 = 26 <= 32)
-GS_CONST(uint, kSdfBrick, 4u);     // band items cover up to 4^3 nodes
-GS_CONST(uint, kSdfTile, 8u);      // crossing items cover up to 8^2 grid lines
-GS_CONST(uint, kSdfWalkRun, 4u);   // nodes per thread of the vertex-star walk
-GS_CONST(uint, kSdfEmptyId, 0xFFFFFFFFu);
-GS_CONST(uint, kSdfFieldBits, 10u); // bits per axis in the packed crossing deltas
+GS_CONST(uint, kSdfMaxSlabs, 12u);          // slab bindings per field (2 fields + 2 = 26 <= 32)
+GS_CONST(uint, kSdfBrick, 4u);              // band items cover up to 4^3 nodes
+GS_CONST(uint, kSdfTile, 8u);               // crossing items cover up to 8^2 grid lines
+GS_CONST(uint, kSdfWalkRun, 4u);            // nodes per thread of the vertex-star walk
+GS_CONST(uint, kSdfEmptyId, 0x00FFFFFFu);   // id field of an empty state
+GS_CONST(uint, kSdfEmptyBits, 0xFFFFFFFFu); // distance field of an empty state
+GS_CONST(uint, kSdfIdMask, 0x00FFFFFFu);
+GS_CONST(uint, kSdfStampShift, 24u);
+GS_CONST(uint, kSdfMaxTriangles, 0x00FFFFFEu);
+GS_CONST(uint, kSdfMaxSweeps, 255u); // plane sweeps a stamp can number
+GS_CONST(uint, kSdfFieldBits, 10u);  // bits per axis in the packed crossing deltas
 // Crossing rays run along grid lines shifted by this fraction of a voxel in their two other
 // coordinates, so that they never hit a vertex or edge placed exactly on a grid line.
 GS_CONST(float, kSdfRayShiftU, 0.00123457f);
@@ -38,7 +47,9 @@ GS_PUSH_BLOCK(SdfPush) {
   uvec4 work;       // band/crossings: (first item, item count, slab, unused);
                     // finalize: (triangle count, unused...);
                     // walk: (star offsets, star triangles, slab, max steps)
-  vec4 params;      // x = squared band radius (metres^2), y = squared walk radius, zw unused
+  vec4 params;      // x = squared band radius (metres^2); y = squared walk radius, or in plane
+                    // sweeps the bits of four 8-bit offer limits (see sdf_propagate_plane.comp),
+                    // z the next four, w the last
 }
 GS_PUSH_END(SdfPush);
 

@@ -27,7 +27,7 @@ void main() {
   uint slab = sdfSlab(node.z); // k is fixed per workgroup
   uint index = sdfLocalIndex(node, slab);
   uint64_t own = state[slab].v[index];
-  uint ownId = uint(own & 0xFFFFFFFFul), bestId = ownId, bestBits = uint(own >> 32);
+  uint ownId = sdfStateId(uint(own)), bestId = ownId, bestBits = uint(own >> 32);
   if (bestBits <= floatBitsToUint(pc.params.x))
     return;
   uvec3 base = node - rem;
@@ -44,7 +44,7 @@ void main() {
     for (uint dy = 0u; dy <= span.y; ++dy)
       for (uint dx = 0u; dx <= span.x; ++dx) {
         uvec3 corner = uvec3(base.x + dx * coarse, base.y + dy * coarse, k);
-        uint id = uint(state[cornerSlab].v[sdfLocalIndex(corner, cornerSlab)] & 0xFFFFFFFFul);
+        uint id = sdfStateId(uint(state[cornerSlab].v[sdfLocalIndex(corner, cornerSlab)]));
         if (id == kSdfEmptyId || id == bestId || id == last || id == ownId)
           continue;
         last = id;

@@ -31,7 +31,7 @@ void main() {
   uint first = n * kSdfWalkRun, last = min(first + kSdfWalkRun, slabNodes);
   for (uint index = first; index < last; ++index) {
     uint64_t own = state[slab].v[index];
-    uint bestId = uint(own & 0xFFFFFFFFul), bestBits = uint(own >> 32);
+    uint bestId = sdfStateId(uint(own)), bestBits = uint(own >> 32);
     if (bestId == kSdfEmptyId || bestBits <= bandBits || bestBits > walkBits)
       continue; // exact already, or beyond the walk radius
     uint k = index / layerNodes, rest = index - k * layerNodes;
