@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "grid.h"
 #include "vk_context.h"
 
 namespace gs::bench {
@@ -47,5 +48,17 @@ std::unique_ptr<gpu::Context> openBenchContext(const std::string& device);
 
 // A comma-separated list of integers, each in [lo, hi]; throws InputError naming `option`.
 std::vector<int> parseIntList(const std::string& option, const std::string& text, int lo, int hi);
+
+// VTK's vtkFlyingEdges3D (bench/peers/flying_edges.py, run with Debian's /usr/bin/python3, which
+// has python3-vtk9) on `field` written as NRRD to a temporary file: the median of `runs` after a
+// warm-up, its triangle count and the script's JSON; or ran = false and why.
+struct FlyingEdgesPeer {
+  bool ran = false;
+  std::string why; // when it did not run
+  double medianMs = 0.0;
+  size_t triangles = 0;
+  nlohmann::json json;
+};
+FlyingEdgesPeer runFlyingEdgesPeer(const ScalarField& field, float iso, int runs);
 
 } // namespace gs::bench

@@ -8,6 +8,7 @@
 
 #include "bench_marching_cubes.h"
 #include "bench_outline.h"
+#include "bench_profile.h"
 #include "bench_sdf.h"
 #include "error.h"
 
@@ -18,7 +19,8 @@ int main(int argc, char** argv) {
       "cases:\n"
       "  sdf      body signed distance field, CPU and GPU (--help for options)\n"
       "  outline  outline garments regenerated after a stroke, per stage\n"
-      "  marching_cubes  offset surface of a body field: CPU, GPU, VTK flying edges\n";
+      "  marching_cubes  offset surface of a body field: CPU, GPU, VTK flying edges\n"
+      "  profile  profile garments regenerated after a stroke, per stage, with the peer\n";
   if (args.empty() || args[0] == "--help") {
     std::fputs(usage, args.empty() ? stderr : stdout);
     return args.empty() ? 2 : 0;
@@ -32,6 +34,8 @@ int main(int argc, char** argv) {
       return gs::bench::runOutlineBench(args);
     if (name == "marching_cubes")
       return gs::bench::runMarchingCubesBench(args);
+    if (name == "profile")
+      return gs::bench::runProfileBench(args);
     std::fprintf(stderr, "garmentsketch-bench: unknown case '%s'\n%s", name.c_str(), usage);
     return 2;
   } catch (const gs::InputError& e) {

@@ -1,0 +1,315 @@
+// The profile case: regeneration of each profile example (engine/profile.h) after a stroke
+// change, with the body's distance field cached as the viewer keeps it, at several voxel sizes:
+// per stage (threshold field, marching cubes, openings) on the CPU path and on the GPU path, the
+// whole regeneration, triangle counts, and VTK's vtkFlyingEdges3D (the peer) on the same garment
+// fields exported as NRRD, its triangle count compared with our marching cubes before the cut.
+#include "bench_profile.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "axes.h"
+#include "bench_util.h"
+#include "body_io.h"
+#include "design.h"
+#include "error.h"
+#include "grid.h"
+#include "mannequin.h"
+#include "marching_cubes.h"
+#include "marching_cubes_gpu.h"
+#include "parallel.h"
+#include "profile.h"
+#include "sdf.h"
+#include "vk_context.h"
+
+namespace gs::bench {
+
+namespace {
+
+struct Example {
+  std::string name;
+  Design design;
+  BodyAxes axes;
+};
+
+// Medians of the per-run figures of one path.
+struct StageFigures {
+  std::vector<double> threshold, march, openings, other, total;
+  // other: the rest of the regeneration (skirt mode's hip prism, allocation, copies).
+  void add(double t, double m, double o, double all) {
+    threshold.push_back(t);
+    march.push_back(m);
+    openings.push_back(o);
+    other.push_back(all - t - m - o);
+    total.push_back(all);
+  }
+};
+
+} // namespace
+
+int runProfileBench(const std::vector<std::string>& args) {
+  std::string bodyFile, jsonFile, device;
+  std::vector<std::string> names = {"long_sleeved_shirt", "t_shirt", "tank_top", "shorts",
+                                    "trousers",           "dress",   "robe",     "layered_outfit"};
+  std::vector<float> voxels = {0.02f, 0.01f, 0.005f, 0.0025f};
+  int runs = 3;
+  bool cpu = true, gpu = true, peer = true;
+  for (size_t i = 0; i < args.size(); ++i) {
+    auto next = [&]() -> std::string {
+      if (i + 1 >= args.size())
+        throw InputError(args[i] + " needs a value");
+      return args[++i];
+    };
+    if (args[i] == "--body") {
+      bodyFile = next();
+    } else if (args[i] == "--examples") {
+      names.clear();
+      std::stringstream s(next());
+      for (std::string item; std::getline(s, item, ',');)
+        names.push_back(item);
+    } else if (args[i] == "--voxels-mm") {
+      voxels.clear();
+      std::stringstream s(next());
+      for (std::string item; std::getline(s, item, ',');) {
+        float mm = std::strtof(item.c_str(), nullptr);
+        if (!(mm >= 2.5f && mm <= 100.0f))
+          throw InputError("--voxels-mm: '" + item + "' is not a voxel in [2.5, 100] mm");
+        voxels.push_back(mm * 0.001f);
+      }
+    } else if (args[i] == "--runs") {
+      runs = std::max(1, std::atoi(next().c_str()));
+    } else if (args[i] == "--json") {
+      jsonFile = next();
+    } else if (args[i] == "--device") {
+      device = next();
+    } else if (args[i] == "--no-gpu") {
+      gpu = false;
+    } else if (args[i] == "--no-cpu") {
+      cpu = false;
+    } else if (args[i] == "--no-peer") {
+      peer = false;
+    } else if (args[i] == "--help") {
+      std::printf(
+          "garmentsketch-bench profile [--body FILE] [--examples long_sleeved_shirt,dress,...]\n"
+          "  [--voxels-mm 20,10,5,2.5] [--runs 3] [--json FILE] [--no-gpu] [--no-cpu]\n"
+          "  [--no-peer] [--device NAME|INDEX]\n"
+          "Regenerates each profile example (examples/profile/NAME.json, or a path to a design)\n"
+          "on the body (default: the mannequin) with its distance field cached, one field per\n"
+          "voxel size for all examples; median of --runs after a warm-up, per stage, on the CPU\n"
+          "and GPU paths, and VTK's vtkFlyingEdges3D (python3-vtk9) on the same garment fields.\n");
+      return 0;
+    } else {
+      throw InputError("unknown option '" + args[i] + "'");
+    }
+  }
+
+  std::unique_ptr<gpu::Context> context;
+  std::unique_ptr<gpu::MarchingCubesGpu> mesher;
+  if (gpu) {
+    context = openBenchContext(device);
+    if (context)
+      mesher = std::make_unique<gpu::MarchingCubesGpu>(*context);
+  }
+  std::printf("CPU: %u threads\n", defaultThreadCount());
+  Body body = bodyFile.empty() ? buildMannequin() : loadBody(bodyFile);
+  std::string bodySource = bodyFile.empty() ? "mannequin" : bodyFile;
+  std::optional<BodyAxes> fitted;
+  std::vector<Example> examples;
+  for (const std::string& name : names) {
+    std::string file = name.find(".json") != std::string::npos
+                           ? name
+                           : std::string(GS_SOURCE_DIR) + "/examples/profile/" + name + ".json";
+    Example e;
+    e.name = std::filesystem::path(file).stem().string();
+    e.design = readDesign(file);
+    if (e.design.axes) {
+      e.axes = *e.design.axes;
+    } else {
+      if (!fitted)
+        fitted = fitAxes(body, bodySource);
+      e.axes = *fitted;
+    }
+    checkDesignAgainstAxes(e.design, e.axes, file);
+    examples.push_back(std::move(e));
+  }
+
+  Report report;
+  report.columns = {"example",  "voxel mm", "grid",     "path",      "threshold",    "march",
+                    "openings", "other",    "total ms", "triangles", "MC triangles", "detail"};
+  for (float voxel : voxels) {
+    // One grid for every example, with the largest margin any of them needs, so that the field
+    // is computed once per voxel size.
+    GridOptions gridOptions;
+    gridOptions.voxel = voxel;
+    gridOptions.margin = 0.0f;
+    for (const Example& e : examples)
+      gridOptions.margin = std::max(gridOptions.margin, profileGridMargin(e.design, voxel));
+    GridSpec grid = makeGridSpec(computeBounds(body.mesh), gridOptions);
+    std::string gridText = std::to_string(grid.dims.x) + "x" + std::to_string(grid.dims.y) + "x" +
+                           std::to_string(grid.dims.z);
+    double fieldStart = nowMs();
+    ScalarField field = computeSdfCpu(body.mesh, grid);
+    std::printf("%s field %s at %.1f mm: %.0f ms (cached for every example below)\n",
+                bodySource.c_str(), gridText.c_str(), voxel * 1000.0f, nowMs() - fieldStart);
+    std::fflush(stdout);
+    for (const Example& e : examples) {
+      auto addRow = [&](const std::string& path, const StageFigures& f, size_t triangles,
+                        size_t isoTriangles, const std::string& detail, nlohmann::json extra) {
+        auto cell = [](const std::vector<double>& v) {
+          return v.empty() ? std::string("-") : fixed(median(v), 1);
+        };
+        report.rows.push_back({e.name, fixed(voxel * 1000.0, 1), gridText, path, cell(f.threshold),
+                               cell(f.march), cell(f.openings), cell(f.other), cell(f.total),
+                               triangles ? std::to_string(triangles) : "-",
+                               std::to_string(isoTriangles), detail});
+        nlohmann::json row = {{"example", e.name},
+                              {"voxel_m", voxel},
+                              {"dims", {grid.dims.x, grid.dims.y, grid.dims.z}},
+                              {"path", path},
+                              {"threshold_ms", f.threshold.empty() ? 0.0 : median(f.threshold)},
+                              {"march_ms", f.march.empty() ? 0.0 : median(f.march)},
+                              {"openings_ms", f.openings.empty() ? 0.0 : median(f.openings)},
+                              {"other_ms", f.other.empty() ? 0.0 : median(f.other)},
+                              {"total_ms", f.total.empty() ? 0.0 : median(f.total)},
+                              {"triangles", triangles},
+                              {"march_triangles", isoTriangles},
+                              {"runs", runs}};
+        row.update(extra);
+        report.json.push_back(row);
+        std::printf("  %s %.1f mm %s: threshold %s, march %s, openings %s, total %s ms%s\n",
+                    e.name.c_str(), voxel * 1000.0f, path.c_str(), cell(f.threshold).c_str(),
+                    cell(f.march).c_str(), cell(f.openings).c_str(), cell(f.total).c_str(),
+                    detail.empty() ? "" : (" (" + detail + ")").c_str());
+        std::fflush(stdout);
+      };
+
+      // The CPU path; its garments' fields also feed the GPU marching cubes and the peer.
+      std::vector<ProfileGarment> garments;
+      StageFigures cpuFigures;
+      for (int r = 0; r <= runs; ++r) {
+        ProfileTimings t;
+        double start = nowMs();
+        garments = buildProfileGarments(field, e.axes, e.design, e.name, {}, &t);
+        double total = nowMs() - start;
+        if (r > 0)
+          cpuFigures.add(t.thresholdMs, t.marchMs, t.clipMs, total);
+      }
+      size_t triangles = 0, isoTriangles = 0;
+      std::vector<IsoSurface> reference;
+      for (const ProfileGarment& g : garments) {
+        triangles += g.mesh.triangleCount();
+        reference.push_back(marchingCubes(g.field));
+        isoTriangles += reference.back().mesh.triangleCount();
+      }
+      if (cpu)
+        addRow("cpu", cpuFigures, triangles, isoTriangles,
+               std::to_string(defaultThreadCount()) + " threads, " +
+                   std::to_string(garments.size()) + " garments",
+               {{"threads", defaultThreadCount()}});
+
+      if (mesher) {
+        // Marching cubes of the CPU's garment fields on the device (GPU timestamps), the field
+        // upload timed apart.
+        StageFigures gpuFigures;
+        std::vector<double> uploadMs, wallMs;
+        bool same = true;
+        size_t gpuTriangles = 0;
+        for (int r = 0; r <= runs; ++r) {
+          double march = 0.0, upload = 0.0, wall = 0.0;
+          gpuTriangles = 0;
+          for (size_t g = 0; g < garments.size(); ++g) {
+            double start = nowMs();
+            mesher->setField(garments[g].field);
+            upload += nowMs() - start;
+            gpu::MarchingCubesGpuTimings t;
+            IsoSurface s = mesher->extract(MarchingCubesOptions{}, &t);
+            for (const gpu::StageTime& stage : t.stages)
+              march += stage.ms;
+            wall += t.wallMs;
+            gpuTriangles += s.mesh.triangleCount();
+            same = same && s.mesh.indices == reference[g].mesh.indices;
+          }
+          if (r > 0) {
+            gpuFigures.march.push_back(march);
+            uploadMs.push_back(upload);
+            wallMs.push_back(wall);
+          }
+        }
+        addRow("gpu " + context->device().name, gpuFigures, 0, gpuTriangles,
+               "marching cubes only, of the CPU's fields; upload " + fixed(median(uploadMs), 1) +
+                   " ms, wall " + fixed(median(wallMs), 1) + " ms, " +
+                   (same ? "same mesh as CPU" : "DIFFERS from CPU"),
+               {{"device", context->device().name},
+                {"upload_ms", median(uploadMs)},
+                {"wall_ms", median(wallMs)},
+                {"same_as_cpu", same}});
+      }
+
+      if (peer) {
+        // VTK has no undefined samples, so the field it gets has every NaN node (no stroke
+        // there) set to +1 m, outside; our marching cubes runs on that same field for the
+        // triangle comparison and the timing beside it.
+        StageFigures peerFigures;
+        double peerMs = 0.0, oursMs = 0.0;
+        size_t peerTriangles = 0, oursTriangles = 0;
+        std::string why;
+        nlohmann::json peers = nlohmann::json::array();
+        for (const ProfileGarment& g : garments) {
+          ScalarField exported = g.field;
+          for (float& v : exported.values)
+            if (std::isnan(v))
+              v = 1.0f;
+          std::vector<double> times;
+          for (int r = 0; r <= runs; ++r) {
+            double start = nowMs();
+            IsoSurface s = marchingCubes(exported);
+            if (r > 0)
+              times.push_back(nowMs() - start);
+            oursTriangles += r == 0 ? s.mesh.triangleCount() : 0;
+          }
+          oursMs += median(times);
+          FlyingEdgesPeer p = runFlyingEdgesPeer(exported, 0.0f, runs);
+          if (!p.ran) {
+            why = p.why;
+            break;
+          }
+          peerMs += p.medianMs;
+          peerTriangles += p.triangles;
+          peers.push_back(p.json);
+        }
+        if (!why.empty()) {
+          std::printf("  peer skipped: %s\n", why.c_str());
+        } else {
+          peerFigures.march.push_back(peerMs);
+          double difference =
+              oursTriangles
+                  ? 100.0 * (double(peerTriangles) - double(oursTriangles)) / double(oursTriangles)
+                  : 0.0;
+          addRow("VTK vtkFlyingEdges3D", peerFigures, 0, peerTriangles,
+                 "on the fields with NaN set to +1 m; ours there " + fixed(oursMs, 1) + " ms, " +
+                     std::to_string(oursTriangles) + " triangles: " + fixed(difference, 2) + "%" +
+                     (std::abs(difference) <= 1.0 ? " (within 1%)" : " (MORE than 1% off)"),
+                 {{"peer", peers},
+                  {"ours_same_field_ms", oursMs},
+                  {"ours_same_field_triangles", oursTriangles},
+                  {"triangle_difference_percent", difference}});
+        }
+      }
+    }
+  }
+  std::printf("\nprofile benchmark (regeneration after a stroke change, distance field cached), "
+              "medians of %d runs after a warm-up, ms; MC triangles: marching cubes before the "
+              "openings are cut\n",
+              runs);
+  report.print();
+  if (!jsonFile.empty())
+    report.writeJson(jsonFile);
+  return 0;
+}
+
+} // namespace gs::bench
