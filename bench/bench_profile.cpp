@@ -189,15 +189,17 @@ int runProfileBench(const std::vector<std::string>& args) {
       };
 
       // The CPU path; its garments' fields also feed the GPU marching cubes and the peer.
+      // Into the same garments on one solver, as the viewer regenerates: storage is reused.
+      ProfileSolver solver(field);
       std::vector<ProfileGarment> garments;
       StageFigures cpuFigures;
       for (int r = 0; r <= runs; ++r) {
         ProfileTimings t;
         double start = nowMs();
-        garments = buildProfileGarments(field, e.axes, e.design, e.name, {}, &t);
+        solver.build(e.axes, e.design, e.name, garments, &t);
         double total = nowMs() - start;
         if (r > 0)
-          cpuFigures.add(t.thresholdMs, t.marchMs, t.clipMs, total);
+          cpuFigures.add(t.thresholdMs + t.prismMs, t.marchMs, t.clipMs, total);
       }
       size_t triangles = 0, isoTriangles = 0;
       std::vector<IsoSurface> reference;

@@ -6,6 +6,7 @@
 #include "profile.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -386,6 +387,18 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
                                                  const std::string& source,
                                                  const ProfileOptions& options,
                                                  ProfileTimings* timings) {
+  std::vector<ProfileGarment> out;
+  ProfileSolver(bodyDistance, options).build(axes, design, source, out, timings);
+  return out;
+}
+
+ProfileSolver::ProfileSolver(const ScalarField& bodyDistance, const ProfileOptions& options)
+    : field_(bodyDistance), options_(options) {}
+
+void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std::string& source,
+                          std::vector<ProfileGarment>& garments, ProfileTimings* timings) {
+  const ScalarField& bodyDistance = field_;
+  const ProfileOptions& options = options_;
   const GridSpec& grid = bodyDistance.grid;
   if (bodyDistance.values.size() != grid.sampleCount() || grid.dims.x < 2 || grid.dims.y < 2 ||
       grid.dims.z < 2)
@@ -414,45 +427,90 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
 
   float hipT = axes.hipT;
   AxisFrame bodyFrame(axes.body);
-  // Skirt mode's prism: 2D distance per (i, k) column to the hull of the hip section.
-  std::vector<float> prism;
+  // Skirt mode's prism: 2D distance per (i, k) column to the hull of the hip section. It depends
+  // only on the field and the hip line, so it is kept between regenerations.
   if (anySkirt) {
-    std::vector<glm::vec2> hull = hipHull(bodyDistance, axes.body.at(hipT).y);
-    if (hull.size() < 3)
-      throw InputError(source + ": skirt mode: the body has no section at the hip line (y = " +
-                       std::to_string(axes.body.at(hipT).y) + " m)");
-    prism.resize(size_t(grid.dims.x) * size_t(grid.dims.z));
-    parallelFor(size_t(grid.dims.z), 1, options.threads, [&](size_t k) {
-      for (int i = 0; i < grid.dims.x; ++i) {
-        glm::vec3 p = grid.position(i, 0, int(k));
-        prism[size_t(i) + size_t(grid.dims.x) * k] = polygonDistance(hull, {p.x, p.z});
-      }
-    });
+    auto start = std::chrono::steady_clock::now();
+    float hipY = axes.body.at(hipT).y;
+    if (prism_.empty() || prismHipY_ != hipY) {
+      std::vector<glm::vec2> hull = hipHull(bodyDistance, hipY);
+      if (hull.size() < 3)
+        throw InputError(source + ": skirt mode: the body has no section at the hip line (y = " +
+                         std::to_string(hipY) + " m)");
+      prism_.resize(size_t(grid.dims.x) * size_t(grid.dims.z));
+      parallelFor(size_t(grid.dims.z), 1, options.threads, [&](size_t k) {
+        for (int i = 0; i < grid.dims.x; ++i) {
+          glm::vec3 p = grid.position(i, 0, int(k));
+          prism_[size_t(i) + size_t(grid.dims.x) * k] = polygonDistance(hull, {p.x, p.z});
+        }
+      });
+      prismHipY_ = hipY;
+    }
+    time.prismMs = msSince(start);
   }
+  const std::vector<float>& prism = prism_;
 
-  std::vector<ProfileGarment> out;
+  garments.resize(design.garments.size());
   for (size_t gi = 0; gi < design.garments.size(); ++gi) {
     const GarmentDesign& garment = design.garments[gi];
     std::string label = source + ": garment " + std::to_string(gi) + " '" + garment.name + "'";
     auto start = std::chrono::steady_clock::now();
     ProfileEvaluator evaluate(garment, axes, grid.voxel, options);
     bool skirt = garment.mode == LowerMode::Skirt;
-    ProfileGarment result;
+    ProfileGarment& result = garments[gi];
     result.name = garment.name;
     result.field.grid = grid;
-    allocateHuge(result.field.values, grid.sampleCount(), 0.0f);
+    // Every node is written below, so reused storage needs no fill.
+    resizeHuge(result.field.values, grid.sampleCount());
     std::vector<float>& F = result.field.values;
+    // F at a node that needs the full evaluation (between `deep` and `far`).
+    auto evaluateNode = [&](size_t n, glm::vec3 p, float d, float lowest, float depth) {
+      ProfileSample s = evaluate(p);
+      if (std::isnan(s.threshold))
+        return kNaN;
+      float measure = d;
+      if (skirt && depth > 0.0f) {
+        float w = smoothstep(0.0f, options.skirtBlend, depth);
+        measure = d + w * (lowest - d);
+      }
+      float f = measure - s.threshold;
+      for (size_t inner = 0; inner < gi; ++inner) {
+        float fi = garments[inner].field.values[n];
+        if (!std::isnan(fi))
+          f = std::min(f, fi - design.gap);
+      }
+      return f;
+    };
     parallelFor(size_t(grid.dims.z), 1, options.threads, [&](size_t k) {
-      for (int j = 0; j < grid.dims.y; ++j)
+      for (int j = 0; j < grid.dims.y; ++j) {
+        if (!anySkirt) {
+          // The measure is the body distance everywhere: one branch-free pass sets the far
+          // (d - maxD) and deep (d) nodes and marks the rest, then only those are evaluated.
+          const size_t row = grid.index(0, j, int(k));
+          const float* d = bodyDistance.values.data() + row;
+          float* f = F.data() + row;
+          const int nx = grid.dims.x;
+          for (int i = 0; i < nx; ++i)
+            f[i] = d[i] > far ? d[i] - maxD : d[i];
+          for (int i0 = 0; i0 < nx; i0 += 32) {
+            const int n = std::min(32, nx - i0);
+            uint32_t band = 0;
+            for (int b = 0; b < n; ++b)
+              band |= uint32_t(!(d[i0 + b] > far) && !(d[i0 + b] < deep)) << b;
+            for (; band; band &= band - 1) {
+              const int i = i0 + std::countr_zero(band);
+              f[i] = evaluateNode(row + size_t(i), grid.position(i, j, int(k)), d[i], d[i], 0.0f);
+            }
+          }
+          continue;
+        }
         for (int i = 0; i < grid.dims.x; ++i) {
           size_t n = grid.index(i, j, int(k));
           glm::vec3 p = grid.position(i, j, int(k));
           float d = bodyDistance.values[n];
           float depth = (hipT - evaluate.bodyT(p)) * bodyFrame.length; // metres below the hips
           // Lowest distance measure any garment uses here (inner skirts count for outer layers).
-          float lowest = anySkirt && depth > 0.0f
-                             ? std::min(d, prism[size_t(i) + size_t(grid.dims.x) * k])
-                             : d;
+          float lowest = depth > 0.0f ? std::min(d, prism[size_t(i) + size_t(grid.dims.x) * k]) : d;
           if (lowest > far) {
             F[n] = lowest - maxD; // positive: no surface can pass here
             continue;
@@ -463,24 +521,9 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
             F[n] = d;
             continue;
           }
-          ProfileSample s = evaluate(p);
-          if (std::isnan(s.threshold)) {
-            F[n] = kNaN;
-            continue;
-          }
-          float measure = d;
-          if (skirt && depth > 0.0f) {
-            float w = smoothstep(0.0f, options.skirtBlend, depth);
-            measure = d + w * (lowest - d);
-          }
-          float f = measure - s.threshold;
-          for (const ProfileGarment& inner : out) {
-            float fi = inner.field.values[n];
-            if (!std::isnan(fi))
-              f = std::min(f, fi - design.gap);
-          }
-          F[n] = f;
+          F[n] = evaluateNode(n, p, d, lowest, depth);
         }
+      }
     });
     time.thresholdMs += msSince(start);
 
@@ -500,9 +543,7 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
     if (result.mesh.indices.empty())
       throw InputError(label + " makes no surface inside the grid (do its strokes reach the "
                                "body?)");
-    out.push_back(std::move(result));
   }
-  return out;
 }
 
 ExportMesh profileExportMesh(const ProfileGarment& garment, const Material& material) {

@@ -64,6 +64,7 @@ struct ProfileTimings {
   double thresholdMs = 0.0; // threshold field and F, all garments
   double marchMs = 0.0;     // marching cubes
   double clipMs = 0.0;      // cutting the openings and compacting
+  double prismMs = 0.0;     // skirt mode's hip prism (once per hip line with ProfileSolver)
 };
 
 struct ProfileGarment {
@@ -96,6 +97,29 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
                                                  const std::string& source,
                                                  const ProfileOptions& options = {},
                                                  ProfileTimings* timings = nullptr);
+
+// buildProfileGarments for repeated regeneration on one cached body field (the viewer after each
+// stroke change, the bench): keeps what depends only on the field (the skirt prism per hip line)
+// and rebuilds into the caller's garments, whose field and mesh storage is reused when the grid is
+// unchanged, so a regeneration faults in no fresh memory. The result is the same as
+// buildProfileGarments's, bit for bit. `bodyDistance` must outlive the solver. Not thread-safe.
+class ProfileSolver {
+public:
+  explicit ProfileSolver(const ScalarField& bodyDistance, const ProfileOptions& options = {});
+
+  // Same contract and errors as buildProfileGarments; `garments` is resized to the design's
+  // garment count. On error its contents are unspecified.
+  void build(const BodyAxes& axes, const Design& design, const std::string& source,
+             std::vector<ProfileGarment>& garments, ProfileTimings* timings = nullptr);
+
+  const ScalarField& bodyDistance() const { return field_; }
+
+private:
+  const ScalarField& field_;
+  ProfileOptions options_;
+  float prismHipY_ = 0.0f;   // hip line the cached prism was made for
+  std::vector<float> prism_; // skirt mode: 2D distance per (i, k) column, empty until needed
+};
 
 // The checks buildProfileGarments makes before any work, for callers that want them before the
 // distance field is computed: every garment with arm strokes needs arm axes. Throws InputError
