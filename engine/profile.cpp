@@ -382,6 +382,50 @@ void checkDesignAgainstAxes(const Design& design, const BodyAxes& axes, const st
   }
 }
 
+ProfileBand profileBand(const Design& design, float voxel) {
+  // Nodes farther from the body than any threshold (plus every gap and the clip margin) can hold
+  // no surface: their F is just positive, not evaluated.
+  ProfileBand band;
+  for (const GarmentDesign& g : design.garments) {
+    band.anySkirt = band.anySkirt || g.mode == LowerMode::Skirt;
+    for (const auto& list : g.strokes)
+      for (const ProfileStroke& s : list)
+        for (const ProfilePoint& p : s)
+          band.maxD = std::max(band.maxD, p.d);
+  }
+  band.far = band.maxD + design.gap * float(design.garments.size()) + 3.0f * voxel;
+  band.deep = -4.0f * voxel;
+  return band;
+}
+
+std::vector<float> profileHipPrism(const ScalarField& bodyDistance, float hipY,
+                                   const std::string& source, unsigned threads) {
+  const GridSpec& grid = bodyDistance.grid;
+  std::vector<glm::vec2> hull = hipHull(bodyDistance, hipY);
+  if (hull.size() < 3)
+    throw InputError(source + ": skirt mode: the body has no section at the hip line (y = " +
+                     std::to_string(hipY) + " m)");
+  std::vector<float> prism(size_t(grid.dims.x) * size_t(grid.dims.z));
+  parallelFor(size_t(grid.dims.z), 1, threads, [&](size_t k) {
+    for (int i = 0; i < grid.dims.x; ++i) {
+      glm::vec3 p = grid.position(i, 0, int(k));
+      prism[size_t(i) + size_t(grid.dims.x) * k] = polygonDistance(hull, {p.x, p.z});
+    }
+  });
+  return prism;
+}
+
+void cutProfileOpenings(const GarmentDesign& garment, const BodyAxes& axes, float voxel,
+                        const ProfileOptions& options, const IsoSurface& surface,
+                        ProfileGarment& out) {
+  ProfileEvaluator evaluate(garment, axes, voxel, options);
+  std::vector<float> clip(surface.mesh.positions.size());
+  parallelFor(clip.size(), 4096, options.threads,
+              [&](size_t v) { clip[v] = evaluate(surface.mesh.positions[v]).clip; });
+  clipSurface(surface, clip, 1e-4f * voxel, out.mesh, out.normals);
+  out.openings = boundaryLoops(out.mesh).size();
+}
+
 std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance,
                                                  const BodyAxes& axes, const Design& design,
                                                  const std::string& source,
@@ -411,19 +455,9 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
   ProfileTimings& time = timings ? *timings : local;
   time = {};
 
-  // Nodes farther from the body than any threshold (plus every gap and the clip margin) can hold
-  // no surface: their F is just positive, not evaluated.
-  float maxD = 0.0f;
-  bool anySkirt = false;
-  for (const GarmentDesign& g : design.garments) {
-    anySkirt = anySkirt || g.mode == LowerMode::Skirt;
-    for (const auto& list : g.strokes)
-      for (const ProfileStroke& s : list)
-        for (const ProfilePoint& p : s)
-          maxD = std::max(maxD, p.d);
-  }
-  float far = maxD + design.gap * float(design.garments.size()) + 3.0f * grid.voxel;
-  float deep = -4.0f * grid.voxel;
+  const ProfileBand band = profileBand(design, grid.voxel);
+  const float maxD = band.maxD, far = band.far, deep = band.deep;
+  const bool anySkirt = band.anySkirt;
 
   float hipT = axes.hipT;
   AxisFrame bodyFrame(axes.body);
@@ -433,17 +467,7 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
     auto start = std::chrono::steady_clock::now();
     float hipY = axes.body.at(hipT).y;
     if (prism_.empty() || prismHipY_ != hipY) {
-      std::vector<glm::vec2> hull = hipHull(bodyDistance, hipY);
-      if (hull.size() < 3)
-        throw InputError(source + ": skirt mode: the body has no section at the hip line (y = " +
-                         std::to_string(hipY) + " m)");
-      prism_.resize(size_t(grid.dims.x) * size_t(grid.dims.z));
-      parallelFor(size_t(grid.dims.z), 1, options.threads, [&](size_t k) {
-        for (int i = 0; i < grid.dims.x; ++i) {
-          glm::vec3 p = grid.position(i, 0, int(k));
-          prism_[size_t(i) + size_t(grid.dims.x) * k] = polygonDistance(hull, {p.x, p.z});
-        }
-      });
+      prism_ = profileHipPrism(bodyDistance, hipY, source, options.threads);
       prismHipY_ = hipY;
     }
     time.prismMs = msSince(start);
@@ -494,11 +518,11 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
             f[i] = d[i] > far ? d[i] - maxD : d[i];
           for (int i0 = 0; i0 < nx; i0 += 32) {
             const int n = std::min(32, nx - i0);
-            uint32_t band = 0;
+            uint32_t inBand = 0;
             for (int b = 0; b < n; ++b)
-              band |= uint32_t(!(d[i0 + b] > far) && !(d[i0 + b] < deep)) << b;
-            for (; band; band &= band - 1) {
-              const int i = i0 + std::countr_zero(band);
+              inBand |= uint32_t(!(d[i0 + b] > far) && !(d[i0 + b] < deep)) << b;
+            for (; inBand; inBand &= inBand - 1) {
+              const int i = i0 + std::countr_zero(inBand);
               f[i] = evaluateNode(row + size_t(i), grid.position(i, j, int(k)), d[i], d[i], 0.0f);
             }
           }
@@ -534,11 +558,7 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
     time.marchMs += msSince(start);
 
     start = std::chrono::steady_clock::now();
-    std::vector<float> clip(surface.mesh.positions.size());
-    parallelFor(clip.size(), 4096, options.threads,
-                [&](size_t v) { clip[v] = evaluate(surface.mesh.positions[v]).clip; });
-    clipSurface(surface, clip, 1e-4f * grid.voxel, result.mesh, result.normals);
-    result.openings = boundaryLoops(result.mesh).size();
+    cutProfileOpenings(garment, axes, grid.voxel, options, surface, result);
     time.clipMs += msSince(start);
     if (result.mesh.indices.empty())
       throw InputError(label + " makes no surface inside the grid (do its strokes reach the "

@@ -48,6 +48,7 @@
 #include "body_io.h"
 #include "design.h"
 #include "grid.h"
+#include "marching_cubes.h"
 #include "mesh.h"
 
 namespace gs {
@@ -125,6 +126,29 @@ private:
 // distance field is computed: every garment with arm strokes needs arm axes. Throws InputError
 // "<source>: garment 1 'shirt' has arm strokes, but the body has no arm axes (...)".
 void checkDesignAgainstAxes(const Design& design, const BodyAxes& axes, const std::string& source);
+
+// Pieces of the stage that the GPU path (compute/profile_gpu.h) shares, so both give the same
+// garments.
+//
+// Node classes: a node whose distance measure is above `far` cannot be reached by any surface
+// (F = measure - maxD there); one whose body distance is below `deep` is deep inside (F = d).
+struct ProfileBand {
+  float maxD = 0.0f; // the largest stroke distance of the design, metres
+  float far = 0.0f;  // maxD + every layer's gap + 3 voxels
+  float deep = 0.0f; // -4 voxels
+  bool anySkirt = false;
+};
+ProfileBand profileBand(const Design& design, float voxel);
+// Skirt mode's prism: per (i, k) column of the field's grid (index i + nx * k), the signed 2D
+// distance (x, z) to the convex hull of the body's section at height hipY. Throws InputError
+// "<source>: skirt mode: the body has no section at the hip line ..." when there is none.
+std::vector<float> profileHipPrism(const ScalarField& bodyDistance, float hipY,
+                                   const std::string& source, unsigned threads = 0);
+// The step after marching cubes: cuts `surface` (the marching cubes of garment's F) at the
+// openings and counts them, into out.mesh, out.normals and out.openings (storage reused).
+void cutProfileOpenings(const GarmentDesign& garment, const BodyAxes& axes, float voxel,
+                        const ProfileOptions& options, const IsoSurface& surface,
+                        ProfileGarment& out);
 
 // Boundary loops of a welded mesh (edges used by one triangle, followed into loops).
 std::vector<std::vector<uint32_t>> boundaryLoops(const TriangleMesh& mesh);
