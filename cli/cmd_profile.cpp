@@ -1,6 +1,8 @@
 // garmentsketch profile: garments from profile strokes along the body's axes ("Garment Design
 // System Based on Body Model"), extracted by marching cubes from the body's distance field with
-// a per-node threshold (engine/profile.h), written as glTF with one node per garment.
+// a per-node threshold (engine/profile.h), written as glTF with one node per garment. On the GPU
+// path (compute/profile_gpu.h) the threshold field and marching cubes run on the device and only
+// the meshes come back; the choice of path is chooseComputePath's (cli/commands.h).
 #include <cstdio>
 
 #include "axes.h"
@@ -11,6 +13,8 @@
 #include "outline_garment.h"
 #include "preview.h"
 #include "profile.h"
+#include "profile_gpu.h"
+#include "vk_context.h"
 
 namespace gs::cli {
 
@@ -55,15 +59,26 @@ int runProfile(const std::vector<std::string>& argv) {
   gridOptions.voxel = voxel;
   gridOptions.margin = profileGridMargin(design, voxel);
   GridSpec grid = makeGridSpec(computeBounds(body.mesh), gridOptions);
-  std::printf("%s\npath: %s (distance field); CPU (profile stages)\n", describeGrid(grid).c_str(),
+  std::printf("%s\npath: %s (distance field and profile stages)\n", describeGrid(grid).c_str(),
               path.description.c_str());
   std::fflush(stdout);
   SdfRun sdf = computeSdfOnPath(path, body.mesh, grid);
   std::printf("distance field: %.0f ms (%s)\n", sdf.wallMs, sdf.stages.c_str());
 
-  ProfileTimings timings;
-  std::vector<ProfileGarment> garments =
-      buildProfileGarments(sdf.field, axes, design, *designFile, {}, &timings);
+  std::vector<ProfileGarment> garments;
+  if (path.gpu) {
+    gpu::ProfileGpuSolver solver(*path.gpu, sdf.field);
+    gpu::ProfileGpuTimings t;
+    solver.build(axes, design, *designFile, garments, &t);
+    std::printf("time on the gpu: threshold %.1f ms, marching cubes %.1f ms (GPU timestamps); "
+                "upload %.1f ms, readback %.1f ms, openings on the CPU %.1f ms; %.1f ms in all\n",
+                t.thresholdMs, t.marchMs, t.uploadMs, t.readbackMs, t.clipMs, t.wallMs);
+  } else {
+    ProfileTimings t;
+    garments = buildProfileGarments(sdf.field, axes, design, *designFile, {}, &t);
+    std::printf("time: threshold %.1f ms, marching cubes %.1f ms, openings %.1f ms\n",
+                t.thresholdMs + t.prismMs, t.marchMs, t.clipMs);
+  }
   ExportScene scene;
   for (size_t i = 0; i < garments.size(); ++i) {
     const ProfileGarment& g = garments[i];
@@ -73,8 +88,6 @@ int runProfile(const std::vector<std::string>& argv) {
                 topology.nonManifoldEdges ? "NOT manifold" : "manifold");
     scene.meshes.push_back(profileExportMesh(g, design.garments[i].material));
   }
-  std::printf("time: threshold %.1f ms, marching cubes %.1f ms, openings %.1f ms\n",
-              timings.thresholdMs, timings.marchMs, timings.clipMs);
   if (args.flag("--with-body"))
     scene.meshes.push_back(bodyExportMesh(body));
   saveGltf(scene, *out);

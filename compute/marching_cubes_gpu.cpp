@@ -102,10 +102,18 @@ IsoSurface MarchingCubesGpu::extract(const ScalarField& field, const MarchingCub
 
 IsoSurface MarchingCubesGpu::extract(const MarchingCubesOptions& options,
                                      MarchingCubesGpuTimings* timings) {
-  Clock::time_point start = Clock::now();
   if (slabs_.empty())
     throw InputError("marching cubes: extract() before setField()");
-  const GridSpec& grid = slabs_.grid;
+  return extract(slabs_, options, timings);
+}
+
+IsoSurface MarchingCubesGpu::extract(const FieldSlabs& fieldSlabs,
+                                     const MarchingCubesOptions& options,
+                                     MarchingCubesGpuTimings* timings) {
+  Clock::time_point start = Clock::now();
+  if (fieldSlabs.empty())
+    throw InputError("marching cubes: the device field has no slabs");
+  const GridSpec& grid = fieldSlabs.grid;
   const uint32_t wordsPerRow = (uint32_t(grid.dims.x) + kMcWordBits - 1) / kMcWordBits;
   const uint64_t words = uint64_t(wordsPerRow) * uint32_t(grid.dims.y) * uint32_t(grid.dims.z);
   const uint32_t blockCount =
@@ -126,10 +134,10 @@ IsoSurface MarchingCubesGpu::extract(const MarchingCubesOptions& options,
   }
   MarchingCubesPush push{};
   push.originVoxel = glm::vec4(grid.origin, grid.voxel);
-  push.dims = glm::uvec4(glm::uvec3(grid.dims), slabs_.layersPerSlab);
+  push.dims = glm::uvec4(glm::uvec3(grid.dims), fieldSlabs.layersPerSlab);
   push.counts = glm::uvec4(uint32_t(words), blockCount, options.normals ? 1u : 0u, wordsPerRow);
   push.iso = glm::vec4(options.isoValue, 0.0f, 0.0f, 0.0f);
-  const std::vector<BufferView> field = slabs_.views(kMarchingCubesMaxSlabs);
+  const std::vector<BufferView> field = fieldSlabs.views(kMarchingCubesMaxSlabs);
   const glm::uvec3 wordThreads(wordsPerRow * uint32_t(grid.dims.y), uint32_t(grid.dims.z), 1);
 
   CommandBatch countBatch(ctx_, 1);
@@ -208,7 +216,7 @@ IsoSurface MarchingCubesGpu::extract(const MarchingCubesOptions& options,
     timings->stages = stages;
     timings->readbackMs = readbackMs;
     timings->uploadMs = 0.0;
-    timings->slabs = uint32_t(slabs_.buffers.size());
+    timings->slabs = uint32_t(fieldSlabs.buffers.size());
     timings->wallMs = msSince(start);
   }
   return surface;

@@ -36,6 +36,11 @@ public:
                      MarchingCubesGpuTimings* timings = nullptr);
   IsoSurface extract(const ScalarField& field, const MarchingCubesOptions& options = {},
                      MarchingCubesGpuTimings* timings = nullptr);
+  // Extracts the surface of a field already on the device, in the layout uploadFieldSlabs makes
+  // (for chains whose field never leaves the GPU, compute/profile_gpu.h). `field` is only read
+  // during the call; the last field set with setField() is kept.
+  IsoSurface extract(const FieldSlabs& field, const MarchingCubesOptions& options = {},
+                     MarchingCubesGpuTimings* timings = nullptr);
 
 private:
   Context& ctx_;

@@ -91,6 +91,17 @@ if [ -e "$src/../shared/bodies/kenney_platformer_character.glb" ]; then
 fi
 expect 0 "garment 't-shirt': .* 4 openings, manifold" -- "$exe" profile --cpu --design "$src/examples/profile/t_shirt.json" --voxel 0.03 --out "$tmp/p.glb" --obj "$tmp/p.obj" --png "$tmp/p.png"
 [ -s "$tmp/p.glb" ] && [ -s "$tmp/p.obj" ] && [ -s "$tmp/p.png" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: profile outputs missing"; }
+# profile on the GPU path (lavapipe here; skipped where there is no Vulkan device at all).
+out=$("$exe" profile --gpu --design "$src/examples/profile/t_shirt.json" --voxel 0.03 --out "$tmp/p-gpu.glb" 2>&1)
+if grep -q "no Vulkan" <<<"$out"; then
+  echo "skipped: profile --gpu (no Vulkan device)"
+elif grep -q "^path: GPU" <<<"$out" && grep -q "^time on the gpu: threshold" <<<"$out" && grep -qE "garment 't-shirt': .* 4 openings, manifold" <<<"$out" && [ -s "$tmp/p-gpu.glb" ]; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1))
+  echo "FAIL: profile --gpu, output:"
+  echo "$out" | head -20
+fi
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -1,0 +1,196 @@
+// Profile garments on the GPU (compute/profile_gpu.h): per garment, one dispatch evaluates the
+// threshold field into device slabs and folds it into the layers' envelope (the min over the
+// garments so far, which is what each later layer is measured against: min_j (F_j - gap) =
+// (min_j F_j) - gap exactly, as rounding is monotonic), then GPU marching cubes reads that field
+// in place and only its mesh comes back.
+#include "profile_gpu.h"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+
+#include <glm/geometric.hpp>
+
+#include "error.h"
+#include "shaders/profile_shared.h"
+
+#include "profile_threshold.spv.h"
+
+namespace gs::gpu {
+
+static_assert(sizeof(ProfilePush) == 112);
+static_assert(offsetof(ProfilePush, dims) == 16 && offsetof(ProfilePush, band) == 32 &&
+              offsetof(ProfilePush, blend) == 48 && offsetof(ProfilePush, flags) == 64 &&
+              offsetof(ProfilePush, strokes) == 80 && offsetof(ProfilePush, strokesRight) == 96);
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+Program makeThresholdProgram(Context& ctx) {
+  ProgramDesc d;
+  d.name = "profile threshold";
+  d.spirv = kProfileThresholdSpv;
+  d.spirvBytes = sizeof(kProfileThresholdSpv);
+  d.bindings = {kProfileMaxSlabs, 1, 1, 1, 1, kProfileMaxSlabs, kProfileMaxSlabs};
+  d.pushConstantBytes = sizeof(ProfilePush);
+  return Program(ctx, d);
+}
+
+// Device slabs in the layout of `like`, uninitialised (the shader writes every node).
+void makeSlabsLike(Context& ctx, const FieldSlabs& like, const std::string& name,
+                   FieldSlabs& slabs) {
+  bool reuse = slabs.buffers.size() == like.buffers.size() &&
+               slabs.layersPerSlab == like.layersPerSlab && slabs.grid.dims == like.grid.dims;
+  if (!reuse) {
+    slabs.buffers.clear();
+    for (size_t s = 0; s < like.buffers.size(); ++s)
+      slabs.buffers.push_back(ctx.createBuffer(like.buffers[s].size(), MemoryKind::DeviceLocal,
+                                               name + " slab " + std::to_string(s)));
+  }
+  slabs.grid = like.grid;
+  slabs.layersPerSlab = like.layersPerSlab;
+}
+
+// Uploads `bytes` into `buffer`, growing it when too small (at least 16 bytes).
+void uploadGrowing(Context& ctx, Buffer& buffer, const void* data, uint64_t bytes,
+                   const std::string& name) {
+  if (!buffer || buffer.size() < std::max<uint64_t>(bytes, 16))
+    buffer = ctx.createBuffer(std::max<uint64_t>(bytes, 16), MemoryKind::DeviceLocal, name);
+  if (bytes)
+    ctx.upload(buffer, data, bytes);
+}
+
+} // namespace
+
+ProfileGpuSolver::ProfileGpuSolver(Context& ctx, const ScalarField& bodyDistance,
+                                   const ProfileOptions& options, uint64_t maxBindingBytes)
+    : ctx_(ctx), field_(bodyDistance), options_(options), threshold_(makeThresholdProgram(ctx)),
+      mesher_(ctx) {
+  const glm::ivec3 dims = bodyDistance.grid.dims;
+  if (dims.x < 2 || dims.y < 2 || dims.z < 2 ||
+      bodyDistance.values.size() != bodyDistance.grid.sampleCount())
+    throw InputError("profile: the body's distance field does not match its grid");
+  uploadFieldSlabs(ctx, bodyDistance, kProfileMaxSlabs, maxBindingBytes, "profile body", body_);
+  makeSlabsLike(ctx, body_, "profile garment field", garment_);
+  makeSlabsLike(ctx, body_, "profile envelope", envelope_);
+}
+
+void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const std::string& source,
+                             std::vector<ProfileGarment>& garments, ProfileGpuTimings* timings) {
+  Clock::time_point buildStart = Clock::now();
+  const GridSpec& grid = field_.grid;
+  const ProfileOptions& options = options_;
+  if (!(options.blendWidth > 0.0f) || !(options.skirtBlend > 0.0f))
+    throw InputError(source + ": blend widths must be positive");
+  validateAxes(axes, "");
+  checkDesignAgainstAxes(design, axes, source);
+  ProfileGpuTimings local;
+  ProfileGpuTimings& time = timings ? *timings : local;
+  time = {};
+  const ProfileBand band = profileBand(design, grid.voxel);
+
+  Clock::time_point start = Clock::now();
+  if (band.anySkirt) {
+    float hipY = axes.body.at(axes.hipT).y;
+    if (!prismReady_ || prismHipY_ != hipY) {
+      std::vector<float> prism = profileHipPrism(field_, hipY, source, options.threads);
+      uploadGrowing(ctx_, prism_, prism.data(), 4 * prism.size(), "profile prism");
+      prismHipY_ = hipY;
+      prismReady_ = true;
+    }
+  } else if (!prism_) {
+    prism_ = ctx_.createBuffer(16, MemoryKind::DeviceLocal, "profile prism (unused)");
+  }
+  // The axes' frames exactly as the CPU's evaluator makes them.
+  std::vector<glm::vec4> params(kProfileParamCount, glm::vec4(0.0f));
+  params[kProfileParamBodyStart] = glm::vec4(axes.body.start, axes.body.length());
+  params[kProfileParamBodyDir] = glm::vec4(glm::normalize(axes.body.end - axes.body.start), 0.0f);
+  uint32_t armCount = 0;
+  for (int a = 0; a < 2; ++a)
+    if (axes.arms[a]) {
+      const Axis& arm = *axes.arms[a];
+      params[kProfileParamArms + 2 * armCount] = glm::vec4(arm.start, arm.length());
+      params[kProfileParamArms + 2 * armCount + 1] =
+          glm::vec4(glm::normalize(arm.end - arm.start), float(a));
+      ++armCount;
+    }
+  uploadGrowing(ctx_, params_, params.data(), sizeof(glm::vec4) * params.size(), "profile params");
+  // Every garment's strokes in one pair of buffers; per garment and axis, a range of strokes.
+  std::vector<glm::uvec2> strokes;
+  std::vector<glm::vec2> points;
+  std::vector<std::array<glm::uvec2, 3>> ranges(design.garments.size());
+  for (size_t gi = 0; gi < design.garments.size(); ++gi)
+    for (int axis = 0; axis < 3; ++axis) {
+      const std::vector<ProfileStroke>& list = design.garments[gi].strokes[axis];
+      ranges[gi][axis] = glm::uvec2(uint32_t(strokes.size()), uint32_t(list.size()));
+      for (const ProfileStroke& s : list) {
+        strokes.emplace_back(uint32_t(points.size()), uint32_t(s.size()));
+        for (const ProfilePoint& p : s)
+          points.emplace_back(p.t, p.d);
+      }
+    }
+  uploadGrowing(ctx_, strokes_, strokes.data(), sizeof(glm::uvec2) * strokes.size(),
+                "profile strokes");
+  uploadGrowing(ctx_, points_, points.data(), sizeof(glm::vec2) * points.size(), "profile points");
+  time.uploadMs = msSince(start);
+
+  garments.resize(design.garments.size());
+  for (size_t gi = 0; gi < design.garments.size(); ++gi) {
+    const GarmentDesign& garment = design.garments[gi];
+    ProfilePush push{};
+    push.originVoxel = glm::vec4(grid.origin, grid.voxel);
+    push.dims = glm::uvec4(glm::uvec3(grid.dims), body_.layersPerSlab);
+    push.band = glm::vec4(band.far, band.deep, band.maxD, kClipMarginVoxels * grid.voxel);
+    push.blend = glm::vec4(options.blendWidth, options.skirtBlend, design.gap, axes.hipT);
+    push.flags = glm::uvec4(garment.mode == LowerMode::Skirt ? 1u : 0u, band.anySkirt ? 1u : 0u,
+                            gi > 0 ? 1u : 0u, armCount);
+    push.strokes = glm::uvec4(ranges[gi][0], ranges[gi][1]);
+    push.strokesRight = glm::uvec4(ranges[gi][2], 0u, 0u);
+    CommandBatch batch(ctx_, 1);
+    Bindings b = {body_.views(kProfileMaxSlabs),
+                  {prism_},
+                  {params_},
+                  {strokes_},
+                  {points_},
+                  garment_.views(kProfileMaxSlabs),
+                  envelope_.views(kProfileMaxSlabs)};
+    batch.beginStage("threshold");
+    batch.dispatch(threshold_, b, push, glm::uvec3(grid.dims));
+    batch.barrier();
+    batch.endStage();
+    batch.submit();
+    for (const StageTime& t : batch.stageTimes()) {
+      time.stages.push_back(t);
+      time.thresholdMs += t.ms;
+    }
+
+    MarchingCubesOptions mc;
+    MarchingCubesGpuTimings mcTime;
+    IsoSurface surface = mesher_.extract(garment_, mc, &mcTime);
+    for (const StageTime& t : mcTime.stages) {
+      time.stages.push_back({"marching cubes " + t.name, t.ms});
+      time.marchMs += t.ms;
+    }
+    time.readbackMs += mcTime.readbackMs;
+
+    start = Clock::now();
+    ProfileGarment& result = garments[gi];
+    result.name = garment.name;
+    result.field.grid = grid;
+    result.field.values.clear();
+    cutProfileOpenings(garment, axes, grid.voxel, options, surface, result);
+    time.clipMs += msSince(start);
+    if (result.mesh.indices.empty())
+      throw InputError(source + ": garment " + std::to_string(gi) + " '" + garment.name +
+                       "' makes no surface inside the grid (do its strokes reach the body?)");
+  }
+  time.wallMs = msSince(buildStart);
+}
+
+} // namespace gs::gpu

@@ -1,0 +1,56 @@
+#pragma once
+// Profile garments on the GPU: the threshold field of each garment as a compute shader
+// (shaders/profile_threshold.comp, the same cases as engine/profile.cpp's node loop) feeding the
+// GPU marching cubes (compute/marching_cubes_gpu.h) on the device-resident field; only the mesh
+// is read back, and the openings are cut on the CPU by the same code as the CPU path
+// (cutProfileOpenings). Same inputs, outputs and errors as gs::ProfileSolver; the meshes agree with
+// the CPU's in topology, vertices to float rounding (the device may contract multiply-adds).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "field_slabs.h"
+#include "marching_cubes_gpu.h"
+#include "profile.h"
+#include "vk_context.h"
+#include "vk_program.h"
+
+namespace gs::gpu {
+
+struct ProfileGpuTimings {
+  std::vector<StageTime> stages; // GPU timestamps, per garment: threshold, then marching cubes
+  double thresholdMs = 0.0;      // GPU time of the threshold dispatches, all garments
+  double marchMs = 0.0;          // GPU time of marching cubes, all garments
+  double uploadMs = 0.0;         // strokes, axes and (skirt mode) the prism
+  double readbackMs = 0.0;       // the meshes (and marching cubes' totals)
+  double clipMs = 0.0;           // cutting the openings, on the CPU
+  double wallMs = 0.0;           // the whole build
+};
+
+// Holds the body field on the device (uploaded once), the pipelines, the garment and envelope
+// fields and the marching-cubes buffers, for regeneration after each stroke change. Not
+// thread-safe; `bodyDistance` must outlive the solver.
+class ProfileGpuSolver {
+public:
+  // maxBindingBytes > 0 caps each field slab (for tests of the split; compute/field_slabs.h).
+  ProfileGpuSolver(Context& ctx, const ScalarField& bodyDistance,
+                   const ProfileOptions& options = {}, uint64_t maxBindingBytes = 0);
+
+  // ProfileSolver::build on the device. Each garment's `field` is left empty (grid set, no
+  // values): the field stays on the device. Throws InputError as ProfileSolver::build does.
+  void build(const BodyAxes& axes, const Design& design, const std::string& source,
+             std::vector<ProfileGarment>& garments, ProfileGpuTimings* timings = nullptr);
+
+private:
+  Context& ctx_;
+  const ScalarField& field_;
+  ProfileOptions options_;
+  Program threshold_;
+  FieldSlabs body_, garment_, envelope_;
+  Buffer prism_, params_, strokes_, points_;
+  float prismHipY_ = 0.0f;
+  bool prismReady_ = false;
+  MarchingCubesGpu mesher_;
+};
+
+} // namespace gs::gpu

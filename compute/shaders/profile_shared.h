@@ -1,0 +1,37 @@
+// Constants and the push-constant block of the GPU threshold field of profile garments
+// (compute/profile_gpu.cpp, shaders/profile_threshold.comp), shared by GLSL and C++: 32-bit
+// scalars and vec4 only. The C++ side pins the layout with static_assert.
+//
+// Fields (the body's distance, the garment's F, the envelope of the inner layers) are z-slabs of
+// one layout (compute/field_slabs.h): node (i, j, k) in slab k / layersPerSlab at local index
+// i + nx * (j + ny * (k % layersPerSlab)). The prism holds one float per (i, k) column, index
+// i + nx * k. Params are vec4 slots (kProfileParam*); strokes are uvec2 (first point, point
+// count) into the points, vec2 (t, d) each, sorted by t (engine/design.h).
+#ifndef GS_PROFILE_SHARED_H
+#define GS_PROFILE_SHARED_H
+
+#include "shared_begin.h"
+
+GS_CONST(uint, kProfileMaxSlabs, 8u);
+// Param slots: the body axis's start (xyz) and length (w), its unit direction (xyz); then per arm
+// present a (0, 1; left first) slots 2 + 2a (start, length) and 3 + 2a (direction, w = the
+// arm's side: 0 left, 1 right).
+GS_CONST(uint, kProfileParamBodyStart, 0u);
+GS_CONST(uint, kProfileParamBodyDir, 1u);
+GS_CONST(uint, kProfileParamArms, 2u);
+GS_CONST(uint, kProfileParamCount, 6u);
+
+GS_PUSH_BLOCK(ProfilePush) {
+  vec4 originVoxel;   // xyz = node (0, 0, 0), w = voxel (metres)
+  uvec4 dims;         // xyz = samples per axis, w = layersPerSlab
+  vec4 band;          // x = far, y = deep, z = maxD, w = clip margin (metres; engine/profile.h)
+  vec4 blend;         // x = blendWidth, y = skirtBlend, z = layer gap (metres), w = hipT
+  uvec4 flags;        // x = this garment is skirt mode, y = any garment is, z = has inner
+                      // layers (read the envelope), w = arms present (0..2)
+  uvec4 strokes;      // x, y = first stroke and count on the body axis; z, w = on the left arm
+  uvec4 strokesRight; // x, y = first stroke and count on the right arm; zw unused
+}
+GS_PUSH_END(ProfilePush);
+
+#include "shared_end.h"
+#endif // GS_PROFILE_SHARED_H

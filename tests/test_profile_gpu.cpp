@@ -1,0 +1,142 @@
+// GPU profile garments (compute/profile_gpu.h) against the CPU reference (engine/profile.h) on
+// every shipped example on the mannequin at a coarse voxel: the same triangles index for index
+// (hence the same topology and openings), vertices within 1e-5 m, normals within 1e-4; one
+// solver regenerates all examples in turn (reused buffers), and the body field split into
+// several z-slabs gives the same garments.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include <glm/geometric.hpp>
+
+#include "axes.h"
+#include "design.h"
+#include "gpu_test_util.h"
+#include "mannequin.h"
+#include "profile.h"
+#include "profile_gpu.h"
+#include "sdf.h"
+
+using namespace gs;
+
+namespace {
+
+constexpr float kVoxel = 0.03f;
+
+struct Example {
+  std::string name;
+  Design design;
+};
+
+std::vector<Example> examples() {
+  std::vector<Example> out;
+  for (const char* name : {"long_sleeved_shirt", "t_shirt", "tank_top", "shorts", "trousers",
+                           "dress", "robe", "layered_outfit"})
+    out.push_back(
+        {name, readDesign(std::string(GS_SOURCE_DIR) + "/examples/profile/" + name + ".json")});
+  return out;
+}
+
+// The mannequin's distance field on one grid with room for every example.
+ScalarField mannequinField(const Body& body, const std::vector<Example>& list) {
+  GridOptions options;
+  options.voxel = kVoxel;
+  options.margin = 0.0f;
+  for (const Example& e : list)
+    options.margin = std::max(options.margin, profileGridMargin(e.design, kVoxel));
+  return computeSdfCpu(body.mesh, makeGridSpec(computeBounds(body.mesh), options));
+}
+
+void requireSame(const std::string& name, const std::vector<ProfileGarment>& cpu,
+                 const std::vector<ProfileGarment>& gpu) {
+  REQUIRE(gpu.size() == cpu.size());
+  for (size_t g = 0; g < cpu.size(); ++g) {
+    CAPTURE(name, g, cpu[g].name);
+    CHECK(gpu[g].name == cpu[g].name);
+    REQUIRE(gpu[g].mesh.positions.size() == cpu[g].mesh.positions.size());
+    REQUIRE(gpu[g].mesh.indices.size() == cpu[g].mesh.indices.size());
+    CHECK(gpu[g].mesh.indices == cpu[g].mesh.indices);
+    CHECK(gpu[g].openings == cpu[g].openings);
+    float worst = 0.0f, worstNormal = 0.0f;
+    size_t worstVertex = 0;
+    for (size_t v = 0; v < cpu[g].mesh.positions.size(); ++v) {
+      float e = glm::length(gpu[g].mesh.positions[v] - cpu[g].mesh.positions[v]);
+      if (e > worst) {
+        worst = e;
+        worstVertex = v;
+      }
+      worstNormal = std::max(worstNormal, glm::length(gpu[g].normals[v] - cpu[g].normals[v]));
+    }
+    CAPTURE(worstVertex);
+    CHECK(worst < 1e-5f);
+    CHECK(worstNormal < 1e-4f);
+  }
+}
+
+} // namespace
+
+TEST_CASE("GPU profile garments match the CPU on every example", "[profile_gpu]") {
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  Body body = buildMannequin();
+  BodyAxes fitted = fitAxes(body, "mannequin");
+  std::vector<Example> list = examples();
+  ScalarField field = mannequinField(body, list);
+  gpu::ProfileGpuSolver solver(*gpu, field);
+  std::vector<ProfileGarment> onGpu;
+  for (const Example& e : list) {
+    const BodyAxes& axes = e.design.axes ? *e.design.axes : fitted;
+    std::vector<ProfileGarment> cpu = buildProfileGarments(field, axes, e.design, e.name);
+    gpu::ProfileGpuTimings timings;
+    solver.build(axes, e.design, e.name, onGpu, &timings);
+    requireSame(e.name, cpu, onGpu);
+    CHECK(timings.stages.size() >= 3 * e.design.garments.size());
+  }
+}
+
+TEST_CASE("GPU profile garments are the same with the body field in several z-slabs",
+          "[profile_gpu]") {
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  Body body = buildMannequin();
+  BodyAxes axes = fitAxes(body, "mannequin");
+  std::vector<Example> list = examples();
+  ScalarField field = mannequinField(body, list);
+  const Example& layered = list.back(); // four layers: the envelope crosses the slabs too
+  REQUIRE(layered.design.garments.size() >= 2);
+  const glm::ivec3 dims = field.grid.dims;
+  const uint64_t layerBytes = 4ull * uint64_t(dims.x) * uint64_t(dims.y);
+  const uint64_t maxBytes = layerBytes * uint64_t((dims.z + 4) / 5); // five slabs, the last short
+  gpu::ProfileGpuSolver solver(*gpu, field, {}, maxBytes);
+  std::vector<ProfileGarment> onGpu;
+  solver.build(axes, layered.design, layered.name, onGpu);
+  requireSame(layered.name, buildProfileGarments(field, axes, layered.design, layered.name), onGpu);
+}
+
+TEST_CASE("GPU profile: a design that misses the body is refused as on the CPU", "[profile_gpu]") {
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  Body body = buildMannequin();
+  BodyAxes axes = fitAxes(body, "mannequin");
+  // A grid around the chest only and a stroke at the feet: no surface inside the grid.
+  Bounds chest = computeBounds(body.mesh);
+  chest.min.y = 1.0f;
+  chest.max.y = 1.2f;
+  GridOptions options;
+  options.voxel = kVoxel;
+  options.margin = 0.06f;
+  ScalarField field = computeSdfCpu(body.mesh, makeGridSpec(chest, options));
+  Design design = examples().front().design;
+  for (auto& axis : design.garments[0].strokes)
+    axis.clear();
+  design.garments[0].strokes[0] = {{{0.05f, 0.02f}, {0.1f, 0.02f}}};
+  REQUIRE_THROWS_WITH(buildProfileGarments(field, axes, design, "d.json"),
+                      Catch::Contains("makes no surface"));
+  gpu::ProfileGpuSolver solver(*gpu, field);
+  std::vector<ProfileGarment> onGpu;
+  CHECK_THROWS_WITH(solver.build(axes, design, "d.json", onGpu),
+                    Catch::Contains("d.json: garment 0") && Catch::Contains("makes no surface"));
+}
