@@ -1,8 +1,9 @@
 // The profile case: regeneration of each profile example (engine/profile.h) after a stroke
 // change, with the body's distance field cached as the viewer keeps it, at several voxel sizes:
-// per stage (threshold field, marching cubes, openings) on the CPU path and on the GPU path, the
-// whole regeneration, triangle counts, and VTK's vtkFlyingEdges3D (the peer) on the same garment
-// fields exported as NRRD, its triangle count compared with our marching cubes before the cut.
+// per stage (threshold field, marching cubes, openings) on the CPU path and on the GPU path
+// (compute/profile_gpu.h: threshold and marching cubes on the device), the whole regeneration,
+// triangle counts, and VTK's vtkFlyingEdges3D (the peer) on the same garment fields exported as
+// NRRD, its triangle count compared with our marching cubes before the cut.
 #include "bench_profile.h"
 
 #include <cmath>
@@ -21,9 +22,9 @@
 #include "grid.h"
 #include "mannequin.h"
 #include "marching_cubes.h"
-#include "marching_cubes_gpu.h"
 #include "parallel.h"
 #include "profile.h"
+#include "profile_gpu.h"
 #include "sdf.h"
 #include "vk_context.h"
 
@@ -109,12 +110,8 @@ int runProfileBench(const std::vector<std::string>& args) {
   }
 
   std::unique_ptr<gpu::Context> context;
-  std::unique_ptr<gpu::MarchingCubesGpu> mesher;
-  if (gpu) {
+  if (gpu)
     context = openBenchContext(device);
-    if (context)
-      mesher = std::make_unique<gpu::MarchingCubesGpu>(*context);
-  }
   std::printf("CPU: %u threads\n", defaultThreadCount());
   Body body = bodyFile.empty() ? buildMannequin() : loadBody(bodyFile);
   std::string bodySource = bodyFile.empty() ? "mannequin" : bodyFile;
@@ -157,6 +154,10 @@ int runProfileBench(const std::vector<std::string>& args) {
     std::printf("%s field %s at %.1f mm: %.0f ms (cached for every example below)\n",
                 bodySource.c_str(), gridText.c_str(), voxel * 1000.0f, nowMs() - fieldStart);
     std::fflush(stdout);
+    // The GPU solver keeps this field on the device for every example, as the CPU one does.
+    std::unique_ptr<gpu::ProfileGpuSolver> gpuSolver;
+    if (context)
+      gpuSolver = std::make_unique<gpu::ProfileGpuSolver>(*context, field);
     for (const Example& e : examples) {
       auto addRow = [&](const std::string& path, const StageFigures& f, size_t triangles,
                         size_t isoTriangles, const std::string& detail, nlohmann::json extra) {
@@ -214,41 +215,34 @@ int runProfileBench(const std::vector<std::string>& args) {
                    std::to_string(garments.size()) + " garments",
                {{"threads", defaultThreadCount()}});
 
-      if (mesher) {
-        // Marching cubes of the CPU's garment fields on the device (GPU timestamps), the field
-        // upload timed apart.
+      if (gpuSolver) {
+        // The GPU chain: threshold and marching cubes on the device (GPU timestamps), openings
+        // on the CPU; total = the wall time of the whole build, uploads and readbacks included.
         StageFigures gpuFigures;
-        std::vector<double> uploadMs, wallMs;
-        bool same = true;
-        size_t gpuTriangles = 0;
+        std::vector<double> uploadMs, readbackMs;
+        std::vector<ProfileGarment> onGpu;
         for (int r = 0; r <= runs; ++r) {
-          double march = 0.0, upload = 0.0, wall = 0.0;
-          gpuTriangles = 0;
-          for (size_t g = 0; g < garments.size(); ++g) {
-            double start = nowMs();
-            mesher->setField(garments[g].field);
-            upload += nowMs() - start;
-            gpu::MarchingCubesGpuTimings t;
-            IsoSurface s = mesher->extract(MarchingCubesOptions{}, &t);
-            for (const gpu::StageTime& stage : t.stages)
-              march += stage.ms;
-            wall += t.wallMs;
-            gpuTriangles += s.mesh.triangleCount();
-            same = same && s.mesh.indices == reference[g].mesh.indices;
-          }
+          gpu::ProfileGpuTimings t;
+          gpuSolver->build(e.axes, e.design, e.name, onGpu, &t);
           if (r > 0) {
-            gpuFigures.march.push_back(march);
-            uploadMs.push_back(upload);
-            wallMs.push_back(wall);
+            gpuFigures.add(t.thresholdMs, t.marchMs, t.clipMs, t.wallMs);
+            uploadMs.push_back(t.uploadMs);
+            readbackMs.push_back(t.readbackMs);
           }
         }
-        addRow("gpu " + context->device().name, gpuFigures, 0, gpuTriangles,
-               "marching cubes only, of the CPU's fields; upload " + fixed(median(uploadMs), 1) +
-                   " ms, wall " + fixed(median(wallMs), 1) + " ms, " +
-                   (same ? "same mesh as CPU" : "DIFFERS from CPU"),
+        bool same = onGpu.size() == garments.size();
+        size_t gpuTriangles = 0;
+        for (size_t g = 0; same && g < garments.size(); ++g) {
+          same = onGpu[g].mesh.indices == garments[g].mesh.indices;
+          gpuTriangles += onGpu[g].mesh.triangleCount();
+        }
+        addRow("gpu " + context->device().name, gpuFigures, gpuTriangles, isoTriangles,
+               "upload " + fixed(median(uploadMs), 1) + " ms, readback " +
+                   fixed(median(readbackMs), 1) + " ms, " +
+                   (same ? "same triangles as CPU" : "DIFFERS from CPU"),
                {{"device", context->device().name},
                 {"upload_ms", median(uploadMs)},
-                {"wall_ms", median(wallMs)},
+                {"readback_ms", median(readbackMs)},
                 {"same_as_cpu", same}});
       }
 
