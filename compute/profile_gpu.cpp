@@ -151,7 +151,7 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
     push.flags = glm::uvec4(garment.mode == LowerMode::Skirt ? 1u : 0u, band.anySkirt ? 1u : 0u,
                             gi > 0 ? 1u : 0u, armCount);
     push.strokes = glm::uvec4(ranges[gi][0], ranges[gi][1]);
-    push.strokesRight = glm::uvec4(ranges[gi][2], 0u, 0u);
+    push.strokesRight = glm::uvec4(ranges[gi][2], gi + 1 < design.garments.size() ? 1u : 0u, 0u);
     CommandBatch batch(ctx_, 1);
     Bindings b = {body_.views(kProfileMaxSlabs),
                   {prism_},

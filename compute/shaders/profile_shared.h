@@ -29,7 +29,8 @@ GS_PUSH_BLOCK(ProfilePush) {
   uvec4 flags;        // x = this garment is skirt mode, y = any garment is, z = has inner
                       // layers (read the envelope), w = arms present (0..2)
   uvec4 strokes;      // x, y = first stroke and count on the body axis; z, w = on the left arm
-  uvec4 strokesRight; // x, y = first stroke and count on the right arm; zw unused
+  uvec4 strokesRight; // x, y = first stroke and count on the right arm; z = 1 to write the
+                      // envelope (a later layer reads it); w unused
 }
 GS_PUSH_END(ProfilePush);
 

@@ -2,7 +2,7 @@
 // of ProfileSolver::build's node loop (engine/profile.cpp, ProfileEvaluator: same cases, same
 // order of operations), and the running envelope of the layers (min over garments so far).
 // Bindings: 0 body distance slabs[], 1 prism, 2 params, 3 strokes, 4 points, 5 garment F slabs[],
-// 6 envelope slabs[] (read when flags.z, always written) (profile_shared.h).
+// 6 envelope slabs[] (read when flags.z, written when strokesRight.z) (profile_shared.h).
 // Dispatch: (nx, ny, nz) threads, one node each.
 #version 460
 #extension GL_GOOGLE_include_directive : require
@@ -68,6 +68,17 @@ void writeFields(uint slab, uint local, float f, float e) {
   case s:                                                                                          \
     garment[s].v[local] = f;                                                                       \
     envelope[s].v[local] = e;                                                                      \
+    break;
+    GS_SLAB_CASES(GS_WRITE)
+#undef GS_WRITE
+  }
+}
+
+void writeGarment(uint slab, uint local, float f) {
+  switch (slab) {
+#define GS_WRITE(s)                                                                                \
+  case s:                                                                                          \
+    garment[s].v[local] = f;                                                                       \
     break;
     GS_SLAB_CASES(GS_WRITE)
 #undef GS_WRITE
@@ -167,10 +178,8 @@ float threshold(vec3 p, out bool has) {
   return a;
 }
 
-void main() {
-  uvec3 id = gl_GlobalInvocationID;
-  if (id.x >= pc.dims.x || id.y >= pc.dims.y || id.z >= pc.dims.z)
-    return;
+// Node (i, j, k): F, and the envelope when later layers need it.
+void evaluateNode(uvec3 id) {
   uint slab = id.z / pc.dims.w;
   uint local = id.x + pc.dims.x * (id.y + pc.dims.y * (id.z - slab * pc.dims.w));
   float d = readBody(slab, local);
@@ -203,10 +212,21 @@ void main() {
       }
     }
   }
+  if (pc.strokesRight.z == 0u) {
+    writeGarment(slab, local, f);
+    return;
+  }
   float e = f;
   if (pc.flags.z != 0u) {
     float old = readEnvelope(slab, local);
     e = isnan(old) ? f : (isnan(f) ? old : min(old, f));
   }
   writeFields(slab, local, f, e);
+}
+
+void main() {
+  uvec3 id = gl_GlobalInvocationID;
+  if (id.x >= pc.dims.x || id.y >= pc.dims.y || id.z >= pc.dims.z)
+    return;
+  evaluateNode(id);
 }
