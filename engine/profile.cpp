@@ -12,6 +12,10 @@
 #include <limits>
 #include <unordered_map>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <glm/geometric.hpp>
 
 #include "error.h"
@@ -175,9 +179,32 @@ public:
 
   ProfileSample operator()(glm::vec3 p) const {
     float bAlong = body_.along(p);
-    float rBody = body_.radial(p, bAlong);
     AxisValue b =
         axisValue(garment_.strokes[0], bAlong / body_.length, body_.length, margin_, false);
+    return finish(p, bAlong, b);
+  }
+
+  // operator()(p).threshold, returning NaN early where it is certainly NaN: no body stroke
+  // covers p and, for every arm with strokes, p is not past margin beyond its shoulder plane
+  // (g <= along there, and an arm's threshold needs g > -margin). The same value either way.
+  float threshold(glm::vec3 p) const {
+    float bAlong = body_.along(p);
+    AxisValue b =
+        axisValue(garment_.strokes[0], bAlong / body_.length, body_.length, margin_, false);
+    if (std::isnan(b.threshold)) {
+      bool armPossible = false;
+      for (const ArmFrame& a : arms_)
+        armPossible =
+            armPossible || (!garment_.strokes[a.side + 1].empty() && a.frame.along(p) > -margin_);
+      if (!armPossible)
+        return kNaN;
+    }
+    return finish(p, bAlong, b).threshold;
+  }
+
+private:
+  ProfileSample finish(glm::vec3 p, float bAlong, const AxisValue& b) const {
+    float rBody = body_.radial(p, bAlong);
     // The arm side with the largest g (engine/profile.h).
     float g = -kFar;
     const ArmFrame* arm = nullptr;
@@ -221,7 +248,6 @@ public:
     return out;
   }
 
-private:
   struct ArmFrame {
     AxisFrame frame;
     int side;
@@ -489,15 +515,15 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
     std::vector<float>& F = result.field.values;
     // F at a node that needs the full evaluation (between `deep` and `far`).
     auto evaluateNode = [&](size_t n, glm::vec3 p, float d, float lowest, float depth) {
-      ProfileSample s = evaluate(p);
-      if (std::isnan(s.threshold))
+      const float threshold = evaluate.threshold(p);
+      if (std::isnan(threshold))
         return kNaN;
       float measure = d;
       if (skirt && depth > 0.0f) {
         float w = smoothstep(0.0f, options.skirtBlend, depth);
         measure = d + w * (lowest - d);
       }
-      float f = measure - s.threshold;
+      float f = measure - threshold;
       for (size_t inner = 0; inner < gi; ++inner) {
         float fi = garments[inner].field.values[n];
         if (!std::isnan(fi))
@@ -511,16 +537,31 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
           // The measure is the body distance everywhere: one branch-free pass sets the far
           // (d - maxD) and deep (d) nodes and marks the rest, then only those are evaluated.
           const size_t row = grid.index(0, j, int(k));
-          const float* d = bodyDistance.values.data() + row;
-          float* f = F.data() + row;
+          // Locals and restrict, so that the compiler keeps the bounds in registers and
+          // vectorises the first loop (through the captured references it cannot).
+          const float* __restrict d = bodyDistance.values.data() + row;
+          float* __restrict f = F.data() + row;
+          const float farValue = far, deepValue = deep, maxDValue = maxD;
           const int nx = grid.dims.x;
-          for (int i = 0; i < nx; ++i)
-            f[i] = d[i] > far ? d[i] - maxD : d[i];
+          for (int i = 0; i < nx; ++i) {
+            const float v = d[i];
+            f[i] = v > farValue ? v - maxDValue : v;
+          }
           for (int i0 = 0; i0 < nx; i0 += 32) {
             const int n = std::min(32, nx - i0);
-            uint32_t inBand = 0;
-            for (int b = 0; b < n; ++b)
-              inBand |= uint32_t(!(d[i0 + b] > far) && !(d[i0 + b] < deep)) << b;
+            uint32_t inBand = 0; // !(d > far) && !(d < deep), NaN included
+            int b = 0;
+#if defined(__SSE2__)
+            const __m128 farV = _mm_set1_ps(farValue), deepV = _mm_set1_ps(deepValue);
+            for (; b + 4 <= n; b += 4) {
+              const __m128 v = _mm_loadu_ps(d + i0 + b);
+              const int outside =
+                  _mm_movemask_ps(_mm_or_ps(_mm_cmpgt_ps(v, farV), _mm_cmplt_ps(v, deepV)));
+              inBand |= uint32_t(~outside & 0xf) << b;
+            }
+#endif
+            for (; b < n; ++b)
+              inBand |= uint32_t(!(d[i0 + b] > farValue) && !(d[i0 + b] < deepValue)) << b;
             for (; inBand; inBand &= inBand - 1) {
               const int i = i0 + std::countr_zero(inBand);
               f[i] = evaluateNode(row + size_t(i), grid.position(i, j, int(k)), d[i], d[i], 0.0f);
