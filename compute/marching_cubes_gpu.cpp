@@ -114,6 +114,12 @@ IsoSurface MarchingCubesGpu::extract(const FieldSlabs& fieldSlabs,
   if (fieldSlabs.empty())
     throw InputError("marching cubes: the device field has no slabs");
   const GridSpec& grid = fieldSlabs.grid;
+  if (uint64_t((grid.dims.x + kMcWordBits - 1) / kMcWordBits) * uint64_t(grid.dims.y) >
+          65535ull * 64 ||
+      grid.dims.z > 65535)
+    throw InputError("marching cubes: grid " + std::to_string(grid.dims.x) + "x" +
+                     std::to_string(grid.dims.y) + "x" + std::to_string(grid.dims.z) +
+                     " passes the GPU dispatch limits");
   const uint32_t wordsPerRow = (uint32_t(grid.dims.x) + kMcWordBits - 1) / kMcWordBits;
   const uint64_t words = uint64_t(wordsPerRow) * uint32_t(grid.dims.y) * uint32_t(grid.dims.z);
   const uint32_t blockCount =

@@ -74,7 +74,8 @@ struct ProfileGarment {
   std::vector<glm::vec3> normals; // one per vertex, unit, outwards
   // F on the body field's grid: < 0 inside, NaN where no stroke covers the node; nodes more than
   // 4 voxels inside the body hold their (negative) body distance instead, as no surface or
-  // gradient stencil can reach them.
+  // gradient stencil can reach them. The GPU path (compute/profile_gpu.h) keeps F on the device
+  // and leaves `values` empty.
   ScalarField field;
   size_t openings = 0; // boundary loops
 };
