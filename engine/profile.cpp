@@ -6,10 +6,15 @@
 #include "profile.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <glm/geometric.hpp>
 
@@ -174,9 +179,32 @@ public:
 
   ProfileSample operator()(glm::vec3 p) const {
     float bAlong = body_.along(p);
-    float rBody = body_.radial(p, bAlong);
     AxisValue b =
         axisValue(garment_.strokes[0], bAlong / body_.length, body_.length, margin_, false);
+    return finish(p, bAlong, b);
+  }
+
+  // operator()(p).threshold, returning NaN early where it is certainly NaN: no body stroke
+  // covers p and, for every arm with strokes, p is not past margin beyond its shoulder plane
+  // (g <= along there, and an arm's threshold needs g > -margin). The same value either way.
+  float threshold(glm::vec3 p) const {
+    float bAlong = body_.along(p);
+    AxisValue b =
+        axisValue(garment_.strokes[0], bAlong / body_.length, body_.length, margin_, false);
+    if (std::isnan(b.threshold)) {
+      bool armPossible = false;
+      for (const ArmFrame& a : arms_)
+        armPossible =
+            armPossible || (!garment_.strokes[a.side + 1].empty() && a.frame.along(p) > -margin_);
+      if (!armPossible)
+        return kNaN;
+    }
+    return finish(p, bAlong, b).threshold;
+  }
+
+private:
+  ProfileSample finish(glm::vec3 p, float bAlong, const AxisValue& b) const {
+    float rBody = body_.radial(p, bAlong);
     // The arm side with the largest g (engine/profile.h).
     float g = -kFar;
     const ArmFrame* arm = nullptr;
@@ -220,7 +248,6 @@ public:
     return out;
   }
 
-private:
   struct ArmFrame {
     AxisFrame frame;
     int side;
@@ -381,11 +408,67 @@ void checkDesignAgainstAxes(const Design& design, const BodyAxes& axes, const st
   }
 }
 
+ProfileBand profileBand(const Design& design, float voxel) {
+  // Nodes farther from the body than any threshold (plus every gap and the clip margin) can hold
+  // no surface: their F is just positive, not evaluated.
+  ProfileBand band;
+  for (const GarmentDesign& g : design.garments) {
+    band.anySkirt = band.anySkirt || g.mode == LowerMode::Skirt;
+    for (const auto& list : g.strokes)
+      for (const ProfileStroke& s : list)
+        for (const ProfilePoint& p : s)
+          band.maxD = std::max(band.maxD, p.d);
+  }
+  band.far = band.maxD + design.gap * float(design.garments.size()) + 3.0f * voxel;
+  band.deep = -4.0f * voxel;
+  return band;
+}
+
+std::vector<float> profileHipPrism(const ScalarField& bodyDistance, float hipY,
+                                   const std::string& source, unsigned threads) {
+  const GridSpec& grid = bodyDistance.grid;
+  std::vector<glm::vec2> hull = hipHull(bodyDistance, hipY);
+  if (hull.size() < 3)
+    throw InputError(source + ": skirt mode: the body has no section at the hip line (y = " +
+                     std::to_string(hipY) + " m)");
+  std::vector<float> prism(size_t(grid.dims.x) * size_t(grid.dims.z));
+  parallelFor(size_t(grid.dims.z), 1, threads, [&](size_t k) {
+    for (int i = 0; i < grid.dims.x; ++i) {
+      glm::vec3 p = grid.position(i, 0, int(k));
+      prism[size_t(i) + size_t(grid.dims.x) * k] = polygonDistance(hull, {p.x, p.z});
+    }
+  });
+  return prism;
+}
+
+void cutProfileOpenings(const GarmentDesign& garment, const BodyAxes& axes, float voxel,
+                        const ProfileOptions& options, const IsoSurface& surface,
+                        ProfileGarment& out) {
+  ProfileEvaluator evaluate(garment, axes, voxel, options);
+  std::vector<float> clip(surface.mesh.positions.size());
+  parallelFor(clip.size(), 4096, options.threads,
+              [&](size_t v) { clip[v] = evaluate(surface.mesh.positions[v]).clip; });
+  clipSurface(surface, clip, 1e-4f * voxel, out.mesh, out.normals);
+  out.openings = boundaryLoops(out.mesh).size();
+}
+
 std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance,
                                                  const BodyAxes& axes, const Design& design,
                                                  const std::string& source,
                                                  const ProfileOptions& options,
                                                  ProfileTimings* timings) {
+  std::vector<ProfileGarment> out;
+  ProfileSolver(bodyDistance, options).build(axes, design, source, out, timings);
+  return out;
+}
+
+ProfileSolver::ProfileSolver(const ScalarField& bodyDistance, const ProfileOptions& options)
+    : field_(bodyDistance), options_(options) {}
+
+void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std::string& source,
+                          std::vector<ProfileGarment>& garments, ProfileTimings* timings) {
+  const ScalarField& bodyDistance = field_;
+  const ProfileOptions& options = options_;
   const GridSpec& grid = bodyDistance.grid;
   if (bodyDistance.values.size() != grid.sampleCount() || grid.dims.x < 2 || grid.dims.y < 2 ||
       grid.dims.z < 2)
@@ -398,61 +481,101 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
   ProfileTimings& time = timings ? *timings : local;
   time = {};
 
-  // Nodes farther from the body than any threshold (plus every gap and the clip margin) can hold
-  // no surface: their F is just positive, not evaluated.
-  float maxD = 0.0f;
-  bool anySkirt = false;
-  for (const GarmentDesign& g : design.garments) {
-    anySkirt = anySkirt || g.mode == LowerMode::Skirt;
-    for (const auto& list : g.strokes)
-      for (const ProfileStroke& s : list)
-        for (const ProfilePoint& p : s)
-          maxD = std::max(maxD, p.d);
-  }
-  float far = maxD + design.gap * float(design.garments.size()) + 3.0f * grid.voxel;
-  float deep = -4.0f * grid.voxel;
+  const ProfileBand band = profileBand(design, grid.voxel);
+  const float maxD = band.maxD, far = band.far, deep = band.deep;
+  const bool anySkirt = band.anySkirt;
 
   float hipT = axes.hipT;
   AxisFrame bodyFrame(axes.body);
-  // Skirt mode's prism: 2D distance per (i, k) column to the hull of the hip section.
-  std::vector<float> prism;
+  // Skirt mode's prism: 2D distance per (i, k) column to the hull of the hip section. It depends
+  // only on the field and the hip line, so it is kept between regenerations.
   if (anySkirt) {
-    std::vector<glm::vec2> hull = hipHull(bodyDistance, axes.body.at(hipT).y);
-    if (hull.size() < 3)
-      throw InputError(source + ": skirt mode: the body has no section at the hip line (y = " +
-                       std::to_string(axes.body.at(hipT).y) + " m)");
-    prism.resize(size_t(grid.dims.x) * size_t(grid.dims.z));
-    parallelFor(size_t(grid.dims.z), 1, options.threads, [&](size_t k) {
-      for (int i = 0; i < grid.dims.x; ++i) {
-        glm::vec3 p = grid.position(i, 0, int(k));
-        prism[size_t(i) + size_t(grid.dims.x) * k] = polygonDistance(hull, {p.x, p.z});
-      }
-    });
+    auto start = std::chrono::steady_clock::now();
+    float hipY = axes.body.at(hipT).y;
+    if (prism_.empty() || prismHipY_ != hipY) {
+      prism_ = profileHipPrism(bodyDistance, hipY, source, options.threads);
+      prismHipY_ = hipY;
+    }
+    time.prismMs = msSince(start);
   }
+  const std::vector<float>& prism = prism_;
 
-  std::vector<ProfileGarment> out;
+  garments.resize(design.garments.size());
   for (size_t gi = 0; gi < design.garments.size(); ++gi) {
     const GarmentDesign& garment = design.garments[gi];
     std::string label = source + ": garment " + std::to_string(gi) + " '" + garment.name + "'";
     auto start = std::chrono::steady_clock::now();
     ProfileEvaluator evaluate(garment, axes, grid.voxel, options);
     bool skirt = garment.mode == LowerMode::Skirt;
-    ProfileGarment result;
+    ProfileGarment& result = garments[gi];
     result.name = garment.name;
     result.field.grid = grid;
-    allocateHuge(result.field.values, grid.sampleCount(), 0.0f);
+    // Every node is written below, so reused storage needs no fill.
+    resizeHuge(result.field.values, grid.sampleCount());
     std::vector<float>& F = result.field.values;
+    // F at a node that needs the full evaluation (between `deep` and `far`).
+    auto evaluateNode = [&](size_t n, glm::vec3 p, float d, float lowest, float depth) {
+      const float threshold = evaluate.threshold(p);
+      if (std::isnan(threshold))
+        return kNaN;
+      float measure = d;
+      if (skirt && depth > 0.0f) {
+        float w = smoothstep(0.0f, options.skirtBlend, depth);
+        measure = d + w * (lowest - d);
+      }
+      float f = measure - threshold;
+      for (size_t inner = 0; inner < gi; ++inner) {
+        float fi = garments[inner].field.values[n];
+        if (!std::isnan(fi))
+          f = std::min(f, fi - design.gap);
+      }
+      return f;
+    };
     parallelFor(size_t(grid.dims.z), 1, options.threads, [&](size_t k) {
-      for (int j = 0; j < grid.dims.y; ++j)
+      for (int j = 0; j < grid.dims.y; ++j) {
+        if (!anySkirt) {
+          // The measure is the body distance everywhere: one branch-free pass sets the far
+          // (d - maxD) and deep (d) nodes and marks the rest, then only those are evaluated.
+          const size_t row = grid.index(0, j, int(k));
+          // Locals and restrict, so that the compiler keeps the bounds in registers and
+          // vectorises the first loop (through the captured references it cannot).
+          const float* __restrict d = bodyDistance.values.data() + row;
+          float* __restrict f = F.data() + row;
+          const float farValue = far, deepValue = deep, maxDValue = maxD;
+          const int nx = grid.dims.x;
+          for (int i = 0; i < nx; ++i) {
+            const float v = d[i];
+            f[i] = v > farValue ? v - maxDValue : v;
+          }
+          for (int i0 = 0; i0 < nx; i0 += 32) {
+            const int n = std::min(32, nx - i0);
+            uint32_t inBand = 0; // !(d > far) && !(d < deep), NaN included
+            int b = 0;
+#if defined(__SSE2__)
+            const __m128 farV = _mm_set1_ps(farValue), deepV = _mm_set1_ps(deepValue);
+            for (; b + 4 <= n; b += 4) {
+              const __m128 v = _mm_loadu_ps(d + i0 + b);
+              const int outside =
+                  _mm_movemask_ps(_mm_or_ps(_mm_cmpgt_ps(v, farV), _mm_cmplt_ps(v, deepV)));
+              inBand |= uint32_t(~outside & 0xf) << b;
+            }
+#endif
+            for (; b < n; ++b)
+              inBand |= uint32_t(!(d[i0 + b] > farValue) && !(d[i0 + b] < deepValue)) << b;
+            for (; inBand; inBand &= inBand - 1) {
+              const int i = i0 + std::countr_zero(inBand);
+              f[i] = evaluateNode(row + size_t(i), grid.position(i, j, int(k)), d[i], d[i], 0.0f);
+            }
+          }
+          continue;
+        }
         for (int i = 0; i < grid.dims.x; ++i) {
           size_t n = grid.index(i, j, int(k));
           glm::vec3 p = grid.position(i, j, int(k));
           float d = bodyDistance.values[n];
           float depth = (hipT - evaluate.bodyT(p)) * bodyFrame.length; // metres below the hips
           // Lowest distance measure any garment uses here (inner skirts count for outer layers).
-          float lowest = anySkirt && depth > 0.0f
-                             ? std::min(d, prism[size_t(i) + size_t(grid.dims.x) * k])
-                             : d;
+          float lowest = depth > 0.0f ? std::min(d, prism[size_t(i) + size_t(grid.dims.x) * k]) : d;
           if (lowest > far) {
             F[n] = lowest - maxD; // positive: no surface can pass here
             continue;
@@ -463,24 +586,9 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
             F[n] = d;
             continue;
           }
-          ProfileSample s = evaluate(p);
-          if (std::isnan(s.threshold)) {
-            F[n] = kNaN;
-            continue;
-          }
-          float measure = d;
-          if (skirt && depth > 0.0f) {
-            float w = smoothstep(0.0f, options.skirtBlend, depth);
-            measure = d + w * (lowest - d);
-          }
-          float f = measure - s.threshold;
-          for (const ProfileGarment& inner : out) {
-            float fi = inner.field.values[n];
-            if (!std::isnan(fi))
-              f = std::min(f, fi - design.gap);
-          }
-          F[n] = f;
+          F[n] = evaluateNode(n, p, d, lowest, depth);
         }
+      }
     });
     time.thresholdMs += msSince(start);
 
@@ -491,18 +599,12 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
     time.marchMs += msSince(start);
 
     start = std::chrono::steady_clock::now();
-    std::vector<float> clip(surface.mesh.positions.size());
-    parallelFor(clip.size(), 4096, options.threads,
-                [&](size_t v) { clip[v] = evaluate(surface.mesh.positions[v]).clip; });
-    clipSurface(surface, clip, 1e-4f * grid.voxel, result.mesh, result.normals);
-    result.openings = boundaryLoops(result.mesh).size();
+    cutProfileOpenings(garment, axes, grid.voxel, options, surface, result);
     time.clipMs += msSince(start);
     if (result.mesh.indices.empty())
       throw InputError(label + " makes no surface inside the grid (do its strokes reach the "
                                "body?)");
-    out.push_back(std::move(result));
   }
-  return out;
 }
 
 ExportMesh profileExportMesh(const ProfileGarment& garment, const Material& material) {

@@ -48,6 +48,7 @@
 #include "body_io.h"
 #include "design.h"
 #include "grid.h"
+#include "marching_cubes.h"
 #include "mesh.h"
 
 namespace gs {
@@ -64,6 +65,7 @@ struct ProfileTimings {
   double thresholdMs = 0.0; // threshold field and F, all garments
   double marchMs = 0.0;     // marching cubes
   double clipMs = 0.0;      // cutting the openings and compacting
+  double prismMs = 0.0;     // skirt mode's hip prism (once per hip line with ProfileSolver)
 };
 
 struct ProfileGarment {
@@ -72,7 +74,8 @@ struct ProfileGarment {
   std::vector<glm::vec3> normals; // one per vertex, unit, outwards
   // F on the body field's grid: < 0 inside, NaN where no stroke covers the node; nodes more than
   // 4 voxels inside the body hold their (negative) body distance instead, as no surface or
-  // gradient stencil can reach them.
+  // gradient stencil can reach them. The GPU path (compute/profile_gpu.h) keeps F on the device
+  // and leaves `values` empty.
   ScalarField field;
   size_t openings = 0; // boundary loops
 };
@@ -97,10 +100,56 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
                                                  const ProfileOptions& options = {},
                                                  ProfileTimings* timings = nullptr);
 
+// buildProfileGarments for repeated regeneration on one cached body field (the viewer after each
+// stroke change, the bench): keeps what depends only on the field (the skirt prism per hip line)
+// and rebuilds into the caller's garments, whose field and mesh storage is reused when the grid is
+// unchanged, so a regeneration faults in no fresh memory. The result is the same as
+// buildProfileGarments's, bit for bit. `bodyDistance` must outlive the solver. Not thread-safe.
+class ProfileSolver {
+public:
+  explicit ProfileSolver(const ScalarField& bodyDistance, const ProfileOptions& options = {});
+
+  // Same contract and errors as buildProfileGarments; `garments` is resized to the design's
+  // garment count. On error its contents are unspecified.
+  void build(const BodyAxes& axes, const Design& design, const std::string& source,
+             std::vector<ProfileGarment>& garments, ProfileTimings* timings = nullptr);
+
+  const ScalarField& bodyDistance() const { return field_; }
+
+private:
+  const ScalarField& field_;
+  ProfileOptions options_;
+  float prismHipY_ = 0.0f;   // hip line the cached prism was made for
+  std::vector<float> prism_; // skirt mode: 2D distance per (i, k) column, empty until needed
+};
+
 // The checks buildProfileGarments makes before any work, for callers that want them before the
 // distance field is computed: every garment with arm strokes needs arm axes. Throws InputError
 // "<source>: garment 1 'shirt' has arm strokes, but the body has no arm axes (...)".
 void checkDesignAgainstAxes(const Design& design, const BodyAxes& axes, const std::string& source);
+
+// Pieces of the stage that the GPU path (compute/profile_gpu.h) shares, so both give the same
+// garments.
+//
+// Node classes: a node whose distance measure is above `far` cannot be reached by any surface
+// (F = measure - maxD there); one whose body distance is below `deep` is deep inside (F = d).
+struct ProfileBand {
+  float maxD = 0.0f; // the largest stroke distance of the design, metres
+  float far = 0.0f;  // maxD + every layer's gap + 3 voxels
+  float deep = 0.0f; // -4 voxels
+  bool anySkirt = false;
+};
+ProfileBand profileBand(const Design& design, float voxel);
+// Skirt mode's prism: per (i, k) column of the field's grid (index i + nx * k), the signed 2D
+// distance (x, z) to the convex hull of the body's section at height hipY. Throws InputError
+// "<source>: skirt mode: the body has no section at the hip line ..." when there is none.
+std::vector<float> profileHipPrism(const ScalarField& bodyDistance, float hipY,
+                                   const std::string& source, unsigned threads = 0);
+// The step after marching cubes: cuts `surface` (the marching cubes of garment's F) at the
+// openings and counts them, into out.mesh, out.normals and out.openings (storage reused).
+void cutProfileOpenings(const GarmentDesign& garment, const BodyAxes& axes, float voxel,
+                        const ProfileOptions& options, const IsoSurface& surface,
+                        ProfileGarment& out);
 
 // Boundary loops of a welded mesh (edges used by one triangle, followed into loops).
 std::vector<std::vector<uint32_t>> boundaryLoops(const TriangleMesh& mesh);
