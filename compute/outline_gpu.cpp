@@ -8,7 +8,8 @@
 // the same merge of the back depth under the front. Only the per-pixel stages in the middle
 // differ: instead of propagate() and solveDepth() on host images, the contour is uploaded once and
 // propagation, the selection of the Free distances, the depth solve on the resident field and the
-// rim-depth merge run back to back on the device, with one readback of d and z at the end.
+// rim-depth merge run back to back on the device; tension (tension_gpu.h) then works on the same
+// resident d and z, and d and z are read back once, at the end, for the CPU mesher.
 // tests/test_outline_gpu.cpp holds both paths to the same meshes on every shipped example, which
 // is what keeps the copied rules in step with the engine's.
 #include "outline_gpu.h"
@@ -114,14 +115,16 @@ void ensure(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name) {
 OutlineGpuSolver::OutlineGpuSolver(Context& ctx, const TriangleMesh& body, ScalarField field,
                                    const OutlineSolverOptions& options)
     : ctx_(ctx), body_(body), options_(options), field_(std::move(field)), viewSolver_(ctx),
-      propagateSolver_(ctx), depthSolver_(ctx), mirroredDepthSolver_(ctx),
-      select_(ctx, selectDesc()) {
+      propagateSolver_(ctx), depthSolver_(ctx), mirroredDepthSolver_(ctx), tension_(ctx),
+      mirroredTension_(ctx), select_(ctx, selectDesc()) {
   const glm::ivec3 d = field_.grid.dims;
   if (d.x < 2 || d.y < 2 || d.z < 2 || field_.values.size() != field_.grid.sampleCount())
     throw InputError("outline solver: the distance field needs at least 2 samples per axis");
   mirroredField_ = mirrorFieldZ(field_);
   depthSolver_.setField(field_);
   mirroredDepthSolver_.setField(mirroredField_);
+  tension_.setField(field_);
+  mirroredTension_.setField(mirroredField_);
 }
 
 const BodyView& OutlineGpuSolver::bodyView(float pixel) {
@@ -263,24 +266,19 @@ Panel OutlineGpuSolver::solvePanel(const ClosedOutline& outline, const InferredO
   timings.stages = batch.stageTimes();
 
   start = Clock::now();
-  Image distance;
-  distance.grid = grid;
-  distance.values.resize(count);
-  ctx_.readback(contour_, distance.values.data(), 4 * count);
-  Image depth;
-  depth.grid = grid;
-  depth.values.resize(count);
-  ctx_.readback(depth_, depth.values.data(), 4 * count);
   uint32_t counts[4] = {};
   ctx_.readback(depthSolver.counts(), counts, sizeof counts);
   if (reuse) {
     stats.propagate = lastPropagateStats_;
     stats.propagateReused = true;
   } else {
+    // The propagation before tension, for the next panel to reuse (as OutlineSolver keeps it).
     stats.propagate = propagateSolver_.stats();
     lastContour_ = pixels.distance;
     lastClasses_ = pixels.classes;
-    lastPropagated_ = distance;
+    lastPropagated_.grid = grid;
+    lastPropagated_.values.resize(count);
+    ctx_.readback(contour_, lastPropagated_.values.data(), 4 * count);
     lastPropagateStats_ = stats.propagate;
   }
   timings.readbackMs = msSince(start);
@@ -299,12 +297,24 @@ Panel OutlineGpuSolver::solvePanel(const ClosedOutline& outline, const InferredO
     tensionOptions.propagate.threads = options.threads;
     tensionOptions.solveDepth = options.solveDepth;
     tensionOptions.solveDepth.threads = options.threads;
-    stats.tension = applyTension(mirrored ? mirroredField_ : field_, view, pixels.classes, distance,
-                                 depth, tensionOptions, &panel.bridged);
+    TensionGpuSolver& tension = mirrored ? mirroredTension_ : tension_;
+    stats.tension = tension.apply(grid, view, classes_, contour_, depth_, depthSolver,
+                                  tensionOptions, panel.bridged, &timings.tension);
     stats.tensionMs = msSince(start);
   } else {
     panel.bridged.assign(count, 0);
   }
+
+  start = Clock::now();
+  Image distance;
+  distance.grid = grid;
+  distance.values.resize(count);
+  ctx_.readback(contour_, distance.values.data(), 4 * count);
+  Image depth;
+  depth.grid = grid;
+  depth.values.resize(count);
+  ctx_.readback(depth_, depth.values.data(), 4 * count);
+  timings.readbackMs += msSince(start);
 
   panel.grid = grid;
   panel.inside.resize(count);

@@ -7,11 +7,14 @@
 // What runs where, per regeneration (one panel):
 //  - CPU: classify, infer and outline pixels (per stroke point and per rim pixel: sequential,
 //    cheap); the multigrid hierarchy of the pixel classes (propagate_gpu.h prepare(), cached while
-//    the classes do not change); tension and smoothing; the panel mesh and the stitching.
+//    the classes do not change); the panel mesh and the stitching.
 //  - GPU, one command batch: propagation (in place on the contour image), the selection of the
 //    Free distances, the depth solve on the resident distance field, and the rim depths laid over
 //    the solved ones. Uploaded per panel: the contour image (d on the rim, the rim mean inside),
-//    the rim depths and the classes; read back: the propagated d, the depth and the counters.
+//    the rim depths and the classes; read back: the propagated d (kept for reuse by the next
+//    panel) and the counters.
+//  - GPU, then: tension and smoothing (tension_gpu.h) on the resident d and z, after which the
+//    panel's d, z and bridged mask are read back for the mesh.
 //  - Cached on the device between regenerations: the distance field and its z-mirror (uploaded
 //    once, at construction) and every pipeline. The body's view at a pixel size is rendered on the
 //    GPU (body_view_gpu.h) once per pixel size and kept on the host for classify and infer.
@@ -28,6 +31,7 @@
 #include "outline_garment.h"
 #include "propagate_gpu.h"
 #include "solve_depth_gpu.h"
+#include "tension_gpu.h"
 #include "vk_context.h"
 #include "vk_program.h"
 
@@ -40,6 +44,7 @@ struct OutlineGpuPanelTimings {
   double uploadMs = 0.0;         // contour, rim depths, classes, view top
   double submitMs = 0.0;         // wall time of the batch (record, submit, wait)
   double readbackMs = 0.0;       // propagated d, depth, counters
+  TensionGpuTimings tension;     // of the panel's tension (empty when it is off)
   double gpuMs() const {
     double sum = 0.0;
     for (const StageTime& s : stages)
@@ -93,6 +98,7 @@ private:
   BodyViewGpuSolver viewSolver_;
   PropagateGpuSolver propagateSolver_;
   SolveDepthGpuSolver depthSolver_, mirroredDepthSolver_;
+  TensionGpuSolver tension_, mirroredTension_;
   Program select_;
   Buffer classes_, contour_, rimDepth_, free_, depth_, info_;
   float viewPixel_ = 0.0f;

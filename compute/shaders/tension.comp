@@ -1,0 +1,325 @@
+// Tension (Turquin et al. 2004, figure 7) on the GPU, the rules of engine/tension.cpp stage by
+// stage: erosion and Bezier bridges per row, the window set-up around the bridges and the merge of
+// its re-propagated d and re-solved z, and the distance-weighted z smoothing with its undo test.
+// Bindings: 0 = field slabs[], 1 = classes, 2 = body mask, 3 = d, 4 = z, 5 = bridged, 6 = scratch
+// (uint per panel pixel), 7 = counters, 8 = window classes, 9 = window d, 10 = window unknown d,
+// 11 = re-solved window z, 12 = ping, 13 = pong, 14 = inverse weight, 15 = move weight.
+// Dispatch (specialization constant 0 = mode, tension_shared.h): kTensionBridge one thread per
+// row; kTensionBridgedDistance (width, height); window modes (window width, height); smoothing
+// modes (box width, height), kTensionSetup (box width + 2, height + 2) for the ring around the box,
+// kTensionRowNear (box width, bridged rows).
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "gs_shared.h"
+#include "tension_shared.h"
+
+layout(constant_id = 0) const uint kMode = 0u;
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(std430, binding = 0) readonly buffer Field {
+  float v[];
+}
+field[kTensionMaxSlabs];
+layout(std430, binding = 1) readonly buffer Classes {
+  uint cls[];
+};
+layout(std430, binding = 2) readonly buffer Mask {
+  uint mask[];
+};
+layout(std430, binding = 3) buffer Distance {
+  float dist[];
+};
+layout(std430, binding = 4) buffer Depth {
+  float depth[];
+};
+layout(std430, binding = 5) buffer Bridged {
+  uint bridged[];
+};
+layout(std430, binding = 6) buffer Scratch {
+  uint scratch[];
+};
+layout(std430, binding = 7) buffer Counters {
+  uint counters[];
+};
+layout(std430, binding = 8) buffer WindowClasses {
+  uint windowCls[];
+};
+layout(std430, binding = 9) buffer WindowDistance {
+  float windowDist[];
+};
+layout(std430, binding = 10) buffer Unknown {
+  float unknown[];
+};
+layout(std430, binding = 11) readonly buffer Solved {
+  float solved[];
+};
+layout(std430, binding = 12) buffer Ping {
+  float ping[];
+};
+layout(std430, binding = 13) buffer Pong {
+  float pong[];
+};
+layout(std430, binding = 14) buffer InverseWeight {
+  float inverseWeight[];
+};
+layout(std430, binding = 15) buffer MoveWeight {
+  float moveWeight[];
+};
+
+const uint kOutside = 0u, kFixed = 1u, kFree = 2u;
+
+bool finite(float x) {
+  return !isnan(x) && !isinf(x);
+}
+
+float fieldAt(ivec3 q) {
+  uint lps = pc.fieldDims.w;
+  uint slab = uint(q.z) / lps;
+  uint local = uint(q.x) + pc.fieldDims.x * (uint(q.y) + pc.fieldDims.y * (uint(q.z) - slab * lps));
+  switch (slab) {
+#define GS_SLAB(s)                                                                                 \
+  case s:                                                                                          \
+    return field[s].v[local];
+    GS_SLAB(0) GS_SLAB(1) GS_SLAB(2) GS_SLAB(3) GS_SLAB(4) GS_SLAB(5) GS_SLAB(6) GS_SLAB(7)
+#undef GS_SLAB
+  }
+  return 0.0;
+}
+
+// ScalarField::sample (engine/grid.cpp): the trilinear field at p, clamped to the grid.
+float sampleField(vec3 p) {
+  ivec3 dims = ivec3(pc.fieldDims.xyz);
+  ivec3 c;
+  vec3 t;
+  trilinearSetup(p, pc.fieldOriginVoxel.xyz, pc.fieldOriginVoxel.w, dims, c, t);
+  ivec3 top = dims - ivec3(1);
+  return trilinearBlend(
+      fieldAt(min(c + ivec3(0, 0, 0), top)), fieldAt(min(c + ivec3(1, 0, 0), top)),
+      fieldAt(min(c + ivec3(0, 1, 0), top)), fieldAt(min(c + ivec3(1, 1, 0), top)),
+      fieldAt(min(c + ivec3(0, 0, 1), top)), fieldAt(min(c + ivec3(1, 0, 1), top)),
+      fieldAt(min(c + ivec3(0, 1, 1), top)), fieldAt(min(c + ivec3(1, 1, 1), top)), t);
+}
+
+vec2 centre(int i, int j) {
+  return pc.grid.xy + pc.grid.z * vec2(i, j);
+}
+
+// Steps 1 and 2 of engine/tension.cpp for row j, sequentially as there (a bridge reads the
+// slope at its left end from z already bridged in this row).
+void bridgeRow(int j) {
+  const int width = int(pc.image.x);
+  const uint row = uint(j) * pc.image.x;
+  const float pixel = pc.grid.z, erosion = pc.grid.w;
+  for (int i = 0; i < width;) {
+    if (mask[row + uint(i)] == 0u) {
+      scratch[row + uint(i)] = 0u;
+      ++i;
+      continue;
+    }
+    int s = i;
+    while (i < width && mask[row + uint(i)] != 0u)
+      ++i;
+    int e = i - 1;
+    for (int k = s; k <= e; ++k) {
+      float reach = (float(min(k - s, e - k)) + 0.5) * pixel;
+      float d = dist[row + uint(k)];
+      if (!(cls[row + uint(k)] != kOutside && finite(d)))
+        d = 0.0;
+      scratch[row + uint(k)] = reach > erosion * d ? 1u : 0u;
+    }
+  }
+  uint bridges = 0u, pixels = 0u;
+  int lo = width, hi = -1;
+  for (int i = 0; i < width;) {
+    if (cls[row + uint(i)] == kOutside) {
+      ++i;
+      continue;
+    }
+    int s = i;
+    while (i < width && cls[row + uint(i)] != kOutside)
+      ++i;
+    int e = i - 1;
+    int last = -1;
+    for (int k = s; k <= e; ++k) {
+      if (scratch[row + uint(k)] == 0u)
+        continue;
+      if (last >= 0 && k - last >= 2) {
+        const int a = last, b = k;
+        const float za = depth[row + uint(a)], zb = depth[row + uint(b)];
+        const float len = float(b - a) * pixel;
+        const float chord = (zb - za) / len;
+        float sa = a > s ? (za - depth[row + uint(a - 1)]) / pixel : chord;
+        float sb = b < e ? (depth[row + uint(b + 1)] - zb) / pixel : chord;
+        if (!finite(sa))
+          sa = chord;
+        if (!finite(sb))
+          sb = chord;
+        const vec2 excess = tensionBridgeExcess(sa, sb, chord);
+        ++bridges;
+        for (int m = a + 1; m < b; ++m) {
+          uint idx = row + uint(m);
+          if (cls[idx] != kFree)
+            continue;
+          float t = float(m - a) / float(b - a);
+          float z = tensionBridgeZ(za, chord, len, excess, t);
+          float before = depth[idx];
+          z = finite(before) ? (z < before ? before : z) : z;
+          depth[idx] = z;
+          bridged[idx] = 1u;
+          ++pixels;
+          lo = min(lo, m);
+          hi = max(hi, m);
+        }
+      }
+      last = k;
+    }
+  }
+  if (bridges > 0u)
+    atomicAdd(counters[0], bridges);
+  if (pixels > 0u) {
+    atomicAdd(counters[1], pixels);
+    atomicMin(counters[2], uint(lo));
+    atomicMax(counters[3], uint(hi));
+    atomicMin(counters[4], uint(j));
+    atomicMax(counters[5], uint(j));
+  }
+}
+
+void main() {
+  if (kMode == kTensionBridge) {
+    uint j = gl_GlobalInvocationID.x;
+    if (gl_GlobalInvocationID.y > 0u || gl_GlobalInvocationID.x >= pc.image.y)
+      return;
+    bridgeRow(int(j));
+    return;
+  }
+  const uvec2 id = gl_GlobalInvocationID.xy;
+  const uint width = pc.image.x;
+  if (kMode == kTensionBridgedDistance) {
+    // Step 3's first loop: a bridged pixel's d from its new z.
+    if (id.x >= width || id.y >= pc.image.y)
+      return;
+    const uint idx = id.x + width * id.y;
+    if (bridged[idx] != 0u)
+      dist[idx] = max(0.0, sampleField(vec3(centre(int(id.x), int(id.y)), depth[idx])));
+    return;
+  }
+  if (kMode == kTensionWindow || kMode == kTensionUnknown || kMode == kTensionMerge) {
+    if (id.x >= pc.window.z || id.y >= pc.window.w)
+      return;
+    const uint to = id.x + pc.window.z * id.y;
+    const uint from = (pc.window.x + id.x) + width * (pc.window.y + id.y);
+    if (kMode == kTensionWindow) {
+      uint c = cls[from];
+      uint flags = pc.bridgedRows.z;
+      bool edge = (id.x == 0u && (flags & 1u) != 0u) || (id.y == 0u && (flags & 2u) != 0u) ||
+                  (id.x == pc.window.z - 1u && (flags & 4u) != 0u) ||
+                  (id.y == pc.window.w - 1u && (flags & 8u) != 0u);
+      if (c == kFree && (bridged[from] != 0u || edge))
+        c = kFixed;
+      windowCls[to] = c;
+      windowDist[to] = dist[from];
+    } else if (kMode == kTensionUnknown) {
+      // Only pixels whose d moved by more than the depth solver's tolerance are re-solved.
+      bool moved = windowCls[to] == kFree && abs(windowDist[to] - dist[from]) > pc.params.x;
+      unknown[to] = moved ? windowDist[to] : uintBitsToFloat(0x7FC00000u);
+    } else {
+      if (windowCls[to] != kFree)
+        return;
+      dist[from] = windowDist[to];
+      if (finite(unknown[to]))
+        depth[from] = solved[to];
+    }
+    return;
+  }
+
+  // Smoothing: pc.window is the box (first pixel, size), clipped to the image.
+  const int reach = int(pc.image.z);
+  if (kMode == kTensionRowNear) {
+    const uint rows = pc.bridgedRows.y - pc.bridgedRows.x + 1u;
+    if (id.x >= pc.window.z || id.y >= rows)
+      return;
+    const int i = int(pc.window.x + id.x);
+    const uint row = (pc.bridgedRows.x + id.y) * width;
+    const int c0 = max(int(pc.window.x), i - reach);
+    const int c1 = min(int(pc.window.x + pc.window.z) - 1, i + reach);
+    uint isNear = 0u;
+    for (int c = c0; c <= c1 && isNear == 0u; ++c)
+      isNear = bridged[row + uint(c)];
+    scratch[row + uint(i)] = isNear;
+    return;
+  }
+  const int height = int(pc.image.y);
+  if (kMode == kTensionSetup) {
+    if (id.x >= pc.window.z + 2u || id.y >= pc.window.w + 2u)
+      return;
+    const int i = int(pc.window.x + id.x) - 1, j = int(pc.window.y + id.y) - 1;
+    if (i < 0 || j < 0 || i >= int(width) || j >= height)
+      return;
+    const uint idx = uint(i) + width * uint(j);
+    const float value = cls[idx] != kOutside ? depth[idx] : 0.0;
+    ping[idx] = value;
+    pong[idx] = value;
+    const bool inBox = id.x >= 1u && id.y >= 1u && id.x <= pc.window.z && id.y <= pc.window.w;
+    if (!inBox)
+      return;
+    inverseWeight[idx] = 0.0;
+    if (cls[idx] != kFree)
+      return;
+    const int r0 = max(int(pc.bridgedRows.x), j - reach);
+    const int r1 = min(int(pc.bridgedRows.y), j + reach);
+    uint isNear = 0u;
+    for (int r = r0; r <= r1 && isNear == 0u; ++r)
+      isNear = scratch[uint(i) + width * uint(r)];
+    if (isNear == 0u)
+      return;
+      // In the garment: inside the image and not Outside (all 8 neighbours of a box pixel lie in
+      // the box or its ring).
+#define GS_IN(di, dj)                                                                              \
+  ((i + (di) >= 0 && j + (dj) >= 0 && i + (di) < int(width) && j + (dj) < height &&                \
+    cls[uint(i + (di)) + width * uint(j + (dj))] != kOutside)                                      \
+       ? 1.0                                                                                       \
+       : 0.0)
+    float edges = ((GS_IN(0, -1) + GS_IN(-1, 0)) + GS_IN(1, 0)) + GS_IN(0, 1);
+    float corners = ((GS_IN(-1, -1) + GS_IN(1, -1)) + GS_IN(-1, 1)) + GS_IN(1, 1);
+#undef GS_IN
+    float inv = propagateInverseWeight(edges, corners);
+    if (!(inv > 0.0))
+      return;
+    inverseWeight[idx] = inv;
+    moveWeight[idx] = clamp(dist[idx] * pc.params.y, 0.0, 1.0);
+    return;
+  }
+  if (id.x >= pc.window.z || id.y >= pc.window.w)
+    return;
+  const int i = int(pc.window.x + id.x), j = int(pc.window.y + id.y);
+  const uint idx = uint(i) + width * uint(j);
+  if (kMode == kTensionSmooth) {
+    // Neighbours off the image read 0 (the CPU's zero padding); the sums in the CPU's order.
+#define GS_AT(di, dj)                                                                              \
+  ((i + (di) >= 0 && j + (dj) >= 0 && i + (di) < int(width) && j + (dj) < height)                  \
+       ? ping[uint(i + (di)) + width * uint(j + (dj))]                                             \
+       : 0.0)
+    const float inv = inverseWeight[idx];
+    if (!(inv > 0.0)) {
+      pong[idx] = ping[idx];
+      return;
+    }
+    float edgeSum = ((GS_AT(0, -1) + GS_AT(-1, 0)) + GS_AT(1, 0)) + GS_AT(0, 1);
+    float cornerSum = ((GS_AT(-1, -1) + GS_AT(1, -1)) + GS_AT(-1, 1)) + GS_AT(1, 1);
+#undef GS_AT
+    pong[idx] = propagateUpdate(ping[idx], edgeSum, cornerSum, inv, 0.0, moveWeight[idx]);
+    return;
+  }
+  if (kMode == kTensionUndo) {
+    // ping holds the last sweep's result here (the host binds it so).
+    const float smoothed = ping[idx];
+    if (cls[idx] != kFree || smoothed == depth[idx])
+      return;
+    if (sampleField(vec3(centre(i, j), smoothed)) < 0.0) {
+      atomicAdd(counters[6], 1u);
+      return;
+    }
+    depth[idx] = smoothed;
+  }
+}

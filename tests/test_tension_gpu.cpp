@@ -1,0 +1,153 @@
+// Tension on the GPU (compute/tension_gpu.h) against engine/tension.cpp on the same untensioned
+// panels: every shipped example's front panel over the mannequin at 4 and 2.5 mm (a size that
+// divides no panel evenly), and the same panels in the z-mirrored frame of a back panel. The
+// decisions (bridged pixels, bridge and window counts) must be the CPU's exactly, d and z agree
+// within a small fraction of a voxel. Validation on; no message allowed.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <catch2/catch.hpp>
+
+#include "body_view.h"
+#include "gpu_test_util.h"
+#include "infer.h"
+#include "mannequin.h"
+#include "outline.h"
+#include "sketch.h"
+#include "solve_depth_gpu.h"
+#include "tension.h"
+#include "tension_gpu.h"
+
+using namespace gs;
+
+namespace {
+
+const Body& mannequin() {
+  static Body body = buildMannequin();
+  return body;
+}
+
+OutlineSolver& cpuSolver() {
+  static OutlineSolver solver = [] {
+    OutlineSolverOptions options;
+    options.field.voxel = 0.015f; // coarse: keeps the test fast; both paths see the same field
+    return OutlineSolver(mannequin().mesh, options);
+  }();
+  return solver;
+}
+
+std::vector<std::string> exampleNames() {
+  std::vector<std::string> names;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(GS_SOURCE_DIR) + "/examples"))
+    if (entry.path().extension() == ".json")
+      names.push_back(entry.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+struct Result {
+  TensionStats stats;
+  Image distance, depth;
+  std::vector<uint8_t> bridged;
+};
+
+Result cpuTension(const ScalarField& field, const BodyView& view, const Panel& panel,
+                  const Image& depth, const TensionOptions& options) {
+  Result r{{}, panel.distance, depth, {}};
+  r.stats = applyTension(field, view, panel.classes, r.distance, r.depth, options, &r.bridged);
+  return r;
+}
+
+Result gpuTension(gpu::Context& ctx, gpu::TensionGpuSolver& tension,
+                  gpu::SolveDepthGpuSolver& depthSolver, const BodyView& view, const Panel& panel,
+                  const Image& depth, const TensionOptions& options) {
+  const size_t count = panel.grid.pixelCount();
+  gpu::Buffer classes = ctx.createBuffer(4 * count, gpu::MemoryKind::DeviceLocal, "classes");
+  gpu::Buffer distance = ctx.createBuffer(4 * count, gpu::MemoryKind::DeviceLocal, "d");
+  gpu::Buffer z = ctx.createBuffer(4 * count, gpu::MemoryKind::DeviceLocal, "z");
+  std::vector<uint32_t> words(panel.classes.begin(), panel.classes.end());
+  ctx.upload(classes, words.data(), 4 * count);
+  ctx.upload(distance, panel.distance.values.data(), 4 * count);
+  ctx.upload(z, depth.values.data(), 4 * count);
+  Result r{{}, panel.distance, depth, {}};
+  r.stats = tension.apply(panel.grid, view, classes, distance, z, depthSolver, options, r.bridged);
+  ctx.readback(distance, r.distance.values.data(), 4 * count);
+  ctx.readback(z, r.depth.values.data(), 4 * count);
+  return r;
+}
+
+// Largest |a - b| over the inside pixels, with the pixel where it is.
+float largestDifference(const Panel& panel, const Image& a, const Image& b) {
+  float worst = 0.0f;
+  for (size_t k = 0; k < a.values.size(); ++k) {
+    if (panel.classes[k] == uint8_t(PixelClass::Outside))
+      continue;
+    CAPTURE(k % size_t(panel.grid.width), k / size_t(panel.grid.width), a.values[k], b.values[k]);
+    REQUIRE(std::isfinite(b.values[k]) == std::isfinite(a.values[k]));
+    if (std::isfinite(a.values[k]))
+      worst = std::max(worst, std::abs(a.values[k] - b.values[k]));
+  }
+  return worst;
+}
+
+} // namespace
+
+TEST_CASE("tension gpu: every example's panel is tensioned as on the CPU") {
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  OutlineSolver& cpu = cpuSolver();
+  const ScalarField& field = cpu.field();
+  const ScalarField mirrored = mirrorFieldZ(field);
+  gpu::TensionGpuSolver tension(*gpu), mirroredTension(*gpu);
+  tension.setField(field);
+  mirroredTension.setField(mirrored);
+  gpu::SolveDepthGpuSolver depthSolver(*gpu), mirroredDepthSolver(*gpu);
+  depthSolver.setField(field);
+  mirroredDepthSolver.setField(mirrored);
+  const float voxel = field.grid.voxel;
+  const std::vector<std::string> names = exampleNames();
+  REQUIRE(names.size() >= 8);
+  size_t bridgedPanels = 0;
+  for (float pixel : {0.004f, 0.0025f}) {
+    for (const std::string& name : names) {
+      Sketch sketch = readSketch(std::string(GS_SOURCE_DIR) + "/examples/" + name + ".json");
+      ClosedOutline outline = closedOutlineOrThrow(replayView(sketch.front, sketch.settings), name);
+      PanelOptions options;
+      options.pixel = pixel;
+      options.tension = false;
+      const Panel panel = cpu.solveFront(outline, options, name);
+      const BodyView view = renderBodyView(mannequin().mesh, panel.grid);
+      TensionOptions tensionOptions;
+      for (bool back : {false, true}) {
+        CAPTURE(name, pixel, back);
+        // The back panel's frame: the z-mirrored field and view, negated depths.
+        Image depth = panel.depth;
+        if (back)
+          for (float& z : depth.values)
+            z = -z;
+        const BodyView frameView = back ? mirrorViewZ(view) : view;
+        const Result a =
+            cpuTension(back ? mirrored : field, frameView, panel, depth, tensionOptions);
+        const Result b = gpuTension(*gpu, back ? mirroredTension : tension,
+                                    back ? mirroredDepthSolver : depthSolver, frameView, panel,
+                                    depth, tensionOptions);
+        CHECK(b.stats.bridges == a.stats.bridges);
+        CHECK(b.stats.bridgedPixels == a.stats.bridgedPixels);
+        CHECK(b.stats.windowPixels == a.stats.windowPixels);
+        CHECK(b.stats.smoothUndone == a.stats.smoothUndone);
+        REQUIRE(b.bridged == a.bridged);
+        bridgedPanels += a.stats.bridgedPixels > 0;
+        const float dd = largestDifference(panel, a.distance, b.distance);
+        const float dz = largestDifference(panel, a.depth, b.depth);
+        CAPTURE(dd / voxel, dz / voxel);
+        CHECK(dd <= 0.02f * voxel);
+        CHECK(dz <= 0.02f * voxel);
+      }
+    }
+  }
+  // The skirt, the trousers and the dress bridge the gap between the legs.
+  CHECK(bridgedPanels >= 6);
+}
