@@ -289,20 +289,19 @@ Panel OutlineGpuSolver::solvePanel(const ClosedOutline& outline, const InferredO
     (s.name == "propagate" ? stats.propagateMs : stats.solveMs) += s.ms;
 
   Panel panel;
-  if (options.tension) {
+  TensionOptions tensionOptions = options.tensionOptions;
+  tensionOptions.threads = options.threads;
+  tensionOptions.propagate = options.propagate;
+  tensionOptions.propagate.threads = options.threads;
+  tensionOptions.solveDepth = options.solveDepth;
+  tensionOptions.solveDepth.threads = options.threads;
+  const bool tensionOnGpu = options.tension && tensionOnGpu_;
+  if (tensionOnGpu) {
     start = Clock::now();
-    TensionOptions tensionOptions = options.tensionOptions;
-    tensionOptions.threads = options.threads;
-    tensionOptions.propagate = options.propagate;
-    tensionOptions.propagate.threads = options.threads;
-    tensionOptions.solveDepth = options.solveDepth;
-    tensionOptions.solveDepth.threads = options.threads;
     TensionGpuSolver& tension = mirrored ? mirroredTension_ : tension_;
     stats.tension = tension.apply(grid, view, classes_, contour_, depth_, depthSolver,
                                   tensionOptions, panel.bridged, &timings.tension);
     stats.tensionMs = msSince(start);
-  } else {
-    panel.bridged.assign(count, 0);
   }
 
   start = Clock::now();
@@ -315,6 +314,15 @@ Panel OutlineGpuSolver::solvePanel(const ClosedOutline& outline, const InferredO
   depth.values.resize(count);
   ctx_.readback(depth_, depth.values.data(), 4 * count);
   timings.readbackMs += msSince(start);
+
+  if (options.tension && !tensionOnGpu) {
+    start = Clock::now();
+    stats.tension = applyTension(mirrored ? mirroredField_ : field_, view, pixels.classes, distance,
+                                 depth, tensionOptions, &panel.bridged);
+    stats.tensionMs = msSince(start);
+  } else if (!options.tension) {
+    panel.bridged.assign(count, 0);
+  }
 
   panel.grid = grid;
   panel.inside.resize(count);

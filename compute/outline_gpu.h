@@ -14,7 +14,8 @@
 //    the rim depths and the classes; read back: the propagated d (kept for reuse by the next
 //    panel) and the counters.
 //  - GPU, then: tension and smoothing (tension_gpu.h) on the resident d and z, after which the
-//    panel's d, z and bridged mask are read back for the mesh.
+//    panel's d, z and bridged mask are read back for the mesh (setTensionOnGpu(false): read back
+//    first, tension on the CPU).
 //  - Cached on the device between regenerations: the distance field and its z-mirror (uploaded
 //    once, at construction) and every pipeline. The body's view at a pixel size is rendered on the
 //    GPU (body_view_gpu.h) once per pixel size and kept on the host for classify and infer.
@@ -44,7 +45,7 @@ struct OutlineGpuPanelTimings {
   double uploadMs = 0.0;         // contour, rim depths, classes, view top
   double submitMs = 0.0;         // wall time of the batch (record, submit, wait)
   double readbackMs = 0.0;       // propagated d, depth, counters
-  TensionGpuTimings tension;     // of the panel's tension (empty when it is off)
+  TensionGpuTimings tension;     // of the panel's tension on the GPU (empty otherwise)
   double gpuMs() const {
     double sum = 0.0;
     for (const StageTime& s : stages)
@@ -80,6 +81,14 @@ public:
   Garment solve(const ClosedOutline& front, const ClosedOutline* back = nullptr,
                 const PanelOptions& options = {});
 
+  // Where tension runs (PanelOptions::tension still decides whether it runs): on the GPU on the
+  // resident d and z (tension_gpu.h, the default), or on the CPU (engine/tension.h) after d and z
+  // are read back, as before tension_gpu existed. Both give the same panel within the tests'
+  // tolerances; the CPU is faster where the device is a software one (lavapipe: its window
+  // re-propagation costs several times the CPU's multigrid).
+  void setTensionOnGpu(bool onGpu) { tensionOnGpu_ = onGpu; }
+  bool tensionOnGpu() const { return tensionOnGpu_; }
+
   // Of the last solveFront / solveBack.
   const OutlineGpuPanelTimings& frontTimings() const { return frontTimings_; }
   const OutlineGpuPanelTimings& backTimings() const { return backTimings_; }
@@ -102,6 +111,7 @@ private:
   Program select_;
   Buffer classes_, contour_, rimDepth_, free_, depth_, info_;
   float viewPixel_ = 0.0f;
+  bool tensionOnGpu_ = true;
   double bodyViewMs_ = 0.0;
   BodyView view_, mirroredView_;
   // The last propagation, reused when the next panel has the same contour and classes (as

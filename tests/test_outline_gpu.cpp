@@ -274,3 +274,34 @@ TEST_CASE("outline gpu: bad sketches are refused like the CPU's") {
   flat.values.assign(16, 1.0f);
   CHECK_THROWS_AS(gpu::OutlineGpuSolver(*gpu, mannequin().mesh, flat), InputError);
 }
+
+TEST_CASE("outline gpu: tension on the GPU or on the CPU gives the same garment") {
+  // setTensionOnGpu(false) reads d and z back and runs engine/tension.cpp: the same bridged
+  // pixels and the same mesh within 0.05 pixel, on two examples that bridge between the legs.
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  gpu::OutlineGpuSolver solver(*gpu, mannequin().mesh, cpuSolver().field(), solverOptions());
+  REQUIRE(solver.tensionOnGpu());
+  const float pixel = 0.004f;
+  OutlineGarmentOptions options;
+  options.panel.pixel = pixel;
+  for (const char* name : {"skirt", "dress"}) {
+    CAPTURE(name);
+    Sketch sketch =
+        readSketch(std::string(GS_SOURCE_DIR) + "/examples/" + std::string(name) + ".json");
+    solver.setTensionOnGpu(true);
+    OutlineGarment onGpu = gpu::buildOutlineGarmentGpu(solver, sketch, nullptr, options, name);
+    solver.setTensionOnGpu(false);
+    OutlineGarment onCpu = gpu::buildOutlineGarmentGpu(solver, sketch, nullptr, options, name);
+    CHECK(onGpu.panels.front.stats.tension.bridgedPixels > 0);
+    CHECK(onGpu.panels.front.bridged == onCpu.panels.front.bridged);
+    CHECK(onGpu.panels.back.bridged == onCpu.panels.back.bridged);
+    REQUIRE(onGpu.mesh.indices == onCpu.mesh.indices);
+    float worst = 0.0f;
+    for (size_t v = 0; v < onGpu.mesh.positions.size(); ++v)
+      worst = std::max(worst, glm::distance(onGpu.mesh.positions[v], onCpu.mesh.positions[v]));
+    CAPTURE(worst / pixel);
+    CHECK(worst <= 0.05f * pixel);
+  }
+}
