@@ -14,7 +14,7 @@
 #include "tension_shared.h"
 
 layout(constant_id = 0) const uint kMode = 0u;
-layout(local_size_x = 8, local_size_y = 8) in;
+layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Field {
   float v[];
