@@ -91,16 +91,18 @@ void ensure(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name) {
 
 OutlineMeshGpu::OutlineMeshGpu(Context& ctx) : ctx_(ctx) {
   const char* names[] = {
-      "outline mesh cells",    "outline mesh block",      "outline mesh row pattern",
-      "outline mesh separate", "outline mesh trace",      "outline mesh loops",
-      "outline mesh flood",    "outline mesh row counts", "outline mesh scan",
-      "outline mesh vertices", "outline mesh triangles"};
-  for (uint32_t mode = 0; mode <= kOutlineMeshTriangles; ++mode) {
+      "outline mesh cells",         "outline mesh block",        "outline mesh row pattern",
+      "outline mesh separate",      "outline mesh trace",        "outline mesh loops",
+      "outline mesh flood",         "outline mesh row counts",   "outline mesh scan",
+      "outline mesh vertices",      "outline mesh triangles",    "outline mesh row boundary",
+      "outline mesh boundary scan", "outline mesh boundary list"};
+  static_assert(sizeof(names) / sizeof(names[0]) == kOutlineMeshBoundaryList + 1);
+  for (uint32_t mode = 0; mode <= kOutlineMeshBoundaryList; ++mode) {
     ProgramDesc d;
     d.name = names[mode];
     d.spirv = kOutlineMeshSpv;
     d.spirvBytes = sizeof(kOutlineMeshSpv);
-    d.bindings = std::vector<uint32_t>(17, 1);
+    d.bindings = std::vector<uint32_t>(19, 1);
     d.pushConstantBytes = sizeof(OutlineMeshPush);
     d.specialization = {mode};
     programs_.emplace_back(ctx, d);
@@ -232,6 +234,8 @@ PanelGridMesh OutlineMeshGpu::extract(const PixelGrid& grid, const Buffer& depth
   ensure(ctx_, positions_, 12 * pixels, "outline mesh positions");
   ensure(ctx_, uvs_, 8 * pixels, "outline mesh uvs");
   ensure(ctx_, indices_, 24 * cells, "outline mesh indices");
+  ensure(ctx_, rowBoundary_, 4 * (uint64_t(height) + 1), "outline mesh row boundary");
+  ensure(ctx_, boundaryList_, 4 * pixels, "outline mesh boundary pixels");
   ctx_.upload(spanStart_, spanStart.data(), 4 * spanStart.size());
   if (!spans.empty())
     ctx_.upload(spans_, spans.data(), 4 * spans.size());
@@ -248,10 +252,10 @@ PanelGridMesh OutlineMeshGpu::extract(const PixelGrid& grid, const Buffer& depth
                           uint32_t(blocked.size()), 0u);
   OutlineMeshPush second = push;
   second.flags.w = 1u;
-  const Bindings b = {{spanStart_},   {spans_},    {blocked_}, {keep_},        {next_},
-                      {seen_},        {reached_},  {stack_},   {rowFlags_},    {info_},
-                      {rowVertices_}, {rowCells_}, {depth},    {vertexIndex_}, {positions_},
-                      {uvs_},         {indices_}};
+  const Bindings b = {{spanStart_},   {spans_},    {blocked_},     {keep_},        {next_},
+                      {seen_},        {reached_},  {stack_},       {rowFlags_},    {info_},
+                      {rowVertices_}, {rowCells_}, {depth},        {vertexIndex_}, {positions_},
+                      {uvs_},         {indices_},  {rowBoundary_}, {boundaryList_}};
   const glm::uvec3 perCell(uint32_t(cellsX), uint32_t(cellsY), 1), one(1, 1, 1);
   CommandBatch batch(ctx_, 2);
   batch.fill(next_, kOutlineMeshNone);
@@ -269,6 +273,10 @@ PanelGridMesh OutlineMeshGpu::extract(const PixelGrid& grid, const Buffer& depth
   dispatch(kOutlineMeshRowPattern, push, glm::uvec3(uint32_t(cellsY), 1, 1));
   dispatch(kOutlineMeshSeparate, push, one);
   dispatch(kOutlineMeshTrace, push, perCell);
+  // The loop tracing runs in one thread: it visits only the boundary pixels, listed in order.
+  dispatch(kOutlineMeshRowBoundary, push, glm::uvec3(uint32_t(height), 1, 1));
+  dispatch(kOutlineMeshBoundaryScan, push, one);
+  dispatch(kOutlineMeshBoundaryList, push, glm::uvec3(uint32_t(height), 1, 1));
   dispatch(kOutlineMeshLoops, push, one);
   dispatch(kOutlineMeshFlood, push, one);
   // After a flood, the loops of what is left (both dispatches return at once otherwise).
@@ -276,6 +284,9 @@ PanelGridMesh OutlineMeshGpu::extract(const PixelGrid& grid, const Buffer& depth
   batch.fill(seen_, 0u);
   batch.barrier();
   dispatch(kOutlineMeshTrace, second, perCell);
+  dispatch(kOutlineMeshRowBoundary, second, glm::uvec3(uint32_t(height), 1, 1));
+  dispatch(kOutlineMeshBoundaryScan, second, one);
+  dispatch(kOutlineMeshBoundaryList, second, glm::uvec3(uint32_t(height), 1, 1));
   dispatch(kOutlineMeshLoops, second, one);
   batch.endStage();
   batch.beginStage("mesh emit");

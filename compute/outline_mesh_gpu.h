@@ -57,7 +57,8 @@ private:
   Context& ctx_;
   std::vector<Program> programs_; // by mode (outline_mesh_shared.h)
   Buffer spanStart_, spans_, blocked_, keep_, next_, seen_, reached_, stack_, rowFlags_, info_,
-      rowVertices_, rowCells_, vertexIndex_, positions_, uvs_, indices_;
+      rowVertices_, rowCells_, vertexIndex_, positions_, uvs_, indices_, rowBoundary_,
+      boundaryList_;
 };
 
 } // namespace gs::gpu

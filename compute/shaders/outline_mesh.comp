@@ -5,9 +5,11 @@
 // Bindings: 0 = span starts per cell row, 1 = spans (first, last cell), 2 = blocked cells,
 // 3 = keep, 4 = next, 5 = seen (per pixel), 6 = reached, 7 = stack (per cell), 8 = row flags,
 // 9 = info, 10 = row vertex starts, 11 = row cell starts, 12 = depth, 13 = vertex numbers,
-// 14 = positions (3 floats), 15 = uvs (2 floats), 16 = indices. Dispatch (specialization
+// 14 = positions (3 floats), 15 = uvs (2 floats), 16 = indices, 17 = row boundary starts,
+// 18 = boundary pixels. Dispatch (specialization
 // constant 0 = mode): per cell (cellsX, cellsY); per row (rows, 1); one thread (1, 1); blocked
-// (blocked count, 1).
+// (blocked count, 1). Modes with a loops phase (flags.w = 1) return at once unless there was a
+// flood.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "outline_mesh_shared.h"
@@ -65,6 +67,12 @@ layout(std430, binding = 15) writeonly buffer Uvs {
 };
 layout(std430, binding = 16) writeonly buffer Indices {
   uint indices[];
+};
+layout(std430, binding = 17) buffer RowBoundary {
+  uint rowBoundary[];
+};
+layout(std430, binding = 18) buffer BoundaryList {
+  uint boundaryList[];
 };
 
 int width() {
@@ -145,8 +153,11 @@ void findLoops(uint phase) {
   const uint pixels = pc.size.x * pc.size.y;
   uint outer = 0u, largest = kOutlineMeshNone, innerStart = kOutlineMeshNone, holes = 0u;
   int largestArea = 0;
-  for (uint v = 0u; v < pixels; ++v) {
-    if (next[v] == kOutlineMeshNone || seen[v] != 0u)
+  // The pixels with a boundary edge, in increasing order (the CPU scans all pixels for them).
+  const uint boundary = info[kOutlineMeshInfoBoundary];
+  for (uint b = 0u; b < boundary; ++b) {
+    const uint v = boundaryList[b];
+    if (seen[v] != 0u)
       continue;
     int area = 0;
     uint u = v;
@@ -218,7 +229,7 @@ void flood() {
 void main() {
   const uvec2 id = gl_GlobalInvocationID.xy;
   if (kMode == kOutlineMeshSeparate || kMode == kOutlineMeshLoops || kMode == kOutlineMeshFlood ||
-      kMode == kOutlineMeshScan) {
+      kMode == kOutlineMeshScan || kMode == kOutlineMeshBoundaryScan) {
     if (id.x != 0u || id.y != 0u)
       return;
     if (kMode == kOutlineMeshSeparate) {
@@ -227,6 +238,13 @@ void main() {
       findLoops(pc.flags.w);
     } else if (kMode == kOutlineMeshFlood) {
       flood();
+    } else if (kMode == kOutlineMeshBoundaryScan) {
+      if (pc.flags.w == 1u && info[kOutlineMeshInfoOuter] <= 1u)
+        return;
+      rowBoundary[0] = 0u;
+      for (int j = 0; j < height(); ++j)
+        rowBoundary[j + 1] += rowBoundary[j];
+      info[kOutlineMeshInfoBoundary] = rowBoundary[height()];
     } else {
       rowVertices[0] = 0u;
       for (int j = 0; j < height(); ++j)
@@ -282,6 +300,19 @@ void main() {
       for (int i = 1; i < cellsX() && !touch; ++i)
         touch = separate(i, j, false);
     rowFlags[j] = touch ? 1u : 0u;
+  } else if (kMode == kOutlineMeshRowBoundary || kMode == kOutlineMeshBoundaryList) {
+    if (j >= height() || (pc.flags.w == 1u && info[kOutlineMeshInfoOuter] <= 1u))
+      return;
+    const uint row = uint(j) * pc.size.x;
+    uint at = kMode == kOutlineMeshBoundaryList ? rowBoundary[j] : 0u;
+    for (uint i = 0u; i < pc.size.x; ++i)
+      if (next[row + i] != kOutlineMeshNone) {
+        if (kMode == kOutlineMeshBoundaryList)
+          boundaryList[at] = row + i;
+        ++at;
+      }
+    if (kMode == kOutlineMeshRowBoundary)
+      rowBoundary[j + 1] = at;
   } else if (kMode == kOutlineMeshRowCounts) {
     if (j >= height())
       return;

@@ -14,17 +14,20 @@
 GS_CONST(uint, kOutlineMeshNone, 0xFFFFFFFFu);
 
 // Modes (specialization constant 0) of outline_mesh.comp, in the order they run.
-GS_CONST(uint, kOutlineMeshCells, 0u);      // per cell: kept when its centre is in a row span
-GS_CONST(uint, kOutlineMeshBlock, 1u);      // per blocked cell (near the rim): not kept
-GS_CONST(uint, kOutlineMeshRowPattern, 2u); // per cell row: whether it has a corner-only touch
-GS_CONST(uint, kOutlineMeshSeparate, 3u);   // one thread: the CPU's corner separation passes
-GS_CONST(uint, kOutlineMeshTrace, 4u);      // per cell: the boundary edges leaving its corners
-GS_CONST(uint, kOutlineMeshLoops, 5u);      // one thread: boundary loops, largest outer loop
-GS_CONST(uint, kOutlineMeshFlood, 6u);      // one thread: keep only the largest loop's part
-GS_CONST(uint, kOutlineMeshRowCounts, 7u);  // per pixel row: vertices and kept cells
-GS_CONST(uint, kOutlineMeshScan, 8u);       // one thread: prefix sums over rows
-GS_CONST(uint, kOutlineMeshVertices, 9u);   // per pixel row: vertex numbers, positions, uvs
-GS_CONST(uint, kOutlineMeshTriangles, 10u); // per cell row: the two triangles of each kept cell
+GS_CONST(uint, kOutlineMeshCells, 0u);         // per cell: kept when its centre is in a row span
+GS_CONST(uint, kOutlineMeshBlock, 1u);         // per blocked cell (near the rim): not kept
+GS_CONST(uint, kOutlineMeshRowPattern, 2u);    // per cell row: whether it has a corner-only touch
+GS_CONST(uint, kOutlineMeshSeparate, 3u);      // one thread: the CPU's corner separation passes
+GS_CONST(uint, kOutlineMeshTrace, 4u);         // per cell: the boundary edges leaving its corners
+GS_CONST(uint, kOutlineMeshLoops, 5u);         // one thread: boundary loops, largest outer loop
+GS_CONST(uint, kOutlineMeshFlood, 6u);         // one thread: keep only the largest loop's part
+GS_CONST(uint, kOutlineMeshRowCounts, 7u);     // per pixel row: vertices and kept cells
+GS_CONST(uint, kOutlineMeshScan, 8u);          // one thread: prefix sums over rows
+GS_CONST(uint, kOutlineMeshVertices, 9u);      // per pixel row: vertex numbers, positions, uvs
+GS_CONST(uint, kOutlineMeshTriangles, 10u);    // per cell row: the two triangles of each kept cell
+GS_CONST(uint, kOutlineMeshRowBoundary, 11u);  // per pixel row: pixels with a boundary edge
+GS_CONST(uint, kOutlineMeshBoundaryScan, 12u); // one thread: prefix sum of those over rows
+GS_CONST(uint, kOutlineMeshBoundaryList, 13u); // per pixel row: those pixels, row-major
 
 // Info words (uint[16]).
 GS_CONST(uint, kOutlineMeshInfoOuter, 0u);       // outer loops of the first tracing
@@ -36,6 +39,7 @@ GS_CONST(uint, kOutlineMeshInfoDropped, 5u);     // cells dropped with the small
 GS_CONST(uint, kOutlineMeshInfoVertices, 6u);    // grid vertices
 GS_CONST(uint, kOutlineMeshInfoCells, 7u);       // kept cells
 GS_CONST(uint, kOutlineMeshInfoSeparated, 8u);   // cells dropped by the corner separation
+GS_CONST(uint, kOutlineMeshInfoBoundary, 9u);    // pixels with a boundary edge
 GS_CONST(uint, kOutlineMeshInfoWords, 16u);
 
 GS_PUSH_BLOCK(OutlineMeshPush) {
