@@ -5,13 +5,14 @@
 // depth solve and the mesh. Checked against the CPU on every shipped example through the outline
 // garment (tests/test_outline_gpu.cpp) and on its own (tests/test_tension_gpu.cpp).
 //
-// What runs where: erosion, bridges and the bridged pixels' d (one invocation per row, as the
-// CPU's row loop), the window's classes and d, the re-propagation (PropagateGpuSolver), the
-// selection of the d that moved, the window's depth re-solve (the caller's SolveDepthGpuSolver),
-// the merge, and the smoothing sweeps with their undo test run on the GPU. The host reads back
-// the counters (bridges and their bounding box, which size the window), the window's classes and
-// d (the multigrid hierarchy is built on the host, propagate_gpu.h prepare(); the contour mean and
-// spread come from the window's fixed values), and at the end the bridged mask.
+// What runs where: erosion and bridges (one invocation per row, as the CPU's row loop), the
+// bridged pixels' d (per pixel), the window's classes and d, the re-propagation
+// (PropagateGpuSolver), the selection of the d that moved, the window's depth re-solve (the
+// caller's SolveDepthGpuSolver), the merge, and the smoothing sweeps with their undo test run on
+// the GPU. The host reads back the counters (bridges and their bounding box, which size the
+// window), the window's classes and d (the multigrid hierarchy is built on the host,
+// propagate_gpu.h prepare(); the contour mean and spread come from the window's fixed values), and
+// at the end the bridged mask.
 //
 // Layouts: the panel's PixelGrid (engine/pixel_grid.h, index i + width * j); classes one uint per
 // pixel (PixelClass), d and z one float per pixel, metres.
