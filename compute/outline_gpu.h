@@ -7,11 +7,15 @@
 // What runs where, per regeneration (one panel):
 //  - CPU: classify, infer and outline pixels (per stroke point and per rim pixel: sequential,
 //    cheap); the multigrid hierarchy of the pixel classes (propagate_gpu.h prepare(), cached while
-//    the classes do not change); tension and smoothing; the panel mesh and the stitching.
+//    the classes do not change); the panel mesh and the stitching.
 //  - GPU, one command batch: propagation (in place on the contour image), the selection of the
 //    Free distances, the depth solve on the resident distance field, and the rim depths laid over
 //    the solved ones. Uploaded per panel: the contour image (d on the rim, the rim mean inside),
-//    the rim depths and the classes; read back: the propagated d, the depth and the counters.
+//    the rim depths and the classes; read back: the propagated d (kept for reuse by the next
+//    panel) and the counters.
+//  - GPU, then: tension and smoothing (tension_gpu.h) on the resident d and z, after which the
+//    panel's d, z and bridged mask are read back for the mesh (setTensionOnGpu(false): read back
+//    first, tension on the CPU).
 //  - Cached on the device between regenerations: the distance field and its z-mirror (uploaded
 //    once, at construction) and every pipeline. The body's view at a pixel size is rendered on the
 //    GPU (body_view_gpu.h) once per pixel size and kept on the host for classify and infer.
@@ -28,6 +32,7 @@
 #include "outline_garment.h"
 #include "propagate_gpu.h"
 #include "solve_depth_gpu.h"
+#include "tension_gpu.h"
 #include "vk_context.h"
 #include "vk_program.h"
 
@@ -40,6 +45,7 @@ struct OutlineGpuPanelTimings {
   double uploadMs = 0.0;         // contour, rim depths, classes, view top
   double submitMs = 0.0;         // wall time of the batch (record, submit, wait)
   double readbackMs = 0.0;       // propagated d, depth, counters
+  TensionGpuTimings tension;     // of the panel's tension on the GPU (empty otherwise)
   double gpuMs() const {
     double sum = 0.0;
     for (const StageTime& s : stages)
@@ -75,6 +81,14 @@ public:
   Garment solve(const ClosedOutline& front, const ClosedOutline* back = nullptr,
                 const PanelOptions& options = {});
 
+  // Where tension runs (PanelOptions::tension still decides whether it runs): on the GPU on the
+  // resident d and z (tension_gpu.h, the default), or on the CPU (engine/tension.h) after d and z
+  // are read back, as before tension_gpu existed. Both give the same panel within the tests'
+  // tolerances; the CPU is faster where the device is a software one (lavapipe: its window
+  // re-propagation costs several times the CPU's multigrid).
+  void setTensionOnGpu(bool onGpu) { tensionOnGpu_ = onGpu; }
+  bool tensionOnGpu() const { return tensionOnGpu_; }
+
   // Of the last solveFront / solveBack.
   const OutlineGpuPanelTimings& frontTimings() const { return frontTimings_; }
   const OutlineGpuPanelTimings& backTimings() const { return backTimings_; }
@@ -93,9 +107,11 @@ private:
   BodyViewGpuSolver viewSolver_;
   PropagateGpuSolver propagateSolver_;
   SolveDepthGpuSolver depthSolver_, mirroredDepthSolver_;
+  TensionGpuSolver tension_, mirroredTension_;
   Program select_;
   Buffer classes_, contour_, rimDepth_, free_, depth_, info_;
   float viewPixel_ = 0.0f;
+  bool tensionOnGpu_ = true;
   double bodyViewMs_ = 0.0;
   BodyView view_, mirroredView_;
   // The last propagation, reused when the next panel has the same contour and classes (as
