@@ -243,9 +243,10 @@ PanelRim panelRim(const Panel& panel) {
   return rim;
 }
 
-// One vertex of pushOutOfBody; returns whether it was closer than minGap.
-bool pushOut(const ScalarField& field, glm::vec3& p, float minGap, float h) {
-  float d = field.sample(p);
+// One vertex of pushOutOfBody; returns whether it was closer than minGap. `d` is left as the
+// field's sample at the final p (the loop below samples after each move).
+bool pushOut(const ScalarField& field, glm::vec3& p, float minGap, float h, float& d) {
+  d = field.sample(p);
   if (d >= minGap)
     return false;
   for (int step = 0; step < 4 && d < minGap; ++step) {
@@ -264,31 +265,27 @@ bool pushOut(const ScalarField& field, glm::vec3& p, float minGap, float h) {
 // Moves every vertex closer to the body than minGap out along the field's gradient until it is
 // minGap away (a few Newton steps on the trilinear field). Returns how many moved. The panels'
 // depth solve keeps nearly all vertices outside already; this catches the rest (rim vertices
-// interpolated between breakpoints, zipped band triangles, averaged seams).
-size_t pushOutOfBody(const ScalarField& field, TriangleMesh& mesh, float minGap) {
+// interpolated between breakpoints, zipped band triangles, averaged seams). `lowest` gets the
+// lowest signed distance to the body over the vertices where they end up (float max for none):
+// the samples the push takes anyway, so that no second pass over the field is needed.
+size_t pushOutOfBody(const ScalarField& field, TriangleMesh& mesh, float minGap, float& lowest) {
   std::atomic<size_t> moved{0};
+  std::mutex mutex;
+  lowest = std::numeric_limits<float>::max();
   float h = 0.5f * field.grid.voxel;
   parallelForChunks(mesh.positions.size(), 1 << 14, 0, [&](size_t begin, size_t end) {
     size_t movedHere = 0;
-    for (size_t v = begin; v < end; ++v)
-      movedHere += pushOut(field, mesh.positions[v], minGap, h);
-    moved += movedHere;
-  });
-  return moved;
-}
-
-// The lowest signed distance to the body over the vertices (float max for none).
-float lowestDistance(const ScalarField& field, const std::vector<glm::vec3>& positions) {
-  std::mutex mutex;
-  float lowest = std::numeric_limits<float>::max();
-  parallelForChunks(positions.size(), 1 << 14, 0, [&](size_t begin, size_t end) {
     float here = std::numeric_limits<float>::max();
-    for (size_t v = begin; v < end; ++v)
-      here = std::min(here, field.sample(positions[v]));
+    for (size_t v = begin; v < end; ++v) {
+      float d;
+      movedHere += pushOut(field, mesh.positions[v], minGap, h, d);
+      here = std::min(here, d);
+    }
+    moved += movedHere;
     std::lock_guard<std::mutex> lock(mutex);
     lowest = std::min(lowest, here);
   });
-  return lowest;
+  return moved;
 }
 
 } // namespace
@@ -337,7 +334,8 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
   // The results are swapped out of the scratch (rather than moved), so that both keep storage.
   if (options.frontOnly) {
     garment.panels.back = Panel();
-    garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap);
+    garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap,
+                                                    garment.stats.lowestBodyDistance);
     computeVertexNormals(frontMesh.mesh, garment.normals);
     // As panelExportMesh(frontMesh, name).
     resetToShell(garment.exportMesh, name, kGarmentColour);
@@ -361,7 +359,8 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
                    panelRim(garment.panels.back), backOptions, backMesh);
     StitchedGarment& stitched = scratch.stitched;
     stitchPanels(frontMesh, backMesh, stitched);
-    garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap);
+    garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap,
+                                                    garment.stats.lowestBodyDistance);
     if (garment.stats.projectedVertices)
       computeVertexNormals(stitched.mesh, stitched.normals);
     // The same as garmentExportMesh(stitched, name), reusing the uv index array.
@@ -377,7 +376,6 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
   garment.stats.meshMs += msSince(meshStart);
   garment.stats.front = garment.panels.front.stats;
   garment.stats.back = garment.panels.back.stats;
-  garment.stats.lowestBodyDistance = lowestDistance(solver.field(), garment.mesh.positions);
   garment.stats.totalMs = msSince(start);
 }
 

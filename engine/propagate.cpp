@@ -56,6 +56,10 @@ struct Level {
   std::vector<float> weight;        // that sum (an integer <= 20) where Free, else 1
   std::vector<float> inDomain;      // 1 where not Outside, else 0 (prolongation weights)
   std::vector<float> x, y, f;       // values (ping-pong with y) and right-hand side
+  // Per row j: the columns [first[j], last[j]] hold every pixel that is not Outside (first >
+  // last for a row with none). Outside pixels hold 0 in x and y and never change, so the sweeps,
+  // residuals and prolongation skip the columns outside that span without changing a bit.
+  std::vector<int> first, last;
 
   size_t at(int i, int j) const { return size_t(i + 1) + size_t(pw) * size_t(j + 1); }
   void allocate(int width, int height) {
@@ -70,8 +74,21 @@ struct Level {
     x.assign(n, 0.0f);
     y.assign(n, 0.0f);
     f.assign(n, 0.0f);
+    first.assign(size_t(h), 0);
+    last.assign(size_t(h), w - 1);
   }
 };
+
+// The row kernels below are also compiled for AVX2 and chosen at load time (GCC / Clang function
+// multiversioning, glibc ifunc) when the build targets baseline x86-64: twice the SSE2 lanes.
+// AVX2 without FMA runs the same IEEE operations in the same order per pixel (no contraction is
+// possible without FMA, and every reduction here is an exact max), so each path gives the same
+// bits, and the GPU comparison tests see the same CPU results on every machine.
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__AVX2__)
+#define GS_ROW_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define GS_ROW_KERNEL
+#endif
 
 size_t rowGrain(int w) {
   return std::max<size_t>(1, size_t(32768) / size_t(std::max(w, 1)));
@@ -112,14 +129,25 @@ void computeWeights(Level& level, ThreadTeam& team) {
   // After the loop above: it may turn Free pixels Fixed, which are still in the domain.
   for (size_t p = 0; p < level.cls.size(); ++p)
     level.inDomain[p] = level.cls[p] != kOutside ? 1.0f : 0.0f;
+  for (int j = 0; j < level.h; ++j) {
+    const uint8_t* c = level.cls.data() + level.at(0, j);
+    int first = 0, last = level.w - 1;
+    while (first < level.w && c[first] == kOutside)
+      ++first;
+    while (last >= first && c[last] == kOutside)
+      --last;
+    level.first[size_t(j)] = first;
+    level.last[size_t(j)] = last;
+  }
 }
 
 // The largest change over one row, as the bits of a non-negative float (ordered like the floats,
 // and an integer max is a reduction the compiler vectorises). Write: y = damped update of x.
 // Measure only (y null): the change a plain undamped sweep would make, i.e. the residual.
 template <bool kWrite>
-uint32_t sweepRow(const float* __restrict x, const float* __restrict f, const float* __restrict inv,
-                  float damping, float* __restrict y, size_t begin, size_t end, size_t pw) {
+inline __attribute__((always_inline)) uint32_t
+sweepRow(const float* __restrict x, const float* __restrict f, const float* __restrict inv,
+         float damping, float* __restrict y, size_t begin, size_t end, size_t pw) {
   uint32_t largest = 0;
   for (size_t p = begin; p < end; ++p) {
     float edges, corners;
@@ -133,18 +161,32 @@ uint32_t sweepRow(const float* __restrict x, const float* __restrict f, const fl
   return largest;
 }
 
+GS_ROW_KERNEL uint32_t sweepRowWrite(const float* __restrict x, const float* __restrict f,
+                                     const float* __restrict inv, float damping,
+                                     float* __restrict y, size_t begin, size_t end, size_t pw) {
+  return sweepRow<true>(x, f, inv, damping, y, begin, end, pw);
+}
+
+GS_ROW_KERNEL uint32_t sweepRowMeasure(const float* __restrict x, const float* __restrict f,
+                                       const float* __restrict inv, size_t begin, size_t end,
+                                       size_t pw) {
+  return sweepRow<false>(x, f, inv, 1.0f, nullptr, begin, end, pw);
+}
+
 // One smoothing sweep x -> y, then swap; returns the largest change. With write = false it only
 // measures the largest change a plain (undamped) sweep would make: the residual.
 float sweep(Level& level, ThreadTeam& team, bool write = true) {
   std::vector<uint32_t> rowMax(size_t(level.h), 0);
   const size_t pw = size_t(level.pw);
   team.forEach(size_t(level.h), rowGrain(level.w), [&](size_t j) {
-    size_t row = level.at(0, int(j));
-    rowMax[j] = write
-                    ? sweepRow<true>(level.x.data(), level.f.data(), level.inverseWeight.data(),
-                                     level.damping, level.y.data(), row, row + size_t(level.w), pw)
-                    : sweepRow<false>(level.x.data(), level.f.data(), level.inverseWeight.data(),
-                                      1.0f, nullptr, row, row + size_t(level.w), pw);
+    const int first = level.first[j], last = level.last[j];
+    if (first > last)
+      return; // all Outside: x = y = 0 there, no change
+    size_t begin = level.at(first, int(j)), end = level.at(last, int(j)) + 1;
+    rowMax[j] = write ? sweepRowWrite(level.x.data(), level.f.data(), level.inverseWeight.data(),
+                                      level.damping, level.y.data(), begin, end, pw)
+                      : sweepRowMeasure(level.x.data(), level.f.data(), level.inverseWeight.data(),
+                                        begin, end, pw);
   });
   if (write)
     std::swap(level.x, level.y);
@@ -192,15 +234,18 @@ void coarsen(const Level& fine, Level& coarse, double finestCount) {
 // that small in residual is (radius / pixel)^2 times larger in value: at 2048^2 that is 1e-3 of
 // the range. Computed exactly, the coarse grids see and remove it; the float smoother only adds
 // per-pixel rounding, which it does not amplify. Written for a whole row without branches (the
-// weight is 1 off Free pixels, whose residuals are never read), so that it vectorises.
-void residualRow(const Level& level, int j, double* __restrict out) {
+// weight is 1 off Free pixels, whose residuals are never read), so that it vectorises. Columns
+// outside the row's span of in-domain pixels are not written: the caller's buffer must hold
+// finite values there (they are multiplied by 0).
+GS_ROW_KERNEL void residualRow(const Level& level, int j, double* __restrict out) {
   const size_t pw = size_t(level.pw);
   const size_t row = level.at(0, j);
   const float* __restrict x = level.x.data() + row;
   const float* __restrict f = level.f.data() + row;
   const float* __restrict weight = level.weight.data() + row;
   const long w = long(pw);
-  for (int i = 0; i < level.w; ++i) {
+  const int last = level.last[size_t(j)];
+  for (int i = level.first[size_t(j)]; i <= last; ++i) {
     double edges = (double(x[i - 1]) + double(x[i + 1])) + (double(x[i - w]) + double(x[i + w]));
     double corners = (double(x[i - w - 1]) + double(x[i - w + 1])) +
                      (double(x[i + w - 1]) + double(x[i + w + 1]));
@@ -251,48 +296,56 @@ void restrictResidual(const Level& fine, Level& coarse, ThreadTeam& team) {
   });
 }
 
+// One fine row of prolong; returns its largest interpolated magnitude.
+GS_ROW_KERNEL float prolongRow(const Level& coarse, Level& fine, bool add, size_t jj) {
+  int j = int(jj);
+  int J = j / 2, J2 = (j & 1) ? J + 1 : J - 1;
+  // Coarse rows J (the block's own) and J2 (the nearer neighbour row) at column 0; column -1
+  // is padding.
+  const float* __restrict xa = coarse.x.data() + coarse.at(0, J);
+  const float* __restrict xb = coarse.x.data() + coarse.at(0, J2);
+  const float* __restrict ma = coarse.inDomain.data() + coarse.at(0, J);
+  const float* __restrict mb = coarse.inDomain.data() + coarse.at(0, J2);
+  const size_t row = fine.at(0, j);
+  float* __restrict fx = fine.x.data() + row;
+  const uint8_t* __restrict fc = fine.cls.data() + row;
+  float largest = 0.0f;
+  // Fine pixel i = 2I + s takes coarse columns I and I + (s ? 1 : -1).
+  auto one = [&](int i, int I, int I2) {
+    float sum = 0.0f;
+    sum += (9.0f * ma[I]) * xa[I];
+    sum += (3.0f * ma[I2]) * xa[I2];
+    sum += (3.0f * mb[I]) * xb[I];
+    sum += (1.0f * mb[I2]) * xb[I2];
+    float weight = ((9.0f * ma[I] + 3.0f * ma[I2]) + 3.0f * mb[I]) + mb[I2];
+    // The block's own coarse pixel is never Outside when it holds a Free pixel.
+    bool isFree = fc[i] == kFree;
+    float value = sum / (isFree ? weight : 1.0f);
+    largest = isFree ? std::max(largest, std::abs(value)) : largest;
+    float updated = add ? fx[i] + value : value;
+    fx[i] = isFree ? updated : fx[i];
+  };
+  // Only the row's span of in-domain pixels can hold Free ones (rounded out to whole pairs).
+  const int first = fine.first[jj], last = fine.last[jj];
+  if (first > last)
+    return 0.0f;
+  const int pairs = fine.w / 2;
+  for (int I = first / 2, pairEnd = std::min(pairs, last / 2 + 1); I < pairEnd; ++I) {
+    one(2 * I, I, I - 1);
+    one(2 * I + 1, I, I + 1);
+  }
+  if ((fine.w & 1) && last == fine.w - 1)
+    one(fine.w - 1, pairs, pairs - 1);
+  return largest;
+}
+
 // Bilinear interpolation of coarse values at the fine Free pixels, added to (add) or replacing
 // the fine values. Returns the largest interpolated magnitude. Outside coarse pixels hold 0 and
 // weigh 0 (inDomain), so the sum skips them without a branch, with the same rounding as skipping.
 float prolong(const Level& coarse, Level& fine, bool add, ThreadTeam& team) {
   std::vector<float> rowMax(size_t(fine.h), 0.0f);
-  team.forEach(size_t(fine.h), rowGrain(fine.w), [&](size_t jj) {
-    int j = int(jj);
-    int J = j / 2, J2 = (j & 1) ? J + 1 : J - 1;
-    // Coarse rows J (the block's own) and J2 (the nearer neighbour row) at column 0; column -1
-    // is padding.
-    const float* __restrict xa = coarse.x.data() + coarse.at(0, J);
-    const float* __restrict xb = coarse.x.data() + coarse.at(0, J2);
-    const float* __restrict ma = coarse.inDomain.data() + coarse.at(0, J);
-    const float* __restrict mb = coarse.inDomain.data() + coarse.at(0, J2);
-    const size_t row = fine.at(0, j);
-    float* __restrict fx = fine.x.data() + row;
-    const uint8_t* __restrict fc = fine.cls.data() + row;
-    float largest = 0.0f;
-    // Fine pixel i = 2I + s takes coarse columns I and I + (s ? 1 : -1).
-    auto one = [&](int i, int I, int I2) {
-      float sum = 0.0f;
-      sum += (9.0f * ma[I]) * xa[I];
-      sum += (3.0f * ma[I2]) * xa[I2];
-      sum += (3.0f * mb[I]) * xb[I];
-      sum += (1.0f * mb[I2]) * xb[I2];
-      float weight = ((9.0f * ma[I] + 3.0f * ma[I2]) + 3.0f * mb[I]) + mb[I2];
-      // The block's own coarse pixel is never Outside when it holds a Free pixel.
-      bool isFree = fc[i] == kFree;
-      float value = sum / (isFree ? weight : 1.0f);
-      largest = isFree ? std::max(largest, std::abs(value)) : largest;
-      float updated = add ? fx[i] + value : value;
-      fx[i] = isFree ? updated : fx[i];
-    };
-    const int pairs = fine.w / 2;
-    for (int I = 0; I < pairs; ++I) {
-      one(2 * I, I, I - 1);
-      one(2 * I + 1, I, I + 1);
-    }
-    if (fine.w & 1)
-      one(fine.w - 1, pairs, pairs - 1);
-    rowMax[jj] = largest;
-  });
+  team.forEach(size_t(fine.h), rowGrain(fine.w),
+               [&](size_t jj) { rowMax[jj] = prolongRow(coarse, fine, add, jj); });
   return rowMax.empty() ? 0.0f : *std::max_element(rowMax.begin(), rowMax.end());
 }
 
