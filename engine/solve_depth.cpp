@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "error.h"
@@ -95,39 +96,68 @@ float closestLayer(const Column& column, float d, int top) {
   return float(bestLayer);
 }
 
-// Walks the ray down from node layer `top` (0 <= top < layers) and returns the front-most root of
-// field = d in layer units ((z - origin.z) / voxel). invVoxel converts metres of field to layers.
-RayResult solveRay(const Column& column, float d, int top, float invVoxel, int maxSteps) {
-  int k = top;
-  float gk = column.at(k) - d;
-  if (gk <= 0.0f) // the d-surface reaches past the start: nothing nearer is known
-    return {float(k), gk == 0.0f};
-  // Invariant: layer k is above d (by gk), and so is the whole ray from layer k to the start.
-  // Slightly less than one layer per voxel of g, so that rounding never skips the root's layer.
-  const float skipScale = 0.999f * invVoxel;
-  for (int step = 0; step < maxSteps && k > 0; ++step) {
+// The walk down one ray from node layer `top` (0 <= top < layers) to the front-most root of
+// field = d, in layer units ((z - origin.z) / voxel), split into single steps so that several
+// rays can be walked side by side: each step waits on a load and the previous step's value, and
+// independent rays fill those waits (the result of each ray is the same as walking it alone).
+struct RayWalk {
+  Column column;
+  float d = 0.0f;
+  int top = 0, k = 0, step = 0;
+  float gk = 0.0f; // field - d at layer k
+
+  RayWalk(const Column& c, float distance, int topLayer)
+      : column(c), d(distance), top(topLayer), k(topLayer) {}
+
+  // The first sample; true when that already decides the ray (into `result`).
+  bool start(RayResult& result) {
+    gk = column.at(k) - d;
+    if (gk <= 0.0f) { // the d-surface reaches past the start: nothing nearer is known
+      result = {float(k), gk == 0.0f};
+      return true;
+    }
+    return false;
+  }
+
+  // One step of the walk; true when the ray is done (into `result`). Invariant: layer k is above
+  // d (by gk), and so is the whole ray from layer k to the start. skipScale is slightly less than
+  // one layer per voxel of g, so that rounding never skips the root's layer.
+  bool advance(float skipScale, int maxSteps, RayResult& result) {
+    if (!(step < maxSteps && k > 0)) {
+      result = {closestLayer(column, d, top), false};
+      return true;
+    }
     int m = k - std::max(1, int(gk * skipScale));
     m = std::max(m, 0);
     float gm = column.at(m) - d;
     if (gm > 0.0f) {
       k = m;
       gk = gm;
-      continue;
+      ++step;
+      return false;
     }
+    result = {rootBelow(m, gm), true};
+    return true;
+  }
+
+  // The root once layer m (below k) is at or below d.
+  float rootBelow(int m, float gm) const {
     // The root is in cell [m, m + 1]: the layers skipped above m are above d by the bound.
     float gUpper = m + 1 == k ? gk : column.at(m + 1) - d;
     if (gUpper > 0.0f)
-      return {cellRoot(m, gm, gUpper), true};
+      return cellRoot(m, gm, gUpper);
     // The bound failed (a field that is not a distance): find the first layer at or below d.
     for (int l = k - 1; l > m; --l) {
       float gl = column.at(l) - d;
       if (gl <= 0.0f)
-        return {cellRoot(l, gl, column.at(l + 1) - d), true};
+        return cellRoot(l, gl, column.at(l + 1) - d);
     }
-    return {cellRoot(m, gm, gk), true}; // not reached for a consistent field
+    return cellRoot(m, gm, gk); // not reached for a consistent field
   }
-  return {closestLayer(column, d, top), false};
-}
+};
+
+// Rays walked side by side per thread (see RayWalk).
+constexpr int kRayLanes = 4;
 
 } // namespace
 
@@ -161,25 +191,55 @@ Image solveDepth(const ScalarField& field, const BodyView& view, const Image& di
   z.grid = grid;
   z.values.assign(grid.pixelCount(), NAN);
   std::vector<size_t> solvedRows(size_t(grid.height), 0), closestRows(size_t(grid.height), 0);
+  const float skipScale = 0.999f * invVoxel;
   parallelFor(size_t(grid.height), 1, options.threads, [&](size_t jj) {
-    int j = int(jj);
-    for (int i = 0; i < grid.width; ++i) {
-      size_t k = grid.index(i, j);
-      float d = distance.values[k];
-      if (std::isnan(d))
-        continue;
-      glm::vec2 c = grid.centre(i, j);
-      float start = zTop;
-      if (bodyTop > -INFINITY)
-        start = std::min(zTop, bodyTop + std::max(d, 0.0f) + 2.0f * spec.voxel + grid.pixel);
-      start = std::max(start, zBottom);
-      // The start rounded up to a node layer (a higher start is as safe), so that the walk
-      // samples layers only.
-      const float layer = std::ceil((start - zBottom) * invVoxel);
-      const int top = int(glm::clamp(layer, 0.0f, float(spec.dims.z - 1)));
-      RayResult r = solveRay(Column(field, c.x, c.y), d, top, invVoxel, options.maxSteps);
+    const int j = int(jj);
+    auto finish = [&](size_t k, const RayResult& r) {
       z.values[k] = zBottom + spec.voxel * r.z;
       ++(r.solved ? solvedRows : closestRows)[jj];
+    };
+    // Lanes of rays in flight on this row; a finished lane takes the row's next ray.
+    std::optional<RayWalk> lanes[kRayLanes];
+    size_t lanePixel[kRayLanes] = {};
+    int i = 0, busy = 0;
+    for (;;) {
+      for (int lane = 0; lane < kRayLanes; ++lane) {
+        while (!lanes[lane] && i < grid.width) {
+          const size_t k = grid.index(i, j);
+          const float d = distance.values[k];
+          const glm::vec2 c = grid.centre(i, j);
+          ++i;
+          if (std::isnan(d))
+            continue;
+          float start = zTop;
+          if (bodyTop > -INFINITY)
+            start = std::min(zTop, bodyTop + std::max(d, 0.0f) + 2.0f * spec.voxel + grid.pixel);
+          start = std::max(start, zBottom);
+          // The start rounded up to a node layer (a higher start is as safe), so that the walk
+          // samples layers only.
+          const float layer = std::ceil((start - zBottom) * invVoxel);
+          const int top = int(glm::clamp(layer, 0.0f, float(spec.dims.z - 1)));
+          RayResult r;
+          lanes[lane].emplace(Column(field, c.x, c.y), d, top);
+          if (lanes[lane]->start(r)) {
+            finish(k, r);
+            lanes[lane].reset();
+          } else {
+            lanePixel[lane] = k;
+            ++busy;
+          }
+        }
+      }
+      if (busy == 0)
+        break;
+      for (int lane = 0; lane < kRayLanes; ++lane) {
+        RayResult r;
+        if (lanes[lane] && lanes[lane]->advance(skipScale, options.maxSteps, r)) {
+          finish(lanePixel[lane], r);
+          lanes[lane].reset();
+          --busy;
+        }
+      }
     }
   });
   if (stats) {
