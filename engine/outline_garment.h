@@ -20,7 +20,9 @@ struct OutlineGarmentOptions {
 
 struct OutlineGarmentStats {
   PanelStats front, back;
-  double meshMs = 0.0;  // panel meshes and stitching
+  // Panel meshes and stitching. The front panel's mesh is built while the back panel is solved;
+  // only the part of it that outlasts that solve is counted here.
+  double meshMs = 0.0;
   double totalMs = 0.0; // everything after the cached field and views
   size_t boundaryLoops = 0;
   size_t unmatchedSeamVertices = 0;

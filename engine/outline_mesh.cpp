@@ -745,23 +745,39 @@ void buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelRim& r
 
   // 6. Vertex numbering: a pixel centre is a vertex when a kept cell has it as a corner. Counts
   // per row, a prefix sum over rows, then indices in row-major order.
+  // Every entry is written below (kNone where unused), row by row.
   std::vector<uint32_t> vertexIndex;
   resizeHuge(vertexIndex, pixelCount);
-  std::fill(vertexIndex.begin(), vertexIndex.end(), kNone);
   std::vector<uint32_t> rowVertices(size_t(height) + 1, 0), rowCells(size_t(cellsY) + 1, 0);
-  auto used = [&](int i, int j) {
-    return kept(i - 1, j - 1) || kept(i, j - 1) || kept(i - 1, j) || kept(i, j);
-  };
-  parallelFor(size_t(height), 16, threads, [&](size_t jj) {
-    int j = int(jj);
-    uint32_t count = 0, cells = 0;
-    for (int i = 0; i < width; ++i)
-      count += used(i, j);
-    rowVertices[jj + 1] = count;
-    if (j < cellsY) {
+  // used[i] = 1 when pixel (i, j) is a corner of a kept cell: cells (i - 1, i) of rows j - 1 and
+  // j, OR-ed as whole rows of keep's 0 / 1 bytes (branch-free, where a per-pixel test of the
+  // four cells with bounds checks would cost more than the rest of the numbering).
+  auto usedRow = [&](int j, uint8_t* used) {
+    std::fill(used, used + width, uint8_t(0));
+    for (int r = j - 1; r <= j; ++r) {
+      if (r < 0 || r >= cellsY)
+        continue;
+      const uint8_t* keepRow = keep.data() + cellIndex(0, r);
       for (int i = 0; i < cellsX; ++i)
-        cells += keep[cellIndex(i, j)];
-      rowCells[jj + 1] = cells;
+        used[i] |= keepRow[i];
+      for (int i = 0; i < cellsX; ++i)
+        used[i + 1] |= keepRow[i];
+    }
+  };
+  parallelForChunks(size_t(height), 16, threads, [&](size_t begin, size_t end) {
+    std::vector<uint8_t> used(static_cast<size_t>(width));
+    for (size_t jj = begin; jj < end; ++jj) {
+      int j = int(jj);
+      usedRow(j, used.data());
+      uint32_t count = 0, cells = 0;
+      for (int i = 0; i < width; ++i)
+        count += used[size_t(i)];
+      rowVertices[jj + 1] = count;
+      if (j < cellsY) {
+        for (int i = 0; i < cellsX; ++i)
+          cells += keep[cellIndex(i, j)];
+        rowCells[jj + 1] = cells;
+      }
     }
   });
   std::partial_sum(rowVertices.begin(), rowVertices.end(), rowVertices.begin());
@@ -796,18 +812,24 @@ void buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelRim& r
     return uvRect.min + t * (uvRect.max - uvRect.min);
   };
 
-  parallelFor(size_t(height), 16, threads, [&](size_t jj) {
-    int j = int(jj);
-    uint32_t index = rowVertices[jj];
-    for (int i = 0; i < width; ++i) {
-      if (!used(i, j))
-        continue;
-      size_t pixel = grid.index(i, j);
-      vertexIndex[pixel] = index;
-      glm::vec2 p = grid.centre(i, j);
-      mesh.positions[index] = glm::vec3(p, depth.values[pixel]);
-      result.uvs[index] = uvOf(p);
-      ++index;
+  parallelForChunks(size_t(height), 16, threads, [&](size_t begin, size_t end) {
+    std::vector<uint8_t> used(static_cast<size_t>(width));
+    for (size_t jj = begin; jj < end; ++jj) {
+      int j = int(jj);
+      usedRow(j, used.data());
+      uint32_t index = rowVertices[jj];
+      for (int i = 0; i < width; ++i) {
+        size_t pixel = grid.index(i, j);
+        if (!used[size_t(i)]) {
+          vertexIndex[pixel] = kNone;
+          continue;
+        }
+        vertexIndex[pixel] = index;
+        glm::vec2 p = grid.centre(i, j);
+        mesh.positions[index] = glm::vec3(p, depth.values[pixel]);
+        result.uvs[index] = uvOf(p);
+        ++index;
+      }
     }
   });
   for (size_t r = 0; r < rimCount; ++r) {
