@@ -126,19 +126,24 @@ void computeWeights(Level& level, ThreadTeam& team) {
           shared::kPropagateEdgeWeight * edges + shared::kPropagateCornerWeight * corners;
     }
   });
-  // After the loop above: it may turn Free pixels Fixed, which are still in the domain.
-  for (size_t p = 0; p < level.cls.size(); ++p)
-    level.inDomain[p] = level.cls[p] != kOutside ? 1.0f : 0.0f;
-  for (int j = 0; j < level.h; ++j) {
-    const uint8_t* c = level.cls.data() + level.at(0, j);
-    int first = 0, last = level.w - 1;
-    while (first < level.w && c[first] == kOutside)
-      ++first;
-    while (last >= first && c[last] == kOutside)
-      --last;
-    level.first[size_t(j)] = first;
-    level.last[size_t(j)] = last;
-  }
+  // After the loop above: it may turn Free pixels Fixed, which are still in the domain. The
+  // padding rows and columns are Outside and keep allocate()'s 0.
+  team.forEach(size_t(level.h), rowGrain(level.w), [&](size_t j) {
+    const size_t row = level.at(0, int(j));
+    const uint8_t* c = level.cls.data() + row;
+    float* inDomain = level.inDomain.data() + row;
+    int first = level.w, last = -1;
+    for (int i = 0; i < level.w; ++i) {
+      const bool in = c[i] != kOutside;
+      inDomain[i] = in ? 1.0f : 0.0f;
+      if (in) {
+        first = std::min(first, i);
+        last = i;
+      }
+    }
+    level.first[j] = first;
+    level.last[j] = last;
+  });
 }
 
 // The largest change over one row, as the bits of a non-negative float (ordered like the floats,
@@ -196,11 +201,12 @@ float sweep(Level& level, ThreadTeam& team, bool write = true) {
 
 // Class of each coarse pixel from its 2x2 block; the coarse problem's values are the block means
 // of the fine Fixed values (Fixed) or Free values (Free).
-void coarsen(const Level& fine, Level& coarse, double finestCount) {
+void coarsen(const Level& fine, Level& coarse, double finestCount, ThreadTeam& team) {
   coarse.allocate((fine.w + 1) / 2, (fine.h + 1) / 2);
   coarse.damping = fine.damping;
   coarse.cost = double(coarse.w) * double(coarse.h) / finestCount;
-  for (int J = 0; J < coarse.h; ++J)
+  team.forEach(size_t(coarse.h), rowGrain(coarse.w), [&](size_t row) {
+    const int J = int(row);
     for (int I = 0; I < coarse.w; ++I) {
       float fixedSum = 0.0f, freeSum = 0.0f;
       int fixedCount = 0, freeCount = 0;
@@ -227,6 +233,7 @@ void coarsen(const Level& fine, Level& coarse, double finestCount) {
         coarse.x[P] = freeSum / float(freeCount);
       }
     }
+  });
 }
 
 // The residual (weighted mean + rhs - value) in double with the exact weight sum. In float, a
@@ -296,12 +303,14 @@ void restrictResidual(const Level& fine, Level& coarse, ThreadTeam& team) {
   });
 }
 
-// One fine row of prolong; returns its largest interpolated magnitude.
-GS_ROW_KERNEL float prolongRow(const Level& coarse, Level& fine, bool add, size_t jj) {
+// One fine row of prolong; returns its largest interpolated magnitude. `even` and `odd` are
+// scratch of at least coarse.w floats.
+GS_ROW_KERNEL float prolongRow(const Level& coarse, Level& fine, bool add, size_t jj,
+                               float* __restrict even, float* __restrict odd) {
   int j = int(jj);
   int J = j / 2, J2 = (j & 1) ? J + 1 : J - 1;
-  // Coarse rows J (the block's own) and J2 (the nearer neighbour row) at column 0; column -1
-  // is padding.
+  // Coarse rows J (the block's own) and J2 (the nearer neighbour row) at column 0; columns -1
+  // and coarse.w are padding.
   const float* __restrict xa = coarse.x.data() + coarse.at(0, J);
   const float* __restrict xb = coarse.x.data() + coarse.at(0, J2);
   const float* __restrict ma = coarse.inDomain.data() + coarse.at(0, J);
@@ -309,33 +318,42 @@ GS_ROW_KERNEL float prolongRow(const Level& coarse, Level& fine, bool add, size_
   const size_t row = fine.at(0, j);
   float* __restrict fx = fine.x.data() + row;
   const uint8_t* __restrict fc = fine.cls.data() + row;
-  float largest = 0.0f;
-  // Fine pixel i = 2I + s takes coarse columns I and I + (s ? 1 : -1).
-  auto one = [&](int i, int I, int I2) {
+  // Only the row's span of in-domain pixels can hold Free ones (rounded out to whole pairs).
+  const int first = fine.first[jj], last = fine.last[jj];
+  if (first > last)
+    return 0.0f;
+  // Fine pixel i = 2I + s takes coarse columns I and I2 = I + (s ? 1 : -1). First, for every
+  // coarse column of the span, the interpolated value of both its fine pixels (one loop without
+  // branches, which vectorises); the value is only used at Free fine pixels, whose weight is
+  // never 0 (the block's own coarse pixel is never Outside when it holds a Free pixel).
+  const int I0 = first / 2, I1 = std::min(coarse.w, last / 2 + 1);
+  auto interpolate = [&](int I, int I2) {
     float sum = 0.0f;
     sum += (9.0f * ma[I]) * xa[I];
     sum += (3.0f * ma[I2]) * xa[I2];
     sum += (3.0f * mb[I]) * xb[I];
     sum += (1.0f * mb[I2]) * xb[I2];
     float weight = ((9.0f * ma[I] + 3.0f * ma[I2]) + 3.0f * mb[I]) + mb[I2];
-    // The block's own coarse pixel is never Outside when it holds a Free pixel.
+    return sum / weight;
+  };
+  for (int I = I0; I < I1; ++I) {
+    even[I] = interpolate(I, I - 1);
+    odd[I] = interpolate(I, I + 1);
+  }
+  float largest = 0.0f;
+  auto one = [&](int i, float value) {
     bool isFree = fc[i] == kFree;
-    float value = sum / (isFree ? weight : 1.0f);
     largest = isFree ? std::max(largest, std::abs(value)) : largest;
     float updated = add ? fx[i] + value : value;
     fx[i] = isFree ? updated : fx[i];
   };
-  // Only the row's span of in-domain pixels can hold Free ones (rounded out to whole pairs).
-  const int first = fine.first[jj], last = fine.last[jj];
-  if (first > last)
-    return 0.0f;
   const int pairs = fine.w / 2;
-  for (int I = first / 2, pairEnd = std::min(pairs, last / 2 + 1); I < pairEnd; ++I) {
-    one(2 * I, I, I - 1);
-    one(2 * I + 1, I, I + 1);
+  for (int I = I0, pairEnd = std::min(pairs, last / 2 + 1); I < pairEnd; ++I) {
+    one(2 * I, even[I]);
+    one(2 * I + 1, odd[I]);
   }
   if ((fine.w & 1) && last == fine.w - 1)
-    one(fine.w - 1, pairs, pairs - 1);
+    one(fine.w - 1, even[pairs]); // the last coarse column, its left neighbour as I2
   return largest;
 }
 
@@ -344,8 +362,11 @@ GS_ROW_KERNEL float prolongRow(const Level& coarse, Level& fine, bool add, size_
 // weigh 0 (inDomain), so the sum skips them without a branch, with the same rounding as skipping.
 float prolong(const Level& coarse, Level& fine, bool add, ThreadTeam& team) {
   std::vector<float> rowMax(size_t(fine.h), 0.0f);
-  team.forEach(size_t(fine.h), rowGrain(fine.w),
-               [&](size_t jj) { rowMax[jj] = prolongRow(coarse, fine, add, jj); });
+  team.forChunks(size_t(fine.h), rowGrain(fine.w), [&](size_t begin, size_t end) {
+    std::vector<float> even(size_t(coarse.w)), odd(size_t(coarse.w));
+    for (size_t jj = begin; jj < end; ++jj)
+      rowMax[jj] = prolongRow(coarse, fine, add, jj, even.data(), odd.data());
+  });
   return rowMax.empty() ? 0.0f : *std::max_element(rowMax.begin(), rowMax.end());
 }
 
@@ -641,7 +662,7 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
          size_t(solver.count) < levels.size()) {
     const Level& fine = levels[size_t(solver.count) - 1];
     Level& coarse = levels[size_t(solver.count)];
-    coarsen(fine, coarse, finestCount);
+    coarsen(fine, coarse, finestCount, team);
     stats.sweepEquivalents += fine.cost;
     computeWeights(coarse, team);
     bool anyFree = std::find(coarse.cls.begin(), coarse.cls.end(), kFree) != coarse.cls.end();

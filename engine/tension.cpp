@@ -118,26 +118,39 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
   });
   for (size_t j = 0; j < size_t(height); ++j)
     stats.bridges += rowBridges[j];
-  for (size_t k = 0; k < count; ++k)
-    stats.bridgedPixels += bridged[k];
   stats.bridgeMs = msSince(start);
 
   // 3: bridged pixels become fixed with their own distance; the rest is propagated and re-solved,
   // within a window around the bridges (see tension.h: the harmonic correction decays away from
   // them, and the window keeps regeneration cheap).
+  // Per row: its bridged pixels' count and column span, and their distances re-derived (each
+  // pixel on its own: rows in parallel give the same values).
   int bi0 = width, bi1 = -1, bj0 = height, bj1 = -1; // bounding box of the bridged pixels
-  if (stats.bridgedPixels > 0) {
-    start = Clock::now();
-    for (int j = 0; j < height; ++j)
+  start = Clock::now();
+  {
+    std::vector<int> rowFirst(size_t(height), width), rowLast(size_t(height), -1);
+    std::vector<size_t> rowBridged(size_t(height), 0);
+    team.forEach(size_t(height), 8, [&](size_t jj) {
+      const int j = int(jj);
       for (int i = 0; i < width; ++i) {
         size_t idx = grid.index(i, j);
         if (!bridged[idx])
           continue;
-        bi0 = std::min(bi0, i), bi1 = std::max(bi1, i);
-        bj0 = std::min(bj0, j), bj1 = std::max(bj1, j);
+        rowFirst[jj] = std::min(rowFirst[jj], i), rowLast[jj] = std::max(rowLast[jj], i);
+        ++rowBridged[jj];
         glm::vec2 p = grid.centre(i, j);
         distance.values[idx] = std::max(0.0f, field.sample({p.x, p.y, depth.values[idx]}));
       }
+    });
+    for (int j = 0; j < height; ++j) {
+      if (!rowBridged[size_t(j)])
+        continue;
+      stats.bridgedPixels += rowBridged[size_t(j)];
+      bi0 = std::min(bi0, rowFirst[size_t(j)]), bi1 = std::max(bi1, rowLast[size_t(j)]);
+      bj0 = std::min(bj0, j), bj1 = std::max(bj1, j);
+    }
+  }
+  if (stats.bridgedPixels > 0) {
     const int margin =
         options.windowMargin > 0.0f ? int(std::ceil(options.windowMargin / pixel)) : width + height;
     const int wi0 = std::max(0, bi0 - margin), wi1 = std::min(width - 1, bi1 + margin);
