@@ -113,14 +113,41 @@ OutlinePixels outlinePixels(std::span<const glm::vec4> points,
     }
   const float mean = out.borderPixels ? float(sum / double(out.borderPixels)) : 0.0f;
 
-  // Inside: even-odd scanlines through the pixel centres, rows in parallel.
+  // Inside: even-odd scanlines through the pixel centres, rows in parallel. Each edge is listed
+  // on the rows it may cross (its y span, one row wider on each side; the exact test below
+  // decides), in edge order, so that a row visits its few edges instead of all of them.
+  std::vector<uint32_t> rowEdgeStart(size_t(grid.height) + 1, 0), rowEdges;
+  auto edgeRows = [&](size_t e, int& j0, int& j1) {
+    glm::vec2 a = inPixels[e], b = inPixels[(e + 1) % n];
+    j0 = std::max(0, int(std::floor(std::min(a.y, b.y))) - 1);
+    j1 = std::min(grid.height - 1, int(std::ceil(std::max(a.y, b.y))) + 1);
+  };
+  for (size_t e = 0; e < n; ++e) {
+    int j0, j1;
+    edgeRows(e, j0, j1);
+    for (int j = j0; j <= j1; ++j)
+      rowEdgeStart[size_t(j) + 1]++;
+  }
+  for (size_t j = 0; j < size_t(grid.height); ++j)
+    rowEdgeStart[j + 1] += rowEdgeStart[j];
+  rowEdges.resize(rowEdgeStart.back());
+  {
+    std::vector<uint32_t> fill(rowEdgeStart.begin(), rowEdgeStart.end() - 1);
+    for (size_t e = 0; e < n; ++e) {
+      int j0, j1;
+      edgeRows(e, j0, j1);
+      for (int j = j0; j <= j1; ++j)
+        rowEdges[fill[size_t(j)]++] = uint32_t(e);
+    }
+  }
   std::vector<size_t> insideCounts(size_t(grid.height), 0);
   parallelForChunks(size_t(grid.height), 16, options.threads, [&](size_t begin, size_t end) {
     std::vector<float> xs;
     for (size_t j = begin; j < end; ++j) {
       const float y = float(j);
       xs.clear();
-      for (size_t e = 0; e < n; ++e) {
+      for (uint32_t r = rowEdgeStart[j]; r < rowEdgeStart[j + 1]; ++r) {
+        const size_t e = rowEdges[r];
         glm::vec2 a = inPixels[e], b = inPixels[(e + 1) % n];
         if ((a.y > y) == (b.y > y))
           continue;
