@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <exception>
 #include <limits>
 #include <mutex>
 #include <optional>
-#include <thread>
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
@@ -330,14 +328,11 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
   PanelMeshOptions frontOptions;
   frontOptions.side = PanelSide::Front;
   PanelMesh& frontMesh = scratch.front;
-  auto buildFrontMesh = [&] {
-    buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
-                   panelRim(garment.panels.front), frontOptions, frontMesh);
-  };
+  buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
+                 panelRim(garment.panels.front), frontOptions, frontMesh);
   std::string name = sketch.name.empty() ? "garment" : sketch.name;
   // The results are swapped out of the scratch (rather than moved), so that both keep storage.
   if (options.frontOnly) {
-    buildFrontMesh();
     garment.panels.back = Panel();
     garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap,
                                                     garment.stats.lowestBodyDistance);
@@ -352,33 +347,11 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
     garment.mesh.positions.swap(frontMesh.mesh.positions);
     garment.mesh.indices.swap(frontMesh.mesh.indices);
   } else {
-    // The front panel's mesh reads only the front panel, which the back panel's solve only reads
-    // too: it is built on a thread of its own meanwhile, filling the cores where the solve's
-    // stages run serial parts (the result is the same as building it before or after).
-    std::exception_ptr frontError;
-    std::thread frontThread([&] {
-      try {
-        buildFrontMesh();
-      } catch (...) {
-        frontError = std::current_exception();
-      }
-    });
     auto backStart = std::chrono::steady_clock::now();
-    try {
-      garment.panels.back = solver.solveBack(frontOutline, garment.panels.front,
-                                             backOutline ? &*backOutline : nullptr, options.panel,
-                                             source + ": back outline");
-    } catch (...) {
-      // Built first before, the front mesh's error (if any) is still the one reported.
-      frontThread.join();
-      if (frontError)
-        std::rethrow_exception(frontError);
-      throw;
-    }
+    garment.panels.back =
+        solver.solveBack(frontOutline, garment.panels.front, backOutline ? &*backOutline : nullptr,
+                         options.panel, source + ": back outline");
     double backMs = msSince(backStart);
-    frontThread.join();
-    if (frontError)
-      std::rethrow_exception(frontError);
     PanelMeshOptions backOptions;
     backOptions.side = PanelSide::Back;
     PanelMesh& backMesh = scratch.back;

@@ -20,9 +20,7 @@ struct OutlineGarmentOptions {
 
 struct OutlineGarmentStats {
   PanelStats front, back;
-  // Panel meshes and stitching. The front panel's mesh is built while the back panel is solved;
-  // only the part of it that outlasts that solve is counted here.
-  double meshMs = 0.0;
+  double meshMs = 0.0;  // panel meshes and stitching
   double totalMs = 0.0; // everything after the cached field and views
   size_t boundaryLoops = 0;
   size_t unmatchedSeamVertices = 0;
