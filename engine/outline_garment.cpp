@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <thread>
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
@@ -324,15 +326,15 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
   if (!options.frontOnly && backView && !backView->strokes.empty())
     backOutline = backViewOutline(front, *backView, *backSettings, source + ": back outline");
 
-  auto meshStart = std::chrono::steady_clock::now();
   PanelMeshOptions frontOptions;
   frontOptions.side = PanelSide::Front;
   PanelMesh& frontMesh = scratch.front;
-  buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
-                 panelRim(garment.panels.front), frontOptions, frontMesh);
   std::string name = sketch.name.empty() ? "garment" : sketch.name;
+  auto meshStart = std::chrono::steady_clock::now();
   // The results are swapped out of the scratch (rather than moved), so that both keep storage.
   if (options.frontOnly) {
+    buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
+                   panelRim(garment.panels.front), frontOptions, frontMesh);
     garment.panels.back = Panel();
     garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap,
                                                     garment.stats.lowestBodyDistance);
@@ -348,15 +350,47 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
     garment.mesh.indices.swap(frontMesh.mesh.indices);
   } else {
     auto backStart = std::chrono::steady_clock::now();
-    garment.panels.back =
-        solver.solveBack(frontOutline, garment.panels.front, backOutline ? &*backOutline : nullptr,
-                         options.panel, source + ": back outline");
+    try {
+      garment.panels.back = solver.solveBack(frontOutline, garment.panels.front,
+                                             backOutline ? &*backOutline : nullptr, options.panel,
+                                             source + ": back outline");
+    } catch (...) {
+      // The front mesh is built after the back solve (below, beside the back mesh); a serial
+      // build used to meet its error first, so that error still wins.
+      buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
+                     panelRim(garment.panels.front), frontOptions, frontMesh);
+      throw;
+    }
     double backMs = msSince(backStart);
     PanelMeshOptions backOptions;
     backOptions.side = PanelSide::Back;
     PanelMesh& backMesh = scratch.back;
-    buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
-                   panelRim(garment.panels.back), backOptions, backMesh);
+    // Both panel meshes at once, one thread each: much of a panel's meshing is serial (loop
+    // tracing, the band's zip), so two single-threaded builds side by side keep both cores busy
+    // where two multi-threaded builds in a row leave one idle. A panel mesh does not depend on
+    // the thread count. The front's error, the one a serial build would meet first, wins.
+    frontOptions.threads = backOptions.threads = 1;
+    std::exception_ptr frontError;
+    std::thread frontThread([&] {
+      try {
+        buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
+                       panelRim(garment.panels.front), frontOptions, frontMesh);
+      } catch (...) {
+        frontError = std::current_exception();
+      }
+    });
+    std::exception_ptr backError;
+    try {
+      buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
+                     panelRim(garment.panels.back), backOptions, backMesh);
+    } catch (...) {
+      backError = std::current_exception();
+    }
+    frontThread.join();
+    if (frontError)
+      std::rethrow_exception(frontError);
+    if (backError)
+      std::rethrow_exception(backError);
     StitchedGarment& stitched = scratch.stitched;
     stitchPanels(frontMesh, backMesh, stitched);
     garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap,

@@ -1,5 +1,7 @@
 // Pixel classes of figure 5 on a disk and on an axis-aligned square (exact counts), values
-// carried by border pixels, and grids whose sizes are not multiples of 8.
+// carried by border pixels, grids whose sizes are not multiples of 8, and a jagged outline with
+// vertices on pixel rows against the scanline rule applied to every edge.
+#include <algorithm>
 #include <cmath>
 
 #include <catch2/catch.hpp>
@@ -143,4 +145,50 @@ TEST_CASE("outline pixels: input checks") {
   CHECK_THROWS_WITH(outlinePixels(points, {0.01f, 2}), Catch::Contains("point 5"));
   std::vector<glm::vec4> two = {{0, 0, 0, 0}, {1, 0, 0, 0}};
   CHECK_THROWS_WITH(outlinePixels(two), Catch::Contains("2 point(s)"));
+}
+
+TEST_CASE("outline pixels: inside pixels follow the even-odd scanline rule over every edge") {
+  // A jagged outline whose vertices sit exactly on pixel-centre rows (pixel 0.25 m, y on the
+  // lattice) and whose edges span from one row to many, so that rows start and end exactly at
+  // vertices: the rule's edge cases at the ends of each edge's row span. Reference: for each row,
+  // the crossings of all edges with (a.y > y) != (b.y > y), sorted, pairs [ceil, floor] inside.
+  const float pixel = 0.25f;
+  std::vector<glm::vec4> points;
+  const int teeth = 7;
+  for (int k = 0; k <= teeth; ++k) // the bottom: a saw of teeth 1 to 3 rows high
+    points.push_back({0.1f + 1.3f * float(k), pixel * float(2 + (k * 5) % 4), 0.0f, 1.0f});
+  points.push_back({0.1f + 1.3f * float(teeth) + 0.6f, pixel * 31.0f, 0.0f, 1.0f});
+  points.push_back({3.7f, pixel * 18.0f, 0.0f, 1.0f}); // a notch down from the top
+  points.push_back({2.3f, pixel * 31.0f, 0.0f, 1.0f});
+  points.push_back({-0.4f, pixel * 25.0f, 0.0f, 1.0f});
+  OutlinePixels px = outlinePixels(points, {pixel, 2});
+  const PixelGrid& g = px.grid;
+  std::vector<glm::vec2> inPixels;
+  for (const glm::vec4& p : points)
+    inPixels.push_back(g.toPixel(glm::vec2(p)));
+  size_t inside = 0;
+  for (int j = 0; j < g.height; ++j) {
+    const float y = float(j);
+    std::vector<float> xs;
+    for (size_t e = 0; e < inPixels.size(); ++e) {
+      glm::vec2 a = inPixels[e], b = inPixels[(e + 1) % inPixels.size()];
+      if ((a.y > y) != (b.y > y))
+        xs.push_back(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+    }
+    std::sort(xs.begin(), xs.end());
+    for (int i = 0; i < g.width; ++i) {
+      bool centreIn = false;
+      for (size_t r = 0; r + 1 < xs.size(); r += 2)
+        centreIn |= std::ceil(xs[r]) <= float(i) && float(i) <= std::floor(xs[r + 1]);
+      const uint8_t c = px.classes[g.index(i, j)];
+      CAPTURE(i, j);
+      if (c == kBorder)
+        continue; // the border rule comes first
+      CHECK(c == (centreIn ? kInside : kOutside));
+      inside += centreIn;
+    }
+  }
+  CHECK(inside == px.insidePixels);
+  CHECK(inside > 100);
+  requireBorderSeparates(px);
 }

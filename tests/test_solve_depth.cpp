@@ -1,6 +1,8 @@
 // Garment depth along view rays: a sampled sphere distance field against the exact offset
-// sphere, the closest-value fallback, the front-most choice and the input checks.
+// sphere, the closest-value fallback, the front-most choice, rays independent of their row's
+// other rays, and the input checks.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <functional>
 
@@ -256,4 +258,52 @@ TEST_CASE("solve depth: body view, propagation and depth compose on a sphere") {
       }
     }
   CHECK(checked > 1000);
+}
+
+TEST_CASE("solve depth: each ray's depth is its own, whatever the rest of its row holds") {
+  // The solver walks several rays of a row side by side. Over two spheres (front-most roots,
+  // rays that miss: the closest depth) and over a field that is not a distance (three times a
+  // sphere's, so that the layer skipping overshoots and the walk falls back to its layer scan),
+  // with distances varying per pixel, solving a pixel with its row's other pixels removed (NaN)
+  // must give the same bits as solving the whole image.
+  const float voxel = 0.02f;
+  const glm::vec3 back{0.0f, 0.0f, -0.1f}, front{0.05f, 0.02f, 0.15f};
+  auto twoSpheres = [&](glm::vec3 p) {
+    return std::min(glm::length(p - back) - 0.2f, glm::length(p - front) - 0.06f);
+  };
+  auto steep = [&](glm::vec3 p) { return 3.0f * (glm::length(p - back) - 0.2f); };
+  PixelGrid grid;
+  grid.width = 37;
+  grid.height = 9;
+  grid.pixel = 0.013f;
+  grid.origin = {-0.25f, -0.05f};
+  BodyView view = sphereView(grid, back, 0.2f);
+  Image distance = constantImage(grid, 0.0f);
+  for (int j = 0; j < grid.height; ++j)
+    for (int i = 0; i < grid.width; ++i)
+      distance.values[grid.index(i, j)] = 0.005f + 0.004f * float((i * 7 + j * 3) % 11);
+  for (const Distance& f : {Distance(twoSpheres), Distance(steep)}) {
+    ScalarField field = sampleField({31, 31, 41}, {-0.3f, -0.3f, -0.4f}, voxel, f);
+    SolveDepthStats allStats;
+    Image all = solveDepth(field, view, distance, {}, &allStats);
+    CHECK(allStats.solved > 0);
+    CHECK(allStats.closest > 0); // rays past the spheres' sides find no root
+    for (int stride : {2, 3, 5, 37}) {
+      for (int offset = 0; offset < stride; ++offset) {
+        Image sparse = distance;
+        for (int j = 0; j < grid.height; ++j)
+          for (int i = 0; i < grid.width; ++i)
+            if ((i + j) % stride != offset)
+              sparse.values[grid.index(i, j)] = NAN;
+        Image z = solveDepth(field, view, sparse);
+        for (size_t k = 0; k < grid.pixelCount(); ++k) {
+          CAPTURE(stride, offset, k);
+          if (std::isnan(sparse.values[k]))
+            CHECK(std::isnan(z.values[k]));
+          else
+            CHECK(std::bit_cast<uint32_t>(z.values[k]) == std::bit_cast<uint32_t>(all.values[k]));
+        }
+      }
+    }
+  }
 }
