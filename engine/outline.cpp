@@ -34,31 +34,45 @@ std::string point(glm::vec2 p) {
 
 // The view `full` cut (or padded) to `grid`, written into `out` (whose arrays keep their capacity
 // between calls: no fresh pages per panel); both grids on the same lattice and pixel size.
-void viewWindow(const BodyView& full, const PixelGrid& grid, BodyView& out) {
+// Each pixel is written once (copied where the view has it, else no body: mask 0, NaN depths),
+// rows in parallel.
+void viewWindow(const BodyView& full, const PixelGrid& grid, BodyView& out, unsigned threads) {
   out.grid = grid;
   const size_t count = grid.pixelCount();
-  out.mask.assign(count, 0);
-  out.crossings.assign(count, 0);
+  out.mask.resize(count);
+  out.crossings.resize(count);
   out.front.grid = out.back.grid = grid;
-  out.front.values.assign(count, NAN);
-  out.back.values.assign(count, NAN);
+  out.front.values.resize(count);
+  out.back.values.resize(count);
   const int di = int(std::lround((grid.origin.x - full.grid.origin.x) / grid.pixel));
   const int dj = int(std::lround((grid.origin.y - full.grid.origin.y) / grid.pixel));
   const int i0 = std::max(0, -di), i1 = std::min(grid.width, full.grid.width - di);
-  if (i1 <= i0)
-    return;
-  for (int j = 0; j < grid.height; ++j) {
-    int fj = j + dj;
-    if (fj < 0 || fj >= full.grid.height)
-      continue;
-    size_t to = grid.index(i0, j), from = full.grid.index(i0 + di, fj), n = size_t(i1 - i0);
+  auto none = [&](size_t begin, size_t end) {
+    std::fill(out.mask.begin() + ptrdiff_t(begin), out.mask.begin() + ptrdiff_t(end), uint8_t(0));
+    std::fill(out.crossings.begin() + ptrdiff_t(begin), out.crossings.begin() + ptrdiff_t(end),
+              uint8_t(0));
+    std::fill(out.front.values.begin() + ptrdiff_t(begin),
+              out.front.values.begin() + ptrdiff_t(end), NAN);
+    std::fill(out.back.values.begin() + ptrdiff_t(begin), out.back.values.begin() + ptrdiff_t(end),
+              NAN);
+  };
+  parallelFor(size_t(grid.height), 16, threads, [&](size_t jj) {
+    const int j = int(jj), fj = j + dj;
+    const size_t row = grid.index(0, j);
+    if (i1 <= i0 || fj < 0 || fj >= full.grid.height) {
+      none(row, row + size_t(grid.width));
+      return;
+    }
+    none(row, row + size_t(i0));
+    none(row + size_t(i1), row + size_t(grid.width));
+    size_t to = row + size_t(i0), from = full.grid.index(i0 + di, fj), n = size_t(i1 - i0);
     std::copy_n(full.mask.begin() + ptrdiff_t(from), n, out.mask.begin() + ptrdiff_t(to));
     std::copy_n(full.crossings.begin() + ptrdiff_t(from), n, out.crossings.begin() + ptrdiff_t(to));
     std::copy_n(full.front.values.begin() + ptrdiff_t(from), n,
                 out.front.values.begin() + ptrdiff_t(to));
     std::copy_n(full.back.values.begin() + ptrdiff_t(from), n,
                 out.back.values.begin() + ptrdiff_t(to));
-  }
+  });
 }
 
 } // namespace
@@ -194,7 +208,7 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   stats.pixelsMs = msSince(start);
 
   start = Clock::now();
-  viewWindow(fullView, pixels.grid, viewScratch_);
+  viewWindow(fullView, pixels.grid, viewScratch_, options.threads);
   const BodyView& view = viewScratch_;
   stats.viewMs += msSince(start);
   const size_t count = pixels.grid.pixelCount();
@@ -243,15 +257,19 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   Image& unknown = unknownScratch_;
   unknown.grid = pixels.distance.grid;
   unknown.values.resize(count);
-  for (size_t k = 0; k < count; ++k)
-    unknown.values[k] =
-        pixels.classes[k] == uint8_t(PixelClass::Free) ? pixels.distance.values[k] : NAN;
+  parallelForChunks(count, size_t(1) << 16, options.threads, [&](size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k)
+      unknown.values[k] =
+          pixels.classes[k] == uint8_t(PixelClass::Free) ? pixels.distance.values[k] : NAN;
+  });
   SolveDepthOptions solveOptions = options.solveDepth;
   solveOptions.threads = options.threads;
   Image depth = solveDepth(field, view, unknown, solveOptions, &stats.solveDepth);
-  for (size_t k = 0; k < count; ++k)
-    if (pixels.classes[k] == uint8_t(PixelClass::Fixed))
-      depth.values[k] = pixels.depth.values[k];
+  parallelForChunks(count, size_t(1) << 16, options.threads, [&](size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k)
+      if (pixels.classes[k] == uint8_t(PixelClass::Fixed))
+        depth.values[k] = pixels.depth.values[k];
+  });
   stats.solveMs = msSince(start);
 
   Panel panel;
@@ -271,8 +289,10 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
 
   panel.grid = pixels.grid;
   panel.inside.resize(count);
-  for (size_t k = 0; k < count; ++k)
-    panel.inside[k] = pixels.classes[k] != uint8_t(PixelClass::Outside);
+  parallelForChunks(count, size_t(1) << 16, options.threads, [&](size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k)
+      panel.inside[k] = pixels.classes[k] != uint8_t(PixelClass::Outside);
+  });
   panel.classes = std::move(pixels.classes);
   panel.depth = std::move(depth);
   panel.distance = std::move(pixels.distance);
@@ -399,20 +419,26 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
   stats.inferMs = msSince(t);
   stats.totalMs = msSince(start);
   Panel panel = solvePanel(outline, inferred, mirroredField_, view, options, name, stats);
-  for (float& z : panel.depth.values)
-    z = -z;
   for (glm::vec3& p : panel.rim)
     p.z = -p.z;
-  // Where the asked distance is beyond the ray's closest approach to the body both panels take
-  // that closest depth: they meet (a pinched, flat double layer, e.g. a poncho hanging between arm
-  // and torso). The two searches run from opposite sides and may differ there by rounding; the
-  // back is kept from passing in front of the front.
+  // Back to the body frame (z negated), in one pass with this: where the asked distance is beyond
+  // the ray's closest approach to the body both panels take that closest depth: they meet (a
+  // pinched, flat double layer, e.g. a poncho hanging between arm and torso). The two searches run
+  // from opposite sides and may differ there by rounding; the back is kept from passing in front
+  // of the front.
   const PixelGrid& a = panel.grid;
   const PixelGrid& b = front.grid;
-  if (a.width == b.width && a.height == b.height && a.origin == b.origin && a.pixel == b.pixel)
-    for (size_t k = 0; k < a.pixelCount(); ++k)
-      if (panel.inside[k] && front.inside[k])
-        panel.depth.values[k] = std::min(panel.depth.values[k], front.depth.values[k]);
+  const bool sameGrid =
+      a.width == b.width && a.height == b.height && a.origin == b.origin && a.pixel == b.pixel;
+  parallelForChunks(panel.depth.values.size(), size_t(1) << 16, options.threads,
+                    [&](size_t begin, size_t end) {
+                      for (size_t k = begin; k < end; ++k) {
+                        float z = -panel.depth.values[k];
+                        if (sameGrid && panel.inside[k] && front.inside[k])
+                          z = std::min(z, front.depth.values[k]);
+                        panel.depth.values[k] = z;
+                      }
+                    });
   return panel;
 }
 
