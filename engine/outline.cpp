@@ -34,9 +34,9 @@ std::string point(glm::vec2 p) {
 
 // The view `full` cut (or padded) to `grid`, written into `out` (whose arrays keep their capacity
 // between calls: no fresh pages per panel); both grids on the same lattice and pixel size.
-// Each pixel is written once (copied where the view has it, else no body: mask 0, NaN depths),
-// rows in parallel.
-void viewWindow(const BodyView& full, const PixelGrid& grid, BodyView& out, unsigned threads) {
+// Each pixel is written once (copied where the view has it, else no body: mask 0, NaN depths).
+// Serial: a pass this short gains less from two threads than a fork-join costs on a busy machine.
+void viewWindow(const BodyView& full, const PixelGrid& grid, BodyView& out) {
   out.grid = grid;
   const size_t count = grid.pixelCount();
   out.mask.resize(count);
@@ -56,12 +56,12 @@ void viewWindow(const BodyView& full, const PixelGrid& grid, BodyView& out, unsi
     std::fill(out.back.values.begin() + ptrdiff_t(begin), out.back.values.begin() + ptrdiff_t(end),
               NAN);
   };
-  parallelFor(size_t(grid.height), 16, threads, [&](size_t jj) {
-    const int j = int(jj), fj = j + dj;
+  for (int j = 0; j < grid.height; ++j) {
+    const int fj = j + dj;
     const size_t row = grid.index(0, j);
     if (i1 <= i0 || fj < 0 || fj >= full.grid.height) {
       none(row, row + size_t(grid.width));
-      return;
+      continue;
     }
     none(row, row + size_t(i0));
     none(row + size_t(i1), row + size_t(grid.width));
@@ -72,7 +72,7 @@ void viewWindow(const BodyView& full, const PixelGrid& grid, BodyView& out, unsi
                 out.front.values.begin() + ptrdiff_t(to));
     std::copy_n(full.back.values.begin() + ptrdiff_t(from), n,
                 out.back.values.begin() + ptrdiff_t(to));
-  });
+  }
 }
 
 } // namespace
@@ -208,7 +208,7 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   stats.pixelsMs = msSince(start);
 
   start = Clock::now();
-  viewWindow(fullView, pixels.grid, viewScratch_, options.threads);
+  viewWindow(fullView, pixels.grid, viewScratch_);
   const BodyView& view = viewScratch_;
   stats.viewMs += msSince(start);
   const size_t count = pixels.grid.pixelCount();
@@ -257,19 +257,15 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   Image& unknown = unknownScratch_;
   unknown.grid = pixels.distance.grid;
   unknown.values.resize(count);
-  parallelForChunks(count, size_t(1) << 16, options.threads, [&](size_t begin, size_t end) {
-    for (size_t k = begin; k < end; ++k)
-      unknown.values[k] =
-          pixels.classes[k] == uint8_t(PixelClass::Free) ? pixels.distance.values[k] : NAN;
-  });
+  for (size_t k = 0; k < count; ++k)
+    unknown.values[k] =
+        pixels.classes[k] == uint8_t(PixelClass::Free) ? pixels.distance.values[k] : NAN;
   SolveDepthOptions solveOptions = options.solveDepth;
   solveOptions.threads = options.threads;
   Image depth = solveDepth(field, view, unknown, solveOptions, &stats.solveDepth);
-  parallelForChunks(count, size_t(1) << 16, options.threads, [&](size_t begin, size_t end) {
-    for (size_t k = begin; k < end; ++k)
-      if (pixels.classes[k] == uint8_t(PixelClass::Fixed))
-        depth.values[k] = pixels.depth.values[k];
-  });
+  for (size_t k = 0; k < count; ++k)
+    if (pixels.classes[k] == uint8_t(PixelClass::Fixed))
+      depth.values[k] = pixels.depth.values[k];
   stats.solveMs = msSince(start);
 
   Panel panel;
@@ -289,10 +285,8 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
 
   panel.grid = pixels.grid;
   panel.inside.resize(count);
-  parallelForChunks(count, size_t(1) << 16, options.threads, [&](size_t begin, size_t end) {
-    for (size_t k = begin; k < end; ++k)
-      panel.inside[k] = pixels.classes[k] != uint8_t(PixelClass::Outside);
-  });
+  for (size_t k = 0; k < count; ++k)
+    panel.inside[k] = pixels.classes[k] != uint8_t(PixelClass::Outside);
   panel.classes = std::move(pixels.classes);
   panel.depth = std::move(depth);
   panel.distance = std::move(pixels.distance);
@@ -430,15 +424,12 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
   const PixelGrid& b = front.grid;
   const bool sameGrid =
       a.width == b.width && a.height == b.height && a.origin == b.origin && a.pixel == b.pixel;
-  parallelForChunks(panel.depth.values.size(), size_t(1) << 16, options.threads,
-                    [&](size_t begin, size_t end) {
-                      for (size_t k = begin; k < end; ++k) {
-                        float z = -panel.depth.values[k];
-                        if (sameGrid && panel.inside[k] && front.inside[k])
-                          z = std::min(z, front.depth.values[k]);
-                        panel.depth.values[k] = z;
-                      }
-                    });
+  for (size_t k = 0; k < panel.depth.values.size(); ++k) {
+    float z = -panel.depth.values[k];
+    if (sameGrid && panel.inside[k] && front.inside[k])
+      z = std::min(z, front.depth.values[k]);
+    panel.depth.values[k] = z;
+  }
   return panel;
 }
 
