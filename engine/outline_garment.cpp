@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <thread>
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
@@ -243,9 +245,10 @@ PanelRim panelRim(const Panel& panel) {
   return rim;
 }
 
-// One vertex of pushOutOfBody; returns whether it was closer than minGap.
-bool pushOut(const ScalarField& field, glm::vec3& p, float minGap, float h) {
-  float d = field.sample(p);
+// One vertex of pushOutOfBody; returns whether it was closer than minGap. `d` is left as the
+// field's sample at the final p (the loop below samples after each move).
+bool pushOut(const ScalarField& field, glm::vec3& p, float minGap, float h, float& d) {
+  d = field.sample(p);
   if (d >= minGap)
     return false;
   for (int step = 0; step < 4 && d < minGap; ++step) {
@@ -264,31 +267,27 @@ bool pushOut(const ScalarField& field, glm::vec3& p, float minGap, float h) {
 // Moves every vertex closer to the body than minGap out along the field's gradient until it is
 // minGap away (a few Newton steps on the trilinear field). Returns how many moved. The panels'
 // depth solve keeps nearly all vertices outside already; this catches the rest (rim vertices
-// interpolated between breakpoints, zipped band triangles, averaged seams).
-size_t pushOutOfBody(const ScalarField& field, TriangleMesh& mesh, float minGap) {
+// interpolated between breakpoints, zipped band triangles, averaged seams). `lowest` gets the
+// lowest signed distance to the body over the vertices where they end up (float max for none):
+// the samples the push takes anyway, so that no second pass over the field is needed.
+size_t pushOutOfBody(const ScalarField& field, TriangleMesh& mesh, float minGap, float& lowest) {
   std::atomic<size_t> moved{0};
+  std::mutex mutex;
+  lowest = std::numeric_limits<float>::max();
   float h = 0.5f * field.grid.voxel;
   parallelForChunks(mesh.positions.size(), 1 << 14, 0, [&](size_t begin, size_t end) {
     size_t movedHere = 0;
-    for (size_t v = begin; v < end; ++v)
-      movedHere += pushOut(field, mesh.positions[v], minGap, h);
-    moved += movedHere;
-  });
-  return moved;
-}
-
-// The lowest signed distance to the body over the vertices (float max for none).
-float lowestDistance(const ScalarField& field, const std::vector<glm::vec3>& positions) {
-  std::mutex mutex;
-  float lowest = std::numeric_limits<float>::max();
-  parallelForChunks(positions.size(), 1 << 14, 0, [&](size_t begin, size_t end) {
     float here = std::numeric_limits<float>::max();
-    for (size_t v = begin; v < end; ++v)
-      here = std::min(here, field.sample(positions[v]));
+    for (size_t v = begin; v < end; ++v) {
+      float d;
+      movedHere += pushOut(field, mesh.positions[v], minGap, h, d);
+      here = std::min(here, d);
+    }
+    moved += movedHere;
     std::lock_guard<std::mutex> lock(mutex);
     lowest = std::min(lowest, here);
   });
-  return lowest;
+  return moved;
 }
 
 } // namespace
@@ -327,17 +326,18 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
   if (!options.frontOnly && backView && !backView->strokes.empty())
     backOutline = backViewOutline(front, *backView, *backSettings, source + ": back outline");
 
-  auto meshStart = std::chrono::steady_clock::now();
   PanelMeshOptions frontOptions;
   frontOptions.side = PanelSide::Front;
   PanelMesh& frontMesh = scratch.front;
-  buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
-                 panelRim(garment.panels.front), frontOptions, frontMesh);
   std::string name = sketch.name.empty() ? "garment" : sketch.name;
+  auto meshStart = std::chrono::steady_clock::now();
   // The results are swapped out of the scratch (rather than moved), so that both keep storage.
   if (options.frontOnly) {
+    buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
+                   panelRim(garment.panels.front), frontOptions, frontMesh);
     garment.panels.back = Panel();
-    garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap);
+    garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap,
+                                                    garment.stats.lowestBodyDistance);
     computeVertexNormals(frontMesh.mesh, garment.normals);
     // As panelExportMesh(frontMesh, name).
     resetToShell(garment.exportMesh, name, kGarmentColour);
@@ -350,18 +350,51 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
     garment.mesh.indices.swap(frontMesh.mesh.indices);
   } else {
     auto backStart = std::chrono::steady_clock::now();
-    garment.panels.back =
-        solver.solveBack(frontOutline, garment.panels.front, backOutline ? &*backOutline : nullptr,
-                         options.panel, source + ": back outline");
+    try {
+      garment.panels.back = solver.solveBack(frontOutline, garment.panels.front,
+                                             backOutline ? &*backOutline : nullptr, options.panel,
+                                             source + ": back outline");
+    } catch (...) {
+      // The front mesh is built after the back solve (below, beside the back mesh); a serial
+      // build used to meet its error first, so that error still wins.
+      buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
+                     panelRim(garment.panels.front), frontOptions, frontMesh);
+      throw;
+    }
     double backMs = msSince(backStart);
     PanelMeshOptions backOptions;
     backOptions.side = PanelSide::Back;
     PanelMesh& backMesh = scratch.back;
-    buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
-                   panelRim(garment.panels.back), backOptions, backMesh);
+    // Both panel meshes at once, one thread each: much of a panel's meshing is serial (loop
+    // tracing, the band's zip), so two single-threaded builds side by side keep both cores busy
+    // where two multi-threaded builds in a row leave one idle. A panel mesh does not depend on
+    // the thread count. The front's error, the one a serial build would meet first, wins.
+    frontOptions.threads = backOptions.threads = 1;
+    std::exception_ptr frontError;
+    std::thread frontThread([&] {
+      try {
+        buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
+                       panelRim(garment.panels.front), frontOptions, frontMesh);
+      } catch (...) {
+        frontError = std::current_exception();
+      }
+    });
+    std::exception_ptr backError;
+    try {
+      buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
+                     panelRim(garment.panels.back), backOptions, backMesh);
+    } catch (...) {
+      backError = std::current_exception();
+    }
+    frontThread.join();
+    if (frontError)
+      std::rethrow_exception(frontError);
+    if (backError)
+      std::rethrow_exception(backError);
     StitchedGarment& stitched = scratch.stitched;
     stitchPanels(frontMesh, backMesh, stitched);
-    garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap);
+    garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap,
+                                                    garment.stats.lowestBodyDistance);
     if (garment.stats.projectedVertices)
       computeVertexNormals(stitched.mesh, stitched.normals);
     // The same as garmentExportMesh(stitched, name), reusing the uv index array.
@@ -377,7 +410,6 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
   garment.stats.meshMs += msSince(meshStart);
   garment.stats.front = garment.panels.front.stats;
   garment.stats.back = garment.panels.back.stats;
-  garment.stats.lowestBodyDistance = lowestDistance(solver.field(), garment.mesh.positions);
   garment.stats.totalMs = msSince(start);
 }
 
