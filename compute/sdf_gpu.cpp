@@ -331,8 +331,10 @@ SdfGpuSolver::SdfGpuSolver(Context& ctx) : ctx_(ctx) {
     propagate_[axis] = Program(
         ctx, desc("sdf_propagate", kSdfPropagateSpv, sizeof(kSdfPropagateSpv), {1, slabs}, {axis}));
   for (uint32_t axis = 0; axis < 3; ++axis)
-    propagatePlane_[axis] = Program(ctx, desc("sdf_propagate_plane", kSdfPropagatePlaneSpv,
-                                              sizeof(kSdfPropagatePlaneSpv), {1, slabs}, {axis}));
+    for (uint32_t whole = 0; whole < 2; ++whole)
+      (whole ? propagatePlaneWhole_ : propagatePlane_)[axis] =
+          Program(ctx, desc("sdf_propagate_plane", kSdfPropagatePlaneSpv,
+                            sizeof(kSdfPropagatePlaneSpv), {1, slabs, 1}, {axis, whole}));
   for (uint32_t axis = 0; axis < 2; ++axis)
     winding_[axis] =
         Program(ctx, desc("sdf_winding", kSdfWindingSpv, sizeof(kSdfWindingSpv), {slabs}, {axis}));
@@ -456,36 +458,60 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   // The field buffers are kept for the next call of the same slab layout: fresh memory costs a
   // page fault per 4 KiB on first touch (lavapipe: over a second at 512^3). Every call clears
   // them, so reuse is invisible in the result.
-  if (slabNodes != cachedSlabNodes_) {
+  // The plane sweeps read the state through one storage texel buffer over all slabs (lavapipe
+  // cannot index an array of texel buffers): then the slabs are ranges of one buffer, slab s at
+  // node s * slabStride, aligned for storage-buffer offsets. Grids past maxTexelBufferElements
+  // nodes, or devices with a coarser offset alignment, keep one buffer per slab and the plane
+  // sweeps read the storage buffers instead.
+  const uint64_t slabStride = (uint64_t(layers) * layerNodes + kSdfSlabAlignNodes - 1) /
+                              kSdfSlabAlignNodes * kSdfSlabAlignNodes;
+  const uint64_t alignment = ctx_.device().minStorageBufferOffsetAlignment;
+  const bool wholeView = slabStride * slabs <= ctx_.device().maxTexelBufferElements &&
+                         alignment > 0 && (kSdfSlabAlignNodes * 8) % alignment == 0;
+  if (slabNodes != cachedSlabNodes_ || wholeView != cachedWholeView_) {
     state_.clear();
     stateNext_.clear();
     scratch_.clear();
     cachedSlabNodes_.clear();
+    if (wholeView)
+      state_.push_back(ctx_.createTexelBuffer(slabStride * slabs * 8, MemoryKind::DeviceLocal,
+                                              "sdf state", VK_FORMAT_R32G32_UINT));
     for (uint32_t s = 0; s < slabs; ++s) {
       // Sizes padded to 16 bytes for the clear shader's vector stores.
-      state_.push_back(ctx_.createBuffer((slabNodes[s] * 8 + 15) / 16 * 16, MemoryKind::DeviceLocal,
-                                         "sdf state slab " + std::to_string(s)));
+      if (!wholeView)
+        state_.push_back(ctx_.createBuffer((slabNodes[s] * 8 + 15) / 16 * 16,
+                                           MemoryKind::DeviceLocal,
+                                           "sdf state slab " + std::to_string(s)));
       scratch_.push_back(ctx_.createBuffer((slabNodes[s] * 4 + 15) / 16 * 16,
                                            MemoryKind::DeviceLocal,
                                            "sdf scratch slab " + std::to_string(s)));
     }
     cachedSlabNodes_ = slabNodes;
+    cachedWholeView_ = wholeView;
   }
+  if (!stateImageDummy_)
+    stateImageDummy_ = ctx_.createTexelBuffer(16, MemoryKind::DeviceLocal, "sdf state (unused)",
+                                              VK_FORMAT_R32G32_UINT);
   if (options.jumpFlood && stateNext_.empty())
     for (uint32_t s = 0; s < slabs; ++s)
       stateNext_.push_back(ctx_.createBuffer((slabNodes[s] * 8 + 15) / 16 * 16,
                                              MemoryKind::DeviceLocal,
                                              "sdf state ping-pong slab " + std::to_string(s)));
-  const std::vector<Buffer>& state = state_;
   const std::vector<Buffer>& scratch = scratch_;
   // Unused array entries repeat slab 0 (every descriptor must be valid); never accessed.
   std::vector<BufferView> stateViews, nextViews, scratchViews;
   for (uint32_t s = 0; s < kSdfMaxSlabs; ++s) {
-    stateViews.emplace_back(state[s < slabs ? s : 0]);
+    const uint32_t slab = s < slabs ? s : 0;
+    if (wholeView)
+      stateViews.emplace_back(state_[0], slab * slabStride * 8,
+                              (slabNodes[slab] * 8 + 15) / 16 * 16);
+    else
+      stateViews.emplace_back(state_[slab]);
     if (options.jumpFlood)
-      nextViews.emplace_back(stateNext_[s < slabs ? s : 0]);
-    scratchViews.emplace_back(scratch[s < slabs ? s : 0]);
+      nextViews.emplace_back(stateNext_[slab]);
+    scratchViews.emplace_back(scratch[slab]);
   }
+  const Buffer& stateImage = wholeView ? state_[0] : stateImageDummy_;
 
   SdfPush push{};
   push.originVoxel = glm::vec4(grid.origin, grid.voxel);
@@ -593,7 +619,8 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
               uint32_t t = (direction == 0 ? s : planes - 1 - s) * stride;
               push.work =
                   glm::uvec4(t, direction == 0 ? t - stride : t + stride, stride, uint32_t(sweep));
-              batch.dispatch(propagatePlane_[axis], {{prepared}, stateViews}, push, runs);
+              batch.dispatch(wholeView ? propagatePlaneWhole_[axis] : propagatePlane_[axis],
+                             {{prepared}, stateViews, {stateImage}}, push, runs);
               batch.barrier();
             }
           }

@@ -99,8 +99,10 @@ private:
   std::vector<Buffer> state_, scratch_;
   std::vector<Buffer> stateNext_; // ping-pong partner of state_ for jumpFlood, made on first use
   std::vector<uint64_t> cachedSlabNodes_;
-  Program clear_, band_, crossings_, propagate_[3], propagatePlane_[3], winding_[2], finalize_,
-      fallback_, walk_, upsample_, jump_;
+  bool cachedWholeView_ = false;
+  Buffer stateImageDummy_; // bound in place of the whole-state view when there is none
+  Program clear_, band_, crossings_, propagate_[3], propagatePlane_[3], propagatePlaneWhole_[3],
+      winding_[2], finalize_, fallback_, walk_, upsample_, jump_;
 };
 
 ScalarField computeSdfGpu(Context& ctx, const TriangleMesh& mesh, const GridSpec& grid,

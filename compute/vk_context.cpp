@@ -98,6 +98,7 @@ DeviceInfo describe(VkPhysicalDevice physical, uint32_t index) {
   info.driverVersion = versionString(props.properties.driverVersion);
   info.maxStorageBufferRange = limits.maxStorageBufferRange;
   info.maxTexelBufferElements = limits.maxTexelBufferElements;
+  info.minStorageBufferOffsetAlignment = limits.minStorageBufferOffsetAlignment;
   info.maxAllocationSize = has11 ? maintenance3.maxMemoryAllocationSize : 0;
   info.maxComputeWorkGroupInvocations = limits.maxComputeWorkGroupInvocations;
   for (int i = 0; i < 3; ++i)
@@ -451,7 +452,8 @@ Buffer Context::createBuffer(uint64_t bytes, MemoryKind kind, const std::string&
   auto info = vkStruct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
   info.size = bytes;
   info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
-               VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+               VK_BUFFER_USAGE_STORAGE_TEXEL_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+               VK_BUFFER_USAGE_TRANSFER_DST_BIT;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   GS_VK_CHECK(vkCreateBuffer(device_, &info, nullptr, &buffer.buffer_));
   VkMemoryRequirements req;
@@ -468,15 +470,20 @@ Buffer Context::createBuffer(uint64_t bytes, MemoryKind kind, const std::string&
   return buffer;
 }
 
-Buffer Context::createTexelBuffer(uint64_t bytes, MemoryKind kind, const std::string& name) {
-  if (bytes % 16 != 0 || bytes / 16 > info_.maxTexelBufferElements)
+Buffer Context::createTexelBuffer(uint64_t bytes, MemoryKind kind, const std::string& name,
+                                  VkFormat format) {
+  if (format != VK_FORMAT_R32G32B32A32_SFLOAT && format != VK_FORMAT_R32G32_UINT)
+    throw VulkanError("buffer \"" + name + "\": texel format " + std::to_string(int(format)) +
+                      " is not RGBA32F or RG32UI");
+  const uint64_t texel = format == VK_FORMAT_R32G32_UINT ? 8 : 16;
+  if (bytes % texel != 0 || bytes / texel > info_.maxTexelBufferElements)
     throw VulkanError("buffer \"" + name + "\": " + std::to_string(bytes) +
                       " bytes is not a whole number of 16-byte texels within the device's " +
                       std::to_string(info_.maxTexelBufferElements) + " (maxTexelBufferElements)");
   Buffer buffer = createBuffer(bytes, kind, name);
   auto info = vkStruct<VkBufferViewCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO);
   info.buffer = buffer.buffer_;
-  info.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  info.format = format;
   info.offset = 0;
   info.range = VK_WHOLE_SIZE;
   GS_VK_CHECK(vkCreateBufferView(device_, &info, nullptr, &buffer.view_));

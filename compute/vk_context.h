@@ -32,9 +32,10 @@ struct DeviceInfo {
   std::string type; // "discrete", "integrated", "virtual", "cpu" or "other"
   std::string apiVersion, driverVersion;
   uint64_t maxStorageBufferRange = 0;  // bytes one storage-buffer binding may cover
-  uint64_t maxTexelBufferElements = 0; // texels one uniform texel buffer may cover
-  uint64_t maxAllocationSize = 0;      // bytes one allocation may have, 0 if unknown
-  uint64_t deviceLocalBytes = 0;       // sum of the device-local heaps
+  uint64_t maxTexelBufferElements = 0; // texels one texel buffer view may cover
+  uint64_t minStorageBufferOffsetAlignment = 0;
+  uint64_t maxAllocationSize = 0; // bytes one allocation may have, 0 if unknown
+  uint64_t deviceLocalBytes = 0;  // sum of the device-local heaps
   uint32_t maxComputeWorkGroupInvocations = 0;
   uint32_t maxComputeWorkGroupCount[3] = {0, 0, 0};
   uint32_t subgroupSize = 0;
@@ -111,13 +112,15 @@ public:
 
   // A buffer of `bytes` (> 0, <= maxAllocationSize) named `name` in debuggers and errors.
   Buffer createBuffer(uint64_t bytes, MemoryKind kind, const std::string& name);
-  // A buffer that shaders may also read as a uniform texel buffer of RGBA32F texels
-  // (textureBuffer and texelFetch), as well as bind as a storage buffer. On lavapipe every
-  // storage-buffer load runs lane by lane, component by component (Mesa's emit_load_mem), while
-  // a texel fetch gathers a whole texel for all lanes: for vec4 rows read at lane-varying
-  // indices (triangles) this measured about 2.5x fewer instructions per distance evaluation.
-  // bytes must be a multiple of 16, at most 16 * maxTexelBufferElements.
-  Buffer createTexelBuffer(uint64_t bytes, MemoryKind kind, const std::string& name);
+  // A buffer that shaders may also bind as a texel buffer (textureBuffer + texelFetch, or
+  // imageBuffer + imageLoad) of `format` texels (RGBA32F or RG32UI), as well as a storage
+  // buffer. On lavapipe every storage-buffer load runs lane by lane, component by component
+  // (Mesa's emit_load_mem), while a texel fetch or image load serves all lanes at once: for
+  // data read at lane-varying indices (triangles, grid neighbours) this measured 2.5x fewer
+  // instructions per vec4 row. bytes must be a whole number of texels, at most
+  // maxTexelBufferElements of them.
+  Buffer createTexelBuffer(uint64_t bytes, MemoryKind kind, const std::string& name,
+                           VkFormat format = VK_FORMAT_R32G32B32A32_SFLOAT);
   // Copies host data into / out of buffer[offset, offset + bytes); direct memcpy when mapped,
   // else through a temporary staging buffer and one submitted copy. Blocks until done.
   void upload(Buffer& buffer, const void* data, uint64_t bytes, uint64_t offset = 0);

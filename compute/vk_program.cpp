@@ -119,10 +119,10 @@ ShaderReflection reflectSpirv(const uint32_t* words, size_t bytes, const std::st
     }
     DescriptorKind kind = DescriptorKind::StorageBuffer;
     if (auto it = imageSampled.find(element); it != imageSampled.end()) {
-      if (it->second != 1)
+      if (descriptors != 1)
         throw VulkanError("program \"" + name + "\": binding " + std::to_string(slot) +
-                          " is a storage texel buffer, which this runtime does not bind");
-      kind = DescriptorKind::TexelBuffer;
+                          " is an array of texel buffers, which this runtime does not bind");
+      kind = it->second == 1 ? DescriptorKind::TexelBuffer : DescriptorKind::StorageTexelBuffer;
     }
     if (out.bindings.size() <= slot) {
       out.bindings.resize(slot + 1, 0);
@@ -189,7 +189,9 @@ Program::Program(Context& ctx, const ProgramDesc& desc)
       layoutBindings.push_back({b,
                                 kinds_[b] == DescriptorKind::TexelBuffer
                                     ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
-                                    : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                    : (kinds_[b] == DescriptorKind::StorageTexelBuffer
+                                           ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER
+                                           : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER),
                                 desc.bindings[b], VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
     auto setInfo = vkStruct<VkDescriptorSetLayoutCreateInfo>(
         VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO);
@@ -354,13 +356,14 @@ VkDescriptorSet CommandBatch::allocateSet(const Program& program) {
       if (result != VK_ERROR_OUT_OF_POOL_MEMORY && result != VK_ERROR_FRAGMENTED_POOL)
         GS_VK_CHECK(result);
     }
-    VkDescriptorPoolSize sizes[2] = {
+    VkDescriptorPoolSize sizes[3] = {
         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kDescriptorsPerPool},
-        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kDescriptorsPerPool}};
+        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kDescriptorsPerPool},
+        {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, kDescriptorsPerPool}};
     auto poolInfo =
         vkStruct<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
     poolInfo.maxSets = kSetsPerPool;
-    poolInfo.poolSizeCount = 2;
+    poolInfo.poolSizeCount = 3;
     poolInfo.pPoolSizes = sizes;
     VkDescriptorPool pool = VK_NULL_HANDLE;
     GS_VK_CHECK(vkCreateDescriptorPool(ctx_.vkDevice(), &poolInfo, nullptr, &pool));
@@ -390,7 +393,7 @@ void CommandBatch::dispatch(const Program& program, const Bindings& bindings, co
       if (!view.buffer || !*view.buffer)
         throw VulkanError("program \"" + program.name() + "\": binding " + std::to_string(b) +
                           " is an empty buffer");
-      if (program.kinds()[b] == DescriptorKind::TexelBuffer) {
+      if (program.kinds()[b] != DescriptorKind::StorageBuffer) {
         if (!view.buffer->texelView() || view.offset != 0 || view.range != 0)
           throw VulkanError("program \"" + program.name() + "\": binding " + std::to_string(b) +
                             " is a texel buffer: it takes a whole buffer made by "
@@ -425,8 +428,9 @@ void CommandBatch::dispatch(const Program& program, const Bindings& bindings, co
     for (const BufferView& view : bindings[b]) {
       infos.push_back(
           {view.buffer->handle(), view.offset, view.range ? view.range : VK_WHOLE_SIZE});
-      texels.push_back(program.kinds()[b] == DescriptorKind::TexelBuffer ? view.buffer->texelView()
-                                                                         : VK_NULL_HANDLE);
+      texels.push_back(program.kinds()[b] != DescriptorKind::StorageBuffer
+                           ? view.buffer->texelView()
+                           : VK_NULL_HANDLE);
     }
   auto sameInfo = [](const VkDescriptorBufferInfo& a, const VkDescriptorBufferInfo& b) {
     return a.buffer == b.buffer && a.offset == b.offset && a.range == b.range;
@@ -445,8 +449,10 @@ void CommandBatch::dispatch(const Program& program, const Bindings& bindings, co
       write.dstSet = set;
       write.dstBinding = b;
       write.descriptorCount = uint32_t(bindings[b].size());
-      if (program.kinds()[b] == DescriptorKind::TexelBuffer) {
-        write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+      if (program.kinds()[b] != DescriptorKind::StorageBuffer) {
+        write.descriptorType = program.kinds()[b] == DescriptorKind::TexelBuffer
+                                   ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
+                                   : VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER;
         write.pTexelBufferView = texels.data() + next;
       } else {
         write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;

@@ -3,8 +3,9 @@
 //
 // A Program is one compute shader turned into a pipeline in one call, from SPIR-V embedded at
 // build time (cmake/Shaders.cmake). Its layout is descriptor set 0 holding bindings 0..N-1, each
-// a storage buffer or an array of them, or a uniform texel buffer (a `textureBuffer`, bound to a
-// buffer made by Context::createTexelBuffer), plus one push-constant block; creation reflects
+// a storage buffer or an array of them, or a uniform or storage texel buffer (a `textureBuffer`
+// or `imageBuffer`, bound to a whole buffer made by Context::createTexelBuffer; no arrays of
+// them: lavapipe cannot index those), plus one push-constant block; creation reflects
 // the SPIR-V (which also tells each binding's kind) and throws if the declared bindings, array
 // sizes or push-constant size disagree with the shader. Variants are specialization constants
 // (constant_id 0, 1, ...).
@@ -22,7 +23,11 @@
 
 namespace gs::gpu {
 
-enum class DescriptorKind : uint8_t { StorageBuffer, TexelBuffer };
+enum class DescriptorKind : uint8_t {
+  StorageBuffer,
+  TexelBuffer,       // uniform texel buffer (textureBuffer)
+  StorageTexelBuffer // storage texel buffer (imageBuffer)
+};
 
 struct ProgramDesc {
   std::string name; // debug name, used in errors

@@ -34,9 +34,35 @@
 #include "sdf_common.glsl"
 
 layout(constant_id = 0) const uint AXIS = 0u;
+// 1: every state slab is a range of one buffer, slab s at node s * slabStride, and reads go
+// through stateImage; 0: reads go through the storage buffers.
+layout(constant_id = 1) const uint WHOLE = 0u;
 layout(local_size_x = 64) in;
 layout(binding = 0) uniform textureBuffer prepared;
 layout(std430, binding = 1) buffer State { uint64_t v[]; } state[kSdfMaxSlabs];
+// The state as (low word, high word) texels, read only: on lavapipe an image load is one
+// vectorised access for all lanes, a storage-buffer load a loop over the lanes (measured 20% of
+// this stage's instructions). Nothing a dispatch writes is read in the same dispatch (it reads
+// the previous plane, and each node's own state before writing it).
+layout(binding = 2, rg32ui) uniform readonly uimageBuffer stateImage;
+
+uint slabStride() {
+  return (pc.dims.w * pc.dims.x * pc.dims.y + kSdfSlabAlignNodes - 1u) / kSdfSlabAlignNodes *
+         kSdfSlabAlignNodes;
+}
+
+// Low word, or both words, of the state of node `index` of slab `slab`.
+uint stateLow(uint slab, uint index) {
+  if (WHOLE == 1u)
+    return imageLoad(stateImage, int(slab * slabStride() + index)).x;
+  return uint(state[slab].v[index]);
+}
+uvec2 stateWords(uint slab, uint index) {
+  if (WHOLE == 1u)
+    return imageLoad(stateImage, int(slab * slabStride() + index)).xy;
+  uint64_t packed = state[slab].v[index];
+  return uvec2(uint(packed), uint(packed >> 32));
+}
 
 const uint kRun = 8u; // nodes per thread: the 3x3 window slides along v, 3 new reads per node
 
@@ -67,10 +93,10 @@ uvec3 rowWords(uint u, uint uStep, uint extentU, Row row) {
     return words;
   uint stride = pc.work.z;
   if (u >= stride)
-    words.x = uint(state[row.slab].v[row.base + (u - stride) * uStep]);
-  words.y = uint(state[row.slab].v[row.base + u * uStep]);
+    words.x = stateLow(row.slab, row.base + (u - stride) * uStep);
+  words.y = stateLow(row.slab, row.base + u * uStep);
   if (u + stride < extentU)
-    words.z = uint(state[row.slab].v[row.base + (u + stride) * uStep]);
+    words.z = stateLow(row.slab, row.base + (u + stride) * uStep);
   return words;
 }
 
@@ -105,8 +131,8 @@ void main() {
     uvec3 above = rowWords(u, uStep, extent.x, planeRow(pc.work.y, int(v + stride), extent.y));
     Row own = planeRow(pc.work.x, int(v), extent.y);
     uint index = own.base + u * uStep;
-    uint64_t packed = state[own.slab].v[index];
-    uint bestId = sdfStateId(uint(packed)), bestBits = uint(packed >> 32);
+    uvec2 packed = stateWords(own.slab, index);
+    uint bestId = sdfStateId(packed.x), bestBits = packed.y;
     // Nodes within the band radius hold their exact nearest triangle.
     if (bestBits > bandBits) {
       uvec3 b = uvec3(sdfStateId(below.x), sdfStateId(below.y), sdfStateId(below.z));

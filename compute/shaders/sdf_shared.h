@@ -34,6 +34,7 @@ GS_CONST(uint, kSdfIdMask, 0x00FFFFFFu);
 GS_CONST(uint, kSdfStampShift, 24u);
 GS_CONST(uint, kSdfMaxTriangles, 0x00FFFFFEu);
 GS_CONST(uint, kSdfMaxSweeps, 255u); // plane sweeps a stamp can number
+GS_CONST(uint, kSdfSlabAlignNodes, 32u); // slabs of one whole state buffer start at multiples
 GS_CONST(uint, kSdfFieldBits, 10u);  // bits per axis in the packed crossing deltas
 // Crossing rays run along grid lines shifted by this fraction of a voxel in their two other
 // coordinates, so that they never hit a vertex or edge placed exactly on a grid line.
