@@ -63,14 +63,15 @@ bool hasInstanceExtension(const char* name) {
   });
 }
 
-// The first queue family with compute, or UINT32_MAX.
-uint32_t computeFamily(VkPhysicalDevice physical, uint32_t* timestampBits) {
+// The first queue family with compute (and graphics when asked), or UINT32_MAX.
+uint32_t computeFamily(VkPhysicalDevice physical, uint32_t* timestampBits, bool graphics = false) {
   uint32_t count = 0;
   vkGetPhysicalDeviceQueueFamilyProperties(physical, &count, nullptr);
   std::vector<VkQueueFamilyProperties> families(count);
   vkGetPhysicalDeviceQueueFamilyProperties(physical, &count, families.data());
   for (uint32_t i = 0; i < count; ++i)
-    if (families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) {
+    if ((families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) &&
+        (!graphics || (families[i].queueFlags & VK_QUEUE_GRAPHICS_BIT))) {
       *timestampBits = families[i].timestampValidBits;
       return i;
     }
@@ -155,7 +156,7 @@ VkDebugUtilsMessengerCreateInfoEXT messengerInfo(Context::MessageLog* log) {
 
 // Creates an instance; on failure returns VK_NULL_HANDLE and sets *whyNot.
 VkInstance createInstance(bool validation, bool debugUtils, Context::MessageLog* log,
-                          std::string* whyNot) {
+                          std::string* whyNot, const std::vector<std::string>& extra = {}) {
   auto app = vkStruct<VkApplicationInfo>(VK_STRUCTURE_TYPE_APPLICATION_INFO);
   app.pApplicationName = "garmentsketch";
   app.pEngineName = "garmentsketch";
@@ -165,6 +166,8 @@ VkInstance createInstance(bool validation, bool debugUtils, Context::MessageLog*
     layers.push_back(kValidationLayer);
   if (debugUtils)
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+  for (const std::string& name : extra)
+    extensions.push_back(name.c_str());
   VkDebugUtilsMessengerCreateInfoEXT messenger = messengerInfo(log);
   auto info = vkStruct<VkInstanceCreateInfo>(VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO);
   info.pNext = validation ? &messenger : nullptr; // also reports instance creation itself
@@ -205,13 +208,31 @@ bool enumerate(VkInstance instance, std::vector<VkPhysicalDevice>* devices, std:
   return true;
 }
 
-// Why `info` cannot run our compute stages at all, or empty.
-std::string unusable(VkPhysicalDevice physical, const VkPhysicalDeviceProperties& props) {
+// Why `info` cannot run our compute stages (or, with options.graphics and deviceExtensions, draw)
+// at all, or empty.
+std::string unusable(VkPhysicalDevice physical, const VkPhysicalDeviceProperties& props,
+                     const ContextOptions& options) {
   uint32_t bits = 0;
   if (props.apiVersion < kRequiredApi)
     return "Vulkan " + versionString(props.apiVersion) + " is below the required 1.2";
   if (computeFamily(physical, &bits) == UINT32_MAX)
     return "no compute queue";
+  if (options.graphics && computeFamily(physical, &bits, true) == UINT32_MAX)
+    return "no queue family with both graphics and compute";
+  if (!options.deviceExtensions.empty()) {
+    uint32_t count = 0;
+    std::vector<VkExtensionProperties> exts;
+    if (vkEnumerateDeviceExtensionProperties(physical, nullptr, &count, nullptr) == VK_SUCCESS) {
+      exts.resize(count);
+      if (vkEnumerateDeviceExtensionProperties(physical, nullptr, &count, exts.data()) !=
+          VK_SUCCESS)
+        exts.clear();
+    }
+    for (const std::string& name : options.deviceExtensions)
+      if (std::none_of(exts.begin(), exts.end(),
+                       [&](const VkExtensionProperties& e) { return name == e.extensionName; }))
+        return "lacks the device extension " + name;
+  }
   return {};
 }
 
@@ -244,7 +265,14 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options, std::str
       *whyNot = "validation requested but VK_EXT_debug_utils is not available";
     return nullptr;
   }
-  ctx->instance_ = createInstance(options.validation, debugUtils, ctx->log_.get(), whyNot);
+  for (const std::string& name : options.instanceExtensions)
+    if (!hasInstanceExtension(name.c_str())) {
+      if (whyNot)
+        *whyNot = "no window-system support: the instance extension " + name + " is missing";
+      return nullptr;
+    }
+  ctx->instance_ = createInstance(options.validation, debugUtils, ctx->log_.get(), whyNot,
+                                  options.instanceExtensions);
   if (!ctx->instance_)
     return nullptr;
   if (options.validation) {
@@ -286,7 +314,7 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options, std::str
         reject(props.deviceName, "does not match device \"" + wanted + "\"");
         continue;
       }
-      if (std::string why = unusable(physical[i], props); !why.empty())
+      if (std::string why = unusable(physical[i], props, options); !why.empty())
         reject(props.deviceName, "matches but is unusable: " + why);
       else
         chosen = int(i);
@@ -296,7 +324,7 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options, std::str
     for (uint32_t i = 0; i < physical.size(); ++i) {
       VkPhysicalDeviceProperties props;
       vkGetPhysicalDeviceProperties(physical[i], &props);
-      if (std::string why = unusable(physical[i], props); !why.empty()) {
+      if (std::string why = unusable(physical[i], props, options); !why.empty()) {
         reject(props.deviceName, "is unusable: " + why);
         continue;
       }
@@ -329,7 +357,7 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options, std::str
   ctx->info_ = describe(ctx->physical_, uint32_t(chosen));
   vkGetPhysicalDeviceMemoryProperties(ctx->physical_, &ctx->memory_);
   uint32_t timestampBits = 0;
-  ctx->queueFamily_ = computeFamily(ctx->physical_, &timestampBits);
+  ctx->queueFamily_ = computeFamily(ctx->physical_, &timestampBits, options.graphics);
 
   // Enable only what the stages use and the device has; stages check DeviceInfo before relying
   // on an optional feature.
@@ -356,6 +384,11 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options, std::str
   auto deviceInfo = vkStruct<VkDeviceCreateInfo>(VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &want);
   deviceInfo.queueCreateInfoCount = 1;
   deviceInfo.pQueueCreateInfos = &queueInfo;
+  std::vector<const char*> deviceExtensions;
+  for (const std::string& name : options.deviceExtensions)
+    deviceExtensions.push_back(name.c_str());
+  deviceInfo.enabledExtensionCount = uint32_t(deviceExtensions.size());
+  deviceInfo.ppEnabledExtensionNames = deviceExtensions.data();
   GS_VK_CHECK(vkCreateDevice(ctx->physical_, &deviceInfo, nullptr, &ctx->device_));
   vkGetDeviceQueue(ctx->device_, ctx->queueFamily_, 0, &ctx->queue_);
 

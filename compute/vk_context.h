@@ -24,6 +24,13 @@ struct ContextOptions {
   // environment variable GARMENTSKETCH_DEVICE is used. An explicit choice overrides the type rules
   // (a software device named here is used even without allowSoftware).
   std::string device;
+  // For a context that also draws (the viewer): instance extensions to enable (the window
+  // system's surface extensions, e.g. from glfwGetRequiredInstanceExtensions), device extensions
+  // every accepted device must have (VK_KHR_swapchain), and a queue family with graphics as well
+  // as compute. A device lacking any of them is rejected, and the rejection names what it lacks.
+  std::vector<std::string> instanceExtensions;
+  std::vector<std::string> deviceExtensions;
+  bool graphics = false;
 };
 
 struct DeviceInfo {
@@ -126,6 +133,8 @@ public:
   // Attaches a debug name to a handle when VK_EXT_debug_utils is on (no-op otherwise).
   void setName(VkObjectType type, uint64_t handle, const std::string& name) const;
 
+  VkInstance vkInstance() const { return instance_; }
+  VkPhysicalDevice vkPhysicalDevice() const { return physical_; }
   VkDevice vkDevice() const { return device_; }
   VkQueue queue() const { return queue_; }
   uint32_t queueFamily() const { return queueFamily_; }

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <glm/glm.hpp>
 namespace gs::gpu {
+using glm::mat4;
 using glm::uvec4;
 using glm::vec4;
 using uint = uint32_t;
