@@ -50,6 +50,13 @@ include(cmake/Shaders.cmake)
 add_subdirectory(engine)
 add_subdirectory(compute)
 add_subdirectory(cli)
+# The interactive viewer needs GLFW (Debian: libglfw3-dev); without it everything else builds.
+find_package(glfw3 3.3 CONFIG QUIET)
+if(glfw3_FOUND)
+  add_subdirectory(viewer)
+else()
+  message(STATUS "GLFW not found: garmentsketch-viewer is not built")
+endif()
 
 if(GARMENTSKETCH_BUILD_TESTS)
   enable_testing()

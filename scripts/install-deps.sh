@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-  catch2 libglfw3-dev
+  catch2 libglfw3-dev xvfb xauth xdotool
 )
 
 missing=()

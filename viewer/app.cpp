@@ -1,0 +1,273 @@
+// The viewer's controller (app.h): input to camera moves and session edits, and the per-frame
+// description of what to draw. Strokes are collected in body metres through the front view and
+// handed to Session::addStroke whole, as a sketch file's strokes are.
+#include "app.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <GLFW/glfw3.h>
+
+#include "error.h"
+
+namespace gs::viewer {
+namespace {
+
+// Overlay colours, linear RGBA: silhouettes and borders in two colours as in the paper's
+// figure 2; segments of an outline that is not closed yet in a neutral dark grey.
+constexpr glm::vec4 kSilhouetteColour{0.95f, 0.35f, 0.02f, 1.0f};
+constexpr glm::vec4 kBorderColour{0.02f, 0.25f, 0.90f, 1.0f};
+constexpr glm::vec4 kOpenColour{0.10f, 0.10f, 0.12f, 1.0f};
+constexpr glm::vec4 kStrokeColour{0.05f, 0.45f, 0.10f, 1.0f};
+constexpr glm::vec4 kBreakpointColour{0.0f, 0.0f, 0.0f, 1.0f};
+constexpr float kLinePixels = 3.0f;
+constexpr float kDotPixels = 9.0f;
+constexpr float kMinStepPixels = 1.0f; // cursor moves shorter than this add no stroke point
+
+// A polyline as quads `width` metres wide in the plane z.
+void addPolyline(const Polyline2& points, float width, float z, glm::vec4 colour,
+                 std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices) {
+  for (size_t i = 0; i + 1 < points.size(); ++i) {
+    glm::vec2 a = points[i], b = points[i + 1];
+    glm::vec2 d = b - a;
+    float length = std::sqrt(d.x * d.x + d.y * d.y);
+    if (length <= 0.0f)
+      continue;
+    glm::vec2 n = glm::vec2(-d.y, d.x) * (0.5f * width / length);
+    glm::vec2 e = d * (0.5f * width / length); // extend so that joints have no gaps
+    uint32_t base = uint32_t(vertices.size());
+    for (glm::vec2 p : {a - e + n, a - e - n, b + e - n, b + e + n})
+      vertices.push_back({glm::vec4(p, z, 1.0f), colour});
+    for (uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u})
+      indices.push_back(base + k);
+  }
+}
+
+void addDot(glm::vec2 centre, float diameter, float z, glm::vec4 colour,
+            std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices) {
+  constexpr int kSides = 12;
+  uint32_t base = uint32_t(vertices.size());
+  vertices.push_back({glm::vec4(centre, z, 1.0f), colour});
+  for (int k = 0; k < kSides; ++k) {
+    float a = 6.2831853f * float(k) / kSides;
+    glm::vec2 p = centre + 0.5f * diameter * glm::vec2(std::cos(a), std::sin(a));
+    vertices.push_back({glm::vec4(p, z, 1.0f), colour});
+  }
+  for (int k = 0; k < kSides; ++k) {
+    indices.push_back(base);
+    indices.push_back(base + 1 + uint32_t(k));
+    indices.push_back(base + 1 + uint32_t((k + 1) % kSides));
+  }
+}
+
+void meshVertices(const std::vector<glm::vec3>& positions, const std::vector<glm::vec3>& normals,
+                  std::vector<DrawVertex>& out) {
+  out.resize(positions.size());
+  for (size_t i = 0; i < positions.size(); ++i)
+    out[i] = {glm::vec4(positions[i], 1.0f),
+              glm::vec4(i < normals.size() ? normals[i] : glm::vec3(0.0f), 0.0f)};
+}
+
+} // namespace
+
+App::App(Session& session, const AppOptions& options)
+    : session_(session), options_(options), bounds_(computeBounds(session.body().mesh)) {
+  resetView();
+}
+
+void App::resetView() {
+  orbit_ = frontOrbit(bounds_);
+  front_ = frontView(bounds_);
+}
+
+glm::vec2 App::sketchToWindow(glm::vec2 sketch, glm::vec2 windowSize) const {
+  return front_.toWindow(sketch, windowSize);
+}
+
+std::optional<std::string> App::takeScreenshotRequest() {
+  std::optional<std::string> r = std::move(screenshotRequest_);
+  screenshotRequest_.reset();
+  return r;
+}
+
+std::vector<std::string> App::takeMessages() {
+  std::vector<std::string> m = std::move(messages_);
+  messages_.clear();
+  return m;
+}
+
+std::string App::statusLine() const {
+  std::string line = mode_ == Mode::Outline ? "outline mode" : "orbit mode";
+  line += " | " + std::to_string(session_.strokes().size()) + " strokes";
+  if (!session_.status().empty())
+    line += " | " + session_.status();
+  return line;
+}
+
+void App::handle(const InputEvent& event, glm::vec2 windowSize) {
+  switch (event.type) {
+  case EventType::Move: {
+    glm::dvec2 delta = event.position - cursor_;
+    cursor_ = event.position;
+    glm::vec2 d(delta);
+    if (drawing_) {
+      glm::vec2 p = front_.toSketch(glm::vec2(cursor_), windowSize);
+      float step = front_.metresPerPixel(windowSize) * kMinStepPixels;
+      glm::vec2 gap = p - stroke_.back();
+      if (gap.x * gap.x + gap.y * gap.y >= step * step)
+        stroke_.push_back(p);
+    } else if (buttons_[int(MouseButton::Right)] || buttons_[int(MouseButton::Middle)]) {
+      if (mode_ == Mode::Outline)
+        front_.pan(d.x, d.y, windowSize);
+      else
+        orbit_.pan(d.x, d.y, windowSize.y);
+    } else if (buttons_[int(MouseButton::Left)] && mode_ == Mode::Orbit) {
+      orbit_.orbit(d.x, d.y);
+    }
+    break;
+  }
+  case EventType::Press:
+    buttons_[int(event.button)] = true;
+    if (event.button == MouseButton::Left && mode_ == Mode::Outline) {
+      drawing_ = true;
+      stroke_.assign(1, front_.toSketch(glm::vec2(cursor_), windowSize));
+    }
+    break;
+  case EventType::Release:
+    buttons_[int(event.button)] = false;
+    if (event.button == MouseButton::Left && drawing_) {
+      drawing_ = false;
+      if (stroke_.size() >= 2) {
+        pendingOverwrite_.clear();
+        session_.addStroke(stroke_);
+        messages_.push_back("stroke " + std::to_string(session_.strokes().size()) + ": " +
+                            session_.status());
+      }
+      stroke_.clear();
+    }
+    break;
+  case EventType::Scroll:
+    if (mode_ == Mode::Outline)
+      front_.zoom(float(event.scroll.y));
+    else
+      orbit_.zoom(float(event.scroll.y));
+    break;
+  case EventType::Key:
+    onKey(event.key, event.mods);
+    break;
+  case EventType::Screenshot:
+    screenshotRequest_ = event.file;
+    break;
+  }
+}
+
+void App::onKey(int key, int mods) {
+  bool ctrl = (mods & GLFW_MOD_CONTROL) != 0;
+  bool shift = (mods & GLFW_MOD_SHIFT) != 0;
+  bool exportKey = ctrl && key == GLFW_KEY_E;
+  if (!exportKey)
+    pendingOverwrite_.clear();
+  if (exportKey) {
+    exportGarment();
+  } else if (ctrl && (key == GLFW_KEY_Y || (key == GLFW_KEY_Z && shift))) {
+    session_.redo();
+    messages_.push_back("redo: " + session_.status());
+  } else if (ctrl && key == GLFW_KEY_Z) {
+    session_.undo();
+    messages_.push_back("undo: " + session_.status());
+  } else if (key == GLFW_KEY_TAB) {
+    mode_ = mode_ == Mode::Outline ? Mode::Orbit : Mode::Outline;
+    drawing_ = false;
+    stroke_.clear();
+  } else if (key == GLFW_KEY_F || key == GLFW_KEY_HOME) {
+    resetView();
+  } else if (key == GLFW_KEY_B) {
+    bodyMode_ = bodyMode_ == BodyMode::Solid         ? BodyMode::Translucent
+                : bodyMode_ == BodyMode::Translucent ? BodyMode::Hidden
+                                                     : BodyMode::Solid;
+  } else if (key == GLFW_KEY_F12) {
+    screenshotRequest_ = options_.screenshotPath;
+  } else if (key == GLFW_KEY_ESCAPE) {
+    drawing_ = false;
+    stroke_.clear();
+  }
+}
+
+void App::exportGarment() {
+  const std::string& path = options_.exportPath;
+  bool overwrite = options_.overwrite || pendingOverwrite_ == path;
+  pendingOverwrite_.clear();
+  try {
+    session_.exportGarment(path, overwrite, options_.exportWithBody);
+    messages_.push_back("wrote " + path);
+  } catch (const InputError& e) {
+    if (!overwrite && session_.garment() &&
+        std::string(e.what()) == path + ": exists; not overwritten") {
+      pendingOverwrite_ = path;
+      messages_.push_back(path + " exists: not overwritten; press Ctrl+E again to overwrite it");
+    } else {
+      messages_.push_back(std::string("export failed: ") + e.what());
+    }
+  }
+}
+
+void App::buildOverlay(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
+                       float metresPerPixel, float z) const {
+  const Outline& outline = session_.outline();
+  const auto& classes = session_.segmentClasses();
+  for (const auto& [id, segment] : outline.segments()) {
+    glm::vec4 colour = kOpenColour;
+    for (const auto& [classified, kind] : classes)
+      if (classified == id)
+        colour = kind == SegmentClass::Silhouette ? kSilhouetteColour : kBorderColour;
+    addPolyline(segment.points, kLinePixels * metresPerPixel, z, colour, vertices, indices);
+  }
+  for (const auto& [id, breakpoint] : outline.breakpoints())
+    addDot(breakpoint.position, kDotPixels * metresPerPixel, z, kBreakpointColour, vertices,
+           indices);
+  if (drawing_)
+    addPolyline(stroke_, 0.7f * kLinePixels * metresPerPixel, z, kStrokeColour, vertices, indices);
+}
+
+FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 framebuffer) {
+  std::vector<DrawVertex> vertices;
+  if (!bodyUploaded_) {
+    meshVertices(session_.body().mesh.positions, session_.bodyNormals(), vertices);
+    renderer.setMesh(Slot::Body, vertices, session_.body().mesh.indices);
+    bodyUploaded_ = true;
+  }
+  if (garmentVersion_ != session_.garmentVersion()) {
+    garmentVersion_ = session_.garmentVersion();
+    if (const OutlineGarment* garment = session_.garment()) {
+      meshVertices(garment->mesh.positions, garment->normals, vertices);
+      renderer.setMesh(Slot::Garment, vertices, garment->mesh.indices);
+    } else {
+      renderer.setMesh(Slot::Garment, {}, {});
+    }
+  }
+
+  FrameParams params;
+  params.body = bodyMode_;
+  if (bodyMode_ == BodyMode::Translucent)
+    params.bodyColour.w = 0.35f;
+  float aspect = float(framebuffer.x) / float(std::max(framebuffer.y, 1u));
+  float margin = 0.05f + 0.1f * bounds_.extent().z;
+  float zFront = bounds_.max.z + margin, zBack = bounds_.min.z - margin;
+  glm::mat4 frontProj = front_.viewProj(aspect, zFront, zBack);
+  if (mode_ == Mode::Outline) {
+    params.viewProj = frontProj;
+    params.eye = glm::vec4(0.0f, 0.0f, 1.0f, 0.0f);
+    params.drawOverlay = true;
+    params.overlayViewProj = frontProj;
+    std::vector<uint32_t> indices;
+    vertices.clear();
+    buildOverlay(vertices, indices, front_.metresPerPixel(windowSize), zFront - 0.5f * margin);
+    renderer.setMesh(Slot::Overlay, vertices, indices);
+  } else {
+    params.viewProj = orbit_.viewProj(aspect);
+    params.eye = glm::vec4(orbit_.eye(), 1.0f);
+  }
+  return params;
+}
+
+} // namespace gs::viewer

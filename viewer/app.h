@@ -1,0 +1,78 @@
+#pragma once
+// The viewer's controller: turns input events (input.h) into camera moves and session edits
+// (session.h), and describes each frame for the renderer (renderer.h). Owns no algorithm.
+//
+// Controls (docs/viewer.md): Tab switches between outline mode (the orthographic front view;
+// the left button draws strokes) and orbit mode (left drag orbits). In both, right or middle drag
+// pans and the wheel zooms. F resets to the front view, B cycles the body solid / translucent /
+// hidden, Ctrl+Z undoes a stroke, Ctrl+Y or Ctrl+Shift+Z redoes it, Ctrl+E exports the garment
+// (a second Ctrl+E in a row overwrites an existing file), F12 saves a screenshot, Escape drops the
+// stroke being drawn.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camera.h"
+#include "input.h"
+#include "renderer.h"
+#include "session.h"
+
+namespace gs::viewer {
+
+enum class Mode { Outline, Orbit };
+
+struct AppOptions {
+  std::string exportPath = "garment.glb";
+  bool overwrite = false; // exports may replace an existing file without asking again
+  bool exportWithBody = false;
+  std::string screenshotPath = "screenshot.png"; // F12
+};
+
+class App {
+public:
+  App(Session& session, const AppOptions& options);
+
+  // Handles one event; `windowSize` is the window's size in window coordinates.
+  void handle(const InputEvent& event, glm::vec2 windowSize);
+  // The frame to draw for a framebuffer of `framebuffer` pixels; uploads changed meshes.
+  FrameParams frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 framebuffer);
+  // Window coordinates of a sketch point through the current front view (replayed "sketch"
+  // positions).
+  glm::vec2 sketchToWindow(glm::vec2 sketch, glm::vec2 windowSize) const;
+
+  Mode mode() const { return mode_; }
+  // A screenshot asked for (F12 or a replayed screenshot event) and not yet taken: its file.
+  std::optional<std::string> takeScreenshotRequest();
+  // One line for the title bar: the mode, the last edit and the regeneration.
+  std::string statusLine() const;
+  // Messages for stdout (exports, refusals, edits), in order; cleared by the call.
+  std::vector<std::string> takeMessages();
+
+private:
+  void onKey(int key, int mods);
+  void resetView();
+  void exportGarment();
+  void buildOverlay(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
+                    float metresPerPixel, float z) const;
+
+  Session& session_;
+  AppOptions options_;
+  Mode mode_ = Mode::Outline;
+  BodyMode bodyMode_ = BodyMode::Solid;
+  OrbitCamera orbit_;
+  FrontView front_;
+  Bounds bounds_;
+  glm::dvec2 cursor_{0.0};
+  bool buttons_[3] = {false, false, false};
+  bool drawing_ = false;
+  Polyline2 stroke_; // body (x, y) metres
+  std::string pendingOverwrite_;
+  std::optional<std::string> screenshotRequest_;
+  std::vector<std::string> messages_;
+  std::string lastStatus_;
+  bool bodyUploaded_ = false;
+  uint64_t garmentVersion_ = ~uint64_t(0);
+};
+
+} // namespace gs::viewer

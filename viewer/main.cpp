@@ -1,0 +1,372 @@
+// garmentsketch-viewer: the interactive viewer (docs/viewer.md). Sets up the window, the Vulkan
+// context, the session and the renderer, then runs the event loop: live GLFW input and --replay
+// events both go through App::handle.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#define GLFW_INCLUDE_VULKAN
+#include <GLFW/glfw3.h>
+
+#include "app.h"
+#include "body_io.h"
+#include "error.h"
+#include "mannequin.h"
+#include "replay.h"
+#include "vk_context.h"
+
+namespace {
+
+using namespace gs;
+using namespace gs::viewer;
+
+const char* const kHelp =
+    "usage: garmentsketch-viewer [options]\n"
+    "Draw an outline over the body's front view and see the garment regenerate (docs/viewer.md).\n"
+    "  --body FILE         body mesh (.glb, .gltf, .obj); default: the built-in mannequin\n"
+    "  --sketch FILE.json  start with this sketch's front strokes\n"
+    "  --pixel M           pixel size of the sketch plane, metres (default 0.002)\n"
+    "  --voxel M           voxel of the body's distance field, metres (default 0.01)\n"
+    "  --export FILE       where Ctrl+E writes the garment, .glb/.gltf/.obj (default garment.glb)\n"
+    "  --overwrite         let exports replace an existing file without asking\n"
+    "  --with-body         export the body with the garment\n"
+    "  --replay EVENTS     play recorded input events (docs/viewer-events.md), then exit\n"
+    "  --screenshot PNG    after the replay (or for F12), save the frame there\n"
+    "  --keep-open         stay open after the replay\n"
+    "  --window WxH        window size in pixels (default 1024x768)\n"
+    "  --validation        enable the Vulkan validation layer; exit 3 if it reports anything\n"
+    "  --cpu | --gpu       regenerate on the CPU reference / the Vulkan path (default: Vulkan\n"
+    "                      on a hardware GPU, the CPU on a software device such as lavapipe)\n"
+    "  --device NAME|N     Vulkan device (or env GARMENTSKETCH_DEVICE)\n";
+
+struct Options {
+  std::optional<std::string> body, sketch, replay, screenshot, device;
+  std::string exportPath = "garment.glb";
+  float pixel = 0.002f, voxel = 0.01f;
+  int width = 1024, height = 768;
+  bool overwrite = false, withBody = false, keepOpen = false, validation = false;
+  bool cpu = false, gpu = false;
+};
+
+float parseFloat(const std::string& flag, const std::string& text, float lo, float hi) {
+  char* end = nullptr;
+  float v = std::strtof(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi))
+    throw InputError(flag + " " + text + ": expected a number in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+  return v;
+}
+
+Options parseArgs(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc)
+        throw InputError(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kHelp, stdout);
+      std::exit(0);
+    } else if (a == "--body") {
+      o.body = value();
+    } else if (a == "--sketch") {
+      o.sketch = value();
+    } else if (a == "--replay") {
+      o.replay = value();
+    } else if (a == "--screenshot") {
+      o.screenshot = value();
+    } else if (a == "--export") {
+      o.exportPath = value();
+    } else if (a == "--device") {
+      o.device = value();
+    } else if (a == "--pixel") {
+      o.pixel = parseFloat(a, value(), 0.0002f, 0.05f);
+    } else if (a == "--voxel") {
+      o.voxel = parseFloat(a, value(), 0.001f, 0.1f);
+    } else if (a == "--window") {
+      std::string v = value();
+      if (std::sscanf(v.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 64 ||
+          o.height < 64 || o.width > 8192 || o.height > 8192)
+        throw InputError("--window " + v + ": expected WxH, each in [64, 8192]");
+    } else if (a == "--overwrite") {
+      o.overwrite = true;
+    } else if (a == "--with-body") {
+      o.withBody = true;
+    } else if (a == "--keep-open") {
+      o.keepOpen = true;
+    } else if (a == "--validation") {
+      o.validation = true;
+    } else if (a == "--cpu") {
+      o.cpu = true;
+    } else if (a == "--gpu") {
+      o.gpu = true;
+    } else {
+      throw InputError("unknown option " + a + " (see --help)");
+    }
+  }
+  if (o.cpu && (o.gpu || o.device))
+    throw InputError("--cpu cannot be combined with --gpu or --device");
+  return o;
+}
+
+struct Glfw {
+  Glfw() {
+    if (!glfwInit())
+      throw InputError("cannot open a window: glfwInit failed (is DISPLAY set?)");
+  }
+  ~Glfw() { glfwTerminate(); }
+};
+
+// Routes GLFW's callbacks into App::handle, and keeps the last cursor position so that replayed
+// sketch positions can be turned into window pixels.
+struct Loop {
+  App* app = nullptr;
+  GLFWwindow* window = nullptr;
+  bool dirty = true;
+
+  glm::vec2 windowSize() const {
+    int w = 0, h = 0;
+    glfwGetWindowSize(window, &w, &h);
+    return {float(std::max(w, 1)), float(std::max(h, 1))};
+  }
+  void handle(const InputEvent& e) {
+    app->handle(e, windowSize());
+    dirty = true;
+  }
+};
+
+Loop* loopOf(GLFWwindow* window) {
+  return static_cast<Loop*>(glfwGetWindowUserPointer(window));
+}
+
+void installCallbacks(GLFWwindow* window) {
+  glfwSetCursorPosCallback(window, [](GLFWwindow* w, double x, double y) {
+    InputEvent e;
+    e.type = EventType::Move;
+    e.position = {x, y};
+    loopOf(w)->handle(e);
+  });
+  glfwSetMouseButtonCallback(window, [](GLFWwindow* w, int button, int action, int mods) {
+    if (button > GLFW_MOUSE_BUTTON_MIDDLE)
+      return;
+    InputEvent e;
+    e.type = action == GLFW_PRESS ? EventType::Press : EventType::Release;
+    e.button = button == GLFW_MOUSE_BUTTON_LEFT    ? MouseButton::Left
+               : button == GLFW_MOUSE_BUTTON_RIGHT ? MouseButton::Right
+                                                   : MouseButton::Middle;
+    e.mods = mods;
+    loopOf(w)->handle(e);
+  });
+  glfwSetScrollCallback(window, [](GLFWwindow* w, double dx, double dy) {
+    InputEvent e;
+    e.type = EventType::Scroll;
+    e.scroll = {dx, dy};
+    loopOf(w)->handle(e);
+  });
+  glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int mods) {
+    if (action != GLFW_PRESS && action != GLFW_REPEAT)
+      return;
+    InputEvent e;
+    e.type = EventType::Key;
+    e.key = key;
+    e.mods = mods;
+    loopOf(w)->handle(e);
+  });
+  glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { loopOf(w)->dirty = true; });
+  glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) { loopOf(w)->dirty = true; });
+}
+
+// A replayed event ends a batch (one drawn frame) when it completes an action: a stroke, a key,
+// a scroll or a screenshot. Moves in between are handled without drawing, as fast input would be.
+bool endsBatch(const InputEvent& e) {
+  return e.type != EventType::Move && e.type != EventType::Press;
+}
+
+void printMessages(App& app) {
+  for (const std::string& m : app.takeMessages())
+    std::printf("%s\n", m.c_str());
+  std::fflush(stdout);
+}
+
+int run(int argc, char** argv) {
+  Options o = parseArgs(argc, argv);
+  std::vector<ReplayEvent> replay;
+  if (o.replay)
+    replay = readReplay(*o.replay);
+  std::optional<Sketch> initial;
+  if (o.sketch)
+    initial = readSketch(*o.sketch);
+
+  Glfw glfw;
+  if (!glfwVulkanSupported())
+    throw InputError("cannot open a window: GLFW finds no Vulkan loader");
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+  GLFWwindow* window =
+      glfwCreateWindow(o.width, o.height, "garmentsketch-viewer", nullptr, nullptr);
+  if (!window)
+    throw InputError("cannot open a window: glfwCreateWindow failed");
+  struct DestroyWindow {
+    GLFWwindow* w;
+    ~DestroyWindow() { glfwDestroyWindow(w); }
+  } destroyWindow{window};
+
+  gpu::ContextOptions contextOptions;
+  contextOptions.allowSoftware = true; // the viewer must draw, on whatever device there is
+  contextOptions.validation = o.validation;
+  contextOptions.device = o.device.value_or("");
+  contextOptions.graphics = true;
+  contextOptions.deviceExtensions = {VK_KHR_SWAPCHAIN_EXTENSION_NAME};
+  uint32_t extensionCount = 0;
+  const char** extensions = glfwGetRequiredInstanceExtensions(&extensionCount);
+  if (!extensions)
+    throw InputError("cannot open a window: GLFW reports no Vulkan surface extensions");
+  for (uint32_t i = 0; i < extensionCount; ++i)
+    contextOptions.instanceExtensions.push_back(extensions[i]);
+  std::string whyNot;
+  std::unique_ptr<gpu::Context> ctx = gpu::Context::create(contextOptions, &whyNot);
+  if (!ctx)
+    throw InputError("cannot draw: " + whyNot);
+  // The same rule as the command line's chooseComputePath: Vulkan compute on a hardware GPU,
+  // the CPU reference on a software device unless --gpu or --device asks for it.
+  bool hardware = ctx->device().type == "discrete" || ctx->device().type == "integrated";
+  bool gpuCompute = !o.cpu && (o.gpu || o.device || hardware);
+  std::printf("device: %s (%s); regeneration on the %s\n", ctx->device().name.c_str(),
+              ctx->device().type.c_str(), gpuCompute ? "GPU (Vulkan)" : "CPU");
+
+  Body body;
+  if (o.body) {
+    body = loadBody(*o.body);
+  } else {
+    body = buildMannequin();
+    body.name = "mannequin";
+  }
+  SessionOptions sessionOptions;
+  sessionOptions.solver.field.voxel = o.voxel;
+  sessionOptions.garment.panel.pixel = o.pixel;
+  sessionOptions.gpuCompute = gpuCompute;
+  if (initial)
+    sessionOptions.settings = initial->settings;
+  auto start = std::chrono::steady_clock::now();
+  Session session(std::move(body), sessionOptions, ctx.get());
+  std::printf(
+      "body '%s': %zu triangles, distance field in %.0f ms\n", session.body().name.c_str(),
+      session.body().mesh.triangleCount(),
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+
+  AppOptions appOptions;
+  appOptions.exportPath = o.exportPath;
+  appOptions.overwrite = o.overwrite;
+  appOptions.exportWithBody = o.withBody;
+  if (o.screenshot)
+    appOptions.screenshotPath = *o.screenshot;
+  App app(session, appOptions);
+  if (initial)
+    for (const Polyline2& stroke : initial->front.strokes)
+      session.addStroke(stroke);
+
+  int status = 0;
+  {
+    Renderer renderer(*ctx, window);
+    Loop loop{&app, window};
+    glfwSetWindowUserPointer(window, &loop);
+    installCallbacks(window);
+
+    size_t next = 0;
+    bool replaying = o.replay.has_value();
+    bool finalShot = false;
+    std::string lastTitle;
+    while (!glfwWindowShouldClose(window)) {
+      if (replaying && next < replay.size()) {
+        glfwPollEvents();
+        while (next < replay.size()) {
+          ReplayEvent r = replay[next++];
+          if (r.sketchPosition)
+            r.event.position = glm::dvec2(app.sketchToWindow(r.sketch, loop.windowSize()));
+          loop.handle(r.event);
+          if (endsBatch(r.event))
+            break;
+        }
+      } else if (replaying) {
+        if (o.screenshot && !finalShot) {
+          InputEvent shot;
+          shot.type = EventType::Screenshot;
+          shot.file = *o.screenshot;
+          loop.handle(shot);
+          finalShot = true;
+        } else if (!o.keepOpen) {
+          break;
+        } else {
+          replaying = false;
+        }
+      } else if (!loop.dirty) {
+        glfwWaitEvents();
+      } else {
+        glfwPollEvents();
+      }
+      printMessages(app);
+      if (!loop.dirty)
+        continue;
+      int fw = 0, fh = 0;
+      glfwGetFramebufferSize(window, &fw, &fh);
+      glm::uvec2 framebuffer(uint32_t(std::max(fw, 0)), uint32_t(std::max(fh, 0)));
+      FrameParams params = app.frame(renderer, loop.windowSize(), framebuffer);
+      std::optional<std::string> shotFile = app.takeScreenshotRequest();
+      PreviewImage shot;
+      auto frameStart = std::chrono::steady_clock::now();
+      bool drawn = renderer.drawFrame(params, shotFile ? &shot : nullptr);
+      double frameMs =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frameStart)
+              .count();
+      if (drawn) {
+        loop.dirty = false;
+        if (shotFile) {
+          writePng(shot, *shotFile);
+          std::printf("wrote %s (%dx%d)\n", shotFile->c_str(), shot.width, shot.height);
+        }
+      } else if (shotFile) {
+        InputEvent again; // not drawn (minimised): keep the request for the next frame
+        again.type = EventType::Screenshot;
+        again.file = *shotFile;
+        app.handle(again, loop.windowSize());
+      }
+      char frameText[48];
+      std::snprintf(frameText, sizeof frameText, " | frame %.0f ms", frameMs);
+      std::string title = "garmentsketch-viewer | " + app.statusLine() + frameText;
+      if (title != lastTitle) {
+        glfwSetWindowTitle(window, title.c_str());
+        lastTitle = title;
+      }
+    }
+    printMessages(app);
+  }
+
+  std::vector<std::string> messages = ctx->validationMessages();
+  if (!messages.empty()) {
+    for (const std::string& m : messages)
+      std::fprintf(stderr, "validation: %s\n", m.c_str());
+    std::fprintf(stderr, "garmentsketch-viewer: %zu validation messages\n", messages.size());
+    status = 3;
+  }
+  return status;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const gs::InputError& e) {
+    std::fprintf(stderr, "garmentsketch-viewer: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "garmentsketch-viewer: %s\n", e.what());
+    return 4;
+  }
+}

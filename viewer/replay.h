@@ -1,0 +1,32 @@
+#pragma once
+// Recorded input for --replay: the events file of docs/viewer-events.md, parsed into the
+// InputEvents that live input produces (input.h).
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "input.h"
+
+namespace gs::viewer {
+
+// One event of the file. A Move may be given in sketch coordinates (body x, y metres of the
+// front view) instead of window pixels; the viewer converts it through its current front view
+// when the event is played, then handles it as a window-pixel Move.
+struct ReplayEvent {
+  InputEvent event;
+  bool sketchPosition = false;
+  glm::vec2 sketch{0.0f};
+};
+
+// Parses an events file. Throws InputError "<source>: event 4: <fault>" for malformed JSON, a
+// wrong "format" or "version", an unknown type, button, key or modifier, or a missing or
+// non-finite field.
+std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string& source);
+std::vector<ReplayEvent> readReplay(const std::string& path);
+
+// The GLFW key code of a key name in an events file ("a".."z", "0".."9", "tab", "escape",
+// "enter", "space", "delete", "backspace", "home", "f1".."f12"), or -1.
+int keyFromName(const std::string& name);
+
+} // namespace gs::viewer

@@ -1,0 +1,21 @@
+// The push-constant block of the viewer's draw pipelines (viewer/renderer.cpp, shaders/*.vert and
+// *.frag), shared by GLSL and C++: 32-bit scalars and vec4 only. The C++ side pins the layout with
+// static_assert in renderer.cpp.
+//
+// Vertices are pulled from storage buffers, not vertex attributes: binding 0 holds two vec4 per
+// vertex (mesh: position.xyz and normal.xyz; overlay: position.xyz and linear RGBA colour),
+// binding 1 one uint index per drawn corner (vkCmdDraw's vertex count = index count).
+#ifndef GS_VIEWER_SHARED_H
+#define GS_VIEWER_SHARED_H
+
+#include "shared_begin.h"
+
+GS_PUSH_BLOCK(DrawPush) {
+  mat4 viewProj; // world (metres, Y up) to Vulkan clip space (y down, depth 0..1)
+  vec4 colour;   // linear RGBA of a mesh; ignored by the overlay
+  vec4 eye;      // xyz = camera position, w = 1; or xyz = direction toward the camera, w = 0
+}
+GS_PUSH_END(DrawPush);
+
+#include "shared_end.h"
+#endif // GS_VIEWER_SHARED_H
