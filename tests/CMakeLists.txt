@@ -23,3 +23,11 @@ endforeach()
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:garmentsketch>
   ${PROJECT_SOURCE_DIR})
+
+# The viewer test drives garmentsketch-viewer under Xvfb; without GLFW it reports a skip.
+target_link_libraries(test_viewer PRIVATE nlohmann_json::nlohmann_json)
+if(TARGET garmentsketch-viewer)
+  target_compile_definitions(test_viewer PRIVATE
+    GS_VIEWER_EXE="$<TARGET_FILE:garmentsketch-viewer>")
+  add_dependencies(test_viewer garmentsketch-viewer)
+endif()
