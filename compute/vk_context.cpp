@@ -470,6 +470,11 @@ uint32_t Context::findMemoryType(uint32_t typeBits, MemoryKind kind, bool* hostV
 }
 
 Buffer Context::createBuffer(uint64_t bytes, MemoryKind kind, const std::string& name) {
+  return createBuffer(bytes, kind, name, 0);
+}
+
+Buffer Context::createBuffer(uint64_t bytes, MemoryKind kind, const std::string& name,
+                             VkBufferUsageFlags extraUsage) {
   if (bytes == 0)
     throw VulkanError("buffer \"" + name + "\": size 0");
   if (info_.maxAllocationSize && bytes > info_.maxAllocationSize)
@@ -483,7 +488,7 @@ Buffer Context::createBuffer(uint64_t bytes, MemoryKind kind, const std::string&
   auto info = vkStruct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
   info.size = bytes;
   info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
-               VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+               VK_BUFFER_USAGE_TRANSFER_DST_BIT | extraUsage;
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   GS_VK_CHECK(vkCreateBuffer(device_, &info, nullptr, &buffer.buffer_));
   VkMemoryRequirements req;

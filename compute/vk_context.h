@@ -113,6 +113,10 @@ public:
 
   // A buffer of `bytes` (> 0, <= maxAllocationSize) named `name` in debuggers and errors.
   Buffer createBuffer(uint64_t bytes, MemoryKind kind, const std::string& name);
+  // The same with usage flags added to storage + transfer (e.g. VK_BUFFER_USAGE_INDEX_BUFFER_BIT
+  // for the viewer's index buffers).
+  Buffer createBuffer(uint64_t bytes, MemoryKind kind, const std::string& name,
+                      VkBufferUsageFlags extraUsage);
   // Copies host data into / out of buffer[offset, offset + bytes); direct memcpy when mapped,
   // else through a temporary staging buffer and one submitted copy. Blocks until done.
   void upload(Buffer& buffer, const void* data, uint64_t bytes, uint64_t offset = 0);

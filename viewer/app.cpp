@@ -3,12 +3,14 @@
 // handed to Session::addStroke whole, as a sketch file's strokes are.
 #include "app.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include <GLFW/glfw3.h>
 
 #include "error.h"
+#include "status_text.h"
 
 namespace gs::viewer {
 namespace {
@@ -267,6 +269,32 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
     params.viewProj = orbit_.viewProj(aspect);
     params.eye = glm::vec4(orbit_.eye(), 1.0f);
   }
+
+  // The status line at the top left, on a dark translucent band, and the key help below it.
+  char frameText[40];
+  std::snprintf(frameText, sizeof frameText, " | frame %.0f ms", frameMs_);
+  std::string lines[2] = {statusLine() + frameText,
+                          "Tab outline/orbit  F front  B body  Ctrl+Z/Y undo/redo  Ctrl+E export  "
+                          "F12 screenshot"};
+  constexpr float kScale = 1.5f, kMargin = 6.0f, kLineGap = 4.0f;
+  std::vector<DrawVertex> text;
+  std::vector<uint32_t> textIndices;
+  float width = 0.0f, y = kMargin;
+  for (const std::string& line : lines)
+    width = std::max(width, textSize(line, kScale).x);
+  float height = 2.0f * (textSize("X", kScale).y + kLineGap) + kMargin;
+  Polyline2 band = {{0.0f, 0.5f * height}, {width + 2.0f * kMargin, 0.5f * height}};
+  addPolyline(band, height, 0.0f, glm::vec4(0.0f, 0.0f, 0.0f, 0.45f), text, textIndices);
+  for (const std::string& line : lines) {
+    appendText(line, {kMargin, y}, kScale, glm::vec4(1.0f), text, textIndices);
+    y += textSize("X", kScale).y + kLineGap;
+  }
+  renderer.setMesh(Slot::Text, text, textIndices);
+  params.textViewProj = glm::mat4(1.0f);
+  params.textViewProj[0][0] = 2.0f / std::max(windowSize.x, 1.0f);
+  params.textViewProj[1][1] = 2.0f / std::max(windowSize.y, 1.0f);
+  params.textViewProj[3][0] = -1.0f;
+  params.textViewProj[3][1] = -1.0f;
   return params;
 }
 

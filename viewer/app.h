@@ -46,6 +46,8 @@ public:
   std::optional<std::string> takeScreenshotRequest();
   // One line for the title bar: the mode, the last edit and the regeneration.
   std::string statusLine() const;
+  // The last frame's time, shown in the status line.
+  void setFrameMs(double ms) { frameMs_ = ms; }
   // Messages for stdout (exports, refusals, edits), in order; cleared by the call.
   std::vector<std::string> takeMessages();
 
@@ -70,7 +72,7 @@ private:
   std::string pendingOverwrite_;
   std::optional<std::string> screenshotRequest_;
   std::vector<std::string> messages_;
-  std::string lastStatus_;
+  double frameMs_ = 0.0;
   bool bodyUploaded_ = false;
   uint64_t garmentVersion_ = ~uint64_t(0);
 };

@@ -39,6 +39,7 @@ const char* const kHelp =
     "  --screenshot PNG    after the replay (or for F12), save the frame there\n"
     "  --keep-open         stay open after the replay\n"
     "  --window WxH        window size in pixels (default 1024x768)\n"
+    "  --print-frames      print each drawn frame's time (drawFrame: record, submit, present)\n"
     "  --validation        enable the Vulkan validation layer; exit 3 if it reports anything\n"
     "  --cpu | --gpu       regenerate on the CPU reference / the Vulkan path (default: Vulkan\n"
     "                      on a hardware GPU, the CPU on a software device such as lavapipe)\n"
@@ -50,6 +51,7 @@ struct Options {
   float pixel = 0.002f, voxel = 0.01f;
   int width = 1024, height = 768;
   bool overwrite = false, withBody = false, keepOpen = false, validation = false;
+  bool printFrames = false;
   bool cpu = false, gpu = false;
 };
 
@@ -101,6 +103,8 @@ Options parseArgs(int argc, char** argv) {
       o.withBody = true;
     } else if (a == "--keep-open") {
       o.keepOpen = true;
+    } else if (a == "--print-frames") {
+      o.printFrames = true;
     } else if (a == "--validation") {
       o.validation = true;
     } else if (a == "--cpu") {
@@ -251,6 +255,7 @@ int run(int argc, char** argv) {
   sessionOptions.solver.field.voxel = o.voxel;
   sessionOptions.garment.panel.pixel = o.pixel;
   sessionOptions.gpuCompute = gpuCompute;
+  sessionOptions.onResult = [] { glfwPostEmptyEvent(); }; // wakes glfwWaitEvents (thread-safe)
   if (initial)
     sessionOptions.settings = initial->settings;
   auto start = std::chrono::steady_clock::now();
@@ -278,11 +283,16 @@ int run(int argc, char** argv) {
     glfwSetWindowUserPointer(window, &loop);
     installCallbacks(window);
 
+    uint64_t shownGarment = session.garmentVersion();
     size_t next = 0;
     bool replaying = o.replay.has_value();
     bool finalShot = false;
     std::string lastTitle;
     while (!glfwWindowShouldClose(window)) {
+      // A replay waits for each regeneration before its next event, so that what it shows and
+      // exports does not depend on the machine's speed; live input never waits.
+      if (replaying)
+        session.waitIdle();
       if (replaying && next < replay.size()) {
         glfwPollEvents();
         while (next < replay.size()) {
@@ -310,6 +320,8 @@ int run(int argc, char** argv) {
       } else {
         glfwPollEvents();
       }
+      if (session.poll())
+        loop.dirty = true;
       printMessages(app);
       if (!loop.dirty)
         continue;
@@ -326,6 +338,16 @@ int run(int argc, char** argv) {
               .count();
       if (drawn) {
         loop.dirty = false;
+        if (shownGarment != session.garmentVersion() && !session.busy()) {
+          shownGarment = session.garmentVersion();
+          if (session.garment())
+            std::printf(
+                "garment on screen %.0f ms after the edit (regeneration %.0f ms, frame "
+                "%.0f ms)\n",
+                std::chrono::duration<double, std::milli>(Clock::now() - session.garmentEditTime())
+                    .count(),
+                session.lastRegenerationMs(), frameMs);
+        }
         if (shotFile) {
           writePng(shot, *shotFile);
           std::printf("wrote %s (%dx%d)\n", shotFile->c_str(), shot.width, shot.height);
@@ -336,9 +358,10 @@ int run(int argc, char** argv) {
         again.file = *shotFile;
         app.handle(again, loop.windowSize());
       }
-      char frameText[48];
-      std::snprintf(frameText, sizeof frameText, " | frame %.0f ms", frameMs);
-      std::string title = "garmentsketch-viewer | " + app.statusLine() + frameText;
+      app.setFrameMs(frameMs);
+      if (o.printFrames && drawn)
+        std::printf("frame %.1f ms\n", frameMs);
+      std::string title = "garmentsketch-viewer | " + app.statusLine();
       if (title != lastTitle) {
         glfwSetWindowTitle(window, title.c_str());
         lastTitle = title;

@@ -383,20 +383,18 @@ VkPipeline Renderer::createPipeline(VkShaderModule vertex, VkShaderModule fragme
 
 void Renderer::createPipelines() {
   VkDevice device = ctx_.vkDevice();
-  VkDescriptorSetLayoutBinding bindings[2] = {};
-  for (uint32_t i = 0; i < 2; ++i) {
-    bindings[i].binding = i;
-    bindings[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    bindings[i].descriptorCount = 1;
-    bindings[i].stageFlags = VK_SHADER_STAGE_VERTEX_BIT;
-  }
+  VkDescriptorSetLayoutBinding binding{};
+  binding.binding = 0;
+  binding.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  binding.descriptorCount = 1;
+  binding.stageFlags = VK_SHADER_STAGE_VERTEX_BIT;
   auto layoutInfo = vkStruct<VkDescriptorSetLayoutCreateInfo>(
       VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO);
-  layoutInfo.bindingCount = 2;
-  layoutInfo.pBindings = bindings;
+  layoutInfo.bindingCount = 1;
+  layoutInfo.pBindings = &binding;
   GS_VK_CHECK(vkCreateDescriptorSetLayout(device, &layoutInfo, nullptr, &setLayout_));
 
-  VkDescriptorPoolSize poolSize{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * kSlotCount};
+  VkDescriptorPoolSize poolSize{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSlotCount};
   auto poolInfo =
       vkStruct<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
   poolInfo.maxSets = kSlotCount;
@@ -448,7 +446,7 @@ void Renderer::createPipelines() {
 void Renderer::setMesh(Slot which, const std::vector<DrawVertex>& vertices,
                        const std::vector<uint32_t>& indices) {
   MeshSlot& slot = slots_[uint32_t(which)];
-  static const char* const kNames[kSlotCount] = {"body", "garment", "overlay"};
+  static const char* const kNames[kSlotCount] = {"body", "garment", "overlay", "text"};
   const char* name = kNames[uint32_t(which)];
   slot.indexCount = uint32_t(indices.size());
   if (indices.empty())
@@ -464,24 +462,21 @@ void Renderer::setMesh(Slot which, const std::vector<DrawVertex>& vertices,
   }
   if (!slot.indices || slot.indices.size() < indexBytes) {
     slot.indices = ctx_.createBuffer(indexBytes + indexBytes / 2, gpu::MemoryKind::DeviceLocal,
-                                     std::string("viewer ") + name + " indices");
+                                     std::string("viewer ") + name + " indices",
+                                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
     rebind = true;
   }
   ctx_.upload(slot.vertices, vertices.data(), vertexBytes);
   ctx_.upload(slot.indices, indices.data(), indexBytes);
   if (rebind) {
-    VkDescriptorBufferInfo buffers[2] = {{slot.vertices.handle(), 0, VK_WHOLE_SIZE},
-                                         {slot.indices.handle(), 0, VK_WHOLE_SIZE}};
-    VkWriteDescriptorSet writes[2];
-    for (uint32_t i = 0; i < 2; ++i) {
-      writes[i] = vkStruct<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
-      writes[i].dstSet = slot.set;
-      writes[i].dstBinding = i;
-      writes[i].descriptorCount = 1;
-      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-      writes[i].pBufferInfo = &buffers[i];
-    }
-    vkUpdateDescriptorSets(ctx_.vkDevice(), 2, writes, 0, nullptr);
+    VkDescriptorBufferInfo buffer{slot.vertices.handle(), 0, VK_WHOLE_SIZE};
+    auto write = vkStruct<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
+    write.dstSet = slot.set;
+    write.dstBinding = 0;
+    write.descriptorCount = 1;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    write.pBufferInfo = &buffer;
+    vkUpdateDescriptorSets(ctx_.vkDevice(), 1, &write, 0, nullptr);
   }
 }
 
@@ -517,7 +512,8 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t image, const FrameParams& pa
     vkCmdPushConstants(cmd, pipelineLayout_,
                        VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push,
                        &push);
-    vkCmdDraw(cmd, slot.indexCount, 1, 0, 0);
+    vkCmdBindIndexBuffer(cmd, slot.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, slot.indexCount, 1, 0, 0, 0);
   };
   if (params.body == BodyMode::Solid)
     draw(meshOpaque_, Slot::Body, params.viewProj, glm::vec4(glm::vec3(params.bodyColour), 1.0f));
@@ -526,6 +522,7 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t image, const FrameParams& pa
     draw(meshTranslucent_, Slot::Body, params.viewProj, params.bodyColour);
   if (params.drawOverlay)
     draw(overlay_, Slot::Overlay, params.overlayViewProj, glm::vec4(1.0f));
+  draw(overlay_, Slot::Text, params.textViewProj, glm::vec4(1.0f));
   vkCmdEndRenderPass(cmd);
 
   if (screenshot) {

@@ -3,10 +3,10 @@
 // and three pipelines (shaded meshes opaque and translucent, and a flat overlay), all on the
 // project's runtime (compute/vk_context.h: the Context's device, queue and buffers).
 //
-// Meshes live in three slots (body, garment, overlay), each two storage buffers that the vertex
-// shaders pull from (shaders/viewer_shared.h). Frames are drawn synchronously: drawFrame submits,
-// presents and waits for the frame's fence, so slot contents may be replaced between any two
-// frames and a screenshot is read back from the frame just drawn. On lavapipe the "GPU" is the
+// Meshes live in four slots (body, garment, overlay, status text), each two storage buffers that
+// the vertex shaders pull from (shaders/viewer_shared.h). Frames are drawn synchronously: drawFrame
+// submits, presents and waits for the frame's fence, so slot contents may be replaced between any
+// two frames and a screenshot is read back from the frame just drawn. On lavapipe the "GPU" is the
 // same two CPU cores, so overlapping frames would buy nothing there.
 #include <cstdint>
 #include <vector>
@@ -28,8 +28,9 @@ struct DrawVertex {
   glm::vec4 b{0.0f};
 };
 
-enum class Slot : uint32_t { Body = 0, Garment = 1, Overlay = 2 };
-constexpr uint32_t kSlotCount = 3;
+// Overlay: in world metres, drawn with overlayViewProj; Text: in window pixels, with textViewProj.
+enum class Slot : uint32_t { Body = 0, Garment = 1, Overlay = 2, Text = 3 };
+constexpr uint32_t kSlotCount = 4;
 
 enum class BodyMode : uint8_t { Solid, Translucent, Hidden };
 
@@ -38,6 +39,7 @@ struct FrameParams {
   glm::vec4 eye{0.0f, 0.0f, 1.0f, 0.0f}; // DrawPush::eye
   glm::mat4 overlayViewProj{1.0f};       // overlay camera (the front view)
   bool drawOverlay = false;
+  glm::mat4 textViewProj{1.0f}; // window pixels (origin top left, y down) to clip space
   BodyMode body = BodyMode::Solid;
   glm::vec4 bodyColour{0.80f, 0.62f, 0.50f, 1.0f};    // linear RGB; alpha used when translucent
   glm::vec4 garmentColour{0.55f, 0.18f, 0.20f, 1.0f}; // linear RGBA

@@ -2,9 +2,11 @@
 // garment regenerated after every edit. Undo replays the remaining strokes from an empty outline,
 // which is the same path a sketch file takes (Outline::replay), so an undone state is exactly the
 // state those strokes give when loaded from a file.
+//
+// Regeneration results cycle through three OutlineGarments (shown, ready, being built) by swap,
+// so that buildOutlineGarment's 'into' overload keeps reusing their storage across strokes.
 #include "session.h"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -13,14 +15,6 @@
 #include "sdf.h"
 
 namespace gs::viewer {
-namespace {
-
-double msSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
-} // namespace
 
 Session::Session(Body body, const SessionOptions& options, gpu::Context* ctx)
     : body_(std::move(body)), options_(options), outline_(outlineOptions(options.settings)) {
@@ -28,6 +22,7 @@ Session::Session(Body body, const SessionOptions& options, gpu::Context* ctx)
   if (options_.gpuCompute) {
     if (!ctx)
       throw InputError("viewer: the GPU compute path needs a Vulkan context");
+    options_.background = false; // the renderer shares the queue (session.h)
     GridSpec grid = makeGridSpec(computeBounds(body_.mesh), options_.solver.field);
     ScalarField field = computeSdfCpu(body_.mesh, grid, options_.solver.sdf);
     gpuSolver_ = std::make_unique<gpu::OutlineGpuSolver>(*ctx, body_.mesh, std::move(field),
@@ -35,22 +30,29 @@ Session::Session(Body body, const SessionOptions& options, gpu::Context* ctx)
   } else {
     cpuSolver_ = std::make_unique<OutlineSolver>(body_.mesh, options_.solver);
   }
+  if (options_.background)
+    worker_ = std::thread([this] { workerLoop(); });
 }
 
-Session::~Session() = default;
-
-const BodyView& Session::bodyView(float pixel) {
-  return gpuSolver_ ? gpuSolver_->bodyView(pixel) : cpuSolver_->bodyView(pixel);
+Session::~Session() {
+  if (worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    worker_.join();
+  }
 }
 
 void Session::addStroke(const Polyline2& stroke) {
   strokes_.push_back(stroke);
   redo_.clear();
   EditResult result = outline_.addStroke(stroke);
-  status_ = std::string(gestureName(result.gesture.kind));
-  if (!result.gesture.reason.empty())
-    status_ += " (" + result.gesture.reason + ")";
-  regenerate();
+  std::string status = gestureName(result.gesture.kind);
+  if (result.gesture.kind == GestureKind::Ignored && !result.gesture.reason.empty())
+    status += " (" + result.gesture.reason + ")";
+  edited(status);
 }
 
 void Session::undo() {
@@ -59,8 +61,7 @@ void Session::undo() {
   redo_.push_back(std::move(strokes_.back()));
   strokes_.pop_back();
   rebuildOutline();
-  status_ = "undo";
-  regenerate();
+  edited("undo");
 }
 
 void Session::redo() {
@@ -69,8 +70,7 @@ void Session::redo() {
   strokes_.push_back(std::move(redo_.back()));
   redo_.pop_back();
   rebuildOutline();
-  status_ = "redo";
-  regenerate();
+  edited("redo");
 }
 
 void Session::rebuildOutline() {
@@ -78,43 +78,141 @@ void Session::rebuildOutline() {
   outline_.replay(strokes_);
 }
 
-void Session::regenerate() {
+void Session::edited(std::string status) {
+  ++editVersion_;
+  editTime_ = Clock::now();
+  editStatus_ = std::move(status);
   classes_.clear();
-  bool had = garment_.has_value();
   std::optional<ClosedOutline> closed = outline_.closedOutline();
   if (!closed) {
-    garment_.reset();
-    if (had)
-      ++garmentVersion_;
-    return;
-  }
-  auto start = std::chrono::steady_clock::now();
-  try {
-    std::vector<SegmentClass> classes = classifySegments(
-        *closed, bodyView(options_.garment.panel.pixel), options_.garment.panel.classify);
-    for (size_t i = 0; i < closed->segments.size(); ++i)
-      classes_.emplace_back(closed->segments[i].id, classes[i]);
-    Sketch current = sketch();
-    if (gpuSolver_) {
-      garment_ =
-          gpu::buildOutlineGarmentGpu(*gpuSolver_, current, nullptr, options_.garment, "viewer");
-    } else {
-      if (!garment_)
-        garment_.emplace();
-      buildOutlineGarment(*cpuSolver_, current, nullptr, options_.garment, "viewer", *garment_);
+    // Nothing to build: an open outline has no garment, now, whatever is still running.
+    if (worker_.joinable()) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending_.reset();
     }
-  } catch (const InputError& e) {
-    garment_.reset();
-    ++garmentVersion_;
-    status_ += std::string("; no garment: ") + e.what();
+    if (garment_) {
+      garment_.reset();
+      ++garmentVersion_;
+    }
+    publishedEdit_ = editVersion_;
+    garmentEditTime_ = editTime_;
+    status_ = editStatus_;
     return;
   }
-  lastRegenerationMs_ = msSince(start);
+  Job job{editVersion_, sketch(), std::move(*closed)};
+  if (worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending_ = std::move(job); // replaces an older request not started yet
+    }
+    wake_.notify_one();
+    status_ = editStatus_ + "; regenerating";
+    return;
+  }
+  Result result;
+  regenerate(job, result);
+  publish(result);
+}
+
+void Session::regenerate(const Job& job, Result& result) {
+  auto start = Clock::now();
+  result.edit = job.edit;
+  result.classes.clear();
+  result.error.clear();
+  result.ok = false;
+  try {
+    float pixel = options_.garment.panel.pixel;
+    const BodyView& view = gpuSolver_ ? gpuSolver_->bodyView(pixel) : cpuSolver_->bodyView(pixel);
+    std::vector<SegmentClass> classes =
+        classifySegments(job.outline, view, options_.garment.panel.classify);
+    for (size_t i = 0; i < job.outline.segments.size(); ++i)
+      result.classes.emplace_back(job.outline.segments[i].id, classes[i]);
+    if (gpuSolver_)
+      result.garment =
+          gpu::buildOutlineGarmentGpu(*gpuSolver_, job.sketch, nullptr, options_.garment, "viewer");
+    else
+      buildOutlineGarment(*cpuSolver_, job.sketch, nullptr, options_.garment, "viewer",
+                          result.garment);
+    result.ok = true;
+  } catch (const std::exception& e) {
+    // InputError (what is wrong with the outline) or a failure of the device; either way the
+    // user sees the message and the outline stays editable.
+    result.error = e.what();
+  }
+  result.ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+void Session::publish(Result& result) {
+  classes_ = result.classes;
+  if (result.ok) {
+    if (garment_)
+      std::swap(*garment_, result.garment);
+    else
+      garment_.emplace(std::move(result.garment));
+  } else {
+    garment_.reset();
+  }
   ++garmentVersion_;
+  publishedEdit_ = result.edit;
+  garmentEditTime_ = editTime_;
+  lastRegenerationMs_ = result.ms;
   char text[160];
-  std::snprintf(text, sizeof text, "; garment %zu triangles in %.0f ms (%s path)",
-                garment_->mesh.triangleCount(), lastRegenerationMs_, gpuSolver_ ? "GPU" : "CPU");
-  status_ += text;
+  if (result.ok)
+    std::snprintf(text, sizeof text, "; garment %zu triangles, %.0f ms (%s)",
+                  garment_->mesh.triangleCount(), result.ms, gpuSolver_ ? "GPU" : "CPU");
+  status_ = editStatus_ + (result.ok ? std::string(text) : "; no garment: " + result.error);
+}
+
+bool Session::poll() {
+  std::unique_ptr<Result> result;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    result = std::move(ready_);
+  }
+  if (!result)
+    return false;
+  bool current = result->edit == editVersion_;
+  if (current)
+    publish(*result);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!spare_)
+    spare_ = std::move(result);
+  return current;
+}
+
+void Session::waitIdle() {
+  while (busy()) {
+    if (poll())
+      continue;
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [&] { return ready_ != nullptr; });
+  }
+}
+
+void Session::workerLoop() {
+  for (;;) {
+    Job job;
+    std::unique_ptr<Result> result;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return stop_ || pending_.has_value(); });
+      if (stop_)
+        return;
+      job = std::move(*pending_);
+      pending_.reset();
+      result = spare_ ? std::move(spare_) : std::make_unique<Result>();
+    }
+    regenerate(job, *result);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (ready_ && !spare_)
+        spare_ = std::move(ready_); // an unpublished older result: superseded
+      ready_ = std::move(result);
+    }
+    done_.notify_all();
+    if (options_.onResult)
+      options_.onResult();
+  }
 }
 
 Sketch Session::sketch() const {
@@ -125,7 +223,8 @@ Sketch Session::sketch() const {
   return s;
 }
 
-void Session::exportGarment(const std::string& path, bool overwrite, bool withBody) const {
+void Session::exportGarment(const std::string& path, bool overwrite, bool withBody) {
+  waitIdle();
   if (!garment_)
     throw InputError(path + ": nothing to export: the outline is not a closed garment yet");
   if (!overwrite && std::filesystem::exists(path))

@@ -5,10 +5,24 @@
 // segments are classified by classifySegments (engine/classify.h), and the garment is
 // buildOutlineGarment's (engine/outline_garment.h), as in `garmentsketch outline`.
 //
+// Regeneration runs on a worker thread on the CPU path, so the window keeps drawing while a
+// garment is rebuilt: each edit bumps editVersion(); the worker always takes the newest closed
+// outline (older pending requests are dropped), and poll() publishes a result only if no edit came
+// after it. On the GPU path it runs synchronously in the edit, because the renderer and the
+// compute stages share the Context's one queue, which Vulkan does not let two threads use at once.
+//
+// Threads: every member function is called from one thread (the UI's); the worker touches only
+// the solver and its own job and result slots.
+//
 // Frames and units: metres, body (x, y) of the front view (engine/sketch.h).
+#include <chrono>
+#include <condition_variable>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "classify.h"
@@ -27,9 +41,15 @@ struct SessionOptions {
   OutlineGarmentOptions garment; // pixel size and stages
   SketchSettings settings;       // join distance, corner angle
   // Regenerate on the device's compute path (compute/outline_gpu.h) instead of the CPU reference;
-  // needs the context given to Session.
+  // needs the context given to Session. Always synchronous (see above).
   bool gpuCompute = false;
+  // CPU path: regenerate on a worker thread (false: synchronously in each edit).
+  bool background = true;
+  // Called on the worker thread when a result is ready for poll() (e.g. glfwPostEmptyEvent).
+  std::function<void()> onResult;
 };
+
+using Clock = std::chrono::steady_clock;
 
 class Session {
 public:
@@ -44,12 +64,23 @@ public:
   const std::vector<glm::vec3>& bodyNormals() const { return bodyNormals_; }
   const Outline& outline() const { return outline_; }
   const std::vector<Polyline2>& strokes() const { return strokes_; }
-  // Segment classes of the closed outline, keyed by segment id; empty while it is open.
+  // Segment classes of the closed outline, keyed by segment id of outline(); empty while it is
+  // open or while its regeneration is still running.
   const std::vector<std::pair<SegmentId, SegmentClass>>& segmentClasses() const { return classes_; }
-  // The garment of the closed outline; null while the outline is open or its garment failed.
+  // The garment last regenerated; null when the outline is open or its garment failed. While a
+  // regeneration runs this is still the previous edit's garment (busy() is true).
   const OutlineGarment* garment() const { return garment_ ? &*garment_ : nullptr; }
   // Bumped whenever garment() changes (to a new mesh or to none), so the renderer re-uploads.
   uint64_t garmentVersion() const { return garmentVersion_; }
+  uint64_t editVersion() const { return editVersion_; }
+  // True while the current edit's garment is being regenerated.
+  bool busy() const { return publishedEdit_ != editVersion_; }
+  // Publishes a finished regeneration of the current edit; true when anything shown changed.
+  bool poll();
+  // Blocks until the current edit's regeneration is published (poll() included).
+  void waitIdle();
+  // When the edit that garment() (or its absence) belongs to was made.
+  Clock::time_point garmentEditTime() const { return garmentEditTime_; }
   // One line on the last edit: the gesture, the regeneration time and triangle count, or why
   // there is no garment (the engine's InputError message).
   const std::string& status() const { return status_; }
@@ -63,15 +94,30 @@ public:
   void redo();
   // The sketch file of the current strokes (docs/sketch-format.md).
   Sketch sketch() const;
-  // Writes the garment (and the body with `withBody`) as glTF or OBJ by extension. Refuses, with
-  // InputError "<path>: exists", an existing file unless `overwrite`; InputError too when there
-  // is no garment.
-  void exportGarment(const std::string& path, bool overwrite, bool withBody) const;
+  // Writes the current edit's garment (and the body with `withBody`) as glTF or OBJ by extension,
+  // after waiting for its regeneration. Refuses, with InputError "<path>: exists; not overwritten",
+  // an existing file unless `overwrite`; InputError too when there is no garment.
+  void exportGarment(const std::string& path, bool overwrite, bool withBody);
 
 private:
+  struct Result {
+    uint64_t edit = 0;
+    bool ok = false;
+    std::string error;
+    double ms = 0.0;
+    std::vector<std::pair<SegmentId, SegmentClass>> classes;
+    OutlineGarment garment;
+  };
+  struct Job {
+    uint64_t edit = 0;
+    Sketch sketch;
+    ClosedOutline outline;
+  };
   void rebuildOutline();
-  void regenerate();
-  const BodyView& bodyView(float pixel);
+  void edited(std::string status); // after every edit: new version, regeneration requested
+  void regenerate(const Job& job, Result& result); // runs the engine; no member state but solvers
+  void publish(Result& result);
+  void workerLoop();
 
   Body body_;
   std::vector<glm::vec3> bodyNormals_;
@@ -83,8 +129,18 @@ private:
   std::vector<std::pair<SegmentId, SegmentClass>> classes_;
   std::optional<OutlineGarment> garment_;
   uint64_t garmentVersion_ = 0;
-  std::string status_;
+  uint64_t editVersion_ = 0, publishedEdit_ = 0;
+  Clock::time_point editTime_, garmentEditTime_;
+  std::string editStatus_, status_;
   double lastRegenerationMs_ = 0.0;
+
+  // Shared with the worker, under mutex_.
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::optional<Job> pending_;
+  std::unique_ptr<Result> ready_, spare_; // a finished result, and storage for the next one
+  bool stop_ = false;
+  std::thread worker_;
 };
 
 } // namespace gs::viewer

@@ -2,9 +2,10 @@
 // *.frag), shared by GLSL and C++: 32-bit scalars and vec4 only. The C++ side pins the layout with
 // static_assert in renderer.cpp.
 //
-// Vertices are pulled from storage buffers, not vertex attributes: binding 0 holds two vec4 per
+// Vertices are pulled from a storage buffer, not vertex attributes: binding 0 holds two vec4 per
 // vertex (mesh: position.xyz and normal.xyz; overlay: position.xyz and linear RGBA colour),
-// binding 1 one uint index per drawn corner (vkCmdDraw's vertex count = index count).
+// indexed by gl_VertexIndex of an indexed draw (uint32 index buffer), so that the post-transform
+// cache reuses shared vertices.
 #ifndef GS_VIEWER_SHARED_H
 #define GS_VIEWER_SHARED_H
 
