@@ -99,6 +99,10 @@ TEST_CASE("viewer replays the example skirt, undoes it and exports it", "[viewer
   int status = std::system(command.c_str());
   std::string output = readText(log);
   INFO(output);
+  if (output.find("cannot draw: no Vulkan") != std::string::npos) {
+    WARN("skipped: no Vulkan device to draw on");
+    return;
+  }
   REQUIRE(status == 0); // exit 3 would mean a validation message
 
   // The closed skirt: a garment on screen, two silhouettes and a border (the waist) classified.
