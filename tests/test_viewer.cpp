@@ -1,9 +1,12 @@
 // garmentsketch-viewer end to end under Xvfb and lavapipe: the example skirt's strokes, turned
 // into recorded mouse events, are replayed through the viewer's input path with the Vulkan
-// validation layer on. Checks that the garment appears on screen with its segments classified,
-// that undo removes it, that the export is a glTF the project's loader reads back with
-// triangles, and that a second export does not overwrite the first. Skips with a message when
-// the viewer was not built (no GLFW) or xvfb-run is missing.
+// validation layer on (the viewer exits 3 on any message). Checks that the garment appears on
+// screen with its segments classified, that undo removes it, that the export is a glTF the
+// project's loader reads back with triangles, that a second export does not overwrite the first,
+// and that the saved sketch holds the strokes drawn; and that the Vulkan regeneration path
+// (sharing the renderer's device and queue) shows the garment too. Skips with a message when the
+// viewer was not built (no GLFW), xvfb-run is missing or there is no Vulkan device.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -21,6 +24,8 @@
 #include "test_util.h"
 
 namespace {
+
+using nlohmann::json;
 
 struct PixelCounts {
   size_t garment = 0, silhouette = 0, border = 0, total = 0;
@@ -55,24 +60,9 @@ std::string readText(const std::string& path) {
   return s.str();
 }
 
-} // namespace
-
-TEST_CASE("viewer replays the example skirt, undoes it and exports it", "[viewer]") {
-#ifndef GS_VIEWER_EXE
-  WARN("skipped: garmentsketch-viewer was not built (GLFW not found)");
-  return;
-#else
-  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) {
-    WARN("skipped: xvfb-run is not installed (Debian package xvfb)");
-    return;
-  }
-  gs::test::TempFolder tmp;
-  gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
-  REQUIRE(skirt.front.strokes.size() == 3);
-
-  // Each stroke becomes a left-button drag, positions given in sketch metres (the viewer maps
-  // them to window pixels through its front view, then handles them as cursor moves).
-  using nlohmann::json;
+// The example skirt's strokes as left-button drags, positions in sketch metres (the viewer maps
+// them to window pixels through its front view, then handles them as cursor moves).
+json skirtDrags(const gs::Sketch& skirt) {
   json events = json::array();
   for (const gs::Polyline2& stroke : skirt.front.strokes) {
     events.push_back(
@@ -81,29 +71,69 @@ TEST_CASE("viewer replays the example skirt, undoes it and exports it", "[viewer
       events.push_back({{"type", "move"}, {"sketch", {stroke[i].x, stroke[i].y}}});
     events.push_back({{"type", "release"}, {"button", "left"}});
   }
-  std::string drawn = tmp.file("drawn.png"), undone = tmp.file("undone.png");
-  std::string glb = tmp.file("skirt.glb"), log = tmp.file("log.txt");
-  events.push_back({{"type", "screenshot"}, {"file", drawn}});
-  events.push_back({{"type", "key"}, {"key", "e"}, {"mods", {"ctrl"}}}); // export
-  events.push_back({{"type", "key"}, {"key", "z"}, {"mods", {"ctrl"}}}); // undo the last stroke
-  events.push_back({{"type", "screenshot"}, {"file", undone}});
-  events.push_back({{"type", "key"}, {"key", "y"}, {"mods", {"ctrl"}}}); // redo
-  events.push_back({{"type", "key"}, {"key", "e"}, {"mods", {"ctrl"}}}); // refused: exists
-  json file = {{"format", "garmentsketch-events"}, {"version", 1}, {"events", events}};
-  std::string eventsPath = tmp.file("events.json");
-  std::ofstream(eventsPath) << file.dump();
+  return events;
+}
 
-  std::string command = std::string("xvfb-run -a -s '-screen 0 1024x768x24' '") + GS_VIEWER_EXE +
-                        "' --validation --window 800x600 --replay '" + eventsPath + "' --export '" +
-                        glb + "' > '" + log + "' 2>&1";
-  int status = std::system(command.c_str());
-  std::string output = readText(log);
-  INFO(output);
-  if (output.find("cannot draw: no Vulkan") != std::string::npos) {
-    WARN("skipped: no Vulkan device to draw on");
-    return;
+json key(const char* name) {
+  return {{"type", "key"}, {"key", name}, {"mods", {"ctrl"}}};
+}
+
+struct Run {
+  bool skipped = false;
+  int status = 0;
+  std::string output;
+};
+
+// Runs the viewer under xvfb-run with validation on, replaying `events`, with `flags` added.
+Run runViewer(const gs::test::TempFolder& tmp, const json& events, const std::string& flags) {
+  Run run;
+#ifndef GS_VIEWER_EXE
+  (void)tmp, (void)events, (void)flags;
+  WARN("skipped: garmentsketch-viewer was not built (GLFW not found)");
+  run.skipped = true;
+#else
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) {
+    WARN("skipped: xvfb-run is not installed (Debian package xvfb)");
+    run.skipped = true;
+    return run;
   }
-  REQUIRE(status == 0); // exit 3 would mean a validation message
+  json file = {{"format", "garmentsketch-events"}, {"version", 1}, {"events", events}};
+  std::string eventsPath = tmp.file("events.json"), log = tmp.file("log.txt");
+  std::ofstream(eventsPath) << file.dump();
+  std::string command = std::string("xvfb-run -a -s '-screen 0 1024x768x24' '") + GS_VIEWER_EXE +
+                        "' --validation --window 800x600 --replay '" + eventsPath + "' " + flags +
+                        " > '" + log + "' 2>&1";
+  run.status = std::system(command.c_str());
+  run.output = readText(log);
+  if (run.output.find("cannot draw: no Vulkan") != std::string::npos) {
+    WARN("skipped: no Vulkan device to draw on");
+    run.skipped = true;
+  }
+#endif
+  return run;
+}
+
+} // namespace
+
+TEST_CASE("viewer replays the example skirt, undoes it, exports and saves it", "[viewer]") {
+  gs::test::TempFolder tmp;
+  gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
+  REQUIRE(skirt.front.strokes.size() == 3);
+  std::string drawn = tmp.file("drawn.png"), undone = tmp.file("undone.png");
+  std::string glb = tmp.file("skirt.glb"), saved = tmp.file("saved.json");
+  json events = skirtDrags(skirt);
+  events.push_back({{"type", "screenshot"}, {"file", drawn}});
+  events.push_back(key("e")); // export
+  events.push_back(key("s")); // save the sketch
+  events.push_back(key("z")); // undo the last stroke
+  events.push_back({{"type", "screenshot"}, {"file", undone}});
+  events.push_back(key("y")); // redo
+  events.push_back(key("e")); // refused: the file exists
+  Run run = runViewer(tmp, events, "--cpu --export '" + glb + "' --save '" + saved + "'");
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0); // exit 3 would mean a validation message
 
   // The closed skirt: a garment on screen, two silhouettes and a border (the waist) classified.
   PixelCounts withGarment = countPixels(drawn);
@@ -116,10 +146,39 @@ TEST_CASE("viewer replays the example skirt, undoes it and exports it", "[viewer
   CHECK(without.silhouette < 20);
   CHECK(without.border < 20);
 
-  // The export reads back through the project's loader, with triangles.
+  // The export reads back through the project's loader, with triangles; the second is refused.
   gs::Body exported = gs::loadBody(glb);
   CHECK(exported.mesh.triangleCount() > 1000);
-  CHECK(output.find("wrote " + glb) != std::string::npos);
-  CHECK(output.find(glb + " exists: not overwritten") != std::string::npos);
-#endif
+  CHECK(run.output.find("wrote " + glb) != std::string::npos);
+  CHECK(run.output.find(glb + " exists: not overwritten") != std::string::npos);
+
+  // The saved sketch holds the three strokes as drawn: each starts where the example's does
+  // (through window pixels and back, so within float rounding) and keeps most of its points (the
+  // viewer drops cursor moves under a pixel).
+  gs::Sketch back = gs::readSketch(saved);
+  REQUIRE(back.front.strokes.size() == 3);
+  for (size_t s = 0; s < 3; ++s) {
+    CAPTURE(s);
+    const gs::Polyline2& a = skirt.front.strokes[s];
+    const gs::Polyline2& b = back.front.strokes[s];
+    CHECK(std::abs(a[0].x - b[0].x) < 1e-5f);
+    CHECK(std::abs(a[0].y - b[0].y) < 1e-5f);
+    CHECK(b.size() * 10 >= a.size() * 8);
+    CHECK(b.size() <= a.size());
+  }
+}
+
+TEST_CASE("viewer regenerates on the Vulkan path next to its own drawing", "[viewer]") {
+  gs::test::TempFolder tmp;
+  gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
+  std::string drawn = tmp.file("drawn.png");
+  Run run = runViewer(tmp, skirtDrags(skirt), "--gpu --screenshot '" + drawn + "'");
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  CHECK(run.output.find("regeneration on the GPU") != std::string::npos);
+  PixelCounts counts = countPixels(drawn);
+  CHECK(counts.garment > counts.total / 50);
+  CHECK(counts.silhouette > 200);
 }

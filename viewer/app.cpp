@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include <GLFW/glfw3.h>
 
@@ -140,7 +141,7 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
     if (event.button == MouseButton::Left && drawing_) {
       drawing_ = false;
       if (stroke_.size() >= 2) {
-        pendingOverwrite_.clear();
+        pendingOverwriteKey_ = 0;
         session_.addStroke(stroke_);
         messages_.push_back("stroke " + std::to_string(session_.strokes().size()) + ": " +
                             session_.status());
@@ -166,11 +167,12 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
 void App::onKey(int key, int mods) {
   bool ctrl = (mods & GLFW_MOD_CONTROL) != 0;
   bool shift = (mods & GLFW_MOD_SHIFT) != 0;
-  bool exportKey = ctrl && key == GLFW_KEY_E;
-  if (!exportKey)
-    pendingOverwrite_.clear();
-  if (exportKey) {
+  if (!(ctrl && key == pendingOverwriteKey_))
+    pendingOverwriteKey_ = 0; // any other key cancels a pending overwrite
+  if (ctrl && key == GLFW_KEY_E) {
     exportGarment();
+  } else if (ctrl && key == GLFW_KEY_S) {
+    saveSketch();
   } else if (ctrl && (key == GLFW_KEY_Y || (key == GLFW_KEY_Z && shift))) {
     session_.redo();
     messages_.push_back("redo: " + session_.status());
@@ -195,21 +197,44 @@ void App::onKey(int key, int mods) {
   }
 }
 
+bool App::mayWrite(int key, const std::string& path, const char* keyName) {
+  bool confirmed = options_.overwrite || pendingOverwriteKey_ == key;
+  pendingOverwriteKey_ = 0;
+  if (confirmed || !std::filesystem::exists(path))
+    return true;
+  pendingOverwriteKey_ = key;
+  messages_.push_back(path + " exists: not overwritten; press " + keyName +
+                      " again to overwrite it");
+  return false;
+}
+
 void App::exportGarment() {
   const std::string& path = options_.exportPath;
-  bool overwrite = options_.overwrite || pendingOverwrite_ == path;
-  pendingOverwrite_.clear();
+  session_.waitIdle(); // export the garment of the last edit, not the one still on screen
+  if (!session_.garment()) {
+    pendingOverwriteKey_ = 0;
+    messages_.push_back("export: nothing to export, the outline is not a closed garment yet");
+    return;
+  }
+  if (!mayWrite(GLFW_KEY_E, path, "Ctrl+E"))
+    return;
   try {
-    session_.exportGarment(path, overwrite, options_.exportWithBody);
+    session_.exportGarment(path, true, options_.exportWithBody);
     messages_.push_back("wrote " + path);
   } catch (const InputError& e) {
-    if (!overwrite && session_.garment() &&
-        std::string(e.what()) == path + ": exists; not overwritten") {
-      pendingOverwrite_ = path;
-      messages_.push_back(path + " exists: not overwritten; press Ctrl+E again to overwrite it");
-    } else {
-      messages_.push_back(std::string("export failed: ") + e.what());
-    }
+    messages_.push_back(std::string("export failed: ") + e.what());
+  }
+}
+
+void App::saveSketch() {
+  const std::string& path = options_.savePath;
+  if (!mayWrite(GLFW_KEY_S, path, "Ctrl+S"))
+    return;
+  try {
+    writeSketch(session_.sketch(), path);
+    messages_.push_back("wrote " + path);
+  } catch (const InputError& e) {
+    messages_.push_back(std::string("save failed: ") + e.what());
   }
 }
 
@@ -273,9 +298,9 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
   // The status line at the top left, on a dark translucent band, and the key help below it.
   char frameText[40];
   std::snprintf(frameText, sizeof frameText, " | frame %.0f ms", frameMs_);
-  std::string lines[2] = {statusLine() + frameText,
-                          "Tab outline/orbit  F front  B body  Ctrl+Z/Y undo/redo  Ctrl+E export  "
-                          "F12 screenshot"};
+  std::string lines[2] = {
+      statusLine() + frameText,
+      "Tab mode  F front  B body  ^Z/^Y undo/redo  ^E export  ^S save  F12 screenshot"};
   constexpr float kScale = 1.5f, kMargin = 6.0f, kLineGap = 4.0f;
   std::vector<DrawVertex> text;
   std::vector<uint32_t> textIndices;

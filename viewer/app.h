@@ -5,9 +5,9 @@
 // Controls (docs/viewer.md): Tab switches between outline mode (the orthographic front view;
 // the left button draws strokes) and orbit mode (left drag orbits). In both, right or middle drag
 // pans and the wheel zooms. F resets to the front view, B cycles the body solid / translucent /
-// hidden, Ctrl+Z undoes a stroke, Ctrl+Y or Ctrl+Shift+Z redoes it, Ctrl+E exports the garment
-// (a second Ctrl+E in a row overwrites an existing file), F12 saves a screenshot, Escape drops the
-// stroke being drawn.
+// hidden, Ctrl+Z undoes a stroke, Ctrl+Y or Ctrl+Shift+Z redoes it, Ctrl+E exports the garment,
+// Ctrl+S saves the strokes as a sketch file (for either, a second press in a row overwrites an
+// existing file), F12 saves a screenshot, Escape drops the stroke being drawn.
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,7 +24,8 @@ enum class Mode { Outline, Orbit };
 
 struct AppOptions {
   std::string exportPath = "garment.glb";
-  bool overwrite = false; // exports may replace an existing file without asking again
+  std::string savePath = "sketch.json"; // Ctrl+S: the strokes as a sketch file
+  bool overwrite = false; // exports and saves may replace an existing file without asking
   bool exportWithBody = false;
   std::string screenshotPath = "screenshot.png"; // F12
 };
@@ -54,7 +55,11 @@ public:
 private:
   void onKey(int key, int mods);
   void resetView();
+  // False (with a message) when `path` exists and neither --overwrite nor a second Ctrl+key
+  // press in a row allows replacing it.
+  bool mayWrite(int key, const std::string& path, const char* keyName);
   void exportGarment();
+  void saveSketch();
   void buildOverlay(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
                     float metresPerPixel, float z) const;
 
@@ -68,8 +73,8 @@ private:
   glm::dvec2 cursor_{0.0};
   bool buttons_[3] = {false, false, false};
   bool drawing_ = false;
-  Polyline2 stroke_; // body (x, y) metres
-  std::string pendingOverwrite_;
+  Polyline2 stroke_;            // body (x, y) metres
+  int pendingOverwriteKey_ = 0; // Ctrl+<key> was refused for an existing file; again overwrites
   std::optional<std::string> screenshotRequest_;
   std::vector<std::string> messages_;
   double frameMs_ = 0.0;

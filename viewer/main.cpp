@@ -33,7 +33,8 @@ const char* const kHelp =
     "  --pixel M           pixel size of the sketch plane, metres (default 0.002)\n"
     "  --voxel M           voxel of the body's distance field, metres (default 0.01)\n"
     "  --export FILE       where Ctrl+E writes the garment, .glb/.gltf/.obj (default garment.glb)\n"
-    "  --overwrite         let exports replace an existing file without asking\n"
+    "  --save FILE.json    where Ctrl+S saves the strokes as a sketch file (default sketch.json)\n"
+    "  --overwrite         let exports and saves replace an existing file without asking\n"
     "  --with-body         export the body with the garment\n"
     "  --replay EVENTS     play recorded input events (docs/viewer-events.md), then exit\n"
     "  --screenshot PNG    after the replay (or for F12), save the frame there\n"
@@ -47,7 +48,7 @@ const char* const kHelp =
 
 struct Options {
   std::optional<std::string> body, sketch, replay, screenshot, device;
-  std::string exportPath = "garment.glb";
+  std::string exportPath = "garment.glb", savePath = "sketch.json";
   float pixel = 0.002f, voxel = 0.01f;
   int width = 1024, height = 768;
   bool overwrite = false, withBody = false, keepOpen = false, validation = false;
@@ -86,6 +87,8 @@ Options parseArgs(int argc, char** argv) {
       o.screenshot = value();
     } else if (a == "--export") {
       o.exportPath = value();
+    } else if (a == "--save") {
+      o.savePath = value();
     } else if (a == "--device") {
       o.device = value();
     } else if (a == "--pixel") {
@@ -267,6 +270,7 @@ int run(int argc, char** argv) {
 
   AppOptions appOptions;
   appOptions.exportPath = o.exportPath;
+  appOptions.savePath = o.savePath;
   appOptions.overwrite = o.overwrite;
   appOptions.exportWithBody = o.withBody;
   if (o.screenshot)

@@ -92,7 +92,8 @@ public:
   bool canRedo() const { return !redo_.empty(); }
   void undo();
   void redo();
-  // The sketch file of the current strokes (docs/sketch-format.md).
+  // The sketch file of the current strokes (docs/sketch-format.md); `garmentsketch outline
+  // --sketch` builds the same garment from it.
   Sketch sketch() const;
   // Writes the current edit's garment (and the body with `withBody`) as glTF or OBJ by extension,
   // after waiting for its regeneration. Refuses, with InputError "<path>: exists; not overwritten",
