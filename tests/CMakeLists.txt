@@ -31,3 +31,10 @@ if(TARGET garmentsketch-viewer)
     GS_VIEWER_EXE="$<TARGET_FILE:garmentsketch-viewer>")
   add_dependencies(test_viewer garmentsketch-viewer)
 endif()
+# The same viewer driven through its real window with xdotool (exit 77 = skipped).
+if(TARGET garmentsketch-viewer)
+  add_test(NAME viewer_xdotool COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_viewer_xdotool.sh
+    $<TARGET_FILE:garmentsketch-viewer> $<TARGET_FILE:garmentsketch>)
+  set_tests_properties(viewer_xdotool PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "VK_LOADER_DEBUG=none")
+endif()

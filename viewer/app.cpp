@@ -173,6 +173,8 @@ void App::onKey(int key, int mods) {
     exportGarment();
   } else if (ctrl && key == GLFW_KEY_S) {
     saveSketch();
+  } else if (ctrl && key == GLFW_KEY_Q) {
+    quit_ = true;
   } else if (ctrl && (key == GLFW_KEY_Y || (key == GLFW_KEY_Z && shift))) {
     session_.redo();
     messages_.push_back("redo: " + session_.status());

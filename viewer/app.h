@@ -7,7 +7,7 @@
 // pans and the wheel zooms. F resets to the front view, B cycles the body solid / translucent /
 // hidden, Ctrl+Z undoes a stroke, Ctrl+Y or Ctrl+Shift+Z redoes it, Ctrl+E exports the garment,
 // Ctrl+S saves the strokes as a sketch file (for either, a second press in a row overwrites an
-// existing file), F12 saves a screenshot, Escape drops the stroke being drawn.
+// existing file), F12 saves a screenshot, Escape drops the stroke being drawn, Ctrl+Q quits.
 #include <memory>
 #include <optional>
 #include <string>
@@ -38,11 +38,17 @@ public:
   void handle(const InputEvent& event, glm::vec2 windowSize);
   // The frame to draw for a framebuffer of `framebuffer` pixels; uploads changed meshes.
   FrameParams frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 framebuffer);
+  // The front view's mapping for a window of `windowSize`: sketch = origin + scale * (x, -y) for
+  // window pixel (x, y) (printed at startup for scripts that drive the window, docs/viewer.md).
+  glm::vec2 frontOrigin(glm::vec2 windowSize) const { return front_.toSketch({0, 0}, windowSize); }
+  float frontScale(glm::vec2 windowSize) const { return front_.metresPerPixel(windowSize); }
   // Window coordinates of a sketch point through the current front view (replayed "sketch"
   // positions).
   glm::vec2 sketchToWindow(glm::vec2 sketch, glm::vec2 windowSize) const;
 
   Mode mode() const { return mode_; }
+  // Ctrl+Q was pressed: the window should close.
+  bool quitRequested() const { return quit_; }
   // A screenshot asked for (F12 or a replayed screenshot event) and not yet taken: its file.
   std::optional<std::string> takeScreenshotRequest();
   // One line for the title bar: the mode, the last edit and the regeneration.
@@ -78,6 +84,7 @@ private:
   std::optional<std::string> screenshotRequest_;
   std::vector<std::string> messages_;
   double frameMs_ = 0.0;
+  bool quit_ = false;
   bool bodyUploaded_ = false;
   uint64_t garmentVersion_ = ~uint64_t(0);
 };

@@ -286,6 +286,11 @@ int run(int argc, char** argv) {
     Loop loop{&app, window};
     glfwSetWindowUserPointer(window, &loop);
     installCallbacks(window);
+    glm::vec2 origin = app.frontOrigin(loop.windowSize());
+    std::printf("front view: window %.0fx%.0f, pixel (0, 0) at %.6f %.6f m, %.8f m per pixel\n",
+                loop.windowSize().x, loop.windowSize().y, origin.x, origin.y,
+                app.frontScale(loop.windowSize()));
+    std::fflush(stdout);
 
     uint64_t shownGarment = session.garmentVersion();
     size_t next = 0;
@@ -324,6 +329,8 @@ int run(int argc, char** argv) {
       } else {
         glfwPollEvents();
       }
+      if (app.quitRequested())
+        glfwSetWindowShouldClose(window, GLFW_TRUE);
       if (session.poll())
         loop.dirty = true;
       printMessages(app);
