@@ -182,3 +182,36 @@ TEST_CASE("viewer regenerates on the Vulkan path next to its own drawing", "[vie
   CHECK(counts.garment > counts.total / 50);
   CHECK(counts.silhouette > 200);
 }
+
+TEST_CASE("viewer opens dropped sketch and body files", "[viewer]") {
+  gs::test::TempFolder tmp;
+  std::string dress = tmp.file("dress.png"), moved = tmp.file("moved.png");
+  std::vector<std::string> bodies = gs::test::sharedBodies();
+  json events = json::array();
+  events.push_back(
+      {{"type", "drop"}, {"files", {std::string(GS_SOURCE_DIR) + "/examples/dress.json"}}});
+  events.push_back({{"type", "screenshot"}, {"file", dress}});
+  if (!bodies.empty()) {
+    events.push_back({{"type", "drop"}, {"files", {bodies.back()}}});
+    events.push_back({{"type", "screenshot"}, {"file", moved}});
+  } else {
+    WARN("no shared bodies: only the sketch drop is checked");
+  }
+  events.push_back({{"type", "drop"}, {"files", {tmp.file("missing.glb")}}});
+  Run run = runViewer(tmp, events, "--cpu");
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  // The dress sketch replaces the (empty) strokes and its garment appears.
+  CHECK(run.output.find("dress.json: 4 strokes") != std::string::npos);
+  PixelCounts counts = countPixels(dress);
+  CHECK(counts.garment > counts.total / 30);
+  if (!bodies.empty()) {
+    // The new body keeps the strokes, and the dress is regenerated on it.
+    PixelCounts onBody = countPixels(moved);
+    CHECK(onBody.garment > onBody.total / 30);
+  }
+  // A file that cannot be opened is reported and changes nothing.
+  CHECK(run.output.find("cannot open " + tmp.file("missing.glb")) != std::string::npos);
+}

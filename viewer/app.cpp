@@ -74,8 +74,25 @@ void meshVertices(const std::vector<glm::vec3>& positions, const std::vector<glm
 } // namespace
 
 App::App(Session& session, const AppOptions& options)
-    : session_(session), options_(options), bounds_(computeBounds(session.body().mesh)) {
+    : session_(&session), options_(options), bounds_(computeBounds(session.body().mesh)) {
   resetView();
+}
+
+void App::setSession(Session& session) {
+  session_ = &session;
+  bounds_ = computeBounds(session.body().mesh);
+  bodyUploaded_ = false;
+  garmentVersion_ = ~uint64_t(0);
+  drawing_ = false;
+  stroke_.clear();
+  pendingOverwriteKey_ = 0;
+  resetView();
+}
+
+std::vector<std::string> App::takeDroppedFiles() {
+  std::vector<std::string> files = std::move(dropped_);
+  dropped_.clear();
+  return files;
 }
 
 void App::resetView() {
@@ -101,9 +118,9 @@ std::vector<std::string> App::takeMessages() {
 
 std::string App::statusLine() const {
   std::string line = mode_ == Mode::Outline ? "outline mode" : "orbit mode";
-  line += " | " + std::to_string(session_.strokes().size()) + " strokes";
-  if (!session_.status().empty())
-    line += " | " + session_.status();
+  line += " | " + std::to_string(session_->strokes().size()) + " strokes";
+  if (!session_->status().empty())
+    line += " | " + session_->status();
   return line;
 }
 
@@ -142,9 +159,9 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
       drawing_ = false;
       if (stroke_.size() >= 2) {
         pendingOverwriteKey_ = 0;
-        session_.addStroke(stroke_);
-        messages_.push_back("stroke " + std::to_string(session_.strokes().size()) + ": " +
-                            session_.status());
+        session_->addStroke(stroke_);
+        messages_.push_back("stroke " + std::to_string(session_->strokes().size()) + ": " +
+                            session_->status());
       }
       stroke_.clear();
     }
@@ -161,6 +178,9 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
   case EventType::Screenshot:
     screenshotRequest_ = event.file;
     break;
+  case EventType::Drop:
+    dropped_.insert(dropped_.end(), event.files.begin(), event.files.end());
+    break;
   }
 }
 
@@ -176,11 +196,11 @@ void App::onKey(int key, int mods) {
   } else if (ctrl && key == GLFW_KEY_Q) {
     quit_ = true;
   } else if (ctrl && (key == GLFW_KEY_Y || (key == GLFW_KEY_Z && shift))) {
-    session_.redo();
-    messages_.push_back("redo: " + session_.status());
+    session_->redo();
+    messages_.push_back("redo: " + session_->status());
   } else if (ctrl && key == GLFW_KEY_Z) {
-    session_.undo();
-    messages_.push_back("undo: " + session_.status());
+    session_->undo();
+    messages_.push_back("undo: " + session_->status());
   } else if (key == GLFW_KEY_TAB) {
     mode_ = mode_ == Mode::Outline ? Mode::Orbit : Mode::Outline;
     drawing_ = false;
@@ -212,8 +232,8 @@ bool App::mayWrite(int key, const std::string& path, const char* keyName) {
 
 void App::exportGarment() {
   const std::string& path = options_.exportPath;
-  session_.waitIdle(); // export the garment of the last edit, not the one still on screen
-  if (!session_.garment()) {
+  session_->waitIdle(); // export the garment of the last edit, not the one still on screen
+  if (!session_->garment()) {
     pendingOverwriteKey_ = 0;
     messages_.push_back("export: nothing to export, the outline is not a closed garment yet");
     return;
@@ -221,7 +241,7 @@ void App::exportGarment() {
   if (!mayWrite(GLFW_KEY_E, path, "Ctrl+E"))
     return;
   try {
-    session_.exportGarment(path, true, options_.exportWithBody);
+    session_->exportGarment(path, true, options_.exportWithBody);
     messages_.push_back("wrote " + path);
   } catch (const InputError& e) {
     messages_.push_back(std::string("export failed: ") + e.what());
@@ -233,7 +253,7 @@ void App::saveSketch() {
   if (!mayWrite(GLFW_KEY_S, path, "Ctrl+S"))
     return;
   try {
-    writeSketch(session_.sketch(), path);
+    writeSketch(session_->sketch(), path);
     messages_.push_back("wrote " + path);
   } catch (const InputError& e) {
     messages_.push_back(std::string("save failed: ") + e.what());
@@ -242,8 +262,8 @@ void App::saveSketch() {
 
 void App::buildOverlay(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
                        float metresPerPixel, float z) const {
-  const Outline& outline = session_.outline();
-  const auto& classes = session_.segmentClasses();
+  const Outline& outline = session_->outline();
+  const auto& classes = session_->segmentClasses();
   for (const auto& [id, segment] : outline.segments()) {
     glm::vec4 colour = kOpenColour;
     for (const auto& [classified, kind] : classes)
@@ -261,13 +281,13 @@ void App::buildOverlay(std::vector<DrawVertex>& vertices, std::vector<uint32_t>&
 FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 framebuffer) {
   std::vector<DrawVertex> vertices;
   if (!bodyUploaded_) {
-    meshVertices(session_.body().mesh.positions, session_.bodyNormals(), vertices);
-    renderer.setMesh(Slot::Body, vertices, session_.body().mesh.indices);
+    meshVertices(session_->body().mesh.positions, session_->bodyNormals(), vertices);
+    renderer.setMesh(Slot::Body, vertices, session_->body().mesh.indices);
     bodyUploaded_ = true;
   }
-  if (garmentVersion_ != session_.garmentVersion()) {
-    garmentVersion_ = session_.garmentVersion();
-    if (const OutlineGarment* garment = session_.garment()) {
+  if (garmentVersion_ != session_->garmentVersion()) {
+    garmentVersion_ = session_->garmentVersion();
+    if (const OutlineGarment* garment = session_->garment()) {
       meshVertices(garment->mesh.positions, garment->normals, vertices);
       renderer.setMesh(Slot::Garment, vertices, garment->mesh.indices);
     } else {

@@ -46,6 +46,11 @@ public:
   // positions).
   glm::vec2 sketchToWindow(glm::vec2 sketch, glm::vec2 windowSize) const;
 
+  // Switches to another session (a new body), resetting the views to it.
+  void setSession(Session& session);
+  // Files dropped on the window (or replayed drops) not yet opened; cleared by the call. Opening
+  // them needs a new Session for a body, which main() builds.
+  std::vector<std::string> takeDroppedFiles();
   Mode mode() const { return mode_; }
   // Ctrl+Q was pressed: the window should close.
   bool quitRequested() const { return quit_; }
@@ -69,7 +74,7 @@ private:
   void buildOverlay(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
                     float metresPerPixel, float z) const;
 
-  Session& session_;
+  Session* session_;
   AppOptions options_;
   Mode mode_ = Mode::Outline;
   BodyMode bodyMode_ = BodyMode::Solid;
@@ -82,6 +87,7 @@ private:
   Polyline2 stroke_;            // body (x, y) metres
   int pendingOverwriteKey_ = 0; // Ctrl+<key> was refused for an existing file; again overwrites
   std::optional<std::string> screenshotRequest_;
+  std::vector<std::string> dropped_;
   std::vector<std::string> messages_;
   double frameMs_ = 0.0;
   bool quit_ = false;

@@ -3,6 +3,7 @@
 // (replay.h) both produce these and hand them to App::handle, so a replayed session takes exactly
 // the path that live mouse and keyboard input takes.
 #include <string>
+#include <vector>
 
 #include <glm/vec2.hpp>
 
@@ -15,6 +16,7 @@ enum class EventType {
   Scroll,     // wheel by `scroll` (y > 0: away from the user, i.e. zoom in)
   Key,        // `key` pressed with `mods`
   Screenshot, // replay only: save the next drawn frame to `file`
+  Drop,       // `files` dropped on the window: a body (.glb, .gltf, .obj) or a sketch (.json)
 };
 
 enum class MouseButton { Left = 0, Right = 1, Middle = 2 };
@@ -27,6 +29,7 @@ struct InputEvent {
   int key = 0;  // a GLFW_KEY_* code
   int mods = 0; // GLFW_MOD_* bits
   std::string file;
+  std::vector<std::string> files;
 };
 
 } // namespace gs::viewer

@@ -1,10 +1,12 @@
 // garmentsketch-viewer: the interactive viewer (docs/viewer.md). Sets up the window, the Vulkan
 // context, the session and the renderer, then runs the event loop: live GLFW input and --replay
 // events both go through App::handle.
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -188,6 +190,13 @@ void installCallbacks(GLFWwindow* window) {
   });
   glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { loopOf(w)->dirty = true; });
   glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) { loopOf(w)->dirty = true; });
+  glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {
+    InputEvent e;
+    e.type = EventType::Drop;
+    for (int i = 0; i < count; ++i)
+      e.files.push_back(paths[i]);
+    loopOf(w)->handle(e);
+  });
 }
 
 // A replayed event ends a batch (one drawn frame) when it completes an action: a stroke, a key,
@@ -200,6 +209,18 @@ void printMessages(App& app) {
   for (const std::string& m : app.takeMessages())
     std::printf("%s\n", m.c_str());
   std::fflush(stdout);
+}
+
+std::unique_ptr<Session> openSession(Body body, const SessionOptions& options, gpu::Context* ctx) {
+  auto start = std::chrono::steady_clock::now();
+  std::string name = body.name;
+  size_t triangles = body.mesh.triangleCount();
+  auto session = std::make_unique<Session>(std::move(body), options, ctx);
+  std::printf(
+      "body '%s': %zu triangles, distance field in %.0f ms\n", name.c_str(), triangles,
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  std::fflush(stdout);
+  return session;
 }
 
 int run(int argc, char** argv) {
@@ -261,12 +282,7 @@ int run(int argc, char** argv) {
   sessionOptions.onResult = [] { glfwPostEmptyEvent(); }; // wakes glfwWaitEvents (thread-safe)
   if (initial)
     sessionOptions.settings = initial->settings;
-  auto start = std::chrono::steady_clock::now();
-  Session session(std::move(body), sessionOptions, ctx.get());
-  std::printf(
-      "body '%s': %zu triangles, distance field in %.0f ms\n", session.body().name.c_str(),
-      session.body().mesh.triangleCount(),
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  std::unique_ptr<Session> session = openSession(std::move(body), sessionOptions, ctx.get());
 
   AppOptions appOptions;
   appOptions.exportPath = o.exportPath;
@@ -275,10 +291,34 @@ int run(int argc, char** argv) {
   appOptions.exportWithBody = o.withBody;
   if (o.screenshot)
     appOptions.screenshotPath = *o.screenshot;
-  App app(session, appOptions);
+  App app(*session, appOptions);
   if (initial)
-    for (const Polyline2& stroke : initial->front.strokes)
-      session.addStroke(stroke);
+    session->replaceStrokes(initial->front.strokes, "opened " + *o.sketch);
+
+  // A dropped body replaces the session (a new distance field: the window waits for it) and
+  // keeps the strokes; a dropped sketch replaces the strokes. Faults become messages.
+  auto openDropped = [&](const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext)
+      c = char(std::tolower(static_cast<unsigned char>(c)));
+    try {
+      if (ext == ".json") {
+        Sketch sketch = readSketch(path);
+        session->replaceStrokes(sketch.front.strokes, "opened " + path);
+        std::printf("opened %s: %zu strokes\n", path.c_str(), sketch.front.strokes.size());
+      } else {
+        Body dropped = loadBody(path);
+        std::vector<Polyline2> strokes = session->strokes();
+        session->waitIdle(); // the worker must not be inside the old solver when it goes
+        std::unique_ptr<Session> next = openSession(std::move(dropped), sessionOptions, ctx.get());
+        app.setSession(*next);
+        session = std::move(next);
+        session->replaceStrokes(std::move(strokes), "opened " + path);
+      }
+    } catch (const std::exception& e) {
+      std::printf("cannot open %s: %s\n", path.c_str(), e.what());
+    }
+  };
 
   int status = 0;
   {
@@ -292,7 +332,8 @@ int run(int argc, char** argv) {
                 app.frontScale(loop.windowSize()));
     std::fflush(stdout);
 
-    uint64_t shownGarment = session.garmentVersion();
+    uint64_t shownGarment = session->garmentVersion();
+    const Session* shownSession = session.get();
     size_t next = 0;
     bool replaying = o.replay.has_value();
     bool finalShot = false;
@@ -301,7 +342,7 @@ int run(int argc, char** argv) {
       // A replay waits for each regeneration before its next event, so that what it shows and
       // exports does not depend on the machine's speed; live input never waits.
       if (replaying)
-        session.waitIdle();
+        session->waitIdle();
       if (replaying && next < replay.size()) {
         glfwPollEvents();
         while (next < replay.size()) {
@@ -329,9 +370,13 @@ int run(int argc, char** argv) {
       } else {
         glfwPollEvents();
       }
+      for (const std::string& file : app.takeDroppedFiles()) {
+        openDropped(file);
+        loop.dirty = true;
+      }
       if (app.quitRequested())
         glfwSetWindowShouldClose(window, GLFW_TRUE);
-      if (session.poll())
+      if (session->poll())
         loop.dirty = true;
       printMessages(app);
       if (!loop.dirty)
@@ -349,15 +394,17 @@ int run(int argc, char** argv) {
               .count();
       if (drawn) {
         loop.dirty = false;
-        if (shownGarment != session.garmentVersion() && !session.busy()) {
-          shownGarment = session.garmentVersion();
-          if (session.garment())
+        if ((shownGarment != session->garmentVersion() || shownSession != session.get()) &&
+            !session->busy()) {
+          shownGarment = session->garmentVersion();
+          shownSession = session.get();
+          if (session->garment())
             std::printf(
                 "garment on screen %.0f ms after the edit (regeneration %.0f ms, frame "
                 "%.0f ms)\n",
-                std::chrono::duration<double, std::milli>(Clock::now() - session.garmentEditTime())
+                std::chrono::duration<double, std::milli>(Clock::now() - session->garmentEditTime())
                     .count(),
-                session.lastRegenerationMs(), frameMs);
+                session->lastRegenerationMs(), frameMs);
         }
         if (shotFile) {
           writePng(shot, *shotFile);

@@ -141,6 +141,15 @@ std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string&
             throw InputError(where + ": unknown modifier (ctrl, shift or alt)");
         }
       }
+    } else if (type == "drop") {
+      ev.type = EventType::Drop;
+      if (!e.contains("files") || !e["files"].is_array() || e["files"].empty())
+        throw InputError(where + ": a drop needs \"files\", an array of paths");
+      for (const json& f : e["files"]) {
+        if (!f.is_string())
+          throw InputError(where + ": \"files\" must hold strings");
+        ev.files.push_back(f.get<std::string>());
+      }
     } else if (type == "screenshot") {
       ev.type = EventType::Screenshot;
       ev.file = e.value("file", std::string());

@@ -73,6 +73,13 @@ void Session::redo() {
   edited("redo");
 }
 
+void Session::replaceStrokes(std::vector<Polyline2> strokes, std::string status) {
+  strokes_ = std::move(strokes);
+  redo_.clear();
+  rebuildOutline();
+  edited(std::move(status));
+}
+
 void Session::rebuildOutline() {
   outline_ = Outline(outlineOptions(options_.settings));
   outline_.replay(strokes_);

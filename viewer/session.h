@@ -92,6 +92,9 @@ public:
   bool canRedo() const { return !redo_.empty(); }
   void undo();
   void redo();
+  // Replaces all strokes (an opened sketch file, or the strokes carried to a new body) as one
+  // edit; the redo history is cleared. `status` names it ("opened dress.json").
+  void replaceStrokes(std::vector<Polyline2> strokes, std::string status);
   // The sketch file of the current strokes (docs/sketch-format.md); `garmentsketch outline
   // --sketch` builds the same garment from it.
   Sketch sketch() const;
