@@ -100,7 +100,11 @@ Run runViewer(const gs::test::TempFolder& tmp, const json& events, const std::st
   json file = {{"format", "garmentsketch-events"}, {"version", 1}, {"events", events}};
   std::string eventsPath = tmp.file("events.json"), log = tmp.file("log.txt");
   std::ofstream(eventsPath) << file.dump();
-  std::string command = std::string("xvfb-run -a -s '-screen 0 1024x768x24' '") + GS_VIEWER_EXE +
+  // Under AddressSanitizer (scripts/test-sanitize.sh) leak checking is off for the viewer only:
+  // LeakSanitizer reports about 100 bytes from a module that is unloaded before exit (one the
+  // window system loads at run time), which no suppression can name. Memory errors still abort.
+  std::string command = std::string("ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" ") +
+                        "xvfb-run -a -s '-screen 0 1024x768x24' '" + GS_VIEWER_EXE +
                         "' --validation --window 800x600 --replay '" + eventsPath + "' " + flags +
                         " > '" + log + "' 2>&1";
   run.status = std::system(command.c_str());
