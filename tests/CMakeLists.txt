@@ -23,3 +23,18 @@ endforeach()
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:garmentsketch>
   ${PROJECT_SOURCE_DIR})
+
+# The viewer test drives garmentsketch-viewer under Xvfb; without GLFW it reports a skip.
+target_link_libraries(test_viewer PRIVATE nlohmann_json::nlohmann_json)
+if(TARGET garmentsketch-viewer)
+  target_compile_definitions(test_viewer PRIVATE
+    GS_VIEWER_EXE="$<TARGET_FILE:garmentsketch-viewer>")
+  add_dependencies(test_viewer garmentsketch-viewer)
+endif()
+# The same viewer driven through its real window with xdotool (exit 77 = skipped).
+if(TARGET garmentsketch-viewer)
+  add_test(NAME viewer_xdotool COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_viewer_xdotool.sh
+    $<TARGET_FILE:garmentsketch-viewer> $<TARGET_FILE:garmentsketch>)
+  set_tests_properties(viewer_xdotool PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "VK_LOADER_DEBUG=none")
+endif()

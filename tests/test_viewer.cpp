@@ -1,0 +1,221 @@
+// garmentsketch-viewer end to end under Xvfb and lavapipe: the example skirt's strokes, turned
+// into recorded mouse events, are replayed through the viewer's input path with the Vulkan
+// validation layer on (the viewer exits 3 on any message). Checks that the garment appears on
+// screen with its segments classified, that undo removes it, that the export is a glTF the
+// project's loader reads back with triangles, that a second export does not overwrite the first,
+// and that the saved sketch holds the strokes drawn; and that the Vulkan regeneration path
+// (sharing the renderer's device and queue) shows the garment too. Skips with a message when the
+// viewer was not built (no GLFW), xvfb-run is missing or there is no Vulkan device.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#define STB_IMAGE_IMPLEMENTATION
+#include <stb/stb_image.h>
+
+#include "body_io.h"
+#include "sketch.h"
+#include "test_util.h"
+
+namespace {
+
+using nlohmann::json;
+
+struct PixelCounts {
+  size_t garment = 0, silhouette = 0, border = 0, total = 0;
+};
+
+// Counts pixels by colour class. The garment's linear (0.55, 0.18, 0.20) stays clearly red with
+// green and blue alike under any shading; the overlay's silhouette orange has much more green than
+// blue and the border blue is blue-dominated; the body (skin) and background are far less red.
+PixelCounts countPixels(const std::string& path) {
+  int w = 0, h = 0, channels = 0;
+  unsigned char* data = stbi_load(path.c_str(), &w, &h, &channels, 3);
+  REQUIRE(data != nullptr);
+  PixelCounts counts;
+  counts.total = size_t(w) * size_t(h);
+  for (size_t i = 0; i < counts.total; ++i) {
+    int r = data[3 * i], g = data[3 * i + 1], b = data[3 * i + 2];
+    if (r > 60 && r * 100 > g * 135 && r * 100 > b * 135 && std::abs(g - b) * 4 < r)
+      ++counts.garment;
+    if (r > 200 && g > 120 && g < 200 && b < 90)
+      ++counts.silhouette;
+    if (b > 150 && r < 80 && g < 160)
+      ++counts.border;
+  }
+  stbi_image_free(data);
+  return counts;
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The example skirt's strokes as left-button drags, positions in sketch metres (the viewer maps
+// them to window pixels through its front view, then handles them as cursor moves).
+json skirtDrags(const gs::Sketch& skirt) {
+  json events = json::array();
+  for (const gs::Polyline2& stroke : skirt.front.strokes) {
+    events.push_back(
+        {{"type", "press"}, {"button", "left"}, {"sketch", {stroke[0].x, stroke[0].y}}});
+    for (size_t i = 1; i < stroke.size(); ++i)
+      events.push_back({{"type", "move"}, {"sketch", {stroke[i].x, stroke[i].y}}});
+    events.push_back({{"type", "release"}, {"button", "left"}});
+  }
+  return events;
+}
+
+json key(const char* name) {
+  return {{"type", "key"}, {"key", name}, {"mods", {"ctrl"}}};
+}
+
+struct Run {
+  bool skipped = false;
+  int status = 0;
+  std::string output;
+};
+
+// Runs the viewer under xvfb-run with validation on, replaying `events`, with `flags` added.
+Run runViewer(const gs::test::TempFolder& tmp, const json& events, const std::string& flags) {
+  Run run;
+#ifndef GS_VIEWER_EXE
+  (void)tmp, (void)events, (void)flags;
+  WARN("skipped: garmentsketch-viewer was not built (GLFW not found)");
+  run.skipped = true;
+#else
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0) {
+    WARN("skipped: xvfb-run is not installed (Debian package xvfb)");
+    run.skipped = true;
+    return run;
+  }
+  json file = {{"format", "garmentsketch-events"}, {"version", 1}, {"events", events}};
+  std::string eventsPath = tmp.file("events.json"), log = tmp.file("log.txt");
+  std::ofstream(eventsPath) << file.dump();
+  // Under AddressSanitizer (scripts/test-sanitize.sh) leak checking is off for the viewer only:
+  // LeakSanitizer reports about 100 bytes from a module that is unloaded before exit (one the
+  // window system loads at run time), which no suppression can name. Memory errors still abort.
+  std::string command = std::string("ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" ") +
+                        "xvfb-run -a -s '-screen 0 1024x768x24' '" + GS_VIEWER_EXE +
+                        "' --validation --window 800x600 --replay '" + eventsPath + "' " + flags +
+                        " > '" + log + "' 2>&1";
+  run.status = std::system(command.c_str());
+  run.output = readText(log);
+  if (run.output.find("cannot draw: no Vulkan") != std::string::npos) {
+    WARN("skipped: no Vulkan device to draw on");
+    run.skipped = true;
+  }
+#endif
+  return run;
+}
+
+} // namespace
+
+TEST_CASE("viewer replays the example skirt, undoes it, exports and saves it", "[viewer]") {
+  gs::test::TempFolder tmp;
+  gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
+  REQUIRE(skirt.front.strokes.size() == 3);
+  std::string drawn = tmp.file("drawn.png"), undone = tmp.file("undone.png");
+  std::string glb = tmp.file("skirt.glb"), saved = tmp.file("saved.json");
+  json events = skirtDrags(skirt);
+  events.push_back({{"type", "screenshot"}, {"file", drawn}});
+  events.push_back(key("e")); // export
+  events.push_back(key("s")); // save the sketch
+  events.push_back(key("z")); // undo the last stroke
+  events.push_back({{"type", "screenshot"}, {"file", undone}});
+  events.push_back(key("y")); // redo
+  events.push_back(key("e")); // refused: the file exists
+  Run run = runViewer(tmp, events, "--cpu --export '" + glb + "' --save '" + saved + "'");
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0); // exit 3 would mean a validation message
+
+  // The closed skirt: a garment on screen, two silhouettes and a border (the waist) classified.
+  PixelCounts withGarment = countPixels(drawn);
+  CHECK(withGarment.garment > withGarment.total / 50);
+  CHECK(withGarment.silhouette > 200);
+  CHECK(withGarment.border > 100);
+  // After undoing the second side, the outline is open: no garment, no classified segment.
+  PixelCounts without = countPixels(undone);
+  CHECK(without.garment < without.total / 1000);
+  CHECK(without.silhouette < 20);
+  CHECK(without.border < 20);
+
+  // The export reads back through the project's loader, with triangles; the second is refused.
+  gs::Body exported = gs::loadBody(glb);
+  CHECK(exported.mesh.triangleCount() > 1000);
+  CHECK(run.output.find("wrote " + glb) != std::string::npos);
+  CHECK(run.output.find(glb + " exists: not overwritten") != std::string::npos);
+
+  // The saved sketch holds the three strokes as drawn: each starts where the example's does
+  // (through window pixels and back, so within float rounding) and keeps most of its points (the
+  // viewer drops cursor moves under a pixel).
+  gs::Sketch back = gs::readSketch(saved);
+  REQUIRE(back.front.strokes.size() == 3);
+  for (size_t s = 0; s < 3; ++s) {
+    CAPTURE(s);
+    const gs::Polyline2& a = skirt.front.strokes[s];
+    const gs::Polyline2& b = back.front.strokes[s];
+    CHECK(std::abs(a[0].x - b[0].x) < 1e-5f);
+    CHECK(std::abs(a[0].y - b[0].y) < 1e-5f);
+    CHECK(b.size() * 10 >= a.size() * 8);
+    CHECK(b.size() <= a.size());
+  }
+}
+
+TEST_CASE("viewer regenerates on the Vulkan path next to its own drawing", "[viewer]") {
+  gs::test::TempFolder tmp;
+  gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
+  std::string drawn = tmp.file("drawn.png");
+  Run run = runViewer(tmp, skirtDrags(skirt), "--gpu --screenshot '" + drawn + "'");
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  CHECK(run.output.find("regeneration on the GPU") != std::string::npos);
+  PixelCounts counts = countPixels(drawn);
+  CHECK(counts.garment > counts.total / 50);
+  CHECK(counts.silhouette > 200);
+}
+
+TEST_CASE("viewer opens dropped sketch and body files", "[viewer]") {
+  gs::test::TempFolder tmp;
+  std::string dress = tmp.file("dress.png"), moved = tmp.file("moved.png");
+  std::vector<std::string> bodies = gs::test::sharedBodies();
+  json events = json::array();
+  events.push_back(
+      {{"type", "drop"}, {"files", {std::string(GS_SOURCE_DIR) + "/examples/dress.json"}}});
+  events.push_back({{"type", "screenshot"}, {"file", dress}});
+  if (!bodies.empty()) {
+    events.push_back({{"type", "drop"}, {"files", {bodies.back()}}});
+    events.push_back({{"type", "screenshot"}, {"file", moved}});
+  } else {
+    WARN("no shared bodies: only the sketch drop is checked");
+  }
+  events.push_back({{"type", "drop"}, {"files", {tmp.file("missing.glb")}}});
+  Run run = runViewer(tmp, events, "--cpu");
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  // The dress sketch replaces the (empty) strokes and its garment appears.
+  CHECK(run.output.find("dress.json: 4 strokes") != std::string::npos);
+  PixelCounts counts = countPixels(dress);
+  CHECK(counts.garment > counts.total / 30);
+  if (!bodies.empty()) {
+    // The new body keeps the strokes, and the dress is regenerated on it.
+    PixelCounts onBody = countPixels(moved);
+    CHECK(onBody.garment > onBody.total / 30);
+  }
+  // A file that cannot be opened is reported and changes nothing.
+  CHECK(run.output.find("cannot open " + tmp.file("missing.glb")) != std::string::npos);
+}
