@@ -23,53 +23,6 @@
 
 namespace gs::bench {
 
-namespace {
-
-struct PeerResult {
-  bool ran = false;
-  std::string why; // when it did not run
-  double medianMs = 0.0;
-  size_t triangles = 0;
-  nlohmann::json json;
-};
-
-PeerResult runPeer(const ScalarField& field, float iso, int runs) {
-  PeerResult result;
-  std::filesystem::path file =
-      std::filesystem::temp_directory_path() / "garmentsketch-bench-marching-cubes.nrrd";
-  writeNrrd(field, file.string());
-  // Debian's interpreter, which has python3-vtk9, even when another python3 comes first in PATH.
-  const char* python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  std::string command = std::string(python) + " '" GS_SOURCE_DIR "/bench/peers/flying_edges.py' '" +
-                        file.string() + "' --iso " + std::to_string(iso) + " --runs " +
-                        std::to_string(runs) + " 2>&1";
-  std::string output;
-  if (FILE* pipe = popen(command.c_str(), "r")) {
-    char buffer[4096];
-    while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe))
-      output.append(buffer, n);
-    int status = pclose(pipe);
-    if (status != 0)
-      result.why = output.empty() ? "the peer script failed" : output.substr(0, output.find('\n'));
-  } else {
-    result.why = "cannot start python3";
-  }
-  std::filesystem::remove(file);
-  if (!result.why.empty())
-    return result;
-  try {
-    result.json = nlohmann::json::parse(output);
-    result.medianMs = result.json.at("median_ms").get<double>();
-    result.triangles = result.json.at("triangles").get<size_t>();
-    result.ran = true;
-  } catch (const std::exception& e) {
-    result.why = std::string("unreadable peer output: ") + e.what();
-  }
-  return result;
-}
-
-} // namespace
-
 int runMarchingCubesBench(const std::vector<std::string>& args) {
   std::string bodyFile, jsonFile, device;
   std::vector<int> sizes = {128, 256, 512};
@@ -213,7 +166,7 @@ int runMarchingCubesBench(const std::vector<std::string>& args) {
               {"same_as_cpu", same}});
     }
     if (peer) {
-      PeerResult p = runPeer(field, offset, runs);
+      FlyingEdgesPeer p = runFlyingEdgesPeer(field, offset, runs);
       if (!p.ran) {
         std::printf("  peer skipped: %s\n", p.why.c_str());
       } else {
