@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -53,12 +54,18 @@ struct Accuracy {
   double within01 = 0.0; // fraction of samples within 0.1 voxel
   double maxVoxels = 0.0;
   size_t wrongSigns = 0; // farther than one voxel from the surface
+  size_t judged = 0;     // samples measured
 };
 
-Accuracy measure(const ScalarField& field, const Truth& truth) {
+// Judges the samples whose exact distance is at most `within` (all by default).
+Accuracy measure(const ScalarField& field, const Truth& truth,
+                 float within = std::numeric_limits<float>::infinity()) {
   Accuracy a;
-  size_t good = 0;
+  size_t good = 0, judged = 0;
   for (size_t s = 0; s < truth.index.size(); ++s) {
+    if (truth.distance[s] > within)
+      continue;
+    ++judged;
     float v = field.values[truth.index[s]];
     double error = std::abs(std::abs(v) - truth.distance[s]) / field.grid.voxel;
     good += error <= 0.1;
@@ -66,7 +73,8 @@ Accuracy measure(const ScalarField& field, const Truth& truth) {
     if (truth.sign[s] != 0 && (v < 0.0f) != (truth.sign[s] < 0))
       a.wrongSigns++;
   }
-  a.within01 = truth.index.empty() ? 1.0 : double(good) / double(truth.index.size());
+  a.within01 = judged == 0 ? 1.0 : double(good) / double(judged);
+  a.judged = judged;
   return a;
 }
 
@@ -78,20 +86,6 @@ void printLastRow(const Report& report) {
   std::fflush(stdout);
 }
 
-std::vector<int> parseSizes(const std::string& text) {
-  std::vector<int> sizes;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    char* end = nullptr;
-    long v = std::strtol(item.c_str(), &end, 10);
-    if (item.empty() || *end || v < 2 || v > 2048)
-      throw InputError("--sizes: '" + item + "' is not a size in [2, 2048]");
-    sizes.push_back(int(v));
-  }
-  return sizes;
-}
-
 } // namespace
 
 int runSdfBench(const std::vector<std::string>& args) {
@@ -100,7 +94,7 @@ int runSdfBench(const std::vector<std::string>& args) {
   int runs = 5;
   size_t accuracySamples = 10000;
   std::string jsonFile, device;
-  bool cpu = true, gpu = true;
+  bool cpu = true, gpu = true, peer = true;
   for (size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> std::string {
       if (i + 1 >= args.size())
@@ -110,7 +104,7 @@ int runSdfBench(const std::vector<std::string>& args) {
     if (args[i] == "--body")
       bodyFiles.push_back(next());
     else if (args[i] == "--sizes")
-      sizes = parseSizes(next());
+      sizes = parseIntList("--sizes", next(), 2, 2048);
     else if (args[i] == "--runs")
       runs = std::max(1, std::atoi(next().c_str()));
     else if (args[i] == "--json")
@@ -123,13 +117,19 @@ int runSdfBench(const std::vector<std::string>& args) {
       gpu = false;
     else if (args[i] == "--no-cpu")
       cpu = false;
+    else if (args[i] == "--no-peer")
+      peer = false;
     else if (args[i] == "--help") {
-      std::printf("garmentsketch-bench sdf [--body FILE]... [--sizes 64,128,256,512] [--runs 5]\n"
-                  "  [--json FILE] [--no-gpu] [--no-cpu] [--device NAME|INDEX]\n"
-                  "  [--accuracy-samples N (default 10000, 0 = skip)]\n"
-                  "Times the CPU and GPU distance fields on the mannequin and each --body at each\n"
-                  "size (samples along the longest side, margin 0.3 m): median of --runs after a\n"
-                  "warm-up. Accuracy against brute-force exact distances at random nodes.\n");
+      std::printf(
+          "garmentsketch-bench sdf [--body FILE]... [--sizes 64,128,256,512] [--runs 5]\n"
+          "  [--json FILE] [--no-gpu] [--no-cpu] [--no-peer] [--device NAME|INDEX]\n"
+          "  [--accuracy-samples N (default 10000, 0 = skip)]\n"
+          "Times the CPU and GPU distance fields on the mannequin and each --body at each\n"
+          "size (samples along the longest side, margin 0.3 m): median of --runs after a\n"
+          "warm-up. Accuracy against brute-force exact distances at random nodes. The peer\n"
+          "is OpenVDB's wide-band meshToVolume plus a dense copy (bench/peers/\n"
+          "openvdb_sdf.py, Debian's python3-openvdb) on the same mesh and grid, its band\n"
+          "as wide as the margin; 'openvdb/x' is its time over each path's.\n");
       return 0;
     } else
       throw InputError("unknown option '" + args[i] + "'");
@@ -151,8 +151,8 @@ int runSdfBench(const std::vector<std::string>& args) {
     bodies.push_back(loadBody(file));
 
   Report report;
-  report.columns = {"body",        "tris",     "grid",       "path",       "median ms",
-                    "stages (ms)", "<=0.1 vx", "max err vx", "wrong sign", "cpu/gpu"};
+  report.columns = {"body",     "tris",       "grid",       "path",    "median ms", "stages (ms)",
+                    "<=0.1 vx", "max err vx", "wrong sign", "cpu/gpu", "openvdb/x"};
   for (const Body& body : bodies) {
     for (int size : sizes) {
       GridOptions gridOptions;
@@ -163,13 +163,51 @@ int runSdfBench(const std::vector<std::string>& args) {
       std::printf("%s %s: sampling exact distances...\n", body.name.c_str(), gridText.c_str());
       std::fflush(stdout);
       Truth truth = sampleTruth(body.mesh, grid, accuracySamples);
-      double cpuMedian = 0.0;
+      double cpuMedian = 0.0, peerMedian = 0.0;
+      if (peer) {
+        SdfPeer vdb = runOpenVdbPeer(body.mesh, grid, gridOptions.margin, runs);
+        if (vdb.ran) {
+          peerMedian = vdb.medianMs;
+          // Its field is only meant to be exact within its band (nodes beyond it hold the
+          // background value), so only samples within the band are judged.
+          Accuracy a = measure(vdb.field, truth, gridOptions.margin);
+          std::string stages =
+              "meshToVolume " + fixed(vdb.json.value("mesh_to_volume_ms", 0.0), 1) +
+              ", dense copy " + fixed(vdb.json.value("dense_copy_ms", 0.0), 1) + ", half width " +
+              fixed(vdb.json.value("half_width_voxels", 0.0), 1) + " voxels; accuracy of the " +
+              std::to_string(a.judged) + " samples within it";
+          report.rows.push_back({body.name, std::to_string(body.mesh.triangleCount()), gridText,
+                                 "openvdb " + vdb.json.value("openvdb", std::string("?")),
+                                 fixed(peerMedian, 1), stages, fixed(100.0 * a.within01, 3) + "%",
+                                 fixed(a.maxVoxels, 3), std::to_string(a.wrongSigns), "-", "1.00"});
+          nlohmann::json row = {{"body", body.name},
+                                {"triangles", body.mesh.triangleCount()},
+                                {"dims", {grid.dims.x, grid.dims.y, grid.dims.z}},
+                                {"voxel_m", grid.voxel},
+                                {"path", "openvdb"},
+                                {"median_ms", peerMedian},
+                                {"runs", runs},
+                                {"within_0_1_voxel", a.within01},
+                                {"max_error_voxels", a.maxVoxels},
+                                {"wrong_signs_beyond_1_voxel", a.wrongSigns},
+                                {"accuracy_samples", a.judged},
+                                {"accuracy_within_m", gridOptions.margin},
+                                {"peer", vdb.json}};
+          report.json.push_back(row);
+          printLastRow(report);
+        } else {
+          std::printf("  OpenVDB peer skipped: %s\n", vdb.why.c_str());
+          peer = false; // the same reason holds for every case
+        }
+      }
       auto addRow = [&](const std::string& path, double ms, const std::string& stages,
                         const Accuracy& a, double ratio, nlohmann::json extra) {
+        double overPeer = peerMedian > 0 && ms > 0 ? peerMedian / ms : 0.0;
         report.rows.push_back({body.name, std::to_string(body.mesh.triangleCount()), gridText, path,
                                fixed(ms, 1), stages, fixed(100.0 * a.within01, 3) + "%",
                                fixed(a.maxVoxels, 3), std::to_string(a.wrongSigns),
-                               ratio > 0 ? fixed(ratio, 2) : "-"});
+                               ratio > 0 ? fixed(ratio, 2) : "-",
+                               overPeer > 0 ? fixed(overPeer, 2) : "-"});
         nlohmann::json row = {{"body", body.name},
                               {"triangles", body.mesh.triangleCount()},
                               {"dims", {grid.dims.x, grid.dims.y, grid.dims.z}},
@@ -181,6 +219,8 @@ int runSdfBench(const std::vector<std::string>& args) {
                               {"max_error_voxels", a.maxVoxels},
                               {"wrong_signs_beyond_1_voxel", a.wrongSigns},
                               {"accuracy_samples", truth.index.size()}};
+        if (overPeer > 0)
+          row["openvdb_over_this"] = overPeer;
         row.update(extra);
         report.json.push_back(row);
       };

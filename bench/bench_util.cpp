@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <unistd.h>
@@ -77,16 +78,16 @@ std::vector<int> parseIntList(const std::string& option, const std::string& text
   return values;
 }
 
-FlyingEdgesPeer runFlyingEdgesPeer(const ScalarField& field, float iso, int runs) {
-  FlyingEdgesPeer result;
-  std::filesystem::path file = std::filesystem::temp_directory_path() /
-                               ("garmentsketch-bench-peer-" + std::to_string(::getpid()) + ".nrrd");
-  writeNrrd(field, file.string());
-  // Debian's interpreter, which has python3-vtk9, even when another python3 comes first in PATH.
+namespace {
+
+// Runs bench/peers/`script` with `arguments` (already quoted) under Debian's interpreter, which
+// has python3-vtk9 and python3-openvdb even when another python3 comes first in PATH. Returns
+// the script's output, or sets `why` to its first line (or the reason it did not start).
+std::string runPeerScript(const std::string& script, const std::string& arguments,
+                          std::string& why) {
   const char* python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  std::string command = std::string(python) + " '" GS_SOURCE_DIR "/bench/peers/flying_edges.py' '" +
-                        file.string() + "' --iso " + std::to_string(iso) + " --runs " +
-                        std::to_string(runs) + " 2>&1";
+  std::string command = std::string(python) + " '" GS_SOURCE_DIR "/bench/peers/" + script + "' " +
+                        arguments + " 2>&1";
   std::string output;
   if (FILE* pipe = popen(command.c_str(), "r")) {
     char buffer[4096];
@@ -94,10 +95,47 @@ FlyingEdgesPeer runFlyingEdgesPeer(const ScalarField& field, float iso, int runs
       output.append(buffer, n);
     int status = pclose(pipe);
     if (status != 0)
-      result.why = output.empty() ? "the peer script failed" : output.substr(0, output.find('\n'));
+      why = output.empty() ? "the peer script failed" : output.substr(0, output.find('\n'));
   } else {
-    result.why = "cannot start python3";
+    why = "cannot start python3";
   }
+  return output;
+}
+
+std::filesystem::path peerTempFile(const std::string& suffix) {
+  return std::filesystem::temp_directory_path() /
+         ("garmentsketch-bench-peer-" + std::to_string(::getpid()) + suffix);
+}
+
+template <typename T>
+void writeRaw(std::ostream& out, const T* data, size_t count) {
+  out.write(reinterpret_cast<const char*>(data), std::streamsize(count * sizeof(T)));
+}
+
+// The mesh and grid in the layout bench/peers/openvdb_sdf.py documents.
+void writePeerMesh(const TriangleMesh& mesh, const GridSpec& grid, const std::string& path) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    uint32_t counts[2] = {uint32_t(mesh.positions.size()), uint32_t(mesh.triangleCount())};
+    writeRaw(out, counts, 2);
+    writeRaw(out, &mesh.positions[0].x, 3 * mesh.positions.size());
+    writeRaw(out, mesh.indices.data(), mesh.indices.size());
+    float placement[4] = {grid.origin.x, grid.origin.y, grid.origin.z, grid.voxel};
+    writeRaw(out, placement, 4);
+    int32_t dims[3] = {grid.dims.x, grid.dims.y, grid.dims.z};
+    writeRaw(out, dims, 3);
+  });
+}
+
+} // namespace
+
+FlyingEdgesPeer runFlyingEdgesPeer(const ScalarField& field, float iso, int runs) {
+  FlyingEdgesPeer result;
+  std::filesystem::path file = peerTempFile(".nrrd");
+  writeNrrd(field, file.string());
+  std::string output = runPeerScript("flying_edges.py",
+                                     "'" + file.string() + "' --iso " + std::to_string(iso) +
+                                         " --runs " + std::to_string(runs),
+                                     result.why);
   std::filesystem::remove(file);
   if (!result.why.empty())
     return result;
@@ -109,6 +147,38 @@ FlyingEdgesPeer runFlyingEdgesPeer(const ScalarField& field, float iso, int runs
   } catch (const std::exception& e) {
     result.why = std::string("unreadable peer output: ") + e.what();
   }
+  return result;
+}
+
+SdfPeer runOpenVdbPeer(const TriangleMesh& mesh, const GridSpec& grid, float band, int runs) {
+  SdfPeer result;
+  std::filesystem::path meshFile = peerTempFile(".mesh"), fieldFile = peerTempFile(".raw");
+  writePeerMesh(mesh, grid, meshFile.string());
+  std::string output =
+      runPeerScript("openvdb_sdf.py",
+                    "'" + meshFile.string() + "' --band " + std::to_string(band) + " --runs " +
+                        std::to_string(runs) + " --field '" + fieldFile.string() + "'",
+                    result.why);
+  std::filesystem::remove(meshFile);
+  if (result.why.empty()) {
+    try {
+      result.json = nlohmann::json::parse(output);
+      result.medianMs = result.json.at("median_ms").get<double>();
+      result.field.grid = grid;
+      result.field.values.resize(grid.sampleCount());
+      std::ifstream in(fieldFile, std::ios::binary);
+      in.read(reinterpret_cast<char*>(result.field.values.data()),
+              std::streamsize(result.field.values.size() * sizeof(float)));
+      if (!in || in.peek() != std::char_traits<char>::eof())
+        result.why =
+            "the peer's field file does not hold " + std::to_string(grid.sampleCount()) + " floats";
+      else
+        result.ran = true;
+    } catch (const std::exception& e) {
+      result.why = std::string("unreadable peer output: ") + e.what();
+    }
+  }
+  std::filesystem::remove(fieldFile);
   return result;
 }
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "grid.h"
+#include "mesh.h"
 #include "vk_context.h"
 
 namespace gs::bench {
@@ -60,5 +61,18 @@ struct FlyingEdgesPeer {
   nlohmann::json json;
 };
 FlyingEdgesPeer runFlyingEdgesPeer(const ScalarField& field, float iso, int runs);
+
+// OpenVDB's wide-band meshToVolume plus a dense copy (bench/peers/openvdb_sdf.py, Debian's
+// python3-openvdb) of `mesh` on `grid`, with every node within `band` metres of the surface in
+// its narrow band: the median of `runs` after a warm-up, the script's JSON and the dense field
+// it made; or ran = false and why.
+struct SdfPeer {
+  bool ran = false;
+  std::string why;
+  double medianMs = 0.0;
+  ScalarField field;
+  nlohmann::json json;
+};
+SdfPeer runOpenVdbPeer(const TriangleMesh& mesh, const GridSpec& grid, float band, int runs);
 
 } // namespace gs::bench

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs garmentsketch's build and test dependencies from Debian 12 packages. Idempotent: does
 # nothing when everything is present. Run as root (or with sudo available).
+#   --peers  also the packages garmentsketch-bench runs its peers with (bench/peers/: VTK's flying
+#            edges, OpenVDB's meshToVolume, both through Debian's /usr/bin/python3); optional,
+#            the bench skips a peer whose package is missing and says so.
 set -euo pipefail
 
 packages=(
@@ -9,6 +12,9 @@ packages=(
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   catch2 libglfw3-dev xvfb xauth xdotool
 )
+if [ "${1:-}" = "--peers" ]; then
+  packages+=(python3 python3-numpy python3-vtk9 python3-openvdb)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
