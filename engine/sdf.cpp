@@ -69,6 +69,10 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define GS_SDF_AVX2 1 // eight-lane kernels, chosen at run time on CPUs that have AVX2
+#include <immintrin.h>
+#endif
 
 #include "error.h"
 #include "huge_pages.h"
@@ -262,6 +266,78 @@ inline void triangleDistanceSquared4(const Points4& p, const PreparedTriangle* c
 }
 #endif
 
+#if GS_SDF_AVX2
+bool cpuHasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+#define GS_AVX2 __attribute__((target("avx2")))
+
+GS_AVX2 inline __m256 dot3x8(__m256 ax, __m256 ay, __m256 az, __m256 bx, __m256 by, __m256 bz) {
+  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(ax, bx), _mm256_mul_ps(ay, by)),
+                       _mm256_mul_ps(az, bz));
+}
+
+GS_AVX2 inline __m256 residual8(__m256 v, __m256 f, __m256 e) {
+  return _mm256_sub_ps(v, _mm256_mul_ps(f, e));
+}
+
+// Squared distance from p to the segment from p - (px, py, pz) along e, with inv = 1 / |e|^2.
+GS_AVX2 inline __m256 segment8(__m256 px, __m256 py, __m256 pz, __m256 ex, __m256 ey, __m256 ez,
+                               __m256 inv) {
+  __m256 f = _mm256_min_ps(
+      _mm256_max_ps(_mm256_mul_ps(dot3x8(px, py, pz, ex, ey, ez), inv), _mm256_setzero_ps()),
+      _mm256_set1_ps(1.0f));
+  __m256 dx = residual8(px, f, ex), dy = residual8(py, f, ey), dz = residual8(pz, f, ez);
+  return dot3x8(dx, dy, dz, dx, dy, dz);
+}
+
+// Eight lanes of triangleDistanceSquared4 in AVX: the same float operations in the same order
+// (no fused multiply-add), so all three versions agree bit for bit. Lane l of x is point l; y
+// and z are shared by the lanes. Only called when cpuHasAvx2().
+GS_AVX2 void triangleDistanceSquared8(const float* x, float y, float z,
+                                      const PreparedTriangle* const t[8], float* out) {
+  // r[row][c]: component c of that row for the eight lanes, lanes 0-3 in the low half.
+  __m256 r[5][4];
+  for (int row = 0; row < 5; ++row) {
+    __m256 m[4];
+    for (int l = 0; l < 4; ++l)
+      m[l] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(&t[l]->a.x + 4 * row)),
+                                  _mm_load_ps(&t[l + 4]->a.x + 4 * row), 1);
+    __m256 t0 = _mm256_unpacklo_ps(m[0], m[1]), t1 = _mm256_unpacklo_ps(m[2], m[3]);
+    __m256 t2 = _mm256_unpackhi_ps(m[0], m[1]), t3 = _mm256_unpackhi_ps(m[2], m[3]);
+    r[row][0] = _mm256_shuffle_ps(t0, t1, 0x44);
+    r[row][1] = _mm256_shuffle_ps(t0, t1, 0xEE);
+    r[row][2] = _mm256_shuffle_ps(t2, t3, 0x44);
+    r[row][3] = _mm256_shuffle_ps(t2, t3, 0xEE);
+  }
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+  __m256 abx = r[1][0], aby = r[1][1], abz = r[1][2];
+  __m256 acx = r[2][0], acy = r[2][1], acz = r[2][2];
+  __m256 apx = _mm256_sub_ps(_mm256_loadu_ps(x), r[0][0]);
+  __m256 apy = _mm256_sub_ps(_mm256_set1_ps(y), r[0][1]);
+  __m256 apz = _mm256_sub_ps(_mm256_set1_ps(z), r[0][2]);
+  __m256 s = _mm256_add_ps(dot3x8(apx, apy, apz, r[3][0], r[3][1], r[3][2]), r[3][3]);
+  __m256 w = dot3x8(apx, apy, apz, r[4][0], r[4][1], r[4][2]);
+  __m256 inside = _mm256_and_ps(
+      _mm256_and_ps(_mm256_cmp_ps(s, zero, _CMP_GE_OS), _mm256_cmp_ps(w, zero, _CMP_GE_OS)),
+      _mm256_cmp_ps(_mm256_add_ps(s, w), one, _CMP_LE_OS));
+  __m256 qx = residual8(residual8(apx, s, abx), w, acx);
+  __m256 qy = residual8(residual8(apy, s, aby), w, acy);
+  __m256 qz = residual8(residual8(apz, s, abz), w, acz);
+  __m256 plane = dot3x8(qx, qy, qz, qx, qy, qz);
+  __m256 edge = segment8(apx, apy, apz, abx, aby, abz, r[0][3]);
+  edge = _mm256_min_ps(edge, segment8(apx, apy, apz, acx, acy, acz, r[1][3]));
+  __m256 bpx = _mm256_sub_ps(apx, abx), bpy = _mm256_sub_ps(apy, aby),
+         bpz = _mm256_sub_ps(apz, abz);
+  __m256 bcx = _mm256_sub_ps(acx, abx), bcy = _mm256_sub_ps(acy, aby),
+         bcz = _mm256_sub_ps(acz, abz);
+  edge = _mm256_min_ps(edge, segment8(bpx, bpy, bpz, bcx, bcy, bcz, r[2][3]));
+  _mm256_storeu_ps(out, _mm256_blendv_ps(edge, _mm256_min_ps(plane, edge), inside));
+}
+#endif
+
 // Node coordinates use the same float expression as GridSpec::position, so the field agrees
 // bit for bit with references evaluated at grid.position(i, j, k).
 struct Lattice {
@@ -442,6 +518,10 @@ struct Relaxer {
   const PreparedTriangle* tris;
   float h;
   uint8_t pass;
+  bool wide = false; // eight-lane AVX2 kernels (cpuHasAvx2)
+
+  // Candidate lists are padded to a whole number of kernel groups.
+  int group() const { return wide ? 8 : 4; }
 
   // Returns whether p took q's triangle.
   bool operator()(size_t p, size_t q, glm::vec3 position, uint8_t offeredIn) const {
@@ -481,6 +561,10 @@ struct Relaxer {
   // written whole, with zeros past count. (An unset q has dist infinity, so the distance test
   // also rejects it.)
   void screen(size_t p, size_t q, int count, uint8_t offeredIn, uint64_t* need) const {
+#if GS_SDF_AVX2
+    if (wide)
+      return screen8(p, q, count, offeredIn, need);
+#endif
     const float* dp = dist + p;
     const float* dq = dist + q;
     const uint32_t* tp = nearest + p;
@@ -512,18 +596,52 @@ struct Relaxer {
       need[word] = bits;
     }
   }
+
+#if GS_SDF_AVX2
+  // screen, eight nodes at a time.
+  GS_AVX2 void screen8(size_t p, size_t q, int count, uint8_t offeredIn, uint64_t* need) const {
+    const float* dp = dist + p;
+    const float* dq = dist + q;
+    const uint32_t* tp = nearest + p;
+    const uint32_t* tq = nearest + q;
+    const uint8_t* cq = changed + q;
+    const __m256 hv = _mm256_set1_ps(h);
+    const __m256i since = _mm256_set1_epi32(int(offeredIn) - 1);
+    for (int word = 0; word * 64 < count; ++word) {
+      int begin = word * 64, end = std::min(count, begin + 64);
+      uint64_t bits = 0;
+      int i = begin;
+      for (; i + 8 <= end; i += 8) {
+        __m256 near = _mm256_cmp_ps(_mm256_sub_ps(_mm256_loadu_ps(dq + i), hv),
+                                    _mm256_loadu_ps(dp + i), _CMP_LT_OS);
+        __m256i same =
+            _mm256_cmpeq_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(tp + i)),
+                               _mm256_loadu_si256(reinterpret_cast<const __m256i*>(tq + i)));
+        __m256i fresh = _mm256_cmpgt_epi32(
+            _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(cq + i))), since);
+        __m256 offer = _mm256_and_ps(_mm256_andnot_ps(_mm256_castsi256_ps(same), near),
+                                     _mm256_castsi256_ps(fresh));
+        bits |= uint64_t(uint32_t(_mm256_movemask_ps(offer))) << (i - begin);
+      }
+      for (; i < end; ++i)
+        bits |= uint64_t((cq[i] >= offeredIn) & (tq[i] != tp[i]) & (dq[i] - h < dp[i]))
+                << (i - begin);
+      need[word] = bits;
+    }
+  }
+#endif
 };
 
 // Lists the i in [0, count) whose bit is set in need (Relaxer::screen), visiting set bits only
 // (a branch per node would mispredict wherever offers are sparse), and pads the list to a
-// multiple of four by repeating its last entry. slots has room for count + 4. Returns the
-// unpadded length.
-inline int listScreened(const uint64_t* need, int count, uint32_t* slots) {
+// multiple of `group` (4 or 8) by repeating its last entry. slots has room for count + 8.
+// Returns the unpadded length.
+inline int listScreened(const uint64_t* need, int count, int group, uint32_t* slots) {
   int listed = 0;
   for (int word = 0; word * 64 < count; ++word)
     for (uint64_t bits = need[word]; bits; bits &= bits - 1)
       slots[listed++] = uint32_t(word * 64 + __builtin_ctzll(bits));
-  for (int pad = listed; listed > 0 && pad % 4 != 0; ++pad)
+  for (int pad = listed; listed > 0 && pad % group != 0; ++pad)
     slots[pad] = slots[listed - 1];
   return listed;
 }
@@ -557,9 +675,24 @@ inline int previousScreened(const uint64_t* need, int from) {
 }
 
 // d2[n] = squared distance from the node at x index slots[n] + xOffset of the row through
-// `position` to the triangle held by node q + slots[n], four at a time.
+// `position` to the triangle held by node q + slots[n], a kernel group at a time.
 inline void distancesToListed(const Relaxer& relax, size_t q, int xOffset, const uint32_t* slots,
                               int listed, const Lattice& lat, glm::vec3 position, float* d2) {
+#if GS_SDF_AVX2
+  if (relax.wide) {
+    alignas(32) float x[8];
+    const PreparedTriangle* tri[8];
+    for (int g = 0; g < listed; g += 8) {
+      for (int l = 0; l < 8; ++l) {
+        uint32_t i = slots[g + l];
+        x[l] = lat.x(int(i) + xOffset);
+        tri[l] = relax.tris + relax.nearest[q + i];
+      }
+      triangleDistanceSquared8(x, position.y, position.z, tri, d2 + g);
+    }
+    return;
+  }
+#endif
   Points4 points;
   for (int l = 0; l < 4; ++l) {
     points.y[l] = position.y;
@@ -581,7 +714,7 @@ inline void distancesToListed(const Relaxer& relax, size_t q, int xOffset, const
 // time; the same result as offering them one by one. Returns whether any node changed.
 inline bool offerScreened(const Relaxer& relax, size_t p, size_t q, int count, const uint64_t* need,
                           const Lattice& lat, glm::vec3 position, uint32_t* slots, float* d2) {
-  int listed = listScreened(need, count, slots);
+  int listed = listScreened(need, count, relax.group(), slots);
   distancesToListed(relax, q, 0, slots, listed, lat, position, d2);
   bool any = false;
   for (int n = 0; n < listed; ++n)
@@ -615,8 +748,8 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
   std::atomic<int> nextPlane{0};
   parallelFor(threads, 1, threads, [&](size_t) {
     std::vector<uint64_t> needBuffer(size_t(lat.nx + 63) / 64, 0);
-    std::vector<uint32_t> slots(size_t(lat.nx) + 4);
-    std::vector<float> d2(size_t(lat.nx) + 4), fresh(size_t(lat.nx) + 8);
+    std::vector<uint32_t> slots(size_t(lat.nx) + 8);
+    std::vector<float> d2(size_t(lat.nx) + 8), fresh(size_t(lat.nx) + 8);
     for (;;) {
       int order = nextPlane.fetch_add(1, std::memory_order_relaxed);
       if (order >= lat.nz)
@@ -651,7 +784,7 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
           // before the run: so they are evaluated four at a time beforehand into `fresh`, and
           // only offers behind a change are evaluated in the run. Same result as the plain run.
           relax.screen(row + 1, row, nx - 1, offered.x, need);
-          int listed = listScreened(need, nx - 1, slots.data());
+          int listed = listScreened(need, nx - 1, relax.group(), slots.data());
           distancesToListed(relax, row, 1, slots.data(), listed, lat, p, d2.data());
           for (int n = 0; n < listed; ++n)
             fresh[slots[size_t(n)]] = d2[size_t(n)];
@@ -671,7 +804,7 @@ void sweepQuadrant(const Relaxer& relax, const Lattice& lat, int yStep, int zSte
             any |= previousChanged;
           }
           relax.screen(row, row + 1, nx - 1, offered.x, need);
-          listed = listScreened(need, nx - 1, slots.data());
+          listed = listScreened(need, nx - 1, relax.group(), slots.data());
           distancesToListed(relax, row + 1, 0, slots.data(), listed, lat, p, d2.data());
           for (int n = 0; n < listed; ++n)
             fresh[slots[size_t(n)]] = d2[size_t(n)];
@@ -820,6 +953,20 @@ void refineNearSurface(const std::vector<PreparedTriangle>& tris, const Triangle
   });
 }
 
+// One row of the sign stage across lines running along y or z: winding[i] += crossings[i], then
+// votes[i] gains one for "inside" seen from -infinity (winding > 0) and one seen from +infinity
+// (winding - total > 0). Restrict-qualified parameters, since byte pointers may alias anything
+// and would otherwise keep the compiler from vectorising the loop.
+void accumulateVotes(int count, const int8_t* __restrict crossings,
+                     const int32_t* __restrict totals, int* __restrict winding,
+                     uint8_t* __restrict votes) {
+  for (int i = 0; i < count; ++i) {
+    int w = winding[i] + crossings[i];
+    winding[i] = w;
+    votes[i] = uint8_t(votes[i] + (w > 0) + (w > totals[i]));
+  }
+}
+
 // Exact nearest triangle by brute force, for seeding grids that the band never reaches.
 uint32_t nearestTriangle(const std::vector<PreparedTriangle>& tris, glm::vec3 p, float& distance) {
   float best = kInfinity;
@@ -956,6 +1103,14 @@ void clearBytes(uint8_t* bytes, size_t count, unsigned threads) {
 
 } // namespace
 
+bool sdfWideKernelsAvailable() {
+#if GS_SDF_AVX2
+  return cpuHasAvx2();
+#else
+  return false;
+#endif
+}
+
 ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const SdfOptions& options,
                           SdfTimings* timings) {
   Clock::time_point start = Clock::now();
@@ -1007,6 +1162,9 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   allocateHuge(changed, lat.count, uint8_t(0), threads);
   std::vector<uint8_t> rowChanged(size_t(lat.ny) * size_t(lat.nz), 0);
   Relaxer relax{dist, nearest.data(), changed.data(), prepared.data(), lat.h, 0};
+#if GS_SDF_AVX2
+  relax.wide = cpuHasAvx2() && !options.portableKernels;
+#endif
   for (int r = 0; r < rounds; ++r) {
     for (int quadrant = 0; quadrant < 4; ++quadrant) {
       // Passes are numbered from 1. The plane offer (from k - zStep) repeats the one made by
@@ -1065,13 +1223,8 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
         std::vector<int> winding(size_t(lat.nx), 0);
         for (int s = 0; s < nw; ++s) {
           size_t row = w == 1 ? lat.index(0, s, int(o)) : lat.index(0, int(o), s);
-          for (int i = 0; i < lat.nx; ++i) {
-            winding[size_t(i)] += int8_t(delta[row + size_t(i)]);
-            size_t lineId = size_t(i) + size_t(nu) * o;
-            int wf = winding[size_t(i)];
-            votes[row + size_t(i)] =
-                uint8_t(votes[row + size_t(i)] + (wf > 0) + (wf - lineTotal[lineId] > 0));
-          }
+          accumulateVotes(lat.nx, reinterpret_cast<const int8_t*>(delta + row),
+                          lineTotal.data() + size_t(nu) * o, winding.data(), votes + row);
         }
       });
     }

@@ -30,9 +30,15 @@ struct SdfOptions {
   // Repetitions of the four propagation passes (1 to 63); more rarely help once refineVoxels
   // covers the near field.
   int propagationRounds = 1;
+  // Propagation uses eight-lane AVX2 kernels when the CPU has them; true keeps it to the
+  // four-lane SSE2 ones (the same result bit for bit: tests compare the two).
+  bool portableKernels = false;
   // Optional progress report, fraction in [0, 1]; called from the calling thread only.
   std::function<void(float)> progress;
 };
+
+// Whether computeSdfCpu's propagation can use its eight-lane AVX2 kernels on this CPU.
+bool sdfWideKernelsAvailable();
 
 // Per-stage wall times in milliseconds, filled when non-null. bandMs includes validation and
 // allocating the field; propagateMs includes the near-surface refinement.

@@ -297,6 +297,21 @@ TEST_CASE("sdf: result does not depend on the thread count; progress ends at 1",
   CHECK(timings.totalMs >= timings.bandMs);
 }
 
+TEST_CASE("sdf: the eight-lane and four-lane propagation kernels agree bit for bit", "[sdf]") {
+  if (!sdfWideKernelsAvailable())
+    WARN("this CPU has no AVX2: both runs use the four-lane kernels");
+  TriangleMesh mesh = makeBumpySphere(4);
+  GridSpec grid;
+  grid.dims = {45, 37, 41}; // rows that are not a multiple of eight
+  grid.origin = glm::vec3(-0.45f);
+  grid.voxel = 0.9f / 36.0f;
+  SdfOptions portable;
+  portable.portableKernels = true;
+  ScalarField a = computeSdfCpu(mesh, grid, portable);
+  ScalarField b = computeSdfCpu(mesh, grid);
+  CHECK(a.values == b.values);
+}
+
 TEST_CASE("sdf: a mesh that crosses the grid boundary", "[sdf]") {
   // The box pokes out of the grid's top in z and its top face lies beyond the last node
   // layer: faces outside the grid seed the boundary nodes they face.
