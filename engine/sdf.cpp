@@ -296,8 +296,8 @@ GS_AVX2 inline __m256 segment8(__m256 px, __m256 py, __m256 pz, __m256 ex, __m25
 // Eight lanes of triangleDistanceSquared4 in AVX: the same float operations in the same order
 // (no fused multiply-add), so all three versions agree bit for bit. Lane l of x is point l; y
 // and z are shared by the lanes. Only called when cpuHasAvx2().
-GS_AVX2 void triangleDistanceSquared8(const float* x, float y, float z,
-                                      const PreparedTriangle* const t[8], float* out) {
+GS_AVX2 inline __m256 triangleDistanceSquared8(__m256 x, float y, float z,
+                                               const PreparedTriangle* const t[8]) {
   // r[row][c]: component c of that row for the eight lanes, lanes 0-3 in the low half.
   __m256 r[5][4];
   for (int row = 0; row < 5; ++row) {
@@ -315,7 +315,7 @@ GS_AVX2 void triangleDistanceSquared8(const float* x, float y, float z,
   const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
   __m256 abx = r[1][0], aby = r[1][1], abz = r[1][2];
   __m256 acx = r[2][0], acy = r[2][1], acz = r[2][2];
-  __m256 apx = _mm256_sub_ps(_mm256_loadu_ps(x), r[0][0]);
+  __m256 apx = _mm256_sub_ps(x, r[0][0]);
   __m256 apy = _mm256_sub_ps(_mm256_set1_ps(y), r[0][1]);
   __m256 apz = _mm256_sub_ps(_mm256_set1_ps(z), r[0][2]);
   __m256 s = _mm256_add_ps(dot3x8(apx, apy, apz, r[3][0], r[3][1], r[3][2]), r[3][3]);
@@ -334,7 +334,7 @@ GS_AVX2 void triangleDistanceSquared8(const float* x, float y, float z,
   __m256 bcx = _mm256_sub_ps(acx, abx), bcy = _mm256_sub_ps(acy, aby),
          bcz = _mm256_sub_ps(acz, abz);
   edge = _mm256_min_ps(edge, segment8(bpx, bpy, bpz, bcx, bcy, bcz, r[2][3]));
-  _mm256_storeu_ps(out, _mm256_blendv_ps(edge, _mm256_min_ps(plane, edge), inside));
+  return _mm256_blendv_ps(edge, _mm256_min_ps(plane, edge), inside);
 }
 #endif
 
@@ -674,24 +674,65 @@ inline int previousScreened(const uint64_t* need, int from) {
   return word * 64 + 63 - __builtin_clzll(bits);
 }
 
+#if GS_SDF_AVX2
+// distancesToListed, eight at a time: node x positions by the same float expression as
+// Lattice::x, triangle indices gathered.
+GS_AVX2 void distancesToListed8(const Relaxer& relax, size_t q, int xOffset, const uint32_t* slots,
+                                int listed, const Lattice& lat, glm::vec3 position, float* d2) {
+  const __m256 originX = _mm256_set1_ps(lat.origin.x), h = _mm256_set1_ps(lat.h);
+  const __m256i offset = _mm256_set1_epi32(xOffset);
+  const int* held = reinterpret_cast<const int*>(relax.nearest + q);
+  alignas(32) uint32_t triangle[8];
+  const PreparedTriangle* tri[8];
+  for (int g = 0; g < listed; g += 8) {
+    __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slots + g));
+    __m256 x =
+        _mm256_add_ps(originX, _mm256_mul_ps(h, _mm256_cvtepi32_ps(_mm256_add_epi32(i, offset))));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(triangle), _mm256_i32gather_epi32(held, i, 4));
+    for (int l = 0; l < 8; ++l)
+      tri[l] = relax.tris + triangle[l];
+    _mm256_storeu_ps(d2 + g, triangleDistanceSquared8(x, position.y, position.z, tri));
+  }
+}
+
+// The takes of offerScreened, eight at a time: the listed nodes are distinct, so each take
+// reads a distance no other take in the list writes, and comparing them all before storing
+// any gives the same result as taking them one by one.
+GS_AVX2 bool takeListed8(const Relaxer& relax, size_t p, size_t q, const uint32_t* slots,
+                         int listed, const float* d2) {
+  bool any = false;
+  const float* dp = relax.dist + p;
+  for (int g = 0; g < listed; g += 8) {
+    __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slots + g));
+    __m256 current = _mm256_i32gather_ps(dp, i, 4);
+    __m256 offered = _mm256_loadu_ps(d2 + g);
+    unsigned wins = unsigned(_mm256_movemask_ps(
+                        _mm256_cmp_ps(offered, _mm256_mul_ps(current, current), _CMP_LT_OS))) &
+                    (0xFFu >> std::max(0, 8 - (listed - g)));
+    if (!wins)
+      continue;
+    alignas(32) float root[8];
+    _mm256_store_ps(root, _mm256_sqrt_ps(offered));
+    for (; wins; wins &= wins - 1) {
+      int l = __builtin_ctz(wins);
+      size_t node = slots[g + l];
+      relax.dist[p + node] = root[l];
+      relax.nearest[p + node] = relax.nearest[q + node];
+      relax.changed[p + node] = relax.pass;
+    }
+    any = true;
+  }
+  return any;
+}
+#endif
+
 // d2[n] = squared distance from the node at x index slots[n] + xOffset of the row through
 // `position` to the triangle held by node q + slots[n], a kernel group at a time.
 inline void distancesToListed(const Relaxer& relax, size_t q, int xOffset, const uint32_t* slots,
                               int listed, const Lattice& lat, glm::vec3 position, float* d2) {
 #if GS_SDF_AVX2
-  if (relax.wide) {
-    alignas(32) float x[8];
-    const PreparedTriangle* tri[8];
-    for (int g = 0; g < listed; g += 8) {
-      for (int l = 0; l < 8; ++l) {
-        uint32_t i = slots[g + l];
-        x[l] = lat.x(int(i) + xOffset);
-        tri[l] = relax.tris + relax.nearest[q + i];
-      }
-      triangleDistanceSquared8(x, position.y, position.z, tri, d2 + g);
-    }
-    return;
-  }
+  if (relax.wide)
+    return distancesToListed8(relax, q, xOffset, slots, listed, lat, position, d2);
 #endif
   Points4 points;
   for (int l = 0; l < 4; ++l) {
@@ -716,6 +757,10 @@ inline bool offerScreened(const Relaxer& relax, size_t p, size_t q, int count, c
                           const Lattice& lat, glm::vec3 position, uint32_t* slots, float* d2) {
   int listed = listScreened(need, count, relax.group(), slots);
   distancesToListed(relax, q, 0, slots, listed, lat, position, d2);
+#if GS_SDF_AVX2
+  if (relax.wide)
+    return takeListed8(relax, p, q, slots, listed, d2);
+#endif
   bool any = false;
   for (int n = 0; n < listed; ++n)
     any |= relax.take(p + slots[n], q + slots[n], d2[n]);
