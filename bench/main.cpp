@@ -10,6 +10,7 @@
 #include "bench_outline.h"
 #include "bench_profile.h"
 #include "bench_sdf.h"
+#include "bench_viewer.h"
 #include "error.h"
 
 int main(int argc, char** argv) {
@@ -20,7 +21,8 @@ int main(int argc, char** argv) {
       "  sdf      body signed distance field, CPU and GPU (--help for options)\n"
       "  outline  outline garments regenerated after a stroke, per stage\n"
       "  marching_cubes  offset surface of a body field: CPU, GPU, VTK flying edges\n"
-      "  profile  profile garments regenerated after a stroke, per stage, with the peer\n";
+      "  profile  profile garments regenerated after a stroke, per stage, with the peer\n"
+      "  viewer   the viewer's regeneration latency and frame rate, replayed under Xvfb\n";
   if (args.empty() || args[0] == "--help") {
     std::fputs(usage, args.empty() ? stderr : stdout);
     return args.empty() ? 2 : 0;
@@ -36,6 +38,8 @@ int main(int argc, char** argv) {
       return gs::bench::runMarchingCubesBench(args);
     if (name == "profile")
       return gs::bench::runProfileBench(args);
+    if (name == "viewer")
+      return gs::bench::runViewerBench(args);
     std::fprintf(stderr, "garmentsketch-bench: unknown case '%s'\n%s", name.c_str(), usage);
     return 2;
   } catch (const gs::InputError& e) {

@@ -1,6 +1,7 @@
 // garmentsketch-viewer: the interactive viewer (docs/viewer.md). Sets up the window, the Vulkan
 // context, the session and the renderer, then runs the event loop: live GLFW input and --replay
 // events both go through App::handle.
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
@@ -43,6 +44,9 @@ const char* const kHelp =
     "  --keep-open         stay open after the replay\n"
     "  --window WxH        window size in pixels (default 1024x768)\n"
     "  --print-frames      print each drawn frame's time (drawFrame: record, submit, present)\n"
+    "  --measure           with --replay: do not wait for regenerations; after each edit draw\n"
+    "                      continuously until its garment is on screen and print a 'measure:'\n"
+    "                      line (latency, frames while regenerating); garmentsketch-bench viewer\n"
     "  --validation        enable the Vulkan validation layer; exit 3 if it reports anything\n"
     "  --cpu | --gpu       regenerate on the CPU reference / the Vulkan path (default: Vulkan\n"
     "                      on a hardware GPU, the CPU on a software device such as lavapipe)\n"
@@ -54,7 +58,7 @@ struct Options {
   float pixel = 0.002f, voxel = 0.01f;
   int width = 1024, height = 768;
   bool overwrite = false, withBody = false, keepOpen = false, validation = false;
-  bool printFrames = false;
+  bool printFrames = false, measure = false;
   bool cpu = false, gpu = false;
 };
 
@@ -110,6 +114,8 @@ Options parseArgs(int argc, char** argv) {
       o.keepOpen = true;
     } else if (a == "--print-frames") {
       o.printFrames = true;
+    } else if (a == "--measure") {
+      o.measure = true;
     } else if (a == "--validation") {
       o.validation = true;
     } else if (a == "--cpu") {
@@ -122,6 +128,8 @@ Options parseArgs(int argc, char** argv) {
   }
   if (o.cpu && (o.gpu || o.device))
     throw InputError("--cpu cannot be combined with --gpu or --device");
+  if (o.measure && !o.replay)
+    throw InputError("--measure needs --replay EVENTS.json");
   return o;
 }
 
@@ -338,12 +346,25 @@ int run(int argc, char** argv) {
     bool replaying = o.replay.has_value();
     bool finalShot = false;
     std::string lastTitle;
+    // --measure: the edit being measured, from its batch until its garment is on screen, with
+    // the intervals between the frames drawn meanwhile (a live window keeps drawing while the
+    // worker regenerates: the user may orbit or draw on).
+    struct Measure {
+      bool active = false;
+      uint64_t edit = 0;
+      Clock::time_point start, lastFrame;
+      std::vector<double> intervals;
+    } measure;
+    int measuredEdits = 0;
     while (!glfwWindowShouldClose(window)) {
       // A replay waits for each regeneration before its next event, so that what it shows and
       // exports does not depend on the machine's speed; live input never waits.
-      if (replaying)
+      if (replaying && !o.measure)
         session->waitIdle();
-      if (replaying && next < replay.size()) {
+      if (measure.active) {
+        glfwPollEvents();
+        loop.dirty = true;
+      } else if (replaying && next < replay.size()) {
         glfwPollEvents();
         while (next < replay.size()) {
           ReplayEvent r = replay[next++];
@@ -352,6 +373,10 @@ int run(int argc, char** argv) {
           loop.handle(r.event);
           if (endsBatch(r.event))
             break;
+        }
+        if (o.measure && session->editVersion() != measure.edit) {
+          measure = Measure{true, session->editVersion(), Clock::now(), Clock::now(), {}};
+          loop.dirty = true;
         }
       } else if (replaying) {
         if (o.screenshot && !finalShot) {
@@ -392,6 +417,12 @@ int run(int argc, char** argv) {
       double frameMs =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frameStart)
               .count();
+      if (drawn && measure.active) {
+        Clock::time_point now = Clock::now();
+        measure.intervals.push_back(
+            std::chrono::duration<double, std::milli>(now - measure.lastFrame).count());
+        measure.lastFrame = now;
+      }
       if (drawn) {
         loop.dirty = false;
         if ((shownGarment != session->garmentVersion() || shownSession != session.get()) &&
@@ -405,6 +436,29 @@ int run(int argc, char** argv) {
                 std::chrono::duration<double, std::milli>(Clock::now() - session->garmentEditTime())
                     .count(),
                 session->lastRegenerationMs(), frameMs);
+        }
+        if (measure.active && !session->busy() && shownGarment == session->garmentVersion()) {
+          // This edit's result (a garment, or none for an open outline) is on screen.
+          measure.active = false;
+          if (session->garment()) {
+            std::vector<double> sorted = measure.intervals;
+            std::sort(sorted.begin(), sorted.end());
+            double elapsed =
+                std::chrono::duration<double, std::milli>(measure.lastFrame - measure.start)
+                    .count();
+            double latency = std::chrono::duration<double, std::milli>(measure.lastFrame -
+                                                                       session->garmentEditTime())
+                                 .count();
+            std::printf("measure: edit %d: on screen %.1f ms after the edit (regeneration %.1f "
+                        "ms); %zu frames meanwhile, %.1f fps, median interval %.1f ms, worst "
+                        "%.1f ms; %zu triangles\n",
+                        ++measuredEdits, latency, session->lastRegenerationMs(), sorted.size(),
+                        elapsed > 0 ? 1000.0 * double(sorted.size()) / elapsed : 0.0,
+                        sorted.empty() ? 0.0 : sorted[sorted.size() / 2],
+                        sorted.empty() ? 0.0 : sorted.back(),
+                        session->garment()->mesh.indices.size() / 3);
+            std::fflush(stdout);
+          }
         }
         if (shotFile) {
           writePng(shot, *shotFile);
