@@ -466,50 +466,6 @@ Garment OutlineGpuSolver::solve(const ClosedOutline& front, const ClosedOutline*
   return garment;
 }
 
-namespace {
-
-// As engine/outline_garment.cpp: the panel's rim for the mesher, pieces sorted by start.
-PanelRim panelRim(const Panel& panel) {
-  PanelRim rim;
-  rim.points.reserve(panel.rim.size());
-  rim.z.reserve(panel.rim.size());
-  for (const glm::vec3& p : panel.rim) {
-    rim.points.push_back({p.x, p.y});
-    rim.z.push_back(p.z);
-  }
-  for (const OutlineRimPiece& piece : panel.pieces)
-    rim.pieces.push_back({piece.begin, piece.seam ? RimKind::Seam : RimKind::Open});
-  std::sort(rim.pieces.begin(), rim.pieces.end(),
-            [](const RimPiece& a, const RimPiece& b) { return a.start < b.start; });
-  return rim;
-}
-
-// As engine/outline_garment.cpp: vertices closer to the body than minGap are moved out along the
-// field's gradient (a few Newton steps on the trilinear field). Returns how many moved.
-size_t pushOutOfBody(const ScalarField& field, TriangleMesh& mesh, float minGap) {
-  size_t moved = 0;
-  const float h = 0.5f * field.grid.voxel;
-  for (glm::vec3& p : mesh.positions) {
-    float d = field.sample(p);
-    if (d >= minGap)
-      continue;
-    moved++;
-    for (int step = 0; step < 4 && d < minGap; ++step) {
-      glm::vec3 g(field.sample(p + glm::vec3(h, 0, 0)) - field.sample(p - glm::vec3(h, 0, 0)),
-                  field.sample(p + glm::vec3(0, h, 0)) - field.sample(p - glm::vec3(0, h, 0)),
-                  field.sample(p + glm::vec3(0, 0, h)) - field.sample(p - glm::vec3(0, 0, h)));
-      const float length = glm::length(g);
-      if (!(length > 0.0f))
-        break;
-      p += (minGap - d + 1e-4f * field.grid.voxel) * (g / length);
-      d = field.sample(p);
-    }
-  }
-  return moved;
-}
-
-} // namespace
-
 OutlineGarment buildOutlineGarmentGpu(OutlineGpuSolver& solver, const Sketch& sketch,
                                       const Sketch* backSketch,
                                       const OutlineGarmentOptions& options,
@@ -540,7 +496,8 @@ OutlineGarment buildOutlineGarmentGpu(OutlineGpuSolver& solver, const Sketch& sk
                                        panelRim(garment.panels.front), frontOptions);
   const std::string name = sketch.name.empty() ? "garment" : sketch.name;
   if (options.frontOnly) {
-    garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap);
+    garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap,
+                                                    garment.stats.lowestBodyDistance);
     garment.mesh = frontMesh.mesh;
     garment.normals = computeVertexNormals(frontMesh.mesh);
     garment.exportMesh = panelExportMesh(frontMesh, name);
@@ -556,7 +513,8 @@ OutlineGarment buildOutlineGarmentGpu(OutlineGpuSolver& solver, const Sketch& sk
     PanelMesh backMesh = buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
                                         panelRim(garment.panels.back), backOptions);
     StitchedGarment stitched = stitchPanels(frontMesh, backMesh);
-    garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap);
+    garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap,
+                                                    garment.stats.lowestBodyDistance);
     if (garment.stats.projectedVertices)
       stitched.normals = computeVertexNormals(stitched.mesh);
     garment.mesh = stitched.mesh;

@@ -230,6 +230,8 @@ double msSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
+} // namespace
+
 PanelRim panelRim(const Panel& panel) {
   PanelRim rim;
   rim.points.reserve(panel.rim.size());
@@ -244,6 +246,8 @@ PanelRim panelRim(const Panel& panel) {
             [](const RimPiece& a, const RimPiece& b) { return a.start < b.start; });
   return rim;
 }
+
+namespace {
 
 // One vertex of pushOutOfBody; returns whether it was closer than minGap. `d` is left as the
 // field's sample at the final p (the loop below samples after each move).
@@ -264,12 +268,8 @@ bool pushOut(const ScalarField& field, glm::vec3& p, float minGap, float h, floa
   return true;
 }
 
-// Moves every vertex closer to the body than minGap out along the field's gradient until it is
-// minGap away (a few Newton steps on the trilinear field). Returns how many moved. The panels'
-// depth solve keeps nearly all vertices outside already; this catches the rest (rim vertices
-// interpolated between breakpoints, zipped band triangles, averaged seams). `lowest` gets the
-// lowest signed distance to the body over the vertices where they end up (float max for none):
-// the samples the push takes anyway, so that no second pass over the field is needed.
+} // namespace
+
 size_t pushOutOfBody(const ScalarField& field, TriangleMesh& mesh, float minGap, float& lowest) {
   std::atomic<size_t> moved{0};
   std::mutex mutex;
@@ -289,8 +289,6 @@ size_t pushOutOfBody(const ScalarField& field, TriangleMesh& mesh, float minGap,
   });
   return moved;
 }
-
-} // namespace
 
 OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
                                    const Sketch* backSketch, const OutlineGarmentOptions& options,

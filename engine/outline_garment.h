@@ -60,6 +60,17 @@ struct OutlineGarmentScratch {
   std::vector<std::vector<uint32_t>> firstUse; // the export split's per-thread first corners
 };
 
+// A solved panel's rim as buildPanelMesh takes it (pieces sorted by their start).
+PanelRim panelRim(const Panel& panel);
+
+// Moves every vertex closer to the body than minGap out along the field's gradient until it is
+// minGap away (a few Newton steps on the trilinear field). Returns how many moved. The panels'
+// depth solve keeps nearly all vertices outside already; this catches the rest (rim vertices
+// interpolated between breakpoints, zipped band triangles, averaged seams). `lowest` gets the
+// lowest signed distance to the body over the vertices where they end up (float max for none):
+// the samples the push takes anyway, so that no second pass over the field is needed.
+size_t pushOutOfBody(const ScalarField& field, TriangleMesh& mesh, float minGap, float& lowest);
+
 // The colour garments are exported with unless told otherwise (linear RGBA).
 inline const glm::vec4 kGarmentColour{0.55f, 0.18f, 0.20f, 1.0f};
 
