@@ -287,7 +287,10 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
   }
   if (garmentVersion_ != session_->garmentVersion()) {
     garmentVersion_ = session_->garmentVersion();
-    if (const OutlineGarment* garment = session_->garment()) {
+    if (const DisplayMesh* display = session_->display()) {
+      meshVertices(display->mesh.positions, display->normals, vertices);
+      renderer.setMesh(Slot::Garment, vertices, display->mesh.indices);
+    } else if (const OutlineGarment* garment = session_->garment()) {
       meshVertices(garment->mesh.positions, garment->normals, vertices);
       renderer.setMesh(Slot::Garment, vertices, garment->mesh.indices);
     } else {

@@ -43,6 +43,9 @@ const char* const kHelp =
     "  --screenshot PNG    after the replay (or for F12), save the frame there\n"
     "  --keep-open         stay open after the replay\n"
     "  --window WxH        window size in pixels (default 1024x768)\n"
+    "  --display-triangles N  draw garments over N triangles from a coarser display mesh\n"
+    "                      (default 100000 on a software device, 0 = always the full mesh on\n"
+    "                      a hardware GPU); export always writes the full garment\n"
     "  --print-frames      print each drawn frame's time (drawFrame: record, submit, present)\n"
     "  --measure           with --replay: do not wait for regenerations; after each edit draw\n"
     "                      continuously until its garment is on screen and print a 'measure:'\n"
@@ -59,6 +62,7 @@ struct Options {
   int width = 1024, height = 768;
   bool overwrite = false, withBody = false, keepOpen = false, validation = false;
   bool printFrames = false, measure = false;
+  std::optional<size_t> displayTriangles;
   bool cpu = false, gpu = false;
 };
 
@@ -116,6 +120,13 @@ Options parseArgs(int argc, char** argv) {
       o.printFrames = true;
     } else if (a == "--measure") {
       o.measure = true;
+    } else if (a == "--display-triangles") {
+      std::string v = value();
+      char* end = nullptr;
+      unsigned long long n = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || *end || v[0] == '-' || n > 100000000ull)
+        throw InputError("--display-triangles " + v + ": expected a whole number in [0, 1e8]");
+      o.displayTriangles = size_t(n);
     } else if (a == "--validation") {
       o.validation = true;
     } else if (a == "--cpu") {
@@ -287,6 +298,9 @@ int run(int argc, char** argv) {
   sessionOptions.solver.field.voxel = o.voxel;
   sessionOptions.garment.panel.pixel = o.pixel;
   sessionOptions.gpuCompute = gpuCompute;
+  // A software rasteriser spends a frame on every triangle, and at fine pixels a garment has
+  // several per window pixel; a hardware GPU draws the full mesh at no cost worth saving.
+  sessionOptions.displayTriangles = o.displayTriangles.value_or(hardware ? 0 : 100000);
   sessionOptions.onResult = [] { glfwPostEmptyEvent(); }; // wakes glfwWaitEvents (thread-safe)
   if (initial)
     sessionOptions.settings = initial->settings;

@@ -8,6 +8,7 @@
 #include "session.h"
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "error.h"
@@ -99,6 +100,7 @@ void Session::edited(std::string status) {
     }
     if (garment_) {
       garment_.reset();
+      display_.reset();
       ++garmentVersion_;
     }
     publishedEdit_ = editVersion_;
@@ -140,6 +142,18 @@ void Session::regenerate(const Job& job, Result& result) {
     else
       buildOutlineGarment(*cpuSolver_, job.sketch, nullptr, options_.garment, "viewer",
                           result.garment);
+    result.display.reset();
+    size_t triangles = result.garment.mesh.triangleCount();
+    if (options_.displayTriangles && triangles > options_.displayTriangles) {
+      const ScalarField& field = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
+      try {
+        result.display =
+            buildDisplayMesh(result.garment, displayStride(triangles, options_.displayTriangles),
+                             field, options_.garment.minGap);
+      } catch (const InputError&) {
+        // An outline too small for the display pixel: draw the full garment.
+      }
+    }
     result.ok = true;
   } catch (const std::exception& e) {
     // InputError (what is wrong with the outline) or a failure of the device; either way the
@@ -156,17 +170,25 @@ void Session::publish(Result& result) {
       std::swap(*garment_, result.garment);
     else
       garment_.emplace(std::move(result.garment));
+    display_ = std::move(result.display);
   } else {
     garment_.reset();
+    display_.reset();
   }
   ++garmentVersion_;
   publishedEdit_ = result.edit;
   garmentEditTime_ = editTime_;
   lastRegenerationMs_ = result.ms;
-  char text[160];
-  if (result.ok)
+  char text[200];
+  if (result.ok) {
     std::snprintf(text, sizeof text, "; garment %zu triangles, %.0f ms (%s)",
                   garment_->mesh.triangleCount(), result.ms, gpuSolver_ ? "GPU" : "CPU");
+    if (display_) {
+      size_t used = std::strlen(text);
+      std::snprintf(text + used, sizeof text - used, ", drawn as %zu",
+                    display_->mesh.triangleCount());
+    }
+  }
   status_ = editStatus_ + (result.ok ? std::string(text) : "; no garment: " + result.error);
 }
 

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "classify.h"
+#include "outline_display.h"
 #include "outline_garment.h"
 #include "sketch.h"
 
@@ -45,6 +46,10 @@ struct SessionOptions {
   bool gpuCompute = false;
   // CPU path: regenerate on a worker thread (false: synchronously in each edit).
   bool background = true;
+  // Garments with more triangles are drawn from a display mesh of at most this many
+  // (engine/outline_display.h), built right after each regeneration; 0 draws the full garment.
+  // Export always writes the full garment.
+  size_t displayTriangles = 0;
   // Called on the worker thread when a result is ready for poll() (e.g. glfwPostEmptyEvent).
   std::function<void()> onResult;
 };
@@ -70,6 +75,8 @@ public:
   // The garment last regenerated; null when the outline is open or its garment failed. While a
   // regeneration runs this is still the previous edit's garment (busy() is true).
   const OutlineGarment* garment() const { return garment_ ? &*garment_ : nullptr; }
+  // The mesh to draw garment() with when it is over SessionOptions::displayTriangles, else null.
+  const DisplayMesh* display() const { return display_ ? &*display_ : nullptr; }
   // Bumped whenever garment() changes (to a new mesh or to none), so the renderer re-uploads.
   uint64_t garmentVersion() const { return garmentVersion_; }
   uint64_t editVersion() const { return editVersion_; }
@@ -111,6 +118,7 @@ private:
     double ms = 0.0;
     std::vector<std::pair<SegmentId, SegmentClass>> classes;
     OutlineGarment garment;
+    std::optional<DisplayMesh> display;
   };
   struct Job {
     uint64_t edit = 0;
@@ -132,6 +140,7 @@ private:
   Outline outline_;
   std::vector<std::pair<SegmentId, SegmentClass>> classes_;
   std::optional<OutlineGarment> garment_;
+  std::optional<DisplayMesh> display_;
   uint64_t garmentVersion_ = 0;
   uint64_t editVersion_ = 0, publishedEdit_ = 0;
   Clock::time_point editTime_, garmentEditTime_;
