@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -218,4 +219,31 @@ TEST_CASE("viewer opens dropped sketch and body files", "[viewer]") {
   }
   // A file that cannot be opened is reported and changes nothing.
   CHECK(run.output.find("cannot open " + tmp.file("missing.glb")) != std::string::npos);
+}
+
+TEST_CASE("viewer autosaves, and offers a crashed session's strokes back", "[viewer]") {
+  gs::test::TempFolder tmp;
+  gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
+  std::string autosave = tmp.file("autosave.json"), recovered = tmp.file("autosave.recovered.json");
+  std::string restored = tmp.file("restored.png");
+  // A crashed session: its autosave and a lock naming a process that is not running.
+  gs::writeSketch(skirt, autosave);
+  std::ofstream(autosave + ".lock") << "2147483000\n";
+  json events = json::array();
+  events.push_back(key("r")); // Ctrl+R: restore
+  events.push_back({{"type", "screenshot"}, {"file", restored}});
+  events.push_back(key("z")); // an edit after the restore, autosaved
+  Run run = runViewer(tmp, events, "--cpu --autosave '" + autosave + "'");
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  CHECK(run.output.find("did not end cleanly") != std::string::npos);
+  CHECK(run.output.find("restored 3 strokes") != std::string::npos);
+  CHECK(countPixels(restored).garment > countPixels(restored).total / 50);
+  // The crashed session's file was moved aside intact; the autosave holds this session's last
+  // edit (the undo: two strokes); a clean exit removed the lock.
+  CHECK(gs::readSketch(recovered).front.strokes.size() == 3);
+  CHECK(gs::readSketch(autosave).front.strokes.size() == 2);
+  CHECK(!std::filesystem::exists(autosave + ".lock"));
 }

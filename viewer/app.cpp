@@ -193,6 +193,8 @@ void App::onKey(int key, int mods) {
     exportGarment();
   } else if (ctrl && key == GLFW_KEY_S) {
     saveSketch();
+  } else if (ctrl && key == GLFW_KEY_R) {
+    restoreRecovered();
   } else if (ctrl && key == GLFW_KEY_Q) {
     quit_ = true;
   } else if (ctrl && (key == GLFW_KEY_Y || (key == GLFW_KEY_Z && shift))) {
@@ -248,6 +250,23 @@ void App::exportGarment() {
   }
 }
 
+void App::restoreRecovered() {
+  const std::string path = options_.autosave ? options_.autosave->recoveredPath() : "";
+  if (path.empty() || !std::filesystem::exists(path)) {
+    messages_.push_back("restore: no crashed session to restore");
+    return;
+  }
+  try {
+    Sketch sketch = readSketch(path);
+    size_t strokes = sketch.front.strokes.size();
+    session_->replaceStrokes(std::move(sketch.front.strokes),
+                             "restored " + std::to_string(strokes) + " strokes from " + path);
+    messages_.push_back(session_->status());
+  } catch (const InputError& e) {
+    messages_.push_back(std::string("restore failed: ") + e.what());
+  }
+}
+
 void App::saveSketch() {
   const std::string& path = options_.savePath;
   if (!mayWrite(GLFW_KEY_S, path, "Ctrl+S"))
@@ -279,6 +298,13 @@ void App::buildOverlay(std::vector<DrawVertex>& vertices, std::vector<uint32_t>&
 }
 
 FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 framebuffer) {
+  // Every edit dirties the frame, so autosaving here catches each one (a few KB, atomic).
+  if (options_.autosave && session_->editVersion() != autosavedEdit_) {
+    autosavedEdit_ = session_->editVersion();
+    std::string error = options_.autosave->save(session_->sketch());
+    if (!error.empty())
+      messages_.push_back(error);
+  }
   std::vector<DrawVertex> vertices;
   if (!bodyUploaded_) {
     meshVertices(session_->body().mesh.positions, session_->bodyNormals(), vertices);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "autosave.h"
 #include "camera.h"
 #include "input.h"
 #include "renderer.h"
@@ -28,6 +29,7 @@ struct AppOptions {
   bool overwrite = false; // exports and saves may replace an existing file without asking
   bool exportWithBody = false;
   std::string screenshotPath = "screenshot.png"; // F12
+  Autosave* autosave = nullptr; // written after every edit; Ctrl+R restores a crashed session
 };
 
 class App {
@@ -71,6 +73,7 @@ private:
   bool mayWrite(int key, const std::string& path, const char* keyName);
   void exportGarment();
   void saveSketch();
+  void restoreRecovered();
   void buildOverlay(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
                     float metresPerPixel, float z) const;
 
@@ -93,6 +96,7 @@ private:
   bool quit_ = false;
   bool bodyUploaded_ = false;
   uint64_t garmentVersion_ = ~uint64_t(0);
+  uint64_t autosavedEdit_ = 0; // the session's editVersion() last autosaved (0: none yet)
 };
 
 } // namespace gs::viewer

@@ -43,6 +43,10 @@ const char* const kHelp =
     "  --screenshot PNG    after the replay (or for F12), save the frame there\n"
     "  --keep-open         stay open after the replay\n"
     "  --window WxH        window size in pixels (default 1024x768)\n"
+    "  --autosave FILE     autosave the strokes there after every edit (default\n"
+    "                      $XDG_STATE_HOME/garmentsketch/autosave.json; off for --replay)\n"
+    "  --no-autosave       do not autosave\n"
+    "  --restore           restore a crashed session's strokes at start (else Ctrl+R)\n"
     "  --display-triangles N  draw garments over N triangles from a coarser display mesh\n"
     "                      (default 100000 on a software device, 0 = always the full mesh on\n"
     "                      a hardware GPU); export always writes the full garment\n"
@@ -63,6 +67,8 @@ struct Options {
   bool overwrite = false, withBody = false, keepOpen = false, validation = false;
   bool printFrames = false, measure = false;
   std::optional<size_t> displayTriangles;
+  std::optional<std::string> autosave;
+  bool noAutosave = false, restore = false;
   bool cpu = false, gpu = false;
 };
 
@@ -120,6 +126,12 @@ Options parseArgs(int argc, char** argv) {
       o.printFrames = true;
     } else if (a == "--measure") {
       o.measure = true;
+    } else if (a == "--autosave") {
+      o.autosave = value();
+    } else if (a == "--no-autosave") {
+      o.noAutosave = true;
+    } else if (a == "--restore") {
+      o.restore = true;
     } else if (a == "--display-triangles") {
       std::string v = value();
       char* end = nullptr;
@@ -141,6 +153,8 @@ Options parseArgs(int argc, char** argv) {
     throw InputError("--cpu cannot be combined with --gpu or --device");
   if (o.measure && !o.replay)
     throw InputError("--measure needs --replay EVENTS.json");
+  if (o.noAutosave && (o.autosave || o.restore))
+    throw InputError("--no-autosave cannot be combined with --autosave or --restore");
   return o;
 }
 
@@ -313,9 +327,28 @@ int run(int argc, char** argv) {
   appOptions.exportWithBody = o.withBody;
   if (o.screenshot)
     appOptions.screenshotPath = *o.screenshot;
+  // Replays (tests, benchmarks) leave the user's autosave alone unless asked.
+  std::string autosavePath = o.noAutosave ? ""
+                             : o.autosave ? *o.autosave
+                             : o.replay   ? ""
+                                          : defaultAutosavePath();
+  std::unique_ptr<Autosave> autosave;
+  if (!autosavePath.empty()) {
+    autosave = std::make_unique<Autosave>(autosavePath);
+    if (!autosave->note().empty())
+      std::printf("%s\n", autosave->note().c_str());
+    appOptions.autosave = autosave.get();
+  }
   App app(*session, appOptions);
   if (initial)
     session->replaceStrokes(initial->front.strokes, "opened " + *o.sketch);
+  if (o.restore) {
+    InputEvent restore;
+    restore.type = EventType::Key;
+    restore.key = GLFW_KEY_R;
+    restore.mods = GLFW_MOD_CONTROL;
+    app.handle(restore, glm::vec2(float(o.width), float(o.height)));
+  }
 
   // A dropped body replaces the session (a new distance field: the window waits for it) and
   // keeps the strokes; a dropped sketch replaces the strokes. Faults become messages.

@@ -1,0 +1,44 @@
+#pragma once
+// Crash recovery for the viewer (docs/viewer.md, "Autosave"). After every edit the strokes are
+// written, atomically, to an autosave sketch file (docs/sketch-format.md). While a viewer runs
+// it holds PATH.lock, which names its process; a clean exit removes the lock. A viewer that
+// starts and finds a lock whose process is gone knows that session crashed: it moves that
+// session's file aside to PATH's ".recovered.json" sibling (so its own autosaves cannot
+// overwrite it) and offers it back (Ctrl+R, or --restore).
+#include <optional>
+#include <string>
+
+#include "sketch.h"
+
+namespace gs::viewer {
+
+// $XDG_STATE_HOME/garmentsketch/autosave.json, or ~/.local/state/garmentsketch/autosave.json;
+// empty when neither variable is set.
+std::string defaultAutosavePath();
+
+class Autosave {
+public:
+  // Takes the lock for `path`, creating its folder. When another running viewer holds it, this
+  // one does not autosave (enabled() is false, note() says why).
+  explicit Autosave(std::string path);
+  ~Autosave(); // a clean exit: the lock goes, the file stays
+  Autosave(const Autosave&) = delete;
+  Autosave& operator=(const Autosave&) = delete;
+
+  bool enabled() const { return enabled_; }
+  const std::string& path() const { return path_; }
+  // One line for the user about what happened at start (a crash recovered, autosave off), or
+  // empty.
+  const std::string& note() const { return note_; }
+  // The crashed session's strokes, moved aside at start: its file, or empty.
+  const std::string& recoveredPath() const { return recovered_; }
+
+  // Writes the sketch (no-op when disabled). Returns an error message, or empty.
+  std::string save(const Sketch& sketch);
+
+private:
+  std::string path_, lock_, recovered_, note_;
+  bool enabled_ = false;
+};
+
+} // namespace gs::viewer
