@@ -247,3 +247,31 @@ TEST_CASE("viewer autosaves, and offers a crashed session's strokes back", "[vie
   CHECK(gs::readSketch(autosave).front.strokes.size() == 2);
   CHECK(!std::filesystem::exists(autosave + ".lock"));
 }
+
+TEST_CASE("viewer steps the pixel with [ and ] and the voxel with Shift", "[viewer]") {
+  gs::test::TempFolder tmp;
+  gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
+  std::string coarse = tmp.file("coarse.png");
+  json events = skirtDrags(skirt);
+  events.push_back({{"type", "key"}, {"key", "]"}});                      // 4 -> 6 mm pixels
+  events.push_back({{"type", "key"}, {"key", "]"}, {"mods", {"shift"}}}); // 10 -> 15 mm voxel
+  events.push_back({{"type", "screenshot"}, {"file", coarse}});
+  events.push_back({{"type", "key"}, {"key", "["}}); // back to 4 mm
+  Run run = runViewer(tmp, events, "--cpu --pixel 0.004");
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  // Each garment shown is reported with its triangles and pixel: fewer at 6 mm.
+  auto triangles = [&](const std::string& pixel) {
+    size_t at = run.output.find(" triangles at a " + pixel + " mm pixel");
+    REQUIRE(at != std::string::npos);
+    size_t begin = run.output.rfind(' ', at - 1) + 1;
+    return std::stoul(run.output.substr(begin, at - begin));
+  };
+  size_t at6 = triangles("6"), at4 = triangles("4");
+  CHECK(at6 * 2 < at4);
+  CHECK(run.output.find("building the distance field at a 15.0 mm voxel") != std::string::npos);
+  CHECK(run.output.find("voxel 15.0 mm") != std::string::npos);
+  CHECK(countPixels(coarse).garment > countPixels(coarse).total / 50);
+}

@@ -116,8 +116,46 @@ std::vector<std::string> App::takeMessages() {
   return m;
 }
 
+namespace {
+
+// The sizes [ and ] step through (metres): the sketch plane's pixel, and with Shift the distance
+// field's voxel.
+constexpr float kPixelSizes[] = {0.0005f, 0.001f, 0.0015f, 0.002f, 0.003f, 0.004f, 0.006f, 0.008f};
+constexpr float kVoxelSizes[] = {0.004f, 0.005f, 0.0075f, 0.01f, 0.015f, 0.02f};
+
+// The next size of `sizes` finer (step -1) or coarser (+1) than `current`, or current at an end.
+template <size_t N>
+float stepSize(const float (&sizes)[N], float current, int step) {
+  if (step < 0) {
+    for (size_t i = N; i-- > 0;)
+      if (sizes[i] < current * 0.999f)
+        return sizes[i];
+  } else {
+    for (float size : sizes)
+      if (size > current * 1.001f)
+        return size;
+  }
+  return current;
+}
+
+std::string millimetres(float metres) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2g mm", double(metres) * 1000.0);
+  return text;
+}
+
+} // namespace
+
+std::optional<float> App::takeVoxelRequest() {
+  std::optional<float> request = voxelRequest_;
+  voxelRequest_.reset();
+  return request;
+}
+
 std::string App::statusLine() const {
   std::string line = mode_ == Mode::Outline ? "outline mode" : "orbit mode";
+  line +=
+      " | pixel " + millimetres(session_->pixel()) + ", voxel " + millimetres(session_->voxel());
   line += " | " + std::to_string(session_->strokes().size()) + " strokes";
   if (!session_->status().empty())
     line += " | " + session_->status();
@@ -203,6 +241,19 @@ void App::onKey(int key, int mods) {
   } else if (ctrl && key == GLFW_KEY_Z) {
     session_->undo();
     messages_.push_back("undo: " + session_->status());
+  } else if (key == GLFW_KEY_LEFT_BRACKET || key == GLFW_KEY_RIGHT_BRACKET) {
+    int step = key == GLFW_KEY_LEFT_BRACKET ? -1 : 1;
+    if (shift) {
+      float voxel = stepSize(kVoxelSizes, session_->voxel(), step);
+      if (voxel != session_->voxel())
+        voxelRequest_ = voxel;
+    } else {
+      float pixel = stepSize(kPixelSizes, session_->pixel(), step);
+      if (pixel != session_->pixel()) {
+        session_->setPixel(pixel);
+        messages_.push_back(session_->status());
+      }
+    }
   } else if (key == GLFW_KEY_TAB) {
     mode_ = mode_ == Mode::Outline ? Mode::Orbit : Mode::Outline;
     drawing_ = false;

@@ -53,6 +53,9 @@ public:
   // Files dropped on the window (or replayed drops) not yet opened; cleared by the call. Opening
   // them needs a new Session for a body, which main() builds.
   std::vector<std::string> takeDroppedFiles();
+  // A distance-field voxel asked for (Shift+[ or Shift+]) and not yet applied: it needs a new
+  // Session, which main() builds. Cleared by the call.
+  std::optional<float> takeVoxelRequest();
   Mode mode() const { return mode_; }
   // Ctrl+Q was pressed: the window should close.
   bool quitRequested() const { return quit_; }
@@ -90,6 +93,7 @@ private:
   Polyline2 stroke_;            // body (x, y) metres
   int pendingOverwriteKey_ = 0; // Ctrl+<key> was refused for an existing file; again overwrites
   std::optional<std::string> screenshotRequest_;
+  std::optional<float> voxelRequest_;
   std::vector<std::string> dropped_;
   std::vector<std::string> messages_;
   double frameMs_ = 0.0;

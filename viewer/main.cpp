@@ -408,7 +408,12 @@ int run(int argc, char** argv) {
       // exports does not depend on the machine's speed; live input never waits.
       if (replaying && !o.measure)
         session->waitIdle();
+      bool unshown = shownGarment != session->garmentVersion() || shownSession != session.get();
       if (measure.active) {
+        glfwPollEvents();
+        loop.dirty = true;
+      } else if (replaying && !o.measure && unshown) {
+        // The last edit's garment is drawn (and reported) before the next event is played.
         glfwPollEvents();
         loop.dirty = true;
       } else if (replaying && next < replay.size()) {
@@ -446,6 +451,26 @@ int run(int argc, char** argv) {
         openDropped(file);
         loop.dirty = true;
       }
+      if (std::optional<float> voxel = app.takeVoxelRequest()) {
+        // A new distance field: a new Session on the same body, keeping the strokes and the
+        // pixel (the window waits for the field, as for a dropped body).
+        std::printf("building the distance field at a %.1f mm voxel...\n", double(*voxel) * 1e3);
+        std::fflush(stdout);
+        std::vector<Polyline2> strokes = session->strokes();
+        Body sameBody = session->body();
+        sessionOptions.solver.field.voxel = *voxel;
+        sessionOptions.garment.panel.pixel = session->pixel();
+        session->waitIdle();
+        std::unique_ptr<Session> rebuilt =
+            openSession(std::move(sameBody), sessionOptions, ctx.get());
+        app.setSession(*rebuilt);
+        session = std::move(rebuilt);
+        char edit[64];
+        std::snprintf(edit, sizeof edit, "voxel %.1f mm", double(*voxel) * 1e3);
+        session->replaceStrokes(std::move(strokes), edit);
+        std::printf("%s\n", session->status().c_str());
+        loop.dirty = true;
+      }
       if (app.quitRequested())
         glfwSetWindowShouldClose(window, GLFW_TRUE);
       if (session->poll())
@@ -479,10 +504,11 @@ int run(int argc, char** argv) {
           if (session->garment())
             std::printf(
                 "garment on screen %.0f ms after the edit (regeneration %.0f ms, frame "
-                "%.0f ms)\n",
+                "%.0f ms): %zu triangles at a %.2g mm pixel\n",
                 std::chrono::duration<double, std::milli>(Clock::now() - session->garmentEditTime())
                     .count(),
-                session->lastRegenerationMs(), frameMs);
+                session->lastRegenerationMs(), frameMs, session->garment()->mesh.triangleCount(),
+                double(session->pixel()) * 1e3);
         }
         if (measure.active && !session->busy() && shownGarment == session->garmentVersion()) {
           // This edit's result (a garment, or none for an open outline) is on screen.

@@ -56,6 +56,10 @@ int keyFromName(const std::string& name) {
     return GLFW_KEY_BACKSPACE;
   if (name == "home")
     return GLFW_KEY_HOME;
+  if (name == "[")
+    return GLFW_KEY_LEFT_BRACKET;
+  if (name == "]")
+    return GLFW_KEY_RIGHT_BRACKET;
   if (name.size() >= 2 && name.size() <= 3 && name[0] == 'f') {
     int n = 0;
     for (size_t i = 1; i < name.size(); ++i) {

@@ -74,6 +74,13 @@ void Session::redo() {
   edited("redo");
 }
 
+void Session::setPixel(float pixel) {
+  options_.garment.panel.pixel = pixel;
+  char text[64];
+  std::snprintf(text, sizeof text, "pixel %.2g mm", double(pixel) * 1000.0);
+  edited(text);
+}
+
 void Session::replaceStrokes(std::vector<Polyline2> strokes, std::string status) {
   strokes_ = std::move(strokes);
   redo_.clear();
@@ -108,7 +115,7 @@ void Session::edited(std::string status) {
     status_ = editStatus_;
     return;
   }
-  Job job{editVersion_, sketch(), std::move(*closed)};
+  Job job{editVersion_, options_.garment, sketch(), std::move(*closed)};
   if (worker_.joinable()) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -130,18 +137,17 @@ void Session::regenerate(const Job& job, Result& result) {
   result.error.clear();
   result.ok = false;
   try {
-    float pixel = options_.garment.panel.pixel;
+    const OutlineGarmentOptions& options = job.garment;
+    float pixel = options.panel.pixel;
     const BodyView& view = gpuSolver_ ? gpuSolver_->bodyView(pixel) : cpuSolver_->bodyView(pixel);
-    std::vector<SegmentClass> classes =
-        classifySegments(job.outline, view, options_.garment.panel.classify);
+    std::vector<SegmentClass> classes = classifySegments(job.outline, view, options.panel.classify);
     for (size_t i = 0; i < job.outline.segments.size(); ++i)
       result.classes.emplace_back(job.outline.segments[i].id, classes[i]);
     if (gpuSolver_)
       result.garment =
-          gpu::buildOutlineGarmentGpu(*gpuSolver_, job.sketch, nullptr, options_.garment, "viewer");
+          gpu::buildOutlineGarmentGpu(*gpuSolver_, job.sketch, nullptr, options, "viewer");
     else
-      buildOutlineGarment(*cpuSolver_, job.sketch, nullptr, options_.garment, "viewer",
-                          result.garment);
+      buildOutlineGarment(*cpuSolver_, job.sketch, nullptr, options, "viewer", result.garment);
     result.display.reset();
     size_t triangles = result.garment.mesh.triangleCount();
     if (options_.displayTriangles && triangles > options_.displayTriangles) {
@@ -149,7 +155,7 @@ void Session::regenerate(const Job& job, Result& result) {
       try {
         result.display =
             buildDisplayMesh(result.garment, displayStride(triangles, options_.displayTriangles),
-                             field, options_.garment.minGap);
+                             field, options.minGap);
       } catch (const InputError&) {
         // An outline too small for the display pixel: draw the full garment.
       }

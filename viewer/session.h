@@ -93,6 +93,12 @@ public:
   const std::string& status() const { return status_; }
   double lastRegenerationMs() const { return lastRegenerationMs_; }
 
+  // The sketch plane's pixel (metres). setPixel regenerates at the new size as an edit (not
+  // undoable: it changes no stroke). The distance field's voxel is fixed per Session.
+  float pixel() const { return options_.garment.panel.pixel; }
+  void setPixel(float pixel);
+  float voxel() const { return options_.solver.field.voxel; }
+
   // Applies a stroke drawn by the user (clears the redo history).
   void addStroke(const Polyline2& stroke);
   bool canUndo() const { return !strokes_.empty(); }
@@ -122,6 +128,7 @@ private:
   };
   struct Job {
     uint64_t edit = 0;
+    OutlineGarmentOptions garment; // as at the edit (the UI may change the pixel meanwhile)
     Sketch sketch;
     ClosedOutline outline;
   };
