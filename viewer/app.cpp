@@ -159,6 +159,8 @@ std::string App::statusLine() const {
   line += " | " + std::to_string(session_->strokes().size()) + " strokes";
   if (!session_->status().empty())
     line += " | " + session_->status();
+  if (!backgroundNote_.empty())
+    line += " | " + backgroundNote_;
   return line;
 }
 

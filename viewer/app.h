@@ -65,6 +65,9 @@ public:
   std::string statusLine() const;
   // The last frame's time, shown in the status line.
   void setFrameMs(double ms) { frameMs_ = ms; }
+  // Work running in the background (a new body's distance field), shown in the status line;
+  // empty when none.
+  void setBackgroundNote(std::string note) { backgroundNote_ = std::move(note); }
   // Messages for stdout (exports, refusals, edits), in order; cleared by the call.
   std::vector<std::string> takeMessages();
 
@@ -97,6 +100,7 @@ private:
   std::vector<std::string> dropped_;
   std::vector<std::string> messages_;
   double frameMs_ = 0.0;
+  std::string backgroundNote_;
   bool quit_ = false;
   bool bodyUploaded_ = false;
   uint64_t garmentVersion_ = ~uint64_t(0);

@@ -2,12 +2,14 @@
 // context, the session and the renderer, then runs the event loop: live GLFW input and --replay
 // events both go through App::handle.
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -352,6 +354,42 @@ int run(int argc, char** argv) {
 
   // A dropped body replaces the session (a new distance field: the window waits for it) and
   // keeps the strokes; a dropped sketch replaces the strokes. Faults become messages.
+  // A new body or voxel needs a new Session (a new distance field, seconds at fine voxels). On
+  // the CPU path it is built on a thread while the window goes on drawing and editing the
+  // current one, with its progress in the status line; the strokes as they are when it is ready
+  // move over. The Vulkan compute path builds in place (it shares the renderer's queue), and so
+  // do replays (the next event waits for it either way).
+  struct PendingSession {
+    std::future<std::unique_ptr<Session>> session;
+    std::shared_ptr<std::atomic<float>> progress;
+    std::string edit; // names the change in the new session's first status ("opened FILE")
+  };
+  std::optional<PendingSession> pending;
+  auto adopt = [&](std::unique_ptr<Session> next, const std::string& edit) {
+    std::vector<Polyline2> strokes = session->strokes();
+    session->waitIdle(); // the worker must not be inside the old solver when it goes
+    app.setSession(*next);
+    session = std::move(next);
+    session->replaceStrokes(std::move(strokes), edit);
+    std::printf("%s\n", session->status().c_str());
+  };
+  auto replaceSession = [&](Body newBody, SessionOptions options, const std::string& edit) {
+    if (options.gpuCompute || o.replay) {
+      adopt(openSession(std::move(newBody), options, ctx.get()), edit);
+      return;
+    }
+    auto progress = std::make_shared<std::atomic<float>>(0.0f);
+    options.solver.sdf.progress = [progress](float f) {
+      progress->store(f);
+      glfwPostEmptyEvent(); // wakes the event loop to show it (thread-safe)
+    };
+    pending = PendingSession{std::async(std::launch::async,
+                                        [options, b = std::move(newBody)]() mutable {
+                                          return openSession(std::move(b), options, nullptr);
+                                        }),
+                             progress, edit};
+  };
+
   auto openDropped = [&](const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext)
@@ -362,13 +400,12 @@ int run(int argc, char** argv) {
         session->replaceStrokes(sketch.front.strokes, "opened " + path);
         std::printf("opened %s: %zu strokes\n", path.c_str(), sketch.front.strokes.size());
       } else {
-        Body dropped = loadBody(path);
-        std::vector<Polyline2> strokes = session->strokes();
-        session->waitIdle(); // the worker must not be inside the old solver when it goes
-        std::unique_ptr<Session> next = openSession(std::move(dropped), sessionOptions, ctx.get());
-        app.setSession(*next);
-        session = std::move(next);
-        session->replaceStrokes(std::move(strokes), "opened " + path);
+        if (pending) {
+          std::printf("cannot open %s: a distance field is still being built\n", path.c_str());
+          return;
+        }
+        sessionOptions.garment.panel.pixel = session->pixel();
+        replaceSession(loadBody(path), sessionOptions, "opened " + path);
       }
     } catch (const std::exception& e) {
       std::printf("cannot open %s: %s\n", path.c_str(), e.what());
@@ -443,7 +480,10 @@ int run(int argc, char** argv) {
           replaying = false;
         }
       } else if (!loop.dirty) {
-        glfwWaitEvents();
+        if (pending)
+          glfwWaitEventsTimeout(0.25);
+        else
+          glfwWaitEvents();
       } else {
         glfwPollEvents();
       }
@@ -451,24 +491,32 @@ int run(int argc, char** argv) {
         openDropped(file);
         loop.dirty = true;
       }
-      if (std::optional<float> voxel = app.takeVoxelRequest()) {
-        // A new distance field: a new Session on the same body, keeping the strokes and the
-        // pixel (the window waits for the field, as for a dropped body).
+      if (std::optional<float> voxel = app.takeVoxelRequest(); voxel && !pending) {
+        // A new distance field: a new Session on the same body, keeping the strokes and pixel.
         std::printf("building the distance field at a %.1f mm voxel...\n", double(*voxel) * 1e3);
         std::fflush(stdout);
-        std::vector<Polyline2> strokes = session->strokes();
-        Body sameBody = session->body();
         sessionOptions.solver.field.voxel = *voxel;
         sessionOptions.garment.panel.pixel = session->pixel();
-        session->waitIdle();
-        std::unique_ptr<Session> rebuilt =
-            openSession(std::move(sameBody), sessionOptions, ctx.get());
-        app.setSession(*rebuilt);
-        session = std::move(rebuilt);
         char edit[64];
         std::snprintf(edit, sizeof edit, "voxel %.1f mm", double(*voxel) * 1e3);
-        session->replaceStrokes(std::move(strokes), edit);
-        std::printf("%s\n", session->status().c_str());
+        replaceSession(session->body(), sessionOptions, edit);
+        loop.dirty = true;
+      }
+      if (pending) {
+        if (pending->session.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+          try {
+            adopt(pending->session.get(), pending->edit);
+          } catch (const std::exception& e) {
+            std::printf("cannot build the distance field: %s\n", e.what());
+          }
+          pending.reset();
+          app.setBackgroundNote("");
+        } else {
+          char note[96];
+          std::snprintf(note, sizeof note, "building the distance field, %.0f%%",
+                        100.0 * double(pending->progress->load()));
+          app.setBackgroundNote(note);
+        }
         loop.dirty = true;
       }
       if (app.quitRequested())
