@@ -32,7 +32,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr int64_t kSubpixel = int64_t(1) << kBodyViewSubpixelBits;
-constexpr double kMaxPixels = double(1 << 21);
+static_assert(kBodyViewSubpixelBits == kBodyViewSnapBits, "the CPU and GPU body views snap alike");
 
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -91,33 +91,15 @@ BodyViewGpuSolver::BodyViewGpuSolver(Context& ctx) : ctx_(ctx) {
 void BodyViewGpuSolver::record(CommandBatch& batch, const TriangleMesh& mesh, const PixelGrid& grid,
                                BodyViewGpuTimings* timings) {
   Clock::time_point prepareStart = Clock::now();
-  if (grid.width < 0 || grid.height < 0)
-    throw InputError("body view: grid size " + std::to_string(grid.width) + "x" +
-                     std::to_string(grid.height) + " is negative");
+  validateBodyViewGrid(grid);
   if (grid.width > 65535 || grid.height > 65535)
     throw InputError("body view: grid size " + std::to_string(grid.width) + "x" +
                      std::to_string(grid.height) + " has a side over the GPU limit of 65535");
-  if (!(grid.pixel > 0.0f) || !std::isfinite(grid.pixel))
-    throw InputError("body view: pixel size " + std::to_string(grid.pixel) +
-                     " m is not a positive number");
-  if (!std::isfinite(grid.origin.x) || !std::isfinite(grid.origin.y))
-    throw InputError("body view: grid origin is not finite");
-
-  // Snap exactly as engine/body_view.cpp does.
-  std::vector<glm::ivec2> snapped(mesh.positions.size());
-  for (size_t k = 0; k < mesh.positions.size(); ++k) {
-    glm::vec3 p = mesh.positions[k];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      throw InputError("body view: vertex " + std::to_string(k) + " is not finite");
-    double px = (double(p.x) - double(grid.origin.x)) / double(grid.pixel);
-    double py = (double(p.y) - double(grid.origin.y)) / double(grid.pixel);
-    if (std::abs(px) > kMaxPixels || std::abs(py) > kMaxPixels)
-      throw InputError("body view: vertex " + std::to_string(k) + " projects to pixel (" +
-                       std::to_string(px) + ", " + std::to_string(py) +
-                       "), beyond the limit of 2^21 pixels from the grid origin");
-    snapped[k] = {int(std::llround(px * double(kSubpixel))),
-                  int(std::llround(py * double(kSubpixel)))};
-  }
+  // The CPU reference's snapping; |coordinates| <= 2^29, so they fit the shader's ints.
+  std::vector<glm::ivec2> snapped;
+  snapped.reserve(mesh.positions.size());
+  for (SnappedVertex v : snapBodyVertices(mesh, grid))
+    snapped.push_back({int(v.x), int(v.y)});
   const size_t triangleCount = mesh.triangleCount();
   std::vector<glm::ivec4> triData;
   std::vector<glm::uvec4> itemData;

@@ -21,14 +21,11 @@
 namespace gs {
 namespace {
 
-constexpr int kSubpixelBits = 8;
-constexpr int64_t kSubpixel = int64_t(1) << kSubpixelBits;
+constexpr int64_t kSubpixel = int64_t(1) << kBodyViewSnapBits;
 constexpr double kMaxPixels = double(1 << 21);
 constexpr int kBandRows = 16;
 
-struct Fixed2 {
-  int64_t x = 0, y = 0;
-};
+using Fixed2 = SnappedVertex;
 
 // (b - a) x (p - a), exact: |coordinates| <= 2^29, so every product is below 2^61.
 inline int64_t edgeFunction(Fixed2 a, Fixed2 b, Fixed2 p) {
@@ -54,8 +51,7 @@ struct Triangle {
 
 } // namespace
 
-BodyView renderBodyView(const TriangleMesh& mesh, const PixelGrid& grid,
-                        const BodyViewOptions& options) {
+void validateBodyViewGrid(const PixelGrid& grid) {
   if (grid.width < 0 || grid.height < 0)
     throw InputError("body view: grid size " + std::to_string(grid.width) + "x" +
                      std::to_string(grid.height) + " is negative");
@@ -64,18 +60,10 @@ BodyView renderBodyView(const TriangleMesh& mesh, const PixelGrid& grid,
                      " m is not a positive number");
   if (!std::isfinite(grid.origin.x) || !std::isfinite(grid.origin.y))
     throw InputError("body view: grid origin is not finite");
+}
 
-  BodyView view;
-  view.grid = grid;
-  const size_t count = grid.pixelCount();
-  view.mask.assign(count, 0);
-  view.crossings.assign(count, 0);
-  view.front.grid = view.back.grid = grid;
-  view.front.values.assign(count, -INFINITY);
-  view.back.values.assign(count, INFINITY);
-
-  // Snap every vertex once, so triangles sharing it see the same point.
-  std::vector<Fixed2> snapped(mesh.positions.size());
+std::vector<SnappedVertex> snapBodyVertices(const TriangleMesh& mesh, const PixelGrid& grid) {
+  std::vector<SnappedVertex> snapped(mesh.positions.size());
   for (size_t k = 0; k < mesh.positions.size(); ++k) {
     glm::vec3 p = mesh.positions[k];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
@@ -89,6 +77,23 @@ BodyView renderBodyView(const TriangleMesh& mesh, const PixelGrid& grid,
     snapped[k] = {int64_t(std::llround(px * double(kSubpixel))),
                   int64_t(std::llround(py * double(kSubpixel)))};
   }
+  return snapped;
+}
+
+BodyView renderBodyView(const TriangleMesh& mesh, const PixelGrid& grid,
+                        const BodyViewOptions& options) {
+  validateBodyViewGrid(grid);
+
+  BodyView view;
+  view.grid = grid;
+  const size_t count = grid.pixelCount();
+  view.mask.assign(count, 0);
+  view.crossings.assign(count, 0);
+  view.front.grid = view.back.grid = grid;
+  view.front.values.assign(count, -INFINITY);
+  view.back.values.assign(count, INFINITY);
+
+  std::vector<Fixed2> snapped = snapBodyVertices(mesh, grid);
 
   // Set up the triangles and bin them into bands of rows, so each thread owns whole rows.
   const size_t triangleCount = mesh.triangleCount();

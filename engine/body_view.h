@@ -29,6 +29,21 @@ struct BodyView {
   std::vector<uint16_t> crossings;
 };
 
+// Vertex positions on the view's fixed-point lattice: 1/2^kBodyViewSnapBits pixel, relative to
+// the grid's pixel (0, 0). The GPU body view (compute/body_view_gpu.cpp) snaps the same way.
+constexpr int kBodyViewSnapBits = 8;
+struct SnappedVertex {
+  int64_t x = 0, y = 0;
+};
+
+// Throws InputError for a grid with a negative size or a non-positive or non-finite pixel or
+// origin (the faults renderBodyView refuses).
+void validateBodyViewGrid(const PixelGrid& grid);
+
+// Every vertex of `mesh` snapped once (so triangles sharing it see the same point). Throws
+// InputError for a non-finite vertex or one projecting more than 2^21 pixels from the origin.
+std::vector<SnappedVertex> snapBodyVertices(const TriangleMesh& mesh, const PixelGrid& grid);
+
 // Renders `mesh` on `grid`. All arrays are allocated here with grid.pixelCount() entries.
 //
 // Coverage is decided at pixel centres by exact integer edge functions on vertex positions
