@@ -21,6 +21,8 @@
 #include <stb/stb_image.h>
 
 #include "body_io.h"
+#include "mannequin.h"
+#include "outline_garment.h"
 #include "sketch.h"
 #include "test_util.h"
 
@@ -274,4 +276,47 @@ TEST_CASE("viewer steps the pixel with [ and ] and the voxel with Shift", "[view
   CHECK(run.output.find("building the distance field at a 15.0 mm voxel") != std::string::npos);
   CHECK(run.output.find("voxel 15.0 mm") != std::string::npos);
   CHECK(countPixels(coarse).garment > countPixels(coarse).total / 50);
+}
+
+TEST_CASE("viewer draws back-view strokes that the command line builds alike", "[viewer]") {
+  gs::test::TempFolder tmp;
+  gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
+  std::string back = tmp.file("back.png"), saved = tmp.file("saved.json");
+  json events = skirtDrags(skirt);
+  events.push_back({{"type", "key"}, {"key", "v"}}); // the back view
+  // A higher back waist: from the waist's left breakpoint to its right one, arching up 5 cm.
+  glm::vec2 left = skirt.front.strokes[0].front(), right = skirt.front.strokes[0].back();
+  for (int i = 0; i <= 40; ++i) {
+    float t = float(i) / 40.0f;
+    glm::vec2 p = left + t * (right - left) + glm::vec2(0.0f, 0.05f * std::sin(3.14159f * t));
+    events.push_back({{"type", i == 0 ? "press" : "move"}, {"sketch", {p.x, p.y}}});
+  }
+  events.push_back({{"type", "release"}, {"button", "left"}});
+  events.push_back({{"type", "screenshot"}, {"file", back}});
+  events.push_back(key("s"));
+  Run run = runViewer(tmp, events, "--cpu --pixel 0.004 --save '" + saved + "'");
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  CHECK(run.output.find("back stroke 1") != std::string::npos);
+  CHECK(countPixels(back).garment > countPixels(back).total / 50);
+  // The saved sketch has the stroke as its back view, in body coordinates (left end first).
+  gs::Sketch reread = gs::readSketch(saved);
+  REQUIRE(reread.back);
+  REQUIRE(reread.back->strokes.size() == 1);
+  CHECK(std::abs(reread.back->strokes[0].front().x - left.x) < 1e-3f);
+  // The command line's engine calls on the saved sketch give the garment the viewer showed last.
+  size_t shown = run.output.rfind(" triangles at a 4 mm pixel");
+  REQUIRE(shown != std::string::npos);
+  size_t begin = run.output.rfind(' ', shown - 1) + 1;
+  size_t viewerTriangles = std::stoul(run.output.substr(begin, shown - begin));
+  gs::Body mannequin = gs::buildMannequin();
+  gs::OutlineSolverOptions solverOptions;
+  solverOptions.field.voxel = 0.01f; // the viewer's default
+  gs::OutlineSolver solver(mannequin.mesh, solverOptions);
+  gs::OutlineGarmentOptions options;
+  options.panel.pixel = 0.004f;
+  gs::OutlineGarment garment = gs::buildOutlineGarment(solver, reread, nullptr, options, "saved");
+  CHECK(garment.mesh.triangleCount() == viewerTriangles);
 }

@@ -21,6 +21,7 @@ namespace {
 constexpr glm::vec4 kSilhouetteColour{0.95f, 0.35f, 0.02f, 1.0f};
 constexpr glm::vec4 kBorderColour{0.02f, 0.25f, 0.90f, 1.0f};
 constexpr glm::vec4 kOpenColour{0.10f, 0.10f, 0.12f, 1.0f};
+constexpr glm::vec4 kBackStrokeColour{0.55f, 0.20f, 0.75f, 1.0f}; // back-view strokes: purple
 constexpr glm::vec4 kStrokeColour{0.05f, 0.45f, 0.10f, 1.0f};
 constexpr glm::vec4 kBreakpointColour{0.0f, 0.0f, 0.0f, 1.0f};
 constexpr float kLinePixels = 3.0f;
@@ -153,10 +154,14 @@ std::optional<float> App::takeVoxelRequest() {
 }
 
 std::string App::statusLine() const {
-  std::string line = mode_ == Mode::Outline ? "outline mode" : "orbit mode";
+  std::string line = mode_ == Mode::Orbit ? "orbit mode"
+                     : front_.back        ? "outline mode, back view"
+                                          : "outline mode";
   line +=
       " | pixel " + millimetres(session_->pixel()) + ", voxel " + millimetres(session_->voxel());
   line += " | " + std::to_string(session_->strokes().size()) + " strokes";
+  if (!session_->backStrokes().empty())
+    line += " + " + std::to_string(session_->backStrokes().size()) + " back";
   if (!session_->status().empty())
     line += " | " + session_->status();
   if (!backgroundNote_.empty())
@@ -199,9 +204,14 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
       drawing_ = false;
       if (stroke_.size() >= 2) {
         pendingOverwriteKey_ = 0;
-        session_->addStroke(stroke_);
-        messages_.push_back("stroke " + std::to_string(session_->strokes().size()) + ": " +
-                            session_->status());
+        if (front_.back) {
+          session_->addBackStroke(stroke_);
+          messages_.push_back(session_->status());
+        } else {
+          session_->addStroke(stroke_);
+          messages_.push_back("stroke " + std::to_string(session_->strokes().size()) + ": " +
+                              session_->status());
+        }
       }
       stroke_.clear();
     }
@@ -256,6 +266,12 @@ void App::onKey(int key, int mods) {
         messages_.push_back(session_->status());
       }
     }
+  } else if (key == GLFW_KEY_V && mode_ == Mode::Outline) {
+    front_.back = !front_.back;
+    drawing_ = false;
+    stroke_.clear();
+    messages_.push_back(front_.back ? "back view: strokes redraw the outline seen from behind"
+                                    : "front view");
   } else if (key == GLFW_KEY_TAB) {
     mode_ = mode_ == Mode::Outline ? Mode::Orbit : Mode::Outline;
     drawing_ = false;
@@ -313,7 +329,9 @@ void App::restoreRecovered() {
     Sketch sketch = readSketch(path);
     size_t strokes = sketch.front.strokes.size();
     session_->replaceStrokes(std::move(sketch.front.strokes),
-                             "restored " + std::to_string(strokes) + " strokes from " + path);
+                             "restored " + std::to_string(strokes) + " strokes from " + path,
+                             sketch.back ? std::move(sketch.back->strokes)
+                                         : std::vector<Polyline2>{});
     messages_.push_back(session_->status());
   } catch (const InputError& e) {
     messages_.push_back(std::string("restore failed: ") + e.what());
@@ -343,6 +361,8 @@ void App::buildOverlay(std::vector<DrawVertex>& vertices, std::vector<uint32_t>&
         colour = kind == SegmentClass::Silhouette ? kSilhouetteColour : kBorderColour;
     addPolyline(segment.points, kLinePixels * metresPerPixel, z, colour, vertices, indices);
   }
+  for (const Polyline2& stroke : session_->backStrokes())
+    addPolyline(stroke, kLinePixels * metresPerPixel, z, kBackStrokeColour, vertices, indices);
   for (const auto& [id, breakpoint] : outline.breakpoints())
     addDot(breakpoint.position, kDotPixels * metresPerPixel, z, kBreakpointColour, vertices,
            indices);
@@ -387,12 +407,14 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
   glm::mat4 frontProj = front_.viewProj(aspect, zFront, zBack);
   if (mode_ == Mode::Outline) {
     params.viewProj = frontProj;
-    params.eye = glm::vec4(0.0f, 0.0f, 1.0f, 0.0f);
+    params.eye = glm::vec4(0.0f, 0.0f, front_.back ? -1.0f : 1.0f, 0.0f);
     params.drawOverlay = true;
     params.overlayViewProj = frontProj;
     std::vector<uint32_t> indices;
     vertices.clear();
-    buildOverlay(vertices, indices, front_.metresPerPixel(windowSize), zFront - 0.5f * margin);
+    // The overlay lies between the camera and the body: in front of it, or behind it from the back.
+    buildOverlay(vertices, indices, front_.metresPerPixel(windowSize),
+                 front_.back ? zBack + 0.5f * margin : zFront - 0.5f * margin);
     renderer.setMesh(Slot::Overlay, vertices, indices);
   } else {
     params.viewProj = orbit_.viewProj(aspect);

@@ -56,8 +56,11 @@ glm::mat4 FrontView::viewProj(float aspect, float zFront, float zBack) const {
   float halfWidth = halfHeight * aspect;
   // The camera sits on the front plane z = zFront looking toward -Z, so view depth zFront - z
   // runs from 0 there to zFront - zBack at the back plane.
-  glm::mat4 view = glm::lookAtRH(glm::vec3(centre, zFront), glm::vec3(centre, zFront - 1.0f),
-                                 glm::vec3(0.0f, 1.0f, 0.0f));
+  // From the back the camera sits on z = zBack looking toward +Z (view depth z - zBack).
+  glm::mat4 view = back ? glm::lookAtRH(glm::vec3(centre, zBack), glm::vec3(centre, zBack + 1.0f),
+                                        glm::vec3(0.0f, 1.0f, 0.0f))
+                        : glm::lookAtRH(glm::vec3(centre, zFront), glm::vec3(centre, zFront - 1.0f),
+                                        glm::vec3(0.0f, 1.0f, 0.0f));
   return flipY(glm::orthoRH_ZO(-halfWidth, halfWidth, -halfHeight, halfHeight, 0.0f,
                                zFront - zBack)) *
          view;
@@ -65,17 +68,21 @@ glm::mat4 FrontView::viewProj(float aspect, float zFront, float zBack) const {
 
 glm::vec2 FrontView::toSketch(glm::vec2 window, glm::vec2 size) const {
   float s = metresPerPixel(size);
-  return {centre.x + (window.x - 0.5f * size.x) * s, centre.y - (window.y - 0.5f * size.y) * s};
+  float mirror = back ? -1.0f : 1.0f;
+  return {centre.x + mirror * (window.x - 0.5f * size.x) * s,
+          centre.y - (window.y - 0.5f * size.y) * s};
 }
 
 glm::vec2 FrontView::toWindow(glm::vec2 sketch, glm::vec2 size) const {
   float s = metresPerPixel(size);
-  return {0.5f * size.x + (sketch.x - centre.x) / s, 0.5f * size.y - (sketch.y - centre.y) / s};
+  float mirror = back ? -1.0f : 1.0f;
+  return {0.5f * size.x + mirror * (sketch.x - centre.x) / s,
+          0.5f * size.y - (sketch.y - centre.y) / s};
 }
 
 void FrontView::pan(float dx, float dy, glm::vec2 size) {
   float s = metresPerPixel(size);
-  centre += glm::vec2(-dx * s, dy * s);
+  centre += glm::vec2((back ? dx : -dx) * s, dy * s);
 }
 
 void FrontView::zoom(float steps) {

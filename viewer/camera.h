@@ -31,12 +31,15 @@ struct OrbitCamera {
 };
 
 // The orthographic front view: `centre` (body x, y metres) at the window's centre, `halfHeight`
-// metres from the centre to the top edge.
+// metres from the centre to the top edge. With `back` it is the back view: the camera on -Z
+// looking toward +Z, so body +x (the character's left) is on the image's left; toSketch and
+// toWindow still speak body (x, y), as sketch files store back strokes.
 struct FrontView {
   glm::vec2 centre{0.0f, 1.0f};
   float halfHeight = 1.0f;
+  bool back = false;
 
-  // Shows world z in [zBack, zFront] (zFront > zBack), nearer z in front.
+  // Shows world z in [zBack, zFront] (zFront > zBack), nearer the camera in front.
   glm::mat4 viewProj(float aspect, float zFront, float zBack) const;
   // Window pixel (x, y) of a window w x h to body (x, y) metres, and back.
   glm::vec2 toSketch(glm::vec2 window, glm::vec2 size) const;

@@ -343,7 +343,8 @@ int run(int argc, char** argv) {
   }
   App app(*session, appOptions);
   if (initial)
-    session->replaceStrokes(initial->front.strokes, "opened " + *o.sketch);
+    session->replaceStrokes(initial->front.strokes, "opened " + *o.sketch,
+                            initial->back ? initial->back->strokes : std::vector<Polyline2>{});
   if (o.restore) {
     InputEvent restore;
     restore.type = EventType::Key;
@@ -366,11 +367,11 @@ int run(int argc, char** argv) {
   };
   std::optional<PendingSession> pending;
   auto adopt = [&](std::unique_ptr<Session> next, const std::string& edit) {
-    std::vector<Polyline2> strokes = session->strokes();
+    std::vector<Polyline2> strokes = session->strokes(), back = session->backStrokes();
     session->waitIdle(); // the worker must not be inside the old solver when it goes
     app.setSession(*next);
     session = std::move(next);
-    session->replaceStrokes(std::move(strokes), edit);
+    session->replaceStrokes(std::move(strokes), edit, std::move(back));
     std::printf("%s\n", session->status().c_str());
   };
   auto replaceSession = [&](Body newBody, SessionOptions options, const std::string& edit) {
@@ -397,7 +398,8 @@ int run(int argc, char** argv) {
     try {
       if (ext == ".json") {
         Sketch sketch = readSketch(path);
-        session->replaceStrokes(sketch.front.strokes, "opened " + path);
+        session->replaceStrokes(sketch.front.strokes, "opened " + path,
+                                sketch.back ? sketch.back->strokes : std::vector<Polyline2>{});
         std::printf("opened %s: %zu strokes\n", path.c_str(), sketch.front.strokes.size());
       } else {
         if (pending) {

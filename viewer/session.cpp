@@ -46,8 +46,13 @@ Session::~Session() {
   }
 }
 
+void Session::apply(DrawnStroke stroke) {
+  (stroke.back ? backStrokes_ : strokes_).push_back(stroke.points);
+  history_.push_back(std::move(stroke));
+}
+
 void Session::addStroke(const Polyline2& stroke) {
-  strokes_.push_back(stroke);
+  apply({false, stroke});
   redo_.clear();
   EditResult result = outline_.addStroke(stroke);
   std::string status = gestureName(result.gesture.kind);
@@ -56,11 +61,19 @@ void Session::addStroke(const Polyline2& stroke) {
   edited(status);
 }
 
+void Session::addBackStroke(const Polyline2& stroke) {
+  apply({true, stroke});
+  redo_.clear();
+  edited("back stroke " + std::to_string(backStrokes_.size()));
+}
+
 void Session::undo() {
-  if (strokes_.empty())
+  if (history_.empty())
     return;
-  redo_.push_back(std::move(strokes_.back()));
-  strokes_.pop_back();
+  DrawnStroke last = std::move(history_.back());
+  history_.pop_back();
+  (last.back ? backStrokes_ : strokes_).pop_back();
+  redo_.push_back(std::move(last));
   rebuildOutline();
   edited("undo");
 }
@@ -68,8 +81,9 @@ void Session::undo() {
 void Session::redo() {
   if (redo_.empty())
     return;
-  strokes_.push_back(std::move(redo_.back()));
+  DrawnStroke next = std::move(redo_.back());
   redo_.pop_back();
+  apply(std::move(next));
   rebuildOutline();
   edited("redo");
 }
@@ -81,9 +95,16 @@ void Session::setPixel(float pixel) {
   edited(text);
 }
 
-void Session::replaceStrokes(std::vector<Polyline2> strokes, std::string status) {
-  strokes_ = std::move(strokes);
+void Session::replaceStrokes(std::vector<Polyline2> strokes, std::string status,
+                             std::vector<Polyline2> backStrokes) {
+  strokes_.clear();
+  backStrokes_.clear();
+  history_.clear();
   redo_.clear();
+  for (Polyline2& stroke : strokes)
+    apply({false, std::move(stroke)});
+  for (Polyline2& stroke : backStrokes)
+    apply({true, std::move(stroke)});
   rebuildOutline();
   edited(std::move(status));
 }
@@ -254,6 +275,8 @@ Sketch Session::sketch() const {
   Sketch s;
   s.name = "viewer";
   s.front.strokes = strokes_;
+  if (!backStrokes_.empty())
+    s.back = SketchView{backStrokes_};
   s.settings = options_.settings;
   return s;
 }

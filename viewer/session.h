@@ -99,15 +99,21 @@ public:
   void setPixel(float pixel);
   float voxel() const { return options_.solver.field.voxel; }
 
-  // Applies a stroke drawn by the user (clears the redo history).
+  // Applies a stroke drawn by the user over the front view (clears the redo history).
   void addStroke(const Polyline2& stroke);
-  bool canUndo() const { return !strokes_.empty(); }
+  // A stroke drawn over the back view, in body coordinates (docs/sketch-format.md: x mirrored
+  // from the back image): it redraws the part of the outline between the two front breakpoints
+  // its ends join (a lower back neckline, say). No gestures; an undo removes it like any stroke.
+  void addBackStroke(const Polyline2& stroke);
+  const std::vector<Polyline2>& backStrokes() const { return backStrokes_; }
+  bool canUndo() const { return !history_.empty(); }
   bool canRedo() const { return !redo_.empty(); }
   void undo();
   void redo();
   // Replaces all strokes (an opened sketch file, or the strokes carried to a new body) as one
   // edit; the redo history is cleared. `status` names it ("opened dress.json").
-  void replaceStrokes(std::vector<Polyline2> strokes, std::string status);
+  void replaceStrokes(std::vector<Polyline2> strokes, std::string status,
+                      std::vector<Polyline2> backStrokes = {});
   // The sketch file of the current strokes (docs/sketch-format.md); `garmentsketch outline
   // --sketch` builds the same garment from it.
   Sketch sketch() const;
@@ -143,7 +149,14 @@ private:
   SessionOptions options_;
   std::unique_ptr<OutlineSolver> cpuSolver_;
   std::unique_ptr<gpu::OutlineGpuSolver> gpuSolver_;
-  std::vector<Polyline2> strokes_, redo_;
+  // The strokes of each view, and every stroke in drawing order (for undo) with its view.
+  struct DrawnStroke {
+    bool back = false;
+    Polyline2 points;
+  };
+  std::vector<Polyline2> strokes_, backStrokes_;
+  std::vector<DrawnStroke> history_, redo_;
+  void apply(DrawnStroke stroke); // appends to its view's list (no outline or edit bookkeeping)
   Outline outline_;
   std::vector<std::pair<SegmentId, SegmentClass>> classes_;
   std::optional<OutlineGarment> garment_;
