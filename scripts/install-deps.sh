@@ -10,7 +10,7 @@ packages=(
   build-essential cmake pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-  catch2 libglfw3-dev xvfb xauth xdotool
+  catch2 libglfw3-dev libmeshoptimizer-dev xvfb xauth xdotool
 )
 if [ "${1:-}" = "--peers" ]; then
   packages+=(python3 python3-numpy python3-vtk9 python3-openvdb)

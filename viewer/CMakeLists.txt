@@ -10,3 +10,12 @@ target_include_directories(garmentsketch-viewer PRIVATE ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(garmentsketch-viewer PRIVATE garmentsketch_compute garmentsketch_engine
   garmentsketch_warnings glfw nlohmann_json::nlohmann_json)
 gs_embed_shaders(garmentsketch-viewer ${viewer_shaders})
+# meshoptimizer (Debian: libmeshoptimizer-dev) simplifies the body for drawing on software
+# devices; without it the viewer draws the full body.
+find_package(meshoptimizer CONFIG QUIET)
+if(meshoptimizer_FOUND)
+  target_link_libraries(garmentsketch-viewer PRIVATE meshoptimizer::meshoptimizer)
+  target_compile_definitions(garmentsketch-viewer PRIVATE GS_HAVE_MESHOPTIMIZER=1)
+else()
+  message(STATUS "meshoptimizer not found: the viewer draws bodies unsimplified")
+endif()

@@ -381,7 +381,7 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
   std::vector<DrawVertex> vertices;
   if (!bodyUploaded_) {
     meshVertices(session_->body().mesh.positions, session_->bodyNormals(), vertices);
-    renderer.setMesh(Slot::Body, vertices, session_->body().mesh.indices);
+    renderer.setMesh(Slot::Body, vertices, session_->bodyDisplayIndices());
     bodyUploaded_ = true;
   }
   if (garmentVersion_ != session_->garmentVersion()) {

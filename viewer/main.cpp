@@ -49,9 +49,10 @@ const char* const kHelp =
     "                      $XDG_STATE_HOME/garmentsketch/autosave.json; off for --replay)\n"
     "  --no-autosave       do not autosave\n"
     "  --restore           restore a crashed session's strokes at start (else Ctrl+R)\n"
-    "  --display-triangles N  draw garments over N triangles from a coarser display mesh\n"
-    "                      (default 100000 on a software device, 0 = always the full mesh on\n"
-    "                      a hardware GPU); export always writes the full garment\n"
+    "  --display-triangles N  draw garments over N triangles from a coarser display mesh,\n"
+    "                      and the body simplified to N/5 (default 100000 on a software\n"
+    "                      device, 0 = full meshes, the default on a hardware GPU); export\n"
+    "                      always writes the full garment\n"
     "  --print-frames      print each drawn frame's time (drawFrame: record, submit, present)\n"
     "  --measure           with --replay: do not wait for regenerations; after each edit draw\n"
     "                      continuously until its garment is on screen and print a 'measure:'\n"
@@ -317,6 +318,7 @@ int run(int argc, char** argv) {
   // A software rasteriser spends a frame on every triangle, and at fine pixels a garment has
   // several per window pixel; a hardware GPU draws the full mesh at no cost worth saving.
   sessionOptions.displayTriangles = o.displayTriangles.value_or(hardware ? 0 : 100000);
+  sessionOptions.bodyDisplayTriangles = sessionOptions.displayTriangles / 5;
   sessionOptions.onResult = [] { glfwPostEmptyEvent(); }; // wakes glfwWaitEvents (thread-safe)
   if (initial)
     sessionOptions.settings = initial->settings;

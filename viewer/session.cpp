@@ -11,6 +11,10 @@
 #include <cstring>
 #include <filesystem>
 
+#if GS_HAVE_MESHOPTIMIZER
+#include <meshoptimizer.h>
+#endif
+
 #include "error.h"
 #include "outline_gpu.h"
 #include "sdf.h"
@@ -20,6 +24,7 @@ namespace gs::viewer {
 Session::Session(Body body, const SessionOptions& options, gpu::Context* ctx)
     : body_(std::move(body)), options_(options), outline_(outlineOptions(options.settings)) {
   bodyNormals_ = computeVertexNormals(body_.mesh);
+  simplifyBodyForDisplay();
   if (options_.gpuCompute) {
     if (!ctx)
       throw InputError("viewer: the GPU compute path needs a Vulkan context");
@@ -33,6 +38,29 @@ Session::Session(Body body, const SessionOptions& options, gpu::Context* ctx)
   }
   if (options_.background)
     worker_ = std::thread([this] { workerLoop(); });
+}
+
+void Session::simplifyBodyForDisplay() {
+#if GS_HAVE_MESHOPTIMIZER
+  const TriangleMesh& mesh = body_.mesh;
+  size_t target = options_.bodyDisplayTriangles;
+  if (target == 0 || mesh.triangleCount() <= target)
+    return;
+  // Vertices split at UV or normal seams are welded by position first (a shadow index buffer),
+  // so the simplifier may collapse across seams; the result still indexes the body's own
+  // vertices, whose normals shade it.
+  std::vector<uint32_t> shadow(mesh.indices.size());
+  meshopt_generateShadowIndexBuffer(shadow.data(), mesh.indices.data(), mesh.indices.size(),
+                                    &mesh.positions[0].x, mesh.positions.size(), sizeof(glm::vec3),
+                                    sizeof(glm::vec3));
+  bodyDisplayIndices_.resize(mesh.indices.size());
+  size_t count = meshopt_simplify(bodyDisplayIndices_.data(), shadow.data(), shadow.size(),
+                                  &mesh.positions[0].x, mesh.positions.size(), sizeof(glm::vec3),
+                                  3 * target, 2e-3f, 0, nullptr);
+  bodyDisplayIndices_.resize(count);
+  if (count == 0)
+    bodyDisplayIndices_.clear();
+#endif
 }
 
 Session::~Session() {

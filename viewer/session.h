@@ -50,6 +50,9 @@ struct SessionOptions {
   // (engine/outline_display.h), built right after each regeneration; 0 draws the full garment.
   // Export always writes the full garment.
   size_t displayTriangles = 0;
+  // The body is drawn from a simplification to about this many triangles (meshoptimizer's
+  // meshopt_simplify, when the viewer was built with it; 0 draws the full body).
+  size_t bodyDisplayTriangles = 0;
   // Called on the worker thread when a result is ready for poll() (e.g. glfwPostEmptyEvent).
   std::function<void()> onResult;
 };
@@ -67,6 +70,11 @@ public:
 
   const Body& body() const { return body_; }
   const std::vector<glm::vec3>& bodyNormals() const { return bodyNormals_; }
+  // The body's triangles to draw (indices into body().mesh.positions): its own, or fewer
+  // (SessionOptions::bodyDisplayTriangles).
+  const std::vector<uint32_t>& bodyDisplayIndices() const {
+    return bodyDisplayIndices_.empty() ? body_.mesh.indices : bodyDisplayIndices_;
+  }
   const Outline& outline() const { return outline_; }
   const std::vector<Polyline2>& strokes() const { return strokes_; }
   // Segment classes of the closed outline, keyed by segment id of outline(); empty while it is
@@ -139,6 +147,7 @@ private:
     ClosedOutline outline;
   };
   void rebuildOutline();
+  void simplifyBodyForDisplay();   // fills bodyDisplayIndices_
   void edited(std::string status); // after every edit: new version, regeneration requested
   void regenerate(const Job& job, Result& result); // runs the engine; no member state but solvers
   void publish(Result& result);
@@ -146,6 +155,7 @@ private:
 
   Body body_;
   std::vector<glm::vec3> bodyNormals_;
+  std::vector<uint32_t> bodyDisplayIndices_; // empty: draw body_.mesh.indices
   SessionOptions options_;
   std::unique_ptr<OutlineSolver> cpuSolver_;
   std::unique_ptr<gpu::OutlineGpuSolver> gpuSolver_;
