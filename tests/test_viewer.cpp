@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include <stb/stb_image.h>
 
 #include "body_io.h"
+#include "design.h"
 #include "mannequin.h"
 #include "outline_garment.h"
 #include "sketch.h"
@@ -259,7 +261,12 @@ TEST_CASE("viewer steps the pixel with [ and ] and the voxel with Shift", "[view
   events.push_back({{"type", "key"}, {"key", "]"}, {"mods", {"shift"}}}); // 10 -> 15 mm voxel
   events.push_back({{"type", "screenshot"}, {"file", coarse}});
   events.push_back({{"type", "key"}, {"key", "["}}); // back to 4 mm
-  Run run = runViewer(tmp, events, "--cpu --pixel 0.004");
+  events.push_back({{"type", "key"}, {"key", "m"}}); // cotton
+  events.push_back({{"type", "key"}, {"key", "m"}}); // denim
+  std::string denim = tmp.file("denim.png"), glb = tmp.file("denim.glb");
+  events.push_back({{"type", "screenshot"}, {"file", denim}});
+  events.push_back(key("e"));
+  Run run = runViewer(tmp, events, "--cpu --pixel 0.004 --export '" + glb + "'");
   if (run.skipped)
     return;
   INFO(run.output);
@@ -276,6 +283,20 @@ TEST_CASE("viewer steps the pixel with [ and ] and the voxel with Shift", "[view
   CHECK(run.output.find("building the distance field at a 15.0 mm voxel") != std::string::npos);
   CHECK(run.output.find("voxel 15.0 mm") != std::string::npos);
   CHECK(countPixels(coarse).garment > countPixels(coarse).total / 50);
+  // The denim preset: drawn in its colour (no longer the default red) and exported with it.
+  CHECK(run.output.find("material: denim") != std::string::npos);
+  CHECK(countPixels(denim).garment < countPixels(denim).total / 1000);
+  std::ifstream in(glb, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(bytes.size() > 20);
+  uint32_t jsonLength = 0;
+  std::memcpy(&jsonLength, bytes.data() + 12, 4);
+  json gltf = json::parse(bytes.substr(20, jsonLength));
+  json colour = gltf["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"];
+  std::optional<gs::Material> preset = gs::materialPreset("denim");
+  REQUIRE(preset);
+  CHECK(std::abs(colour[2].get<float>() - preset->baseColor.z) < 1e-4f);
+  CHECK(std::abs(colour[0].get<float>() - preset->baseColor.x) < 1e-4f);
 }
 
 TEST_CASE("viewer draws back-view strokes that the command line builds alike", "[viewer]") {

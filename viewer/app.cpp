@@ -159,6 +159,8 @@ std::string App::statusLine() const {
                                           : "outline mode";
   line +=
       " | pixel " + millimetres(session_->pixel()) + ", voxel " + millimetres(session_->voxel());
+  if (session_->material())
+    line += " | " + session_->material()->preset;
   line += " | " + std::to_string(session_->strokes().size()) + " strokes";
   if (!session_->backStrokes().empty())
     line += " + " + std::to_string(session_->backStrokes().size()) + " back";
@@ -266,6 +268,21 @@ void App::onKey(int key, int mods) {
         messages_.push_back(session_->status());
       }
     }
+  } else if (key == GLFW_KEY_M) {
+    // The default red, then each preset in turn.
+    static const char* const kPresets[] = {"cotton", "denim", "silk", "wool", "leather"};
+    const std::optional<Material>& current = session_->material();
+    size_t next = 0;
+    if (current) {
+      next = std::size(kPresets) + 1;
+      for (size_t i = 0; i < std::size(kPresets); ++i)
+        if (current->preset == kPresets[i])
+          next = i + 1;
+    }
+    session_->setMaterial(next < std::size(kPresets) ? materialPreset(kPresets[next])
+                                                     : std::nullopt);
+    messages_.push_back("material: " + (session_->material() ? session_->material()->preset
+                                                             : std::string("default")));
   } else if (key == GLFW_KEY_V && mode_ == Mode::Outline) {
     front_.back = !front_.back;
     drawing_ = false;
@@ -399,6 +416,8 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
 
   FrameParams params;
   params.body = bodyMode_;
+  if (session_->material())
+    params.garmentColour = session_->material()->baseColor;
   if (bodyMode_ == BodyMode::Translucent)
     params.bodyColour.w = 0.35f;
   float aspect = float(framebuffer.x) / float(std::max(framebuffer.y, 1u));

@@ -317,6 +317,11 @@ void Session::exportGarment(const std::string& path, bool overwrite, bool withBo
     throw InputError(path + ": exists; not overwritten");
   ExportScene scene;
   scene.meshes.push_back(garment_->exportMesh);
+  if (material_) {
+    scene.meshes.back().baseColor = material_->baseColor;
+    scene.meshes.back().metallic = material_->metallic;
+    scene.meshes.back().roughness = material_->roughness;
+  }
   if (withBody)
     scene.meshes.push_back(bodyExportMesh(body_));
   std::string ext = std::filesystem::path(path).extension().string();

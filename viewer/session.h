@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "classify.h"
+#include "design.h"
 #include "outline_display.h"
 #include "outline_garment.h"
 #include "sketch.h"
@@ -106,6 +107,10 @@ public:
   float pixel() const { return options_.garment.panel.pixel; }
   void setPixel(float pixel);
   float voxel() const { return options_.solver.field.voxel; }
+  // The garment's material: a preset of engine/design.h (cotton, denim, silk, wool, leather), or
+  // nullopt for the default red the outline command exports. Drawn and exported; not an edit.
+  const std::optional<Material>& material() const { return material_; }
+  void setMaterial(std::optional<Material> material) { material_ = std::move(material); }
 
   // Applies a stroke drawn by the user over the front view (clears the redo history).
   void addStroke(const Polyline2& stroke);
@@ -171,6 +176,7 @@ private:
   std::vector<std::pair<SegmentId, SegmentClass>> classes_;
   std::optional<OutlineGarment> garment_;
   std::optional<DisplayMesh> display_;
+  std::optional<Material> material_;
   uint64_t garmentVersion_ = 0;
   uint64_t editVersion_ = 0, publishedEdit_ = 0;
   Clock::time_point editTime_, garmentEditTime_;
