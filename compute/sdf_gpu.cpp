@@ -76,6 +76,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -463,8 +464,8 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   // node s * slabStride, aligned for storage-buffer offsets. Grids past maxTexelBufferElements
   // nodes, or devices with a coarser offset alignment, keep one buffer per slab and the plane
   // sweeps read the storage buffers instead.
-  const uint64_t slabStride = (uint64_t(layers) * layerNodes + kSdfSlabAlignNodes - 1) /
-                              kSdfSlabAlignNodes * kSdfSlabAlignNodes;
+  assert(uint64_t(layers) * layerNodes < (uint64_t(1) << 32) - kSdfSlabAlignNodes);
+  const uint64_t slabStride = sdfSlabStride(uint32_t(layers), uint32_t(layerNodes));
   const uint64_t alignment = ctx_.device().minStorageBufferOffsetAlignment;
   const bool wholeView = slabStride * slabs <= ctx_.device().maxTexelBufferElements &&
                          alignment > 0 && (kSdfSlabAlignNodes * 8) % alignment == 0;

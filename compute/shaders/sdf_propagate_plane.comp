@@ -47,8 +47,7 @@ layout(std430, binding = 1) buffer State { uint64_t v[]; } state[kSdfMaxSlabs];
 layout(binding = 2, rg32ui) uniform readonly uimageBuffer stateImage;
 
 uint slabStride() {
-  return (pc.dims.w * pc.dims.x * pc.dims.y + kSdfSlabAlignNodes - 1u) / kSdfSlabAlignNodes *
-         kSdfSlabAlignNodes;
+  return sdfSlabStride(pc.dims.w, pc.dims.x * pc.dims.y);
 }
 
 // Low word, or both words, of the state of node `index` of slab `slab`.

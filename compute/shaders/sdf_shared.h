@@ -41,6 +41,15 @@ GS_CONST(uint, kSdfFieldBits, 10u);  // bits per axis in the packed crossing del
 GS_CONST(float, kSdfRayShiftU, 0.00123457f);
 GS_CONST(float, kSdfRayShiftV, 0.00234568f);
 
+// Nodes from one slab's start to the next in a whole state buffer (the plane sweeps' texel
+// view): a slab's nodes rounded up to kSdfSlabAlignNodes, so that each slab starts at an aligned
+// storage-buffer offset. A slab holds at most maxStorageBufferRange / 8 nodes, so the product
+// fits 32 bits.
+GS_INLINE uint sdfSlabStride(uint layersPerSlab, uint layerNodes) {
+  return (layersPerSlab * layerNodes + kSdfSlabAlignNodes - 1u) / kSdfSlabAlignNodes *
+         kSdfSlabAlignNodes;
+}
+
 // One block for every SDF kernel.
 GS_PUSH_BLOCK(SdfPush) {
   vec4 originVoxel; // xyz = grid origin (metres), w = voxel (metres)

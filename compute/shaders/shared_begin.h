@@ -15,8 +15,14 @@ using uint = uint32_t;
 #define GS_CONST(type, name, value) constexpr type name = value
 #define GS_PUSH_BLOCK(Name) struct Name
 #define GS_PUSH_END(Name)
+#ifndef GS_INLINE
+#define GS_INLINE inline
+#endif
 #else
 #define GS_CONST(type, name, value) const type name = value
 #define GS_PUSH_BLOCK(Name) layout(push_constant) uniform Name
 #define GS_PUSH_END(Name) pc
+#ifndef GS_INLINE
+#define GS_INLINE
+#endif
 #endif
