@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -25,16 +26,25 @@ namespace gs::bench {
 
 namespace {
 
-// Propagation on a solved panel's own domain: multigrid from the contour mean against plain
-// Jacobi run to convergence. Returns the largest difference relative to the largest distance.
+// Propagation on a solved panel's own domain, multigrid from the contour mean at its default
+// stopping rule, against two references: plain Jacobi run to convergence (double precision,
+// stopped when its estimated remaining error is under 1e-4 of the range; engine/propagate.h),
+// and the multigrid itself run down to the float floor. Differences are relative to the largest
+// distance. Plain Jacobi needs O(n^2) sweeps of O(n^2) pixels: about 1e5 sweeps at 1 mm and 1e6
+// at 0.5 mm, 2e12 pixel updates, too slow for a bench on 2 cores, so it runs only where asked.
 struct JacobiCheck {
-  double relativeDifference = 0.0;
   double multigridSweeps = 0.0;
+  double toFloor = 0.0; // multigrid against multigrid to the float floor
+  bool jacobiRun = false;
+  double toJacobi = 0.0;      // multigrid against plain Jacobi
+  double floorToJacobi = 0.0; // the floor against plain Jacobi
+  double jacobiError = 0.0;   // plain Jacobi's estimate of its own remaining error
   int jacobiSweeps = 0;
   bool jacobiConverged = false;
+  double jacobiMs = 0.0;
 };
 
-JacobiCheck checkAgainstJacobi(const Panel& panel) {
+JacobiCheck checkAgainstJacobi(const Panel& panel, bool runJacobi) {
   Image start = panel.distance;
   float largest = 0.0f;
   for (size_t i = 0; i < start.values.size(); ++i) {
@@ -43,20 +53,35 @@ JacobiCheck checkAgainstJacobi(const Panel& panel) {
     else if (std::isfinite(start.values[i]))
       largest = std::max(largest, std::abs(start.values[i]));
   }
-  Image multigrid = start, jacobi = start;
-  PropagateStats a = propagate(multigrid, panel.classes);
-  PropagateOptions plain;
-  plain.tolerance = 1e-7f;
-  PropagateStats b = propagatePlainJacobi(jacobi, panel.classes, plain);
+  auto difference = [&](const Image& a, const Image& b) {
+    double worst = 0.0;
+    for (size_t i = 0; i < start.values.size(); ++i)
+      if (panel.classes[i] == uint8_t(PixelClass::Free))
+        worst = std::max(worst, double(std::abs(a.values[i] - b.values[i])));
+    return worst / double(std::max(largest, 1e-9f));
+  };
   JacobiCheck check;
-  for (size_t i = 0; i < start.values.size(); ++i)
-    if (panel.classes[i] == uint8_t(PixelClass::Free))
-      check.relativeDifference = std::max(
-          check.relativeDifference,
-          double(std::abs(multigrid.values[i] - jacobi.values[i]) / std::max(largest, 1e-9f)));
-  check.multigridSweeps = a.sweepEquivalents;
-  check.jacobiSweeps = b.fineSweeps;
-  check.jacobiConverged = b.converged;
+  Image multigrid = start, floor = start;
+  check.multigridSweeps = propagate(multigrid, panel.classes).sweepEquivalents;
+  PropagateOptions toFloor;
+  toFloor.tolerance = 0.0f; // stops when the cycles stall at float rounding
+  propagate(floor, panel.classes, toFloor);
+  check.toFloor = difference(multigrid, floor);
+  if (runJacobi) {
+    Image jacobi = start;
+    PropagateOptions plain;
+    plain.tolerance = 1e-4f;
+    plain.maxSweepEquivalents = std::numeric_limits<int>::max();
+    double begin = nowMs();
+    PropagateStats b = propagatePlainJacobi(jacobi, panel.classes, plain);
+    check.jacobiMs = nowMs() - begin;
+    check.jacobiRun = true;
+    check.toJacobi = difference(multigrid, jacobi);
+    check.floorToJacobi = difference(floor, jacobi);
+    check.jacobiError = b.errorEstimate / double(std::max(largest, 1e-9f));
+    check.jacobiSweeps = b.fineSweeps;
+    check.jacobiConverged = b.converged;
+  }
   return check;
 }
 
@@ -70,6 +95,7 @@ int runOutlineBench(const std::vector<std::string>& args) {
   int runs = 5;
   std::string jsonFile;
   bool jacobi = true, cpu = true, gpu = true;
+  float jacobiFinest = 0.001f; // plain Jacobi runs at pixel sizes >= this
   std::string device;
   for (size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> std::string {
@@ -93,6 +119,8 @@ int runOutlineBench(const std::vector<std::string>& args) {
       jsonFile = next();
     } else if (args[i] == "--no-jacobi") {
       jacobi = false;
+    } else if (args[i] == "--jacobi-finest-mm") {
+      jacobiFinest = float(std::atof(next().c_str())) * 0.001f;
     } else if (args[i] == "--no-gpu") {
       gpu = false;
     } else if (args[i] == "--no-cpu") {
@@ -102,12 +130,16 @@ int runOutlineBench(const std::vector<std::string>& args) {
     } else if (args[i] == "--help") {
       std::printf(
           "garmentsketch-bench outline [--examples skirt,dress,...] [--pixels-mm 4,2,1,0.5]\n"
-          "  [--runs 5] [--json FILE] [--no-jacobi] [--no-gpu] [--no-cpu] [--device NAME|INDEX]\n"
+          "  [--runs 5] [--json FILE] [--no-jacobi] [--jacobi-finest-mm 1] [--no-gpu] [--no-cpu]\n"
+          "  [--device NAME|INDEX]\n"
           "Regenerates each example garment (front and back, stitched) on the mannequin\n"
           "with the distance field cached; median of --runs after a warm-up, per stage,\n"
           "on the CPU path and on the GPU path (any Vulkan device, lavapipe included).\n"
-          "At the coarsest pixel size, also checks propagation against plain Jacobi run\n"
-          "to convergence on the skirt's front panel.\n");
+          "At every pixel size, also checks the first example's front-panel propagation\n"
+          "against multigrid run to the float floor and, at sizes of at least\n"
+          "--jacobi-finest-mm (plain Jacobi needs ~1e5 sweeps at 1 mm, ~1e6 at 0.5 mm),\n"
+          "against plain Jacobi run to convergence. Goal: within 1e-3 of the largest\n"
+          "distance in at most 100 sweep equivalents.\n");
       return 0;
     } else {
       throw InputError("unknown option '" + args[i] + "'");
@@ -216,14 +248,35 @@ int runOutlineBench(const std::vector<std::string>& args) {
         std::printf("  %s %.1f mm %s: %.1f ms\n", name.c_str(), pixel * 1000.0f, path,
                     median(total));
         std::fflush(stdout);
-        if (!onGpu && jacobi && name == names.front() && pixel == pixels.front()) {
-          JacobiCheck check = checkAgainstJacobi(garment.panels.front);
-          std::printf("propagation check on %s's front panel at %.1f mm: multigrid %.0f sweep "
-                      "equivalents, plain Jacobi %d sweeps (%s), largest difference %.2e of the "
-                      "largest distance\n",
-                      name.c_str(), pixel * 1000.0f, check.multigridSweeps, check.jacobiSweeps,
-                      check.jacobiConverged ? "converged" : "not converged",
-                      check.relativeDifference);
+        if (!onGpu && jacobi && name == names.front()) {
+          const bool runJacobi = pixel >= jacobiFinest * 0.999f;
+          JacobiCheck check = checkAgainstJacobi(garment.panels.front, runJacobi);
+          const double worst = runJacobi ? check.toJacobi : check.toFloor;
+          const bool pass = worst < 1e-3 && check.multigridSweeps <= 100.0 &&
+                            (!runJacobi || check.jacobiConverged);
+          std::printf("propagation check on %s's front panel at %.1f mm: multigrid %.1f sweep "
+                      "equivalents; largest difference to multigrid run to the float floor "
+                      "%.2e of the largest distance",
+                      name.c_str(), pixel * 1000.0f, check.multigridSweeps, check.toFloor);
+          if (runJacobi)
+            std::printf(", to plain Jacobi run to convergence %.2e (Jacobi: %d sweeps, %s, "
+                        "%.0f s, estimated error left %.2e; floor to Jacobi %.2e)",
+                        check.toJacobi, check.jacobiSweeps,
+                        check.jacobiConverged ? "converged" : "not converged",
+                        check.jacobiMs / 1000.0, check.jacobiError, check.floorToJacobi);
+          else
+            std::printf(", plain Jacobi not run (finer than --jacobi-finest-mm %.1f)",
+                        jacobiFinest * 1000.0f);
+          std::printf(": %s\n", pass ? "goal met" : "goal NOT met");
+          std::fflush(stdout);
+          nlohmann::json& json = report.json.back();
+          json["check_sweep_equivalents"] = check.multigridSweeps;
+          json["check_to_floor"] = check.toFloor;
+          if (runJacobi) {
+            json["check_to_jacobi"] = check.toJacobi;
+            json["check_jacobi_sweeps"] = check.jacobiSweeps;
+            json["check_jacobi_error_estimate"] = check.jacobiError;
+          }
         }
       }
     }

@@ -606,6 +606,63 @@ void writeBack(const Prepared& prepared, const std::vector<uint8_t>& classes, Im
 
 } // namespace
 
+namespace {
+
+// One plain Jacobi sweep of a row in double: y = x + damping * (mean of x's neighbours - x) at
+// Free pixels (inverse > 0), y = x elsewhere. Returns the row's largest |y - x|.
+GS_ROW_KERNEL double jacobiRow(const double* __restrict x, const double* __restrict inverse,
+                               double damping, double* __restrict y, size_t begin, size_t end,
+                               size_t pw) {
+  double largest = 0.0;
+  for (size_t p = begin; p < end; ++p) {
+    double edges = (x[p - 1] + x[p + 1]) + (x[p - pw] + x[p + pw]);
+    double corners = (x[p - pw - 1] + x[p - pw + 1]) + (x[p + pw - 1] + x[p + pw + 1]);
+    double mean = (double(shared::kPropagateEdgeWeight) * edges +
+                   double(shared::kPropagateCornerWeight) * corners) *
+                  inverse[p];
+    double step = inverse[p] > 0.0 ? damping * (mean - x[p]) : 0.0;
+    largest = std::max(largest, std::abs(step));
+    y[p] = x[p] + step;
+  }
+  return largest;
+}
+
+// The stopping rule of the plain Jacobi reference. A sweep's change is no measure of the error:
+// Jacobi's slowest mode shrinks by rho = 1 - O((pixel / size)^2) per sweep, so the error left is
+// about change * rho / (1 - rho), 10^4 to 10^6 times the change at the sizes of the bench (a
+// per-sweep change under 1e-7 of the range still left 1.35e-3 of error at 1 mm). Once that mode
+// dominates, the largest change decays geometrically at rate rho, which is measured from the
+// changes themselves: over the last quarter of the sweeps so far and over the quarter before it.
+// The two rates must agree within 5% (early on, faster modes make the change fall much faster
+// than rho, which would make the estimate far too small), and then the estimated error must be
+// under the threshold.
+struct JacobiStop {
+  std::vector<double> changes; // of every sweep so far
+  double estimate = INFINITY;  // of the remaining error, when the rate is settled
+
+  bool converged(double threshold) {
+    const size_t k = changes.size();
+    if (changes.back() == 0.0) {
+      estimate = 0.0;
+      return true; // an exact fixed point
+    }
+    if (k < 64 || k % 16 != 0)
+      return false;
+    const size_t q = k / 4;
+    const double c0 = changes[k - 2 * q - 1], c1 = changes[k - q - 1], c2 = changes[k - 1];
+    if (!(c0 > 0.0 && c1 > 0.0 && c2 < c1 && c1 < c0))
+      return false;
+    const double logA = std::log(c1 / c0) / double(q), logB = std::log(c2 / c1) / double(q);
+    if (std::abs(logA - logB) > 0.05 * std::abs(logB))
+      return false;
+    const double rho = std::exp(logB);
+    estimate = c2 * rho / -std::expm1(logB);
+    return estimate < threshold;
+  }
+};
+
+} // namespace
+
 PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& classes,
                                     const PropagateOptions& options) {
   PropagateStats stats;
@@ -613,20 +670,46 @@ PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& c
   PropagateWorkspace workspace;
   Prepared prepared = prepare(values, classes, options, stats, team, workspace.impl());
   Level& level = prepared.level;
-  const float threshold = options.tolerance * prepared.scale;
+  // The reference iterates in double with exact weights: in float, the rounding of every sweep,
+  // amplified by the same (size / pixel)^2, leaves a floor of about 1e-3 of the range at 1 mm
+  // pixels on the skirt, and the iteration stalls there.
+  const size_t pixelCount = level.x.size(), pw = size_t(level.pw);
+  std::vector<double> x(pixelCount), y(pixelCount), inverse(pixelCount, 0.0);
+  for (size_t p = 0; p < pixelCount; ++p) {
+    x[p] = double(level.x[p]);
+    if (level.cls[p] == kFree)
+      inverse[p] = 1.0 / double(level.weight[p]);
+  }
+  y = x;
+  const double threshold = double(options.tolerance) * double(prepared.scale);
+  const double damping = double(options.damping);
+  std::vector<double> rowMax(size_t(level.h), 0.0);
+  JacobiStop stop;
   if (stats.freePixels > stats.unconnectedPixels) {
     while (stats.fineSweeps < options.maxSweepEquivalents) {
-      stats.lastChange = sweep(level, team);
+      team.forEach(size_t(level.h), rowGrain(level.w), [&](size_t j) {
+        const int first = level.first[j], last = level.last[j];
+        const size_t row = level.at(0, int(j));
+        rowMax[j] = first > last ? 0.0
+                                 : jacobiRow(x.data(), inverse.data(), damping, y.data(),
+                                             row + size_t(first), row + size_t(last) + 1, pw);
+      });
+      std::swap(x, y);
       ++stats.fineSweeps;
       stats.sweepEquivalents += 1.0;
-      if (stats.lastChange < threshold) {
+      stop.changes.push_back(*std::max_element(rowMax.begin(), rowMax.end()));
+      if (stop.converged(threshold)) {
         stats.converged = true;
         break;
       }
     }
+    stats.lastChange = float(stop.changes.empty() ? 0.0 : stop.changes.back());
+    stats.errorEstimate = stats.converged ? stop.estimate : INFINITY;
   } else {
     stats.converged = true;
   }
+  for (size_t p = 0; p < pixelCount; ++p)
+    level.x[p] = float(x[p]);
   stats.residual = sweep(level, team, false);
   stats.sweepEquivalents += 1.0;
   writeBack(prepared, classes, values);

@@ -29,10 +29,12 @@ enum class PixelClass : uint8_t {
 };
 
 struct PropagateOptions {
-  // Stop when the largest change falls under tolerance * (max - min of the fixed values); when
-  // all fixed values are equal the scale is 1. The change is that of one sweep for plain Jacobi,
-  // of one whole cycle for the accelerated solver (a far better measure of the remaining error,
-  // see propagate.cpp).
+  // Relative to the scale, max - min of the fixed values (1 when they are all equal). Multigrid
+  // stops when one whole cycle changes no pixel by more than tolerance * scale (a cycle shrinks
+  // the error by a roughly constant factor, so its change bounds the error left: about 4x the
+  // change, measured). Plain Jacobi stops when its estimated remaining error, the last sweep's
+  // change times rho / (1 - rho) with rho the measured decay rate of the change, falls under
+  // tolerance * scale: a single sweep's change is 10^4-10^6 times smaller than the error left.
   float tolerance = 1e-5f;
   // Cap on the work, in fine-grid sweep equivalents (plain Jacobi: sweeps). Plain Jacobi to
   // convergence needs tens of thousands at 1024^2; multigrid stays under 100 at the default
@@ -56,8 +58,11 @@ struct PropagateStats {
   int fineSweeps = 0;      // smoothing sweeps on the full-resolution image
   int cycles = 0;          // multigrid cycles (0 for plain Jacobi)
   float lastChange = 0.0f; // largest change of the last sweep (Jacobi) or cycle (multigrid)
-  float residual = 0.0f;   // largest change one more plain averaging sweep would make
-  bool converged = false;  // lastChange fell under the tolerance before the cap (or the stall)
+  // Plain Jacobi: the estimated remaining error when converged (see tolerance), else infinity;
+  // multigrid: 0.
+  double errorEstimate = 0.0;
+  float residual = 0.0f;  // largest change one more plain averaging sweep would make
+  bool converged = false; // lastChange fell under the tolerance before the cap (or the stall)
   size_t freePixels = 0;
   size_t unconnectedPixels = 0; // free pixels with no path of free pixels to a fixed one
 };
@@ -71,7 +76,9 @@ struct PropagateStats {
 //
 // propagate: full multigrid (coarse-to-fine start, then V-cycles) with the same smoother on every
 // level. propagatePlainJacobi: the reference, plain Jacobi sweeps (ping-pong, the paper's
-// iteration) until the largest change of one sweep falls under the tolerance.
+// iteration) in double precision until the estimated remaining error falls under the tolerance
+// (see PropagateOptions::tolerance); the result is rounded to float at the end. It needs O(n^2)
+// sweeps on an n-pixel-wide domain: about 10^5 at 600^2 for a tolerance of 1e-4.
 PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
                          const PropagateOptions& options = {});
 PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& classes,

@@ -152,6 +152,69 @@ TEST_CASE("propagate: multigrid matches plain Jacobi run to convergence on irreg
   }
 }
 
+TEST_CASE("propagatePlainJacobi: converged means within the tolerance of the fixed point") {
+  // x^2 - y^2 is the stencil's exact fixed point, so the error of the reference is measurable.
+  // A sweep's change is no bound on it: Jacobi's slowest mode shrinks by 1 - O((pixel / size)^2)
+  // per sweep, so at a change of 1e-4 of the range the error left is ~1e3 times that here. The
+  // stopping rule must extrapolate the decay: the error must be under 1.5x the tolerance, and the
+  // estimate it reports must be within a factor 1.5 of the actual error.
+  Field f = [](double x, double y) { return x * x - y * y; };
+  for (int n : {41, 90}) {
+    Problem p = makeProblem(n, n - 3, disk, f);
+    PropagateOptions options;
+    options.tolerance = 1e-4f;
+    PropagateStats stats = propagatePlainJacobi(p.image, p.classes, options);
+    const double range = 2.0 * 0.9 * 0.9; // about: the fixed values span [-0.81, 0.81]
+    double err = maxError(p, f);
+    CAPTURE(n, stats.fineSweeps, stats.lastChange, stats.errorEstimate, err);
+    REQUIRE(stats.converged);
+    CHECK(err < 1.5e-4 * range);
+    CHECK(stats.errorEstimate < 1e-4 * range);
+    CHECK(err > 1e-5 * range); // the tolerance was not met by accident of a far longer run
+    CHECK(stats.errorEstimate > err / 1.5);
+    CHECK(stats.errorEstimate < err * 1.5);
+  }
+}
+
+TEST_CASE("propagate: within 1e-3 of the largest distance of plain Jacobi's limit, <= 100 sweeps") {
+  // The goal of the bench's check (garmentsketch-bench outline), on small domains shaped like
+  // its panels: a disk and a skirt outline (a trapezoid with a vee hem and a waist notch), with
+  // contour values like the distances the outline gives (0 where the rim lies on the body, up
+  // to a few centimetres away from it, with a kink). The multigrid runs at its default stopping
+  // rule; plain Jacobi (double precision) until its estimated error is 1e-5 of the range.
+  Region skirt = [](float x, float y) {
+    float halfWidth = 0.45f + 0.4f * (0.8f - y) / 1.6f; // widening downwards
+    float hem = -0.8f + 0.25f * (1.0f - std::abs(x) / 0.85f);
+    return y < 0.8f && y > hem && std::abs(x) < halfWidth && !(y > 0.6f && std::abs(x) < 0.1f);
+  };
+  Field distance = [](double x, double y) {
+    return 0.06 * std::max(0.0, 0.3 - y) + 0.01 * std::abs(std::sin(4.0 * x));
+  };
+  for (const Region& region : {Region(disk), skirt})
+    for (int n : {64, 131}) {
+      Problem fast = makeProblem(n, n + 5, region, distance);
+      Problem slow = fast;
+      float largest = 0.0f;
+      for (size_t k = 0; k < fast.classes.size(); ++k)
+        if (fast.classes[k] == uint8_t(PixelClass::Fixed))
+          largest = std::max(largest, std::abs(fast.image.values[k]));
+      PropagateStats fastStats = propagate(fast.image, fast.classes);
+      PropagateOptions reference;
+      reference.tolerance = 1e-5f;
+      PropagateStats slowStats = propagatePlainJacobi(slow.image, slow.classes, reference);
+      double worst = 0.0;
+      for (size_t k = 0; k < fast.classes.size(); ++k)
+        if (fast.classes[k] == uint8_t(PixelClass::Free))
+          worst = std::max(worst, double(std::abs(fast.image.values[k] - slow.image.values[k])));
+      CAPTURE(n, fastStats.sweepEquivalents, slowStats.fineSweeps, slowStats.errorEstimate, worst,
+              largest);
+      REQUIRE(slowStats.converged);
+      CHECK(fastStats.converged);
+      CHECK(worst < 1e-3 * largest);
+      CHECK(fastStats.sweepEquivalents <= 100.0);
+    }
+}
+
 TEST_CASE("propagate: at most 100 fine-sweep equivalents at 256^2 and 1024^2") {
   // x^2 - y^2 on the holed annulus: the exact answer is known at every size, so the count is
   // checked together with the accuracy it buys (1e-3 of the value range).
