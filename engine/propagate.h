@@ -35,7 +35,11 @@ struct PropagateOptions {
   // change, measured). Plain Jacobi stops when its estimated remaining error, the last sweep's
   // change times rho / (1 - rho) with rho the measured decay rate of the change, falls under
   // tolerance * scale: a single sweep's change is 10^4-10^6 times smaller than the error left.
-  float tolerance = 1e-5f;
+  // The default buys multigrid an error of 2-7e-5 of the largest distance on the skirt at 4 to
+  // 0.5 mm pixels (the goal is 1e-3) in 40-56 sweep equivalents; 1e-5 would cost two to four
+  // more cycles (8 sweep equivalents each) for an accuracy no later stage can see (1e-5 of a
+  // 15 cm distance is 1.5 um).
+  float tolerance = 1e-4f;
   // Cap on the work, in fine-grid sweep equivalents (plain Jacobi: sweeps). Plain Jacobi to
   // convergence needs tens of thousands at 1024^2; multigrid stays under 100 at the default
   // tolerance. Multigrid cannot push the change under the float rounding of the values (about

@@ -82,15 +82,20 @@ bool holedAnnulus(float x, float y) {
 
 TEST_CASE("propagate: x^2 - y^2 is a fixed point of the 4:1 stencil, so it is reproduced") {
   // The 9-point average of x^2 - y^2 (and of every harmonic cubic) equals its centre value, so
-  // the discrete solution is the continuous one: only the solver's error remains.
+  // the discrete solution is the continuous one: only the solver's error remains. At a
+  // tolerance of 1e-5 it is under 3e-5 (of a range of 1.8), at the default 1e-4 under 3e-4
+  // (measured: 1.2e-4 at n = 203).
   Field f = [](double x, double y) { return x * x - y * y; };
-  for (int n : {37, 101, 203}) {
-    Problem p = makeProblem(n, n - 6, holedAnnulus, f);
-    PropagateStats stats = propagate(p.image, p.classes);
-    CAPTURE(n, stats.sweepEquivalents, stats.cycles);
-    CHECK(stats.converged);
-    CHECK(maxError(p, f) < 3e-5);
-  }
+  for (float tolerance : {1e-5f, PropagateOptions().tolerance})
+    for (int n : {37, 101, 203}) {
+      Problem p = makeProblem(n, n - 6, holedAnnulus, f);
+      PropagateOptions options;
+      options.tolerance = tolerance;
+      PropagateStats stats = propagate(p.image, p.classes, options);
+      CAPTURE(tolerance, n, stats.sweepEquivalents, stats.cycles);
+      CHECK(stats.converged);
+      CHECK(maxError(p, f) < 1.7 * 1.8 * double(tolerance));
+    }
 }
 
 TEST_CASE("propagate: on a disk, exp(x) cos(y) is matched within O(pixel^2) plus rounding") {
