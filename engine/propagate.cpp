@@ -262,6 +262,30 @@ GS_ROW_KERNEL void residualRow(const Level& level, int j, double* __restrict out
   }
 }
 
+// restrictResidual's blocks begin .. end - 1 of a coarse row whose two fine rows are both in the
+// image and whose blocks are all two pixels wide: the general loop there with its edge tests
+// folded away (the same operations in the same order, so the same bits), as a row kernel.
+GS_ROW_KERNEL void restrictFullBlocks(const uint8_t* __restrict c0, const uint8_t* __restrict c1,
+                                      const double* __restrict r0, const double* __restrict r1,
+                                      const uint8_t* __restrict C, float* __restrict X,
+                                      float* __restrict F, int begin, int end) {
+  for (int I = begin; I < end; ++I) {
+    const int i0 = 2 * I, i1 = 2 * I + 1;
+    const double m00 = c0[i0] == kFree ? 1.0 : 0.0;
+    const double m10 = c0[i1] == kFree ? 1.0 : 0.0;
+    const double m01 = c1[i0] == kFree ? 1.0 : 0.0;
+    const double m11 = c1[i1] == kFree ? 1.0 : 0.0;
+    double sum = 0.0;
+    sum += m00 * r0[i0];
+    sum += m10 * r0[i1];
+    sum += m01 * r1[i0];
+    sum += m11 * r1[i1];
+    const double count = ((m00 + m10) + m01) + m11;
+    X[I] = 0.0f;
+    F[I] = C[I] == kFree && count > 0.0 ? float(4.0 * sum / count) : 0.0f;
+  }
+}
+
 // Coarse right-hand side = 4 * mean fine residual over the block's Free pixels; coarse values
 // (the correction) start at 0, Fixed ones included.
 void restrictResidual(const Level& fine, Level& coarse, ThreadTeam& team) {
@@ -283,7 +307,16 @@ void restrictResidual(const Level& fine, Level& coarse, ThreadTeam& team) {
       float* F = coarse.f.data() + P0;
       // Columns past the fine image's edge (odd widths) and a missing second row count as not Free.
       const int fullBlocks = fine.w / 2;
-      for (int I = 0; I < coarse.w; ++I) {
+      // Only the coarse row's span can hold Free or Fixed pixels; past it X and F keep the 0
+      // that allocate() gave them (no pass changes an Outside pixel), so skipping is exact.
+      const int first = coarse.first[J], last = coarse.last[J];
+      int I = first;
+      if (rows == 2) {
+        const int end = std::max(I, std::min(last + 1, fullBlocks));
+        restrictFullBlocks(c0, c1, r0, r1, C, X, F, I, end);
+        I = end;
+      }
+      for (; I <= last; ++I) {
         const int i0 = 2 * I, i1 = 2 * I + 1;
         const bool hasRight = I < fullBlocks;
         const double m00 = c0[i0] == kFree ? 1.0 : 0.0;
