@@ -37,13 +37,15 @@ struct PropagateOptions {
   // tolerance * scale: a single sweep's change is 10^4-10^6 times smaller than the error left.
   // The default buys multigrid an error of 2-7e-5 of the largest distance on the skirt at 4 to
   // 0.5 mm pixels (the goal is 1e-3) in 40-56 sweep equivalents; 1e-5 would cost two to four
-  // more cycles (8 sweep equivalents each) for an accuracy no later stage can see (1e-5 of a
-  // 15 cm distance is 1.5 um).
+  // more cycles (8 sweep equivalents each). Measured effect of 1e-4 against 1e-5 on the
+  // skirt's mesh: vertices move by at most 0.02 pixel at 1 mm and 0.08 pixel at 0.5 mm (near
+  // grazing rays z amplifies a change of d, and tension re-solves a slightly different set).
   float tolerance = 1e-4f;
   // Cap on the work, in fine-grid sweep equivalents (plain Jacobi: sweeps). Plain Jacobi to
-  // convergence needs tens of thousands at 1024^2; multigrid stays under 100 at the default
-  // tolerance. Multigrid cannot push the change under the float rounding of the values (about
-  // 1e-6 of the range): it stops, not converged, after 4 cycles without a 10% gain.
+  // convergence (tolerance 1e-4) needs 3.2e5 sweeps on the skirt at 1 mm (606x686 pixels), and
+  // about four times that for each halving of the pixel; multigrid stays under 100. Multigrid
+  // cannot push the change under the float rounding of the values (about 1e-6 of the range): it
+  // stops, not converged, after 4 cycles without a 10% gain.
   int maxSweepEquivalents = 1000000;
   // Damping of every averaging step: new = old + damping * (mean - old). 1 is the paper's plain
   // averaging. propagatePlainJacobi uses it too.
