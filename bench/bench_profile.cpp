@@ -6,9 +6,11 @@
 // NRRD, its triangle count compared with our marching cubes before the cut.
 #include "bench_profile.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -59,7 +61,7 @@ int runProfileBench(const std::vector<std::string>& args) {
                                     "trousers",           "dress",   "robe",     "layered_outfit"};
   std::vector<float> voxels = {0.02f, 0.01f, 0.005f, 0.0025f};
   int runs = 3;
-  bool cpu = true, gpu = true, peer = true;
+  bool cpu = true, gpu = true, peer = true, compareFull = false;
   for (size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> std::string {
       if (i + 1 >= args.size())
@@ -94,15 +96,20 @@ int runProfileBench(const std::vector<std::string>& args) {
       cpu = false;
     } else if (args[i] == "--no-peer") {
       peer = false;
+    } else if (args[i] == "--full-grid") {
+      compareFull = true;
     } else if (args[i] == "--help") {
       std::printf(
           "garmentsketch-bench profile [--body FILE] [--examples long_sleeved_shirt,dress,...]\n"
           "  [--voxels-mm 20,10,5,2.5] [--runs 3] [--json FILE] [--no-gpu] [--no-cpu]\n"
-          "  [--no-peer] [--device NAME|INDEX]\n"
+          "  [--no-peer] [--full-grid] [--device NAME|INDEX]\n"
           "Regenerates each profile example (examples/profile/NAME.json, or a path to a design)\n"
           "on the body (default: the mannequin) with its distance field cached, one field per\n"
           "voxel size for all examples; median of --runs after a warm-up, per stage, on the CPU\n"
-          "and GPU paths, and VTK's vtkFlyingEdges3D (python3-vtk9) on the same garment fields.\n");
+          "and GPU paths, and VTK's vtkFlyingEdges3D (python3-vtk9) on the same garment fields.\n"
+          "--full-grid also runs both paths without the work bound (ProfileOptions::bound =\n"
+          "false: every node evaluated, the whole grid marched), back to back with the bounded\n"
+          "runs, and checks that the garments are the same.\n");
       return 0;
     } else {
       throw InputError("unknown option '" + args[i] + "'");
@@ -155,9 +162,14 @@ int runProfileBench(const std::vector<std::string>& args) {
                 bodySource.c_str(), gridText.c_str(), voxel * 1000.0f, nowMs() - fieldStart);
     std::fflush(stdout);
     // The GPU solver keeps this field on the device for every example, as the CPU one does.
-    std::unique_ptr<gpu::ProfileGpuSolver> gpuSolver;
-    if (context)
+    std::unique_ptr<gpu::ProfileGpuSolver> gpuSolver, gpuFullSolver;
+    ProfileOptions fullOptions;
+    fullOptions.bound = false;
+    if (context) {
       gpuSolver = std::make_unique<gpu::ProfileGpuSolver>(*context, field);
+      if (compareFull)
+        gpuFullSolver = std::make_unique<gpu::ProfileGpuSolver>(*context, field, fullOptions);
+    }
     for (const Example& e : examples) {
       auto addRow = [&](const std::string& path, const StageFigures& f, size_t triangles,
                         size_t isoTriangles, const std::string& detail, nlohmann::json extra) {
@@ -189,41 +201,73 @@ int runProfileBench(const std::vector<std::string>& args) {
         std::fflush(stdout);
       };
 
-      // The CPU path; its garments' fields also feed the GPU marching cubes and the peer.
-      // Into the same garments on one solver, as the viewer regenerates: storage is reused.
-      ProfileSolver solver(field);
+      // The CPU path; its garments' fields also feed the peer. Into the same garments on one
+      // solver, as the viewer regenerates: storage is reused.
+      auto runCpu = [&](const ProfileOptions& options, std::vector<ProfileGarment>& garments) {
+        ProfileSolver solver(field, options);
+        StageFigures figures;
+        for (int r = 0; r <= runs; ++r) {
+          ProfileTimings t;
+          double start = nowMs();
+          solver.build(e.axes, e.design, e.name, garments, &t);
+          double total = nowMs() - start;
+          if (r > 0)
+            figures.add(t.thresholdMs + t.prismMs, t.marchMs, t.clipMs, total);
+        }
+        return figures;
+      };
       std::vector<ProfileGarment> garments;
-      StageFigures cpuFigures;
-      for (int r = 0; r <= runs; ++r) {
-        ProfileTimings t;
-        double start = nowMs();
-        solver.build(e.axes, e.design, e.name, garments, &t);
-        double total = nowMs() - start;
-        if (r > 0)
-          cpuFigures.add(t.thresholdMs + t.prismMs, t.marchMs, t.clipMs, total);
-      }
+      StageFigures cpuFigures = runCpu(ProfileOptions{}, garments);
       size_t triangles = 0, isoTriangles = 0;
-      std::vector<IsoSurface> reference;
       for (const ProfileGarment& g : garments) {
         triangles += g.mesh.triangleCount();
-        reference.push_back(marchingCubes(g.field));
-        isoTriangles += reference.back().mesh.triangleCount();
+        isoTriangles += marchingCubes(g.field).mesh.triangleCount();
+      }
+      std::string cpuDetail = std::to_string(defaultThreadCount()) + " threads, " +
+                              std::to_string(garments.size()) + " garments";
+      {
+        // The work bound of the whole design (what the GPU path runs over).
+        ProfileBand band = profileBand(e.design, voxel);
+        std::vector<float> prism;
+        if (band.anySkirt)
+          prism = profileHipPrism(field, e.axes.body.at(e.axes.hipT).y, e.name);
+        ProfileBounds b = profileBounds(summarizeProfileField(field), field.grid, e.axes,
+                                        e.design, band, prism, {}, -1);
+        glm::ivec3 size = b.hi - b.lo;
+        double active = double(std::count(b.active.begin(), b.active.end(), uint8_t(1)));
+        cpuDetail += ", box " + std::to_string(size.x) + "x" + std::to_string(size.y) + "x" +
+                     std::to_string(size.z) + ", " +
+                     fixed(100.0 * active / double(std::max<size_t>(b.active.size(), 1)), 1) +
+                     "% of bricks active";
       }
       if (cpu)
-        addRow("cpu", cpuFigures, triangles, isoTriangles,
-               std::to_string(defaultThreadCount()) + " threads, " +
-                   std::to_string(garments.size()) + " garments",
+        addRow("cpu", cpuFigures, triangles, isoTriangles, cpuDetail,
                {{"threads", defaultThreadCount()}});
+      if (cpu && compareFull) {
+        std::vector<ProfileGarment> full;
+        StageFigures fullFigures = runCpu(fullOptions, full);
+        bool same = full.size() == garments.size();
+        for (size_t g = 0; same && g < garments.size(); ++g) {
+          const std::vector<float>&a = full[g].field.values, &b = garments[g].field.values;
+          same = full[g].mesh.positions == garments[g].mesh.positions &&
+                 full[g].mesh.indices == garments[g].mesh.indices &&
+                 full[g].normals == garments[g].normals && a.size() == b.size() &&
+                 std::memcmp(a.data(), b.data(), 4 * a.size()) == 0;
+        }
+        addRow("cpu full grid", fullFigures, triangles, isoTriangles,
+               cpuDetail + (same ? ", same as bounded bit for bit" : ", DIFFERS from bounded"),
+               {{"threads", defaultThreadCount()}, {"same_as_bounded", same}});
+      }
 
-      if (gpuSolver) {
-        // The GPU chain: threshold and marching cubes on the device (GPU timestamps), openings
-        // on the CPU; total = the wall time of the whole build, uploads and readbacks included.
+      // The GPU chain: threshold and marching cubes on the device (GPU timestamps), openings on
+      // the CPU; total = the wall time of the whole build, uploads and readbacks included.
+      auto runGpu = [&](gpu::ProfileGpuSolver& solver, const std::string& path) {
         StageFigures gpuFigures;
         std::vector<double> uploadMs, readbackMs;
         std::vector<ProfileGarment> onGpu;
         for (int r = 0; r <= runs; ++r) {
           gpu::ProfileGpuTimings t;
-          gpuSolver->build(e.axes, e.design, e.name, onGpu, &t);
+          solver.build(e.axes, e.design, e.name, onGpu, &t);
           if (r > 0) {
             gpuFigures.add(t.thresholdMs, t.marchMs, t.clipMs, t.wallMs);
             uploadMs.push_back(t.uploadMs);
@@ -236,7 +280,7 @@ int runProfileBench(const std::vector<std::string>& args) {
           same = onGpu[g].mesh.indices == garments[g].mesh.indices;
           gpuTriangles += onGpu[g].mesh.triangleCount();
         }
-        addRow("gpu " + context->device().name, gpuFigures, gpuTriangles, isoTriangles,
+        addRow(path + " " + context->device().name, gpuFigures, gpuTriangles, isoTriangles,
                "upload " + fixed(median(uploadMs), 1) + " ms, readback " +
                    fixed(median(readbackMs), 1) + " ms, " +
                    (same ? "same triangles as CPU" : "DIFFERS from CPU"),
@@ -244,7 +288,11 @@ int runProfileBench(const std::vector<std::string>& args) {
                 {"upload_ms", median(uploadMs)},
                 {"readback_ms", median(readbackMs)},
                 {"same_as_cpu", same}});
-      }
+      };
+      if (gpuSolver)
+        runGpu(*gpuSolver, "gpu");
+      if (gpuFullSolver)
+        runGpu(*gpuFullSolver, "gpu full grid");
 
       if (peer) {
         // VTK has no undefined samples, so the field it gets has every NaN node (no stroke

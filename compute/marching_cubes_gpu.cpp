@@ -10,6 +10,8 @@
 #include <cstring>
 #include <string>
 
+#include <glm/common.hpp>
+
 #include "error.h"
 #include "marching_cubes_table.h"
 #include "shaders/marching_cubes_shared.h"
@@ -21,9 +23,11 @@ namespace gs::gpu {
 
 using shared::kMcWordBits;
 
-static_assert(sizeof(MarchingCubesPush) == 64);
+static_assert(sizeof(MarchingCubesPush) == 96);
 static_assert(offsetof(MarchingCubesPush, dims) == 16 &&
-              offsetof(MarchingCubesPush, counts) == 32 && offsetof(MarchingCubesPush, iso) == 48);
+              offsetof(MarchingCubesPush, counts) == 32 && offsetof(MarchingCubesPush, iso) == 48 &&
+              offsetof(MarchingCubesPush, boxMin) == 64 &&
+              offsetof(MarchingCubesPush, boxDims) == 80);
 
 namespace {
 
@@ -120,8 +124,18 @@ IsoSurface MarchingCubesGpu::extract(const FieldSlabs& fieldSlabs,
     throw InputError("marching cubes: grid " + std::to_string(grid.dims.x) + "x" +
                      std::to_string(grid.dims.y) + "x" + std::to_string(grid.dims.z) +
                      " passes the GPU dispatch limits");
-  const uint32_t wordsPerRow = (uint32_t(grid.dims.x) + kMcWordBits - 1) / kMcWordBits;
-  const uint64_t words = uint64_t(wordsPerRow) * uint32_t(grid.dims.y) * uint32_t(grid.dims.z);
+  // The box meshed (engine/marching_cubes.h): rows and words are the box's.
+  const glm::ivec3 boxMin = glm::clamp(options.boxMin, glm::ivec3(0), grid.dims);
+  const glm::ivec3 box = glm::clamp(options.boxMax, boxMin, grid.dims) - boxMin;
+  if (box.x <= 0 || box.y <= 0 || box.z <= 0) {
+    if (timings) {
+      *timings = {};
+      timings->slabs = uint32_t(fieldSlabs.buffers.size());
+    }
+    return {};
+  }
+  const uint32_t wordsPerRow = (uint32_t(box.x) + kMcWordBits - 1) / kMcWordBits;
+  const uint64_t words = uint64_t(wordsPerRow) * uint32_t(box.y) * uint32_t(box.z);
   const uint32_t blockCount =
       uint32_t((words + kMarchingCubesScanBlock - 1) / kMarchingCubesScanBlock);
   if (8 * words > ctx_.device().maxStorageBufferRange)
@@ -129,7 +143,7 @@ IsoSurface MarchingCubesGpu::extract(const FieldSlabs& fieldSlabs,
                      std::to_string(grid.dims.y) + "x" + std::to_string(grid.dims.z) + " needs " +
                      std::to_string(8 * words) + "-byte word buffers, over the binding limit of " +
                      std::to_string(ctx_.device().maxStorageBufferRange));
-  if (!wordCounts_ || wordCounts_.size() != 8 * words) {
+  if (!wordCounts_ || wordCounts_.size() < 8 * words) {
     words_ = ctx_.createBuffer(8 * words, MemoryKind::DeviceLocal, "marching cubes words");
     wordCounts_ =
         ctx_.createBuffer(8 * words, MemoryKind::DeviceLocal, "marching cubes word counts");
@@ -143,8 +157,10 @@ IsoSurface MarchingCubesGpu::extract(const FieldSlabs& fieldSlabs,
   push.dims = glm::uvec4(glm::uvec3(grid.dims), fieldSlabs.layersPerSlab);
   push.counts = glm::uvec4(uint32_t(words), blockCount, options.normals ? 1u : 0u, wordsPerRow);
   push.iso = glm::vec4(options.isoValue, 0.0f, 0.0f, 0.0f);
+  push.boxMin = glm::uvec4(glm::uvec3(boxMin), 0u);
+  push.boxDims = glm::uvec4(glm::uvec3(box), 0u);
   const std::vector<BufferView> field = fieldSlabs.views(kMarchingCubesMaxSlabs);
-  const glm::uvec3 wordThreads(wordsPerRow * uint32_t(grid.dims.y), uint32_t(grid.dims.z), 1);
+  const glm::uvec3 wordThreads(wordsPerRow * uint32_t(box.y), uint32_t(box.z), 1);
 
   CommandBatch countBatch(ctx_, 1);
   {

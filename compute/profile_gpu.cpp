@@ -20,10 +20,11 @@
 
 namespace gs::gpu {
 
-static_assert(sizeof(ProfilePush) == 112);
+static_assert(sizeof(ProfilePush) == 128);
 static_assert(offsetof(ProfilePush, dims) == 16 && offsetof(ProfilePush, band) == 32 &&
               offsetof(ProfilePush, blend) == 48 && offsetof(ProfilePush, flags) == 64 &&
-              offsetof(ProfilePush, strokes) == 80 && offsetof(ProfilePush, strokesRight) == 96);
+              offsetof(ProfilePush, strokes) == 80 && offsetof(ProfilePush, strokesRight) == 96 &&
+              offsetof(ProfilePush, box) == 112);
 
 namespace {
 
@@ -79,6 +80,8 @@ ProfileGpuSolver::ProfileGpuSolver(Context& ctx, const ScalarField& bodyDistance
   uploadFieldSlabs(ctx, bodyDistance, kProfileMaxSlabs, maxBindingBytes, "profile body", body_);
   makeSlabsLike(ctx, body_, "profile garment field", garment_);
   makeSlabsLike(ctx, body_, "profile envelope", envelope_);
+  if (options.bound)
+    summary_ = summarizeProfileField(bodyDistance, options.threads);
 }
 
 void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const std::string& source,
@@ -99,8 +102,8 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
   if (band.anySkirt) {
     float hipY = axes.body.at(axes.hipT).y;
     if (!prismReady_ || prismHipY_ != hipY) {
-      std::vector<float> prism = profileHipPrism(field_, hipY, source, options.threads);
-      uploadGrowing(ctx_, prism_, prism.data(), 4 * prism.size(), "profile prism");
+      prismHost_ = profileHipPrism(field_, hipY, source, options.threads);
+      uploadGrowing(ctx_, prism_, prismHost_.data(), 4 * prismHost_.size(), "profile prism");
       prismHipY_ = hipY;
       prismReady_ = true;
     }
@@ -140,6 +143,18 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
   uploadGrowing(ctx_, points_, points.data(), sizeof(glm::vec2) * points.size(), "profile points");
   time.uploadMs = msSince(start);
 
+  // The work bound of all garments together (engine/profile.h): each garment's threshold and
+  // marching cubes run over one box, so the envelope a later layer reads is exact all over it.
+  // Outside the box the device fields are stale; neither stage reads them there.
+  glm::ivec3 boxLo(0), boxHi = grid.dims;
+  if (options.bound) {
+    ProfileBounds bounds =
+        profileBounds(summary_, grid, axes, design, band, prismHost_, options, -1);
+    boxLo = bounds.lo;
+    boxHi = bounds.hi;
+  }
+  const bool boxEmpty = !(boxLo.x < boxHi.x && boxLo.y < boxHi.y && boxLo.z < boxHi.z);
+
   garments.resize(design.garments.size());
   for (size_t gi = 0; gi < design.garments.size(); ++gi) {
     const GarmentDesign& garment = design.garments[gi];
@@ -152,6 +167,7 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
                             gi > 0 ? 1u : 0u, armCount);
     push.strokes = glm::uvec4(ranges[gi][0], ranges[gi][1]);
     push.strokesRight = glm::uvec4(ranges[gi][2], gi + 1 < design.garments.size() ? 1u : 0u, 0u);
+    push.box = glm::uvec4(glm::uvec3(boxLo), 0u);
     CommandBatch batch(ctx_, 1);
     Bindings b = {body_.views(kProfileMaxSlabs),
                   {prism_},
@@ -161,7 +177,8 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
                   garment_.views(kProfileMaxSlabs),
                   envelope_.views(kProfileMaxSlabs)};
     batch.beginStage("threshold");
-    batch.dispatch(threshold_, b, push, glm::uvec3(grid.dims));
+    if (!boxEmpty)
+      batch.dispatch(threshold_, b, push, glm::uvec3(boxHi - boxLo));
     batch.barrier();
     batch.endStage();
     batch.submit();
@@ -171,6 +188,8 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
     }
 
     MarchingCubesOptions mc;
+    mc.boxMin = boxLo;
+    mc.boxMax = boxHi;
     MarchingCubesGpuTimings mcTime;
     IsoSurface surface = mesher_.extract(garment_, mc, &mcTime);
     for (const StageTime& t : mcTime.stages) {

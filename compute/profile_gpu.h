@@ -48,6 +48,8 @@ private:
   Program threshold_;
   FieldSlabs body_, garment_, envelope_;
   Buffer prism_, params_, strokes_, points_;
+  std::vector<float> prismHost_;  // the prism uploaded, for the work bound
+  ProfileFieldSummary summary_;   // for the work bound (empty unbounded)
   float prismHipY_ = 0.0f;
   bool prismReady_ = false;
   MarchingCubesGpu mesher_;

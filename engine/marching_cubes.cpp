@@ -16,6 +16,8 @@
 #include <limits>
 #include <string>
 
+#include <glm/common.hpp>
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -48,8 +50,10 @@ struct Crossings {
 class Mesher {
 public:
   Mesher(const ScalarField& field, const MarchingCubesOptions& options)
-      : field_(field), options_(options), dims_(field.grid.dims),
-        rowCount_(size_t(dims_.y) * dims_.z),
+      : field_(field), options_(options), gridDims_(field.grid.dims),
+        boxMin_(glm::clamp(options.boxMin, glm::ivec3(0), gridDims_)),
+        dims_(glm::clamp(options.boxMax, boxMin_, gridDims_) - boxMin_),
+        rowCount_(size_t(dims_.y) * size_t(dims_.z)),
         words_((size_t(dims_.x) + kMcWordBits - 1) / kMcWordBits) {}
 
   IsoSurface run();
@@ -75,7 +79,9 @@ private:
 
   const ScalarField& field_;
   MarchingCubesOptions options_;
-  glm::ivec3 dims_;
+  glm::ivec3 gridDims_; // the whole field's
+  glm::ivec3 boxMin_;   // first node of the box; rows, words and cubes below are the box's
+  glm::ivec3 dims_;     // nodes of the box per axis
   size_t rowCount_;
   size_t words_; // per row
   // rowCount_ * words_ each, every element written before it is read, so left uninitialised.
@@ -86,7 +92,9 @@ private:
 
 void Mesher::classify(size_t row) {
   const size_t nx = size_t(dims_.x);
-  const float* values = field_.values.data() + row * nx;
+  const int j = int(row % size_t(dims_.y)), k = int(row / size_t(dims_.y));
+  const float* values =
+      field_.values.data() + field_.grid.index(boxMin_.x, boxMin_.y + j, boxMin_.z + k);
   const float iso = options_.isoValue;
   for (size_t w = 0; w < words_; ++w) {
     const size_t first = w * kMcWordBits, n = std::min<size_t>(kMcWordBits, nx - first);
@@ -167,7 +175,7 @@ glm::vec3 Mesher::gradient(int i, int j, int k) const {
     lower[axis] -= 1;
     upper[axis] += 1;
     float below = at[axis] > 0 ? field_.at(lower.x, lower.y, lower.z) : NAN;
-    float above = at[axis] + 1 < dims_[axis] ? field_.at(upper.x, upper.y, upper.z) : NAN;
+    float above = at[axis] + 1 < gridDims_[axis] ? field_.at(upper.x, upper.y, upper.z) : NAN;
     bool hasBelow = !std::isnan(below), hasAbove = !std::isnan(above);
     if (hasBelow && hasAbove)
       g[axis] = (above - below) / (2.0f * h);
@@ -182,8 +190,8 @@ glm::vec3 Mesher::gradient(int i, int j, int k) const {
 void Mesher::writeVertices(size_t row, IsoSurface& out) const {
   if (vertexStart_[row + 1] == vertexStart_[row])
     return;
-  const int j = int(row % size_t(dims_.y)), k = int(row / size_t(dims_.y));
-  const size_t strides[3] = {1, size_t(dims_.x), size_t(dims_.x) * size_t(dims_.y)};
+  const int j = boxMin_.y + int(row % size_t(dims_.y)), k = boxMin_.z + int(row / size_t(dims_.y));
+  const size_t strides[3] = {1, size_t(gridDims_.x), size_t(gridDims_.x) * size_t(gridDims_.y)};
   const float* values = field_.values.data();
   const float iso = options_.isoValue;
   size_t vertex = vertexStart_[row];
@@ -192,8 +200,8 @@ void Mesher::writeVertices(size_t row, IsoSurface& out) const {
     const uint32_t masks[3] = {c.x, c.y, c.z};
     for (uint32_t any = c.any(); any; any &= any - 1) {
       const uint32_t bit = uint32_t(std::countr_zero(any));
-      const int i = int(w * kMcWordBits + bit);
-      const size_t node = row * size_t(dims_.x) + size_t(i);
+      const int i = boxMin_.x + int(w * kMcWordBits + bit);
+      const size_t node = field_.grid.index(i, j, k);
       const glm::vec3 origin = field_.grid.position(i, j, k);
       for (int axis = 0; axis < 3; ++axis) {
         if (!((masks[axis] >> bit) & 1u))
@@ -268,6 +276,8 @@ void Mesher::writeTriangles(size_t row, IsoSurface& out) const {
 }
 
 IsoSurface Mesher::run() {
+  if (dims_.x <= 0 || dims_.y <= 0 || dims_.z <= 0)
+    return {};
   const size_t wordCount = rowCount_ * words_;
   below_ = HugeArray<uint32_t>(wordCount);
   defined_ = HugeArray<uint32_t>(wordCount);

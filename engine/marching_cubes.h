@@ -19,6 +19,14 @@
 //   one-sided at the grid's border or next to an undefined sample, interpolated like the
 //   position), unit length, pointing to values above the iso value; zero where the gradient is.
 // The mesh is watertight wherever all samples are defined and the surface stays off the border.
+//
+// Box (options.boxMin, boxMax): only the edges and cubes whose nodes all lie in the node box
+// [boxMin, boxMax) (clamped to the grid) are meshed, in the same order, numbered as in the whole
+// grid's mesh; gradients still read the whole field (one-sided only at the grid's own border).
+// So the mesh is the whole grid's, bit for bit, whenever no edge with a node outside the box
+// crosses the iso value: callers that know where the surface can be (engine/profile.cpp) skip
+// the empty rest of the grid.
+#include <climits>
 #include <cstddef>
 #include <vector>
 
@@ -33,6 +41,8 @@ struct MarchingCubesOptions {
   float isoValue = 0.0f;
   bool normals = true;
   unsigned threads = 0; // 0 = all hardware threads
+  glm::ivec3 boxMin{0};       // node box [boxMin, boxMax), clamped to the grid (see above)
+  glm::ivec3 boxMax{INT_MAX}; // default: the whole grid
 };
 
 struct IsoSurface {

@@ -16,12 +16,14 @@
 #include <emmintrin.h>
 #endif
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include "error.h"
 #include "huge_pages.h"
 #include "marching_cubes.h"
 #include "parallel.h"
+#include "shared/marching_cubes_words.h"
 
 namespace gs {
 
@@ -338,6 +340,35 @@ void clipSurface(const IsoSurface& in, const std::vector<float>& clip, float eps
   }
 }
 
+// Bits of the nodes i0 + b (b < n) of a row whose measure `lowest` is within `far` and whose body
+// distance is not below `deep` (NaN included): the nodes the full evaluation visits.
+uint32_t inBandBits(const float* lowest, const float* d, int n, float far, float deep) {
+  uint32_t bits = 0;
+  int b = 0;
+#if defined(__SSE2__)
+  const __m128 farV = _mm_set1_ps(far), deepV = _mm_set1_ps(deep);
+  for (; b + 4 <= n; b += 4) {
+    const int outside = _mm_movemask_ps(_mm_or_ps(_mm_cmpgt_ps(_mm_loadu_ps(lowest + b), farV),
+                                                  _mm_cmplt_ps(_mm_loadu_ps(d + b), deepV)));
+    bits |= uint32_t(~outside & 0xf) << b;
+  }
+#endif
+  for (; b < n; ++b)
+    bits |= uint32_t(!(lowest[b] > far) && !(d[b] < deep)) << b;
+  return bits;
+}
+
+// Along-axis extent (metres from the axis start, slack added) of the box [a, b].
+struct Extent {
+  float lo, hi;
+};
+Extent alongExtent(const AxisFrame& frame, glm::vec3 a, glm::vec3 b, float slack) {
+  glm::vec3 centre = 0.5f * (a + b), half = 0.5f * (b - a);
+  float m = frame.along(centre);
+  float r = glm::dot(half, glm::abs(frame.dir));
+  return {m - r - slack, m + r + slack};
+}
+
 } // namespace
 
 ProfileSample sampleProfile(const GarmentDesign& garment, const BodyAxes& axes, glm::vec3 p,
@@ -424,6 +455,140 @@ ProfileBand profileBand(const Design& design, float voxel) {
   return band;
 }
 
+ProfileFieldSummary summarizeProfileField(const ScalarField& bodyDistance, unsigned threads) {
+  static_assert(shared::kMcWordBits % kProfileBrick == 0, "a node word holds whole bricks");
+  const GridSpec& grid = bodyDistance.grid;
+  ProfileFieldSummary out;
+  out.bricks = (grid.dims + kProfileBrick - 1) / kProfileBrick;
+  const size_t perLayer = size_t(out.bricks.x) * size_t(out.bricks.y);
+  out.minD.assign(perLayer * size_t(out.bricks.z), std::numeric_limits<float>::infinity());
+  out.maxD.assign(out.minD.size(), -std::numeric_limits<float>::infinity());
+  parallelFor(size_t(out.bricks.z), 1, threads, [&](size_t bz) {
+    float* lo = out.minD.data() + bz * perLayer;
+    float* hi = out.maxD.data() + bz * perLayer;
+    const int k1 = std::min(grid.dims.z, int(bz + 1) * kProfileBrick);
+    for (int k = int(bz) * kProfileBrick; k < k1; ++k)
+      for (int j = 0; j < grid.dims.y; ++j) {
+        const float* d = bodyDistance.values.data() + grid.index(0, j, k);
+        const size_t brickRow = size_t(j / kProfileBrick) * size_t(out.bricks.x);
+        for (int bx = 0; bx < out.bricks.x; ++bx) {
+          const int i0 = bx * kProfileBrick, i1 = std::min(grid.dims.x, i0 + kProfileBrick);
+          float a = lo[brickRow + size_t(bx)], b = hi[brickRow + size_t(bx)];
+          for (int i = i0; i < i1; ++i) {
+            a = std::min(a, d[i]);
+            b = std::max(b, d[i]);
+          }
+          lo[brickRow + size_t(bx)] = a;
+          hi[brickRow + size_t(bx)] = b;
+        }
+      }
+  });
+  return out;
+}
+
+ProfileBounds profileBounds(const ProfileFieldSummary& summary, const GridSpec& grid,
+                            const BodyAxes& axes, const Design& design, const ProfileBand& band,
+                            const std::vector<float>& prism, const ProfileOptions& options,
+                            int garment) {
+  (void)options;
+  ProfileBounds out;
+  out.bricks = summary.bricks;
+  out.active.assign(summary.minD.size(), 0);
+  const float margin = kClipMarginVoxels * grid.voxel;
+  // The tests below are on along-axis metres computed differently from the node loop's (from a
+  // brick's centre, not per node), so they get a slack far above float rounding (~1e-6 m).
+  const float slack = 0.5f * grid.voxel;
+  const float inf = std::numeric_limits<float>::infinity();
+  const AxisFrame body(axes.body);
+  // A node has a threshold only (ProfileEvaluator::finish) where
+  // - a body stroke covers it and g < margin: its body-axis projection within a body stroke's
+  //   range grown by the clip margin (axisValue: clip <= margin), and no arm's g_a = min(along_a,
+  //   r_body - r_a) reaches the margin; or
+  // - the arm with the largest g has strokes reaching it: along that arm > -margin past the
+  //   shoulder plane and <= its strokes' end + margin.
+  std::vector<Extent> bodyRanges;
+  float armEnd[2] = {-inf, -inf};
+  for (size_t gi = 0; gi < design.garments.size(); ++gi) {
+    if (garment >= 0 && gi != size_t(garment))
+      continue;
+    const GarmentDesign& g = design.garments[gi];
+    for (const ProfileStroke& stroke : g.strokes[0])
+      bodyRanges.push_back({stroke.front().t * body.length - margin,
+                            stroke.back().t * body.length + margin});
+    for (int a = 0; a < 2; ++a)
+      if (axes.arms[a])
+        for (const ProfileStroke& stroke : g.strokes[a + 1])
+          armEnd[a] = std::max(armEnd[a], stroke.back().t * axes.arms[a]->length() + margin);
+  }
+  std::vector<AxisFrame> armFrames; // every arm of the axes; armEnds -inf for one without strokes
+  std::vector<float> armEnds;
+  for (int a = 0; a < 2; ++a)
+    if (axes.arms[a]) {
+      armFrames.emplace_back(*axes.arms[a]);
+      armEnds.push_back(armEnd[a]);
+    }
+  // Skirt mode: the smallest prism distance of each (bx, bz) brick column.
+  std::vector<float> columnPrism;
+  if (band.anySkirt) {
+    columnPrism.assign(size_t(out.bricks.x) * size_t(out.bricks.z), inf);
+    for (int k = 0; k < grid.dims.z; ++k)
+      for (int i = 0; i < grid.dims.x; ++i) {
+        float& m = columnPrism[size_t(i / kProfileBrick) +
+                               size_t(out.bricks.x) * size_t(k / kProfileBrick)];
+        m = std::min(m, prism[size_t(i) + size_t(grid.dims.x) * size_t(k)]);
+      }
+  }
+  const float hipAlong = axes.hipT * body.length;
+  glm::ivec3 lo = grid.dims, hi(-1);
+  for (int bz = 0; bz < out.bricks.z; ++bz)
+    for (int by = 0; by < out.bricks.y; ++by)
+      for (int bx = 0; bx < out.bricks.x; ++bx) {
+        const size_t b = size_t(bx) + size_t(out.bricks.x) * (size_t(by) + size_t(out.bricks.y) *
+                                                                               size_t(bz));
+        const glm::ivec3 n0 = kProfileBrick * glm::ivec3(bx, by, bz);
+        const glm::ivec3 n1 = glm::min(n0 + (kProfileBrick - 1), grid.dims - 1);
+        const glm::vec3 p0 = grid.position(n0.x, n0.y, n0.z), p1 = grid.position(n1.x, n1.y, n1.z);
+        const Extent along = alongExtent(body, p0, p1, slack);
+        // In band: the measure (the body distance, or its min with the prism below the hips) is
+        // at least the min of the two, so no node of a brick whose minimum passes `far` is
+        // evaluated, nor of one whose every body distance is below `deep`.
+        float lowest = summary.minD[b];
+        if (band.anySkirt && along.lo < hipAlong)
+          lowest = std::min(lowest, columnPrism[size_t(bx) + size_t(out.bricks.x) * size_t(bz)]);
+        if (!(lowest <= band.far) || !(summary.maxD[b] >= band.deep))
+          continue;
+        bool bodyReach = false, reached = false;
+        for (const Extent& r : bodyRanges)
+          bodyReach = bodyReach || (along.hi >= r.lo && along.lo <= r.hi);
+        // Over the brick, r_body and r_a move by at most its half diagonal from the centre's.
+        const glm::vec3 centre = 0.5f * (p0 + p1);
+        const float halfDiagonal = 0.5f * glm::length(p1 - p0);
+        const float rBody = body.radial(centre, body.along(centre));
+        for (size_t a = 0; a < armFrames.size(); ++a) {
+          const AxisFrame& arm = armFrames[a];
+          const Extent e = alongExtent(arm, p0, p1, slack);
+          reached = reached || (e.hi > -margin && e.lo <= armEnds[a]);
+          const float radialGap =
+              rBody - arm.radial(centre, arm.along(centre)) - 2.0f * halfDiagonal - slack;
+          if (std::min(e.lo, radialGap) >= margin)
+            bodyReach = false; // g >= margin all over the brick: the arm's side, not the body's
+        }
+        reached = reached || bodyReach;
+        if (!reached)
+          continue;
+        out.active[b] = 1;
+        lo = glm::min(lo, n0);
+        hi = glm::max(hi, n1);
+      }
+  if (hi.x >= 0) {
+    // Every crossing edge has a node in an active brick; its other node and their gradient
+    // stencils reach two nodes further.
+    out.lo = glm::max(lo - 2, glm::ivec3(0));
+    out.hi = glm::min(hi + 3, grid.dims);
+  }
+  return out;
+}
+
 std::vector<float> profileHipPrism(const ScalarField& bodyDistance, float hipY,
                                    const std::string& source, unsigned threads) {
   const GridSpec& grid = bodyDistance.grid;
@@ -499,6 +664,11 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
     time.prismMs = msSince(start);
   }
   const std::vector<float>& prism = prism_;
+  if (options.bound && summary_.empty()) {
+    auto start = std::chrono::steady_clock::now();
+    summary_ = summarizeProfileField(bodyDistance, options.threads);
+    time.thresholdMs += msSince(start);
+  }
 
   garments.resize(design.garments.size());
   for (size_t gi = 0; gi < design.garments.size(); ++gi) {
@@ -531,8 +701,68 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
       }
       return f;
     };
+    ProfileBounds bounds;
+    if (options.bound)
+      bounds = profileBounds(summary_, grid, axes, design, band, prism, options, int(gi));
+    // Metres below the hip line, exactly as the full evaluation computes it.
+    auto depthAt = [&](glm::vec3 p) { return (hipT - evaluate.bodyT(p)) * bodyFrame.length; };
+    // The bounded evaluation of node row (j, k) (engine/profile.h): every node gets the value of
+    // the full evaluation, and only the in-band nodes of active bricks are evaluated.
+    auto boundedRow = [&](int j, int k, std::vector<float>& lowestRow) {
+      const int nx = grid.dims.x;
+      const size_t row = grid.index(0, j, k);
+      const float* __restrict d = bodyDistance.values.data() + row;
+      float* __restrict f = F.data() + row;
+      const float* lowest = d;
+      if (anySkirt) {
+        // The sign of the depth is linear along the row up to rounding: constant when both ends
+        // are clearly on one side, else taken node by node.
+        constexpr float kSure = 1e-4f; // metres, far above the rounding of depthAt
+        const float d0 = depthAt(grid.position(0, j, k));
+        const float d1 = depthAt(grid.position(nx - 1, j, k));
+        const float* __restrict column = prism.data() + size_t(nx) * size_t(k);
+        float* __restrict l = lowestRow.data();
+        if (d0 > kSure && d1 > kSure) {
+          for (int i = 0; i < nx; ++i)
+            l[i] = std::min(d[i], column[i]);
+          lowest = l;
+        } else if (!(d0 < -kSure && d1 < -kSure)) {
+          for (int i = 0; i < nx; ++i)
+            l[i] = depthAt(grid.position(i, j, k)) > 0.0f ? std::min(d[i], column[i]) : d[i];
+          lowest = l;
+        }
+      }
+      const float farValue = far, maxDValue = maxD;
+      for (int i = 0; i < nx; ++i)
+        f[i] = lowest[i] > farValue ? lowest[i] - maxDValue : d[i];
+      const int by = j / kProfileBrick, bz = k / kProfileBrick;
+      for (int i0 = 0; i0 < nx; i0 += 32) {
+        const int n = std::min(32, nx - i0);
+        uint32_t inBand = inBandBits(lowest + i0, d + i0, n, far, deep);
+        if (!inBand)
+          continue;
+        uint32_t active = 0;
+        for (int q = 0; q < 32 / kProfileBrick; ++q) {
+          const int bx = i0 / kProfileBrick + q;
+          if (bx < bounds.bricks.x && bounds.brickActive(bx, by, bz))
+            active |= ((1u << kProfileBrick) - 1u) << (q * kProfileBrick);
+        }
+        for (uint32_t idle = inBand & ~active; idle; idle &= idle - 1)
+          f[i0 + std::countr_zero(idle)] = kNaN; // no stroke reaches: the evaluation's NaN
+        for (uint32_t busy = inBand & active; busy; busy &= busy - 1) {
+          const int i = i0 + std::countr_zero(busy);
+          const glm::vec3 p = grid.position(i, j, k);
+          f[i] = evaluateNode(row + size_t(i), p, d[i], lowest[i], anySkirt ? depthAt(p) : 0.0f);
+        }
+      }
+    };
     parallelFor(size_t(grid.dims.z), 1, options.threads, [&](size_t k) {
+      std::vector<float> lowestRow(options.bound && anySkirt ? size_t(grid.dims.x) : 0);
       for (int j = 0; j < grid.dims.y; ++j) {
+        if (options.bound) {
+          boundedRow(j, int(k), lowestRow);
+          continue;
+        }
         if (!anySkirt) {
           // The measure is the body distance everywhere: one branch-free pass sets the far
           // (d - maxD) and deep (d) nodes and marks the rest, then only those are evaluated.
@@ -595,6 +825,10 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
     start = std::chrono::steady_clock::now();
     MarchingCubesOptions mc;
     mc.threads = options.threads;
+    if (options.bound) {
+      mc.boxMin = bounds.lo;
+      mc.boxMax = bounds.hi;
+    }
     IsoSurface surface = marchingCubes(result.field, mc);
     time.marchMs += msSince(start);
 

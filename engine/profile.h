@@ -39,6 +39,17 @@
 // c = 0, so each opening lies on the plane perpendicular to its axis at the range's end t, and
 // split edges are shared, keeping the mesh welded. The result is manifold and closed except at
 // the openings, as long as the surface stays inside the grid.
+//
+// Bounded work (ProfileOptions::bound, engine/profile.cpp profileBounds): a node can only get a
+// threshold where its body-axis projection lies within a body stroke's range grown by the clip
+// margin, or where it is past -margin beyond a shoulder plane and short of a sleeve's end plus
+// the margin; and F is only evaluated where the measure is within `far` and the body distance
+// above `deep`. From a per-brick (kProfileBrick^3 nodes) minimum and maximum of the body field,
+// kept with the field, the bricks that can hold such a node are listed for each regeneration;
+// elsewhere F is the value the full evaluation gives there (far, deep or NaN) by one cheap pass,
+// and marching cubes runs over the bounding box of the listed bricks grown by two nodes (every
+// crossing edge has a node in a listed brick, and its gradient stencil one more). The result is
+// the same as the full-grid evaluation's, bit for bit (tests/test_profile.cpp checks it).
 #include <string>
 #include <vector>
 
@@ -59,6 +70,9 @@ struct ProfileOptions {
   float blendWidth = 0.03f; // metres each side of the body/arm boundary; > 0
   float skirtBlend = 0.05f; // metres below the hip line over which skirt mode fades in; > 0
   unsigned threads = 0;     // 0 = all hardware threads
+  // false: evaluate every node and march the whole grid, the reference the bounded work is
+  // tested against (same result, slower).
+  bool bound = true;
 };
 
 struct ProfileTimings {
@@ -100,6 +114,18 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
                                                  const ProfileOptions& options = {},
                                                  ProfileTimings* timings = nullptr);
 
+// The work bound (see the top of this file). Bricks of kProfileBrick^3 nodes, brick (bx, by, bz)
+// holding nodes kProfileBrick * (bx, by, bz) + [0, kProfileBrick)^3 (clipped at the grid's end),
+// indexed bx + nbx * (by + nby * bz).
+constexpr int kProfileBrick = 8;
+struct ProfileFieldSummary {
+  glm::ivec3 bricks{0};      // bricks per axis, 0 until made
+  std::vector<float> minD;   // per brick, the smallest body distance of its nodes
+  std::vector<float> maxD;   // per brick, the largest
+  bool empty() const { return minD.empty(); }
+};
+ProfileFieldSummary summarizeProfileField(const ScalarField& bodyDistance, unsigned threads = 0);
+
 // buildProfileGarments for repeated regeneration on one cached body field (the viewer after each
 // stroke change, the bench): keeps what depends only on the field (the skirt prism per hip line)
 // and rebuilds into the caller's garments, whose field and mesh storage is reused when the grid is
@@ -119,6 +145,7 @@ public:
 private:
   const ScalarField& field_;
   ProfileOptions options_;
+  ProfileFieldSummary summary_; // made on the first bounded build
   float prismHipY_ = 0.0f;   // hip line the cached prism was made for
   std::vector<float> prism_; // skirt mode: 2D distance per (i, k) column, empty until needed
 };
@@ -140,6 +167,23 @@ struct ProfileBand {
   bool anySkirt = false;
 };
 ProfileBand profileBand(const Design& design, float voxel);
+struct ProfileBounds {
+  glm::ivec3 bricks{0};
+  std::vector<uint8_t> active; // per brick: 1 where a node may be evaluated and get a threshold
+  glm::ivec3 lo{0}, hi{0};     // node box [lo, hi): the active bricks' nodes grown by 2, clamped
+  bool empty() const { return !(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z); }
+  bool brickActive(int bx, int by, int bz) const {
+    return active[size_t(bx) + size_t(bricks.x) * (size_t(by) + size_t(bricks.y) * size_t(bz))] !=
+           0;
+  }
+};
+// The bound of garment `garment` of the design, or of all its garments together (garment < 0,
+// what the GPU path uses so that the layers' envelope is exact over one box). `prism` is
+// profileHipPrism's, needed (non-empty) when band.anySkirt.
+ProfileBounds profileBounds(const ProfileFieldSummary& summary, const GridSpec& grid,
+                            const BodyAxes& axes, const Design& design, const ProfileBand& band,
+                            const std::vector<float>& prism, const ProfileOptions& options,
+                            int garment);
 // Skirt mode's prism: per (i, k) column of the field's grid (index i + nx * k), the signed 2D
 // distance (x, z) to the convex hull of the body's section at height hipY. Throws InputError
 // "<source>: skirt mode: the body has no section at the hip line ..." when there is none.

@@ -4,7 +4,8 @@
 // sum blocks of words, scan the blocks, scan words within blocks, emit. Words are numbered in node
 // order, so vertex and triangle order match the CPU's. Bindings: 0 field slabs[], 1 case table,
 // 2 word counts, 3 word starts, 4 blocks (+ totals), 5 positions, 6 normals, 7 indices, 8 words
-// (marching_cubes_shared.h). Dispatch: classify, count and emit (wordsPerRow * ny, nz) threads;
+// (marching_cubes_shared.h). Dispatch: classify, count and emit (wordsPerRow * ny, nz) threads
+// over the box (ny, nz its sizes);
 // sum and scan-words blockCount threads; scan-blocks 1.
 #version 460
 #extension GL_GOOGLE_include_directive : require
@@ -46,7 +47,9 @@ float sampleAt(ivec3 n) {
 }
 
 uint wordsPerRow() { return pc.counts.w; }
-uint rowCount() { return pc.dims.y * pc.dims.z; }
+// The box being meshed (marching_cubes_shared.h): rows, words and cubes are the box's.
+uvec3 boxDims() { return pc.boxDims.xyz; }
+ivec3 boxMin() { return ivec3(pc.boxMin.xyz); }
 
 // Word w of a row, (0, 0) (all undefined) past the row's end or for rows outside the grid.
 uvec2 wordAt(uint row, uint w, bool rowExists) {
@@ -56,8 +59,8 @@ uvec2 wordAt(uint row, uint w, bool rowExists) {
 // Crossing masks (x, y, z) of word w of row (j, k).
 uvec3 crossingsAt(uint row, uint j, uint k, uint w) {
   uvec2 here = wordAt(row, w, true), next = wordAt(row, w + 1u, true);
-  uvec2 above = wordAt(row + 1u, w, j + 1u < pc.dims.y);
-  uvec2 behind = wordAt(row + pc.dims.y, w, k + 1u < pc.dims.z);
+  uvec2 above = wordAt(row + 1u, w, j + 1u < boxDims().y);
+  uvec2 behind = wordAt(row + boxDims().y, w, k + 1u < boxDims().z);
   return uvec3(mcCrossings(here.x, here.y, mcNextNode(here.x, next.x), mcNextNode(here.y, next.y)),
                mcCrossings(here.x, here.y, above.x, above.y),
                mcCrossings(here.x, here.y, behind.x, behind.y));
@@ -65,7 +68,7 @@ uvec3 crossingsAt(uint row, uint j, uint k, uint w) {
 
 // Busy cubes of word w of cube row `row` (which has cubes) and the below words of the corners.
 uint busyCubesAt(uint row, uint w, out uint corners[8]) {
-  uint rows[4] = uint[4](row, row + 1u, row + pc.dims.y, row + pc.dims.y + 1u);
+  uint rows[4] = uint[4](row, row + 1u, row + boxDims().y, row + boxDims().y + 1u);
   uint allDefined = 0xffffffffu;
   for (int r = 0; r < 4; ++r) {
     uvec2 here = wordAt(rows[r], w, true), next = wordAt(rows[r], w + 1u, true);
@@ -121,10 +124,10 @@ void writeVertex(uint id, ivec3 node, int axis) {
 
 void classifyWord(uint row, uint j, uint k, uint w) {
   uint first = w * kMcWordBits;
-  uint n = min(kMcWordBits, pc.dims.x - first);
+  uint n = min(kMcWordBits, boxDims().x - first);
   uint below = 0u, defined = 0u;
   for (uint b = 0u; b < n; ++b) {
-    float v = sampleAt(ivec3(int(first + b), int(j), int(k)));
+    float v = sampleAt(boxMin() + ivec3(int(first + b), int(j), int(k)));
     below |= (v < pc.iso.x ? 1u : 0u) << b;
     defined |= (isnan(v) ? 0u : 1u) << b;
   }
@@ -135,7 +138,7 @@ uvec2 countWord(uint row, uint j, uint k, uint w) {
   uvec3 c = crossingsAt(row, j, k, w);
   uint vertices = mcBitCount(c.x) + mcBitCount(c.y) + mcBitCount(c.z);
   uint triangles = 0u;
-  if (j + 1u < pc.dims.y && k + 1u < pc.dims.z) {
+  if (j + 1u < boxDims().y && k + 1u < boxDims().z) {
     uint corners[8];
     for (uint busy = busyCubesAt(row, w, corners); busy != 0u; busy &= busy - 1u) {
       uint cube = mcCubeCase(corners[0], corners[1], corners[2], corners[3], corners[4],
@@ -152,22 +155,22 @@ void emitWord(uint row, uint j, uint k, uint w, uint wordIndex) {
   uint vertex = start.x;
   for (uint any = c.x | c.y | c.z; any != 0u; any &= any - 1u) {
     uint bit = uint(findLSB(any));
-    ivec3 node = ivec3(int(w * kMcWordBits + bit), int(j), int(k));
+    ivec3 node = boxMin() + ivec3(int(w * kMcWordBits + bit), int(j), int(k));
     for (int axis = 0; axis < 3; ++axis)
       if (((c[axis] >> bit) & 1u) != 0u)
         writeVertex(vertex++, node, axis);
   }
-  if (!(j + 1u < pc.dims.y && k + 1u < pc.dims.z))
+  if (!(j + 1u < boxDims().y && k + 1u < boxDims().z))
     return;
   uint corners[8];
   uint busy = busyCubesAt(row, w, corners);
   if (busy == 0u)
     return;
-  uint rows[4] = uint[4](row, row + 1u, row + pc.dims.y, row + pc.dims.y + 1u);
+  uint rows[4] = uint[4](row, row + 1u, row + boxDims().y, row + boxDims().y + 1u);
   uvec3 here[4], next[4];
   uint hereStart[4], nextStart[4];
   for (int r = 0; r < 4; ++r) {
-    uint rj = rows[r] % pc.dims.y, rk = rows[r] / pc.dims.y;
+    uint rj = rows[r] % boxDims().y, rk = rows[r] / boxDims().y;
     here[r] = crossingsAt(rows[r], rj, rk, w);
     hereStart[r] = wordStarts[rows[r] * wordsPerRow() + w].x;
     // The next word's first node, for the cube at bit 31 (its start is valid only when w + 1 is).
@@ -195,12 +198,12 @@ void emitWord(uint row, uint j, uint k, uint w, uint wordIndex) {
 
 void main() {
   if (kMode == kMarchingCubesClassify || kMode == kMarchingCubesCount || kMode == kMarchingCubesEmit) {
-    // Threads (wordsPerRow * ny, nz): x = w + wordsPerRow * j, y = k.
+    // Threads (wordsPerRow * box ny, box nz): x = w + wordsPerRow * j, y = k (box-local).
     uint x = gl_GlobalInvocationID.x, k = gl_GlobalInvocationID.y;
-    if (x >= wordsPerRow() * pc.dims.y || k >= pc.dims.z)
+    if (x >= wordsPerRow() * boxDims().y || k >= boxDims().z)
       return;
     uint j = x / wordsPerRow(), w = x - j * wordsPerRow();
-    uint row = j + pc.dims.y * k;
+    uint row = j + boxDims().y * k;
     uint wordIndex = row * wordsPerRow() + w;
     if (kMode == kMarchingCubesClassify)
       classifyWord(row, j, k, w);

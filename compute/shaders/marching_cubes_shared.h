@@ -4,7 +4,9 @@
 //
 // The field (engine/grid.h layout, NaN = undefined) is cut along z into slabs of layersPerSlab
 // whole layers, one storage binding each: node (i, j, k) lives in slab k / layersPerSlab at local
-// index i + nx * (j + ny * (k % layersPerSlab)). A node row is (j, k), numbered j + ny * k. The
+// index i + nx * (j + ny * (k % layersPerSlab)). Only the node box [boxMin, boxMin + boxDims) is
+// meshed (engine/marching_cubes.h: the whole grid's mesh when nothing crosses outside it), and
+// rows, words and cubes are the box's: a node row is (j, k) of the box, numbered j + ny * k. The
 // case table is engine/marching_cubes_table.h packed 16 bytes a case: bytes 0..14 the edge of each
 // triangle corner (0xff unused), byte 15 the triangle count. Each row is cut into words of 32
 // nodes (engine/shared/marching_cubes_words.h), numbered w + wordsPerRow * row (node order); the
@@ -31,6 +33,8 @@ GS_PUSH_BLOCK(MarchingCubesPush) {
   uvec4 dims;       // xyz = samples per axis, w = layersPerSlab
   uvec4 counts;     // x = words, y = blockCount, z = 1 to write normals, w = wordsPerRow
   vec4 iso;         // x = iso value, yzw = unused
+  uvec4 boxMin;     // xyz = first node of the box meshed, w unused
+  uvec4 boxDims;    // xyz = nodes of the box per axis (>= 1), w unused
 }
 GS_PUSH_END(MarchingCubesPush);
 

@@ -31,6 +31,8 @@ GS_PUSH_BLOCK(ProfilePush) {
   uvec4 strokes;      // x, y = first stroke and count on the body axis; z, w = on the left arm
   uvec4 strokesRight; // x, y = first stroke and count on the right arm; z = 1 to write the
                       // envelope (a later layer reads it); w unused
+  uvec4 box;          // xyz = first node of the dispatch (the work bound's box, engine/profile.h:
+                      // thread id + box = node), w unused
 }
 GS_PUSH_END(ProfilePush);
 

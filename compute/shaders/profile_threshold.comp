@@ -3,7 +3,8 @@
 // order of operations), and the running envelope of the layers (min over garments so far).
 // Bindings: 0 body distance slabs[], 1 prism, 2 params, 3 strokes, 4 points, 5 garment F slabs[],
 // 6 envelope slabs[] (read when flags.z, written when strokesRight.z) (profile_shared.h).
-// Dispatch: (nx, ny, nz) threads, one node each.
+// Dispatch: the box's node counts (engine/profile.h's work bound; the whole grid unbounded) in
+// threads, one node each, node = thread id + pc.box.xyz; nodes past the grid are skipped.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "profile_shared.h"
@@ -225,7 +226,7 @@ void evaluateNode(uvec3 id) {
 }
 
 void main() {
-  uvec3 id = gl_GlobalInvocationID;
+  uvec3 id = gl_GlobalInvocationID + pc.box.xyz;
   if (id.x >= pc.dims.x || id.y >= pc.dims.y || id.z >= pc.dims.z)
     return;
   evaluateNode(id);
