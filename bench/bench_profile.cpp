@@ -265,9 +265,13 @@ int runProfileBench(const std::vector<std::string>& args) {
         StageFigures gpuFigures;
         std::vector<double> uploadMs, readbackMs;
         std::vector<ProfileGarment> onGpu;
+        std::string stages; // the last run's GPU stages
         for (int r = 0; r <= runs; ++r) {
           gpu::ProfileGpuTimings t;
           solver.build(e.axes, e.design, e.name, onGpu, &t);
+          stages.clear();
+          for (const gpu::StageTime& st : t.stages)
+            stages += ", " + st.name + " " + fixed(st.ms, 1);
           if (r > 0) {
             gpuFigures.add(t.thresholdMs, t.marchMs, t.clipMs, t.wallMs);
             uploadMs.push_back(t.uploadMs);
@@ -283,7 +287,7 @@ int runProfileBench(const std::vector<std::string>& args) {
         addRow(path + " " + context->device().name, gpuFigures, gpuTriangles, isoTriangles,
                "upload " + fixed(median(uploadMs), 1) + " ms, readback " +
                    fixed(median(readbackMs), 1) + " ms, " +
-                   (same ? "same triangles as CPU" : "DIFFERS from CPU"),
+                   (same ? "same triangles as CPU" : "DIFFERS from CPU") + stages,
                {{"device", context->device().name},
                 {"upload_ms", median(uploadMs)},
                 {"readback_ms", median(readbackMs)},

@@ -26,6 +26,8 @@ static_assert(offsetof(ProfilePush, dims) == 16 && offsetof(ProfilePush, band) =
               offsetof(ProfilePush, strokes) == 80 && offsetof(ProfilePush, strokesRight) == 96 &&
               offsetof(ProfilePush, box) == 112);
 
+static_assert(kProfileBrickNodes == uint32_t(kProfileBrick));
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -33,13 +35,14 @@ double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-Program makeThresholdProgram(Context& ctx) {
+Program makeThresholdProgram(Context& ctx, uint32_t mode, bool oneSlab, const char* name) {
   ProgramDesc d;
-  d.name = "profile threshold";
+  d.name = name;
   d.spirv = kProfileThresholdSpv;
   d.spirvBytes = sizeof(kProfileThresholdSpv);
-  d.bindings = {kProfileMaxSlabs, 1, 1, 1, 1, kProfileMaxSlabs, kProfileMaxSlabs};
+  d.bindings = {kProfileMaxSlabs, 1, 1, 1, 1, kProfileMaxSlabs, kProfileMaxSlabs, 1};
   d.pushConstantBytes = sizeof(ProfilePush);
+  d.specialization = {mode, oneSlab ? 1u : 0u};
   return Program(ctx, d);
 }
 
@@ -71,13 +74,16 @@ void uploadGrowing(Context& ctx, Buffer& buffer, const void* data, uint64_t byte
 
 ProfileGpuSolver::ProfileGpuSolver(Context& ctx, const ScalarField& bodyDistance,
                                    const ProfileOptions& options, uint64_t maxBindingBytes)
-    : ctx_(ctx), field_(bodyDistance), options_(options), threshold_(makeThresholdProgram(ctx)),
-      mesher_(ctx) {
+    : ctx_(ctx), field_(bodyDistance), options_(options), mesher_(ctx) {
   const glm::ivec3 dims = bodyDistance.grid.dims;
   if (dims.x < 2 || dims.y < 2 || dims.z < 2 ||
       bodyDistance.values.size() != bodyDistance.grid.sampleCount())
     throw InputError("profile: the body's distance field does not match its grid");
   uploadFieldSlabs(ctx, bodyDistance, kProfileMaxSlabs, maxBindingBytes, "profile body", body_);
+  // Every field has the body's slab layout, fixed from here on.
+  const bool oneSlab = body_.buffers.size() == 1;
+  threshold_ = makeThresholdProgram(ctx, kProfileModeEveryNode, oneSlab, "profile threshold");
+  bricks_ = makeThresholdProgram(ctx, kProfileModeBricks, oneSlab, "profile threshold bricks");
   makeSlabsLike(ctx, body_, "profile garment field", garment_);
   makeSlabsLike(ctx, body_, "profile envelope", envelope_);
   if (options.bound)
@@ -147,11 +153,41 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
   // marching cubes run over one box, so the envelope a later layer reads is exact all over it.
   // Outside the box the device fields are stale; neither stage reads them there.
   glm::ivec3 boxLo(0), boxHi = grid.dims;
+  std::vector<uint32_t> activeBricks;
   if (options.bound) {
+    start = Clock::now();
     ProfileBounds bounds =
         profileBounds(summary_, grid, axes, design, band, prismHost_, options, -1);
     boxLo = bounds.lo;
     boxHi = bounds.hi;
+    // The active bricks (evaluated) and their neighbours (the halo: the cheap values), which
+    // hold every node a crossing edge or its gradient stencil can touch (two nodes from an
+    // active brick, less than a brick); the rest of the box is cleared to NaN (no surface).
+    const glm::ivec3 nb = bounds.bricks;
+    for (int bz = 0; bz < nb.z; ++bz)
+      for (int by = 0; by < nb.y; ++by)
+        for (int bx = 0; bx < nb.x; ++bx) {
+          bool active = bounds.brickActive(bx, by, bz), halo = false;
+          for (int dz = -1; dz <= 1 && !active && !halo; ++dz)
+            for (int dy = -1; dy <= 1 && !halo; ++dy)
+              for (int dx = -1; dx <= 1 && !halo; ++dx) {
+                glm::ivec3 q(bx + dx, by + dy, bz + dz);
+                halo = glm::all(glm::greaterThanEqual(q, glm::ivec3(0))) &&
+                       glm::all(glm::lessThan(q, nb)) && bounds.brickActive(q.x, q.y, q.z);
+              }
+          if (active || halo)
+            activeBricks.push_back(uint32_t(bx) | uint32_t(by) << 10 | uint32_t(bz) << 20 |
+                                   (active ? kProfileBrickEvaluate : 0u));
+        }
+    if (bounds.bricks.x > 1024 || bounds.bricks.y > 1024 || bounds.bricks.z > 1024)
+      throw InputError(source + ": grid " + std::to_string(grid.dims.x) + "x" +
+                       std::to_string(grid.dims.y) + "x" + std::to_string(grid.dims.z) +
+                       " has more than 1024 bricks on an axis, over the GPU brick list's limit");
+    uploadGrowing(ctx_, activeBricks_, activeBricks.data(), 4 * activeBricks.size(),
+                  "profile active bricks");
+    time.uploadMs += msSince(start);
+  } else if (!activeBricks_) {
+    activeBricks_ = ctx_.createBuffer(16, MemoryKind::DeviceLocal, "profile active bricks (none)");
   }
   const bool boxEmpty = !(boxLo.x < boxHi.x && boxLo.y < boxHi.y && boxLo.z < boxHi.z);
 
@@ -167,18 +203,39 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
                             gi > 0 ? 1u : 0u, armCount);
     push.strokes = glm::uvec4(ranges[gi][0], ranges[gi][1]);
     push.strokesRight = glm::uvec4(ranges[gi][2], gi + 1 < design.garments.size() ? 1u : 0u, 0u);
-    push.box = glm::uvec4(glm::uvec3(boxLo), 0u);
-    CommandBatch batch(ctx_, 1);
+    push.box = glm::uvec4(glm::uvec3(boxLo), uint32_t(activeBricks.size()));
+    CommandBatch batch(ctx_, 2);
     Bindings b = {body_.views(kProfileMaxSlabs),
                   {prism_},
                   {params_},
                   {strokes_},
                   {points_},
                   garment_.views(kProfileMaxSlabs),
-                  envelope_.views(kProfileMaxSlabs)};
+                  envelope_.views(kProfileMaxSlabs),
+                  {activeBricks_}};
     batch.beginStage("threshold");
-    if (!boxEmpty)
-      batch.dispatch(threshold_, b, push, glm::uvec3(boxHi - boxLo));
+    if (!options.bound) {
+      batch.dispatch(threshold_, b, push, glm::uvec3(grid.dims));
+    } else if (!boxEmpty) {
+      // NaN over the box's layers (stale values from earlier builds could make crossings), then
+      // the listed bricks.
+      const uint64_t layerBytes = 4ull * uint64_t(grid.dims.x) * uint64_t(grid.dims.y);
+      for (size_t slab = 0; slab < garment_.buffers.size(); ++slab) {
+        const int first = int(slab * garment_.layersPerSlab);
+        const int z0 = std::max(boxLo.z, first);
+        const int z1 = std::min(boxHi.z, first + int(garment_.layersPerSlab));
+        if (z0 < z1)
+          batch.fill(garment_.buffers[slab], 0x7fc00000u, uint64_t(z0 - first) * layerBytes,
+                     uint64_t(z1 - z0) * layerBytes);
+      }
+      batch.barrier();
+      batch.endStage();
+      batch.beginStage("threshold bricks");
+      const uint32_t count = uint32_t(activeBricks.size()), perRow = kProfileBricksPerRow;
+      const uint32_t brickNodes = kProfileBrickNodes * kProfileBrickNodes;
+      batch.dispatch(bricks_, b, push,
+                     glm::uvec3(brickNodes, std::min(count, perRow), (count + perRow - 1) / perRow));
+    }
     batch.barrier();
     batch.endStage();
     batch.submit();

@@ -45,9 +45,9 @@ private:
   Context& ctx_;
   const ScalarField& field_;
   ProfileOptions options_;
-  Program threshold_;
+  Program threshold_, bricks_; // the threshold shader's modes (profile_shared.h)
   FieldSlabs body_, garment_, envelope_;
-  Buffer prism_, params_, strokes_, points_;
+  Buffer prism_, params_, strokes_, points_, activeBricks_;
   std::vector<float> prismHost_;  // the prism uploaded, for the work bound
   ProfileFieldSummary summary_;   // for the work bound (empty unbounded)
   float prismHipY_ = 0.0f;

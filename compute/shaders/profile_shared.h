@@ -13,6 +13,21 @@
 #include "shared_begin.h"
 
 GS_CONST(uint, kProfileMaxSlabs, 8u);
+// Values of the threshold shader's mode specialization constant. Every node: the full evaluation
+// at each node of a box (the unbounded path: the whole grid). Bricks: over the listed bricks
+// (engine/profile.h's work bound), the full evaluation at every node of an active brick,
+// envelope included, and in the others (the active bricks' neighbours) the values the full
+// evaluation gives where no stroke reaches (far, deep or NaN), envelope left alone.
+GS_CONST(uint, kProfileModeEveryNode, 0u);
+GS_CONST(uint, kProfileModeBricks, 1u);
+// Bricks are listed as bx | by << 10 | bz << 20 (bricks of kProfileBrickNodes^3 nodes), with
+// kProfileBrickEvaluate set for an active brick and clear for a neighbour;
+// the bricks dispatch is (kProfileBrickNodes^2, min(count, kProfileBricksPerRow),
+// ceil(count / kProfileBricksPerRow)) threads, brick y + kProfileBricksPerRow * z, one thread
+// per (x, y) column of a brick.
+GS_CONST(uint, kProfileBrickNodes, 8u);
+GS_CONST(uint, kProfileBrickEvaluate, 0x40000000u);
+GS_CONST(uint, kProfileBricksPerRow, 65535u);
 // Param slots: the body axis's start (xyz) and length (w), its unit direction (xyz); then per arm
 // present a (0, 1; left first) slots 2 + 2a (start, length) and 3 + 2a (direction, w = the
 // arm's side: 0 left, 1 right).
@@ -31,8 +46,8 @@ GS_PUSH_BLOCK(ProfilePush) {
   uvec4 strokes;      // x, y = first stroke and count on the body axis; z, w = on the left arm
   uvec4 strokesRight; // x, y = first stroke and count on the right arm; z = 1 to write the
                       // envelope (a later layer reads it); w unused
-  uvec4 box;          // xyz = first node of the dispatch (the work bound's box, engine/profile.h:
-                      // thread id + box = node), w unused
+  uvec4 box;          // xyz = first node of the dispatch (node = thread id + box; every-node
+                      // mode), w = the number of listed bricks (bricks mode)
 }
 GS_PUSH_END(ProfilePush);
 

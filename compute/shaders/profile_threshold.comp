@@ -2,13 +2,21 @@
 // of ProfileSolver::build's node loop (engine/profile.cpp, ProfileEvaluator: same cases, same
 // order of operations), and the running envelope of the layers (min over garments so far).
 // Bindings: 0 body distance slabs[], 1 prism, 2 params, 3 strokes, 4 points, 5 garment F slabs[],
-// 6 envelope slabs[] (read when flags.z, written when strokesRight.z) (profile_shared.h).
-// Dispatch: the box's node counts (engine/profile.h's work bound; the whole grid unbounded) in
-// threads, one node each, node = thread id + pc.box.xyz; nodes past the grid are skipped.
+// 6 envelope slabs[] (read when flags.z, written when strokesRight.z), 7 active bricks
+// (profile_shared.h). Dispatch, one node a thread, nodes past the grid skipped: every-node mode
+// the box's node counts (node = thread id + pc.box.xyz); bricks mode as profile_shared.h says.
+//
+// Cost on lavapipe: a branch runs both sides under a lane mask, but a loop stops once no lane is
+// left in it, so the evaluation is a loop of zero or one trip: a group of eight lanes (eight
+// nodes of one brick row in bricks mode) that are all far or deep skips it.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "profile_shared.h"
 
+layout(constant_id = 0) const uint kMode = kProfileModeEveryNode;
+// 1 when every field is one slab (slab 0): the reads and writes need no switch over the slabs,
+// which lavapipe would run case by case under lane masks.
+layout(constant_id = 1) const uint kOneSlab = 0u;
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Body {
   float v[];
@@ -34,8 +42,16 @@ layout(std430, binding = 6) buffer Envelope {
   float v[];
 }
 envelope[kProfileMaxSlabs];
+layout(std430, binding = 7) readonly buffer Bricks {
+  uint bricks[];
+};
 
 const float kFar = 1e6; // clip value of a node no stroke of its region reaches (profile.cpp)
+
+// The body axis's start and length, and its direction: loaded once per invocation in main()
+// (a storage-buffer load runs lane by lane on lavapipe), for all of its nodes.
+vec4 gBodyStart;
+vec3 gBodyDir;
 
 float nanValue() {
   return uintBitsToFloat(0x7fc00000u);
@@ -44,6 +60,8 @@ float nanValue() {
 // Each slab array is indexed with constants only, so no non-uniform descriptor indexing is needed.
 #define GS_SLAB_CASES(X) X(0) X(1) X(2) X(3) X(4) X(5) X(6) X(7)
 float readBody(uint slab, uint local) {
+  if (kOneSlab != 0u)
+    return body[0].v[local];
   switch (slab) {
 #define GS_READ(s)                                                                                 \
   case s:                                                                                          \
@@ -54,6 +72,8 @@ float readBody(uint slab, uint local) {
   return nanValue();
 }
 float readEnvelope(uint slab, uint local) {
+  if (kOneSlab != 0u)
+    return envelope[0].v[local];
   switch (slab) {
 #define GS_READ(s)                                                                                 \
   case s:                                                                                          \
@@ -64,6 +84,11 @@ float readEnvelope(uint slab, uint local) {
   return nanValue();
 }
 void writeFields(uint slab, uint local, float f, float e) {
+  if (kOneSlab != 0u) {
+    garment[0].v[local] = f;
+    envelope[0].v[local] = e;
+    return;
+  }
   switch (slab) {
 #define GS_WRITE(s)                                                                                \
   case s:                                                                                          \
@@ -76,6 +101,10 @@ void writeFields(uint slab, uint local, float f, float e) {
 }
 
 void writeGarment(uint slab, uint local, float f) {
+  if (kOneSlab != 0u) {
+    garment[0].v[local] = f;
+    return;
+  }
   switch (slab) {
 #define GS_WRITE(s)                                                                                \
   case s:                                                                                          \
@@ -129,8 +158,8 @@ float axisThreshold(uint first, uint count, float t, float len, bool joinedStart
 
 // ProfileEvaluator's threshold at p; has = false where no stroke covers p.
 float threshold(vec3 p, out bool has) {
-  vec4 bodyStart = params[kProfileParamBodyStart];
-  vec3 bodyDir = params[kProfileParamBodyDir].xyz;
+  vec4 bodyStart = gBodyStart;
+  vec3 bodyDir = gBodyDir;
   float margin = pc.band.w, blend = pc.blend.x;
   float bAlong = dot(p - bodyStart.xyz, bodyDir);
   float rBody = length(p - bodyStart.xyz - bAlong * bodyDir);
@@ -180,21 +209,21 @@ float threshold(vec3 p, out bool has) {
 }
 
 // Node (i, j, k): F, and the envelope when later layers need it.
-void evaluateNode(uvec3 id) {
+void evaluateNode(uvec3 id, bool fill) {
   uint slab = id.z / pc.dims.w;
   uint local = id.x + pc.dims.x * (id.y + pc.dims.y * (id.z - slab * pc.dims.w));
   float d = readBody(slab, local);
   vec3 p = pc.originVoxel.xyz + pc.originVoxel.w * vec3(id);
-  vec4 bodyStart = params[kProfileParamBodyStart];
-  float bodyT = dot(p - bodyStart.xyz, params[kProfileParamBodyDir].xyz) / bodyStart.w;
+  vec4 bodyStart = gBodyStart;
+  float bodyT = dot(p - bodyStart.xyz, gBodyDir) / bodyStart.w;
   float depth = (pc.blend.w - bodyT) * bodyStart.w; // metres below the hips
-  float lowest = (pc.flags.y != 0u && depth > 0.0) ? min(d, prism[id.x + pc.dims.x * id.z]) : d;
-  float f;
-  if (lowest > pc.band.x) {
-    f = lowest - pc.band.z; // positive: no surface can pass here
-  } else if (d < pc.band.y) {
-    f = d; // deep inside the body
-  } else {
+  float lowest = d;
+  for (uint trip = (pc.flags.y != 0u && depth > 0.0) ? 1u : 0u; trip > 0u; --trip)
+    lowest = min(d, prism[id.x + pc.dims.x * id.z]);
+  // Positive far out, where no surface can pass; the body distance deep inside; else evaluated.
+  float f = lowest > pc.band.x ? lowest - pc.band.z : (d < pc.band.y ? d : nanValue());
+  bool evaluate = !fill && !(lowest > pc.band.x) && !(d < pc.band.y);
+  for (uint trip = evaluate ? 1u : 0u; trip > 0u; --trip) {
     bool has;
     float t = threshold(p, has);
     if (!has) {
@@ -213,7 +242,7 @@ void evaluateNode(uvec3 id) {
       }
     }
   }
-  if (pc.strokesRight.z == 0u) {
+  if (pc.strokesRight.z == 0u || fill) {
     writeGarment(slab, local, f);
     return;
   }
@@ -226,8 +255,29 @@ void evaluateNode(uvec3 id) {
 }
 
 void main() {
+  gBodyStart = params[kProfileParamBodyStart];
+  gBodyDir = params[kProfileParamBodyDir].xyz;
+  if (kMode == kProfileModeBricks) {
+    // One invocation per (x, y) of a brick, its kProfileBrickNodes nodes along z in turn.
+    uint brick = gl_GlobalInvocationID.y + kProfileBricksPerRow * gl_GlobalInvocationID.z;
+    uint n = gl_GlobalInvocationID.x;
+    if (brick >= pc.box.w || n >= kProfileBrickNodes * kProfileBrickNodes)
+      return;
+    uint packed = bricks[brick];
+    bool fill = (packed & kProfileBrickEvaluate) == 0u; // a neighbour: the cheap values only
+    packed &= ~kProfileBrickEvaluate;
+    uvec3 first =
+        kProfileBrickNodes * uvec3(packed & 1023u, (packed >> 10u) & 1023u, packed >> 20u) +
+        uvec3(n % kProfileBrickNodes, n / kProfileBrickNodes, 0u);
+    if (first.x >= pc.dims.x || first.y >= pc.dims.y)
+      return;
+    for (uint z = 0u; z < kProfileBrickNodes; ++z)
+      if (first.z + z < pc.dims.z)
+        evaluateNode(first + uvec3(0u, 0u, z), fill);
+    return;
+  }
   uvec3 id = gl_GlobalInvocationID + pc.box.xyz;
   if (id.x >= pc.dims.x || id.y >= pc.dims.y || id.z >= pc.dims.z)
     return;
-  evaluateNode(id);
+  evaluateNode(id, false);
 }
