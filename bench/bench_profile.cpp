@@ -231,8 +231,8 @@ int runProfileBench(const std::vector<std::string>& args) {
         std::vector<float> prism;
         if (band.anySkirt)
           prism = profileHipPrism(field, e.axes.body.at(e.axes.hipT).y, e.name);
-        ProfileBounds b = profileBounds(summarizeProfileField(field), field.grid, e.axes,
-                                        e.design, band, prism, {}, -1);
+        ProfileBounds b = profileBounds(summarizeProfileField(field), field.grid, e.axes, e.design,
+                                        band, prism, {}, -1);
         glm::ivec3 size = b.hi - b.lo;
         double active = double(std::count(b.active.begin(), b.active.end(), uint8_t(1)));
         cpuDetail += ", box " + std::to_string(size.x) + "x" + std::to_string(size.y) + "x" +
@@ -269,7 +269,8 @@ int runProfileBench(const std::vector<std::string>& args) {
         for (int r = 0; r <= runs; ++r) {
           gpu::ProfileGpuTimings t;
           solver.build(e.axes, e.design, e.name, onGpu, &t);
-          stages.clear();
+          stages = ", bricks " + std::to_string(t.activeBricks) + " + " +
+                   std::to_string(t.haloBricks) + " around";
           for (const gpu::StageTime& st : t.stages)
             stages += ", " + st.name + " " + fixed(st.ms, 1);
           if (r > 0) {

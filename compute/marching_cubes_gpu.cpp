@@ -51,14 +51,14 @@ std::vector<uint32_t> packCaseTable() {
   return words;
 }
 
-Program makeProgram(Context& ctx, uint32_t mode, const char* name) {
+Program makeProgram(Context& ctx, uint32_t mode, const char* name, bool oneSlab = false) {
   ProgramDesc d;
   d.name = name;
   d.spirv = kMarchingCubesSpv;
   d.spirvBytes = sizeof(kMarchingCubesSpv);
   d.bindings = {kMarchingCubesMaxSlabs, 1, 1, 1, 1, 1, 1, 1, 1};
   d.pushConstantBytes = sizeof(MarchingCubesPush);
-  d.specialization = {mode};
+  d.specialization = {mode, oneSlab ? 1u : 0u};
   return Program(ctx, d);
 }
 
@@ -70,7 +70,10 @@ MarchingCubesGpu::MarchingCubesGpu(Context& ctx)
       sumBlocks_(makeProgram(ctx, kMarchingCubesSumBlocks, "marching cubes sum blocks")),
       scanBlocks_(makeProgram(ctx, kMarchingCubesScanBlocks, "marching cubes scan blocks")),
       scanWords_(makeProgram(ctx, kMarchingCubesScanWords, "marching cubes scan words")),
-      emit_(makeProgram(ctx, kMarchingCubesEmit, "marching cubes emit")) {
+      emit_(makeProgram(ctx, kMarchingCubesEmit, "marching cubes emit")),
+      classifyOneSlab_(
+          makeProgram(ctx, kMarchingCubesClassify, "marching cubes classify (one slab)", true)),
+      emitOneSlab_(makeProgram(ctx, kMarchingCubesEmit, "marching cubes emit (one slab)", true)) {
   std::vector<uint32_t> table = packCaseTable();
   table_ = ctx.createBuffer(4 * table.size(), MemoryKind::DeviceLocal, "marching cubes table");
   ctx.upload(table_, table.data(), 4 * table.size());
@@ -161,13 +164,16 @@ IsoSurface MarchingCubesGpu::extract(const FieldSlabs& fieldSlabs,
   push.boxDims = glm::uvec4(glm::uvec3(box), 0u);
   const std::vector<BufferView> field = fieldSlabs.views(kMarchingCubesMaxSlabs);
   const glm::uvec3 wordThreads(wordsPerRow * uint32_t(box.y), uint32_t(box.z), 1);
+  const bool oneSlab = fieldSlabs.buffers.size() == 1;
+  const Program& classify = oneSlab ? classifyOneSlab_ : classify_;
+  const Program& emit = oneSlab ? emitOneSlab_ : emit_;
 
   CommandBatch countBatch(ctx_, 1);
   {
     Bindings b = {field,    {table_}, {wordCounts_}, {wordStarts_}, {blocks_},
                   {dummy_}, {dummy_}, {dummy_},      {words_}};
     countBatch.beginStage("classify + count + scan");
-    countBatch.dispatch(classify_, b, push, wordThreads);
+    countBatch.dispatch(classify, b, push, wordThreads);
     countBatch.barrier();
     countBatch.dispatch(count_, b, push, wordThreads);
     countBatch.barrier();
@@ -216,7 +222,7 @@ IsoSurface MarchingCubesGpu::extract(const FieldSlabs& fieldSlabs,
                   {indices_},
                   {words_}};
     emitBatch.beginStage("emit");
-    emitBatch.dispatch(emit_, b, push, wordThreads);
+    emitBatch.dispatch(emit, b, push, wordThreads);
     emitBatch.barrier();
     emitBatch.endStage();
     emitBatch.submit();

@@ -45,6 +45,7 @@ public:
 private:
   Context& ctx_;
   Program classify_, count_, sumBlocks_, scanBlocks_, scanWords_, emit_;
+  Program classifyOneSlab_, emitOneSlab_; // the variants that read a one-slab field
   FieldSlabs slabs_;
   Buffer table_, words_, wordCounts_, wordStarts_, blocks_, positions_, normals_, indices_, dummy_;
 };

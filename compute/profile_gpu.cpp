@@ -3,6 +3,14 @@
 // garments so far, which is what each later layer is measured against: min_j (F_j - gap) =
 // (min_j F_j) - gap exactly, as rounding is monotonic), then GPU marching cubes reads that field
 // in place and only its mesh comes back.
+//
+// Work bound (engine/profile.h; ProfileOptions::bound, the default): one box and one brick list
+// for all garments of the design. The box's layers of the garment field are cleared to NaN, the
+// active bricks get the full evaluation and their neighbours the cheap values (far, deep or NaN,
+// as the full evaluation gives where no stroke reaches), and marching cubes runs over the box:
+// every crossing edge and gradient stencil lies within two nodes of an active brick, so the
+// NaN elsewhere changes nothing, and the mesh is the unbounded path's (tests/test_profile_gpu).
+// Unbounded, one dispatch evaluates every node of the grid.
 #include "profile_gpu.h"
 
 #include <array>
@@ -175,6 +183,8 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
                 halo = glm::all(glm::greaterThanEqual(q, glm::ivec3(0))) &&
                        glm::all(glm::lessThan(q, nb)) && bounds.brickActive(q.x, q.y, q.z);
               }
+          time.activeBricks += active ? 1u : 0u;
+          time.haloBricks += halo ? 1u : 0u;
           if (active || halo)
             activeBricks.push_back(uint32_t(bx) | uint32_t(by) << 10 | uint32_t(bz) << 20 |
                                    (active ? kProfileBrickEvaluate : 0u));
@@ -233,8 +243,9 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
       batch.beginStage("threshold bricks");
       const uint32_t count = uint32_t(activeBricks.size()), perRow = kProfileBricksPerRow;
       const uint32_t brickNodes = kProfileBrickNodes * kProfileBrickNodes;
-      batch.dispatch(bricks_, b, push,
-                     glm::uvec3(brickNodes, std::min(count, perRow), (count + perRow - 1) / perRow));
+      batch.dispatch(
+          bricks_, b, push,
+          glm::uvec3(brickNodes, std::min(count, perRow), (count + perRow - 1) / perRow));
     }
     batch.barrier();
     batch.endStage();

@@ -25,6 +25,8 @@ struct ProfileGpuTimings {
   double readbackMs = 0.0;       // the meshes (and marching cubes' totals)
   double clipMs = 0.0;           // cutting the openings, on the CPU
   double wallMs = 0.0;           // the whole build
+  uint32_t activeBricks = 0;     // the work bound's bricks evaluated (0 unbounded)
+  uint32_t haloBricks = 0;       // their neighbours, given the cheap values
 };
 
 // Holds the body field on the device (uploaded once), the pipelines, the garment and envelope
@@ -48,8 +50,8 @@ private:
   Program threshold_, bricks_; // the threshold shader's modes (profile_shared.h)
   FieldSlabs body_, garment_, envelope_;
   Buffer prism_, params_, strokes_, points_, activeBricks_;
-  std::vector<float> prismHost_;  // the prism uploaded, for the work bound
-  ProfileFieldSummary summary_;   // for the work bound (empty unbounded)
+  std::vector<float> prismHost_; // the prism uploaded, for the work bound
+  ProfileFieldSummary summary_;  // for the work bound (empty unbounded)
   float prismHipY_ = 0.0f;
   bool prismReady_ = false;
   MarchingCubesGpu mesher_;

@@ -42,9 +42,7 @@ using shared::mcVertexRank;
 struct Crossings {
   uint32_t x = 0, y = 0, z = 0;
   uint32_t any() const { return x | y | z; }
-  uint32_t count() const {
-    return mcBitCount(x) + mcBitCount(y) + mcBitCount(z);
-  }
+  uint32_t count() const { return mcBitCount(x) + mcBitCount(y) + mcBitCount(z); }
 };
 
 class Mesher {

@@ -40,7 +40,7 @@ namespace gs {
 struct MarchingCubesOptions {
   float isoValue = 0.0f;
   bool normals = true;
-  unsigned threads = 0; // 0 = all hardware threads
+  unsigned threads = 0;       // 0 = all hardware threads
   glm::ivec3 boxMin{0};       // node box [boxMin, boxMax), clamped to the grid (see above)
   glm::ivec3 boxMax{INT_MAX}; // default: the whole grid
 };

@@ -513,8 +513,8 @@ ProfileBounds profileBounds(const ProfileFieldSummary& summary, const GridSpec& 
       continue;
     const GarmentDesign& g = design.garments[gi];
     for (const ProfileStroke& stroke : g.strokes[0])
-      bodyRanges.push_back({stroke.front().t * body.length - margin,
-                            stroke.back().t * body.length + margin});
+      bodyRanges.push_back(
+          {stroke.front().t * body.length - margin, stroke.back().t * body.length + margin});
     for (int a = 0; a < 2; ++a)
       if (axes.arms[a])
         for (const ProfileStroke& stroke : g.strokes[a + 1])
@@ -543,8 +543,8 @@ ProfileBounds profileBounds(const ProfileFieldSummary& summary, const GridSpec& 
   for (int bz = 0; bz < out.bricks.z; ++bz)
     for (int by = 0; by < out.bricks.y; ++by)
       for (int bx = 0; bx < out.bricks.x; ++bx) {
-        const size_t b = size_t(bx) + size_t(out.bricks.x) * (size_t(by) + size_t(out.bricks.y) *
-                                                                               size_t(bz));
+        const size_t b =
+            size_t(bx) + size_t(out.bricks.x) * (size_t(by) + size_t(out.bricks.y) * size_t(bz));
         const glm::ivec3 n0 = kProfileBrick * glm::ivec3(bx, by, bz);
         const glm::ivec3 n1 = glm::min(n0 + (kProfileBrick - 1), grid.dims - 1);
         const glm::vec3 p0 = grid.position(n0.x, n0.y, n0.z), p1 = grid.position(n1.x, n1.y, n1.z);

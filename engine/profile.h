@@ -119,9 +119,9 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
 // indexed bx + nbx * (by + nby * bz).
 constexpr int kProfileBrick = 8;
 struct ProfileFieldSummary {
-  glm::ivec3 bricks{0};      // bricks per axis, 0 until made
-  std::vector<float> minD;   // per brick, the smallest body distance of its nodes
-  std::vector<float> maxD;   // per brick, the largest
+  glm::ivec3 bricks{0};    // bricks per axis, 0 until made
+  std::vector<float> minD; // per brick, the smallest body distance of its nodes
+  std::vector<float> maxD; // per brick, the largest
   bool empty() const { return minD.empty(); }
 };
 ProfileFieldSummary summarizeProfileField(const ScalarField& bodyDistance, unsigned threads = 0);
@@ -146,8 +146,8 @@ private:
   const ScalarField& field_;
   ProfileOptions options_;
   ProfileFieldSummary summary_; // made on the first bounded build
-  float prismHipY_ = 0.0f;   // hip line the cached prism was made for
-  std::vector<float> prism_; // skirt mode: 2D distance per (i, k) column, empty until needed
+  float prismHipY_ = 0.0f;      // hip line the cached prism was made for
+  std::vector<float> prism_;    // skirt mode: 2D distance per (i, k) column, empty until needed
 };
 
 // The checks buildProfileGarments makes before any work, for callers that want them before the

@@ -228,3 +228,36 @@ TEST_CASE("bad fields are refused", "[marching_cubes]") {
   short_.values.pop_back();
   CHECK_THROWS_WITH(marchingCubes(short_), Catch::Contains("63 samples"));
 }
+
+TEST_CASE("a node box: the whole grid's mesh when the surface lies inside it, else its part",
+          "[marching_cubes]") {
+  ScalarField field = makeField(glm::ivec3(40, 37, 35), 0.05f, glm::vec3(-1.0f), [](glm::vec3 p) {
+    return glm::length(p - glm::vec3(0.0f, -0.1f, 0.05f)) - 0.5f;
+  });
+  IsoSurface whole = marchingCubes(field);
+  // The sphere spans nodes about 10..30 on each axis: a box around it meshes the same, bit for
+  // bit, normals included (they read the whole field).
+  MarchingCubesOptions around;
+  around.boxMin = glm::ivec3(5, 4, 6);
+  around.boxMax = glm::ivec3(34, 33, 32);
+  IsoSurface boxed = marchingCubes(field, around);
+  CHECK(boxed.mesh.indices == whole.mesh.indices);
+  CHECK(boxed.mesh.positions == whole.mesh.positions);
+  CHECK(boxed.normals == whole.normals);
+  // A box through the sphere keeps exactly the vertices of edges inside it, in the same order.
+  MarchingCubesOptions half;
+  half.boxMax = glm::ivec3(100, 100, 20); // clamped to the grid on x and y
+  IsoSurface part = marchingCubes(field, half);
+  std::vector<glm::vec3> expected;
+  const float zLimit = field.grid.position(0, 0, 19).z;
+  for (const glm::vec3& p : whole.mesh.positions)
+    if (p.z <= zLimit)
+      expected.push_back(p);
+  REQUIRE(part.mesh.triangleCount() > 0);
+  CHECK(part.mesh.positions == expected);
+  CHECK(part.mesh.triangleCount() < whole.mesh.triangleCount());
+  MarchingCubesOptions empty;
+  empty.boxMin = glm::ivec3(10, 10, 10);
+  empty.boxMax = glm::ivec3(10, 20, 20);
+  CHECK(marchingCubes(field, empty).mesh.positions.empty());
+}

@@ -95,3 +95,28 @@ TEST_CASE("GPU marching cubes of a field with no surface is empty", "[marching_c
   CHECK(result.mesh.positions.empty());
   CHECK(result.mesh.indices.empty());
 }
+
+TEST_CASE("GPU marching cubes over a node box matches the CPU's box", "[marching_cubes_gpu]") {
+  // A box that cuts through a random surface (so the box matters), off the word and workgroup
+  // sizes, in one slab and in several.
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  std::mt19937 random(5);
+  std::uniform_real_distribution<float> value(-1.0f, 1.0f);
+  ScalarField field = makeField(glm::ivec3(71, 29, 23), 0.05f, glm::vec3(-1.0f, 0.2f, 0.3f));
+  for (float& v : field.values)
+    v = value(random) < -0.9f ? NAN : value(random);
+  MarchingCubesOptions options{.isoValue = 0.1f};
+  options.boxMin = glm::ivec3(3, 5, 2);
+  options.boxMax = glm::ivec3(66, 27, 21);
+  IsoSurface cpu = marchingCubes(field, options);
+  REQUIRE(cpu.mesh.triangleCount() > 1000);
+  REQUIRE(cpu.mesh.triangleCount() < marchingCubes(field).mesh.triangleCount());
+  for (uint64_t maxBytes : {uint64_t(0), uint64_t(4 * 71 * 29 * 5)}) {
+    CAPTURE(maxBytes);
+    gpu::MarchingCubesGpu mesher(*gpu);
+    mesher.setField(field, maxBytes);
+    requireSame(cpu, mesher.extract(options));
+  }
+}

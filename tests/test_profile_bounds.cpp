@@ -1,8 +1,9 @@
 // The bounded work of profile garments (engine/profile.h, ProfileOptions::bound): evaluating F
 // only in the active bricks and marching cubes only over their box gives the full-grid
 // evaluation's garments bit for bit (F everywhere, positions, normals, indices, openings) on
-// every shipped example on the mannequin, at two voxels whose grids are not multiples of the
-// brick; and the bound is a real one (some bricks are skipped).
+// every shipped example on the mannequin (and a one-sleeve and a two-stroke variant), at two voxels
+// whose grids are not multiples of the brick; and the bound is a real one (some bricks are
+// skipped).
 #include <algorithm>
 #include <bit>
 #include <cstdint>
@@ -31,6 +32,16 @@ std::vector<Example> examples() {
                            "dress", "robe", "layered_outfit"})
     out.push_back(
         {name, readDesign(std::string(GS_SOURCE_DIR) + "/examples/profile/" + name + ".json")});
+  // Beyond the examples: one sleeve only (the other side sleeveless, cut at its shoulder plane),
+  // and a body axis with two separate strokes (a top and a band at the knees).
+  Example oneShoulder = out[0];
+  oneShoulder.name = "one_shoulder";
+  oneShoulder.design.garments[0].strokes[2].clear();
+  out.push_back(oneShoulder);
+  Example twoStrokes = out[1];
+  twoStrokes.name = "two_body_strokes";
+  twoStrokes.design.garments[0].strokes[0].push_back({{0.25f, 0.02f}, {0.3f, 0.03f}});
+  out.push_back(twoStrokes);
   return out;
 }
 

@@ -2,7 +2,7 @@
 // every shipped example on the mannequin at a coarse voxel: the same triangles index for index
 // (hence the same topology and openings), vertices within 1e-5 m, normals within 1e-4; one
 // solver regenerates all examples in turn (reused buffers), and the body field split into
-// several z-slabs gives the same garments.
+// several z-slabs gives the same garments, with the work bound (engine/profile.h) and without.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -34,6 +34,15 @@ std::vector<Example> examples() {
                            "dress", "robe", "layered_outfit"})
     out.push_back(
         {name, readDesign(std::string(GS_SOURCE_DIR) + "/examples/profile/" + name + ".json")});
+  // Beyond the examples, for the GPU's work bound: one sleeve only, and two body strokes.
+  Example oneShoulder = out[0];
+  oneShoulder.name = "one_shoulder";
+  oneShoulder.design.garments[0].strokes[2].clear();
+  out.push_back(oneShoulder);
+  Example twoStrokes = out[1];
+  twoStrokes.name = "two_body_strokes";
+  twoStrokes.design.garments[0].strokes[0].push_back({{0.25f, 0.02f}, {0.3f, 0.03f}});
+  out.push_back(twoStrokes);
   return out;
 }
 
@@ -104,15 +113,23 @@ TEST_CASE("GPU profile garments are the same with the body field in several z-sl
   BodyAxes axes = fitAxes(body, "mannequin");
   std::vector<Example> list = examples();
   ScalarField field = mannequinField(body, list);
-  const Example& layered = list.back(); // four layers: the envelope crosses the slabs too
+  const Example& layered = list[7]; // layered_outfit, four layers: the envelope crosses the slabs
+  REQUIRE(layered.name == "layered_outfit");
   REQUIRE(layered.design.garments.size() >= 2);
   const glm::ivec3 dims = field.grid.dims;
   const uint64_t layerBytes = 4ull * uint64_t(dims.x) * uint64_t(dims.y);
   const uint64_t maxBytes = layerBytes * uint64_t((dims.z + 4) / 5); // five slabs, the last short
-  gpu::ProfileGpuSolver solver(*gpu, field, {}, maxBytes);
-  std::vector<ProfileGarment> onGpu;
-  solver.build(axes, layered.design, layered.name, onGpu);
-  requireSame(layered.name, buildProfileGarments(field, axes, layered.design, layered.name), onGpu);
+  std::vector<ProfileGarment> cpu = buildProfileGarments(field, axes, layered.design, layered.name);
+  // Bounded (the default) and unbounded (every node, the whole grid marched) alike.
+  for (bool bound : {true, false}) {
+    CAPTURE(bound);
+    ProfileOptions options;
+    options.bound = bound;
+    gpu::ProfileGpuSolver solver(*gpu, field, options, maxBytes);
+    std::vector<ProfileGarment> onGpu;
+    solver.build(axes, layered.design, layered.name, onGpu);
+    requireSame(layered.name, cpu, onGpu);
+  }
 }
 
 TEST_CASE("GPU profile: a design that misses the body is refused as on the CPU", "[profile_gpu]") {

@@ -13,18 +13,43 @@
 #include "marching_cubes_words.h"
 
 layout(constant_id = 0) const uint kMode = 0;
+// 1 when the field is one slab: sampleAt needs no switch over the slabs, which lavapipe runs
+// case by case under lane masks (measured on the dress at 5 mm, loaded machine: emit 473 ms
+// with the switch, 148 without).
+layout(constant_id = 1) const uint kOneSlab = 0u;
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer Field { float v[]; } field[kMarchingCubesMaxSlabs];
-layout(std430, binding = 1) readonly buffer Table { uint table[]; };
-layout(std430, binding = 2) buffer WordCounts { uvec2 wordCounts[]; };
-layout(std430, binding = 3) buffer WordStarts { uvec2 wordStarts[]; };
-layout(std430, binding = 4) buffer Blocks { uvec2 blocks[]; };
-layout(std430, binding = 5) writeonly buffer Positions { float positions[]; };
-layout(std430, binding = 6) writeonly buffer Normals { float normals[]; };
-layout(std430, binding = 7) writeonly buffer Indices { uint indices[]; };
-layout(std430, binding = 8) buffer Words { uvec2 words[]; }; // (below, defined)
+layout(std430, binding = 0) readonly buffer Field {
+  float v[];
+}
+field[kMarchingCubesMaxSlabs];
+layout(std430, binding = 1) readonly buffer Table {
+  uint table[];
+};
+layout(std430, binding = 2) buffer WordCounts {
+  uvec2 wordCounts[];
+};
+layout(std430, binding = 3) buffer WordStarts {
+  uvec2 wordStarts[];
+};
+layout(std430, binding = 4) buffer Blocks {
+  uvec2 blocks[];
+};
+layout(std430, binding = 5) writeonly buffer Positions {
+  float positions[];
+};
+layout(std430, binding = 6) writeonly buffer Normals {
+  float normals[];
+};
+layout(std430, binding = 7) writeonly buffer Indices {
+  uint indices[];
+};
+layout(std430, binding = 8) buffer Words {
+  uvec2 words[];
+}; // (below, defined)
 
-float nanValue() { return uintBitsToFloat(0x7fc00000u); }
+float nanValue() {
+  return uintBitsToFloat(0x7fc00000u);
+}
 
 // The sample at node n, NaN outside the grid. Each branch indexes the slab array with a constant,
 // so no non-uniform descriptor indexing is needed.
@@ -32,13 +57,13 @@ float sampleAt(ivec3 n) {
   ivec3 dims = ivec3(pc.dims.xyz);
   if (any(lessThan(n, ivec3(0))) || any(greaterThanEqual(n, dims)))
     return nanValue();
-  if (pc.dims.w >= pc.dims.z) // one slab: a uniform branch around the switch
+  if (kOneSlab != 0u || pc.dims.w >= pc.dims.z) // one slab
     return field[0].v[uint(n.x) + pc.dims.x * (uint(n.y) + pc.dims.y * uint(n.z))];
   uint slab = uint(n.z) / pc.dims.w;
   uint local = uint(n.x) + pc.dims.x * (uint(n.y) + pc.dims.y * (uint(n.z) - slab * pc.dims.w));
   switch (slab) {
-#define GS_SLAB(s)                                                                                \
-  case s:                                                                                         \
+#define GS_SLAB(s)                                                                                 \
+  case s:                                                                                          \
     return field[s].v[local];
     GS_SLAB(0) GS_SLAB(1) GS_SLAB(2) GS_SLAB(3) GS_SLAB(4) GS_SLAB(5) GS_SLAB(6) GS_SLAB(7)
 #undef GS_SLAB
@@ -46,10 +71,16 @@ float sampleAt(ivec3 n) {
   return nanValue();
 }
 
-uint wordsPerRow() { return pc.counts.w; }
+uint wordsPerRow() {
+  return pc.counts.w;
+}
 // The box being meshed (marching_cubes_shared.h): rows, words and cubes are the box's.
-uvec3 boxDims() { return pc.boxDims.xyz; }
-ivec3 boxMin() { return ivec3(pc.boxMin.xyz); }
+uvec3 boxDims() {
+  return pc.boxDims.xyz;
+}
+ivec3 boxMin() {
+  return ivec3(pc.boxMin.xyz);
+}
 
 // Word w of a row, (0, 0) (all undefined) past the row's end or for rows outside the grid.
 uvec2 wordAt(uint row, uint w, bool rowExists) {
@@ -80,7 +111,9 @@ uint busyCubesAt(uint row, uint w, out uint corners[8]) {
                      corners[6], corners[7], allDefined);
 }
 
-uint tableByte(uint c, uint slot) { return (table[4u * c + slot / 4u] >> (8u * (slot % 4u))) & 0xffu; }
+uint tableByte(uint c, uint slot) {
+  return (table[4u * c + slot / 4u] >> (8u * (slot % 4u))) & 0xffu;
+}
 
 // Lower corner of each cube edge (engine/marching_cubes_table.h kEdgeLowerCorner).
 const uint kEdgeLowerCorner[12] = uint[12](0, 2, 4, 6, 0, 1, 4, 5, 0, 1, 2, 3);
@@ -141,8 +174,8 @@ uvec2 countWord(uint row, uint j, uint k, uint w) {
   if (j + 1u < boxDims().y && k + 1u < boxDims().z) {
     uint corners[8];
     for (uint busy = busyCubesAt(row, w, corners); busy != 0u; busy &= busy - 1u) {
-      uint cube = mcCubeCase(corners[0], corners[1], corners[2], corners[3], corners[4],
-                             corners[5], corners[6], corners[7], uint(findLSB(busy)));
+      uint cube = mcCubeCase(corners[0], corners[1], corners[2], corners[3], corners[4], corners[5],
+                             corners[6], corners[7], uint(findLSB(busy)));
       triangles += tableByte(cube, 15u);
     }
   }
@@ -175,7 +208,8 @@ void emitWord(uint row, uint j, uint k, uint w, uint wordIndex) {
     hereStart[r] = wordStarts[rows[r] * wordsPerRow() + w].x;
     // The next word's first node, for the cube at bit 31 (its start is valid only when w + 1 is).
     next[r] = w + 1u < wordsPerRow() ? crossingsAt(rows[r], rj, rk, w + 1u) : uvec3(0u);
-    nextStart[r] = hereStart[r] + mcBitCount(here[r].x) + mcBitCount(here[r].y) + mcBitCount(here[r].z);
+    nextStart[r] =
+        hereStart[r] + mcBitCount(here[r].x) + mcBitCount(here[r].y) + mcBitCount(here[r].z);
   }
   uint triangle = start.y;
   for (; busy != 0u; busy &= busy - 1u) {
@@ -197,7 +231,8 @@ void emitWord(uint row, uint j, uint k, uint w, uint wordIndex) {
 }
 
 void main() {
-  if (kMode == kMarchingCubesClassify || kMode == kMarchingCubesCount || kMode == kMarchingCubesEmit) {
+  if (kMode == kMarchingCubesClassify || kMode == kMarchingCubesCount ||
+      kMode == kMarchingCubesEmit) {
     // Threads (wordsPerRow * box ny, box nz): x = w + wordsPerRow * j, y = k (box-local).
     uint x = gl_GlobalInvocationID.x, k = gl_GlobalInvocationID.y;
     if (x >= wordsPerRow() * boxDims().y || k >= boxDims().z)

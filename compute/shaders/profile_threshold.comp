@@ -52,6 +52,7 @@ const float kFar = 1e6; // clip value of a node no stroke of its region reaches 
 // (a storage-buffer load runs lane by lane on lavapipe), for all of its nodes.
 vec4 gBodyStart;
 vec3 gBodyDir;
+vec4 gArms[4]; // params[kProfileParamArms + i], likewise
 
 float nanValue() {
   return uintBitsToFloat(0x7fc00000u);
@@ -171,8 +172,8 @@ float threshold(vec3 p, out bool has) {
   int arm = -1;
   float armAlong = 0.0;
   for (uint a = 0u; a < pc.flags.w; ++a) {
-    vec4 start = params[kProfileParamArms + 2u * a];
-    vec3 dir = params[kProfileParamArms + 2u * a + 1u].xyz;
+    vec4 start = a == 0u ? gArms[0] : gArms[2];
+    vec3 dir = a == 0u ? gArms[1].xyz : gArms[3].xyz;
     float along = dot(p - start.xyz, dir);
     float ga = min(along, rBody - length(p - start.xyz - along * dir));
     if (ga > g) {
@@ -185,8 +186,8 @@ float threshold(vec3 p, out bool has) {
     has = hasB;
     return b;
   }
-  vec4 armStart = params[kProfileParamArms + 2u * uint(arm)];
-  uint side = uint(params[kProfileParamArms + 2u * uint(arm) + 1u].w);
+  vec4 armStart = arm == 0 ? gArms[0] : gArms[2];
+  uint side = uint(arm == 0 ? gArms[1].w : gArms[3].w);
   uvec2 armStrokes = side == 0u ? pc.strokes.zw : pc.strokesRight.xy;
   if (armStrokes.y == 0u) { // sleeveless on this side: the body's surface is cut at g = 0
     has = hasB && g < margin;
@@ -257,6 +258,8 @@ void evaluateNode(uvec3 id, bool fill) {
 void main() {
   gBodyStart = params[kProfileParamBodyStart];
   gBodyDir = params[kProfileParamBodyDir].xyz;
+  for (uint i = 0u; i < 4u; ++i)
+    gArms[i] = params[kProfileParamArms + i];
   if (kMode == kProfileModeBricks) {
     // One invocation per (x, y) of a brick, its kProfileBrickNodes nodes along z in turn.
     uint brick = gl_GlobalInvocationID.y + kProfileBricksPerRow * gl_GlobalInvocationID.z;
