@@ -232,7 +232,7 @@ int runProfileBench(const std::vector<std::string>& args) {
         if (band.anySkirt)
           prism = profileHipPrism(field, e.axes.body.at(e.axes.hipT).y, e.name);
         ProfileBounds b = profileBounds(summarizeProfileField(field), field.grid, e.axes, e.design,
-                                        band, prism, {}, -1);
+                                        band, prism, -1);
         glm::ivec3 size = b.hi - b.lo;
         double active = double(std::count(b.active.begin(), b.active.end(), uint8_t(1)));
         cpuDetail += ", box " + std::to_string(size.x) + "x" + std::to_string(size.y) + "x" +

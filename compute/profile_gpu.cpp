@@ -164,8 +164,7 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
   std::vector<uint32_t> activeBricks;
   if (options.bound) {
     start = Clock::now();
-    ProfileBounds bounds =
-        profileBounds(summary_, grid, axes, design, band, prismHost_, options, -1);
+    ProfileBounds bounds = profileBounds(summary_, grid, axes, design, band, prismHost_, -1);
     boxLo = bounds.lo;
     boxHi = bounds.hi;
     // The active bricks (evaluated) and their neighbours (the halo: the cheap values), which

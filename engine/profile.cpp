@@ -488,9 +488,7 @@ ProfileFieldSummary summarizeProfileField(const ScalarField& bodyDistance, unsig
 
 ProfileBounds profileBounds(const ProfileFieldSummary& summary, const GridSpec& grid,
                             const BodyAxes& axes, const Design& design, const ProfileBand& band,
-                            const std::vector<float>& prism, const ProfileOptions& options,
-                            int garment) {
-  (void)options;
+                            const std::vector<float>& prism, int garment) {
   ProfileBounds out;
   out.bricks = summary.bricks;
   out.active.assign(summary.minD.size(), 0);
@@ -703,7 +701,7 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
     };
     ProfileBounds bounds;
     if (options.bound)
-      bounds = profileBounds(summary_, grid, axes, design, band, prism, options, int(gi));
+      bounds = profileBounds(summary_, grid, axes, design, band, prism, int(gi));
     // Metres below the hip line, exactly as the full evaluation computes it.
     auto depthAt = [&](glm::vec3 p) { return (hipT - evaluate.bodyT(p)) * bodyFrame.length; };
     // The bounded evaluation of node row (j, k) (engine/profile.h): every node gets the value of

@@ -182,8 +182,7 @@ struct ProfileBounds {
 // profileHipPrism's, needed (non-empty) when band.anySkirt.
 ProfileBounds profileBounds(const ProfileFieldSummary& summary, const GridSpec& grid,
                             const BodyAxes& axes, const Design& design, const ProfileBand& band,
-                            const std::vector<float>& prism, const ProfileOptions& options,
-                            int garment);
+                            const std::vector<float>& prism, int garment);
 // Skirt mode's prism: per (i, k) column of the field's grid (index i + nx * k), the signed 2D
 // distance (x, z) to the convex hull of the body's section at height hipY. Throws InputError
 // "<source>: skirt mode: the body has no section at the hip line ..." when there is none.

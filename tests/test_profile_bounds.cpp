@@ -103,8 +103,8 @@ TEST_CASE("bounded profile garments are the full-grid evaluation's, bit for bit"
       std::vector<float> prism;
       if (band.anySkirt)
         prism = profileHipPrism(field, axes.body.at(axes.hipT).y, e.name);
-      ProfileBounds b = profileBounds(summarizeProfileField(field), field.grid, axes, e.design,
-                                      band, prism, {}, -1);
+      ProfileBounds b =
+          profileBounds(summarizeProfileField(field), field.grid, axes, e.design, band, prism, -1);
       REQUIRE(!b.empty());
       CHECK(std::count(b.active.begin(), b.active.end(), uint8_t(1)) <
             std::ptrdiff_t(b.active.size()));
