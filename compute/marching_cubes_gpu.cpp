@@ -10,6 +10,8 @@
 #include <cstring>
 #include <string>
 
+#include <glm/common.hpp>
+
 #include "error.h"
 #include "marching_cubes_table.h"
 #include "shaders/marching_cubes_shared.h"
@@ -21,9 +23,11 @@ namespace gs::gpu {
 
 using shared::kMcWordBits;
 
-static_assert(sizeof(MarchingCubesPush) == 64);
+static_assert(sizeof(MarchingCubesPush) == 96);
 static_assert(offsetof(MarchingCubesPush, dims) == 16 &&
-              offsetof(MarchingCubesPush, counts) == 32 && offsetof(MarchingCubesPush, iso) == 48);
+              offsetof(MarchingCubesPush, counts) == 32 && offsetof(MarchingCubesPush, iso) == 48 &&
+              offsetof(MarchingCubesPush, boxMin) == 64 &&
+              offsetof(MarchingCubesPush, boxDims) == 80);
 
 namespace {
 
@@ -47,14 +51,14 @@ std::vector<uint32_t> packCaseTable() {
   return words;
 }
 
-Program makeProgram(Context& ctx, uint32_t mode, const char* name) {
+Program makeProgram(Context& ctx, uint32_t mode, const char* name, bool oneSlab = false) {
   ProgramDesc d;
   d.name = name;
   d.spirv = kMarchingCubesSpv;
   d.spirvBytes = sizeof(kMarchingCubesSpv);
   d.bindings = {kMarchingCubesMaxSlabs, 1, 1, 1, 1, 1, 1, 1, 1};
   d.pushConstantBytes = sizeof(MarchingCubesPush);
-  d.specialization = {mode};
+  d.specialization = {mode, oneSlab ? 1u : 0u};
   return Program(ctx, d);
 }
 
@@ -66,7 +70,10 @@ MarchingCubesGpu::MarchingCubesGpu(Context& ctx)
       sumBlocks_(makeProgram(ctx, kMarchingCubesSumBlocks, "marching cubes sum blocks")),
       scanBlocks_(makeProgram(ctx, kMarchingCubesScanBlocks, "marching cubes scan blocks")),
       scanWords_(makeProgram(ctx, kMarchingCubesScanWords, "marching cubes scan words")),
-      emit_(makeProgram(ctx, kMarchingCubesEmit, "marching cubes emit")) {
+      emit_(makeProgram(ctx, kMarchingCubesEmit, "marching cubes emit")),
+      classifyOneSlab_(
+          makeProgram(ctx, kMarchingCubesClassify, "marching cubes classify (one slab)", true)),
+      emitOneSlab_(makeProgram(ctx, kMarchingCubesEmit, "marching cubes emit (one slab)", true)) {
   std::vector<uint32_t> table = packCaseTable();
   table_ = ctx.createBuffer(4 * table.size(), MemoryKind::DeviceLocal, "marching cubes table");
   ctx.upload(table_, table.data(), 4 * table.size());
@@ -120,8 +127,18 @@ IsoSurface MarchingCubesGpu::extract(const FieldSlabs& fieldSlabs,
     throw InputError("marching cubes: grid " + std::to_string(grid.dims.x) + "x" +
                      std::to_string(grid.dims.y) + "x" + std::to_string(grid.dims.z) +
                      " passes the GPU dispatch limits");
-  const uint32_t wordsPerRow = (uint32_t(grid.dims.x) + kMcWordBits - 1) / kMcWordBits;
-  const uint64_t words = uint64_t(wordsPerRow) * uint32_t(grid.dims.y) * uint32_t(grid.dims.z);
+  // The box meshed (engine/marching_cubes.h): rows and words are the box's.
+  const glm::ivec3 boxMin = glm::clamp(options.boxMin, glm::ivec3(0), grid.dims);
+  const glm::ivec3 box = glm::clamp(options.boxMax, boxMin, grid.dims) - boxMin;
+  if (box.x <= 0 || box.y <= 0 || box.z <= 0) {
+    if (timings) {
+      *timings = {};
+      timings->slabs = uint32_t(fieldSlabs.buffers.size());
+    }
+    return {};
+  }
+  const uint32_t wordsPerRow = (uint32_t(box.x) + kMcWordBits - 1) / kMcWordBits;
+  const uint64_t words = uint64_t(wordsPerRow) * uint32_t(box.y) * uint32_t(box.z);
   const uint32_t blockCount =
       uint32_t((words + kMarchingCubesScanBlock - 1) / kMarchingCubesScanBlock);
   if (8 * words > ctx_.device().maxStorageBufferRange)
@@ -129,7 +146,7 @@ IsoSurface MarchingCubesGpu::extract(const FieldSlabs& fieldSlabs,
                      std::to_string(grid.dims.y) + "x" + std::to_string(grid.dims.z) + " needs " +
                      std::to_string(8 * words) + "-byte word buffers, over the binding limit of " +
                      std::to_string(ctx_.device().maxStorageBufferRange));
-  if (!wordCounts_ || wordCounts_.size() != 8 * words) {
+  if (!wordCounts_ || wordCounts_.size() < 8 * words) {
     words_ = ctx_.createBuffer(8 * words, MemoryKind::DeviceLocal, "marching cubes words");
     wordCounts_ =
         ctx_.createBuffer(8 * words, MemoryKind::DeviceLocal, "marching cubes word counts");
@@ -143,15 +160,20 @@ IsoSurface MarchingCubesGpu::extract(const FieldSlabs& fieldSlabs,
   push.dims = glm::uvec4(glm::uvec3(grid.dims), fieldSlabs.layersPerSlab);
   push.counts = glm::uvec4(uint32_t(words), blockCount, options.normals ? 1u : 0u, wordsPerRow);
   push.iso = glm::vec4(options.isoValue, 0.0f, 0.0f, 0.0f);
+  push.boxMin = glm::uvec4(glm::uvec3(boxMin), 0u);
+  push.boxDims = glm::uvec4(glm::uvec3(box), 0u);
   const std::vector<BufferView> field = fieldSlabs.views(kMarchingCubesMaxSlabs);
-  const glm::uvec3 wordThreads(wordsPerRow * uint32_t(grid.dims.y), uint32_t(grid.dims.z), 1);
+  const glm::uvec3 wordThreads(wordsPerRow * uint32_t(box.y), uint32_t(box.z), 1);
+  const bool oneSlab = fieldSlabs.buffers.size() == 1;
+  const Program& classify = oneSlab ? classifyOneSlab_ : classify_;
+  const Program& emit = oneSlab ? emitOneSlab_ : emit_;
 
   CommandBatch countBatch(ctx_, 1);
   {
     Bindings b = {field,    {table_}, {wordCounts_}, {wordStarts_}, {blocks_},
                   {dummy_}, {dummy_}, {dummy_},      {words_}};
     countBatch.beginStage("classify + count + scan");
-    countBatch.dispatch(classify_, b, push, wordThreads);
+    countBatch.dispatch(classify, b, push, wordThreads);
     countBatch.barrier();
     countBatch.dispatch(count_, b, push, wordThreads);
     countBatch.barrier();
@@ -200,7 +222,7 @@ IsoSurface MarchingCubesGpu::extract(const FieldSlabs& fieldSlabs,
                   {indices_},
                   {words_}};
     emitBatch.beginStage("emit");
-    emitBatch.dispatch(emit_, b, push, wordThreads);
+    emitBatch.dispatch(emit, b, push, wordThreads);
     emitBatch.barrier();
     emitBatch.endStage();
     emitBatch.submit();

@@ -4,7 +4,8 @@
 // sum blocks of words, scan the blocks, scan words within blocks, emit. Words are numbered in node
 // order, so vertex and triangle order match the CPU's. Bindings: 0 field slabs[], 1 case table,
 // 2 word counts, 3 word starts, 4 blocks (+ totals), 5 positions, 6 normals, 7 indices, 8 words
-// (marching_cubes_shared.h). Dispatch: classify, count and emit (wordsPerRow * ny, nz) threads;
+// (marching_cubes_shared.h). Dispatch: classify, count and emit (wordsPerRow * ny, nz) threads
+// over the box (ny, nz its sizes);
 // sum and scan-words blockCount threads; scan-blocks 1.
 #version 460
 #extension GL_GOOGLE_include_directive : require
@@ -12,18 +13,43 @@
 #include "marching_cubes_words.h"
 
 layout(constant_id = 0) const uint kMode = 0;
+// 1 when the field is one slab: sampleAt needs no switch over the slabs, which lavapipe runs
+// case by case under lane masks (measured on the dress at 5 mm, loaded machine: emit 473 ms
+// with the switch, 148 without).
+layout(constant_id = 1) const uint kOneSlab = 0u;
 layout(local_size_x = 64) in;
-layout(std430, binding = 0) readonly buffer Field { float v[]; } field[kMarchingCubesMaxSlabs];
-layout(std430, binding = 1) readonly buffer Table { uint table[]; };
-layout(std430, binding = 2) buffer WordCounts { uvec2 wordCounts[]; };
-layout(std430, binding = 3) buffer WordStarts { uvec2 wordStarts[]; };
-layout(std430, binding = 4) buffer Blocks { uvec2 blocks[]; };
-layout(std430, binding = 5) writeonly buffer Positions { float positions[]; };
-layout(std430, binding = 6) writeonly buffer Normals { float normals[]; };
-layout(std430, binding = 7) writeonly buffer Indices { uint indices[]; };
-layout(std430, binding = 8) buffer Words { uvec2 words[]; }; // (below, defined)
+layout(std430, binding = 0) readonly buffer Field {
+  float v[];
+}
+field[kMarchingCubesMaxSlabs];
+layout(std430, binding = 1) readonly buffer Table {
+  uint table[];
+};
+layout(std430, binding = 2) buffer WordCounts {
+  uvec2 wordCounts[];
+};
+layout(std430, binding = 3) buffer WordStarts {
+  uvec2 wordStarts[];
+};
+layout(std430, binding = 4) buffer Blocks {
+  uvec2 blocks[];
+};
+layout(std430, binding = 5) writeonly buffer Positions {
+  float positions[];
+};
+layout(std430, binding = 6) writeonly buffer Normals {
+  float normals[];
+};
+layout(std430, binding = 7) writeonly buffer Indices {
+  uint indices[];
+};
+layout(std430, binding = 8) buffer Words {
+  uvec2 words[];
+}; // (below, defined)
 
-float nanValue() { return uintBitsToFloat(0x7fc00000u); }
+float nanValue() {
+  return uintBitsToFloat(0x7fc00000u);
+}
 
 // The sample at node n, NaN outside the grid. Each branch indexes the slab array with a constant,
 // so no non-uniform descriptor indexing is needed.
@@ -31,13 +57,13 @@ float sampleAt(ivec3 n) {
   ivec3 dims = ivec3(pc.dims.xyz);
   if (any(lessThan(n, ivec3(0))) || any(greaterThanEqual(n, dims)))
     return nanValue();
-  if (pc.dims.w >= pc.dims.z) // one slab: a uniform branch around the switch
+  if (kOneSlab != 0u || pc.dims.w >= pc.dims.z) // one slab
     return field[0].v[uint(n.x) + pc.dims.x * (uint(n.y) + pc.dims.y * uint(n.z))];
   uint slab = uint(n.z) / pc.dims.w;
   uint local = uint(n.x) + pc.dims.x * (uint(n.y) + pc.dims.y * (uint(n.z) - slab * pc.dims.w));
   switch (slab) {
-#define GS_SLAB(s)                                                                                \
-  case s:                                                                                         \
+#define GS_SLAB(s)                                                                                 \
+  case s:                                                                                          \
     return field[s].v[local];
     GS_SLAB(0) GS_SLAB(1) GS_SLAB(2) GS_SLAB(3) GS_SLAB(4) GS_SLAB(5) GS_SLAB(6) GS_SLAB(7)
 #undef GS_SLAB
@@ -45,8 +71,16 @@ float sampleAt(ivec3 n) {
   return nanValue();
 }
 
-uint wordsPerRow() { return pc.counts.w; }
-uint rowCount() { return pc.dims.y * pc.dims.z; }
+uint wordsPerRow() {
+  return pc.counts.w;
+}
+// The box being meshed (marching_cubes_shared.h): rows, words and cubes are the box's.
+uvec3 boxDims() {
+  return pc.boxDims.xyz;
+}
+ivec3 boxMin() {
+  return ivec3(pc.boxMin.xyz);
+}
 
 // Word w of a row, (0, 0) (all undefined) past the row's end or for rows outside the grid.
 uvec2 wordAt(uint row, uint w, bool rowExists) {
@@ -56,8 +90,8 @@ uvec2 wordAt(uint row, uint w, bool rowExists) {
 // Crossing masks (x, y, z) of word w of row (j, k).
 uvec3 crossingsAt(uint row, uint j, uint k, uint w) {
   uvec2 here = wordAt(row, w, true), next = wordAt(row, w + 1u, true);
-  uvec2 above = wordAt(row + 1u, w, j + 1u < pc.dims.y);
-  uvec2 behind = wordAt(row + pc.dims.y, w, k + 1u < pc.dims.z);
+  uvec2 above = wordAt(row + 1u, w, j + 1u < boxDims().y);
+  uvec2 behind = wordAt(row + boxDims().y, w, k + 1u < boxDims().z);
   return uvec3(mcCrossings(here.x, here.y, mcNextNode(here.x, next.x), mcNextNode(here.y, next.y)),
                mcCrossings(here.x, here.y, above.x, above.y),
                mcCrossings(here.x, here.y, behind.x, behind.y));
@@ -65,7 +99,7 @@ uvec3 crossingsAt(uint row, uint j, uint k, uint w) {
 
 // Busy cubes of word w of cube row `row` (which has cubes) and the below words of the corners.
 uint busyCubesAt(uint row, uint w, out uint corners[8]) {
-  uint rows[4] = uint[4](row, row + 1u, row + pc.dims.y, row + pc.dims.y + 1u);
+  uint rows[4] = uint[4](row, row + 1u, row + boxDims().y, row + boxDims().y + 1u);
   uint allDefined = 0xffffffffu;
   for (int r = 0; r < 4; ++r) {
     uvec2 here = wordAt(rows[r], w, true), next = wordAt(rows[r], w + 1u, true);
@@ -77,7 +111,9 @@ uint busyCubesAt(uint row, uint w, out uint corners[8]) {
                      corners[6], corners[7], allDefined);
 }
 
-uint tableByte(uint c, uint slot) { return (table[4u * c + slot / 4u] >> (8u * (slot % 4u))) & 0xffu; }
+uint tableByte(uint c, uint slot) {
+  return (table[4u * c + slot / 4u] >> (8u * (slot % 4u))) & 0xffu;
+}
 
 // Lower corner of each cube edge (engine/marching_cubes_table.h kEdgeLowerCorner).
 const uint kEdgeLowerCorner[12] = uint[12](0, 2, 4, 6, 0, 1, 4, 5, 0, 1, 2, 3);
@@ -121,10 +157,10 @@ void writeVertex(uint id, ivec3 node, int axis) {
 
 void classifyWord(uint row, uint j, uint k, uint w) {
   uint first = w * kMcWordBits;
-  uint n = min(kMcWordBits, pc.dims.x - first);
+  uint n = min(kMcWordBits, boxDims().x - first);
   uint below = 0u, defined = 0u;
   for (uint b = 0u; b < n; ++b) {
-    float v = sampleAt(ivec3(int(first + b), int(j), int(k)));
+    float v = sampleAt(boxMin() + ivec3(int(first + b), int(j), int(k)));
     below |= (v < pc.iso.x ? 1u : 0u) << b;
     defined |= (isnan(v) ? 0u : 1u) << b;
   }
@@ -135,11 +171,11 @@ uvec2 countWord(uint row, uint j, uint k, uint w) {
   uvec3 c = crossingsAt(row, j, k, w);
   uint vertices = mcBitCount(c.x) + mcBitCount(c.y) + mcBitCount(c.z);
   uint triangles = 0u;
-  if (j + 1u < pc.dims.y && k + 1u < pc.dims.z) {
+  if (j + 1u < boxDims().y && k + 1u < boxDims().z) {
     uint corners[8];
     for (uint busy = busyCubesAt(row, w, corners); busy != 0u; busy &= busy - 1u) {
-      uint cube = mcCubeCase(corners[0], corners[1], corners[2], corners[3], corners[4],
-                             corners[5], corners[6], corners[7], uint(findLSB(busy)));
+      uint cube = mcCubeCase(corners[0], corners[1], corners[2], corners[3], corners[4], corners[5],
+                             corners[6], corners[7], uint(findLSB(busy)));
       triangles += tableByte(cube, 15u);
     }
   }
@@ -152,27 +188,28 @@ void emitWord(uint row, uint j, uint k, uint w, uint wordIndex) {
   uint vertex = start.x;
   for (uint any = c.x | c.y | c.z; any != 0u; any &= any - 1u) {
     uint bit = uint(findLSB(any));
-    ivec3 node = ivec3(int(w * kMcWordBits + bit), int(j), int(k));
+    ivec3 node = boxMin() + ivec3(int(w * kMcWordBits + bit), int(j), int(k));
     for (int axis = 0; axis < 3; ++axis)
       if (((c[axis] >> bit) & 1u) != 0u)
         writeVertex(vertex++, node, axis);
   }
-  if (!(j + 1u < pc.dims.y && k + 1u < pc.dims.z))
+  if (!(j + 1u < boxDims().y && k + 1u < boxDims().z))
     return;
   uint corners[8];
   uint busy = busyCubesAt(row, w, corners);
   if (busy == 0u)
     return;
-  uint rows[4] = uint[4](row, row + 1u, row + pc.dims.y, row + pc.dims.y + 1u);
+  uint rows[4] = uint[4](row, row + 1u, row + boxDims().y, row + boxDims().y + 1u);
   uvec3 here[4], next[4];
   uint hereStart[4], nextStart[4];
   for (int r = 0; r < 4; ++r) {
-    uint rj = rows[r] % pc.dims.y, rk = rows[r] / pc.dims.y;
+    uint rj = rows[r] % boxDims().y, rk = rows[r] / boxDims().y;
     here[r] = crossingsAt(rows[r], rj, rk, w);
     hereStart[r] = wordStarts[rows[r] * wordsPerRow() + w].x;
     // The next word's first node, for the cube at bit 31 (its start is valid only when w + 1 is).
     next[r] = w + 1u < wordsPerRow() ? crossingsAt(rows[r], rj, rk, w + 1u) : uvec3(0u);
-    nextStart[r] = hereStart[r] + mcBitCount(here[r].x) + mcBitCount(here[r].y) + mcBitCount(here[r].z);
+    nextStart[r] =
+        hereStart[r] + mcBitCount(here[r].x) + mcBitCount(here[r].y) + mcBitCount(here[r].z);
   }
   uint triangle = start.y;
   for (; busy != 0u; busy &= busy - 1u) {
@@ -194,13 +231,14 @@ void emitWord(uint row, uint j, uint k, uint w, uint wordIndex) {
 }
 
 void main() {
-  if (kMode == kMarchingCubesClassify || kMode == kMarchingCubesCount || kMode == kMarchingCubesEmit) {
-    // Threads (wordsPerRow * ny, nz): x = w + wordsPerRow * j, y = k.
+  if (kMode == kMarchingCubesClassify || kMode == kMarchingCubesCount ||
+      kMode == kMarchingCubesEmit) {
+    // Threads (wordsPerRow * box ny, box nz): x = w + wordsPerRow * j, y = k (box-local).
     uint x = gl_GlobalInvocationID.x, k = gl_GlobalInvocationID.y;
-    if (x >= wordsPerRow() * pc.dims.y || k >= pc.dims.z)
+    if (x >= wordsPerRow() * boxDims().y || k >= boxDims().z)
       return;
     uint j = x / wordsPerRow(), w = x - j * wordsPerRow();
-    uint row = j + pc.dims.y * k;
+    uint row = j + boxDims().y * k;
     uint wordIndex = row * wordsPerRow() + w;
     if (kMode == kMarchingCubesClassify)
       classifyWord(row, j, k, w);
