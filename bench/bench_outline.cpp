@@ -95,7 +95,9 @@ int runOutlineBench(const std::vector<std::string>& args) {
   int runs = 5;
   std::string jsonFile;
   bool jacobi = true, cpu = true, gpu = true;
-  float jacobiFinest = 0.001f; // plain Jacobi runs at pixel sizes >= this
+  // Plain Jacobi runs at pixel sizes >= this: at 2 mm it takes tens of seconds; at 1 mm about
+  // 3e5 sweeps, minutes on 2 cores, so that check is asked for with --jacobi-finest-mm 1.
+  float jacobiFinest = 0.002f;
   std::string device;
   for (size_t i = 0; i < args.size(); ++i) {
     auto next = [&]() -> std::string {
@@ -130,14 +132,15 @@ int runOutlineBench(const std::vector<std::string>& args) {
     } else if (args[i] == "--help") {
       std::printf(
           "garmentsketch-bench outline [--examples skirt,dress,...] [--pixels-mm 4,2,1,0.5]\n"
-          "  [--runs 5] [--json FILE] [--no-jacobi] [--jacobi-finest-mm 1] [--no-gpu] [--no-cpu]\n"
+          "  [--runs 5] [--json FILE] [--no-jacobi] [--jacobi-finest-mm 2] [--no-gpu] [--no-cpu]\n"
           "  [--device NAME|INDEX]\n"
           "Regenerates each example garment (front and back, stitched) on the mannequin\n"
           "with the distance field cached; median of --runs after a warm-up, per stage,\n"
           "on the CPU path and on the GPU path (any Vulkan device, lavapipe included).\n"
           "At every pixel size, also checks the first example's front-panel propagation\n"
           "against multigrid run to the float floor and, at sizes of at least\n"
-          "--jacobi-finest-mm (plain Jacobi needs ~1e5 sweeps at 1 mm, ~1e6 at 0.5 mm),\n"
+          "--jacobi-finest-mm (default 2; plain Jacobi needs ~8e4 sweeps at 2 mm, ~3e5 at\n"
+          "1 mm: minutes on 2 cores, ~1e6 at 0.5 mm),\n"
           "against plain Jacobi run to convergence. Goal: within 1e-3 of the largest\n"
           "distance in at most 100 sweep equivalents.\n");
       return 0;
