@@ -18,6 +18,7 @@ option(GARMENTSKETCH_BUILD_BENCH "Build garmentsketch-bench" ${GARMENTSKETCH_TOP
 option(GARMENTSKETCH_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(GARMENTSKETCH_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
 option(GARMENTSKETCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GARMENTSKETCH_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
 
 find_package(Threads REQUIRED)
 find_package(glm CONFIG REQUIRED)
@@ -45,6 +46,17 @@ if(GARMENTSKETCH_SANITIZE)
   target_link_options(garmentsketch_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+# The fuzz build instruments everything for libFuzzer's coverage and checks it with ASan and
+# UBSan; the fuzz targets themselves link libFuzzer's main (tests/fuzz/CMakeLists.txt).
+if(GARMENTSKETCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GARMENTSKETCH_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  target_compile_options(garmentsketch_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g)
+  target_link_options(garmentsketch_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
 include(cmake/Shaders.cmake)
 
 add_subdirectory(engine)
@@ -64,4 +76,7 @@ if(GARMENTSKETCH_BUILD_TESTS)
 endif()
 if(GARMENTSKETCH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(GARMENTSKETCH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
