@@ -36,6 +36,13 @@ constexpr uint32_t kGlbMagic = 0x46546C67;     // "glTF"
 constexpr uint32_t kGlbChunkJson = 0x4E4F534A; // "JSON"
 constexpr uint32_t kGlbChunkBin = 0x004E4942;  // "BIN\0"
 
+// Limits that keep any file to bounded time and memory (docs/reliability.md). tinygltf turns
+// `extras` and `extensions` into its own value tree by recursion, so JSON nesting is bounded
+// before it runs; an accessor without a bufferView is zeros that would cost memory without
+// file bytes to back them, so its size is bounded too.
+constexpr int kMaxJsonNesting = 64;
+constexpr size_t kMaxUnbackedAccessorValues = size_t(1) << 24;
+
 constexpr int kByte = 5120, kUnsignedByte = 5121, kShort = 5122, kUnsignedShort = 5123,
               kUnsignedInt = 5125, kFloat = 5126;
 
@@ -259,8 +266,34 @@ void checkUri(const std::string& path, const std::string& item, const std::strin
   }
 }
 
+// Throws when arrays and objects nest deeper than kMaxJsonNesting (brackets inside strings do
+// not count).
+void checkJsonNesting(const std::string& path, std::string_view text) {
+  int depth = 0;
+  bool inString = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    char c = text[i];
+    if (inString) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonNesting)
+        throw InputError(path + ": JSON nests arrays and objects deeper than " +
+                         std::to_string(kMaxJsonNesting) + " levels (at byte " + std::to_string(i) +
+                         ")");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
 // Parses the JSON (to report malformed JSON in one line) and checks every buffer and image URI.
 void checkJson(const std::string& path, std::string_view text) {
+  checkJsonNesting(path, text);
   Json root;
   try {
     root = Json::parse(text.begin(), text.end());
@@ -478,10 +511,10 @@ private:
       }
     } else {
       // No bufferView: all zeros unless sparse values replace some (spec 3.6.2.3).
-      if (count > (size_t(1) << 24))
-        fail(name + ": count " + std::to_string(count) +
-             " is too large for an accessor "
-             "without a bufferView");
+      if (count > kMaxUnbackedAccessorValues / size_t(components))
+        fail(name + ": count " + std::to_string(count) + " of " + typeName(components) +
+             " is too large for an accessor without a bufferView (at most " +
+             std::to_string(kMaxUnbackedAccessorValues / size_t(components)) + ")");
       values.assign(count * size_t(components), 0.0);
     }
     if (accessor.sparse.isSparse) {
@@ -777,19 +810,34 @@ void GltfReader::readJoints(Body& body) const {
         nodeOfJoint.push_back(node);
     }
   }
+  // The nearest ancestor that is a joint, for every node, parents before children, so a deep
+  // chain of nodes costs O(nodes), not O(nodes * depth).
+  std::vector<int> nearestJoint(model_.nodes.size(), -2); // -2: not computed yet
+  std::vector<size_t> chain;
+  auto jointAbove = [&](size_t node) {
+    chain.clear();
+    int up = parent_[node];
+    while (up >= 0 && nearestJoint[size_t(up)] == -2) {
+      chain.push_back(size_t(up));
+      up = parent_[size_t(up)];
+    }
+    int found = up < 0 ? -1 : nearestJoint[size_t(up)];
+    // Resolve the chain from the top down: each node's answer is itself if it is a joint.
+    for (auto n = chain.rbegin(); n != chain.rend(); ++n) {
+      auto joint = jointOfNode.find(int(*n));
+      if (joint != jointOfNode.end())
+        found = joint->second;
+      nearestJoint[*n] = found;
+    }
+    return found;
+  };
   for (size_t j = 0; j < nodeOfJoint.size(); ++j) {
     size_t node = size_t(nodeOfJoint[j]);
     Joint joint;
     joint.name =
         model_.nodes[node].name.empty() ? "joint" + std::to_string(j) : model_.nodes[node].name;
     joint.position = glm::vec3(world_[node][3]);
-    for (int up = parent_[node]; up >= 0; up = parent_[size_t(up)]) {
-      auto found = jointOfNode.find(up);
-      if (found != jointOfNode.end()) {
-        joint.parent = found->second;
-        break;
-      }
-    }
+    joint.parent = jointAbove(node);
     body.joints.push_back(joint);
   }
 }

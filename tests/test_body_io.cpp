@@ -660,6 +660,63 @@ TEST_CASE("glTF faults name the file and the item", "[body_io]") {
   }
 }
 
+TEST_CASE("glTF limits: JSON nesting, deep node chains, accessors without data", "[body_io]") {
+  TempFolder folder;
+  std::string gltfPath = folder.file("body.gltf");
+  SECTION("JSON nesting is bounded before tinygltf's recursive value parser runs") {
+    TestGltf gltf;
+    gltf.extra = ",\"extras\":" + std::string(60, '[') + std::string(60, ']');
+    CHECK(gltfError(folder, gltf).empty()); // 61 levels with the top-level object: allowed
+    gltf.extra = ",\"extras\":" + std::string(100000, '[') + std::string(100000, ']');
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "JSON nests arrays and objects deeper than 64 levels (at byte");
+    // Brackets inside strings do not count.
+    gltf.extra = ",\"extras\":{\"s\":\"" + std::string(1000, '[') + "\\\"\"}";
+    CHECK(gltfError(folder, gltf).empty());
+  }
+  SECTION("a chain of 20000 nested joints loads with every parent right") {
+    // Each joint node is the only child of the one before; a reader that walks up to find each
+    // joint's parent joint is quadratic in the depth, one that recurses overflows its stack.
+    const int depth = 20000;
+    std::string nodes = "[{\"mesh\":0,\"skin\":0}";
+    std::string joints;
+    // Built with append: GCC 12 warns falsely (-Wrestrict) on a chain of string operator+.
+    for (int i = 0; i < depth; ++i) {
+      nodes.append(",{\"name\":\"j").append(std::to_string(i));
+      nodes.append("\",\"translation\":[0,0.0001,0]");
+      if (i + 1 < depth)
+        nodes.append(",\"children\":[").append(std::to_string(i + 2)).append("]");
+      nodes.append("}");
+      joints.append(i ? "," : "").append(std::to_string(i + 1));
+    }
+    nodes += "]";
+    TestGltf gltf;
+    gltf.nodes = nodes;
+    gltf.sceneNodes = "[0,1]";
+    gltf.extra = ",\"skins\":[{\"joints\":[" + joints + "]}]";
+    writeFile(gltfPath, gltf.text());
+    gs::Body body = gs::loadBody(gltfPath);
+    REQUIRE(body.joints.size() == size_t(depth));
+    CHECK(body.joints[0].parent == -1);
+    for (int i = 1; i < depth; ++i)
+      if (body.joints[size_t(i)].parent != i - 1) {
+        CAPTURE(i, body.joints[size_t(i)].parent);
+        FAIL("wrong parent joint");
+      }
+    CHECK(body.joints.back().position.y == Approx(depth * 0.0001).epsilon(1e-3));
+  }
+  SECTION("an accessor without a bufferView is bounded") {
+    std::string text =
+        R"({"asset":{"version":"2.0"},"nodes":[{"mesh":0}],"meshes":[{"primitives":[)"
+        R"({"attributes":{"POSITION":0}}]}],"accessors":[{"componentType":5126,)"
+        R"("count":6000000,"type":"VEC3"}]})";
+    writeFile(gltfPath, text);
+    checkMessage(loadError(gltfPath), gltfPath,
+                 "accessor 0: count 6000000 of VEC3 is too large for an accessor without a "
+                 "bufferView (at most 5592405)");
+  }
+}
+
 TEST_CASE("OBJ reads polygons, negative indices and every corner form", "[body_io]") {
   TempFolder folder;
   std::string path = folder.file("shape.OBJ");
