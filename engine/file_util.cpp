@@ -22,8 +22,36 @@ void createParentFolders(const std::string& path) {
     throw InputError(parent.string() + ": cannot create folder: " + error.message());
 }
 
-void writeFileAtomically(const std::string& path,
-                         const std::function<void(std::ostream&)>& write) {
+bool sameFile(const std::string& a, const std::string& b) {
+  std::error_code error;
+  if (fs::exists(a, error) && fs::exists(b, error)) {
+    bool same = fs::equivalent(a, b, error);
+    return !error && same;
+  }
+  fs::path ca = fs::weakly_canonical(fs::absolute(a, error), error);
+  if (error)
+    return false;
+  fs::path cb = fs::weakly_canonical(fs::absolute(b, error), error);
+  return !error && ca == cb;
+}
+
+void checkOutputPaths(const std::vector<std::string>& outputs,
+                      const std::vector<std::string>& inputs) {
+  for (size_t o = 0; o < outputs.size(); ++o) {
+    if (outputs[o].empty())
+      continue;
+    for (const std::string& input : inputs)
+      if (!input.empty() && sameFile(outputs[o], input))
+        throw InputError(outputs[o] + ": is the input file " + input +
+                         "; refusing to overwrite an input (choose another output path)");
+    for (size_t other = 0; other < o; ++other)
+      if (!outputs[other].empty() && sameFile(outputs[o], outputs[other]))
+        throw InputError(outputs[o] + ": names the same file as the output " + outputs[other] +
+                         "; each output needs its own path");
+  }
+}
+
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   fs::path target(path);
   if (fs::is_directory(target))
     throw InputError(path + ": is a folder, not a file");

@@ -4,6 +4,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace gs {
 
@@ -14,5 +15,18 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
 
 // Creates the parent folders of path if they do not exist.
 void createParentFolders(const std::string& path);
+
+// True when a and b name the same file: the same inode when both exist (so a hard or symbolic
+// link to an input counts), else the same absolute path once `.`, `..` and links in the
+// existing part are resolved.
+bool sameFile(const std::string& a, const std::string& b);
+
+// Checks a command's output paths before any work starts, so an input is never overwritten and
+// no output is written twice. Empty strings are skipped. Throws InputError
+// "<output>: is the input file <input>; refusing to overwrite an input (choose another output
+// path)" or "<output>: names the same file as the output <other>; each output needs its own
+// path".
+void checkOutputPaths(const std::vector<std::string>& outputs,
+                      const std::vector<std::string>& inputs);
 
 } // namespace gs
