@@ -2,6 +2,7 @@
 // front and back panels stitched along the silhouettes, exported as glTF (and OBJ, PNG). The GPU
 // path (compute/outline_gpu.h) computes the field on the device and chains propagation and the
 // depth solve there; the choice of path is chooseComputePath's (cli/commands.h).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -9,12 +10,62 @@
 #include "body_report.h"
 #include "commands.h"
 #include "error.h"
+#include "file_util.h"
+#include "limits.h"
 #include "outline_garment.h"
 #include "outline_gpu.h"
 #include "preview.h"
 #include "vk_context.h"
 
 namespace gs::cli {
+
+namespace {
+
+// The panels' pixel grids cover the outline (bounded here by every stroke point) and the body
+// view covers the body. Peak memory grew by about 1000 bytes for each pixel of the outline's box
+// (measured with the skirt at pixel 2 and 1.3 mm, voxel 30 mm: the stages' arrays and the mesh
+// they make), and the body view keeps 11 bytes a pixel (engine/body_view.h) over the body's
+// box. outlinePixelGrid refuses more than PanelOptions::maxPixels; that is checked here too, so
+// that no limit is hit after the field has been computed.
+constexpr double kOutlineBytesPerPixel = 1024.0;
+constexpr double kBodyViewBytesPerPixel = 16.0;
+
+void checkOutlinePixels(const Sketch& sketch, const Sketch* back, const Bounds& body,
+                        const PanelOptions& panel) {
+  // Stroke bounds (the outline's grid, which maxPixels limits) and their union with the body
+  // (every grid the panel keeps, for the memory estimate).
+  double lo[2] = {1e30, 1e30}, hi[2] = {-1e30, -1e30};
+  auto add = [&](const SketchView& view) {
+    for (const Polyline2& stroke : view.strokes)
+      for (glm::vec2 p : stroke)
+        for (int a = 0; a < 2; ++a) {
+          lo[a] = std::min(lo[a], double(p[a]));
+          hi[a] = std::max(hi[a], double(p[a]));
+        }
+  };
+  for (const Sketch* s : {&sketch, back}) {
+    if (!s)
+      continue;
+    add(s->front);
+    if (s->back)
+      add(*s->back);
+  }
+  if (lo[0] > hi[0])
+    return; // no strokes: the sketch reader refuses that
+  double pixel = panel.pixel, margin = 2.0 * panel.marginPixels + 3.0;
+  double width = (hi[0] - lo[0]) / pixel + margin, height = (hi[1] - lo[1]) / pixel + margin;
+  checkPixelsFit("sketch plane", width, height, pixel, kOutlineBytesPerPixel, availableHostBytes(),
+                 panel.maxPixels);
+  for (int a = 0; a < 2; ++a) {
+    lo[a] = std::min(lo[a], double(body.min[a]));
+    hi[a] = std::max(hi[a], double(body.max[a]));
+  }
+  width = (hi[0] - lo[0]) / pixel + margin, height = (hi[1] - lo[1]) / pixel + margin;
+  checkPixelsFit("body view", width, height, pixel, kBodyViewBytesPerPixel, availableHostBytes(),
+                 0);
+}
+
+} // namespace
 
 int runOutline(const std::vector<std::string>& argv) {
   CommandSpec spec{"outline",
@@ -45,6 +96,8 @@ int runOutline(const std::vector<std::string>& argv) {
     throw UsageError("outline: --sketch FILE.json is required");
   if (!out)
     throw UsageError("outline: --out GARMENT.glb is required");
+  checkOutputPaths({*out, args.valueOr("--obj", ""), args.valueOr("--png", "")},
+                   {*sketchFile, args.valueOr("--back", ""), args.valueOr("--body", "")});
   Sketch sketch = readSketch(*sketchFile);
   std::optional<Sketch> backSketch;
   if (auto back = args.value("--back"))
@@ -52,41 +105,51 @@ int runOutline(const std::vector<std::string>& argv) {
   Body body = loadBodyOrMannequin(args);
 
   OutlineSolverOptions solverOptions;
-  solverOptions.field.voxel = args.floatValue("--voxel", 0.001f, 0.1f).value_or(0.01f);
+  solverOptions.field.voxel = args.floatValue("--voxel", 1e-6f, 0.1f).value_or(0.01f);
   OutlineGarmentOptions options;
-  options.panel.pixel = args.floatValue("--pixel", 0.0002f, 0.05f).value_or(0.002f);
+  options.panel.pixel = args.floatValue("--pixel", 1e-7f, 0.05f).value_or(0.002f);
   options.panel.tension = !args.flag("--no-tension");
   options.frontOnly = args.flag("--front-only");
 
   ComputePath path = chooseComputePath(args);
+  Bounds bounds = computeBounds(body.mesh);
+  // Both limits are checked before the field is computed, so a size that cannot fit is refused
+  // at once. The field: its grid; the panels: the sketch plane over the body and the strokes.
+  GridSpec grid = checkedGridSpec("grid", bounds, solverOptions.field, path, 0.0, "--voxel");
+  checkOutlinePixels(sketch, backSketch ? &*backSketch : nullptr, bounds, options.panel);
   std::printf("%s\n", describeBody(body).c_str());
   std::printf("path: %s\n", path.description.c_str());
   std::fflush(stdout);
   OutlineGarment garment;
-  if (path.gpu) {
-    // Field, body view, propagation and depth on the device; tension and meshing on the CPU.
-    GridSpec grid = makeGridSpec(computeBounds(body.mesh), solverOptions.field);
-    SdfRun field = computeSdfOnPath(path, body.mesh, grid);
-    std::printf("%s (distance field %.0f ms: %s)\n", describeGrid(grid).c_str(), field.wallMs,
-                field.stages.c_str());
-    gpu::OutlineGpuSolver solver(*path.gpu, body.mesh, std::move(field.field), solverOptions);
-    garment = gpu::buildOutlineGarmentGpu(solver, sketch, backSketch ? &*backSketch : nullptr,
-                                          options, *sketchFile);
-    auto report = [](const char* panel, const gpu::OutlineGpuPanelTimings& t) {
-      std::string stages;
-      char text[128];
-      for (const gpu::StageTime& stage : t.stages) {
-        std::snprintf(text, sizeof text, " %s %.1f ms,", stage.name.c_str(), stage.ms);
-        stages += text;
-      }
-      std::printf("  %s panel on the gpu:%s hierarchy %.1f ms, upload %.1f ms, batch %.1f ms, "
-                  "readback %.1f ms\n",
-                  panel, stages.c_str(), t.prepareMs, t.uploadMs, t.submitMs, t.readbackMs);
-    };
-    report("front", solver.frontTimings());
-    if (!options.frontOnly)
-      report("back", solver.backTimings());
-  } else {
+  bool onGpu = false; // set once the whole GPU path has run; a failure falls back to the CPU
+  if (path.gpu)
+    runGpuStage(path, "outline", [&] {
+      // Field, body view, propagation and depth on the device; tension and meshing on the CPU.
+      SdfRun field = computeSdfOnPath(path, body.mesh, grid);
+      if (!path.gpu)
+        return; // the field fell back to the CPU (with its warning): so does the rest
+      std::printf("%s (distance field %.0f ms: %s)\n", describeGrid(grid).c_str(), field.wallMs,
+                  field.stages.c_str());
+      gpu::OutlineGpuSolver solver(*path.gpu, body.mesh, std::move(field.field), solverOptions);
+      garment = gpu::buildOutlineGarmentGpu(solver, sketch, backSketch ? &*backSketch : nullptr,
+                                            options, *sketchFile);
+      auto report = [](const char* panel, const gpu::OutlineGpuPanelTimings& t) {
+        std::string stages;
+        char text[128];
+        for (const gpu::StageTime& stage : t.stages) {
+          std::snprintf(text, sizeof text, " %s %.1f ms,", stage.name.c_str(), stage.ms);
+          stages += text;
+        }
+        std::printf("  %s panel on the gpu:%s hierarchy %.1f ms, upload %.1f ms, batch %.1f ms, "
+                    "readback %.1f ms\n",
+                    panel, stages.c_str(), t.prepareMs, t.uploadMs, t.submitMs, t.readbackMs);
+      };
+      report("front", solver.frontTimings());
+      if (!options.frontOnly)
+        report("back", solver.backTimings());
+      onGpu = true;
+    });
+  if (!onGpu) {
     auto start = std::chrono::steady_clock::now();
     OutlineSolver solver(body.mesh, solverOptions);
     double fieldMs =

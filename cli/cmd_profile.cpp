@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "design.h"
 #include "error.h"
+#include "file_util.h"
 #include "outline_garment.h"
 #include "preview.h"
 #include "profile.h"
@@ -17,6 +18,16 @@
 #include "vk_context.h"
 
 namespace gs::cli {
+
+namespace {
+
+// Host bytes a sample the profile stages keep beyond the distance field's own 9 (commands.h,
+// checkedGridSpec): peak memory grew by 9.1 bytes a sample in all between voxel 12 and 6 mm
+// (t_shirt, CPU path), as the stages reuse what the field's scratch arrays freed; 1 more covers
+// the garments' meshes.
+constexpr double kProfileBytesPerSample = 1.0;
+
+} // namespace
 
 int runProfile(const std::vector<std::string>& argv) {
   std::vector<OptionSpec> options = {
@@ -45,7 +56,9 @@ int runProfile(const std::vector<std::string>& argv) {
     throw UsageError("profile: --design FILE.json is required");
   if (!out)
     throw UsageError("profile: --out OUT.glb is required");
-  float voxel = args.floatValue("--voxel", 0.0025f, 0.1f).value_or(0.02f);
+  float voxel = args.floatValue("--voxel", 1e-6f, 0.1f).value_or(0.02f);
+  checkOutputPaths({*out, args.valueOr("--obj", ""), args.valueOr("--png", "")},
+                   {*designFile, args.valueOr("--body", "")});
   ComputePath path = chooseComputePath(args);
   Design design = readDesign(*designFile);
   Body body = loadBodyOrMannequin(args);
@@ -58,7 +71,10 @@ int runProfile(const std::vector<std::string>& argv) {
   GridOptions gridOptions;
   gridOptions.voxel = voxel;
   gridOptions.margin = profileGridMargin(design, voxel);
-  GridSpec grid = makeGridSpec(computeBounds(body.mesh), gridOptions);
+  // Beyond the field, the profile stages keep a threshold and a class per sample
+  // (engine/profile.cpp), kProfileBytesPerSample in all, measured (see limits.h).
+  GridSpec grid = checkedGridSpec("grid", computeBounds(body.mesh), gridOptions, path,
+                                  kProfileBytesPerSample, "--voxel");
   std::printf("%s\npath: %s (distance field and profile stages)\n", describeGrid(grid).c_str(),
               path.description.c_str());
   std::fflush(stdout);
@@ -66,14 +82,18 @@ int runProfile(const std::vector<std::string>& argv) {
   std::printf("distance field: %.0f ms (%s)\n", sdf.wallMs, sdf.stages.c_str());
 
   std::vector<ProfileGarment> garments;
-  if (path.gpu) {
-    gpu::ProfileGpuSolver solver(*path.gpu, sdf.field);
-    gpu::ProfileGpuTimings t;
-    solver.build(axes, design, *designFile, garments, &t);
-    std::printf("time on the gpu: threshold %.1f ms, marching cubes %.1f ms (GPU timestamps); "
-                "upload %.1f ms, readback %.1f ms, openings on the CPU %.1f ms; %.1f ms in all\n",
-                t.thresholdMs, t.marchMs, t.uploadMs, t.readbackMs, t.clipMs, t.wallMs);
-  } else {
+  bool onGpu =
+      path.gpu && runGpuStage(path, "profile", [&] {
+        gpu::ProfileGpuSolver solver(*path.gpu, sdf.field);
+        gpu::ProfileGpuTimings t;
+        solver.build(axes, design, *designFile, garments, &t);
+        std::printf(
+            "time on the gpu: threshold %.1f ms, marching cubes %.1f ms (GPU timestamps); "
+            "upload %.1f ms, readback %.1f ms, openings on the CPU %.1f ms; %.1f ms in all\n",
+            t.thresholdMs, t.marchMs, t.uploadMs, t.readbackMs, t.clipMs, t.wallMs);
+      });
+  if (!onGpu) {
+    garments.clear();
     ProfileTimings t;
     garments = buildProfileGarments(sdf.field, axes, design, *designFile, {}, &t);
     std::printf("time: threshold %.1f ms, marching cubes %.1f ms, openings %.1f ms\n",

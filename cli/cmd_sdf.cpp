@@ -5,6 +5,7 @@
 #include "body_report.h"
 #include "commands.h"
 #include "error.h"
+#include "file_util.h"
 
 namespace gs::cli {
 
@@ -26,9 +27,14 @@ int runSdf(const std::vector<std::string>& argv) {
   auto out = args.value("--out");
   if (!out)
     throw UsageError("sdf: --out FIELD.nrrd is required");
+  std::string bodyFile = args.valueOr("--body", "");
+  checkOutputPaths({*out}, {bodyFile});
+  GridOptions gridOptions = gridOptionsFromArgs(args);
   Body body = loadBodyOrMannequin(args);
-  GridSpec grid = gridFromArgs(args, computeBounds(body.mesh));
   ComputePath path = chooseComputePath(args);
+  // writeNrrd streams the field, so nothing is kept beyond the field's own buffers.
+  GridSpec grid = checkedGridSpec("grid", computeBounds(body.mesh), gridOptions, path, 0.0,
+                                  args.value("--voxel") ? "--voxel" : "--res");
   std::printf("%s\n%s\npath: %s\n", describeBody(body).c_str(), describeGrid(grid).c_str(),
               path.description.c_str());
   std::fflush(stdout);

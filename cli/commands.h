@@ -2,6 +2,7 @@
 // The subcommands of garmentsketch. Each takes the arguments after its name, prints its report on
 // stdout and returns the exit code: 0 success, 1 bad input (InputError), 2 usage (UsageError).
 // Faults propagate as exceptions to main(), which prints them on one stderr line.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +39,14 @@ struct ComputePath {
 };
 ComputePath chooseComputePath(const Args& args);
 
+// Runs one GPU stage. When it fails with VK_ERROR_DEVICE_LOST or VK_ERROR_OUT_OF_DEVICE_MEMORY,
+// prints one warning line on stderr ("warning: the GPU stage 'sdf' failed (...); running it on
+// the CPU instead"), drops the Vulkan context so later stages take the CPU path too, and
+// returns false: the caller then runs the CPU path. Other failures propagate. For tests, the
+// environment variable GARMENTSKETCH_FAKE_GPU_ERROR=device-lost (or out-of-device-memory)
+// makes every GPU stage fail that way as it starts, before any Vulkan work.
+bool runGpuStage(ComputePath& path, const char* stage, const std::function<void()>& work);
+
 // --body FILE, or the built-in mannequin (T-pose, default proportions) when absent.
 OptionSpec bodyOption();
 Body loadBodyOrMannequin(const Args& args);
@@ -71,6 +80,16 @@ struct SdfRun {
 SdfRun computeSdfOnPath(ComputePath& path, const TriangleMesh& mesh, const GridSpec& grid);
 
 GridSpec gridFromArgs(const Args& args, const Bounds& bounds);
+// --res (2 to 1000000: makeGridSpec caps it at 4096 after the memory check, which names what
+// fits), --voxel and --margin.
+GridOptions gridOptionsFromArgs(const Args& args);
+
+// makeGridSpec after checking (limits.h) that the distance field on `path` fits the host's and
+// the device's memory, with extraHostBytesPerSample for what the command keeps per sample
+// beyond the field's own buffers. `option` ("--res" or "--voxel") is the one the advice names.
+GridSpec checkedGridSpec(const std::string& what, const Bounds& bounds, const GridOptions& options,
+                         const ComputePath& path, double extraHostBytesPerSample,
+                         const std::string& option);
 std::vector<OptionSpec> gridOptions();
 
 } // namespace gs::cli

@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include <unistd.h>
 
@@ -44,6 +45,31 @@ ComputePath chooseComputePath(const Args& args) {
     path.description = "CPU (" + whyNot + ")";
   }
   return path;
+}
+
+bool runGpuStage(ComputePath& path, const char* stage, const std::function<void()>& work) {
+  try {
+    if (const char* fake = std::getenv("GARMENTSKETCH_FAKE_GPU_ERROR")) {
+      if (std::strcmp(fake, "device-lost") == 0)
+        throw gpu::VulkanError(
+            "VK_ERROR_DEVICE_LOST injected by GARMENTSKETCH_FAKE_GPU_ERROR=device-lost",
+            VK_ERROR_DEVICE_LOST);
+      if (std::strcmp(fake, "out-of-device-memory") == 0)
+        throw gpu::VulkanError("VK_ERROR_OUT_OF_DEVICE_MEMORY injected by "
+                               "GARMENTSKETCH_FAKE_GPU_ERROR=out-of-device-memory",
+                               VK_ERROR_OUT_OF_DEVICE_MEMORY);
+    }
+    work();
+    return true;
+  } catch (const gpu::VulkanError& error) {
+    if (error.result() != VK_ERROR_DEVICE_LOST && error.result() != VK_ERROR_OUT_OF_DEVICE_MEMORY)
+      throw;
+    std::fprintf(stderr, "warning: the GPU stage '%s' failed (%s); running it on the CPU instead\n",
+                 stage, error.what());
+    path.gpu.reset(); // a lost device is not used again; the next stages take the CPU path
+    path.description = "CPU (after a GPU failure)";
+    return false;
+  }
 }
 
 OptionSpec bodyOption() {

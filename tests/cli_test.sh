@@ -51,7 +51,36 @@ expect 1 "mannequin: waist" -- "$exe" mannequin --waist 9 --out "$tmp/m.glb"
 expect 2 "--pose: 'sitting'" -- "$exe" mannequin --pose sitting --out "$tmp/m.glb"
 expect 0 "closed" -- "$exe" mannequin --preset female --out "$tmp/m.glb"
 expect 0 "closed" -- "$exe" info --body "$tmp/m.glb"
-expect 0 "GPU vs CPU field" -- "$exe" demo --res 32 --out-dir "$tmp/demo"
+demo=$("$exe" demo --res 32 --out-dir "$tmp/demo" 2>&1)
+if [ $? -eq 0 ] && grep -q "GPU vs CPU field" <<<"$demo"; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1))
+  echo "FAIL: demo, output:"
+  echo "$demo" | head -20
+fi
+# The demo's files read back with our own loader: every garment file holds the garment's
+# triangles as the demo reported them plus the mannequin's, and mannequin.glb the mannequin's.
+triangles_of() { "$exe" info --body "$1" 2>&1 | sed -nE 's/^body: [^,]*, ([0-9,]+) triangles.*/\1/p' | tr -d ,; }
+body_tris=$(sed -nE '0,/^body: mannequin, ([0-9,]+) triangles.*/s//\1/p' <<<"$demo" | tr -d ,)
+checked=0
+if [ -n "$body_tris" ] && [ "$(triangles_of "$tmp/demo/mannequin.glb")" = "$body_tris" ]; then
+  checked=$((checked + 1))
+else
+  echo "FAIL: mannequin.glb reads back with $(triangles_of "$tmp/demo/mannequin.glb") triangles, the demo made $body_tris"
+  failed=$((failed + 1))
+fi
+while read -r file tris; do
+  got=$(triangles_of "$file")
+  if [ "$got" = "$((tris + body_tris))" ]; then
+    checked=$((checked + 1))
+  else
+    echo "FAIL: $file reads back with $got triangles, want $tris (garment) + $body_tris (body)"
+    failed=$((failed + 1))
+  fi
+done < <(awk '$NF ~ /\.png$/ && $(NF-1) ~ /\.glb,$/ { f = $(NF-1); sub(/,$/, "", f); t = $2; gsub(/,/, "", t); print f, t }' <<<"$demo")
+# 1 mannequin + 8 outline + 8 profile examples
+[ "$checked" -ge 17 ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: only $checked demo files read back"; }
 expect 0 "usage: garmentsketch outline" -- "$exe" outline --help
 expect 2 "--sketch FILE.json is required" -- "$exe" outline --out "$tmp/g.glb"
 printf '{"format": "garmentsketch-sketch", "version": 1, "front": {"strokes": [[[0, 1], [0.1, nan]]]}}' >"$tmp/bad.json"
@@ -100,6 +129,57 @@ elif grep -q "^path: GPU" <<<"$out" && grep -q "^time on the gpu: threshold" <<<
 else
   failed=$((failed + 1))
   echo "FAIL: profile --gpu, output:"
+  echo "$out" | head -20
+fi
+
+# Outputs never overwrite an input, and no file is written twice.
+cp "$src/examples/skirt.json" "$tmp/in.json"
+expect 1 "in.json: is the input file .*in.json; refusing to overwrite an input" -- "$exe" outline --sketch "$tmp/in.json" --out "$tmp/in.json"
+expect 1 "refusing to overwrite an input" -- "$exe" outline --sketch "$tmp/in.json" --out "$tmp/g.glb" --png "$tmp/./in.json"
+ln -s "$tmp/m.glb" "$tmp/link.glb"
+expect 1 "link.glb: is the input file .*m.glb; refusing to overwrite an input" -- "$exe" sdf --body "$tmp/m.glb" --out "$tmp/link.glb"
+expect 1 "refusing to overwrite an input" -- "$exe" profile --design "$src/examples/profile/t_shirt.json" --body "$tmp/m.glb" --out "$tmp/m.glb"
+expect 1 "names the same file as the output .*p2.glb; each output needs its own path" -- "$exe" profile --design "$src/examples/profile/t_shirt.json" --out "$tmp/p2.glb" --obj "$tmp/p2.glb"
+cmp -s "$src/examples/skirt.json" "$tmp/in.json" && [ ! -e "$tmp/g.glb" ] && [ ! -e "$tmp/p2.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: an input changed or an output was written after a refusal"; }
+
+# Sizes whose buffers cannot fit are refused before allocation, naming the memory and what fits.
+expect 1 "grid: a [0-9]+ x [0-9]+ x [0-9]+ grid \(.* samples\) needs .* of host memory \(9 bytes a sample\), but .* is available; the finest grid that fits is --res [0-9]+" -- "$exe" sdf --res 100000 --cpu --out "$tmp/huge.nrrd"
+expect 1 "grid: .* needs .* of host memory .* --voxel [0-9.e-]+ or larger fits" -- "$exe" sdf --voxel 1e-5 --cpu --out "$tmp/huge.nrrd"
+expect 1 "grid: a [0-9]+ x [0-9]+ x [0-9]+ grid .* needs .* of host memory .* --voxel [0-9.e-]+ or larger fits" -- "$exe" profile --cpu --design "$src/examples/profile/t_shirt.json" --voxel 1e-5 --out "$tmp/huge.glb"
+expect 1 "sketch plane: [0-9]+ x [0-9]+ pixels .* is more than the limit of [0-9]+ pixels; --pixel [0-9.e-]+ or larger fits" -- "$exe" outline --cpu --sketch "$src/examples/skirt.json" --pixel 1e-6 --out "$tmp/huge.glb"
+expect 1 "grid: a [0-9]+ x [0-9]+ x [0-9]+ grid .* needs .* --voxel [0-9.e-]+ or larger fits" -- "$exe" outline --cpu --sketch "$src/examples/skirt.json" --voxel 1e-5 --out "$tmp/huge.glb"
+[ ! -e "$tmp/huge.nrrd" ] && [ ! -e "$tmp/huge.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: output left after a size refusal"; }
+
+# A device lost or out of device memory in a GPU stage falls back to the CPU with one warning
+# (forced with the test hook GARMENTSKETCH_FAKE_GPU_ERROR; skipped without a Vulkan device).
+out=$(GARMENTSKETCH_FAKE_GPU_ERROR=device-lost "$exe" sdf --res 24 --gpu --out "$tmp/lost.nrrd" 2>&1)
+if grep -q "no Vulkan" <<<"$out"; then
+  echo "skipped: GPU fallback (no Vulkan device)"
+elif [ "$(grep -c "^warning: the GPU stage 'sdf' failed (VK_ERROR_DEVICE_LOST.*); running it on the CPU instead" <<<"$out")" = 1 ] && grep -q "range:" <<<"$out" && cmp -s "$tmp/lost.nrrd" "$tmp/cpu.nrrd"; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1))
+  echo "FAIL: sdf GPU fallback, output:"
+  echo "$out" | head -20
+fi
+out=$(GARMENTSKETCH_FAKE_GPU_ERROR=out-of-device-memory "$exe" profile --gpu --design "$src/examples/profile/t_shirt.json" --voxel 0.03 --out "$tmp/p-lost.glb" 2>&1)
+if grep -q "no Vulkan" <<<"$out"; then
+  echo "skipped: profile GPU fallback (no Vulkan device)"
+elif [ "$(grep -c "^warning: the GPU stage" <<<"$out")" = 1 ] && grep -q "VK_ERROR_OUT_OF_DEVICE_MEMORY" <<<"$out" && grep -qE "garment 't-shirt': .* 4 openings, manifold" <<<"$out" && [ -s "$tmp/p-lost.glb" ]; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1))
+  echo "FAIL: profile GPU fallback, output:"
+  echo "$out" | head -20
+fi
+out=$(GARMENTSKETCH_FAKE_GPU_ERROR=device-lost "$exe" outline --gpu --sketch "$src/examples/skirt.json" --pixel 0.006 --voxel 0.03 --out "$tmp/o-lost.glb" 2>&1)
+if grep -q "no Vulkan" <<<"$out"; then
+  echo "skipped: outline GPU fallback (no Vulkan device)"
+elif [ "$(grep -c "^warning: the GPU stage" <<<"$out")" = 1 ] && grep -qE "garment 'skirt': .* 2 open boundary loops" <<<"$out" && [ -s "$tmp/o-lost.glb" ]; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1))
+  echo "FAIL: outline GPU fallback, output:"
   echo "$out" | head -20
 fi
 
