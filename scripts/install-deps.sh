@@ -8,6 +8,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   catch2 libglfw3-dev xvfb xauth xdotool
+  nodejs npm
 )
 
 missing=()

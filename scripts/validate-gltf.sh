@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Runs the examples (`garmentsketch demo`, and the mannequin as .glb and .gltf) and checks every
+# glTF they write with Khronos's glTF Validator, installed from the npm registry into
+# build-tools/npm (ignored by git; GLTF_VALIDATOR_DIR overrides the folder). Fails on any error.
+# Usage: scripts/validate-gltf.sh [BUILD_DIR]   (default build; needs garmentsketch built there)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+exe=$build/cli/garmentsketch
+modules=${GLTF_VALIDATOR_DIR:-build-tools/npm}
+version=2.0.0-dev.3.10
+if [ ! -x "$exe" ]; then
+  echo "validate-gltf: $exe is not built" >&2
+  exit 2
+fi
+if ! grep -qs "\"version\": \"$version\"" "$modules/node_modules/gltf-validator/package.json"; then
+  mkdir -p "$modules"
+  [ -f "$modules/package.json" ] || echo '{"private": true}' >"$modules/package.json"
+  npm install --prefix "$modules" --no-audit --no-fund --silent "gltf-validator@$version"
+fi
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+# The CPU path and a coarse field keep this to a few seconds; the garments are the same files
+# the demo always writes.
+"$exe" demo --cpu --res 32 --out-dir "$out/demo" >"$out/demo.log"
+"$exe" mannequin --out "$out/mannequin.gltf" >/dev/null
+"$exe" mannequin --preset male --pose apose --out "$out/mannequin_apose.glb" >/dev/null
+mapfile -t files < <(find "$out" -name '*.glb' -o -name '*.gltf' | sort)
+if [ "${#files[@]}" -lt 10 ]; then
+  echo "validate-gltf: only ${#files[@]} glTF files were written (see the demo output):" >&2
+  cat "$out/demo.log" >&2
+  exit 1
+fi
+node scripts/validate_gltf.mjs "$modules" "${files[@]}"
