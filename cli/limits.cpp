@@ -124,7 +124,8 @@ void checkGridFits(const std::string& what, const Bounds& bounds, const GridOpti
     if (needed <= double(side.available))
       continue;
     // The finest voxel that fits: samples fall as the voxel grows, so bisect in log space.
-    double budgetSamples = double(side.available) / side.perSample;
+    // makeGridSpec also refuses more than 2^31 samples, so the advice stays below that too.
+    double budgetSamples = std::min(double(side.available) / side.perSample, 2147483648.0);
     double longest = std::max(extent[0], std::max(extent[1], extent[2]));
     double lo = voxel, hi = longest; // lo does not fit; hi (2 samples an axis) is the coarsest
     for (int i = 0; i < 200 && hi / lo > 1.0 + 1e-9; ++i) {
