@@ -24,6 +24,13 @@ std::string readWholeFile(const std::string& path) {
   in.seekg(0, std::ios::beg);
   if (size < 0)
     throw InputError(path + ": cannot read the file");
+  // Checked before the allocation: glTF addresses at most 4 GiB, and an OBJ that large would
+  // need several times its size in memory once parsed.
+  constexpr uint64_t kMaxFileBytes = (uint64_t(1) << 32) - 1;
+  if (uint64_t(size) > kMaxFileBytes)
+    throw InputError(path + ": the file is " + std::to_string(uint64_t(size)) +
+                     " bytes; files up to 4 GiB (" + std::to_string(kMaxFileBytes) +
+                     " bytes) are read");
   std::string bytes(size_t(size), '\0');
   if (size > 0 && !in.read(bytes.data(), size))
     throw InputError(path + ": cannot read the file");

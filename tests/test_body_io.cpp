@@ -3,6 +3,7 @@
 // and every fault a loader reports, each with the words of its message.
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 
@@ -704,6 +705,14 @@ TEST_CASE("glTF limits: JSON nesting, deep node chains, accessors without data",
         FAIL("wrong parent joint");
       }
     CHECK(body.joints.back().position.y == Approx(depth * 0.0001).epsilon(1e-3));
+  }
+  SECTION("a file over 4 GiB is refused before it is read") {
+    // A sparse file: 5 GiB long, no disk blocks.
+    std::string big = folder.file("big.glb");
+    writeFile(big, "glTF");
+    std::filesystem::resize_file(big, uintmax_t(5) << 30);
+    checkMessage(loadError(big), big,
+                 "the file is 5368709120 bytes; files up to 4 GiB (4294967295 bytes) are read");
   }
   SECTION("an accessor without a bufferView is bounded") {
     std::string text =
