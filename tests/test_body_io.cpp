@@ -770,6 +770,9 @@ TEST_CASE("OBJ faults name the line", "[body_io]") {
                "line 3: vertex 3 has a non-finite coordinate 'nan'");
   checkMessage(objError("v 0 0 0\nv 1 0 0\nv 0 inf 0\n"), path,
                "line 3: vertex 3 has a non-finite");
+  // A number too large for a float is named, not turned into infinity.
+  checkMessage(objError("v 0 0 0\nv 1 0 1e39\n"), path,
+               "line 2: vertex coordinate '1e39' is out of float range");
   checkMessage(objError(eight + "f 1/x 2 3\n"), path, "line 9: malformed face corner '1/x'");
   checkMessage(objError(eight + "f 1 2\n"), path, "line 9: face has 2 corners, needs at least 3");
   checkMessage(objError(eight), path, "no faces");

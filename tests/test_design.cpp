@@ -117,6 +117,10 @@ TEST_CASE("bad designs are refused, each naming what and where") {
   CHECK(errorOf("{\"format\": \"garmentsketch-design\", \"version\": 1, \"garments\": [{\"name\": "
                 "\"g\", \"strokes\": {\"body\": [[[0.2, nan]]]}}]}")
             .rfind("d.json: not valid JSON", 0) == 0);
+  // A version too large for any integer type is a number like any other, named as it reads.
+  CHECK(errorOf(R"({"format": "garmentsketch-design", "version": 99999999999999999999999, )"
+                R"("garments": []})") ==
+        "d.json: version 9.999999999999999e+22 is not supported (this build reads 1)");
   CHECK(errorOf(R"({"format": "garmentsketch-sketch", "version": 1, "garments": []})") ==
         "d.json: format \"garmentsketch-sketch\" is not \"garmentsketch-design\"");
   CHECK(errorOf(designWith(R"({"name": "a", "strokes": {"body": [[[0.2, 0.01], [0.5, 0.1]]]}},

@@ -147,6 +147,12 @@ TEST_CASE("sketch: size limits are enforced before anything large is built") {
   points += "]";
   CHECK_THROWS_WITH(parseSketch(withFront("[" + points + "]"), "big.json"),
                     "big.json: front stroke 0 has 100001 points; the limit is 100000");
+  // More strokes than a view may hold: refused by count, before the strokes are checked.
+  std::string strokes = "[[0, 0], [0, 1]]";
+  for (size_t i = 1; i <= SketchLimits::kMaxStrokes; ++i)
+    strokes.append(", [[0, 0], [0, 1]]");
+  CHECK_THROWS_WITH(parseSketch(withFront("[" + strokes + "]"), "many.json"),
+                    "many.json: front view has 10001 strokes; the limit is 10000");
 }
 
 TEST_CASE("sketch: the writer refuses what the reader would, naming the point") {
