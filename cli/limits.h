@@ -29,18 +29,19 @@ struct GridCost {
 // floating point without makeGridSpec's limits (so a huge request cannot overflow).
 void estimateGridDims(const Bounds& bounds, const GridOptions& options, double dims[3]);
 
-// Throws InputError when the grid's buffers would not fit: "<what>: a 100000 x 43480 x 26090
-// grid (1.1e+14 samples) needs 1.0 PiB of host memory (9 bytes a sample), but 5.2 GiB is
-// available; the finest grid that fits is --res 830 (voxel 2.8 mm)". `option` is the one the
-// user sets ("--res" or "--voxel"), so the advice names it.
+// Throws InputError when the grid's buffers would not fit: "<what>: a 100000 x 93284 x 38056
+// grid (3.6e+14 samples) needs 2.8 PiB of host memory (9 bytes a sample), but 22 GiB is
+// available; the finest grid that fits is --res 1821 (voxel 1.4 mm)" (or "--voxel 0.0013 or
+// larger fits"). `option` is the one the user sets ("--res" or "--voxel"), so the advice names
+// it; the advice also stays within makeGridSpec's 2^31 samples.
 void checkGridFits(const std::string& what, const Bounds& bounds, const GridOptions& options,
                    const GridCost& cost, const std::string& option);
 
 // Throws InputError when a width x height pixel grid at `pixel` metres has more than maxPixels
-// pixels or needs more host memory than there is: "<what>: a 1700000 x 1000000 pixel sketch
-// plane (1.7e+12 pixels at pixel 1e-06 m) needs 250 TiB of host memory (160 bytes a pixel), but
-// 5.2 GiB is available; --pixel 0.0011 or larger fits", or "... is more than the limit of
-// 67108864 pixels; --pixel 0.00025 or larger fits".
+// pixels (0: no such limit) or needs more host memory than hostBytes (0: unchecked):
+// "<what>: 599527 x 683817 pixels (4.1e+11 pixels at pixel 1e-06 m) is more than the limit of
+// 67108864 pixels; --pixel 7.9e-05 or larger fits", or "... needs 250 TiB of host memory (1024
+// bytes a pixel), but 22 GiB is available; --pixel 0.0011 or larger fits".
 void checkPixelsFit(const std::string& what, double width, double height, double pixel,
                     double bytesPerPixel, uint64_t hostBytes, size_t maxPixels);
 
