@@ -291,6 +291,87 @@ void checkJsonNesting(const std::string& path, std::string_view text) {
   }
 }
 
+// tinygltf quietly drops an index or size that is not a JSON integer in its range (so
+// "byteOffset": -1 read as 0 and "mode": 1e23 as TRIANGLES), and a value beyond 2^53 has no
+// exact double. So every count, offset and size the loader uses must be an integer in
+// [0, 2^32 - 1], every index (tinygltf keeps them as int) one in [0, 2^31 - 1], and mode one in
+// [0, 6]; anything else is named.
+void checkJsonIntegers(const std::string& path, const Json& root) {
+  auto check = [&](const Json& value, const std::string& where, uint64_t hi) {
+    bool ok = false;
+    if (value.is_number_unsigned())
+      ok = value.get<uint64_t>() <= hi;
+    else if (value.is_number_integer())
+      ok = value.get<int64_t>() >= 0 && uint64_t(value.get<int64_t>()) <= hi;
+    // A float, even 2.0, is refused too: tinygltf would drop it as it drops a string.
+    if (!ok)
+      throw InputError(path + ": " + where + " = " + oneLine(value.dump()) +
+                       " is not an integer in [0, " + std::to_string(hi) + "]");
+  };
+  constexpr uint64_t kU32 = 0xFFFFFFFFu, kIndex = 0x7FFFFFFFu;
+  auto limitOf = [&](const std::string& name) {
+    return name == "byteOffset" || name == "byteLength" || name == "byteStride" || name == "count"
+               ? kU32
+               : kIndex;
+  };
+  auto fields = [&](const char* list, std::initializer_list<const char*> names,
+                    const char* arrayName = nullptr) {
+    auto items = root.find(list);
+    if (items == root.end() || !items->is_array())
+      return;
+    for (size_t i = 0; i < items->size(); ++i) {
+      const Json& item = (*items)[i];
+      if (!item.is_object())
+        continue;
+      std::string where = std::string(list) + "[" + std::to_string(i) + "].";
+      for (const char* name : names) {
+        auto value = item.find(name);
+        if (value != item.end())
+          check(*value, where + name, limitOf(name));
+      }
+      if (arrayName) {
+        auto array = item.find(arrayName);
+        if (array != item.end() && array->is_array())
+          for (size_t k = 0; k < array->size(); ++k)
+            check((*array)[k], where + arrayName + "[" + std::to_string(k) + "]", kIndex);
+      }
+    }
+  };
+  fields("accessors", {"bufferView", "byteOffset", "componentType", "count"});
+  fields("bufferViews", {"buffer", "byteOffset", "byteLength", "byteStride"});
+  fields("buffers", {"byteLength"});
+  fields("nodes", {"mesh", "skin"}, "children");
+  fields("scenes", {}, "nodes");
+  fields("skins", {"inverseBindMatrices", "skeleton"}, "joints");
+  auto scene = root.find("scene");
+  if (scene != root.end())
+    check(*scene, "scene", kIndex);
+  auto meshes = root.find("meshes");
+  if (meshes != root.end() && meshes->is_array())
+    for (size_t m = 0; m < meshes->size(); ++m) {
+      const Json& mesh = (*meshes)[m];
+      auto primitives = mesh.is_object() ? mesh.find("primitives") : mesh.end();
+      if (primitives == mesh.end() || !primitives->is_array())
+        continue;
+      for (size_t p = 0; p < primitives->size(); ++p) {
+        const Json& primitive = (*primitives)[p];
+        if (!primitive.is_object())
+          continue;
+        std::string where =
+            "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "].";
+        for (const char* name : {"indices", "material", "mode"}) {
+          auto value = primitive.find(name);
+          if (value != primitive.end())
+            check(*value, where + name, name == std::string("mode") ? 6 : kIndex);
+        }
+        auto attributes = primitive.find("attributes");
+        if (attributes != primitive.end() && attributes->is_object())
+          for (auto a = attributes->begin(); a != attributes->end(); ++a)
+            check(a.value(), where + "attributes." + a.key(), kIndex);
+      }
+    }
+}
+
 // Parses the JSON (to report malformed JSON in one line) and checks every buffer and image URI.
 void checkJson(const std::string& path, std::string_view text) {
   checkJsonNesting(path, text);
@@ -306,6 +387,7 @@ void checkJson(const std::string& path, std::string_view text) {
   }
   if (!root.is_object())
     throw InputError(path + ": malformed JSON: the top level is not an object");
+  checkJsonIntegers(path, root);
   // Extensions that change where the geometry is: without them the accessors would be read wrong.
   auto required = root.find("extensionsRequired");
   if (required != root.end() && required->is_array())

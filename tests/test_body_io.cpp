@@ -539,6 +539,9 @@ TEST_CASE("glTF faults name the file and the item", "[body_io]") {
                  "bufferView 0: byteOffset 0 + byteLength 400 is past the end of buffer 0");
     gltf = TestGltf();
     gltf.positionCount = 1000000000000; // a count whose byte size would overflow 32 bits
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "accessors[0].count = 1000000000000 is not an integer in [0, 4294967295]");
+    gltf.positionCount = 4000000000; // fits the JSON check, not the bufferView
     checkMessage(gltfError(folder, gltf), gltfPath, "accessor 0: byteOffset 0 + count");
   }
   SECTION("index past the vertex count") {
@@ -705,6 +708,32 @@ TEST_CASE("glTF limits: JSON nesting, deep node chains, accessors without data",
         FAIL("wrong parent joint");
       }
     CHECK(body.joints.back().position.y == Approx(depth * 0.0001).epsilon(1e-3));
+  }
+  SECTION("giant, negative and fractional numbers where an index or size belongs") {
+    // tinygltf would drop each of these silently (byteOffset -1 read as 0, mode 1e23 as
+    // TRIANGLES, a child index past int as no child); they are named instead.
+    TestGltf gltf;
+    gltf.extra = R"(,"extensionsUsed":[])";
+    gltf.nodes = R"([{"mesh":0,"children":[3000000000]}])";
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "nodes[0].children[0] = 3000000000 is not an integer in [0, 2147483647]");
+    gltf.nodes = R"([{"mesh":1e300}])";
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "nodes[0].mesh = 1e+300 is not an integer in [0, 2147483647]");
+    gltf.nodes = R"([{"mesh":0.5}])";
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "nodes[0].mesh = 0.5 is not an integer in [0, 2147483647]");
+    gltf = TestGltf();
+    gltf.mode = -1;
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "meshes[0].primitives[0].mode = -1 is not an integer in [0, 6]");
+    gltf = TestGltf();
+    gltf.sceneNodes = "[18446744073709551616]";
+    checkMessage(gltfError(folder, gltf), gltfPath, "scenes[0].nodes[0] = 1.8446744073709552e+19");
+    gltf = TestGltf();
+    gltf.nodes = R"([{"mesh":0.0}])"; // tinygltf would drop even 2.0, losing the mesh
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "nodes[0].mesh = 0.0 is not an integer in [0, 2147483647]");
   }
   SECTION("a file over 4 GiB is refused before it is read") {
     // A sparse file: 5 GiB long, no disk blocks.
