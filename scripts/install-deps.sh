@@ -11,6 +11,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   catch2 libglfw3-dev libmeshoptimizer-dev xvfb xauth xdotool
+  nodejs npm
 )
 if [ "${1:-}" = "--peers" ]; then
   packages+=(python3 python3-numpy python3-vtk9 python3-openvdb)

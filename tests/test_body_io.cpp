@@ -3,6 +3,7 @@
 // and every fault a loader reports, each with the words of its message.
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 
@@ -538,6 +539,9 @@ TEST_CASE("glTF faults name the file and the item", "[body_io]") {
                  "bufferView 0: byteOffset 0 + byteLength 400 is past the end of buffer 0");
     gltf = TestGltf();
     gltf.positionCount = 1000000000000; // a count whose byte size would overflow 32 bits
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "accessors[0].count = 1000000000000 is not an integer in [0, 4294967295]");
+    gltf.positionCount = 4000000000; // fits the JSON check, not the bufferView
     checkMessage(gltfError(folder, gltf), gltfPath, "accessor 0: byteOffset 0 + count");
   }
   SECTION("index past the vertex count") {
@@ -660,6 +664,97 @@ TEST_CASE("glTF faults name the file and the item", "[body_io]") {
   }
 }
 
+TEST_CASE("glTF limits: JSON nesting, deep node chains, accessors without data", "[body_io]") {
+  TempFolder folder;
+  std::string gltfPath = folder.file("body.gltf");
+  SECTION("JSON nesting is bounded before tinygltf's recursive value parser runs") {
+    TestGltf gltf;
+    gltf.extra = ",\"extras\":" + std::string(60, '[') + std::string(60, ']');
+    CHECK(gltfError(folder, gltf).empty()); // 61 levels with the top-level object: allowed
+    gltf.extra = ",\"extras\":" + std::string(100000, '[') + std::string(100000, ']');
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "JSON nests arrays and objects deeper than 64 levels (at byte");
+    // Brackets inside strings do not count.
+    gltf.extra = ",\"extras\":{\"s\":\"" + std::string(1000, '[') + "\\\"\"}";
+    CHECK(gltfError(folder, gltf).empty());
+  }
+  SECTION("a chain of 20000 nested joints loads with every parent right") {
+    // Each joint node is the only child of the one before; a reader that walks up to find each
+    // joint's parent joint is quadratic in the depth, one that recurses overflows its stack.
+    const int depth = 20000;
+    std::string nodes = "[{\"mesh\":0,\"skin\":0}";
+    std::string joints;
+    // Built with append: GCC 12 warns falsely (-Wrestrict) on a chain of string operator+.
+    for (int i = 0; i < depth; ++i) {
+      nodes.append(",{\"name\":\"j").append(std::to_string(i));
+      nodes.append("\",\"translation\":[0,0.0001,0]");
+      if (i + 1 < depth)
+        nodes.append(",\"children\":[").append(std::to_string(i + 2)).append("]");
+      nodes.append("}");
+      joints.append(i ? "," : "").append(std::to_string(i + 1));
+    }
+    nodes += "]";
+    TestGltf gltf;
+    gltf.nodes = nodes;
+    gltf.sceneNodes = "[0,1]";
+    gltf.extra = ",\"skins\":[{\"joints\":[" + joints + "]}]";
+    writeFile(gltfPath, gltf.text());
+    gs::Body body = gs::loadBody(gltfPath);
+    REQUIRE(body.joints.size() == size_t(depth));
+    CHECK(body.joints[0].parent == -1);
+    for (int i = 1; i < depth; ++i)
+      if (body.joints[size_t(i)].parent != i - 1) {
+        CAPTURE(i, body.joints[size_t(i)].parent);
+        FAIL("wrong parent joint");
+      }
+    CHECK(body.joints.back().position.y == Approx(depth * 0.0001).epsilon(1e-3));
+  }
+  SECTION("giant, negative and fractional numbers where an index or size belongs") {
+    // tinygltf would drop each of these silently (byteOffset -1 read as 0, mode 1e23 as
+    // TRIANGLES, a child index past int as no child); they are named instead.
+    TestGltf gltf;
+    gltf.extra = R"(,"extensionsUsed":[])";
+    gltf.nodes = R"([{"mesh":0,"children":[3000000000]}])";
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "nodes[0].children[0] = 3000000000 is not an integer in [0, 2147483647]");
+    gltf.nodes = R"([{"mesh":1e300}])";
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "nodes[0].mesh = 1e+300 is not an integer in [0, 2147483647]");
+    gltf.nodes = R"([{"mesh":0.5}])";
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "nodes[0].mesh = 0.5 is not an integer in [0, 2147483647]");
+    gltf = TestGltf();
+    gltf.mode = -1;
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "meshes[0].primitives[0].mode = -1 is not an integer in [0, 6]");
+    gltf = TestGltf();
+    gltf.sceneNodes = "[18446744073709551616]";
+    checkMessage(gltfError(folder, gltf), gltfPath, "scenes[0].nodes[0] = 1.8446744073709552e+19");
+    gltf = TestGltf();
+    gltf.nodes = R"([{"mesh":0.0}])"; // tinygltf would drop even 2.0, losing the mesh
+    checkMessage(gltfError(folder, gltf), gltfPath,
+                 "nodes[0].mesh = 0.0 is not an integer in [0, 2147483647]");
+  }
+  SECTION("a file over 4 GiB is refused before it is read") {
+    // A sparse file: 5 GiB long, no disk blocks.
+    std::string big = folder.file("big.glb");
+    writeFile(big, "glTF");
+    std::filesystem::resize_file(big, uintmax_t(5) << 30);
+    checkMessage(loadError(big), big,
+                 "the file is 5368709120 bytes; files up to 4 GiB (4294967295 bytes) are read");
+  }
+  SECTION("an accessor without a bufferView is bounded") {
+    std::string text =
+        R"({"asset":{"version":"2.0"},"nodes":[{"mesh":0}],"meshes":[{"primitives":[)"
+        R"({"attributes":{"POSITION":0}}]}],"accessors":[{"componentType":5126,)"
+        R"("count":6000000,"type":"VEC3"}]})";
+    writeFile(gltfPath, text);
+    checkMessage(loadError(gltfPath), gltfPath,
+                 "accessor 0: count 6000000 of VEC3 is too large for an accessor without a "
+                 "bufferView (at most 5592405)");
+  }
+}
+
 TEST_CASE("OBJ reads polygons, negative indices and every corner form", "[body_io]") {
   TempFolder folder;
   std::string path = folder.file("shape.OBJ");
@@ -704,6 +799,9 @@ TEST_CASE("OBJ faults name the line", "[body_io]") {
                "line 3: vertex 3 has a non-finite coordinate 'nan'");
   checkMessage(objError("v 0 0 0\nv 1 0 0\nv 0 inf 0\n"), path,
                "line 3: vertex 3 has a non-finite");
+  // A number too large for a float is named, not turned into infinity.
+  checkMessage(objError("v 0 0 0\nv 1 0 1e39\n"), path,
+               "line 2: vertex coordinate '1e39' is out of float range");
   checkMessage(objError(eight + "f 1/x 2 3\n"), path, "line 9: malformed face corner '1/x'");
   checkMessage(objError(eight + "f 1 2\n"), path, "line 9: face has 2 corners, needs at least 3");
   checkMessage(objError(eight), path, "no faces");
