@@ -171,6 +171,17 @@ VkInstance createInstance(bool validation, bool debugUtils, Context::MessageLog*
   for (const std::string& name : extra)
     extensions.push_back(name.c_str());
   VkDebugUtilsMessengerCreateInfoEXT messenger = messengerInfo(log);
+  // With validation, synchronization validation too (missing or wrong barriers between
+  // dispatches, copies and draws): VK_EXT_validation_features, which the layer provides.
+  const VkValidationFeatureEnableEXT enables[] = {
+      VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+  auto features = vkStruct<VkValidationFeaturesEXT>(VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT);
+  features.enabledValidationFeatureCount = 1;
+  features.pEnabledValidationFeatures = enables;
+  if (validation) {
+    extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+    messenger.pNext = &features;
+  }
   auto info = vkStruct<VkInstanceCreateInfo>(VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO);
   info.pNext = validation ? &messenger : nullptr; // also reports instance creation itself
   info.pApplicationInfo = &app;

@@ -205,3 +205,27 @@ TEST_CASE("the validation layer reports misuse and the helper sees it", "[vulkan
   other->clearValidationMessages();
   CHECK(other->validationMessages().empty());
 }
+
+TEST_CASE("synchronization validation reports a missing barrier", "[vulkan]") {
+  test::GpuTestContext gpu; // this case's own context stays clean
+  if (!gpu)
+    return;
+  std::unique_ptr<Context> other = test::makeTestContext();
+  REQUIRE(other);
+  // A fill and a dispatch writing the same buffer with no barrier between them: a write after
+  // write hazard that only synchronization validation sees.
+  Program program(*other, fillSequenceProgram());
+  Buffer values = other->createBuffer(256 * 4, MemoryKind::DeviceLocal, "values");
+  CommandBatch batch(*other);
+  batch.fill(values, 0u);
+  FillSequencePush push{256, 1, 0, 0};
+  batch.dispatch(program, {{values}}, push, glm::uvec3(256, 1, 1));
+  batch.submit();
+  std::vector<std::string> messages = other->validationMessages();
+  bool hazard = false;
+  for (const std::string& m : messages)
+    hazard |= m.find("SYNC-HAZARD") != std::string::npos;
+  CAPTURE(messages.size());
+  CHECK(hazard);
+  other->clearValidationMessages();
+}
