@@ -11,8 +11,12 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   catch2 libglfw3-dev libmeshoptimizer-dev xvfb xauth xdotool
-  nodejs npm
 )
+# Node.js and npm run Khronos's glTF Validator in CI (scripts/validate-gltf.sh); a machine that
+# already has them (from Debian or elsewhere) keeps its own.
+if ! command -v node > /dev/null 2>&1 || ! command -v npm > /dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 if [ "${1:-}" = "--peers" ]; then
   packages+=(python3 python3-numpy python3-vtk9 python3-openvdb)
 fi
