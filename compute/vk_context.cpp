@@ -11,6 +11,14 @@ namespace gs::gpu {
 namespace {
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+// Synchronization validation leaks a few hundred KB from a module it unloads before exit, which
+// LeakSanitizer reports and no suppression can name; so the AddressSanitizer build (CI's second
+// run) keeps to core validation, and the plain build (the first run, and users) has both.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSynchronizationValidation = false;
+#else
+constexpr bool kSynchronizationValidation = true;
+#endif
 constexpr uint32_t kRequiredApi = VK_API_VERSION_1_2;
 
 std::string versionString(uint32_t v) {
@@ -178,7 +186,7 @@ VkInstance createInstance(bool validation, bool debugUtils, Context::MessageLog*
   auto features = vkStruct<VkValidationFeaturesEXT>(VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT);
   features.enabledValidationFeatureCount = 1;
   features.pEnabledValidationFeatures = enables;
-  if (validation) {
+  if (validation && kSynchronizationValidation) {
     extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
     messenger.pNext = &features;
   }

@@ -207,6 +207,10 @@ TEST_CASE("the validation layer reports misuse and the helper sees it", "[vulkan
 }
 
 TEST_CASE("synchronization validation reports a missing barrier", "[vulkan]") {
+#if defined(__SANITIZE_ADDRESS__)
+  WARN("skipped: the AddressSanitizer build runs core validation only (compute/vk_context.cpp)");
+  return;
+#endif
   test::GpuTestContext gpu; // this case's own context stays clean
   if (!gpu)
     return;
