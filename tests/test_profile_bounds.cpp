@@ -15,34 +15,17 @@
 #include "mannequin.h"
 #include "marching_cubes.h"
 #include "profile.h"
+#include "profile_examples.h"
 #include "sdf.h"
 
 using namespace gs;
 
 namespace {
 
-struct Example {
-  std::string name;
-  Design design;
-};
+using Example = test::ProfileExample;
 
 std::vector<Example> examples() {
-  std::vector<Example> out;
-  for (const char* name : {"long_sleeved_shirt", "t_shirt", "tank_top", "shorts", "trousers",
-                           "dress", "robe", "layered_outfit"})
-    out.push_back(
-        {name, readDesign(std::string(GS_SOURCE_DIR) + "/examples/profile/" + name + ".json")});
-  // Beyond the examples: one sleeve only (the other side sleeveless, cut at its shoulder plane),
-  // and a body axis with two separate strokes (a top and a band at the knees).
-  Example oneShoulder = out[0];
-  oneShoulder.name = "one_shoulder";
-  oneShoulder.design.garments[0].strokes[2].clear();
-  out.push_back(oneShoulder);
-  Example twoStrokes = out[1];
-  twoStrokes.name = "two_body_strokes";
-  twoStrokes.design.garments[0].strokes[0].push_back({{0.25f, 0.02f}, {0.3f, 0.03f}});
-  out.push_back(twoStrokes);
-  return out;
+  return test::profileExamples();
 }
 
 ScalarField mannequinField(const Body& body, const std::vector<Example>& list, float voxel) {

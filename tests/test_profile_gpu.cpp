@@ -14,6 +14,7 @@
 #include "gpu_test_util.h"
 #include "mannequin.h"
 #include "profile.h"
+#include "profile_examples.h"
 #include "profile_gpu.h"
 #include "sdf.h"
 
@@ -23,27 +24,10 @@ namespace {
 
 constexpr float kVoxel = 0.03f;
 
-struct Example {
-  std::string name;
-  Design design;
-};
+using Example = test::ProfileExample;
 
 std::vector<Example> examples() {
-  std::vector<Example> out;
-  for (const char* name : {"long_sleeved_shirt", "t_shirt", "tank_top", "shorts", "trousers",
-                           "dress", "robe", "layered_outfit"})
-    out.push_back(
-        {name, readDesign(std::string(GS_SOURCE_DIR) + "/examples/profile/" + name + ".json")});
-  // Beyond the examples, for the GPU's work bound: one sleeve only, and two body strokes.
-  Example oneShoulder = out[0];
-  oneShoulder.name = "one_shoulder";
-  oneShoulder.design.garments[0].strokes[2].clear();
-  out.push_back(oneShoulder);
-  Example twoStrokes = out[1];
-  twoStrokes.name = "two_body_strokes";
-  twoStrokes.design.garments[0].strokes[0].push_back({{0.25f, 0.02f}, {0.3f, 0.03f}});
-  out.push_back(twoStrokes);
-  return out;
+  return test::profileExamples();
 }
 
 // The mannequin's distance field on one grid with room for every example.

@@ -13,14 +13,6 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   bool glb = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
   std::string path = gs::fuzz::writeInput(data, size, glb ? "fuzz.glb" : "fuzz.gltf");
-  try {
-    gs::Body body = gs::loadBody(path);
-    if (body.mesh.indices.empty() || body.mesh.indices.size() % 3 != 0)
-      std::abort();
-    for (uint32_t index : body.mesh.indices)
-      if (index >= body.mesh.positions.size())
-        std::abort();
-  } catch (const gs::InputError&) {
-  }
+  gs::fuzz::checkBodyFile(path);
   return 0;
 }

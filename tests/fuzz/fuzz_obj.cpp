@@ -11,14 +11,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string path = gs::fuzz::writeInput(data, size, "fuzz.obj");
-  try {
-    gs::Body body = gs::loadBody(path);
-    if (body.mesh.indices.empty() || body.mesh.indices.size() % 3 != 0)
-      std::abort();
-    for (uint32_t index : body.mesh.indices)
-      if (index >= body.mesh.positions.size())
-        std::abort();
-  } catch (const gs::InputError&) {
-  }
+  gs::fuzz::checkBodyFile(path);
   return 0;
 }

@@ -4,11 +4,15 @@
 // a crash) reach libFuzzer as a finding.
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include <unistd.h>
+
+#include "body_io.h"
+#include "error.h"
 
 namespace gs::fuzz {
 
@@ -32,6 +36,20 @@ inline std::string writeInput(const uint8_t* data, size_t size, const std::strin
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
   return path;
+}
+
+// Loads the body file at `path`: a bad file must be an InputError, and a loaded body must have
+// whole triangles whose indices are all in range; anything else aborts (a finding).
+inline void checkBodyFile(const std::string& path) {
+  try {
+    Body body = loadBody(path);
+    if (body.mesh.indices.empty() || body.mesh.indices.size() % 3 != 0)
+      std::abort();
+    for (uint32_t index : body.mesh.indices)
+      if (index >= body.mesh.positions.size())
+        std::abort();
+  } catch (const InputError&) {
+  }
 }
 
 } // namespace gs::fuzz
