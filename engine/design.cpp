@@ -13,90 +13,27 @@
 #include <nlohmann/json.hpp>
 
 #include "error.h"
+#include "file_util.h"
+#include "json_input.h"
 
 namespace gs {
 
-using nlohmann::json;
+using json = json_input::Json;
+using json_input::checkFields;
+using json_input::readNumber;
+using json_input::showNumber;
+using json_input::typeOf;
 
 namespace {
 
 constexpr const char* kFormat = "garmentsketch-design";
 constexpr int kVersion = 1;
 
-std::string showNumber(double v) {
-  if (std::isnan(v))
-    return "nan";
-  if (std::isinf(v))
-    return v > 0 ? "inf" : "-inf";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", v);
-  return buffer;
-}
-
 // A float limit as written in the source ("0.05", not "0.0500000007").
 std::string showLimit(float v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%g", double(v));
   return buffer;
-}
-
-std::string typeOf(const json& value) {
-  std::string name = value.type_name();
-  return (name == "array" || name == "object" ? "an " : "a ") + name;
-}
-
-std::string jsonMessage(const json::exception& e) {
-  std::string message = e.what();
-  size_t bracket = message.find("] ");
-  if (message.rfind("[json.exception", 0) == 0 && bracket != std::string::npos)
-    message = message.substr(bracket + 2);
-  return message;
-}
-
-void checkNesting(const std::string& text, const std::string& source) {
-  int depth = 0;
-  bool inString = false, escaped = false;
-  for (char c : text) {
-    if (inString) {
-      if (escaped)
-        escaped = false;
-      else if (c == '\\')
-        escaped = true;
-      else if (c == '"')
-        inString = false;
-      continue;
-    }
-    if (c == '"')
-      inString = true;
-    else if (c == '[' || c == '{') {
-      if (++depth > DesignLimits::kMaxNesting)
-        throw InputError(source + ": arrays and objects are nested more than " +
-                         std::to_string(DesignLimits::kMaxNesting) + " levels deep");
-    } else if (c == ']' || c == '}')
-      --depth;
-  }
-}
-
-void checkFields(const json& object, std::initializer_list<const char*> allowed,
-                 const std::string& where) {
-  for (auto it = object.begin(); it != object.end(); ++it) {
-    bool known = false;
-    std::string list;
-    for (const char* name : allowed) {
-      known = known || it.key() == name;
-      list += list.empty() ? name : std::string(", ") + name;
-    }
-    if (!known)
-      throw InputError(where + "unknown field \"" + it.key() + "\" (expected " + list + ")");
-  }
-}
-
-double readNumber(const json& value, const std::string& where) {
-  if (value.is_null())
-    throw InputError(where + " is null, expected a number (JSON has no nan or infinity)");
-  if (!value.is_number())
-    throw InputError(where + " is " + typeOf(value) + ", expected a number");
-  return value.get<double>();
 }
 
 glm::vec3 readPoint3(const json& value, const std::string& where) {
@@ -347,16 +284,8 @@ ProfileStroke makeFunctionOfT(const std::vector<ProfilePoint>& drawn, const std:
 }
 
 Design parseDesign(const std::string& text, const std::string& source) {
-  if (text.size() > DesignLimits::kMaxFileBytes)
-    throw InputError(source + ": " + std::to_string(text.size()) + " bytes; the limit is " +
-                     std::to_string(DesignLimits::kMaxFileBytes));
-  checkNesting(text, source);
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(source + ": not valid JSON: " + jsonMessage(e));
-  }
+  json root =
+      json_input::parse(text, source, DesignLimits::kMaxFileBytes, DesignLimits::kMaxNesting);
   std::string where = source + ": ";
   if (!root.is_object())
     throw InputError(where + "the top level is " + typeOf(root) + ", expected an object");
@@ -408,22 +337,7 @@ Design parseDesign(const std::string& text, const std::string& source) {
 }
 
 Design readDesign(const std::string& path) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error))
-    throw InputError(path + ": no such file");
-  auto size = std::filesystem::file_size(path, error);
-  if (error)
-    throw InputError(path + ": cannot read: " + error.message());
-  if (size > DesignLimits::kMaxFileBytes)
-    throw InputError(path + ": " + std::to_string(size) + " bytes; the limit is " +
-                     std::to_string(DesignLimits::kMaxFileBytes));
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path + ": cannot open");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad())
-    throw InputError(path + ": read failed");
-  return parseDesign(text, path);
+  return parseDesign(readTextFile(path, DesignLimits::kMaxFileBytes), path);
 }
 
 } // namespace gs

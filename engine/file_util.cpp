@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <system_error>
 
 #include <unistd.h>
@@ -11,6 +12,25 @@
 namespace gs {
 
 namespace fs = std::filesystem;
+
+std::string readTextFile(const std::string& path, size_t maxBytes) {
+  std::error_code error;
+  if (!fs::is_regular_file(path, error))
+    throw InputError(path + ": no such file");
+  auto size = fs::file_size(path, error);
+  if (error)
+    throw InputError(path + ": cannot read: " + error.message());
+  if (size > maxBytes)
+    throw InputError(path + ": " + std::to_string(size) + " bytes; the limit is " +
+                     std::to_string(maxBytes));
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError(path + ": cannot open");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad())
+    throw InputError(path + ": read failed");
+  return text;
+}
 
 void createParentFolders(const std::string& path) {
   fs::path parent = fs::path(path).parent_path();

@@ -1,6 +1,7 @@
 #pragma once
 // Safe file output: every writer goes through writeFileAtomically so a crash or a full disk never
 // leaves a half-written file, and an existing file is replaced only once the new one is complete.
+#include <cstddef>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -12,6 +13,10 @@ namespace gs {
 // Throws InputError naming the path if the folder is missing or the write or rename fails;
 // the temporary file is removed on any failure.
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+// The whole file as text. Throws InputError "<path>: no such file", "<path>: N bytes; the limit
+// is M", "<path>: cannot open" or "<path>: read failed".
+std::string readTextFile(const std::string& path, size_t maxBytes);
 
 // Creates the parent folders of path if they do not exist.
 void createParentFolders(const std::string& path);

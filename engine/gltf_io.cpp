@@ -24,6 +24,7 @@
 #include "body_io.h"
 #include "error.h"
 #include "file_util.h"
+#include "json_input.h"
 
 namespace gs {
 
@@ -266,31 +267,6 @@ void checkUri(const std::string& path, const std::string& item, const std::strin
   }
 }
 
-// Throws when arrays and objects nest deeper than kMaxJsonNesting (brackets inside strings do
-// not count).
-void checkJsonNesting(const std::string& path, std::string_view text) {
-  int depth = 0;
-  bool inString = false;
-  for (size_t i = 0; i < text.size(); ++i) {
-    char c = text[i];
-    if (inString) {
-      if (c == '\\')
-        ++i;
-      else if (c == '"')
-        inString = false;
-    } else if (c == '"') {
-      inString = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > kMaxJsonNesting)
-        throw InputError(path + ": JSON nests arrays and objects deeper than " +
-                         std::to_string(kMaxJsonNesting) + " levels (at byte " + std::to_string(i) +
-                         ")");
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-}
-
 // tinygltf quietly drops an index or size that is not a JSON integer in its range (so
 // "byteOffset": -1 read as 0 and "mode": 1e23 as TRIANGLES), and a value beyond 2^53 has no
 // exact double. So every count, offset and size the loader uses must be an integer in
@@ -374,16 +350,12 @@ void checkJsonIntegers(const std::string& path, const Json& root) {
 
 // Parses the JSON (to report malformed JSON in one line) and checks every buffer and image URI.
 void checkJson(const std::string& path, std::string_view text) {
-  checkJsonNesting(path, text);
+  json_input::checkNesting(text, kMaxJsonNesting, path);
   Json root;
   try {
     root = Json::parse(text.begin(), text.end());
   } catch (const Json::exception& error) {
-    std::string what = error.what();
-    // Drop nlohmann's "[json.exception.parse_error.101] " tag.
-    if (!what.empty() && what[0] == '[' && what.find("] ") != std::string::npos)
-      what = what.substr(what.find("] ") + 2);
-    throw InputError(path + ": malformed JSON: " + oneLine(what));
+    throw InputError(path + ": malformed JSON: " + json_input::errorText(error));
   }
   if (!root.is_object())
     throw InputError(path + ": malformed JSON: the top level is not an object");

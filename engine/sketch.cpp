@@ -21,10 +21,16 @@
 
 #include "error.h"
 #include "file_util.h"
+#include "json_input.h"
 
 namespace gs {
 
-using nlohmann::json;
+using json = json_input::Json;
+using json_input::checkFields;
+using json_input::readNumber;
+using json_input::requireField;
+using json_input::showNumber;
+using json_input::typeOf;
 
 namespace {
 
@@ -32,17 +38,6 @@ constexpr const char* kFormat = "garmentsketch-sketch";
 constexpr int kVersion = 1;
 constexpr double kMaxJoinDistance = 0.1;
 constexpr double kMinCornerAngle = 5.0, kMaxCornerAngle = 175.0;
-
-// A number as messages show it: "nan", "inf", "-inf" or up to 9 significant digits.
-std::string showNumber(double v) {
-  if (std::isnan(v))
-    return "nan";
-  if (std::isinf(v))
-    return v > 0 ? "inf" : "-inf";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", v);
-  return buffer;
-}
 
 // The shortest text that reads back to exactly this float.
 std::string formatFloat(float v) {
@@ -118,74 +113,6 @@ void validateView(const SketchView& view, const std::string& name, const std::st
       throw InputError(source + ": " + label + " has zero length (all " +
                        std::to_string(stroke.size()) + " points coincide)");
   }
-}
-
-// Refuses text nested deeper than the limit before the JSON parser sees it.
-void checkNesting(const std::string& text, const std::string& source) {
-  int depth = 0;
-  bool inString = false, escaped = false;
-  for (char c : text) {
-    if (inString) {
-      if (escaped)
-        escaped = false;
-      else if (c == '\\')
-        escaped = true;
-      else if (c == '"')
-        inString = false;
-      continue;
-    }
-    if (c == '"')
-      inString = true;
-    else if (c == '[' || c == '{') {
-      if (++depth > SketchLimits::kMaxNesting)
-        throw InputError(source + ": arrays and objects are nested more than " +
-                         std::to_string(SketchLimits::kMaxNesting) + " levels deep");
-    } else if (c == ']' || c == '}')
-      --depth;
-  }
-}
-
-// nlohmann's messages start with "[json.exception.parse_error.101] "; keep the rest.
-std::string jsonMessage(const json::exception& e) {
-  std::string message = e.what();
-  size_t bracket = message.find("] ");
-  if (message.rfind("[json.exception", 0) == 0 && bracket != std::string::npos)
-    message = message.substr(bracket + 2);
-  return message;
-}
-
-void checkFields(const json& object, std::initializer_list<const char*> allowed,
-                 const std::string& where) {
-  for (auto it = object.begin(); it != object.end(); ++it) {
-    bool known = false;
-    std::string list;
-    for (const char* name : allowed) {
-      known = known || it.key() == name;
-      list += list.empty() ? name : std::string(", ") + name;
-    }
-    if (!known)
-      throw InputError(where + "unknown field \"" + it.key() + "\" (expected " + list + ")");
-  }
-}
-
-const json& requireField(const json& object, const char* name, const std::string& where) {
-  auto it = object.find(name);
-  if (it == object.end())
-    throw InputError(where + "missing field \"" + name + "\"");
-  return *it;
-}
-
-std::string typeOf(const json& value) {
-  std::string name = value.type_name();
-  return (name == "array" || name == "object" ? "an " : "a ") + name;
-}
-
-double readNumber(const json& value, const std::string& where) {
-  if (value.is_null())
-    throw InputError(where + " is null, expected a number (JSON has no nan or infinity)");
-  if (!value.is_number())
-    throw InputError(where + " is " + typeOf(value) + ", expected a number");
-  return value.get<double>();
 }
 
 SketchView readView(const json& value, const std::string& name, const std::string& source) {
@@ -346,16 +273,8 @@ void validateSketch(const Sketch& sketch, const std::string& source) {
 }
 
 Sketch parseSketch(const std::string& text, const std::string& source) {
-  if (text.size() > SketchLimits::kMaxFileBytes)
-    throw InputError(source + ": " + std::to_string(text.size()) + " bytes; the limit is " +
-                     std::to_string(SketchLimits::kMaxFileBytes));
-  checkNesting(text, source);
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(source + ": not valid JSON: " + jsonMessage(e));
-  }
+  json root =
+      json_input::parse(text, source, SketchLimits::kMaxFileBytes, SketchLimits::kMaxNesting);
   std::string where = source + ": ";
   if (!root.is_object())
     throw InputError(where + "the top level is " + typeOf(root) + ", expected an object");
@@ -398,22 +317,7 @@ Sketch parseSketch(const std::string& text, const std::string& source) {
 }
 
 Sketch readSketch(const std::string& path) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error))
-    throw InputError(path + ": no such file");
-  auto size = std::filesystem::file_size(path, error);
-  if (error)
-    throw InputError(path + ": cannot read: " + error.message());
-  if (size > SketchLimits::kMaxFileBytes)
-    throw InputError(path + ": " + std::to_string(size) + " bytes; the limit is " +
-                     std::to_string(SketchLimits::kMaxFileBytes));
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path + ": cannot open");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad())
-    throw InputError(path + ": read failed");
-  return parseSketch(text, path);
+  return parseSketch(readTextFile(path, SketchLimits::kMaxFileBytes), path);
 }
 
 std::string formatSketch(const Sketch& sketch) {

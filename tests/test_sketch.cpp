@@ -131,7 +131,7 @@ TEST_CASE("sketch: every fault is refused with a message naming it") {
       {withFront("[]", R"(, "back": {"strokes": [[[0, 0], [0, 1], true]]})"),
        "skirt.json: back stroke 0, point 2 is a boolean, expected [x, y]"},
       {std::string(100000, '[') + std::string(100000, ']'),
-       "skirt.json: arrays and objects are nested more than 16 levels deep"},
+       "skirt.json: JSON nests arrays and objects deeper than 16 levels (at byte"},
   };
   for (const Case& c : cases) {
     CAPTURE(c.text.substr(0, 200));
