@@ -127,20 +127,6 @@ int componentCount(int type) {
   }
 }
 
-// One line for an error message: tinygltf's and nlohmann's messages may hold newlines.
-std::string oneLine(std::string text) {
-  while (!text.empty() && (text.back() == '\n' || text.back() == '\r' || text.back() == ' '))
-    text.pop_back();
-  std::string out;
-  for (char c : text) {
-    if (c == '\n')
-      out += "; ";
-    else if (c != '\r')
-      out += c;
-  }
-  return out;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Checks before tinygltf runs.
 
@@ -281,7 +267,7 @@ void checkJsonIntegers(const std::string& path, const Json& root) {
       ok = value.get<int64_t>() >= 0 && uint64_t(value.get<int64_t>()) <= hi;
     // A float, even 2.0, is refused too: tinygltf would drop it as it drops a string.
     if (!ok)
-      throw InputError(path + ": " + where + " = " + oneLine(value.dump()) +
+      throw InputError(path + ": " + where + " = " + json_input::oneLine(value.dump()) +
                        " is not an integer in [0, " + std::to_string(hi) + "]");
   };
   constexpr uint64_t kU32 = 0xFFFFFFFFu, kIndex = 0x7FFFFFFFu;
@@ -981,8 +967,9 @@ Body loadGltf(const std::string& path) {
                 : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
                                              (unsigned int)bytes.size(), folder.string());
   if (!ok)
-    throw InputError(path + ": " +
-                     (err.empty() ? std::string("tinygltf cannot parse the file") : oneLine(err)));
+    throw InputError(
+        path + ": " +
+        (err.empty() ? std::string("tinygltf cannot parse the file") : json_input::oneLine(err)));
   Body body = GltfReader(path, model).read();
   body.name = fs::path(path).stem().string();
   return body;

@@ -29,22 +29,25 @@ void checkNesting(std::string_view text, int maxDepth, const std::string& source
   }
 }
 
-std::string errorText(const Json::exception& error) {
-  std::string message = error.what();
-  size_t bracket = message.find("] ");
-  if (message.rfind("[json.exception", 0) == 0 && bracket != std::string::npos)
-    message = message.substr(bracket + 2);
-  while (!message.empty() &&
-         (message.back() == '\n' || message.back() == '\r' || message.back() == ' '))
-    message.pop_back();
+std::string oneLine(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r' || text.back() == ' '))
+    text.pop_back();
   std::string line;
-  for (char c : message) {
+  for (char c : text) {
     if (c == '\n')
       line += "; ";
     else if (c != '\r')
       line += c;
   }
   return line;
+}
+
+std::string errorText(const Json::exception& error) {
+  std::string message = error.what();
+  size_t bracket = message.find("] ");
+  if (message.rfind("[json.exception", 0) == 0 && bracket != std::string::npos)
+    message = message.substr(bracket + 2);
+  return oneLine(message);
 }
 
 Json parse(const std::string& text, const std::string& source, size_t maxBytes, int maxDepth) {

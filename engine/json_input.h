@@ -18,6 +18,9 @@ using Json = nlohmann::json;
 // byte B)"; brackets inside strings do not count.
 void checkNesting(std::string_view text, int maxDepth, const std::string& source);
 
+// Text for a one-line message: trailing white space dropped, line breaks become "; ".
+std::string oneLine(std::string text);
+
 // nlohmann's message without its "[json.exception.parse_error.101] " tag, on one line (line
 // breaks become "; ").
 std::string errorText(const Json::exception& error);
