@@ -45,7 +45,9 @@ Args::Args(const CommandSpec& spec, const std::vector<std::string>& argv) : spec
   }
 }
 
-bool Args::flag(const std::string& name) const { return values_.count(name) != 0; }
+bool Args::flag(const std::string& name) const {
+  return values_.count(name) != 0;
+}
 
 std::optional<std::string> Args::value(const std::string& name) const {
   auto it = values_.find(name);

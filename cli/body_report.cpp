@@ -23,8 +23,8 @@ static std::string vec(glm::vec3 v) {
 std::string describeBody(const Body& body) {
   Bounds bounds = computeBounds(body.mesh);
   MeshTopology topology = analyzeTopology(body.mesh);
-  std::string text = "body: " + body.name + ", " + withThousands(body.mesh.triangleCount()) +
-                     " triangles, ";
+  std::string text =
+      "body: " + body.name + ", " + withThousands(body.mesh.triangleCount()) + " triangles, ";
   if (topology.closed())
     text += "closed";
   else

@@ -14,7 +14,6 @@
 #include "limits.h"
 #include "outline_garment.h"
 #include "outline_gpu.h"
-#include "preview.h"
 #include "vk_context.h"
 
 namespace gs::cli {
@@ -173,23 +172,7 @@ int runOutline(const std::vector<std::string>& argv) {
 
   ExportScene scene;
   scene.meshes.push_back(garment.exportMesh);
-  if (args.flag("--with-body"))
-    scene.meshes.push_back(bodyExportMesh(body));
-  saveGltf(scene, *out);
-  std::printf("wrote %s\n", out->c_str());
-  if (auto obj = args.value("--obj")) {
-    saveObj(scene, *obj);
-    std::printf("wrote %s\n", obj->c_str());
-  }
-  if (auto png = args.value("--png")) {
-    ExportScene view = scene;
-    if (!args.flag("--with-body"))
-      view.meshes.push_back(bodyExportMesh(body));
-    PreviewOptions preview;
-    preview.bodyMesh = int(view.meshes.size()) - 1;
-    writePng(renderPreview(view, preview), *png);
-    std::printf("wrote %s\n", png->c_str());
-  }
+  writeGarmentFiles(args, std::move(scene), body, *out);
   return 0;
 }
 

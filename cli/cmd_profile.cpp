@@ -12,7 +12,6 @@
 #include "error.h"
 #include "file_util.h"
 #include "outline_garment.h"
-#include "preview.h"
 #include "profile.h"
 #include "profile_gpu.h"
 #include "vk_context.h"
@@ -108,23 +107,7 @@ int runProfile(const std::vector<std::string>& argv) {
                 topology.nonManifoldEdges ? "NOT manifold" : "manifold");
     scene.meshes.push_back(profileExportMesh(g, design.garments[i].material));
   }
-  if (args.flag("--with-body"))
-    scene.meshes.push_back(bodyExportMesh(body));
-  saveGltf(scene, *out);
-  std::printf("wrote %s\n", out->c_str());
-  if (auto obj = args.value("--obj")) {
-    saveObj(scene, *obj);
-    std::printf("wrote %s\n", obj->c_str());
-  }
-  if (auto png = args.value("--png")) {
-    ExportScene view = scene;
-    if (!args.flag("--with-body"))
-      view.meshes.push_back(bodyExportMesh(body));
-    PreviewOptions preview;
-    preview.bodyMesh = int(view.meshes.size()) - 1;
-    writePng(renderPreview(view, preview), *png);
-    std::printf("wrote %s\n", png->c_str());
-  }
+  writeGarmentFiles(args, std::move(scene), body, *out);
   return 0;
 }
 

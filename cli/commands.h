@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "args.h"
+#include "body_io.h"
 #include "mesh.h"
 
 namespace gs::gpu {
@@ -50,6 +51,12 @@ bool runGpuStage(ComputePath& path, const char* stage, const std::function<void(
 // --body FILE, or the built-in mannequin (T-pose, default proportions) when absent.
 OptionSpec bodyOption();
 Body loadBodyOrMannequin(const Args& args);
+
+// Writes a command's garments: the glTF `out` (with the body when --with-body), the same scene
+// as OBJ with --obj, and with --png a shaded front and side view that always shows the body.
+// Prints "wrote <path>" for each file.
+void writeGarmentFiles(const Args& args, ExportScene scene, const Body& body,
+                       const std::string& out);
 
 // Prints a progress line on stderr when it is a terminal: "\r<label> 42%".
 class Progress {

@@ -8,6 +8,8 @@
 #include "commands.h"
 #include "error.h"
 #include "mannequin.h"
+#include "outline_garment.h"
+#include "preview.h"
 #include "vk_context.h"
 
 namespace gs::cli {
@@ -82,6 +84,27 @@ Body loadBodyOrMannequin(const Args& args) {
   Body body = buildMannequin();
   body.name = "mannequin";
   return body;
+}
+
+void writeGarmentFiles(const Args& args, ExportScene scene, const Body& body,
+                       const std::string& out) {
+  bool withBody = args.flag("--with-body");
+  if (withBody)
+    scene.meshes.push_back(bodyExportMesh(body));
+  saveGltf(scene, out);
+  std::printf("wrote %s\n", out.c_str());
+  if (auto obj = args.value("--obj")) {
+    saveObj(scene, *obj);
+    std::printf("wrote %s\n", obj->c_str());
+  }
+  if (auto png = args.value("--png")) {
+    if (!withBody)
+      scene.meshes.push_back(bodyExportMesh(body));
+    PreviewOptions preview;
+    preview.bodyMesh = int(scene.meshes.size()) - 1;
+    writePng(renderPreview(scene, preview), *png);
+    std::printf("wrote %s\n", png->c_str());
+  }
 }
 
 Progress::Progress(std::string label) : label_(std::move(label)), tty_(::isatty(2) != 0) {}
