@@ -15,6 +15,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vec2.hpp>
 
+#include "convex_hull.h"
 #include "error.h"
 #include "grid.h"
 #include "implicit_mesh.h"
@@ -376,33 +377,6 @@ std::vector<Joint> BodyBuilder::joints() const {
   return joints;
 }
 
-// Perimeter of the convex hull of 2D points (Andrew's monotone chain).
-float hullPerimeter(std::vector<glm::vec2> points) {
-  std::sort(points.begin(), points.end(),
-            [](glm::vec2 a, glm::vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  if (points.size() < 3)
-    return 0.0f;
-  auto cross = [](glm::vec2 o, glm::vec2 a, glm::vec2 b) {
-    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-  };
-  std::vector<glm::vec2> hull(2 * points.size());
-  size_t k = 0;
-  for (size_t i = 0; i < points.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0f)
-      --k;
-    hull[k++] = points[i];
-  }
-  for (size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0f)
-      --k;
-    hull[k++] = points[i];
-  }
-  float perimeter = 0.0f;
-  for (size_t i = 0; i + 1 < k; ++i)
-    perimeter += glm::distance(hull[i], hull[i + 1]);
-  return perimeter;
-}
-
 // Girth of the body's horizontal section at height y, arms left out: rays from the midline
 // march inwards from outside (by the distance estimate) to the outermost surface crossing.
 float measureGirth(const MannequinField& field, float y) {
@@ -435,7 +409,7 @@ float measureGirth(const MannequinField& field, float y) {
     }
     boundary.push_back({dir.x * inner, dir.z * inner});
   }
-  return hullPerimeter(boundary);
+  return closedPerimeter(convexHull(std::move(boundary)));
 }
 
 MannequinField calibratedField(const MannequinParams& params, const Layout& layout) {

@@ -19,6 +19,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "convex_hull.h"
 #include "error.h"
 #include "huge_pages.h"
 #include "marching_cubes.h"
@@ -108,30 +109,6 @@ float polygonDistance(const std::vector<glm::vec2>& poly, glm::vec2 q) {
     best = std::min(best, glm::length(w - s * e));
   }
   return inside ? -best : best;
-}
-
-std::vector<glm::vec2> convexHull(std::vector<glm::vec2> points) {
-  std::sort(points.begin(), points.end(),
-            [](glm::vec2 a, glm::vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  if (points.size() < 3)
-    return {};
-  auto cross = [](glm::vec2 o, glm::vec2 a, glm::vec2 b) {
-    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-  };
-  std::vector<glm::vec2> hull(2 * points.size());
-  size_t k = 0;
-  for (size_t i = 0; i < points.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0f)
-      --k;
-    hull[k++] = points[i];
-  }
-  for (size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0f)
-      --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);
-  return hull;
 }
 
 // The body's section at height y as the convex hull of its marching-squares crossings, in (x, z).
