@@ -9,8 +9,11 @@
 
 #include "error.h"
 #include "sketch.h"
+#include "test_util.h"
 
 using namespace gs;
+
+using gs::test::pen;
 
 namespace {
 
@@ -23,18 +26,6 @@ Polyline2 jitter(Polyline2 points, float amount, unsigned seed) {
   for (glm::vec2& p : points)
     p += glm::vec2(noise(rng), noise(rng));
   return points;
-}
-
-// Straight runs between the given points, sampled every 3 mm (a pen's density).
-Polyline2 pen(const Polyline2& corners) {
-  Polyline2 out{corners.front()};
-  for (size_t i = 1; i < corners.size(); ++i) {
-    glm::vec2 a = corners[i - 1], b = corners[i];
-    int n = std::max(1, int(std::ceil(glm::distance(a, b) / 0.003f)));
-    for (int k = 1; k <= n; ++k)
-      out.push_back(glm::mix(a, b, float(k) / float(n)));
-  }
-  return out;
 }
 
 // A zig-zag that crosses the horizontal line y = lineY `crossings` times, centred on x, between

@@ -14,6 +14,9 @@
 
 #include "implicit_mesh.h"
 #include "mesh.h"
+#include "test_util.h"
+
+using gs::test::signedVolume;
 
 namespace {
 
@@ -42,16 +45,6 @@ gs::GridSpec cubeGrid(float half, float voxel) {
   // Offset by a fraction of a voxel so no sample sits on a symmetry plane of the test shapes.
   grid.origin = glm::vec3(-half + 0.137f * voxel);
   return grid;
-}
-
-double signedVolume(const gs::TriangleMesh& mesh) {
-  double volume = 0.0;
-  for (size_t t = 0; t < mesh.triangleCount(); ++t) {
-    glm::dvec3 a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]],
-               c = mesh.positions[mesh.indices[3 * t + 2]];
-    volume += glm::dot(a, glm::cross(b, c)) / 6.0;
-  }
-  return volume;
 }
 
 double area(const gs::TriangleMesh& mesh) {

@@ -15,21 +15,14 @@
 #include "mannequin.h"
 #include "mesh.h"
 #include "shared/gs_shared.h"
+#include "test_util.h"
+
+using gs::test::signedVolume;
 
 namespace {
 
 using gs::Body;
 using gs::MannequinParams;
-
-double signedVolume(const gs::TriangleMesh& mesh) {
-  double volume = 0.0;
-  for (size_t t = 0; t < mesh.triangleCount(); ++t) {
-    glm::dvec3 a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]],
-               c = mesh.positions[mesh.indices[3 * t + 2]];
-    volume += glm::dot(a, glm::cross(b, c)) / 6.0;
-  }
-  return volume;
-}
 
 // Points where the mesh's edges cross the plane y = height (x, z).
 std::vector<glm::vec2> sliceAt(const gs::TriangleMesh& mesh, float height) {

@@ -15,21 +15,11 @@
 
 using namespace gs;
 
+using gs::test::pen;
+
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-
-// Straight runs between the given points, sampled every 3 mm.
-Polyline2 pen(const Polyline2& corners) {
-  Polyline2 out{corners.front()};
-  for (size_t i = 1; i < corners.size(); ++i) {
-    glm::vec2 a = corners[i - 1], b = corners[i];
-    int n = std::max(1, int(std::ceil(glm::distance(a, b) / 0.003f)));
-    for (int k = 1; k <= n; ++k)
-      out.push_back(glm::mix(a, b, float(k) / float(n)));
-  }
-  return out;
-}
 
 Polyline2 circle(glm::vec2 centre, float radius, int n) {
   Polyline2 out;

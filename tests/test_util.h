@@ -1,12 +1,16 @@
 #pragma once
 // Helpers shared by the tests: the optional shared test bodies and small analytic meshes.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include <unistd.h>
 
+#include <glm/geometric.hpp>
+
+#include "corners.h"
 #include "mesh.h"
 
 namespace gs::test {
@@ -43,5 +47,28 @@ struct TempFolder {
     return n;
   }
 };
+
+// Volume enclosed by a closed mesh (positive when it is counter-clockwise seen from outside).
+inline double signedVolume(const TriangleMesh& mesh) {
+  double volume = 0.0;
+  for (size_t t = 0; t < mesh.triangleCount(); ++t) {
+    glm::dvec3 a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]],
+               c = mesh.positions[mesh.indices[3 * t + 2]];
+    volume += glm::dot(a, glm::cross(b, c)) / 6.0;
+  }
+  return volume;
+}
+
+// Straight runs between the given points, sampled every 3 mm (a pen's density).
+inline Polyline2 pen(const Polyline2& corners) {
+  Polyline2 out{corners.front()};
+  for (size_t i = 1; i < corners.size(); ++i) {
+    glm::vec2 a = corners[i - 1], b = corners[i];
+    int n = std::max(1, int(std::ceil(glm::distance(a, b) / 0.003f)));
+    for (int k = 1; k <= n; ++k)
+      out.push_back(glm::mix(a, b, float(k) / float(n)));
+  }
+  return out;
+}
 
 } // namespace gs::test
