@@ -14,9 +14,10 @@
 //    a triangle can reach a node along any path monotone in y and z and free in x; such a path
 //    follows the straight segment from the surface to the node within a voxel, and the segment
 //    lies in the triangle's nearest region. Each node keeps the closest of the triangles its
-//    neighbours offer. The stored distance is always the exact distance to a real triangle, so it
-//    never falls below the truth. Offers are screened per row into bit masks (SSE2, four nodes
-//    at a time) and skipped when the triangle inequality (dist(q) - voxel >= dist(p)) or the
+//    neighbours offer (a new one must be closer by more than float rounding, kKeep). The stored
+//    distance is always the exact distance to a real triangle, so it never falls below the
+//    truth. Offers are screened per row into bit masks (SSE2 four, or AVX2 eight, nodes at a
+//    time) and skipped when the triangle inequality (dist(q) - voxel >= dist(p)) or the
 //    pass stamps prove they cannot win. The offers that survive are independent within a row
 //    for the plane and row neighbours, and for the x neighbours wherever that neighbour has not
 //    changed during the run, so their distances are evaluated four at a time with a branch-free
@@ -88,6 +89,13 @@ using Clock = std::chrono::steady_clock;
 
 constexpr uint32_t kNoTriangle = std::numeric_limits<uint32_t>::max();
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
+// A triangle replaces a node's only when its squared distance is below kKeep times the node's:
+// closer by more than float rounding. Triangles that share the node's nearest vertex or edge are
+// at the same distance up to a few ulps, and without this margin they would take each other's
+// nodes on rounding noise, and every node so changed would be offered again to its neighbours in
+// the later passes (about a tenth of all takes on the MakeHuman bodies were such ties). The node
+// keeps a distance at most 5e-6 of itself above the best offered: 5 um at 1 m.
+constexpr float kKeep = 1.0f - 1e-5f;
 
 double millisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -534,7 +542,7 @@ struct Relaxer {
     if (dist[q] - h >= dp)
       return false;
     float d2 = triangleDistanceSquared(position, tris[t]);
-    if (d2 < dp * dp) {
+    if (d2 < dp * dp * kKeep) {
       dist[p] = std::sqrt(d2);
       nearest[p] = t;
       changed[p] = pass;
@@ -543,10 +551,10 @@ struct Relaxer {
     return false;
   }
 
-  // Gives p q's triangle if its squared distance d2 from p beats p's.
+  // Gives p q's triangle if its squared distance d2 from p beats p's (by the kKeep margin).
   bool take(size_t p, size_t q, float d2) const {
     float dp = dist[p];
-    if (d2 < dp * dp) {
+    if (d2 < dp * dp * kKeep) {
       dist[p] = std::sqrt(d2);
       nearest[p] = nearest[q];
       changed[p] = pass;
@@ -702,13 +710,15 @@ GS_AVX2 bool takeListed8(const Relaxer& relax, size_t p, size_t q, const uint32_
                          int listed, const float* d2) {
   bool any = false;
   const float* dp = relax.dist + p;
+  const __m256 keep = _mm256_set1_ps(kKeep);
   for (int g = 0; g < listed; g += 8) {
     __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slots + g));
     __m256 current = _mm256_i32gather_ps(dp, i, 4);
     __m256 offered = _mm256_loadu_ps(d2 + g);
-    unsigned wins = unsigned(_mm256_movemask_ps(
-                        _mm256_cmp_ps(offered, _mm256_mul_ps(current, current), _CMP_LT_OS))) &
-                    (0xFFu >> std::max(0, 8 - (listed - g)));
+    unsigned wins =
+        unsigned(_mm256_movemask_ps(_mm256_cmp_ps(
+            offered, _mm256_mul_ps(_mm256_mul_ps(current, current), keep), _CMP_LT_OS))) &
+        (0xFFu >> std::max(0, 8 - (listed - g)));
     if (!wins)
       continue;
     alignas(32) float root[8];
@@ -981,7 +991,7 @@ void refineNearSurface(const std::vector<PreparedTriangle>& tris, const Triangle
             candidate[l] = &tris[rings.triangles[r + uint32_t(l)]];
           triangleDistanceSquared4(points, candidate, d2);
           for (int l = 0; l < 4; ++l)
-            if (d2[l] < best) {
+            if (d2[l] < best * kKeep) {
               best = d2[l];
               next = rings.triangles[r + uint32_t(l)];
             }
