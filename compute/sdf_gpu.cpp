@@ -12,7 +12,9 @@
 //    (Danielsson 1980, "Euclidean distance mapping"), carrying triangle ids instead of vectors
 //    and always comparing exact point-triangle distances.
 //    a. Line sweeps (sdf_propagate.comp): lines along x, then y, then z, each swept forward and
-//       backward; a node adopts the triangle carried from its predecessor when it is closer.
+//       backward; a node adopts the triangle carried from its predecessor when it is closer
+//       (here and below by more than float rounding: sdfCloser in engine/shared/gs_shared.h,
+//       the CPU reference's rule).
 //       One dispatch per axis and round, 512^2 independent lines at 512^3. Candidates move only
 //       along axes, so a diagonal direction needs several rounds.
 //    b. Plane sweeps (sdf_propagate_plane.comp): planes along +-x, +-y, +-z; each node tests the

@@ -14,7 +14,8 @@
 //    a triangle can reach a node along any path monotone in y and z and free in x; such a path
 //    follows the straight segment from the surface to the node within a voxel, and the segment
 //    lies in the triangle's nearest region. Each node keeps the closest of the triangles its
-//    neighbours offer (a new one must be closer by more than float rounding, kKeep). The stored
+//    neighbours offer (a new one must be closer by more than float rounding, kSdfKeep in
+//    engine/shared/gs_shared.h). The stored
 //    distance is always the exact distance to a real triangle, so it never falls below the
 //    truth. Offers are screened per row into bit masks (SSE2 four, or AVX2 eight, nodes at a
 //    time) and skipped when the triangle inequality (dist(q) - voxel >= dist(p)) or the
@@ -89,13 +90,8 @@ using Clock = std::chrono::steady_clock;
 
 constexpr uint32_t kNoTriangle = std::numeric_limits<uint32_t>::max();
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
-// A triangle replaces a node's only when its squared distance is below kKeep times the node's:
-// closer by more than float rounding. Triangles that share the node's nearest vertex or edge are
-// at the same distance up to a few ulps, and without this margin they would take each other's
-// nodes on rounding noise, and every node so changed would be offered again to its neighbours in
-// the later passes (about a tenth of all takes on the MakeHuman bodies were such ties). The node
-// keeps a distance at most 5e-6 of itself above the best offered: 5 um at 1 m.
-constexpr float kKeep = 1.0f - 1e-5f;
+// The take margin (engine/shared/gs_shared.h), shared with the GPU path.
+const float kKeep = shared::kSdfKeep;
 
 double millisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();

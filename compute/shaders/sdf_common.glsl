@@ -60,3 +60,10 @@ float sdfPreparedDistanceSquared(vec3 p, vec4 t0, vec4 t1, vec4 t2, vec4 t3, vec
       texelFetch(prepared, int(5u * (id) + 4u)))
 
 #endif
+
+// Whether an offered squared distance (its float bits) replaces the held one: sdfCloser
+// (gs_shared.h: closer by more than float rounding), and always over an empty state, whose
+// kSdfEmptyBits read as a NaN.
+bool sdfCloserBits(uint offeredBits, uint heldBits) {
+  return heldBits == kSdfEmptyBits || sdfCloser(uintBitsToFloat(offeredBits), uintBitsToFloat(heldBits));
+}

@@ -56,7 +56,7 @@ void consider(uint id, vec3 p, inout uint bestId, inout uint bestBits, inout uin
     return;
   uint bits = floatBitsToUint(pointTriangleDistanceSquared(
       p, triangles[3u * id].xyz, triangles[3u * id + 1u].xyz, triangles[3u * id + 2u].xyz));
-  if (bits < bestBits) {
+  if (sdfCloserBits(bits, bestBits)) {
     bestBits = bits;
     bestId = id;
   }

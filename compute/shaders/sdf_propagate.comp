@@ -73,7 +73,7 @@ void main() {
         node[AXIS] = t;
         uint bits = floatBitsToUint(
             SDF_PREPARED_DISTANCE_SQUARED(prepared, sdfNodePosition(node), carried));
-        if (bits < ownBits) {
+        if (sdfCloserBits(bits, ownBits)) {
           state[slab].v[index] = (uint64_t(bits) << 32) | uint64_t(carried);
           took = true;
         }

@@ -159,7 +159,7 @@ void main() {
                                  : (column == 1u ? uvec3(b.y, m.y, a.y) : uvec3(b.z, m.z, a.z));
         uint id = row == 0u ? ids.x : (row == 1u ? ids.y : ids.z);
         uint bits = floatBitsToUint(SDF_PREPARED_DISTANCE_SQUARED(prepared, p, id));
-        if (bits < bestBits) {
+        if (sdfCloserBits(bits, bestBits)) {
           bestBits = bits;
           bestId = id;
         }

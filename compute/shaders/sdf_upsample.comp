@@ -50,7 +50,7 @@ void main() {
         last = id;
         uint bits = floatBitsToUint(pointTriangleDistanceSquared(
             p, triangles[3u * id].xyz, triangles[3u * id + 1u].xyz, triangles[3u * id + 2u].xyz));
-        if (bits < bestBits) {
+        if (sdfCloserBits(bits, bestBits)) {
           bestBits = bits;
           bestId = id;
         }

@@ -54,7 +54,7 @@ void main() {
           continue;
         uint bits = floatBitsToUint(pointTriangleDistanceSquared(
             p, triangles[3u * t].xyz, triangles[3u * t + 1u].xyz, triangles[3u * t + 2u].xyz));
-        if (bits < bestBits) {
+        if (sdfCloserBits(bits, bestBits)) {
           bestBits = bits;
           bestId = t;
         }

@@ -100,6 +100,19 @@ GS_INLINE float triangleSolidAngle(vec3 p, vec3 a, vec3 b, vec3 c) {
   return 2.0f * atan(det, den);
 }
 
+// ---- Distance-field propagation ----------------------------------------------------------------
+// Closest-triangle propagation (engine/sdf.cpp, compute/sdf_gpu.cpp) replaces a node's triangle
+// only by one whose squared distance is below kSdfKeep times the node's: closer by more than
+// float rounding. Triangles that share the node's nearest vertex or edge are at the same
+// distance up to a few ulps; without the margin they take each other's nodes on rounding noise,
+// and each node so changed is offered to its neighbours again in the later sweeps. The kept
+// distance is at most 5e-6 of itself above the best offered (5 um at 1 m).
+const float kSdfKeep = 0.99999f;
+
+GS_INLINE bool sdfCloser(float offeredSquared, float heldSquared) {
+  return offeredSquared < heldSquared * kSdfKeep;
+}
+
 // ---- Outline propagation (Turquin et al. 2004, section 5) --------------------------------------
 // One step of the 3x3 weighted neighbour averaging that spreads contour distances inside the
 // outline. Edge neighbours weigh kPropagateEdgeWeight, diagonal ones kPropagateCornerWeight (the
