@@ -65,5 +65,6 @@ float sdfPreparedDistanceSquared(vec3 p, vec4 t0, vec4 t1, vec4 t2, vec4 t3, vec
 // (gs_shared.h: closer by more than float rounding), and always over an empty state, whose
 // kSdfEmptyBits read as a NaN.
 bool sdfCloserBits(uint offeredBits, uint heldBits) {
-  return heldBits == kSdfEmptyBits || sdfCloser(uintBitsToFloat(offeredBits), uintBitsToFloat(heldBits));
+  return heldBits == kSdfEmptyBits ||
+         sdfCloser(uintBitsToFloat(offeredBits), uintBitsToFloat(heldBits));
 }
