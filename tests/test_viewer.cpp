@@ -65,6 +65,43 @@ std::string readText(const std::string& path) {
   return s.str();
 }
 
+// The JSON chunk of a .glb file.
+json glbJson(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(bytes.size() > 20);
+  uint32_t jsonLength = 0;
+  std::memcpy(&jsonLength, bytes.data() + 12, 4);
+  return json::parse(bytes.substr(20, jsonLength));
+}
+
+// The names of a glTF's nodes that hold a mesh, in order.
+std::vector<std::string> meshNodeNames(const json& gltf) {
+  std::vector<std::string> names;
+  for (const json& node : gltf["nodes"])
+    if (node.contains("mesh"))
+      names.push_back(node.value("name", std::string()));
+  return names;
+}
+
+// A left-button drag through profile points (t, d) of a profile-mode panel ("body" or "arm").
+void profileDrag(json& events, const char* panel, std::vector<std::pair<float, float>> points) {
+  for (size_t i = 0; i < points.size(); ++i)
+    events.push_back({{"type", i == 0 ? "press" : "move"},
+                      {"profile", {panel, points[i].first, points[i].second}}});
+  events.push_back({{"type", "release"}, {"button", "left"}});
+}
+
+// Points from (t0, d0) to (t1, d1), `n` steps.
+std::vector<std::pair<float, float>> line(float t0, float d0, float t1, float d1, int n = 30) {
+  std::vector<std::pair<float, float>> points;
+  for (int i = 0; i <= n; ++i) {
+    float f = float(i) / float(n);
+    points.emplace_back(t0 + f * (t1 - t0), d0 + f * (d1 - d0));
+  }
+  return points;
+}
+
 // The example skirt's strokes as left-button drags, positions in sketch metres (the viewer maps
 // them to window pixels through its front view, then handles them as cursor moves).
 json skirtDrags(const gs::Sketch& skirt) {
@@ -236,7 +273,7 @@ TEST_CASE("viewer autosaves, and offers a crashed session's strokes back", "[vie
   json events = json::array();
   events.push_back(key("r")); // Ctrl+R: restore
   events.push_back({{"type", "screenshot"}, {"file", restored}});
-  events.push_back(key("z")); // an edit after the restore, autosaved
+  events.push_back({{"type", "key"}, {"key", "n"}}); // an edit after the restore: a new layer
   Run run = runViewer(tmp, events, "--cpu --autosave '" + autosave + "'");
   if (run.skipped)
     return;
@@ -246,9 +283,15 @@ TEST_CASE("viewer autosaves, and offers a crashed session's strokes back", "[vie
   CHECK(run.output.find("restored 3 strokes") != std::string::npos);
   CHECK(countPixels(restored).garment > countPixels(restored).total / 50);
   // The crashed session's file was moved aside intact; the autosave holds this session's last
-  // edit (the undo: two strokes); a clean exit removed the lock.
+  // edit, every layer inline (the restored skirt and the new empty layer above it); a clean exit
+  // removed the lock.
   CHECK(gs::readSketch(recovered).front.strokes.size() == 3);
-  CHECK(gs::readSketch(autosave).front.strokes.size() == 2);
+  json saved = json::parse(readText(autosave));
+  CHECK(saved["format"] == "garmentsketch-session");
+  REQUIRE(saved["layers"].size() == 2);
+  CHECK(saved["layers"][0]["sketch"]["front"]["strokes"].size() == 3);
+  CHECK(saved["layers"][1]["sketch"]["front"]["strokes"].size() == 0);
+  CHECK(saved["active"] == 1);
   CHECK(!std::filesystem::exists(autosave + ".lock"));
 }
 
@@ -286,12 +329,7 @@ TEST_CASE("viewer steps the pixel with [ and ] and the voxel with Shift", "[view
   // The denim preset: drawn in its colour (no longer the default red) and exported with it.
   CHECK(run.output.find("material: denim") != std::string::npos);
   CHECK(countPixels(denim).garment < countPixels(denim).total / 1000);
-  std::ifstream in(glb, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  REQUIRE(bytes.size() > 20);
-  uint32_t jsonLength = 0;
-  std::memcpy(&jsonLength, bytes.data() + 12, 4);
-  json gltf = json::parse(bytes.substr(20, jsonLength));
+  json gltf = glbJson(glb);
   json colour = gltf["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"];
   std::optional<gs::Material> preset = gs::materialPreset("denim");
   REQUIRE(preset);
@@ -340,4 +378,93 @@ TEST_CASE("viewer draws back-view strokes that the command line builds alike", "
   options.panel.pixel = 0.004f;
   gs::OutlineGarment garment = gs::buildOutlineGarment(solver, reread, nullptr, options, "saved");
   CHECK(garment.mesh.triangleCount() == viewerTriangles);
+}
+
+TEST_CASE("viewer draws a profile garment in its panels and exports it", "[viewer]") {
+  gs::test::TempFolder tmp;
+  std::string before = tmp.file("before.png"), drawn = tmp.file("profile.png");
+  std::string glb = tmp.file("profile.glb");
+  json events = json::array();
+  events.push_back({{"type", "key"}, {"key", "n"}, {"mods", {"shift"}}}); // a profile layer
+  events.push_back({{"type", "key"}, {"key", "m"}});                      // cotton -> denim
+  events.push_back({{"type", "key"}, {"key", "m"}}); // -> silk, the red the pixel count knows
+  events.push_back({{"type", "screenshot"}, {"file", before}});
+  // A long top: from the hips (t 0.45) to below the neck (t 0.82), 3 cm out, then 1 cm; and
+  // sleeves to mid-arm, drawn once for both arms (linked).
+  profileDrag(events, "body", line(0.45f, 0.03f, 0.82f, 0.01f));
+  profileDrag(events, "arm", line(0.0f, 0.02f, 0.45f, 0.02f));
+  events.push_back({{"type", "screenshot"}, {"file", drawn}});
+  events.push_back(key("e"));
+  Run run = runViewer(tmp, events, "--cpu --export '" + glb + "'");
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  CHECK(run.output.find("body stroke 1") != std::string::npos);
+  CHECK(run.output.find("arms stroke 1") != std::string::npos);
+  // Before the strokes there is no garment; after them the silk top covers much of the left half
+  // (the orbit view beside the panels).
+  PixelCounts none = countPixels(before), top = countPixels(drawn);
+  CHECK(none.garment < none.total / 1000);
+  CHECK(top.garment > top.total / 40);
+  // The export: one node, named after the layer, with the garment's triangles.
+  gs::Body exported = gs::loadBody(glb);
+  CHECK(exported.mesh.triangleCount() > 1000);
+  CHECK(meshNodeNames(glbJson(glb)) == std::vector<std::string>{"profile 1"});
+}
+
+TEST_CASE("viewer layers an outline skirt and a profile top, saves, reopens and undoes",
+          "[viewer]") {
+  gs::test::TempFolder tmp;
+  gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
+  std::string glb = tmp.file("outfit.glb"), dir = tmp.file("session"), undone = tmp.file("u.png");
+  std::string autosave = tmp.file("autosave.json");
+  json events = skirtDrags(skirt);
+  events.push_back({{"type", "key"}, {"key", "n"}, {"mods", {"shift"}}});
+  profileDrag(events, "body", line(0.55f, 0.02f, 0.82f, 0.01f));
+  events.push_back({{"type", "key"}, {"key", "f2"}}); // rename it "top"
+  for (const char* k : {"backspace", "backspace", "backspace", "backspace", "backspace",
+                        "backspace", "backspace", "backspace", "backspace", "t", "o", "p", "enter"})
+    events.push_back({{"type", "key"}, {"key", k}});
+  events.push_back(key("e"));
+  events.push_back({{"type", "key"}, {"key", "s"}, {"mods", {"ctrl", "shift"}}});
+  events.push_back(key("z")); // the rename
+  events.push_back(key("z")); // the profile stroke
+  events.push_back(key("z")); // the layer
+  events.push_back({{"type", "screenshot"}, {"file", undone}});
+  Run run = runViewer(tmp, events,
+                      "--cpu --pixel 0.004 --export '" + glb + "' --session '" + dir +
+                          "' --autosave '" + autosave + "'");
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  CHECK(run.output.find("renamed 'profile 1' to 'top'") != std::string::npos);
+  // Two layers exported: two nodes, innermost first, named after their layers.
+  CHECK(meshNodeNames(glbJson(glb)) == std::vector<std::string>{"outline 1", "top"});
+  // The session folder: the files the command line reads.
+  json session = json::parse(readText(dir + "/session.json"));
+  REQUIRE(session["layers"].size() == 2);
+  CHECK(session["layers"][1]["name"] == "top");
+  gs::Sketch layer0 = gs::readSketch(dir + "/" + session["layers"][0]["sketch"].get<std::string>());
+  CHECK(layer0.front.strokes.size() == 3);
+  gs::Design design = gs::readDesign(dir + "/design.json");
+  REQUIRE(design.garments.size() == 1);
+  CHECK(design.garments[0].name == "top");
+  CHECK(design.garments[0].strokes[int(gs::AxisId::Body)].size() == 1);
+  // Three undos took the layer away again: the autosave holds one layer, the skirt, and the
+  // skirt alone is drawn (red).
+  json saved = json::parse(readText(autosave));
+  CHECK(saved["layers"].size() == 1);
+  CHECK(countPixels(undone).garment > countPixels(undone).total / 50);
+
+  // The saved folder opens again with both garments, and exports both.
+  std::string again = tmp.file("again.glb");
+  json none = json::array();
+  none.push_back(key("e"));
+  Run reopened =
+      runViewer(tmp, none, "--cpu --pixel 0.004 --open '" + dir + "' --export '" + again + "'");
+  INFO(reopened.output);
+  REQUIRE(reopened.status == 0);
+  CHECK(meshNodeNames(glbJson(again)) == std::vector<std::string>{"outline 1", "top"});
 }

@@ -1,6 +1,7 @@
 // The viewer's controller (app.h): input to camera moves and session edits, and the per-frame
-// description of what to draw. Strokes are collected in body metres through the front view and
-// handed to Session::addStroke whole, as a sketch file's strokes are.
+// description of what to draw. Outline strokes are collected in body metres through the front
+// view and handed to Session::addStroke whole, as a sketch file's strokes are; profile strokes
+// are collected as (t, d) through the panels and handed to Session::addProfileStroke whole.
 #include "app.h"
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <GLFW/glfw3.h>
 
 #include "error.h"
+#include "session_file.h"
 #include "status_text.h"
 
 namespace gs::viewer {
@@ -24,7 +26,19 @@ constexpr glm::vec4 kOpenColour{0.10f, 0.10f, 0.12f, 1.0f};
 constexpr glm::vec4 kBackStrokeColour{0.55f, 0.20f, 0.75f, 1.0f}; // back-view strokes: purple
 constexpr glm::vec4 kStrokeColour{0.05f, 0.45f, 0.10f, 1.0f};
 constexpr glm::vec4 kBreakpointColour{0.0f, 0.0f, 0.0f, 1.0f};
+constexpr glm::vec4 kOtherLayerColour{0.35f, 0.35f, 0.40f, 0.8f}; // other layers' strokes
+constexpr glm::vec4 kPanelColour{0.06f, 0.06f, 0.08f, 0.55f};
+constexpr glm::vec4 kPanelRadiusColour{0.90f, 0.70f, 0.55f, 0.22f}; // the body, faint
+constexpr glm::vec4 kPanelGuideColour{1.0f, 1.0f, 1.0f, 0.18f};
+constexpr glm::vec4 kProfileStrokeColour{1.0f, 0.85f, 0.10f, 1.0f}; // the active layer's
+constexpr glm::vec4 kDefaultGarmentColour{0.55f, 0.18f, 0.20f, 1.0f};
 constexpr float kLinePixels = 3.0f;
+// Profile panels: d from 0 (the body) to kPanelMaxD metres up each panel.
+constexpr float kPanelMaxD = 0.15f;
+// Colours that C cycles a layer through (linear RGB).
+constexpr glm::vec3 kPalette[] = {
+    {0.55f, 0.08f, 0.12f}, {0.07f, 0.13f, 0.30f}, {0.78f, 0.78f, 0.74f}, {0.10f, 0.35f, 0.12f},
+    {0.60f, 0.45f, 0.08f}, {0.30f, 0.10f, 0.40f}, {0.05f, 0.05f, 0.06f}, {0.85f, 0.40f, 0.05f}};
 constexpr float kDotPixels = 9.0f;
 constexpr float kMinStepPixels = 1.0f; // cursor moves shorter than this add no stroke point
 
@@ -88,6 +102,7 @@ void App::setSession(Session& session) {
   stroke_.clear();
   pendingOverwriteKey_ = 0;
   resetView();
+  syncMode();
 }
 
 std::vector<std::string> App::takeDroppedFiles() {
@@ -154,21 +169,71 @@ std::optional<float> App::takeVoxelRequest() {
 }
 
 std::string App::statusLine() const {
-  std::string line = mode_ == Mode::Orbit ? "orbit mode"
-                     : front_.back        ? "outline mode, back view"
-                                          : "outline mode";
+  std::string line = mode_ == Mode::Orbit     ? "orbit mode"
+                     : mode_ == Mode::Profile ? "profile mode"
+                     : front_.back            ? "outline mode, back view"
+                                              : "outline mode";
   line +=
       " | pixel " + millimetres(session_->pixel()) + ", voxel " + millimetres(session_->voxel());
-  if (session_->material())
-    line += " | " + session_->material()->preset;
-  line += " | " + std::to_string(session_->strokes().size()) + " strokes";
-  if (!session_->backStrokes().empty())
-    line += " + " + std::to_string(session_->backStrokes().size()) + " back";
+  const Layer& layer = session_->active();
+  line += " | layer " + std::to_string(session_->activeIndex() + 1) + " '" + layer.name + "'";
+  if (layer.material)
+    line += " " + layer.material->preset;
+  if (layer.kind == LayerKind::Outline) {
+    line += " | " + std::to_string(layer.strokes.size()) + " strokes";
+    if (!layer.backStrokes.empty())
+      line += " + " + std::to_string(layer.backStrokes.size()) + " back";
+  } else {
+    line += layer.mode == LowerMode::Skirt ? " | skirt" : " | pants";
+    line += layer.armsLinked ? ", arms linked" : std::string(", arms separate");
+  }
   if (!session_->status().empty())
     line += " | " + session_->status();
   if (!backgroundNote_.empty())
     line += " | " + backgroundNote_;
   return line;
+}
+
+glm::vec2 App::panelToWindow(int panel, glm::vec2 td, glm::vec2 windowSize) const {
+  PanelRect r = panelRect(panel, windowSize);
+  return {r.min.x + td.x * (r.max.x - r.min.x),
+          r.max.y - std::min(td.y / kPanelMaxD, 1.0f) * (r.max.y - r.min.y)};
+}
+
+App::PanelRect App::panelRect(int panel, glm::vec2 windowSize) const {
+  // The right half of the window below the status band: the body panel above the arm panel,
+  // each with a title line above it.
+  constexpr float kTop = 70.0f, kTitle = 22.0f, kMargin = 14.0f;
+  float height = std::max((windowSize.y - kTop - 2.0f * kTitle - kMargin) * 0.5f, 20.0f);
+  PanelRect r;
+  r.min.x = std::floor(windowSize.x * 0.5f);
+  r.max.x = windowSize.x - kMargin;
+  r.min.y = kTop + kTitle + float(panel) * (height + kTitle);
+  r.max.y = r.min.y + height;
+  return r;
+}
+
+ProfilePoint App::panelPoint(int panel, glm::vec2 window, glm::vec2 windowSize) const {
+  PanelRect r = panelRect(panel, windowSize);
+  ProfilePoint p;
+  p.t = std::clamp((window.x - r.min.x) / (r.max.x - r.min.x), 0.0f, 1.0f);
+  p.d = std::clamp((r.max.y - window.y) / (r.max.y - r.min.y), 0.0f, 1.0f) * kPanelMaxD;
+  return p;
+}
+
+AxisId App::panelAxis(int panel) const {
+  if (panel == 0)
+    return AxisId::Body;
+  return session_->active().armsLinked ? AxisId::LeftArm : selectedArm_;
+}
+
+void App::syncMode() {
+  if (mode_ != Mode::Orbit)
+    mode_ = session_->active().kind == LayerKind::Profile ? Mode::Profile : Mode::Outline;
+  drawing_ = false;
+  stroke_.clear();
+  panelDrawing_ = -1;
+  profileStroke_.clear();
 }
 
 void App::handle(const InputEvent& event, glm::vec2 windowSize) {
@@ -183,12 +248,20 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
       glm::vec2 gap = p - stroke_.back();
       if (gap.x * gap.x + gap.y * gap.y >= step * step)
         stroke_.push_back(p);
+    } else if (panelDrawing_ >= 0) {
+      ProfilePoint p = panelPoint(panelDrawing_, glm::vec2(cursor_), windowSize);
+      PanelRect r = panelRect(panelDrawing_, windowSize);
+      float stepT = kMinStepPixels / (r.max.x - r.min.x);
+      float stepD = kMinStepPixels * kPanelMaxD / (r.max.y - r.min.y);
+      const ProfilePoint& last = profileStroke_.back();
+      if (std::abs(p.t - last.t) >= stepT || std::abs(p.d - last.d) >= stepD)
+        profileStroke_.push_back(p);
     } else if (buttons_[int(MouseButton::Right)] || buttons_[int(MouseButton::Middle)]) {
       if (mode_ == Mode::Outline)
         front_.pan(d.x, d.y, windowSize);
       else
         orbit_.pan(d.x, d.y, windowSize.y);
-    } else if (buttons_[int(MouseButton::Left)] && mode_ == Mode::Orbit) {
+    } else if (buttons_[int(MouseButton::Left)] && mode_ != Mode::Outline) {
       orbit_.orbit(d.x, d.y);
     }
     break;
@@ -198,6 +271,12 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
     if (event.button == MouseButton::Left && mode_ == Mode::Outline) {
       drawing_ = true;
       stroke_.assign(1, front_.toSketch(glm::vec2(cursor_), windowSize));
+    } else if (event.button == MouseButton::Left && mode_ == Mode::Profile) {
+      for (int panel = 0; panel < 2; ++panel)
+        if (panelRect(panel, windowSize).contains(glm::vec2(cursor_))) {
+          panelDrawing_ = panel;
+          profileStroke_.assign(1, panelPoint(panel, glm::vec2(cursor_), windowSize));
+        }
     }
     break;
   case EventType::Release:
@@ -216,6 +295,15 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
         }
       }
       stroke_.clear();
+    } else if (event.button == MouseButton::Left && panelDrawing_ >= 0) {
+      int panel = panelDrawing_;
+      panelDrawing_ = -1;
+      if (profileStroke_.size() >= 2) {
+        pendingOverwriteKey_ = 0;
+        session_->addProfileStroke(panelAxis(panel), profileStroke_);
+        messages_.push_back("profile stroke: " + session_->status());
+      }
+      profileStroke_.clear();
     }
     break;
   case EventType::Scroll:
@@ -236,25 +324,97 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
   }
 }
 
+void App::renameKey(int key, bool shift) {
+  std::string& name = *renaming_;
+  if (key == GLFW_KEY_ENTER) {
+    std::string typed = std::move(name);
+    renaming_.reset();
+    session_->renameLayer(typed);
+    messages_.push_back("rename: " + session_->status());
+  } else if (key == GLFW_KEY_ESCAPE) {
+    renaming_.reset();
+  } else if (key == GLFW_KEY_BACKSPACE) {
+    if (!name.empty())
+      name.pop_back();
+  } else if (name.size() < 40) {
+    // Key codes, not text input: letters (Shift for capitals), digits, space and '-', so that
+    // replayed key events can type names too.
+    if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z)
+      name += char((shift ? 'A' : 'a') + (key - GLFW_KEY_A));
+    else if (key >= GLFW_KEY_0 && key <= GLFW_KEY_9)
+      name += char('0' + (key - GLFW_KEY_0));
+    else if (key == GLFW_KEY_SPACE)
+      name += ' ';
+    else if (key == GLFW_KEY_MINUS)
+      name += '-';
+  }
+}
+
+void App::cycleMaterial() {
+  // Outline layers: the default red, then each preset in turn; profile layers: the presets.
+  static const char* const kPresets[] = {"cotton", "denim", "silk", "wool", "leather"};
+  const std::optional<Material>& current = session_->active().material;
+  size_t next = 0;
+  if (current) {
+    next = std::size(kPresets);
+    for (size_t i = 0; i < std::size(kPresets); ++i)
+      if (current->preset == kPresets[i])
+        next = i + 1;
+  }
+  session_->setMaterial(next < std::size(kPresets) ? materialPreset(kPresets[next]) : std::nullopt);
+  const std::optional<Material>& now = session_->active().material;
+  messages_.push_back("material: " + (now ? now->preset : std::string("default")));
+}
+
+void App::cycleColour() {
+  std::optional<Material> material = session_->active().material;
+  if (!material)
+    material = materialPreset("cotton");
+  size_t next = 0;
+  for (size_t i = 0; i < std::size(kPalette); ++i)
+    if (glm::vec3(material->baseColor) == kPalette[i])
+      next = (i + 1) % std::size(kPalette);
+  material->baseColor = glm::vec4(kPalette[next], 1.0f);
+  session_->setMaterial(material);
+  char text[96];
+  std::snprintf(text, sizeof text, "colour: %.2f %.2f %.2f (linear)", double(kPalette[next].x),
+                double(kPalette[next].y), double(kPalette[next].z));
+  messages_.push_back(text);
+}
+
 void App::onKey(int key, int mods) {
   bool ctrl = (mods & GLFW_MOD_CONTROL) != 0;
   bool shift = (mods & GLFW_MOD_SHIFT) != 0;
-  if (!(ctrl && key == pendingOverwriteKey_))
+  if (renaming_) {
+    renameKey(key, shift);
+    return;
+  }
+  // A chord's code for the overwrite confirmation: Ctrl+S and Ctrl+Shift+S write different files.
+  int chord = key | (shift ? 0x10000 : 0);
+  if (!(ctrl && chord == pendingOverwriteKey_))
     pendingOverwriteKey_ = 0; // any other key cancels a pending overwrite
+  bool layerChanged = false;
   if (ctrl && key == GLFW_KEY_E) {
     exportGarment();
+  } else if (ctrl && key == GLFW_KEY_S && shift) {
+    saveSession();
   } else if (ctrl && key == GLFW_KEY_S) {
     saveSketch();
   } else if (ctrl && key == GLFW_KEY_R) {
     restoreRecovered();
+    layerChanged = true;
   } else if (ctrl && key == GLFW_KEY_Q) {
     quit_ = true;
   } else if (ctrl && (key == GLFW_KEY_Y || (key == GLFW_KEY_Z && shift))) {
     session_->redo();
     messages_.push_back("redo: " + session_->status());
+    layerChanged = true;
   } else if (ctrl && key == GLFW_KEY_Z) {
     session_->undo();
     messages_.push_back("undo: " + session_->status());
+    layerChanged = true;
+  } else if (ctrl) {
+    // No other Ctrl chords.
   } else if (key == GLFW_KEY_LEFT_BRACKET || key == GLFW_KEY_RIGHT_BRACKET) {
     int step = key == GLFW_KEY_LEFT_BRACKET ? -1 : 1;
     if (shift) {
@@ -268,21 +428,48 @@ void App::onKey(int key, int mods) {
         messages_.push_back(session_->status());
       }
     }
-  } else if (key == GLFW_KEY_M) {
-    // The default red, then each preset in turn.
-    static const char* const kPresets[] = {"cotton", "denim", "silk", "wool", "leather"};
-    const std::optional<Material>& current = session_->material();
-    size_t next = 0;
-    if (current) {
-      next = std::size(kPresets) + 1;
-      for (size_t i = 0; i < std::size(kPresets); ++i)
-        if (current->preset == kPresets[i])
-          next = i + 1;
+  } else if (key == GLFW_KEY_N) {
+    session_->addLayer(shift ? LayerKind::Profile : LayerKind::Outline);
+    messages_.push_back(session_->status());
+    layerChanged = true;
+  } else if (key == GLFW_KEY_DELETE) {
+    session_->deleteLayer();
+    messages_.push_back(session_->status());
+    layerChanged = true;
+  } else if (key == GLFW_KEY_PAGE_UP || key == GLFW_KEY_PAGE_DOWN) {
+    int step = key == GLFW_KEY_PAGE_UP ? 1 : -1;
+    if (shift) {
+      session_->moveLayer(step);
+      messages_.push_back(session_->status());
+    } else {
+      long to = long(session_->activeIndex()) + step;
+      if (to >= 0 && to < long(session_->layers().size()))
+        session_->selectLayer(size_t(to));
     }
-    session_->setMaterial(next < std::size(kPresets) ? materialPreset(kPresets[next])
-                                                     : std::nullopt);
-    messages_.push_back("material: " + (session_->material() ? session_->material()->preset
-                                                             : std::string("default")));
+    layerChanged = true;
+  } else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_8) {
+    session_->selectLayer(size_t(key - GLFW_KEY_1));
+    layerChanged = true;
+  } else if (key == GLFW_KEY_H) {
+    session_->setVisible(!session_->active().visible);
+    messages_.push_back(session_->status());
+  } else if (key == GLFW_KEY_F2) {
+    renaming_ = session_->active().name;
+  } else if (key == GLFW_KEY_M) {
+    cycleMaterial();
+  } else if (key == GLFW_KEY_C) {
+    cycleColour();
+  } else if (key == GLFW_KEY_K && mode_ == Mode::Profile) {
+    session_->setLowerMode(session_->active().mode == LowerMode::Skirt ? LowerMode::Pants
+                                                                       : LowerMode::Skirt);
+    messages_.push_back(session_->status());
+  } else if (key == GLFW_KEY_L && mode_ == Mode::Profile) {
+    session_->setArmsLinked(!session_->active().armsLinked);
+    messages_.push_back(session_->status());
+  } else if (key == GLFW_KEY_A && mode_ == Mode::Profile) {
+    selectedArm_ = selectedArm_ == AxisId::LeftArm ? AxisId::RightArm : AxisId::LeftArm;
+    messages_.push_back(std::string("arm panel: ") + axisName(selectedArm_) +
+                        (session_->active().armsLinked ? " (arms linked: L separates them)" : ""));
   } else if (key == GLFW_KEY_V && mode_ == Mode::Outline) {
     front_.back = !front_.back;
     drawing_ = false;
@@ -290,9 +477,8 @@ void App::onKey(int key, int mods) {
     messages_.push_back(front_.back ? "back view: strokes redraw the outline seen from behind"
                                     : "front view");
   } else if (key == GLFW_KEY_TAB) {
-    mode_ = mode_ == Mode::Outline ? Mode::Orbit : Mode::Outline;
-    drawing_ = false;
-    stroke_.clear();
+    mode_ = mode_ != Mode::Orbit ? Mode::Orbit : Mode::Outline;
+    layerChanged = true;
   } else if (key == GLFW_KEY_F || key == GLFW_KEY_HOME) {
     resetView();
   } else if (key == GLFW_KEY_B) {
@@ -304,7 +490,11 @@ void App::onKey(int key, int mods) {
   } else if (key == GLFW_KEY_ESCAPE) {
     drawing_ = false;
     stroke_.clear();
+    panelDrawing_ = -1;
+    profileStroke_.clear();
   }
+  if (layerChanged)
+    syncMode();
 }
 
 bool App::mayWrite(int key, const std::string& path, const char* keyName) {
@@ -320,10 +510,10 @@ bool App::mayWrite(int key, const std::string& path, const char* keyName) {
 
 void App::exportGarment() {
   const std::string& path = options_.exportPath;
-  session_->waitIdle(); // export the garment of the last edit, not the one still on screen
-  if (!session_->garment()) {
+  session_->waitIdle(); // export the garments of the last edit, not the ones still on screen
+  if (!session_->hasGarment()) {
     pendingOverwriteKey_ = 0;
-    messages_.push_back("export: nothing to export, the outline is not a closed garment yet");
+    messages_.push_back("export: nothing to export, no visible layer has a garment yet");
     return;
   }
   if (!mayWrite(GLFW_KEY_E, path, "Ctrl+E"))
@@ -343,12 +533,20 @@ void App::restoreRecovered() {
     return;
   }
   try {
-    Sketch sketch = readSketch(path);
-    size_t strokes = sketch.front.strokes.size();
-    session_->replaceStrokes(std::move(sketch.front.strokes),
-                             "restored " + std::to_string(strokes) + " strokes from " + path,
-                             sketch.back ? std::move(sketch.back->strokes)
-                                         : std::vector<Polyline2>{});
+    if (isSessionFile(path)) {
+      Document doc = readSession(path);
+      size_t layers = doc.layers.size();
+      session_->replaceDocument(std::move(doc),
+                                "restored " + std::to_string(layers) + " layers from " + path);
+    } else {
+      // An autosave of an earlier viewer: one sketch file.
+      Sketch sketch = readSketch(path);
+      size_t strokes = sketch.front.strokes.size();
+      session_->replaceStrokes(std::move(sketch.front.strokes),
+                               "restored " + std::to_string(strokes) + " strokes from " + path,
+                               sketch.back ? std::move(sketch.back->strokes)
+                                           : std::vector<Polyline2>{});
+    }
     messages_.push_back(session_->status());
   } catch (const InputError& e) {
     messages_.push_back(std::string("restore failed: ") + e.what());
@@ -357,6 +555,11 @@ void App::restoreRecovered() {
 
 void App::saveSketch() {
   const std::string& path = options_.savePath;
+  if (session_->active().kind != LayerKind::Outline) {
+    messages_.push_back("save: the active layer is a profile layer; Ctrl+Shift+S saves the "
+                        "session with its design file");
+    return;
+  }
   if (!mayWrite(GLFW_KEY_S, path, "Ctrl+S"))
     return;
   try {
@@ -367,8 +570,28 @@ void App::saveSketch() {
   }
 }
 
+void App::saveSession() {
+  std::string file = (std::filesystem::path(options_.sessionDir) / "session.json").string();
+  if (!mayWrite(GLFW_KEY_S | 0x10000, file, "Ctrl+Shift+S"))
+    return;
+  try {
+    messages_.push_back("wrote " + writeSessionFolder(*session_, options_.sessionDir));
+  } catch (const InputError& e) {
+    messages_.push_back(std::string("save failed: ") + e.what());
+  }
+}
+
 void App::buildOverlay(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
                        float metresPerPixel, float z) const {
+  // Other outline layers' segments, faint, under the active one's.
+  for (size_t i = 0; i < session_->layers().size(); ++i) {
+    if (i == session_->activeIndex() || session_->layers()[i].kind != LayerKind::Outline ||
+        !session_->layers()[i].visible)
+      continue;
+    for (const auto& [id, segment] : session_->view(i).outline.segments())
+      addPolyline(segment.points, 0.7f * kLinePixels * metresPerPixel, z, kOtherLayerColour,
+                  vertices, indices);
+  }
   const Outline& outline = session_->outline();
   const auto& classes = session_->segmentClasses();
   for (const auto& [id, segment] : outline.segments()) {
@@ -387,11 +610,120 @@ void App::buildOverlay(std::vector<DrawVertex>& vertices, std::vector<uint32_t>&
     addPolyline(stroke_, 0.7f * kLinePixels * metresPerPixel, z, kStrokeColour, vertices, indices);
 }
 
+void App::buildPanels(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
+                      glm::vec2 windowSize) const {
+  const Layer& layer = session_->active();
+  for (int panel = 0; panel < 2; ++panel) {
+    PanelRect r = panelRect(panel, windowSize);
+    glm::vec2 size = r.max - r.min;
+    AxisId axis = panelAxis(panel);
+    std::string title = panel == 0         ? "body axis: soles (t 0) to head (t 1)"
+                        : layer.armsLinked ? "arms (linked): shoulder (t 0) to hand (t 1)"
+                                           : std::string(axisName(axis)) +
+                                                 " (A: other arm): shoulder (t 0) to hand (t 1)";
+    title += "; up: d 0 to " + millimetres(kPanelMaxD);
+    appendText(title, {r.min.x, r.min.y - 16.0f}, 1.2f, glm::vec4(1.0f), vertices, indices);
+    Polyline2 band = {{r.min.x, 0.5f * (r.min.y + r.max.y)}, {r.max.x, 0.5f * (r.min.y + r.max.y)}};
+    addPolyline(band, size.y, 0.0f, kPanelColour, vertices, indices);
+    // The body's radius around the axis, faint, scaled so that its largest value fills 80% of
+    // the panel (orientation only: its scale is not d's).
+    const std::vector<float>& radius = session_->axisRadius(axis);
+    if (radius.empty()) {
+      appendText(session_->axes() ? "the body has no arm axes"
+                                  : "no axes: " + session_->axesError(),
+                 {r.min.x + 8.0f, r.min.y + 8.0f}, 1.2f, glm::vec4(1.0f, 0.6f, 0.5f, 1.0f),
+                 vertices, indices);
+      continue;
+    }
+    float largest = *std::max_element(radius.begin(), radius.end());
+    float scale = largest > 0.0f ? 0.8f * size.y / largest : 0.0f;
+    float column = size.x / float(radius.size() - 1);
+    for (size_t i = 0; i + 1 < radius.size(); ++i) {
+      float h = 0.5f * (radius[i] + radius[i + 1]) * scale;
+      if (h <= 0.0f)
+        continue;
+      float x = r.min.x + (float(i) + 0.5f) * column;
+      Polyline2 bar = {{x, r.max.y - 0.5f * h}, {x + 0.01f, r.max.y - 0.5f * h}};
+      addPolyline(bar, h, 0.0f, kPanelRadiusColour, vertices, indices);
+    }
+    // Guides: every 5 cm of d, and the hip line on the body axis (where skirt mode starts).
+    for (float d = 0.05f; d < kPanelMaxD - 1e-4f; d += 0.05f) {
+      float y = r.max.y - d / kPanelMaxD * size.y;
+      addPolyline({{r.min.x, y}, {r.max.x, y}}, 1.0f, 0.0f, kPanelGuideColour, vertices, indices);
+    }
+    if (panel == 0 && session_->axes()) {
+      float x = r.min.x + session_->axes()->hipT * size.x;
+      addPolyline({{x, r.min.y}, {x, r.max.y}}, 1.0f, 0.0f, kPanelGuideColour, vertices, indices);
+      appendText("hip", {x + 3.0f, r.min.y + 3.0f}, 1.0f, kPanelGuideColour * 3.0f, vertices,
+                 indices);
+    }
+    auto toWindow = [&](const ProfilePoint& p) {
+      return glm::vec2(r.min.x + p.t * size.x, r.max.y - std::min(p.d / kPanelMaxD, 1.0f) * size.y);
+    };
+    auto drawStrokes = [&](const std::vector<ProfileStroke>& strokes, glm::vec4 colour,
+                           float width) {
+      for (const ProfileStroke& stroke : strokes) {
+        Polyline2 line;
+        for (const ProfilePoint& p : stroke)
+          line.push_back(toWindow(p));
+        addPolyline(line, width, 0.0f, colour, vertices, indices);
+      }
+    };
+    for (size_t i = 0; i < session_->layers().size(); ++i) {
+      const Layer& other = session_->layers()[i];
+      if (i != session_->activeIndex() && other.kind == LayerKind::Profile && other.visible)
+        drawStrokes(other.profile[int(axis)], kOtherLayerColour, 2.0f);
+    }
+    if (layer.kind == LayerKind::Profile)
+      drawStrokes(layer.profile[int(axis)], kProfileStrokeColour, kLinePixels);
+    if (panelDrawing_ == panel) {
+      Polyline2 line;
+      for (const ProfilePoint& p : profileStroke_)
+        line.push_back(toWindow(p));
+      addPolyline(line, 0.7f * kLinePixels, 0.0f, kStrokeColour, vertices, indices);
+    }
+  }
+}
+
+void App::buildLayerList(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
+                         float top) const {
+  // Outermost first, as a stack of clothes reads; the active layer marked with '>'.
+  constexpr float kScale = 1.3f, kLine = 14.0f, kLeft = 8.0f;
+  std::vector<std::string> lines;
+  float y = top;
+  appendText("layers (outermost first)", {kLeft, y}, kScale, glm::vec4(1.0f), vertices, indices);
+  y += kLine;
+  for (size_t k = session_->layers().size(); k-- > 0;) {
+    const Layer& layer = session_->layers()[k];
+    const LayerView& view = session_->view(k);
+    bool active = k == session_->activeIndex();
+    std::string name = active && renaming_ ? *renaming_ + "_" : layer.name;
+    std::string line = std::string(active ? "> " : "  ") + std::to_string(k + 1) + " " + name +
+                       (layer.kind == LayerKind::Outline ? "  outline" : "  profile") +
+                       (layer.material ? "  " + layer.material->preset : "") +
+                       (layer.visible ? "" : "  (hidden)") +
+                       (view.error.empty() ? "" : "  (no garment)");
+    glm::vec4 colour = layer.material ? layer.material->baseColor : kDefaultGarmentColour;
+    colour.w = 1.0f;
+    addPolyline({{kLeft, y + 5.0f}, {kLeft + 10.0f, y + 5.0f}}, 10.0f, 0.0f, colour, vertices,
+                indices);
+    appendText(line, {kLeft + 14.0f, y}, kScale,
+               active ? glm::vec4(1.0f, 1.0f, 0.6f, 1.0f) : glm::vec4(0.9f, 0.9f, 0.9f, 1.0f),
+               vertices, indices);
+    y += kLine;
+  }
+}
+
 FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 framebuffer) {
   // Every edit dirties the frame, so autosaving here catches each one (a few KB, atomic).
   if (options_.autosave && session_->editVersion() != autosavedEdit_) {
     autosavedEdit_ = session_->editVersion();
-    std::string error = options_.autosave->save(session_->sketch());
+    std::string error;
+    try {
+      error = options_.autosave->save(formatSessionInline(*session_));
+    } catch (const std::exception& e) {
+      error = std::string("autosave failed: ") + e.what();
+    }
     if (!error.empty())
       messages_.push_back(error);
   }
@@ -401,29 +733,45 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
     renderer.setMesh(Slot::Body, vertices, session_->bodyDisplayIndices());
     bodyUploaded_ = true;
   }
+  static const std::vector<uint32_t> kNoIndices;
   if (garmentVersion_ != session_->garmentVersion()) {
     garmentVersion_ = session_->garmentVersion();
-    if (const DisplayMesh* display = session_->display()) {
-      meshVertices(display->mesh.positions, display->normals, vertices);
-      renderer.setMesh(Slot::Garment, vertices, display->mesh.indices);
-    } else if (const OutlineGarment* garment = session_->garment()) {
-      meshVertices(garment->mesh.positions, garment->normals, vertices);
-      renderer.setMesh(Slot::Garment, vertices, garment->mesh.indices);
-    } else {
-      renderer.setMesh(Slot::Garment, {}, {});
+    // Layer i draws from garment slot i, in its colour; hidden layers and layers without a
+    // garment leave their slot empty.
+    for (uint32_t i = 0; i < kGarmentSlots; ++i) {
+      Slot slot = garmentSlot(i);
+      const LayerView* view = i < session_->layers().size() && session_->layers()[i].visible
+                                  ? &session_->view(i)
+                                  : nullptr;
+      if (view && view->display) {
+        meshVertices(view->display->mesh.positions, view->display->normals, vertices);
+        renderer.setMesh(slot, vertices, view->display->mesh.indices);
+      } else if (view && view->garment) {
+        meshVertices(view->garment->mesh.positions, view->garment->normals, vertices);
+        renderer.setMesh(slot, vertices, view->garment->mesh.indices);
+      } else if (view && view->profile) {
+        meshVertices(view->profile->mesh.positions, view->profile->normals, vertices);
+        renderer.setMesh(slot, vertices, view->profile->mesh.indices);
+      } else {
+        renderer.setMesh(slot, {}, kNoIndices);
+      }
     }
   }
 
   FrameParams params;
   params.body = bodyMode_;
-  if (session_->material())
-    params.garmentColour = session_->material()->baseColor;
+  for (size_t i = 0; i < session_->layers().size() && i < kGarmentSlots; ++i) {
+    const Layer& layer = session_->layers()[i];
+    params.garmentColours[i] = layer.material ? layer.material->baseColor : kDefaultGarmentColour;
+  }
   if (bodyMode_ == BodyMode::Translucent)
     params.bodyColour.w = 0.35f;
   float aspect = float(framebuffer.x) / float(std::max(framebuffer.y, 1u));
   float margin = 0.05f + 0.1f * bounds_.extent().z;
   float zFront = bounds_.max.z + margin, zBack = bounds_.min.z - margin;
   glm::mat4 frontProj = front_.viewProj(aspect, zFront, zBack);
+  std::vector<DrawVertex> text;
+  std::vector<uint32_t> textIndices;
   if (mode_ == Mode::Outline) {
     params.viewProj = frontProj;
     params.eye = glm::vec4(0.0f, 0.0f, front_.back ? -1.0f : 1.0f, 0.0f);
@@ -437,18 +785,27 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
     renderer.setMesh(Slot::Overlay, vertices, indices);
   } else {
     params.viewProj = orbit_.viewProj(aspect);
+    if (mode_ == Mode::Profile) {
+      // The garments in the left half, beside the panels: the orbit view moved left by a quarter
+      // of the window (half a clip-space unit).
+      glm::mat4 shift(1.0f);
+      shift[3][0] = -0.5f;
+      params.viewProj = shift * params.viewProj;
+    }
     params.eye = glm::vec4(orbit_.eye(), 1.0f);
   }
 
   // The status line at the top left, on a dark translucent band, and the key help below it.
   char frameText[40];
   std::snprintf(frameText, sizeof frameText, " | frame %.0f ms", frameMs_);
-  std::string lines[2] = {
-      statusLine() + frameText,
-      "Tab mode  F front  B body  ^Z/^Y undo/redo  ^E export  ^S save  F12 screenshot"};
+  std::string help =
+      mode_ == Mode::Profile
+          ? "Tab orbit  K skirt/pants  L arms linked  A arm  N/Shift+N add  Del  H hide  M/C "
+            "material  ^Z/^Y  ^E export  ^S+Shift session"
+          : "Tab mode  F front  B body  N/Shift+N add layer  Del  PgUp/PgDn  H  F2 rename  M/C  "
+            "^Z/^Y  ^E export  ^S save";
+  std::string lines[2] = {statusLine() + frameText, help};
   constexpr float kScale = 1.5f, kMargin = 6.0f, kLineGap = 4.0f;
-  std::vector<DrawVertex> text;
-  std::vector<uint32_t> textIndices;
   float width = 0.0f, y = kMargin;
   for (const std::string& line : lines)
     width = std::max(width, textSize(line, kScale).x);
@@ -459,6 +816,10 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
     appendText(line, {kMargin, y}, kScale, glm::vec4(1.0f), text, textIndices);
     y += textSize("X", kScale).y + kLineGap;
   }
+  if (session_->layers().size() > 1 || mode_ == Mode::Profile || renaming_)
+    buildLayerList(text, textIndices, height + 8.0f);
+  if (mode_ == Mode::Profile)
+    buildPanels(text, textIndices, windowSize);
   renderer.setMesh(Slot::Text, text, textIndices);
   params.textViewProj = glm::mat4(1.0f);
   params.textViewProj[0][0] = 2.0f / std::max(windowSize.x, 1.0f);

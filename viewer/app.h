@@ -2,11 +2,16 @@
 // The viewer's controller: turns input events (input.h) into camera moves and session edits
 // (session.h), and describes each frame for the renderer (renderer.h). Owns no algorithm.
 //
-// Controls (docs/viewer.md): Tab switches between outline mode (the orthographic front view;
-// the left button draws strokes) and orbit mode (left drag orbits). In both, right or middle drag
-// pans and the wheel zooms. F resets to the front view, B cycles the body solid / translucent /
-// hidden, Ctrl+Z undoes a stroke, Ctrl+Y or Ctrl+Shift+Z redoes it, Ctrl+E exports the garment,
-// Ctrl+S saves the strokes as a sketch file (for either, a second press in a row overwrites an
+// Controls (docs/viewer.md has the full table): Tab switches between the active layer's drawing
+// mode and orbit mode (left drag orbits). Outline mode is the orthographic front view, where the
+// left button draws strokes; profile mode shows the garments in orbit beside a panel per axis
+// (body, arm: t across, the distance d from the body up), where the left button draws profile
+// strokes. Right or middle drag pans and the wheel zooms. N adds an outline layer, Shift+N a
+// profile layer, Delete deletes the active one, PageUp/PageDown (or 1..8) select, Shift+PageUp /
+// PageDown move it, H hides it, F2 renames it, M and C change its material and colour; in profile
+// mode K switches skirt/pants, L links or separates the arms, A picks the arm. Ctrl+Z / Ctrl+Y
+// undo and redo any of these. Ctrl+E exports, Ctrl+S saves the active outline layer as a sketch
+// file, Ctrl+Shift+S the session folder (for each, a second press in a row overwrites an
 // existing file), F12 saves a screenshot, Escape drops the stroke being drawn, Ctrl+Q quits.
 #include <memory>
 #include <optional>
@@ -21,11 +26,12 @@
 
 namespace gs::viewer {
 
-enum class Mode { Outline, Orbit };
+enum class Mode { Outline, Orbit, Profile };
 
 struct AppOptions {
   std::string exportPath = "garment.glb";
-  std::string savePath = "sketch.json"; // Ctrl+S: the strokes as a sketch file
+  std::string savePath = "sketch.json"; // Ctrl+S: the active outline layer as a sketch file
+  std::string sessionDir = "session";   // Ctrl+Shift+S: the session folder (session_file.h)
   bool overwrite = false; // exports and saves may replace an existing file without asking
   bool exportWithBody = false;
   std::string screenshotPath = "screenshot.png"; // F12
@@ -47,7 +53,13 @@ public:
   // Window coordinates of a sketch point through the current front view (replayed "sketch"
   // positions).
   glm::vec2 sketchToWindow(glm::vec2 sketch, glm::vec2 windowSize) const;
+  // Window coordinates of profile point (t, d) in panel `panel` (0 body, 1 arm) of profile mode
+  // (replayed "profile" positions).
+  glm::vec2 panelToWindow(int panel, glm::vec2 td, glm::vec2 windowSize) const;
 
+  // The drawing mode (outline or profile, unless in orbit) follows the active layer's kind; call
+  // after changing the document from outside (an opened session). Drops a stroke in progress.
+  void syncMode();
   // Switches to another session (a new body), resetting the views to it.
   void setSession(Session& session);
   // Files dropped on the window (or replayed drops) not yet opened; cleared by the call. Opening
@@ -79,7 +91,25 @@ private:
   bool mayWrite(int key, const std::string& path, const char* keyName);
   void exportGarment();
   void saveSketch();
+  void saveSession();
   void restoreRecovered();
+  void cycleMaterial();
+  void cycleColour();
+  void renameKey(int key, bool shift);
+  // Profile panels, in window pixels: panel 0 the body axis, 1 the arm axis.
+  struct PanelRect {
+    glm::vec2 min{0.0f}, max{0.0f};
+    bool contains(glm::vec2 p) const {
+      return p.x >= min.x && p.x <= max.x && p.y >= min.y && p.y <= max.y;
+    }
+  };
+  PanelRect panelRect(int panel, glm::vec2 windowSize) const;
+  ProfilePoint panelPoint(int panel, glm::vec2 window, glm::vec2 windowSize) const;
+  AxisId panelAxis(int panel) const;
+  void buildPanels(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
+                   glm::vec2 windowSize) const;
+  void buildLayerList(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
+                      float top) const;
   void buildOverlay(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
                     float metresPerPixel, float z) const;
 
@@ -93,7 +123,11 @@ private:
   glm::dvec2 cursor_{0.0};
   bool buttons_[3] = {false, false, false};
   bool drawing_ = false;
-  Polyline2 stroke_;            // body (x, y) metres
+  Polyline2 stroke_;      // body (x, y) metres
+  int panelDrawing_ = -1; // the panel a profile stroke is being drawn in, or -1
+  std::vector<ProfilePoint> profileStroke_;
+  AxisId selectedArm_ = AxisId::LeftArm; // the arm the arm panel edits when arms are separate
+  std::optional<std::string> renaming_;  // F2: the name being typed
   int pendingOverwriteKey_ = 0; // Ctrl+<key> was refused for an existing file; again overwrites
   std::optional<std::string> screenshotRequest_;
   std::optional<float> voxelRequest_;

@@ -65,7 +65,7 @@ Autosave::Autosave(std::string path) : path_(std::move(path)), lock_(path_ + ".l
     std::filesystem::rename(file, recovered, error);
     if (!error) {
       recovered_ = recovered.string();
-      note_ = "the last session did not end cleanly; its strokes are in " + recovered_ +
+      note_ = "the last session did not end cleanly; its layers are in " + recovered_ +
               ": Ctrl+R restores them";
     }
   }
@@ -85,11 +85,11 @@ Autosave::~Autosave() {
   }
 }
 
-std::string Autosave::save(const Sketch& sketch) {
+std::string Autosave::save(const std::string& text) {
   if (!enabled_)
     return {};
   try {
-    writeSketch(sketch, path_);
+    writeFileAtomically(path_, [&](std::ostream& out) { out << text; });
   } catch (const std::exception& e) {
     return std::string("autosave failed: ") + e.what();
   }

@@ -1,14 +1,13 @@
 #pragma once
-// Crash recovery for the viewer (docs/viewer.md, "Autosave"). After every edit the strokes are
-// written, atomically, to an autosave sketch file (docs/sketch-format.md). While a viewer runs
+// Crash recovery for the viewer (docs/viewer.md, "Autosave"). After every edit the whole session
+// (every layer) is written, atomically, to an autosave file: the inline session file of
+// viewer/session_file.h. While a viewer runs
 // it holds PATH.lock, which names its process; a clean exit removes the lock. A viewer that
 // starts and finds a lock whose process is gone knows that session crashed: it moves that
 // session's file aside to PATH's ".recovered.json" sibling (so its own autosaves cannot
 // overwrite it) and offers it back (Ctrl+R, or --restore).
 #include <optional>
 #include <string>
-
-#include "sketch.h"
 
 namespace gs::viewer {
 
@@ -30,11 +29,12 @@ public:
   // One line for the user about what happened at start (a crash recovered, autosave off), or
   // empty.
   const std::string& note() const { return note_; }
-  // The crashed session's strokes, moved aside at start: its file, or empty.
+  // The crashed session's file, moved aside at start, or empty.
   const std::string& recoveredPath() const { return recovered_; }
 
-  // Writes the sketch (no-op when disabled). Returns an error message, or empty.
-  std::string save(const Sketch& sketch);
+  // Writes `text` (the inline session file) atomically; no-op when disabled. Returns an error
+  // message, or empty.
+  std::string save(const std::string& text);
 
 private:
   std::string path_, lock_, recovered_, note_;

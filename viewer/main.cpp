@@ -23,6 +23,7 @@
 #include "error.h"
 #include "mannequin.h"
 #include "replay.h"
+#include "session_file.h"
 #include "vk_context.h"
 
 namespace {
@@ -38,7 +39,12 @@ const char* const kHelp =
     "  --pixel M           pixel size of the sketch plane, metres (default 0.002)\n"
     "  --voxel M           voxel of the body's distance field, metres (default 0.01)\n"
     "  --export FILE       where Ctrl+E writes the garment, .glb/.gltf/.obj (default garment.glb)\n"
-    "  --save FILE.json    where Ctrl+S saves the strokes as a sketch file (default sketch.json)\n"
+    "  --save FILE.json    where Ctrl+S saves the active outline layer as a sketch file\n"
+    "                      (default sketch.json)\n"
+    "  --session DIR       where Ctrl+Shift+S saves the session folder: session.json, a sketch\n"
+    "                      file per outline layer, design.json for the profile layers\n"
+    "                      (default ./session)\n"
+    "  --open PATH         start with a saved session (its folder or session.json)\n"
     "  --overwrite         let exports and saves replace an existing file without asking\n"
     "  --with-body         export the body with the garment\n"
     "  --replay EVENTS     play recorded input events (docs/viewer-events.md), then exit\n"
@@ -63,8 +69,8 @@ const char* const kHelp =
     "  --device NAME|N     Vulkan device (or env GARMENTSKETCH_DEVICE)\n";
 
 struct Options {
-  std::optional<std::string> body, sketch, replay, screenshot, device;
-  std::string exportPath = "garment.glb", savePath = "sketch.json";
+  std::optional<std::string> body, sketch, replay, screenshot, device, open;
+  std::string exportPath = "garment.glb", savePath = "sketch.json", sessionDir = "session";
   float pixel = 0.002f, voxel = 0.01f;
   int width = 1024, height = 768;
   bool overwrite = false, withBody = false, keepOpen = false, validation = false;
@@ -108,6 +114,10 @@ Options parseArgs(int argc, char** argv) {
       o.exportPath = value();
     } else if (a == "--save") {
       o.savePath = value();
+    } else if (a == "--session") {
+      o.sessionDir = value();
+    } else if (a == "--open") {
+      o.open = value();
     } else if (a == "--device") {
       o.device = value();
     } else if (a == "--pixel") {
@@ -267,6 +277,9 @@ int run(int argc, char** argv) {
   std::optional<Sketch> initial;
   if (o.sketch)
     initial = readSketch(*o.sketch);
+  std::optional<Document> opened;
+  if (o.open)
+    opened = readSession(*o.open);
 
   Glfw glfw;
   if (!glfwVulkanSupported())
@@ -327,6 +340,7 @@ int run(int argc, char** argv) {
   AppOptions appOptions;
   appOptions.exportPath = o.exportPath;
   appOptions.savePath = o.savePath;
+  appOptions.sessionDir = o.sessionDir;
   appOptions.overwrite = o.overwrite;
   appOptions.exportWithBody = o.withBody;
   if (o.screenshot)
@@ -344,6 +358,12 @@ int run(int argc, char** argv) {
     appOptions.autosave = autosave.get();
   }
   App app(*session, appOptions);
+  if (opened) {
+    size_t layers = opened->layers.size();
+    session->replaceDocument(std::move(*opened),
+                             "opened " + *o.open + ": " + std::to_string(layers) + " layers");
+    app.syncMode();
+  }
   if (initial)
     session->replaceStrokes(initial->front.strokes, "opened " + *o.sketch,
                             initial->back ? initial->back->strokes : std::vector<Polyline2>{});
@@ -369,11 +389,10 @@ int run(int argc, char** argv) {
   };
   std::optional<PendingSession> pending;
   auto adopt = [&](std::unique_ptr<Session> next, const std::string& edit) {
-    std::vector<Polyline2> strokes = session->strokes(), back = session->backStrokes();
-    session->waitIdle(); // the worker must not be inside the old solver when it goes
+    // Every layer and the history move over; the old worker is idle before the session goes.
+    next->adoptDocument(*session, edit);
     app.setSession(*next);
     session = std::move(next);
-    session->replaceStrokes(std::move(strokes), edit, std::move(back));
     std::printf("%s\n", session->status().c_str());
   };
   auto replaceSession = [&](Body newBody, SessionOptions options, const std::string& edit) {
@@ -398,7 +417,14 @@ int run(int argc, char** argv) {
     for (char& c : ext)
       c = char(std::tolower(static_cast<unsigned char>(c)));
     try {
-      if (ext == ".json") {
+      if (isSessionFile(path)) {
+        Document doc = readSession(path);
+        size_t layers = doc.layers.size();
+        session->replaceDocument(std::move(doc),
+                                 "opened " + path + ": " + std::to_string(layers) + " layers");
+        app.syncMode();
+        std::printf("%s\n", session->status().c_str());
+      } else if (ext == ".json") {
         Sketch sketch = readSketch(path);
         session->replaceStrokes(sketch.front.strokes, "opened " + path,
                                 sketch.back ? sketch.back->strokes : std::vector<Polyline2>{});
@@ -463,6 +489,8 @@ int run(int argc, char** argv) {
           ReplayEvent r = replay[next++];
           if (r.sketchPosition)
             r.event.position = glm::dvec2(app.sketchToWindow(r.sketch, loop.windowSize()));
+          if (r.panelPosition)
+            r.event.position = glm::dvec2(app.panelToWindow(r.panel, r.profile, loop.windowSize()));
           loop.handle(r.event);
           if (endsBatch(r.event))
             break;
@@ -553,19 +581,19 @@ int run(int argc, char** argv) {
             !session->busy()) {
           shownGarment = session->garmentVersion();
           shownSession = session.get();
-          if (session->garment())
+          if (session->hasGarment())
             std::printf(
                 "garment on screen %.0f ms after the edit (regeneration %.0f ms, frame "
                 "%.0f ms): %zu triangles at a %.2g mm pixel\n",
                 std::chrono::duration<double, std::milli>(Clock::now() - session->garmentEditTime())
                     .count(),
-                session->lastRegenerationMs(), frameMs, session->garment()->mesh.triangleCount(),
+                session->lastRegenerationMs(), frameMs, session->triangleCount(),
                 double(session->pixel()) * 1e3);
         }
         if (measure.active && !session->busy() && shownGarment == session->garmentVersion()) {
           // This edit's result (a garment, or none for an open outline) is on screen.
           measure.active = false;
-          if (session->garment()) {
+          if (session->hasGarment()) {
             std::vector<double> sorted = measure.intervals;
             std::sort(sorted.begin(), sorted.end());
             double elapsed =
@@ -580,8 +608,7 @@ int run(int argc, char** argv) {
                         ++measuredEdits, latency, session->lastRegenerationMs(), sorted.size(),
                         elapsed > 0 ? 1000.0 * double(sorted.size()) / elapsed : 0.0,
                         sorted.empty() ? 0.0 : sorted[sorted.size() / 2],
-                        sorted.empty() ? 0.0 : sorted.back(),
-                        session->garment()->mesh.indices.size() / 3);
+                        sorted.empty() ? 0.0 : sorted.back(), session->triangleCount());
             std::fflush(stdout);
           }
         }

@@ -446,8 +446,9 @@ void Renderer::createPipelines() {
 void Renderer::setMesh(Slot which, const std::vector<DrawVertex>& vertices,
                        const std::vector<uint32_t>& indices) {
   MeshSlot& slot = slots_[uint32_t(which)];
-  static const char* const kNames[kSlotCount] = {"body", "garment", "overlay", "text"};
-  const char* name = kNames[uint32_t(which)];
+  static const char* const kNames[4] = {"body", "garment 0", "overlay", "text"};
+  std::string name = uint32_t(which) < 4 ? kNames[uint32_t(which)]
+                                         : "garment " + std::to_string(uint32_t(which) - 3);
   slot.indexCount = uint32_t(indices.size());
   if (indices.empty())
     return;
@@ -517,7 +518,8 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t image, const FrameParams& pa
   };
   if (params.body == BodyMode::Solid)
     draw(meshOpaque_, Slot::Body, params.viewProj, glm::vec4(glm::vec3(params.bodyColour), 1.0f));
-  draw(meshOpaque_, Slot::Garment, params.viewProj, params.garmentColour);
+  for (uint32_t i = 0; i < kGarmentSlots; ++i)
+    draw(meshOpaque_, garmentSlot(i), params.viewProj, params.garmentColours[i]);
   if (params.body == BodyMode::Translucent)
     draw(meshTranslucent_, Slot::Body, params.viewProj, params.bodyColour);
   if (params.drawOverlay)

@@ -3,11 +3,11 @@
 // and three pipelines (shaded meshes opaque and translucent, and a flat overlay), all on the
 // project's runtime (compute/vk_context.h: the Context's device, queue and buffers).
 //
-// Meshes live in four slots (body, garment, overlay, status text), each two storage buffers that
-// the vertex shaders pull from (shaders/viewer_shared.h). Frames are drawn synchronously: drawFrame
-// submits, presents and waits for the frame's fence, so slot contents may be replaced between any
-// two frames and a screenshot is read back from the frame just drawn. On lavapipe the "GPU" is the
-// same two CPU cores, so overlapping frames would buy nothing there.
+// Meshes live in slots (body, one per garment layer, overlay, status text), each two storage
+// buffers that the vertex shaders pull from (shaders/viewer_shared.h). Frames are drawn
+// synchronously: drawFrame submits, presents and waits for the frame's fence, so slot contents may
+// be replaced between any two frames and a screenshot is read back from the frame just drawn. On
+// lavapipe the "GPU" is the same two CPU cores, so overlapping frames would buy nothing there.
 #include <cstdint>
 #include <vector>
 
@@ -29,8 +29,13 @@ struct DrawVertex {
 };
 
 // Overlay: in world metres, drawn with overlayViewProj; Text: in window pixels, with textViewProj.
+// Garment layer i draws from garmentSlot(i): Garment for the first, then the slots after Text.
 enum class Slot : uint32_t { Body = 0, Garment = 1, Overlay = 2, Text = 3 };
-constexpr uint32_t kSlotCount = 4;
+constexpr uint32_t kGarmentSlots = 8;
+constexpr uint32_t kSlotCount = 4 + kGarmentSlots - 1;
+inline Slot garmentSlot(uint32_t layer) {
+  return layer == 0 ? Slot::Garment : Slot(uint32_t(Slot::Text) + layer);
+}
 
 enum class BodyMode : uint8_t { Solid, Translucent, Hidden };
 
@@ -41,9 +46,13 @@ struct FrameParams {
   bool drawOverlay = false;
   glm::mat4 textViewProj{1.0f}; // window pixels (origin top left, y down) to clip space
   BodyMode body = BodyMode::Solid;
-  glm::vec4 bodyColour{0.80f, 0.62f, 0.50f, 1.0f};    // linear RGB; alpha used when translucent
-  glm::vec4 garmentColour{0.55f, 0.18f, 0.20f, 1.0f}; // linear RGBA
-  glm::vec4 clearColour{0.72f, 0.76f, 0.80f, 1.0f};   // linear RGBA
+  glm::vec4 bodyColour{0.80f, 0.62f, 0.50f, 1.0f}; // linear RGB; alpha used when translucent
+  // Linear RGBA of each garment slot (garmentSlot(i)); the outline command's default red.
+  glm::vec4 garmentColours[kGarmentSlots] = {
+      {0.55f, 0.18f, 0.20f, 1.0f}, {0.55f, 0.18f, 0.20f, 1.0f}, {0.55f, 0.18f, 0.20f, 1.0f},
+      {0.55f, 0.18f, 0.20f, 1.0f}, {0.55f, 0.18f, 0.20f, 1.0f}, {0.55f, 0.18f, 0.20f, 1.0f},
+      {0.55f, 0.18f, 0.20f, 1.0f}, {0.55f, 0.18f, 0.20f, 1.0f}};
+  glm::vec4 clearColour{0.72f, 0.76f, 0.80f, 1.0f}; // linear RGBA
 };
 
 class Renderer {

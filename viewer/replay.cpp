@@ -56,6 +56,12 @@ int keyFromName(const std::string& name) {
     return GLFW_KEY_BACKSPACE;
   if (name == "home")
     return GLFW_KEY_HOME;
+  if (name == "pageup")
+    return GLFW_KEY_PAGE_UP;
+  if (name == "pagedown")
+    return GLFW_KEY_PAGE_DOWN;
+  if (name == "-")
+    return GLFW_KEY_MINUS;
   if (name == "[")
     return GLFW_KEY_LEFT_BRACKET;
   if (name == "]")
@@ -104,6 +110,18 @@ std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string&
         r.sketch = {p[0].get<float>(), p[1].get<float>()};
         if (!std::isfinite(r.sketch.x) || !std::isfinite(r.sketch.y))
           throw InputError(where + ": \"sketch\" is not finite");
+      } else if (e.contains("profile")) {
+        const json& p = e["profile"];
+        std::string panel = p.is_array() && p.size() == 3 && p[0].is_string()
+                                ? p[0].get<std::string>()
+                                : std::string();
+        if ((panel != "body" && panel != "arm") || !p[1].is_number() || !p[2].is_number())
+          throw InputError(where + ": \"profile\" must be [\"body\" or \"arm\", t, d metres]");
+        r.panelPosition = true;
+        r.panel = panel == "body" ? 0 : 1;
+        r.profile = {p[1].get<float>(), p[2].get<float>()};
+        if (!std::isfinite(r.profile.x) || !std::isfinite(r.profile.y))
+          throw InputError(where + ": \"profile\" is not finite");
       } else if (e.contains("x") || type == "move") {
         ev.position = {number(e, "x", where), number(e, "y", where)};
       } else {
@@ -117,6 +135,7 @@ std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string&
         move.event.type = EventType::Move;
         result.push_back(move);
         r.sketchPosition = false;
+        r.panelPosition = false;
         ev.type = type == "press" ? EventType::Press : EventType::Release;
       } else {
         ev.type = EventType::Move;

@@ -13,10 +13,15 @@ namespace gs::viewer {
 // One event of the file. A Move may be given in sketch coordinates (body x, y metres of the
 // front view) instead of window pixels; the viewer converts it through its current front view
 // when the event is played, then handles it as a window-pixel Move.
+// Likewise a "profile" position, (t, d) in a profile-mode panel (0 body, 1 arm), is converted
+// through the panels' current layout.
 struct ReplayEvent {
   InputEvent event;
   bool sketchPosition = false;
   glm::vec2 sketch{0.0f};
+  bool panelPosition = false;
+  int panel = 0;
+  glm::vec2 profile{0.0f}; // (t, d metres)
 };
 
 // Parses an events file. Throws InputError "<source>: event 4: <fault>" for malformed JSON, a
@@ -26,7 +31,8 @@ std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string&
 std::vector<ReplayEvent> readReplay(const std::string& path);
 
 // The GLFW key code of a key name in an events file ("a".."z", "0".."9", "tab", "escape",
-// "enter", "space", "delete", "backspace", "home", "f1".."f12"), or -1.
+// "enter", "space", "delete", "backspace", "home", "pageup", "pagedown", "[", "]", "-",
+// "f1".."f12"), or -1.
 int keyFromName(const std::string& name);
 
 } // namespace gs::viewer

@@ -1,12 +1,15 @@
-// The viewer's document (session.h): strokes with undo and redo, the outline they build and the
-// garment regenerated after every edit. Undo replays the remaining strokes from an empty outline,
-// which is the same path a sketch file takes (Outline::replay), so an undone state is exactly the
-// state those strokes give when loaded from a file.
+// The viewer's document (session.h): garment layers with one undo and redo history, and the
+// garments regenerated after every edit. Undo restores the saved Document; each outline layer is
+// then replayed from an empty outline, the same path a sketch file takes (Outline::replay), so an
+// undone state is exactly the state those strokes give when loaded from a file.
 //
-// Regeneration results cycle through three OutlineGarments (shown, ready, being built) by swap,
-// so that buildOutlineGarment's 'into' overload keeps reusing their storage across strokes.
+// Only stale layers are rebuilt: an outline layer whose content or pixel changed, and the profile
+// layers together (one Design, innermost first) when any of them changed, moved, or a layer was
+// added or deleted among them. Regeneration results cycle through storage by swap, so that
+// buildOutlineGarment's 'into' overload keeps reusing the garments' arrays across strokes.
 #include "session.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -21,8 +24,17 @@
 
 namespace gs::viewer {
 
+bool Layer::empty() const {
+  if (kind == LayerKind::Outline)
+    return strokes.empty() && backStrokes.empty();
+  for (const std::vector<ProfileStroke>& axis : profile)
+    if (!axis.empty())
+      return false;
+  return true;
+}
+
 Session::Session(Body body, const SessionOptions& options, gpu::Context* ctx)
-    : body_(std::move(body)), options_(options), outline_(outlineOptions(options.settings)) {
+    : body_(std::move(body)), options_(options) {
   bodyNormals_ = computeVertexNormals(body_.mesh);
   simplifyBodyForDisplay();
   if (options_.gpuCompute) {
@@ -36,6 +48,18 @@ Session::Session(Body body, const SessionOptions& options, gpu::Context* ctx)
   } else {
     cpuSolver_ = std::make_unique<OutlineSolver>(body_.mesh, options_.solver);
   }
+  measureAxes();
+  Layer first;
+  first.id = nextLayerId_++;
+  first.name = "outline 1";
+  changed(first);
+  doc_.layers.push_back(std::move(first));
+  syncViews();
+  LayerView& view = views_.at(doc_.layers[0].id);
+  view.builtContent = doc_.layers[0].content; // empty: nothing to build
+  view.builtPixel = pixel();
+  profileBuilt_ = profileKey();
+  profileBuiltValid_ = true;
   if (options_.background)
     worker_ = std::thread([this] { workerLoop(); });
 }
@@ -63,6 +87,27 @@ void Session::simplifyBodyForDisplay() {
 #endif
 }
 
+void Session::measureAxes() {
+  try {
+    axes_ = fitAxes(body_, body_.name);
+  } catch (const InputError& e) {
+    axesError_ = e.what();
+    return;
+  }
+  // The inscribed radius along each axis, read from the distance field the garments use.
+  const ScalarField& field = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
+  const Axis* axes[kAxisCount] = {&axes_->body, axes_->arms[0] ? &*axes_->arms[0] : nullptr,
+                                  axes_->arms[1] ? &*axes_->arms[1] : nullptr};
+  for (int a = 0; a < kAxisCount; ++a) {
+    if (!axes[a])
+      continue;
+    radius_[a].resize(kRadiusSamples);
+    for (int i = 0; i < kRadiusSamples; ++i)
+      radius_[a][size_t(i)] =
+          std::max(0.0f, -field.sample(axes[a]->at(float(i) / float(kRadiusSamples - 1))));
+  }
+}
+
 Session::~Session() {
   if (worker_.joinable()) {
     {
@@ -74,15 +119,28 @@ Session::~Session() {
   }
 }
 
-void Session::apply(DrawnStroke stroke) {
-  (stroke.back ? backStrokes_ : strokes_).push_back(stroke.points);
-  history_.push_back(std::move(stroke));
+// ---------------------------------------------------------------------------------------------
+// Edits.
+
+void Session::beginEdit() {
+  history_.push_back(doc_);
+  redo_.clear();
 }
 
 void Session::addStroke(const Polyline2& stroke) {
-  apply({false, stroke});
-  redo_.clear();
-  EditResult result = outline_.addStroke(stroke);
+  if (active().kind != LayerKind::Outline) {
+    status_ = "'" + active().name + "' is a profile layer: draw in its panels";
+    return;
+  }
+  beginEdit();
+  Layer& layer = activeLayer();
+  // The layer's view holds the outline of its strokes so far: the new stroke goes through the
+  // gesture path there, which tells what it did (the same outline replay() gives).
+  LayerView& view = views_.at(layer.id);
+  EditResult result = view.outline.addStroke(stroke);
+  layer.strokes.push_back(stroke);
+  changed(layer);
+  view.outlineContent = layer.content;
   std::string status = gestureName(result.gesture.kind);
   if (result.gesture.kind == GestureKind::Ignored && !result.gesture.reason.empty())
     status += " (" + result.gesture.reason + ")";
@@ -90,30 +148,229 @@ void Session::addStroke(const Polyline2& stroke) {
 }
 
 void Session::addBackStroke(const Polyline2& stroke) {
-  apply({true, stroke});
-  redo_.clear();
-  edited("back stroke " + std::to_string(backStrokes_.size()));
+  if (active().kind != LayerKind::Outline) {
+    status_ = "'" + active().name + "' is a profile layer: draw in its panels";
+    return;
+  }
+  beginEdit();
+  Layer& layer = activeLayer();
+  layer.backStrokes.push_back(stroke);
+  changed(layer);
+  edited("back stroke " + std::to_string(layer.backStrokes.size()));
+}
+
+void Session::replaceStrokes(std::vector<Polyline2> strokes, std::string status,
+                             std::vector<Polyline2> backStrokes) {
+  if (active().kind != LayerKind::Outline) {
+    status_ = "'" + active().name + "' is a profile layer: select an outline layer first";
+    return;
+  }
+  beginEdit();
+  Layer& layer = activeLayer();
+  layer.strokes = std::move(strokes);
+  layer.backStrokes = std::move(backStrokes);
+  changed(layer);
+  edited(std::move(status));
+}
+
+bool Session::addProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn) {
+  if (active().kind != LayerKind::Profile) {
+    status_ = "'" + active().name + "' is an outline layer: draw over the front view";
+    return false;
+  }
+  if (!axes_) {
+    status_ = "no profile garments on this body: " + axesError_;
+    return false;
+  }
+  if (axis != AxisId::Body && !axes_->hasArms()) {
+    status_ = "the body has no arm axes (" + axes_->source + "): no sleeves";
+    return false;
+  }
+  ProfileStroke stroke;
+  try {
+    stroke = makeFunctionOfT(drawn, std::string(axisName(axis)) + " stroke");
+  } catch (const InputError& e) {
+    status_ = e.what();
+    return false;
+  }
+  beginEdit();
+  Layer& layer = activeLayer();
+  if (axis != AxisId::Body && layer.armsLinked) {
+    layer.profile[int(AxisId::LeftArm)].push_back(stroke);
+    layer.profile[int(AxisId::RightArm)].push_back(stroke);
+  } else {
+    layer.profile[int(axis)].push_back(std::move(stroke));
+  }
+  changed(layer);
+  edited(std::string(axis == AxisId::Body ? "body"
+                     : layer.armsLinked   ? "arms"
+                                          : axisName(axis)) +
+         " stroke " + std::to_string(layer.profile[int(axis)].size()));
+  return true;
+}
+
+void Session::setLowerMode(LowerMode mode) {
+  if (active().kind != LayerKind::Profile || active().mode == mode)
+    return;
+  beginEdit();
+  activeLayer().mode = mode;
+  changed(activeLayer());
+  edited(mode == LowerMode::Skirt ? "skirt" : "pants");
+}
+
+void Session::setArmsLinked(bool linked) {
+  if (active().kind != LayerKind::Profile || active().armsLinked == linked)
+    return;
+  beginEdit();
+  activeLayer().armsLinked = linked; // how the next arm stroke goes; the strokes stay
+  edited(linked ? "arms linked" : "arms separate");
+}
+
+std::string Session::uniqueName(std::string name, uint64_t except) const {
+  auto used = [&](const std::string& n) {
+    for (const Layer& layer : doc_.layers)
+      if (layer.id != except && layer.name == n)
+        return true;
+    return false;
+  };
+  if (!used(name))
+    return name;
+  for (int k = 2;; ++k) {
+    std::string candidate = name + " " + std::to_string(k);
+    if (!used(candidate))
+      return candidate;
+  }
+}
+
+bool Session::addLayer(LayerKind kind) {
+  if (doc_.layers.size() >= kMaxLayers) {
+    status_ = "at most " + std::to_string(kMaxLayers) + " layers";
+    return false;
+  }
+  beginEdit();
+  Layer layer;
+  layer.id = nextLayerId_++;
+  layer.kind = kind;
+  size_t sameKind = 1;
+  for (const Layer& l : doc_.layers)
+    sameKind += l.kind == kind ? 1 : 0;
+  layer.name = uniqueName(
+      (kind == LayerKind::Outline ? "outline " : "profile ") + std::to_string(sameKind), 0);
+  if (kind == LayerKind::Profile)
+    layer.material = materialPreset("cotton");
+  changed(layer);
+  std::string name = layer.name;
+  doc_.layers.insert(doc_.layers.begin() + std::ptrdiff_t(doc_.active + 1), std::move(layer));
+  doc_.active += 1;
+  edited("added layer '" + name + "'");
+  return true;
+}
+
+bool Session::deleteLayer() {
+  if (doc_.layers.size() <= 1) {
+    status_ = "the only layer cannot be deleted";
+    return false;
+  }
+  beginEdit();
+  std::string name = active().name;
+  doc_.layers.erase(doc_.layers.begin() + std::ptrdiff_t(doc_.active));
+  doc_.active = std::min(doc_.active, doc_.layers.size() - 1);
+  edited("deleted layer '" + name + "'");
+  return true;
+}
+
+void Session::moveLayer(int step) {
+  long to = long(doc_.active) + step;
+  if (to < 0 || to >= long(doc_.layers.size()) || step == 0)
+    return;
+  beginEdit();
+  std::string name = active().name;
+  Layer moved = std::move(activeLayer());
+  doc_.layers.erase(doc_.layers.begin() + std::ptrdiff_t(doc_.active));
+  doc_.layers.insert(doc_.layers.begin() + to, std::move(moved));
+  doc_.active = size_t(to);
+  edited("moved '" + name + "' " + (step > 0 ? "outwards" : "inwards"));
+}
+
+void Session::setVisible(bool visible) {
+  if (active().visible == visible)
+    return;
+  beginEdit();
+  activeLayer().visible = visible;
+  edited((visible ? "shown '" : "hidden '") + active().name + "'");
+}
+
+bool Session::renameLayer(std::string name) {
+  if (name.empty()) {
+    status_ = "a layer needs a name";
+    return false;
+  }
+  name = uniqueName(std::move(name), active().id);
+  if (name == active().name)
+    return true;
+  beginEdit();
+  std::string old = active().name;
+  activeLayer().name = name;
+  edited("renamed '" + old + "' to '" + name + "'");
+  return true;
+}
+
+void Session::setMaterial(std::optional<Material> material) {
+  if (!material && active().kind == LayerKind::Profile)
+    material = materialPreset("cotton");
+  beginEdit();
+  activeLayer().material = std::move(material);
+  edited("material of '" + active().name +
+         "': " + (active().material ? active().material->preset : std::string("default")));
+}
+
+void Session::selectLayer(size_t index) {
+  if (index < doc_.layers.size())
+    doc_.active = index;
 }
 
 void Session::undo() {
   if (history_.empty())
     return;
-  DrawnStroke last = std::move(history_.back());
+  redo_.push_back(std::move(doc_));
+  doc_ = std::move(history_.back());
   history_.pop_back();
-  (last.back ? backStrokes_ : strokes_).pop_back();
-  redo_.push_back(std::move(last));
-  rebuildOutline();
   edited("undo");
 }
 
 void Session::redo() {
   if (redo_.empty())
     return;
-  DrawnStroke next = std::move(redo_.back());
+  history_.push_back(std::move(doc_));
+  doc_ = std::move(redo_.back());
   redo_.pop_back();
-  apply(std::move(next));
-  rebuildOutline();
   edited("redo");
+}
+
+void Session::replaceDocument(Document doc, std::string status) {
+  if (doc.layers.empty())
+    throw InputError("a session needs at least one layer");
+  if (doc.layers.size() > kMaxLayers)
+    throw InputError("a session has at most " + std::to_string(kMaxLayers) + " layers, not " +
+                     std::to_string(doc.layers.size()));
+  for (Layer& layer : doc.layers) {
+    layer.id = nextLayerId_++;
+    changed(layer);
+  }
+  doc.active = std::min(doc.active, doc.layers.size() - 1);
+  beginEdit();
+  doc_ = std::move(doc);
+  edited(std::move(status));
+}
+
+void Session::adoptDocument(Session& from, std::string status) {
+  from.waitIdle(); // its worker must not be inside its solvers when it goes
+  doc_ = from.doc_;
+  history_ = from.history_;
+  redo_ = from.redo_;
+  nextLayerId_ = std::max(nextLayerId_, from.nextLayerId_);
+  contentCounter_ = std::max(contentCounter_, from.contentCounter_);
+  edited(std::move(status));
 }
 
 void Session::setPixel(float pixel) {
@@ -123,48 +380,125 @@ void Session::setPixel(float pixel) {
   edited(text);
 }
 
-void Session::replaceStrokes(std::vector<Polyline2> strokes, std::string status,
-                             std::vector<Polyline2> backStrokes) {
-  strokes_.clear();
-  backStrokes_.clear();
-  history_.clear();
-  redo_.clear();
-  for (Polyline2& stroke : strokes)
-    apply({false, std::move(stroke)});
-  for (Polyline2& stroke : backStrokes)
-    apply({true, std::move(stroke)});
-  rebuildOutline();
-  edited(std::move(status));
+// ---------------------------------------------------------------------------------------------
+// Regeneration.
+
+void Session::syncViews() {
+  std::map<uint64_t, LayerView> kept;
+  for (const Layer& layer : doc_.layers) {
+    auto found = views_.find(layer.id);
+    LayerView& view = kept[layer.id];
+    if (found != views_.end())
+      view = std::move(found->second);
+    if (layer.kind == LayerKind::Outline && view.outlineContent != layer.content) {
+      view.outline = Outline(outlineOptions(options_.settings));
+      view.outline.replay(layer.strokes);
+      view.outlineContent = layer.content;
+      view.classes.clear();
+    }
+  }
+  views_ = std::move(kept);
 }
 
-void Session::rebuildOutline() {
-  outline_ = Outline(outlineOptions(options_.settings));
-  outline_.replay(strokes_);
+Session::ProfileKey Session::profileKey() const {
+  ProfileKey key;
+  for (const Layer& layer : doc_.layers)
+    if (layer.kind == LayerKind::Profile)
+      key.emplace_back(layer.id, layer.content);
+  return key;
+}
+
+bool Session::stale(const Layer& layer, const LayerView& view) const {
+  if (layer.kind == LayerKind::Outline)
+    return view.builtContent != layer.content || view.builtPixel != pixel();
+  return !profileBuiltValid_ || profileBuilt_ != profileKey();
+}
+
+Design Session::design() const {
+  Design design;
+  for (const Layer& layer : doc_.layers) {
+    if (layer.kind != LayerKind::Profile || layer.empty())
+      continue;
+    GarmentDesign garment;
+    garment.name = layer.name;
+    garment.mode = layer.mode;
+    garment.material = layer.material ? *layer.material : *materialPreset("cotton");
+    for (int a = 0; a < kAxisCount; ++a)
+      garment.strokes[a] = layer.profile[a];
+    design.garments.push_back(std::move(garment));
+  }
+  return design;
 }
 
 void Session::edited(std::string status) {
   ++editVersion_;
+  ++garmentVersion_; // visibility, order or materials may have changed
   editTime_ = Clock::now();
   editStatus_ = std::move(status);
-  classes_.clear();
-  std::optional<ClosedOutline> closed = outline_.closedOutline();
-  if (!closed) {
-    // Nothing to build: an open outline has no garment, now, whatever is still running.
+  syncViews();
+  Job job;
+  job.edit = editVersion_;
+  job.garment = options_.garment;
+  bool profileStale = false;
+  for (const Layer& layer : doc_.layers) {
+    LayerView& view = views_.at(layer.id);
+    if (!stale(layer, view))
+      continue;
+    if (layer.kind == LayerKind::Profile) {
+      profileStale = true;
+      continue;
+    }
+    view.classes.clear();
+    std::optional<ClosedOutline> closed = view.outline.closedOutline();
+    if (!closed) {
+      // Nothing to build: an open outline has no garment, now, whatever is still running.
+      view.garment.reset();
+      view.display.reset();
+      view.builtContent = layer.content;
+      view.builtPixel = pixel();
+      view.error = layer.empty() ? "" : "the outline is not closed";
+      continue;
+    }
+    OutlineTask task;
+    task.layer = layer.id;
+    task.content = layer.content;
+    task.sketch.name = layer.name;
+    task.sketch.front.strokes = layer.strokes;
+    if (!layer.backStrokes.empty())
+      task.sketch.back = SketchView{layer.backStrokes};
+    task.sketch.settings = options_.settings;
+    task.outline = std::move(*closed);
+    job.outlines.push_back(std::move(task));
+  }
+  if (profileStale) {
+    ProfileTask task;
+    task.key = profileKey();
+    task.design = design();
+    for (const Layer& layer : doc_.layers)
+      if (layer.kind == LayerKind::Profile && !layer.empty())
+        task.layers.push_back(layer.id);
+    if (task.design.garments.empty() || !axes_) {
+      // No profile garment to build: every profile layer is empty (or the body has no axes).
+      for (const Layer& layer : doc_.layers)
+        if (layer.kind == LayerKind::Profile) {
+          LayerView& view = views_.at(layer.id);
+          view.profile.reset();
+          view.error = layer.empty() ? "" : "no profile garments on this body: " + axesError_;
+        }
+      profileBuilt_ = task.key;
+      profileBuiltValid_ = true;
+    } else {
+      job.profile = std::move(task);
+    }
+  }
+  if (job.outlines.empty() && !job.profile) {
     if (worker_.joinable()) {
       std::lock_guard<std::mutex> lock(mutex_);
       pending_.reset();
     }
-    if (garment_) {
-      garment_.reset();
-      display_.reset();
-      ++garmentVersion_;
-    }
-    publishedEdit_ = editVersion_;
-    garmentEditTime_ = editTime_;
-    status_ = editStatus_;
+    finishIfIdle();
     return;
   }
-  Job job{editVersion_, options_.garment, sketch(), std::move(*closed)};
   if (worker_.joinable()) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -179,72 +513,142 @@ void Session::edited(std::string status) {
   publish(result);
 }
 
-void Session::regenerate(const Job& job, Result& result) {
+void Session::regenerate(Job& job, Result& result) {
   auto start = Clock::now();
   result.edit = job.edit;
-  result.classes.clear();
-  result.error.clear();
-  result.ok = false;
-  try {
-    const OutlineGarmentOptions& options = job.garment;
-    float pixel = options.panel.pixel;
-    const BodyView& view = gpuSolver_ ? gpuSolver_->bodyView(pixel) : cpuSolver_->bodyView(pixel);
-    std::vector<SegmentClass> classes = classifySegments(job.outline, view, options.panel.classify);
-    for (size_t i = 0; i < job.outline.segments.size(); ++i)
-      result.classes.emplace_back(job.outline.segments[i].id, classes[i]);
-    if (gpuSolver_)
-      result.garment =
-          gpu::buildOutlineGarmentGpu(*gpuSolver_, job.sketch, nullptr, options, "viewer");
-    else
-      buildOutlineGarment(*cpuSolver_, job.sketch, nullptr, options, "viewer", result.garment);
-    result.display.reset();
-    size_t triangles = result.garment.mesh.triangleCount();
-    if (options_.displayTriangles && triangles > options_.displayTriangles) {
-      const ScalarField& field = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
-      try {
-        result.display =
-            buildDisplayMesh(result.garment, displayStride(triangles, options_.displayTriangles),
-                             field, options.minGap);
-      } catch (const InputError&) {
-        // An outline too small for the display pixel: draw the full garment.
+  result.outlines.resize(job.outlines.size()); // entries keep their garments' storage
+  for (size_t i = 0; i < job.outlines.size(); ++i) {
+    const OutlineTask& task = job.outlines[i];
+    OutlineResult& r = result.outlines[i];
+    r.layer = task.layer;
+    r.content = task.content;
+    r.pixel = job.garment.panel.pixel;
+    r.classes.clear();
+    r.error.clear();
+    r.ok = false;
+    try {
+      const OutlineGarmentOptions& options = job.garment;
+      float pixel = options.panel.pixel;
+      const BodyView& view = gpuSolver_ ? gpuSolver_->bodyView(pixel) : cpuSolver_->bodyView(pixel);
+      std::vector<SegmentClass> classes =
+          classifySegments(task.outline, view, options.panel.classify);
+      for (size_t s = 0; s < task.outline.segments.size(); ++s)
+        r.classes.emplace_back(task.outline.segments[s].id, classes[s]);
+      if (gpuSolver_)
+        r.garment = gpu::buildOutlineGarmentGpu(*gpuSolver_, task.sketch, nullptr, options,
+                                                task.sketch.name);
+      else
+        buildOutlineGarment(*cpuSolver_, task.sketch, nullptr, options, task.sketch.name,
+                            r.garment);
+      r.display.reset();
+      size_t triangles = r.garment.mesh.triangleCount();
+      if (options_.displayTriangles && triangles > options_.displayTriangles) {
+        const ScalarField& field = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
+        try {
+          r.display =
+              buildDisplayMesh(r.garment, displayStride(triangles, options_.displayTriangles),
+                               field, options.minGap);
+        } catch (const InputError&) {
+          // An outline too small for the display pixel: draw the full garment.
+        }
       }
+      r.ok = true;
+    } catch (const std::exception& e) {
+      // InputError (what is wrong with the outline) or a failure of the device; either way the
+      // user sees the message and the outline stays editable.
+      r.error = e.what();
     }
-    result.ok = true;
-  } catch (const std::exception& e) {
-    // InputError (what is wrong with the outline) or a failure of the device; either way the
-    // user sees the message and the outline stays editable.
-    result.error = e.what();
+  }
+  result.hasProfile = job.profile.has_value();
+  result.profileOk = false;
+  result.profileError.clear();
+  if (job.profile) {
+    result.profileKey = job.profile->key;
+    result.profileLayers = job.profile->layers;
+    try {
+      if (!profileSolver_) {
+        const ScalarField& field = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
+        profileSolver_ = std::make_unique<ProfileSolver>(field);
+      }
+      profileSolver_->build(*axes_, job.profile->design, "profile layers", result.profile);
+      result.profileOk = true;
+    } catch (const std::exception& e) {
+      result.profileError = e.what();
+    }
   }
   result.ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
 void Session::publish(Result& result) {
-  classes_ = result.classes;
-  if (result.ok) {
-    if (garment_)
-      std::swap(*garment_, result.garment);
-    else
-      garment_.emplace(std::move(result.garment));
-    display_ = std::move(result.display);
-  } else {
-    garment_.reset();
-    display_.reset();
+  bool any = false;
+  for (OutlineResult& r : result.outlines) {
+    auto found = std::find_if(doc_.layers.begin(), doc_.layers.end(),
+                              [&](const Layer& l) { return l.id == r.layer; });
+    if (found == doc_.layers.end() || found->content != r.content || r.pixel != pixel())
+      continue; // superseded by a later edit
+    LayerView& view = views_.at(r.layer);
+    view.classes = r.classes;
+    view.builtContent = r.content;
+    view.builtPixel = r.pixel;
+    view.error = r.error;
+    if (r.ok) {
+      if (view.garment)
+        std::swap(*view.garment, r.garment);
+      else
+        view.garment.emplace(std::move(r.garment));
+      view.display = std::move(r.display);
+    } else {
+      view.garment.reset();
+      view.display.reset();
+    }
+    any = true;
   }
+  if (result.hasProfile && result.profileKey == profileKey()) {
+    profileBuilt_ = result.profileKey;
+    profileBuiltValid_ = true;
+    profileError_ = result.profileOk ? "" : result.profileError;
+    for (const Layer& layer : doc_.layers) {
+      if (layer.kind != LayerKind::Profile)
+        continue;
+      LayerView& view = views_.at(layer.id);
+      view.profile.reset();
+      view.error = layer.empty() ? "" : profileError_;
+      for (size_t g = 0; result.profileOk && g < result.profileLayers.size(); ++g)
+        if (result.profileLayers[g] == layer.id)
+          view.profile = std::move(result.profile[g]);
+    }
+    any = true;
+  }
+  if (!any)
+    return;
   ++garmentVersion_;
-  publishedEdit_ = result.edit;
-  garmentEditTime_ = editTime_;
   lastRegenerationMs_ = result.ms;
-  char text[200];
-  if (result.ok) {
+  finishIfIdle();
+}
+
+void Session::finishIfIdle() {
+  for (const Layer& layer : doc_.layers)
+    if (stale(layer, views_.at(layer.id)))
+      return;
+  publishedEdit_ = editVersion_;
+  garmentEditTime_ = editTime_;
+  // The status names what the active layer now has, or why it has nothing.
+  const LayerView& view = activeView();
+  char text[200] = "";
+  if (active().kind == LayerKind::Outline && view.garment) {
     std::snprintf(text, sizeof text, "; garment %zu triangles, %.0f ms (%s)",
-                  garment_->mesh.triangleCount(), result.ms, gpuSolver_ ? "GPU" : "CPU");
-    if (display_) {
+                  view.garment->mesh.triangleCount(), lastRegenerationMs_,
+                  gpuSolver_ ? "GPU" : "CPU");
+    if (view.display) {
       size_t used = std::strlen(text);
       std::snprintf(text + used, sizeof text - used, ", drawn as %zu",
-                    display_->mesh.triangleCount());
+                    view.display->mesh.triangleCount());
     }
+  } else if (active().kind == LayerKind::Profile && view.profile) {
+    std::snprintf(text, sizeof text, "; profile garment %zu triangles, layers %.0f ms (CPU)",
+                  view.profile->mesh.triangleCount(), lastRegenerationMs_);
   }
-  status_ = editStatus_ + (result.ok ? std::string(text) : "; no garment: " + result.error);
+  status_ = editStatus_ + (view.error.empty() ? std::string(text) : "; no garment: " + view.error);
 }
 
 bool Session::poll() {
@@ -255,13 +659,12 @@ bool Session::poll() {
   }
   if (!result)
     return false;
-  bool current = result->edit == editVersion_;
-  if (current)
-    publish(*result);
+  uint64_t shown = garmentVersion_;
+  publish(*result);
   std::lock_guard<std::mutex> lock(mutex_);
   if (!spare_)
     spare_ = std::move(result);
-  return current;
+  return shown != garmentVersion_;
 }
 
 void Session::waitIdle() {
@@ -299,28 +702,67 @@ void Session::workerLoop() {
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// Files.
+
+bool Session::hasGarment() const {
+  for (const Layer& layer : doc_.layers) {
+    const LayerView& view = views_.at(layer.id);
+    if (layer.visible && (view.garment || view.profile))
+      return true;
+  }
+  return false;
+}
+
+size_t Session::triangleCount() const {
+  size_t n = 0;
+  for (const Layer& layer : doc_.layers) {
+    const LayerView& view = views_.at(layer.id);
+    if (!layer.visible)
+      continue;
+    if (view.garment)
+      n += view.garment->mesh.triangleCount();
+    if (view.profile)
+      n += view.profile->mesh.triangleCount();
+  }
+  return n;
+}
+
 Sketch Session::sketch() const {
   Sketch s;
-  s.name = "viewer";
-  s.front.strokes = strokes_;
-  if (!backStrokes_.empty())
-    s.back = SketchView{backStrokes_};
+  s.name = active().name;
+  s.front.strokes = active().strokes;
+  if (!active().backStrokes.empty())
+    s.back = SketchView{active().backStrokes};
   s.settings = options_.settings;
   return s;
 }
 
 void Session::exportGarment(const std::string& path, bool overwrite, bool withBody) {
   waitIdle();
-  if (!garment_)
-    throw InputError(path + ": nothing to export: the outline is not a closed garment yet");
+  if (!hasGarment())
+    throw InputError(path + ": nothing to export: no visible layer has a garment yet");
   if (!overwrite && std::filesystem::exists(path))
     throw InputError(path + ": exists; not overwritten");
   ExportScene scene;
-  scene.meshes.push_back(garment_->exportMesh);
-  if (material_) {
-    scene.meshes.back().baseColor = material_->baseColor;
-    scene.meshes.back().metallic = material_->metallic;
-    scene.meshes.back().roughness = material_->roughness;
+  for (const Layer& layer : doc_.layers) {
+    const LayerView& view = views_.at(layer.id);
+    if (!layer.visible)
+      continue;
+    if (view.garment) {
+      scene.meshes.push_back(view.garment->exportMesh);
+      if (layer.material) {
+        scene.meshes.back().baseColor = layer.material->baseColor;
+        scene.meshes.back().metallic = layer.material->metallic;
+        scene.meshes.back().roughness = layer.material->roughness;
+      }
+    } else if (view.profile) {
+      scene.meshes.push_back(profileExportMesh(
+          *view.profile, layer.material ? *layer.material : *materialPreset("cotton")));
+    } else {
+      continue;
+    }
+    scene.meshes.back().name = layer.name;
   }
   if (withBody)
     scene.meshes.push_back(bodyExportMesh(body_));

@@ -1,23 +1,39 @@
 #pragma once
-// What the user is editing: the body, the outline strokes with their undo and redo history, and
-// the garment regenerated from them. Every algorithm is the engine's (or compute/'s on the GPU
-// path): strokes go through Outline::addStroke exactly as a sketch file's do (engine/sketch.h),
-// segments are classified by classifySegments (engine/classify.h), and the garment is
-// buildOutlineGarment's (engine/outline_garment.h), as in `garmentsketch outline`.
+// What the user is editing: the body and a list of garment layers, with one undo and redo
+// history over every edit, and the garments regenerated from them. Every algorithm is the
+// engine's (or compute/'s on the GPU path):
+// - an outline layer's strokes go through Outline::addStroke exactly as a sketch file's do
+//   (engine/sketch.h), its segments are classified by classifySegments (engine/classify.h) and its
+//   garment is buildOutlineGarment's (engine/outline_garment.h), as in `garmentsketch outline`.
+//   It is fitted to the body only: it neither sees nor avoids the other layers.
+// - the profile layers, in list order (innermost first), are one Design (engine/design.h) built
+//   by ProfileSolver (engine/profile.h) on the session's distance field, as `garmentsketch profile`
+//   builds a design file's garments, so no profile layer cuts into the profile layers beneath it.
+//   Their drawn strokes go through makeFunctionOfT. Hidden profile layers are still built (hiding
+//   only stops drawing and exporting), so hiding a layer never reshapes the others.
 //
-// Regeneration runs on a worker thread on the CPU path, so the window keeps drawing while a
-// garment is rebuilt: each edit bumps editVersion(); the worker always takes the newest closed
-// outline (older pending requests are dropped), and poll() publishes a result only if no edit came
-// after it. On the GPU path it runs synchronously in the edit, because the renderer and the
-// compute stages share the Context's one queue, which Vulkan does not let two threads use at once.
+// History: every edit (a stroke, a layer added, deleted, moved, hidden, renamed, a material, a
+// skirt/pants or arm-link switch) saves the whole Document (a few KB of strokes) before it
+// changes, so undo and redo are unlimited and restore exactly the earlier document; each layer's
+// outline is then rebuilt by replaying its strokes, the path a sketch file takes.
+//
+// Regeneration runs on a worker thread on the CPU path, so the window keeps drawing while
+// garments are rebuilt: each edit bumps editVersion(); the worker takes the newest request (the
+// stale layers of the newest document; older requests not started are dropped), and poll()
+// publishes each garment whose layer still has the content it was built from. On the GPU path it
+// runs synchronously in the edit, because the renderer and the compute stages share the Context's
+// one queue, which Vulkan does not let two threads use at once (profile layers are built by the
+// CPU reference on both paths).
 //
 // Threads: every member function is called from one thread (the UI's); the worker touches only
-// the solver and its own job and result slots.
+// the solvers and its own job and result slots.
 //
-// Frames and units: metres, body (x, y) of the front view (engine/sketch.h).
+// Frames and units: metres, body (x, y) of the front view (engine/sketch.h); profile strokes are
+// (t, d) along the body's axes (engine/design.h).
 #include <chrono>
 #include <condition_variable>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -25,10 +41,12 @@
 #include <thread>
 #include <vector>
 
+#include "axes.h"
 #include "classify.h"
 #include "design.h"
 #include "outline_display.h"
 #include "outline_garment.h"
+#include "profile.h"
 #include "sketch.h"
 
 namespace gs::gpu {
@@ -42,8 +60,8 @@ struct SessionOptions {
   OutlineSolverOptions solver;   // the body's distance field
   OutlineGarmentOptions garment; // pixel size and stages
   SketchSettings settings;       // join distance, corner angle
-  // Regenerate on the device's compute path (compute/outline_gpu.h) instead of the CPU reference;
-  // needs the context given to Session. Always synchronous (see above).
+  // Regenerate outline layers on the device's compute path (compute/outline_gpu.h) instead of the
+  // CPU reference; needs the context given to Session. Always synchronous (see above).
   bool gpuCompute = false;
   // CPU path: regenerate on a worker thread (false: synchronously in each edit).
   bool background = true;
@@ -60,10 +78,54 @@ struct SessionOptions {
 
 using Clock = std::chrono::steady_clock;
 
+enum class LayerKind { Outline, Profile };
+constexpr size_t kMaxLayers = 8; // the renderer's garment slots
+
+// One garment of the document: what undo restores and session files save.
+struct Layer {
+  uint64_t id = 0; // stable identity within a session (not saved)
+  std::string name;
+  LayerKind kind = LayerKind::Outline;
+  bool visible = true;
+  // Outline layers: nullopt is the default red the outline command exports. Profile layers always
+  // have one (cotton when new), as design files do.
+  std::optional<Material> material;
+  // Outline layers: the strokes of the front and the back view, in drawing order.
+  std::vector<Polyline2> strokes, backStrokes;
+  // Profile layers: strokes per axis (AxisId), each already a function of t; skirt or pants.
+  LowerMode mode = LowerMode::Pants;
+  std::vector<ProfileStroke> profile[kAxisCount];
+  bool armsLinked = true; // an arm stroke goes to both arms (else to the selected one)
+  // Changes whenever what the garment is built from changes (a number never used before in the
+  // session, so an undone state is told apart from every other).
+  uint64_t content = 0;
+
+  bool empty() const;
+};
+
+struct Document {
+  std::vector<Layer> layers; // innermost (drawn first, built first) first
+  size_t active = 0;         // the layer that strokes go to
+};
+
+// What each layer's garment is now (derived from the Document, not in the history).
+struct LayerView {
+  uint64_t outlineContent = ~uint64_t(0); // the content `outline` was replayed from
+  Outline outline{OutlineOptions{}};
+  std::vector<std::pair<SegmentId, SegmentClass>> classes;
+  std::optional<OutlineGarment> garment;
+  std::optional<DisplayMesh> display;
+  std::optional<ProfileGarment> profile;
+  uint64_t builtContent = ~uint64_t(0); // the content the garment (or its absence) belongs to
+  float builtPixel = 0.0f;
+  std::string error; // why there is no garment
+};
+
 class Session {
 public:
-  // Builds the body's distance field (the slow part, once per body). `ctx` is used only when
-  // options.gpuCompute. Throws InputError as OutlineSolver does.
+  // Builds the body's distance field (the slow part, once per body) and fits its axes (a body
+  // that is not T-posed gets none: profile layers then say why). Starts with one empty outline
+  // layer. `ctx` is used only when options.gpuCompute. Throws InputError as OutlineSolver does.
   Session(Body body, const SessionOptions& options, gpu::Context* ctx);
   ~Session();
   Session(const Session&) = delete;
@@ -76,107 +138,188 @@ public:
   const std::vector<uint32_t>& bodyDisplayIndices() const {
     return bodyDisplayIndices_.empty() ? body_.mesh.indices : bodyDisplayIndices_;
   }
-  const Outline& outline() const { return outline_; }
-  const std::vector<Polyline2>& strokes() const { return strokes_; }
-  // Segment classes of the closed outline, keyed by segment id of outline(); empty while it is
-  // open or while its regeneration is still running.
-  const std::vector<std::pair<SegmentId, SegmentClass>>& segmentClasses() const { return classes_; }
-  // The garment last regenerated; null when the outline is open or its garment failed. While a
-  // regeneration runs this is still the previous edit's garment (busy() is true).
-  const OutlineGarment* garment() const { return garment_ ? &*garment_ : nullptr; }
-  // The mesh to draw garment() with when it is over SessionOptions::displayTriangles, else null.
-  const DisplayMesh* display() const { return display_ ? &*display_ : nullptr; }
-  // Bumped whenever garment() changes (to a new mesh or to none), so the renderer re-uploads.
+  // The body's axes, or nullopt with axesError() saying why (not T-posed).
+  const std::optional<BodyAxes>& axes() const { return axes_; }
+  const std::string& axesError() const { return axesError_; }
+  // The body's radius around each axis at kRadiusSamples even steps of t from 0 to 1: the
+  // distance from the axis point to the body's surface where it is inside (the distance
+  // field's value, negated), 0 where the axis is outside (between the legs); for the panels'
+  // outline. Empty without axes.
+  static constexpr int kRadiusSamples = 128;
+  const std::vector<float>& axisRadius(AxisId axis) const { return radius_[int(axis)]; }
+
+  // The document.
+  const Document& document() const { return doc_; }
+  const std::vector<Layer>& layers() const { return doc_.layers; }
+  size_t activeIndex() const { return doc_.active; }
+  const Layer& active() const { return doc_.layers[doc_.active]; }
+  const LayerView& view(size_t index) const { return views_.at(doc_.layers[index].id); }
+
+  // The active layer's outline, strokes and segment classes (empty for a profile layer). Classes
+  // are keyed by segment id of outline(); empty while it is open or still regenerating.
+  const Outline& outline() const { return activeView().outline; }
+  const std::vector<Polyline2>& strokes() const { return active().strokes; }
+  const std::vector<Polyline2>& backStrokes() const { return active().backStrokes; }
+  const std::vector<std::pair<SegmentId, SegmentClass>>& segmentClasses() const {
+    return activeView().classes;
+  }
+  // Any visible layer has a garment; their triangles (full meshes).
+  bool hasGarment() const;
+  size_t triangleCount() const;
+
+  // Bumped whenever anything drawn of the layers changes (a garment, a visibility, the order, a
+  // material), so the renderer re-uploads.
   uint64_t garmentVersion() const { return garmentVersion_; }
   uint64_t editVersion() const { return editVersion_; }
-  // True while the current edit's garment is being regenerated.
+  // True while some layer's garment is being regenerated for the current document.
   bool busy() const { return publishedEdit_ != editVersion_; }
-  // Publishes a finished regeneration of the current edit; true when anything shown changed.
+  // Publishes finished regenerations; true when anything shown changed.
   bool poll();
   // Blocks until the current edit's regeneration is published (poll() included).
   void waitIdle();
-  // When the edit that garment() (or its absence) belongs to was made.
+  // When the edit that the garments on screen belong to was made.
   Clock::time_point garmentEditTime() const { return garmentEditTime_; }
   // One line on the last edit: the gesture, the regeneration time and triangle count, or why
   // there is no garment (the engine's InputError message).
   const std::string& status() const { return status_; }
   double lastRegenerationMs() const { return lastRegenerationMs_; }
 
-  // The sketch plane's pixel (metres). setPixel regenerates at the new size as an edit (not
-  // undoable: it changes no stroke). The distance field's voxel is fixed per Session.
+  // The sketch plane's pixel (metres). setPixel regenerates the outline layers at the new size
+  // (not undoable: it changes no stroke). The distance field's voxel (outline and profile
+  // layers) is fixed per Session.
   float pixel() const { return options_.garment.panel.pixel; }
   void setPixel(float pixel);
   float voxel() const { return options_.solver.field.voxel; }
-  // The garment's material: a preset of engine/design.h (cotton, denim, silk, wool, leather), or
-  // nullopt for the default red the outline command exports. Drawn and exported; not an edit.
-  const std::optional<Material>& material() const { return material_; }
-  void setMaterial(std::optional<Material> material) { material_ = std::move(material); }
 
-  // Applies a stroke drawn by the user over the front view (clears the redo history).
+  // Outline edits on the active layer (ignored with a status when it is a profile layer).
+  // A stroke drawn by the user over the front view.
   void addStroke(const Polyline2& stroke);
   // A stroke drawn over the back view, in body coordinates (docs/sketch-format.md: x mirrored
   // from the back image): it redraws the part of the outline between the two front breakpoints
-  // its ends join (a lower back neckline, say). No gestures; an undo removes it like any stroke.
+  // its ends join (a lower back neckline, say). No gestures.
   void addBackStroke(const Polyline2& stroke);
-  const std::vector<Polyline2>& backStrokes() const { return backStrokes_; }
+  // Replaces the active outline layer's strokes (an opened sketch file) as one edit.
+  void replaceStrokes(std::vector<Polyline2> strokes, std::string status,
+                      std::vector<Polyline2> backStrokes = {});
+
+  // Profile edits on the active layer. A stroke drawn in the panel of `axis` (Body, or an arm:
+  // both arms when the layer's arms are linked), made a function of t by makeFunctionOfT.
+  // Returns false, with the reason in status(), when it is not one (fewer than 2 distinct t)
+  // or the active layer is not a profile layer.
+  bool addProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn);
+  void setLowerMode(LowerMode mode);
+  void setArmsLinked(bool linked);
+
+  // Layer edits (each undoable). addLayer puts a new empty layer above the active one and makes
+  // it active; false (status says why) at kMaxLayers. deleteLayer removes the active layer
+  // (false for the only one). moveLayer moves it `step` places outwards (positive) or inwards.
+  bool addLayer(LayerKind kind);
+  bool deleteLayer();
+  void moveLayer(int step);
+  void setVisible(bool visible);
+  // Names are unique in a session (they name the glTF nodes and the design's garments): a name in
+  // use gets " 2", " 3", ... appended; an empty name is refused (false).
+  bool renameLayer(std::string name);
+  // The active layer's material (nullopt: an outline layer's default red; a profile layer then
+  // gets cotton). Drawn and exported.
+  void setMaterial(std::optional<Material> material);
+  // Not an edit: which layer strokes go to.
+  void selectLayer(size_t index);
+
   bool canUndo() const { return !history_.empty(); }
   bool canRedo() const { return !redo_.empty(); }
   void undo();
   void redo();
-  // Replaces all strokes (an opened sketch file, or the strokes carried to a new body) as one
-  // edit; the redo history is cleared. `status` names it ("opened dress.json").
-  void replaceStrokes(std::vector<Polyline2> strokes, std::string status,
-                      std::vector<Polyline2> backStrokes = {});
-  // The sketch file of the current strokes (docs/sketch-format.md); `garmentsketch outline
-  // --sketch` builds the same garment from it.
+  // Replaces the whole document (an opened session file) as one undoable edit.
+  void replaceDocument(Document doc, std::string status);
+  // Moves another session's document and history here (the same layers on a new body or voxel),
+  // as one edit named `status`.
+  void adoptDocument(Session& from, std::string status);
+
+  // The sketch file of the active outline layer's strokes (docs/sketch-format.md); `garmentsketch
+  // outline --sketch` builds the same garment from it.
   Sketch sketch() const;
-  // Writes the current edit's garment (and the body with `withBody`) as glTF or OBJ by extension,
-  // after waiting for its regeneration. Refuses, with InputError "<path>: exists; not overwritten",
-  // an existing file unless `overwrite`; InputError too when there is no garment.
+  // The design file of the profile layers (docs/design-format.md), innermost first, those with
+  // strokes only; `garmentsketch profile --design` builds the same garments from it.
+  Design design() const;
+  // Writes every visible layer's garment (and the body with `withBody`) as glTF or OBJ by
+  // extension, one node (mesh) per layer named after it, after waiting for the regeneration.
+  // Refuses, with InputError "<path>: exists; not overwritten", an existing file unless
+  // `overwrite`; InputError too when no visible layer has a garment.
   void exportGarment(const std::string& path, bool overwrite, bool withBody);
 
 private:
-  struct Result {
-    uint64_t edit = 0;
-    bool ok = false;
-    std::string error;
-    double ms = 0.0;
-    std::vector<std::pair<SegmentId, SegmentClass>> classes;
-    OutlineGarment garment;
-    std::optional<DisplayMesh> display;
+  struct OutlineTask {
+    uint64_t layer = 0, content = 0;
+    Sketch sketch;
+    ClosedOutline outline;
+  };
+  using ProfileKey = std::vector<std::pair<uint64_t, uint64_t>>; // (layer, content) in order
+  struct ProfileTask {
+    ProfileKey key;
+    Design design;
+    std::vector<uint64_t> layers; // the layer of each garment of `design`
   };
   struct Job {
     uint64_t edit = 0;
     OutlineGarmentOptions garment; // as at the edit (the UI may change the pixel meanwhile)
-    Sketch sketch;
-    ClosedOutline outline;
+    std::vector<OutlineTask> outlines;
+    std::optional<ProfileTask> profile;
   };
-  void rebuildOutline();
-  void simplifyBodyForDisplay();   // fills bodyDisplayIndices_
+  struct OutlineResult {
+    uint64_t layer = 0, content = 0;
+    float pixel = 0.0f;
+    bool ok = false;
+    std::string error;
+    std::vector<std::pair<SegmentId, SegmentClass>> classes;
+    OutlineGarment garment;
+    std::optional<DisplayMesh> display;
+  };
+  struct Result {
+    uint64_t edit = 0;
+    double ms = 0.0;
+    std::vector<OutlineResult> outlines;
+    bool hasProfile = false, profileOk = false;
+    std::string profileError;
+    ProfileKey profileKey;
+    std::vector<uint64_t> profileLayers;
+    std::vector<ProfileGarment> profile;
+  };
+  const LayerView& activeView() const { return views_.at(active().id); }
+  Layer& activeLayer() { return doc_.layers[doc_.active]; }
+  void simplifyBodyForDisplay(); // fills bodyDisplayIndices_
+  void measureAxes();            // fills axes_, axesError_, radius_
+  void beginEdit();              // saves the document for undo, clears redo
+  void changed(Layer& layer) { layer.content = ++contentCounter_; }
+  std::string uniqueName(std::string name, uint64_t except) const;
+  void syncViews(); // a view per layer, each outline replayed for its content
+  ProfileKey profileKey() const;
+  bool stale(const Layer& layer, const LayerView& view) const;
   void edited(std::string status); // after every edit: new version, regeneration requested
-  void regenerate(const Job& job, Result& result); // runs the engine; no member state but solvers
+  void regenerate(Job& job, Result& result); // runs the engine; no member state but solvers
   void publish(Result& result);
+  void finishIfIdle();
   void workerLoop();
 
   Body body_;
   std::vector<glm::vec3> bodyNormals_;
   std::vector<uint32_t> bodyDisplayIndices_; // empty: draw body_.mesh.indices
+  std::optional<BodyAxes> axes_;
+  std::string axesError_;
+  std::vector<float> radius_[kAxisCount];
   SessionOptions options_;
   std::unique_ptr<OutlineSolver> cpuSolver_;
   std::unique_ptr<gpu::OutlineGpuSolver> gpuSolver_;
-  // The strokes of each view, and every stroke in drawing order (for undo) with its view.
-  struct DrawnStroke {
-    bool back = false;
-    Polyline2 points;
-  };
-  std::vector<Polyline2> strokes_, backStrokes_;
-  std::vector<DrawnStroke> history_, redo_;
-  void apply(DrawnStroke stroke); // appends to its view's list (no outline or edit bookkeeping)
-  Outline outline_;
-  std::vector<std::pair<SegmentId, SegmentClass>> classes_;
-  std::optional<OutlineGarment> garment_;
-  std::optional<DisplayMesh> display_;
-  std::optional<Material> material_;
+  std::unique_ptr<ProfileSolver> profileSolver_; // on the outline solver's field; worker's
+
+  Document doc_;
+  std::vector<Document> history_, redo_;
+  uint64_t nextLayerId_ = 1, contentCounter_ = 0;
+  std::map<uint64_t, LayerView> views_; // by Layer::id
+  ProfileKey profileBuilt_;
+  bool profileBuiltValid_ = false;
+  std::string profileError_;
+
   uint64_t garmentVersion_ = 0;
   uint64_t editVersion_ = 0, publishedEdit_ = 0;
   Clock::time_point editTime_, garmentEditTime_;
