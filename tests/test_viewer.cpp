@@ -395,7 +395,14 @@ TEST_CASE("viewer draws a profile garment in its panels and exports it", "[viewe
   profileDrag(events, "arm", line(0.0f, 0.02f, 0.45f, 0.02f));
   events.push_back({{"type", "screenshot"}, {"file", drawn}});
   events.push_back(key("e"));
-  Run run = runViewer(tmp, events, "--cpu --export '" + glb + "'");
+  // Skirt mode, then the arms separated: a longer right sleeve drawn for the right arm only.
+  events.push_back({{"type", "key"}, {"key", "k"}});
+  events.push_back({{"type", "key"}, {"key", "l"}});
+  events.push_back({{"type", "key"}, {"key", "a"}});
+  profileDrag(events, "arm", line(0.0f, 0.02f, 0.7f, 0.02f));
+  std::string dir = tmp.file("session");
+  events.push_back({{"type", "key"}, {"key", "s"}, {"mods", {"ctrl", "shift"}}});
+  Run run = runViewer(tmp, events, "--cpu --export '" + glb + "' --session '" + dir + "'");
   if (run.skipped)
     return;
   INFO(run.output);
@@ -411,6 +418,18 @@ TEST_CASE("viewer draws a profile garment in its panels and exports it", "[viewe
   gs::Body exported = gs::loadBody(glb);
   CHECK(exported.mesh.triangleCount() > 1000);
   CHECK(meshNodeNames(glbJson(glb)) == std::vector<std::string>{"profile 1"});
+  // The saved design is what was drawn: skirt mode, both arms with the linked sleeve, the right
+  // one with the separate longer sleeve too; the design reader takes it.
+  CHECK(run.output.find("right arm stroke 2") != std::string::npos);
+  gs::Design design = gs::readDesign(dir + "/design.json");
+  REQUIRE(design.garments.size() == 1);
+  const gs::GarmentDesign& g = design.garments[0];
+  CHECK(g.mode == gs::LowerMode::Skirt);
+  CHECK(g.material.preset == "silk");
+  CHECK(g.strokes[int(gs::AxisId::Body)].size() == 1);
+  CHECK(g.strokes[int(gs::AxisId::LeftArm)].size() == 1);
+  REQUIRE(g.strokes[int(gs::AxisId::RightArm)].size() == 2);
+  CHECK(g.strokes[int(gs::AxisId::RightArm)][1].back().t > 0.65f);
 }
 
 TEST_CASE("viewer layers an outline skirt and a profile top, saves, reopens and undoes",

@@ -28,7 +28,8 @@ constexpr glm::vec4 kStrokeColour{0.05f, 0.45f, 0.10f, 1.0f};
 constexpr glm::vec4 kBreakpointColour{0.0f, 0.0f, 0.0f, 1.0f};
 constexpr glm::vec4 kOtherLayerColour{0.35f, 0.35f, 0.40f, 0.8f}; // other layers' strokes
 constexpr glm::vec4 kPanelColour{0.06f, 0.06f, 0.08f, 0.55f};
-constexpr glm::vec4 kPanelRadiusColour{0.90f, 0.70f, 0.55f, 0.22f}; // the body, faint
+constexpr glm::vec4 kPanelRadiusColour{0.90f, 0.70f, 0.55f, 0.18f}; // the body, faint
+constexpr glm::vec4 kPanelRadiusEdge{0.90f, 0.70f, 0.55f, 0.45f};
 constexpr glm::vec4 kPanelGuideColour{1.0f, 1.0f, 1.0f, 0.18f};
 constexpr glm::vec4 kProfileStrokeColour{1.0f, 0.85f, 0.10f, 1.0f}; // the active layer's
 constexpr glm::vec4 kDefaultGarmentColour{0.55f, 0.18f, 0.20f, 1.0f};
@@ -59,6 +60,16 @@ void addPolyline(const Polyline2& points, float width, float z, glm::vec4 colour
     for (uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u})
       indices.push_back(base + k);
   }
+}
+
+// An axis-aligned rectangle (no extension at the ends, unlike addPolyline).
+void addRect(glm::vec2 lo, glm::vec2 hi, float z, glm::vec4 colour,
+             std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices) {
+  uint32_t base = uint32_t(vertices.size());
+  for (glm::vec2 p : {lo, glm::vec2(hi.x, lo.y), hi, glm::vec2(lo.x, hi.y)})
+    vertices.push_back({glm::vec4(p, z, 1.0f), colour});
+  for (uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u})
+    indices.push_back(base + k);
 }
 
 void addDot(glm::vec2 centre, float diameter, float z, glm::vec4 colour,
@@ -621,10 +632,11 @@ void App::buildPanels(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& 
                         : layer.armsLinked ? "arms (linked): shoulder (t 0) to hand (t 1)"
                                            : std::string(axisName(axis)) +
                                                  " (A: other arm): shoulder (t 0) to hand (t 1)";
-    title += "; up: d 0 to " + millimetres(kPanelMaxD);
+    char range[48];
+    std::snprintf(range, sizeof range, "; up: d 0 to %.0f cm", double(kPanelMaxD) * 100.0);
+    title += range;
     appendText(title, {r.min.x, r.min.y - 16.0f}, 1.2f, glm::vec4(1.0f), vertices, indices);
-    Polyline2 band = {{r.min.x, 0.5f * (r.min.y + r.max.y)}, {r.max.x, 0.5f * (r.min.y + r.max.y)}};
-    addPolyline(band, size.y, 0.0f, kPanelColour, vertices, indices);
+    addRect(r.min, r.max, 0.0f, kPanelColour, vertices, indices);
     // The body's radius around the axis, faint, scaled so that its largest value fills 80% of
     // the panel (orientation only: its scale is not d's).
     const std::vector<float>& radius = session_->axisRadius(axis);
@@ -638,13 +650,16 @@ void App::buildPanels(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& 
     float largest = *std::max_element(radius.begin(), radius.end());
     float scale = largest > 0.0f ? 0.8f * size.y / largest : 0.0f;
     float column = size.x / float(radius.size() - 1);
+    Polyline2 edge;
+    for (size_t i = 0; i < radius.size(); ++i)
+      edge.push_back({r.min.x + float(i) * column, r.max.y - radius[i] * scale});
+    addPolyline(edge, 1.5f, 0.0f, kPanelRadiusEdge, vertices, indices);
     for (size_t i = 0; i + 1 < radius.size(); ++i) {
       float h = 0.5f * (radius[i] + radius[i + 1]) * scale;
       if (h <= 0.0f)
         continue;
-      float x = r.min.x + (float(i) + 0.5f) * column;
-      Polyline2 bar = {{x, r.max.y - 0.5f * h}, {x + 0.01f, r.max.y - 0.5f * h}};
-      addPolyline(bar, h, 0.0f, kPanelRadiusColour, vertices, indices);
+      float x = r.min.x + float(i) * column;
+      addRect({x, r.max.y - h}, {x + column, r.max.y}, 0.0f, kPanelRadiusColour, vertices, indices);
     }
     // Guides: every 5 cm of d, and the hip line on the body axis (where skirt mode starts).
     for (float d = 0.05f; d < kPanelMaxD - 1e-4f; d += 0.05f) {
@@ -705,8 +720,7 @@ void App::buildLayerList(std::vector<DrawVertex>& vertices, std::vector<uint32_t
                        (view.error.empty() ? "" : "  (no garment)");
     glm::vec4 colour = layer.material ? layer.material->baseColor : kDefaultGarmentColour;
     colour.w = 1.0f;
-    addPolyline({{kLeft, y + 5.0f}, {kLeft + 10.0f, y + 5.0f}}, 10.0f, 0.0f, colour, vertices,
-                indices);
+    addRect({kLeft, y}, {kLeft + 10.0f, y + 10.0f}, 0.0f, colour, vertices, indices);
     appendText(line, {kLeft + 14.0f, y}, kScale,
                active ? glm::vec4(1.0f, 1.0f, 0.6f, 1.0f) : glm::vec4(0.9f, 0.9f, 0.9f, 1.0f),
                vertices, indices);

@@ -186,8 +186,17 @@ bool Session::addProfileStroke(AxisId axis, const std::vector<ProfilePoint>& dra
     status_ = "the body has no arm axes (" + axes_->source + "): no sleeves";
     return false;
   }
+  // The design file's limits (engine/design.h), so that every session can be saved and read back.
+  if (active().profile[int(axis)].size() >= DesignLimits::kMaxStrokesPerAxis) {
+    status_ = "at most " + std::to_string(DesignLimits::kMaxStrokesPerAxis) + " strokes on the " +
+              axisName(axis) + " axis";
+    return false;
+  }
   ProfileStroke stroke;
   try {
+    if (drawn.size() > DesignLimits::kMaxPointsPerStroke)
+      throw InputError(std::string(axisName(axis)) + " stroke: more than " +
+                       std::to_string(DesignLimits::kMaxPointsPerStroke) + " points");
     stroke = makeFunctionOfT(drawn, std::string(axisName(axis)) + " stroke");
   } catch (const InputError& e) {
     status_ = e.what();
