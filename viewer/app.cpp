@@ -397,7 +397,8 @@ void App::onKey(int key, int mods) {
   bool ctrl = (mods & GLFW_MOD_CONTROL) != 0;
   bool shift = (mods & GLFW_MOD_SHIFT) != 0;
   if (renaming_) {
-    renameKey(key, shift);
+    if (!ctrl) // Ctrl chords wait until the name is kept or dropped
+      renameKey(key, shift);
     return;
   }
   // A chord's code for the overwrite confirmation: Ctrl+S and Ctrl+Shift+S write different files.

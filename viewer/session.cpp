@@ -410,9 +410,10 @@ void Session::syncViews() {
 }
 
 Session::ProfileKey Session::profileKey() const {
+  // Empty profile layers make no garment and change no other: adding one rebuilds nothing.
   ProfileKey key;
   for (const Layer& layer : doc_.layers)
-    if (layer.kind == LayerKind::Profile)
+    if (layer.kind == LayerKind::Profile && !layer.empty())
       key.emplace_back(layer.id, layer.content);
   return key;
 }
@@ -465,7 +466,7 @@ void Session::edited(std::string status) {
       view.display.reset();
       view.builtContent = layer.content;
       view.builtPixel = pixel();
-      view.error = layer.empty() ? "" : "the outline is not closed";
+      view.error.clear(); // an open outline is no fault: the user is still drawing
       continue;
     }
     OutlineTask task;
