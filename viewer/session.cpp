@@ -33,6 +33,16 @@ bool Layer::empty() const {
   return true;
 }
 
+Sketch layerSketch(const Layer& layer, const SketchSettings& settings) {
+  Sketch sketch;
+  sketch.name = layer.name;
+  sketch.front.strokes = layer.strokes;
+  if (!layer.backStrokes.empty())
+    sketch.back = SketchView{layer.backStrokes};
+  sketch.settings = settings;
+  return sketch;
+}
+
 Session::Session(Body body, const SessionOptions& options, gpu::Context* ctx)
     : body_(std::move(body)), options_(options) {
   bodyNormals_ = computeVertexNormals(body_.mesh);
@@ -472,11 +482,7 @@ void Session::edited(std::string status) {
     OutlineTask task;
     task.layer = layer.id;
     task.content = layer.content;
-    task.sketch.name = layer.name;
-    task.sketch.front.strokes = layer.strokes;
-    if (!layer.backStrokes.empty())
-      task.sketch.back = SketchView{layer.backStrokes};
-    task.sketch.settings = options_.settings;
+    task.sketch = layerSketch(layer, options_.settings);
     task.outline = std::move(*closed);
     job.outlines.push_back(std::move(task));
   }
@@ -736,16 +742,6 @@ size_t Session::triangleCount() const {
       n += view.profile->mesh.triangleCount();
   }
   return n;
-}
-
-Sketch Session::sketch() const {
-  Sketch s;
-  s.name = active().name;
-  s.front.strokes = active().strokes;
-  if (!active().backStrokes.empty())
-    s.back = SketchView{active().backStrokes};
-  s.settings = options_.settings;
-  return s;
 }
 
 void Session::exportGarment(const std::string& path, bool overwrite, bool withBody) {

@@ -103,6 +103,9 @@ struct Layer {
   bool empty() const;
 };
 
+// An outline layer's strokes as a sketch file (docs/sketch-format.md) named after the layer.
+Sketch layerSketch(const Layer& layer, const SketchSettings& settings);
+
 struct Document {
   std::vector<Layer> layers; // innermost (drawn first, built first) first
   size_t active = 0;         // the layer that strokes go to
@@ -238,7 +241,8 @@ public:
 
   // The sketch file of the active outline layer's strokes (docs/sketch-format.md); `garmentsketch
   // outline --sketch` builds the same garment from it.
-  Sketch sketch() const;
+  Sketch sketch() const { return layerSketch(active(), options_.settings); }
+  const SketchSettings& settings() const { return options_.settings; }
   // The design file of the profile layers (docs/design-format.md), innermost first, those with
   // strokes only; `garmentsketch profile --design` builds the same garments from it.
   Design design() const;

@@ -71,14 +71,8 @@ json sessionJson(const Session& session, bool inlineFiles) {
     if (layer.material)
       l["material"] = materialJson(*layer.material);
     if (layer.kind == LayerKind::Outline) {
-      Sketch sketch;
-      sketch.name = layer.name;
-      sketch.front.strokes = layer.strokes;
-      if (!layer.backStrokes.empty())
-        sketch.back = SketchView{layer.backStrokes};
-      sketch.settings = session.sketch().settings;
       if (inlineFiles)
-        l["sketch"] = json::parse(formatSketch(sketch));
+        l["sketch"] = json::parse(formatSketch(layerSketch(layer, session.settings())));
       else
         l["sketch"] = layerFileName(i, layer.name);
     } else {
@@ -189,13 +183,8 @@ std::string writeSessionFolder(const Session& session, const std::string& dir) {
     const Layer& layer = session.layers()[i];
     if (layer.kind != LayerKind::Outline)
       continue;
-    Sketch sketch;
-    sketch.name = layer.name;
-    sketch.front.strokes = layer.strokes;
-    if (!layer.backStrokes.empty())
-      sketch.back = SketchView{layer.backStrokes};
-    sketch.settings = session.sketch().settings;
-    writeSketch(sketch, (folder / layerFileName(i, layer.name)).string());
+    writeSketch(layerSketch(layer, session.settings()),
+                (folder / layerFileName(i, layer.name)).string());
   }
   Design design = session.design();
   if (!design.garments.empty()) {
