@@ -4,7 +4,11 @@
 // screen with its segments classified, that undo removes it, that the export is a glTF the
 // project's loader reads back with triangles, that a second export does not overwrite the first,
 // and that the saved sketch holds the strokes drawn; and that the Vulkan regeneration path
-// (sharing the renderer's device and queue) shows the garment too. Skips with a message when the
+// (sharing the renderer's device and queue) shows the garment too. Profile mode: strokes drawn as
+// drags in the panels make a garment on screen, export it as a node named after its layer, save
+// a design file that the engine builds into the same garment; layers: an outline skirt and a
+// profile top export as two nodes, the session folder holds the command line's files and opens
+// again, and undo takes a layer away. Skips with a message when the
 // viewer was not built (no GLFW), xvfb-run is missing or there is no Vulkan device.
 #include <cmath>
 #include <cstdio>
@@ -21,10 +25,12 @@
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb/stb_image.h>
 
+#include "axes.h"
 #include "body_io.h"
 #include "design.h"
 #include "mannequin.h"
 #include "outline_garment.h"
+#include "profile.h"
 #include "sketch.h"
 #include "test_util.h"
 
@@ -430,6 +436,20 @@ TEST_CASE("viewer draws a profile garment in its panels and exports it", "[viewe
   CHECK(g.strokes[int(gs::AxisId::LeftArm)].size() == 1);
   REQUIRE(g.strokes[int(gs::AxisId::RightArm)].size() == 2);
   CHECK(g.strokes[int(gs::AxisId::RightArm)][1].back().t > 0.65f);
+  // The engine's profile stage on the saved design, on the viewer's field (the default 1 cm
+  // voxel) and the body's fitted axes, gives the garment the viewer showed last.
+  size_t shown = run.output.rfind(" triangles at a 2 mm pixel");
+  REQUIRE(shown != std::string::npos);
+  size_t begin = run.output.rfind(' ', shown - 1) + 1;
+  size_t viewerTriangles = std::stoul(run.output.substr(begin, shown - begin));
+  gs::Body mannequin = gs::buildMannequin();
+  gs::OutlineSolverOptions solverOptions;
+  solverOptions.field.voxel = 0.01f;
+  gs::OutlineSolver solver(mannequin.mesh, solverOptions);
+  std::vector<gs::ProfileGarment> garments = gs::buildProfileGarments(
+      solver.field(), gs::fitAxes(mannequin, "mannequin"), design, "saved");
+  REQUIRE(garments.size() == 1);
+  CHECK(garments[0].mesh.triangleCount() == viewerTriangles);
 }
 
 TEST_CASE("viewer layers an outline skirt and a profile top, saves, reopens and undoes",
