@@ -408,6 +408,14 @@ TEST_CASE("viewer draws a profile garment in its panels and exports it", "[viewe
   profileDrag(events, "arm", line(0.0f, 0.02f, 0.7f, 0.02f));
   std::string dir = tmp.file("session");
   events.push_back({{"type", "key"}, {"key", "s"}, {"mods", {"ctrl", "shift"}}});
+  // Clicks on the layer list: the (empty) outline layer's name selects it, the profile layer's
+  // colour swatch hides it, so nothing red is left on screen.
+  std::string hidden = tmp.file("hidden.png");
+  events.push_back({{"type", "press"}, {"button", "left"}, {"layer", {0, "name"}}});
+  events.push_back({{"type", "release"}, {"button", "left"}});
+  events.push_back({{"type", "press"}, {"button", "left"}, {"layer", {1, "swatch"}}});
+  events.push_back({{"type", "release"}, {"button", "left"}});
+  events.push_back({{"type", "screenshot"}, {"file", hidden}});
   Run run = runViewer(tmp, events, "--cpu --export '" + glb + "' --session '" + dir + "'");
   if (run.skipped)
     return;
@@ -424,6 +432,9 @@ TEST_CASE("viewer draws a profile garment in its panels and exports it", "[viewe
   gs::Body exported = gs::loadBody(glb);
   CHECK(exported.mesh.triangleCount() > 1000);
   CHECK(meshNodeNames(glbJson(glb)) == std::vector<std::string>{"profile 1"});
+  CHECK(run.output.find("selected layer 1 'outline 1'") != std::string::npos);
+  CHECK(run.output.find("hidden 'profile 1'") != std::string::npos);
+  CHECK(countPixels(hidden).garment < countPixels(hidden).total / 1000);
   // The saved design is what was drawn: skirt mode, both arms with the linked sleeve, the right
   // one with the separate longer sleeve too; the design reader takes it.
   CHECK(run.output.find("right arm stroke 2") != std::string::npos);

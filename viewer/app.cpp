@@ -34,6 +34,10 @@ constexpr glm::vec4 kPanelGuideColour{1.0f, 1.0f, 1.0f, 0.18f};
 constexpr glm::vec4 kProfileStrokeColour{1.0f, 0.85f, 0.10f, 1.0f}; // the active layer's
 constexpr glm::vec4 kDefaultGarmentColour{0.55f, 0.18f, 0.20f, 1.0f};
 constexpr float kLinePixels = 3.0f;
+// The layer list at the top left: rows kListLine pixels apart from kListLeft, a kListSwatch
+// square of the layer's colour (a click hides or shows it), then the text (a click selects it).
+constexpr float kListScale = 1.3f, kListLine = 14.0f, kListLeft = 8.0f, kListSwatch = 10.0f;
+constexpr float kListWidth = 300.0f;
 // Profile panels: d from 0 (the body) to kPanelMaxD metres up each panel.
 constexpr float kPanelMaxD = 0.15f;
 // Colours that C cycles a layer through (linear RGB).
@@ -279,7 +283,9 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
   }
   case EventType::Press:
     buttons_[int(event.button)] = true;
-    if (event.button == MouseButton::Left && mode_ == Mode::Outline) {
+    if (event.button == MouseButton::Left && clickLayerList(glm::vec2(cursor_))) {
+      buttons_[int(event.button)] = false; // a click on the list starts no drag
+    } else if (event.button == MouseButton::Left && mode_ == Mode::Outline) {
       drawing_ = true;
       stroke_.assign(1, front_.toSketch(glm::vec2(cursor_), windowSize));
     } else if (event.button == MouseButton::Left && mode_ == Mode::Profile) {
@@ -704,11 +710,10 @@ void App::buildPanels(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& 
 void App::buildLayerList(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& indices,
                          float top) const {
   // Outermost first, as a stack of clothes reads; the active layer marked with '>'.
-  constexpr float kScale = 1.3f, kLine = 14.0f, kLeft = 8.0f;
-  std::vector<std::string> lines;
   float y = top;
-  appendText("layers (outermost first)", {kLeft, y}, kScale, glm::vec4(1.0f), vertices, indices);
-  y += kLine;
+  appendText("layers (outermost first; click: select, on the colour: hide)", {kListLeft, y},
+             kListScale, glm::vec4(1.0f), vertices, indices);
+  y += kListLine;
   for (size_t k = session_->layers().size(); k-- > 0;) {
     const Layer& layer = session_->layers()[k];
     const LayerView& view = session_->view(k);
@@ -721,12 +726,39 @@ void App::buildLayerList(std::vector<DrawVertex>& vertices, std::vector<uint32_t
                        (view.error.empty() ? "" : "  (no garment)");
     glm::vec4 colour = layer.material ? layer.material->baseColor : kDefaultGarmentColour;
     colour.w = 1.0f;
-    addRect({kLeft, y}, {kLeft + 10.0f, y + 10.0f}, 0.0f, colour, vertices, indices);
-    appendText(line, {kLeft + 14.0f, y}, kScale,
+    addRect({kListLeft, y}, {kListLeft + kListSwatch, y + kListSwatch}, 0.0f, colour, vertices,
+            indices);
+    appendText(line, {kListLeft + kListSwatch + 4.0f, y}, kListScale,
                active ? glm::vec4(1.0f, 1.0f, 0.6f, 1.0f) : glm::vec4(0.9f, 0.9f, 0.9f, 1.0f),
                vertices, indices);
-    y += kLine;
+    y += kListLine;
   }
+}
+
+glm::vec2 App::layerRowToWindow(size_t index, bool swatch) const {
+  size_t row = session_->layers().size() - std::min(index, session_->layers().size() - 1);
+  float y = layerListTop_ + float(row) * kListLine + 0.5f * kListSwatch;
+  return {swatch ? kListLeft + 0.5f * kListSwatch : kListLeft + kListSwatch + 30.0f, y};
+}
+
+bool App::clickLayerList(glm::vec2 p) {
+  if (layerListTop_ < 0.0f || p.x < kListLeft || p.x > kListLeft + kListWidth)
+    return false;
+  float row = std::floor((p.y - layerListTop_) / kListLine);
+  size_t n = session_->layers().size();
+  if (row < 1.0f || row > float(n))
+    return false;
+  size_t index = n - size_t(row); // rows list the outermost first
+  session_->selectLayer(index);
+  if (p.x <= kListLeft + kListSwatch) {
+    session_->setVisible(!session_->active().visible);
+    messages_.push_back(session_->status());
+  } else {
+    messages_.push_back("selected layer " + std::to_string(index + 1) + " '" +
+                        session_->active().name + "'");
+  }
+  syncMode();
+  return true;
 }
 
 FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 framebuffer) {
@@ -831,8 +863,11 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
     appendText(line, {kMargin, y}, kScale, glm::vec4(1.0f), text, textIndices);
     y += textSize("X", kScale).y + kLineGap;
   }
-  if (session_->layers().size() > 1 || mode_ == Mode::Profile || renaming_)
-    buildLayerList(text, textIndices, height + 8.0f);
+  layerListTop_ = -1.0f;
+  if (session_->layers().size() > 1 || mode_ == Mode::Profile || renaming_) {
+    layerListTop_ = height + 8.0f;
+    buildLayerList(text, textIndices, layerListTop_);
+  }
   if (mode_ == Mode::Profile)
     buildPanels(text, textIndices, windowSize);
   renderer.setMesh(Slot::Text, text, textIndices);

@@ -53,6 +53,9 @@ public:
   // Window coordinates of a sketch point through the current front view (replayed "sketch"
   // positions).
   glm::vec2 sketchToWindow(glm::vec2 sketch, glm::vec2 windowSize) const;
+  // Window coordinates of layer `index`'s row in the layer list as last drawn (its colour swatch
+  // with `swatch`), for replayed "layer" positions.
+  glm::vec2 layerRowToWindow(size_t index, bool swatch) const;
   // Window coordinates of profile point (t, d) in panel `panel` (0 body, 1 arm) of profile mode
   // (replayed "profile" positions).
   glm::vec2 panelToWindow(int panel, glm::vec2 td, glm::vec2 windowSize) const;
@@ -93,6 +96,9 @@ private:
   void saveSketch();
   void saveSession();
   void restoreRecovered();
+  // A left click at `p` on the layer list selects that layer, or on its swatch hides or shows it;
+  // false when `p` is not on the list.
+  bool clickLayerList(glm::vec2 p);
   void cycleMaterial();
   void cycleColour();
   void renameKey(int key, bool shift);
@@ -128,6 +134,7 @@ private:
   std::vector<ProfilePoint> profileStroke_;
   AxisId selectedArm_ = AxisId::LeftArm; // the arm the arm panel edits when arms are separate
   std::optional<std::string> renaming_;  // F2: the name being typed
+  float layerListTop_ = -1.0f;           // the layer list's top as last drawn; < 0: not shown
   int pendingOverwriteKey_ = 0; // Ctrl+<key> was refused for an existing file; again overwrites
   std::optional<std::string> screenshotRequest_;
   std::optional<float> voxelRequest_;

@@ -489,6 +489,8 @@ int run(int argc, char** argv) {
           ReplayEvent r = replay[next++];
           if (r.sketchPosition)
             r.event.position = glm::dvec2(app.sketchToWindow(r.sketch, loop.windowSize()));
+          if (r.layerPosition)
+            r.event.position = glm::dvec2(app.layerRowToWindow(r.layer, r.swatch));
           if (r.panelPosition)
             r.event.position = glm::dvec2(app.panelToWindow(r.panel, r.profile, loop.windowSize()));
           loop.handle(r.event);

@@ -122,6 +122,14 @@ std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string&
         r.profile = {p[1].get<float>(), p[2].get<float>()};
         if (!std::isfinite(r.profile.x) || !std::isfinite(r.profile.y))
           throw InputError(where + ": \"profile\" is not finite");
+      } else if (e.contains("layer")) {
+        const json& p = e["layer"];
+        if (!p.is_array() || p.size() != 2 || !p[0].is_number_unsigned() || !p[1].is_string() ||
+            (p[1] != "name" && p[1] != "swatch"))
+          throw InputError(where + ": \"layer\" must be [index, \"name\" or \"swatch\"]");
+        r.layerPosition = true;
+        r.layer = p[0].get<size_t>();
+        r.swatch = p[1] == "swatch";
       } else if (e.contains("x") || type == "move") {
         ev.position = {number(e, "x", where), number(e, "y", where)};
       } else {
@@ -136,6 +144,7 @@ std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string&
         result.push_back(move);
         r.sketchPosition = false;
         r.panelPosition = false;
+        r.layerPosition = false;
         ev.type = type == "press" ? EventType::Press : EventType::Release;
       } else {
         ev.type = EventType::Move;

@@ -22,6 +22,10 @@ struct ReplayEvent {
   bool panelPosition = false;
   int panel = 0;
   glm::vec2 profile{0.0f}; // (t, d metres)
+  // A "layer" position: layer `layer`'s row of the layer list (its colour swatch with `swatch`).
+  bool layerPosition = false;
+  size_t layer = 0;
+  bool swatch = false;
 };
 
 // Parses an events file. Throws InputError "<source>: event 4: <fault>" for malformed JSON, a
