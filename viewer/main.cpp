@@ -35,7 +35,7 @@ const char* const kHelp =
     "usage: garmentsketch-viewer [options]\n"
     "Draw an outline over the body's front view and see the garment regenerate (docs/viewer.md).\n"
     "  --body FILE         body mesh (.glb, .gltf, .obj); default: the built-in mannequin\n"
-    "  --sketch FILE.json  start with this sketch's front strokes\n"
+    "  --sketch FILE.json  start with this sketch's strokes in the first layer\n"
     "  --pixel M           pixel size of the sketch plane, metres (default 0.002)\n"
     "  --voxel M           voxel of the body's distance field, metres (default 0.01)\n"
     "  --export FILE       where Ctrl+E writes the garment, .glb/.gltf/.obj (default garment.glb)\n"
@@ -51,10 +51,10 @@ const char* const kHelp =
     "  --screenshot PNG    after the replay (or for F12), save the frame there\n"
     "  --keep-open         stay open after the replay\n"
     "  --window WxH        window size in pixels (default 1024x768)\n"
-    "  --autosave FILE     autosave the strokes there after every edit (default\n"
+    "  --autosave FILE     autosave the session there after every edit (default\n"
     "                      $XDG_STATE_HOME/garmentsketch/autosave.json; off for --replay)\n"
     "  --no-autosave       do not autosave\n"
-    "  --restore           restore a crashed session's strokes at start (else Ctrl+R)\n"
+    "  --restore           restore a crashed session at start (else Ctrl+R)\n"
     "  --display-triangles N  draw garments over N triangles from a coarser display mesh,\n"
     "                      and the body simplified to N/5 (default 100000 on a software\n"
     "                      device, 0 = full meshes, the default on a hardware GPU); export\n"
@@ -376,10 +376,11 @@ int run(int argc, char** argv) {
   }
 
   // A dropped body replaces the session (a new distance field: the window waits for it) and
-  // keeps the strokes; a dropped sketch replaces the strokes. Faults become messages.
+  // keeps the layers; a dropped sketch replaces the active layer's strokes, a dropped session
+  // file the whole document. Faults become messages.
   // A new body or voxel needs a new Session (a new distance field, seconds at fine voxels). On
   // the CPU path it is built on a thread while the window goes on drawing and editing the
-  // current one, with its progress in the status line; the strokes as they are when it is ready
+  // current one, with its progress in the status line; the layers as they are when it is ready
   // move over. The Vulkan compute path builds in place (it shares the renderer's queue), and so
   // do replays (the next event waits for it either way).
   struct PendingSession {
@@ -526,7 +527,7 @@ int run(int argc, char** argv) {
         loop.dirty = true;
       }
       if (std::optional<float> voxel = app.takeVoxelRequest(); voxel && !pending) {
-        // A new distance field: a new Session on the same body, keeping the strokes and pixel.
+        // A new distance field: a new Session on the same body, keeping the layers and pixel.
         std::printf("building the distance field at a %.1f mm voxel...\n", double(*voxel) * 1e3);
         std::fflush(stdout);
         sessionOptions.solver.field.voxel = *voxel;
