@@ -71,6 +71,14 @@ std::string readText(const std::string& path) {
   return s.str();
 }
 
+// The triangle count of the last "garment on screen ...: N triangles at a P mm pixel" line.
+size_t lastShownTriangles(const std::string& output, const std::string& pixelMm) {
+  size_t shown = output.rfind(" triangles at a " + pixelMm + " mm pixel");
+  REQUIRE(shown != std::string::npos);
+  size_t begin = output.rfind(' ', shown - 1) + 1;
+  return std::stoul(output.substr(begin, shown - begin));
+}
+
 // The JSON chunk of a .glb file.
 json glbJson(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -372,10 +380,7 @@ TEST_CASE("viewer draws back-view strokes that the command line builds alike", "
   REQUIRE(reread.back->strokes.size() == 1);
   CHECK(std::abs(reread.back->strokes[0].front().x - left.x) < 1e-3f);
   // The command line's engine calls on the saved sketch give the garment the viewer showed last.
-  size_t shown = run.output.rfind(" triangles at a 4 mm pixel");
-  REQUIRE(shown != std::string::npos);
-  size_t begin = run.output.rfind(' ', shown - 1) + 1;
-  size_t viewerTriangles = std::stoul(run.output.substr(begin, shown - begin));
+  size_t viewerTriangles = lastShownTriangles(run.output, "4");
   gs::Body mannequin = gs::buildMannequin();
   gs::OutlineSolverOptions solverOptions;
   solverOptions.field.voxel = 0.01f; // the viewer's default
@@ -449,10 +454,7 @@ TEST_CASE("viewer draws a profile garment in its panels and exports it", "[viewe
   CHECK(g.strokes[int(gs::AxisId::RightArm)][1].back().t > 0.65f);
   // The engine's profile stage on the saved design, on the viewer's field (the default 1 cm
   // voxel) and the body's fitted axes, gives the garment the viewer showed last.
-  size_t shown = run.output.rfind(" triangles at a 2 mm pixel");
-  REQUIRE(shown != std::string::npos);
-  size_t begin = run.output.rfind(' ', shown - 1) + 1;
-  size_t viewerTriangles = std::stoul(run.output.substr(begin, shown - begin));
+  size_t viewerTriangles = lastShownTriangles(run.output, "2");
   gs::Body mannequin = gs::buildMannequin();
   gs::OutlineSolverOptions solverOptions;
   solverOptions.field.voxel = 0.01f;
