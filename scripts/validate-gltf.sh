@@ -1,23 +1,18 @@
 #!/usr/bin/env bash
 # Runs the examples (`garmentsketch demo`, and the mannequin as .glb and .gltf) and checks every
-# glTF they write with Khronos's glTF Validator, installed from the npm registry into
-# build-tools/npm (ignored by git; GLTF_VALIDATOR_DIR overrides the folder). Fails on any error.
+# glTF they write with Khronos's glTF Validator (scripts/install-gltf-validator.sh installs it
+# from the npm registry into build-tools/npm). Fails on any error.
 # Usage: scripts/validate-gltf.sh [BUILD_DIR]   (default build; needs garmentsketch built there)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 exe=$build/cli/garmentsketch
 modules=${GLTF_VALIDATOR_DIR:-build-tools/npm}
-version=2.0.0-dev.3.10
 if [ ! -x "$exe" ]; then
   echo "validate-gltf: $exe is not built" >&2
   exit 2
 fi
-if ! grep -qs "\"version\": \"$version\"" "$modules/node_modules/gltf-validator/package.json"; then
-  mkdir -p "$modules"
-  [ -f "$modules/package.json" ] || echo '{"private": true}' >"$modules/package.json"
-  npm install --prefix "$modules" --no-audit --no-fund --silent "gltf-validator@$version"
-fi
+bash scripts/install-gltf-validator.sh
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 # The CPU path and a coarse field keep this to a few seconds; the garments are the same files

@@ -4,7 +4,9 @@
 # the front view, Ctrl+E exports it and Ctrl+Q quits. Checks that GLFW's callbacks took the strokes
 # (the third closes the outline and a garment is regenerated), that the validation layer said
 # nothing (exit 0, not 3), and that the exported .glb reads back through the project's loader
-# (`garmentsketch info --body`) with triangles. Exits 77 (skipped) without xvfb-run or xdotool.
+# (`garmentsketch info --body`) with triangles and passes Khronos's glTF Validator (when
+# scripts/install-gltf-validator.sh has installed it into $GS_GLTF_VALIDATOR_DIR; otherwise that
+# check alone is skipped, with a message). Exits 77 (skipped) without xvfb-run or xdotool.
 # Usage: test_viewer_xdotool.sh PATH/TO/garmentsketch-viewer PATH/TO/garmentsketch
 set -u
 viewer=$1
@@ -102,4 +104,12 @@ grep -q "^garment on screen" "$tmp/log" || fail "no garment was shown"
 info=$("$cli" info --body "$tmp/skirt.glb" 2>&1) || fail "the loader refused the export: $info"
 triangles=$(sed -n 's/^body: [^,]*, \([0-9,]*\) triangles.*/\1/p' <<< "$info" | tr -d ,)
 [ -n "$triangles" ] && [ "$triangles" -gt 1000 ] || fail "export has '$triangles' triangles"
-echo "viewer_xdotool: passed (exported garment with $triangles triangles)"
+validated="not validated: the glTF Validator is not installed (scripts/install-gltf-validator.sh)"
+modules=${GLTF_VALIDATOR_DIR:-${GS_GLTF_VALIDATOR_DIR:-}}
+if [ -n "$modules" ] && [ -f "$modules/node_modules/gltf-validator/package.json" ] &&
+  command -v node > /dev/null; then
+  report=$(node "${GS_SOURCE_DIR:-.}/scripts/validate_gltf.mjs" "$modules" "$tmp/skirt.glb" 2>&1) ||
+    fail "the glTF Validator found errors: $report"
+  validated="glTF Validator: $(head -1 <<< "$report" | sed 's/^[^:]*: //')"
+fi
+echo "viewer_xdotool: passed (exported garment with $triangles triangles; $validated)"
