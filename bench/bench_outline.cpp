@@ -7,12 +7,14 @@
 #include "bench_outline.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include "bench_util.h"
 #include "error.h"
@@ -85,6 +87,41 @@ JacobiCheck checkAgainstJacobi(const Panel& panel, bool runJacobi) {
   return check;
 }
 
+// Writes the CPU result of one case, every array that a faster implementation must reproduce bit
+// for bit (the welded mesh, its normals, the export mesh, and both panels' depth and distance
+// images), as raw little-endian arrays each preceded by its byte count, so that builds can be
+// compared with cmp. Returns the FNV-1a hash of the bytes written (printed, for a quick look).
+uint64_t dumpGarment(const OutlineGarment& garment, const std::string& path) {
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (!file)
+    throw InputError(path + ": cannot be written");
+  uint64_t hash = 1469598103934665603ull;
+  auto write = [&](const void* data, size_t bytes) {
+    uint64_t size = bytes;
+    for (const auto& [p, n] : {std::pair<const void*, size_t>{&size, sizeof size}, {data, bytes}}) {
+      if (n && std::fwrite(p, 1, n, file) != n)
+        throw InputError(path + ": write failed");
+      for (size_t i = 0; i < n; ++i)
+        hash = (hash ^ static_cast<const unsigned char*>(p)[i]) * 1099511628211ull;
+    }
+  };
+  auto array = [&](const auto& v) { write(v.data(), v.size() * sizeof(v[0])); };
+  array(garment.mesh.positions);
+  array(garment.mesh.indices);
+  array(garment.normals);
+  array(garment.exportMesh.positions);
+  array(garment.exportMesh.normals);
+  array(garment.exportMesh.uvs);
+  array(garment.exportMesh.indices);
+  for (const Panel* panel : {&garment.panels.front, &garment.panels.back}) {
+    array(panel->depth.values);
+    array(panel->distance.values);
+    array(panel->bridged);
+  }
+  std::fclose(file);
+  return hash;
+}
+
 } // namespace
 
 int runOutlineBench(const std::vector<std::string>& args) {
@@ -93,7 +130,7 @@ int runOutlineBench(const std::vector<std::string>& args) {
       "skirt", "skirt_added_corners", "pullover", "robe", "poncho", "scarf", "trousers", "dress"};
   std::vector<float> pixels = {0.004f, 0.002f, 0.001f, 0.0005f};
   int runs = 5;
-  std::string jsonFile;
+  std::string jsonFile, dumpDir;
   bool jacobi = true, cpu = true, gpu = true;
   // Plain Jacobi runs at pixel sizes >= this: at 2 mm it takes tens of seconds; at 1 mm about
   // 3e5 sweeps, minutes on 2 cores, so that check is asked for with --jacobi-finest-mm 1.
@@ -119,6 +156,8 @@ int runOutlineBench(const std::vector<std::string>& args) {
       runs = std::max(1, std::atoi(next().c_str()));
     } else if (args[i] == "--json") {
       jsonFile = next();
+    } else if (args[i] == "--dump") {
+      dumpDir = next();
     } else if (args[i] == "--no-jacobi") {
       jacobi = false;
     } else if (args[i] == "--jacobi-finest-mm") {
@@ -133,7 +172,7 @@ int runOutlineBench(const std::vector<std::string>& args) {
       std::printf(
           "garmentsketch-bench outline [--examples skirt,dress,...] [--pixels-mm 4,2,1,0.5]\n"
           "  [--runs 5] [--json FILE] [--no-jacobi] [--jacobi-finest-mm 2] [--no-gpu] [--no-cpu]\n"
-          "  [--device NAME|INDEX]\n"
+          "  [--device NAME|INDEX] [--dump DIR]\n"
           "Regenerates each example garment (front and back, stitched) on the mannequin\n"
           "with the distance field cached; median of --runs after a warm-up, per stage,\n"
           "on the CPU path and on the GPU path (any Vulkan device, lavapipe included).\n"
@@ -142,7 +181,9 @@ int runOutlineBench(const std::vector<std::string>& args) {
           "--jacobi-finest-mm (default 2; plain Jacobi needs ~8e4 sweeps at 2 mm, ~3e5 at\n"
           "1 mm: minutes on 2 cores, ~1e6 at 0.5 mm),\n"
           "against plain Jacobi run to convergence. Goal: within 1e-3 of the largest\n"
-          "distance in at most 100 sweep equivalents.\n");
+          "distance in at most 100 sweep equivalents.\n"
+          "--dump DIR writes each CPU case's result (mesh, normals, export mesh, panel\n"
+          "images) to DIR/NAME_MM.bin, for bit-for-bit comparison between builds.\n");
       return 0;
     } else {
       throw InputError("unknown option '" + args[i] + "'");
@@ -250,6 +291,11 @@ int runOutlineBench(const std::vector<std::string>& args) {
         report.json.push_back(row);
         std::printf("  %s %.1f mm %s: %.1f ms\n", name.c_str(), pixel * 1000.0f, path,
                     median(total));
+        if (!onGpu && !dumpDir.empty()) {
+          std::string file = dumpDir + "/" + name + "_" + fixed(pixel * 1000.0, 1) + ".bin";
+          std::printf("  result written to %s (hash %016llx)\n", file.c_str(),
+                      static_cast<unsigned long long>(dumpGarment(garment, file)));
+        }
         std::fflush(stdout);
         if (!onGpu && jacobi && name == names.front()) {
           const bool runJacobi = pixel >= jacobiFinest * 0.999f;
