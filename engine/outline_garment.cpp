@@ -15,6 +15,7 @@
 #include "error.h"
 #include "huge_pages.h"
 #include "parallel.h"
+#include "shared/gs_shared.h"
 
 namespace gs {
 
@@ -44,11 +45,9 @@ void exportByPairs(const StitchedGarment& garment, ExportMesh& out) {
 }
 
 // The geometry of garmentExportMesh into `out`, reusing the storage of out's arrays and of
-// `firstIn` (scratch, any contents). With spareUvIndices (which must be &garment.uvIndices) the uv
-// index array is swapped with the output's index array and rewritten in place, which saves
-// allocating another array of that size (the garment is left with out's old indices instead).
-void splitAtUvSeams(const StitchedGarment& garment, std::vector<uint32_t>* spareUvIndices,
-                    std::vector<std::vector<uint32_t>>& firstIn, ExportMesh& out) {
+// `firstIn` (scratch, any contents).
+void splitAtUvSeams(const StitchedGarment& garment, std::vector<std::vector<uint32_t>>& firstIn,
+                    ExportMesh& out) {
   // One output vertex per distinct (position, uv) pair, in first-use order. In a stitched garment
   // each uv index belongs to one panel vertex and so to one position, which makes the uv index
   // alone the key: flat arrays indexed by it replace the hash map, and the first-use order comes
@@ -128,11 +127,8 @@ void splitAtUvSeams(const StitchedGarment& garment, std::vector<uint32_t>* spare
   resizeHuge(out.positions, vertexCount);
   resizeHuge(out.normals, vertexCount);
   resizeHuge(out.uvs, vertexCount);
-  if (spareUvIndices)
-    out.indices.swap(*spareUvIndices);
-  else
-    resizeHuge(out.indices, corners);
-  const uint32_t* uvOfCorner = spareUvIndices ? out.indices.data() : uvIndex.data();
+  resizeHuge(out.indices, corners);
+  const uint32_t* uvOfCorner = uvIndex.data();
   // The output vertex of each uv index, in the order of their first corners. It reuses a part's
   // array that is no longer needed; with one part that is `first` itself, which stays correct
   // because each entry is overwritten at its own first corner c with a value at most c, below
@@ -191,7 +187,7 @@ ExportMesh garmentExportMesh(const StitchedGarment& garment, const std::string& 
                              glm::vec4 baseColor) {
   ExportMesh out = garmentShell(name, baseColor);
   std::vector<std::vector<uint32_t>> firstIn;
-  splitAtUvSeams(garment, nullptr, firstIn, out);
+  splitAtUvSeams(garment, firstIn, out);
   return out;
 }
 
@@ -249,23 +245,262 @@ PanelRim panelRim(const Panel& panel) {
 
 namespace {
 
+// The loops over many vertices below are also compiled for AVX2 and chosen at load time (as
+// propagate.cpp's row kernels): without FMA the same IEEE operations run in the same order, so
+// both paths give the same bits; the baseline build's float floor alone costs dozens of
+// instructions per sample.
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__AVX2__)
+#define GS_VERTEX_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define GS_VERTEX_KERNEL
+#endif
+
+// ScalarField::sample with the same shared arithmetic (so the same bits), written here so that it
+// inlines into the kernels: pushing a garment out of the body samples the field a million times.
+inline float sampleField(const ScalarField& field, glm::vec3 p) {
+  const GridSpec& g = field.grid;
+  glm::ivec3 c;
+  glm::vec3 t;
+  shared::trilinearSetup(p, g.origin, g.voxel, g.dims, c, t);
+  const glm::ivec3 c1 = glm::min(c + 1, g.dims - 1);
+  const size_t x0 = size_t(c.x), x1 = size_t(c1.x);
+  const size_t row = size_t(g.dims.x), layer = row * size_t(g.dims.y);
+  const float* v0 = field.values.data() + size_t(c.y) * row + size_t(c.z) * layer;
+  const float* v1 = field.values.data() + size_t(c1.y) * row + size_t(c.z) * layer;
+  const float* v2 = field.values.data() + size_t(c.y) * row + size_t(c1.z) * layer;
+  const float* v3 = field.values.data() + size_t(c1.y) * row + size_t(c1.z) * layer;
+  return shared::trilinearBlend(v0[x0], v0[x1], v1[x0], v1[x1], v2[x0], v2[x1], v3[x0], v3[x1], t);
+}
+
 // One vertex of pushOutOfBody; returns whether it was closer than minGap. `d` is left as the
 // field's sample at the final p (the loop below samples after each move).
-bool pushOut(const ScalarField& field, glm::vec3& p, float minGap, float h, float& d) {
-  d = field.sample(p);
+inline bool pushOut(const ScalarField& field, glm::vec3& p, float minGap, float h, float& d) {
+  d = sampleField(field, p);
   if (d >= minGap)
     return false;
   for (int step = 0; step < 4 && d < minGap; ++step) {
-    glm::vec3 g(field.sample(p + glm::vec3(h, 0, 0)) - field.sample(p - glm::vec3(h, 0, 0)),
-                field.sample(p + glm::vec3(0, h, 0)) - field.sample(p - glm::vec3(0, h, 0)),
-                field.sample(p + glm::vec3(0, 0, h)) - field.sample(p - glm::vec3(0, 0, h)));
+    glm::vec3 g(
+        sampleField(field, p + glm::vec3(h, 0, 0)) - sampleField(field, p - glm::vec3(h, 0, 0)),
+        sampleField(field, p + glm::vec3(0, h, 0)) - sampleField(field, p - glm::vec3(0, h, 0)),
+        sampleField(field, p + glm::vec3(0, 0, h)) - sampleField(field, p - glm::vec3(0, 0, h)));
     float length = glm::length(g);
     if (!(length > 0.0f))
       break;
     p += (minGap - d + 1e-4f * field.grid.voxel) * (g / length);
-    d = field.sample(p);
+    d = sampleField(field, p);
   }
   return true;
+}
+
+// pushOut on positions[begin, end), except where skip (when given) is non-zero: returns how many
+// moved; `lowest` gets the min of itself and their final distances.
+GS_VERTEX_KERNEL size_t pushOutRange(const ScalarField& field, glm::vec3* positions, size_t begin,
+                                     size_t end, const uint8_t* skip, float minGap, float& lowest) {
+  const float h = 0.5f * field.grid.voxel;
+  size_t moved = 0;
+  float here = lowest;
+  for (size_t v = begin; v < end; ++v) {
+    if (skip && skip[v])
+      continue;
+    float d;
+    moved += pushOut(field, positions[v], minGap, h, d);
+    here = std::min(here, d);
+  }
+  lowest = here;
+  return moved;
+}
+
+constexpr uint32_t kUnused = ~0u;
+constexpr uint8_t kSeamVertex = 2, kNearSeam = 1;
+
+// A panel's share of the garment, on the panel's own thread right after its mesh, so that both
+// panels' passes over their millions of corners run side by side:
+//  - pushes its vertices out of the body, all but the seam rim vertices (where they end up is
+//    known only after the weld);
+//  - area-weighted normals over its own triangles, as computeVertexNormals sums them; they are the
+//    garment's except at the corners of triangles that touch a seam rim vertex (those triangles
+//    change with the weld), which are flagged and whose triangles are listed for the redo;
+//  - the export order: each vertex's rank among the panel's vertices by first corner (the
+//    garment's triangles run the front's, then the back's, so this is garmentExportMesh's order).
+GS_VERTEX_KERNEL void preparePanel(const ScalarField& field, float minGap, PanelMesh& panel,
+                                   OutlineGarmentScratch::PanelExtras& extras) {
+  const size_t vertexCount = panel.mesh.positions.size();
+  const std::vector<uint32_t>& indices = panel.mesh.indices;
+  const size_t corners = indices.size() / 3 * 3;
+  std::vector<uint8_t>& near = extras.nearSeam;
+  resizeHuge(near, vertexCount);
+  std::fill(near.begin(), near.end(), uint8_t(0));
+  for (size_t k = 0; k < panel.rimVertices.size(); ++k)
+    if (panel.rimSeam[k])
+      near[panel.rimVertices[k]] = kSeamVertex;
+  extras.lowest = std::numeric_limits<float>::max();
+  extras.moved = pushOutRange(field, panel.mesh.positions.data(), 0, vertexCount, near.data(),
+                              minGap, extras.lowest);
+  const uint32_t* index = indices.data();
+  for (size_t t = 0; t < corners; t += 3) {
+    uint32_t a = index[t], b = index[t + 1], c = index[t + 2];
+    if ((near[a] | near[b] | near[c]) & kSeamVertex) {
+      near[a] |= kNearSeam;
+      near[b] |= kNearSeam;
+      near[c] |= kNearSeam;
+    }
+  }
+  resizeHuge(extras.normals, vertexCount);
+  resizeHuge(extras.firstUse, vertexCount);
+  glm::vec3* out = extras.normals.data();
+  uint32_t* rank = extras.firstUse.data();
+  std::fill(out, out + vertexCount, glm::vec3(0.0f));
+  std::fill(rank, rank + vertexCount, kUnused);
+  extras.seamTriangles.clear();
+  const glm::vec3* p = panel.mesh.positions.data();
+  uint32_t next = 0;
+  for (size_t t = 0; t < corners; t += 3) {
+    uint32_t a = index[t], b = index[t + 1], c = index[t + 2];
+    glm::vec3 n = glm::cross(p[b] - p[a], p[c] - p[a]);
+    out[a] += n;
+    out[b] += n;
+    out[c] += n;
+    if (near[a] | near[b] | near[c])
+      extras.seamTriangles.push_back(uint32_t(t));
+    for (uint32_t v : {a, b, c})
+      if (rank[v] == kUnused)
+        rank[v] = next++;
+  }
+  for (size_t c = corners; c < indices.size(); ++c)
+    if (rank[index[c]] == kUnused)
+      rank[index[c]] = next++;
+  extras.used = next;
+  for (size_t v = 0; v < vertexCount; ++v) {
+    float length = glm::length(out[v]);
+    out[v] = length > 0.0f ? out[v] / length : glm::vec3(0.0f);
+  }
+}
+
+// The garment from two prepared panels, into `garment` (mesh, normals, export mesh, stats): the
+// same arrays as stitchPanels, pushOutOfBody, computeVertexNormals and garmentExportMesh give in a
+// row, bit for bit, each written once at its final place.
+void assembleGarment(const ScalarField& field, float minGap, OutlineGarmentScratch& scratch,
+                     OutlineGarment& garment) {
+  const PanelMesh& front = scratch.front;
+  const PanelMesh& back = scratch.back;
+  const OutlineGarmentScratch::PanelExtras& fx = scratch.frontExtras;
+  const OutlineGarmentScratch::PanelExtras& bx = scratch.backExtras;
+  SeamWeld& weld = scratch.weld;
+  weldSeams(front, back, weld);
+  const std::vector<uint32_t>& remap = weld.remap;
+  const size_t frontCount = front.mesh.positions.size(), backCount = back.mesh.positions.size();
+  const size_t total = frontCount + weld.keptBackVertices;
+  constexpr size_t kGrain = size_t(1) << 16;
+
+  // Positions: the front's, then the back's kept ones; welded z the mean (in welds order).
+  std::vector<glm::vec3>& positions = garment.mesh.positions;
+  resizeHuge(positions, total);
+  std::vector<glm::vec3>& normals = garment.normals;
+  resizeHuge(normals, total);
+  parallelForChunks(frontCount, kGrain, 0, [&](size_t begin, size_t end) {
+    std::copy(front.mesh.positions.begin() + ptrdiff_t(begin),
+              front.mesh.positions.begin() + ptrdiff_t(end), positions.begin() + ptrdiff_t(begin));
+    std::copy(fx.normals.begin() + ptrdiff_t(begin), fx.normals.begin() + ptrdiff_t(end),
+              normals.begin() + ptrdiff_t(begin));
+  });
+  parallelForChunks(backCount, kGrain, 0, [&](size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v)
+      if (remap[v] >= frontCount) {
+        positions[remap[v]] = back.mesh.positions[v];
+        normals[remap[v]] = bx.normals[v];
+      }
+  });
+  for (auto [v, f] : weld.welds) {
+    glm::vec3& q = positions[f];
+    q.z = 0.5f * (q.z + back.mesh.positions[v].z);
+  }
+  // The seam rim vertices left out by the panels' pushes, each once where it ended up.
+  size_t moved = fx.moved + bx.moved;
+  float lowest = std::min(fx.lowest, bx.lowest);
+  const float h = 0.5f * field.grid.voxel;
+  for (const PanelMesh* panel : {&front, &back})
+    for (size_t k = 0; k < panel->rimVertices.size(); ++k) {
+      uint32_t v = panel->rimVertices[k];
+      if (!panel->rimSeam[k] || (panel == &back && remap[v] < frontCount))
+        continue;
+      float d;
+      moved += pushOut(field, positions[panel == &back ? remap[v] : v], minGap, h, d);
+      lowest = std::min(lowest, d);
+    }
+  garment.stats.projectedVertices = moved;
+  garment.stats.lowestBodyDistance = lowest;
+
+  // Normals redone where the weld changed a triangle: each flagged vertex sums all its triangles
+  // (the listed ones) in garment order, the front's then the back's, with the final positions.
+  std::unordered_map<uint32_t, glm::vec3> sums;
+  auto addTriangle = [&](uint32_t a, uint32_t b, uint32_t c, bool na, bool nb, bool nc) {
+    glm::vec3 n = glm::cross(positions[b] - positions[a], positions[c] - positions[a]);
+    for (auto [v, flagged] : {std::pair{a, na}, std::pair{b, nb}, std::pair{c, nc}})
+      if (flagged)
+        sums.try_emplace(v, glm::vec3(0.0f)).first->second += n;
+  };
+  for (uint32_t t : fx.seamTriangles) {
+    uint32_t a = front.mesh.indices[t], b = front.mesh.indices[t + 1],
+             c = front.mesh.indices[t + 2];
+    addTriangle(a, b, c, fx.nearSeam[a], fx.nearSeam[b], fx.nearSeam[c]);
+  }
+  for (uint32_t t : bx.seamTriangles) {
+    uint32_t a = back.mesh.indices[t], b = back.mesh.indices[t + 1], c = back.mesh.indices[t + 2];
+    addTriangle(remap[a], remap[b], remap[c], bx.nearSeam[a], bx.nearSeam[b], bx.nearSeam[c]);
+  }
+  for (auto& [v, n] : sums) {
+    float length = glm::length(n);
+    normals[v] = length > 0.0f ? n / length : glm::vec3(0.0f);
+  }
+
+  // Triangles: the front's, then the back's through the weld.
+  const size_t frontCorners = front.mesh.indices.size(), backCorners = back.mesh.indices.size();
+  std::vector<uint32_t>& indices = garment.mesh.indices;
+  resizeHuge(indices, frontCorners + backCorners);
+  ExportMesh& out = garment.exportMesh;
+  resizeHuge(out.indices, frontCorners + backCorners);
+  parallelForChunks(frontCorners, kGrain, 0, [&](size_t begin, size_t end) {
+    for (size_t c = begin; c < end; ++c) {
+      uint32_t v = front.mesh.indices[c];
+      indices[c] = v;
+      out.indices[c] = fx.firstUse[v];
+    }
+  });
+  parallelForChunks(backCorners, kGrain, 0, [&](size_t begin, size_t end) {
+    for (size_t c = begin; c < end; ++c) {
+      uint32_t v = back.mesh.indices[c];
+      indices[frontCorners + c] = remap[v];
+      out.indices[frontCorners + c] = fx.used + bx.firstUse[v];
+    }
+  });
+  // The export mesh: a vertex per panel vertex (seam vertices have a uv on each panel), in the
+  // order of first corners.
+  const size_t exportCount = size_t(fx.used) + size_t(bx.used);
+  resizeHuge(out.positions, exportCount);
+  resizeHuge(out.normals, exportCount);
+  resizeHuge(out.uvs, exportCount);
+  parallelForChunks(frontCount, kGrain, 0, [&](size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) {
+      uint32_t e = fx.firstUse[v];
+      if (e == kUnused)
+        continue;
+      out.positions[e] = positions[v];
+      out.normals[e] = normals[v];
+      out.uvs[e] = front.uvs[v];
+    }
+  });
+  parallelForChunks(backCount, kGrain, 0, [&](size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) {
+      if (bx.firstUse[v] == kUnused)
+        continue;
+      size_t e = size_t(fx.used) + bx.firstUse[v];
+      out.positions[e] = positions[remap[v]];
+      out.normals[e] = normals[remap[v]];
+      out.uvs[e] = back.uvs[v];
+    }
+  });
+  garment.stats.boundaryLoops = stitchedBoundaryLoops(front, back, remap);
+  garment.stats.unmatchedSeamVertices = weld.unmatchedSeamVertices;
 }
 
 } // namespace
@@ -274,16 +509,9 @@ size_t pushOutOfBody(const ScalarField& field, TriangleMesh& mesh, float minGap,
   std::atomic<size_t> moved{0};
   std::mutex mutex;
   lowest = std::numeric_limits<float>::max();
-  float h = 0.5f * field.grid.voxel;
   parallelForChunks(mesh.positions.size(), 1 << 14, 0, [&](size_t begin, size_t end) {
-    size_t movedHere = 0;
     float here = std::numeric_limits<float>::max();
-    for (size_t v = begin; v < end; ++v) {
-      float d;
-      movedHere += pushOut(field, mesh.positions[v], minGap, h, d);
-      here = std::min(here, d);
-    }
-    moved += movedHere;
+    moved += pushOutRange(field, mesh.positions.data(), begin, end, nullptr, minGap, here);
     std::lock_guard<std::mutex> lock(mutex);
     lowest = std::min(lowest, here);
   });
@@ -366,13 +594,17 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
     // Both panel meshes at once, one thread each: much of a panel's meshing is serial (loop
     // tracing, the band's zip), so two single-threaded builds side by side keep both cores busy
     // where two multi-threaded builds in a row leave one idle. A panel mesh does not depend on
-    // the thread count. The front's error, the one a serial build would meet first, wins.
+    // the thread count. Each thread then prepares its panel's share of the garment (pushes,
+    // normals, export order: preparePanel). The front's error, the one a serial build would meet
+    // first, wins.
     frontOptions.threads = backOptions.threads = 1;
+    const ScalarField& field = solver.field();
     std::exception_ptr frontError;
     std::thread frontThread([&] {
       try {
         buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
                        panelRim(garment.panels.front), frontOptions, frontMesh);
+        preparePanel(field, options.minGap, frontMesh, scratch.frontExtras);
       } catch (...) {
         frontError = std::current_exception();
       }
@@ -381,6 +613,7 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
     try {
       buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
                      panelRim(garment.panels.back), backOptions, backMesh);
+      preparePanel(field, options.minGap, backMesh, scratch.backExtras);
     } catch (...) {
       backError = std::current_exception();
     }
@@ -389,20 +622,10 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
       std::rethrow_exception(frontError);
     if (backError)
       std::rethrow_exception(backError);
-    StitchedGarment& stitched = scratch.stitched;
-    stitchPanels(frontMesh, backMesh, stitched);
-    garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap,
-                                                    garment.stats.lowestBodyDistance);
-    if (garment.stats.projectedVertices)
-      computeVertexNormals(stitched.mesh, stitched.normals);
-    // The same as garmentExportMesh(stitched, name), reusing the uv index array.
+    // The same as stitchPanels, pushOutOfBody, computeVertexNormals when anything moved, and
+    // garmentExportMesh in a row, in one pass.
     resetToShell(garment.exportMesh, name, kGarmentColour);
-    splitAtUvSeams(stitched, &stitched.uvIndices, scratch.firstUse, garment.exportMesh);
-    garment.mesh.positions.swap(stitched.mesh.positions);
-    garment.mesh.indices.swap(stitched.mesh.indices);
-    garment.normals.swap(stitched.normals);
-    garment.stats.boundaryLoops = stitched.boundaryLoops;
-    garment.stats.unmatchedSeamVertices = stitched.unmatchedSeamVertices;
+    assembleGarment(field, options.minGap, scratch, garment);
     garment.stats.meshMs -= backMs;
   }
   garment.stats.meshMs += msSince(meshStart);

@@ -56,8 +56,18 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
 // arrays keep their storage between regenerations. Contents between calls are meaningless.
 struct OutlineGarmentScratch {
   PanelMesh front, back;
-  StitchedGarment stitched;
-  std::vector<std::vector<uint32_t>> firstUse; // the export split's per-thread first corners
+  // What each panel's thread computes beside its mesh (outline_garment.cpp), and the weld.
+  struct PanelExtras {
+    std::vector<uint8_t> nearSeam; // per vertex: 1 on the corners of triangles that touch a
+                                   // seam rim vertex (their normals are redone after the weld)
+    std::vector<uint32_t> seamTriangles; // those triangles and the others that touch such a corner
+    std::vector<glm::vec3> normals;      // per vertex, over the panel's triangles
+    std::vector<uint32_t> firstUse;      // per vertex: the rank of its first corner, or ~0u
+    uint32_t used = 0;                   // vertices with a corner
+    size_t moved = 0;                    // vertices pushed out of the body (seam ones excepted)
+    float lowest = 0.0f;                 // their lowest distance to the body
+  } frontExtras, backExtras;
+  SeamWeld weld;
 };
 
 // A solved panel's rim as buildPanelMesh takes it (pieces sorted by their start).

@@ -1094,9 +1094,7 @@ StitchedGarment stitchPanels(const PanelMesh& front, const PanelMesh& back) {
   return garment;
 }
 
-void stitchPanels(const PanelMesh& front, const PanelMesh& back, StitchedGarment& garment) {
-  garment.boundaryLoops = 0;
-  garment.unmatchedSeamVertices = 0;
+void weldSeams(const PanelMesh& front, const PanelMesh& back, SeamWeld& weld) {
   const size_t frontCount = front.mesh.positions.size(), backCount = back.mesh.positions.size();
   auto key = [](glm::vec3 p) {
     uint32_t x, y;
@@ -1109,73 +1107,52 @@ void stitchPanels(const PanelMesh& front, const PanelMesh& back, StitchedGarment
     if (front.rimSeam[k])
       frontSeam.emplace(key(front.mesh.positions[front.rimVertices[k]]), front.rimVertices[k]);
 
-  // Every array is allocated once at its final size and filled from all threads: at millions of
-  // vertices, growing or copying them twice costs more than the welding itself.
-  constexpr unsigned kAllThreads = 0;
-  std::vector<uint32_t> remap(backCount, kNone);
+  std::vector<uint32_t>& remap = weld.remap;
+  resizeHuge(remap, backCount);
+  std::fill(remap.begin(), remap.end(), kNone);
+  weld.welds.clear();
+  weld.unmatchedSeamVertices = 0;
   size_t matched = 0;
-  std::vector<std::pair<uint32_t, uint32_t>> welds; // (back vertex, front vertex) in rim order
   for (size_t k = 0; k < back.rimVertices.size(); ++k) {
     if (!back.rimSeam[k])
       continue;
     uint32_t v = back.rimVertices[k];
     auto it = frontSeam.find(key(back.mesh.positions[v]));
     if (it == frontSeam.end()) {
-      garment.unmatchedSeamVertices++;
+      weld.unmatchedSeamVertices++;
       continue;
     }
     if (remap[v] != kNone)
       continue;
     remap[v] = it->second;
-    welds.push_back({v, it->second});
+    weld.welds.push_back({v, it->second});
     ++matched;
   }
-  garment.unmatchedSeamVertices += frontSeam.size() - matched;
+  weld.unmatchedSeamVertices += frontSeam.size() - matched;
 
   // The back's other vertices follow the front's in their order: a prefix sum over parts.
   constexpr size_t kParts = 16;
   const size_t partSize = (backCount + kParts - 1) / kParts;
   std::vector<size_t> partStart(kParts + 1, 0);
-  parallelFor(kParts, 1, kAllThreads, [&](size_t part) {
+  parallelFor(kParts, 1, 0, [&](size_t part) {
     size_t begin = std::min(backCount, part * partSize);
     size_t end = std::min(backCount, begin + partSize);
     partStart[part + 1] = size_t(std::count(remap.begin() + begin, remap.begin() + end, kNone));
   });
   std::partial_sum(partStart.begin(), partStart.end(), partStart.begin());
-  TriangleMesh& mesh = garment.mesh;
-  resizeHuge(mesh.positions, frontCount + partStart[kParts]);
-  copyParallel(front.mesh.positions.data(), frontCount, mesh.positions.data());
-  parallelFor(kParts, 1, kAllThreads, [&](size_t part) {
+  parallelFor(kParts, 1, 0, [&](size_t part) {
     size_t begin = std::min(backCount, part * partSize);
     size_t end = std::min(backCount, begin + partSize);
     uint32_t next = uint32_t(frontCount + partStart[part]);
     for (size_t v = begin; v < end; ++v)
-      if (remap[v] == kNone) {
-        mesh.positions[next] = back.mesh.positions[v];
+      if (remap[v] == kNone)
         remap[v] = next++;
-      }
   });
-  // A welded vertex's z is the mean of both panels' (in rim order, as each weld was found).
-  for (auto [v, f] : welds) {
-    glm::vec3& p = mesh.positions[f];
-    p.z = 0.5f * (p.z + back.mesh.positions[v].z);
-  }
-  const size_t frontCorners = front.mesh.indices.size(), backCorners = back.mesh.indices.size();
-  resizeHuge(mesh.indices, frontCorners + backCorners);
-  resizeHuge(garment.uvIndices, frontCorners + backCorners);
-  copyParallel(front.mesh.indices.data(), frontCorners, mesh.indices.data());
-  copyParallel(front.mesh.indices.data(), frontCorners, garment.uvIndices.data());
-  parallelForChunks(backCorners, 1 << 16, kAllThreads, [&](size_t begin, size_t end) {
-    for (size_t c = begin; c < end; ++c) {
-      uint32_t v = back.mesh.indices[c];
-      mesh.indices[frontCorners + c] = remap[v];
-      garment.uvIndices[frontCorners + c] = uint32_t(v + frontCount);
-    }
-  });
-  resizeHuge(garment.uvs, front.uvs.size() + back.uvs.size());
-  copyParallel(front.uvs.data(), front.uvs.size(), garment.uvs.data());
-  copyParallel(back.uvs.data(), back.uvs.size(), garment.uvs.data() + front.uvs.size());
-  computeVertexNormals(mesh, garment.normals);
+  weld.keptBackVertices = partStart[kParts];
+}
+
+size_t stitchedBoundaryLoops(const PanelMesh& front, const PanelMesh& back,
+                             const std::vector<uint32_t>& remap) {
   // Only rim edges can stay on the boundary: those whose welded ends are not also a rim edge of
   // the other panel. Each is listed in the direction its triangle uses it (the back's triangles
   // run its counter-clockwise rim backwards).
@@ -1201,7 +1178,48 @@ void stitchPanels(const PanelMesh& front, const PanelMesh& back, StitchedGarment
     if (range.second - range.first == 1)
       open.push_back({a, b});
   }
-  garment.boundaryLoops = countEdgeLoops(std::move(open));
+  return countEdgeLoops(std::move(open));
+}
+
+void stitchPanels(const PanelMesh& front, const PanelMesh& back, StitchedGarment& garment) {
+  const size_t frontCount = front.mesh.positions.size(), backCount = back.mesh.positions.size();
+  // Every array is allocated once at its final size and filled from all threads: at millions of
+  // vertices, growing or copying them twice costs more than the welding itself.
+  constexpr unsigned kAllThreads = 0;
+  SeamWeld weld;
+  weldSeams(front, back, weld);
+  garment.unmatchedSeamVertices = weld.unmatchedSeamVertices;
+  const std::vector<uint32_t>& remap = weld.remap;
+  TriangleMesh& mesh = garment.mesh;
+  resizeHuge(mesh.positions, frontCount + weld.keptBackVertices);
+  copyParallel(front.mesh.positions.data(), frontCount, mesh.positions.data());
+  parallelForChunks(backCount, 1 << 16, kAllThreads, [&](size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v)
+      if (remap[v] >= frontCount)
+        mesh.positions[remap[v]] = back.mesh.positions[v];
+  });
+  // A welded vertex's z is the mean of both panels' (in rim order, as each weld was found).
+  for (auto [v, f] : weld.welds) {
+    glm::vec3& p = mesh.positions[f];
+    p.z = 0.5f * (p.z + back.mesh.positions[v].z);
+  }
+  const size_t frontCorners = front.mesh.indices.size(), backCorners = back.mesh.indices.size();
+  resizeHuge(mesh.indices, frontCorners + backCorners);
+  resizeHuge(garment.uvIndices, frontCorners + backCorners);
+  copyParallel(front.mesh.indices.data(), frontCorners, mesh.indices.data());
+  copyParallel(front.mesh.indices.data(), frontCorners, garment.uvIndices.data());
+  parallelForChunks(backCorners, 1 << 16, kAllThreads, [&](size_t begin, size_t end) {
+    for (size_t c = begin; c < end; ++c) {
+      uint32_t v = back.mesh.indices[c];
+      mesh.indices[frontCorners + c] = remap[v];
+      garment.uvIndices[frontCorners + c] = uint32_t(v + frontCount);
+    }
+  });
+  resizeHuge(garment.uvs, front.uvs.size() + back.uvs.size());
+  copyParallel(front.uvs.data(), front.uvs.size(), garment.uvs.data());
+  copyParallel(back.uvs.data(), back.uvs.size(), garment.uvs.data() + front.uvs.size());
+  computeVertexNormals(mesh, garment.normals);
+  garment.boundaryLoops = stitchedBoundaryLoops(front, back, remap);
 }
 
 size_t countBoundaryLoops(const TriangleMesh& mesh) {

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -168,6 +169,22 @@ struct StitchedGarment {
 StitchedGarment stitchPanels(const PanelMesh& front, const PanelMesh& back);
 // The same into `out`, reusing its arrays' storage (the result is identical to a fresh one's).
 void stitchPanels(const PanelMesh& front, const PanelMesh& back, StitchedGarment& out);
+
+// stitchPanels' weld on its own, for callers that assemble the garment's arrays themselves
+// (buildOutlineGarment): the garment's vertices are the front's, in order, then the back's that
+// are not welded, in order; its triangles the front's, then the back's through `remap`.
+struct SeamWeld {
+  std::vector<uint32_t> remap; // per back vertex: its garment vertex (a front vertex where welded)
+  std::vector<std::pair<uint32_t, uint32_t>> welds; // (back vertex, front vertex), back rim order
+  size_t keptBackVertices = 0;                      // back vertices not welded
+  size_t unmatchedSeamVertices = 0;                 // as StitchedGarment's
+};
+// Fills `weld` (its arrays keep their storage) as stitchPanels welds. The welded z (the mean, in
+// welds order) is left to the caller.
+void weldSeams(const PanelMesh& front, const PanelMesh& back, SeamWeld& weld);
+// StitchedGarment::boundaryLoops of the garment that `remap` (SeamWeld::remap) welds.
+size_t stitchedBoundaryLoops(const PanelMesh& front, const PanelMesh& back,
+                             const std::vector<uint32_t>& remap);
 
 // Boundary loops of a mesh whose vertices are already welded (edges used by one triangle, chained
 // by their vertices). Non-manifold boundary vertices count each outgoing edge once.

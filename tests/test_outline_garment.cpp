@@ -315,3 +315,45 @@ TEST_CASE("outline garment: regenerating into the same garment gives a fresh bui
       CHECK(fresh.stats.projectedVertices > 0);
   }
 }
+
+TEST_CASE("outline garment: the one-pass assembly equals stitch, push, normals and export") {
+  // buildOutlineGarment assembles the stitched garment in one pass from the two panels (each
+  // pushed out of the body, with its normals and export order, on its own thread). Its arrays must
+  // be bit for bit those of the stage functions run one after the other on the same panels:
+  // stitchPanels, pushOutOfBody, computeVertexNormals (when anything moved), garmentExportMesh.
+  // With minGap > 0 vertices move (seam vertices among them, on some examples), which changes
+  // positions and normals on both sides of the seams.
+  OutlineSolver& solver = mannequinSolver();
+  for (const char* name : {"skirt", "pullover", "poncho", "dress"})
+    for (float minGap : {0.0f, 0.01f, 0.03f}) {
+      CAPTURE(name, minGap);
+      Sketch sketch = readSketch(std::string(GS_SOURCE_DIR) + "/examples/" + name + ".json");
+      OutlineGarmentOptions options;
+      options.panel.pixel = 0.004f;
+      options.minGap = minGap;
+      OutlineGarment garment = buildOutlineGarment(solver, sketch, nullptr, options, name);
+
+      PanelMeshOptions frontOptions, backOptions;
+      backOptions.side = PanelSide::Back;
+      PanelMesh front = buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
+                                       panelRim(garment.panels.front), frontOptions);
+      PanelMesh back = buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
+                                      panelRim(garment.panels.back), backOptions);
+      StitchedGarment stitched = stitchPanels(front, back);
+      float lowest = 0.0f;
+      size_t moved = pushOutOfBody(solver.field(), stitched.mesh, minGap, lowest);
+      if (moved)
+        computeVertexNormals(stitched.mesh, stitched.normals);
+      ExportMesh exported = garmentExportMesh(stitched, name);
+      if (minGap >= 0.03f)
+        CHECK(moved > 0);
+      CHECK(garment.mesh.positions == stitched.mesh.positions);
+      CHECK(garment.mesh.indices == stitched.mesh.indices);
+      CHECK(garment.normals == stitched.normals);
+      checkSameExport(garment.exportMesh, exported);
+      CHECK(garment.stats.projectedVertices == moved);
+      CHECK(garment.stats.lowestBodyDistance == lowest);
+      CHECK(garment.stats.boundaryLoops == stitched.boundaryLoops);
+      CHECK(garment.stats.unmatchedSeamVertices == stitched.unmatchedSeamVertices);
+    }
+}
