@@ -257,7 +257,7 @@ namespace {
 
 // ScalarField::sample with the same shared arithmetic (so the same bits), written here so that it
 // inlines into the kernels: pushing a garment out of the body samples the field a million times.
-inline float sampleField(const ScalarField& field, glm::vec3 p) {
+[[gnu::always_inline]] inline float sampleField(const ScalarField& field, glm::vec3 p) {
   const GridSpec& g = field.grid;
   glm::ivec3 c;
   glm::vec3 t;
@@ -274,7 +274,8 @@ inline float sampleField(const ScalarField& field, glm::vec3 p) {
 
 // One vertex of pushOutOfBody; returns whether it was closer than minGap. `d` is left as the
 // field's sample at the final p (the loop below samples after each move).
-inline bool pushOut(const ScalarField& field, glm::vec3& p, float minGap, float h, float& d) {
+[[gnu::always_inline]] inline bool pushOut(const ScalarField& field, glm::vec3& p, float minGap,
+                                           float h, float& d) {
   d = sampleField(field, p);
   if (d >= minGap)
     return false;

@@ -159,6 +159,82 @@ struct RayWalk {
 // Rays walked side by side per thread (see RayWalk).
 constexpr int kRayLanes = 4;
 
+// The row kernel below is also compiled for AVX2 and chosen at load time (as propagate.cpp's):
+// without FMA the same IEEE operations run in the same order, so both paths give the same bits,
+// and the baseline build's float floor in each ray's set-up costs dozens of instructions.
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__AVX2__)
+#define GS_ROW_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define GS_ROW_KERNEL
+#endif
+
+// What every row of one solveDepth call shares.
+struct RowJob {
+  const ScalarField* field = nullptr;
+  const Image* distance = nullptr;
+  Image* z = nullptr;
+  float bodyTop = -INFINITY, zTop = 0.0f, zBottom = 0.0f, invVoxel = 0.0f, skipScale = 0.0f;
+  int maxSteps = 0;
+};
+
+// Row j of solveDepth: each ray with a finite d walked down to its root (or closest depth).
+// Adds the row's solved and closest pixels to the counts.
+GS_ROW_KERNEL void solveRow(const RowJob& job, int j, size_t& solvedCount, size_t& closestCount) {
+  const ScalarField& field = *job.field;
+  const GridSpec& spec = field.grid;
+  const PixelGrid& grid = job.distance->grid;
+  const std::vector<float>& distance = job.distance->values;
+  std::vector<float>& z = job.z->values;
+  auto finish = [&](size_t k, const RayResult& r) {
+    z[k] = job.zBottom + spec.voxel * r.z;
+    ++(r.solved ? solvedCount : closestCount);
+  };
+  // Lanes of rays in flight on this row; a finished lane takes the row's next ray.
+  std::optional<RayWalk> lanes[kRayLanes];
+  size_t lanePixel[kRayLanes] = {};
+  int i = 0, busy = 0;
+  for (;;) {
+    for (int lane = 0; lane < kRayLanes; ++lane) {
+      while (!lanes[lane] && i < grid.width) {
+        const size_t k = grid.index(i, j);
+        const float d = distance[k];
+        const glm::vec2 c = grid.centre(i, j);
+        ++i;
+        if (std::isnan(d))
+          continue;
+        float start = job.zTop;
+        if (job.bodyTop > -INFINITY)
+          start =
+              std::min(job.zTop, job.bodyTop + std::max(d, 0.0f) + 2.0f * spec.voxel + grid.pixel);
+        start = std::max(start, job.zBottom);
+        // The start rounded up to a node layer (a higher start is as safe), so that the walk
+        // samples layers only.
+        const float layer = std::ceil((start - job.zBottom) * job.invVoxel);
+        const int top = int(glm::clamp(layer, 0.0f, float(spec.dims.z - 1)));
+        RayResult r;
+        lanes[lane].emplace(Column(field, c.x, c.y), d, top);
+        if (lanes[lane]->start(r)) {
+          finish(k, r);
+          lanes[lane].reset();
+        } else {
+          lanePixel[lane] = k;
+          ++busy;
+        }
+      }
+    }
+    if (busy == 0)
+      break;
+    for (int lane = 0; lane < kRayLanes; ++lane) {
+      RayResult r;
+      if (lanes[lane] && lanes[lane]->advance(job.skipScale, job.maxSteps, r)) {
+        finish(lanePixel[lane], r);
+        lanes[lane].reset();
+        --busy;
+      }
+    }
+  }
+}
+
 } // namespace
 
 Image solveDepth(const ScalarField& field, const BodyView& view, const Image& distance,
@@ -179,69 +255,25 @@ Image solveDepth(const ScalarField& field, const BodyView& view, const Image& di
                      " samples (" + std::to_string(field.values.size()) +
                      " stored) needs at least 2 along z and a positive voxel");
 
-  const float zBottom = spec.origin.z;
-  const float zTop = spec.origin.z + spec.voxel * float(spec.dims.z - 1);
-  const float invVoxel = 1.0f / spec.voxel;
-  float bodyTop = -INFINITY;
+  RowJob job;
+  job.field = &field;
+  job.distance = &distance;
+  job.zBottom = spec.origin.z;
+  job.zTop = spec.origin.z + spec.voxel * float(spec.dims.z - 1);
+  job.invVoxel = 1.0f / spec.voxel;
   for (size_t k = 0; k < view.front.values.size(); ++k)
     if (!view.mask.empty() && view.mask[k])
-      bodyTop = std::max(bodyTop, view.front.values[k]);
+      job.bodyTop = std::max(job.bodyTop, view.front.values[k]);
+  job.skipScale = 0.999f * job.invVoxel;
+  job.maxSteps = options.maxSteps;
 
   Image z;
   z.grid = grid;
   z.values.assign(grid.pixelCount(), NAN);
+  job.z = &z;
   std::vector<size_t> solvedRows(size_t(grid.height), 0), closestRows(size_t(grid.height), 0);
-  const float skipScale = 0.999f * invVoxel;
-  parallelFor(size_t(grid.height), 1, options.threads, [&](size_t jj) {
-    const int j = int(jj);
-    auto finish = [&](size_t k, const RayResult& r) {
-      z.values[k] = zBottom + spec.voxel * r.z;
-      ++(r.solved ? solvedRows : closestRows)[jj];
-    };
-    // Lanes of rays in flight on this row; a finished lane takes the row's next ray.
-    std::optional<RayWalk> lanes[kRayLanes];
-    size_t lanePixel[kRayLanes] = {};
-    int i = 0, busy = 0;
-    for (;;) {
-      for (int lane = 0; lane < kRayLanes; ++lane) {
-        while (!lanes[lane] && i < grid.width) {
-          const size_t k = grid.index(i, j);
-          const float d = distance.values[k];
-          const glm::vec2 c = grid.centre(i, j);
-          ++i;
-          if (std::isnan(d))
-            continue;
-          float start = zTop;
-          if (bodyTop > -INFINITY)
-            start = std::min(zTop, bodyTop + std::max(d, 0.0f) + 2.0f * spec.voxel + grid.pixel);
-          start = std::max(start, zBottom);
-          // The start rounded up to a node layer (a higher start is as safe), so that the walk
-          // samples layers only.
-          const float layer = std::ceil((start - zBottom) * invVoxel);
-          const int top = int(glm::clamp(layer, 0.0f, float(spec.dims.z - 1)));
-          RayResult r;
-          lanes[lane].emplace(Column(field, c.x, c.y), d, top);
-          if (lanes[lane]->start(r)) {
-            finish(k, r);
-            lanes[lane].reset();
-          } else {
-            lanePixel[lane] = k;
-            ++busy;
-          }
-        }
-      }
-      if (busy == 0)
-        break;
-      for (int lane = 0; lane < kRayLanes; ++lane) {
-        RayResult r;
-        if (lanes[lane] && lanes[lane]->advance(skipScale, options.maxSteps, r)) {
-          finish(lanePixel[lane], r);
-          lanes[lane].reset();
-          --busy;
-        }
-      }
-    }
-  });
+  parallelFor(size_t(grid.height), 1, options.threads,
+              [&](size_t jj) { solveRow(job, int(jj), solvedRows[jj], closestRows[jj]); });
   if (stats) {
     *stats = {};
     for (int j = 0; j < grid.height; ++j) {
