@@ -11,6 +11,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <thread>
 
 #include <glm/geometric.hpp>
 
@@ -193,10 +194,35 @@ const BodyView& OutlineSolver::bodyView(float pixel) {
   return view_;
 }
 
-Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutline& inferred,
-                                const ScalarField& field, const BodyView& fullView,
-                                const PanelOptions& options, const std::string& name,
-                                PanelStats stats) {
+void OutlineSolver::setRim(const ClosedOutline& outline, const InferredOutline& inferred,
+                           const std::string& name, Panel& panel) {
+  const size_t n = inferred.points.size();
+  panel.rim.resize(n);
+  panel.rimDistance.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    panel.rim[k] = glm::vec3(inferred.points[k]);
+    panel.rimDistance[k] = inferred.points[k].w;
+  }
+  std::vector<SegmentSpan> spans = segmentSpans(outline, name);
+  panel.pieces.resize(spans.size());
+  for (size_t s = 0; s < spans.size(); ++s) {
+    OutlineRimPiece& piece = panel.pieces[s];
+    piece.kind = inferred.classes[s];
+    piece.seam = piece.kind == SegmentClass::Silhouette;
+    piece.open = piece.kind == SegmentClass::Border;
+    piece.begin = spans[s].begin;
+    piece.count = spans[s].count;
+  }
+}
+
+OutlineSolver::PanelScratch::PanelScratch() = default;
+OutlineSolver::PanelScratch::~PanelScratch() = default;
+
+OutlineSolver::PendingPanel OutlineSolver::propagatePanel(const InferredOutline& inferred,
+                                                          const BodyView& fullView,
+                                                          const PanelOptions& options,
+                                                          const std::string& name, PanelStats stats,
+                                                          BodyView& view) {
   const auto totalStart = Clock::now();
   auto start = Clock::now();
   OutlinePixelsOptions pixelOptions;
@@ -204,12 +230,13 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   pixelOptions.marginPixels = options.marginPixels;
   pixelOptions.maxPixels = options.maxPixels;
   pixelOptions.threads = options.threads;
-  OutlinePixels pixels = outlinePixels(inferred.points, pixelOptions);
+  PendingPanel pending;
+  OutlinePixels& pixels = pending.pixels;
+  pixels = outlinePixels(inferred.points, pixelOptions);
   stats.pixelsMs = msSince(start);
 
   start = Clock::now();
-  viewWindow(fullView, pixels.grid, viewScratch_);
-  const BodyView& view = viewScratch_;
+  viewWindow(fullView, pixels.grid, view);
   stats.viewMs += msSince(start);
   const size_t count = pixels.grid.pixelCount();
   bool touches = false;
@@ -252,9 +279,22 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
     lastPropagateStats_ = stats.propagate;
   }
   stats.propagateMs = msSince(start);
+  stats.totalMs += msSince(totalStart);
+  pending.stats = stats;
+  return pending;
+}
 
-  start = Clock::now();
-  Image& unknown = unknownScratch_;
+Panel OutlineSolver::finishPanel(const ClosedOutline& outline, const InferredOutline& inferred,
+                                 const ScalarField& field, PendingPanel& pending,
+                                 const PanelOptions& options, const std::string& name,
+                                 PanelScratch& scratch) {
+  const auto totalStart = Clock::now();
+  OutlinePixels& pixels = pending.pixels;
+  PanelStats& stats = pending.stats;
+  const BodyView& view = scratch.view;
+  const size_t count = pixels.grid.pixelCount();
+  auto start = Clock::now();
+  Image& unknown = scratch.unknown;
   unknown.grid = pixels.distance.grid;
   unknown.values.resize(count);
   for (size_t k = 0; k < count; ++k)
@@ -273,9 +313,10 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
     start = Clock::now();
     TensionOptions tensionOptions = options.tensionOptions;
     tensionOptions.threads = options.threads;
-    tensionOptions.propagate = propagateOptions;
+    tensionOptions.propagate = options.propagate;
+    tensionOptions.propagate.threads = options.threads;
     tensionOptions.solveDepth = solveOptions;
-    tensionOptions.workspace = &propagateWorkspace_;
+    tensionOptions.workspace = &scratch.workspace;
     stats.tension = applyTension(field, view, pixels.classes, pixels.distance, depth,
                                  tensionOptions, &panel.bridged);
     stats.tensionMs = msSince(start);
@@ -290,30 +331,15 @@ Panel OutlineSolver::solvePanel(const ClosedOutline& outline, const InferredOutl
   panel.classes = std::move(pixels.classes);
   panel.depth = std::move(depth);
   panel.distance = std::move(pixels.distance);
-  const size_t n = inferred.points.size();
-  panel.rim.resize(n);
-  panel.rimDistance.resize(n);
-  for (size_t k = 0; k < n; ++k) {
-    panel.rim[k] = glm::vec3(inferred.points[k]);
-    panel.rimDistance[k] = inferred.points[k].w;
-  }
-  std::vector<SegmentSpan> spans = segmentSpans(outline, name);
-  panel.pieces.resize(spans.size());
-  for (size_t s = 0; s < spans.size(); ++s) {
-    OutlineRimPiece& piece = panel.pieces[s];
-    piece.kind = inferred.classes[s];
-    piece.seam = piece.kind == SegmentClass::Silhouette;
-    piece.open = piece.kind == SegmentClass::Border;
-    piece.begin = spans[s].begin;
-    piece.count = spans[s].count;
-  }
+  setRim(outline, inferred, name, panel);
   stats.totalMs += msSince(totalStart);
   panel.stats = stats;
   return panel;
 }
 
-Panel OutlineSolver::solveFront(const ClosedOutline& outline, const PanelOptions& options,
-                                const std::string& name) {
+OutlineSolver::FrontStart OutlineSolver::startFront(const ClosedOutline& outline,
+                                                    const PanelOptions& options,
+                                                    const std::string& name) {
   const auto start = Clock::now();
   segmentSpans(outline, name);
   PanelStats stats;
@@ -324,15 +350,25 @@ Panel OutlineSolver::solveFront(const ClosedOutline& outline, const PanelOptions
   std::vector<SegmentClass> classes = classifySegments(outline, view, options.classify);
   stats.classifyMs = msSince(t);
   t = Clock::now();
-  InferredOutline inferred = inferOutline(outline, classes, field_, view, options.infer);
+  FrontStart front;
+  front.inferred = inferOutline(outline, classes, field_, view, options.infer);
   stats.inferMs = msSince(t);
   stats.totalMs = msSince(start);
-  return solvePanel(outline, inferred, field_, view, options, name, stats);
+  front.pending = propagatePanel(front.inferred, view, options, name, stats, frontScratch_.view);
+  return front;
 }
 
-Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& front,
-                               const ClosedOutline* backOutline, const PanelOptions& options,
-                               const std::string& name) {
+Panel OutlineSolver::solveFront(const ClosedOutline& outline, const PanelOptions& options,
+                                const std::string& name) {
+  FrontStart front = startFront(outline, options, name);
+  return finishPanel(outline, front.inferred, field_, front.pending, options, name, frontScratch_);
+}
+
+OutlineSolver::BackStart OutlineSolver::startBack(const ClosedOutline& frontOutline,
+                                                  const Panel& front,
+                                                  const ClosedOutline* backOutline,
+                                                  const PanelOptions& options,
+                                                  const std::string& name) {
   const auto start = Clock::now();
   const ClosedOutline& outline = backOutline ? *backOutline : frontOutline;
   std::vector<SegmentSpan> spans = segmentSpans(outline, name);
@@ -355,7 +391,9 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
 
   t = Clock::now();
   // Mirrored frame: z' = -z.
-  InferredOutline inferred = inferOutline(outline, classes, mirroredField_, view, options.infer);
+  BackStart back;
+  InferredOutline& inferred = back.inferred;
+  inferred = inferOutline(outline, classes, mirroredField_, view, options.infer);
   const size_t n = outline.points.size();
   if (!backOutline) {
     // The same outline. A breakpoint off the body is the point where its ray passes closest to
@@ -412,9 +450,20 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
   }
   stats.inferMs = msSince(t);
   stats.totalMs = msSince(start);
-  Panel panel = solvePanel(outline, inferred, mirroredField_, view, options, name, stats);
+  back.pending = propagatePanel(inferred, view, options, name, stats, backScratch_.view);
+  return back;
+}
+
+Panel OutlineSolver::finishBack(const ClosedOutline& outline, BackStart& back,
+                                const PanelOptions& options, const std::string& name) {
+  Panel panel = finishPanel(outline, back.inferred, mirroredField_, back.pending, options, name,
+                            backScratch_);
   for (glm::vec3& p : panel.rim)
     p.z = -p.z;
+  return panel;
+}
+
+void OutlineSolver::joinBack(const Panel& front, Panel& panel) {
   // Back to the body frame (z negated), in one pass with this: where the asked distance is beyond
   // the ray's closest approach to the body both panels take that closest depth: they meet (a
   // pinched, flat double layer, e.g. a poncho hanging between arm and torso). The two searches run
@@ -430,7 +479,61 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
       z = std::min(z, front.depth.values[k]);
     panel.depth.values[k] = z;
   }
+}
+
+Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& front,
+                               const ClosedOutline* backOutline, const PanelOptions& options,
+                               const std::string& name) {
+  BackStart back = startBack(frontOutline, front, backOutline, options, name);
+  Panel panel = finishBack(backOutline ? *backOutline : frontOutline, back, options, name);
+  joinBack(front, panel);
   return panel;
+}
+
+Garment
+OutlineSolver::solveGarment(const ClosedOutline& frontOutline,
+                            const std::function<std::optional<ClosedOutline>()>& backOutline,
+                            const PanelOptions& options, const std::string& frontName,
+                            const std::string& backName, std::exception_ptr& backError) {
+  backError = nullptr;
+  Garment garment;
+  FrontStart front = startFront(frontOutline, options, frontName);
+  // The rest runs one thread per panel: each stage's result does not depend on its thread count.
+  PanelOptions half = options;
+  half.threads = std::max(1u, (options.threads ? options.threads : defaultThreadCount()) / 2);
+  std::exception_ptr frontError;
+  std::thread frontThread([&] {
+    try {
+      garment.front = finishPanel(frontOutline, front.inferred, field_, front.pending, half,
+                                  frontName, frontScratch_);
+    } catch (...) {
+      frontError = std::current_exception();
+    }
+  });
+  // The back's start needs only the front's rim (its inferred outline), not its depth.
+  std::optional<ClosedOutline> back;
+  try {
+    Panel frontRim;
+    setRim(frontOutline, front.inferred, frontName, frontRim);
+    back = backOutline();
+    try {
+      const ClosedOutline& outline = back ? *back : frontOutline;
+      BackStart started =
+          startBack(frontOutline, frontRim, back ? &*back : nullptr, half, backName);
+      garment.back = finishBack(outline, started, half, backName);
+    } catch (...) {
+      backError = std::current_exception();
+    }
+  } catch (...) {
+    frontThread.join();
+    throw; // backOutline()'s error (or setRim's), after the front's, as a serial caller meets it
+  }
+  frontThread.join();
+  if (frontError)
+    std::rethrow_exception(frontError);
+  if (!backError)
+    joinBack(garment.front, garment.back);
+  return garment;
 }
 
 Garment OutlineSolver::solve(const ClosedOutline& front, const ClosedOutline* back,

@@ -9,6 +9,8 @@
 // i + width * j, row 0 at the bottom; centres on the lattice pixel * integers). Both panels are in
 // body (x, y): the back panel is NOT mirrored in x. Front-panel z is the garment's front surface
 // (the largest z found), back-panel z its back surface (the smallest).
+#include <exception>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -152,16 +154,70 @@ public:
   // meshes and stitched garment); held here because the solver already is the per-body cache
   // kept across strokes. Created and used by buildOutlineGarment only; empty until then.
   std::shared_ptr<OutlineGarmentScratch>& garmentScratch() { return garmentScratch_; }
+  // solveFront, then backOutline() (the back panel's own outline, or nullopt for the front's),
+  // then solveBack: the same panels, and the same errors in the same order, but once the front
+  // panel is propagated its depth and tension stages run on a thread of their own while the back
+  // panel is solved beside them (each with half of options.threads; no stage's result depends on
+  // its thread count), so that the stages' serial parts overlap. An error of backOutline() is
+  // thrown; an error of the back panel's solve is returned in backError instead, with the front
+  // panel complete (buildOutlineGarment lets the front mesh's error come first, as a serial caller
+  // meets it) and the back panel empty.
+  Garment solveGarment(const ClosedOutline& front,
+                       const std::function<std::optional<ClosedOutline>()>& backOutline,
+                       const PanelOptions& options, const std::string& frontName,
+                       const std::string& backName, std::exception_ptr& backError);
   // Both panels.
   Garment solve(const ClosedOutline& front, const ClosedOutline* back = nullptr,
                 const PanelOptions& options = {});
 
 private:
-  // Solves the panel of an inferred outline against field and view in the front orientation
-  // (for the back: the mirrored ones, with mirrored z in `inferred`).
-  Panel solvePanel(const ClosedOutline& outline, const InferredOutline& inferred,
-                   const ScalarField& field, const BodyView& fullView, const PanelOptions& options,
-                   const std::string& name, PanelStats stats);
+  // Per-panel scratch reused between panels (its arrays keep their capacity): the body view cut
+  // to the panel's grid, the depth solver's input and tension's propagation workspace. The front
+  // and back panels have one each, as solveGarment solves them side by side.
+  struct PanelScratch {
+    PanelScratch();
+    ~PanelScratch();
+    BodyView view;
+    Image unknown;
+    PropagateWorkspace workspace;
+  };
+  // A panel solved up to its propagation.
+  struct PendingPanel {
+    OutlinePixels pixels;
+    PanelStats stats;
+  };
+  struct FrontStart {
+    InferredOutline inferred;
+    PendingPanel pending;
+  };
+  struct BackStart {
+    InferredOutline inferred;
+    PendingPanel pending;
+  };
+  // Solving the panel of an inferred outline against field and view in the front orientation
+  // (for the back: the mirrored ones, with mirrored z in `inferred`), in two halves: the outline
+  // pixels, the view cut to them (into `view`) and the propagation (reused when the contour is
+  // the last one's); then the depth, tension and the panel's arrays.
+  PendingPanel propagatePanel(const InferredOutline& inferred, const BodyView& fullView,
+                              const PanelOptions& options, const std::string& name,
+                              PanelStats stats, BodyView& view);
+  Panel finishPanel(const ClosedOutline& outline, const InferredOutline& inferred,
+                    const ScalarField& field, PendingPanel& pending, const PanelOptions& options,
+                    const std::string& name, PanelScratch& scratch);
+  // The panel's rim, rim distances and pieces from its inferred outline.
+  static void setRim(const ClosedOutline& outline, const InferredOutline& inferred,
+                     const std::string& name, Panel& panel);
+  // solveFront up to the propagation; solveBack's halves (startBack needs the front's rim,
+  // rimDistance and pieces only; joinBack its depth) and its last step: back to the body frame,
+  // kept behind the front.
+  FrontStart startFront(const ClosedOutline& outline, const PanelOptions& options,
+                        const std::string& name);
+  BackStart startBack(const ClosedOutline& frontOutline, const Panel& front,
+                      const ClosedOutline* backOutline, const PanelOptions& options,
+                      const std::string& name);
+  Panel finishBack(const ClosedOutline& outline, BackStart& back, const PanelOptions& options,
+                   const std::string& name);
+  static void joinBack(const Panel& front, Panel& back);
 
   TriangleMesh body_;
   OutlineSolverOptions options_;
@@ -174,12 +230,9 @@ private:
   Image lastContour_, lastPropagated_;
   std::vector<uint8_t> lastClasses_;
   PropagateStats lastPropagateStats_;
-  // Scratch memory of every propagation (the panel's and tension's), reused between panels.
+  // Scratch memory of the panels' propagations, reused between panels.
   PropagateWorkspace propagateWorkspace_;
-  // Per-panel scratch reused between panels (its arrays keep their capacity): the body view cut
-  // to the panel's grid and the depth solver's input.
-  BodyView viewScratch_;
-  Image unknownScratch_;
+  PanelScratch frontScratch_, backScratch_;
   std::shared_ptr<OutlineGarmentScratch> garmentScratch_;
 };
 

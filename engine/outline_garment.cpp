@@ -537,11 +537,9 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
   garment.stats = {};
   Outline front = replayView(sketch.front, sketch.settings);
   ClosedOutline frontOutline = closedOutlineOrThrow(front, source + ": front outline");
-  garment.panels.front = solver.solveFront(frontOutline, options.panel, source + ": front outline");
 
   // A back view redraws parts of the front outline (a higher neckline): backViewOutline splices
   // its strokes into the front outline.
-  std::optional<ClosedOutline> backOutline;
   const SketchView* backView = nullptr;
   const SketchSettings* backSettings = &sketch.settings;
   if (backSketch) {
@@ -550,8 +548,22 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
   } else if (sketch.back && !sketch.back->strokes.empty()) {
     backView = &*sketch.back;
   }
-  if (!options.frontOnly && backView && !backView->strokes.empty())
-    backOutline = backViewOutline(front, *backView, *backSettings, source + ": back outline");
+  // Both panels: the front's depth and tension beside the back's solve (solveGarment). A back
+  // solve's error waits for the front mesh: a serial build used to meet that one first.
+  std::exception_ptr backError;
+  if (options.frontOnly) {
+    garment.panels.front =
+        solver.solveFront(frontOutline, options.panel, source + ": front outline");
+  } else {
+    garment.panels = solver.solveGarment(
+        frontOutline,
+        [&]() -> std::optional<ClosedOutline> {
+          if (backView && !backView->strokes.empty())
+            return backViewOutline(front, *backView, *backSettings, source + ": back outline");
+          return std::nullopt;
+        },
+        options.panel, source + ": front outline", source + ": back outline", backError);
+  }
 
   PanelMeshOptions frontOptions;
   frontOptions.side = PanelSide::Front;
@@ -576,19 +588,11 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
     garment.mesh.positions.swap(frontMesh.mesh.positions);
     garment.mesh.indices.swap(frontMesh.mesh.indices);
   } else {
-    auto backStart = std::chrono::steady_clock::now();
-    try {
-      garment.panels.back = solver.solveBack(frontOutline, garment.panels.front,
-                                             backOutline ? &*backOutline : nullptr, options.panel,
-                                             source + ": back outline");
-    } catch (...) {
-      // The front mesh is built after the back solve (below, beside the back mesh); a serial
-      // build used to meet its error first, so that error still wins.
+    if (backError) {
       buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
                      panelRim(garment.panels.front), frontOptions, frontMesh);
-      throw;
+      std::rethrow_exception(backError);
     }
-    double backMs = msSince(backStart);
     PanelMeshOptions backOptions;
     backOptions.side = PanelSide::Back;
     PanelMesh& backMesh = scratch.back;
@@ -610,24 +614,23 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
         frontError = std::current_exception();
       }
     });
-    std::exception_ptr backError;
+    std::exception_ptr backMeshError;
     try {
       buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
                      panelRim(garment.panels.back), backOptions, backMesh);
       preparePanel(field, options.minGap, backMesh, scratch.backExtras);
     } catch (...) {
-      backError = std::current_exception();
+      backMeshError = std::current_exception();
     }
     frontThread.join();
     if (frontError)
       std::rethrow_exception(frontError);
-    if (backError)
-      std::rethrow_exception(backError);
+    if (backMeshError)
+      std::rethrow_exception(backMeshError);
     // The same as stitchPanels, pushOutOfBody, computeVertexNormals when anything moved, and
     // garmentExportMesh in a row, in one pass.
     resetToShell(garment.exportMesh, name, kGarmentColour);
     assembleGarment(field, options.minGap, scratch, garment);
-    garment.stats.meshMs -= backMs;
   }
   garment.stats.meshMs += msSince(meshStart);
   garment.stats.front = garment.panels.front.stats;

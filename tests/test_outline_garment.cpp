@@ -5,8 +5,10 @@
 // meshes large enough to be split across threads.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <map>
+#include <optional>
 
 #include <catch2/catch.hpp>
 #include <glm/geometric.hpp>
@@ -356,4 +358,49 @@ TEST_CASE("outline garment: the one-pass assembly equals stitch, push, normals a
       CHECK(garment.stats.boundaryLoops == stitched.boundaryLoops);
       CHECK(garment.stats.unmatchedSeamVertices == stitched.unmatchedSeamVertices);
     }
+}
+
+TEST_CASE("outline garment: both panels side by side equal solveFront then solveBack") {
+  // OutlineSolver::solveGarment runs the front panel's depth and tension on a thread of their own
+  // while the back panel is solved, each stage with one thread; every array of both panels must
+  // be bit for bit what solveFront and solveBack give in a row with all threads. The pullover has
+  // a back view of its own (a redrawn neckline), the others reuse the front outline.
+  auto same = [](const Panel& a, const Panel& b) {
+    CHECK(a.grid.width == b.grid.width);
+    CHECK(a.grid.height == b.grid.height);
+    CHECK(a.classes == b.classes);
+    CHECK(a.inside == b.inside);
+    CHECK(std::memcmp(a.depth.values.data(), b.depth.values.data(),
+                      std::min(a.depth.values.size(), b.depth.values.size()) * sizeof(float)) == 0);
+    CHECK(std::memcmp(a.distance.values.data(), b.distance.values.data(),
+                      std::min(a.distance.values.size(), b.distance.values.size()) *
+                          sizeof(float)) == 0);
+    CHECK(a.bridged == b.bridged);
+    CHECK(a.rim == b.rim);
+    CHECK(a.rimDistance == b.rimDistance);
+    CHECK(a.pieces.size() == b.pieces.size());
+  };
+  for (const char* name : {"skirt", "pullover", "poncho", "trousers"}) {
+    CAPTURE(name);
+    Sketch sketch = readSketch(std::string(GS_SOURCE_DIR) + "/examples/" + name + ".json");
+    PanelOptions options;
+    options.pixel = 0.004f;
+    Outline front = replayView(sketch.front, sketch.settings);
+    ClosedOutline frontOutline = closedOutlineOrThrow(front, name);
+    std::optional<ClosedOutline> backOutline;
+    if (sketch.back && !sketch.back->strokes.empty())
+      backOutline = backViewOutline(front, *sketch.back, sketch.settings);
+    OutlineSolver serialSolver(mannequinBody().mesh, mannequinSolver().field());
+    Panel serialFront = serialSolver.solveFront(frontOutline, options);
+    Panel serialBack = serialSolver.solveBack(frontOutline, serialFront,
+                                              backOutline ? &*backOutline : nullptr, options);
+    OutlineSolver solver(mannequinBody().mesh, mannequinSolver().field());
+    std::exception_ptr backError;
+    Garment garment = solver.solveGarment(
+        frontOutline, [&] { return backOutline; }, options, "front", "back", backError);
+    REQUIRE(!backError);
+    CHECK(garment.back.grid.pixelCount() > 0);
+    same(garment.front, serialFront);
+    same(garment.back, serialBack);
+  }
 }
