@@ -13,9 +13,9 @@
 #include <glm/geometric.hpp>
 
 #include "error.h"
+#include "field_sample.h"
 #include "huge_pages.h"
 #include "parallel.h"
-#include "shared/gs_shared.h"
 
 namespace gs {
 
@@ -245,58 +245,33 @@ PanelRim panelRim(const Panel& panel) {
 
 namespace {
 
-// The loops over many vertices below are also compiled for AVX2 and chosen at load time (as
-// propagate.cpp's row kernels): without FMA the same IEEE operations run in the same order, so
-// both paths give the same bits; the baseline build's float floor alone costs dozens of
-// instructions per sample.
-#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__AVX2__)
-#define GS_VERTEX_KERNEL __attribute__((target_clones("avx2", "default")))
-#else
-#define GS_VERTEX_KERNEL
-#endif
-
-// ScalarField::sample with the same shared arithmetic (so the same bits), written here so that it
-// inlines into the kernels: pushing a garment out of the body samples the field a million times.
-[[gnu::always_inline]] inline float sampleField(const ScalarField& field, glm::vec3 p) {
-  const GridSpec& g = field.grid;
-  glm::ivec3 c;
-  glm::vec3 t;
-  shared::trilinearSetup(p, g.origin, g.voxel, g.dims, c, t);
-  const glm::ivec3 c1 = glm::min(c + 1, g.dims - 1);
-  const size_t x0 = size_t(c.x), x1 = size_t(c1.x);
-  const size_t row = size_t(g.dims.x), layer = row * size_t(g.dims.y);
-  const float* v0 = field.values.data() + size_t(c.y) * row + size_t(c.z) * layer;
-  const float* v1 = field.values.data() + size_t(c1.y) * row + size_t(c.z) * layer;
-  const float* v2 = field.values.data() + size_t(c.y) * row + size_t(c1.z) * layer;
-  const float* v3 = field.values.data() + size_t(c1.y) * row + size_t(c1.z) * layer;
-  return shared::trilinearBlend(v0[x0], v0[x1], v1[x0], v1[x1], v2[x0], v2[x1], v3[x0], v3[x1], t);
-}
-
 // One vertex of pushOutOfBody; returns whether it was closer than minGap. `d` is left as the
 // field's sample at the final p (the loop below samples after each move).
 [[gnu::always_inline]] inline bool pushOut(const ScalarField& field, glm::vec3& p, float minGap,
                                            float h, float& d) {
-  d = sampleField(field, p);
+  d = sampleFieldInline(field, p);
   if (d >= minGap)
     return false;
   for (int step = 0; step < 4 && d < minGap; ++step) {
-    glm::vec3 g(
-        sampleField(field, p + glm::vec3(h, 0, 0)) - sampleField(field, p - glm::vec3(h, 0, 0)),
-        sampleField(field, p + glm::vec3(0, h, 0)) - sampleField(field, p - glm::vec3(0, h, 0)),
-        sampleField(field, p + glm::vec3(0, 0, h)) - sampleField(field, p - glm::vec3(0, 0, h)));
+    glm::vec3 g(sampleFieldInline(field, p + glm::vec3(h, 0, 0)) -
+                    sampleFieldInline(field, p - glm::vec3(h, 0, 0)),
+                sampleFieldInline(field, p + glm::vec3(0, h, 0)) -
+                    sampleFieldInline(field, p - glm::vec3(0, h, 0)),
+                sampleFieldInline(field, p + glm::vec3(0, 0, h)) -
+                    sampleFieldInline(field, p - glm::vec3(0, 0, h)));
     float length = glm::length(g);
     if (!(length > 0.0f))
       break;
     p += (minGap - d + 1e-4f * field.grid.voxel) * (g / length);
-    d = sampleField(field, p);
+    d = sampleFieldInline(field, p);
   }
   return true;
 }
 
 // pushOut on positions[begin, end), except where skip (when given) is non-zero: returns how many
 // moved; `lowest` gets the min of itself and their final distances.
-GS_VERTEX_KERNEL size_t pushOutRange(const ScalarField& field, glm::vec3* positions, size_t begin,
-                                     size_t end, const uint8_t* skip, float minGap, float& lowest) {
+GS_AVX2_CLONE size_t pushOutRange(const ScalarField& field, glm::vec3* positions, size_t begin,
+                                  size_t end, const uint8_t* skip, float minGap, float& lowest) {
   const float h = 0.5f * field.grid.voxel;
   size_t moved = 0;
   float here = lowest;
@@ -323,8 +298,8 @@ constexpr uint8_t kSeamVertex = 2, kNearSeam = 1;
 //    change with the weld), which are flagged and whose triangles are listed for the redo;
 //  - the export order: each vertex's rank among the panel's vertices by first corner (the
 //    garment's triangles run the front's, then the back's, so this is garmentExportMesh's order).
-GS_VERTEX_KERNEL void preparePanel(const ScalarField& field, float minGap, PanelMesh& panel,
-                                   OutlineGarmentScratch::PanelExtras& extras) {
+GS_AVX2_CLONE void preparePanel(const ScalarField& field, float minGap, PanelMesh& panel,
+                                OutlineGarmentScratch::PanelExtras& extras) {
   const size_t vertexCount = panel.mesh.positions.size();
   const std::vector<uint32_t>& indices = panel.mesh.indices;
   const size_t corners = indices.size() / 3 * 3;

@@ -26,6 +26,7 @@
 #include <string>
 
 #include "error.h"
+#include "field_sample.h"
 #include "parallel.h"
 #include "shared/gs_shared.h"
 
@@ -159,15 +160,8 @@ struct RayWalk {
 // Rays walked side by side per thread (see RayWalk).
 constexpr int kRayLanes = 4;
 
-// The row kernel below is also compiled for AVX2 and chosen at load time (as propagate.cpp's):
-// without FMA the same IEEE operations run in the same order, so both paths give the same bits,
-// and the baseline build's float floor in each ray's set-up costs dozens of instructions.
-#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__AVX2__)
-#define GS_ROW_KERNEL __attribute__((target_clones("avx2", "default")))
-#else
-#define GS_ROW_KERNEL
-#endif
-
+// The row kernel is also compiled for AVX2 (engine/field_sample.h, GS_AVX2_CLONE): the baseline
+// build's float floor in each ray's set-up costs dozens of instructions.
 // What every row of one solveDepth call shares.
 struct RowJob {
   const ScalarField* field = nullptr;
@@ -179,7 +173,7 @@ struct RowJob {
 
 // Row j of solveDepth: each ray with a finite d walked down to its root (or closest depth).
 // Adds the row's solved and closest pixels to the counts.
-GS_ROW_KERNEL void solveRow(const RowJob& job, int j, size_t& solvedCount, size_t& closestCount) {
+GS_AVX2_CLONE void solveRow(const RowJob& job, int j, size_t& solvedCount, size_t& closestCount) {
   const ScalarField& field = *job.field;
   const GridSpec& spec = field.grid;
   const PixelGrid& grid = job.distance->grid;

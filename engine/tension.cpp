@@ -11,6 +11,7 @@
 #include <string>
 
 #include "error.h"
+#include "field_sample.h"
 #include "shared/gs_shared.h"
 #include "thread_team.h"
 
@@ -26,6 +27,45 @@ double msSince(Clock::time_point t) {
 constexpr uint8_t kOutside = uint8_t(PixelClass::Outside);
 constexpr uint8_t kFixed = uint8_t(PixelClass::Fixed);
 constexpr uint8_t kFree = uint8_t(PixelClass::Free);
+
+// Row j of step 3: each bridged pixel's distance re-derived from the field at its bridge z (at
+// least 0); the row's first and last bridged column and count. Sampling is most of the work, so
+// the row is a kernel of its own with the sample inlined (engine/field_sample.h).
+GS_AVX2_CLONE void rederiveRow(const ScalarField& field, const PixelGrid& grid,
+                               const std::vector<uint8_t>& bridged, const Image& depth,
+                               Image& distance, int j, int& first, int& last, size_t& count) {
+  for (int i = 0; i < grid.width; ++i) {
+    size_t idx = grid.index(i, j);
+    if (!bridged[idx])
+      continue;
+    first = std::min(first, i), last = std::max(last, i);
+    ++count;
+    glm::vec2 p = grid.centre(i, j);
+    distance.values[idx] = std::max(0.0f, sampleFieldInline(field, {p.x, p.y, depth.values[idx]}));
+  }
+}
+
+// Row j of step 4's end, columns i0 .. i1: each Free pixel whose smoothed z (smoothed(i)) moved
+// takes it unless that puts it inside the body. Returns the pixels undone.
+template <typename Smoothed>
+GS_AVX2_CLONE size_t commitRow(const ScalarField& field, const PixelGrid& grid,
+                               const std::vector<uint8_t>& classes, Image& depth, int j, int i0,
+                               int i1, const Smoothed& smoothedAt) {
+  size_t undone = 0;
+  for (int i = i0; i <= i1; ++i) {
+    size_t idx = grid.index(i, j);
+    const float smoothed = smoothedAt(i);
+    if (classes[idx] != kFree || smoothed == depth.values[idx])
+      continue;
+    glm::vec2 p = grid.centre(i, j);
+    if (sampleFieldInline(field, {p.x, p.y, smoothed}) < 0.0f) {
+      ++undone;
+      continue;
+    }
+    depth.values[idx] = smoothed;
+  }
+  return undone;
+}
 
 } // namespace
 
@@ -131,16 +171,8 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     std::vector<int> rowFirst(size_t(height), width), rowLast(size_t(height), -1);
     std::vector<size_t> rowBridged(size_t(height), 0);
     team.forEach(size_t(height), 8, [&](size_t jj) {
-      const int j = int(jj);
-      for (int i = 0; i < width; ++i) {
-        size_t idx = grid.index(i, j);
-        if (!bridged[idx])
-          continue;
-        rowFirst[jj] = std::min(rowFirst[jj], i), rowLast[jj] = std::max(rowLast[jj], i);
-        ++rowBridged[jj];
-        glm::vec2 p = grid.centre(i, j);
-        distance.values[idx] = std::max(0.0f, field.sample({p.x, p.y, depth.values[idx]}));
-      }
+      rederiveRow(field, grid, bridged, depth, distance, int(jj), rowFirst[jj], rowLast[jj],
+                  rowBridged[jj]);
     });
     for (int j = 0; j < height; ++j) {
       if (!rowBridged[size_t(j)])
@@ -321,19 +353,9 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     }
     std::vector<size_t> undone(size_t(height), 0);
     team.forEach(size_t(boxHeight), 8, [&](size_t row) {
-      const size_t jj = size_t(sj0) + row;
-      for (int i = si0; i <= si1; ++i) {
-        size_t idx = grid.index(i, int(jj));
-        const float smoothed = a[boxIndex(i, int(jj))];
-        if (classes[idx] != kFree || smoothed == depth.values[idx])
-          continue;
-        glm::vec2 p = grid.centre(i, int(jj));
-        if (field.sample({p.x, p.y, smoothed}) < 0.0f) {
-          ++undone[jj];
-          continue;
-        }
-        depth.values[idx] = smoothed;
-      }
+      const int j = sj0 + int(row);
+      undone[size_t(j)] = commitRow(field, grid, classes, depth, j, si0, si1,
+                                    [&](int i) { return a[boxIndex(i, j)]; });
     });
     for (size_t u : undone)
       stats.smoothUndone += u;
