@@ -4,6 +4,9 @@
 // accelerated propagation reaches plain Jacobi's converged solution. GPU rows give propagate and
 // depth as GPU timestamps (depth: the selection, the solve and the rim merge), the whole device
 // part apart from upload and readback ("gpu", "xfer"), and the wall time of the batch ("batch").
+// A stage column is the sum of both panels' times for that stage; on the CPU path the front
+// panel's depth and tension run beside the back panel's solve (OutlineSolver::solveGarment), so
+// those columns add up to more than the wall time they take ("regen ms" is the wall time).
 #include "bench_outline.h"
 
 #include <cmath>

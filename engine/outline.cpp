@@ -526,6 +526,8 @@ OutlineSolver::solveGarment(const ClosedOutline& frontOutline,
     }
   } catch (...) {
     frontThread.join();
+    if (frontError)
+      std::rethrow_exception(frontError);
     throw; // backOutline()'s error (or setRim's), after the front's, as a serial caller meets it
   }
   frontThread.join();
