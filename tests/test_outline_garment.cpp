@@ -5,8 +5,10 @@
 // meshes large enough to be split across threads.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <map>
+#include <optional>
 
 #include <catch2/catch.hpp>
 #include <glm/geometric.hpp>
@@ -313,5 +315,92 @@ TEST_CASE("outline garment: regenerating into the same garment gives a fresh bui
     checkSameGarment(garment, fresh);
     if (step.minGap > 0.0f)
       CHECK(fresh.stats.projectedVertices > 0);
+  }
+}
+
+TEST_CASE("outline garment: the one-pass assembly equals stitch, push, normals and export") {
+  // buildOutlineGarment assembles the stitched garment in one pass from the two panels (each
+  // pushed out of the body, with its normals and export order, on its own thread). Its arrays must
+  // be bit for bit those of the stage functions run one after the other on the same panels:
+  // stitchPanels, pushOutOfBody, computeVertexNormals (when anything moved), garmentExportMesh.
+  // With minGap > 0 vertices move (seam vertices among them, on some examples), which changes
+  // positions and normals on both sides of the seams.
+  OutlineSolver& solver = mannequinSolver();
+  for (const char* name : {"skirt", "pullover", "poncho", "dress"})
+    for (float minGap : {0.0f, 0.01f, 0.03f}) {
+      CAPTURE(name, minGap);
+      Sketch sketch = readSketch(std::string(GS_SOURCE_DIR) + "/examples/" + name + ".json");
+      OutlineGarmentOptions options;
+      options.panel.pixel = 0.004f;
+      options.minGap = minGap;
+      OutlineGarment garment = buildOutlineGarment(solver, sketch, nullptr, options, name);
+
+      PanelMeshOptions frontOptions, backOptions;
+      backOptions.side = PanelSide::Back;
+      PanelMesh front = buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
+                                       panelRim(garment.panels.front), frontOptions);
+      PanelMesh back = buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
+                                      panelRim(garment.panels.back), backOptions);
+      StitchedGarment stitched = stitchPanels(front, back);
+      float lowest = 0.0f;
+      size_t moved = pushOutOfBody(solver.field(), stitched.mesh, minGap, lowest);
+      if (moved)
+        computeVertexNormals(stitched.mesh, stitched.normals);
+      ExportMesh exported = garmentExportMesh(stitched, name);
+      if (minGap >= 0.03f)
+        CHECK(moved > 0);
+      CHECK(garment.mesh.positions == stitched.mesh.positions);
+      CHECK(garment.mesh.indices == stitched.mesh.indices);
+      CHECK(garment.normals == stitched.normals);
+      checkSameExport(garment.exportMesh, exported);
+      CHECK(garment.stats.projectedVertices == moved);
+      CHECK(garment.stats.lowestBodyDistance == lowest);
+      CHECK(garment.stats.boundaryLoops == stitched.boundaryLoops);
+      CHECK(garment.stats.unmatchedSeamVertices == stitched.unmatchedSeamVertices);
+    }
+}
+
+TEST_CASE("outline garment: both panels side by side equal solveFront then solveBack") {
+  // OutlineSolver::solveGarment runs the front panel's depth and tension on a thread of their own
+  // while the back panel is solved, each stage with one thread; every array of both panels must
+  // be bit for bit what solveFront and solveBack give in a row with all threads. The pullover has
+  // a back view of its own (a redrawn neckline), the others reuse the front outline.
+  auto same = [](const Panel& a, const Panel& b) {
+    CHECK(a.grid.width == b.grid.width);
+    CHECK(a.grid.height == b.grid.height);
+    CHECK(a.classes == b.classes);
+    CHECK(a.inside == b.inside);
+    CHECK(std::memcmp(a.depth.values.data(), b.depth.values.data(),
+                      std::min(a.depth.values.size(), b.depth.values.size()) * sizeof(float)) == 0);
+    CHECK(std::memcmp(a.distance.values.data(), b.distance.values.data(),
+                      std::min(a.distance.values.size(), b.distance.values.size()) *
+                          sizeof(float)) == 0);
+    CHECK(a.bridged == b.bridged);
+    CHECK(a.rim == b.rim);
+    CHECK(a.rimDistance == b.rimDistance);
+    CHECK(a.pieces.size() == b.pieces.size());
+  };
+  for (const char* name : {"skirt", "pullover", "poncho", "trousers"}) {
+    CAPTURE(name);
+    Sketch sketch = readSketch(std::string(GS_SOURCE_DIR) + "/examples/" + name + ".json");
+    PanelOptions options;
+    options.pixel = 0.004f;
+    Outline front = replayView(sketch.front, sketch.settings);
+    ClosedOutline frontOutline = closedOutlineOrThrow(front, name);
+    std::optional<ClosedOutline> backOutline;
+    if (sketch.back && !sketch.back->strokes.empty())
+      backOutline = backViewOutline(front, *sketch.back, sketch.settings);
+    OutlineSolver serialSolver(mannequinBody().mesh, mannequinSolver().field());
+    Panel serialFront = serialSolver.solveFront(frontOutline, options);
+    Panel serialBack = serialSolver.solveBack(frontOutline, serialFront,
+                                              backOutline ? &*backOutline : nullptr, options);
+    OutlineSolver solver(mannequinBody().mesh, mannequinSolver().field());
+    std::exception_ptr backError;
+    Garment garment = solver.solveGarment(
+        frontOutline, [&] { return backOutline; }, options, "front", "back", backError);
+    REQUIRE(!backError);
+    CHECK(garment.back.grid.pixelCount() > 0);
+    same(garment.front, serialFront);
+    same(garment.back, serialBack);
   }
 }
