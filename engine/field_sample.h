@@ -1,10 +1,10 @@
 #pragma once
-// ScalarField::sample (engine/grid.h) as an inline function, for loops that sample the field
-// hundreds of thousands of times per regeneration (pushing a garment out of the body, tension's
-// re-derived distances): it inlines into their kernels, which are also compiled for AVX2, where
-// the out-of-line sample with the baseline build's float floor costs dozens of instructions more.
-// The same shared arithmetic (engine/shared/gs_shared.h) in the same order: the same bits.
-// Private to engine/.
+// ScalarField::sample (engine/grid.h) as an inline function (grid.cpp's sample calls it), for loops
+// that sample the field hundreds of thousands of times per regeneration (pushing a garment out of
+// the body, tension's re-derived distances): it inlines into their kernels, which are also compiled
+// for AVX2, where the out-of-line sample with the baseline build's float floor costs dozens of
+// instructions more. The same shared arithmetic (engine/shared/gs_shared.h) in the same order: the
+// same bits. Private to engine/.
 #include <cstddef>
 
 #include <glm/common.hpp>

@@ -1,5 +1,7 @@
 #include "grid.h"
 
+#include "field_sample.h"
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -54,15 +56,7 @@ GridSpec makeGridSpec(const Bounds& bounds, const GridOptions& options) {
 }
 
 float ScalarField::sample(glm::vec3 p) const {
-  glm::ivec3 c;
-  glm::vec3 t;
-  shared::trilinearSetup(p, grid.origin, grid.voxel, grid.dims, c, t);
-  auto v = [&](int dx, int dy, int dz) {
-    glm::ivec3 q = glm::min(c + glm::ivec3(dx, dy, dz), grid.dims - 1);
-    return values[grid.index(q.x, q.y, q.z)];
-  };
-  return shared::trilinearBlend(v(0, 0, 0), v(1, 0, 0), v(0, 1, 0), v(1, 1, 0), v(0, 0, 1),
-                                v(1, 0, 1), v(0, 1, 1), v(1, 1, 1), t);
+  return sampleFieldInline(*this, p);
 }
 
 void writeNrrd(const ScalarField& field, const std::string& path) {
@@ -130,8 +124,8 @@ ScalarField readNrrd(const std::string& path) {
       haveOrigin = true;
     } else if (key == "space directions") {
       float d[9];
-      if (std::sscanf(value.c_str(), "(%f,%f,%f) (%f,%f,%f) (%f,%f,%f)", &d[0], &d[1], &d[2],
-                      &d[3], &d[4], &d[5], &d[6], &d[7], &d[8]) != 9 ||
+      if (std::sscanf(value.c_str(), "(%f,%f,%f) (%f,%f,%f) (%f,%f,%f)", &d[0], &d[1], &d[2], &d[3],
+                      &d[4], &d[5], &d[6], &d[7], &d[8]) != 9 ||
           d[0] <= 0.0f || d[1] != 0.0f || d[2] != 0.0f || d[3] != 0.0f ||
           std::abs(d[4] - d[0]) > 1e-6f * d[0] || d[5] != 0.0f || d[6] != 0.0f || d[7] != 0.0f ||
           std::abs(d[8] - d[0]) > 1e-6f * d[0])
@@ -142,8 +136,9 @@ ScalarField readNrrd(const std::string& path) {
   }
   if (!haveSizes || !haveOrigin || !haveDirections)
     throw InputError(path + ": header lacks " +
-                     std::string(!haveSizes ? "sizes" : !haveOrigin ? "space origin"
-                                                                    : "space directions"));
+                     std::string(!haveSizes    ? "sizes"
+                                 : !haveOrigin ? "space origin"
+                                               : "space directions"));
   field.values.resize(field.grid.sampleCount());
   in.read(reinterpret_cast<char*>(field.values.data()),
           std::streamsize(field.values.size() * sizeof(float)));
