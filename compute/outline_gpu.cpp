@@ -1,5 +1,5 @@
 // The outline-sketching garment (Turquin, Cani, Hughes, SBIM 2004, sections 3 to 5) with
-// propagation and the depth solve chained on the GPU in one command batch per panel; the CPU
+// propagation and the depth solve chained on the GPU, data resident between them; the CPU
 // reference and the argument for each stage are engine/outline.cpp and the stage files it names.
 //
 // The flow mirrors OutlineSolver (engine/outline.cpp) step for step: the same classify and infer
@@ -20,7 +20,6 @@
 #include <cstddef>
 #include <cstring>
 #include <limits>
-#include <optional>
 
 #include <glm/geometric.hpp>
 
@@ -245,9 +244,9 @@ Panel OutlineGpuSolver::solvePanel(const ClosedOutline& outline, const InferredO
   SolveDepthGpuSolver& depthSolver = mirrored ? mirroredDepthSolver_ : depthSolver_;
   const uint32_t threads =
       uint32_t((count + kOutlineSelectPerThread - 1) / kOutlineSelectPerThread);
-  CommandBatch batch(ctx_, 4);
-  if (!reuse)
-    propagateSolver_.record(batch, contour_, mean, scale, propagateOptions);
+  if (!reuse) // in batches of its own, sized by the GPU's stop test (propagate_gpu.h run())
+    propagateSolver_.run(contour_, mean, scale, propagateOptions, timings.stages);
+  CommandBatch batch(ctx_, 3);
   batch.beginStage("select free");
   batch.dispatch(select_, {{classes_}, {contour_}, {contour_}, {free_}},
                  OutlineSelectPush{glm::uvec4(uint32_t(count), kOutlineSelectFree, 0u, 0u)},
@@ -263,7 +262,8 @@ Panel OutlineGpuSolver::solvePanel(const ClosedOutline& outline, const InferredO
   batch.endStage();
   batch.submit();
   timings.submitMs = msSince(start);
-  timings.stages = batch.stageTimes();
+  for (const StageTime& s : batch.stageTimes())
+    timings.stages.push_back(s);
 
   start = Clock::now();
   uint32_t counts[4] = {};
@@ -470,68 +470,21 @@ OutlineGarment buildOutlineGarmentGpu(OutlineGpuSolver& solver, const Sketch& sk
                                       const Sketch* backSketch,
                                       const OutlineGarmentOptions& options,
                                       const std::string& source) {
-  // The flow of buildOutlineGarment (engine/outline_garment.cpp), with the GPU solver.
-  const auto start = Clock::now();
+  // The flow of buildOutlineGarment (engine/outline_garment.cpp) itself, with the GPU solves.
+  OutlinePanelSolver panels;
+  panels.solveFront = [&](const ClosedOutline& outline, const PanelOptions& panelOptions,
+                          const std::string& name) {
+    return solver.solveFront(outline, panelOptions, name);
+  };
+  panels.solveBack = [&](const ClosedOutline& frontOutline, const Panel& front,
+                         const ClosedOutline* backOutline, const PanelOptions& panelOptions,
+                         const std::string& name) {
+    return solver.solveBack(frontOutline, front, backOutline, panelOptions, name);
+  };
+  panels.field = &solver.field();
+  panels.scratch = &solver.garmentScratch();
   OutlineGarment garment;
-  Outline front = replayView(sketch.front, sketch.settings);
-  ClosedOutline frontOutline = closedOutlineOrThrow(front, source + ": front outline");
-  garment.panels.front = solver.solveFront(frontOutline, options.panel, source + ": front outline");
-
-  std::optional<ClosedOutline> backOutline;
-  const SketchView* backView = nullptr;
-  const SketchSettings* backSettings = &sketch.settings;
-  if (backSketch) {
-    backView = backSketch->back ? &*backSketch->back : &backSketch->front;
-    backSettings = &backSketch->settings;
-  } else if (sketch.back && !sketch.back->strokes.empty()) {
-    backView = &*sketch.back;
-  }
-  if (!options.frontOnly && backView && !backView->strokes.empty())
-    backOutline = backViewOutline(front, *backView, *backSettings, source + ": back outline");
-
-  const auto meshStart = Clock::now();
-  PanelMeshOptions frontOptions;
-  frontOptions.side = PanelSide::Front;
-  PanelMesh frontMesh = buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
-                                       panelRim(garment.panels.front), frontOptions);
-  const std::string name = sketch.name.empty() ? "garment" : sketch.name;
-  if (options.frontOnly) {
-    garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap,
-                                                    garment.stats.lowestBodyDistance);
-    garment.mesh = frontMesh.mesh;
-    garment.normals = computeVertexNormals(frontMesh.mesh);
-    garment.exportMesh = panelExportMesh(frontMesh, name);
-    garment.stats.boundaryLoops = countBoundaryLoops(frontMesh.mesh);
-  } else {
-    const auto backStart = Clock::now();
-    garment.panels.back =
-        solver.solveBack(frontOutline, garment.panels.front, backOutline ? &*backOutline : nullptr,
-                         options.panel, source + ": back outline");
-    const double backMs = msSince(backStart);
-    PanelMeshOptions backOptions;
-    backOptions.side = PanelSide::Back;
-    PanelMesh backMesh = buildPanelMesh(garment.panels.back.grid, garment.panels.back.depth,
-                                        panelRim(garment.panels.back), backOptions);
-    StitchedGarment stitched = stitchPanels(frontMesh, backMesh);
-    garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap,
-                                                    garment.stats.lowestBodyDistance);
-    if (garment.stats.projectedVertices)
-      stitched.normals = computeVertexNormals(stitched.mesh);
-    garment.mesh = stitched.mesh;
-    garment.normals = stitched.normals;
-    garment.exportMesh = garmentExportMesh(stitched, name);
-    garment.stats.boundaryLoops = stitched.boundaryLoops;
-    garment.stats.unmatchedSeamVertices = stitched.unmatchedSeamVertices;
-    garment.stats.meshMs -= backMs;
-  }
-  garment.stats.meshMs += msSince(meshStart);
-  garment.stats.front = garment.panels.front.stats;
-  garment.stats.back = garment.panels.back.stats;
-  float lowest = std::numeric_limits<float>::max();
-  for (const glm::vec3& p : garment.mesh.positions)
-    lowest = std::min(lowest, solver.field().sample(p));
-  garment.stats.lowestBodyDistance = lowest;
-  garment.stats.totalMs = msSince(start);
+  buildOutlineGarment(panels, sketch, backSketch, options, source, garment);
   return garment;
 }
 

@@ -8,9 +8,9 @@
 //  - CPU: classify, infer and outline pixels (per stroke point and per rim pixel: sequential,
 //    cheap); the multigrid hierarchy of the pixel classes (propagate_gpu.h prepare(), cached while
 //    the classes do not change); the panel mesh and the stitching.
-//  - GPU, one command batch: propagation (in place on the contour image), the selection of the
-//    Free distances, the depth solve on the resident distance field, and the rim depths laid over
-//    the solved ones. Uploaded per panel: the contour image (d on the rim, the rim mean inside),
+//  - GPU: propagation (in place on the contour image, in the batches propagate_gpu.h run()
+//    sizes), then one command batch: the selection of the Free distances, the depth solve on the
+//    resident distance field, and the rim depths laid over the solved ones. Uploaded per panel: the contour image (d on the rim, the rim mean inside),
 //    the rim depths and the classes; read back: the propagated d (kept for reuse by the next
 //    panel) and the counters.
 //  - GPU, then: tension and smoothing (tension_gpu.h) on the resident d and z, after which the
@@ -66,6 +66,9 @@ public:
                    const OutlineSolverOptions& options = {});
 
   const ScalarField& field() const { return field_; }
+  // buildOutlineGarmentGpu's intermediates, kept between regenerations (as
+  // OutlineSolver::garmentScratch()).
+  OutlineGarmentScratch& garmentScratch() { return garmentScratch_; }
   // As OutlineSolver::forgetPropagation.
   void forgetPropagation() { lastClasses_.clear(); }
   // The body's front view over the whole body at pixel size `pixel`, rendered on the GPU on first
@@ -120,10 +123,11 @@ private:
   std::vector<uint8_t> lastClasses_;
   PropagateStats lastPropagateStats_;
   OutlineGpuPanelTimings frontTimings_, backTimings_;
+  OutlineGarmentScratch garmentScratch_;
 };
 
-// buildOutlineGarment (engine/outline_garment.h) with the panels solved by `solver`; the meshing,
-// stitching and push-out run on the CPU as there. Same InputErrors.
+// buildOutlineGarment (engine/outline_garment.h, whose flow it calls) with the panels solved by
+// `solver`; the meshing, stitching and push-out run on the CPU as there. Same InputErrors.
 OutlineGarment buildOutlineGarmentGpu(OutlineGpuSolver& solver, const Sketch& sketch,
                                       const Sketch* backSketch,
                                       const OutlineGarmentOptions& options,

@@ -1,6 +1,6 @@
 // Distance propagation inside the outline on the GPU (Turquin et al. 2004, section 5): the full
 // multigrid of engine/propagate.cpp (whose header argues the method) with the same levels,
-// smoother, restriction, prolongation and stopping rule, recorded into one command buffer.
+// smoother, restriction, prolongation and stopping rule, recorded into command buffers.
 //
 // Split of the work. The hierarchy depends only on the pixel classes: the host builds it once per
 // outline (connectivity labelling, coarse classes, stencil weights; linear, cheap next to the
@@ -10,8 +10,12 @@
 // barrier after it. The convergence test runs on the device: after every cycle a one-thread pass
 // sums the cycle's level-0 changes (atomicMax slots written by the sweeps and the correction) and
 // sets a flag once the change is under the threshold or has stalled; every later pass reads the
-// flag and returns, so no readback interrupts the batch. The copy holding the result is then
+// flag and returns, so no readback interrupts a batch. The copy holding the result is then
 // known from the number of cycles run (each moves level 0 by preSmooth + postSmooth copies).
+// record() puts every allowed cycle into the caller's batch; run() records about as many as the
+// solve will run (the last solve's count) and reads the flag back between batches, because on
+// lavapipe a pass that returns at once still costs each invocation its start: 16 cycles recorded
+// for 5 run spent a third of the solve on skipped passes.
 //
 // The coarsest level (at most 4x4 unless the hierarchy ended early) is swept to its fixed point
 // inside one workgroup, with barriers between sweeps: one dispatch instead of up to 400.
@@ -247,8 +251,7 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
   grid_ = grid;
 }
 
-void PropagateGpuSolver::record(CommandBatch& batch, const Buffer& image, float offset, float scale,
-                                const PropagateGpuOptions& options) {
+int PropagateGpuSolver::plan(float scale, const PropagateGpuOptions& options) {
   if (levels_.empty())
     throw InputError("propagate: record() before prepare()");
   const PropagateOptions& solve = options.solve;
@@ -275,8 +278,19 @@ void PropagateGpuSolver::record(CommandBatch& batch, const Buffer& image, float 
   if (!stats_ || stats_.size() < 4 * uint64_t(slots))
     stats_ = ctx_.createBuffer(4 * uint64_t(slots), MemoryKind::DeviceLocal, "propagate stats");
 
-  const float threshold = solve.tolerance * scale;
-  std::vector<int> cur(size_t(L), 0);
+  threshold_ = solve.tolerance * scale;
+  damping_ = solve.damping;
+  coarsestSweeps_ = std::max(1, options.coarsestSweeps);
+  nothingToSolve_ = nothingToSolve;
+  cur_.assign(size_t(L), 0);
+  return cycles;
+}
+
+void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, float offset,
+                                      bool setup, int firstCycle, int lastCycle) {
+  const int L = int(levels_.size());
+  const float threshold = threshold_;
+  std::vector<int>& cur = cur_;
   auto levelVec = [&](int l) {
     const Level& v = levels_[size_t(l)];
     return glm::uvec4(uint32_t(v.w), uint32_t(v.h), uint32_t(v.pw), v.base);
@@ -293,7 +307,7 @@ void PropagateGpuSolver::record(CommandBatch& batch, const Buffer& image, float 
       push.level = levelVec(l);
       push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), copyOffset(l, 1 - cur[size_t(l)]), 0,
                                firstSlot == kPropagateNoSlot ? firstSlot : firstSlot + uint32_t(s));
-      push.params = glm::vec4(solve.damping, 0.0f, 0.0f, 0.0f);
+      push.params = glm::vec4(damping_, 0.0f, 0.0f, 0.0f);
       const Level& v = levels_[size_t(l)];
       batch.dispatch(smooth_, smoothBindings, push,
                      glm::uvec3((uint32_t(v.w) + kPropagateSmoothRun - 1) / kPropagateSmoothRun,
@@ -307,7 +321,7 @@ void PropagateGpuSolver::record(CommandBatch& batch, const Buffer& image, float 
     push.level = levelVec(l);
     push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), copyOffset(l, 1 - cur[size_t(l)]), 0,
                              kPropagateNoSlot);
-    push.params = glm::vec4(solve.damping, 0.0f, 0.0f, float(std::max(1, options.coarsestSweeps)));
+    push.params = glm::vec4(damping_, 0.0f, 0.0f, float(coarsestSweeps_));
     batch.dispatch(coarsest_, smoothBindings, push, glm::uvec3(kPropagateCoarsestThreads, 1, 1));
     batch.barrier();
   };
@@ -318,7 +332,7 @@ void PropagateGpuSolver::record(CommandBatch& batch, const Buffer& image, float 
     push.select =
         glm::uvec4(copyOffset(l, cur[size_t(l)]), 0, copyOffset(l + 1, cur[size_t(l) + 1]), slot);
     push.params = glm::vec4(0.0f, 0.0f, add ? 1.0f : 0.0f, 0.0f);
-    batch.dispatch(prolong_, {{values_}, {cls_}, {stats_}}, push, threadsOf(l));
+    batch.dispatch(prolong_, {{values_}, {cls_}, {stats_}}, push, threadsOf(l + 1));
     batch.barrier();
   };
   // One V-cycle on level l; `cycle` >= 0 gives level 0's measurements their slots.
@@ -353,11 +367,15 @@ void PropagateGpuSolver::record(CommandBatch& batch, const Buffer& image, float 
   };
 
   batch.beginStage("propagate");
-  batch.fill(values_, 0u);
-  batch.fill(rhs_, 0u);
-  batch.fill(stats_, 0u);
-  batch.barrier();
-  {
+  if (!setup) { // continuing: the export below measures the residual afresh
+    batch.fill(stats_, 0u, 4 * kPropagateResidual, 4);
+    batch.barrier();
+  }
+  if (setup) {
+    batch.fill(values_, 0u);
+    batch.fill(rhs_, 0u);
+    batch.fill(stats_, 0u);
+    batch.barrier();
     PropagatePush push{};
     push.level = levelVec(0);
     push.select = glm::uvec4(copyOffset(0, 0), 0, 0, kPropagateNoSlot);
@@ -365,7 +383,7 @@ void PropagateGpuSolver::record(CommandBatch& batch, const Buffer& image, float 
     batch.dispatch(import_, {{image}, {cls_}, {values_}}, push, fine);
     batch.barrier();
   }
-  if (!nothingToSolve) {
+  if (setup && !nothingToSolve_) {
     // Full multigrid: the problem restricted level by level, the coarsest solved, then each
     // finer level started from the one below and given one V-cycle.
     for (int l = 0; l + 1 < L; ++l) {
@@ -384,8 +402,9 @@ void PropagateGpuSolver::record(CommandBatch& batch, const Buffer& image, float 
     if (L > 1)
       check(0);
   }
-  const int copyAfterFirst = cur[0];
-  for (int c = 1; c <= cycles; ++c) {
+  if (setup)
+    copyAfterFirst_ = cur[0];
+  for (int c = firstCycle; c <= lastCycle; ++c) {
     vCycle(vCycle, 0, c);
     check(c);
   }
@@ -393,13 +412,47 @@ void PropagateGpuSolver::record(CommandBatch& batch, const Buffer& image, float 
     PropagatePush push{};
     push.level = levelVec(0);
     push.coarse = glm::uvec4(total_, 0, 0, 0);
-    push.select = glm::uvec4(uint32_t(copyAfterFirst), uint32_t((preSmooth_ + postSmooth_) & 1), 0,
+    push.select = glm::uvec4(uint32_t(copyAfterFirst_), uint32_t((preSmooth_ + postSmooth_) & 1), 0,
                              kPropagateNoSlot);
     push.params = glm::vec4(0.0f, offset, 0.0f, 0.0f);
     batch.dispatch(export_, {{image}, {cls_}, {values_}, {inverseWeight_}, {stats_}}, push, fine);
     batch.barrier();
   }
   batch.endStage();
+}
+
+void PropagateGpuSolver::record(CommandBatch& batch, const Buffer& image, float offset, float scale,
+                                const PropagateGpuOptions& options) {
+  const int cycles = plan(scale, options);
+  recordPasses(batch, image, offset, true, 1, cycles);
+}
+
+void PropagateGpuSolver::run(const Buffer& image, float offset, float scale,
+                             const PropagateGpuOptions& options, std::vector<StageTime>& stages) {
+  const int cycles = plan(scale, options);
+  // The first batch guesses the cycles the solve needs from the last solve's count: a cycle
+  // recorded after convergence still costs every pass a dispatch that returns at once, which on
+  // lavapipe is about a sweep's time at the finest level; a guess too low costs one more submit.
+  int recorded = 0, target = std::min(cycles, std::max(1, lastCycles_));
+  bool setup = true;
+  for (;;) {
+    CommandBatch batch(ctx_, 1);
+    recordPasses(batch, image, offset, setup, recorded + 1, target);
+    recorded = target;
+    batch.submit();
+    for (const StageTime& s : batch.stageTimes())
+      stages.push_back(s);
+    uint32_t words[kPropagateFirstSlot] = {};
+    ctx_.readback(stats_, words, sizeof words);
+    // Cycles checked after the full-multigrid one (that one counts when there is a hierarchy).
+    const int checked = int(words[kPropagateCycles]) - (singleLevel_ || nothingToSolve_ ? 0 : 1);
+    if (words[kPropagateDone] != 0u || recorded >= cycles) {
+      lastCycles_ = std::max(1, checked);
+      return;
+    }
+    setup = false;
+    target = std::min(cycles, recorded + 2);
+  }
 }
 
 PropagateStats PropagateGpuSolver::stats() const {
@@ -482,9 +535,8 @@ PropagateStats PropagateGpuSolver::solve(Image& values, const std::vector<uint8_
     image_ = ctx_.createBuffer(4 * grid.pixelCount(), MemoryKind::DeviceLocal, "propagate image");
   ctx_.upload(image_, values.values.data(), image_.size());
   double uploadMs = msSince(uploadStart);
-  CommandBatch batch(ctx_, 2);
-  record(batch, image_, mean, scale, options);
-  batch.submit();
+  std::vector<StageTime> stages;
+  run(image_, mean, scale, options, stages);
   Clock::time_point readbackStart = Clock::now();
   ctx_.readback(image_, values.values.data(), image_.size());
   PropagateStats stats = this->stats();
@@ -493,7 +545,7 @@ PropagateStats PropagateGpuSolver::solve(Image& values, const std::vector<uint8_
       if (classes[k] == kFree)
         values.values[k] = 0.0f;
   if (timings) {
-    timings->stages = batch.stageTimes();
+    timings->stages = stages;
     timings->prepareMs = prepareMs;
     timings->uploadMs = uploadMs;
     timings->readbackMs = msSince(readbackStart);

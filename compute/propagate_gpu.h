@@ -8,9 +8,8 @@
 // require 1e-3 of the fixed values' range).
 //
 // Differences from the CPU: the residual is computed in float from neighbour differences
-// (gs_shared.h propagateResidual) instead of in double; every cycle up to maxCycles is recorded
-// into one command buffer and those after convergence return at once (a GPU-side flag), so the
-// work cap is maxCycles rather than maxSweepEquivalents.
+// (gs_shared.h propagateResidual) instead of in double; the stop test runs on the GPU (passes
+// after it return at once), and the work cap is maxCycles as well as maxSweepEquivalents.
 #include <cstdint>
 #include <vector>
 
@@ -22,8 +21,9 @@ namespace gs::gpu {
 
 struct PropagateGpuOptions {
   PropagateOptions solve; // tolerance, damping, preSmooth, postSmooth; threads unused
-  // V-cycles recorded after the full-multigrid pass; those after convergence are skipped on the
-  // GPU (an empty dispatch each, 20-30 us on lavapipe). Capped further by maxSweepEquivalents.
+  // V-cycles allowed after the full-multigrid pass; record() records them all, those after
+  // convergence skipped on the GPU; run() records about as many as run. Capped further by
+  // maxSweepEquivalents.
   int maxCycles = 16;
   int coarsestSweeps = 400; // cap of the plain sweeps on the coarsest level (as the CPU)
 };
@@ -58,6 +58,13 @@ public:
   void prepare(const std::vector<uint8_t>& classes, const PixelGrid& grid);
   void record(CommandBatch& batch, const Buffer& image, float offset, float scale,
               const PropagateGpuOptions& options = {});
+  // The same solve, submitted here, in as few batches as it takes without recording cycles it
+  // will not run: the first batch holds the set-up and the cycle count of this solver's last solve
+  // (a guess: similar outlines need similar counts), then the host reads the GPU's stop flag and
+  // records two more cycles at a time until the solve has stopped or hit the caps. Same result as
+  // record() (the same passes run). The batches' stage times are appended to `stages`.
+  void run(const Buffer& image, float offset, float scale, const PropagateGpuOptions& options,
+           std::vector<StageTime>& stages);
   PropagateStats stats() const;
 
 private:
@@ -67,6 +74,13 @@ private:
     double cost = 1.0; // pixels over the finest level's
   };
   uint32_t copyOffset(int level, int copy) const;
+  // The schedule of a solve (checks the options, sizes the stats buffer): returns the V-cycles
+  // allowed after the full-multigrid pass.
+  int plan(float scale, const PropagateGpuOptions& options);
+  // Records the set-up (fills, import, full multigrid) when `setup`, the V-cycles firstCycle to
+  // lastCycle with their checks, and the export.
+  void recordPasses(CommandBatch& batch, const Buffer& image, float offset, bool setup,
+                    int firstCycle, int lastCycle);
 
   Context& ctx_;
   Program import_, export_, smooth_, restrict_, prolong_, coarsen_, coarsest_, check_;
@@ -78,7 +92,12 @@ private:
   Buffer cls_, inverseWeight_, rhs_, values_, stats_, image_;
   // Of the last record(): its schedule, to turn the GPU counters into PropagateStats.
   int recordedCycles_ = 0, slotsPerCycle_ = 0, preSmooth_ = 0, postSmooth_ = 0;
-  bool singleLevel_ = false;
+  bool singleLevel_ = false, nothingToSolve_ = false;
+  float threshold_ = 0.0f, damping_ = 1.0f;
+  int coarsestSweeps_ = 1;
+  std::vector<int> cur_;   // per level, the copy holding its current values while recording
+  int copyAfterFirst_ = 0; // level 0's copy after the full-multigrid pass
+  int lastCycles_ = 4;     // V-cycles the last run() needed: its next first batch records these
 };
 
 PropagateStats propagateGpu(Context& ctx, Image& values, const std::vector<uint8_t>& classes,

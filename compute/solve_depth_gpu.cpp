@@ -42,7 +42,11 @@ SolveDepthGpuSolver::SolveDepthGpuSolver(Context& ctx) : ctx_(ctx) {
   d.spirvBytes = sizeof(kSolveDepthSpv);
   d.bindings = {kSolveDepthMaxSlabs, 1, 1, 1, 1};
   d.pushConstantBytes = sizeof(SolveDepthPush);
+  d.specialization = {0u};
   program_ = Program(ctx, d);
+  d.name = "solve_depth one slab";
+  d.specialization = {1u};
+  oneSlab_ = Program(ctx, d);
   counts_ = ctx.createBuffer(16, MemoryKind::DeviceLocal, "solve depth counts");
 }
 
@@ -101,7 +105,8 @@ void SolveDepthGpuSolver::record(CommandBatch& batch, const Buffer& distance, co
   batch.beginStage("solve depth");
   batch.fill(counts_, 0u);
   batch.barrier();
-  batch.dispatch(program_, {slabViews, {distance}, {viewInfo}, {depth_}, {counts_}}, push,
+  batch.dispatch(slabs_.size() == 1 ? oneSlab_ : program_,
+                 {slabViews, {distance}, {viewInfo}, {depth_}, {counts_}}, push,
                  glm::uvec3(uint32_t(grid.width), uint32_t(grid.height), 1));
   batch.barrier();
   batch.endStage();

@@ -60,7 +60,7 @@ public:
 
 private:
   Context& ctx_;
-  Program program_;
+  Program program_, oneSlab_; // any slab count; one slab (no slab switch)
   GridSpec fieldGrid_;
   uint32_t layersPerSlab_ = 0;
   std::vector<Buffer> slabs_;

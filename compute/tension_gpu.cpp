@@ -1,9 +1,10 @@
 // Tension (Turquin, Cani, Hughes, SBIM 2004, section 5, figure 7) on the GPU. engine/tension.cpp
-// is the reference and argues every rule; this file only orders the stages on the device. Three
-// command batches: (1) the per-row erosion and bridges, after which the host reads the counters
-// (no bridge: nothing else to do; else their bounding box sizes the window); (2) the window's
-// classes and d, read back for the host-built multigrid hierarchy and the contour mean; (3) the
-// window's propagation, the re-solve of the pixels whose d moved, the merge and the smoothing.
+// is the reference and argues every rule; this file only orders the stages on the device. Command
+// batches: (1) the per-row erosion and bridges, after which the host reads the counters (no
+// bridge: nothing else to do; else their bounding box sizes the window); (2) the window's classes
+// and d, read back for the host-built multigrid hierarchy and the contour mean; (3) the window's
+// propagation (in the batches propagate_gpu.h run() sizes); (4) the re-solve of the pixels whose d
+// moved, the merge and the smoothing.
 #include "tension_gpu.h"
 
 #include <algorithm>
@@ -32,14 +33,14 @@ double msSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
-Program makeProgram(Context& ctx, uint32_t mode, const char* name) {
+Program makeProgram(Context& ctx, uint32_t mode, const char* name, uint32_t oneSlab = 0u) {
   ProgramDesc d;
   d.name = name;
   d.spirv = kTensionSpv;
   d.spirvBytes = sizeof(kTensionSpv);
   d.bindings = {kTensionMaxSlabs, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
   d.pushConstantBytes = sizeof(TensionPush);
-  d.specialization = {mode};
+  d.specialization = {mode, oneSlab};
   return Program(ctx, d);
 }
 
@@ -78,7 +79,11 @@ TensionGpuSolver::TensionGpuSolver(Context& ctx)
       rowNear_(makeProgram(ctx, kTensionRowNear, "tension row near")),
       setup_(makeProgram(ctx, kTensionSetup, "tension smoothing setup")),
       smooth_(makeProgram(ctx, kTensionSmooth, "tension smooth")),
-      undo_(makeProgram(ctx, kTensionUndo, "tension undo")), windowSolver_(ctx) {}
+      undo_(makeProgram(ctx, kTensionUndo, "tension undo")),
+      bridgedDistanceOneSlab_(
+          makeProgram(ctx, kTensionBridgedDistance, "tension bridged distance, one slab", 1u)),
+      undoOneSlab_(makeProgram(ctx, kTensionUndo, "tension undo, one slab", 1u)),
+      windowSolver_(ctx) {}
 
 void TensionGpuSolver::setField(const ScalarField& field) {
   uploadFieldSlabs(ctx_, field, kTensionMaxSlabs, 0, "tension", slabs_);
@@ -136,6 +141,7 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
       options.solveDepth.tolerance * field.voxel,
       options.smoothingDistance > 0.0f ? 1.0f / options.smoothingDistance : 1e30f, 0.0f, 0.0f);
   const std::vector<BufferView> slabViews = slabs_.views(kTensionMaxSlabs);
+  const bool oneSlab = slabs_.buffers.size() == 1;
   // `solved` is bound only where it is read: the depth solver may replace its buffer when it
   // records the window's solve.
   auto bindings = [&](const Buffer& solved, const Buffer& ping, const Buffer& pong) {
@@ -155,7 +161,8 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
     batch.dispatch(bridge_, bindings(unknownDistance_, ping_, pong_), push,
                    glm::uvec3(uint32_t(height), 1, 1));
     batch.barrier();
-    batch.dispatch(bridgedDistance_, bindings(unknownDistance_, ping_, pong_), push,
+    batch.dispatch(oneSlab ? bridgedDistanceOneSlab_ : bridgedDistance_,
+                   bindings(unknownDistance_, ping_, pong_), push,
                    glm::uvec3(uint32_t(width), uint32_t(height), 1));
     batch.barrier();
     batch.endStage();
@@ -238,10 +245,15 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
     windowSolver_.prepare(windowClasses, window);
     t.prepareMs = msSince(start);
 
-    CommandBatch batch(ctx_, 8);
     PropagateGpuOptions propagateOptions;
     propagateOptions.solve = options.propagate;
-    windowSolver_.record(batch, windowDistance_, mean, scale, propagateOptions);
+    {
+      std::vector<StageTime> stages; // the propagation's own batches (propagate_gpu.h run())
+      windowSolver_.run(windowDistance_, mean, scale, propagateOptions, stages);
+      for (const StageTime& s : stages)
+        t.stages.push_back(s), stats.propagateMs += s.ms;
+    }
+    CommandBatch batch(ctx_, 8);
     batch.beginStage("tension unknown");
     batch.dispatch(unknown_, bindings(unknownDistance_, ping_, pong_), windowPush, windowThreads);
     batch.barrier();
@@ -279,7 +291,7 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
       }
       // The last sweep wrote pong after an odd count of sweeps, ping after an even one.
       const bool inPong = iterations % 2 == 1;
-      batch.dispatch(undo_,
+      batch.dispatch(oneSlab ? undoOneSlab_ : undo_,
                      bindings(unknownDistance_, inPong ? pong_ : ping_, inPong ? ping_ : pong_),
                      boxPush, boxThreads);
       batch.barrier();
@@ -288,9 +300,7 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
     batch.submit();
     for (const StageTime& s : batch.stageTimes()) {
       t.stages.push_back(s);
-      if (s.name == "propagate")
-        stats.propagateMs += s.ms;
-      else if (s.name == "tension smooth")
+      if (s.name == "tension smooth")
         stats.smoothMs += s.ms;
       else
         stats.solveMs += s.ms;

@@ -61,6 +61,7 @@ public:
 private:
   Context& ctx_;
   Program bridge_, bridgedDistance_, window_, unknown_, merge_, rowNear_, setup_, smooth_, undo_;
+  Program bridgedDistanceOneSlab_, undoOneSlab_; // the field's readers without the slab switch
   FieldSlabs slabs_;
   PropagateGpuSolver windowSolver_;
   Buffer mask_, bridged_, scratch_, counters_, windowClasses_, windowDistance_, unknownDistance_,

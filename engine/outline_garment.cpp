@@ -301,10 +301,28 @@ OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
 void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sketch* backSketch,
                          const OutlineGarmentOptions& options, const std::string& source,
                          OutlineGarment& garment) {
-  auto start = std::chrono::steady_clock::now();
   if (!solver.garmentScratch())
     solver.garmentScratch() = std::make_shared<OutlineGarmentScratch>();
-  OutlineGarmentScratch& scratch = *solver.garmentScratch();
+  OutlinePanelSolver panels;
+  panels.solveFront = [&](const ClosedOutline& outline, const PanelOptions& panelOptions,
+                          const std::string& name) {
+    return solver.solveFront(outline, panelOptions, name);
+  };
+  panels.solveBack = [&](const ClosedOutline& frontOutline, const Panel& front,
+                         const ClosedOutline* backOutline, const PanelOptions& panelOptions,
+                         const std::string& name) {
+    return solver.solveBack(frontOutline, front, backOutline, panelOptions, name);
+  };
+  panels.field = &solver.field();
+  panels.scratch = solver.garmentScratch().get();
+  buildOutlineGarment(panels, sketch, backSketch, options, source, garment);
+}
+
+void buildOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
+                         const Sketch* backSketch, const OutlineGarmentOptions& options,
+                         const std::string& source, OutlineGarment& garment) {
+  auto start = std::chrono::steady_clock::now();
+  OutlineGarmentScratch& scratch = *solver.scratch;
   garment.stats = {};
   Outline front = replayView(sketch.front, sketch.settings);
   ClosedOutline frontOutline = closedOutlineOrThrow(front, source + ": front outline");
@@ -334,7 +352,7 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
     buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
                    panelRim(garment.panels.front), frontOptions, frontMesh);
     garment.panels.back = Panel();
-    garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap,
+    garment.stats.projectedVertices = pushOutOfBody(*solver.field, frontMesh.mesh, options.minGap,
                                                     garment.stats.lowestBodyDistance);
     computeVertexNormals(frontMesh.mesh, garment.normals);
     // As panelExportMesh(frontMesh, name).
@@ -391,7 +409,7 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
       std::rethrow_exception(backError);
     StitchedGarment& stitched = scratch.stitched;
     stitchPanels(frontMesh, backMesh, stitched);
-    garment.stats.projectedVertices = pushOutOfBody(solver.field(), stitched.mesh, options.minGap,
+    garment.stats.projectedVertices = pushOutOfBody(*solver.field, stitched.mesh, options.minGap,
                                                     garment.stats.lowestBodyDistance);
     if (garment.stats.projectedVertices)
       computeVertexNormals(stitched.mesh, stitched.normals);

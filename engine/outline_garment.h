@@ -3,6 +3,7 @@
 // Hughes, SBIM 2004, sections 3-5, and past the paper: a back panel stitched to the front along
 // the silhouettes), and its conversion to an exportable mesh. The command line and the viewer
 // both call buildOutlineGarment, so neither owns any of the algorithm.
+#include <functional>
 #include <string>
 
 #include "body_io.h"
@@ -59,6 +60,27 @@ struct OutlineGarmentScratch {
   StitchedGarment stitched;
   std::vector<std::vector<uint32_t>> firstUse; // the export split's per-thread first corners
 };
+
+// The panel solves buildOutlineGarment calls, for a solver other than OutlineSolver (the GPU one,
+// compute/outline_gpu.h) to reuse the whole flow: solveFront and solveBack with the contracts of
+// OutlineSolver's, the body's field the garment is pushed out of, and the scratch kept between
+// calls (all three must outlive the call).
+struct OutlinePanelSolver {
+  std::function<Panel(const ClosedOutline& outline, const PanelOptions& options,
+                      const std::string& name)>
+      solveFront;
+  std::function<Panel(const ClosedOutline& frontOutline, const Panel& front,
+                      const ClosedOutline* backOutline, const PanelOptions& options,
+                      const std::string& name)>
+      solveBack;
+  const ScalarField* field = nullptr;
+  OutlineGarmentScratch* scratch = nullptr;
+};
+
+// buildOutlineGarment(OutlineSolver&, ..., out) with the panels solved by `solver`.
+void buildOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
+                         const Sketch* backSketch, const OutlineGarmentOptions& options,
+                         const std::string& source, OutlineGarment& out);
 
 // A solved panel's rim as buildPanelMesh takes it (pieces sorted by their start).
 PanelRim panelRim(const Panel& panel);

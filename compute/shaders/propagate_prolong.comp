@@ -1,8 +1,13 @@
 // Bilinear (9:3:3:1) prolongation of the coarse values to the Free fine pixels, Outside coarse
 // pixels left out; added (correction) or replacing (full multigrid); largest magnitude to a slot.
-// Bindings: 0 = values, 1 = cls, 2 = stats. Dispatch: threads = the fine level's (w, h).
+// Bindings: 0 = values, 1 = cls, 2 = stats. Dispatch: threads = the coarse level's (w, h): each
+// invocation serves the 2x2 fine block of its coarse pixel from the 3x3 coarse window around it,
+// loaded once (on lavapipe a fine pixel per invocation spent most of its time loading the same
+// coarse pixels four times). Outside coarse pixels add 0 to both sums, so the sums are those of
+// the loop over the others, term for term.
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "gs_shared.h"
 #include "propagate_shared.h"
 #include "propagate_common.glsl"
@@ -14,26 +19,45 @@ layout(std430, binding = 2) buffer Stats { uint stats[]; };
 
 void main() {
   uvec2 id = gl_GlobalInvocationID.xy;
-  if (id.x >= pc.level.x || id.y >= pc.level.y || stats[kPropagateDone] != 0u)
+  if (id.x >= pc.coarse.x || id.y >= pc.coarse.y || stats[kPropagateDone] != 0u)
     return;
-  int i = int(id.x), j = int(id.y);
-  uint p = padded(pc.level, i, j);
-  if (cls[p] != kFree)
-    return;
-  int I = i / 2, J = j / 2;
-  int I2 = (i & 1) != 0 ? I + 1 : I - 1, J2 = (j & 1) != 0 ? J + 1 : J - 1;
-  uint cells[4] = uint[4](padded(pc.coarse, I, J), padded(pc.coarse, I2, J),
-                          padded(pc.coarse, I, J2), padded(pc.coarse, I2, J2));
-  const float weights[4] = float[4](9.0, 3.0, 3.0, 1.0);
-  float sum = 0.0, weight = 0.0;
-  for (int k = 0; k < 4; ++k)
-    if (cls[cells[k]] != kOutside) {
-      sum += weights[k] * values[pc.select.z + cells[k] - pc.coarse.w];
-      weight += weights[k];
+  const int I = int(id.x), J = int(id.y);
+  // Coarse window (a, b), a, b in 0..2, is coarse pixel (I - 1 + a, J - 1 + b): the padding ring
+  // covers the window's edge.
+  float cv[3][3], cw[3][3];
+  [[unroll]] for (int b = 0; b < 3; ++b)
+    [[unroll]] for (int a = 0; a < 3; ++a) {
+      uint q = padded(pc.coarse, I - 1 + a, J - 1 + b);
+      bool inDomain = cls[q] != kOutside;
+      cw[b][a] = inDomain ? 1.0 : 0.0;
+      cv[b][a] = inDomain ? values[pc.select.z + q - pc.coarse.w] : 0.0;
     }
-  float value = sum / weight; // the block's own coarse pixel is never Outside
-  uint x = pc.select.x + p - pc.level.w;
-  values[x] = pc.params.z > 0.5 ? values[x] + value : value;
-  if (pc.select.w != kPropagateNoSlot && floatBitsToUint(abs(value)) > stats[pc.select.w])
-    atomicMax(stats[pc.select.w], floatBitsToUint(abs(value))); // read first: fewer atomics
+  const float weights[4] = float[4](9.0, 3.0, 3.0, 1.0);
+  float largest = 0.0;
+  [[unroll]] for (int dj = 0; dj < 2; ++dj)
+    [[unroll]] for (int di = 0; di < 2; ++di) {
+      int i = 2 * I + di, j = 2 * J + dj;
+      if (i >= int(pc.level.x) || j >= int(pc.level.y))
+        continue;
+      uint p = padded(pc.level, i, j);
+      if (cls[p] != kFree)
+        continue;
+      // The cells (I, J), (I2, J), (I, J2), (I2, J2) with I2 = I +- 1 toward the fine pixel.
+      const int a2 = di != 0 ? 2 : 0, b2 = dj != 0 ? 2 : 0;
+      float sum = 0.0, weight = 0.0;
+      sum += weights[0] * cv[1][1];
+      weight += weights[0] * cw[1][1];
+      sum += weights[1] * cv[1][a2];
+      weight += weights[1] * cw[1][a2];
+      sum += weights[2] * cv[b2][1];
+      weight += weights[2] * cw[b2][1];
+      sum += weights[3] * cv[b2][a2];
+      weight += weights[3] * cw[b2][a2];
+      float value = sum / weight; // the block's own coarse pixel is never Outside
+      uint x = pc.select.x + p - pc.level.w;
+      values[x] = pc.params.z > 0.5 ? values[x] + value : value;
+      largest = max(largest, abs(value));
+    }
+  if (pc.select.w != kPropagateNoSlot && floatBitsToUint(largest) > stats[pc.select.w])
+    atomicMax(stats[pc.select.w], floatBitsToUint(largest)); // read first: fewer atomics
 }

@@ -1,8 +1,12 @@
 // Restriction: coarse rhs = 4 * mean residual (gs_shared.h) of the block's Free pixels, values 0.
 // Bindings: 0 = values, 1 = cls, 2 = inverseWeight, 3 = rhs, 4 = stats (propagate_shared.h).
-// Dispatch: threads = the coarse level's (w, h).
+// Dispatch: threads = the coarse level's (w, h). Each invocation loads the 4x4 fine window around
+// its 2x2 block once (the four 3x3 stencils share it; on lavapipe the loads and the loop over
+// neighbours were most of the time) and leaves out neighbours that are Outside by adding 0, so the
+// sums are those of the loop over in-domain neighbours, term for term.
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "gs_shared.h"
 #include "propagate_shared.h"
 #include "propagate_common.glsl"
@@ -22,31 +26,42 @@ void main() {
   values[pc.select.z + P - pc.coarse.w] = 0.0;
   float result = 0.0;
   if (cls[P] == kFree) {
-    const int pw = int(pc.level.z);
+    // Window pixel (a, b), a, b in 0..3, is fine pixel (2 id.x - 1 + a, 2 id.y - 1 + b), clamped
+    // onto the padding ring past the level's top and right edges (Outside there, never read as a
+    // value).
+    const int w = int(pc.level.x), h = int(pc.level.y);
+    uint at[4][4];
+    uint c[4][4];
+    float v[4][4];
+    [[unroll]] for (int b = 0; b < 4; ++b)
+      [[unroll]] for (int a = 0; a < 4; ++a) {
+        int i = min(2 * int(id.x) - 1 + a, w), j = min(2 * int(id.y) - 1 + b, h);
+        at[b][a] = padded(pc.level, i, j);
+        c[b][a] = cls[at[b][a]];
+        v[b][a] = values[pc.select.x + at[b][a] - pc.level.w];
+      }
     float sum = 0.0;
     int count = 0;
-    for (int dj = 0; dj < 2; ++dj)
-      for (int di = 0; di < 2; ++di) {
-        int i = 2 * int(id.x) + di, j = 2 * int(id.y) + dj;
-        if (i >= int(pc.level.x) || j >= int(pc.level.y))
+    [[unroll]] for (int dj = 0; dj < 2; ++dj)
+      [[unroll]] for (int di = 0; di < 2; ++di) {
+        const int a = 1 + di, b = 1 + dj;
+        if (2 * int(id.x) + di >= w || 2 * int(id.y) + dj >= h || c[b][a] != kFree)
           continue;
-        uint p = padded(pc.level, i, j);
-        if (cls[p] != kFree)
-          continue;
-        uint x = pc.select.x + p - pc.level.w;
-        float centre = values[x];
+        float centre = v[b][a];
+        // The loop order of dy, dx in -1..1: edges (0,-1), (-1,0), (1,0), (0,1), corners
+        // (-1,-1), (1,-1), (-1,1), (1,1).
+#define GS_DIFF(dx, dy) (c[b + (dy)][a + (dx)] != kOutside ? v[b + (dy)][a + (dx)] - centre : 0.0)
         float edges = 0.0, corners = 0.0;
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            int o = dx + pw * dy;
-            if (o == 0 || cls[uint(int(p) + o)] == kOutside)
-              continue;
-            float difference = values[uint(int(x) + o)] - centre;
-            if (dx == 0 || dy == 0)
-              edges += difference;
-            else
-              corners += difference;
-          }
+        corners += GS_DIFF(-1, -1);
+        edges += GS_DIFF(0, -1);
+        corners += GS_DIFF(1, -1);
+        edges += GS_DIFF(-1, 0);
+        edges += GS_DIFF(1, 0);
+        corners += GS_DIFF(-1, 1);
+        edges += GS_DIFF(0, 1);
+        corners += GS_DIFF(1, 1);
+#undef GS_DIFF
+        uint p = at[b][a];
         sum += propagateResidual(edges, corners, inverseWeight[p], rhs[p]);
         ++count;
       }

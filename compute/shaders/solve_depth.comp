@@ -6,6 +6,9 @@
 #include "gs_shared.h"
 #include "solve_depth_shared.h"
 
+// 1 when the field is one slab: layerCorners needs no switch over the slabs, which lavapipe runs
+// case by case under lane masks (as marching_cubes.comp's kOneSlab).
+layout(constant_id = 0) const uint kOneSlab = 0u;
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(std430, binding = 0) readonly buffer Field { float v[]; } field[kSolveDepthMaxSlabs];
 layout(std430, binding = 1) readonly buffer Distance { float distance[]; };
@@ -24,6 +27,8 @@ vec4 layerCorners(uint k) {
   uint slab = k / pc.fieldDims.w;
   uint base = (k - slab * pc.fieldDims.w) * pc.fieldDims.x * pc.fieldDims.y;
   uvec4 i = uvec4(rayColumn[0], rayColumn[1], rayColumn[2], rayColumn[3]) + base;
+  if (kOneSlab != 0u)
+    return vec4(field[0].v[i.x], field[0].v[i.y], field[0].v[i.z], field[0].v[i.w]);
   switch (slab) {
 #define GS_SLAB(s)                                                                                \
   case s:                                                                                         \

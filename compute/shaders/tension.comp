@@ -14,6 +14,9 @@
 #include "tension_shared.h"
 
 layout(constant_id = 0) const uint kMode = 0u;
+// 1 when the field is one slab: fieldAt needs no switch over the slabs, which lavapipe runs case by
+// case under lane masks (as marching_cubes.comp's kOneSlab).
+layout(constant_id = 1) const uint kOneSlab = 0u;
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) readonly buffer Field {
@@ -73,6 +76,8 @@ bool finite(float x) {
 }
 
 float fieldAt(ivec3 q) {
+  if (kOneSlab != 0u)
+    return field[0].v[uint(q.x) + pc.fieldDims.x * (uint(q.y) + pc.fieldDims.y * uint(q.z))];
   uint lps = pc.fieldDims.w;
   uint slab = uint(q.z) / lps;
   uint local = uint(q.x) + pc.fieldDims.x * (uint(q.y) + pc.fieldDims.y * (uint(q.z) - slab * lps));
