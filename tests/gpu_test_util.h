@@ -1,11 +1,16 @@
 #pragma once
 // Helpers for the GPU tests: a validated Context on any device (lavapipe included), or a warned
-// skip when the machine has no Vulkan device at all.
+// skip when the machine has no Vulkan device at all; the outline stages' shared set-up.
+#include <algorithm>
+#include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
+#include "mannequin.h"
+#include "outline.h"
 #include "vk_context.h"
 
 namespace gs::test {
@@ -49,5 +54,36 @@ struct GpuTestContext {
   gpu::Context* operator->() const { return ctx.get(); }
   gpu::Context& operator*() const { return *ctx; }
 };
+
+// The outline GPU tests' body: the procedural mannequin, built once per test program.
+inline const Body& mannequin() {
+  static Body body = buildMannequin();
+  return body;
+}
+
+// The outline tests' solver options: a coarse field (15 mm) keeps the tests fast, and both paths
+// see the same field.
+inline OutlineSolverOptions outlineSolverOptions() {
+  OutlineSolverOptions options;
+  options.field.voxel = 0.015f;
+  return options;
+}
+
+// The CPU reference solver over mannequin() with outlineSolverOptions(), made once per program.
+inline OutlineSolver& outlineCpuSolver() {
+  static OutlineSolver solver(mannequin().mesh, outlineSolverOptions());
+  return solver;
+}
+
+// The shipped example sketches (examples/*.json), by name without the extension, sorted.
+inline std::vector<std::string> exampleNames() {
+  std::vector<std::string> names;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(GS_SOURCE_DIR) + "/examples"))
+    if (entry.path().extension() == ".json")
+      names.push_back(entry.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 } // namespace gs::test

@@ -4,7 +4,6 @@
 // (vertex for vertex) within a small fraction of a pixel. Validation on; no message allowed.
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 
 #include <catch2/catch.hpp>
 #include <glm/geometric.hpp>
@@ -18,32 +17,6 @@
 using namespace gs;
 
 namespace {
-
-const Body& mannequin() {
-  static Body body = buildMannequin();
-  return body;
-}
-
-OutlineSolverOptions solverOptions() {
-  OutlineSolverOptions options;
-  options.field.voxel = 0.015f; // coarse: keeps the test fast, the stages see the same field
-  return options;
-}
-
-OutlineSolver& cpuSolver() {
-  static OutlineSolver solver(mannequin().mesh, solverOptions());
-  return solver;
-}
-
-std::vector<std::string> exampleNames() {
-  std::vector<std::string> names;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(std::string(GS_SOURCE_DIR) + "/examples"))
-    if (entry.path().extension() == ".json")
-      names.push_back(entry.path().stem().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 // Pixels where the depth solve found no root and minimised |field - d| along the ray instead (a
 // garment looser than the ray's closest approach to the body: the poncho between arm and torso).
@@ -115,10 +88,11 @@ TEST_CASE("outline gpu: every example gives the CPU's garment within 0.05 pixel"
   test::GpuTestContext gpu;
   if (!gpu)
     return;
-  OutlineSolver& cpu = cpuSolver();
-  gpu::OutlineGpuSolver solver(*gpu, mannequin().mesh, cpu.field(), solverOptions());
+  OutlineSolver& cpu = test::outlineCpuSolver();
+  gpu::OutlineGpuSolver solver(*gpu, test::mannequin().mesh, cpu.field(),
+                               test::outlineSolverOptions());
   const float voxel = cpu.field().grid.voxel;
-  const std::vector<std::string> names = exampleNames();
+  const std::vector<std::string> names = test::exampleNames();
   REQUIRE(names.size() >= 8);
   for (float pixel : {0.004f, 0.0025f}) { // 2.5 mm: a size that divides no panel evenly
     for (const std::string& name : names) {
@@ -184,8 +158,9 @@ TEST_CASE("outline gpu: a back sketch, front-only panels and regeneration on the
   test::GpuTestContext gpu;
   if (!gpu)
     return;
-  OutlineSolver& cpu = cpuSolver();
-  gpu::OutlineGpuSolver solver(*gpu, mannequin().mesh, cpu.field(), solverOptions());
+  OutlineSolver& cpu = test::outlineCpuSolver();
+  gpu::OutlineGpuSolver solver(*gpu, test::mannequin().mesh, cpu.field(),
+                               test::outlineSolverOptions());
   const float pixel = 0.004f;
   Sketch pullover = readSketch(std::string(GS_SOURCE_DIR) + "/examples/pullover.json");
   Sketch frontOnlySketch = pullover;
@@ -234,10 +209,11 @@ TEST_CASE("outline gpu: the body view rendered on the device is the CPU's") {
   test::GpuTestContext gpu;
   if (!gpu)
     return;
-  gpu::OutlineGpuSolver solver(*gpu, mannequin().mesh, cpuSolver().field(), solverOptions());
+  gpu::OutlineGpuSolver solver(*gpu, test::mannequin().mesh, test::outlineCpuSolver().field(),
+                               test::outlineSolverOptions());
   for (float pixel : {0.006f, 0.0045f}) {
     CAPTURE(pixel);
-    const BodyView& cpu = cpuSolver().bodyView(pixel);
+    const BodyView& cpu = test::outlineCpuSolver().bodyView(pixel);
     const BodyView& view = solver.bodyView(pixel);
     REQUIRE(view.grid.width == cpu.grid.width);
     REQUIRE(view.grid.height == cpu.grid.height);
@@ -258,7 +234,8 @@ TEST_CASE("outline gpu: bad sketches are refused like the CPU's") {
   test::GpuTestContext gpu;
   if (!gpu)
     return;
-  gpu::OutlineGpuSolver solver(*gpu, mannequin().mesh, cpuSolver().field(), solverOptions());
+  gpu::OutlineGpuSolver solver(*gpu, test::mannequin().mesh, test::outlineCpuSolver().field(),
+                               test::outlineSolverOptions());
   Sketch offBody;
   offBody.front.strokes.push_back(
       {{1.5f, 1.5f}, {1.8f, 1.5f}, {1.8f, 1.8f}, {1.5f, 1.8f}, {1.5f, 1.5f}});
@@ -272,7 +249,7 @@ TEST_CASE("outline gpu: bad sketches are refused like the CPU's") {
   flat.grid.dims = {4, 4, 1};
   flat.grid.voxel = 0.1f;
   flat.values.assign(16, 1.0f);
-  CHECK_THROWS_AS(gpu::OutlineGpuSolver(*gpu, mannequin().mesh, flat), InputError);
+  CHECK_THROWS_AS(gpu::OutlineGpuSolver(*gpu, test::mannequin().mesh, flat), InputError);
 }
 
 TEST_CASE("outline gpu: tension on the GPU or on the CPU gives the same garment") {
@@ -281,7 +258,8 @@ TEST_CASE("outline gpu: tension on the GPU or on the CPU gives the same garment"
   test::GpuTestContext gpu;
   if (!gpu)
     return;
-  gpu::OutlineGpuSolver solver(*gpu, mannequin().mesh, cpuSolver().field(), solverOptions());
+  gpu::OutlineGpuSolver solver(*gpu, test::mannequin().mesh, test::outlineCpuSolver().field(),
+                               test::outlineSolverOptions());
   REQUIRE(solver.tensionOnGpu());
   const float pixel = 0.004f;
   OutlineGarmentOptions options;

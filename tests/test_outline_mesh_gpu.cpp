@@ -5,7 +5,6 @@
 // positions within 1e-5 m and uvs within 1e-6. Validation on; no message allowed.
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 
 #include <catch2/catch.hpp>
 #include <glm/geometric.hpp>
@@ -13,6 +12,7 @@
 #include "gpu_test_util.h"
 #include "mannequin.h"
 #include "outline.h"
+#include "outline_garment.h"
 #include "outline_mesh.h"
 #include "outline_mesh_gpu.h"
 #include "sketch.h"
@@ -20,44 +20,6 @@
 using namespace gs;
 
 namespace {
-
-const Body& mannequin() {
-  static Body body = buildMannequin();
-  return body;
-}
-
-OutlineSolver& cpuSolver() {
-  static OutlineSolver solver = [] {
-    OutlineSolverOptions options;
-    options.field.voxel = 0.015f; // coarse: keeps the test fast; the mesher sees only the panel
-    return OutlineSolver(mannequin().mesh, options);
-  }();
-  return solver;
-}
-
-std::vector<std::string> exampleNames() {
-  std::vector<std::string> names;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(std::string(GS_SOURCE_DIR) + "/examples"))
-    if (entry.path().extension() == ".json")
-      names.push_back(entry.path().stem().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-// The panel's rim for the mesher, pieces sorted by start (as engine/outline_garment.cpp).
-PanelRim panelRim(const Panel& panel) {
-  PanelRim rim;
-  for (const glm::vec3& p : panel.rim) {
-    rim.points.push_back({p.x, p.y});
-    rim.z.push_back(p.z);
-  }
-  for (const OutlineRimPiece& piece : panel.pieces)
-    rim.pieces.push_back({piece.begin, piece.seam ? RimKind::Seam : RimKind::Open});
-  std::sort(rim.pieces.begin(), rim.pieces.end(),
-            [](const RimPiece& a, const RimPiece& b) { return a.start < b.start; });
-  return rim;
-}
 
 gpu::PanelGridMesh compare(gpu::Context& ctx, gpu::OutlineMeshGpu& mesher, const Panel& panel,
                            PanelSide side) {
@@ -100,7 +62,7 @@ TEST_CASE("outline mesh gpu: the grid part of every example's panels is the CPU'
   if (!gpu)
     return;
   gpu::OutlineMeshGpu mesher(*gpu);
-  const std::vector<std::string> names = exampleNames();
+  const std::vector<std::string> names = test::exampleNames();
   REQUIRE(names.size() >= 8);
   for (float pixel : {0.004f, 0.0025f})
     for (const std::string& name : names) {
@@ -112,7 +74,7 @@ TEST_CASE("outline mesh gpu: the grid part of every example's panels is the CPU'
             closedOutlineOrThrow(replayView(sketch.front, sketch.settings), name);
         PanelOptions options;
         options.pixel = pixel;
-        garment = cpuSolver().solve(outline, nullptr, options);
+        garment = test::outlineCpuSolver().solve(outline, nullptr, options);
       }
       compare(*gpu, mesher, garment.front, PanelSide::Front);
       compare(*gpu, mesher, garment.back, PanelSide::Back);

@@ -5,7 +5,6 @@
 // within a small fraction of a voxel. Validation on; no message allowed.
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 
 #include <catch2/catch.hpp>
 
@@ -22,30 +21,6 @@
 using namespace gs;
 
 namespace {
-
-const Body& mannequin() {
-  static Body body = buildMannequin();
-  return body;
-}
-
-OutlineSolver& cpuSolver() {
-  static OutlineSolver solver = [] {
-    OutlineSolverOptions options;
-    options.field.voxel = 0.015f; // coarse: keeps the test fast; both paths see the same field
-    return OutlineSolver(mannequin().mesh, options);
-  }();
-  return solver;
-}
-
-std::vector<std::string> exampleNames() {
-  std::vector<std::string> names;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(std::string(GS_SOURCE_DIR) + "/examples"))
-    if (entry.path().extension() == ".json")
-      names.push_back(entry.path().stem().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 struct Result {
   TensionStats stats;
@@ -98,7 +73,7 @@ TEST_CASE("tension gpu: every example's panel is tensioned as on the CPU") {
   test::GpuTestContext gpu;
   if (!gpu)
     return;
-  OutlineSolver& cpu = cpuSolver();
+  OutlineSolver& cpu = test::outlineCpuSolver();
   const ScalarField& field = cpu.field();
   const ScalarField mirrored = mirrorFieldZ(field);
   gpu::TensionGpuSolver tension(*gpu), mirroredTension(*gpu);
@@ -108,7 +83,7 @@ TEST_CASE("tension gpu: every example's panel is tensioned as on the CPU") {
   depthSolver.setField(field);
   mirroredDepthSolver.setField(mirrored);
   const float voxel = field.grid.voxel;
-  const std::vector<std::string> names = exampleNames();
+  const std::vector<std::string> names = test::exampleNames();
   REQUIRE(names.size() >= 8);
   size_t bridgedPanels = 0;
   for (float pixel : {0.004f, 0.0025f}) {
@@ -119,7 +94,7 @@ TEST_CASE("tension gpu: every example's panel is tensioned as on the CPU") {
       options.pixel = pixel;
       options.tension = false;
       const Panel panel = cpu.solveFront(outline, options, name);
-      const BodyView view = renderBodyView(mannequin().mesh, panel.grid);
+      const BodyView view = renderBodyView(test::mannequin().mesh, panel.grid);
       TensionOptions tensionOptions;
       for (bool back : {false, true}) {
         CAPTURE(name, pixel, back);
