@@ -471,20 +471,9 @@ OutlineGarment buildOutlineGarmentGpu(OutlineGpuSolver& solver, const Sketch& sk
                                       const OutlineGarmentOptions& options,
                                       const std::string& source) {
   // The flow of buildOutlineGarment (engine/outline_garment.cpp) itself, with the GPU solves.
-  OutlinePanelSolver panels;
-  panels.solveFront = [&](const ClosedOutline& outline, const PanelOptions& panelOptions,
-                          const std::string& name) {
-    return solver.solveFront(outline, panelOptions, name);
-  };
-  panels.solveBack = [&](const ClosedOutline& frontOutline, const Panel& front,
-                         const ClosedOutline* backOutline, const PanelOptions& panelOptions,
-                         const std::string& name) {
-    return solver.solveBack(frontOutline, front, backOutline, panelOptions, name);
-  };
-  panels.field = &solver.field();
-  panels.scratch = &solver.garmentScratch();
   OutlineGarment garment;
-  buildOutlineGarment(panels, sketch, backSketch, options, source, garment);
+  buildOutlineGarment(panelSolverOf(solver, solver.garmentScratch()), sketch, backSketch, options,
+                      source, garment);
   return garment;
 }
 

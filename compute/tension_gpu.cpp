@@ -181,15 +181,9 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
     // 3: the window around the bridges (tension.h), its classes and d.
     const int bi0 = int(counters[2]), bi1 = int(counters[3]);
     const int bj0 = int(counters[4]), bj1 = int(counters[5]);
-    const int margin =
-        options.windowMargin > 0.0f ? int(std::ceil(options.windowMargin / pixel)) : width + height;
-    const int wi0 = std::max(0, bi0 - margin), wi1 = std::min(width - 1, bi1 + margin);
-    const int wj0 = std::max(0, bj0 - margin), wj1 = std::min(height - 1, bj1 + margin);
-    PixelGrid window;
-    window.width = wi1 - wi0 + 1;
-    window.height = wj1 - wj0 + 1;
-    window.pixel = pixel;
-    window.origin = grid.centre(wi0, wj0);
+    const TensionWindow box = tensionWindow(grid, bi0, bi1, bj0, bj1, options.windowMargin);
+    const int wi0 = box.i0, wi1 = box.i1, wj0 = box.j0, wj1 = box.j1;
+    const PixelGrid& window = box.grid;
     const size_t windowCount = window.pixelCount();
     stats.windowPixels = windowCount;
     ensure(ctx_, windowClasses_, 4 * windowCount, "tension window classes");

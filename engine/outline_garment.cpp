@@ -303,19 +303,8 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
                          OutlineGarment& garment) {
   if (!solver.garmentScratch())
     solver.garmentScratch() = std::make_shared<OutlineGarmentScratch>();
-  OutlinePanelSolver panels;
-  panels.solveFront = [&](const ClosedOutline& outline, const PanelOptions& panelOptions,
-                          const std::string& name) {
-    return solver.solveFront(outline, panelOptions, name);
-  };
-  panels.solveBack = [&](const ClosedOutline& frontOutline, const Panel& front,
-                         const ClosedOutline* backOutline, const PanelOptions& panelOptions,
-                         const std::string& name) {
-    return solver.solveBack(frontOutline, front, backOutline, panelOptions, name);
-  };
-  panels.field = &solver.field();
-  panels.scratch = solver.garmentScratch().get();
-  buildOutlineGarment(panels, sketch, backSketch, options, source, garment);
+  buildOutlineGarment(panelSolverOf(solver, *solver.garmentScratch()), sketch, backSketch, options,
+                      source, garment);
 }
 
 void buildOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,

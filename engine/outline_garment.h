@@ -77,6 +77,25 @@ struct OutlinePanelSolver {
   OutlineGarmentScratch* scratch = nullptr;
 };
 
+// The OutlinePanelSolver of any solver with OutlineSolver's solveFront, solveBack and field()
+// (OutlineSolver itself, gpu::OutlineGpuSolver); `solver` and `scratch` must outlive its use.
+template <class Solver>
+OutlinePanelSolver panelSolverOf(Solver& solver, OutlineGarmentScratch& scratch) {
+  OutlinePanelSolver panels;
+  panels.solveFront = [&solver](const ClosedOutline& outline, const PanelOptions& options,
+                                const std::string& name) {
+    return solver.solveFront(outline, options, name);
+  };
+  panels.solveBack = [&solver](const ClosedOutline& frontOutline, const Panel& front,
+                               const ClosedOutline* backOutline, const PanelOptions& options,
+                               const std::string& name) {
+    return solver.solveBack(frontOutline, front, backOutline, options, name);
+  };
+  panels.field = &solver.field();
+  panels.scratch = &scratch;
+  return panels;
+}
+
 // buildOutlineGarment(OutlineSolver&, ..., out) with the panels solved by `solver`.
 void buildOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
                          const Sketch* backSketch, const OutlineGarmentOptions& options,

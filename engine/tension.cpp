@@ -29,6 +29,21 @@ constexpr uint8_t kFree = uint8_t(PixelClass::Free);
 
 } // namespace
 
+TensionWindow tensionWindow(const PixelGrid& grid, int bi0, int bi1, int bj0, int bj1,
+                            float windowMargin) {
+  const int width = grid.width, height = grid.height;
+  const int margin =
+      windowMargin > 0.0f ? int(std::ceil(windowMargin / grid.pixel)) : width + height;
+  TensionWindow w;
+  w.i0 = std::max(0, bi0 - margin), w.i1 = std::min(width - 1, bi1 + margin);
+  w.j0 = std::max(0, bj0 - margin), w.j1 = std::min(height - 1, bj1 + margin);
+  w.grid.width = w.i1 - w.i0 + 1;
+  w.grid.height = w.j1 - w.j0 + 1;
+  w.grid.pixel = grid.pixel;
+  w.grid.origin = grid.centre(w.i0, w.j0);
+  return w;
+}
+
 TensionStats applyTension(const ScalarField& field, const BodyView& view,
                           const std::vector<uint8_t>& classes, Image& distance, Image& depth,
                           const TensionOptions& options, std::vector<uint8_t>* bridgedOut) {
@@ -151,15 +166,9 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     }
   }
   if (stats.bridgedPixels > 0) {
-    const int margin =
-        options.windowMargin > 0.0f ? int(std::ceil(options.windowMargin / pixel)) : width + height;
-    const int wi0 = std::max(0, bi0 - margin), wi1 = std::min(width - 1, bi1 + margin);
-    const int wj0 = std::max(0, bj0 - margin), wj1 = std::min(height - 1, bj1 + margin);
-    PixelGrid window;
-    window.width = wi1 - wi0 + 1;
-    window.height = wj1 - wj0 + 1;
-    window.pixel = pixel;
-    window.origin = grid.centre(wi0, wj0);
+    const TensionWindow box = tensionWindow(grid, bi0, bi1, bj0, bj1, options.windowMargin);
+    const int wi0 = box.i0, wi1 = box.i1, wj0 = box.j0, wj1 = box.j1;
+    const PixelGrid& window = box.grid;
     const size_t windowCount = window.pixelCount();
     std::vector<uint8_t> windowClasses(windowCount);
     Image windowDistance{window, std::vector<float>(windowCount)};

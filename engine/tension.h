@@ -74,6 +74,17 @@ struct TensionStats {
   double smoothMs = 0.0;    // z smoothing
 };
 
+// The window of step 3 (see above): the bounding box of the bridged pixels, columns bi0..bi1 and
+// rows bj0..bj1 of `grid`, grown by windowMargin metres (<= 0: the whole image) and clipped to
+// the image; i0..i1 and j0..j1 are its first and last column and row, `grid` its PixelGrid (on
+// the panel's lattice, pixel (0, 0) at panel pixel (i0, j0)). Shared by the GPU stage.
+struct TensionWindow {
+  int i0 = 0, i1 = 0, j0 = 0, j1 = 0;
+  PixelGrid grid;
+};
+TensionWindow tensionWindow(const PixelGrid& grid, int bi0, int bi1, int bj0, int bj1,
+                            float windowMargin);
+
 // Applies tension in place to a solved panel: `classes` (PixelClass: Fixed = border, Free =
 // inside, Outside) and `distance` / `depth` (d and z, finite on Fixed and Free pixels), with
 // `view` the body's view on the same grid (mask and front depth). `bridged`, when given, is
