@@ -10,9 +10,9 @@
 //    the classes do not change); the panel mesh and the stitching.
 //  - GPU: propagation (in place on the contour image, in the batches propagate_gpu.h run()
 //    sizes), then one command batch: the selection of the Free distances, the depth solve on the
-//    resident distance field, and the rim depths laid over the solved ones. Uploaded per panel: the contour image (d on the rim, the rim mean inside),
-//    the rim depths and the classes; read back: the propagated d (kept for reuse by the next
-//    panel) and the counters.
+//    resident distance field, and the rim depths laid over the solved ones. Uploaded per panel:
+//    the contour image (d on the rim, the rim mean inside), the rim depths and the classes; read
+//    back: the propagated d (kept for reuse by the next panel) and the counters.
 //  - GPU, then: tension and smoothing (tension_gpu.h) on the resident d and z, after which the
 //    panel's d, z and bridged mask are read back for the mesh (setTensionOnGpu(false): read back
 //    first, tension on the CPU).
