@@ -505,10 +505,17 @@ OutlineGarment buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch,
 void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sketch* backSketch,
                          const OutlineGarmentOptions& options, const std::string& source,
                          OutlineGarment& garment) {
-  auto start = std::chrono::steady_clock::now();
   if (!solver.garmentScratch())
     solver.garmentScratch() = std::make_shared<OutlineGarmentScratch>();
-  OutlineGarmentScratch& scratch = *solver.garmentScratch();
+  buildOutlineGarment(panelSolverOf(solver, *solver.garmentScratch()), sketch, backSketch, options,
+                      source, garment);
+}
+
+void buildOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
+                         const Sketch* backSketch, const OutlineGarmentOptions& options,
+                         const std::string& source, OutlineGarment& garment) {
+  auto start = std::chrono::steady_clock::now();
+  OutlineGarmentScratch& scratch = *solver.scratch;
   garment.stats = {};
   Outline front = replayView(sketch.front, sketch.settings);
   ClosedOutline frontOutline = closedOutlineOrThrow(front, source + ": front outline");
@@ -550,7 +557,7 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
     buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
                    panelRim(garment.panels.front), frontOptions, frontMesh);
     garment.panels.back = Panel();
-    garment.stats.projectedVertices = pushOutOfBody(solver.field(), frontMesh.mesh, options.minGap,
+    garment.stats.projectedVertices = pushOutOfBody(*solver.field, frontMesh.mesh, options.minGap,
                                                     garment.stats.lowestBodyDistance);
     computeVertexNormals(frontMesh.mesh, garment.normals);
     // As panelExportMesh(frontMesh, name).
@@ -578,7 +585,7 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
     // normals, export order: preparePanel). The front's error, the one a serial build would meet
     // first, wins.
     frontOptions.threads = backOptions.threads = 1;
-    const ScalarField& field = solver.field();
+    const ScalarField& field = *solver.field;
     std::exception_ptr frontError;
     std::thread frontThread([&] {
       try {

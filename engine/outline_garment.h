@@ -3,6 +3,9 @@
 // Hughes, SBIM 2004, sections 3-5, and past the paper: a back panel stitched to the front along
 // the silhouettes), and its conversion to an exportable mesh. The command line and the viewer
 // both call buildOutlineGarment, so neither owns any of the algorithm.
+#include <exception>
+#include <functional>
+#include <optional>
 #include <string>
 
 #include "body_io.h"
@@ -69,6 +72,79 @@ struct OutlineGarmentScratch {
   } frontExtras, backExtras;
   SeamWeld weld;
 };
+
+// The panel solves buildOutlineGarment calls, for a solver other than OutlineSolver (the GPU one,
+// compute/outline_gpu.h) to reuse the whole flow: solveFront and solveBack with the contracts of
+// OutlineSolver's, the body's field the garment is pushed out of, and the scratch kept between
+// calls (all three must outlive the call).
+struct OutlinePanelSolver {
+  std::function<Panel(const ClosedOutline& outline, const PanelOptions& options,
+                      const std::string& name)>
+      solveFront;
+  std::function<Panel(const ClosedOutline& frontOutline, const Panel& front,
+                      const ClosedOutline* backOutline, const PanelOptions& options,
+                      const std::string& name)>
+      solveBack;
+  // Both panels with OutlineSolver::solveGarment's contract (the back's solve error returned in
+  // backError, the front complete).
+  std::function<Garment(const ClosedOutline& front,
+                        const std::function<std::optional<ClosedOutline>()>& backOutline,
+                        const PanelOptions& options, const std::string& frontName,
+                        const std::string& backName, std::exception_ptr& backError)>
+      solveGarment;
+  const ScalarField* field = nullptr;
+  OutlineGarmentScratch* scratch = nullptr;
+};
+
+// The OutlinePanelSolver of any solver with OutlineSolver's solveFront, solveBack and field()
+// (OutlineSolver itself, gpu::OutlineGpuSolver); `solver` and `scratch` must outlive its use.
+template <class Solver>
+OutlinePanelSolver panelSolverOf(Solver& solver, OutlineGarmentScratch& scratch) {
+  OutlinePanelSolver panels;
+  panels.solveFront = [&solver](const ClosedOutline& outline, const PanelOptions& options,
+                                const std::string& name) {
+    return solver.solveFront(outline, options, name);
+  };
+  panels.solveBack = [&solver](const ClosedOutline& frontOutline, const Panel& front,
+                               const ClosedOutline* backOutline, const PanelOptions& options,
+                               const std::string& name) {
+    return solver.solveBack(frontOutline, front, backOutline, options, name);
+  };
+  if constexpr (requires { &Solver::solveGarment; }) {
+    panels.solveGarment = [&solver](const ClosedOutline& front,
+                                    const std::function<std::optional<ClosedOutline>()>& back,
+                                    const PanelOptions& options, const std::string& frontName,
+                                    const std::string& backName, std::exception_ptr& backError) {
+      return solver.solveGarment(front, back, options, frontName, backName, backError);
+    };
+  } else {
+    // One panel after the other, with the same errors in the same order.
+    panels.solveGarment = [&solver](const ClosedOutline& front,
+                                    const std::function<std::optional<ClosedOutline>()>& back,
+                                    const PanelOptions& options, const std::string& frontName,
+                                    const std::string& backName, std::exception_ptr& backError) {
+      backError = nullptr;
+      Garment garment;
+      garment.front = solver.solveFront(front, options, frontName);
+      std::optional<ClosedOutline> backOutline = back();
+      try {
+        garment.back = solver.solveBack(front, garment.front, backOutline ? &*backOutline : nullptr,
+                                        options, backName);
+      } catch (...) {
+        backError = std::current_exception();
+      }
+      return garment;
+    };
+  }
+  panels.field = &solver.field();
+  panels.scratch = &scratch;
+  return panels;
+}
+
+// buildOutlineGarment(OutlineSolver&, ..., out) with the panels solved by `solver`.
+void buildOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
+                         const Sketch* backSketch, const OutlineGarmentOptions& options,
+                         const std::string& source, OutlineGarment& out);
 
 // A solved panel's rim as buildPanelMesh takes it (pieces sorted by their start).
 PanelRim panelRim(const Panel& panel);

@@ -2,10 +2,10 @@
 // panels: every shipped example's front panel over the mannequin at 4 and 2.5 mm (a size that
 // divides no panel evenly), and the same panels in the z-mirrored frame of a back panel. The
 // decisions (bridged pixels, bridge and window counts) must be the CPU's exactly, d and z agree
-// within a small fraction of a voxel. Validation on; no message allowed.
+// within a small fraction of a voxel (z: but for rare pixels where the other path's depth fits
+// the pixel's distance as well). Validation on; no message allowed.
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 
 #include <catch2/catch.hpp>
 
@@ -22,30 +22,6 @@
 using namespace gs;
 
 namespace {
-
-const Body& mannequin() {
-  static Body body = buildMannequin();
-  return body;
-}
-
-OutlineSolver& cpuSolver() {
-  static OutlineSolver solver = [] {
-    OutlineSolverOptions options;
-    options.field.voxel = 0.015f; // coarse: keeps the test fast; both paths see the same field
-    return OutlineSolver(mannequin().mesh, options);
-  }();
-  return solver;
-}
-
-std::vector<std::string> exampleNames() {
-  std::vector<std::string> names;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(std::string(GS_SOURCE_DIR) + "/examples"))
-    if (entry.path().extension() == ".json")
-      names.push_back(entry.path().stem().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 struct Result {
   TensionStats stats;
@@ -98,7 +74,7 @@ TEST_CASE("tension gpu: every example's panel is tensioned as on the CPU") {
   test::GpuTestContext gpu;
   if (!gpu)
     return;
-  OutlineSolver& cpu = cpuSolver();
+  OutlineSolver& cpu = test::outlineCpuSolver();
   const ScalarField& field = cpu.field();
   const ScalarField mirrored = mirrorFieldZ(field);
   gpu::TensionGpuSolver tension(*gpu), mirroredTension(*gpu);
@@ -108,7 +84,7 @@ TEST_CASE("tension gpu: every example's panel is tensioned as on the CPU") {
   depthSolver.setField(field);
   mirroredDepthSolver.setField(mirrored);
   const float voxel = field.grid.voxel;
-  const std::vector<std::string> names = exampleNames();
+  const std::vector<std::string> names = test::exampleNames();
   REQUIRE(names.size() >= 8);
   size_t bridgedPanels = 0;
   for (float pixel : {0.004f, 0.0025f}) {
@@ -119,7 +95,7 @@ TEST_CASE("tension gpu: every example's panel is tensioned as on the CPU") {
       options.pixel = pixel;
       options.tension = false;
       const Panel panel = cpu.solveFront(outline, options, name);
-      const BodyView view = renderBodyView(mannequin().mesh, panel.grid);
+      const BodyView view = renderBodyView(test::mannequin().mesh, panel.grid);
       TensionOptions tensionOptions;
       for (bool back : {false, true}) {
         CAPTURE(name, pixel, back);
@@ -141,10 +117,31 @@ TEST_CASE("tension gpu: every example's panel is tensioned as on the CPU") {
         REQUIRE(b.bridged == a.bridged);
         bridgedPanels += a.stats.bridgedPixels > 0;
         const float dd = largestDifference(panel, a.distance, b.distance);
-        const float dz = largestDifference(panel, a.depth, b.depth);
-        CAPTURE(dd / voxel, dz / voxel);
+        CAPTURE(dd / voxel);
         CHECK(dd <= 0.02f * voxel);
-        CHECK(dz <= 0.02f * voxel);
+        // Depths agree within 0.02 voxel, except where the two paths' float rounding picks a
+        // different depth on the ray that fits the pixel's distance as well (a knife-edge pixel
+        // of the re-solve, e.g. the robe's back at 2.5 mm has one 12 cm apart): there the field
+        // at both depths must give the same distance. At most one inside pixel in 10^4.
+        const ScalarField& frameField = back ? mirrored : field;
+        size_t inside = 0, ambiguous = 0;
+        for (size_t k = 0; k < a.depth.values.size(); ++k) {
+          if (panel.classes[k] == uint8_t(PixelClass::Outside))
+            continue;
+          ++inside;
+          float za = a.depth.values[k], zb = b.depth.values[k];
+          REQUIRE(std::isfinite(za) == std::isfinite(zb));
+          if (!std::isfinite(za) || std::abs(za - zb) <= 0.02f * voxel)
+            continue;
+          glm::vec2 xy = panel.grid.centre(int(k % size_t(panel.grid.width)),
+                                           int(k / size_t(panel.grid.width)));
+          float da = frameField.sample(glm::vec3(xy, za)),
+                db = frameField.sample(glm::vec3(xy, zb));
+          CAPTURE(k, za, zb, da, db);
+          CHECK(std::abs(da - db) <= 0.02f * voxel);
+          ++ambiguous;
+        }
+        CHECK(ambiguous * 10000 <= inside);
       }
     }
   }
