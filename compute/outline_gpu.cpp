@@ -331,23 +331,7 @@ Panel OutlineGpuSolver::solvePanel(const ClosedOutline& outline, const InferredO
   panel.classes = std::move(pixels.classes);
   panel.depth = std::move(depth);
   panel.distance = std::move(distance);
-  const size_t n = inferred.points.size();
-  panel.rim.resize(n);
-  panel.rimDistance.resize(n);
-  for (size_t k = 0; k < n; ++k) {
-    panel.rim[k] = glm::vec3(inferred.points[k]);
-    panel.rimDistance[k] = inferred.points[k].w;
-  }
-  std::vector<SegmentSpan> spans = segmentSpans(outline, name);
-  panel.pieces.resize(spans.size());
-  for (size_t s = 0; s < spans.size(); ++s) {
-    OutlineRimPiece& piece = panel.pieces[s];
-    piece.kind = inferred.classes[s];
-    piece.seam = piece.kind == SegmentClass::Silhouette;
-    piece.open = piece.kind == SegmentClass::Border;
-    piece.begin = spans[s].begin;
-    piece.count = spans[s].count;
-  }
+  setPanelRim(outline, inferred, name, panel);
   stats.totalMs += msSince(totalStart);
   panel.stats = stats;
   return panel;

@@ -194,8 +194,8 @@ const BodyView& OutlineSolver::bodyView(float pixel) {
   return view_;
 }
 
-void OutlineSolver::setRim(const ClosedOutline& outline, const InferredOutline& inferred,
-                           const std::string& name, Panel& panel) {
+void setPanelRim(const ClosedOutline& outline, const InferredOutline& inferred,
+                 const std::string& name, Panel& panel) {
   const size_t n = inferred.points.size();
   panel.rim.resize(n);
   panel.rimDistance.resize(n);
@@ -331,7 +331,7 @@ Panel OutlineSolver::finishPanel(const ClosedOutline& outline, const InferredOut
   panel.classes = std::move(pixels.classes);
   panel.depth = std::move(depth);
   panel.distance = std::move(pixels.distance);
-  setRim(outline, inferred, name, panel);
+  setPanelRim(outline, inferred, name, panel);
   stats.totalMs += msSince(totalStart);
   panel.stats = stats;
   return panel;
@@ -514,7 +514,7 @@ OutlineSolver::solveGarment(const ClosedOutline& frontOutline,
   std::optional<ClosedOutline> back;
   try {
     Panel frontRim;
-    setRim(frontOutline, front.inferred, frontName, frontRim);
+    setPanelRim(frontOutline, front.inferred, frontName, frontRim);
     back = backOutline();
     try {
       const ClosedOutline& outline = back ? *back : frontOutline;
@@ -528,7 +528,8 @@ OutlineSolver::solveGarment(const ClosedOutline& frontOutline,
     frontThread.join();
     if (frontError)
       std::rethrow_exception(frontError);
-    throw; // backOutline()'s error (or setRim's), after the front's, as a serial caller meets it
+    throw; // backOutline()'s error (or setPanelRim's), after the front's, as a serial caller meets
+           // it
   }
   frontThread.join();
   if (frontError)

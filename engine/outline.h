@@ -109,6 +109,11 @@ ClosedOutline closedOutlineOrThrow(const Outline& outline, const std::string& na
 ClosedOutline backViewOutline(const Outline& front, const SketchView& back,
                               const SketchSettings& settings, const std::string& name = "back");
 
+// A panel's rim, rim distances and pieces from its inferred outline (silhouettes are seams,
+// borders open ends). Throws InputError as segmentSpans does; `name` starts the message.
+void setPanelRim(const ClosedOutline& outline, const InferredOutline& inferred,
+                 const std::string& name, Panel& panel);
+
 struct OutlineGarmentScratch; // outline_garment.h: buildOutlineGarment's reused intermediates
 
 // Keeps the body's distance field (built once, the slow part) and its views at the last pixel
@@ -204,9 +209,6 @@ private:
   Panel finishPanel(const ClosedOutline& outline, const InferredOutline& inferred,
                     const ScalarField& field, PendingPanel& pending, const PanelOptions& options,
                     const std::string& name, PanelScratch& scratch);
-  // The panel's rim, rim distances and pieces from its inferred outline.
-  static void setRim(const ClosedOutline& outline, const InferredOutline& inferred,
-                     const std::string& name, Panel& panel);
   // solveFront up to the propagation; solveBack's halves (startBack needs the front's rim,
   // rimDistance and pieces only; joinBack its depth) and its last step: back to the body frame,
   // kept behind the front.
