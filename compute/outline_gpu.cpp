@@ -360,85 +360,19 @@ Panel OutlineGpuSolver::solveBack(const ClosedOutline& frontOutline, const Panel
                                   const std::string& name) {
   const auto start = Clock::now();
   const ClosedOutline& outline = backOutline ? *backOutline : frontOutline;
-  std::vector<SegmentSpan> spans = segmentSpans(outline, name);
-  if (front.rim.size() != frontOutline.points.size())
-    throw InputError(name + ": the front panel has " + std::to_string(front.rim.size()) +
-                     " rim points but its outline " + std::to_string(frontOutline.points.size()));
   PanelStats stats;
   auto t = Clock::now();
   bodyView(options.pixel);
   const BodyView& view = mirroredView_;
   stats.viewMs = msSince(t);
-  t = Clock::now();
-  std::vector<SegmentClass> classes;
-  if (backOutline)
-    classes = classifySegments(outline, view, options.classify);
-  else
-    for (const OutlineRimPiece& piece : front.pieces)
-      classes.push_back(piece.kind);
-  stats.classifyMs = msSince(t);
-
-  t = Clock::now();
-  // The rules of OutlineSolver::solveBack, in the mirrored frame z' = -z (see its comments).
-  InferredOutline inferred = inferOutline(outline, classes, mirroredField_, view, options.infer);
-  const size_t n = outline.points.size();
-  if (!backOutline) {
-    for (size_t index : outline.breakpointIndices)
-      if (!overBody(view, outline.points[index])) {
-        inferred.points[index].z = -front.rim[index].z;
-        inferred.points[index].w = front.rimDistance[index];
-      }
-    for (size_t s = 0; s < spans.size(); ++s) {
-      const size_t first = spans[s].begin, last = (first + spans[s].count - 1) % n;
-      const bool sharedEnds =
-          !overBody(view, outline.points[first]) && !overBody(view, outline.points[last]);
-      if (classes[s] == SegmentClass::Silhouette && !sharedEnds)
-        continue;
-      for (size_t k = 1; k + 1 < spans[s].count; ++k) {
-        size_t index = (first + k) % n;
-        inferred.points[index].w = front.rimDistance[index];
-        if (classes[s] == SegmentClass::Silhouette)
-          inferred.points[index].z = -front.rim[index].z;
-      }
-    }
-  } else {
-    std::vector<size_t> frontSeam;
-    for (const OutlineRimPiece& piece : front.pieces)
-      if (piece.seam)
-        for (size_t k = 0; k < piece.count; ++k)
-          frontSeam.push_back((piece.begin + k) % front.rim.size());
-    for (size_t s = 0; s < spans.size() && !frontSeam.empty(); ++s) {
-      const size_t first = spans[s].begin, last = (first + spans[s].count - 1) % n;
-      if (classes[s] != SegmentClass::Silhouette || overBody(view, outline.points[first]) ||
-          overBody(view, outline.points[last]))
-        continue;
-      for (size_t k = 0; k < spans[s].count; ++k) {
-        size_t index = (spans[s].begin + k) % n, source = frontSeam.front();
-        float best = std::numeric_limits<float>::max();
-        glm::vec2 p = outline.points[index];
-        for (size_t f : frontSeam) {
-          float d2 = glm::dot(glm::vec2(front.rim[f]) - p, glm::vec2(front.rim[f]) - p);
-          if (d2 < best)
-            best = d2, source = f;
-        }
-        inferred.points[index].z = -front.rim[source].z;
-        inferred.points[index].w = front.rimDistance[source];
-      }
-    }
-  }
-  stats.inferMs = msSince(t);
+  // OutlineSolver::solveBack's rules, in the mirrored frame z' = -z.
+  InferredOutline inferred = inferBackOutline(frontOutline, front, backOutline, mirroredField_,
+                                              view, options, name, stats);
   stats.totalMs = msSince(start);
   Panel panel = solvePanel(outline, inferred, true, view, options, name, stats, backTimings_);
-  for (float& z : panel.depth.values)
-    z = -z;
   for (glm::vec3& p : panel.rim)
     p.z = -p.z;
-  const PixelGrid& a = panel.grid;
-  const PixelGrid& b = front.grid;
-  if (a.width == b.width && a.height == b.height && a.origin == b.origin && a.pixel == b.pixel)
-    for (size_t k = 0; k < a.pixelCount(); ++k)
-      if (panel.inside[k] && front.inside[k])
-        panel.depth.values[k] = std::min(panel.depth.values[k], front.depth.values[k]);
+  joinBackDepth(front, panel);
   return panel;
 }
 

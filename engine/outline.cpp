@@ -364,23 +364,16 @@ Panel OutlineSolver::solveFront(const ClosedOutline& outline, const PanelOptions
   return finishPanel(outline, front.inferred, field_, front.pending, options, name, frontScratch_);
 }
 
-OutlineSolver::BackStart OutlineSolver::startBack(const ClosedOutline& frontOutline,
-                                                  const Panel& front,
-                                                  const ClosedOutline* backOutline,
-                                                  const PanelOptions& options,
-                                                  const std::string& name) {
-  const auto start = Clock::now();
+InferredOutline inferBackOutline(const ClosedOutline& frontOutline, const Panel& front,
+                                 const ClosedOutline* backOutline, const ScalarField& mirroredField,
+                                 const BodyView& view, const PanelOptions& options,
+                                 const std::string& name, PanelStats& stats) {
   const ClosedOutline& outline = backOutline ? *backOutline : frontOutline;
   std::vector<SegmentSpan> spans = segmentSpans(outline, name);
   if (front.rim.size() != frontOutline.points.size())
     throw InputError(name + ": the front panel has " + std::to_string(front.rim.size()) +
                      " rim points but its outline " + std::to_string(frontOutline.points.size()));
-  PanelStats stats;
   auto t = Clock::now();
-  bodyView(options.pixel);
-  const BodyView& view = mirroredView_;
-  stats.viewMs = msSince(t);
-  t = Clock::now();
   std::vector<SegmentClass> classes;
   if (backOutline)
     classes = classifySegments(outline, view, options.classify);
@@ -391,9 +384,7 @@ OutlineSolver::BackStart OutlineSolver::startBack(const ClosedOutline& frontOutl
 
   t = Clock::now();
   // Mirrored frame: z' = -z.
-  BackStart back;
-  InferredOutline& inferred = back.inferred;
-  inferred = inferOutline(outline, classes, mirroredField_, view, options.infer);
+  InferredOutline inferred = inferOutline(outline, classes, mirroredField, view, options.infer);
   const size_t n = outline.points.size();
   if (!backOutline) {
     // The same outline. A breakpoint off the body is the point where its ray passes closest to
@@ -449,8 +440,25 @@ OutlineSolver::BackStart OutlineSolver::startBack(const ClosedOutline& frontOutl
     }
   }
   stats.inferMs = msSince(t);
+  return inferred;
+}
+
+OutlineSolver::BackStart OutlineSolver::startBack(const ClosedOutline& frontOutline,
+                                                  const Panel& front,
+                                                  const ClosedOutline* backOutline,
+                                                  const PanelOptions& options,
+                                                  const std::string& name) {
+  const auto start = Clock::now();
+  PanelStats stats;
+  auto t = Clock::now();
+  bodyView(options.pixel);
+  stats.viewMs = msSince(t);
+  BackStart back;
+  back.inferred = inferBackOutline(frontOutline, front, backOutline, mirroredField_, mirroredView_,
+                                   options, name, stats);
   stats.totalMs = msSince(start);
-  back.pending = propagatePanel(inferred, view, options, name, stats, backScratch_.view);
+  back.pending =
+      propagatePanel(back.inferred, mirroredView_, options, name, stats, backScratch_.view);
   return back;
 }
 
@@ -463,7 +471,7 @@ Panel OutlineSolver::finishBack(const ClosedOutline& outline, BackStart& back,
   return panel;
 }
 
-void OutlineSolver::joinBack(const Panel& front, Panel& panel) {
+void joinBackDepth(const Panel& front, Panel& panel) {
   // Back to the body frame (z negated), in one pass with this: where the asked distance is beyond
   // the ray's closest approach to the body both panels take that closest depth: they meet (a
   // pinched, flat double layer, e.g. a poncho hanging between arm and torso). The two searches run
@@ -486,7 +494,7 @@ Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& f
                                const std::string& name) {
   BackStart back = startBack(frontOutline, front, backOutline, options, name);
   Panel panel = finishBack(backOutline ? *backOutline : frontOutline, back, options, name);
-  joinBack(front, panel);
+  joinBackDepth(front, panel);
   return panel;
 }
 
@@ -535,7 +543,7 @@ OutlineSolver::solveGarment(const ClosedOutline& frontOutline,
   if (frontError)
     std::rethrow_exception(frontError);
   if (!backError)
-    joinBack(garment.front, garment.back);
+    joinBackDepth(garment.front, garment.back);
   return garment;
 }
 

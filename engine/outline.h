@@ -109,6 +109,21 @@ ClosedOutline closedOutlineOrThrow(const Outline& outline, const std::string& na
 ClosedOutline backViewOutline(const Outline& front, const SketchView& back,
                               const SketchSettings& settings, const std::string& name = "back");
 
+// The back panel's first steps (OutlineSolver::solveBack's rules, shared with the GPU solver),
+// in the mirrored frame z' = -z: the back outline's segment classes (classified over the
+// mirrored body view for a back outline of its own, else the front panel's) and its inferred
+// outline, which takes the front panel's rim values where the panels share points (see
+// outline.cpp). Adds classifyMs and inferMs to stats. Throws InputError naming `name` when
+// front's rim does not match frontOutline, or as segmentSpans does.
+InferredOutline inferBackOutline(const ClosedOutline& frontOutline, const Panel& front,
+                                 const ClosedOutline* backOutline, const ScalarField& mirroredField,
+                                 const BodyView& mirroredView, const PanelOptions& options,
+                                 const std::string& name, PanelStats& stats);
+
+// The back panel's last step: its depth (solved in the mirrored frame) back to the body frame,
+// kept behind the front's where both panels cover a pixel of the same grid (see outline.cpp).
+void joinBackDepth(const Panel& front, Panel& back);
+
 // A panel's rim, rim distances and pieces from its inferred outline (silhouettes are seams,
 // borders open ends). Throws InputError as segmentSpans does; `name` starts the message.
 void setPanelRim(const ClosedOutline& outline, const InferredOutline& inferred,
@@ -210,8 +225,8 @@ private:
                     const ScalarField& field, PendingPanel& pending, const PanelOptions& options,
                     const std::string& name, PanelScratch& scratch);
   // solveFront up to the propagation; solveBack's halves (startBack needs the front's rim,
-  // rimDistance and pieces only; joinBack its depth) and its last step: back to the body frame,
-  // kept behind the front.
+  // rimDistance and pieces only; joinBackDepth its depth) and its last step: back to the body
+  // frame, kept behind the front.
   FrontStart startFront(const ClosedOutline& outline, const PanelOptions& options,
                         const std::string& name);
   BackStart startBack(const ClosedOutline& frontOutline, const Panel& front,
@@ -219,7 +234,6 @@ private:
                       const std::string& name);
   Panel finishBack(const ClosedOutline& outline, BackStart& back, const PanelOptions& options,
                    const std::string& name);
-  static void joinBack(const Panel& front, Panel& back);
 
   TriangleMesh body_;
   OutlineSolverOptions options_;
