@@ -465,6 +465,29 @@ TEST_CASE("viewer draws a profile garment in its panels and exports it", "[viewe
   CHECK(garments[0].mesh.triangleCount() == viewerTriangles);
 }
 
+TEST_CASE("viewer builds profile layers on the Vulkan path as on the CPU", "[viewer]") {
+  gs::test::TempFolder tmp;
+  json events = json::array();
+  events.push_back({{"type", "key"}, {"key", "n"}, {"mods", {"shift"}}}); // a profile layer
+  profileDrag(events, "body", line(0.45f, 0.03f, 0.82f, 0.01f));
+  profileDrag(events, "arm", line(0.0f, 0.02f, 0.45f, 0.02f));
+  events.push_back(key("e")); // export
+  std::string cpuGlb = tmp.file("cpu.glb"), gpuGlb = tmp.file("gpu.glb");
+  Run cpu = runViewer(tmp, events, "--cpu --export '" + cpuGlb + "'");
+  if (cpu.skipped)
+    return;
+  Run gpu = runViewer(tmp, events, "--gpu --export '" + gpuGlb + "'");
+  INFO(cpu.output);
+  INFO(gpu.output);
+  REQUIRE(cpu.status == 0);
+  REQUIRE(gpu.status == 0);
+  CHECK(gpu.output.find("regeneration on the GPU") != std::string::npos);
+  size_t triangles = lastShownTriangles(cpu.output, "2");
+  CHECK(triangles > 1000);
+  CHECK(lastShownTriangles(gpu.output, "2") == triangles);
+  CHECK(gs::loadBody(gpuGlb).mesh.triangleCount() == gs::loadBody(cpuGlb).mesh.triangleCount());
+}
+
 TEST_CASE("viewer layers an outline skirt and a profile top, saves, reopens and undoes",
           "[viewer]") {
   gs::test::TempFolder tmp;

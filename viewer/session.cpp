@@ -20,6 +20,7 @@
 
 #include "error.h"
 #include "outline_gpu.h"
+#include "profile_gpu.h"
 #include "sdf.h"
 
 namespace gs::viewer {
@@ -51,6 +52,7 @@ Session::Session(Body body, const SessionOptions& options, gpu::Context* ctx)
     if (!ctx)
       throw InputError("viewer: the GPU compute path needs a Vulkan context");
     options_.background = false; // the renderer shares the queue (session.h)
+    ctx_ = ctx;
     GridSpec grid = makeGridSpec(computeBounds(body_.mesh), options_.solver.field);
     ScalarField field = computeSdfCpu(body_.mesh, grid, options_.solver.sdf);
     gpuSolver_ = std::make_unique<gpu::OutlineGpuSolver>(*ctx, body_.mesh, std::move(field),
@@ -582,11 +584,15 @@ void Session::regenerate(Job& job, Result& result) {
     result.profileKey = job.profile->key;
     result.profileLayers = job.profile->layers;
     try {
-      if (!profileSolver_) {
-        const ScalarField& field = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
-        profileSolver_ = std::make_unique<ProfileSolver>(field);
+      if (gpuSolver_) {
+        if (!profileGpuSolver_)
+          profileGpuSolver_ = std::make_unique<gpu::ProfileGpuSolver>(*ctx_, gpuSolver_->field());
+        profileGpuSolver_->build(*axes_, job.profile->design, "profile layers", result.profile);
+      } else {
+        if (!profileSolver_)
+          profileSolver_ = std::make_unique<ProfileSolver>(cpuSolver_->field());
+        profileSolver_->build(*axes_, job.profile->design, "profile layers", result.profile);
       }
-      profileSolver_->build(*axes_, job.profile->design, "profile layers", result.profile);
       result.profileOk = true;
     } catch (const std::exception& e) {
       result.profileError = e.what();

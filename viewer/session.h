@@ -7,8 +7,8 @@
 //   garment is buildOutlineGarment's (engine/outline_garment.h), as in `garmentsketch outline`.
 //   It is fitted to the body only: it neither sees nor avoids the other layers.
 // - the profile layers, in list order (innermost first), are one Design (engine/design.h) built
-//   by ProfileSolver (engine/profile.h) on the session's distance field, as `garmentsketch profile`
-//   builds a design file's garments, so no profile layer cuts into the profile layers beneath it.
+//   by ProfileSolver (engine/profile.h; gpu::ProfileGpuSolver on the GPU path) on the session's
+//   distance field, as `garmentsketch profile` builds a design file's garments, so no profile layer cuts into the profile layers beneath it.
 //   Their drawn strokes go through makeFunctionOfT. Hidden profile layers are still built (hiding
 //   only stops drawing and exporting), so hiding a layer never reshapes the others.
 //
@@ -22,8 +22,7 @@
 // stale layers of the newest document; older requests not started are dropped), and poll()
 // publishes each garment whose layer still has the content it was built from. On the GPU path it
 // runs synchronously in the edit, because the renderer and the compute stages share the Context's
-// one queue, which Vulkan does not let two threads use at once (profile layers are built by the
-// CPU reference on both paths).
+// one queue, which Vulkan does not let two threads use at once.
 //
 // Threads: every member function is called from one thread (the UI's); the worker touches only
 // the solvers and its own job and result slots.
@@ -52,6 +51,7 @@
 namespace gs::gpu {
 class Context;
 class OutlineGpuSolver;
+class ProfileGpuSolver;
 } // namespace gs::gpu
 
 namespace gs::viewer {
@@ -315,6 +315,9 @@ private:
   std::unique_ptr<OutlineSolver> cpuSolver_;
   std::unique_ptr<gpu::OutlineGpuSolver> gpuSolver_;
   std::unique_ptr<ProfileSolver> profileSolver_; // on the outline solver's field; worker's
+  // The GPU path's profile stage (compute/profile_gpu.h), on the same field; made on first use.
+  gpu::Context* ctx_ = nullptr;
+  std::unique_ptr<gpu::ProfileGpuSolver> profileGpuSolver_;
 
   Document doc_;
   std::vector<Document> history_, redo_;
