@@ -39,7 +39,8 @@ fail() {
 
 # Leak checking off for the viewer under AddressSanitizer: see test_viewer.cpp.
 ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0" \
-  "$viewer" --validation --window 640x480 --export "$tmp/skirt.glb" > "$tmp/log" 2>&1 &
+  "$viewer" --validation --window 640x480 --export "$tmp/skirt.glb" \
+  --autosave "$tmp/autosave.json" > "$tmp/log" 2>&1 &
 pid=$!
 wid=""
 for _ in $(seq 1 300); do

@@ -108,11 +108,13 @@ App::App(Session& session, const AppOptions& options)
   resetView();
 }
 
-void App::setSession(Session& session) {
+void App::setSession(Session& session, bool newBody) {
   session_ = &session;
-  bounds_ = computeBounds(session.body().mesh);
   bodyUploaded_ = false;
   garmentVersion_ = ~uint64_t(0);
+  if (!newBody)
+    return;
+  bounds_ = computeBounds(session.body().mesh);
   drawing_ = false;
   stroke_.clear();
   pendingOverwriteKey_ = 0;

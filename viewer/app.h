@@ -63,8 +63,9 @@ public:
   // The drawing mode (outline or profile, unless in orbit) follows the active layer's kind; call
   // after changing the document from outside (an opened session). Drops a stroke in progress.
   void syncMode();
-  // Switches to another session (a new body), resetting the views to it.
-  void setSession(Session& session);
+  // Switches to another session: for a new body the views reset to it and a stroke in progress
+  // is dropped; for the same body (a new voxel) the views, mode and stroke in progress stay.
+  void setSession(Session& session, bool newBody = true);
   // Files dropped on the window (or replayed drops) not yet opened; cleared by the call. Opening
   // them needs a new Session for a body, which main() builds.
   std::vector<std::string> takeDroppedFiles();

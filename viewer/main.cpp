@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <future>
 #include <memory>
 #include <optional>
@@ -185,6 +186,9 @@ struct Loop {
   App* app = nullptr;
   GLFWwindow* window = nullptr;
   bool dirty = true;
+  // Called before a key that writes a file (Ctrl+E export, Ctrl+S and Ctrl+Shift+S save), so
+  // that a distance field still being built is finished and what is written is its garment.
+  std::function<void()> beforeWrite;
 
   glm::vec2 windowSize() const {
     int w = 0, h = 0;
@@ -192,6 +196,10 @@ struct Loop {
     return {float(std::max(w, 1)), float(std::max(h, 1))};
   }
   void handle(const InputEvent& e) {
+    bool writes = e.type == EventType::Key && (e.mods & GLFW_MOD_CONTROL) &&
+                  (e.key == GLFW_KEY_E || e.key == GLFW_KEY_S);
+    if (writes && beforeWrite)
+      beforeWrite();
     app->handle(e, windowSize());
     dirty = true;
   }
@@ -335,7 +343,15 @@ int run(int argc, char** argv) {
   sessionOptions.onResult = [] { glfwPostEmptyEvent(); }; // wakes glfwWaitEvents (thread-safe)
   if (initial)
     sessionOptions.settings = initial->settings;
-  std::unique_ptr<Session> session = openSession(std::move(body), sessionOptions, ctx.get());
+  // A live window on the CPU path opens at once: its first session gets a coarse field (a few
+  // milliseconds), and the field at the asked-for voxel builds on a thread like a voxel change,
+  // with its progress in the status line. Replays and the Vulkan path build it here.
+  constexpr float kStartVoxel = 0.03f;
+  const bool fieldLater = !gpuCompute && !o.replay && o.voxel < kStartVoxel;
+  SessionOptions firstOptions = sessionOptions;
+  if (fieldLater)
+    firstOptions.solver.field.voxel = kStartVoxel;
+  std::unique_ptr<Session> session = openSession(std::move(body), firstOptions, ctx.get());
 
   AppOptions appOptions;
   appOptions.exportPath = o.exportPath;
@@ -375,30 +391,34 @@ int run(int argc, char** argv) {
     app.handle(restore, glm::vec2(float(o.width), float(o.height)));
   }
 
-  // A dropped body replaces the session (a new distance field: the window waits for it) and
-  // keeps the layers; a dropped sketch replaces the active layer's strokes, a dropped session
-  // file the whole document. Faults become messages.
-  // A new body or voxel needs a new Session (a new distance field, seconds at fine voxels). On
-  // the CPU path it is built on a thread while the window goes on drawing and editing the
-  // current one, with its progress in the status line; the layers as they are when it is ready
+  // A dropped body replaces the session (a new distance field) and keeps the layers; a dropped
+  // sketch replaces the active layer's strokes, a dropped session file the whole document. Faults
+  // become messages. A new body or voxel needs a new Session (a new distance field, seconds at fine
+  // voxels). On the CPU path it is built on a thread while the window goes on drawing and editing
+  // the current one, with its progress in the status line; the layers as they are when it is ready
   // move over. The Vulkan compute path builds in place (it shares the renderer's queue), and so
   // do replays (the next event waits for it either way).
   struct PendingSession {
     std::future<std::unique_ptr<Session>> session;
     std::shared_ptr<std::atomic<float>> progress;
     std::string edit; // names the change in the new session's first status ("opened FILE")
+    bool newBody = true;
   };
   std::optional<PendingSession> pending;
-  auto adopt = [&](std::unique_ptr<Session> next, const std::string& edit) {
-    // Every layer and the history move over; the old worker is idle before the session goes.
+  auto adopt = [&](std::unique_ptr<Session> next, const std::string& edit, bool newBody) {
+    // Every layer and the history move over, and the pixel if it was changed meanwhile; the old
+    // worker is idle before the session goes.
+    if (next->pixel() != session->pixel())
+      next->setPixel(session->pixel());
     next->adoptDocument(*session, edit);
-    app.setSession(*next);
+    app.setSession(*next, newBody);
     session = std::move(next);
     std::printf("%s\n", session->status().c_str());
   };
-  auto replaceSession = [&](Body newBody, SessionOptions options, const std::string& edit) {
+  auto replaceSession = [&](Body newBody, SessionOptions options, const std::string& edit,
+                            bool sameBody) {
     if (options.gpuCompute || o.replay) {
-      adopt(openSession(std::move(newBody), options, ctx.get()), edit);
+      adopt(openSession(std::move(newBody), options, ctx.get()), edit, !sameBody);
       return;
     }
     auto progress = std::make_shared<std::atomic<float>>(0.0f);
@@ -410,7 +430,27 @@ int run(int argc, char** argv) {
                                         [options, b = std::move(newBody)]() mutable {
                                           return openSession(std::move(b), options, nullptr);
                                         }),
-                             progress, edit};
+                             progress, edit, !sameBody};
+  };
+
+  if (fieldLater) {
+    char edit[64];
+    std::snprintf(edit, sizeof edit, "voxel %.1f mm", double(o.voxel) * 1e3);
+    std::printf("building the distance field at a %.1f mm voxel...\n", double(o.voxel) * 1e3);
+    replaceSession(session->body(), sessionOptions, edit, true);
+  }
+
+  // Adopts the pending session once it is built (waiting for it).
+  auto finishPending = [&] {
+    if (!pending)
+      return;
+    try {
+      adopt(pending->session.get(), pending->edit, pending->newBody);
+    } catch (const std::exception& e) {
+      std::printf("cannot build the distance field: %s\n", e.what());
+    }
+    pending.reset();
+    app.setBackgroundNote("");
   };
 
   auto openDropped = [&](const std::string& path) {
@@ -436,7 +476,7 @@ int run(int argc, char** argv) {
           return;
         }
         sessionOptions.garment.panel.pixel = session->pixel();
-        replaceSession(loadBody(path), sessionOptions, "opened " + path);
+        replaceSession(loadBody(path), sessionOptions, "opened " + path, false);
       }
     } catch (const std::exception& e) {
       std::printf("cannot open %s: %s\n", path.c_str(), e.what());
@@ -446,7 +486,8 @@ int run(int argc, char** argv) {
   int status = 0;
   {
     Renderer renderer(*ctx, window);
-    Loop loop{&app, window};
+    Loop loop{&app, window, true, {}};
+    loop.beforeWrite = finishPending;
     glfwSetWindowUserPointer(window, &loop);
     installCallbacks(window);
     glm::vec2 origin = app.frontOrigin(loop.windowSize());
@@ -534,18 +575,12 @@ int run(int argc, char** argv) {
         sessionOptions.garment.panel.pixel = session->pixel();
         char edit[64];
         std::snprintf(edit, sizeof edit, "voxel %.1f mm", double(*voxel) * 1e3);
-        replaceSession(session->body(), sessionOptions, edit);
+        replaceSession(session->body(), sessionOptions, edit, true);
         loop.dirty = true;
       }
       if (pending) {
         if (pending->session.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-          try {
-            adopt(pending->session.get(), pending->edit);
-          } catch (const std::exception& e) {
-            std::printf("cannot build the distance field: %s\n", e.what());
-          }
-          pending.reset();
-          app.setBackgroundNote("");
+          finishPending();
         } else {
           char note[96];
           std::snprintf(note, sizeof note, "building the distance field, %.0f%%",
