@@ -8,6 +8,7 @@
 
 #include "body_io.h"
 #include "error.h"
+#include "json_input.h"
 
 namespace gs::viewer {
 namespace {
@@ -80,6 +81,7 @@ int keyFromName(const std::string& name) {
 }
 
 std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string& source) {
+  json_input::checkNesting(text, 64, source); // nlohmann's parser recurses
   json doc = json::parse(text, nullptr, false);
   if (doc.is_discarded() || !doc.is_object())
     throw InputError(source + ": not a JSON object");

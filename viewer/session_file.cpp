@@ -4,13 +4,12 @@
 
 #include <cctype>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "error.h"
 #include "file_util.h"
+#include "json_input.h"
 
 namespace gs::viewer {
 namespace {
@@ -19,6 +18,7 @@ using nlohmann::json;
 
 constexpr const char* kFormat = "garmentsketch-session";
 constexpr size_t kMaxSessionBytes = 64u << 20;
+constexpr int kMaxSessionNesting = 64;
 
 json strokesJson(const std::vector<ProfileStroke>& strokes) {
   json out = json::array();
@@ -95,15 +95,11 @@ json sessionJson(const Session& session, bool inlineFiles) {
   return out;
 }
 
+// The file's text, nested at most kMaxSessionNesting deep (nlohmann's parser recurses).
 std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path + ": cannot open");
-  std::stringstream s;
-  s << in.rdbuf();
-  if (s.str().size() > kMaxSessionBytes)
-    throw InputError(path + ": larger than " + std::to_string(kMaxSessionBytes >> 20) + " MiB");
-  return s.str();
+  std::string text = readTextFile(path, kMaxSessionBytes);
+  json_input::checkNesting(text, kMaxSessionNesting, path);
+  return text;
 }
 
 std::string sessionPathOf(const std::string& path) {
