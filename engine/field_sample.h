@@ -9,18 +9,9 @@
 
 #include <glm/common.hpp>
 
+#include "avx2_clone.h" // GS_AVX2_CLONE, for the kernels that inline this
 #include "grid.h"
 #include "shared/gs_shared.h"
-
-// Compiles a function also for AVX2, chosen at load time (GCC / Clang function multiversioning,
-// glibc ifunc) when the build targets baseline x86-64. AVX2 without FMA runs the same IEEE
-// operations in the same order (no contraction is possible without FMA), so both give the same
-// bits.
-#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__AVX2__)
-#define GS_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
-#else
-#define GS_AVX2_CLONE
-#endif
 
 namespace gs {
 

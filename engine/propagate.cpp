@@ -34,6 +34,7 @@
 #include <string>
 #include <utility>
 
+#include "avx2_clone.h"
 #include "error.h"
 #include "parallel.h"
 #include "shared/gs_shared.h"
@@ -79,16 +80,8 @@ struct Level {
   }
 };
 
-// The row kernels below are also compiled for AVX2 and chosen at load time (GCC / Clang function
-// multiversioning, glibc ifunc) when the build targets baseline x86-64: twice the SSE2 lanes.
-// AVX2 without FMA runs the same IEEE operations in the same order per pixel (no contraction is
-// possible without FMA, and every reduction here is an exact max), so each path gives the same
-// bits, and the GPU comparison tests see the same CPU results on every machine.
-#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__AVX2__)
-#define GS_ROW_KERNEL __attribute__((target_clones("avx2", "default")))
-#else
-#define GS_ROW_KERNEL
-#endif
+// The row kernels below are also compiled for AVX2 (GS_AVX2_CLONE, engine/avx2_clone.h); every
+// reduction here is an exact max, so each version gives the same bits.
 
 size_t rowGrain(int w) {
   return std::max<size_t>(1, size_t(32768) / size_t(std::max(w, 1)));
@@ -166,13 +159,13 @@ sweepRow(const float* __restrict x, const float* __restrict f, const float* __re
   return largest;
 }
 
-GS_ROW_KERNEL uint32_t sweepRowWrite(const float* __restrict x, const float* __restrict f,
+GS_AVX2_CLONE uint32_t sweepRowWrite(const float* __restrict x, const float* __restrict f,
                                      const float* __restrict inv, float damping,
                                      float* __restrict y, size_t begin, size_t end, size_t pw) {
   return sweepRow<true>(x, f, inv, damping, y, begin, end, pw);
 }
 
-GS_ROW_KERNEL uint32_t sweepRowMeasure(const float* __restrict x, const float* __restrict f,
+GS_AVX2_CLONE uint32_t sweepRowMeasure(const float* __restrict x, const float* __restrict f,
                                        const float* __restrict inv, size_t begin, size_t end,
                                        size_t pw) {
   return sweepRow<false>(x, f, inv, 1.0f, nullptr, begin, end, pw);
@@ -244,7 +237,7 @@ void coarsen(const Level& fine, Level& coarse, double finestCount, ThreadTeam& t
 // weight is 1 off Free pixels, whose residuals are never read), so that it vectorises. Columns
 // outside the row's span of in-domain pixels are not written: the caller's buffer must hold
 // finite values there (they are multiplied by 0).
-GS_ROW_KERNEL void residualRow(const Level& level, int j, double* __restrict out) {
+GS_AVX2_CLONE void residualRow(const Level& level, int j, double* __restrict out) {
   const size_t pw = size_t(level.pw);
   const size_t row = level.at(0, j);
   const float* __restrict x = level.x.data() + row;
@@ -265,7 +258,7 @@ GS_ROW_KERNEL void residualRow(const Level& level, int j, double* __restrict out
 // restrictResidual's blocks begin .. end - 1 of a coarse row whose two fine rows are both in the
 // image and whose blocks are all two pixels wide: the general loop there with its edge tests
 // folded away (the same operations in the same order, so the same bits), as a row kernel.
-GS_ROW_KERNEL void restrictFullBlocks(const uint8_t* __restrict c0, const uint8_t* __restrict c1,
+GS_AVX2_CLONE void restrictFullBlocks(const uint8_t* __restrict c0, const uint8_t* __restrict c1,
                                       const double* __restrict r0, const double* __restrict r1,
                                       const uint8_t* __restrict C, float* __restrict X,
                                       float* __restrict F, int begin, int end) {
@@ -338,7 +331,7 @@ void restrictResidual(const Level& fine, Level& coarse, ThreadTeam& team) {
 
 // One fine row of prolong; returns its largest interpolated magnitude. `even` and `odd` are
 // scratch of at least coarse.w floats.
-GS_ROW_KERNEL float prolongRow(const Level& coarse, Level& fine, bool add, size_t jj,
+GS_AVX2_CLONE float prolongRow(const Level& coarse, Level& fine, bool add, size_t jj,
                                float* __restrict even, float* __restrict odd) {
   int j = int(jj);
   int J = j / 2, J2 = (j & 1) ? J + 1 : J - 1;
@@ -643,7 +636,7 @@ namespace {
 
 // One plain Jacobi sweep of a row in double: y = x + damping * (mean of x's neighbours - x) at
 // Free pixels (inverse > 0), y = x elsewhere. Returns the row's largest |y - x|.
-GS_ROW_KERNEL double jacobiRow(const double* __restrict x, const double* __restrict inverse,
+GS_AVX2_CLONE double jacobiRow(const double* __restrict x, const double* __restrict inverse,
                                double damping, double* __restrict y, size_t begin, size_t end,
                                size_t pw) {
   double largest = 0.0;
