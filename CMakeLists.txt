@@ -77,6 +77,12 @@ endif()
 if(GARMENTSKETCH_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# garmentsketch-bench's smoke test (every case at a tiny size; it times nothing).
+if(GARMENTSKETCH_BUILD_TESTS AND GARMENTSKETCH_BUILD_BENCH)
+  add_test(NAME bench COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench_test.sh
+    $<TARGET_FILE:garmentsketch-bench>)
+  set_tests_properties(bench PROPERTIES ENVIRONMENT "VK_LOADER_DEBUG=none")
+endif()
 if(GARMENTSKETCH_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

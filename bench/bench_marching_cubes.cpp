@@ -24,50 +24,27 @@
 namespace gs::bench {
 
 int runMarchingCubesBench(const std::vector<std::string>& args) {
-  std::string bodyFile, jsonFile, device;
-  std::vector<int> sizes = {128, 256, 512};
-  float offset = 0.02f;
-  int runs = 5;
-  bool cpu = true, gpu = true, peer = true, normals = true;
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto next = [&]() -> std::string {
-      if (i + 1 >= args.size())
-        throw InputError(args[i] + " needs a value");
-      return args[++i];
-    };
-    if (args[i] == "--body")
-      bodyFile = next();
-    else if (args[i] == "--sizes")
-      sizes = parseIntList("--sizes", next(), 2, 2048);
-    else if (args[i] == "--offset")
-      offset = std::strtof(next().c_str(), nullptr);
-    else if (args[i] == "--runs")
-      runs = std::max(1, std::atoi(next().c_str()));
-    else if (args[i] == "--json")
-      jsonFile = next();
-    else if (args[i] == "--device")
-      device = next();
-    else if (args[i] == "--no-gpu")
-      gpu = false;
-    else if (args[i] == "--no-cpu")
-      cpu = false;
-    else if (args[i] == "--no-peer")
-      peer = false;
-    else if (args[i] == "--no-normals")
-      normals = false;
-    else if (args[i] == "--help") {
-      std::printf(
-          "garmentsketch-bench marching_cubes [--body FILE] [--sizes 128,256,512] [--offset 0.02]\n"
-          "  [--runs 5] [--json FILE] [--no-gpu] [--no-cpu] [--no-peer] [--no-normals]\n"
-          "  [--device NAME|INDEX]\n"
-          "Extracts the surface --offset metres from the body (default: the mannequin) from its\n"
-          "distance field (sizes = samples along the longest side, margin 0.3 m): CPU, GPU and\n"
-          "VTK's vtkFlyingEdges3D (python3-vtk9) on the same field; medians of --runs after a\n"
-          "warm-up.\n");
-      return 0;
-    } else
-      throw InputError("unknown option '" + args[i] + "'");
+  static const cli::CommandSpec spec = caseSpec(
+      "marching_cubes",
+      "Extracts the surface --offset metres from the body (default: the mannequin) from its\n"
+      "distance field (sizes = samples along the longest side, margin 0.3 m): CPU, GPU and VTK's\n"
+      "vtkFlyingEdges3D (python3-vtk9) on the same field; medians of --runs after a warm-up.",
+      {{"--body", "FILE", "body mesh (.glb, .gltf, .obj); default: the mannequin"},
+       {"--sizes", "N,...", "samples along the longest side (default 128,256,512)"},
+       {"--offset", "M", "distance of the surface from the body, metres (default 0.02)"},
+       {"--no-normals", "", "extract without vertex normals"}},
+      5, "VTK");
+  cli::Args given(spec, args);
+  if (given.helpRequested()) {
+    std::fputs(cli::helpText(spec).c_str(), stdout);
+    return 0;
   }
+  auto [runs, jsonFile, device, cpu, gpu, peer] = caseChoices(given, 5);
+  std::string bodyFile = given.valueOr("--body", "");
+  std::vector<int> sizes =
+      given.intList("--sizes", 2, 2048).value_or(std::vector<int>{128, 256, 512});
+  float offset = given.floatValue("--offset", -1.0f, 1.0f).value_or(0.02f);
+  bool normals = !given.flag("--no-normals");
 
   std::unique_ptr<gpu::Context> context;
   std::unique_ptr<gpu::MarchingCubesGpu> mesher;

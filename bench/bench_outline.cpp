@@ -129,69 +129,46 @@ uint64_t dumpGarment(const OutlineGarment& garment, const std::string& path) {
 
 int runOutlineBench(const std::vector<std::string>& args) {
   std::string examples = std::string(GS_SOURCE_DIR) + "/examples";
-  std::vector<std::string> names = {
-      "skirt", "skirt_added_corners", "pullover", "robe", "poncho", "scarf", "trousers", "dress"};
+  static const cli::CommandSpec spec = caseSpec(
+      "outline",
+      "Regenerates each example garment (front and back, stitched) on the mannequin with the\n"
+      "distance field cached; median of --runs after a warm-up, per stage, on the CPU path and\n"
+      "on the GPU path (any Vulkan device, lavapipe included). At every pixel size, also checks\n"
+      "the first example's front-panel propagation against multigrid run to the float floor\n"
+      "and, at sizes of at least --jacobi-finest-mm, against plain Jacobi run to convergence\n"
+      "(it needs ~8e4 sweeps at 2 mm, ~3e5 at 1 mm: minutes on 2 cores, ~1e6 at 0.5 mm). Goal:\n"
+      "within 1e-3 of the largest distance in at most 100 sweep equivalents. --dump DIR writes\n"
+      "each CPU case's result (mesh, normals, export mesh, panel images) to DIR/NAME_MM.bin,\n"
+      "for bit-for-bit comparison between builds.",
+      {{"--examples", "NAME,...", "examples/NAME.json to run (default: all eight)"},
+       {"--pixels-mm", "MM,...", "pixel sizes, 0.2 to 50 mm (default 4,2,1,0.5)"},
+       {"--no-jacobi", "", "skip the plain Jacobi check"},
+       {"--jacobi-finest-mm", "MM",
+        "plain Jacobi only at pixel sizes of at least this (default 2)"},
+       {"--dump", "DIR", "write each CPU result to DIR for comparison between builds"}},
+      5, "");
+  cli::Args given(spec, args);
+  if (given.helpRequested()) {
+    std::fputs(cli::helpText(spec).c_str(), stdout);
+    return 0;
+  }
+  auto [runs, jsonFile, device, cpu, gpu, peer] = caseChoices(given, 5);
+  (void)peer; // the outline case has no peer
+  std::vector<std::string> names =
+      given.nameList("--examples")
+          .value_or(std::vector<std::string>{"skirt", "skirt_added_corners", "pullover", "robe",
+                                             "poncho", "scarf", "trousers", "dress"});
   std::vector<float> pixels = {0.004f, 0.002f, 0.001f, 0.0005f};
-  int runs = 5;
-  std::string jsonFile, dumpDir;
-  bool jacobi = true, cpu = true, gpu = true;
+  if (auto mm = given.floatList("--pixels-mm", 0.2f, 50.0f)) {
+    pixels.clear();
+    for (float v : *mm)
+      pixels.push_back(v * 0.001f);
+  }
+  std::string dumpDir = given.valueOr("--dump", "");
+  bool jacobi = !given.flag("--no-jacobi");
   // Plain Jacobi runs at pixel sizes >= this: at 2 mm it takes tens of seconds; at 1 mm about
   // 3e5 sweeps, minutes on 2 cores, so that check is asked for with --jacobi-finest-mm 1.
-  float jacobiFinest = 0.002f;
-  std::string device;
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto next = [&]() -> std::string {
-      if (i + 1 >= args.size())
-        throw InputError(args[i] + " needs a value");
-      return args[++i];
-    };
-    if (args[i] == "--examples") {
-      names.clear();
-      std::stringstream s(next());
-      for (std::string item; std::getline(s, item, ',');)
-        names.push_back(item);
-    } else if (args[i] == "--pixels-mm") {
-      pixels.clear();
-      std::stringstream s(next());
-      for (std::string item; std::getline(s, item, ',');)
-        pixels.push_back(float(std::atof(item.c_str())) * 0.001f);
-    } else if (args[i] == "--runs") {
-      runs = std::max(1, std::atoi(next().c_str()));
-    } else if (args[i] == "--json") {
-      jsonFile = next();
-    } else if (args[i] == "--dump") {
-      dumpDir = next();
-    } else if (args[i] == "--no-jacobi") {
-      jacobi = false;
-    } else if (args[i] == "--jacobi-finest-mm") {
-      jacobiFinest = float(std::atof(next().c_str())) * 0.001f;
-    } else if (args[i] == "--no-gpu") {
-      gpu = false;
-    } else if (args[i] == "--no-cpu") {
-      cpu = false;
-    } else if (args[i] == "--device") {
-      device = next();
-    } else if (args[i] == "--help") {
-      std::printf(
-          "garmentsketch-bench outline [--examples skirt,dress,...] [--pixels-mm 4,2,1,0.5]\n"
-          "  [--runs 5] [--json FILE] [--no-jacobi] [--jacobi-finest-mm 2] [--no-gpu] [--no-cpu]\n"
-          "  [--device NAME|INDEX] [--dump DIR]\n"
-          "Regenerates each example garment (front and back, stitched) on the mannequin\n"
-          "with the distance field cached; median of --runs after a warm-up, per stage,\n"
-          "on the CPU path and on the GPU path (any Vulkan device, lavapipe included).\n"
-          "At every pixel size, also checks the first example's front-panel propagation\n"
-          "against multigrid run to the float floor and, at sizes of at least\n"
-          "--jacobi-finest-mm (default 2; plain Jacobi needs ~8e4 sweeps at 2 mm, ~3e5 at\n"
-          "1 mm: minutes on 2 cores, ~1e6 at 0.5 mm),\n"
-          "against plain Jacobi run to convergence. Goal: within 1e-3 of the largest\n"
-          "distance in at most 100 sweep equivalents.\n"
-          "--dump DIR writes each CPU case's result (mesh, normals, export mesh, panel\n"
-          "images) to DIR/NAME_MM.bin, for bit-for-bit comparison between builds.\n");
-      return 0;
-    } else {
-      throw InputError("unknown option '" + args[i] + "'");
-    }
-  }
+  float jacobiFinest = given.floatValue("--jacobi-finest-mm", 0.2f, 50.0f).value_or(2.0f) * 0.001f;
   Body body = buildMannequin();
   double fieldStart = nowMs();
   OutlineSolverOptions solverOptions;

@@ -56,65 +56,38 @@ struct StageFigures {
 } // namespace
 
 int runProfileBench(const std::vector<std::string>& args) {
-  std::string bodyFile, jsonFile, device;
-  std::vector<std::string> names = {"long_sleeved_shirt", "t_shirt", "tank_top", "shorts",
-                                    "trousers",           "dress",   "robe",     "layered_outfit"};
-  std::vector<float> voxels = {0.02f, 0.01f, 0.005f, 0.0025f};
-  int runs = 3;
-  bool cpu = true, gpu = true, peer = true, compareFull = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto next = [&]() -> std::string {
-      if (i + 1 >= args.size())
-        throw InputError(args[i] + " needs a value");
-      return args[++i];
-    };
-    if (args[i] == "--body") {
-      bodyFile = next();
-    } else if (args[i] == "--examples") {
-      names.clear();
-      std::stringstream s(next());
-      for (std::string item; std::getline(s, item, ',');)
-        names.push_back(item);
-    } else if (args[i] == "--voxels-mm") {
-      voxels.clear();
-      std::stringstream s(next());
-      for (std::string item; std::getline(s, item, ',');) {
-        float mm = std::strtof(item.c_str(), nullptr);
-        if (!(mm >= 2.5f && mm <= 100.0f))
-          throw InputError("--voxels-mm: '" + item + "' is not a voxel in [2.5, 100] mm");
-        voxels.push_back(mm * 0.001f);
-      }
-    } else if (args[i] == "--runs") {
-      runs = std::max(1, std::atoi(next().c_str()));
-    } else if (args[i] == "--json") {
-      jsonFile = next();
-    } else if (args[i] == "--device") {
-      device = next();
-    } else if (args[i] == "--no-gpu") {
-      gpu = false;
-    } else if (args[i] == "--no-cpu") {
-      cpu = false;
-    } else if (args[i] == "--no-peer") {
-      peer = false;
-    } else if (args[i] == "--full-grid") {
-      compareFull = true;
-    } else if (args[i] == "--help") {
-      std::printf(
-          "garmentsketch-bench profile [--body FILE] [--examples long_sleeved_shirt,dress,...]\n"
-          "  [--voxels-mm 20,10,5,2.5] [--runs 3] [--json FILE] [--no-gpu] [--no-cpu]\n"
-          "  [--no-peer] [--full-grid] [--device NAME|INDEX]\n"
-          "Regenerates each profile example (examples/profile/NAME.json, or a path to a design)\n"
-          "on the body (default: the mannequin) with its distance field cached, one field per\n"
-          "voxel size for all examples; median of --runs after a warm-up, per stage, on the CPU\n"
-          "and GPU paths, and VTK's vtkFlyingEdges3D (python3-vtk9) on the same garment fields.\n"
-          "--full-grid also runs both paths without the work bound (ProfileOptions::bound =\n"
-          "false: every node evaluated, the whole grid marched), back to back with the bounded\n"
-          "runs, and checks that the garments are the same.\n");
-      return 0;
-    } else {
-      throw InputError("unknown option '" + args[i] + "'");
-    }
+  static const cli::CommandSpec spec = caseSpec(
+      "profile",
+      "Regenerates each profile example (examples/profile/NAME.json, or a path to a design) on\n"
+      "the body (default: the mannequin) with its distance field cached, one field per voxel\n"
+      "size for all examples; median of --runs after a warm-up, per stage, on the CPU and GPU\n"
+      "paths, and VTK's vtkFlyingEdges3D (python3-vtk9) on the same garment fields. --full-grid\n"
+      "also runs both paths without the work bound (ProfileOptions::bound = false: every node\n"
+      "evaluated, the whole grid marched), back to back with the bounded runs, and checks that\n"
+      "the garments are the same.",
+      {{"--body", "FILE", "body mesh (.glb, .gltf, .obj); default: the mannequin"},
+       {"--examples", "NAME,...", "examples or design files (default: every example)"},
+       {"--voxels-mm", "MM,...", "voxel sizes, 2.5 to 100 mm (default 20,10,5,2.5)"},
+       {"--full-grid", "", "also run without the work bound and compare"}},
+      3, "VTK");
+  cli::Args given(spec, args);
+  if (given.helpRequested()) {
+    std::fputs(cli::helpText(spec).c_str(), stdout);
+    return 0;
   }
+  auto [runs, jsonFile, device, cpu, gpu, peer] = caseChoices(given, 3);
+  std::string bodyFile = given.valueOr("--body", "");
+  std::vector<std::string> names =
+      given.nameList("--examples")
+          .value_or(std::vector<std::string>{"long_sleeved_shirt", "t_shirt", "tank_top", "shorts",
+                                             "trousers", "dress", "robe", "layered_outfit"});
+  std::vector<float> voxels = {0.02f, 0.01f, 0.005f, 0.0025f};
+  if (auto mm = given.floatList("--voxels-mm", 2.5f, 100.0f)) {
+    voxels.clear();
+    for (float v : *mm)
+      voxels.push_back(v * 0.001f);
+  }
+  bool compareFull = given.flag("--full-grid");
 
   std::unique_ptr<gpu::Context> context;
   if (gpu)

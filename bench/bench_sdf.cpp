@@ -89,51 +89,31 @@ void printLastRow(const Report& report) {
 } // namespace
 
 int runSdfBench(const std::vector<std::string>& args) {
-  std::vector<std::string> bodyFiles;
-  std::vector<int> sizes = {64, 128, 256, 512};
-  int runs = 5;
-  size_t accuracySamples = 10000;
-  std::string jsonFile, device;
-  bool cpu = true, gpu = true, peer = true;
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto next = [&]() -> std::string {
-      if (i + 1 >= args.size())
-        throw InputError(args[i] + " needs a value");
-      return args[++i];
-    };
-    if (args[i] == "--body")
-      bodyFiles.push_back(next());
-    else if (args[i] == "--sizes")
-      sizes = parseIntList("--sizes", next(), 2, 2048);
-    else if (args[i] == "--runs")
-      runs = std::max(1, std::atoi(next().c_str()));
-    else if (args[i] == "--json")
-      jsonFile = next();
-    else if (args[i] == "--device")
-      device = next();
-    else if (args[i] == "--accuracy-samples")
-      accuracySamples = size_t(std::max(0, std::atoi(next().c_str())));
-    else if (args[i] == "--no-gpu")
-      gpu = false;
-    else if (args[i] == "--no-cpu")
-      cpu = false;
-    else if (args[i] == "--no-peer")
-      peer = false;
-    else if (args[i] == "--help") {
-      std::printf(
-          "garmentsketch-bench sdf [--body FILE]... [--sizes 64,128,256,512] [--runs 5]\n"
-          "  [--json FILE] [--no-gpu] [--no-cpu] [--no-peer] [--device NAME|INDEX]\n"
-          "  [--accuracy-samples N (default 10000, 0 = skip)]\n"
-          "Times the CPU and GPU distance fields on the mannequin and each --body at each\n"
-          "size (samples along the longest side, margin 0.3 m): median of --runs after a\n"
-          "warm-up. Accuracy against brute-force exact distances at random nodes. The peer\n"
-          "is OpenVDB's wide-band meshToVolume plus a dense copy (bench/peers/\n"
-          "openvdb_sdf.py, Debian's python3-openvdb) on the same mesh and grid, its band\n"
-          "as wide as the margin; 'openvdb/x' is its time over each path's.\n");
-      return 0;
-    } else
-      throw InputError("unknown option '" + args[i] + "'");
+  static const cli::CommandSpec spec = caseSpec(
+      "sdf",
+      "Times the CPU and GPU distance fields on the mannequin and each --body at each size\n"
+      "(samples along the longest side, margin 0.3 m): median of --runs after a warm-up.\n"
+      "Accuracy against brute-force exact distances at random nodes. The peer is OpenVDB's\n"
+      "wide-band meshToVolume plus a dense copy (bench/peers/openvdb_sdf.py, Debian's\n"
+      "python3-openvdb) on the same mesh and grid, its band as wide as the margin; 'openvdb/x'\n"
+      "is its time over each path's.",
+      {{"--body", "FILE", "another body (.glb, .gltf, .obj) after the mannequin", true},
+       {"--sizes", "N,...", "samples along the longest side (default 64,128,256,512)"},
+       {"--accuracy-samples", "N",
+        "random nodes checked against exact distances (default "
+        "10000; 0 skips the check)"}},
+      5, "OpenVDB");
+  cli::Args given(spec, args);
+  if (given.helpRequested()) {
+    std::fputs(cli::helpText(spec).c_str(), stdout);
+    return 0;
   }
+  auto [runs, jsonFile, device, cpu, gpu, peer] = caseChoices(given, 5);
+  std::vector<std::string> bodyFiles = given.values("--body");
+  std::vector<int> sizes =
+      given.intList("--sizes", 2, 2048).value_or(std::vector<int>{64, 128, 256, 512});
+  size_t accuracySamples =
+      size_t(given.intValue("--accuracy-samples", 0, 100000000).value_or(10000));
 
   std::unique_ptr<gpu::Context> context;
   std::unique_ptr<gpu::SdfGpuSolver> solver;

@@ -61,21 +61,29 @@ std::unique_ptr<gpu::Context> openBenchContext(const std::string& device) {
   return context;
 }
 
-std::vector<int> parseIntList(const std::string& option, const std::string& text, int lo, int hi) {
-  std::vector<int> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    char* end = nullptr;
-    long v = std::strtol(item.c_str(), &end, 10);
-    if (item.empty() || *end || v < lo || v > hi)
-      throw InputError(option + ": '" + item + "' is not a whole number in [" + std::to_string(lo) +
-                       ", " + std::to_string(hi) + "]");
-    values.push_back(int(v));
-  }
-  if (values.empty())
-    throw InputError(option + ": no values given");
-  return values;
+cli::CommandSpec caseSpec(std::string name, std::string summary, std::vector<cli::OptionSpec> own,
+                          int defaultRuns, const std::string& peer) {
+  own.push_back(
+      {"--runs", "N",
+       "timed runs per case, after a warm-up (default " + std::to_string(defaultRuns) + ")"});
+  own.push_back({"--json", "FILE", "also write the figures as JSON"});
+  own.push_back({"--no-gpu", "", "skip the GPU path"});
+  own.push_back({"--no-cpu", "", "skip the CPU path"});
+  if (!peer.empty())
+    own.push_back({"--no-peer", "", "skip " + peer});
+  own.push_back({"--device", "NAME|INDEX", "the Vulkan device to time (default: the first)"});
+  return {std::move(name), std::move(summary), std::move(own), "garmentsketch-bench"};
+}
+
+CaseChoices caseChoices(const cli::Args& given, int defaultRuns) {
+  CaseChoices c;
+  c.runs = given.intValue("--runs", 1, 1000).value_or(defaultRuns);
+  c.jsonFile = given.valueOr("--json", "");
+  c.device = given.valueOr("--device", "");
+  c.cpu = !given.flag("--no-cpu");
+  c.gpu = !given.flag("--no-gpu");
+  c.peer = !given.flag("--no-peer");
+  return c;
 }
 
 namespace {

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "args.h"
 #include "grid.h"
 #include "mesh.h"
 #include "vk_context.h"
@@ -42,13 +43,23 @@ struct Report {
 
 std::string fixed(double v, int decimals);
 
+// A timing case's command line (cli/args/args.h): its own options, then those every timing case
+// shares: --runs N (default `defaultRuns`), --json FILE, --no-gpu, --no-cpu, --no-peer (only
+// when `peer` names the case's peer) and --device NAME|INDEX.
+cli::CommandSpec caseSpec(std::string name, std::string summary, std::vector<cli::OptionSpec> own,
+                          int defaultRuns, const std::string& peer);
+// The shared options' values.
+struct CaseChoices {
+  int runs = 5;
+  std::string jsonFile, device; // empty: none, the first device
+  bool cpu = true, gpu = true, peer = true;
+};
+CaseChoices caseChoices(const cli::Args& given, int defaultRuns);
+
 // The Vulkan device the bench times the GPU path on (any device, software ones included, since
 // the bench compares paths rather than picks one), and a line saying which; or null after a line
 // saying why the GPU path is skipped. `device` is a name substring or index, empty for the first.
 std::unique_ptr<gpu::Context> openBenchContext(const std::string& device);
-
-// A comma-separated list of integers, each in [lo, hi]; throws InputError naming `option`.
-std::vector<int> parseIntList(const std::string& option, const std::string& text, int lo, int hi);
 
 // VTK's vtkFlyingEdges3D (bench/peers/flying_edges.py, run with Debian's /usr/bin/python3, which
 // has python3-vtk9) on `field` written as NRRD to a temporary file: the median of `runs` after a

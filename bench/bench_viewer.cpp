@@ -63,68 +63,52 @@ std::vector<EditFigures> parseMeasures(const std::string& output) {
   return edits;
 }
 
-std::vector<std::string> splitList(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ','))
-    if (!item.empty())
-      items.push_back(item);
-  return items;
-}
-
 } // namespace
 
 int runViewerBench(const std::vector<std::string>& args) {
-  std::vector<std::string> examples = {"skirt"};
-  std::vector<double> pixelsMm = {1.0};
-  int edits = 5;
-  std::string jsonFile, path, window = "800x600";
-#ifdef GS_VIEWER_EXE
-  std::string viewer = GS_VIEWER_EXE;
-#else
-  std::string viewer;
-#endif
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto next = [&]() -> std::string {
-      if (i + 1 >= args.size())
-        throw InputError(args[i] + " needs a value");
-      return args[++i];
-    };
-    if (args[i] == "--examples")
-      examples = splitList(next());
-    else if (args[i] == "--pixels-mm") {
-      pixelsMm.clear();
-      for (const std::string& item : splitList(next())) {
-        char* end = nullptr;
-        double v = std::strtod(item.c_str(), &end);
-        if (*end || !(v >= 0.2 && v <= 50.0))
-          throw InputError("--pixels-mm: '" + item + "' is not a pixel size in [0.2, 50] mm");
-        pixelsMm.push_back(v);
-      }
-    } else if (args[i] == "--edits")
-      edits = parseIntList("--edits", next(), 1, 100).front();
-    else if (args[i] == "--json")
-      jsonFile = next();
-    else if (args[i] == "--viewer")
-      viewer = next();
-    else if (args[i] == "--window")
-      window = next();
-    else if (args[i] == "--cpu" || args[i] == "--gpu")
-      path = args[i];
-    else if (args[i] == "--help") {
-      std::printf(
-          "garmentsketch-bench viewer [--examples skirt,...] [--pixels-mm 1,...] [--edits 5]\n"
-          "  [--window 800x600] [--cpu | --gpu] [--viewer PATH] [--json FILE]\n"
-          "Runs garmentsketch-viewer under xvfb-run (Debian's xvfb) on each example's strokes as\n"
-          "mouse drags, then --edits undo/redo pairs, with --replay --measure: per regenerating\n"
-          "edit, the latency from the edit to the first frame showing its garment and the frame\n"
-          "rate while it regenerates. Medians over the edits; the worst latency and frame\n"
-          "interval too. The viewer's default path unless --cpu or --gpu.\n");
-      return 0;
-    } else
-      throw InputError("unknown option '" + args[i] + "'");
+  static const cli::CommandSpec spec{
+      "viewer",
+      "Runs garmentsketch-viewer under xvfb-run (Debian's xvfb) on each example's strokes as\n"
+      "mouse drags, then --edits undo/redo pairs, with --replay --measure: per regenerating\n"
+      "edit, the latency from the edit to the first frame showing its garment and the frame\n"
+      "rate while it regenerates. Medians over the edits; the worst latency and frame interval\n"
+      "too. The viewer's default path unless --cpu or --gpu.",
+      {{"--examples", "NAME,...", "outline examples to draw (default skirt)"},
+       {"--pixels-mm", "MM,...", "pixel sizes, 0.2 to 50 mm (default 1)"},
+       {"--edits", "N", "undo/redo pairs after the drawing, 1 to 100 (default 5)"},
+       {"--window", "WxH", "window size (default 800x600)"},
+       {"--cpu", "", "regenerate on the CPU path"},
+       {"--gpu", "", "regenerate on the Vulkan path"},
+       {"--viewer", "PATH", "the viewer binary (default: the one built with the bench)"},
+       {"--json", "FILE", "also write the figures as JSON"}},
+      "garmentsketch-bench"};
+  cli::Args given(spec, args);
+  if (given.helpRequested()) {
+    std::fputs(cli::helpText(spec).c_str(), stdout);
+    return 0;
   }
+  std::vector<std::string> examples =
+      given.nameList("--examples").value_or(std::vector<std::string>{"skirt"});
+  std::vector<double> pixelsMm;
+  for (float mm : given.floatList("--pixels-mm", 0.2f, 50.0f).value_or(std::vector<float>{1.0f}))
+    pixelsMm.push_back(double(mm));
+  int edits = given.intValue("--edits", 1, 100).value_or(5);
+  std::string jsonFile = given.valueOr("--json", ""), window = given.valueOr("--window", "800x600");
+  {
+    int w = 0, h = 0;
+    char tail = 0;
+    if (std::sscanf(window.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 64 || h < 64 ||
+        w > 8192 || h > 8192)
+      throw cli::UsageError("viewer: --window: '" + window + "' is not WIDTHxHEIGHT (64 to 8192)");
+  }
+  if (given.flag("--cpu") && given.flag("--gpu"))
+    throw cli::UsageError("viewer: --cpu and --gpu exclude each other");
+  std::string path = given.flag("--cpu") ? "--cpu" : (given.flag("--gpu") ? "--gpu" : "");
+#ifdef GS_VIEWER_EXE
+  std::string viewer = given.valueOr("--viewer", GS_VIEWER_EXE);
+#else
+  std::string viewer = given.valueOr("--viewer", "");
+#endif
   if (viewer.empty())
     throw InputError("garmentsketch-viewer was not built (GLFW not found); give --viewer PATH");
   if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0)

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "args.h"
 #include "bench_marching_cubes.h"
 #include "bench_outline.h"
 #include "bench_profile.h"
@@ -41,6 +42,9 @@ int main(int argc, char** argv) {
     if (name == "viewer")
       return gs::bench::runViewerBench(args);
     std::fprintf(stderr, "garmentsketch-bench: unknown case '%s'\n%s", name.c_str(), usage);
+    return 2;
+  } catch (const gs::cli::UsageError& e) {
+    std::fprintf(stderr, "garmentsketch-bench %s\n", e.what());
     return 2;
   } catch (const gs::InputError& e) {
     std::fprintf(stderr, "garmentsketch-bench %s: %s\n", name.c_str(), e.what());

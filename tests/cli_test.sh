@@ -5,27 +5,7 @@
 set -u
 exe=$1
 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-
-# expect CODE PATTERN -- command...: runs it, checks the exit code and that stdout+stderr match.
-expect() {
-  local code=$1 pattern=$2
-  shift 3
-  local out
-  out=$("$@" 2>&1)
-  local rc=$?
-  if [ "$rc" -eq "$code" ] && grep -qE -- "$pattern" <<<"$out"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $* -> exit $rc (want $code), output:"
-    echo "$out" | head -20
-    echo "  (wanted /$pattern/)"
-  fi
-}
+. "$(dirname "$0")/expect.sh"
 
 expect 2 "usage: garmentsketch" -- "$exe"
 expect 0 "commands:" -- "$exe" --help
