@@ -40,7 +40,10 @@
 //    summed: 5 or 6 inside, 0 or 1 outside. A ray that leaves through a hole is wrong along part
 //    of its line only, so one dissenting direction is outvoted; where two to four directions
 //    dissent (near holes or open borders) the exact generalized winding number decides
-//    (Jacobson et al. 2013, solid angles by Van Oosterom and Strackee 1983).
+//    (Jacobson et al. 2013, solid angles by Van Oosterom and Strackee 1983). A mesh whose every
+//    edge has one triangle on each side, wound opposite ways (closed and consistently oriented,
+//    as the built-in mannequin and the MakeHuman bodies are), has the same winding number along
+//    every axis from either end, so there the x lines alone give the six votes' result.
 //
 // Error bound: every stored distance is the distance to a point of a real triangle (see
 // PreparedTriangle), so no node is below the exact distance by more than float rounding, and
@@ -920,6 +923,32 @@ VertexStars buildVertexStars(const TriangleMesh& mesh, const std::vector<uint32_
   return stars;
 }
 
+// Whether every edge of the welded mesh has exactly one triangle on each side, the two wound
+// opposite ways (closed, manifold at its edges, consistently oriented). Then the signed crossings
+// of every line add up to zero and the winding number at a node is the same seen along any axis
+// from either end, so one axis of the sign stage gives what all six votes give. Per vertex: the
+// corners following it in its triangles must be those preceding it, each once.
+bool closedAndOriented(const VertexStars& stars) {
+  std::vector<uint32_t> next, prev;
+  for (size_t v = 0; v + 1 < stars.offsets.size(); ++v) {
+    next.clear();
+    prev.clear();
+    for (uint32_t s = stars.offsets[v]; s < stars.offsets[v + 1]; ++s) {
+      const uint32_t* c = &stars.corners[3 * size_t(stars.triangles[s])];
+      if (c[0] == c[1] || c[1] == c[2] || c[2] == c[0])
+        return false; // welded to a sliver with a repeated corner
+      int k = c[0] == v ? 0 : (c[1] == v ? 1 : 2);
+      next.push_back(c[(k + 1) % 3]);
+      prev.push_back(c[(k + 2) % 3]);
+    }
+    std::sort(next.begin(), next.end());
+    std::sort(prev.begin(), prev.end());
+    if (next != prev || std::adjacent_find(next.begin(), next.end()) != next.end())
+      return false;
+  }
+  return true;
+}
+
 // The triangles sharing a vertex with each triangle, itself left out, each listed once in the
 // order of the vertex stars (so a walk over them picks the same triangle as one over the stars),
 // and each list padded to a multiple of four by repeating its last entry (a repeat never wins a
@@ -1233,8 +1262,9 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
     }
     report(0.2f + 0.5f * float(r + 1) / float(rounds));
   }
+  VertexStars stars = buildVertexStars(mesh, order);
   if (options.refineVoxels > options.bandVoxels) {
-    TriangleRings rings = buildTriangleRings(buildVertexStars(mesh, order));
+    TriangleRings rings = buildTriangleRings(stars);
     refineNearSurface(prepared, rings, lat, options.bandVoxels * lat.h,
                       options.refineVoxels * lat.h, threads, dist, nearest.data());
   }
@@ -1244,11 +1274,15 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   // ones): the triangle indices' bytes hold the per-node crossing deltas, and the pass stamps
   // become the vote counts.
   Clock::time_point signStart = Clock::now();
+  // A closed, consistently oriented mesh needs the x lines only (their prefix sums run along
+  // memory): their two votes agree, and equal the other axes'.
+  const bool oneAxis = closedAndOriented(stars);
+  const int axes = oneAxis ? 1 : 3;
   uint8_t* delta = reinterpret_cast<uint8_t*>(nearest.data());
   uint8_t* votes = changed.data();
   clearBytes(votes, lat.count, threads);
   glm::ivec3 dims = grid.dims;
-  for (int w = 0; w < 3; ++w) {
+  for (int w = 0; w < axes; ++w) {
     RayAxes ax{w, w == 0 ? 1 : 0, w == 2 ? 1 : 2};
     int nu = dims[ax.u], nv = dims[ax.v], nw = dims[ax.w];
     clearBytes(delta, lat.count, threads);
@@ -1279,19 +1313,19 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
         }
       });
     }
-    report(0.7f + 0.1f * float(w + 1));
+    report(0.7f + 0.3f * float(w + 1) / float(axes + 1));
   }
   nearest.clear();
   nearest.shrink_to_fit();
   // Finalise: majority where at least five of six directions agree, the exact winding number
-  // where two or more dissent.
+  // where two or more dissent (both votes of the one axis, for a closed oriented mesh).
   parallelFor(size_t(lat.ny) * size_t(lat.nz), 16, threads, [&](size_t line) {
     int j = int(line % size_t(lat.ny)), k = int(line / size_t(lat.ny));
     size_t row = line * size_t(lat.nx);
     for (int i = 0; i < lat.nx; ++i) {
       uint8_t v = votes[row + size_t(i)];
-      bool inside = v >= 5;
-      if (v >= 2 && v <= 4)
+      bool inside = oneAxis ? v == 2 : v >= 5;
+      if (!oneAxis && v >= 2 && v <= 4)
         inside = windingNumberOf(tris, grid.position(i, j, k)) > 0.5;
       if (inside)
         dist[row + size_t(i)] = -dist[row + size_t(i)];

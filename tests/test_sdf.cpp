@@ -244,6 +244,41 @@ TEST_CASE("sdf: a small hole does not flip the inside", "[sdf]") {
   CHECK(wrong == 0);
 }
 
+TEST_CASE("sdf: a closed mesh with one triangle wound the wrong way keeps its inside", "[sdf]") {
+  // A closed, consistently oriented mesh takes its sign from one axis of lines (sdf.cpp, sign
+  // stage); one flipped triangle breaks the orientation, and the lines through it would count
+  // the wrong winding, so the six-direction vote must decide again.
+  glm::vec3 centre(0.0f);
+  float radius = 0.35f;
+  TriangleMesh sphere = makeIcosphere(centre, radius, 3);
+  GridSpec grid = cubeGrid(40, -0.5f, 0.5f);
+  // The triangle nearest the +x pole: the x lines through it are the ones the one-axis rule uses.
+  size_t flipped = 0;
+  float best = 1e9f;
+  for (size_t t = 0; t < sphere.indices.size(); t += 3) {
+    glm::vec3 c = (sphere.positions[sphere.indices[t]] + sphere.positions[sphere.indices[t + 1]] +
+                   sphere.positions[sphere.indices[t + 2]]) /
+                  3.0f;
+    if (float d = glm::length(c - glm::vec3(radius, 0.0f, 0.0f)); d < best) {
+      best = d;
+      flipped = t;
+    }
+  }
+  std::swap(sphere.indices[flipped + 1], sphere.indices[flipped + 2]);
+  ScalarField field = computeSdfCpu(sphere, grid);
+  size_t wrong = 0;
+  for (int k = 0; k < grid.dims.z; ++k)
+    for (int j = 0; j < grid.dims.y; ++j)
+      for (int i = 0; i < grid.dims.x; ++i) {
+        float r = glm::length(grid.position(i, j, k) - centre);
+        if (r < radius - 2.0f * grid.voxel && field.at(i, j, k) >= 0.0f)
+          ++wrong;
+        if (r > radius + 2.0f * grid.voxel && field.at(i, j, k) <= 0.0f)
+          ++wrong;
+      }
+  CHECK(wrong == 0);
+}
+
 TEST_CASE("sdf: overlapping shells are inside where either shell is", "[sdf]") {
   // Two closed boxes that overlap: the winding number is 2 in the overlap, which must still
   // count as inside. Outside both, the distance is the union's; inside, the faces of each box
