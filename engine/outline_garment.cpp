@@ -245,13 +245,12 @@ PanelRim panelRim(const Panel& panel) {
 
 namespace {
 
-// One vertex of pushOutOfBody; returns whether it was closer than minGap. `d` is left as the
-// field's sample at the final p (the loop below samples after each move).
-[[gnu::always_inline]] inline bool pushOut(const ScalarField& field, glm::vec3& p, float minGap,
-                                           float h, float& d) {
-  d = sampleFieldInline(field, p);
-  if (d >= minGap)
-    return false;
+// pushOut's moves, for a vertex p closer than minGap (d, its sample): the rare case, kept out of
+// line so that the common one (a single sample) stays small enough for the field sample's set-up
+// to be inlined into the AVX2 kernel (out of line, the baseline build's float floor costs dozens
+// of instructions per vertex).
+[[gnu::noinline]] void pushOutSteps(const ScalarField& field, glm::vec3& p, float minGap, float h,
+                                    float& d) {
   for (int step = 0; step < 4 && d < minGap; ++step) {
     glm::vec3 g(sampleFieldInline(field, p + glm::vec3(h, 0, 0)) -
                     sampleFieldInline(field, p - glm::vec3(h, 0, 0)),
@@ -265,6 +264,16 @@ namespace {
     p += (minGap - d + 1e-4f * field.grid.voxel) * (g / length);
     d = sampleFieldInline(field, p);
   }
+}
+
+// One vertex of pushOutOfBody; returns whether it was closer than minGap. `d` is left as the
+// field's sample at the final p (pushOutSteps samples after each move).
+[[gnu::always_inline]] inline bool pushOut(const ScalarField& field, glm::vec3& p, float minGap,
+                                           float h, float& d) {
+  d = sampleFieldInline(field, p);
+  if (d >= minGap)
+    return false;
+  pushOutSteps(field, p, minGap, h, d);
   return true;
 }
 

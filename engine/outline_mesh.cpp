@@ -622,20 +622,32 @@ void buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelRim& r
   auto kept = [&](int i, int j) {
     return i >= 0 && j >= 0 && i < cellsX && j < cellsY && keep[cellIndex(i, j)];
   };
+  // keep holds 0 / 1 here. Four cells meet at a corner only when c00 != c10, c01 != c11 and
+  // c00 != c01 (then c11 = c00): each row of corners is first tested for that without branches,
+  // and only a row that has one is scanned in order. The test reads the row's state after the
+  // rows before it were scanned, so this is the plain scan's result, change for change.
   for (bool changed = true; changed;) {
     changed = false;
-    for (int j = 1; j < cellsY; ++j)
+    for (int j = 1; j < cellsY; ++j) {
+      uint8_t* r0 = keep.data() + cellIndex(0, j - 1);
+      uint8_t* r1 = keep.data() + cellIndex(0, j);
+      uint8_t any = 0;
+      for (int i = 1; i < cellsX; ++i)
+        any |= uint8_t((r0[i - 1] ^ r0[i]) & (r1[i - 1] ^ r1[i]) & (r0[i - 1] ^ r1[i - 1]));
+      if (!any)
+        continue;
       for (int i = 1; i < cellsX; ++i) {
-        bool c00 = keep[cellIndex(i - 1, j - 1)], c10 = keep[cellIndex(i, j - 1)];
-        bool c01 = keep[cellIndex(i - 1, j)], c11 = keep[cellIndex(i, j)];
+        bool c00 = r0[i - 1], c10 = r0[i];
+        bool c01 = r1[i - 1], c11 = r1[i];
         if (c00 && c11 && !c10 && !c01) {
-          keep[cellIndex(i, j)] = 0;
+          r1[i] = 0;
           changed = true;
         } else if (c10 && c01 && !c00 && !c11) {
-          keep[cellIndex(i - 1, j)] = 0;
+          r1[i - 1] = 0;
           changed = true;
         }
       }
+    }
   }
 
   // 5. Boundary loops of the kept cells, counter-clockwise around them: next[v] is the end of
@@ -646,18 +658,27 @@ void buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelRim& r
   auto vertexId = [width](int i, int j) { return uint32_t(i + width * j); };
   auto traceBoundary = [&] {
     std::fill(next.begin(), next.end(), kNone);
+    // Rows of keep (0 / 1) with all-zero rows past the grid, so that only the row's ends need a
+    // bounds test; a cell with all four neighbours kept has no boundary edge.
+    const std::vector<uint8_t> none(size_t(cellsX), 0);
     parallelFor(size_t(cellsY), 16, threads, [&](size_t jj) {
       int j = int(jj);
+      const uint8_t* row = keep.data() + cellIndex(0, j);
+      const uint8_t* below = j > 0 ? row - cellsX : none.data();
+      const uint8_t* above = j + 1 < cellsY ? row + cellsX : none.data();
       for (int i = 0; i < cellsX; ++i) {
-        if (!keep[cellIndex(i, j)])
+        if (!row[i])
           continue;
-        if (!kept(i, j - 1))
+        const bool left = i > 0 && row[i - 1], right = i + 1 < cellsX && row[i + 1];
+        if (below[i] && above[i] && left && right)
+          continue;
+        if (!below[i])
           next[vertexId(i, j)] = vertexId(i + 1, j);
-        if (!kept(i + 1, j))
+        if (!right)
           next[vertexId(i + 1, j)] = vertexId(i + 1, j + 1);
-        if (!kept(i, j + 1))
+        if (!above[i])
           next[vertexId(i + 1, j + 1)] = vertexId(i, j + 1);
-        if (!kept(i - 1, j))
+        if (!left)
           next[vertexId(i, j + 1)] = vertexId(i, j);
       }
     });
