@@ -38,6 +38,22 @@ struct RayResult {
   bool solved; // a root was found (else the closest depth)
 };
 
+// The y half of the set-up of the rays of one row (y fixed): shared::trilinearSetup's
+// operations on the y component alone (the components do not mix), so that each ray of the row
+// sets up only its x half, with the same bits.
+struct RowSetup {
+  float ty = 0.0f;
+  size_t rows[2] = {0, 0}; // dims.x * (the y corners' rows 0 and 1)
+
+  RowSetup(const GridSpec& g, float y) {
+    const float gy = glm::clamp((y - g.origin.y) / g.voxel, 0.0f, float(g.dims.y - 1));
+    const int cy = glm::min(int(glm::floor(gy)), glm::max(g.dims.y - 2, 0));
+    ty = gy - float(cy);
+    rows[0] = size_t(g.dims.x) * size_t(glm::min(cy, g.dims.y - 1));
+    rows[1] = size_t(g.dims.x) * size_t(glm::min(cy + 1, g.dims.y - 1));
+  }
+};
+
 // The field along one view ray as its four node columns, blended in x then y with the same
 // arithmetic as ScalarField::sample (gs_shared.h trilinearSetup / trilinearBlend): at a node layer
 // the blend equals the field's sample there bit for bit, and between layers the sample is the
@@ -48,21 +64,19 @@ struct Column {
   size_t layer = 0;                 // dims.x * dims.y
   float tx = 0.0f, ty = 0.0f;
 
-  Column(const ScalarField& field, float x, float y) : values(field.values.data()) {
+  // The ray at x on the row of `row`: trilinearSetup's x half (see RowSetup).
+  Column(const ScalarField& field, const RowSetup& row, float x) : values(field.values.data()) {
     const GridSpec& g = field.grid;
-    glm::ivec3 c;
-    glm::vec3 t;
-    shared::trilinearSetup(glm::vec3(x, y, g.origin.z), g.origin, g.voxel, g.dims, c, t);
-    tx = t.x;
-    ty = t.y;
-    auto corner = [&](int dx, int dy) {
-      glm::ivec3 q = glm::min(c + glm::ivec3(dx, dy, 0), g.dims - 1);
-      return g.index(q.x, q.y, 0);
-    };
-    corners[0] = corner(0, 0);
-    corners[1] = corner(1, 0);
-    corners[2] = corner(0, 1);
-    corners[3] = corner(1, 1);
+    const float gx = glm::clamp((x - g.origin.x) / g.voxel, 0.0f, float(g.dims.x - 1));
+    const int cx = glm::min(int(glm::floor(gx)), glm::max(g.dims.x - 2, 0));
+    tx = gx - float(cx);
+    ty = row.ty;
+    const size_t x0 = size_t(glm::min(cx, g.dims.x - 1)),
+                 x1 = size_t(glm::min(cx + 1, g.dims.x - 1));
+    corners[0] = x0 + row.rows[0];
+    corners[1] = x1 + row.rows[0];
+    corners[2] = x0 + row.rows[1];
+    corners[3] = x1 + row.rows[1];
     layer = size_t(g.dims.x) * size_t(g.dims.y);
   }
 
@@ -187,6 +201,7 @@ GS_AVX2_CLONE void solveRow(const RowJob& job, int j, size_t& solvedCount, size_
   std::optional<RayWalk> lanes[kRayLanes];
   size_t lanePixel[kRayLanes] = {};
   int i = 0, busy = 0;
+  const RowSetup row(spec, grid.centre(0, j).y);
   for (;;) {
     for (int lane = 0; lane < kRayLanes; ++lane) {
       while (!lanes[lane] && i < grid.width) {
@@ -206,7 +221,7 @@ GS_AVX2_CLONE void solveRow(const RowJob& job, int j, size_t& solvedCount, size_
         const float layer = std::ceil((start - job.zBottom) * job.invVoxel);
         const int top = int(glm::clamp(layer, 0.0f, float(spec.dims.z - 1)));
         RayResult r;
-        lanes[lane].emplace(Column(field, c.x, c.y), d, top);
+        lanes[lane].emplace(Column(field, row, c.x), d, top);
         if (lanes[lane]->start(r)) {
           finish(k, r);
           lanes[lane].reset();
