@@ -297,15 +297,19 @@ Panel OutlineSolver::finishPanel(const ClosedOutline& outline, const InferredOut
   Image& unknown = scratch.unknown;
   unknown.grid = pixels.distance.grid;
   unknown.values.resize(count);
+  // Selects, not branches, in these per-pixel loops: they vectorise.
+  const uint8_t* classes = pixels.classes.data();
+  const float* propagated = pixels.distance.values.data();
+  float* unknownValues = unknown.values.data();
   for (size_t k = 0; k < count; ++k)
-    unknown.values[k] =
-        pixels.classes[k] == uint8_t(PixelClass::Free) ? pixels.distance.values[k] : NAN;
+    unknownValues[k] = classes[k] == uint8_t(PixelClass::Free) ? propagated[k] : NAN;
   SolveDepthOptions solveOptions = options.solveDepth;
   solveOptions.threads = options.threads;
   Image depth = solveDepth(field, view, unknown, solveOptions, &stats.solveDepth);
+  const float* rimDepth = pixels.depth.values.data();
+  float* solved = depth.values.data();
   for (size_t k = 0; k < count; ++k)
-    if (pixels.classes[k] == uint8_t(PixelClass::Fixed))
-      depth.values[k] = pixels.depth.values[k];
+    solved[k] = classes[k] == uint8_t(PixelClass::Fixed) ? rimDepth[k] : solved[k];
   stats.solveMs = msSince(start);
 
   Panel panel;
