@@ -18,12 +18,22 @@
 // d. Far from the d-surface this jumps many layers at once; near it, it costs one layer per
 // voxel. Unlike a march with a minimum step, no root is ever stepped over, and no refinement
 // iterations are needed.
+//
+// On x86-64 CPUs with AVX2 the steps of a row's rays are taken 8 at a time (solveRowAvx2: the
+// four node values of each lane gathered, blended and compared in one register, two registers
+// in flight), with each lane's IEEE operations those of the one-ray walk: the same bits.
 #include "solve_depth.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#define GS_SOLVE_DEPTH_AVX2 1
+#endif
 
 #include "error.h"
 #include "field_sample.h"
@@ -183,7 +193,20 @@ struct RowJob {
   Image* z = nullptr;
   float bodyTop = -INFINITY, zTop = 0.0f, zBottom = 0.0f, invVoxel = 0.0f, skipScale = 0.0f;
   int maxSteps = 0;
+  float pixel = 0.0f;
 };
+
+// The node layer a ray with distance d starts from (see solveDepth.h): the start rounded up to a
+// layer (a higher start is as safe), so that the walk samples layers only.
+inline int topLayer(const RowJob& job, float d) {
+  const GridSpec& spec = job.field->grid;
+  float start = job.zTop;
+  if (job.bodyTop > -INFINITY)
+    start = std::min(job.zTop, job.bodyTop + std::max(d, 0.0f) + 2.0f * spec.voxel + job.pixel);
+  start = std::max(start, job.zBottom);
+  const float layer = std::ceil((start - job.zBottom) * job.invVoxel);
+  return int(glm::clamp(layer, 0.0f, float(spec.dims.z - 1)));
+}
 
 // Row j of solveDepth: each ray with a finite d walked down to its root (or closest depth).
 // Adds the row's solved and closest pixels to the counts.
@@ -211,17 +234,8 @@ GS_AVX2_CLONE void solveRow(const RowJob& job, int j, size_t& solvedCount, size_
         ++i;
         if (std::isnan(d))
           continue;
-        float start = job.zTop;
-        if (job.bodyTop > -INFINITY)
-          start =
-              std::min(job.zTop, job.bodyTop + std::max(d, 0.0f) + 2.0f * spec.voxel + grid.pixel);
-        start = std::max(start, job.zBottom);
-        // The start rounded up to a node layer (a higher start is as safe), so that the walk
-        // samples layers only.
-        const float layer = std::ceil((start - job.zBottom) * job.invVoxel);
-        const int top = int(glm::clamp(layer, 0.0f, float(spec.dims.z - 1)));
         RayResult r;
-        lanes[lane].emplace(Column(field, row, c.x), d, top);
+        lanes[lane].emplace(Column(field, row, c.x), d, topLayer(job, d));
         if (lanes[lane]->start(r)) {
           finish(k, r);
           lanes[lane].reset();
@@ -243,6 +257,151 @@ GS_AVX2_CLONE void solveRow(const RowJob& job, int j, size_t& solvedCount, size_
     }
   }
 }
+
+#if GS_SOLVE_DEPTH_AVX2
+// Rays walked side by side by solveRowAvx2: one AVX2 register of them.
+constexpr int kVectorLanes = 8;
+
+// Eight lanes of 32-bit integers from 32-byte aligned memory.
+__attribute__((target("avx2"))) inline __m256i loadLanes(const int32_t* p) {
+  return _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
+}
+
+// One register of rays walked side by side by solveRowAvx2. Each lane's walk is its RayWalk
+// (column, d, top) and, while it walks, its layer k, gap gk and step count in the arrays the
+// vector step works on (RayWalk's own k, gk and step are brought up to date when the ray ends).
+// A free lane (active 0) keeps its last values, which index valid samples.
+struct VectorLanes {
+  std::optional<RayWalk> walks[kVectorLanes];
+  size_t pixel[kVectorLanes] = {};
+  alignas(32) int32_t layer[kVectorLanes] = {}, steps[kVectorLanes] = {};
+  alignas(32) int32_t active[kVectorLanes] = {}, corner[4][kVectorLanes] = {};
+  alignas(32) float gap[kVectorLanes] = {}, d[kVectorLanes] = {}, tx[kVectorLanes] = {};
+  alignas(32) int32_t nextLayer[kVectorLanes];
+  alignas(32) float nextGap[kVectorLanes];
+  uint32_t freeLanes = (1u << kVectorLanes) - 1;
+  uint32_t ended = 0, cut = 0; // of the last step: lanes whose ray ended; those not cut short
+  int busy = 0;
+
+  // RayWalk::advance for all lanes at once: a lane walks on when step < maxSteps, k > 0 and the
+  // gap at m = max(k - max(1, int(gk * skipScale)), 0) is > 0; otherwise its ray ends (ended),
+  // at the closest layer when it was cut short (not in cut), else in the cell below layer m.
+  __attribute__((target("avx2"))) void step(const float* values, int32_t layerSize, float ty,
+                                            float skipScale, int maxSteps) {
+    const __m256 one = _mm256_set1_ps(1.0f), t = _mm256_set1_ps(ty);
+    const __m256i oneI = _mm256_set1_epi32(1), zeroI = _mm256_setzero_si256();
+    const __m256i k = loadLanes(layer), count = loadLanes(steps);
+    const __m256 g = _mm256_load_ps(gap);
+    const __m256i skip =
+        _mm256_max_epi32(_mm256_cvttps_epi32(_mm256_mul_ps(g, _mm256_set1_ps(skipScale))), oneI);
+    const __m256i m = _mm256_max_epi32(_mm256_sub_epi32(k, skip), zeroI);
+    const __m256i base = _mm256_mullo_epi32(m, _mm256_set1_epi32(layerSize));
+    __m256 c[4];
+    for (int q = 0; q < 4; ++q)
+      c[q] = _mm256_i32gather_ps(values, _mm256_add_epi32(base, loadLanes(corner[q])), 4);
+    const __m256 x = _mm256_load_ps(tx), oneMinusX = _mm256_sub_ps(one, x);
+    // glm::mix(a, b, s) = a * (1 - s) + b * s, blended as Column::at does: x, then y.
+    const __m256 x0 = _mm256_add_ps(_mm256_mul_ps(c[0], oneMinusX), _mm256_mul_ps(c[1], x));
+    const __m256 x1 = _mm256_add_ps(_mm256_mul_ps(c[2], oneMinusX), _mm256_mul_ps(c[3], x));
+    const __m256 blend =
+        _mm256_add_ps(_mm256_mul_ps(x0, _mm256_sub_ps(one, t)), _mm256_mul_ps(x1, t));
+    const __m256 next = _mm256_sub_ps(blend, _mm256_load_ps(d));
+    const __m256i canStep = _mm256_and_si256(
+        _mm256_and_si256(loadLanes(active), _mm256_cmpgt_epi32(_mm256_set1_epi32(maxSteps), count)),
+        _mm256_cmpgt_epi32(k, zeroI));
+    const __m256i walksOn = _mm256_and_si256(
+        canStep, _mm256_castps_si256(_mm256_cmp_ps(next, _mm256_setzero_ps(), _CMP_GT_OQ)));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(layer), _mm256_blendv_epi8(k, m, walksOn));
+    _mm256_store_ps(gap, _mm256_blendv_ps(g, next, _mm256_castsi256_ps(walksOn)));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(steps), _mm256_sub_epi32(count, walksOn));
+    ended = uint32_t(
+        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_andnot_si256(walksOn, loadLanes(active)))));
+    if (ended) {
+      cut = uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(canStep)));
+      _mm256_store_ps(nextGap, next);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(nextLayer), m);
+    }
+  }
+};
+
+// solveRow with the steps of the rays of a row taken 8 at a time in AVX2 registers, in two
+// registers whose steps overlap (each step waits on its gathers). Per lane these are
+// RayWalk::advance's IEEE operations in the same order (AVX2 without FMA: nothing is
+// contracted) and each ray's walk is its own, so the results are solveRow's bit for bit. A lane
+// whose ray ends finishes it with RayWalk's own code and takes the row's next ray. Needs fewer
+// than 2^31 field samples (32-bit gather offsets).
+__attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size_t& solvedCount,
+                                                  size_t& closestCount) {
+  const ScalarField& field = *job.field;
+  const GridSpec& spec = field.grid;
+  const PixelGrid& grid = job.distance->grid;
+  const std::vector<float>& distance = job.distance->values;
+  std::vector<float>& z = job.z->values;
+  const RowSetup row(spec, grid.centre(0, j).y);
+  const int32_t layerSize = int32_t(spec.dims.x * spec.dims.y);
+  VectorLanes groups[2];
+  int i = 0;
+  for (;;) {
+    for (VectorLanes& v : groups)
+      for (uint32_t lanes = v.freeLanes; lanes && i < grid.width; lanes &= lanes - 1) {
+        const int lane = __builtin_ctz(lanes);
+        while (i < grid.width) {
+          const size_t k = grid.index(i, j);
+          const float d = distance[k];
+          const glm::vec2 c = grid.centre(i, j);
+          ++i;
+          if (std::isnan(d))
+            continue;
+          RayResult r;
+          RayWalk& walk = v.walks[lane].emplace(Column(field, row, c.x), d, topLayer(job, d));
+          if (walk.start(r)) {
+            z[k] = job.zBottom + spec.voxel * r.z;
+            ++(r.solved ? solvedCount : closestCount);
+            continue;
+          }
+          v.pixel[lane] = k;
+          v.layer[lane] = walk.k;
+          v.gap[lane] = walk.gk;
+          v.steps[lane] = 0;
+          v.active[lane] = -1;
+          v.d[lane] = walk.d;
+          v.tx[lane] = walk.column.tx;
+          for (int q = 0; q < 4; ++q)
+            v.corner[q][lane] = int32_t(walk.column.corners[q]);
+          v.freeLanes &= ~(1u << lane);
+          ++v.busy;
+          break;
+        }
+      }
+    if (groups[0].busy + groups[1].busy == 0)
+      break;
+    for (VectorLanes& v : groups)
+      if (v.busy)
+        v.step(field.values.data(), layerSize, row.ty, job.skipScale, job.maxSteps);
+    for (VectorLanes& v : groups) {
+      if (!v.busy)
+        continue;
+      for (uint32_t lanes = v.ended; lanes; lanes &= lanes - 1) {
+        const int lane = __builtin_ctz(lanes);
+        RayWalk& walk = *v.walks[lane];
+        walk.k = v.layer[lane];
+        walk.gk = v.gap[lane];
+        walk.step = v.steps[lane];
+        RayResult r;
+        if (!(v.cut >> lane & 1u)) // step cap or layer 0 reached: RayWalk::advance's first case
+          r = {closestLayer(walk.column, walk.d, walk.top), false};
+        else // layer m reached d
+          r = {walk.rootBelow(v.nextLayer[lane], v.nextGap[lane]), true};
+        z[v.pixel[lane]] = job.zBottom + spec.voxel * r.z;
+        ++(r.solved ? solvedCount : closestCount);
+        v.active[lane] = 0;
+        v.freeLanes |= 1u << lane;
+        --v.busy;
+      }
+    }
+  }
+}
+#endif
 
 } // namespace
 
@@ -275,14 +434,26 @@ Image solveDepth(const ScalarField& field, const BodyView& view, const Image& di
       job.bodyTop = std::max(job.bodyTop, view.front.values[k]);
   job.skipScale = 0.999f * job.invVoxel;
   job.maxSteps = options.maxSteps;
+  job.pixel = grid.pixel;
 
   Image z;
   z.grid = grid;
   z.values.assign(grid.pixelCount(), NAN);
   job.z = &z;
   std::vector<size_t> solvedRows(size_t(grid.height), 0), closestRows(size_t(grid.height), 0);
-  parallelFor(size_t(grid.height), 1, options.threads,
-              [&](size_t jj) { solveRow(job, int(jj), solvedRows[jj], closestRows[jj]); });
+#if GS_SOLVE_DEPTH_AVX2
+  const bool useAvx2 = options.vectorWalk && __builtin_cpu_supports("avx2") &&
+                       field.values.size() < (size_t(1) << 31);
+#endif
+  parallelFor(size_t(grid.height), 1, options.threads, [&](size_t jj) {
+#if GS_SOLVE_DEPTH_AVX2
+    if (useAvx2) {
+      solveRowAvx2(job, int(jj), solvedRows[jj], closestRows[jj]);
+      return;
+    }
+#endif
+    solveRow(job, int(jj), solvedRows[jj], closestRows[jj]);
+  });
   if (stats) {
     *stats = {};
     for (int j = 0; j < grid.height; ++j) {

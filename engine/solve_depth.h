@@ -20,6 +20,9 @@ struct SolveDepthOptions {
   float tolerance = 1e-3f;
   int maxSteps = 4096;  // per ray: layer jumps before giving up (CPU and GPU walk alike)
   unsigned threads = 0; // 0 = all hardware threads
+  // Walk 8 rays at once with AVX2 where the CPU has it (x86-64); false: one ray at a time
+  // everywhere. Both give the same bits (tests compare them); the choice is for those tests.
+  bool vectorWalk = true;
 };
 
 struct SolveDepthStats {

@@ -307,3 +307,46 @@ TEST_CASE("solve depth: each ray's depth is its own, whatever the rest of its ro
     }
   }
 }
+
+TEST_CASE("solve depth: the 8-ray vector walk gives the one-ray walk's bits") {
+  // Where the CPU has AVX2 the rays of a row are stepped 8 at a time (vectorWalk, the default);
+  // that must not change a bit. Over two spheres (front-most roots, rays past their sides that
+  // take the closest depth), a field that is not a distance (the layer skipping overshoots and
+  // the walk falls back to its layer scan) and a step cap of 2 (walks cut off early), with
+  // distances varying per pixel, NaN pixels, and rows whose length is not a multiple of 8.
+  const float voxel = 0.02f;
+  const glm::vec3 back{0.0f, 0.0f, -0.1f}, front{0.05f, 0.02f, 0.15f};
+  auto twoSpheres = [&](glm::vec3 p) {
+    return std::min(glm::length(p - back) - 0.2f, glm::length(p - front) - 0.06f);
+  };
+  auto steep = [&](glm::vec3 p) { return 3.0f * (glm::length(p - back) - 0.2f); };
+  PixelGrid grid;
+  grid.width = 61;
+  grid.height = 23;
+  grid.pixel = 0.0081f;
+  grid.origin = {-0.25f, -0.09f};
+  BodyView view = sphereView(grid, back, 0.2f);
+  Image distance = constantImage(grid, 0.0f);
+  for (int j = 0; j < grid.height; ++j)
+    for (int i = 0; i < grid.width; ++i)
+      distance.values[grid.index(i, j)] =
+          (i * 5 + j) % 13 == 0 ? NAN : -0.004f + 0.003f * float((i * 7 + j * 3) % 17);
+  for (const Distance& f : {Distance(twoSpheres), Distance(steep)})
+    for (int maxSteps : {4096, 2}) {
+      ScalarField field = sampleField({31, 31, 41}, {-0.3f, -0.3f, -0.4f}, voxel, f);
+      SolveDepthOptions vector, scalar;
+      vector.maxSteps = scalar.maxSteps = maxSteps;
+      scalar.vectorWalk = false;
+      SolveDepthStats vectorStats, scalarStats;
+      Image a = solveDepth(field, view, distance, vector, &vectorStats);
+      Image b = solveDepth(field, view, distance, scalar, &scalarStats);
+      CHECK(scalarStats.solved > 0);
+      CHECK(scalarStats.closest > 0);
+      CHECK(vectorStats.solved == scalarStats.solved);
+      CHECK(vectorStats.closest == scalarStats.closest);
+      for (size_t k = 0; k < grid.pixelCount(); ++k) {
+        CAPTURE(maxSteps, k, a.values[k], b.values[k]);
+        REQUIRE(std::bit_cast<uint32_t>(a.values[k]) == std::bit_cast<uint32_t>(b.values[k]));
+      }
+    }
+}
