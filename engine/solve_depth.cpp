@@ -429,9 +429,24 @@ Image solveDepth(const ScalarField& field, const BodyView& view, const Image& di
   job.zBottom = spec.origin.z;
   job.zTop = spec.origin.z + spec.voxel * float(spec.dims.z - 1);
   job.invVoxel = 1.0f / spec.voxel;
-  for (size_t k = 0; k < view.front.values.size(); ++k)
-    if (!view.mask.empty() && view.mask[k])
-      job.bodyTop = std::max(job.bodyTop, view.front.values[k]);
+  // The highest front depth over the mask, in four running maxima (a single one, a chain of
+  // dependent maxima over every pixel, cost a tenth of the solve): a max is exact and skips NaN
+  // the same way in any order, and the only ties it may break differently, -0 against +0, give
+  // the same start (which adds a positive amount to it).
+  if (!view.mask.empty()) {
+    const uint8_t* mask = view.mask.data();
+    const float* front = view.front.values.data();
+    const size_t count = view.front.values.size();
+    float top[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
+    size_t k = 0;
+    for (; k + 4 <= count; k += 4)
+      for (size_t q = 0; q < 4; ++q)
+        top[q] = std::max(top[q], mask[k + q] ? front[k + q] : -INFINITY);
+    for (; k < count; ++k)
+      top[0] = std::max(top[0], mask[k] ? front[k] : -INFINITY);
+    for (float t : top)
+      job.bodyTop = std::max(job.bodyTop, t);
+  }
   job.skipScale = 0.999f * job.invVoxel;
   job.maxSteps = options.maxSteps;
   job.pixel = grid.pixel;
