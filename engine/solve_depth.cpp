@@ -208,49 +208,52 @@ inline int topLayer(const RowJob& job, float d) {
   return int(glm::clamp(layer, 0.0f, float(spec.dims.z - 1)));
 }
 
+// A ray's result into z and the counts.
+inline void finishRay(const RowJob& job, size_t k, const RayResult& r, size_t& solvedCount,
+                      size_t& closestCount) {
+  job.z->values[k] = job.zBottom + job.field->grid.voxel * r.z;
+  ++(r.solved ? solvedCount : closestCount);
+}
+
+// Starts the ray of pixel (i, j) of the row of `row` in `walk` when its d is finite: true when it
+// is then to be walked; a ray decided by its first sample is finished at once (walk left empty).
+inline bool startRay(const RowJob& job, const RowSetup& row, int i, int j,
+                     std::optional<RayWalk>& walk, size_t& solvedCount, size_t& closestCount) {
+  const PixelGrid& grid = job.distance->grid;
+  const size_t k = grid.index(i, j);
+  const float d = job.distance->values[k];
+  if (std::isnan(d))
+    return false;
+  RayResult r;
+  if (!walk.emplace(Column(*job.field, row, grid.centre(i, j).x), d, topLayer(job, d)).start(r))
+    return true;
+  finishRay(job, k, r, solvedCount, closestCount);
+  walk.reset();
+  return false;
+}
+
 // Row j of solveDepth: each ray with a finite d walked down to its root (or closest depth).
 // Adds the row's solved and closest pixels to the counts.
 GS_AVX2_CLONE void solveRow(const RowJob& job, int j, size_t& solvedCount, size_t& closestCount) {
-  const ScalarField& field = *job.field;
-  const GridSpec& spec = field.grid;
   const PixelGrid& grid = job.distance->grid;
-  const std::vector<float>& distance = job.distance->values;
-  std::vector<float>& z = job.z->values;
-  auto finish = [&](size_t k, const RayResult& r) {
-    z[k] = job.zBottom + spec.voxel * r.z;
-    ++(r.solved ? solvedCount : closestCount);
-  };
   // Lanes of rays in flight on this row; a finished lane takes the row's next ray.
   std::optional<RayWalk> lanes[kRayLanes];
   size_t lanePixel[kRayLanes] = {};
   int i = 0, busy = 0;
-  const RowSetup row(spec, grid.centre(0, j).y);
+  const RowSetup row(job.field->grid, grid.centre(0, j).y);
   for (;;) {
-    for (int lane = 0; lane < kRayLanes; ++lane) {
-      while (!lanes[lane] && i < grid.width) {
-        const size_t k = grid.index(i, j);
-        const float d = distance[k];
-        const glm::vec2 c = grid.centre(i, j);
-        ++i;
-        if (std::isnan(d))
-          continue;
-        RayResult r;
-        lanes[lane].emplace(Column(field, row, c.x), d, topLayer(job, d));
-        if (lanes[lane]->start(r)) {
-          finish(k, r);
-          lanes[lane].reset();
-        } else {
-          lanePixel[lane] = k;
+    for (int lane = 0; lane < kRayLanes; ++lane)
+      for (; !lanes[lane] && i < grid.width; ++i)
+        if (startRay(job, row, i, j, lanes[lane], solvedCount, closestCount)) {
+          lanePixel[lane] = grid.index(i, j);
           ++busy;
         }
-      }
-    }
     if (busy == 0)
       break;
     for (int lane = 0; lane < kRayLanes; ++lane) {
       RayResult r;
       if (lanes[lane] && lanes[lane]->advance(job.skipScale, job.maxSteps, r)) {
-        finish(lanePixel[lane], r);
+        finishRay(job, lanePixel[lane], r, solvedCount, closestCount);
         lanes[lane].reset();
         --busy;
       }
@@ -335,8 +338,6 @@ __attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size
   const ScalarField& field = *job.field;
   const GridSpec& spec = field.grid;
   const PixelGrid& grid = job.distance->grid;
-  const std::vector<float>& distance = job.distance->values;
-  std::vector<float>& z = job.z->values;
   const RowSetup row(spec, grid.centre(0, j).y);
   const int32_t layerSize = int32_t(spec.dims.x * spec.dims.y);
   VectorLanes groups[2];
@@ -345,21 +346,11 @@ __attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size
     for (VectorLanes& v : groups)
       for (uint32_t lanes = v.freeLanes; lanes && i < grid.width; lanes &= lanes - 1) {
         const int lane = __builtin_ctz(lanes);
-        while (i < grid.width) {
-          const size_t k = grid.index(i, j);
-          const float d = distance[k];
-          const glm::vec2 c = grid.centre(i, j);
-          ++i;
-          if (std::isnan(d))
+        for (; !v.walks[lane] && i < grid.width; ++i) {
+          if (!startRay(job, row, i, j, v.walks[lane], solvedCount, closestCount))
             continue;
-          RayResult r;
-          RayWalk& walk = v.walks[lane].emplace(Column(field, row, c.x), d, topLayer(job, d));
-          if (walk.start(r)) {
-            z[k] = job.zBottom + spec.voxel * r.z;
-            ++(r.solved ? solvedCount : closestCount);
-            continue;
-          }
-          v.pixel[lane] = k;
+          const RayWalk& walk = *v.walks[lane];
+          v.pixel[lane] = grid.index(i, j);
           v.layer[lane] = walk.k;
           v.gap[lane] = walk.gk;
           v.steps[lane] = 0;
@@ -370,7 +361,6 @@ __attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size
             v.corner[q][lane] = int32_t(walk.column.corners[q]);
           v.freeLanes &= ~(1u << lane);
           ++v.busy;
-          break;
         }
       }
     if (groups[0].busy + groups[1].busy == 0)
@@ -392,8 +382,8 @@ __attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size
           r = {closestLayer(walk.column, walk.d, walk.top), false};
         else // layer m reached d
           r = {walk.rootBelow(v.nextLayer[lane], v.nextGap[lane]), true};
-        z[v.pixel[lane]] = job.zBottom + spec.voxel * r.z;
-        ++(r.solved ? solvedCount : closestCount);
+        finishRay(job, v.pixel[lane], r, solvedCount, closestCount);
+        v.walks[lane].reset();
         v.active[lane] = 0;
         v.freeLanes |= 1u << lane;
         --v.busy;

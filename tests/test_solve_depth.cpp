@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <functional>
+#include <vector>
 
 #include <catch2/catch.hpp>
 #include <glm/geometric.hpp>
@@ -58,11 +59,50 @@ BodyView sphereView(const PixelGrid& grid, glm::vec3 c, float r) {
   return view;
 }
 
+// The fields of the row tests, on 31 x 31 x 41 nodes 2 cm apart: two spheres on the view axis
+// (front-most roots; rays past their sides find none) and three times the sphere behind
+// (kRowBack, radius 0.2 m)'s distance, not a distance: the layer skipping overshoots it and the
+// walk falls back to its layer scan.
+const glm::vec3 kRowBack{0.0f, 0.0f, -0.1f};
+std::vector<ScalarField> rowTestFields() {
+  const glm::vec3 front{0.05f, 0.02f, 0.15f};
+  auto twoSpheres = [&](glm::vec3 p) {
+    return std::min(glm::length(p - kRowBack) - 0.2f, glm::length(p - front) - 0.06f);
+  };
+  auto steep = [&](glm::vec3 p) { return 3.0f * (glm::length(p - kRowBack) - 0.2f); };
+  std::vector<ScalarField> fields;
+  for (const Distance& f : {Distance(twoSpheres), Distance(steep)})
+    fields.push_back(sampleField({31, 31, 41}, {-0.3f, -0.3f, -0.4f}, 0.02f, f));
+  return fields;
+}
+
 Image constantImage(const PixelGrid& grid, float value) {
   Image image;
   image.grid = grid;
   image.values.assign(grid.pixelCount(), value);
   return image;
+}
+
+// A width x height grid of rays (pixel metres, pixel (0, 0) at origin) over kRowBack's sphere,
+// with the distance distanceAt(i, j) at pixel (i, j).
+struct RowCase {
+  PixelGrid grid;
+  BodyView view;
+  Image distance;
+};
+RowCase rowCase(int width, int height, float pixel, glm::vec2 origin,
+                const std::function<float(int, int)>& distanceAt) {
+  RowCase c;
+  c.grid.width = width;
+  c.grid.height = height;
+  c.grid.pixel = pixel;
+  c.grid.origin = origin;
+  c.view = sphereView(c.grid, kRowBack, 0.2f);
+  c.distance = constantImage(c.grid, 0.0f);
+  for (int j = 0; j < height; ++j)
+    for (int i = 0; i < width; ++i)
+      c.distance.values[c.grid.index(i, j)] = distanceAt(i, j);
+  return c;
 }
 
 } // namespace
@@ -266,24 +306,10 @@ TEST_CASE("solve depth: each ray's depth is its own, whatever the rest of its ro
   // sphere's, so that the layer skipping overshoots and the walk falls back to its layer scan),
   // with distances varying per pixel, solving a pixel with its row's other pixels removed (NaN)
   // must give the same bits as solving the whole image.
-  const float voxel = 0.02f;
-  const glm::vec3 back{0.0f, 0.0f, -0.1f}, front{0.05f, 0.02f, 0.15f};
-  auto twoSpheres = [&](glm::vec3 p) {
-    return std::min(glm::length(p - back) - 0.2f, glm::length(p - front) - 0.06f);
-  };
-  auto steep = [&](glm::vec3 p) { return 3.0f * (glm::length(p - back) - 0.2f); };
-  PixelGrid grid;
-  grid.width = 37;
-  grid.height = 9;
-  grid.pixel = 0.013f;
-  grid.origin = {-0.25f, -0.05f};
-  BodyView view = sphereView(grid, back, 0.2f);
-  Image distance = constantImage(grid, 0.0f);
-  for (int j = 0; j < grid.height; ++j)
-    for (int i = 0; i < grid.width; ++i)
-      distance.values[grid.index(i, j)] = 0.005f + 0.004f * float((i * 7 + j * 3) % 11);
-  for (const Distance& f : {Distance(twoSpheres), Distance(steep)}) {
-    ScalarField field = sampleField({31, 31, 41}, {-0.3f, -0.3f, -0.4f}, voxel, f);
+  auto [grid, view, distance] = rowCase(37, 9, 0.013f, {-0.25f, -0.05f}, [](int i, int j) {
+    return 0.005f + 0.004f * float((i * 7 + j * 3) % 11);
+  });
+  for (const ScalarField& field : rowTestFields()) {
     SolveDepthStats allStats;
     Image all = solveDepth(field, view, distance, {}, &allStats);
     CHECK(allStats.solved > 0);
@@ -314,26 +340,11 @@ TEST_CASE("solve depth: the 8-ray vector walk gives the one-ray walk's bits") {
   // take the closest depth), a field that is not a distance (the layer skipping overshoots and
   // the walk falls back to its layer scan) and a step cap of 2 (walks cut off early), with
   // distances varying per pixel, NaN pixels, and rows whose length is not a multiple of 8.
-  const float voxel = 0.02f;
-  const glm::vec3 back{0.0f, 0.0f, -0.1f}, front{0.05f, 0.02f, 0.15f};
-  auto twoSpheres = [&](glm::vec3 p) {
-    return std::min(glm::length(p - back) - 0.2f, glm::length(p - front) - 0.06f);
-  };
-  auto steep = [&](glm::vec3 p) { return 3.0f * (glm::length(p - back) - 0.2f); };
-  PixelGrid grid;
-  grid.width = 61;
-  grid.height = 23;
-  grid.pixel = 0.0081f;
-  grid.origin = {-0.25f, -0.09f};
-  BodyView view = sphereView(grid, back, 0.2f);
-  Image distance = constantImage(grid, 0.0f);
-  for (int j = 0; j < grid.height; ++j)
-    for (int i = 0; i < grid.width; ++i)
-      distance.values[grid.index(i, j)] =
-          (i * 5 + j) % 13 == 0 ? NAN : -0.004f + 0.003f * float((i * 7 + j * 3) % 17);
-  for (const Distance& f : {Distance(twoSpheres), Distance(steep)})
+  auto [grid, view, distance] = rowCase(61, 23, 0.0081f, {-0.25f, -0.09f}, [](int i, int j) {
+    return (i * 5 + j) % 13 == 0 ? NAN : -0.004f + 0.003f * float((i * 7 + j * 3) % 17);
+  });
+  for (const ScalarField& field : rowTestFields())
     for (int maxSteps : {4096, 2}) {
-      ScalarField field = sampleField({31, 31, 41}, {-0.3f, -0.3f, -0.4f}, voxel, f);
       SolveDepthOptions vector, scalar;
       vector.maxSteps = scalar.maxSteps = maxSteps;
       scalar.vectorWalk = false;
