@@ -128,7 +128,7 @@ PropagateGpuSolver::PropagateGpuSolver(Context& ctx) : ctx_(ctx) {
   member = Program(ctx, desc(name, Spv, sizeof(Spv), bindings))
   GS_PROGRAM(import_, "propagate_import", kPropagateImportSpv, 3);
   GS_PROGRAM(export_, "propagate_export", kPropagateExportSpv, 5);
-  GS_PROGRAM(smooth_, "propagate_smooth", kPropagateSmoothSpv, 4);
+  GS_PROGRAM(smooth_, "propagate_smooth", kPropagateSmoothSpv, 5);
   GS_PROGRAM(restrict_, "propagate_restrict", kPropagateRestrictSpv, 5);
   GS_PROGRAM(prolong_, "propagate_prolong", kPropagateProlongSpv, 3);
   GS_PROGRAM(coarsen_, "propagate_coarsen", kPropagateCoarsenSpv, 2);
@@ -241,10 +241,13 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
               inverseWeight.begin() + levels_[l].base);
   }
   cls_ = ctx_.createBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate classes");
-  inverseWeight_ =
-      ctx_.createBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate weights");
-  rhs_ = ctx_.createBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate rhs");
-  values_ = ctx_.createBuffer(8 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate values");
+  // The smoother reads these (and writes the values) as R32F texels: propagate_smooth.comp.
+  inverseWeight_ = ctx_.createTexelBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal,
+                                          "propagate weights", VK_FORMAT_R32_SFLOAT);
+  rhs_ = ctx_.createTexelBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate rhs",
+                                VK_FORMAT_R32_SFLOAT);
+  values_ = ctx_.createTexelBuffer(8 * uint64_t(total_), MemoryKind::DeviceLocal,
+                                   "propagate values", VK_FORMAT_R32_SFLOAT);
   ctx_.upload(cls_, cls.data(), cls_.size());
   ctx_.upload(inverseWeight_, inverseWeight.data(), inverseWeight_.size());
   classes_ = classes;
@@ -300,18 +303,21 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     return glm::uvec3(uint32_t(levels_[size_t(l)].w), uint32_t(levels_[size_t(l)].h), 1);
   };
   const Bindings smoothBindings = {{values_}, {inverseWeight_}, {rhs_}, {stats_}};
+  const Bindings sweepBindings = {{values_}, {inverseWeight_}, {rhs_}, {stats_}, {values_}};
 
   auto smooth = [&](int l, int count, uint32_t firstSlot) {
     for (int s = 0; s < count; ++s) {
       PropagatePush push{};
       push.level = levelVec(l);
-      push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), copyOffset(l, 1 - cur[size_t(l)]), 0,
+      push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), copyOffset(l, 1 - cur[size_t(l)]),
+                               l > 0 ? 1u : 0u,
                                firstSlot == kPropagateNoSlot ? firstSlot : firstSlot + uint32_t(s));
       push.params = glm::vec4(damping_, 0.0f, 0.0f, 0.0f);
       const Level& v = levels_[size_t(l)];
-      batch.dispatch(smooth_, smoothBindings, push,
-                     glm::uvec3((uint32_t(v.w) + kPropagateSmoothRun - 1) / kPropagateSmoothRun,
-                                uint32_t(v.h), 1));
+      batch.dispatch(smooth_, sweepBindings, push,
+                     glm::uvec3((uint32_t(v.w) + kPropagateSmoothCols - 1) / kPropagateSmoothCols,
+                                (uint32_t(v.h) + kPropagateSmoothRows - 1) / kPropagateSmoothRows,
+                                1));
       batch.barrier();
       cur[size_t(l)] = 1 - cur[size_t(l)];
     }

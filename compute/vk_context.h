@@ -120,7 +120,7 @@ public:
   // A buffer of `bytes` (> 0, <= maxAllocationSize) named `name` in debuggers and errors.
   Buffer createBuffer(uint64_t bytes, MemoryKind kind, const std::string& name);
   // A buffer that shaders may also bind as a texel buffer (textureBuffer + texelFetch, or
-  // imageBuffer + imageLoad) of `format` texels (RGBA32F or RG32UI), as well as a storage
+  // imageBuffer + imageLoad) of `format` texels (RGBA32F, RG32UI or R32F), as well as a storage
   // buffer. On lavapipe every storage-buffer load runs lane by lane, component by component
   // (Mesa's emit_load_mem), while a texel fetch or image load serves all lanes at once: for
   // data read at lane-varying indices (triangles, grid neighbours) this measured 2.5x fewer

@@ -25,12 +25,15 @@ GS_CONST(uint, kPropagateLastChange, 6u);     // float bits: change of the last 
 GS_CONST(uint, kPropagateConverged, 7u);      // 1 when the last change fell under the threshold
 GS_CONST(uint, kPropagateFirstSlot, 8u);
 GS_CONST(uint, kPropagateCoarsestThreads, 256u); // local size of propagate_coarsest.comp
-GS_CONST(uint, kPropagateSmoothRun, 4u); // pixels of a row per invocation of propagate_smooth.comp
+// The block of pixels per invocation of propagate_smooth.comp: columns, rows.
+GS_CONST(uint, kPropagateSmoothCols, 4u);
+GS_CONST(uint, kPropagateSmoothRows, 4u);
 
 GS_PUSH_BLOCK(PropagatePush) {
   uvec4 level;  // (w, h, pw, base) of the level written; check: (first slot, slot count, 0, 0)
   uvec4 coarse; // (w, h, pw, base) of the next coarser level; export: x = values per copy
-  uvec4 select; // x = values offset read, y = values offset written, z = coarse values offset,
+  uvec4 select; // x = values offset read, y = values offset written, z = coarse values offset
+                // (smooth: 1 when the level has a right-hand side, 0 on level 0, whose rhs is 0),
                 // w = stats slot for the largest change (kPropagateNoSlot: none);
                 // export: x = level-0 copy after the first cycle, y = copy flip per cycle
   vec4 params;  // x = damping, y = value offset (import, export), z = 1 to add (prolong),
