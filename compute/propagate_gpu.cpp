@@ -129,7 +129,7 @@ PropagateGpuSolver::PropagateGpuSolver(Context& ctx) : ctx_(ctx) {
   GS_PROGRAM(import_, "propagate_import", kPropagateImportSpv, 3);
   GS_PROGRAM(export_, "propagate_export", kPropagateExportSpv, 5);
   GS_PROGRAM(smooth_, "propagate_smooth", kPropagateSmoothSpv, 5);
-  GS_PROGRAM(restrict_, "propagate_restrict", kPropagateRestrictSpv, 5);
+  GS_PROGRAM(restrict_, "propagate_restrict", kPropagateRestrictSpv, 7);
   GS_PROGRAM(prolong_, "propagate_prolong", kPropagateProlongSpv, 3);
   GS_PROGRAM(coarsen_, "propagate_coarsen", kPropagateCoarsenSpv, 2);
   GS_PROGRAM(coarsest_, "propagate_coarsest", kPropagateCoarsestSpv, 4);
@@ -240,8 +240,10 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
     std::copy(host[l].inverseWeight.begin(), host[l].inverseWeight.end(),
               inverseWeight.begin() + levels_[l].base);
   }
-  cls_ = ctx_.createBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate classes");
-  // The smoother reads these (and writes the values) as R32F texels: propagate_smooth.comp.
+  // The smoothing, restriction and prolongation read these (and write the values and rhs) as
+  // texels: propagate_smooth.comp says why.
+  cls_ = ctx_.createTexelBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate classes",
+                                VK_FORMAT_R32_UINT);
   inverseWeight_ = ctx_.createTexelBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal,
                                           "propagate weights", VK_FORMAT_R32_SFLOAT);
   rhs_ = ctx_.createTexelBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate rhs",
@@ -356,7 +358,8 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     push.coarse = levelVec(l + 1);
     push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), 0,
                              copyOffset(l + 1, cur[size_t(l) + 1]), kPropagateNoSlot);
-    batch.dispatch(restrict_, {{values_}, {cls_}, {inverseWeight_}, {rhs_}, {stats_}}, push,
+    batch.dispatch(restrict_,
+                   {{values_}, {cls_}, {inverseWeight_}, {rhs_}, {stats_}, {values_}, {rhs_}}, push,
                    threadsOf(l + 1));
     batch.barrier();
     self(self, l + 1, -1);

@@ -529,12 +529,11 @@ Buffer Context::createBuffer(uint64_t bytes, MemoryKind kind, const std::string&
 Buffer Context::createTexelBuffer(uint64_t bytes, MemoryKind kind, const std::string& name,
                                   VkFormat format) {
   if (format != VK_FORMAT_R32G32B32A32_SFLOAT && format != VK_FORMAT_R32G32_UINT &&
-      format != VK_FORMAT_R32_SFLOAT)
+      format != VK_FORMAT_R32_SFLOAT && format != VK_FORMAT_R32_UINT)
     throw VulkanError("buffer \"" + name + "\": texel format " + std::to_string(int(format)) +
-                      " is not RGBA32F, RG32UI or R32F");
-  const uint64_t texel = format == VK_FORMAT_R32G32_UINT  ? 8
-                         : format == VK_FORMAT_R32_SFLOAT ? 4
-                                                          : 16;
+                      " is not RGBA32F, RG32UI, R32F or R32UI");
+  const bool oneWord = format == VK_FORMAT_R32_SFLOAT || format == VK_FORMAT_R32_UINT;
+  const uint64_t texel = format == VK_FORMAT_R32G32_UINT ? 8 : oneWord ? 4 : 16;
   if (bytes % texel != 0 || bytes / texel > info_.maxTexelBufferElements)
     throw VulkanError("buffer \"" + name + "\": " + std::to_string(bytes) +
                       " bytes is not a whole number of " + std::to_string(texel) +

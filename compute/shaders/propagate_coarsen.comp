@@ -1,6 +1,7 @@
 // Full-multigrid set-up: the coarse problem's values are the block means of the fine Fixed values
 // (Fixed or Frozen pixels), else of the fine Free ones, else 0 (engine/propagate.cpp, coarsen).
-// Bindings: 0 = values, 1 = cls. Dispatch: threads = the coarse level's (w, h).
+// Bindings: 0 = values (R32F storage texel buffer), 1 = cls (R32UI uniform texel buffer).
+// Dispatch: threads = the coarse level's (w, h).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "gs_shared.h"
@@ -8,8 +9,8 @@
 #include "propagate_common.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
-layout(std430, binding = 0) buffer Values { float values[]; };
-layout(std430, binding = 1) readonly buffer Classes { uint cls[]; };
+layout(binding = 0, r32f) uniform imageBuffer values;
+layout(binding = 1) uniform utextureBuffer cls;
 
 void main() {
   uvec2 id = gl_GlobalInvocationID.xy;
@@ -23,17 +24,19 @@ void main() {
       if (i >= int(pc.level.x) || j >= int(pc.level.y))
         continue;
       uint p = padded(pc.level, i, j);
-      float v = values[pc.select.x + p - pc.level.w];
-      if (cls[p] == kFixed || cls[p] == kFrozen) {
+      float v = imageLoad(values, int(pc.select.x + p - pc.level.w)).x;
+      uint c = texelFetch(cls, int(p)).x;
+      if (c == kFixed || c == kFrozen) {
         fixedSum += v;
         ++fixedCount;
-      } else if (cls[p] == kFree) {
+      } else if (c == kFree) {
         freeSum += v;
         ++freeCount;
       }
     }
   uint P = padded(pc.coarse, int(id.x), int(id.y));
-  values[pc.select.z + P - pc.coarse.w] = fixedCount > 0 ? fixedSum / float(fixedCount)
-                                          : freeCount > 0 ? freeSum / float(freeCount)
-                                                          : 0.0;
+  imageStore(values, int(pc.select.z + P - pc.coarse.w),
+             vec4(fixedCount > 0  ? fixedSum / float(fixedCount)
+                  : freeCount > 0 ? freeSum / float(freeCount)
+                                  : 0.0));
 }

@@ -1,6 +1,7 @@
 // Loads the caller's image into level 0: Fixed pixels get value - offset, all others 0 (Free
 // pixels start at the contour mean, which the offset removes).
-// Bindings: 0 = image (float, PixelGrid layout), 1 = cls, 2 = values. Dispatch: threads (w, h).
+// Bindings: 0 = image (float, PixelGrid layout), 1 = cls (R32UI uniform texel buffer), 2 = values
+// (R32F storage texel buffer). Dispatch: threads (w, h).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "gs_shared.h"
@@ -9,14 +10,14 @@
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(std430, binding = 0) readonly buffer Image { float image[]; };
-layout(std430, binding = 1) readonly buffer Classes { uint cls[]; };
-layout(std430, binding = 2) buffer Values { float values[]; };
+layout(binding = 1) uniform utextureBuffer cls;
+layout(binding = 2, r32f) uniform writeonly imageBuffer values;
 
 void main() {
   uvec2 id = gl_GlobalInvocationID.xy;
   if (id.x >= pc.level.x || id.y >= pc.level.y)
     return;
   uint p = padded(pc.level, int(id.x), int(id.y));
-  float v = cls[p] == kFixed ? image[id.x + pc.level.x * id.y] - pc.params.y : 0.0;
-  values[pc.select.x + p - pc.level.w] = v;
+  float v = texelFetch(cls, int(p)).x == kFixed ? image[id.x + pc.level.x * id.y] - pc.params.y : 0.0;
+  imageStore(values, int(pc.select.x + p - pc.level.w), vec4(v));
 }
