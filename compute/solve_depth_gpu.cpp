@@ -40,7 +40,7 @@ SolveDepthGpuSolver::SolveDepthGpuSolver(Context& ctx) : ctx_(ctx) {
   d.name = "solve_depth";
   d.spirv = kSolveDepthSpv;
   d.spirvBytes = sizeof(kSolveDepthSpv);
-  d.bindings = {kSolveDepthMaxSlabs, 1, 1, 1, 1};
+  d.bindings = {kSolveDepthMaxSlabs, 1, 1, 1, 1, 1};
   d.pushConstantBytes = sizeof(SolveDepthPush);
   d.specialization = {0u};
   program_ = Program(ctx, d);
@@ -48,6 +48,8 @@ SolveDepthGpuSolver::SolveDepthGpuSolver(Context& ctx) : ctx_(ctx) {
   d.specialization = {1u};
   oneSlab_ = Program(ctx, d);
   counts_ = ctx.createBuffer(16, MemoryKind::DeviceLocal, "solve depth counts");
+  noTexels_ = ctx.createTexelBuffer(16, MemoryKind::DeviceLocal,
+                                    "solve depth field texels (unused)", VK_FORMAT_R32_SFLOAT);
 }
 
 void SolveDepthGpuSolver::setField(const ScalarField& field, uint64_t maxBindingBytes) {
@@ -75,8 +77,14 @@ void SolveDepthGpuSolver::setField(const ScalarField& field, uint64_t maxBinding
   slabs_.clear();
   for (uint64_t s = 0; s < slabs; ++s) {
     uint64_t first = s * layers, count = std::min(layers, uint64_t(spec.dims.z) - first);
-    slabs_.push_back(ctx_.createBuffer(count * layerBytes, MemoryKind::DeviceLocal,
-                                       "solve depth field slab " + std::to_string(s)));
+    // A lone slab is also a texel buffer: the one-slab shader reads it by texel fetches, which
+    // lavapipe gathers (a storage-buffer load runs lane by lane), where the texels fit.
+    const std::string name = "solve depth field slab " + std::to_string(s);
+    const bool texels =
+        slabs == 1 && count * layerBytes / 4 <= ctx_.device().maxTexelBufferElements;
+    slabs_.push_back(texels ? ctx_.createTexelBuffer(count * layerBytes, MemoryKind::DeviceLocal,
+                                                     name, VK_FORMAT_R32_SFLOAT)
+                            : ctx_.createBuffer(count * layerBytes, MemoryKind::DeviceLocal, name));
     ctx_.upload(slabs_.back(), field.values.data() + first * (layerBytes / 4), count * layerBytes);
   }
   fieldGrid_ = spec;
@@ -105,9 +113,11 @@ void SolveDepthGpuSolver::record(CommandBatch& batch, const Buffer& distance, co
   batch.beginStage("solve depth");
   batch.fill(counts_, 0u);
   batch.barrier();
-  batch.dispatch(slabs_.size() == 1 ? oneSlab_ : program_,
-                 {slabViews, {distance}, {viewInfo}, {depth_}, {counts_}}, push,
-                 glm::uvec3(uint32_t(grid.width), uint32_t(grid.height), 1));
+  const bool texels = slabs_.size() == 1 && slabs_[0].texelView();
+  batch.dispatch(
+      texels ? oneSlab_ : program_,
+      {slabViews, {distance}, {viewInfo}, {depth_}, {counts_}, {texels ? slabs_[0] : noTexels_}},
+      push, glm::uvec3(uint32_t(grid.width), uint32_t(grid.height), 1));
   batch.barrier();
   batch.endStage();
 }

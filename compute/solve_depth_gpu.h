@@ -63,8 +63,9 @@ private:
   Program program_, oneSlab_; // any slab count; one slab (no slab switch)
   GridSpec fieldGrid_;
   uint32_t layersPerSlab_ = 0;
-  std::vector<Buffer> slabs_;
+  std::vector<Buffer> slabs_; // one slab: an R32F texel buffer, read by texel fetches
   Buffer distance_, info_, depth_, counts_;
+  Buffer noTexels_; // bound as the field's texels when there are several slabs (never read)
 };
 
 Image solveDepthGpu(Context& ctx, const ScalarField& field, const BodyView& view,

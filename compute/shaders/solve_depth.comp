@@ -1,13 +1,15 @@
 // Garment depth per pixel: the layer walk of engine/solve_depth.cpp down the view ray.
-// Bindings: 0 = field slabs[], 1 = distance d (NaN = skip), 2 = view info, 3 = z, 4 = counts.
+// Bindings: 0 = field slabs[], 1 = distance d (NaN = skip), 2 = view info, 3 = z, 4 = counts,
+// 5 = the field as R32F texels (the one-slab variant reads these, the other slabs[]).
 // Dispatch: one thread per pixel, threads (width, height); layouts in solve_depth_shared.h.
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "gs_shared.h"
 #include "solve_depth_shared.h"
 
-// 1 when the field is one slab: layerCorners needs no switch over the slabs, which lavapipe runs
-// case by case under lane masks (as marching_cubes.comp's kOneSlab).
+// 1 when the field is one slab, read from binding 5: layerCorners needs no switch over the slabs,
+// which lavapipe runs case by case under lane masks (as marching_cubes.comp's kOneSlab), and its
+// texel fetches are gathers where storage-buffer loads run lane by lane.
 layout(constant_id = 0) const uint kOneSlab = 0u;
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(std430, binding = 0) readonly buffer Field { float v[]; } field[kSolveDepthMaxSlabs];
@@ -15,6 +17,7 @@ layout(std430, binding = 1) readonly buffer Distance { float distance[]; };
 layout(std430, binding = 2) readonly buffer Info { uint info[]; };
 layout(std430, binding = 3) writeonly buffer Depth { float depth[]; };
 layout(std430, binding = 4) buffer Counts { uint counts[]; };
+layout(binding = 5) uniform textureBuffer fieldTexels;
 
 // The ray of this invocation: trilinear set-up of its x and y (gs_shared.h), done once.
 vec2 rayT;
@@ -28,7 +31,8 @@ vec4 layerCorners(uint k) {
   uint base = (k - slab * pc.fieldDims.w) * pc.fieldDims.x * pc.fieldDims.y;
   uvec4 i = uvec4(rayColumn[0], rayColumn[1], rayColumn[2], rayColumn[3]) + base;
   if (kOneSlab != 0u)
-    return vec4(field[0].v[i.x], field[0].v[i.y], field[0].v[i.z], field[0].v[i.w]);
+    return vec4(texelFetch(fieldTexels, int(i.x)).x, texelFetch(fieldTexels, int(i.y)).x,
+                texelFetch(fieldTexels, int(i.z)).x, texelFetch(fieldTexels, int(i.w)).x);
   switch (slab) {
 #define GS_SLAB(s)                                                                                \
   case s:                                                                                         \
