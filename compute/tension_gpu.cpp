@@ -38,7 +38,7 @@ Program makeProgram(Context& ctx, uint32_t mode, const char* name, uint32_t oneS
   d.name = name;
   d.spirv = kTensionSpv;
   d.spirvBytes = sizeof(kTensionSpv);
-  d.bindings = {kTensionMaxSlabs, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+  d.bindings = {kTensionMaxSlabs, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
   d.pushConstantBytes = sizeof(TensionPush);
   d.specialization = {mode, oneSlab};
   return Program(ctx, d);
@@ -66,6 +66,13 @@ uint32_t windowTopBits(const BodyView& view, int i0, int j0, int w, int h) {
   uint32_t u;
   std::memcpy(&u, &top, 4);
   return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+
+// The same for a buffer that the smoothing also reads as R32F texels (tension.comp).
+void ensureTexels(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name) {
+  bytes = std::max<uint64_t>(bytes, 16);
+  if (!buffer || buffer.size() < bytes)
+    buffer = ctx.createTexelBuffer(bytes, MemoryKind::DeviceLocal, name, VK_FORMAT_R32_SFLOAT);
 }
 
 } // namespace
@@ -113,10 +120,10 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
   ensure(ctx_, mask_, bytes, "tension body mask");
   ensure(ctx_, bridged_, bytes, "tension bridged");
   ensure(ctx_, scratch_, bytes, "tension scratch");
-  ensure(ctx_, ping_, bytes, "tension smoothing ping");
-  ensure(ctx_, pong_, bytes, "tension smoothing pong");
-  ensure(ctx_, inverseWeight_, bytes, "tension inverse weight");
-  ensure(ctx_, moveWeight_, bytes, "tension move weight");
+  ensureTexels(ctx_, ping_, bytes, "tension smoothing ping");
+  ensureTexels(ctx_, pong_, bytes, "tension smoothing pong");
+  ensureTexels(ctx_, inverseWeight_, bytes, "tension inverse weight");
+  ensureTexels(ctx_, moveWeight_, bytes, "tension move weight");
   ensure(ctx_, counters_, 4 * kTensionCounterWords, "tension counters");
   ensure(ctx_, info_, 16, "tension window view info");
   ensure(ctx_, windowClasses_, 16, "tension window classes");
@@ -146,10 +153,10 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
   // records the window's solve.
   auto bindings = [&](const Buffer& solved, const Buffer& ping, const Buffer& pong) {
     return Bindings{
-        slabViews,          {classes},  {mask_},     {distance},       {depth},
-        {bridged_},         {scratch_}, {counters_}, {windowClasses_}, {windowDistance_},
-        {unknownDistance_}, {solved},   {ping},      {pong},           {inverseWeight_},
-        {moveWeight_}};
+        slabViews,          {classes},  {mask_},          {distance},       {depth},
+        {bridged_},         {scratch_}, {counters_},      {windowClasses_}, {windowDistance_},
+        {unknownDistance_}, {solved},   {ping},           {pong},           {inverseWeight_},
+        {moveWeight_},      {ping},     {inverseWeight_}, {moveWeight_}};
   };
 
   // 1 and 2: erosion and bridges per row; the bridged pixels' d.

@@ -3,7 +3,9 @@
 // its re-propagated d and re-solved z, and the distance-weighted z smoothing with its undo test.
 // Bindings: 0 = field slabs[], 1 = classes, 2 = body mask, 3 = d, 4 = z, 5 = bridged, 6 = scratch
 // (uint per panel pixel), 7 = counters, 8 = window classes, 9 = window d, 10 = window unknown d,
-// 11 = re-solved window z, 12 = ping, 13 = pong, 14 = inverse weight, 15 = move weight.
+// 11 = re-solved window z, 12 = ping, 13 = pong, 14 = inverse weight, 15 = move weight; 16, 17
+// and 18 = ping, inverse weight and move weight again as R32F texel buffers, which the smoothing
+// sweep reads (lavapipe gathers a texel fetch, loads a storage buffer lane by lane).
 // Dispatch (specialization constant 0 = mode, tension_shared.h): kTensionBridge one thread per
 // row; kTensionBridgedDistance (width, height); window modes (window width, height); smoothing
 // modes (box width, height), kTensionSetup (box width + 2, height + 2) for the ring around the box,
@@ -68,8 +70,18 @@ layout(std430, binding = 14) buffer InverseWeight {
 layout(std430, binding = 15) buffer MoveWeight {
   float moveWeight[];
 };
+layout(binding = 16) uniform textureBuffer pingTexels;
+layout(binding = 17) uniform textureBuffer inverseWeightTexels;
+layout(binding = 18) uniform textureBuffer moveWeightTexels;
 
 const uint kOutside = 0u, kFixed = 1u, kFree = 2u;
+
+// The smoothing's source at pixel (i, j) of a width x height image, 0 off the image.
+float pingAt(int i, int j, int width, int height) {
+  const bool inside = i >= 0 && j >= 0 && i < width && j < height;
+  const float v = texelFetch(pingTexels, inside ? i + width * j : 0).x;
+  return inside ? v : 0.0;
+}
 
 bool finite(float x) {
   return !isnan(x) && !isinf(x);
@@ -301,19 +313,19 @@ void main() {
   const uint idx = uint(i) + width * uint(j);
   if (kMode == kTensionSmooth) {
     // Neighbours off the image read 0 (the CPU's zero padding); the sums in the CPU's order.
-#define GS_AT(di, dj)                                                                              \
-  ((i + (di) >= 0 && j + (dj) >= 0 && i + (di) < int(width) && j + (dj) < height)                  \
-       ? ping[uint(i + (di)) + width * uint(j + (dj))]                                             \
-       : 0.0)
-    const float inv = inverseWeight[idx];
+    // (The fetch of a neighbour off the image reads pixel 0 and is discarded.)
+#define GS_AT(di, dj) pingAt(i + (di), j + (dj), int(width), height)
+    const float inv = texelFetch(inverseWeightTexels, int(idx)).x;
+    const float centre = texelFetch(pingTexels, int(idx)).x;
     if (!(inv > 0.0)) {
-      pong[idx] = ping[idx];
+      pong[idx] = centre;
       return;
     }
     float edgeSum = ((GS_AT(0, -1) + GS_AT(-1, 0)) + GS_AT(1, 0)) + GS_AT(0, 1);
     float cornerSum = ((GS_AT(-1, -1) + GS_AT(1, -1)) + GS_AT(-1, 1)) + GS_AT(1, 1);
 #undef GS_AT
-    pong[idx] = propagateUpdate(ping[idx], edgeSum, cornerSum, inv, 0.0, moveWeight[idx]);
+    pong[idx] = propagateUpdate(centre, edgeSum, cornerSum, inv, 0.0,
+                                texelFetch(moveWeightTexels, int(idx)).x);
     return;
   }
   if (kMode == kTensionUndo) {
