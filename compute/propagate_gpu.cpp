@@ -20,6 +20,13 @@
 // The coarsest level (at most 4x4 unless the hierarchy ended early) is swept to its fixed point
 // inside one workgroup, with barriers between sweeps: one dispatch instead of up to 400.
 //
+// Memory: the classes, weights, rhs and both value copies are also texel buffers (R32UI / R32F),
+// and the per-pixel passes read them by texel fetches and write them by image stores. lavapipe
+// runs a storage-buffer access at a per-lane address lane by lane but a texel fetch as one gather;
+// the smoothing sweep's cost on lavapipe is its loads. The sums are unchanged, term for term. The
+// price: a hierarchy of more than maxTexelBufferElements / 2 padded pixels (2^26 on lavapipe and
+// common GPUs) is refused by createTexelBuffer.
+//
 // The residual is computed in float from neighbour differences (gs_shared.h propagateResidual):
 // the CPU's double residual exists because the mean form cancels; the difference form does not,
 // so single precision suffices.
