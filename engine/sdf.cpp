@@ -53,7 +53,8 @@
 // is about 0.1 voxel (female T-pose, 4000 to 20000 samples at 256^3 and 512^3: 100% within 0.1
 // voxel, worst 0.061). The sign of
 // every node of a closed, consistently oriented mesh is its exact winding-number parity; with
-// holes it is the six-ray majority or the generalized winding number.
+// holes it is the six-ray majority or the generalized winding number. SdfSign::ViewAxis counts
+// the z lines only and takes both of their votes (see sdf.h).
 
 #include "sdf.h"
 
@@ -1035,15 +1036,23 @@ void refineNearSurface(const std::vector<PreparedTriangle>& tris, const Triangle
 
 // One row of the sign stage across lines running along y or z: winding[i] += crossings[i], then
 // votes[i] gains one for "inside" seen from -infinity (winding > 0) and one seen from +infinity
-// (winding - total > 0). Restrict-qualified parameters, since byte pointers may alias anything
-// and would otherwise keep the compiler from vectorising the loop.
+// (winding - total > 0). For SdfSign::ViewAxis (kEitherWinding, one axis only) the votes are set,
+// not added, and count "inside" for either orientation of the mesh: +1 per side whose winding is
+// positive, +4 per side whose winding is negative, so 2 or 8 means both sides agree on inside.
+// Restrict-qualified parameters, since byte pointers may alias anything and would otherwise keep
+// the compiler from vectorising the loop.
+template <bool kEitherWinding>
 void accumulateVotes(int count, const int8_t* __restrict crossings,
                      const int32_t* __restrict totals, int* __restrict winding,
                      uint8_t* __restrict votes) {
   for (int i = 0; i < count; ++i) {
     int w = winding[i] + crossings[i];
     winding[i] = w;
-    votes[i] = uint8_t(votes[i] + (w > 0) + (w > totals[i]));
+    int fromAbove = w - totals[i];
+    if constexpr (kEitherWinding)
+      votes[i] = uint8_t((w > 0) + (fromAbove > 0) + 4 * ((w < 0) + (fromAbove < 0)));
+    else
+      votes[i] = uint8_t(votes[i] + (w > 0) + (fromAbove > 0));
   }
 }
 
@@ -1282,7 +1291,11 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   uint8_t* votes = changed.data();
   clearBytes(votes, lat.count, threads);
   glm::ivec3 dims = grid.dims;
-  for (int w = 0; w < axes; ++w) {
+  // SdfSign::ViewAxis votes along z only: its two votes (from -infinity and from +infinity) must
+  // both say inside, with the same orientation.
+  const bool viewAxis = options.sign == SdfSign::ViewAxis;
+  const int firstAxis = viewAxis ? 2 : 0, endAxis = viewAxis ? 3 : axes;
+  for (int w = firstAxis; w < endAxis; ++w) {
     RayAxes ax{w, w == 0 ? 1 : 0, w == 2 ? 1 : 2};
     int nu = dims[ax.u], nv = dims[ax.v], nw = dims[ax.w];
     clearBytes(delta, lat.count, threads);
@@ -1308,12 +1321,16 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
         std::vector<int> winding(size_t(lat.nx), 0);
         for (int s = 0; s < nw; ++s) {
           size_t row = w == 1 ? lat.index(0, s, int(o)) : lat.index(0, int(o), s);
-          accumulateVotes(lat.nx, reinterpret_cast<const int8_t*>(delta + row),
-                          lineTotal.data() + size_t(nu) * o, winding.data(), votes + row);
+          const int8_t* crossings = reinterpret_cast<const int8_t*>(delta + row);
+          const int32_t* totals = lineTotal.data() + size_t(nu) * o;
+          if (viewAxis)
+            accumulateVotes<true>(lat.nx, crossings, totals, winding.data(), votes + row);
+          else
+            accumulateVotes<false>(lat.nx, crossings, totals, winding.data(), votes + row);
         }
       });
     }
-    report(0.7f + 0.3f * float(w + 1) / float(axes + 1));
+    report(0.7f + 0.3f * float(w - firstAxis + 1) / float(endAxis - firstAxis + 1));
   }
   nearest.clear();
   nearest.shrink_to_fit();
@@ -1324,8 +1341,8 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
     size_t row = line * size_t(lat.nx);
     for (int i = 0; i < lat.nx; ++i) {
       uint8_t v = votes[row + size_t(i)];
-      bool inside = oneAxis ? v == 2 : v >= 5;
-      if (!oneAxis && v >= 2 && v <= 4)
+      bool inside = viewAxis ? v == 2 || v == 8 : oneAxis ? v == 2 : v >= 5;
+      if (!viewAxis && !oneAxis && v >= 2 && v <= 4)
         inside = windingNumberOf(tris, grid.position(i, j, k)) > 0.5;
       if (inside)
         dist[row + size_t(i)] = -dist[row + size_t(i)];

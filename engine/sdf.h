@@ -4,7 +4,8 @@
 // Every sample of the grid (engine/grid.h: nodes at origin + voxel * (i, j, k)) gets the signed
 // Euclidean distance in metres from its position to the nearest point of the mesh, negative
 // inside. The sign comes from a winding-number-robust inside test, so small holes and
-// overlapping shells do not flip large regions. Nodes exactly on the surface may be -0.
+// overlapping shells do not flip large regions (SdfOptions::sign: or from the z lines alone, for
+// open garments). Nodes exactly on the surface may be -0.
 //
 // Accuracy (engine/sdf.cpp has the algorithm): samples within bandVoxels of the surface are
 // exact to float rounding and no sample is below the exact distance; elsewhere, measured on the
@@ -18,6 +19,24 @@
 #include "mesh.h"
 
 namespace gs {
+
+// How computeSdfCpu decides inside from outside (the distances are the same either way).
+enum class SdfSign {
+  // The six axis-ray majority, with the generalized winding number where two to four directions
+  // dissent: right for closed meshes and robust to small holes.
+  Robust,
+  // The z lines only: a node is inside where the signed crossings of its z line with the mesh
+  // give a nonzero winding number of the same sign seen from -infinity and from +infinity
+  // (positive for an outward-wound mesh, negative for an inward-wound one: garment files need
+  // not agree on their winding). For open meshes that
+  // every z line crosses an even number of times where it crosses them at all, as this app's
+  // garments do (outline garments are two height fields over the sketch plane; profile tubes
+  // run along y or x), the solid between their front and back; Robust's directions dissent
+  // inside such tubes and would fall back to the exact winding number at every node there. Near
+  // an open rim where a line crosses only one sheet the node is outside. Costs a third of
+  // Robust's sign stage.
+  ViewAxis,
+};
 
 struct SdfOptions {
   unsigned threads = 0; // 0 = all hardware threads
@@ -33,6 +52,7 @@ struct SdfOptions {
   // Propagation uses eight-lane AVX2 kernels when the CPU has them; true keeps it to the
   // four-lane SSE2 ones (the same result bit for bit: tests compare the two).
   bool portableKernels = false;
+  SdfSign sign = SdfSign::Robust;
   // Optional progress report, fraction in [0, 1]; called from the calling thread only.
   std::function<void(float)> progress;
 };
