@@ -1,7 +1,8 @@
 // garmentsketch outline: a garment from an outline sketch (Turquin, Cani, Hughes, SBIM 2004),
 // front and back panels stitched along the silhouettes, exported as glTF (and OBJ, PNG). The GPU
 // path (compute/outline_gpu.h) computes the field on the device and chains propagation and the
-// depth solve there; the choice of path is chooseComputePath's (cli/commands.h).
+// depth solve there; the choice of path is chooseComputePath's (cli/commands.h). With --over the
+// garment is fitted to the ground of earlier garments (engine/layers.h) instead of the body.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "commands.h"
 #include "error.h"
 #include "file_util.h"
+#include "layers.h"
 #include "limits.h"
 #include "outline_garment.h"
 #include "outline_gpu.h"
@@ -78,6 +80,11 @@ int runOutline(const std::vector<std::string>& argv) {
                     {"--voxel", "M", "voxel of the body's distance field, metres (default 0.01)"},
                     {"--front-only", "", "only the front panel, as in the paper"},
                     {"--no-tension", "", "skip the tension step between limbs"},
+                    {"--over", "GARMENT.glb",
+                     "an earlier garment (glTF or OBJ, e.g. an outline or profile output) that "
+                     "the new one is fitted over, at least --gap outside it; repeatable",
+                     true},
+                    {"--gap", "M", "with --over: metres between the layers (default 0.003)"},
                     {"--with-body", "", "also write the body into the glTF"},
                     {"--out", "GARMENT.glb", "output glTF (.glb or .gltf); required"},
                     {"--obj", "GARMENT.obj", "also write OBJ"},
@@ -95,13 +102,39 @@ int runOutline(const std::vector<std::string>& argv) {
     throw UsageError("outline: --sketch FILE.json is required");
   if (!out)
     throw UsageError("outline: --out GARMENT.glb is required");
-  checkOutputPaths({*out, args.valueOr("--obj", ""), args.valueOr("--png", "")},
-                   {*sketchFile, args.valueOr("--back", ""), args.valueOr("--body", "")});
+  std::vector<std::string> overFiles = args.values("--over");
+  if (args.value("--gap") && overFiles.empty())
+    throw UsageError("outline: --gap needs --over GARMENT.glb");
+  std::vector<std::string> inputs = {*sketchFile, args.valueOr("--back", ""),
+                                     args.valueOr("--body", "")};
+  inputs.insert(inputs.end(), overFiles.begin(), overFiles.end());
+  checkOutputPaths({*out, args.valueOr("--obj", ""), args.valueOr("--png", "")}, inputs);
   Sketch sketch = readSketch(*sketchFile);
   std::optional<Sketch> backSketch;
   if (auto back = args.value("--back"))
     backSketch = readSketch(*back);
   Body body = loadBodyOrMannequin(args);
+  LayerOptions layerOptions;
+  layerOptions.gap = args.floatValue("--gap", 0.0f, 0.05f).value_or(layerOptions.gap);
+  // The garments beneath, each file's meshes merged (loadBody names the file in every fault).
+  std::vector<TriangleMesh> beneath;
+  for (const std::string& file : overFiles)
+    beneath.push_back(loadBody(file).mesh);
+  std::vector<const TriangleMesh*> beneathMeshes;
+  for (const TriangleMesh& mesh : beneath)
+    beneathMeshes.push_back(&mesh);
+  // The body's field becomes the ground's: the body and every garment beneath grown by the gap.
+  auto groundOf = [&](const ScalarField& bodyField) {
+    auto start = std::chrono::steady_clock::now();
+    Ground ground = buildGround(body.mesh, bodyField, beneathMeshes, layerOptions);
+    std::printf("over %zu garment%s (%s triangles), %.1f mm gap: ground built in %.0f ms\n",
+                beneath.size(), beneath.size() == 1 ? "" : "s",
+                withThousands(ground.mesh.triangleCount() - body.mesh.triangleCount()).c_str(),
+                double(layerOptions.gap) * 1000.0,
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count());
+    return ground;
+  };
 
   OutlineSolverOptions solverOptions;
   solverOptions.field.voxel = args.floatValue("--voxel", 1e-6f, 0.1f).value_or(0.01f);
@@ -129,7 +162,12 @@ int runOutline(const std::vector<std::string>& argv) {
         return; // the field fell back to the CPU (with its warning): so does the rest
       std::printf("%s (distance field %.0f ms: %s)\n", describeGrid(grid).c_str(), field.wallMs,
                   field.stages.c_str());
-      gpu::OutlineGpuSolver solver(*path.gpu, body.mesh, std::move(field.field), solverOptions);
+      std::optional<Ground> ground;
+      if (!beneath.empty())
+        ground = groundOf(field.field);
+      gpu::OutlineGpuSolver solver(*path.gpu, ground ? ground->mesh : body.mesh,
+                                   ground ? std::move(ground->field) : std::move(field.field),
+                                   solverOptions);
       garment = gpu::buildOutlineGarmentGpu(solver, sketch, backSketch ? &*backSketch : nullptr,
                                             options, *sketchFile);
       auto report = [](const char* panel, const gpu::OutlineGpuPanelTimings& t) {
@@ -150,22 +188,28 @@ int runOutline(const std::vector<std::string>& argv) {
     });
   if (!onGpu) {
     auto start = std::chrono::steady_clock::now();
-    OutlineSolver solver(body.mesh, solverOptions);
+    OutlineSolver bodySolver(body.mesh, solverOptions);
     double fieldMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    std::printf("%s (distance field %.0f ms)\n", describeGrid(solver.field().grid).c_str(),
+    std::printf("%s (distance field %.0f ms)\n", describeGrid(bodySolver.field().grid).c_str(),
                 fieldMs);
-    garment = buildOutlineGarment(solver, sketch, backSketch ? &*backSketch : nullptr, options,
-                                  *sketchFile);
+    std::optional<OutlineSolver> groundSolver;
+    if (!beneath.empty()) {
+      Ground ground = groundOf(bodySolver.field());
+      groundSolver.emplace(ground.mesh, std::move(ground.field), solverOptions);
+    }
+    garment = buildOutlineGarment(groundSolver ? *groundSolver : bodySolver, sketch,
+                                  backSketch ? &*backSketch : nullptr, options, *sketchFile);
   }
   const OutlineGarmentStats& s = garment.stats;
   std::printf("garment '%s': %s triangles, %zu open boundary loops, lowest vertex %.1f mm from "
-              "the body\n",
+              "the %s\n",
               garment.exportMesh.name.c_str(), withThousands(garment.mesh.triangleCount()).c_str(),
-              s.boundaryLoops, s.lowestBodyDistance * 1000.0f);
+              s.boundaryLoops, s.lowestBodyDistance * 1000.0f,
+              beneath.empty() ? "body" : "ground (the body and the garments beneath, grown)");
   if (s.projectedVertices)
-    std::printf("  %zu vertices were inside the body and were pushed out onto its surface\n",
-                s.projectedVertices);
+    std::printf("  %zu vertices were inside the %s and were pushed out onto its surface\n",
+                s.projectedVertices, beneath.empty() ? "body" : "ground");
   std::printf("time: %.1f ms after the field (front panel %.1f ms, back panel %.1f ms, meshing "
               "%.1f ms)\n",
               s.totalMs, s.front.totalMs, s.back.totalMs, s.meshMs);

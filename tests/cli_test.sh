@@ -68,6 +68,20 @@ expect 1 "bad.json" -- "$exe" outline --sketch "$tmp/bad.json" --out "$tmp/g.glb
 [ ! -e "$tmp/g.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: g.glb left after an error"; }
 expect 0 "garment 'skirt': .* 2 open boundary loops" -- "$exe" outline --sketch "$src/examples/skirt.json" --pixel 0.004 --voxel 0.015 --out "$tmp/skirt.glb" --obj "$tmp/skirt.obj" --png "$tmp/skirt.png"
 [ -s "$tmp/skirt.glb" ] && [ -s "$tmp/skirt.obj" ] && [ -s "$tmp/skirt.png" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: outline outputs missing"; }
+# Layering: a pullover fitted over the skirt (glTF and OBJ outputs of the command above).
+expect 0 "over 1 garment .* 3.0 mm gap: ground built" -- "$exe" outline --sketch "$src/examples/pullover.json" --pixel 0.004 --voxel 0.015 --over "$tmp/skirt.glb" --out "$tmp/over.glb"
+[ -s "$tmp/over.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: outline --over output missing"; }
+expect 0 "over 2 garments .* 5.0 mm gap" -- "$exe" outline --sketch "$src/examples/pullover.json" --pixel 0.006 --voxel 0.02 --over "$tmp/skirt.glb" --over "$tmp/skirt.obj" --gap 0.005 --out "$tmp/over2.glb"
+expect 1 "nothere.glb: cannot open" -- "$exe" outline --sketch "$src/examples/pullover.json" --over "$tmp/nothere.glb" --out "$tmp/over-bad.glb"
+printf 'hello\n' >"$tmp/notmesh.obj"
+expect 1 "notmesh.obj: .*triangles" -- "$exe" outline --sketch "$src/examples/pullover.json" --over "$tmp/notmesh.obj" --out "$tmp/over-bad.glb"
+printf 'not a glb' >"$tmp/notmesh.glb"
+expect 1 "notmesh.glb: " -- "$exe" outline --sketch "$src/examples/pullover.json" --over "$tmp/notmesh.glb" --out "$tmp/over-bad.glb"
+[ ! -e "$tmp/over-bad.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: over-bad.glb left after an error"; }
+expect 1 "skirt.glb: is the input file .*skirt.glb; refusing to overwrite an input" -- "$exe" outline --sketch "$src/examples/pullover.json" --over "$tmp/skirt.glb" --out "$tmp/skirt.glb"
+expect 2 "--gap needs --over" -- "$exe" outline --sketch "$src/examples/pullover.json" --gap 0.01 --out "$tmp/over-bad.glb"
+expect 2 "--gap: 0.2 is outside" -- "$exe" outline --sketch "$src/examples/pullover.json" --over "$tmp/skirt.glb" --gap 0.2 --out "$tmp/over-bad.glb"
+expect 2 "--sketch is given twice" -- "$exe" outline --sketch "$src/examples/pullover.json" --sketch "$src/examples/skirt.json" --out "$tmp/over-bad.glb"
 # The GPU path end to end (lavapipe here; skipped where there is no Vulkan device at all).
 out=$("$exe" outline --sketch "$src/examples/skirt.json" --gpu --pixel 0.006 --voxel 0.03 --out "$tmp/skirt-gpu.glb" 2>&1)
 if grep -q "no Vulkan" <<<"$out"; then
