@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -28,6 +29,7 @@
 #include "axes.h"
 #include "body_io.h"
 #include "design.h"
+#include "layers.h"
 #include "mannequin.h"
 #include "outline_garment.h"
 #include "profile.h"
@@ -542,4 +544,52 @@ TEST_CASE("viewer layers an outline skirt and a profile top, saves, reopens and 
   INFO(reopened.output);
   REQUIRE(reopened.status == 0);
   CHECK(meshNodeNames(glbJson(again)) == std::vector<std::string>{"outline 1", "top"});
+}
+
+TEST_CASE("viewer fits an outline layer over the one beneath it, hidden or not", "[viewer]") {
+  // The dress, then a robe in a second outline layer; the dress is hidden (it still shapes the
+  // robe) and the robe alone exported. Every vertex of the export stays at least half the gap
+  // outside the dress built by the engine from the saved session's strokes at the same pixel
+  // and voxel, where the robe fitted to the body alone cuts into the dress (tests/test_layers.cpp).
+  gs::test::TempFolder tmp;
+  gs::Sketch dress = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/dress.json");
+  gs::Sketch robe = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/robe.json");
+  std::string glb = tmp.file("robe.glb"), dir = tmp.file("session");
+  json events = skirtDrags(dress);
+  events.push_back({{"type", "key"}, {"key", "n"}}); // an outline layer above
+  for (const json& e : skirtDrags(robe))
+    events.push_back(e);
+  events.push_back({{"type", "press"}, {"button", "left"}, {"layer", {0, "swatch"}}});
+  events.push_back({{"type", "release"}, {"button", "left"}});
+  events.push_back(key("e"));
+  events.push_back({{"type", "key"}, {"key", "s"}, {"mods", {"ctrl", "shift"}}});
+  Run run =
+      runViewer(tmp, events,
+                "--cpu --pixel 0.004 --voxel 0.015 --export '" + glb + "' --session '" + dir + "'");
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0);
+  CHECK(meshNodeNames(glbJson(glb)) == std::vector<std::string>{"outline 2"});
+  json session = json::parse(readText(dir + "/session.json"));
+  REQUIRE(session["layers"].size() == 2);
+  gs::Sketch drawn = gs::readSketch(dir + "/" + session["layers"][0]["sketch"].get<std::string>());
+  gs::OutlineSolverOptions solverOptions;
+  solverOptions.field.voxel = 0.015f;
+  gs::OutlineSolver solver(gs::buildMannequin().mesh, solverOptions);
+  gs::OutlineGarmentOptions options;
+  options.panel.pixel = 0.004f;
+  gs::OutlineGarment lower = gs::buildOutlineGarment(solver, drawn, nullptr, options, "dress");
+  gs::TriangleMesh upper = gs::loadBody(glb).mesh;
+  REQUIRE(upper.triangleCount() > 1000);
+  gs::Bounds bounds = gs::computeBounds(lower.mesh), ub = gs::computeBounds(upper);
+  bounds.min = glm::min(bounds.min, ub.min);
+  bounds.max = glm::max(bounds.max, ub.max);
+  gs::ScalarField solid = gs::garmentSolidField(
+      lower.mesh, gs::makeGridSpec(bounds, gs::GridOptions{0, 0.002f, 0.01f}));
+  float lowest = std::numeric_limits<float>::max();
+  for (glm::vec3 p : upper.positions)
+    lowest = std::min(lowest, solid.sample(p));
+  CAPTURE(lowest);
+  CHECK(lowest >= 0.5f * gs::LayerOptions{}.gap);
 }

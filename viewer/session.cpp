@@ -19,6 +19,7 @@
 #endif
 
 #include "error.h"
+#include "layers.h"
 #include "outline_gpu.h"
 #include "profile_gpu.h"
 #include "sdf.h"
@@ -430,9 +431,25 @@ Session::ProfileKey Session::profileKey() const {
   return key;
 }
 
-bool Session::stale(const Layer& layer, const LayerView& view) const {
+Session::BeneathKey Session::beneathKey(size_t index) const {
+  BeneathKey key;
+  for (size_t i = 0; i < index; ++i) {
+    const Layer& layer = doc_.layers[i];
+    bool shapes = layer.kind == LayerKind::Profile
+                      ? !layer.empty()
+                      : views_.at(layer.id).outline.closedOutline().has_value();
+    if (shapes)
+      key.emplace_back(layer.id, layer.content);
+  }
+  return key;
+}
+
+bool Session::stale(size_t index) const {
+  const Layer& layer = doc_.layers[index];
+  const LayerView& view = views_.at(layer.id);
   if (layer.kind == LayerKind::Outline)
-    return view.builtContent != layer.content || view.builtPixel != pixel();
+    return view.builtContent != layer.content || view.builtPixel != pixel() ||
+           view.builtBeneath != beneathKey(index);
   return !profileBuiltValid_ || profileBuilt_ != profileKey();
 }
 
@@ -461,41 +478,63 @@ void Session::edited(std::string status) {
   Job job;
   job.edit = editVersion_;
   job.garment = options_.garment;
-  bool profileStale = false;
-  for (const Layer& layer : doc_.layers) {
+  bool profileStale = false, anyStale = false;
+  // Whether an outline layer lies above each layer: only then does a garment shape another.
+  std::vector<bool> outlineAbove(doc_.layers.size(), false);
+  for (size_t i = doc_.layers.size(); i-- > 1;)
+    outlineAbove[i - 1] = outlineAbove[i] || doc_.layers[i].kind == LayerKind::Outline;
+  for (size_t index = 0; index < doc_.layers.size(); ++index) {
+    const Layer& layer = doc_.layers[index];
     LayerView& view = views_.at(layer.id);
-    if (!stale(layer, view))
-      continue;
+    bool isStale = stale(index);
     if (layer.kind == LayerKind::Profile) {
-      profileStale = true;
+      profileStale = profileStale || isStale;
       continue;
     }
-    view.classes.clear();
     std::optional<ClosedOutline> closed = view.outline.closedOutline();
-    if (!closed) {
-      // Nothing to build: an open outline has no garment, now, whatever is still running.
-      view.garment.reset();
-      view.display.reset();
-      view.builtContent = layer.content;
-      view.builtPixel = pixel();
-      view.error.clear(); // an open outline is no fault: the user is still drawing
-      continue;
+    if (isStale) {
+      view.classes.clear();
+      if (!closed) {
+        // Nothing to build: an open outline has no garment, now, whatever is still running.
+        view.garment.reset();
+        view.display.reset();
+        view.builtContent = layer.content;
+        view.builtPixel = pixel();
+        view.builtBeneath = beneathKey(index);
+        view.error.clear(); // an open outline is no fault: the user is still drawing
+        continue;
+      }
     }
+    if (!closed)
+      continue;
+    anyStale = anyStale || isStale;
     OutlineTask task;
     task.layer = layer.id;
     task.content = layer.content;
+    task.stale = isStale;
+    task.keepMesh = outlineAbove[index];
+    task.beneath = beneathKey(index);
     task.sketch = layerSketch(layer, options_.settings);
     task.outline = std::move(*closed);
     job.outlines.push_back(std::move(task));
   }
-  if (profileStale) {
+  if (!anyStale)
+    job.outlines.clear();
+  bool profileNeeded = false; // beneath an outline layer being built
+  for (size_t index = 0; index < doc_.layers.size() && anyStale; ++index)
+    profileNeeded = profileNeeded || (doc_.layers[index].kind == LayerKind::Profile &&
+                                      !doc_.layers[index].empty() && outlineAbove[index]);
+  if (profileStale || profileNeeded) {
     ProfileTask task;
     task.key = profileKey();
+    task.stale = profileStale;
     task.design = design();
     for (const Layer& layer : doc_.layers)
       if (layer.kind == LayerKind::Profile && !layer.empty())
         task.layers.push_back(layer.id);
-    if (task.design.garments.empty() || !axes_) {
+    if (!profileStale) {
+      job.profile = std::move(task); // the worker builds it only if it no longer holds it
+    } else if (task.design.garments.empty() || !axes_) {
       // No profile garment to build: every profile layer is empty (or the body has no axes).
       for (const Layer& layer : doc_.layers)
         if (layer.kind == LayerKind::Profile) {
@@ -534,55 +573,25 @@ void Session::edited(std::string status) {
 void Session::regenerate(Job& job, Result& result) {
   auto start = Clock::now();
   result.edit = job.edit;
-  result.outlines.resize(job.outlines.size()); // entries keep their garments' storage
-  for (size_t i = 0; i < job.outlines.size(); ++i) {
-    const OutlineTask& task = job.outlines[i];
-    OutlineResult& r = result.outlines[i];
-    r.layer = task.layer;
-    r.content = task.content;
-    r.pixel = job.garment.panel.pixel;
-    r.classes.clear();
-    r.error.clear();
-    r.ok = false;
-    try {
-      const OutlineGarmentOptions& options = job.garment;
-      float pixel = options.panel.pixel;
-      const BodyView& view = gpuSolver_ ? gpuSolver_->bodyView(pixel) : cpuSolver_->bodyView(pixel);
-      std::vector<SegmentClass> classes =
-          classifySegments(task.outline, view, options.panel.classify);
-      for (size_t s = 0; s < task.outline.segments.size(); ++s)
-        r.classes.emplace_back(task.outline.segments[s].id, classes[s]);
-      if (gpuSolver_)
-        r.garment = gpu::buildOutlineGarmentGpu(*gpuSolver_, task.sketch, nullptr, options,
-                                                task.sketch.name);
-      else
-        buildOutlineGarment(*cpuSolver_, task.sketch, nullptr, options, task.sketch.name,
-                            r.garment);
-      r.display.reset();
-      size_t triangles = r.garment.mesh.triangleCount();
-      if (options_.displayTriangles && triangles > options_.displayTriangles) {
-        const ScalarField& field = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
-        try {
-          r.display =
-              buildDisplayMesh(r.garment, displayStride(triangles, options_.displayTriangles),
-                               field, options.minGap);
-        } catch (const InputError&) {
-          // An outline too small for the display pixel: draw the full garment.
-        }
-      }
-      r.ok = true;
-    } catch (const std::exception& e) {
-      // InputError (what is wrong with the outline) or a failure of the device; either way the
-      // user sees the message and the outline stays editable.
-      r.error = e.what();
-    }
-  }
-  result.hasProfile = job.profile.has_value();
+  result.groundMs = 0.0;
+  const OutlineGarmentOptions& options = job.garment;
+  float pixel = options.panel.pixel;
+  const ScalarField& bodyField = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
+
+  // The profile layers first: outline layers above them are fitted over their garments. A job
+  // whose profile layers are not stale carries them only so that they can be rebuilt here when
+  // this cache no longer holds them (an undo back to a state never built here).
+  result.hasProfile = false;
   result.profileOk = false;
   result.profileError.clear();
-  if (job.profile) {
+  if (job.profile && axes_ &&
+      (job.profile->stale || !builtProfileValid_ || builtProfileKey_ != job.profile->key)) {
+    result.hasProfile = true;
     result.profileKey = job.profile->key;
     result.profileLayers = job.profile->layers;
+    builtProfiles_.clear();
+    builtProfileValid_ = true;
+    builtProfileKey_ = job.profile->key;
     try {
       if (gpuSolver_) {
         if (!profileGpuSolver_)
@@ -594,9 +603,122 @@ void Session::regenerate(Job& job, Result& result) {
         profileSolver_->build(*axes_, job.profile->design, "profile layers", result.profile);
       }
       result.profileOk = true;
+      for (size_t g = 0; g < result.profileLayers.size() && g < result.profile.size(); ++g)
+        builtProfiles_[result.profileLayers[g]] = result.profile[g].mesh;
     } catch (const std::exception& e) {
       result.profileError = e.what();
     }
+  }
+
+  // Outline layers innermost first, each over the garments beneath it.
+  std::map<uint64_t, uint64_t> live; // outline layers of this job (content), for pruning caches
+  size_t used = 0;                   // result.outlines entries filled (they keep their storage)
+  for (const OutlineTask& task : job.outlines) {
+    live[task.layer] = task.content;
+    auto held = builtOutlines_.find(task.layer);
+    bool heldNow = held != builtOutlines_.end() && held->second.content == task.content &&
+                   held->second.pixel == pixel && held->second.beneath == task.beneath;
+    if (!task.stale && (heldNow || !task.keepMesh))
+      continue; // shown already, and either held for the layers above or needed by none
+    if (result.outlines.size() <= used)
+      result.outlines.emplace_back();
+    OutlineResult& r = result.outlines[used++];
+    r.layer = task.layer;
+    r.content = task.content;
+    r.pixel = pixel;
+    r.beneath = task.beneath;
+    r.classes.clear();
+    r.error.clear();
+    r.ok = false;
+    try {
+      // The garments beneath: profile ones from the last profile build, outline ones from this
+      // cache (built above in this job when they changed).
+      std::vector<const TriangleMesh*> beneath;
+      for (const auto& [layer, content] : task.beneath) {
+        if (auto p = builtProfiles_.find(layer); p != builtProfiles_.end()) {
+          beneath.push_back(&p->second);
+          continue;
+        }
+        auto o = builtOutlines_.find(layer);
+        if (o != builtOutlines_.end() && o->second.ok && o->second.content == content)
+          beneath.push_back(&o->second.mesh);
+      }
+      OutlineSolver* cpu = cpuSolver_.get();
+      gpu::OutlineGpuSolver* gpu = gpuSolver_.get();
+      const ScalarField* field = &bodyField;
+      if (!beneath.empty()) {
+        GroundSolver& ground = grounds_[task.layer];
+        if (!(ground.cpu || ground.gpu) || ground.beneath != task.beneath ||
+            ground.pixel != pixel) {
+          auto groundStart = Clock::now();
+          ground.cpu.reset();
+          ground.gpu.reset();
+          LayerOptions layerOptions;
+          layerOptions.gap = kLayerGap;
+          Ground built = buildGround(body_.mesh, bodyField, beneath, layerOptions);
+          if (gpuSolver_)
+            ground.gpu = std::make_unique<gpu::OutlineGpuSolver>(
+                *ctx_, built.mesh, std::move(built.field), options_.solver);
+          else
+            ground.cpu = std::make_unique<OutlineSolver>(built.mesh, std::move(built.field),
+                                                         options_.solver);
+          ground.beneath = task.beneath;
+          ground.pixel = pixel;
+          result.groundMs +=
+              std::chrono::duration<double, std::milli>(Clock::now() - groundStart).count();
+        }
+        cpu = ground.cpu.get();
+        gpu = ground.gpu.get();
+        field = gpu ? &gpu->field() : &cpu->field();
+      } else {
+        grounds_.erase(task.layer);
+      }
+      const BodyView& view = gpu ? gpu->bodyView(pixel) : cpu->bodyView(pixel);
+      std::vector<SegmentClass> classes =
+          classifySegments(task.outline, view, options.panel.classify);
+      for (size_t s = 0; s < task.outline.segments.size(); ++s)
+        r.classes.emplace_back(task.outline.segments[s].id, classes[s]);
+      if (gpu)
+        r.garment =
+            gpu::buildOutlineGarmentGpu(*gpu, task.sketch, nullptr, options, task.sketch.name);
+      else
+        buildOutlineGarment(*cpu, task.sketch, nullptr, options, task.sketch.name, r.garment);
+      r.display.reset();
+      size_t triangles = r.garment.mesh.triangleCount();
+      if (options_.displayTriangles && triangles > options_.displayTriangles) {
+        try {
+          r.display =
+              buildDisplayMesh(r.garment, displayStride(triangles, options_.displayTriangles),
+                               *field, options.minGap);
+        } catch (const InputError&) {
+          // An outline too small for the display pixel: draw the full garment.
+        }
+      }
+      r.ok = true;
+    } catch (const std::exception& e) {
+      // InputError (what is wrong with the outline) or a failure of the device; either way the
+      // user sees the message and the outline stays editable.
+      r.error = e.what();
+    }
+    if (task.keepMesh) {
+      BuiltOutline& kept = builtOutlines_[task.layer];
+      kept.content = task.content;
+      kept.pixel = pixel;
+      kept.beneath = task.beneath;
+      kept.ok = r.ok;
+      if (r.ok)
+        kept.mesh = r.garment.mesh;
+      else
+        kept.mesh = TriangleMesh{};
+    } else {
+      builtOutlines_.erase(task.layer);
+    }
+  }
+  result.outlines.resize(used);
+  if (!job.outlines.empty()) {
+    // Layers deleted (or no longer closed) free their meshes and grounds.
+    std::erase_if(builtOutlines_, [&](const auto& entry) { return !live.count(entry.first); });
+    std::erase_if(grounds_, [&](const auto& entry) { return !live.count(entry.first); });
   }
   result.ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
@@ -606,12 +728,14 @@ void Session::publish(Result& result) {
   for (OutlineResult& r : result.outlines) {
     auto found = std::find_if(doc_.layers.begin(), doc_.layers.end(),
                               [&](const Layer& l) { return l.id == r.layer; });
-    if (found == doc_.layers.end() || found->content != r.content || r.pixel != pixel())
+    if (found == doc_.layers.end() || found->content != r.content || r.pixel != pixel() ||
+        r.beneath != beneathKey(size_t(found - doc_.layers.begin())))
       continue; // superseded by a later edit
     LayerView& view = views_.at(r.layer);
     view.classes = r.classes;
     view.builtContent = r.content;
     view.builtPixel = r.pixel;
+    view.builtBeneath = r.beneath;
     view.error = r.error;
     if (r.ok) {
       if (view.garment)
@@ -645,12 +769,13 @@ void Session::publish(Result& result) {
     return;
   ++garmentVersion_;
   lastRegenerationMs_ = result.ms;
+  lastGroundMs_ = result.groundMs;
   finishIfIdle();
 }
 
 void Session::finishIfIdle() {
-  for (const Layer& layer : doc_.layers)
-    if (stale(layer, views_.at(layer.id)))
+  for (size_t index = 0; index < doc_.layers.size(); ++index)
+    if (stale(index))
       return;
   publishedEdit_ = editVersion_;
   garmentEditTime_ = editTime_;
@@ -661,6 +786,15 @@ void Session::finishIfIdle() {
     std::snprintf(text, sizeof text, "; garment %zu triangles, %.0f ms (%s)",
                   view.garment->mesh.triangleCount(), lastRegenerationMs_,
                   gpuSolver_ ? "GPU" : "CPU");
+    if (!view.builtBeneath.empty()) {
+      size_t used = std::strlen(text);
+      std::snprintf(text + used, sizeof text - used, ", over %zu layer%s", view.builtBeneath.size(),
+                    view.builtBeneath.size() == 1 ? "" : "s");
+      if (lastGroundMs_ > 0.0) {
+        used = std::strlen(text);
+        std::snprintf(text + used, sizeof text - used, " (ground %.0f ms)", lastGroundMs_);
+      }
+    }
     if (view.display) {
       size_t used = std::strlen(text);
       std::snprintf(text + used, sizeof text - used, ", drawn as %zu",

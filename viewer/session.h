@@ -5,12 +5,17 @@
 // - an outline layer's strokes go through Outline::addStroke exactly as a sketch file's do
 //   (engine/sketch.h), its segments are classified by classifySegments (engine/classify.h) and its
 //   garment is buildOutlineGarment's (engine/outline_garment.h), as in `garmentsketch outline`.
-//   It is fitted to the body only: it neither sees nor avoids the other layers.
+//   An outline layer with garments beneath it (outline or profile, hidden ones included, so
+//   hiding never reshapes) is fitted to their ground (engine/layers.h: the body and every garment
+//   beneath grown by kLayerGap), as `garmentsketch outline --over` fits it, so it never cuts into
+//   them; the first layer with a garment is fitted to the body's own cached solver. Profile
+//   layers see only the profile layers beneath them (below).
 // - the profile layers, in list order (innermost first), are one Design (engine/design.h) built
 //   by ProfileSolver (engine/profile.h; gpu::ProfileGpuSolver on the GPU path) on the session's
-//   distance field, as `garmentsketch profile` builds a design file's garments, so no profile layer cuts into the profile layers beneath it.
-//   Their drawn strokes go through makeFunctionOfT. Hidden profile layers are still built (hiding
-//   only stops drawing and exporting), so hiding a layer never reshapes the others.
+//   distance field, as `garmentsketch profile` builds a design file's garments, so no profile layer
+//   cuts into the profile layers beneath it. Their drawn strokes go through makeFunctionOfT. Hidden
+//   profile layers are still built (hiding only stops drawing and exporting), so hiding a layer
+//   never reshapes the others.
 //
 // History: every edit (a stroke, a layer added, deleted, moved, hidden, renamed, a material, a
 // skirt/pants or arm-link switch) saves the whole Document (a few KB of strokes) before it
@@ -78,6 +83,10 @@ struct SessionOptions {
 
 using Clock = std::chrono::steady_clock;
 
+// Metres between an outline layer and the garments beneath it (LayerOptions' default, the
+// design files' default gap).
+constexpr float kLayerGap = 0.003f;
+
 enum class LayerKind { Outline, Profile };
 constexpr size_t kMaxLayers = 8; // the renderer's garment slots
 
@@ -121,6 +130,9 @@ struct LayerView {
   std::optional<ProfileGarment> profile;
   uint64_t builtContent = ~uint64_t(0); // the content the garment (or its absence) belongs to
   float builtPixel = 0.0f;
+  // Outline layers: the (layer, content) of every layer beneath that the garment was fitted over
+  // (Session::beneathKey), innermost first; empty: fitted to the body.
+  std::vector<std::pair<uint64_t, uint64_t>> builtBeneath;
   std::string error; // why there is no garment
 };
 
@@ -253,14 +265,22 @@ public:
   void exportGarment(const std::string& path, bool overwrite, bool withBody);
 
 private:
+  using ProfileKey = std::vector<std::pair<uint64_t, uint64_t>>; // (layer, content) in order
+  using BeneathKey = std::vector<std::pair<uint64_t, uint64_t>>; // (layer, content) in order
+  // Every closed outline layer is in a job, innermost first, so that the worker can fit each one
+  // over the garments beneath it; only stale ones, and those whose garment the worker no longer
+  // holds for a layer above, are built.
   struct OutlineTask {
     uint64_t layer = 0, content = 0;
+    bool stale = false;
+    bool keepMesh = false; // an outline layer lies above: the worker keeps a copy of the mesh
+    BeneathKey beneath;    // the layers beneath with a garment (or one being built)
     Sketch sketch;
     ClosedOutline outline;
   };
-  using ProfileKey = std::vector<std::pair<uint64_t, uint64_t>>; // (layer, content) in order
   struct ProfileTask {
     ProfileKey key;
+    bool stale = false;
     Design design;
     std::vector<uint64_t> layers; // the layer of each garment of `design`
   };
@@ -273,6 +293,7 @@ private:
   struct OutlineResult {
     uint64_t layer = 0, content = 0;
     float pixel = 0.0f;
+    BeneathKey beneath;
     bool ok = false;
     std::string error;
     std::vector<std::pair<SegmentId, SegmentClass>> classes;
@@ -282,6 +303,7 @@ private:
   struct Result {
     uint64_t edit = 0;
     double ms = 0.0;
+    double groundMs = 0.0; // of ms: building grounds for layers over garments
     std::vector<OutlineResult> outlines;
     bool hasProfile = false, profileOk = false;
     std::string profileError;
@@ -298,7 +320,10 @@ private:
   std::string uniqueName(std::string name, uint64_t except) const;
   void syncViews(); // a view per layer, each outline replayed for its content
   ProfileKey profileKey() const;
-  bool stale(const Layer& layer, const LayerView& view) const;
+  // The layers beneath doc_.layers[index] that shape it: non-empty profile layers and outline
+  // layers whose outline is closed.
+  BeneathKey beneathKey(size_t index) const;
+  bool stale(size_t index) const;
   void edited(std::string status); // after every edit: new version, regeneration requested
   void regenerate(Job& job, Result& result); // runs the engine; no member state but solvers
   void publish(Result& result);
@@ -318,6 +343,28 @@ private:
   // The GPU path's profile stage (compute/profile_gpu.h), on the same field; made on first use.
   gpu::Context* ctx_ = nullptr;
   std::unique_ptr<gpu::ProfileGpuSolver> profileGpuSolver_;
+  // What regenerate() keeps between jobs for layering (touched only by it: the worker's on the
+  // CPU path). The last garment mesh built per outline layer that has an outline layer above,
+  // with what it was built from; the profile garments' meshes of the last profile build; and per
+  // outline layer the solver of its ground, kept while the layers beneath it do not change.
+  struct BuiltOutline {
+    uint64_t content = 0;
+    float pixel = 0.0f;
+    BeneathKey beneath;
+    bool ok = false;
+    TriangleMesh mesh;
+  };
+  std::map<uint64_t, BuiltOutline> builtOutlines_;
+  ProfileKey builtProfileKey_;
+  bool builtProfileValid_ = false;
+  std::map<uint64_t, TriangleMesh> builtProfiles_;
+  struct GroundSolver {
+    BeneathKey beneath;
+    float pixel = 0.0f;
+    std::unique_ptr<OutlineSolver> cpu;
+    std::unique_ptr<gpu::OutlineGpuSolver> gpu;
+  };
+  std::map<uint64_t, GroundSolver> grounds_;
 
   Document doc_;
   std::vector<Document> history_, redo_;
@@ -331,7 +378,7 @@ private:
   uint64_t editVersion_ = 0, publishedEdit_ = 0;
   Clock::time_point editTime_, garmentEditTime_;
   std::string editStatus_, status_;
-  double lastRegenerationMs_ = 0.0;
+  double lastRegenerationMs_ = 0.0, lastGroundMs_ = 0.0;
 
   // Shared with the worker, under mutex_.
   std::mutex mutex_;
