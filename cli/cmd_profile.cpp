@@ -2,8 +2,13 @@
 // System Based on Body Model"), extracted by marching cubes from the body's distance field with
 // a per-node threshold (engine/profile.h), written as glTF with one node per garment. On the GPU
 // path (compute/profile_gpu.h) the threshold field and marching cubes run on the device and only
-// the meshes come back; the choice of path is chooseComputePath's (cli/commands.h).
+// the meshes come back; the choice of path is chooseComputePath's (cli/commands.h). With --over
+// every garment also encloses earlier garment files (their ground, engine/layers.h; CPU only).
+#include <chrono>
 #include <cstdio>
+#include <optional>
+
+#include <glm/common.hpp>
 
 #include "axes.h"
 #include "body_report.h"
@@ -11,6 +16,7 @@
 #include "design.h"
 #include "error.h"
 #include "file_util.h"
+#include "layers.h"
 #include "outline_garment.h"
 #include "profile.h"
 #include "profile_gpu.h"
@@ -33,6 +39,10 @@ int runProfile(const std::vector<std::string>& argv) {
       {"--design", "FILE.json", "the design (docs/design-format.md); required"},
       bodyOption(),
       {"--voxel", "M", "marching-cubes grid spacing, metres (default 0.02)"},
+      {"--over", "GARMENT.glb",
+       "an earlier garment (glTF or OBJ, e.g. an outline output) that every garment of the "
+       "design encloses, at least the design's gap outside it; repeatable (CPU path)",
+       true},
       {"--with-body", "", "also write the body into the glTF"},
       {"--out", "OUT.glb", "output glTF (.glb or .gltf); required"},
       {"--obj", "OUT.obj", "also write OBJ"},
@@ -56,11 +66,18 @@ int runProfile(const std::vector<std::string>& argv) {
   if (!out)
     throw UsageError("profile: --out OUT.glb is required");
   float voxel = args.floatValue("--voxel", 1e-6f, 0.1f).value_or(0.02f);
-  checkOutputPaths({*out, args.valueOr("--obj", ""), args.valueOr("--png", "")},
-                   {*designFile, args.valueOr("--body", "")});
+  std::vector<std::string> overFiles = args.values("--over");
+  std::vector<std::string> inputs = {*designFile, args.valueOr("--body", "")};
+  inputs.insert(inputs.end(), overFiles.begin(), overFiles.end());
+  checkOutputPaths({*out, args.valueOr("--obj", ""), args.valueOr("--png", "")}, inputs);
   ComputePath path = chooseComputePath(args);
   Design design = readDesign(*designFile);
   Body body = loadBodyOrMannequin(args);
+  // The garments beneath, each file's meshes merged (loadBody names the file in every fault).
+  std::vector<TriangleMesh> beneath;
+  for (const std::string& file : overFiles)
+    beneath.push_back(loadBody(file).mesh);
+
   std::string bodySource = args.valueOr("--body", "mannequin");
   std::printf("%s\n", describeBody(body).c_str());
   BodyAxes axes = design.axes ? *design.axes : fitAxes(body, bodySource);
@@ -72,8 +89,15 @@ int runProfile(const std::vector<std::string>& argv) {
   gridOptions.margin = profileGridMargin(design, voxel);
   // Beyond the field, the profile stages keep a threshold and a class per sample
   // (engine/profile.cpp), kProfileBytesPerSample in all, measured (see limits.h).
-  GridSpec grid = checkedGridSpec("grid", computeBounds(body.mesh), gridOptions, path,
-                                  kProfileBytesPerSample, "--voxel");
+  // The grid covers the garments beneath as well, so that their ground is whole.
+  Bounds bounds = computeBounds(body.mesh);
+  for (const TriangleMesh& mesh : beneath) {
+    Bounds b = computeBounds(mesh);
+    bounds.min = glm::min(bounds.min, b.min);
+    bounds.max = glm::max(bounds.max, b.max);
+  }
+  GridSpec grid =
+      checkedGridSpec("grid", bounds, gridOptions, path, kProfileBytesPerSample, "--voxel");
   std::printf("%s\npath: %s (distance field and profile stages)\n", describeGrid(grid).c_str(),
               path.description.c_str());
   std::fflush(stdout);
@@ -81,8 +105,12 @@ int runProfile(const std::vector<std::string>& argv) {
   std::printf("distance field: %.0f ms (%s)\n", sdf.wallMs, sdf.stages.c_str());
 
   std::vector<ProfileGarment> garments;
+  // The GPU profile stage takes no garments beneath (engine/profile.h, Layers): with --over the
+  // profile stages run on the CPU.
+  if (path.gpu && !beneath.empty())
+    std::printf("profile stages on the CPU: the GPU profile stage takes no garments beneath\n");
   bool onGpu =
-      path.gpu && runGpuStage(path, "profile", [&] {
+      path.gpu && beneath.empty() && runGpuStage(path, "profile", [&] {
         gpu::ProfileGpuSolver solver(*path.gpu, sdf.field);
         gpu::ProfileGpuTimings t;
         solver.build(axes, design, *designFile, garments, &t);
@@ -93,8 +121,24 @@ int runProfile(const std::vector<std::string>& argv) {
       });
   if (!onGpu) {
     garments.clear();
+    std::optional<ScalarField> ground;
+    if (!beneath.empty()) {
+      auto start = std::chrono::steady_clock::now();
+      std::vector<const TriangleMesh*> meshes;
+      for (const TriangleMesh& mesh : beneath)
+        meshes.push_back(&mesh);
+      LayerOptions layerOptions;
+      layerOptions.gap = design.gap;
+      ground = buildGround(body.mesh, sdf.field, meshes, layerOptions).field;
+      std::printf(
+          "over %zu garment%s, %.1f mm gap (the design's): ground built in %.0f ms\n",
+          beneath.size(), beneath.size() == 1 ? "" : "s", double(design.gap) * 1000.0,
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count());
+    }
     ProfileTimings t;
-    garments = buildProfileGarments(sdf.field, axes, design, *designFile, {}, &t);
+    garments = buildProfileGarments(sdf.field, axes, design, *designFile, {}, &t,
+                                    ground ? &*ground : nullptr);
     std::printf("time: threshold %.1f ms, marching cubes %.1f ms, openings %.1f ms\n",
                 t.thresholdMs + t.prismMs, t.marchMs, t.clipMs);
   }

@@ -596,9 +596,9 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
                                                  const BodyAxes& axes, const Design& design,
                                                  const std::string& source,
                                                  const ProfileOptions& options,
-                                                 ProfileTimings* timings) {
+                                                 ProfileTimings* timings, const ScalarField* over) {
   std::vector<ProfileGarment> out;
-  ProfileSolver(bodyDistance, options).build(axes, design, source, out, timings);
+  ProfileSolver(bodyDistance, options).build(axes, design, source, out, timings, over);
   return out;
 }
 
@@ -606,7 +606,8 @@ ProfileSolver::ProfileSolver(const ScalarField& bodyDistance, const ProfileOptio
     : field_(bodyDistance), options_(options) {}
 
 void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std::string& source,
-                          std::vector<ProfileGarment>& garments, ProfileTimings* timings) {
+                          std::vector<ProfileGarment>& garments, ProfileTimings* timings,
+                          const ScalarField* over) {
   const ScalarField& bodyDistance = field_;
   const ProfileOptions& options = options_;
   const GridSpec& grid = bodyDistance.grid;
@@ -621,7 +622,24 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
   ProfileTimings& time = timings ? *timings : local;
   time = {};
 
-  const ProfileBand band = profileBand(design, grid.voxel);
+  ProfileBand band = profileBand(design, grid.voxel);
+  if (over) {
+    if (over->grid.dims != grid.dims || over->grid.origin != grid.origin ||
+        over->grid.voxel != grid.voxel || over->values.size() != bodyDistance.values.size())
+      throw InputError(source + ": the ground of the garments beneath is not on the body "
+                                "field's grid");
+    // The surface may now lie on the ground, farther out than any threshold: every node within
+    // 3 voxels of the ground's surface (or inside it) is evaluated, as the full evaluation and
+    // the bricks (profileBounds takes this band) both use `far`.
+    const float* g = over->values.data();
+    const float* d = bodyDistance.values.data();
+    const float reach = 3.0f * grid.voxel;
+    float farthest = 0.0f;
+    for (size_t n = 0; n < over->values.size(); ++n)
+      if (g[n] <= reach && d[n] > farthest)
+        farthest = d[n];
+    band.far = std::max(band.far, farthest + reach);
+  }
   const float maxD = band.maxD, far = band.far, deep = band.deep;
   const bool anySkirt = band.anySkirt;
 
@@ -674,6 +692,8 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
         if (!std::isnan(fi))
           f = std::min(f, fi - design.gap);
       }
+      if (over)
+        f = std::min(f, over->values[n]);
       return f;
     };
     ProfileBounds bounds;

@@ -32,6 +32,10 @@
 // Layers: garment k's field is min(D - threshold, F_j - gap) over the garments j < k wherever
 // both are defined (F_j their final fields), so it encloses every inner layer grown by the gap:
 // this is the paper's clamp of the outer stroke to the inner one plus gap, per node and in 3D.
+// Garments beneath the design that are not its own (outline garments, given as their ground:
+// engine/layers.h, the body and their solids grown by the gap) are one more term of the min,
+// min(..., ground), wherever the threshold is defined, so every garment of the design encloses
+// them too; `far` then grows to every node within 3 voxels of the ground (CPU path only).
 //
 // Surface: marching cubes of F = D - threshold (iso 0; normals from F's gradient), then each
 // opening is cut exactly: every vertex gets the clip value c (metres past the nearest range end,
@@ -105,14 +109,16 @@ ProfileSample sampleProfile(const GarmentDesign& garment, const BodyAxes& axes, 
                             float voxel, const ProfileOptions& options = {});
 
 // Builds every garment of the design, innermost first, on the grid of `bodyDistance` (the
-// body's signed distance field, engine/sdf.h). Throws InputError "<source>: garment 1 'shirt':
+// body's signed distance field, engine/sdf.h). With `over` (the ground of garments beneath the
+// design, engine/layers.h groundField, on the same grid) every garment encloses those too (see
+// Layers above); InputError for an `over` on another grid. Throws InputError "<source>: garment 1
+// 'shirt':
 // ..." for a garment with arm strokes on a body without arm axes, for bad options, or for a
 // garment that makes no surface inside the grid (all its strokes miss the body).
-std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance,
-                                                 const BodyAxes& axes, const Design& design,
-                                                 const std::string& source,
-                                                 const ProfileOptions& options = {},
-                                                 ProfileTimings* timings = nullptr);
+std::vector<ProfileGarment>
+buildProfileGarments(const ScalarField& bodyDistance, const BodyAxes& axes, const Design& design,
+                     const std::string& source, const ProfileOptions& options = {},
+                     ProfileTimings* timings = nullptr, const ScalarField* over = nullptr);
 
 // The work bound (see the top of this file). Bricks of kProfileBrick^3 nodes, brick (bx, by, bz)
 // holding nodes kProfileBrick * (bx, by, bz) + [0, kProfileBrick)^3 (clipped at the grid's end),
@@ -138,7 +144,8 @@ public:
   // Same contract and errors as buildProfileGarments; `garments` is resized to the design's
   // garment count. On error its contents are unspecified.
   void build(const BodyAxes& axes, const Design& design, const std::string& source,
-             std::vector<ProfileGarment>& garments, ProfileTimings* timings = nullptr);
+             std::vector<ProfileGarment>& garments, ProfileTimings* timings = nullptr,
+             const ScalarField* over = nullptr);
 
   const ScalarField& bodyDistance() const { return field_; }
 

@@ -81,6 +81,13 @@ expect 1 "notmesh.glb: " -- "$exe" outline --sketch "$src/examples/pullover.json
 expect 1 "skirt.glb: is the input file .*skirt.glb; refusing to overwrite an input" -- "$exe" outline --sketch "$src/examples/pullover.json" --over "$tmp/skirt.glb" --out "$tmp/skirt.glb"
 expect 2 "--gap needs --over" -- "$exe" outline --sketch "$src/examples/pullover.json" --gap 0.01 --out "$tmp/over-bad.glb"
 expect 2 "--gap: 0.2 is outside" -- "$exe" outline --sketch "$src/examples/pullover.json" --over "$tmp/skirt.glb" --gap 0.2 --out "$tmp/over-bad.glb"
+# A profile t-shirt over the outline pullover fitted above (and bad --over input).
+expect 0 "over 1 garment, 3.0 mm gap \(the design's\): ground built" -- "$exe" profile --cpu --design "$src/examples/profile/t_shirt.json" --voxel 0.02 --over "$tmp/over.glb" --out "$tmp/p-over.glb"
+[ -s "$tmp/p-over.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: profile --over output missing"; }
+expect 1 "nothere.glb: cannot open" -- "$exe" profile --design "$src/examples/profile/t_shirt.json" --over "$tmp/nothere.glb" --out "$tmp/p-bad.glb"
+expect 1 "notmesh.obj: .*triangles" -- "$exe" profile --design "$src/examples/profile/t_shirt.json" --over "$tmp/notmesh.obj" --out "$tmp/p-bad.glb"
+expect 1 "over.glb: is the input file .*over.glb; refusing to overwrite an input" -- "$exe" profile --design "$src/examples/profile/t_shirt.json" --over "$tmp/over.glb" --out "$tmp/over.glb"
+[ ! -e "$tmp/p-bad.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: p-bad.glb left after an error"; }
 expect 2 "--sketch is given twice" -- "$exe" outline --sketch "$src/examples/pullover.json" --sketch "$src/examples/skirt.json" --out "$tmp/over-bad.glb"
 # The GPU path end to end (lavapipe here; skipped where there is no Vulkan device at all).
 out=$("$exe" outline --sketch "$src/examples/skirt.json" --gpu --pixel 0.006 --voxel 0.03 --out "$tmp/skirt-gpu.glb" 2>&1)

@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 
 #include "axes.h"
 #include "design.h"
@@ -79,17 +80,21 @@ OutlineGarment build(OutlineSolver& solver, const char* example) {
 }
 
 // The lowest signed distance of `upper`'s vertices to `lower`'s solid, measured on a fine field
-// (2 mm, computeSdfCpu's accuracy) over both garments' bounds.
+// (3 mm, computeSdfCpu's accuracy) over the two garments' common bounds grown by 1 cm. A vertex
+// outside that box is more than 1 cm from lower's bounds, so outside its solid by more than any
+// gap tested here; it is left out.
 float lowestDistanceTo(const TriangleMesh& lower, const TriangleMesh& upper) {
   Bounds bounds = computeBounds(lower);
   Bounds ub = computeBounds(upper);
-  bounds.min = glm::min(bounds.min, ub.min);
-  bounds.max = glm::max(bounds.max, ub.max);
-  GridSpec grid = makeGridSpec(bounds, GridOptions{0, 0.002f, 0.01f});
+  bounds.min = glm::max(bounds.min, ub.min);
+  bounds.max = glm::min(bounds.max, ub.max);
+  GridSpec grid = makeGridSpec(bounds, GridOptions{0, 0.003f, 0.01f});
   ScalarField solid = garmentSolidField(lower, grid);
+  glm::vec3 lo = grid.origin, hi = grid.position(grid.dims.x - 1, grid.dims.y - 1, grid.dims.z - 1);
   float lowest = std::numeric_limits<float>::max();
   for (glm::vec3 p : upper.positions)
-    lowest = std::min(lowest, solid.sample(p));
+    if (glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi)))
+      lowest = std::min(lowest, solid.sample(p));
   return lowest;
 }
 
@@ -232,4 +237,46 @@ TEST_CASE("layers: an outline pullover over a profile t-shirt never cuts into it
   float lowest = lowestDistanceTo(shirt, upper.mesh);
   CAPTURE(lowest);
   CHECK(lowest >= 0.5f * LayerOptions{}.gap);
+}
+
+TEST_CASE("layers: a profile t-shirt over an outline pullover encloses it", "[layers]") {
+  // The profile stage takes the pullover's ground as one more term of its min (engine/profile.h,
+  // Layers): the t-shirt, tight on the body alone, passes inside the looser pullover; over its
+  // ground every t-shirt vertex stays at least half the gap outside it.
+  Design design = readDesign(std::string(GS_SOURCE_DIR) + "/examples/profile/t_shirt.json");
+  BodyAxes axes = fitAxes(mannequinBody(), "mannequin");
+  OutlineGarment pullover = build(bodySolver(), "pullover");
+  std::vector<ProfileGarment> alone =
+      buildProfileGarments(bodySolver().field(), axes, design, "t_shirt.json");
+  REQUIRE(alone.size() == 1);
+  float cut = lowestDistanceTo(pullover.mesh, alone[0].mesh);
+  CAPTURE(cut);
+  CHECK(cut < 0.0f);
+  ScalarField solid = garmentSolidField(pullover.mesh, bodySolver().field().grid);
+  ScalarField ground = groundField(bodySolver().field(), {&solid}, design.gap);
+  for (bool bound : {true, false}) {
+    CAPTURE(bound);
+    ProfileOptions options;
+    options.bound = bound;
+    std::vector<ProfileGarment> over = buildProfileGarments(
+        bodySolver().field(), axes, design, "t_shirt.json", options, nullptr, &ground);
+    REQUIRE(over.size() == 1);
+    float lowest = lowestDistanceTo(pullover.mesh, over[0].mesh);
+    CAPTURE(lowest);
+    CHECK(lowest >= 0.5f * design.gap);
+    if (bound)
+      continue;
+    // The bounded work (with `far` grown to the ground) gives the full evaluation's garment.
+    std::vector<ProfileGarment> bounded = buildProfileGarments(
+        bodySolver().field(), axes, design, "t_shirt.json", {}, nullptr, &ground);
+    CHECK(bounded[0].mesh.positions == over[0].mesh.positions);
+    CHECK(bounded[0].mesh.indices == over[0].mesh.indices);
+  }
+  // A ground on another grid is refused.
+  ScalarField small;
+  small.grid = GridSpec{{2, 2, 2}, {0.0f, 0.0f, 0.0f}, 0.1f};
+  small.values.assign(8, 0.0f);
+  CHECK_THROWS_WITH(
+      buildProfileGarments(bodySolver().field(), axes, design, "t_shirt.json", {}, nullptr, &small),
+      Catch::Contains("not on the body field's grid"));
 }

@@ -21,6 +21,7 @@
 #include <string>
 
 #include <catch2/catch.hpp>
+#include <glm/vector_relational.hpp>
 #include <nlohmann/json.hpp>
 
 #define STB_IMAGE_IMPLEMENTATION
@@ -582,14 +583,18 @@ TEST_CASE("viewer fits an outline layer over the one beneath it, hidden or not",
   gs::OutlineGarment lower = gs::buildOutlineGarment(solver, drawn, nullptr, options, "dress");
   gs::TriangleMesh upper = gs::loadBody(glb).mesh;
   REQUIRE(upper.triangleCount() > 1000);
+  // Measured on a 3 mm field over the garments' common bounds grown by 1 cm (a vertex outside
+  // it is more than 1 cm from the dress), as tests/test_layers.cpp measures.
   gs::Bounds bounds = gs::computeBounds(lower.mesh), ub = gs::computeBounds(upper);
-  bounds.min = glm::min(bounds.min, ub.min);
-  bounds.max = glm::max(bounds.max, ub.max);
-  gs::ScalarField solid = gs::garmentSolidField(
-      lower.mesh, gs::makeGridSpec(bounds, gs::GridOptions{0, 0.002f, 0.01f}));
+  bounds.min = glm::max(bounds.min, ub.min);
+  bounds.max = glm::min(bounds.max, ub.max);
+  gs::GridSpec grid = gs::makeGridSpec(bounds, gs::GridOptions{0, 0.003f, 0.01f});
+  gs::ScalarField solid = gs::garmentSolidField(lower.mesh, grid);
+  glm::vec3 lo = grid.origin, hi = grid.position(grid.dims.x - 1, grid.dims.y - 1, grid.dims.z - 1);
   float lowest = std::numeric_limits<float>::max();
   for (glm::vec3 p : upper.positions)
-    lowest = std::min(lowest, solid.sample(p));
+    if (glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi)))
+      lowest = std::min(lowest, solid.sample(p));
   CAPTURE(lowest);
   CHECK(lowest >= 0.5f * gs::LayerOptions{}.gap);
 }
