@@ -5,7 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
+
+#include <glm/common.hpp>
+#include <glm/vector_relational.hpp>
 
 #include "error.h"
 #include "parallel.h"
@@ -102,6 +106,23 @@ Ground buildGround(const TriangleMesh& body, const ScalarField& bodyField,
   ground.field = groundField(bodyField, pointers, options.gap);
   ground.mesh = groundMesh(body, garments, pointers, options.gap);
   return ground;
+}
+
+float lowestSolidDistance(const TriangleMesh& lower, const TriangleMesh& upper, float voxel) {
+  Bounds bounds = computeBounds(lower), ub = computeBounds(upper);
+  bounds.min = glm::max(bounds.min, ub.min);
+  bounds.max = glm::min(bounds.max, ub.max);
+  float lowest = std::numeric_limits<float>::max();
+  if (bounds.empty())
+    return lowest;
+  GridSpec grid = makeGridSpec(bounds, GridOptions{0, voxel, 0.01f});
+  ScalarField solid = garmentSolidField(lower, grid);
+  glm::vec3 lo = grid.origin;
+  glm::vec3 hi = grid.position(grid.dims.x - 1, grid.dims.y - 1, grid.dims.z - 1);
+  for (glm::vec3 p : upper.positions)
+    if (glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi)))
+      lowest = std::min(lowest, solid.sample(p));
+  return lowest;
 }
 
 float exactGarmentSolidDistance(const TriangleMesh& garment, glm::vec3 p) {

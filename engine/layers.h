@@ -57,6 +57,12 @@ struct Ground {
 Ground buildGround(const TriangleMesh& body, const ScalarField& bodyField,
                    const std::vector<const TriangleMesh*>& garments, const LayerOptions& options);
 
+// The lowest signed distance of `upper`'s vertices to `lower`'s solid, measured by
+// garmentSolidField at `voxel` over the two garments' common bounds grown by 1 cm (trilinear
+// samples); vertices outside that box are more than 1 cm from lower's bounds, hence outside its
+// solid by more than that, and are left out (float max when all are). For tests and tools.
+float lowestSolidDistance(const TriangleMesh& lower, const TriangleMesh& upper, float voxel);
+
 // Signed distance from p to a garment's solid by brute force (exactUnsignedDistance, negative
 // where the z line through p crosses the garment a positive number of times on each side with
 // the solid's winding): the reference tests measure layering with. O(triangles) per call.

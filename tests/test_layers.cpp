@@ -10,7 +10,6 @@
 
 #include <catch2/catch.hpp>
 #include <glm/geometric.hpp>
-#include <glm/vector_relational.hpp>
 
 #include "axes.h"
 #include "design.h"
@@ -79,23 +78,9 @@ OutlineGarment build(OutlineSolver& solver, const char* example) {
   return buildOutlineGarment(solver, sketch, nullptr, garmentOptions(), example);
 }
 
-// The lowest signed distance of `upper`'s vertices to `lower`'s solid, measured on a fine field
-// (3 mm, computeSdfCpu's accuracy) over the two garments' common bounds grown by 1 cm. A vertex
-// outside that box is more than 1 cm from lower's bounds, so outside its solid by more than any
-// gap tested here; it is left out.
+// The lowest signed distance of `upper`'s vertices to `lower`'s solid, on a 3 mm field.
 float lowestDistanceTo(const TriangleMesh& lower, const TriangleMesh& upper) {
-  Bounds bounds = computeBounds(lower);
-  Bounds ub = computeBounds(upper);
-  bounds.min = glm::max(bounds.min, ub.min);
-  bounds.max = glm::min(bounds.max, ub.max);
-  GridSpec grid = makeGridSpec(bounds, GridOptions{0, 0.003f, 0.01f});
-  ScalarField solid = garmentSolidField(lower, grid);
-  glm::vec3 lo = grid.origin, hi = grid.position(grid.dims.x - 1, grid.dims.y - 1, grid.dims.z - 1);
-  float lowest = std::numeric_limits<float>::max();
-  for (glm::vec3 p : upper.positions)
-    if (glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi)))
-      lowest = std::min(lowest, solid.sample(p));
-  return lowest;
+  return lowestSolidDistance(lower, upper, 0.003f);
 }
 
 } // namespace
@@ -133,6 +118,18 @@ TEST_CASE("layers: the z-line sign gives an open cylinder's solid exactly", "[la
         }
     CHECK(wrong == 0);
     CHECK(inside > 1000);
+    // The brute-force reference agrees: the same sign, and the distance within the field's
+    // accuracy away from the surface (sdf.h: 0.5 voxel at worst).
+    for (size_t n = 0; n < field.values.size(); n += 211) {
+      glm::ivec3 node(int(n % size_t(grid.dims.x)), int(n / size_t(grid.dims.x)) % grid.dims.y,
+                      int(n / (size_t(grid.dims.x) * size_t(grid.dims.y))));
+      glm::vec3 p = grid.position(node.x, node.y, node.z);
+      float exact = exactGarmentSolidDistance(tube, p);
+      CAPTURE(n, exact, field.values[n]);
+      REQUIRE(std::abs(exact - field.values[n]) <= 0.5f * grid.voxel);
+      if (std::abs(exact) > 1e-4f)
+        REQUIRE((exact < 0.0f) == (field.values[n] < 0.0f));
+    }
     // The distances are the unsigned ones the robust sign gives.
     ScalarField robust = computeSdfCpu(tube, grid);
     for (size_t n = 0; n < field.values.size(); n += 97)

@@ -16,7 +16,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -547,19 +549,19 @@ TEST_CASE("viewer layers an outline skirt and a profile top, saves, reopens and 
   CHECK(meshNodeNames(glbJson(again)) == std::vector<std::string>{"outline 1", "top"});
 }
 
-TEST_CASE("viewer fits an outline layer over the one beneath it, hidden or not", "[viewer]") {
-  // The dress, then a robe in a second outline layer; the dress is hidden (it still shapes the
-  // robe) and the robe alone exported. Every vertex of the export stays at least half the gap
-  // outside the dress built by the engine from the saved session's strokes at the same pixel
-  // and voxel, where the robe fitted to the body alone cuts into the dress (tests/test_layers.cpp).
+namespace {
+
+// Replays `events` (two layers drawn, the outline layer at 0 beneath the layer at 1), then hides
+// layer 0, exports the upper layer alone (its node named `upperName`) and saves the session, at
+// a 4 mm pixel and a 15 mm voxel. Returns the lowest signed distance of the export's vertices
+// to the solid of the outline garment that the saved first layer's strokes build at the same
+// sizes (what the viewer built beneath), or nullopt when the viewer could not run.
+// `alsoCheck` gets the session folder and the lower garment, for more checks on them.
+std::optional<float> lowestOverFirstLayer(
+    json events, const std::string& upperName, const std::string& lowerName,
+    const std::function<void(const std::string&, const gs::TriangleMesh&)>& alsoCheck = {}) {
   gs::test::TempFolder tmp;
-  gs::Sketch dress = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/dress.json");
-  gs::Sketch robe = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/robe.json");
-  std::string glb = tmp.file("robe.glb"), dir = tmp.file("session");
-  json events = skirtDrags(dress);
-  events.push_back({{"type", "key"}, {"key", "n"}}); // an outline layer above
-  for (const json& e : skirtDrags(robe))
-    events.push_back(e);
+  std::string glb = tmp.file("upper.glb"), dir = tmp.file("session");
   events.push_back({{"type", "press"}, {"button", "left"}, {"layer", {0, "swatch"}}});
   events.push_back({{"type", "release"}, {"button", "left"}});
   events.push_back(key("e"));
@@ -568,10 +570,12 @@ TEST_CASE("viewer fits an outline layer over the one beneath it, hidden or not",
       runViewer(tmp, events,
                 "--cpu --pixel 0.004 --voxel 0.015 --export '" + glb + "' --session '" + dir + "'");
   if (run.skipped)
-    return;
+    return std::nullopt;
   INFO(run.output);
   REQUIRE(run.status == 0);
-  CHECK(meshNodeNames(glbJson(glb)) == std::vector<std::string>{"outline 2"});
+  CHECK(meshNodeNames(glbJson(glb)) == std::vector<std::string>{upperName});
+  gs::TriangleMesh upper = gs::loadBody(glb).mesh;
+  REQUIRE(upper.triangleCount() > 100);
   json session = json::parse(readText(dir + "/session.json"));
   REQUIRE(session["layers"].size() == 2);
   gs::Sketch drawn = gs::readSketch(dir + "/" + session["layers"][0]["sketch"].get<std::string>());
@@ -580,21 +584,57 @@ TEST_CASE("viewer fits an outline layer over the one beneath it, hidden or not",
   gs::OutlineSolver solver(gs::buildMannequin().mesh, solverOptions);
   gs::OutlineGarmentOptions options;
   options.panel.pixel = 0.004f;
-  gs::OutlineGarment lower = gs::buildOutlineGarment(solver, drawn, nullptr, options, "dress");
-  gs::TriangleMesh upper = gs::loadBody(glb).mesh;
-  REQUIRE(upper.triangleCount() > 1000);
-  // Measured on a 3 mm field over the garments' common bounds grown by 1 cm (a vertex outside
-  // it is more than 1 cm from the dress), as tests/test_layers.cpp measures.
-  gs::Bounds bounds = gs::computeBounds(lower.mesh), ub = gs::computeBounds(upper);
-  bounds.min = glm::max(bounds.min, ub.min);
-  bounds.max = glm::min(bounds.max, ub.max);
-  gs::GridSpec grid = gs::makeGridSpec(bounds, gs::GridOptions{0, 0.003f, 0.01f});
-  gs::ScalarField solid = gs::garmentSolidField(lower.mesh, grid);
-  glm::vec3 lo = grid.origin, hi = grid.position(grid.dims.x - 1, grid.dims.y - 1, grid.dims.z - 1);
-  float lowest = std::numeric_limits<float>::max();
-  for (glm::vec3 p : upper.positions)
-    if (glm::all(glm::greaterThanEqual(p, lo)) && glm::all(glm::lessThanEqual(p, hi)))
-      lowest = std::min(lowest, solid.sample(p));
-  CAPTURE(lowest);
-  CHECK(lowest >= 0.5f * gs::LayerOptions{}.gap);
+  gs::OutlineGarment lower = gs::buildOutlineGarment(solver, drawn, nullptr, options, lowerName);
+  if (alsoCheck)
+    alsoCheck(dir, lower.mesh);
+  return gs::lowestSolidDistance(lower.mesh, upper, 0.003f);
+}
+
+} // namespace
+
+TEST_CASE("viewer fits an outline layer over the one beneath it, hidden or not", "[viewer]") {
+  // The dress, then a robe in a second outline layer; the dress is hidden (it still shapes the
+  // robe) and the robe alone exported. Every vertex of the export stays at least half the gap
+  // outside the dress, where the robe fitted to the body alone cuts into it (test_layers.cpp).
+  gs::Sketch dress = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/dress.json");
+  gs::Sketch robe = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/robe.json");
+  json events = skirtDrags(dress);
+  events.push_back({{"type", "key"}, {"key", "n"}}); // an outline layer above
+  for (const json& e : skirtDrags(robe))
+    events.push_back(e);
+  std::optional<float> lowest = lowestOverFirstLayer(events, "outline 2", "dress");
+  if (!lowest)
+    return;
+  CAPTURE(*lowest);
+  CHECK(*lowest >= 0.5f * gs::LayerOptions{}.gap);
+}
+
+TEST_CASE("viewer profile layers enclose the outline layer beneath them", "[viewer]") {
+  // The pullover in an outline layer, then a tight profile top (2 cm to 1 cm from the body) in a
+  // profile layer above it: the design encloses the pullover's ground, so every vertex of the
+  // top (exported alone, the pullover hidden) stays at least half the gap outside the pullover.
+  gs::Sketch pullover = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/pullover.json");
+  json events = skirtDrags(pullover);
+  events.push_back({{"type", "key"}, {"key", "n"}, {"mods", {"shift"}}});
+  profileDrag(events, "body", line(0.55f, 0.02f, 0.82f, 0.01f));
+  // The saved design (the command line's input) built on the body alone cuts into the pullover,
+  // so the check below can fail.
+  auto alone = [](const std::string& dir, const gs::TriangleMesh& lower) {
+    gs::Design design = gs::readDesign(dir + "/design.json");
+    gs::OutlineSolverOptions solverOptions;
+    solverOptions.field.voxel = 0.015f;
+    gs::Body body = gs::buildMannequin();
+    gs::OutlineSolver solver(body.mesh, solverOptions);
+    std::vector<gs::ProfileGarment> top = gs::buildProfileGarments(
+        solver.field(), gs::fitAxes(body, "mannequin"), design, "design.json");
+    REQUIRE(top.size() == 1);
+    float cut = gs::lowestSolidDistance(lower, top[0].mesh, 0.003f);
+    CAPTURE(cut);
+    CHECK(cut < 0.0f);
+  };
+  std::optional<float> lowest = lowestOverFirstLayer(events, "profile 1", "pullover", alone);
+  if (!lowest)
+    return;
+  CAPTURE(*lowest);
+  CHECK(*lowest >= 0.5f * gs::LayerOptions{}.gap);
 }

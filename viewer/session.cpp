@@ -422,12 +422,31 @@ void Session::syncViews() {
   views_ = std::move(kept);
 }
 
+size_t Session::firstProfileIndex() const {
+  for (size_t i = 0; i < doc_.layers.size(); ++i)
+    if (doc_.layers[i].kind == LayerKind::Profile && !doc_.layers[i].empty())
+      return i;
+  return doc_.layers.size();
+}
+
 Session::ProfileKey Session::profileKey() const {
   // Empty profile layers make no garment and change no other: adding one rebuilds nothing.
   ProfileKey key;
   for (const Layer& layer : doc_.layers)
     if (layer.kind == LayerKind::Profile && !layer.empty())
       key.emplace_back(layer.id, layer.content);
+  // The outline layers beneath every profile layer, which the design encloses, and the pixel
+  // they are built at (under layer id 0, never a layer's).
+  if (!key.empty()) {
+    BeneathKey beneath = beneathKey(firstProfileIndex());
+    if (!beneath.empty()) {
+      uint32_t bits = 0;
+      float p = pixel();
+      std::memcpy(&bits, &p, sizeof bits);
+      key.insert(key.end(), beneath.begin(), beneath.end());
+      key.emplace_back(0, bits);
+    }
+  }
   return key;
 }
 
@@ -479,6 +498,8 @@ void Session::edited(std::string status) {
   job.edit = editVersion_;
   job.garment = options_.garment;
   bool profileStale = false, anyStale = false;
+  // Outline layers beneath every profile layer are enclosed by the profile design.
+  const size_t firstProfile = firstProfileIndex();
   // Whether an outline layer lies above each layer: only then does a garment shape another.
   std::vector<bool> outlineAbove(doc_.layers.size(), false);
   for (size_t i = doc_.layers.size(); i-- > 1;)
@@ -512,13 +533,14 @@ void Session::edited(std::string status) {
     task.layer = layer.id;
     task.content = layer.content;
     task.stale = isStale;
-    task.keepMesh = outlineAbove[index];
+    task.keepMesh = outlineAbove[index] || index < firstProfile;
+    task.beneathProfile = index < firstProfile;
     task.beneath = beneathKey(index);
     task.sketch = layerSketch(layer, options_.settings);
     task.outline = std::move(*closed);
     job.outlines.push_back(std::move(task));
   }
-  if (!anyStale)
+  if (!anyStale && !profileStale)
     job.outlines.clear();
   bool profileNeeded = false; // beneath an outline layer being built
   for (size_t index = 0; index < doc_.layers.size() && anyStale; ++index)
@@ -532,6 +554,8 @@ void Session::edited(std::string status) {
     for (const Layer& layer : doc_.layers)
       if (layer.kind == LayerKind::Profile && !layer.empty())
         task.layers.push_back(layer.id);
+    for (const auto& [layer, content] : beneathKey(firstProfile))
+      task.over.push_back(layer);
     if (!profileStale) {
       job.profile = std::move(task); // the worker builds it only if it no longer holds it
     } else if (task.design.garments.empty() || !axes_) {
@@ -578,14 +602,17 @@ void Session::regenerate(Job& job, Result& result) {
   float pixel = options.panel.pixel;
   const ScalarField& bodyField = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
 
-  // The profile layers first: outline layers above them are fitted over their garments. A job
-  // whose profile layers are not stale carries them only so that they can be rebuilt here when
-  // this cache no longer holds them (an undo back to a state never built here).
+  // The profile layers, after the outline layers beneath them all (which the design encloses)
+  // and before the outline layers above them (fitted over their garments). A job whose profile
+  // layers are not stale carries them only so that they can be rebuilt here when this cache no
+  // longer holds them (an undo back to a state never built here).
   result.hasProfile = false;
   result.profileOk = false;
   result.profileError.clear();
-  if (job.profile && axes_ &&
-      (job.profile->stale || !builtProfileValid_ || builtProfileKey_ != job.profile->key)) {
+  auto buildProfile = [&] {
+    if (!job.profile || !axes_ ||
+        !(job.profile->stale || !builtProfileValid_ || builtProfileKey_ != job.profile->key))
+      return;
     result.hasProfile = true;
     result.profileKey = job.profile->key;
     result.profileLayers = job.profile->layers;
@@ -593,14 +620,51 @@ void Session::regenerate(Job& job, Result& result) {
     builtProfileValid_ = true;
     builtProfileKey_ = job.profile->key;
     try {
-      if (gpuSolver_) {
+      // The ground of the outline garments beneath the design (built above in this job).
+      // Keyed by those garments alone, so that profile strokes reuse it.
+      std::vector<const TriangleMesh*> over;
+      ProfileKey groundKey;
+      for (uint64_t layer : job.profile->over) {
+        auto o = builtOutlines_.find(layer);
+        if (o != builtOutlines_.end() && o->second.ok) {
+          over.push_back(&o->second.mesh);
+          groundKey.emplace_back(layer, o->second.content);
+        }
+      }
+      uint32_t pixelBits = 0;
+      std::memcpy(&pixelBits, &pixel, sizeof pixelBits);
+      groundKey.emplace_back(0, pixelBits);
+      if (over.empty()) {
+        profileGround_.reset();
+      } else if (!profileGround_ || profileGroundKey_ != groundKey) {
+        auto groundStart = Clock::now();
+        std::vector<ScalarField> solids;
+        for (const TriangleMesh* mesh : over)
+          solids.push_back(garmentSolidField(*mesh, bodyField.grid));
+        std::vector<const ScalarField*> pointers;
+        for (const ScalarField& solid : solids)
+          pointers.push_back(&solid);
+        profileGround_ = groundField(bodyField, pointers, job.profile->design.gap);
+        profileGroundKey_ = groundKey;
+        result.groundMs +=
+            std::chrono::duration<double, std::milli>(Clock::now() - groundStart).count();
+      }
+      const ScalarField* ground = over.empty() ? nullptr : &*profileGround_;
+      if (gpuSolver_ && !ground) {
         if (!profileGpuSolver_)
           profileGpuSolver_ = std::make_unique<gpu::ProfileGpuSolver>(*ctx_, gpuSolver_->field());
         profileGpuSolver_->build(*axes_, job.profile->design, "profile layers", result.profile);
+      } else if (gpuSolver_) {
+        // The GPU profile stage takes no ground: this design is built on the CPU.
+        if (!profileCpuOnGpuPath_)
+          profileCpuOnGpuPath_ = std::make_unique<ProfileSolver>(gpuSolver_->field());
+        profileCpuOnGpuPath_->build(*axes_, job.profile->design, "profile layers", result.profile,
+                                    nullptr, ground);
       } else {
         if (!profileSolver_)
           profileSolver_ = std::make_unique<ProfileSolver>(cpuSolver_->field());
-        profileSolver_->build(*axes_, job.profile->design, "profile layers", result.profile);
+        profileSolver_->build(*axes_, job.profile->design, "profile layers", result.profile,
+                              nullptr, ground);
       }
       result.profileOk = true;
       for (size_t g = 0; g < result.profileLayers.size() && g < result.profile.size(); ++g)
@@ -608,18 +672,18 @@ void Session::regenerate(Job& job, Result& result) {
     } catch (const std::exception& e) {
       result.profileError = e.what();
     }
-  }
+  };
 
   // Outline layers innermost first, each over the garments beneath it.
   std::map<uint64_t, uint64_t> live; // outline layers of this job (content), for pruning caches
   size_t used = 0;                   // result.outlines entries filled (they keep their storage)
-  for (const OutlineTask& task : job.outlines) {
+  auto buildOutline = [&](const OutlineTask& task) {
     live[task.layer] = task.content;
     auto held = builtOutlines_.find(task.layer);
     bool heldNow = held != builtOutlines_.end() && held->second.content == task.content &&
                    held->second.pixel == pixel && held->second.beneath == task.beneath;
     if (!task.stale && (heldNow || !task.keepMesh))
-      continue; // shown already, and either held for the layers above or needed by none
+      return; // shown already, and either held for the layers above or needed by none
     if (result.outlines.size() <= used)
       result.outlines.emplace_back();
     OutlineResult& r = result.outlines[used++];
@@ -713,7 +777,14 @@ void Session::regenerate(Job& job, Result& result) {
     } else {
       builtOutlines_.erase(task.layer);
     }
-  }
+  };
+  for (const OutlineTask& task : job.outlines)
+    if (task.beneathProfile)
+      buildOutline(task);
+  buildProfile();
+  for (const OutlineTask& task : job.outlines)
+    if (!task.beneathProfile)
+      buildOutline(task);
   result.outlines.resize(used);
   if (!job.outlines.empty()) {
     // Layers deleted (or no longer closed) free their meshes and grounds.

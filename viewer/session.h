@@ -8,14 +8,17 @@
 //   An outline layer with garments beneath it (outline or profile, hidden ones included, so
 //   hiding never reshapes) is fitted to their ground (engine/layers.h: the body and every garment
 //   beneath grown by kLayerGap), as `garmentsketch outline --over` fits it, so it never cuts into
-//   them; the first layer with a garment is fitted to the body's own cached solver. Profile
-//   layers see only the profile layers beneath them (below).
+//   them; the first layer with a garment is fitted to the body's own cached solver. The profile
+//   design encloses the outline layers beneath all of its layers (below).
 // - the profile layers, in list order (innermost first), are one Design (engine/design.h) built
 //   by ProfileSolver (engine/profile.h; gpu::ProfileGpuSolver on the GPU path) on the session's
 //   distance field, as `garmentsketch profile` builds a design file's garments, so no profile layer
 //   cuts into the profile layers beneath it. Their drawn strokes go through makeFunctionOfT. Hidden
 //   profile layers are still built (hiding only stops drawing and exporting), so hiding a layer
-//   never reshapes the others.
+//   never reshapes the others. With outline layers beneath every profile layer the design also
+//   encloses their ground (engine/profile.h, Layers; then built by ProfileSolver on the GPU path
+//   too, as the GPU stage takes no ground), as `garmentsketch profile --over` does; an outline
+//   layer between two profile layers is not seen by the profile layers above it.
 //
 // History: every edit (a stroke, a layer added, deleted, moved, hidden, renamed, a material, a
 // skirt/pants or arm-link switch) saves the whole Document (a few KB of strokes) before it
@@ -273,8 +276,9 @@ private:
   struct OutlineTask {
     uint64_t layer = 0, content = 0;
     bool stale = false;
-    bool keepMesh = false; // an outline layer lies above: the worker keeps a copy of the mesh
-    BeneathKey beneath;    // the layers beneath with a garment (or one being built)
+    bool keepMesh = false;       // a layer above uses it: the worker keeps a copy of the mesh
+    bool beneathProfile = false; // beneath every profile layer: built before them
+    BeneathKey beneath;          // the layers beneath with a garment (or one being built)
     Sketch sketch;
     ClosedOutline outline;
   };
@@ -283,6 +287,7 @@ private:
     bool stale = false;
     Design design;
     std::vector<uint64_t> layers; // the layer of each garment of `design`
+    std::vector<uint64_t> over;   // the outline layers beneath them all, which the design encloses
   };
   struct Job {
     uint64_t edit = 0;
@@ -323,6 +328,7 @@ private:
   // The layers beneath doc_.layers[index] that shape it: non-empty profile layers and outline
   // layers whose outline is closed.
   BeneathKey beneathKey(size_t index) const;
+  size_t firstProfileIndex() const; // the lowest non-empty profile layer (layers().size(): none)
   bool stale(size_t index) const;
   void edited(std::string status); // after every edit: new version, regeneration requested
   void regenerate(Job& job, Result& result); // runs the engine; no member state but solvers
@@ -365,6 +371,13 @@ private:
     std::unique_ptr<gpu::OutlineGpuSolver> gpu;
   };
   std::map<uint64_t, GroundSolver> grounds_;
+  // The ground the profile design encloses (the outline layers beneath it), kept while they do
+  // not change.
+  ProfileKey profileGroundKey_;
+  std::optional<ScalarField> profileGround_;
+  // On the GPU path, a design over outline garments is built on the CPU (ProfileGpuSolver takes
+  // no ground): the CPU profile solver on the GPU solver's host copy of the field.
+  std::unique_ptr<ProfileSolver> profileCpuOnGpuPath_;
 
   Document doc_;
   std::vector<Document> history_, redo_;
