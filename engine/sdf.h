@@ -33,8 +33,8 @@ enum class SdfSign {
   // garments do (outline garments are two height fields over the sketch plane; profile tubes
   // run along y or x), the solid between their front and back; Robust's directions dissent
   // inside such tubes and would fall back to the exact winding number at every node there. Near
-  // an open rim where a line crosses only one sheet the node is outside. Costs a third of
-  // Robust's sign stage.
+  // an open rim where a line crosses only one sheet the node is outside. Scatters one axis's
+  // crossings (Robust: three, or one for a closed, consistently oriented mesh).
   ViewAxis,
 };
 

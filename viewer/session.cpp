@@ -533,15 +533,15 @@ void Session::edited(std::string status) {
     task.layer = layer.id;
     task.content = layer.content;
     task.stale = isStale;
-    task.keepMesh = outlineAbove[index] || index < firstProfile;
-    task.beneathProfile = index < firstProfile;
+    bool beneathProfile = firstProfile < doc_.layers.size() && index < firstProfile;
+    task.keepMesh = outlineAbove[index] || beneathProfile;
+    task.beneathProfile = beneathProfile;
     task.beneath = beneathKey(index);
     task.sketch = layerSketch(layer, options_.settings);
     task.outline = std::move(*closed);
     job.outlines.push_back(std::move(task));
   }
-  if (!anyStale && !profileStale)
-    job.outlines.clear();
+
   bool profileNeeded = false; // beneath an outline layer being built
   for (size_t index = 0; index < doc_.layers.size() && anyStale; ++index)
     profileNeeded = profileNeeded || (doc_.layers[index].kind == LayerKind::Profile &&
@@ -572,6 +572,8 @@ void Session::edited(std::string status) {
       job.profile = std::move(task);
     }
   }
+  if (!anyStale && !job.profile)
+    job.outlines.clear(); // every outline layer is shown and no profile build needs them
   if (job.outlines.empty() && !job.profile) {
     if (worker_.joinable()) {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -836,8 +838,10 @@ void Session::publish(Result& result) {
     }
     any = true;
   }
-  if (!any)
+  if (!any) {
+    finishIfIdle(); // a job that only refreshed the worker's caches
     return;
+  }
   ++garmentVersion_;
   lastRegenerationMs_ = result.ms;
   lastGroundMs_ = result.groundMs;
