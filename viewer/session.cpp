@@ -19,6 +19,7 @@
 #endif
 
 #include "error.h"
+#include "layers.h"
 #include "outline_gpu.h"
 #include "profile_gpu.h"
 #include "sdf.h"
@@ -421,18 +422,53 @@ void Session::syncViews() {
   views_ = std::move(kept);
 }
 
+size_t Session::firstProfileIndex() const {
+  for (size_t i = 0; i < doc_.layers.size(); ++i)
+    if (doc_.layers[i].kind == LayerKind::Profile && !doc_.layers[i].empty())
+      return i;
+  return doc_.layers.size();
+}
+
 Session::ProfileKey Session::profileKey() const {
   // Empty profile layers make no garment and change no other: adding one rebuilds nothing.
   ProfileKey key;
   for (const Layer& layer : doc_.layers)
     if (layer.kind == LayerKind::Profile && !layer.empty())
       key.emplace_back(layer.id, layer.content);
+  // The outline layers beneath every profile layer, which the design encloses, and the pixel
+  // they are built at (under layer id 0, never a layer's).
+  if (!key.empty()) {
+    BeneathKey beneath = beneathKey(firstProfileIndex());
+    if (!beneath.empty()) {
+      uint32_t bits = 0;
+      float p = pixel();
+      std::memcpy(&bits, &p, sizeof bits);
+      key.insert(key.end(), beneath.begin(), beneath.end());
+      key.emplace_back(0, bits);
+    }
+  }
   return key;
 }
 
-bool Session::stale(const Layer& layer, const LayerView& view) const {
+Session::BeneathKey Session::beneathKey(size_t index) const {
+  BeneathKey key;
+  for (size_t i = 0; i < index; ++i) {
+    const Layer& layer = doc_.layers[i];
+    bool shapes = layer.kind == LayerKind::Profile
+                      ? !layer.empty()
+                      : views_.at(layer.id).outline.closedOutline().has_value();
+    if (shapes)
+      key.emplace_back(layer.id, layer.content);
+  }
+  return key;
+}
+
+bool Session::stale(size_t index) const {
+  const Layer& layer = doc_.layers[index];
+  const LayerView& view = views_.at(layer.id);
   if (layer.kind == LayerKind::Outline)
-    return view.builtContent != layer.content || view.builtPixel != pixel();
+    return view.builtContent != layer.content || view.builtPixel != pixel() ||
+           view.builtBeneath != beneathKey(index);
   return !profileBuiltValid_ || profileBuilt_ != profileKey();
 }
 
@@ -461,41 +497,68 @@ void Session::edited(std::string status) {
   Job job;
   job.edit = editVersion_;
   job.garment = options_.garment;
-  bool profileStale = false;
-  for (const Layer& layer : doc_.layers) {
+  bool profileStale = false, anyStale = false;
+  // Outline layers beneath every profile layer are enclosed by the profile design.
+  const size_t firstProfile = firstProfileIndex();
+  // Whether an outline layer lies above each layer: only then does a garment shape another.
+  std::vector<bool> outlineAbove(doc_.layers.size(), false);
+  for (size_t i = doc_.layers.size(); i-- > 1;)
+    outlineAbove[i - 1] = outlineAbove[i] || doc_.layers[i].kind == LayerKind::Outline;
+  for (size_t index = 0; index < doc_.layers.size(); ++index) {
+    const Layer& layer = doc_.layers[index];
     LayerView& view = views_.at(layer.id);
-    if (!stale(layer, view))
-      continue;
+    bool isStale = stale(index);
     if (layer.kind == LayerKind::Profile) {
-      profileStale = true;
+      profileStale = profileStale || isStale;
       continue;
     }
-    view.classes.clear();
     std::optional<ClosedOutline> closed = view.outline.closedOutline();
-    if (!closed) {
-      // Nothing to build: an open outline has no garment, now, whatever is still running.
-      view.garment.reset();
-      view.display.reset();
-      view.builtContent = layer.content;
-      view.builtPixel = pixel();
-      view.error.clear(); // an open outline is no fault: the user is still drawing
-      continue;
+    if (isStale) {
+      view.classes.clear();
+      if (!closed) {
+        // Nothing to build: an open outline has no garment, now, whatever is still running.
+        view.garment.reset();
+        view.display.reset();
+        view.builtContent = layer.content;
+        view.builtPixel = pixel();
+        view.builtBeneath = beneathKey(index);
+        view.error.clear(); // an open outline is no fault: the user is still drawing
+        continue;
+      }
     }
+    if (!closed)
+      continue;
+    anyStale = anyStale || isStale;
     OutlineTask task;
     task.layer = layer.id;
     task.content = layer.content;
+    task.stale = isStale;
+    bool beneathProfile = firstProfile < doc_.layers.size() && index < firstProfile;
+    task.keepMesh = outlineAbove[index] || beneathProfile;
+    task.beneathProfile = beneathProfile;
+    task.beneath = beneathKey(index);
     task.sketch = layerSketch(layer, options_.settings);
     task.outline = std::move(*closed);
     job.outlines.push_back(std::move(task));
   }
-  if (profileStale) {
+
+  bool profileNeeded = false; // beneath an outline layer being built
+  for (size_t index = 0; index < doc_.layers.size() && anyStale; ++index)
+    profileNeeded = profileNeeded || (doc_.layers[index].kind == LayerKind::Profile &&
+                                      !doc_.layers[index].empty() && outlineAbove[index]);
+  if (profileStale || profileNeeded) {
     ProfileTask task;
     task.key = profileKey();
+    task.stale = profileStale;
     task.design = design();
     for (const Layer& layer : doc_.layers)
       if (layer.kind == LayerKind::Profile && !layer.empty())
         task.layers.push_back(layer.id);
-    if (task.design.garments.empty() || !axes_) {
+    for (const auto& [layer, content] : beneathKey(firstProfile))
+      task.over.push_back(layer);
+    if (!profileStale) {
+      job.profile = std::move(task); // the worker builds it only if it no longer holds it
+    } else if (task.design.garments.empty() || !axes_) {
       // No profile garment to build: every profile layer is empty (or the body has no axes).
       for (const Layer& layer : doc_.layers)
         if (layer.kind == LayerKind::Profile) {
@@ -509,6 +572,8 @@ void Session::edited(std::string status) {
       job.profile = std::move(task);
     }
   }
+  if (!anyStale && !job.profile)
+    job.outlines.clear(); // every outline layer is shown and no profile build needs them
   if (job.outlines.empty() && !job.profile) {
     if (worker_.joinable()) {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -534,38 +599,163 @@ void Session::edited(std::string status) {
 void Session::regenerate(Job& job, Result& result) {
   auto start = Clock::now();
   result.edit = job.edit;
-  result.outlines.resize(job.outlines.size()); // entries keep their garments' storage
-  for (size_t i = 0; i < job.outlines.size(); ++i) {
-    const OutlineTask& task = job.outlines[i];
-    OutlineResult& r = result.outlines[i];
+  result.groundMs = 0.0;
+  const OutlineGarmentOptions& options = job.garment;
+  float pixel = options.panel.pixel;
+  const ScalarField& bodyField = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
+
+  // The profile layers, after the outline layers beneath them all (which the design encloses)
+  // and before the outline layers above them (fitted over their garments). A job whose profile
+  // layers are not stale carries them only so that they can be rebuilt here when this cache no
+  // longer holds them (an undo back to a state never built here).
+  result.hasProfile = false;
+  result.profileOk = false;
+  result.profileError.clear();
+  auto buildProfile = [&] {
+    if (!job.profile || !axes_ ||
+        !(job.profile->stale || !builtProfileValid_ || builtProfileKey_ != job.profile->key))
+      return;
+    result.hasProfile = true;
+    result.profileKey = job.profile->key;
+    result.profileLayers = job.profile->layers;
+    builtProfiles_.clear();
+    builtProfileValid_ = true;
+    builtProfileKey_ = job.profile->key;
+    try {
+      // The ground of the outline garments beneath the design (built above in this job).
+      // Keyed by those garments alone, so that profile strokes reuse it.
+      std::vector<const TriangleMesh*> over;
+      ProfileKey groundKey;
+      for (uint64_t layer : job.profile->over) {
+        auto o = builtOutlines_.find(layer);
+        if (o != builtOutlines_.end() && o->second.ok) {
+          over.push_back(&o->second.mesh);
+          groundKey.emplace_back(layer, o->second.content);
+        }
+      }
+      uint32_t pixelBits = 0;
+      std::memcpy(&pixelBits, &pixel, sizeof pixelBits);
+      groundKey.emplace_back(0, pixelBits);
+      if (over.empty()) {
+        profileGround_.reset();
+      } else if (!profileGround_ || profileGroundKey_ != groundKey) {
+        auto groundStart = Clock::now();
+        std::vector<ScalarField> solids;
+        for (const TriangleMesh* mesh : over)
+          solids.push_back(garmentSolidField(*mesh, bodyField.grid));
+        std::vector<const ScalarField*> pointers;
+        for (const ScalarField& solid : solids)
+          pointers.push_back(&solid);
+        profileGround_ = groundField(bodyField, pointers, job.profile->design.gap);
+        profileGroundKey_ = groundKey;
+        result.groundMs +=
+            std::chrono::duration<double, std::milli>(Clock::now() - groundStart).count();
+      }
+      const ScalarField* ground = over.empty() ? nullptr : &*profileGround_;
+      if (gpuSolver_ && !ground) {
+        if (!profileGpuSolver_)
+          profileGpuSolver_ = std::make_unique<gpu::ProfileGpuSolver>(*ctx_, gpuSolver_->field());
+        profileGpuSolver_->build(*axes_, job.profile->design, "profile layers", result.profile);
+      } else if (gpuSolver_) {
+        // The GPU profile stage takes no ground: this design is built on the CPU.
+        if (!profileCpuOnGpuPath_)
+          profileCpuOnGpuPath_ = std::make_unique<ProfileSolver>(gpuSolver_->field());
+        profileCpuOnGpuPath_->build(*axes_, job.profile->design, "profile layers", result.profile,
+                                    nullptr, ground);
+      } else {
+        if (!profileSolver_)
+          profileSolver_ = std::make_unique<ProfileSolver>(cpuSolver_->field());
+        profileSolver_->build(*axes_, job.profile->design, "profile layers", result.profile,
+                              nullptr, ground);
+      }
+      result.profileOk = true;
+      for (size_t g = 0; g < result.profileLayers.size() && g < result.profile.size(); ++g)
+        builtProfiles_[result.profileLayers[g]] = result.profile[g].mesh;
+    } catch (const std::exception& e) {
+      result.profileError = e.what();
+    }
+  };
+
+  // Outline layers innermost first, each over the garments beneath it.
+  std::map<uint64_t, uint64_t> live; // outline layers of this job (content), for pruning caches
+  size_t used = 0;                   // result.outlines entries filled (they keep their storage)
+  auto buildOutline = [&](const OutlineTask& task) {
+    live[task.layer] = task.content;
+    auto held = builtOutlines_.find(task.layer);
+    bool heldNow = held != builtOutlines_.end() && held->second.content == task.content &&
+                   held->second.pixel == pixel && held->second.beneath == task.beneath;
+    if (!task.stale && (heldNow || !task.keepMesh))
+      return; // shown already, and either held for the layers above or needed by none
+    if (result.outlines.size() <= used)
+      result.outlines.emplace_back();
+    OutlineResult& r = result.outlines[used++];
     r.layer = task.layer;
     r.content = task.content;
-    r.pixel = job.garment.panel.pixel;
+    r.pixel = pixel;
+    r.beneath = task.beneath;
     r.classes.clear();
     r.error.clear();
     r.ok = false;
     try {
-      const OutlineGarmentOptions& options = job.garment;
-      float pixel = options.panel.pixel;
-      const BodyView& view = gpuSolver_ ? gpuSolver_->bodyView(pixel) : cpuSolver_->bodyView(pixel);
+      // The garments beneath: profile ones from the last profile build, outline ones from this
+      // cache (built above in this job when they changed).
+      std::vector<const TriangleMesh*> beneath;
+      for (const auto& [layer, content] : task.beneath) {
+        if (auto p = builtProfiles_.find(layer); p != builtProfiles_.end()) {
+          beneath.push_back(&p->second);
+          continue;
+        }
+        auto o = builtOutlines_.find(layer);
+        if (o != builtOutlines_.end() && o->second.ok && o->second.content == content)
+          beneath.push_back(&o->second.mesh);
+      }
+      OutlineSolver* cpu = cpuSolver_.get();
+      gpu::OutlineGpuSolver* gpu = gpuSolver_.get();
+      const ScalarField* field = &bodyField;
+      if (!beneath.empty()) {
+        GroundSolver& ground = grounds_[task.layer];
+        if (!(ground.cpu || ground.gpu) || ground.beneath != task.beneath ||
+            ground.pixel != pixel) {
+          auto groundStart = Clock::now();
+          ground.cpu.reset();
+          ground.gpu.reset();
+          LayerOptions layerOptions;
+          layerOptions.gap = kLayerGap;
+          Ground built = buildGround(body_.mesh, bodyField, beneath, layerOptions);
+          if (gpuSolver_)
+            ground.gpu = std::make_unique<gpu::OutlineGpuSolver>(
+                *ctx_, built.mesh, std::move(built.field), options_.solver);
+          else
+            ground.cpu = std::make_unique<OutlineSolver>(built.mesh, std::move(built.field),
+                                                         options_.solver);
+          ground.beneath = task.beneath;
+          ground.pixel = pixel;
+          result.groundMs +=
+              std::chrono::duration<double, std::milli>(Clock::now() - groundStart).count();
+        }
+        cpu = ground.cpu.get();
+        gpu = ground.gpu.get();
+        field = gpu ? &gpu->field() : &cpu->field();
+      } else {
+        grounds_.erase(task.layer);
+      }
+      const BodyView& view = gpu ? gpu->bodyView(pixel) : cpu->bodyView(pixel);
       std::vector<SegmentClass> classes =
           classifySegments(task.outline, view, options.panel.classify);
       for (size_t s = 0; s < task.outline.segments.size(); ++s)
         r.classes.emplace_back(task.outline.segments[s].id, classes[s]);
-      if (gpuSolver_)
-        r.garment = gpu::buildOutlineGarmentGpu(*gpuSolver_, task.sketch, nullptr, options,
-                                                task.sketch.name);
+      if (gpu)
+        r.garment =
+            gpu::buildOutlineGarmentGpu(*gpu, task.sketch, nullptr, options, task.sketch.name);
       else
-        buildOutlineGarment(*cpuSolver_, task.sketch, nullptr, options, task.sketch.name,
-                            r.garment);
+        buildOutlineGarment(*cpu, task.sketch, nullptr, options, task.sketch.name, r.garment);
       r.display.reset();
       size_t triangles = r.garment.mesh.triangleCount();
       if (options_.displayTriangles && triangles > options_.displayTriangles) {
-        const ScalarField& field = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
         try {
           r.display =
               buildDisplayMesh(r.garment, displayStride(triangles, options_.displayTriangles),
-                               field, options.minGap);
+                               *field, options.minGap);
         } catch (const InputError&) {
           // An outline too small for the display pixel: draw the full garment.
         }
@@ -576,27 +766,32 @@ void Session::regenerate(Job& job, Result& result) {
       // user sees the message and the outline stays editable.
       r.error = e.what();
     }
-  }
-  result.hasProfile = job.profile.has_value();
-  result.profileOk = false;
-  result.profileError.clear();
-  if (job.profile) {
-    result.profileKey = job.profile->key;
-    result.profileLayers = job.profile->layers;
-    try {
-      if (gpuSolver_) {
-        if (!profileGpuSolver_)
-          profileGpuSolver_ = std::make_unique<gpu::ProfileGpuSolver>(*ctx_, gpuSolver_->field());
-        profileGpuSolver_->build(*axes_, job.profile->design, "profile layers", result.profile);
-      } else {
-        if (!profileSolver_)
-          profileSolver_ = std::make_unique<ProfileSolver>(cpuSolver_->field());
-        profileSolver_->build(*axes_, job.profile->design, "profile layers", result.profile);
-      }
-      result.profileOk = true;
-    } catch (const std::exception& e) {
-      result.profileError = e.what();
+    if (task.keepMesh) {
+      BuiltOutline& kept = builtOutlines_[task.layer];
+      kept.content = task.content;
+      kept.pixel = pixel;
+      kept.beneath = task.beneath;
+      kept.ok = r.ok;
+      if (r.ok)
+        kept.mesh = r.garment.mesh;
+      else
+        kept.mesh = TriangleMesh{};
+    } else {
+      builtOutlines_.erase(task.layer);
     }
+  };
+  for (const OutlineTask& task : job.outlines)
+    if (task.beneathProfile)
+      buildOutline(task);
+  buildProfile();
+  for (const OutlineTask& task : job.outlines)
+    if (!task.beneathProfile)
+      buildOutline(task);
+  result.outlines.resize(used);
+  if (!job.outlines.empty()) {
+    // Layers deleted (or no longer closed) free their meshes and grounds.
+    std::erase_if(builtOutlines_, [&](const auto& entry) { return !live.count(entry.first); });
+    std::erase_if(grounds_, [&](const auto& entry) { return !live.count(entry.first); });
   }
   result.ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
@@ -606,12 +801,14 @@ void Session::publish(Result& result) {
   for (OutlineResult& r : result.outlines) {
     auto found = std::find_if(doc_.layers.begin(), doc_.layers.end(),
                               [&](const Layer& l) { return l.id == r.layer; });
-    if (found == doc_.layers.end() || found->content != r.content || r.pixel != pixel())
+    if (found == doc_.layers.end() || found->content != r.content || r.pixel != pixel() ||
+        r.beneath != beneathKey(size_t(found - doc_.layers.begin())))
       continue; // superseded by a later edit
     LayerView& view = views_.at(r.layer);
     view.classes = r.classes;
     view.builtContent = r.content;
     view.builtPixel = r.pixel;
+    view.builtBeneath = r.beneath;
     view.error = r.error;
     if (r.ok) {
       if (view.garment)
@@ -641,16 +838,19 @@ void Session::publish(Result& result) {
     }
     any = true;
   }
-  if (!any)
+  if (!any) {
+    finishIfIdle(); // a job that only refreshed the worker's caches
     return;
+  }
   ++garmentVersion_;
   lastRegenerationMs_ = result.ms;
+  lastGroundMs_ = result.groundMs;
   finishIfIdle();
 }
 
 void Session::finishIfIdle() {
-  for (const Layer& layer : doc_.layers)
-    if (stale(layer, views_.at(layer.id)))
+  for (size_t index = 0; index < doc_.layers.size(); ++index)
+    if (stale(index))
       return;
   publishedEdit_ = editVersion_;
   garmentEditTime_ = editTime_;
@@ -661,6 +861,15 @@ void Session::finishIfIdle() {
     std::snprintf(text, sizeof text, "; garment %zu triangles, %.0f ms (%s)",
                   view.garment->mesh.triangleCount(), lastRegenerationMs_,
                   gpuSolver_ ? "GPU" : "CPU");
+    if (!view.builtBeneath.empty()) {
+      size_t used = std::strlen(text);
+      std::snprintf(text + used, sizeof text - used, ", over %zu layer%s", view.builtBeneath.size(),
+                    view.builtBeneath.size() == 1 ? "" : "s");
+      if (lastGroundMs_ > 0.0) {
+        used = std::strlen(text);
+        std::snprintf(text + used, sizeof text - used, " (ground %.0f ms)", lastGroundMs_);
+      }
+    }
     if (view.display) {
       size_t used = std::strlen(text);
       std::snprintf(text + used, sizeof text - used, ", drawn as %zu",
