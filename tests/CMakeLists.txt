@@ -37,4 +37,8 @@ if(TARGET garmentsketch-viewer)
     $<TARGET_FILE:garmentsketch-viewer> $<TARGET_FILE:garmentsketch>)
   set_tests_properties(viewer_xdotool PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "VK_LOADER_DEBUG=none;GS_GLTF_VALIDATOR_DIR=${PROJECT_SOURCE_DIR}/build-tools/npm;GS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME viewer_xdotool_gpu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_viewer_xdotool.sh
+    $<TARGET_FILE:garmentsketch-viewer> $<TARGET_FILE:garmentsketch> --gpu)
+  set_tests_properties(viewer_xdotool_gpu PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "VK_LOADER_DEBUG=none;GS_GLTF_VALIDATOR_DIR=${PROJECT_SOURCE_DIR}/build-tools/npm;GS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()

@@ -7,10 +7,14 @@
 # (`garmentsketch info --body`) with triangles and passes Khronos's glTF Validator (when
 # scripts/install-gltf-validator.sh has installed it into $GS_GLTF_VALIDATOR_DIR; otherwise that
 # check alone is skipped, with a message). Exits 77 (skipped) without xvfb-run or xdotool.
-# Usage: test_viewer_xdotool.sh PATH/TO/garmentsketch-viewer PATH/TO/garmentsketch
+# With --gpu the viewer regenerates on the Vulkan path (lavapipe here): on its worker, with a
+# compute context of its own, while the window draws, and the field at the asked-for voxel builds
+# behind the window as on the CPU path.
+# Usage: test_viewer_xdotool.sh PATH/TO/garmentsketch-viewer PATH/TO/garmentsketch [--gpu]
 set -u
 viewer=$1
 cli=$2
+path=${3:-}
 if [ -z "${GS_XDOTOOL_INNER:-}" ]; then
   for tool in xvfb-run xdotool; do
     if ! command -v "$tool" > /dev/null; then
@@ -40,7 +44,7 @@ fail() {
 # Leak checking off for the viewer under AddressSanitizer: see test_viewer.cpp.
 ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0" \
   "$viewer" --validation --window 640x480 --export "$tmp/skirt.glb" \
-  --autosave "$tmp/autosave.json" > "$tmp/log" 2>&1 &
+  --autosave "$tmp/autosave.json" ${path:+"$path"} > "$tmp/log" 2>&1 &
 pid=$!
 wid=""
 for _ in $(seq 1 300); do
@@ -100,6 +104,9 @@ wait "$pid" || status=$?
 pid=""
 [ "$status" -eq 0 ] || fail "the viewer exited with $status (3: validation messages)"
 grep -q "^stroke 3: add segment" "$tmp/log" || fail "the third drag was not an added segment"
+if [ "$path" = --gpu ]; then
+  grep -q "regeneration on the GPU" "$tmp/log" || fail "--gpu did not regenerate on the GPU"
+fi
 grep -q "^garment on screen" "$tmp/log" || fail "no garment was shown"
 [ -f "$tmp/skirt.glb" ] || fail "no export"
 info=$("$cli" info --body "$tmp/skirt.glb" 2>&1) || fail "the loader refused the export: $info"

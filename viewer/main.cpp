@@ -265,11 +265,12 @@ void printMessages(App& app) {
   std::fflush(stdout);
 }
 
-std::unique_ptr<Session> openSession(Body body, const SessionOptions& options, gpu::Context* ctx) {
+std::unique_ptr<Session> openSession(Body body, const SessionOptions& options,
+                                     std::shared_ptr<ComputeDevice> compute) {
   auto start = std::chrono::steady_clock::now();
   std::string name = body.name;
   size_t triangles = body.mesh.triangleCount();
-  auto session = std::make_unique<Session>(std::move(body), options, ctx);
+  auto session = std::make_unique<Session>(std::move(body), options, std::move(compute));
   std::printf(
       "body '%s': %zu triangles, distance field in %.0f ms\n", name.c_str(), triangles,
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
@@ -324,6 +325,19 @@ int run(int argc, char** argv) {
   bool gpuCompute = !o.cpu && (o.gpu || o.device || hardware);
   std::printf("device: %s (%s); regeneration on the %s\n", ctx->device().name.c_str(),
               ctx->device().type.c_str(), gpuCompute ? "GPU (Vulkan)" : "CPU");
+  // The GPU path computes on a context of its own on the same device, so that regeneration runs
+  // on the session's worker while this thread draws (session.h, ComputeDevice).
+  std::shared_ptr<ComputeDevice> compute;
+  if (gpuCompute) {
+    gpu::ContextOptions computeOptions;
+    computeOptions.allowSoftware = true;
+    computeOptions.validation = o.validation;
+    computeOptions.device = std::to_string(ctx->device().index);
+    compute = std::make_shared<ComputeDevice>();
+    compute->context = gpu::Context::create(computeOptions, &whyNot);
+    if (!compute->context)
+      throw InputError("cannot compute on " + ctx->device().name + ": " + whyNot);
+  }
 
   Body body;
   if (o.body) {
@@ -343,15 +357,15 @@ int run(int argc, char** argv) {
   sessionOptions.onResult = [] { glfwPostEmptyEvent(); }; // wakes glfwWaitEvents (thread-safe)
   if (initial)
     sessionOptions.settings = initial->settings;
-  // A live window on the CPU path opens at once: its first session gets a coarse field (a few
-  // milliseconds), and the field at the asked-for voxel builds on a thread like a voxel change,
-  // with its progress in the status line. Replays and the Vulkan path build it here.
+  // A live window opens at once: its first session gets a coarse field (a few milliseconds), and
+  // the field at the asked-for voxel builds on a thread like a voxel change, with its progress in
+  // the status line. Replays build it here.
   constexpr float kStartVoxel = 0.03f;
-  const bool fieldLater = !gpuCompute && !o.replay && o.voxel < kStartVoxel;
+  const bool fieldLater = !o.replay && o.voxel < kStartVoxel;
   SessionOptions firstOptions = sessionOptions;
   if (fieldLater)
     firstOptions.solver.field.voxel = kStartVoxel;
-  std::unique_ptr<Session> session = openSession(std::move(body), firstOptions, ctx.get());
+  std::unique_ptr<Session> session = openSession(std::move(body), firstOptions, compute);
 
   AppOptions appOptions;
   appOptions.exportPath = o.exportPath;
@@ -417,8 +431,8 @@ int run(int argc, char** argv) {
   };
   auto replaceSession = [&](Body newBody, SessionOptions options, const std::string& edit,
                             bool sameBody) {
-    if (options.gpuCompute || o.replay) {
-      adopt(openSession(std::move(newBody), options, ctx.get()), edit, !sameBody);
+    if (o.replay) {
+      adopt(openSession(std::move(newBody), options, compute), edit, !sameBody);
       return;
     }
     auto progress = std::make_shared<std::atomic<float>>(0.0f);
@@ -427,8 +441,8 @@ int run(int argc, char** argv) {
       glfwPostEmptyEvent(); // wakes the event loop to show it (thread-safe)
     };
     pending = PendingSession{std::async(std::launch::async,
-                                        [options, b = std::move(newBody)]() mutable {
-                                          return openSession(std::move(b), options, nullptr);
+                                        [options, compute, b = std::move(newBody)]() mutable {
+                                          return openSession(std::move(b), options, compute);
                                         }),
                              progress, edit, !sameBody};
   };
@@ -672,7 +686,14 @@ int run(int argc, char** argv) {
     printMessages(app);
   }
 
+  // A session being built, then the session, finish their device work and free it before the
+  // messages are read (the app is not used again).
+  pending.reset();
+  session.reset();
   std::vector<std::string> messages = ctx->validationMessages();
+  if (compute)
+    for (std::string& m : compute->context->validationMessages())
+      messages.push_back("compute: " + std::move(m));
   if (!messages.empty()) {
     for (const std::string& m : messages)
       std::fprintf(stderr, "validation: %s\n", m.c_str());

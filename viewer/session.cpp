@@ -45,19 +45,19 @@ Sketch layerSketch(const Layer& layer, const SketchSettings& settings) {
   return sketch;
 }
 
-Session::Session(Body body, const SessionOptions& options, gpu::Context* ctx)
+Session::Session(Body body, const SessionOptions& options, std::shared_ptr<ComputeDevice> compute)
     : body_(std::move(body)), options_(options) {
   bodyNormals_ = computeVertexNormals(body_.mesh);
   simplifyBodyForDisplay();
   if (options_.gpuCompute) {
-    if (!ctx)
-      throw InputError("viewer: the GPU compute path needs a Vulkan context");
-    options_.background = false; // the renderer shares the queue (session.h)
-    ctx_ = ctx;
+    if (!compute || !compute->context)
+      throw InputError("viewer: the GPU compute path needs a Vulkan compute device");
+    compute_ = std::move(compute);
     GridSpec grid = makeGridSpec(computeBounds(body_.mesh), options_.solver.field);
     ScalarField field = computeSdfCpu(body_.mesh, grid, options_.solver.sdf);
-    gpuSolver_ = std::make_unique<gpu::OutlineGpuSolver>(*ctx, body_.mesh, std::move(field),
-                                                         options_.solver);
+    std::lock_guard<std::mutex> device(compute_->lock);
+    gpuSolver_ = std::make_unique<gpu::OutlineGpuSolver>(*compute_->context, body_.mesh,
+                                                         std::move(field), options_.solver);
   } else {
     cpuSolver_ = std::make_unique<OutlineSolver>(body_.mesh, options_.solver);
   }
@@ -129,6 +129,13 @@ Session::~Session() {
     }
     wake_.notify_all();
     worker_.join();
+  }
+  if (compute_) {
+    // The device's other user (the next session's set-up) may be submitting meanwhile.
+    std::lock_guard<std::mutex> device(compute_->lock);
+    grounds_.clear();
+    profileGpuSolver_.reset();
+    gpuSolver_.reset();
   }
 }
 
@@ -598,6 +605,9 @@ void Session::edited(std::string status) {
 
 void Session::regenerate(Job& job, Result& result) {
   auto start = Clock::now();
+  std::unique_lock<std::mutex> device;
+  if (compute_)
+    device = std::unique_lock<std::mutex>(compute_->lock);
   result.edit = job.edit;
   result.groundMs = 0.0;
   const OutlineGarmentOptions& options = job.garment;
@@ -654,7 +664,8 @@ void Session::regenerate(Job& job, Result& result) {
       const ScalarField* ground = over.empty() ? nullptr : &*profileGround_;
       if (gpuSolver_ && !ground) {
         if (!profileGpuSolver_)
-          profileGpuSolver_ = std::make_unique<gpu::ProfileGpuSolver>(*ctx_, gpuSolver_->field());
+          profileGpuSolver_ =
+              std::make_unique<gpu::ProfileGpuSolver>(*compute_->context, gpuSolver_->field());
         profileGpuSolver_->build(*axes_, job.profile->design, "profile layers", result.profile);
       } else if (gpuSolver_) {
         // The GPU profile stage takes no ground: this design is built on the CPU.
@@ -724,7 +735,7 @@ void Session::regenerate(Job& job, Result& result) {
           Ground built = buildGround(body_.mesh, bodyField, beneath, layerOptions);
           if (gpuSolver_)
             ground.gpu = std::make_unique<gpu::OutlineGpuSolver>(
-                *ctx_, built.mesh, std::move(built.field), options_.solver);
+                *compute_->context, built.mesh, std::move(built.field), options_.solver);
           else
             ground.cpu = std::make_unique<OutlineSolver>(built.mesh, std::move(built.field),
                                                          options_.solver);

@@ -25,12 +25,12 @@
 // changes, so undo and redo are unlimited and restore exactly the earlier document; each layer's
 // outline is then rebuilt by replaying its strokes, the path a sketch file takes.
 //
-// Regeneration runs on a worker thread on the CPU path, so the window keeps drawing while
-// garments are rebuilt: each edit bumps editVersion(); the worker takes the newest request (the
-// stale layers of the newest document; older requests not started are dropped), and poll()
-// publishes each garment whose layer still has the content it was built from. On the GPU path it
-// runs synchronously in the edit, because the renderer and the compute stages share the Context's
-// one queue, which Vulkan does not let two threads use at once.
+// Regeneration runs on a worker thread, so the window keeps drawing while garments are rebuilt:
+// each edit bumps editVersion(); the worker takes the newest request (the stale layers of the
+// newest document; older requests not started are dropped), and poll() publishes each garment
+// whose layer still has the content it was built from. On the GPU path the worker computes on a
+// ComputeDevice, a Vulkan context of its own beside the renderer's (Vulkan lets one thread at a
+// time use a queue, so the two never share one).
 //
 // Threads: every member function is called from one thread (the UI's); the worker touches only
 // the solvers and its own job and result slots.
@@ -69,9 +69,9 @@ struct SessionOptions {
   OutlineGarmentOptions garment; // pixel size and stages
   SketchSettings settings;       // join distance, corner angle
   // Regenerate outline layers on the device's compute path (compute/outline_gpu.h) instead of the
-  // CPU reference; needs the context given to Session. Always synchronous (see above).
+  // CPU reference; needs the ComputeDevice given to Session.
   bool gpuCompute = false;
-  // CPU path: regenerate on a worker thread (false: synchronously in each edit).
+  // Regenerate on a worker thread (false: synchronously in each edit).
   bool background = true;
   // Garments with more triangles are drawn from a display mesh of at most this many
   // (engine/outline_display.h), built right after each regeneration; 0 draws the full garment.
@@ -139,12 +139,22 @@ struct LayerView {
   std::string error; // why there is no garment
 };
 
+// The Vulkan context the GPU path computes on: not the renderer's, so that a session's worker
+// can submit while the window draws. One per viewer, shared by the sessions it opens one after
+// another (the next body's field may build while the last session's worker still regenerates);
+// `lock` is held by whoever uses it, for a whole regeneration or solver set-up, so that one
+// thread at a time touches its queue.
+struct ComputeDevice {
+  std::unique_ptr<gpu::Context> context;
+  std::mutex lock;
+};
+
 class Session {
 public:
   // Builds the body's distance field (the slow part, once per body) and fits its axes (a body
   // that is not T-posed gets none: profile layers then say why). Starts with one empty outline
-  // layer. `ctx` is used only when options.gpuCompute. Throws InputError as OutlineSolver does.
-  Session(Body body, const SessionOptions& options, gpu::Context* ctx);
+  // layer. `compute` is used only when options.gpuCompute. Throws InputError as OutlineSolver does.
+  Session(Body body, const SessionOptions& options, std::shared_ptr<ComputeDevice> compute);
   ~Session();
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
@@ -346,8 +356,9 @@ private:
   std::unique_ptr<OutlineSolver> cpuSolver_;
   std::unique_ptr<gpu::OutlineGpuSolver> gpuSolver_;
   std::unique_ptr<ProfileSolver> profileSolver_; // on the outline solver's field; worker's
-  // The GPU path's profile stage (compute/profile_gpu.h), on the same field; made on first use.
-  gpu::Context* ctx_ = nullptr;
+  // The GPU path's device (its lock held around every use) and its profile stage
+  // (compute/profile_gpu.h), on the same field; made on first use.
+  std::shared_ptr<ComputeDevice> compute_;
   std::unique_ptr<gpu::ProfileGpuSolver> profileGpuSolver_;
   // What regenerate() keeps between jobs for layering (touched only by it: the worker's on the
   // CPU path). The last garment mesh built per outline layer that has an outline layer above,
