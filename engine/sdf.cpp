@@ -1283,18 +1283,17 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   // ones): the triangle indices' bytes hold the per-node crossing deltas, and the pass stamps
   // become the vote counts.
   Clock::time_point signStart = Clock::now();
-  // A closed, consistently oriented mesh needs the x lines only (their prefix sums run along
-  // memory): their two votes agree, and equal the other axes'.
-  const bool oneAxis = closedAndOriented(stars);
-  const int axes = oneAxis ? 1 : 3;
+  // SdfSign::ViewAxis votes along z only: its two votes (from -infinity and from +infinity) must
+  // both say inside, with the same orientation. A closed, consistently oriented mesh needs the x
+  // lines only (their prefix sums run along memory): their two votes agree, and equal the other
+  // axes'.
+  const bool viewAxis = options.sign == SdfSign::ViewAxis;
+  const bool oneAxis = !viewAxis && closedAndOriented(stars);
+  const int firstAxis = viewAxis ? 2 : 0, endAxis = viewAxis || !oneAxis ? 3 : 1;
   uint8_t* delta = reinterpret_cast<uint8_t*>(nearest.data());
   uint8_t* votes = changed.data();
   clearBytes(votes, lat.count, threads);
   glm::ivec3 dims = grid.dims;
-  // SdfSign::ViewAxis votes along z only: its two votes (from -infinity and from +infinity) must
-  // both say inside, with the same orientation.
-  const bool viewAxis = options.sign == SdfSign::ViewAxis;
-  const int firstAxis = viewAxis ? 2 : 0, endAxis = viewAxis ? 3 : axes;
   for (int w = firstAxis; w < endAxis; ++w) {
     RayAxes ax{w, w == 0 ? 1 : 0, w == 2 ? 1 : 2};
     int nu = dims[ax.u], nv = dims[ax.v], nw = dims[ax.w];
