@@ -526,6 +526,8 @@ int run(int argc, char** argv) {
       std::vector<double> intervals;
     } measure;
     int measuredEdits = 0;
+    constexpr std::chrono::milliseconds kBusyFrameInterval(40);
+    Clock::time_point lastFrameStart = Clock::now();
     while (!glfwWindowShouldClose(window)) {
       // A replay waits for each regeneration before its next event, so that what it shows and
       // exports does not depend on the machine's speed; live input never waits.
@@ -605,6 +607,11 @@ int run(int argc, char** argv) {
       }
       if (app.quitRequested())
         glfwSetWindowShouldClose(window, GLFW_TRUE);
+      // A software rasteriser draws on the cores the worker regenerates on: while it does, frames
+      // are spaced kBusyFrameInterval apart (25 fps, still fluid) and the rest of the time goes
+      // to the worker. The wait ends the moment its result is ready, which is then drawn at once.
+      if (!hardware && loop.dirty && session->busy())
+        session->waitForResult(lastFrameStart + kBusyFrameInterval);
       if (session->poll())
         loop.dirty = true;
       printMessages(app);
@@ -617,6 +624,7 @@ int run(int argc, char** argv) {
       std::optional<std::string> shotFile = app.takeScreenshotRequest();
       PreviewImage shot;
       auto frameStart = std::chrono::steady_clock::now();
+      lastFrameStart = frameStart;
       bool drawn = renderer.drawFrame(params, shotFile ? &shot : nullptr);
       double frameMs =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frameStart)

@@ -918,6 +918,13 @@ void Session::waitIdle() {
   }
 }
 
+void Session::waitForResult(Clock::time_point deadline) {
+  if (!worker_.joinable())
+    return;
+  std::unique_lock<std::mutex> lock(mutex_);
+  done_.wait_until(lock, deadline, [&] { return ready_ != nullptr; });
+}
+
 void Session::workerLoop() {
   for (;;) {
     Job job;

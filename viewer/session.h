@@ -205,6 +205,9 @@ public:
   bool poll();
   // Blocks until the current edit's regeneration is published (poll() included).
   void waitIdle();
+  // Blocks until the worker has a result for poll() or `deadline` passes (at once without a
+  // worker or when a result is waiting).
+  void waitForResult(Clock::time_point deadline);
   // When the edit that the garments on screen belong to was made.
   Clock::time_point garmentEditTime() const { return garmentEditTime_; }
   // One line on the last edit: the gesture, the regeneration time and triangle count, or why
