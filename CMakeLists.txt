@@ -62,11 +62,11 @@ include(cmake/Shaders.cmake)
 add_subdirectory(engine)
 add_subdirectory(compute)
 add_subdirectory(cli)
-# The interactive viewer needs GLFW (Debian: libglfw3-dev); without it everything else builds.
+# The interactive viewer needs GLFW (Debian: libglfw3-dev); without it everything else builds,
+# its session library (and that library's tests) included.
 find_package(glfw3 3.3 CONFIG QUIET)
-if(glfw3_FOUND)
-  add_subdirectory(viewer)
-else()
+add_subdirectory(viewer)
+if(NOT glfw3_FOUND)
   message(STATUS "GLFW not found: garmentsketch-viewer is not built")
 endif()
 

@@ -22,7 +22,8 @@ namespace gs::bench {
 namespace {
 
 struct EditFigures {
-  double latencyMs = 0.0, regenerationMs = 0.0, fps = 0.0, medianFrameMs = 0.0, worstFrameMs = 0.0;
+  double latencyMs = 0.0, regenerationMs = 0.0, completeMs = 0.0, fps = 0.0, medianFrameMs = 0.0,
+         worstFrameMs = 0.0;
   size_t frames = 0, triangles = 0;
 };
 
@@ -43,8 +44,8 @@ nlohmann::json replayEvents(const Sketch& sketch, int edits) {
   return {{"format", "garmentsketch-events"}, {"version", 1}, {"events", events}};
 }
 
-// Reads "measure: edit N: on screen L ms after the edit (regeneration R ms); F frames meanwhile,
-// S fps, median interval M ms, worst W ms; T triangles" lines.
+// Reads "measure: edit N: on screen L ms after the edit (regeneration R ms), complete after C ms;
+// F frames meanwhile, S fps, median interval M ms, worst W ms; T triangles" lines.
 std::vector<EditFigures> parseMeasures(const std::string& output) {
   std::vector<EditFigures> edits;
   std::istringstream lines(output);
@@ -53,11 +54,11 @@ std::vector<EditFigures> parseMeasures(const std::string& output) {
     EditFigures f;
     int edit = 0;
     if (std::sscanf(line.c_str(),
-                    "measure: edit %d: on screen %lf ms after the edit (regeneration %lf ms); %zu "
-                    "frames meanwhile, %lf fps, median interval %lf ms, worst %lf ms; %zu "
-                    "triangles",
-                    &edit, &f.latencyMs, &f.regenerationMs, &f.frames, &f.fps, &f.medianFrameMs,
-                    &f.worstFrameMs, &f.triangles) == 8)
+                    "measure: edit %d: on screen %lf ms after the edit (regeneration %lf ms), "
+                    "complete after %lf ms; %zu frames meanwhile, %lf fps, median interval %lf "
+                    "ms, worst %lf ms; %zu triangles",
+                    &edit, &f.latencyMs, &f.regenerationMs, &f.completeMs, &f.frames, &f.fps,
+                    &f.medianFrameMs, &f.worstFrameMs, &f.triangles) == 9)
       edits.push_back(f);
   }
   return edits;
@@ -115,8 +116,8 @@ int runViewerBench(const std::vector<std::string>& args) {
     throw InputError("xvfb-run is not installed (Debian package xvfb)");
 
   Report report;
-  report.columns = {"example",  "pixel mm", "triangles",     "edits",         "latency ms",
-                    "worst ms", "regen ms", "fps meanwhile", "worst frame ms"};
+  report.columns = {"example",  "pixel mm", "triangles",   "edits",         "latency ms",
+                    "worst ms", "regen ms", "complete ms", "fps meanwhile", "worst frame ms"};
   std::filesystem::path folder = std::filesystem::temp_directory_path() /
                                  ("garmentsketch-bench-viewer-" + std::to_string(::getpid()));
   std::filesystem::create_directories(folder);
@@ -161,11 +162,13 @@ int runViewerBench(const std::vector<std::string>& args) {
                              std::to_string(figures.size()), fixed(median(latency), 1),
                              fixed(worstLatency, 1),
                              fixed(median(column(&EditFigures::regenerationMs)), 1),
+                             fixed(median(column(&EditFigures::completeMs)), 1),
                              fixed(median(column(&EditFigures::fps)), 1), fixed(worstInterval, 1)});
       nlohmann::json edited = nlohmann::json::array();
       for (const EditFigures& f : figures)
         edited.push_back({{"latency_ms", f.latencyMs},
                           {"regeneration_ms", f.regenerationMs},
+                          {"complete_ms", f.completeMs},
                           {"frames", f.frames},
                           {"fps", f.fps},
                           {"median_frame_ms", f.medianFrameMs},
@@ -177,6 +180,7 @@ int runViewerBench(const std::vector<std::string>& args) {
                              {"path", path.empty() ? "default" : path.substr(2)},
                              {"median_latency_ms", median(latency)},
                              {"worst_latency_ms", worstLatency},
+                             {"median_complete_ms", median(column(&EditFigures::completeMs))},
                              {"median_fps", median(column(&EditFigures::fps))},
                              {"worst_frame_ms", worstInterval},
                              {"edits", edited}});
@@ -184,7 +188,8 @@ int runViewerBench(const std::vector<std::string>& args) {
   }
   std::filesystem::remove_all(folder);
   std::printf("\nviewer benchmark: latency from the edit to the first frame showing its garment,\n"
-              "and the frame rate while it regenerates (medians over the edits)\n");
+              "until the full meshes are made too (complete), and the frame rate while it\n"
+              "regenerates (medians over the edits)\n");
   report.print();
   if (!jsonFile.empty())
     report.writeJson(jsonFile);

@@ -54,15 +54,23 @@ int displayStride(size_t triangles, size_t maxTriangles) {
   return stride;
 }
 
-DisplayMesh buildDisplayMesh(const OutlineGarment& garment, int stride, const ScalarField& field,
+size_t estimatedTriangles(const Garment& panels) {
+  size_t inside = 0;
+  for (const Panel* panel : {&panels.front, &panels.back})
+    for (uint8_t in : panel->inside)
+      inside += in;
+  return 2 * inside;
+}
+
+DisplayMesh buildDisplayMesh(const Garment& panels, int stride, const ScalarField& field,
                              float minGap) {
   DisplayMesh display;
   display.stride = stride;
-  PanelMesh front = coarsePanelMesh(garment.panels.front, PanelSide::Front, stride);
-  if (garment.panels.back.rim.empty()) {
+  PanelMesh front = coarsePanelMesh(panels.front, PanelSide::Front, stride);
+  if (panels.back.rim.empty()) {
     display.mesh = std::move(front.mesh);
   } else {
-    PanelMesh back = coarsePanelMesh(garment.panels.back, PanelSide::Back, stride);
+    PanelMesh back = coarsePanelMesh(panels.back, PanelSide::Back, stride);
     display.mesh = std::move(stitchPanels(front, back).mesh);
   }
   float lowest = 0.0f;

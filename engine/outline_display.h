@@ -26,11 +26,15 @@ struct DisplayMesh {
 // `maxTriangles` after keeping every k-th pixel in both directions.
 int displayStride(size_t triangles, size_t maxTriangles);
 
+// An estimate of the triangles a garment of these solved panels has before it is meshed (two per
+// pixel of each panel's inside), for choosing a display stride without the full mesh.
+size_t estimatedTriangles(const Garment& panels);
+
 // The garment meshed from every `stride`-th pixel of its panels (stride >= 2), its vertices
 // pushed out of the body as the garment's are (pushOutOfBody with the solver's field and
 // options.minGap). Throws InputError when the outline is too small for that pixel
 // (buildPanelMesh's message).
-DisplayMesh buildDisplayMesh(const OutlineGarment& garment, int stride, const ScalarField& field,
+DisplayMesh buildDisplayMesh(const Garment& panels, int stride, const ScalarField& field,
                              float minGap);
 
 } // namespace gs

@@ -520,11 +520,10 @@ void buildOutlineGarment(OutlineSolver& solver, const Sketch& sketch, const Sket
                       source, garment);
 }
 
-void buildOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
+void solveOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
                          const Sketch* backSketch, const OutlineGarmentOptions& options,
                          const std::string& source, OutlineGarment& garment) {
   auto start = std::chrono::steady_clock::now();
-  OutlineGarmentScratch& scratch = *solver.scratch;
   garment.stats = {};
   Outline front = replayView(sketch.front, sketch.settings);
   ClosedOutline frontOutline = closedOutlineOrThrow(front, source + ": front outline");
@@ -555,17 +554,33 @@ void buildOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
         },
         options.panel, source + ": front outline", source + ": back outline", backError);
   }
+  if (backError) {
+    // The front mesh's error (an outline too small for the pixel) is the one a serial build
+    // meets first: it wins over the back's.
+    PanelMeshOptions frontOptions;
+    frontOptions.side = PanelSide::Front;
+    buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
+                   panelRim(garment.panels.front), frontOptions, solver.scratch->front);
+    std::rethrow_exception(backError);
+  }
+  if (options.frontOnly)
+    garment.panels.back = Panel();
+  garment.stats.front = garment.panels.front.stats;
+  garment.stats.back = garment.panels.back.stats;
+  garment.stats.totalMs = msSince(start);
+}
 
+void meshOutlineGarment(const OutlinePanelSolver& solver, const OutlineGarmentOptions& options,
+                        const std::string& name, OutlineGarment& garment) {
+  auto meshStart = std::chrono::steady_clock::now();
+  OutlineGarmentScratch& scratch = *solver.scratch;
   PanelMeshOptions frontOptions;
   frontOptions.side = PanelSide::Front;
   PanelMesh& frontMesh = scratch.front;
-  std::string name = sketch.name.empty() ? "garment" : sketch.name;
-  auto meshStart = std::chrono::steady_clock::now();
   // The results are swapped out of the scratch (rather than moved), so that both keep storage.
   if (options.frontOnly) {
     buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
                    panelRim(garment.panels.front), frontOptions, frontMesh);
-    garment.panels.back = Panel();
     garment.stats.projectedVertices = pushOutOfBody(*solver.field, frontMesh.mesh, options.minGap,
                                                     garment.stats.lowestBodyDistance);
     computeVertexNormals(frontMesh.mesh, garment.normals);
@@ -579,11 +594,6 @@ void buildOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
     garment.mesh.positions.swap(frontMesh.mesh.positions);
     garment.mesh.indices.swap(frontMesh.mesh.indices);
   } else {
-    if (backError) {
-      buildPanelMesh(garment.panels.front.grid, garment.panels.front.depth,
-                     panelRim(garment.panels.front), frontOptions, frontMesh);
-      std::rethrow_exception(backError);
-    }
     PanelMeshOptions backOptions;
     backOptions.side = PanelSide::Back;
     PanelMesh& backMesh = scratch.back;
@@ -623,10 +633,19 @@ void buildOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
     resetToShell(garment.exportMesh, name, kGarmentColour);
     assembleGarment(field, options.minGap, scratch, garment);
   }
-  garment.stats.meshMs += msSince(meshStart);
-  garment.stats.front = garment.panels.front.stats;
-  garment.stats.back = garment.panels.back.stats;
-  garment.stats.totalMs = msSince(start);
+  garment.stats.meshMs = msSince(meshStart);
+  garment.stats.totalMs += garment.stats.meshMs;
+}
+
+void buildOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
+                         const Sketch* backSketch, const OutlineGarmentOptions& options,
+                         const std::string& source, OutlineGarment& garment) {
+  solveOutlineGarment(solver, sketch, backSketch, options, source, garment);
+  meshOutlineGarment(solver, options, outlineGarmentName(sketch), garment);
+}
+
+std::string outlineGarmentName(const Sketch& sketch) {
+  return sketch.name.empty() ? "garment" : sketch.name;
 }
 
 } // namespace gs

@@ -146,6 +146,22 @@ void buildOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
                          const Sketch* backSketch, const OutlineGarmentOptions& options,
                          const std::string& source, OutlineGarment& out);
 
+// buildOutlineGarment in its two halves, for a caller that shows something of the garment
+// before its mesh exists (the viewer draws a display mesh, engine/outline_display.h, from the
+// solved panels alone). solveOutlineGarment sets out.panels and out.stats' panel figures and
+// throws what buildOutlineGarment throws for the sketch; out's mesh, normals and export mesh
+// keep what they held. meshOutlineGarment then builds those from out.panels (`name` names the
+// export mesh: outlineGarmentName of the sketch) and adds the mesh time to out.stats.
+// buildOutlineGarment is the one after the other, the same bits.
+void solveOutlineGarment(const OutlinePanelSolver& solver, const Sketch& sketch,
+                         const Sketch* backSketch, const OutlineGarmentOptions& options,
+                         const std::string& source, OutlineGarment& out);
+void meshOutlineGarment(const OutlinePanelSolver& solver, const OutlineGarmentOptions& options,
+                        const std::string& name, OutlineGarment& out);
+
+// The export mesh's name for a garment of `sketch`: its name, or "garment" when it has none.
+std::string outlineGarmentName(const Sketch& sketch);
+
 // A solved panel's rim as buildPanelMesh takes it (pieces sorted by their start).
 PanelRim panelRim(const Panel& panel);
 

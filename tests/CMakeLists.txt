@@ -24,6 +24,8 @@ endforeach()
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:garmentsketch>
   ${PROJECT_SOURCE_DIR})
 
+# The viewer's session library, driven without a window.
+target_link_libraries(test_session PRIVATE garmentsketch_session)
 # The viewer test drives garmentsketch-viewer under Xvfb; without GLFW it reports a skip.
 target_link_libraries(test_viewer PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET garmentsketch-viewer)

@@ -54,10 +54,15 @@ TEST_CASE("outline display: a coarser garment with the same open ends and rim") 
     OutlineGarmentOptions options;
     options.panel.pixel = 0.003f;
     OutlineGarment garment = buildOutlineGarment(mannequinSolver(), sketch, nullptr, options, name);
+    // The estimate before meshing: two triangles per inside pixel, the rim band aside.
+    size_t estimate = estimatedTriangles(garment.panels);
+    CAPTURE(estimate, garment.mesh.triangleCount());
+    CHECK(estimate >= garment.mesh.triangleCount() * 95 / 100);
+    CHECK(estimate <= garment.mesh.triangleCount() * 105 / 100);
     for (int stride : {2, 3}) {
       CAPTURE(stride);
       DisplayMesh display =
-          buildDisplayMesh(garment, stride, mannequinSolver().field(), options.minGap);
+          buildDisplayMesh(garment.panels, stride, mannequinSolver().field(), options.minGap);
       size_t full = garment.mesh.triangleCount(), coarse = display.mesh.triangleCount();
       CAPTURE(full, coarse);
       // The grid part shrinks by stride^2; the rim band by stride.

@@ -137,6 +137,40 @@ TEST_CASE("outline garment: the exported glTF loads back with the same triangles
   CHECK(garment.exportMesh.normals.size() == garment.exportMesh.positions.size());
 }
 
+TEST_CASE("outline garment: solving then meshing is the whole build, bit for bit") {
+  OutlineGarmentOptions options;
+  options.panel.pixel = 0.004f;
+  for (const char* name : {"skirt", "pullover"}) {
+    CAPTURE(name);
+    Sketch sketch = readSketch(std::string(GS_SOURCE_DIR) + "/examples/" + name + ".json");
+    for (bool frontOnly : {false, true}) {
+      CAPTURE(frontOnly);
+      options.frontOnly = frontOnly;
+      OutlineGarment whole = buildOutlineGarment(mannequinSolver(), sketch, nullptr, options, name);
+      // Into a garment that holds another one (as the viewer's do), whose mesh the solve keeps.
+      OutlineGarment halves = buildOutlineGarment(
+          mannequinSolver(), readSketch(std::string(GS_SOURCE_DIR) + "/examples/trousers.json"),
+          nullptr, options, "trousers");
+      size_t heldTriangles = halves.mesh.triangleCount();
+      OutlineGarmentScratch& scratch = *mannequinSolver().garmentScratch();
+      OutlinePanelSolver panels = panelSolverOf(mannequinSolver(), scratch);
+      solveOutlineGarment(panels, sketch, nullptr, options, name, halves);
+      CHECK(halves.mesh.triangleCount() == heldTriangles);
+      CHECK(halves.panels.front.depth.values.size() == whole.panels.front.depth.values.size());
+      CHECK(halves.panels.back.rim.empty() == frontOnly);
+      meshOutlineGarment(panels, options, outlineGarmentName(sketch), halves);
+      CHECK(halves.mesh.positions == whole.mesh.positions);
+      CHECK(halves.mesh.indices == whole.mesh.indices);
+      CHECK(halves.normals == whole.normals);
+      CHECK(halves.exportMesh.positions == whole.exportMesh.positions);
+      CHECK(halves.exportMesh.uvs == whole.exportMesh.uvs);
+      CHECK(halves.exportMesh.name == whole.exportMesh.name);
+      CHECK(halves.stats.boundaryLoops == whole.stats.boundaryLoops);
+      CHECK(halves.stats.projectedVertices == whole.stats.projectedVertices);
+    }
+  }
+}
+
 TEST_CASE("outline garment: bad sketches are refused with what and where") {
   Sketch open;
   open.front.strokes.push_back({{-0.1f, 1.0f}, {0.1f, 1.0f}, {0.1f, 0.8f}});

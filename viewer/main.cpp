@@ -62,8 +62,9 @@ const char* const kHelp =
     "                      always writes the full garment\n"
     "  --print-frames      print each drawn frame's time (drawFrame: record, submit, present)\n"
     "  --measure           with --replay: do not wait for regenerations; after each edit draw\n"
-    "                      continuously until its garment is on screen and print a 'measure:'\n"
-    "                      line (latency, frames while regenerating); garmentsketch-bench viewer\n"
+    "                      continuously until its garment is on screen and complete (full\n"
+    "                      meshes made) and print a 'measure:' line (latency to the screen and\n"
+    "                      to completion, frames while regenerating); garmentsketch-bench viewer\n"
     "  --validation        enable the Vulkan validation layer; exit 3 if it reports anything\n"
     "  --cpu | --gpu       regenerate on the CPU reference / the Vulkan path (default: Vulkan\n"
     "                      on a hardware GPU, the CPU on a software device such as lavapipe)\n"
@@ -525,6 +526,10 @@ int run(int argc, char** argv) {
       Clock::time_point start, lastFrame;
       std::vector<double> intervals;
     } measure;
+    // The first frame that drew the current edit's garments (display meshes, maybe, with the full
+    // meshes still being made), and the edit it was.
+    Clock::time_point shownAt = Clock::now();
+    uint64_t shownAtEdit = ~uint64_t(0);
     int measuredEdits = 0;
     constexpr std::chrono::milliseconds kBusyFrameInterval(40);
     Clock::time_point lastFrameStart = Clock::now();
@@ -637,18 +642,25 @@ int run(int argc, char** argv) {
       }
       if (drawn) {
         loop.dirty = false;
+        session->framePresented();
+        if (session->shown() && shownAtEdit != session->editVersion()) {
+          shownAt = Clock::now();
+          shownAtEdit = session->editVersion();
+        }
         if ((shownGarment != session->garmentVersion() || shownSession != session.get()) &&
             !session->busy()) {
           shownGarment = session->garmentVersion();
           shownSession = session.get();
           if (session->hasGarment())
             std::printf(
-                "garment on screen %.0f ms after the edit (regeneration %.0f ms, frame "
-                "%.0f ms): %zu triangles at a %.2g mm pixel\n",
+                "garment on screen %.0f ms after the edit, complete after %.0f (regeneration %.0f "
+                "ms, %.0f ms with full meshes, frame %.0f ms): %zu triangles at a %.2g mm pixel\n",
+                std::chrono::duration<double, std::milli>(shownAt - session->garmentEditTime())
+                    .count(),
                 std::chrono::duration<double, std::milli>(Clock::now() - session->garmentEditTime())
                     .count(),
-                session->lastRegenerationMs(), frameMs, session->triangleCount(),
-                double(session->pixel()) * 1e3);
+                session->lastRegenerationMs(), session->lastCompleteMs(), frameMs,
+                session->triangleCount(), double(session->pixel()) * 1e3);
         }
         if (measure.active && !session->busy() && shownGarment == session->garmentVersion()) {
           // This edit's result (a garment, or none for an open outline) is on screen.
@@ -659,13 +671,15 @@ int run(int argc, char** argv) {
             double elapsed =
                 std::chrono::duration<double, std::milli>(measure.lastFrame - measure.start)
                     .count();
-            double latency = std::chrono::duration<double, std::milli>(measure.lastFrame -
-                                                                       session->garmentEditTime())
-                                 .count();
+            auto since = [&](Clock::time_point t) {
+              return std::chrono::duration<double, std::milli>(t - session->garmentEditTime())
+                  .count();
+            };
             std::printf("measure: edit %d: on screen %.1f ms after the edit (regeneration %.1f "
-                        "ms); %zu frames meanwhile, %.1f fps, median interval %.1f ms, worst "
-                        "%.1f ms; %zu triangles\n",
-                        ++measuredEdits, latency, session->lastRegenerationMs(), sorted.size(),
+                        "ms), complete after %.1f ms; %zu frames meanwhile, %.1f fps, median "
+                        "interval %.1f ms, worst %.1f ms; %zu triangles\n",
+                        ++measuredEdits, since(shownAt), session->lastRegenerationMs(),
+                        since(measure.lastFrame), sorted.size(),
                         elapsed > 0 ? 1000.0 * double(sorted.size()) / elapsed : 0.0,
                         sorted.empty() ? 0.0 : sorted[sorted.size() / 2],
                         sorted.empty() ? 0.0 : sorted.back(), session->triangleCount());

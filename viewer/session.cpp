@@ -5,8 +5,11 @@
 //
 // Only stale layers are rebuilt: an outline layer whose content or pixel changed, and the profile
 // layers together (one Design, innermost first) when any of them changed, moved, or a layer was
-// added or deleted among them. Regeneration results cycle through storage by swap, so that
-// buildOutlineGarment's 'into' overload keeps reusing the garments' arrays across strokes.
+// added or deleted among them. Regeneration results cycle through storage by swap, so that the
+// garments' arrays are reused across strokes. A garment that no later layer of the job needs and
+// that is drawn from a display mesh is built in two results: solveOutlineGarment and the display
+// mesh first (Part::Shown, drawn at once), then meshOutlineGarment's full mesh (Part::Mesh) once
+// the window has drawn the first.
 #include "session.h"
 
 #include <algorithm>
@@ -128,6 +131,7 @@ Session::~Session() {
       stop_ = true;
     }
     wake_.notify_all();
+    presented_.notify_all();
     worker_.join();
   }
   if (compute_) {
@@ -526,6 +530,7 @@ void Session::edited(std::string status) {
         // Nothing to build: an open outline has no garment, now, whatever is still running.
         view.garment.reset();
         view.display.reset();
+        view.meshPending = false;
         view.builtContent = layer.content;
         view.builtPixel = pixel();
         view.builtBeneath = beneathKey(index);
@@ -599,12 +604,13 @@ void Session::edited(std::string status) {
     return;
   }
   Result result;
-  regenerate(job, result);
+  regenerate(job, result, nullptr);
   publish(result);
 }
 
-void Session::regenerate(Job& job, Result& result) {
+void Session::regenerate(Job& job, Result& result, Result* deferred) {
   auto start = Clock::now();
+  result.started = start;
   std::unique_lock<std::mutex> device;
   if (compute_)
     device = std::unique_lock<std::mutex>(compute_->lock);
@@ -690,6 +696,7 @@ void Session::regenerate(Job& job, Result& result) {
   // Outline layers innermost first, each over the garments beneath it.
   std::map<uint64_t, uint64_t> live; // outline layers of this job (content), for pruning caches
   size_t used = 0;                   // result.outlines entries filled (they keep their storage)
+  size_t usedDeferred = 0;           // and deferred->outlines entries
   auto buildOutline = [&](const OutlineTask& task) {
     live[task.layer] = task.content;
     auto held = builtOutlines_.find(task.layer);
@@ -700,6 +707,7 @@ void Session::regenerate(Job& job, Result& result) {
     if (result.outlines.size() <= used)
       result.outlines.emplace_back();
     OutlineResult& r = result.outlines[used++];
+    r.part = Part::Whole;
     r.layer = task.layer;
     r.content = task.content;
     r.pixel = pixel;
@@ -755,21 +763,48 @@ void Session::regenerate(Job& job, Result& result) {
           classifySegments(task.outline, view, options.panel.classify);
       for (size_t s = 0; s < task.outline.segments.size(); ++s)
         r.classes.emplace_back(task.outline.segments[s].id, classes[s]);
-      if (gpu)
-        r.garment =
-            gpu::buildOutlineGarmentGpu(*gpu, task.sketch, nullptr, options, task.sketch.name);
-      else
-        buildOutlineGarment(*cpu, task.sketch, nullptr, options, task.sketch.name, r.garment);
+      OutlinePanelSolver panels;
+      if (gpu) {
+        panels = panelSolverOf(*gpu, gpu->garmentScratch());
+      } else {
+        if (!cpu->garmentScratch())
+          cpu->garmentScratch() = std::make_shared<OutlineGarmentScratch>();
+        panels = panelSolverOf(*cpu, *cpu->garmentScratch());
+      }
+      solveOutlineGarment(panels, task.sketch, nullptr, options, task.sketch.name, r.garment);
+      // The display mesh from the solved panels (their triangles estimated before meshing).
       r.display.reset();
-      size_t triangles = r.garment.mesh.triangleCount();
+      size_t triangles = estimatedTriangles(r.garment.panels);
       if (options_.displayTriangles && triangles > options_.displayTriangles) {
         try {
-          r.display =
-              buildDisplayMesh(r.garment, displayStride(triangles, options_.displayTriangles),
-                               *field, options.minGap);
+          r.display = buildDisplayMesh(r.garment.panels,
+                                       displayStride(triangles, options_.displayTriangles), *field,
+                                       options.minGap);
         } catch (const InputError&) {
           // An outline too small for the display pixel: draw the full garment.
         }
+      }
+      if (deferred && r.display && !task.keepMesh) {
+        // No layer of this job needs the mesh: the display goes to the screen first.
+        if (deferred->outlines.size() <= usedDeferred)
+          deferred->outlines.emplace_back();
+        OutlineResult& m = deferred->outlines[usedDeferred++];
+        m.part = Part::Mesh;
+        m.layer = r.layer;
+        m.content = r.content;
+        m.pixel = r.pixel;
+        m.beneath = r.beneath;
+        m.ok = false;
+        m.error.clear();
+        m.classes.clear();
+        m.display.reset();
+        std::swap(m.garment, r.garment);
+        m.cpu = gpu ? nullptr : cpu;
+        m.gpu = gpu;
+        m.name = outlineGarmentName(task.sketch);
+        r.part = Part::Shown;
+      } else {
+        meshOutlineGarment(panels, options, outlineGarmentName(task.sketch), r.garment);
       }
       r.ok = true;
     } catch (const std::exception& e) {
@@ -799,6 +834,13 @@ void Session::regenerate(Job& job, Result& result) {
     if (!task.beneathProfile)
       buildOutline(task);
   result.outlines.resize(used);
+  if (deferred) {
+    deferred->outlines.resize(usedDeferred);
+    deferred->edit = job.edit;
+    deferred->started = start;
+    deferred->hasProfile = false;
+    deferred->groundMs = 0.0;
+  }
   if (!job.outlines.empty()) {
     // Layers deleted (or no longer closed) free their meshes and grounds.
     std::erase_if(builtOutlines_, [&](const auto& entry) { return !live.count(entry.first); });
@@ -807,25 +849,69 @@ void Session::regenerate(Job& job, Result& result) {
   result.ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+void Session::meshDeferred(const OutlineGarmentOptions& options, Result& deferred) {
+  for (OutlineResult& m : deferred.outlines) {
+    try {
+      OutlinePanelSolver panels = m.gpu ? panelSolverOf(*m.gpu, m.gpu->garmentScratch())
+                                        : panelSolverOf(*m.cpu, *m.cpu->garmentScratch());
+      meshOutlineGarment(panels, options, m.name, m.garment);
+      m.ok = true;
+    } catch (const std::exception& e) {
+      m.error = e.what();
+    }
+  }
+  deferred.ms = std::chrono::duration<double, std::milli>(Clock::now() - deferred.started).count();
+}
+
 void Session::publish(Result& result) {
-  bool any = false;
+  bool any = false, meshes = false;
   for (OutlineResult& r : result.outlines) {
     auto found = std::find_if(doc_.layers.begin(), doc_.layers.end(),
                               [&](const Layer& l) { return l.id == r.layer; });
-    if (found == doc_.layers.end() || found->content != r.content || r.pixel != pixel() ||
-        r.beneath != beneathKey(size_t(found - doc_.layers.begin())))
-      continue; // superseded by a later edit
+    if (found == doc_.layers.end())
+      continue; // deleted
     LayerView& view = views_.at(r.layer);
+    bool current = found->content == r.content && r.pixel == pixel() &&
+                   r.beneath == beneathKey(size_t(found - doc_.layers.begin()));
+    if (r.part == Part::Mesh) {
+      if (!view.meshPending || view.builtContent != r.content || view.builtPixel != r.pixel ||
+          view.builtBeneath != r.beneath)
+        continue; // the display shown is another build's
+      view.meshPending = false;
+      if (!current) {
+        // The layer was edited since: its display stays drawn until the rebuild, and an undo
+        // back to this content must rebuild it too, as no full mesh of it is coming.
+        view.builtContent = ~uint64_t(0);
+        continue;
+      }
+      meshes = true;
+      any = true;
+      if (!r.ok) {
+        view.error = r.error;
+        view.garment.reset();
+        view.display.reset();
+      } else if (view.garment) {
+        std::swap(*view.garment, r.garment);
+      } else {
+        view.garment.emplace(std::move(r.garment));
+      }
+      continue;
+    }
+    if (!current)
+      continue; // superseded by a later edit
     view.classes = r.classes;
     view.builtContent = r.content;
     view.builtPixel = r.pixel;
     view.builtBeneath = r.beneath;
     view.error = r.error;
+    view.meshPending = r.ok && r.part == Part::Shown;
     if (r.ok) {
-      if (view.garment)
-        std::swap(*view.garment, r.garment);
-      else
-        view.garment.emplace(std::move(r.garment));
+      if (r.part == Part::Whole) {
+        if (view.garment)
+          std::swap(*view.garment, r.garment);
+        else
+          view.garment.emplace(std::move(r.garment));
+      }
       view.display = std::move(r.display);
     } else {
       view.garment.reset();
@@ -854,8 +940,12 @@ void Session::publish(Result& result) {
     return;
   }
   ++garmentVersion_;
-  lastRegenerationMs_ = result.ms;
-  lastGroundMs_ = result.groundMs;
+  if (meshes) {
+    lastCompleteMs_ = result.ms;
+  } else {
+    lastRegenerationMs_ = lastCompleteMs_ = result.ms;
+    lastGroundMs_ = result.groundMs;
+  }
   finishIfIdle();
 }
 
@@ -863,15 +953,26 @@ void Session::finishIfIdle() {
   for (size_t index = 0; index < doc_.layers.size(); ++index)
     if (stale(index))
       return;
-  publishedEdit_ = editVersion_;
+  shownEdit_ = editVersion_;
   garmentEditTime_ = editTime_;
+  bool meshing = false;
+  for (const auto& [id, view] : views_)
+    meshing = meshing || view.meshPending;
+  if (!meshing)
+    publishedEdit_ = editVersion_;
   // The status names what the active layer now has, or why it has nothing.
   const LayerView& view = activeView();
   char text[200] = "";
-  if (active().kind == LayerKind::Outline && view.garment) {
+  if (active().kind == LayerKind::Outline && view.meshPending) {
+    std::snprintf(text, sizeof text, "; garment drawn in %.0f ms (%s), its full mesh being made",
+                  lastRegenerationMs_, gpuSolver_ ? "GPU" : "CPU");
+  } else if (active().kind == LayerKind::Outline && view.garment) {
     std::snprintf(text, sizeof text, "; garment %zu triangles, %.0f ms (%s)",
-                  view.garment->mesh.triangleCount(), lastRegenerationMs_,
-                  gpuSolver_ ? "GPU" : "CPU");
+                  view.garment->mesh.triangleCount(), lastCompleteMs_, gpuSolver_ ? "GPU" : "CPU");
+    if (lastRegenerationMs_ < lastCompleteMs_) {
+      size_t used = std::strlen(text);
+      std::snprintf(text + used, sizeof text - used, ", drawn after %.0f", lastRegenerationMs_);
+    }
     if (!view.builtBeneath.empty()) {
       size_t used = std::strlen(text);
       std::snprintf(text + used, sizeof text - used, ", over %zu layer%s", view.builtBeneath.size(),
@@ -894,18 +995,20 @@ void Session::finishIfIdle() {
 }
 
 bool Session::poll() {
-  std::unique_ptr<Result> result;
+  std::vector<std::unique_ptr<Result>> results;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    result = std::move(ready_);
+    results.swap(ready_);
   }
-  if (!result)
+  if (results.empty())
     return false;
   uint64_t shown = garmentVersion_;
-  publish(*result);
+  for (std::unique_ptr<Result>& result : results)
+    publish(*result);
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!spare_)
-    spare_ = std::move(result);
+  for (std::unique_ptr<Result>& result : results)
+    if (spare_.size() < 3)
+      spare_.push_back(std::move(result)); // with the garments swapped out of the views
   return shown != garmentVersion_;
 }
 
@@ -914,7 +1017,7 @@ void Session::waitIdle() {
     if (poll())
       continue;
     std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [&] { return ready_ != nullptr; });
+    done_.wait(lock, [&] { return !ready_.empty(); });
   }
 }
 
@@ -922,13 +1025,41 @@ void Session::waitForResult(Clock::time_point deadline) {
   if (!worker_.joinable())
     return;
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait_until(lock, deadline, [&] { return ready_ != nullptr; });
+  done_.wait_until(lock, deadline, [&] { return !ready_.empty(); });
+}
+
+void Session::framePresented() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!awaitingFrame_ || !ready_.empty())
+      return; // nothing awaited, or the display meshes not published yet
+    awaitingFrame_ = false;
+  }
+  presented_.notify_all();
+}
+
+std::unique_ptr<Session::Result> Session::takeSpare() {
+  if (spare_.empty())
+    return std::make_unique<Result>();
+  std::unique_ptr<Result> result = std::move(spare_.back());
+  spare_.pop_back();
+  return result;
+}
+
+void Session::post(std::unique_ptr<Result> result) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ready_.push_back(std::move(result));
+  }
+  done_.notify_all();
+  if (options_.onResult)
+    options_.onResult();
 }
 
 void Session::workerLoop() {
   for (;;) {
     Job job;
-    std::unique_ptr<Result> result;
+    std::unique_ptr<Result> result, deferred;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [&] { return stop_ || pending_.has_value(); });
@@ -936,18 +1067,32 @@ void Session::workerLoop() {
         return;
       job = std::move(*pending_);
       pending_.reset();
-      result = spare_ ? std::move(spare_) : std::make_unique<Result>();
+      result = takeSpare();
+      deferred = takeSpare();
     }
-    regenerate(job, *result);
+    regenerate(job, *result, deferred.get());
+    if (deferred->outlines.empty()) {
+      post(std::move(result));
+      std::lock_guard<std::mutex> lock(mutex_);
+      spare_.push_back(std::move(deferred));
+      continue;
+    }
+    // The display meshes first; the full meshes once the window has drawn them (or kFrameWait
+    // passed: a window that draws nothing, minimised, must not hold the worker).
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (ready_ && !spare_)
-        spare_ = std::move(ready_); // an unpublished older result: superseded
-      ready_ = std::move(result);
+      awaitingFrame_ = true;
     }
-    done_.notify_all();
-    if (options_.onResult)
-      options_.onResult();
+    post(std::move(result));
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      presented_.wait_for(lock, kFrameWait, [&] { return stop_ || !awaitingFrame_; });
+      awaitingFrame_ = false;
+      if (stop_)
+        return;
+    }
+    meshDeferred(job.garment, *deferred);
+    post(std::move(deferred));
   }
 }
 
@@ -969,7 +1114,7 @@ size_t Session::triangleCount() const {
     const LayerView& view = views_.at(layer.id);
     if (!layer.visible)
       continue;
-    if (view.garment)
+    if (view.garment && !view.meshPending)
       n += view.garment->mesh.triangleCount();
     if (view.profile)
       n += view.profile->mesh.triangleCount();

@@ -74,8 +74,9 @@ struct SessionOptions {
   // Regenerate on a worker thread (false: synchronously in each edit).
   bool background = true;
   // Garments with more triangles are drawn from a display mesh of at most this many
-  // (engine/outline_display.h), built right after each regeneration; 0 draws the full garment.
-  // Export always writes the full garment.
+  // (engine/outline_display.h), built from the solved panels before the full mesh and shown
+  // while the worker makes it (Session::shown); 0 draws the full garment. Export always writes
+  // the full garment.
   size_t displayTriangles = 0;
   // The body is drawn from a simplification to about this many triangles (meshoptimizer's
   // meshopt_simplify, when the viewer was built with it; 0 draws the full body).
@@ -130,6 +131,9 @@ struct LayerView {
   std::vector<std::pair<SegmentId, SegmentClass>> classes;
   std::optional<OutlineGarment> garment;
   std::optional<DisplayMesh> display;
+  // The display mesh is the built garment's, whose full mesh the worker is still making (until
+  // then `garment` holds an older garment's storage, or nothing).
+  bool meshPending = false;
   std::optional<ProfileGarment> profile;
   uint64_t builtContent = ~uint64_t(0); // the content the garment (or its absence) belongs to
   float builtPixel = 0.0f;
@@ -191,7 +195,7 @@ public:
   const std::vector<std::pair<SegmentId, SegmentClass>>& segmentClasses() const {
     return activeView().classes;
   }
-  // Any visible layer has a garment; their triangles (full meshes).
+  // Any visible layer has a garment; their triangles (full meshes made so far).
   bool hasGarment() const;
   size_t triangleCount() const;
 
@@ -199,8 +203,19 @@ public:
   // material), so the renderer re-uploads.
   uint64_t garmentVersion() const { return garmentVersion_; }
   uint64_t editVersion() const { return editVersion_; }
-  // True while some layer's garment is being regenerated for the current document.
+  // True while some layer's garment is being regenerated for the current document, its full
+  // mesh included (export waits for it).
   bool busy() const { return publishedEdit_ != editVersion_; }
+  // True once every layer of the current document can be drawn: its garment, or the display
+  // mesh of a garment whose full mesh is still being made (SessionOptions::displayTriangles).
+  // A garment's display mesh is built from its solved panels, before its full mesh, so that it
+  // reaches the screen the sooner; the full mesh follows on the worker.
+  bool shown() const { return shownEdit_ == editVersion_; }
+  // The window tells the worker it has drawn what poll() published: after a display mesh the
+  // worker waits for that frame (kFrameWait at most) before making the full mesh, so that the
+  // frame is drawn on both cores.
+  void framePresented();
+  static constexpr std::chrono::milliseconds kFrameWait{60};
   // Publishes finished regenerations; true when anything shown changed.
   bool poll();
   // Blocks until the current edit's regeneration is published (poll() included).
@@ -213,7 +228,10 @@ public:
   // One line on the last edit: the gesture, the regeneration time and triangle count, or why
   // there is no garment (the engine's InputError message).
   const std::string& status() const { return status_; }
+  // The last regeneration's time until its garments could be drawn, and until their full meshes
+  // were made too (the same without display meshes).
   double lastRegenerationMs() const { return lastRegenerationMs_; }
+  double lastCompleteMs() const { return lastCompleteMs_; }
 
   // The sketch plane's pixel (metres). setPixel regenerates the outline layers at the new size
   // (not undoable: it changes no stroke). The distance field's voxel (outline and profile
@@ -308,20 +326,29 @@ private:
     std::vector<OutlineTask> outlines;
     std::optional<ProfileTask> profile;
   };
+  // What of a layer's regeneration a result carries: all of it; its classes and display mesh
+  // (Shown), its full mesh to follow in the job's second result; or that full mesh (Mesh).
+  enum class Part { Whole, Shown, Mesh };
   struct OutlineResult {
+    Part part = Part::Whole;
     uint64_t layer = 0, content = 0;
     float pixel = 0.0f;
     BeneathKey beneath;
     bool ok = false;
     std::string error;
     std::vector<std::pair<SegmentId, SegmentClass>> classes;
-    OutlineGarment garment;
+    OutlineGarment garment; // Mesh: its panels solved, the mesh made by meshDeferred
     std::optional<DisplayMesh> display;
+    // Mesh: the solver the panels were solved by (the worker's, alive until its next job).
+    OutlineSolver* cpu = nullptr;
+    gpu::OutlineGpuSolver* gpu = nullptr;
+    std::string name; // the export mesh's
   };
   struct Result {
     uint64_t edit = 0;
-    double ms = 0.0;
-    double groundMs = 0.0; // of ms: building grounds for layers over garments
+    Clock::time_point started; // the job's start
+    double ms = 0.0;           // from started to this result's end
+    double groundMs = 0.0;     // of ms: building grounds for layers over garments
     std::vector<OutlineResult> outlines;
     bool hasProfile = false, profileOk = false;
     std::string profileError;
@@ -344,8 +371,14 @@ private:
   size_t firstProfileIndex() const; // the lowest non-empty profile layer (layers().size(): none)
   bool stale(size_t index) const;
   void edited(std::string status); // after every edit: new version, regeneration requested
-  void regenerate(Job& job, Result& result); // runs the engine; no member state but solvers
+  // Runs the engine for `job` into `result`; with `deferred`, the garments that no later layer
+  // needs and that have a display mesh are only solved, into deferred's Mesh entries, for
+  // meshDeferred to finish. No member state but the worker's (solvers and caches).
+  void regenerate(Job& job, Result& result, Result* deferred);
+  void meshDeferred(const OutlineGarmentOptions& options, Result& deferred);
   void publish(Result& result);
+  std::unique_ptr<Result> takeSpare();       // under mutex_
+  void post(std::unique_ptr<Result> result); // to poll(), in order
   void finishIfIdle();
   void workerLoop();
 
@@ -405,13 +438,18 @@ private:
   uint64_t editVersion_ = 0, publishedEdit_ = 0;
   Clock::time_point editTime_, garmentEditTime_;
   std::string editStatus_, status_;
-  double lastRegenerationMs_ = 0.0, lastGroundMs_ = 0.0;
+  uint64_t shownEdit_ = 0;
+  double lastRegenerationMs_ = 0.0, lastCompleteMs_ = 0.0, lastGroundMs_ = 0.0;
 
   // Shared with the worker, under mutex_.
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   std::optional<Job> pending_;
-  std::unique_ptr<Result> ready_, spare_; // a finished result, and storage for the next one
+  std::vector<std::unique_ptr<Result>> ready_; // finished results, oldest first
+  std::vector<std::unique_ptr<Result>> spare_; // storage for the next ones (swapped garments)
+  // The worker posted display meshes and waits for a frame drawn after their publishing.
+  bool awaitingFrame_ = false;
+  std::condition_variable presented_;
   bool stop_ = false;
   std::thread worker_;
 };

@@ -1,0 +1,114 @@
+// The viewer's session (viewer/session.h) driven directly, without a window: a garment's display
+// mesh reaches the screen before its full mesh, which the worker makes next and which export
+// waits for; edits and undos while a full mesh is still being made never leave a layer without
+// one (waitIdle returns, with the garment of the document's strokes).
+#include <catch2/catch.hpp>
+
+#include "mannequin.h"
+#include "session.h"
+#include "test_util.h"
+
+using namespace gs;
+using namespace gs::viewer;
+
+namespace {
+
+SessionOptions smallOptions() {
+  SessionOptions options;
+  options.solver.field.voxel = 0.015f;
+  options.garment.panel.pixel = 0.004f;
+  options.displayTriangles = 3000;
+  return options;
+}
+
+const Sketch& skirt() {
+  static Sketch sketch = readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
+  return sketch;
+}
+
+// The skirt's garment triangles as the engine builds it alone, with the session's options.
+size_t engineTriangles() {
+  static size_t triangles = [] {
+    SessionOptions options = smallOptions();
+    Body body = buildMannequin();
+    OutlineSolver solver(body.mesh, options.solver);
+    return buildOutlineGarment(solver, skirt(), nullptr, options.garment, "skirt")
+        .mesh.triangleCount();
+  }();
+  return triangles;
+}
+
+void drawSkirt(Session& session) {
+  for (const Polyline2& stroke : skirt().front.strokes)
+    session.addStroke(stroke);
+}
+
+// Polls until the current edit is shown; returns whether the full mesh was still being made.
+bool pollUntilShown(Session& session) {
+  for (int i = 0; i < 2000 && !session.shown(); ++i) {
+    session.waitForResult(Clock::now() + std::chrono::milliseconds(50));
+    session.poll();
+  }
+  REQUIRE(session.shown());
+  return session.busy();
+}
+
+} // namespace
+
+TEST_CASE("session: the display mesh is shown first, the full mesh follows and is exported") {
+  test::TempFolder folder;
+  Session session(buildMannequin(), smallOptions(), nullptr);
+  drawSkirt(session);
+  bool meshing = pollUntilShown(session);
+  const LayerView& view = session.view(0);
+  REQUIRE(view.display);
+  CHECK(view.display->mesh.triangleCount() <= 3000);
+  CHECK(view.display->stride >= 2);
+  CHECK(view.meshPending == meshing);
+  if (meshing)
+    CHECK(session.triangleCount() == 0); // no full mesh yet, and no older one counted
+  session.framePresented();
+  session.waitIdle();
+  CHECK(!session.busy());
+  CHECK(!view.meshPending);
+  REQUIRE(view.garment);
+  CHECK(session.triangleCount() == engineTriangles());
+  CHECK(view.garment->exportMesh.positions.size() >= view.garment->mesh.positions.size());
+  session.exportGarment(folder.file("skirt.glb"), false, false);
+  CHECK(loadBody(folder.file("skirt.glb")).mesh.triangleCount() == engineTriangles());
+}
+
+TEST_CASE("session: edits and undos while a full mesh is made end with the document's garment") {
+  Session session(buildMannequin(), smallOptions(), nullptr);
+  drawSkirt(session);
+  pollUntilShown(session);
+  // An open stroke off the body (the outline no longer closes), then undone: back to the
+  // skirt's content, whose full mesh may or may not have been published meanwhile.
+  session.addStroke({{1.5f, 1.5f}, {1.6f, 1.6f}});
+  CHECK(!session.view(0).meshPending);
+  session.undo();
+  session.waitIdle();
+  REQUIRE(session.view(0).garment);
+  CHECK(!session.view(0).meshPending);
+  CHECK(session.triangleCount() == engineTriangles());
+
+  // A stroke undone before the first result of the skirt arrives, then a pixel change.
+  session.undo();
+  session.redo();
+  session.setPixel(0.005f);
+  session.setPixel(0.004f);
+  session.waitIdle();
+  REQUIRE(session.view(0).garment);
+  CHECK(session.triangleCount() == engineTriangles());
+}
+
+TEST_CASE("session: without display meshes the garment is shown whole") {
+  SessionOptions options = smallOptions();
+  options.displayTriangles = 0;
+  Session session(buildMannequin(), options, nullptr);
+  drawSkirt(session);
+  CHECK(!pollUntilShown(session));
+  CHECK(!session.view(0).display);
+  REQUIRE(session.view(0).garment);
+  CHECK(session.triangleCount() == engineTriangles());
+}
