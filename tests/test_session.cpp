@@ -112,3 +112,45 @@ TEST_CASE("session: without display meshes the garment is shown whole") {
   REQUIRE(session.view(0).garment);
   CHECK(session.triangleCount() == engineTriangles());
 }
+
+TEST_CASE("session: a profile stroke being drawn regenerates live, not as an edit") {
+  SessionOptions options = smallOptions();
+  options.solver.field.voxel = 0.02f;
+  Session session(buildMannequin(), options, nullptr);
+  REQUIRE(session.axes());
+  REQUIRE(session.addLayer(LayerKind::Profile));
+  size_t profile = session.activeIndex();
+  uint64_t document = session.documentVersion();
+  bool undoable = session.canUndo();
+  std::vector<ProfilePoint> drawn = {{0.46f, 0.03f}, {0.6f, 0.025f}};
+  CHECK(!session.previewProfileStroke(AxisId::Body, {{0.46f, 0.03f}})); // one point: not yet
+  REQUIRE(session.previewProfileStroke(AxisId::Body, drawn));
+  session.waitIdle();
+  REQUIRE(session.view(profile).profile);
+  size_t twoPoints = session.view(profile).profile->mesh.triangleCount();
+  CHECK(twoPoints > 0);
+  drawn.push_back({0.8f, 0.02f});
+  drawn.push_back({0.845f, 0.012f});
+  REQUIRE(session.previewProfileStroke(AxisId::Body, drawn));
+  session.waitIdle();
+  REQUIRE(session.view(profile).profile);
+  size_t preview = session.view(profile).profile->mesh.triangleCount();
+  CHECK(preview > twoPoints); // the longer stroke reaches further down the body
+  CHECK(session.documentVersion() == document);
+  CHECK(session.canUndo() == undoable);
+  CHECK(session.layers()[profile].empty());
+
+  // The pen lifts: the same stroke, now the layer's, builds the same garment.
+  REQUIRE(session.addProfileStroke(AxisId::Body, drawn));
+  session.waitIdle();
+  CHECK(session.documentVersion() == document + 1);
+  REQUIRE(session.view(profile).profile);
+  CHECK(session.view(profile).profile->mesh.triangleCount() == preview);
+
+  // A preview given up leaves the layer as it was.
+  REQUIRE(session.previewProfileStroke(AxisId::Body, {{0.1f, 0.05f}, {0.3f, 0.06f}}));
+  session.endProfilePreview();
+  session.waitIdle();
+  REQUIRE(session.view(profile).profile);
+  CHECK(session.view(profile).profile->mesh.triangleCount() == preview);
+}

@@ -407,7 +407,16 @@ TEST_CASE("viewer draws a profile garment in its panels and exports it", "[viewe
   events.push_back({{"type", "screenshot"}, {"file", before}});
   // A long top: from the hips (t 0.45) to below the neck (t 0.82), 3 cm out, then 1 cm; and
   // sleeves to mid-arm, drawn once for both arms (linked).
+  // The body stroke with the pen held down at its end: the top is already drawn from the stroke
+  // so far (a live preview). The first screenshot ends the replay's batch, so that the second
+  // waits for the preview's regeneration, as a user holding the pen sees it.
+  std::string early = tmp.file("early.png"), pressed = tmp.file("pressed.png");
   profileDrag(events, "body", line(0.45f, 0.03f, 0.82f, 0.01f));
+  json release = events.back();
+  events.erase(events.size() - 1);
+  events.push_back({{"type", "screenshot"}, {"file", early}});
+  events.push_back({{"type", "screenshot"}, {"file", pressed}});
+  events.push_back(release);
   profileDrag(events, "arm", line(0.0f, 0.02f, 0.45f, 0.02f));
   events.push_back({{"type", "screenshot"}, {"file", drawn}});
   events.push_back(key("e"));
@@ -438,6 +447,8 @@ TEST_CASE("viewer draws a profile garment in its panels and exports it", "[viewe
   PixelCounts none = countPixels(before), top = countPixels(drawn);
   CHECK(none.garment < none.total / 1000);
   CHECK(top.garment > top.total / 40);
+  PixelCounts held = countPixels(pressed);
+  CHECK(held.garment > held.total / 50);
   // The export: one node, named after the layer, with the garment's triangles.
   gs::Body exported = gs::loadBody(glb);
   CHECK(exported.mesh.triangleCount() > 1000);

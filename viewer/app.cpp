@@ -1,7 +1,8 @@
 // The viewer's controller (app.h): input to camera moves and session edits, and the per-frame
 // description of what to draw. Outline strokes are collected in body metres through the front
 // view and handed to Session::addStroke whole, as a sketch file's strokes are; profile strokes
-// are collected as (t, d) through the panels and handed to Session::addProfileStroke whole.
+// are collected as (t, d) through the panels, previewed live (Session::previewProfileStroke) and
+// handed to Session::addProfileStroke whole when the pen lifts.
 #include "app.h"
 
 #include <algorithm>
@@ -271,8 +272,11 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
       float stepT = kMinStepPixels / (r.max.x - r.min.x);
       float stepD = kMinStepPixels * kPanelMaxD / (r.max.y - r.min.y);
       const ProfilePoint& last = profileStroke_.back();
-      if (std::abs(p.t - last.t) >= stepT || std::abs(p.d - last.d) >= stepD)
+      if (std::abs(p.t - last.t) >= stepT || std::abs(p.d - last.d) >= stepD) {
         profileStroke_.push_back(p);
+        // The garment follows the pen: the worker builds the newest preview it is given.
+        session_->previewProfileStroke(panelAxis(panelDrawing_), profileStroke_);
+      }
     } else if (buttons_[int(MouseButton::Right)] || buttons_[int(MouseButton::Middle)]) {
       if (mode_ == Mode::Outline)
         front_.pan(d.x, d.y, windowSize);
@@ -321,6 +325,8 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
         pendingOverwriteKey_ = 0;
         session_->addProfileStroke(panelAxis(panel), profileStroke_);
         messages_.push_back("profile stroke: " + session_->status());
+      } else {
+        session_->endProfilePreview();
       }
       profileStroke_.clear();
     }
@@ -765,8 +771,8 @@ bool App::clickLayerList(glm::vec2 p) {
 
 FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 framebuffer) {
   // Every edit dirties the frame, so autosaving here catches each one (a few KB, atomic).
-  if (options_.autosave && session_->editVersion() != autosavedEdit_) {
-    autosavedEdit_ = session_->editVersion();
+  if (options_.autosave && session_->documentVersion() != autosavedEdit_) {
+    autosavedEdit_ = session_->documentVersion();
     std::string error;
     try {
       error = options_.autosave->save(formatSessionInline(*session_));

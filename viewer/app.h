@@ -146,7 +146,7 @@ private:
   bool quit_ = false;
   bool bodyUploaded_ = false;
   uint64_t garmentVersion_ = ~uint64_t(0);
-  uint64_t autosavedEdit_ = 0; // the session's editVersion() last autosaved (0: none yet)
+  uint64_t autosavedEdit_ = 0; // the session's documentVersion() last autosaved (0: none yet)
 };
 
 } // namespace gs::viewer

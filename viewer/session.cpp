@@ -197,35 +197,66 @@ void Session::replaceStrokes(std::vector<Polyline2> strokes, std::string status,
   edited(std::move(status));
 }
 
-bool Session::addProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn) {
+std::optional<ProfileStroke> Session::profileStrokeOf(AxisId axis,
+                                                      const std::vector<ProfilePoint>& drawn) {
   if (active().kind != LayerKind::Profile) {
     status_ = "'" + active().name + "' is an outline layer: draw over the front view";
-    return false;
+    return std::nullopt;
   }
   if (!axes_) {
     status_ = "no profile garments on this body: " + axesError_;
-    return false;
+    return std::nullopt;
   }
   if (axis != AxisId::Body && !axes_->hasArms()) {
     status_ = "the body has no arm axes (" + axes_->source + "): no sleeves";
-    return false;
+    return std::nullopt;
   }
   // The design file's limits (engine/design.h), so that every session can be saved and read back.
   if (active().profile[int(axis)].size() >= DesignLimits::kMaxStrokesPerAxis) {
     status_ = "at most " + std::to_string(DesignLimits::kMaxStrokesPerAxis) + " strokes on the " +
               axisName(axis) + " axis";
-    return false;
+    return std::nullopt;
   }
-  ProfileStroke stroke;
   try {
     if (drawn.size() > DesignLimits::kMaxPointsPerStroke)
       throw InputError(std::string(axisName(axis)) + " stroke: more than " +
                        std::to_string(DesignLimits::kMaxPointsPerStroke) + " points");
-    stroke = makeFunctionOfT(drawn, std::string(axisName(axis)) + " stroke");
+    return makeFunctionOfT(drawn, std::string(axisName(axis)) + " stroke");
   } catch (const InputError& e) {
     status_ = e.what();
+    return std::nullopt;
+  }
+}
+
+bool Session::previewProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn) {
+  std::string status = status_;
+  std::optional<ProfileStroke> stroke = profileStrokeOf(axis, drawn);
+  if (!stroke) {
+    status_ = status; // a stroke just begun is no fault yet
     return false;
   }
+  preview_ = ProfilePreview{active().id, axis, std::move(*stroke), ++previewSerial_};
+  edited(std::string("drawing a ") + axisName(axis) + " stroke", false);
+  return true;
+}
+
+void Session::endProfilePreview() {
+  if (!preview_)
+    return;
+  preview_.reset();
+  edited("stroke given up", false);
+}
+
+bool Session::addProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn) {
+  bool previewed = preview_.has_value();
+  preview_.reset();
+  std::optional<ProfileStroke> made = profileStrokeOf(axis, drawn);
+  if (!made) {
+    if (previewed)
+      edited(status_, false); // the garments without the preview
+    return false;
+  }
+  ProfileStroke stroke = std::move(*made);
   beginEdit();
   Layer& layer = activeLayer();
   if (axis != AxisId::Body && layer.armsLinked) {
@@ -435,7 +466,7 @@ void Session::syncViews() {
 
 size_t Session::firstProfileIndex() const {
   for (size_t i = 0; i < doc_.layers.size(); ++i)
-    if (doc_.layers[i].kind == LayerKind::Profile && !doc_.layers[i].empty())
+    if (drawsProfile(doc_.layers[i]))
       return i;
   return doc_.layers.size();
 }
@@ -444,8 +475,10 @@ Session::ProfileKey Session::profileKey() const {
   // Empty profile layers make no garment and change no other: adding one rebuilds nothing.
   ProfileKey key;
   for (const Layer& layer : doc_.layers)
-    if (layer.kind == LayerKind::Profile && !layer.empty())
+    if (drawsProfile(layer))
       key.emplace_back(layer.id, layer.content);
+  if (preview_ && !key.empty())
+    key.emplace_back(~uint64_t(0), preview_->serial); // never a layer's id
   // The outline layers beneath every profile layer, which the design encloses, and the pixel
   // they are built at (under layer id 0, never a layer's).
   if (!key.empty()) {
@@ -486,7 +519,7 @@ bool Session::stale(size_t index) const {
 Design Session::design() const {
   Design design;
   for (const Layer& layer : doc_.layers) {
-    if (layer.kind != LayerKind::Profile || layer.empty())
+    if (!drawsProfile(layer))
       continue;
     GarmentDesign garment;
     garment.name = layer.name;
@@ -494,13 +527,29 @@ Design Session::design() const {
     garment.material = layer.material ? *layer.material : *materialPreset("cotton");
     for (int a = 0; a < kAxisCount; ++a)
       garment.strokes[a] = layer.profile[a];
+    if (preview_ && preview_->layer == layer.id) {
+      // As addProfileStroke will add it.
+      if (preview_->axis != AxisId::Body && layer.armsLinked) {
+        garment.strokes[int(AxisId::LeftArm)].push_back(preview_->stroke);
+        garment.strokes[int(AxisId::RightArm)].push_back(preview_->stroke);
+      } else {
+        garment.strokes[int(preview_->axis)].push_back(preview_->stroke);
+      }
+    }
     design.garments.push_back(std::move(garment));
   }
   return design;
 }
 
-void Session::edited(std::string status) {
+bool Session::drawsProfile(const Layer& layer) const {
+  return layer.kind == LayerKind::Profile &&
+         (!layer.empty() || (preview_ && preview_->layer == layer.id));
+}
+
+void Session::edited(std::string status, bool document) {
   ++editVersion_;
+  if (document)
+    ++documentVersion_;
   ++garmentVersion_; // visibility, order or materials may have changed
   editTime_ = Clock::now();
   editStatus_ = std::move(status);
@@ -556,15 +605,14 @@ void Session::edited(std::string status) {
 
   bool profileNeeded = false; // beneath an outline layer being built
   for (size_t index = 0; index < doc_.layers.size() && anyStale; ++index)
-    profileNeeded = profileNeeded || (doc_.layers[index].kind == LayerKind::Profile &&
-                                      !doc_.layers[index].empty() && outlineAbove[index]);
+    profileNeeded = profileNeeded || (drawsProfile(doc_.layers[index]) && outlineAbove[index]);
   if (profileStale || profileNeeded) {
     ProfileTask task;
     task.key = profileKey();
     task.stale = profileStale;
     task.design = design();
     for (const Layer& layer : doc_.layers)
-      if (layer.kind == LayerKind::Profile && !layer.empty())
+      if (drawsProfile(layer))
         task.layers.push_back(layer.id);
     for (const auto& [layer, content] : beneathKey(firstProfile))
       task.over.push_back(layer);
@@ -576,7 +624,7 @@ void Session::edited(std::string status) {
         if (layer.kind == LayerKind::Profile) {
           LayerView& view = views_.at(layer.id);
           view.profile.reset();
-          view.error = layer.empty() ? "" : "no profile garments on this body: " + axesError_;
+          view.error = drawsProfile(layer) ? "no profile garments on this body: " + axesError_ : "";
         }
       profileBuilt_ = task.key;
       profileBuiltValid_ = true;
@@ -928,7 +976,7 @@ void Session::publish(Result& result) {
         continue;
       LayerView& view = views_.at(layer.id);
       view.profile.reset();
-      view.error = layer.empty() ? "" : profileError_;
+      view.error = drawsProfile(layer) ? profileError_ : "";
       for (size_t g = 0; result.profileOk && g < result.profileLayers.size(); ++g)
         if (result.profileLayers[g] == layer.id)
           view.profile = std::move(result.profile[g]);

@@ -202,7 +202,10 @@ public:
   // Bumped whenever anything drawn of the layers changes (a garment, a visibility, the order, a
   // material), so the renderer re-uploads.
   uint64_t garmentVersion() const { return garmentVersion_; }
+  // Bumped by every edit and by every live preview of a profile stroke being drawn.
   uint64_t editVersion() const { return editVersion_; }
+  // Bumped by every edit of the document (not by previews): what autosave follows.
+  uint64_t documentVersion() const { return documentVersion_; }
   // True while some layer's garment is being regenerated for the current document, its full
   // mesh included (export waits for it).
   bool busy() const { return publishedEdit_ != editVersion_; }
@@ -255,7 +258,16 @@ public:
   // both arms when the layer's arms are linked), made a function of t by makeFunctionOfT.
   // Returns false, with the reason in status(), when it is not one (fewer than 2 distinct t)
   // or the active layer is not a profile layer.
+  // A previewed stroke (below) ends here: it becomes the layer's stroke.
   bool addProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn);
+  // While a profile stroke is drawn: the profile layers regenerate as if `drawn`, the stroke so
+  // far, were added (the same checks as addProfileStroke; false, and nothing changes, while it
+  // fails them, e.g. with fewer than 2 distinct t). Not an edit: no history, no autosave. The
+  // layers above the stroke's layer are not refitted to the preview, only to the finished stroke
+  // (refitting an outline layer rebuilds its ground, too slow to follow the pen). Ended by
+  // addProfileStroke or endProfilePreview (a stroke given up).
+  bool previewProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn);
+  void endProfilePreview();
   void setLowerMode(LowerMode mode);
   void setArmsLinked(bool linked);
 
@@ -370,7 +382,13 @@ private:
   BeneathKey beneathKey(size_t index) const;
   size_t firstProfileIndex() const; // the lowest non-empty profile layer (layers().size(): none)
   bool stale(size_t index) const;
-  void edited(std::string status); // after every edit: new version, regeneration requested
+  // After every edit (and preview: `document` false): new version, regeneration requested.
+  void edited(std::string status, bool document = true);
+  // The checks of addProfileStroke and the stroke made a function of t; nullopt (the reason in
+  // status_) when they fail.
+  std::optional<ProfileStroke> profileStrokeOf(AxisId axis, const std::vector<ProfilePoint>& drawn);
+  // A profile layer with strokes, or with the stroke being drawn on it: one garment of the design.
+  bool drawsProfile(const Layer& layer) const;
   // Runs the engine for `job` into `result`; with `deferred`, the garments that no later layer
   // needs and that have a display mesh are only solved, into deferred's Mesh entries, for
   // meshDeferred to finish. No member state but the worker's (solvers and caches).
@@ -435,7 +453,17 @@ private:
   std::string profileError_;
 
   uint64_t garmentVersion_ = 0;
-  uint64_t editVersion_ = 0, publishedEdit_ = 0;
+  uint64_t editVersion_ = 0, publishedEdit_ = 0, documentVersion_ = 0;
+  // The profile stroke being drawn (previewProfileStroke), on layer `layer`; `serial` tells one
+  // preview from the next in the profile key.
+  struct ProfilePreview {
+    uint64_t layer = 0;
+    AxisId axis = AxisId::Body;
+    ProfileStroke stroke;
+    uint64_t serial = 0;
+  };
+  std::optional<ProfilePreview> preview_;
+  uint64_t previewSerial_ = 0;
   Clock::time_point editTime_, garmentEditTime_;
   std::string editStatus_, status_;
   uint64_t shownEdit_ = 0;
