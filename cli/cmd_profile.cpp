@@ -3,7 +3,8 @@
 // a per-node threshold (engine/profile.h), written as glTF with one node per garment. On the GPU
 // path (compute/profile_gpu.h) the threshold field and marching cubes run on the device and only
 // the meshes come back; the choice of path is chooseComputePath's (cli/commands.h). With --over
-// every garment also encloses earlier garment files (their ground, engine/layers.h; CPU only).
+// every garment also encloses earlier garment files (their ground, engine/layers.h, built on the
+// CPU and then taken by either path).
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -104,16 +105,29 @@ int runProfile(const std::vector<std::string>& argv) {
   SdfRun sdf = computeSdfOnPath(path, body.mesh, grid);
   std::printf("distance field: %.0f ms (%s)\n", sdf.wallMs, sdf.stages.c_str());
 
+  // The ground of the garments beneath (engine/layers.h; on the CPU), which every garment of the
+  // design encloses on either path.
+  std::optional<ScalarField> ground;
+  if (!beneath.empty()) {
+    auto start = std::chrono::steady_clock::now();
+    std::vector<const TriangleMesh*> meshes;
+    for (const TriangleMesh& mesh : beneath)
+      meshes.push_back(&mesh);
+    LayerOptions layerOptions;
+    layerOptions.gap = design.gap;
+    ground = buildGround(body.mesh, sdf.field, meshes, layerOptions).field;
+    std::printf("over %zu garment%s, %.1f mm gap (the design's): ground built in %.0f ms\n",
+                beneath.size(), beneath.size() == 1 ? "" : "s", double(design.gap) * 1000.0,
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count());
+  }
+  const ScalarField* over = ground ? &*ground : nullptr;
   std::vector<ProfileGarment> garments;
-  // The GPU profile stage takes no garments beneath (engine/profile.h, Layers): with --over the
-  // profile stages run on the CPU.
-  if (path.gpu && !beneath.empty())
-    std::printf("profile stages on the CPU: the GPU profile stage takes no garments beneath\n");
   bool onGpu =
-      path.gpu && beneath.empty() && runGpuStage(path, "profile", [&] {
+      path.gpu && runGpuStage(path, "profile", [&] {
         gpu::ProfileGpuSolver solver(*path.gpu, sdf.field);
         gpu::ProfileGpuTimings t;
-        solver.build(axes, design, *designFile, garments, &t);
+        solver.build(axes, design, *designFile, garments, &t, over);
         std::printf(
             "time on the gpu: threshold %.1f ms, marching cubes %.1f ms (GPU timestamps); "
             "upload %.1f ms, readback %.1f ms, openings on the CPU %.1f ms; %.1f ms in all\n",
@@ -121,24 +135,8 @@ int runProfile(const std::vector<std::string>& argv) {
       });
   if (!onGpu) {
     garments.clear();
-    std::optional<ScalarField> ground;
-    if (!beneath.empty()) {
-      auto start = std::chrono::steady_clock::now();
-      std::vector<const TriangleMesh*> meshes;
-      for (const TriangleMesh& mesh : beneath)
-        meshes.push_back(&mesh);
-      LayerOptions layerOptions;
-      layerOptions.gap = design.gap;
-      ground = buildGround(body.mesh, sdf.field, meshes, layerOptions).field;
-      std::printf(
-          "over %zu garment%s, %.1f mm gap (the design's): ground built in %.0f ms\n",
-          beneath.size(), beneath.size() == 1 ? "" : "s", double(design.gap) * 1000.0,
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-              .count());
-    }
     ProfileTimings t;
-    garments = buildProfileGarments(sdf.field, axes, design, *designFile, {}, &t,
-                                    ground ? &*ground : nullptr);
+    garments = buildProfileGarments(sdf.field, axes, design, *designFile, {}, &t, over);
     std::printf("time: threshold %.1f ms, marching cubes %.1f ms, openings %.1f ms\n",
                 t.thresholdMs + t.prismMs, t.marchMs, t.clipMs);
   }

@@ -1,7 +1,7 @@
 // Profile garments on the GPU (compute/profile_gpu.h): per garment, one dispatch evaluates the
-// threshold field into device slabs and folds it into the layers' envelope (the min over the
-// garments so far, which is what each later layer is measured against: min_j (F_j - gap) =
-// (min_j F_j) - gap exactly, as rounding is monotonic), then GPU marching cubes reads that field
+// threshold field into device slabs and folds it into the layers' envelope (min_j (F_j - gap)
+// over the garments so far, what each later layer is measured against, starting from the ground
+// of the garments beneath the design when it has one), then GPU marching cubes reads that field
 // in place and only its mesh comes back.
 //
 // Work bound (engine/profile.h; ProfileOptions::bound, the default): one box and one brick list
@@ -82,7 +82,8 @@ void uploadGrowing(Context& ctx, Buffer& buffer, const void* data, uint64_t byte
 
 ProfileGpuSolver::ProfileGpuSolver(Context& ctx, const ScalarField& bodyDistance,
                                    const ProfileOptions& options, uint64_t maxBindingBytes)
-    : ctx_(ctx), field_(bodyDistance), options_(options), mesher_(ctx) {
+    : ctx_(ctx), field_(bodyDistance), options_(options), maxBindingBytes_(maxBindingBytes),
+      mesher_(ctx) {
   const glm::ivec3 dims = bodyDistance.grid.dims;
   if (dims.x < 2 || dims.y < 2 || dims.z < 2 ||
       bodyDistance.values.size() != bodyDistance.grid.sampleCount())
@@ -99,7 +100,8 @@ ProfileGpuSolver::ProfileGpuSolver(Context& ctx, const ScalarField& bodyDistance
 }
 
 void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const std::string& source,
-                             std::vector<ProfileGarment>& garments, ProfileGpuTimings* timings) {
+                             std::vector<ProfileGarment>& garments, ProfileGpuTimings* timings,
+                             const ScalarField* over) {
   Clock::time_point buildStart = Clock::now();
   const GridSpec& grid = field_.grid;
   const ProfileOptions& options = options_;
@@ -110,9 +112,20 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
   ProfileGpuTimings local;
   ProfileGpuTimings& time = timings ? *timings : local;
   time = {};
-  const ProfileBand band = profileBand(design, grid.voxel);
+  const ProfileBand band =
+      over ? profileBandOver(design, field_, *over, source) : profileBand(design, grid.voxel);
 
   Clock::time_point start = Clock::now();
+  if (over) {
+    // The envelope starts as the ground (same grid and cap as the body field, so the same slab
+    // layout), re-sent each build: the last build overwrote it, and the caller may have changed
+    // the ground in place.
+    uploadFieldSlabs(ctx_, *over, kProfileMaxSlabs, maxBindingBytes_, "profile envelope",
+                     envelope_);
+    if (envelope_.layersPerSlab != body_.layersPerSlab ||
+        envelope_.buffers.size() != body_.buffers.size())
+      throw VulkanError("profile: the ground's slabs differ from the body field's");
+  }
   if (band.anySkirt) {
     float hipY = axes.body.at(axes.hipT).y;
     if (!prismReady_ || prismHipY_ != hipY) {
@@ -209,7 +222,7 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
     push.band = glm::vec4(band.far, band.deep, band.maxD, kClipMarginVoxels * grid.voxel);
     push.blend = glm::vec4(options.blendWidth, options.skirtBlend, design.gap, axes.hipT);
     push.flags = glm::uvec4(garment.mode == LowerMode::Skirt ? 1u : 0u, band.anySkirt ? 1u : 0u,
-                            gi > 0 ? 1u : 0u, armCount);
+                            gi > 0 || over ? 1u : 0u, armCount);
     push.strokes = glm::uvec4(ranges[gi][0], ranges[gi][1]);
     push.strokesRight = glm::uvec4(ranges[gi][2], gi + 1 < design.garments.size() ? 1u : 0u, 0u);
     push.box = glm::uvec4(glm::uvec3(boxLo), uint32_t(activeBricks.size()));

@@ -38,15 +38,18 @@ public:
   ProfileGpuSolver(Context& ctx, const ScalarField& bodyDistance,
                    const ProfileOptions& options = {}, uint64_t maxBindingBytes = 0);
 
-  // ProfileSolver::build on the device. Each garment's `field` is left empty (grid set, no
-  // values): the field stays on the device. Throws InputError as ProfileSolver::build does.
+  // ProfileSolver::build on the device, `over` (the ground of garments beneath the design)
+  // included: uploaded each call. Each garment's `field` is left empty (grid set, no values):
+  // the field stays on the device. Throws InputError as ProfileSolver::build does.
   void build(const BodyAxes& axes, const Design& design, const std::string& source,
-             std::vector<ProfileGarment>& garments, ProfileGpuTimings* timings = nullptr);
+             std::vector<ProfileGarment>& garments, ProfileGpuTimings* timings = nullptr,
+             const ScalarField* over = nullptr);
 
 private:
   Context& ctx_;
   const ScalarField& field_;
   ProfileOptions options_;
+  uint64_t maxBindingBytes_ = 0;
   Program threshold_, bricks_; // the threshold shader's modes (profile_shared.h)
   FieldSlabs body_, garment_, envelope_;
   Buffer prism_, params_, strokes_, points_, activeBricks_;

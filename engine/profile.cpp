@@ -602,6 +602,25 @@ std::vector<ProfileGarment> buildProfileGarments(const ScalarField& bodyDistance
   return out;
 }
 
+ProfileBand profileBandOver(const Design& design, const ScalarField& bodyDistance,
+                            const ScalarField& over, const std::string& source) {
+  const GridSpec& grid = bodyDistance.grid;
+  if (over.grid.dims != grid.dims || over.grid.origin != grid.origin ||
+      over.grid.voxel != grid.voxel || over.values.size() != bodyDistance.values.size())
+    throw InputError(source + ": the ground of the garments beneath is not on the body "
+                              "field's grid");
+  ProfileBand band = profileBand(design, grid.voxel);
+  const float* g = over.values.data();
+  const float* d = bodyDistance.values.data();
+  const float reach = 3.0f * grid.voxel;
+  float farthest = 0.0f;
+  for (size_t n = 0; n < over.values.size(); ++n)
+    if (g[n] <= reach && d[n] > farthest)
+      farthest = d[n];
+  band.far = std::max(band.far, farthest + reach);
+  return band;
+}
+
 ProfileSolver::ProfileSolver(const ScalarField& bodyDistance, const ProfileOptions& options)
     : field_(bodyDistance), options_(options) {}
 
@@ -622,24 +641,10 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
   ProfileTimings& time = timings ? *timings : local;
   time = {};
 
-  ProfileBand band = profileBand(design, grid.voxel);
-  if (over) {
-    if (over->grid.dims != grid.dims || over->grid.origin != grid.origin ||
-        over->grid.voxel != grid.voxel || over->values.size() != bodyDistance.values.size())
-      throw InputError(source + ": the ground of the garments beneath is not on the body "
-                                "field's grid");
-    // The surface may now lie on the ground, farther out than any threshold: every node within
-    // 3 voxels of the ground's surface (or inside it) is evaluated, as the full evaluation and
-    // the bricks (profileBounds takes this band) both use `far`.
-    const float* g = over->values.data();
-    const float* d = bodyDistance.values.data();
-    const float reach = 3.0f * grid.voxel;
-    float farthest = 0.0f;
-    for (size_t n = 0; n < over->values.size(); ++n)
-      if (g[n] <= reach && d[n] > farthest)
-        farthest = d[n];
-    band.far = std::max(band.far, farthest + reach);
-  }
+  // Over a ground, the full evaluation and the bricks (profileBounds takes this band) both use
+  // the grown `far`.
+  ProfileBand band =
+      over ? profileBandOver(design, bodyDistance, *over, source) : profileBand(design, grid.voxel);
   const float maxD = band.maxD, far = band.far, deep = band.deep;
   const bool anySkirt = band.anySkirt;
 

@@ -35,7 +35,7 @@
 // Garments beneath the design that are not its own (outline garments, given as their ground:
 // engine/layers.h, the body and their solids grown by the gap) are one more term of the min,
 // min(..., ground), wherever the threshold is defined, so every garment of the design encloses
-// them too; `far` then grows to every node within 3 voxels of the ground (CPU path only).
+// them too; `far` then grows to every node within 3 voxels of the ground (profileBandOver).
 //
 // Surface: marching cubes of F = D - threshold (iso 0; normals from F's gradient), then each
 // opening is cut exactly: every vertex gets the clip value c (metres past the nearest range end,
@@ -174,6 +174,12 @@ struct ProfileBand {
   bool anySkirt = false;
 };
 ProfileBand profileBand(const Design& design, float voxel);
+// The band of a design built over `over`, the ground of garments beneath it (engine/layers.h), on
+// bodyDistance's grid: profileBand's with `far` grown to every node within 3 voxels of the
+// ground's surface or inside it, where the surface may now lie (on the ground, farther out than
+// any threshold). Throws InputError "<source>: ..." for a ground on another grid.
+ProfileBand profileBandOver(const Design& design, const ScalarField& bodyDistance,
+                            const ScalarField& over, const std::string& source);
 struct ProfileBounds {
   glm::ivec3 bricks{0};
   std::vector<uint8_t> active; // per brick: 1 where a node may be evaluated and get a threshold

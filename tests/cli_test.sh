@@ -100,6 +100,26 @@ else
   echo "FAIL: outline --gpu, output:"
   echo "$out" | head -20
 fi
+# A design over a garment file on the GPU path: the ground is taken there too. Its distance field
+# is the GPU's (within 0.1 voxel of the CPU's, not bit for bit), so the garment is the CPU run's to
+# within 2% of its triangles, with the same openings (tests/test_profile_gpu.cpp compares the
+# stages on one field index for index).
+out=$("$exe" profile --gpu --design "$src/examples/profile/t_shirt.json" --voxel 0.02 --over "$tmp/over.glb" --out "$tmp/p-over-gpu.glb" 2>&1)
+cpu_out=$("$exe" profile --cpu --design "$src/examples/profile/t_shirt.json" --voxel 0.02 --over "$tmp/over.glb" --out "$tmp/p-over-cpu.glb" 2>&1)
+shirt() { sed -nE "s/^garment 't-shirt': ([0-9,]+) triangles, ([0-9]+) openings.*/\1 \2/p" <<<"$1" | tr -d ,; }
+read -r gpu_tris gpu_open <<<"$(shirt "$out")"
+read -r cpu_tris cpu_open <<<"$(shirt "$cpu_out")"
+if grep -q "no Vulkan" <<<"$out"; then
+  echo "skipped: profile --gpu --over (no Vulkan device)"
+elif grep -q "ground built" <<<"$out" && grep -q "time on the gpu" <<<"$out" && [ -n "$gpu_tris" ] &&
+  [ -n "$cpu_tris" ] && [ "$gpu_open" = "$cpu_open" ] &&
+  [ $((100 * (gpu_tris - cpu_tris) / cpu_tris)) -le 2 ] && [ $((100 * (cpu_tris - gpu_tris) / cpu_tris)) -le 2 ]; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1))
+  echo "FAIL: profile --gpu --over ($gpu_tris triangles, $gpu_open openings; CPU $cpu_tris, $cpu_open), output:"
+  echo "$out" | head -20
+fi
 
 expect 0 "usage: garmentsketch profile" -- "$exe" profile --help
 expect 0 "usage: garmentsketch axes" -- "$exe" axes --help

@@ -2,7 +2,8 @@
 // every shipped example on the mannequin at a coarse voxel: the same triangles index for index
 // (hence the same topology and openings), vertices within 1e-5 m, normals within 1e-4; one
 // solver regenerates all examples in turn (reused buffers), and the body field split into
-// several z-slabs gives the same garments, with the work bound (engine/profile.h) and without.
+// several z-slabs gives the same garments, with the work bound (engine/profile.h) and without,
+// over a ground of garments beneath the design too.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -113,6 +114,54 @@ TEST_CASE("GPU profile garments are the same with the body field in several z-sl
     std::vector<ProfileGarment> onGpu;
     solver.build(axes, layered.design, layered.name, onGpu);
     requireSame(layered.name, cpu, onGpu);
+  }
+}
+
+TEST_CASE("GPU profile garments over a ground match the CPU's", "[profile_gpu]") {
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  Body body = buildMannequin();
+  BodyAxes axes = fitAxes(body, "mannequin");
+  std::vector<Example> list = examples();
+  ScalarField field = mannequinField(body, list);
+  // A ground that stands out of the body: a ball at the belly, 8 cm past the skin (as an outline
+  // layer beneath the design would), so the garments must reach over it.
+  Bounds bounds = computeBounds(body.mesh);
+  glm::vec3 centre(0.0f, axes.body.at(0.6f).y, bounds.max.z - 0.02f);
+  ScalarField ground = field;
+  for (int k = 0; k < field.grid.dims.z; ++k)
+    for (int j = 0; j < field.grid.dims.y; ++j)
+      for (int i = 0; i < field.grid.dims.x; ++i) {
+        size_t n = field.grid.index(i, j, k);
+        float ball = glm::length(field.grid.position(i, j, k) - centre) - 0.1f;
+        ground.values[n] = std::min(field.values[n], ball);
+      }
+  const Example& layered = list[7];
+  REQUIRE(layered.name == "layered_outfit");
+  const glm::ivec3 dims = field.grid.dims;
+  const uint64_t fiveSlabs =
+      4ull * uint64_t(dims.x) * uint64_t(dims.y) * uint64_t((dims.z + 4) / 5);
+  for (const Example* e : {&list.front(), &list[7]}) {
+    CAPTURE(e->name);
+    std::vector<ProfileGarment> cpu =
+        buildProfileGarments(field, axes, e->design, e->name, {}, nullptr, &ground);
+    std::vector<ProfileGarment> without = buildProfileGarments(field, axes, e->design, e->name);
+    // The ground changes the garments (the check below is not of the body's garments again).
+    CHECK(cpu[0].mesh.positions.size() != without[0].mesh.positions.size());
+    for (bool bound : {true, false})
+      for (uint64_t maxBytes : {uint64_t(0), fiveSlabs}) {
+        CAPTURE(bound, maxBytes);
+        ProfileOptions options;
+        options.bound = bound;
+        gpu::ProfileGpuSolver solver(*gpu, field, options, maxBytes);
+        std::vector<ProfileGarment> onGpu;
+        solver.build(axes, e->design, e->name, onGpu, nullptr, &ground);
+        requireSame(e->name, cpu, onGpu);
+        // The same solver without the ground again: the body's garments.
+        solver.build(axes, e->design, e->name, onGpu);
+        requireSame(e->name, without, onGpu);
+      }
   }
 }
 

@@ -716,17 +716,12 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
             std::chrono::duration<double, std::milli>(Clock::now() - groundStart).count();
       }
       const ScalarField* ground = over.empty() ? nullptr : &*profileGround_;
-      if (gpuSolver_ && !ground) {
+      if (gpuSolver_) {
         if (!profileGpuSolver_)
           profileGpuSolver_ =
               std::make_unique<gpu::ProfileGpuSolver>(*compute_->context, gpuSolver_->field());
-        profileGpuSolver_->build(*axes_, job.profile->design, "profile layers", result.profile);
-      } else if (gpuSolver_) {
-        // The GPU profile stage takes no ground: this design is built on the CPU.
-        if (!profileCpuOnGpuPath_)
-          profileCpuOnGpuPath_ = std::make_unique<ProfileSolver>(gpuSolver_->field());
-        profileCpuOnGpuPath_->build(*axes_, job.profile->design, "profile layers", result.profile,
-                                    nullptr, ground);
+        profileGpuSolver_->build(*axes_, job.profile->design, "profile layers", result.profile,
+                                 nullptr, ground);
       } else {
         if (!profileSolver_)
           profileSolver_ = std::make_unique<ProfileSolver>(cpuSolver_->field());

@@ -16,8 +16,8 @@
 //   cuts into the profile layers beneath it. Their drawn strokes go through makeFunctionOfT. Hidden
 //   profile layers are still built (hiding only stops drawing and exporting), so hiding a layer
 //   never reshapes the others. With outline layers beneath every profile layer the design also
-//   encloses their ground (engine/profile.h, Layers; then built by ProfileSolver on the GPU path
-//   too, as the GPU stage takes no ground), as `garmentsketch profile --over` does; an outline
+//   encloses their ground (engine/profile.h, Layers; on either path), as `garmentsketch profile
+//   --over` does; an outline
 //   layer between two profile layers is not seen by the profile layers above it.
 //
 // History: every edit (a stroke, a layer added, deleted, moved, hidden, renamed, a material, a
@@ -440,9 +440,6 @@ private:
   // not change.
   ProfileKey profileGroundKey_;
   std::optional<ScalarField> profileGround_;
-  // On the GPU path, a design over outline garments is built on the CPU (ProfileGpuSolver takes
-  // no ground): the CPU profile solver on the GPU solver's host copy of the field.
-  std::unique_ptr<ProfileSolver> profileCpuOnGpuPath_;
 
   Document doc_;
   std::vector<Document> history_, redo_;

@@ -42,7 +42,7 @@ GS_PUSH_BLOCK(ProfilePush) {
   vec4 band;          // x = far, y = deep, z = maxD, w = clip margin (metres; engine/profile.h)
   vec4 blend;         // x = blendWidth, y = skirtBlend, z = layer gap (metres), w = hipT
   uvec4 flags;        // x = this garment is skirt mode, y = any garment is, z = has inner
-                      // layers (read the envelope), w = arms present (0..2)
+                      // layers or a ground (read the envelope), w = arms present (0..2)
   uvec4 strokes;      // x, y = first stroke and count on the body axis; z, w = on the left arm
   uvec4 strokesRight; // x, y = first stroke and count on the right arm; z = 1 to write the
                       // envelope (a later layer reads it); w unused

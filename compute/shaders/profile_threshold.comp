@@ -1,6 +1,9 @@
 // The threshold field of one profile garment, F = measure - threshold per node, the GPU version
 // of ProfileSolver::build's node loop (engine/profile.cpp, ProfileEvaluator: same cases, same
-// order of operations), and the running envelope of the layers (min over garments so far).
+// order of operations), and the running envelope of the layers: min over the garments so far of
+// (F_j - gap), and the ground of garments beneath the design when there is one (engine/layers.h:
+// the envelope then starts as the ground), so that each garment's F is min(F, envelope), the
+// CPU's min over inner layers and ground, bit for bit (min is exact).
 // Bindings: 0 body distance slabs[], 1 prism, 2 params, 3 strokes, 4 points, 5 garment F slabs[],
 // 6 envelope slabs[] (read when flags.z, written when strokesRight.z), 7 active bricks
 // (profile_shared.h). Dispatch, one node a thread, nodes past the grid skipped: every-node mode
@@ -239,7 +242,7 @@ void evaluateNode(uvec3 id, bool fill) {
       if (pc.flags.z != 0u) {
         float e = readEnvelope(slab, local);
         if (!isnan(e))
-          f = min(f, e - pc.blend.z);
+          f = min(f, e);
       }
     }
   }
@@ -247,10 +250,10 @@ void evaluateNode(uvec3 id, bool fill) {
     writeGarment(slab, local, f);
     return;
   }
-  float e = f;
+  float e = f - pc.blend.z;
   if (pc.flags.z != 0u) {
     float old = readEnvelope(slab, local);
-    e = isnan(old) ? f : (isnan(f) ? old : min(old, f));
+    e = isnan(old) ? e : (isnan(f) ? old : min(old, e));
   }
   writeFields(slab, local, f, e);
 }
