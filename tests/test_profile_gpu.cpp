@@ -41,6 +41,24 @@ ScalarField mannequinField(const Body& body, const std::vector<Example>& list) {
   return computeSdfCpu(body.mesh, makeGridSpec(computeBounds(body.mesh), options));
 }
 
+// The mannequin, its fitted axes, the examples and the field they share (computed once).
+struct Mannequin {
+  Body body = buildMannequin();
+  BodyAxes axes = fitAxes(body, "mannequin");
+  std::vector<Example> list = examples();
+  ScalarField field = mannequinField(body, list);
+};
+const Mannequin& mannequin() {
+  static const Mannequin m;
+  return m;
+}
+
+// Five slabs of the field (the last short): the most bytes per binding that gives them.
+uint64_t fiveSlabBytes(const ScalarField& field) {
+  const glm::ivec3 dims = field.grid.dims;
+  return 4ull * uint64_t(dims.x) * uint64_t(dims.y) * uint64_t((dims.z + 4) / 5);
+}
+
 void requireSame(const std::string& name, const std::vector<ProfileGarment>& cpu,
                  const std::vector<ProfileGarment>& gpu) {
   REQUIRE(gpu.size() == cpu.size());
@@ -73,10 +91,7 @@ TEST_CASE("GPU profile garments match the CPU on every example", "[profile_gpu]"
   test::GpuTestContext gpu;
   if (!gpu)
     return;
-  Body body = buildMannequin();
-  BodyAxes fitted = fitAxes(body, "mannequin");
-  std::vector<Example> list = examples();
-  ScalarField field = mannequinField(body, list);
+  const auto& [body, fitted, list, field] = mannequin();
   gpu::ProfileGpuSolver solver(*gpu, field);
   std::vector<ProfileGarment> onGpu;
   for (const Example& e : list) {
@@ -94,16 +109,11 @@ TEST_CASE("GPU profile garments are the same with the body field in several z-sl
   test::GpuTestContext gpu;
   if (!gpu)
     return;
-  Body body = buildMannequin();
-  BodyAxes axes = fitAxes(body, "mannequin");
-  std::vector<Example> list = examples();
-  ScalarField field = mannequinField(body, list);
+  const auto& [body, axes, list, field] = mannequin();
   const Example& layered = list[7]; // layered_outfit, four layers: the envelope crosses the slabs
   REQUIRE(layered.name == "layered_outfit");
   REQUIRE(layered.design.garments.size() >= 2);
-  const glm::ivec3 dims = field.grid.dims;
-  const uint64_t layerBytes = 4ull * uint64_t(dims.x) * uint64_t(dims.y);
-  const uint64_t maxBytes = layerBytes * uint64_t((dims.z + 4) / 5); // five slabs, the last short
+  const uint64_t maxBytes = fiveSlabBytes(field);
   std::vector<ProfileGarment> cpu = buildProfileGarments(field, axes, layered.design, layered.name);
   // Bounded (the default) and unbounded (every node, the whole grid marched) alike.
   for (bool bound : {true, false}) {
@@ -121,10 +131,7 @@ TEST_CASE("GPU profile garments over a ground match the CPU's", "[profile_gpu]")
   test::GpuTestContext gpu;
   if (!gpu)
     return;
-  Body body = buildMannequin();
-  BodyAxes axes = fitAxes(body, "mannequin");
-  std::vector<Example> list = examples();
-  ScalarField field = mannequinField(body, list);
+  const auto& [body, axes, list, field] = mannequin();
   // A ground that stands out of the body: a ball at the belly, 8 cm past the skin (as an outline
   // layer beneath the design would), so the garments must reach over it.
   Bounds bounds = computeBounds(body.mesh);
@@ -139,9 +146,7 @@ TEST_CASE("GPU profile garments over a ground match the CPU's", "[profile_gpu]")
       }
   const Example& layered = list[7];
   REQUIRE(layered.name == "layered_outfit");
-  const glm::ivec3 dims = field.grid.dims;
-  const uint64_t fiveSlabs =
-      4ull * uint64_t(dims.x) * uint64_t(dims.y) * uint64_t((dims.z + 4) / 5);
+  const uint64_t fiveSlabs = fiveSlabBytes(field);
   for (const Example* e : {&list.front(), &list[7]}) {
     CAPTURE(e->name);
     std::vector<ProfileGarment> cpu =
