@@ -1,9 +1,11 @@
 // The viewer's session (viewer/session.h) driven directly, without a window: a garment's display
 // mesh reaches the screen before its full mesh, which the worker makes next and which export
 // waits for; edits and undos while a full mesh is still being made never leave a layer without
-// one (waitIdle returns, with the garment of the document's strokes).
+// one (waitIdle returns, with the garment of the document's strokes); profile strokes follow the
+// pen; and layers interleaved (profile, outline, profile) never cut into those beneath.
 #include <catch2/catch.hpp>
 
+#include "layers.h"
 #include "mannequin.h"
 #include "session.h"
 #include "test_util.h"
@@ -153,4 +155,44 @@ TEST_CASE("session: a profile stroke being drawn regenerates live, not as an edi
   session.waitIdle();
   REQUIRE(session.view(profile).profile);
   CHECK(session.view(profile).profile->mesh.triangleCount() == preview);
+}
+
+TEST_CASE("session: a profile layer above an outline layer between profile layers encloses it") {
+  // Profile top, outline skirt over it, profile coat over both: the profile layers are two runs
+  // (one Design each), the coat's over the ground of the top and the skirt.
+  SessionOptions options = smallOptions();
+  options.displayTriangles = 0;
+  Session session(buildMannequin(), options, nullptr);
+  REQUIRE(session.axes());
+  REQUIRE(session.addLayer(LayerKind::Profile)); // above the outline layer
+  session.moveLayer(-1);                         // beneath it
+  REQUIRE(session.addProfileStroke(AxisId::Body, {{0.55f, 0.02f}, {0.8f, 0.015f}}));
+  session.selectLayer(1);
+  REQUIRE(session.active().kind == LayerKind::Outline);
+  drawSkirt(session);
+  REQUIRE(session.addLayer(LayerKind::Profile));
+  REQUIRE(session.activeIndex() == 2);
+  std::vector<ProfilePoint> coat = {{0.3f, 0.03f}, {0.6f, 0.03f}, {0.82f, 0.02f}};
+  REQUIRE(session.addProfileStroke(AxisId::Body, coat));
+  session.waitIdle();
+  REQUIRE(session.view(0).profile);
+  REQUIRE(session.view(1).garment);
+  REQUIRE(session.view(2).profile);
+  const TriangleMesh& skirtMesh = session.view(1).garment->mesh;
+  // The skirt fits over the top (the gap to within the 15 mm field's interpolation), and the
+  // coat over the skirt by at least half the gap.
+  CHECK(lowestSolidDistance(session.view(0).profile->mesh, skirtMesh, 0.003f) > 0.0f);
+  float coatOverSkirt = lowestSolidDistance(skirtMesh, session.view(2).profile->mesh, 0.003f);
+  CAPTURE(coatOverSkirt);
+  CHECK(coatOverSkirt >= 0.5f * kLayerGap);
+  // The coat alone (on the body) cuts into the skirt's flare: the check above can fail.
+  Design alone;
+  alone.garments.resize(1);
+  alone.garments[0].strokes[int(AxisId::Body)] = {makeFunctionOfT(coat, "coat")};
+  Body body = buildMannequin();
+  OutlineSolver bodySolver(body.mesh, options.solver);
+  ProfileSolver solver(bodySolver.field());
+  std::vector<ProfileGarment> bare;
+  solver.build(*session.axes(), alone, "coat", bare);
+  CHECK(lowestSolidDistance(skirtMesh, bare[0].mesh, 0.003f) < 0.0f);
 }

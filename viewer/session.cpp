@@ -3,13 +3,13 @@
 // then replayed from an empty outline, the same path a sketch file takes (Outline::replay), so an
 // undone state is exactly the state those strokes give when loaded from a file.
 //
-// Only stale layers are rebuilt: an outline layer whose content or pixel changed, and the profile
-// layers together (one Design, innermost first) when any of them changed, moved, or a layer was
-// added or deleted among them. Regeneration results cycle through storage by swap, so that the
-// garments' arrays are reused across strokes. A garment that no later layer of the job needs and
-// that is drawn from a display mesh is built in two results: solveOutlineGarment and the display
-// mesh first (Part::Shown, drawn at once), then meshOutlineGarment's full mesh (Part::Mesh) once
-// the window has drawn the first.
+// Only stale layers are rebuilt: an outline layer whose content, pixel or layers beneath changed,
+// and a profile run (its layers together, one Design, innermost first) when any of them changed,
+// moved, a layer was added or deleted among them, or a layer beneath changed (Session::runKey).
+// Regeneration results cycle through storage by swap, so that the garments' arrays are reused
+// across strokes. A garment that no later layer of the job needs and that is drawn from a display
+// mesh is built in two results: solveOutlineGarment and the display mesh first (Part::Shown, drawn
+// at once), then meshOutlineGarment's full mesh (Part::Mesh) once the window has drawn the first.
 #include "session.h"
 
 #include <algorithm>
@@ -74,8 +74,6 @@ Session::Session(Body body, const SessionOptions& options, std::shared_ptr<Compu
   LayerView& view = views_.at(doc_.layers[0].id);
   view.builtContent = doc_.layers[0].content; // empty: nothing to build
   view.builtPixel = pixel();
-  profileBuilt_ = profileKey();
-  profileBuiltValid_ = true;
   if (options_.background)
     worker_ = std::thread([this] { workerLoop(); });
 }
@@ -464,33 +462,75 @@ void Session::syncViews() {
   views_ = std::move(kept);
 }
 
-size_t Session::firstProfileIndex() const {
-  for (size_t i = 0; i < doc_.layers.size(); ++i)
-    if (drawsProfile(doc_.layers[i]))
-      return i;
-  return doc_.layers.size();
+bool Session::shapes(const Layer& layer) const {
+  return layer.kind == LayerKind::Outline &&
+         views_.at(layer.id).outline.closedOutline().has_value();
 }
 
-Session::ProfileKey Session::profileKey() const {
+std::vector<std::pair<size_t, size_t>> Session::profileRuns() const {
+  std::vector<std::pair<size_t, size_t>> runs;
+  size_t begin = 0;
+  bool anyProfile = false;
+  for (size_t i = 0; i <= doc_.layers.size(); ++i) {
+    if (i == doc_.layers.size() || shapes(doc_.layers[i])) {
+      if (anyProfile)
+        runs.emplace_back(begin, i);
+      begin = i + 1;
+      anyProfile = false;
+    } else if (doc_.layers[i].kind == LayerKind::Profile) {
+      anyProfile = true;
+    }
+  }
+  return runs;
+}
+
+void Session::resetRun(size_t begin, size_t end, const ProfileKey& key, const std::string& error) {
+  for (size_t i = begin; i < end; ++i) {
+    const Layer& layer = doc_.layers[i];
+    if (layer.kind != LayerKind::Profile)
+      continue;
+    LayerView& view = views_.at(layer.id);
+    view.profile.reset();
+    view.builtRun = key;
+    view.error = drawsProfile(layer) ? error : "";
+  }
+}
+
+std::pair<size_t, size_t> Session::runOf(size_t index) const {
+  size_t begin = index, end = index + 1;
+  while (begin > 0 && !shapes(doc_.layers[begin - 1]))
+    --begin;
+  while (end < doc_.layers.size() && !shapes(doc_.layers[end]))
+    ++end;
+  return {begin, end};
+}
+
+Session::ProfileKey Session::runKey(size_t begin, size_t end) const {
   // Empty profile layers make no garment and change no other: adding one rebuilds nothing.
   ProfileKey key;
-  for (const Layer& layer : doc_.layers)
+  bool previewed = false;
+  for (size_t i = begin; i < end; ++i) {
+    const Layer& layer = doc_.layers[i];
     if (drawsProfile(layer))
       key.emplace_back(layer.id, layer.content);
-  if (preview_ && !key.empty())
+    previewed = previewed || (preview_ && preview_->layer == layer.id);
+  }
+  if (key.empty())
+    return key;
+  if (previewed)
     key.emplace_back(~uint64_t(0), preview_->serial); // never a layer's id
-  // The outline layers beneath every profile layer, which the design encloses, and the pixel
-  // they are built at (under layer id 0, never a layer's).
-  if (!key.empty()) {
-    BeneathKey beneath = beneathKey(firstProfileIndex());
-    if (!beneath.empty()) {
+  // The layers beneath, which the run encloses, and the pixel their outline garments are built
+  // at (under layer id 0, never a layer's).
+  BeneathKey beneath = beneathKey(begin);
+  key.insert(key.end(), beneath.begin(), beneath.end());
+  for (size_t i = 0; i < begin; ++i)
+    if (shapes(doc_.layers[i])) {
       uint32_t bits = 0;
       float p = pixel();
       std::memcpy(&bits, &p, sizeof bits);
-      key.insert(key.end(), beneath.begin(), beneath.end());
       key.emplace_back(0, bits);
+      break;
     }
-  }
   return key;
 }
 
@@ -513,20 +553,39 @@ bool Session::stale(size_t index) const {
   if (layer.kind == LayerKind::Outline)
     return view.builtContent != layer.content || view.builtPixel != pixel() ||
            view.builtBeneath != beneathKey(index);
-  return !profileBuiltValid_ || profileBuilt_ != profileKey();
+  auto [begin, end] = runOf(index);
+  return view.builtRun != runKey(begin, end);
 }
+
+namespace {
+
+GarmentDesign layerGarment(const Layer& layer) {
+  GarmentDesign garment;
+  garment.name = layer.name;
+  garment.mode = layer.mode;
+  garment.material = layer.material ? *layer.material : *materialPreset("cotton");
+  for (int a = 0; a < kAxisCount; ++a)
+    garment.strokes[a] = layer.profile[a];
+  return garment;
+}
+
+} // namespace
 
 Design Session::design() const {
   Design design;
-  for (const Layer& layer : doc_.layers) {
+  for (const Layer& layer : doc_.layers)
+    if (layer.kind == LayerKind::Profile && !layer.empty())
+      design.garments.push_back(layerGarment(layer));
+  return design;
+}
+
+Design Session::runDesign(size_t begin, size_t end) const {
+  Design design;
+  for (size_t i = begin; i < end; ++i) {
+    const Layer& layer = doc_.layers[i];
     if (!drawsProfile(layer))
       continue;
-    GarmentDesign garment;
-    garment.name = layer.name;
-    garment.mode = layer.mode;
-    garment.material = layer.material ? *layer.material : *materialPreset("cotton");
-    for (int a = 0; a < kAxisCount; ++a)
-      garment.strokes[a] = layer.profile[a];
+    GarmentDesign garment = layerGarment(layer);
     if (preview_ && preview_->layer == layer.id) {
       // As addProfileStroke will add it.
       if (preview_->axis != AxisId::Body && layer.armsLinked) {
@@ -557,21 +616,21 @@ void Session::edited(std::string status, bool document) {
   Job job;
   job.edit = editVersion_;
   job.garment = options_.garment;
-  bool profileStale = false, anyStale = false;
-  // Outline layers beneath every profile layer are enclosed by the profile design.
-  const size_t firstProfile = firstProfileIndex();
-  // Whether an outline layer lies above each layer: only then does a garment shape another.
-  std::vector<bool> outlineAbove(doc_.layers.size(), false);
-  for (size_t i = doc_.layers.size(); i-- > 1;)
+  bool anyStale = false;
+  // Whether an outline layer, or a profile layer with a garment, lies above each layer: only then
+  // does a garment shape another.
+  std::vector<bool> outlineAbove(doc_.layers.size(), false),
+      profileAbove(doc_.layers.size(), false);
+  for (size_t i = doc_.layers.size(); i-- > 1;) {
     outlineAbove[i - 1] = outlineAbove[i] || doc_.layers[i].kind == LayerKind::Outline;
+    profileAbove[i - 1] = profileAbove[i] || drawsProfile(doc_.layers[i]);
+  }
   for (size_t index = 0; index < doc_.layers.size(); ++index) {
     const Layer& layer = doc_.layers[index];
+    if (layer.kind == LayerKind::Profile)
+      continue;
     LayerView& view = views_.at(layer.id);
     bool isStale = stale(index);
-    if (layer.kind == LayerKind::Profile) {
-      profileStale = profileStale || isStale;
-      continue;
-    }
     std::optional<ClosedOutline> closed = view.outline.closedOutline();
     if (isStale) {
       view.classes.clear();
@@ -594,47 +653,52 @@ void Session::edited(std::string status, bool document) {
     task.layer = layer.id;
     task.content = layer.content;
     task.stale = isStale;
-    bool beneathProfile = firstProfile < doc_.layers.size() && index < firstProfile;
-    task.keepMesh = outlineAbove[index] || beneathProfile;
-    task.beneathProfile = beneathProfile;
+    task.index = index;
+    task.keepMesh = outlineAbove[index] || profileAbove[index];
     task.beneath = beneathKey(index);
     task.sketch = layerSketch(layer, options_.settings);
     task.outline = std::move(*closed);
     job.outlines.push_back(std::move(task));
   }
 
-  bool profileNeeded = false; // beneath an outline layer being built
-  for (size_t index = 0; index < doc_.layers.size() && anyStale; ++index)
-    profileNeeded = profileNeeded || (drawsProfile(doc_.layers[index]) && outlineAbove[index]);
-  if (profileStale || profileNeeded) {
+  // The profile runs, each one Design over the layers beneath it: the stale ones, and those
+  // whose meshes an outline layer being built above may need (the worker builds those only if it
+  // no longer holds them).
+  bool anyRunStale = false;
+  for (auto [begin, end] : profileRuns()) {
+    ProfileKey key = runKey(begin, end);
+    bool runStale = false;
+    for (size_t i = begin; i < end; ++i)
+      runStale = runStale || (doc_.layers[i].kind == LayerKind::Profile && stale(i));
+    bool needed = anyStale && !key.empty() && outlineAbove[end - 1];
+    if (!runStale && !needed)
+      continue;
     ProfileTask task;
-    task.key = profileKey();
-    task.stale = profileStale;
-    task.design = design();
-    for (const Layer& layer : doc_.layers)
-      if (drawsProfile(layer))
-        task.layers.push_back(layer.id);
-    for (const auto& [layer, content] : beneathKey(firstProfile))
-      task.over.push_back(layer);
-    if (!profileStale) {
-      job.profile = std::move(task); // the worker builds it only if it no longer holds it
-    } else if (task.design.garments.empty() || !axes_) {
-      // No profile garment to build: every profile layer is empty (or the body has no axes).
-      for (const Layer& layer : doc_.layers)
-        if (layer.kind == LayerKind::Profile) {
-          LayerView& view = views_.at(layer.id);
-          view.profile.reset();
-          view.error = drawsProfile(layer) ? "no profile garments on this body: " + axesError_ : "";
-        }
-      profileBuilt_ = task.key;
-      profileBuiltValid_ = true;
-    } else {
-      job.profile = std::move(task);
+    task.index = begin;
+    task.key = key;
+    task.stale = runStale;
+    task.design = runDesign(begin, end);
+    for (size_t i = begin; i < end; ++i)
+      if (drawsProfile(doc_.layers[i]))
+        task.layers.push_back(doc_.layers[i].id);
+    task.over = beneathKey(begin);
+    if (runStale && (task.design.garments.empty() || !axes_)) {
+      // No profile garment to build: every layer of the run is empty (or the body has no axes).
+      resetRun(begin, end, key, "no profile garments on this body: " + axesError_);
+      continue;
     }
+    anyRunStale = anyRunStale || runStale;
+    job.profiles.push_back(std::move(task));
   }
-  if (!anyStale && !job.profile)
-    job.outlines.clear(); // every outline layer is shown and no profile build needs them
-  if (job.outlines.empty() && !job.profile) {
+  for (const Layer& layer : doc_.layers)
+    if (layer.kind == LayerKind::Profile)
+      job.profileLayers.push_back(layer.id);
+  if (!anyStale && !anyRunStale) {
+    // Every layer is shown: nothing to build.
+    job.outlines.clear();
+    job.profiles.clear();
+  }
+  if (job.outlines.empty() && job.profiles.empty()) {
     if (worker_.joinable()) {
       std::lock_guard<std::mutex> lock(mutex_);
       pending_.reset();
@@ -668,41 +732,51 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
   float pixel = options.panel.pixel;
   const ScalarField& bodyField = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
 
-  // The profile layers, after the outline layers beneath them all (which the design encloses)
-  // and before the outline layers above them (fitted over their garments). A job whose profile
-  // layers are not stale carries them only so that they can be rebuilt here when this cache no
-  // longer holds them (an undo back to a state never built here).
-  result.hasProfile = false;
-  result.profileOk = false;
-  result.profileError.clear();
-  auto buildProfile = [&] {
-    if (!job.profile || !axes_ ||
-        !(job.profile->stale || !builtProfileValid_ || builtProfileKey_ != job.profile->key))
+  // The profile runs, each after the layers beneath it (which its design encloses) and before
+  // the layers above it (fitted over its garments). A run that is not stale comes only so that it
+  // can be rebuilt here when this cache no longer holds it (an undo back to a state never built
+  // here).
+  result.profileCount = 0;
+  auto buildProfile = [&](const ProfileTask& task) {
+    if (!axes_ || task.layers.empty())
       return;
-    result.hasProfile = true;
-    result.profileKey = job.profile->key;
-    result.profileLayers = job.profile->layers;
-    builtProfiles_.clear();
-    builtProfileValid_ = true;
-    builtProfileKey_ = job.profile->key;
+    BuiltRun& built = builtRuns_[task.layers.front()];
+    if (!task.stale && built.key == task.key)
+      return;
+    if (result.profiles.size() <= result.profileCount)
+      result.profiles.emplace_back();
+    Result::ProfileResult& r = result.profiles[result.profileCount++];
+    r.key = task.key;
+    r.layers = task.layers;
+    r.ok = false;
+    r.error.clear();
+    built.key = task.key;
+    for (uint64_t layer : task.layers)
+      builtProfiles_.erase(layer);
     try {
-      // The ground of the outline garments beneath the design (built above in this job).
-      // Keyed by those garments alone, so that profile strokes reuse it.
+      // The ground of the garments beneath the run (built above in this job, or kept), keyed by
+      // them alone, so that the run's own strokes reuse it.
       std::vector<const TriangleMesh*> over;
-      ProfileKey groundKey;
-      for (uint64_t layer : job.profile->over) {
+      BeneathKey groundKey;
+      for (const auto& [layer, content] : task.over) {
+        if (auto p = builtProfiles_.find(layer); p != builtProfiles_.end()) {
+          over.push_back(&p->second);
+          groundKey.emplace_back(layer, content);
+          continue;
+        }
         auto o = builtOutlines_.find(layer);
-        if (o != builtOutlines_.end() && o->second.ok) {
+        if (o != builtOutlines_.end() && o->second.ok && o->second.content == content &&
+            o->second.pixel == pixel) {
           over.push_back(&o->second.mesh);
-          groundKey.emplace_back(layer, o->second.content);
+          groundKey.emplace_back(layer, content);
         }
       }
       uint32_t pixelBits = 0;
       std::memcpy(&pixelBits, &pixel, sizeof pixelBits);
       groundKey.emplace_back(0, pixelBits);
       if (over.empty()) {
-        profileGround_.reset();
-      } else if (!profileGround_ || profileGroundKey_ != groundKey) {
+        built.ground.reset();
+      } else if (!built.ground || built.groundKey != groundKey) {
         auto groundStart = Clock::now();
         std::vector<ScalarField> solids;
         for (const TriangleMesh* mesh : over)
@@ -710,29 +784,28 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
         std::vector<const ScalarField*> pointers;
         for (const ScalarField& solid : solids)
           pointers.push_back(&solid);
-        profileGround_ = groundField(bodyField, pointers, job.profile->design.gap);
-        profileGroundKey_ = groundKey;
+        built.ground = groundField(bodyField, pointers, task.design.gap);
+        built.groundKey = groundKey;
         result.groundMs +=
             std::chrono::duration<double, std::milli>(Clock::now() - groundStart).count();
       }
-      const ScalarField* ground = over.empty() ? nullptr : &*profileGround_;
+      const ScalarField* ground = over.empty() ? nullptr : &*built.ground;
       if (gpuSolver_) {
         if (!profileGpuSolver_)
           profileGpuSolver_ =
               std::make_unique<gpu::ProfileGpuSolver>(*compute_->context, gpuSolver_->field());
-        profileGpuSolver_->build(*axes_, job.profile->design, "profile layers", result.profile,
-                                 nullptr, ground);
+        profileGpuSolver_->build(*axes_, task.design, "profile layers", r.garments, nullptr,
+                                 ground);
       } else {
         if (!profileSolver_)
           profileSolver_ = std::make_unique<ProfileSolver>(cpuSolver_->field());
-        profileSolver_->build(*axes_, job.profile->design, "profile layers", result.profile,
-                              nullptr, ground);
+        profileSolver_->build(*axes_, task.design, "profile layers", r.garments, nullptr, ground);
       }
-      result.profileOk = true;
-      for (size_t g = 0; g < result.profileLayers.size() && g < result.profile.size(); ++g)
-        builtProfiles_[result.profileLayers[g]] = result.profile[g].mesh;
+      r.ok = true;
+      for (size_t g = 0; g < r.layers.size() && g < r.garments.size(); ++g)
+        builtProfiles_[r.layers[g]] = r.garments[g].mesh;
     } catch (const std::exception& e) {
-      result.profileError = e.what();
+      r.error = e.what();
     }
   };
 
@@ -869,19 +942,30 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
       builtOutlines_.erase(task.layer);
     }
   };
-  for (const OutlineTask& task : job.outlines)
-    if (task.beneathProfile)
-      buildOutline(task);
-  buildProfile();
-  for (const OutlineTask& task : job.outlines)
-    if (!task.beneathProfile)
-      buildOutline(task);
+  // Every layer after the ones beneath it: outline layers and profile runs in document order.
+  size_t nextRun = 0;
+  for (const OutlineTask& task : job.outlines) {
+    for (; nextRun < job.profiles.size() && job.profiles[nextRun].index < task.index; ++nextRun)
+      buildProfile(job.profiles[nextRun]);
+    buildOutline(task);
+  }
+  for (; nextRun < job.profiles.size(); ++nextRun)
+    buildProfile(job.profiles[nextRun]);
   result.outlines.resize(used);
+  // Profile layers deleted free their meshes and runs' grounds.
+  std::erase_if(builtProfiles_, [&](const auto& entry) {
+    return std::find(job.profileLayers.begin(), job.profileLayers.end(), entry.first) ==
+           job.profileLayers.end();
+  });
+  std::erase_if(builtRuns_, [&](const auto& entry) {
+    return std::find(job.profileLayers.begin(), job.profileLayers.end(), entry.first) ==
+           job.profileLayers.end();
+  });
   if (deferred) {
     deferred->outlines.resize(usedDeferred);
     deferred->edit = job.edit;
     deferred->started = start;
-    deferred->hasProfile = false;
+    deferred->profileCount = 0;
     deferred->groundMs = 0.0;
   }
   if (!job.outlines.empty()) {
@@ -962,20 +1046,18 @@ void Session::publish(Result& result) {
     }
     any = true;
   }
-  if (result.hasProfile && result.profileKey == profileKey()) {
-    profileBuilt_ = result.profileKey;
-    profileBuiltValid_ = true;
-    profileError_ = result.profileOk ? "" : result.profileError;
-    for (const Layer& layer : doc_.layers) {
-      if (layer.kind != LayerKind::Profile)
-        continue;
-      LayerView& view = views_.at(layer.id);
-      view.profile.reset();
-      view.error = drawsProfile(layer) ? profileError_ : "";
-      for (size_t g = 0; result.profileOk && g < result.profileLayers.size(); ++g)
-        if (result.profileLayers[g] == layer.id)
-          view.profile = std::move(result.profile[g]);
-    }
+  for (size_t k = 0; k < result.profileCount; ++k) {
+    Result::ProfileResult& r = result.profiles[k];
+    auto found = std::find_if(doc_.layers.begin(), doc_.layers.end(),
+                              [&](const Layer& l) { return l.id == r.layers.front(); });
+    if (found == doc_.layers.end())
+      continue; // deleted
+    auto [begin, end] = runOf(size_t(found - doc_.layers.begin()));
+    if (runKey(begin, end) != r.key)
+      continue; // superseded by a later edit
+    resetRun(begin, end, r.key, r.ok ? "" : r.error);
+    for (size_t g = 0; r.ok && g < r.layers.size() && g < r.garments.size(); ++g)
+      views_.at(r.layers[g]).profile = std::move(r.garments[g]);
     any = true;
   }
   if (!any) {

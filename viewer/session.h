@@ -8,17 +8,16 @@
 //   An outline layer with garments beneath it (outline or profile, hidden ones included, so
 //   hiding never reshapes) is fitted to their ground (engine/layers.h: the body and every garment
 //   beneath grown by kLayerGap), as `garmentsketch outline --over` fits it, so it never cuts into
-//   them; the first layer with a garment is fitted to the body's own cached solver. The profile
-//   design encloses the outline layers beneath all of its layers (below).
-// - the profile layers, in list order (innermost first), are one Design (engine/design.h) built
-//   by ProfileSolver (engine/profile.h; gpu::ProfileGpuSolver on the GPU path) on the session's
-//   distance field, as `garmentsketch profile` builds a design file's garments, so no profile layer
-//   cuts into the profile layers beneath it. Their drawn strokes go through makeFunctionOfT. Hidden
-//   profile layers are still built (hiding only stops drawing and exporting), so hiding a layer
-//   never reshapes the others. With outline layers beneath every profile layer the design also
-//   encloses their ground (engine/profile.h, Layers; on either path), as `garmentsketch profile
-//   --over` does; an outline
-//   layer between two profile layers is not seen by the profile layers above it.
+//   them; the first layer with a garment is fitted to the body's own cached solver.
+// - the profile layers between two outline layers that shape what is above them (a profile run),
+//   in list order (innermost first), are one Design (engine/design.h) built by ProfileSolver
+//   (engine/profile.h; gpu::ProfileGpuSolver on the GPU path) on the session's distance field, as
+//   `garmentsketch profile` builds a design file's garments, so no profile layer cuts into the
+//   profile layers beneath it; over the ground of every garment beneath the run (engine/profile.h,
+//   Layers), as `garmentsketch profile --over` does, so none cuts into an outline layer or an
+//   earlier run either. Their drawn strokes go through makeFunctionOfT. Hidden profile layers are
+//   still built (hiding only stops drawing and exporting), so hiding a layer never reshapes the
+//   others.
 //
 // History: every edit (a stroke, a layer added, deleted, moved, hidden, renamed, a material, a
 // skirt/pants or arm-link switch) saves the whole Document (a few KB of strokes) before it
@@ -140,6 +139,8 @@ struct LayerView {
   // Outline layers: the (layer, content) of every layer beneath that the garment was fitted over
   // (Session::beneathKey), innermost first; empty: fitted to the body.
   std::vector<std::pair<uint64_t, uint64_t>> builtBeneath;
+  // Profile layers: the key of the profile run (Session::runKey) the garment belongs to.
+  std::vector<std::pair<uint64_t, uint64_t>> builtRun;
   std::string error; // why there is no garment
 };
 
@@ -319,24 +320,29 @@ private:
   struct OutlineTask {
     uint64_t layer = 0, content = 0;
     bool stale = false;
-    bool keepMesh = false;       // a layer above uses it: the worker keeps a copy of the mesh
-    bool beneathProfile = false; // beneath every profile layer: built before them
-    BeneathKey beneath;          // the layers beneath with a garment (or one being built)
+    size_t index = 0;      // in the document: the worker builds the tasks in this order
+    bool keepMesh = false; // a layer above uses it: the worker keeps a copy of the mesh
+    BeneathKey beneath;    // the layers beneath with a garment (or one being built)
     Sketch sketch;
     ClosedOutline outline;
   };
+  // A profile run: consecutive profile layers (and outline layers without a closed outline)
+  // between two outline layers that shape what is above them, built as one Design so that no
+  // layer of it cuts into the ones beneath it, over the ground of every garment beneath the run.
   struct ProfileTask {
+    size_t index = 0; // the run's first layer in the document
     ProfileKey key;
     bool stale = false;
     Design design;
     std::vector<uint64_t> layers; // the layer of each garment of `design`
-    std::vector<uint64_t> over;   // the outline layers beneath them all, which the design encloses
+    BeneathKey over; // the layers beneath the run that shape it, which the design encloses
   };
   struct Job {
     uint64_t edit = 0;
     OutlineGarmentOptions garment; // as at the edit (the UI may change the pixel meanwhile)
     std::vector<OutlineTask> outlines;
-    std::optional<ProfileTask> profile;
+    std::vector<ProfileTask> profiles;   // by run, innermost first
+    std::vector<uint64_t> profileLayers; // every profile layer of the document (cache pruning)
   };
   // What of a layer's regeneration a result carries: all of it; its classes and display mesh
   // (Shown), its full mesh to follow in the job's second result; or that full mesh (Mesh).
@@ -362,11 +368,15 @@ private:
     double ms = 0.0;           // from started to this result's end
     double groundMs = 0.0;     // of ms: building grounds for layers over garments
     std::vector<OutlineResult> outlines;
-    bool hasProfile = false, profileOk = false;
-    std::string profileError;
-    ProfileKey profileKey;
-    std::vector<uint64_t> profileLayers;
-    std::vector<ProfileGarment> profile;
+    struct ProfileResult {
+      ProfileKey key;
+      bool ok = false;
+      std::string error;
+      std::vector<uint64_t> layers;
+      std::vector<ProfileGarment> garments;
+    };
+    std::vector<ProfileResult> profiles; // the runs built (entries past `profileCount` unused)
+    size_t profileCount = 0;
   };
   const LayerView& activeView() const { return views_.at(active().id); }
   Layer& activeLayer() { return doc_.layers[doc_.active]; }
@@ -376,11 +386,25 @@ private:
   void changed(Layer& layer) { layer.content = ++contentCounter_; }
   std::string uniqueName(std::string name, uint64_t except) const;
   void syncViews(); // a view per layer, each outline replayed for its content
-  ProfileKey profileKey() const;
   // The layers beneath doc_.layers[index] that shape it: non-empty profile layers and outline
   // layers whose outline is closed.
   BeneathKey beneathKey(size_t index) const;
-  size_t firstProfileIndex() const; // the lowest non-empty profile layer (layers().size(): none)
+  // An outline layer with a closed outline: it shapes the layers above it.
+  bool shapes(const Layer& layer) const;
+  // The profile runs (ProfileTask): [begin, end) of the document's layers, every range holding a
+  // profile layer, innermost first.
+  std::vector<std::pair<size_t, size_t>> profileRuns() const;
+  // The run holding profile layer `index`: from just above the shaping layer beneath it to the
+  // next one above it.
+  std::pair<size_t, size_t> runOf(size_t index) const;
+  // What a run's garments are built from: its drawing layers (layer, content), the preview's
+  // serial, and the layers beneath that shape it with the pixel when one is an outline layer.
+  ProfileKey runKey(size_t begin, size_t end) const;
+  // The run's profile layers now have no garment, built for `key`; `error` is why (for those
+  // with strokes; "" none).
+  void resetRun(size_t begin, size_t end, const ProfileKey& key, const std::string& error);
+  // The run's Design, the stroke being drawn included.
+  Design runDesign(size_t begin, size_t end) const;
   bool stale(size_t index) const;
   // After every edit (and preview: `document` false): new version, regeneration requested.
   void edited(std::string status, bool document = true);
@@ -426,9 +450,15 @@ private:
     TriangleMesh mesh;
   };
   std::map<uint64_t, BuiltOutline> builtOutlines_;
-  ProfileKey builtProfileKey_;
-  bool builtProfileValid_ = false;
-  std::map<uint64_t, TriangleMesh> builtProfiles_;
+  std::map<uint64_t, TriangleMesh> builtProfiles_; // by layer
+  // Per profile run (by its first garment's layer): the key last built, and its ground (the
+  // layers beneath it) with what that was built from.
+  struct BuiltRun {
+    ProfileKey key;
+    BeneathKey groundKey;
+    std::optional<ScalarField> ground;
+  };
+  std::map<uint64_t, BuiltRun> builtRuns_;
   struct GroundSolver {
     BeneathKey beneath;
     float pixel = 0.0f;
@@ -436,18 +466,11 @@ private:
     std::unique_ptr<gpu::OutlineGpuSolver> gpu;
   };
   std::map<uint64_t, GroundSolver> grounds_;
-  // The ground the profile design encloses (the outline layers beneath it), kept while they do
-  // not change.
-  ProfileKey profileGroundKey_;
-  std::optional<ScalarField> profileGround_;
 
   Document doc_;
   std::vector<Document> history_, redo_;
   uint64_t nextLayerId_ = 1, contentCounter_ = 0;
   std::map<uint64_t, LayerView> views_; // by Layer::id
-  ProfileKey profileBuilt_;
-  bool profileBuiltValid_ = false;
-  std::string profileError_;
 
   uint64_t garmentVersion_ = 0;
   uint64_t editVersion_ = 0, publishedEdit_ = 0, documentVersion_ = 0;
