@@ -732,6 +732,46 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
   float pixel = options.panel.pixel;
   const ScalarField& bodyField = gpuSolver_ ? gpuSolver_->field() : cpuSolver_->field();
 
+  // The garments beneath a layer (those of `key` that this cache holds: profile ones from their
+  // run's last build, outline ones built for that content and pixel), and their solids
+  // (engine/layers.h), each made once per mesh and shared by every ground that has it.
+  struct Beneath {
+    std::vector<const TriangleMesh*> meshes;
+    std::vector<std::pair<uint64_t, uint64_t>> solidKeys; // (layer, mesh serial)
+    BeneathKey found;
+  };
+  auto garmentsBeneath = [&](const BeneathKey& key) {
+    Beneath out;
+    for (const auto& [layer, content] : key) {
+      const BuiltMesh* built = nullptr;
+      if (auto p = builtProfiles_.find(layer); p != builtProfiles_.end())
+        built = &p->second;
+      else if (auto o = builtOutlines_.find(layer); o != builtOutlines_.end() && o->second.ok &&
+                                                    o->second.content == content &&
+                                                    o->second.pixel == pixel)
+        built = &o->second.built;
+      if (!built)
+        continue;
+      out.meshes.push_back(&built->mesh);
+      out.solidKeys.emplace_back(layer, built->serial);
+      out.found.emplace_back(layer, content);
+    }
+    return out;
+  };
+  auto solidsOf = [&](const Beneath& beneath) {
+    std::vector<const ScalarField*> out;
+    for (size_t g = 0; g < beneath.meshes.size(); ++g) {
+      auto [layer, serial] = beneath.solidKeys[g];
+      Solid& solid = solids_[layer];
+      if (solid.serial != serial || solid.field.values.empty()) {
+        solid.field = garmentSolidField(*beneath.meshes[g], bodyField.grid);
+        solid.serial = serial;
+      }
+      out.push_back(&solid.field);
+    }
+    return out;
+  };
+
   // The profile runs, each after the layers beneath it (which its design encloses) and before
   // the layers above it (fitted over its garments). A run that is not stale comes only so that it
   // can be rebuilt here when this cache no longer holds it (an undo back to a state never built
@@ -756,40 +796,21 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
     try {
       // The ground of the garments beneath the run (built above in this job, or kept), keyed by
       // them alone, so that the run's own strokes reuse it.
-      std::vector<const TriangleMesh*> over;
-      BeneathKey groundKey;
-      for (const auto& [layer, content] : task.over) {
-        if (auto p = builtProfiles_.find(layer); p != builtProfiles_.end()) {
-          over.push_back(&p->second);
-          groundKey.emplace_back(layer, content);
-          continue;
-        }
-        auto o = builtOutlines_.find(layer);
-        if (o != builtOutlines_.end() && o->second.ok && o->second.content == content &&
-            o->second.pixel == pixel) {
-          over.push_back(&o->second.mesh);
-          groundKey.emplace_back(layer, content);
-        }
-      }
+      Beneath over = garmentsBeneath(task.over);
+      BeneathKey groundKey = over.found;
       uint32_t pixelBits = 0;
       std::memcpy(&pixelBits, &pixel, sizeof pixelBits);
       groundKey.emplace_back(0, pixelBits);
-      if (over.empty()) {
+      if (over.meshes.empty()) {
         built.ground.reset();
       } else if (!built.ground || built.groundKey != groundKey) {
         auto groundStart = Clock::now();
-        std::vector<ScalarField> solids;
-        for (const TriangleMesh* mesh : over)
-          solids.push_back(garmentSolidField(*mesh, bodyField.grid));
-        std::vector<const ScalarField*> pointers;
-        for (const ScalarField& solid : solids)
-          pointers.push_back(&solid);
-        built.ground = groundField(bodyField, pointers, task.design.gap);
+        built.ground = groundField(bodyField, solidsOf(over), task.design.gap);
         built.groundKey = groundKey;
         result.groundMs +=
             std::chrono::duration<double, std::milli>(Clock::now() - groundStart).count();
       }
-      const ScalarField* ground = over.empty() ? nullptr : &*built.ground;
+      const ScalarField* ground = over.meshes.empty() ? nullptr : &*built.ground;
       if (gpuSolver_) {
         if (!profileGpuSolver_)
           profileGpuSolver_ =
@@ -803,7 +824,7 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
       }
       r.ok = true;
       for (size_t g = 0; g < r.layers.size() && g < r.garments.size(); ++g)
-        builtProfiles_[r.layers[g]] = r.garments[g].mesh;
+        builtProfiles_[r.layers[g]] = BuiltMesh{++meshSerial_, r.garments[g].mesh};
     } catch (const std::exception& e) {
       r.error = e.what();
     }
@@ -832,31 +853,22 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
     r.error.clear();
     r.ok = false;
     try {
-      // The garments beneath: profile ones from the last profile build, outline ones from this
-      // cache (built above in this job when they changed).
-      std::vector<const TriangleMesh*> beneath;
-      for (const auto& [layer, content] : task.beneath) {
-        if (auto p = builtProfiles_.find(layer); p != builtProfiles_.end()) {
-          beneath.push_back(&p->second);
-          continue;
-        }
-        auto o = builtOutlines_.find(layer);
-        if (o != builtOutlines_.end() && o->second.ok && o->second.content == content)
-          beneath.push_back(&o->second.mesh);
-      }
+      // The garments beneath (built above in this job when they changed).
+      Beneath beneath = garmentsBeneath(task.beneath);
       OutlineSolver* cpu = cpuSolver_.get();
       gpu::OutlineGpuSolver* gpu = gpuSolver_.get();
       const ScalarField* field = &bodyField;
-      if (!beneath.empty()) {
+      if (!beneath.meshes.empty()) {
         GroundSolver& ground = grounds_[task.layer];
         if (!(ground.cpu || ground.gpu) || ground.beneath != task.beneath ||
             ground.pixel != pixel) {
           auto groundStart = Clock::now();
           ground.cpu.reset();
           ground.gpu.reset();
-          LayerOptions layerOptions;
-          layerOptions.gap = kLayerGap;
-          Ground built = buildGround(body_.mesh, bodyField, beneath, layerOptions);
+          std::vector<const ScalarField*> solids = solidsOf(beneath);
+          Ground built;
+          built.field = groundField(bodyField, solids, kLayerGap);
+          built.mesh = groundMesh(body_.mesh, beneath.meshes, solids, kLayerGap);
           if (gpuSolver_)
             ground.gpu = std::make_unique<gpu::OutlineGpuSolver>(
                 *compute_->context, built.mesh, std::move(built.field), options_.solver);
@@ -934,10 +946,11 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
       kept.pixel = pixel;
       kept.beneath = task.beneath;
       kept.ok = r.ok;
+      kept.built.serial = ++meshSerial_;
       if (r.ok)
-        kept.mesh = r.garment.mesh;
+        kept.built.mesh = r.garment.mesh;
       else
-        kept.mesh = TriangleMesh{};
+        kept.built.mesh = TriangleMesh{};
     } else {
       builtOutlines_.erase(task.layer);
     }
@@ -971,6 +984,10 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
   if (!job.outlines.empty()) {
     // Layers deleted (or no longer closed) free their meshes and grounds.
     std::erase_if(builtOutlines_, [&](const auto& entry) { return !live.count(entry.first); });
+    // Solids of meshes no longer held.
+    std::erase_if(solids_, [&](const auto& entry) {
+      return !builtOutlines_.count(entry.first) && !builtProfiles_.count(entry.first);
+    });
     std::erase_if(grounds_, [&](const auto& entry) { return !live.count(entry.first); });
   }
   result.ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();

@@ -442,15 +442,28 @@ private:
   // CPU path). The last garment mesh built per outline layer that has an outline layer above,
   // with what it was built from; the profile garments' meshes of the last profile build; and per
   // outline layer the solver of its ground, kept while the layers beneath it do not change.
+  // A mesh held for the layers above, with a serial (meshSerial_) new with every mesh stored.
+  struct BuiltMesh {
+    uint64_t serial = 0;
+    TriangleMesh mesh;
+  };
   struct BuiltOutline {
     uint64_t content = 0;
     float pixel = 0.0f;
     BeneathKey beneath;
     bool ok = false;
-    TriangleMesh mesh;
+    BuiltMesh built;
   };
   std::map<uint64_t, BuiltOutline> builtOutlines_;
-  std::map<uint64_t, TriangleMesh> builtProfiles_; // by layer
+  std::map<uint64_t, BuiltMesh> builtProfiles_; // by layer
+  uint64_t meshSerial_ = 0;
+  // The solid (garmentSolidField) of each held mesh a ground was made from, by layer, with the
+  // mesh's serial: every ground over that mesh shares it.
+  struct Solid {
+    uint64_t serial = 0;
+    ScalarField field;
+  };
+  std::map<uint64_t, Solid> solids_;
   // Per profile run (by its first garment's layer): the key last built, and its ground (the
   // layers beneath it) with what that was built from.
   struct BuiltRun {
