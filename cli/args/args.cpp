@@ -123,25 +123,30 @@ std::optional<float> Args::floatValue(const std::string& name, float lo, float h
   return parseFloat(name, *text, lo, hi);
 }
 
-std::optional<std::vector<int>> Args::intList(const std::string& name, int lo, int hi) const {
-  auto text = value(name);
+namespace {
+
+// A comma-separated value's items, each parsed by `parse`; nullopt when the option is absent.
+template <class T, class Parse>
+std::optional<std::vector<T>> parsedList(const std::optional<std::string>& text, Parse parse) {
   if (!text)
     return std::nullopt;
-  std::vector<int> list;
+  std::vector<T> list;
   for (const std::string& item : splitCommas(*text))
-    list.push_back(parseInt(name, item, lo, hi));
+    list.push_back(parse(item));
   return list;
+}
+
+} // namespace
+
+std::optional<std::vector<int>> Args::intList(const std::string& name, int lo, int hi) const {
+  return parsedList<int>(value(name),
+                         [&](const std::string& item) { return parseInt(name, item, lo, hi); });
 }
 
 std::optional<std::vector<float>> Args::floatList(const std::string& name, float lo,
                                                   float hi) const {
-  auto text = value(name);
-  if (!text)
-    return std::nullopt;
-  std::vector<float> list;
-  for (const std::string& item : splitCommas(*text))
-    list.push_back(parseFloat(name, item, lo, hi));
-  return list;
+  return parsedList<float>(value(name),
+                           [&](const std::string& item) { return parseFloat(name, item, lo, hi); });
 }
 
 std::optional<std::vector<std::string>> Args::nameList(const std::string& name) const {
