@@ -201,7 +201,7 @@ int runOutlineBench(const std::vector<std::string>& args) {
         if (onGpu ? !gpuSolver : !cpu)
           continue;
         std::vector<double> total, infer, pix, prop, depth, tension, mesh, sweeps, onDevice, xfer,
-            batch;
+            batch, bridgeMs, windowMs, resolveMs, smoothMs;
         OutlineGarment garment;
         // The body view at a new pixel size is made once, like the field.
         if (onGpu)
@@ -230,6 +230,10 @@ int runOutlineBench(const std::vector<std::string>& args) {
           depth.push_back(s.front.solveMs + s.back.solveMs);
           tension.push_back(s.front.tensionMs + s.back.tensionMs);
           mesh.push_back(s.meshMs);
+          bridgeMs.push_back(s.front.tension.bridgeMs + s.back.tension.bridgeMs);
+          windowMs.push_back(s.front.tension.propagateMs + s.back.tension.propagateMs);
+          resolveMs.push_back(s.front.tension.solveMs + s.back.tension.solveMs);
+          smoothMs.push_back(s.front.tension.smoothMs + s.back.tension.smoothMs);
           sweeps.push_back(s.front.propagate.sweepEquivalents);
           if (onGpu) {
             const gpu::OutlineGpuPanelTimings& f = gpuSolver->frontTimings();
@@ -271,6 +275,15 @@ int runOutlineBench(const std::vector<std::string>& args) {
         report.json.push_back(row);
         std::printf("  %s %.1f mm %s: %.1f ms\n", name.c_str(), pixel * 1000.0f, path,
                     median(total));
+        if (!onGpu) // tension's parts, both panels (engine/tension.h, TensionStats)
+          std::printf(
+              "    tension: bridges %.2f, re-derived d + window propagation %.2f, re-solve %.2f, "
+              "smoothing %.2f ms; front window %zu pixels, %.0f sweep equivalents, "
+              "%zu bridged\n",
+              median(bridgeMs), median(windowMs), median(resolveMs), median(smoothMs),
+              garment.stats.front.tension.windowPixels,
+              garment.stats.front.tension.propagate.sweepEquivalents,
+              garment.stats.front.tension.bridgedPixels);
         if (!onGpu && !dumpDir.empty()) {
           std::string file = dumpDir + "/" + name + "_" + fixed(pixel * 1000.0, 1) + ".bin";
           std::printf("  result written to %s (hash %016llx)\n", file.c_str(),

@@ -321,6 +321,7 @@ Panel OutlineSolver::finishPanel(const ClosedOutline& outline, const InferredOut
     tensionOptions.propagate.threads = options.threads;
     tensionOptions.solveDepth = solveOptions;
     tensionOptions.workspace = &scratch.workspace;
+    tensionOptions.scratch = &scratch.tension;
     stats.tension = applyTension(field, view, pixels.classes, pixels.distance, depth,
                                  tensionOptions, &panel.bridged);
     stats.tensionMs = msSince(start);

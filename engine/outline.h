@@ -192,14 +192,15 @@ public:
 
 private:
   // Per-panel scratch reused between panels (its arrays keep their capacity): the body view cut
-  // to the panel's grid, the depth solver's input and tension's propagation workspace. The front
-  // and back panels have one each, as solveGarment solves them side by side.
+  // to the panel's grid, the depth solver's input and tension's propagation workspace and arrays.
+  // The front and back panels have one each, as solveGarment solves them side by side.
   struct PanelScratch {
     PanelScratch();
     ~PanelScratch();
     BodyView view;
     Image unknown;
     PropagateWorkspace workspace;
+    TensionScratch tension;
   };
   // A panel solved up to its propagation.
   struct PendingPanel {

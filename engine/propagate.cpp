@@ -63,15 +63,32 @@ struct Level {
   std::vector<int> first, last;
 
   size_t at(int i, int j) const { return size_t(i + 1) + size_t(pw) * size_t(j + 1); }
+  // Sizes the arrays for a width x height level, reusing their storage. cls, inverseWeight,
+  // weight and inDomain get only their padding (Outside, 0, 1, 0): their caller writes every
+  // pixel inside it (prepare or coarsen writes cls, computeWeights the other three), so clearing
+  // those too would be a wasted pass over cold memory. x, y and f are cleared whole.
   void allocate(int width, int height) {
     w = width;
     h = height;
     pw = w + 2;
     size_t n = size_t(pw) * size_t(h + 2);
-    cls.assign(n, kOutside);
-    inverseWeight.assign(n, 0.0f);
-    weight.assign(n, 1.0f);
-    inDomain.assign(n, 0.0f);
+    cls.resize(n);
+    inverseWeight.resize(n);
+    weight.resize(n);
+    inDomain.resize(n);
+    auto pad = [&](size_t begin, size_t end) {
+      std::fill(cls.begin() + long(begin), cls.begin() + long(end), kOutside);
+      std::fill(inverseWeight.begin() + long(begin), inverseWeight.begin() + long(end), 0.0f);
+      std::fill(weight.begin() + long(begin), weight.begin() + long(end), 1.0f);
+      std::fill(inDomain.begin() + long(begin), inDomain.begin() + long(end), 0.0f);
+    };
+    const size_t rowLength = size_t(pw);
+    pad(0, rowLength); // the row below the image
+    for (size_t row = 1; row <= size_t(h); ++row) {
+      pad(row * rowLength, row * rowLength + 1);                   // column -1
+      pad(row * rowLength + rowLength - 1, (row + 1) * rowLength); // column w
+    }
+    pad(n - rowLength, n); // the row above it
     x.assign(n, 0.0f);
     y.assign(n, 0.0f);
     f.assign(n, 0.0f);
@@ -93,31 +110,46 @@ inline void neighbourSums(const float* x, size_t p, size_t pw, float& edges, flo
   corners = (x[p - pw - 1] + x[p - pw + 1]) + (x[p + pw - 1] + x[p + pw + 1]);
 }
 
-// Fills inverseWeight from cls. A Free pixel with no in-domain neighbour cannot be
-// averaged; it becomes Fixed at its current value.
+// The weights of the pixels begin .. end - 1 of one row from the classes `c` (padded, pixel p's
+// row neighbours at p -+ 1, column neighbours at p -+ pw): inverseWeight and weight as
+// computeWeights states, written without branches so that the loop vectorises (the neighbour
+// counts are small integers: every float here is exact). Returns whether a Free pixel had no
+// in-domain neighbour (inverse weight 0), which the caller then makes Fixed.
+GS_AVX2_CLONE bool weightsRow(const uint8_t* __restrict c, float* __restrict inverseWeight,
+                              float* __restrict weight, size_t begin, size_t end, size_t pw) {
+  bool isolated = false;
+  for (size_t p = begin; p < end; ++p) {
+    const int edgeCount = int(c[p - 1] != kOutside) + int(c[p + 1] != kOutside) +
+                          int(c[p - pw] != kOutside) + int(c[p + pw] != kOutside);
+    const int cornerCount = int(c[p - pw - 1] != kOutside) + int(c[p - pw + 1] != kOutside) +
+                            int(c[p + pw - 1] != kOutside) + int(c[p + pw + 1] != kOutside);
+    const float edges = float(edgeCount), corners = float(cornerCount);
+    const float inv = shared::propagateInverseWeight(edges, corners);
+    const bool isFree = c[p] == kFree;
+    inverseWeight[p] = isFree ? inv : 0.0f;
+    weight[p] = isFree && inv != 0.0f ? shared::kPropagateEdgeWeight * edges +
+                                            shared::kPropagateCornerWeight * corners
+                                      : 1.0f;
+    isolated |= isFree && inv == 0.0f;
+  }
+  return isolated;
+}
+
+// Fills inverseWeight (1 / the sum of the in-domain neighbours' weights; 0 where not Free) and
+// weight (that sum where Free, else 1) from cls. A Free pixel with no in-domain neighbour cannot
+// be averaged; it becomes Fixed at its current value.
 void computeWeights(Level& level, ThreadTeam& team) {
   const size_t pw = size_t(level.pw);
   team.forEach(size_t(level.h), rowGrain(level.w), [&](size_t j) {
-    for (int i = 0; i < level.w; ++i) {
-      size_t p = level.at(i, int(j));
-      level.inverseWeight[p] = 0.0f;
-      level.weight[p] = 1.0f;
-      if (level.cls[p] != kFree)
-        continue;
-      const uint8_t* c = level.cls.data();
-      float edges = float((c[p - 1] != kOutside) + (c[p + 1] != kOutside) +
-                          (c[p - pw] != kOutside) + (c[p + pw] != kOutside));
-      float corners = float((c[p - pw - 1] != kOutside) + (c[p - pw + 1] != kOutside) +
-                            (c[p + pw - 1] != kOutside) + (c[p + pw + 1] != kOutside));
-      float inv = shared::propagateInverseWeight(edges, corners);
-      if (inv == 0.0f) {
+    const size_t begin = level.at(0, int(j)), end = begin + size_t(level.w);
+    if (!weightsRow(level.cls.data(), level.inverseWeight.data(), level.weight.data(), begin, end,
+                    pw))
+      return;
+    // Rare: a Free pixel alone. Becoming Fixed keeps it in the domain, so no neighbour's
+    // weights change.
+    for (size_t p = begin; p < end; ++p)
+      if (level.cls[p] == kFree && level.inverseWeight[p] == 0.0f)
         level.cls[p] = kFixed;
-        continue;
-      }
-      level.inverseWeight[p] = inv;
-      level.weight[p] =
-          shared::kPropagateEdgeWeight * edges + shared::kPropagateCornerWeight * corners;
-    }
   });
   // After the loop above: it may turn Free pixels Fixed, which are still in the domain. The
   // padding rows and columns are Outside and keep allocate()'s 0.
@@ -224,6 +256,8 @@ void coarsen(const Level& fine, Level& coarse, double finestCount, ThreadTeam& t
       } else if (freeCount) {
         coarse.cls[P] = kFree;
         coarse.x[P] = freeSum / float(freeCount);
+      } else {
+        coarse.cls[P] = kOutside; // allocate() wrote only the padding
       }
     }
   });
@@ -507,15 +541,16 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
   double sum = 0.0;
   size_t fixedCount = 0;
   float lo = INFINITY, hi = -INFINITY;
-  for (int j = 0; j < grid.height; ++j)
+  // Row by row: the classes checked and copied in passes that vectorise, then the few Fixed
+  // pixels' values summed in scan order. A row with a bad class is scanned pixel by pixel, so
+  // that the first bad pixel in scan order (bad class or non-finite Fixed value) is the one named.
+  auto scanRow = [&](int j) {
     for (int i = 0; i < grid.width; ++i) {
       size_t k = grid.index(i, j);
       uint8_t c = classes[k];
       if (c > kFree)
         throw InputError("propagate: pixel (" + std::to_string(i) + ", " + std::to_string(j) +
                          ") has class " + std::to_string(int(c)) + ", not 0, 1 or 2");
-      size_t p = level.at(i, j);
-      level.cls[p] = c;
       if (c == kFixed) {
         float v = values.values[k];
         if (!std::isfinite(v))
@@ -525,20 +560,36 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
         ++fixedCount;
         lo = std::min(lo, v);
         hi = std::max(hi, v);
-      } else if (c == kFree) {
-        ++freeCount;
       }
     }
+  };
+  for (int j = 0; j < grid.height; ++j) {
+    const uint8_t* c = classes.data() + grid.index(0, j);
+    uint8_t largest = 0, anyFixed = 0;
+    size_t rowFree = 0;
+    for (int i = 0; i < grid.width; ++i) {
+      largest = std::max(largest, c[i]);
+      anyFixed |= uint8_t(c[i] == kFixed);
+      rowFree += size_t(c[i] == kFree);
+    }
+    if (largest > kFree || anyFixed)
+      scanRow(j);
+    std::copy_n(c, grid.width, level.cls.data() + level.at(0, j));
+    freeCount += rowFree;
+  }
   // Values are solved relative to the contour mean: the float rounding of the fixed point, which
   // the O(n^2) condition number amplifies, then scales with the spread of the values rather than
   // with their magnitude. Free pixels start at 0, i.e. at the mean.
   const float mean = fixedCount ? float(sum / double(fixedCount)) : 0.0f;
   out.mean = mean;
   out.scale = fixedCount && hi > lo ? hi - lo : 1.0f;
-  for (int j = 0; j < grid.height; ++j)
+  for (int j = 0; j < grid.height; ++j) {
+    const uint8_t* c = classes.data() + grid.index(0, j);
+    const float* v = values.values.data() + grid.index(0, j);
+    float* x = level.x.data() + level.at(0, j);
     for (int i = 0; i < grid.width; ++i)
-      if (classes[grid.index(i, j)] == kFixed)
-        level.x[level.at(i, j)] = values.values[grid.index(i, j)] - mean;
+      x[i] = c[i] == kFixed ? v[i] - mean : x[i]; // Free and Outside keep allocate()'s 0
+  }
   stats.freePixels = freeCount;
 
   // Free pixels reachable from a Fixed one through Free pixels (8-neighbours, as the stencil);

@@ -397,6 +397,13 @@ __attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size
 
 Image solveDepth(const ScalarField& field, const BodyView& view, const Image& distance,
                  const SolveDepthOptions& options, SolveDepthStats* stats) {
+  Image z;
+  solveDepth(field, view, distance, options, z, stats);
+  return z;
+}
+
+void solveDepth(const ScalarField& field, const BodyView& view, const Image& distance,
+                const SolveDepthOptions& options, Image& z, SolveDepthStats* stats) {
   const PixelGrid& grid = distance.grid;
   if (grid.width != view.grid.width || grid.height != view.grid.height ||
       distance.values.size() != grid.pixelCount() ||
@@ -405,6 +412,8 @@ Image solveDepth(const ScalarField& field, const BodyView& view, const Image& di
                      std::to_string(grid.height) + " with " +
                      std::to_string(distance.values.size()) + " values, body view is " +
                      std::to_string(view.grid.width) + "x" + std::to_string(view.grid.height));
+  if (&z == &distance)
+    throw InputError("solve depth: the output image is the distance image");
   const GridSpec& spec = field.grid;
   if (field.values.size() != spec.sampleCount() || spec.sampleCount() == 0 || spec.dims.z < 2 ||
       !(spec.voxel > 0.0f))
@@ -441,7 +450,6 @@ Image solveDepth(const ScalarField& field, const BodyView& view, const Image& di
   job.maxSteps = options.maxSteps;
   job.pixel = grid.pixel;
 
-  Image z;
   z.grid = grid;
   z.values.assign(grid.pixelCount(), NAN);
   job.z = &z;
@@ -467,7 +475,6 @@ Image solveDepth(const ScalarField& field, const BodyView& view, const Image& di
     }
     stats->skipped = grid.pixelCount() - stats->solved - stats->closest;
   }
-  return z;
 }
 
 } // namespace gs

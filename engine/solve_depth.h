@@ -52,5 +52,10 @@ struct SolveDepthStats {
 // or has fewer than 2 samples along z.
 Image solveDepth(const ScalarField& field, const BodyView& view, const Image& distance,
                  const SolveDepthOptions& options = {}, SolveDepthStats* stats = nullptr);
+// The same into `z` (resized to the grid; its storage reused when large enough, as a caller that
+// solves again and again wants: fresh pages cost more than the walk on small windows). `z` must not
+// be `distance`.
+void solveDepth(const ScalarField& field, const BodyView& view, const Image& distance,
+                const SolveDepthOptions& options, Image& z, SolveDepthStats* stats = nullptr);
 
 } // namespace gs

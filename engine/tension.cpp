@@ -67,6 +67,46 @@ GS_AVX2_CLONE size_t commitRow(const ScalarField& field, const PixelGrid& grid,
   return undone;
 }
 
+// The window's per-pixel copies, one row of `count` pixels at a time from panel row pointers to
+// window row pointers, written as selects so that they vectorise (the panel-indexed loops they
+// replace cost more than the window's depth solve).
+// Step 3's classes and distances: a Free pixel becomes Fixed where bridged or on the window's
+// edge (rowEdge: the whole row is; the first and last column are set by the caller).
+GS_AVX2_CLONE void windowRowIn(const uint8_t* __restrict classes, const uint8_t* __restrict bridged,
+                               const float* __restrict distance, bool rowEdge,
+                               uint8_t* __restrict windowClasses, float* __restrict windowDistance,
+                               int count) {
+  for (int i = 0; i < count; ++i) {
+    const uint8_t c = classes[i];
+    windowClasses[i] = c == kFree && (bridged[i] || rowEdge) ? kFixed : c;
+    windowDistance[i] = distance[i];
+  }
+}
+
+// The pixels to re-solve: Free ones whose d moved by more than `threshold` get their new d,
+// the others NaN (the depth solver skips them).
+GS_AVX2_CLONE void windowRowUnknown(const uint8_t* __restrict windowClasses,
+                                    const float* __restrict windowDistance,
+                                    const float* __restrict distance, float threshold,
+                                    float* __restrict unknown, int count) {
+  for (int i = 0; i < count; ++i) {
+    const float d = windowDistance[i];
+    unknown[i] = windowClasses[i] == kFree && std::abs(d - distance[i]) > threshold ? d : NAN;
+  }
+}
+
+// Back to the panel: Free pixels take the window's d, and the re-solved ones its z.
+GS_AVX2_CLONE void windowRowOut(const uint8_t* __restrict windowClasses,
+                                const float* __restrict windowDistance,
+                                const float* __restrict unknown, const float* __restrict solved,
+                                float* __restrict distance, float* __restrict depth, int count) {
+  for (int i = 0; i < count; ++i) {
+    const bool isFree = windowClasses[i] == kFree;
+    distance[i] = isFree ? windowDistance[i] : distance[i];
+    depth[i] = isFree && std::isfinite(unknown[i]) ? solved[i] : depth[i];
+  }
+}
+
 } // namespace
 
 TensionWindow tensionWindow(const PixelGrid& grid, int bi0, int bi1, int bj0, int bj1,
@@ -97,6 +137,8 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
                      std::to_string(grid.width) + "x" + std::to_string(grid.height) + " grid");
   TensionStats stats;
   auto start = Clock::now();
+  TensionScratch ownScratch;
+  TensionScratch& scratch = options.scratch ? *options.scratch : ownScratch;
   // The stage runs a dozen short parallel loops (smoothing sweeps among them): one team for all.
   ThreadTeam team(options.threads);
   const int width = grid.width, height = grid.height;
@@ -202,21 +244,25 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     const int wi0 = box.i0, wi1 = box.i1, wj0 = box.j0, wj1 = box.j1;
     const PixelGrid& window = box.grid;
     const size_t windowCount = window.pixelCount();
-    std::vector<uint8_t> windowClasses(windowCount);
-    Image windowDistance{window, std::vector<float>(windowCount)};
-    for (int j = 0; j < window.height; ++j)
-      for (int i = 0; i < window.width; ++i) {
-        size_t from = grid.index(wi0 + i, wj0 + j), to = window.index(i, j);
-        uint8_t c = classes[from];
-        // The window's edge keeps the first propagation's distances, unless it is the image's.
-        bool edge = (i == 0 && wi0 > 0) || (j == 0 && wj0 > 0) ||
-                    (i == window.width - 1 && wi1 < width - 1) ||
-                    (j == window.height - 1 && wj1 < height - 1);
-        if (c == kFree && (bridged[from] || edge))
-          c = kFixed;
-        windowClasses[to] = c;
-        windowDistance.values[to] = distance.values[from];
-      }
+    // Every pixel of both is written below.
+    std::vector<uint8_t>& windowClasses = scratch.windowClasses;
+    windowClasses.resize(windowCount);
+    Image& windowDistance = scratch.windowDistance;
+    windowDistance.grid = window;
+    windowDistance.values.resize(windowCount);
+    // The window's edge keeps the first propagation's distances, unless it is the image's.
+    const bool leftEdge = wi0 > 0, rightEdge = wi1 < width - 1;
+    for (int j = 0; j < window.height; ++j) {
+      const size_t from = grid.index(wi0, wj0 + j), to = window.index(0, j);
+      const bool rowEdge = (j == 0 && wj0 > 0) || (j == window.height - 1 && wj1 < height - 1);
+      windowRowIn(classes.data() + from, bridged.data() + from, distance.values.data() + from,
+                  rowEdge, windowClasses.data() + to, windowDistance.values.data() + to,
+                  window.width);
+      for (int i : {0, window.width - 1})
+        if (((i == 0 && leftEdge) || (i == window.width - 1 && rightEdge)) &&
+            classes[from + size_t(i)] == kFree)
+          windowClasses[to + size_t(i)] = kFixed;
+    }
     PropagateOptions propagateOptions = options.propagate;
     propagateOptions.threads = options.threads;
     stats.windowPixels = windowCount;
@@ -227,36 +273,36 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     stats.propagateMs = msSince(start);
 
     start = Clock::now();
-    BodyView windowView;
+    BodyView& windowView = scratch.windowView; // mask and front: every pixel written below
     windowView.grid = window;
     windowView.mask.resize(windowCount);
     windowView.front.grid = window;
     windowView.front.values.resize(windowCount);
-    Image unknown{window, std::vector<float>(windowCount, NAN)};
+    Image& unknown = scratch.unknown; // every pixel written below
+    unknown.grid = window;
+    unknown.values.resize(windowCount);
     const float resolveThreshold = options.solveDepth.tolerance * field.grid.voxel;
-    for (int j = 0; j < window.height; ++j)
-      for (int i = 0; i < window.width; ++i) {
-        size_t from = grid.index(wi0 + i, wj0 + j), to = window.index(i, j);
-        windowView.mask[to] = view.mask[from];
-        windowView.front.values[to] = view.front.values[from];
-        // Only pixels whose d moved by more than the depth solver's tolerance are re-solved: a
-        // smaller change moves z by less than that tolerance (|dz / dd| ~ 1 off grazing rays).
-        if (windowClasses[to] == kFree &&
-            std::abs(windowDistance.values[to] - distance.values[from]) > resolveThreshold)
-          unknown.values[to] = windowDistance.values[to];
-      }
+    for (int j = 0; j < window.height; ++j) {
+      const size_t from = grid.index(wi0, wj0 + j), to = window.index(0, j);
+      std::copy_n(view.mask.data() + from, window.width, windowView.mask.data() + to);
+      std::copy_n(view.front.values.data() + from, window.width,
+                  windowView.front.values.data() + to);
+      // Only pixels whose d moved by more than the depth solver's tolerance are re-solved: a
+      // smaller change moves z by less than that tolerance (|dz / dd| ~ 1 off grazing rays).
+      windowRowUnknown(windowClasses.data() + to, windowDistance.values.data() + to,
+                       distance.values.data() + from, resolveThreshold, unknown.values.data() + to,
+                       window.width);
+    }
     SolveDepthOptions solveOptions = options.solveDepth;
     solveOptions.threads = options.threads;
-    Image solved = solveDepth(field, windowView, unknown, solveOptions);
-    for (int j = 0; j < window.height; ++j)
-      for (int i = 0; i < window.width; ++i) {
-        size_t from = grid.index(wi0 + i, wj0 + j), to = window.index(i, j);
-        if (windowClasses[to] != kFree)
-          continue;
-        distance.values[from] = windowDistance.values[to];
-        if (std::isfinite(unknown.values[to]))
-          depth.values[from] = solved.values[to];
-      }
+    Image& solved = scratch.solved;
+    solveDepth(field, windowView, unknown, solveOptions, solved);
+    for (int j = 0; j < window.height; ++j) {
+      const size_t from = grid.index(wi0, wj0 + j), to = window.index(0, j);
+      windowRowOut(windowClasses.data() + to, windowDistance.values.data() + to,
+                   unknown.values.data() + to, solved.values.data() + to,
+                   distance.values.data() + from, depth.values.data() + from, window.width);
+    }
     stats.solveMs = msSince(start);
   }
 
@@ -278,7 +324,8 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     };
     // Pixels within smoothingReach (Chebyshev) of a bridged one: separable dilation, rows (only
     // those of the bridged pixels have any) then columns.
-    std::vector<uint8_t> rowNear(size_t(boxWidth) * size_t(bj1 - bj0 + 1), 0);
+    std::vector<uint8_t>& rowNear = scratch.rowNear; // every byte written below
+    rowNear.resize(size_t(boxWidth) * size_t(bj1 - bj0 + 1));
     team.forEach(size_t(bj1 - bj0 + 1), 8, [&](size_t jj) {
       const size_t row = grid.index(0, bj0 + int(jj));
       uint8_t* out = rowNear.data() + jj * size_t(boxWidth);
@@ -300,9 +347,12 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     // distance weight of the move.
     const float inverseDistance =
         options.smoothingDistance > 0.0f ? 1.0f / options.smoothingDistance : 1e30f;
-    std::vector<float> a(padded, 0.0f), mask(padded, 0.0f), inverseWeight(padded, 0.0f),
-        moveWeight(padded, 0.0f);
-    std::vector<uint8_t> active(padded, 0);
+    std::vector<float>&a = scratch.a, &mask = scratch.mask, &inverseWeight = scratch.inverseWeight,
+    &moveWeight = scratch.moveWeight;
+    for (std::vector<float>* v : {&a, &mask, &inverseWeight, &moveWeight})
+      v->assign(padded, 0.0f);
+    std::vector<uint8_t>& active = scratch.active;
+    active.assign(padded, 0);
     team.forEach(size_t(boxHeight + 2), 8, [&](size_t row) {
       const int j = sj0 - 1 + int(row);
       if (j < 0 || j >= height)
@@ -341,7 +391,8 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     });
     // The sums run in the order of the original 3x3 scan (row below first, left to right), so the
     // result is the same to the bit.
-    std::vector<float> b(a);
+    std::vector<float>& b = scratch.b;
+    b = a;
     for (int iteration = 0; iteration < options.smoothingIterations; ++iteration) {
       team.forEach(size_t(boxHeight), 8, [&](size_t row) {
         const size_t pwz = size_t(pw);

@@ -48,6 +48,18 @@
 
 namespace gs {
 
+// Arrays applyTension fills and drops on every call (the window's problem and the smoothing box),
+// kept by a caller that regenerates again and again so that their storage is reused: a fresh
+// megabyte costs page faults and a clearing pass on every call. Holds no state that changes a
+// result. One call at a time per scratch.
+struct TensionScratch {
+  std::vector<uint8_t> windowClasses;
+  Image windowDistance, unknown, solved;
+  BodyView windowView;
+  std::vector<uint8_t> rowNear, active;
+  std::vector<float> a, b, mask, inverseWeight, moveWeight;
+};
+
 struct TensionOptions {
   float erosion = 0.5f;            // body runs shrink by erosion * d at each end (0: no erosion)
   float windowMargin = 0.05f;      // metres around the bridged pixels re-propagated (<= 0: all)
@@ -60,6 +72,9 @@ struct TensionOptions {
   // Scratch memory for the window's propagation (engine/propagate.h), kept by the caller between
   // calls; null: a fresh one per call. Either gives the same result.
   PropagateWorkspace* workspace = nullptr;
+  // The other per-call arrays (see TensionScratch), kept by the caller; null: fresh ones per call.
+  // Either gives the same result.
+  TensionScratch* scratch = nullptr;
 };
 
 struct TensionStats {
