@@ -117,22 +117,28 @@ inline void neighbourSums(const float* x, size_t p, size_t pw, float& edges, flo
 // in-domain neighbour (inverse weight 0), which the caller then makes Fixed.
 GS_AVX2_CLONE bool weightsRow(const uint8_t* __restrict c, float* __restrict inverseWeight,
                               float* __restrict weight, size_t begin, size_t end, size_t pw) {
-  bool isolated = false;
+  uint32_t isolated = 0;
   for (size_t p = begin; p < end; ++p) {
-    const int edgeCount = int(c[p - 1] != kOutside) + int(c[p + 1] != kOutside) +
-                          int(c[p - pw] != kOutside) + int(c[p + pw] != kOutside);
-    const int cornerCount = int(c[p - pw - 1] != kOutside) + int(c[p - pw + 1] != kOutside) +
-                            int(c[p + pw - 1] != kOutside) + int(c[p + pw + 1] != kOutside);
-    const float edges = float(edgeCount), corners = float(cornerCount);
-    const float inv = shared::propagateInverseWeight(edges, corners);
-    const bool isFree = c[p] == kFree;
-    inverseWeight[p] = isFree ? inv : 0.0f;
-    weight[p] = isFree && inv != 0.0f ? shared::kPropagateEdgeWeight * edges +
-                                            shared::kPropagateCornerWeight * corners
-                                      : 1.0f;
-    isolated |= isFree && inv == 0.0f;
+    const uint32_t edgeCount = uint32_t(c[p - 1] != kOutside) + uint32_t(c[p + 1] != kOutside) +
+                               uint32_t(c[p - pw] != kOutside) + uint32_t(c[p + pw] != kOutside);
+    const uint32_t cornerCount =
+        uint32_t(c[p - pw - 1] != kOutside) + uint32_t(c[p - pw + 1] != kOutside) +
+        uint32_t(c[p + pw - 1] != kOutside) + uint32_t(c[p + pw + 1] != kOutside);
+    // shared::propagateInverseWeight's operations (weight sum, then its reciprocal where it is
+    // positive, else 0), with the branch as bit masks: GCC keeps a float select or a guarded
+    // division as control flow (trapping math) and then does not vectorise.
+    const float sum = shared::kPropagateEdgeWeight * float(int(edgeCount)) +
+                      shared::kPropagateCornerWeight * float(int(cornerCount));
+    const uint32_t hasNeighbour = uint32_t(edgeCount + cornerCount != 0); // sum > 0
+    const float quotient = 1.0f / (sum + float(int(1 - hasNeighbour)));   // 1 / sum where > 0
+    const uint32_t isFree = uint32_t(c[p] == kFree);
+    const uint32_t mask = 0u - (isFree & hasNeighbour);
+    inverseWeight[p] = std::bit_cast<float>(std::bit_cast<uint32_t>(quotient) & mask);
+    weight[p] = std::bit_cast<float>((std::bit_cast<uint32_t>(sum) & mask) |
+                                     (std::bit_cast<uint32_t>(1.0f) & ~mask));
+    isolated |= isFree & (1u - hasNeighbour);
   }
-  return isolated;
+  return isolated != 0;
 }
 
 // Fills inverseWeight (1 / the sum of the in-domain neighbours' weights; 0 where not Free) and
