@@ -32,6 +32,7 @@
 #include <bit>
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "avx2_clone.h"
@@ -302,20 +303,24 @@ GS_AVX2_CLONE void restrictFullBlocks(const uint8_t* __restrict c0, const uint8_
                                       const double* __restrict r0, const double* __restrict r1,
                                       const uint8_t* __restrict C, float* __restrict X,
                                       float* __restrict F, int begin, int end) {
+  // The selects are integer masks and conversions (GCC keeps float selects and a guarded
+  // division as control flow, and then does not vectorise); the values are those of the general
+  // loop: the 0 / 1 weights and their count are exact, the division by a zero count is replaced
+  // by one by 1 whose result is then masked away.
   for (int I = begin; I < end; ++I) {
     const int i0 = 2 * I, i1 = 2 * I + 1;
-    const double m00 = c0[i0] == kFree ? 1.0 : 0.0;
-    const double m10 = c0[i1] == kFree ? 1.0 : 0.0;
-    const double m01 = c1[i0] == kFree ? 1.0 : 0.0;
-    const double m11 = c1[i1] == kFree ? 1.0 : 0.0;
+    const int32_t f00 = c0[i0] == kFree, f10 = c0[i1] == kFree;
+    const int32_t f01 = c1[i0] == kFree, f11 = c1[i1] == kFree;
     double sum = 0.0;
-    sum += m00 * r0[i0];
-    sum += m10 * r0[i1];
-    sum += m01 * r1[i0];
-    sum += m11 * r1[i1];
-    const double count = ((m00 + m10) + m01) + m11;
+    sum += double(f00) * r0[i0];
+    sum += double(f10) * r0[i1];
+    sum += double(f01) * r1[i0];
+    sum += double(f11) * r1[i1];
+    const int32_t count = ((f00 + f10) + f01) + f11;
+    const float value = float(4.0 * sum / double(count + int32_t(count == 0)));
+    const uint32_t keep = 0u - uint32_t((C[I] == kFree) & (count > 0));
     X[I] = 0.0f;
-    F[I] = C[I] == kFree && count > 0.0 ? float(4.0 * sum / count) : 0.0f;
+    F[I] = std::bit_cast<float>(std::bit_cast<uint32_t>(value) & keep);
   }
 }
 
@@ -406,21 +411,34 @@ GS_AVX2_CLONE float prolongRow(const Level& coarse, Level& fine, bool add, size_
     even[I] = interpolate(I, I - 1);
     odd[I] = interpolate(I, I + 1);
   }
-  float largest = 0.0f;
-  auto one = [&](int i, float value) {
-    bool isFree = fc[i] == kFree;
-    largest = isFree ? std::max(largest, std::abs(value)) : largest;
-    float updated = add ? fx[i] + value : value;
-    fx[i] = isFree ? updated : fx[i];
+  // The largest |value| over the Free pixels as the bits of a non-negative float (an integer max
+  // vectorises; a float one does not), NaN counted as 0 as std::max(largest, NaN) leaves it.
+  // Written once per value of `add` (kAdd), so that each loop is free of branches.
+  uint32_t largest = 0;
+  auto pass = [&](auto addTag) {
+    constexpr bool kAdd = decltype(addTag)::value;
+    // Selects as bit masks too: GCC keeps a float select as control flow and does not vectorise.
+    auto one = [&](int i, float value) {
+      const uint32_t isFree = 0u - uint32_t(fc[i] == kFree);
+      const uint32_t bits = std::bit_cast<uint32_t>(std::abs(value));
+      largest = std::max(largest, bits & isFree & (0u - uint32_t(bits <= 0x7f800000u)));
+      const float updated = kAdd ? fx[i] + value : value;
+      fx[i] = std::bit_cast<float>((std::bit_cast<uint32_t>(updated) & isFree) |
+                                   (std::bit_cast<uint32_t>(fx[i]) & ~isFree));
+    };
+    const int pairs = fine.w / 2;
+    for (int I = I0, pairEnd = std::min(pairs, last / 2 + 1); I < pairEnd; ++I) {
+      one(2 * I, even[I]);
+      one(2 * I + 1, odd[I]);
+    }
+    if ((fine.w & 1) && last == fine.w - 1)
+      one(fine.w - 1, even[pairs]); // the last coarse column, its left neighbour as I2
   };
-  const int pairs = fine.w / 2;
-  for (int I = I0, pairEnd = std::min(pairs, last / 2 + 1); I < pairEnd; ++I) {
-    one(2 * I, even[I]);
-    one(2 * I + 1, odd[I]);
-  }
-  if ((fine.w & 1) && last == fine.w - 1)
-    one(fine.w - 1, even[pairs]); // the last coarse column, its left neighbour as I2
-  return largest;
+  if (add)
+    pass(std::true_type{});
+  else
+    pass(std::false_type{});
+  return std::bit_cast<float>(largest);
 }
 
 // Bilinear interpolation of coarse values at the fine Free pixels, added to (add) or replacing
