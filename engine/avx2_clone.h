@@ -9,3 +9,19 @@
 #else
 #define GS_AVX2_CLONE
 #endif
+
+#include <bit>
+#include <cstdint>
+
+namespace gs {
+
+// keep ? a : b for floats, as bit masks. GCC (with its default trapping math) keeps a float
+// select, or an operation guarded by one, as control flow and then does not vectorise the loop;
+// this form it does. The result is a or b bit for bit.
+inline float selectBits(bool keep, float a, float b) {
+  const uint32_t mask = 0u - uint32_t(keep);
+  return std::bit_cast<float>((std::bit_cast<uint32_t>(a) & mask) |
+                              (std::bit_cast<uint32_t>(b) & ~mask));
+}
+
+} // namespace gs

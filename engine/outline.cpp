@@ -15,6 +15,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "avx2_clone.h"
 #include "error.h"
 #include "parallel.h"
 
@@ -297,19 +298,19 @@ Panel OutlineSolver::finishPanel(const ClosedOutline& outline, const InferredOut
   Image& unknown = scratch.unknown;
   unknown.grid = pixels.distance.grid;
   unknown.values.resize(count);
-  // Selects, not branches, in these per-pixel loops: they vectorise.
+  // Selects, not branches, in these per-pixel loops, as bit masks (avx2_clone.h): they vectorise.
   const uint8_t* classes = pixels.classes.data();
   const float* propagated = pixels.distance.values.data();
   float* unknownValues = unknown.values.data();
   for (size_t k = 0; k < count; ++k)
-    unknownValues[k] = classes[k] == uint8_t(PixelClass::Free) ? propagated[k] : NAN;
+    unknownValues[k] = selectBits(classes[k] == uint8_t(PixelClass::Free), propagated[k], NAN);
   SolveDepthOptions solveOptions = options.solveDepth;
   solveOptions.threads = options.threads;
   Image depth = solveDepth(field, view, unknown, solveOptions, &stats.solveDepth);
   const float* rimDepth = pixels.depth.values.data();
   float* solved = depth.values.data();
   for (size_t k = 0; k < count; ++k)
-    solved[k] = classes[k] == uint8_t(PixelClass::Fixed) ? rimDepth[k] : solved[k];
+    solved[k] = selectBits(classes[k] == uint8_t(PixelClass::Fixed), rimDepth[k], solved[k]);
   stats.solveMs = msSince(start);
 
   Panel panel;
@@ -486,11 +487,21 @@ void joinBackDepth(const Panel& front, Panel& panel) {
   const PixelGrid& b = front.grid;
   const bool sameGrid =
       a.width == b.width && a.height == b.height && a.origin == b.origin && a.pixel == b.pixel;
-  for (size_t k = 0; k < panel.depth.values.size(); ++k) {
-    float z = -panel.depth.values[k];
-    if (sameGrid && panel.inside[k] && front.inside[k])
-      z = std::min(z, front.depth.values[k]);
-    panel.depth.values[k] = z;
+  float* depth = panel.depth.values.data();
+  const size_t count = panel.depth.values.size();
+  if (!sameGrid) {
+    for (size_t k = 0; k < count; ++k)
+      depth[k] = -depth[k];
+    return;
+  }
+  // std::min(z, f) where both panels hold the pixel, as selects that vectorise (a NaN f keeps z,
+  // as std::min does).
+  const float* frontDepth = front.depth.values.data();
+  const uint8_t* inside = panel.inside.data();
+  const uint8_t* frontInside = front.inside.data();
+  for (size_t k = 0; k < count; ++k) {
+    const float z = -depth[k], f = frontDepth[k];
+    depth[k] = selectBits((inside[k] != 0) & (frontInside[k] != 0) & (f < z), f, z);
   }
 }
 

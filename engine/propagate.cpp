@@ -423,8 +423,7 @@ GS_AVX2_CLONE float prolongRow(const Level& coarse, Level& fine, bool add, size_
       const uint32_t bits = std::bit_cast<uint32_t>(std::abs(value));
       largest = std::max(largest, bits & isFree & (0u - uint32_t(bits <= 0x7f800000u)));
       const float updated = kAdd ? fx[i] + value : value;
-      fx[i] = std::bit_cast<float>((std::bit_cast<uint32_t>(updated) & isFree) |
-                                   (std::bit_cast<uint32_t>(fx[i]) & ~isFree));
+      fx[i] = selectBits(isFree != 0, updated, fx[i]);
     };
     const int pairs = fine.w / 2;
     for (int I = I0, pairEnd = std::min(pairs, last / 2 + 1); I < pairEnd; ++I) {
@@ -589,12 +588,11 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
   };
   for (int j = 0; j < grid.height; ++j) {
     const uint8_t* c = classes.data() + grid.index(0, j);
-    uint8_t largest = 0, anyFixed = 0;
-    size_t rowFree = 0;
+    uint32_t largest = 0, anyFixed = 0, rowFree = 0;
     for (int i = 0; i < grid.width; ++i) {
-      largest = std::max(largest, c[i]);
-      anyFixed |= uint8_t(c[i] == kFixed);
-      rowFree += size_t(c[i] == kFree);
+      largest = std::max(largest, uint32_t(c[i]));
+      anyFixed |= uint32_t(c[i] == kFixed);
+      rowFree += uint32_t(c[i] == kFree);
     }
     if (largest > kFree || anyFixed)
       scanRow(j);
@@ -612,7 +610,7 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
     const float* v = values.values.data() + grid.index(0, j);
     float* x = level.x.data() + level.at(0, j);
     for (int i = 0; i < grid.width; ++i)
-      x[i] = c[i] == kFixed ? v[i] - mean : x[i]; // Free and Outside keep allocate()'s 0
+      x[i] = selectBits(c[i] == kFixed, v[i] - mean, x[i]); // others keep allocate()'s 0
   }
   stats.freePixels = freeCount;
 
@@ -699,9 +697,10 @@ void writeBack(const Prepared& prepared, const std::vector<uint8_t>& classes, Im
   for (int j = 0; j < grid.height; ++j) {
     const size_t row = grid.index(0, j);
     const float* x = level.x.data() + level.at(0, j);
+    const uint8_t* c = classes.data() + row;
+    float* out = values.values.data() + row;
     for (int i = 0; i < grid.width; ++i)
-      if (classes[row + size_t(i)] == kFree)
-        values.values[row + size_t(i)] = x[i] + prepared.mean;
+      out[i] = selectBits(c[i] == kFree, x[i] + prepared.mean, out[i]);
   }
 }
 

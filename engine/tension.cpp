@@ -6,7 +6,6 @@
 #include "tension.h"
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -92,10 +91,8 @@ GS_AVX2_CLONE void windowRowUnknown(const uint8_t* __restrict windowClasses,
                                     float* __restrict unknown, int count) {
   for (int i = 0; i < count; ++i) {
     const float d = windowDistance[i];
-    const uint32_t keep =
-        0u - uint32_t((windowClasses[i] == kFree) & (std::abs(d - distance[i]) > threshold));
-    unknown[i] = std::bit_cast<float>((std::bit_cast<uint32_t>(d) & keep) |
-                                      (std::bit_cast<uint32_t>(float(NAN)) & ~keep));
+    unknown[i] =
+        selectBits((windowClasses[i] == kFree) & (std::abs(d - distance[i]) > threshold), d, NAN);
   }
 }
 
@@ -410,11 +407,7 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
           float edgeSum = ((x[q - pwz] + x[q - 1]) + x[q + 1]) + x[q + pwz];
           float cornerSum = ((x[q - pwz - 1] + x[q - pwz + 1]) + x[q + pwz - 1]) + x[q + pwz + 1];
           float smoothed = shared::propagateUpdate(x[q], edgeSum, cornerSum, inv[q], 0.0f, w[q]);
-          // act[q] ? smoothed : x[q], as a bit mask: GCC keeps a float select as control flow
-          // and does not vectorise.
-          const uint32_t keep = 0u - uint32_t(act[q]);
-          y[q] = std::bit_cast<float>((std::bit_cast<uint32_t>(smoothed) & keep) |
-                                      (std::bit_cast<uint32_t>(x[q]) & ~keep));
+          y[q] = selectBits(act[q] != 0, smoothed, x[q]); // vectorises (avx2_clone.h)
         }
       });
       std::swap(a, b);
