@@ -438,13 +438,9 @@ void solveDepth(const ScalarField& field, const BodyView& view, const Image& dis
     const size_t count = view.front.values.size();
     float top[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
     size_t k = 0;
-    // std::max(top, v) is (top < v ? v : top), written as a select of bits so that it
-    // vectorises (avx2_clone.h); a NaN v keeps top, as std::max does.
     for (; k + 4 <= count; k += 4)
-      for (size_t q = 0; q < 4; ++q) {
-        const float v = selectBits(mask[k + q] != 0, front[k + q], -INFINITY);
-        top[q] = selectBits(top[q] < v, v, top[q]);
-      }
+      for (size_t q = 0; q < 4; ++q)
+        top[q] = std::max(top[q], mask[k + q] ? front[k + q] : -INFINITY);
     for (; k < count; ++k)
       top[0] = std::max(top[0], mask[k] ? front[k] : -INFINITY);
     for (float t : top)

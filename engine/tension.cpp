@@ -6,6 +6,7 @@
 #include "tension.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -65,6 +66,20 @@ GS_AVX2_CLONE size_t commitRow(const ScalarField& field, const PixelGrid& grid,
     depth.values[idx] = smoothed;
   }
   return undone;
+}
+
+// Step 1 on the body run [s, e] of one row (its edges half a pixel past the end pixels): a pixel
+// stays (eroded 1) when its horizontal distance to the nearer edge exceeds erosion * d, d taken
+// as 0 off the garment or where not finite. Written with selects so that it vectorises; the
+// finiteness test |d| <= FLT_MAX is std::isfinite's.
+GS_AVX2_CLONE void erodeRun(const uint8_t* __restrict classes, const float* __restrict distance,
+                            float pixel, float erosion, int s, int e, uint8_t* __restrict eroded) {
+  for (int k = s; k <= e; ++k) {
+    const float reach = (float(std::min(k - s, e - k)) + 0.5f) * pixel;
+    const float d = distance[k];
+    const bool valid = (classes[k] != kOutside) & (std::abs(d) <= FLT_MAX);
+    eroded[k] = reach > erosion * selectBits(valid, d, 0.0f);
+  }
 }
 
 // The window's per-pixel copies, one row of `count` pixels at a time from panel row pointers to
@@ -163,14 +178,8 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
         int s = i;
         while (i < width && view.mask[row + size_t(i)])
           ++i;
-        int e = i - 1; // body run [s, e]; its edges half a pixel past the end pixels
-        for (int k = s; k <= e; ++k) {
-          float reach = (float(std::min(k - s, e - k)) + 0.5f) * pixel;
-          float d = distance.values[row + size_t(k)];
-          if (!(classes[row + size_t(k)] != kOutside && std::isfinite(d)))
-            d = 0.0f;
-          eroded[size_t(k)] = reach > options.erosion * d;
-        }
+        erodeRun(classes.data() + row, distance.values.data() + row, pixel, options.erosion, s,
+                 i - 1, eroded.data());
       }
       for (int i = 0; i < width;) {
         if (classes[row + size_t(i)] == kOutside) {
@@ -343,6 +352,19 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
         out[i - si0] |= uint8_t(lastBridged - i <= reach);
       }
     });
+    // Then per column, the running count of near rows (nearCount row r + 1: rows 0 .. r of
+    // rowNear), so that a pixel's test over the rows within reach is one difference.
+    const size_t bridgedRows = size_t(bj1 - bj0 + 1), bw = size_t(boxWidth);
+    std::vector<uint32_t>& nearCount = scratch.nearCount;
+    nearCount.resize((bridgedRows + 1) * bw);
+    std::fill_n(nearCount.begin(), bw, 0u);
+    for (size_t r = 0; r < bridgedRows; ++r) {
+      const uint32_t* below = nearCount.data() + r * bw;
+      uint32_t* out = nearCount.data() + (r + 1) * bw;
+      const uint8_t* near = rowNear.data() + r * bw;
+      for (size_t c = 0; c < bw; ++c)
+        out[c] = below[c] + near[c];
+    }
     // Per box pixel: the smoothed value (a, b ping-pong), 1 in the garment (mask), and for the
     // pixels smoothed (Free and near a bridge: active) the stencil's inverse weight and the
     // distance weight of the move.
@@ -374,9 +396,9 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
         size_t idx = grid.index(i, j), q = boxIndex(i, j);
         if (classes[idx] != kFree)
           continue;
-        uint8_t isNear = 0;
-        for (int r = r0; r <= r1 && !isNear; ++r)
-          isNear = rowNear[size_t(r) * size_t(boxWidth) + size_t(i - si0)];
+        const size_t column = size_t(i - si0);
+        const bool isNear = r0 <= r1 && nearCount[size_t(r1 + 1) * bw + column] !=
+                                            nearCount[size_t(r0) * bw + column];
         if (!isNear)
           continue;
         const float* m = mask.data();

@@ -57,6 +57,7 @@ struct TensionScratch {
   Image windowDistance, unknown, solved;
   BodyView windowView;
   std::vector<uint8_t> rowNear, active;
+  std::vector<uint32_t> nearCount;
   std::vector<float> a, b, mask, inverseWeight, moveWeight;
 };
 
