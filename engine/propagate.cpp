@@ -32,6 +32,7 @@
 #include <bit>
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "avx2_clone.h"
@@ -63,15 +64,32 @@ struct Level {
   std::vector<int> first, last;
 
   size_t at(int i, int j) const { return size_t(i + 1) + size_t(pw) * size_t(j + 1); }
+  // Sizes the arrays for a width x height level, reusing their storage. cls, inverseWeight,
+  // weight and inDomain get only their padding (Outside, 0, 1, 0): their caller writes every
+  // pixel inside it (prepare or coarsen writes cls, computeWeights the other three), so clearing
+  // those too would be a wasted pass over cold memory. x, y and f are cleared whole.
   void allocate(int width, int height) {
     w = width;
     h = height;
     pw = w + 2;
     size_t n = size_t(pw) * size_t(h + 2);
-    cls.assign(n, kOutside);
-    inverseWeight.assign(n, 0.0f);
-    weight.assign(n, 1.0f);
-    inDomain.assign(n, 0.0f);
+    cls.resize(n);
+    inverseWeight.resize(n);
+    weight.resize(n);
+    inDomain.resize(n);
+    auto pad = [&](size_t begin, size_t end) {
+      std::fill(cls.begin() + long(begin), cls.begin() + long(end), kOutside);
+      std::fill(inverseWeight.begin() + long(begin), inverseWeight.begin() + long(end), 0.0f);
+      std::fill(weight.begin() + long(begin), weight.begin() + long(end), 1.0f);
+      std::fill(inDomain.begin() + long(begin), inDomain.begin() + long(end), 0.0f);
+    };
+    const size_t rowLength = size_t(pw);
+    pad(0, rowLength); // the row below the image
+    for (size_t row = 1; row <= size_t(h); ++row) {
+      pad(row * rowLength, row * rowLength + 1);                   // column -1
+      pad(row * rowLength + rowLength - 1, (row + 1) * rowLength); // column w
+    }
+    pad(n - rowLength, n); // the row above it
     x.assign(n, 0.0f);
     y.assign(n, 0.0f);
     f.assign(n, 0.0f);
@@ -93,31 +111,52 @@ inline void neighbourSums(const float* x, size_t p, size_t pw, float& edges, flo
   corners = (x[p - pw - 1] + x[p - pw + 1]) + (x[p + pw - 1] + x[p + pw + 1]);
 }
 
-// Fills inverseWeight from cls. A Free pixel with no in-domain neighbour cannot be
-// averaged; it becomes Fixed at its current value.
+// The weights of the pixels begin .. end - 1 of one row from the classes `c` (padded, pixel p's
+// row neighbours at p -+ 1, column neighbours at p -+ pw): inverseWeight and weight as
+// computeWeights states, written without branches so that the loop vectorises (the neighbour
+// counts are small integers: every float here is exact). Returns whether a Free pixel had no
+// in-domain neighbour (inverse weight 0), which the caller then makes Fixed.
+GS_AVX2_CLONE bool weightsRow(const uint8_t* __restrict c, float* __restrict inverseWeight,
+                              float* __restrict weight, size_t begin, size_t end, size_t pw) {
+  uint32_t isolated = 0;
+  for (size_t p = begin; p < end; ++p) {
+    const uint32_t edgeCount = uint32_t(c[p - 1] != kOutside) + uint32_t(c[p + 1] != kOutside) +
+                               uint32_t(c[p - pw] != kOutside) + uint32_t(c[p + pw] != kOutside);
+    const uint32_t cornerCount =
+        uint32_t(c[p - pw - 1] != kOutside) + uint32_t(c[p - pw + 1] != kOutside) +
+        uint32_t(c[p + pw - 1] != kOutside) + uint32_t(c[p + pw + 1] != kOutside);
+    // shared::propagateInverseWeight's operations (weight sum, then its reciprocal where it is
+    // positive, else 0), with the branch as bit masks: GCC keeps a float select or a guarded
+    // division as control flow (trapping math) and then does not vectorise.
+    const float sum = shared::kPropagateEdgeWeight * float(int(edgeCount)) +
+                      shared::kPropagateCornerWeight * float(int(cornerCount));
+    const uint32_t hasNeighbour = uint32_t(edgeCount + cornerCount != 0); // sum > 0
+    const float quotient = 1.0f / (sum + float(int(1 - hasNeighbour)));   // 1 / sum where > 0
+    const uint32_t isFree = uint32_t(c[p] == kFree);
+    const uint32_t mask = 0u - (isFree & hasNeighbour);
+    inverseWeight[p] = std::bit_cast<float>(std::bit_cast<uint32_t>(quotient) & mask);
+    weight[p] = std::bit_cast<float>((std::bit_cast<uint32_t>(sum) & mask) |
+                                     (std::bit_cast<uint32_t>(1.0f) & ~mask));
+    isolated |= isFree & (1u - hasNeighbour);
+  }
+  return isolated != 0;
+}
+
+// Fills inverseWeight (1 / the sum of the in-domain neighbours' weights; 0 where not Free) and
+// weight (that sum where Free, else 1) from cls. A Free pixel with no in-domain neighbour cannot
+// be averaged; it becomes Fixed at its current value.
 void computeWeights(Level& level, ThreadTeam& team) {
   const size_t pw = size_t(level.pw);
   team.forEach(size_t(level.h), rowGrain(level.w), [&](size_t j) {
-    for (int i = 0; i < level.w; ++i) {
-      size_t p = level.at(i, int(j));
-      level.inverseWeight[p] = 0.0f;
-      level.weight[p] = 1.0f;
-      if (level.cls[p] != kFree)
-        continue;
-      const uint8_t* c = level.cls.data();
-      float edges = float((c[p - 1] != kOutside) + (c[p + 1] != kOutside) +
-                          (c[p - pw] != kOutside) + (c[p + pw] != kOutside));
-      float corners = float((c[p - pw - 1] != kOutside) + (c[p - pw + 1] != kOutside) +
-                            (c[p + pw - 1] != kOutside) + (c[p + pw + 1] != kOutside));
-      float inv = shared::propagateInverseWeight(edges, corners);
-      if (inv == 0.0f) {
+    const size_t begin = level.at(0, int(j)), end = begin + size_t(level.w);
+    if (!weightsRow(level.cls.data(), level.inverseWeight.data(), level.weight.data(), begin, end,
+                    pw))
+      return;
+    // Rare: a Free pixel alone. Becoming Fixed keeps it in the domain, so no neighbour's
+    // weights change.
+    for (size_t p = begin; p < end; ++p)
+      if (level.cls[p] == kFree && level.inverseWeight[p] == 0.0f)
         level.cls[p] = kFixed;
-        continue;
-      }
-      level.inverseWeight[p] = inv;
-      level.weight[p] =
-          shared::kPropagateEdgeWeight * edges + shared::kPropagateCornerWeight * corners;
-    }
   });
   // After the loop above: it may turn Free pixels Fixed, which are still in the domain. The
   // padding rows and columns are Outside and keep allocate()'s 0.
@@ -224,6 +263,8 @@ void coarsen(const Level& fine, Level& coarse, double finestCount, ThreadTeam& t
       } else if (freeCount) {
         coarse.cls[P] = kFree;
         coarse.x[P] = freeSum / float(freeCount);
+      } else {
+        coarse.cls[P] = kOutside; // allocate() wrote only the padding
       }
     }
   });
@@ -262,20 +303,24 @@ GS_AVX2_CLONE void restrictFullBlocks(const uint8_t* __restrict c0, const uint8_
                                       const double* __restrict r0, const double* __restrict r1,
                                       const uint8_t* __restrict C, float* __restrict X,
                                       float* __restrict F, int begin, int end) {
+  // The selects are integer masks and conversions (GCC keeps float selects and a guarded
+  // division as control flow, and then does not vectorise); the values are those of the general
+  // loop: the 0 / 1 weights and their count are exact, the division by a zero count is replaced
+  // by one by 1 whose result is then masked away.
   for (int I = begin; I < end; ++I) {
     const int i0 = 2 * I, i1 = 2 * I + 1;
-    const double m00 = c0[i0] == kFree ? 1.0 : 0.0;
-    const double m10 = c0[i1] == kFree ? 1.0 : 0.0;
-    const double m01 = c1[i0] == kFree ? 1.0 : 0.0;
-    const double m11 = c1[i1] == kFree ? 1.0 : 0.0;
+    const int32_t f00 = c0[i0] == kFree, f10 = c0[i1] == kFree;
+    const int32_t f01 = c1[i0] == kFree, f11 = c1[i1] == kFree;
     double sum = 0.0;
-    sum += m00 * r0[i0];
-    sum += m10 * r0[i1];
-    sum += m01 * r1[i0];
-    sum += m11 * r1[i1];
-    const double count = ((m00 + m10) + m01) + m11;
+    sum += double(f00) * r0[i0];
+    sum += double(f10) * r0[i1];
+    sum += double(f01) * r1[i0];
+    sum += double(f11) * r1[i1];
+    const int32_t count = ((f00 + f10) + f01) + f11;
+    const float value = float(4.0 * sum / double(count + int32_t(count == 0)));
+    const uint32_t keep = 0u - uint32_t((C[I] == kFree) & (count > 0));
     X[I] = 0.0f;
-    F[I] = C[I] == kFree && count > 0.0 ? float(4.0 * sum / count) : 0.0f;
+    F[I] = std::bit_cast<float>(std::bit_cast<uint32_t>(value) & keep);
   }
 }
 
@@ -366,21 +411,33 @@ GS_AVX2_CLONE float prolongRow(const Level& coarse, Level& fine, bool add, size_
     even[I] = interpolate(I, I - 1);
     odd[I] = interpolate(I, I + 1);
   }
-  float largest = 0.0f;
-  auto one = [&](int i, float value) {
-    bool isFree = fc[i] == kFree;
-    largest = isFree ? std::max(largest, std::abs(value)) : largest;
-    float updated = add ? fx[i] + value : value;
-    fx[i] = isFree ? updated : fx[i];
+  // The largest |value| over the Free pixels as the bits of a non-negative float (an integer max
+  // vectorises; a float one does not), NaN counted as 0 as std::max(largest, NaN) leaves it.
+  // Written once per value of `add` (kAdd), so that each loop is free of branches.
+  uint32_t largest = 0;
+  auto pass = [&](auto addTag) {
+    constexpr bool kAdd = decltype(addTag)::value;
+    // Selects as bit masks too: GCC keeps a float select as control flow and does not vectorise.
+    auto one = [&](int i, float value) {
+      const uint32_t isFree = 0u - uint32_t(fc[i] == kFree);
+      const uint32_t bits = std::bit_cast<uint32_t>(std::abs(value));
+      largest = std::max(largest, bits & isFree & (0u - uint32_t(bits <= 0x7f800000u)));
+      const float updated = kAdd ? fx[i] + value : value;
+      fx[i] = selectBits(isFree != 0, updated, fx[i]);
+    };
+    const int pairs = fine.w / 2;
+    for (int I = I0, pairEnd = std::min(pairs, last / 2 + 1); I < pairEnd; ++I) {
+      one(2 * I, even[I]);
+      one(2 * I + 1, odd[I]);
+    }
+    if ((fine.w & 1) && last == fine.w - 1)
+      one(fine.w - 1, even[pairs]); // the last coarse column, its left neighbour as I2
   };
-  const int pairs = fine.w / 2;
-  for (int I = I0, pairEnd = std::min(pairs, last / 2 + 1); I < pairEnd; ++I) {
-    one(2 * I, even[I]);
-    one(2 * I + 1, odd[I]);
-  }
-  if ((fine.w & 1) && last == fine.w - 1)
-    one(fine.w - 1, even[pairs]); // the last coarse column, its left neighbour as I2
-  return largest;
+  if (add)
+    pass(std::true_type{});
+  else
+    pass(std::false_type{});
+  return std::bit_cast<float>(largest);
 }
 
 // Bilinear interpolation of coarse values at the fine Free pixels, added to (add) or replacing
@@ -507,15 +564,16 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
   double sum = 0.0;
   size_t fixedCount = 0;
   float lo = INFINITY, hi = -INFINITY;
-  for (int j = 0; j < grid.height; ++j)
+  // Row by row: the classes checked and copied in passes that vectorise, then the few Fixed
+  // pixels' values summed in scan order. A row with a bad class is scanned pixel by pixel, so
+  // that the first bad pixel in scan order (bad class or non-finite Fixed value) is the one named.
+  auto scanRow = [&](int j) {
     for (int i = 0; i < grid.width; ++i) {
       size_t k = grid.index(i, j);
       uint8_t c = classes[k];
       if (c > kFree)
         throw InputError("propagate: pixel (" + std::to_string(i) + ", " + std::to_string(j) +
                          ") has class " + std::to_string(int(c)) + ", not 0, 1 or 2");
-      size_t p = level.at(i, j);
-      level.cls[p] = c;
       if (c == kFixed) {
         float v = values.values[k];
         if (!std::isfinite(v))
@@ -525,20 +583,35 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
         ++fixedCount;
         lo = std::min(lo, v);
         hi = std::max(hi, v);
-      } else if (c == kFree) {
-        ++freeCount;
       }
     }
+  };
+  for (int j = 0; j < grid.height; ++j) {
+    const uint8_t* c = classes.data() + grid.index(0, j);
+    uint32_t largest = 0, anyFixed = 0, rowFree = 0;
+    for (int i = 0; i < grid.width; ++i) {
+      largest = std::max(largest, uint32_t(c[i]));
+      anyFixed |= uint32_t(c[i] == kFixed);
+      rowFree += uint32_t(c[i] == kFree);
+    }
+    if (largest > kFree || anyFixed)
+      scanRow(j);
+    std::copy_n(c, grid.width, level.cls.data() + level.at(0, j));
+    freeCount += rowFree;
+  }
   // Values are solved relative to the contour mean: the float rounding of the fixed point, which
   // the O(n^2) condition number amplifies, then scales with the spread of the values rather than
   // with their magnitude. Free pixels start at 0, i.e. at the mean.
   const float mean = fixedCount ? float(sum / double(fixedCount)) : 0.0f;
   out.mean = mean;
   out.scale = fixedCount && hi > lo ? hi - lo : 1.0f;
-  for (int j = 0; j < grid.height; ++j)
+  for (int j = 0; j < grid.height; ++j) {
+    const uint8_t* c = classes.data() + grid.index(0, j);
+    const float* v = values.values.data() + grid.index(0, j);
+    float* x = level.x.data() + level.at(0, j);
     for (int i = 0; i < grid.width; ++i)
-      if (classes[grid.index(i, j)] == kFixed)
-        level.x[level.at(i, j)] = values.values[grid.index(i, j)] - mean;
+      x[i] = selectBits(c[i] == kFixed, v[i] - mean, x[i]); // others keep allocate()'s 0
+  }
   stats.freePixels = freeCount;
 
   // Free pixels reachable from a Fixed one through Free pixels (8-neighbours, as the stencil);
@@ -624,9 +697,10 @@ void writeBack(const Prepared& prepared, const std::vector<uint8_t>& classes, Im
   for (int j = 0; j < grid.height; ++j) {
     const size_t row = grid.index(0, j);
     const float* x = level.x.data() + level.at(0, j);
+    const uint8_t* c = classes.data() + row;
+    float* out = values.values.data() + row;
     for (int i = 0; i < grid.width; ++i)
-      if (classes[row + size_t(i)] == kFree)
-        values.values[row + size_t(i)] = x[i] + prepared.mean;
+      out[i] = selectBits(c[i] == kFree, x[i] + prepared.mean, out[i]);
   }
 }
 
