@@ -3,7 +3,8 @@
 // path and on the GPU path (compute/outline_gpu.h) side by side; and the check that the
 // accelerated propagation reaches plain Jacobi's converged solution. GPU rows give propagate and
 // depth as GPU timestamps (depth: the selection, the solve and the rim merge), the whole device
-// part apart from upload and readback ("gpu", "xfer"), and the wall time of the batch ("batch").
+// part apart from upload and readback ("gpu": propagation, depth and tension's stages; "xfer"),
+// and the wall time of the batches less the transfers ("batch"; tension's included).
 // A stage column is the sum of both panels' times for that stage; on the CPU path the front
 // panel's depth and tension run beside the back panel's solve (OutlineSolver::solveGarment), so
 // those columns add up to more than the wall time they take ("regen ms" is the wall time).
@@ -90,7 +91,7 @@ JacobiCheck checkAgainstJacobi(const Panel& panel, bool runJacobi) {
   return check;
 }
 
-// Writes the CPU result of one case, every array that a faster implementation must reproduce bit
+// Writes the result of one case, every array that a faster implementation must reproduce bit
 // for bit (the welded mesh, its normals, the export mesh, and both panels' depth and distance
 // images), as raw little-endian arrays each preceded by its byte count, so that builds can be
 // compared with cmp. Returns the FNV-1a hash of the bytes written (printed, for a quick look).
@@ -138,14 +139,14 @@ int runOutlineBench(const std::vector<std::string>& args) {
       "and, at sizes of at least --jacobi-finest-mm, against plain Jacobi run to convergence\n"
       "(it needs ~8e4 sweeps at 2 mm, ~3e5 at 1 mm: minutes on 2 cores, ~1e6 at 0.5 mm). Goal:\n"
       "within 1e-3 of the largest distance in at most 100 sweep equivalents. --dump DIR writes\n"
-      "each CPU case's result (mesh, normals, export mesh, panel images) to DIR/NAME_MM.bin,\n"
-      "for bit-for-bit comparison between builds.",
+      "each case's result (mesh, normals, export mesh, panel images) to DIR/NAME_MM.bin (CPU)\n"
+      "and DIR/NAME_MM_gpu.bin (GPU), for bit-for-bit comparison between builds.",
       {{"--examples", "NAME,...", "examples/NAME.json to run (default: all eight)"},
        {"--pixels-mm", "MM,...", "pixel sizes, 0.2 to 50 mm (default 4,2,1,0.5)"},
        {"--no-jacobi", "", "skip the plain Jacobi check"},
        {"--jacobi-finest-mm", "MM",
         "plain Jacobi only at pixel sizes of at least this (default 2)"},
-       {"--dump", "DIR", "write each CPU result to DIR for comparison between builds"}},
+       {"--dump", "DIR", "write each result to DIR for comparison between builds"}},
       5, "");
   cli::Args given(spec, args);
   if (given.helpRequested()) {
@@ -234,9 +235,12 @@ int runOutlineBench(const std::vector<std::string>& args) {
           if (onGpu) {
             const gpu::OutlineGpuPanelTimings& f = gpuSolver->frontTimings();
             const gpu::OutlineGpuPanelTimings& b = gpuSolver->backTimings();
-            onDevice.push_back(f.gpuMs() + b.gpuMs());
-            xfer.push_back(f.uploadMs + f.readbackMs + b.uploadMs + b.readbackMs);
-            batch.push_back(f.submitMs + b.submitMs);
+            // Tension's batches count too: its wall time is the tension column.
+            onDevice.push_back(f.gpuMs() + f.tensionGpuMs() + b.gpuMs() + b.tensionGpuMs());
+            xfer.push_back(f.uploadMs + f.readbackMs + f.tension.transferMs + b.uploadMs +
+                           b.readbackMs + b.tension.transferMs);
+            batch.push_back(f.submitMs + f.tension.wallMs - f.tension.transferMs + b.submitMs +
+                            b.tension.wallMs - b.tension.transferMs);
           }
         }
         auto gpuFigure = [&](const std::vector<double>& v) {
@@ -271,8 +275,9 @@ int runOutlineBench(const std::vector<std::string>& args) {
         report.json.push_back(row);
         std::printf("  %s %.1f mm %s: %.1f ms\n", name.c_str(), pixel * 1000.0f, path,
                     median(total));
-        if (!onGpu && !dumpDir.empty()) {
-          std::string file = dumpDir + "/" + name + "_" + fixed(pixel * 1000.0, 1) + ".bin";
+        if (!dumpDir.empty()) {
+          std::string file = dumpDir + "/" + name + "_" + fixed(pixel * 1000.0, 1) +
+                             (onGpu ? "_gpu" : "") + ".bin";
           std::printf("  result written to %s (hash %016llx)\n", file.c_str(),
                       static_cast<unsigned long long>(dumpGarment(garment, file)));
         }

@@ -46,9 +46,17 @@ struct OutlineGpuPanelTimings {
   double submitMs = 0.0;         // wall time of the batch (record, submit, wait)
   double readbackMs = 0.0;       // propagated d, depth, counters
   TensionGpuTimings tension;     // of the panel's tension on the GPU (empty otherwise)
+  // GPU time of `stages` (propagation and depth; tension's stages are not in it).
   double gpuMs() const {
     double sum = 0.0;
     for (const StageTime& s : stages)
+      sum += s.ms;
+    return sum;
+  }
+  // GPU time of tension's stages (0 when tension did not run on the GPU).
+  double tensionGpuMs() const {
+    double sum = 0.0;
+    for (const StageTime& s : tension.stages)
       sum += s.ms;
     return sum;
   }
