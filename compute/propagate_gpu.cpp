@@ -27,13 +27,6 @@
 // price: a hierarchy of more than maxTexelBufferElements / 2 padded pixels (2^26 on lavapipe and
 // common GPUs) is refused by createTexelBuffer.
 //
-// Blocks: the smoothing sweep works on blocks of kPropagateSmoothCols x kPropagateSmoothRows
-// pixels, and prepare() flags, per block of every level, whether any of its pixels is averaged
-// (inverse weight > 0). A block without one is copied to the other value copy instead of having
-// its window loaded and its update computed: the update adds 0 * (...) to each pixel there, so
-// the copy is the same value (up to the sign of a zero) and the same zero change. A third of a
-// skirt panel's fine blocks at 1 mm lie outside the outline.
-//
 // The residual is computed in float from neighbour differences (gs_shared.h propagateResidual):
 // the CPU's double residual exists because the mean form cancels; the difference form does not,
 // so single precision suffices.
@@ -142,7 +135,7 @@ PropagateGpuSolver::PropagateGpuSolver(Context& ctx) : ctx_(ctx) {
   member = Program(ctx, desc(name, Spv, sizeof(Spv), bindings))
   GS_PROGRAM(import_, "propagate_import", kPropagateImportSpv, 3);
   GS_PROGRAM(export_, "propagate_export", kPropagateExportSpv, 5);
-  GS_PROGRAM(smooth_, "propagate_smooth", kPropagateSmoothSpv, 6);
+  GS_PROGRAM(smooth_, "propagate_smooth", kPropagateSmoothSpv, 5);
   GS_PROGRAM(restrict_, "propagate_restrict", kPropagateRestrictSpv, 7);
   GS_PROGRAM(prolong_, "propagate_prolong", kPropagateProlongSpv, 3);
   GS_PROGRAM(coarsen_, "propagate_coarsen", kPropagateCoarsenSpv, 2);
@@ -254,24 +247,6 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
     std::copy(host[l].inverseWeight.begin(), host[l].inverseWeight.end(),
               inverseWeight.begin() + levels_[l].base);
   }
-  // The smoothing sweep copies a block without an averaged pixel instead of loading its window
-  // (propagate_smooth.comp): a third of the fine blocks of a skirt panel lie outside the outline.
-  std::vector<uint32_t> blockFlags;
-  for (size_t l = 0; l < host.size(); ++l) {
-    const HostLevel& h = host[l];
-    Level& v = levels_[l];
-    const int cols = int(kPropagateSmoothCols), rows = int(kPropagateSmoothRows);
-    v.blockBase = uint32_t(blockFlags.size());
-    v.blocksPerRow = uint32_t((h.w + cols - 1) / cols);
-    for (int bj = 0; bj < h.h; bj += rows)
-      for (int bi = 0; bi < h.w; bi += cols) {
-        uint32_t averaged = 0u;
-        for (int j = bj; j < std::min(h.h, bj + rows); ++j)
-          for (int i = bi; i < std::min(h.w, bi + cols); ++i)
-            averaged |= h.inverseWeight[h.at(i, j)] > 0.0f ? 1u : 0u;
-        blockFlags.push_back(averaged);
-      }
-  }
   // The smoothing, restriction and prolongation read these (and write the values and rhs) as
   // texels: propagate_smooth.comp says why.
   cls_ = ctx_.createTexelBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate classes",
@@ -282,10 +257,6 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
                                 VK_FORMAT_R32_SFLOAT);
   values_ = ctx_.createTexelBuffer(8 * uint64_t(total_), MemoryKind::DeviceLocal,
                                    "propagate values", VK_FORMAT_R32_SFLOAT);
-  blockFlags_ =
-      ctx_.createTexelBuffer(4 * uint64_t(std::max<size_t>(blockFlags.size(), 1)),
-                             MemoryKind::DeviceLocal, "propagate block flags", VK_FORMAT_R32_UINT);
-  ctx_.upload(blockFlags_, blockFlags.data(), 4 * blockFlags.size());
   ctx_.upload(cls_, cls.data(), cls_.size());
   ctx_.upload(inverseWeight_, inverseWeight.data(), inverseWeight_.size());
   classes_ = classes;
@@ -341,14 +312,12 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     return glm::uvec3(uint32_t(levels_[size_t(l)].w), uint32_t(levels_[size_t(l)].h), 1);
   };
   const Bindings smoothBindings = {{values_}, {inverseWeight_}, {rhs_}, {stats_}};
-  const Bindings sweepBindings = {{values_}, {inverseWeight_}, {rhs_},
-                                  {stats_},  {values_},        {blockFlags_}};
+  const Bindings sweepBindings = {{values_}, {inverseWeight_}, {rhs_}, {stats_}, {values_}};
 
   auto smooth = [&](int l, int count, uint32_t firstSlot) {
     for (int s = 0; s < count; ++s) {
       PropagatePush push{};
       push.level = levelVec(l);
-      push.coarse = glm::uvec4(levels_[size_t(l)].blockBase, levels_[size_t(l)].blocksPerRow, 0, 0);
       push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), copyOffset(l, 1 - cur[size_t(l)]),
                                l > 0 ? 1u : 0u,
                                firstSlot == kPropagateNoSlot ? firstSlot : firstSlot + uint32_t(s));

@@ -70,9 +70,8 @@ public:
 private:
   struct Level {
     int w = 0, h = 0, pw = 0;
-    uint32_t base = 0;                        // offset of the padded level in the per-pixel arrays
-    uint32_t blockBase = 0, blocksPerRow = 0; // its smoothing blocks' flags (blockFlags_)
-    double cost = 1.0;                        // pixels over the finest level's
+    uint32_t base = 0; // offset of the padded level in the per-pixel arrays
+    double cost = 1.0; // pixels over the finest level's
   };
   uint32_t copyOffset(int level, int copy) const;
   // The schedule of a solve (checks the options, sizes the stats buffer): returns the V-cycles
@@ -91,10 +90,6 @@ private:
   uint32_t total_ = 0; // padded pixels over all levels
   size_t freePixels_ = 0, unconnected_ = 0;
   Buffer cls_, inverseWeight_, rhs_, values_, stats_, image_;
-  // Per smoothing block (kPropagateSmoothCols x kPropagateSmoothRows pixels) of every level, one
-  // uint: 1 when a pixel of the block is averaged (inverse weight > 0), 0 when the sweep only
-  // copies it.
-  Buffer blockFlags_;
   // Of the last record(): its schedule, to turn the GPU counters into PropagateStats.
   int recordedCycles_ = 0, slotsPerCycle_ = 0, preSmooth_ = 0, postSmooth_ = 0;
   bool singleLevel_ = false, nothingToSolve_ = false;

@@ -31,8 +31,7 @@ GS_CONST(uint, kPropagateSmoothRows, 4u);
 
 GS_PUSH_BLOCK(PropagatePush) {
   uvec4 level;  // (w, h, pw, base) of the level written; check: (first slot, slot count, 0, 0)
-  uvec4 coarse; // (w, h, pw, base) of the next coarser level; export: x = values per copy;
-                // smooth: x = the level's first block flag, y = its blocks per row
+  uvec4 coarse; // (w, h, pw, base) of the next coarser level; export: x = values per copy
   uvec4 select; // x = values offset read, y = values offset written, z = coarse values offset
                 // (smooth: 1 when the level has a right-hand side, 0 on level 0, whose rhs is 0),
                 // w = stats slot for the largest change (kPropagateNoSlot: none);

@@ -1,8 +1,7 @@
 // One smoothing sweep of a level: dst = damped 3x3 weighted mean of src (gs_shared.h
 // propagateUpdate) for Free pixels, a copy elsewhere; the largest change into a stats slot.
 // Bindings: 0 = values (written, R32F storage texel buffer), 1 = inverseWeight, 2 = rhs, 3 = stats,
-// 4 = values (read); 1, 2 and 4 are R32F uniform texel buffers; 5 = block flags (R32UI texels, one
-// per block, 0 = no pixel averaged: the block is copied). Dispatch: threads (ceil(w / kPropagateSmoothCols),
+// 4 = values (read); 1, 2 and 4 are R32F uniform texel buffers. Dispatch: threads (ceil(w / kPropagateSmoothCols),
 // ceil(h / kPropagateSmoothRows)): each invocation sweeps a block of kPropagateSmoothCols x
 // kPropagateSmoothRows pixels, loading the (cols + 2) x (rows + 2) window once. On lavapipe a
 // storage-buffer load or store at a per-invocation address is a loop over the lanes while a texel
@@ -24,7 +23,6 @@ layout(std430, binding = 3) buffer Stats {
   uint stats[];
 };
 layout(binding = 4) uniform textureBuffer source;
-layout(binding = 5) uniform utextureBuffer blockFlags; // at pc.coarse.x + block (x + pc.coarse.y * y)
 
 const uint kCols = kPropagateSmoothCols, kRows = kPropagateSmoothRows;
 
@@ -35,23 +33,6 @@ void main() {
     return;
   uint w = pc.level.x, h = pc.level.y, pw = pc.level.z;
   const bool withRhs = pc.select.z != 0u;
-  if (texelFetch(blockFlags, int(pc.coarse.x + id.x + pc.coarse.y * id.y)).x == 0u) {
-    // No pixel of the block has a positive inverse weight: the update below would add
-    // 0 * (mean + rhs - centre) to each, so each keeps its value (up to the sign of a zero), and
-    // the change is 0.
-    [[unroll]] for (uint r = 0u; r < kRows; ++r) {
-      if (j0 + r >= h)
-        break;
-      uint from = pc.select.x + pw * (j0 + r + 1u) + i0 + 1u;
-      uint to = pc.select.y + pw * (j0 + r + 1u) + i0 + 1u;
-      [[unroll]] for (uint t = 0u; t < kCols; ++t) {
-        if (i0 + t >= w)
-          break;
-        imageStore(destination, int(to + t), texelFetch(source, int(from + t)));
-      }
-    }
-    return;
-  }
   // Window (c, r) is padded column i0 + c and padded row j0 + r of the source copy (image column
   // i0 + c - 1, row j0 + r - 1); columns and rows past the right and top padding are clamped onto
   // it (never used).
