@@ -636,7 +636,7 @@ void Session::edited(std::string status, bool document) {
       view.classes.clear();
       if (!closed) {
         // Nothing to build: an open outline has no garment, now, whatever is still running.
-        view.garment.reset();
+        recycle(view.garment);
         view.display.reset();
         view.meshPending = false;
         view.builtContent = layer.content;
@@ -964,7 +964,7 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
   }
   for (; nextRun < job.profiles.size(); ++nextRun)
     buildProfile(job.profiles[nextRun]);
-  result.outlines.resize(used);
+  result.outlineCount = used;
   // Profile layers deleted free their meshes and runs' grounds.
   std::erase_if(builtProfiles_, [&](const auto& entry) {
     return std::find(job.profileLayers.begin(), job.profileLayers.end(), entry.first) ==
@@ -975,7 +975,7 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
            job.profileLayers.end();
   });
   if (deferred) {
-    deferred->outlines.resize(usedDeferred);
+    deferred->outlineCount = usedDeferred;
     deferred->edit = job.edit;
     deferred->started = start;
     deferred->profileCount = 0;
@@ -994,7 +994,8 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
 }
 
 void Session::meshDeferred(const OutlineGarmentOptions& options, Result& deferred) {
-  for (OutlineResult& m : deferred.outlines) {
+  for (size_t k = 0; k < deferred.outlineCount; ++k) {
+    OutlineResult& m = deferred.outlines[k];
     try {
       OutlinePanelSolver panels = m.gpu ? panelSolverOf(*m.gpu, m.gpu->garmentScratch())
                                         : panelSolverOf(*m.cpu, *m.cpu->garmentScratch());
@@ -1009,7 +1010,8 @@ void Session::meshDeferred(const OutlineGarmentOptions& options, Result& deferre
 
 void Session::publish(Result& result) {
   bool any = false, meshes = false;
-  for (OutlineResult& r : result.outlines) {
+  for (size_t k = 0; k < result.outlineCount; ++k) {
+    OutlineResult& r = result.outlines[k];
     auto found = std::find_if(doc_.layers.begin(), doc_.layers.end(),
                               [&](const Layer& l) { return l.id == r.layer; });
     if (found == doc_.layers.end())
@@ -1180,6 +1182,23 @@ void Session::framePresented() {
   presented_.notify_all();
 }
 
+void Session::recycle(std::optional<OutlineGarment>& garment) {
+  if (!garment)
+    return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (spare_.empty())
+      spare_.push_back(std::make_unique<Result>());
+    // Into the entry the worker's next outline layer solves into, unless it holds more already.
+    std::vector<OutlineResult>& entries = spare_.back()->outlines;
+    if (entries.empty())
+      entries.emplace_back();
+    if (entries[0].garment.mesh.positions.capacity() < garment->mesh.positions.capacity())
+      std::swap(entries[0].garment, *garment);
+  }
+  garment.reset();
+}
+
 std::unique_ptr<Session::Result> Session::takeSpare() {
   if (spare_.empty())
     return std::make_unique<Result>();
@@ -1213,7 +1232,7 @@ void Session::workerLoop() {
       deferred = takeSpare();
     }
     regenerate(job, *result, deferred.get());
-    if (deferred->outlines.empty()) {
+    if (deferred->outlineCount == 0) {
       post(std::move(result));
       std::lock_guard<std::mutex> lock(mutex_);
       spare_.push_back(std::move(deferred));

@@ -364,10 +364,11 @@ private:
   };
   struct Result {
     uint64_t edit = 0;
-    Clock::time_point started; // the job's start
-    double ms = 0.0;           // from started to this result's end
-    double groundMs = 0.0;     // of ms: building grounds for layers over garments
-    std::vector<OutlineResult> outlines;
+    Clock::time_point started;           // the job's start
+    double ms = 0.0;                     // from started to this result's end
+    double groundMs = 0.0;               // of ms: building grounds for layers over garments
+    std::vector<OutlineResult> outlines; // entries past `outlineCount` unused (kept storage)
+    size_t outlineCount = 0;
     struct ProfileResult {
       ProfileKey key;
       bool ok = false;
@@ -419,7 +420,10 @@ private:
   void regenerate(Job& job, Result& result, Result* deferred);
   void meshDeferred(const OutlineGarmentOptions& options, Result& deferred);
   void publish(Result& result);
-  std::unique_ptr<Result> takeSpare();       // under mutex_
+  std::unique_ptr<Result> takeSpare(); // under mutex_
+  // Drops a layer's garment, its arrays handed to the worker for the next regeneration (a garment
+  // faulted in afresh costs more than its meshing on these VMs).
+  void recycle(std::optional<OutlineGarment>& garment);
   void post(std::unique_ptr<Result> result); // to poll(), in order
   void finishIfIdle();
   void workerLoop();
