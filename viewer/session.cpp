@@ -462,6 +462,18 @@ void Session::syncViews() {
   views_ = std::move(kept);
 }
 
+namespace {
+
+// A key entry for the pixel outline garments are built at: layer id 0 (never a layer's), the
+// pixel's bits.
+std::pair<uint64_t, uint64_t> pixelEntry(float pixel) {
+  uint32_t bits = 0;
+  std::memcpy(&bits, &pixel, sizeof bits);
+  return {0, bits};
+}
+
+} // namespace
+
 bool Session::shapes(const Layer& layer) const {
   return layer.kind == LayerKind::Outline &&
          views_.at(layer.id).outline.closedOutline().has_value();
@@ -525,10 +537,7 @@ Session::ProfileKey Session::runKey(size_t begin, size_t end) const {
   key.insert(key.end(), beneath.begin(), beneath.end());
   for (size_t i = 0; i < begin; ++i)
     if (shapes(doc_.layers[i])) {
-      uint32_t bits = 0;
-      float p = pixel();
-      std::memcpy(&bits, &p, sizeof bits);
-      key.emplace_back(0, bits);
+      key.push_back(pixelEntry(pixel()));
       break;
     }
   return key;
@@ -538,10 +547,7 @@ Session::BeneathKey Session::beneathKey(size_t index) const {
   BeneathKey key;
   for (size_t i = 0; i < index; ++i) {
     const Layer& layer = doc_.layers[i];
-    bool shapes = layer.kind == LayerKind::Profile
-                      ? !layer.empty()
-                      : views_.at(layer.id).outline.closedOutline().has_value();
-    if (shapes)
+    if (layer.kind == LayerKind::Profile ? !layer.empty() : shapes(layer))
       key.emplace_back(layer.id, layer.content);
   }
   return key;
@@ -798,9 +804,7 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
       // them alone, so that the run's own strokes reuse it.
       Beneath over = garmentsBeneath(task.over);
       BeneathKey groundKey = over.found;
-      uint32_t pixelBits = 0;
-      std::memcpy(&pixelBits, &pixel, sizeof pixelBits);
-      groundKey.emplace_back(0, pixelBits);
+      groundKey.push_back(pixelEntry(pixel));
       if (over.meshes.empty()) {
         built.ground.reset();
       } else if (!built.ground || built.groundKey != groundKey) {
