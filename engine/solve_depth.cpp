@@ -262,132 +262,184 @@ GS_AVX2_CLONE void solveRow(const RowJob& job, int j, size_t& solvedCount, size_
 }
 
 #if GS_SOLVE_DEPTH_AVX2
-// Rays walked side by side by solveRowAvx2: one AVX2 register of them.
+// The AVX2 row kernel: the rays of 8 neighbouring pixels of a row set up, walked and finished in
+// lockstep in one register each. Neighbouring rays share node columns and take about as many
+// steps, so lockstep wastes little, and every ray's set-up, first sample and root are computed 8
+// at a time instead of one by one (which had cost four times the walk itself). Per lane these
+// are Column's, topLayer's, RayWalk::start's, advance's and rootBelow's IEEE operations in the
+// same order (AVX2 without FMA: nothing is contracted; min and max take their operands in the
+// order that gives std::min / glm::min's result for -0 and NaN too), so the results are
+// solveRow's bit for bit. The rare endings that scan layers (a walk cut short, a root below a
+// failed skip bound) are finished by RayWalk's own scalar code. Needs fewer than 2^31 field
+// samples (32-bit gather offsets).
 constexpr int kVectorLanes = 8;
 
-// Eight lanes of 32-bit integers from 32-byte aligned memory.
-__attribute__((target("avx2"))) inline __m256i loadLanes(const int32_t* p) {
-  return _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
+// (y < x) ? y : x, as glm::min(x, y) and std::min(x, y); (x < y) ? y : x, as glm::max(x, y) and
+// std::max(x, y). MINPS / MAXPS return their second operand unless the first wins strictly.
+__attribute__((target("avx2"))) inline __m256 minOf(__m256 x, __m256 y) {
+  return _mm256_min_ps(y, x);
+}
+__attribute__((target("avx2"))) inline __m256 maxOf(__m256 x, __m256 y) {
+  return _mm256_max_ps(y, x);
 }
 
-// One register of rays walked side by side by solveRowAvx2. Each lane's walk is its RayWalk
-// (column, d, top) and, while it walks, its layer k, gap gk and step count in the arrays the
-// vector step works on (RayWalk's own k, gk and step are brought up to date when the ray ends).
-// A free lane (active 0) keeps its last values, which index valid samples.
-struct VectorLanes {
-  std::optional<RayWalk> walks[kVectorLanes];
-  size_t pixel[kVectorLanes] = {};
-  alignas(32) int32_t layer[kVectorLanes] = {}, steps[kVectorLanes] = {};
-  alignas(32) int32_t active[kVectorLanes] = {}, corner[4][kVectorLanes] = {};
-  alignas(32) float gap[kVectorLanes] = {}, d[kVectorLanes] = {}, tx[kVectorLanes] = {};
-  alignas(32) int32_t nextLayer[kVectorLanes];
-  alignas(32) float nextGap[kVectorLanes];
-  uint32_t freeLanes = (1u << kVectorLanes) - 1;
-  uint32_t ended = 0, cut = 0; // of the last step: lanes whose ray ended; those not cut short
-  int busy = 0;
+// The rays of one group of 8 pixels: their four node columns and x weight (Column), as lanes.
+struct ColumnLanes {
+  __m256i corner[4];
+  __m256 tx;
 
-  // RayWalk::advance for all lanes at once: a lane walks on when step < maxSteps, k > 0 and the
-  // gap at m = max(k - max(1, int(gk * skipScale)), 0) is > 0; otherwise its ray ends (ended),
-  // at the closest layer when it was cut short (not in cut), else in the cell below layer m.
-  __attribute__((target("avx2"))) void step(const float* values, int32_t layerSize, float ty,
-                                            float skipScale, int maxSteps) {
-    const __m256 one = _mm256_set1_ps(1.0f), t = _mm256_set1_ps(ty);
-    const __m256i oneI = _mm256_set1_epi32(1), zeroI = _mm256_setzero_si256();
-    const __m256i k = loadLanes(layer), count = loadLanes(steps);
-    const __m256 g = _mm256_load_ps(gap);
-    const __m256i skip =
-        _mm256_max_epi32(_mm256_cvttps_epi32(_mm256_mul_ps(g, _mm256_set1_ps(skipScale))), oneI);
-    const __m256i m = _mm256_max_epi32(_mm256_sub_epi32(k, skip), zeroI);
-    const __m256i base = _mm256_mullo_epi32(m, _mm256_set1_epi32(layerSize));
+  // glm::mix(a, b, s) = a * (1 - s) + b * s, blended as Column::at does: x, then y.
+  __attribute__((target("avx2"))) __m256 at(const float* values, __m256i layerBase,
+                                            __m256 ty) const {
+    const __m256 one = _mm256_set1_ps(1.0f);
     __m256 c[4];
     for (int q = 0; q < 4; ++q)
-      c[q] = _mm256_i32gather_ps(values, _mm256_add_epi32(base, loadLanes(corner[q])), 4);
-    const __m256 x = _mm256_load_ps(tx), oneMinusX = _mm256_sub_ps(one, x);
-    // glm::mix(a, b, s) = a * (1 - s) + b * s, blended as Column::at does: x, then y.
-    const __m256 x0 = _mm256_add_ps(_mm256_mul_ps(c[0], oneMinusX), _mm256_mul_ps(c[1], x));
-    const __m256 x1 = _mm256_add_ps(_mm256_mul_ps(c[2], oneMinusX), _mm256_mul_ps(c[3], x));
-    const __m256 blend =
-        _mm256_add_ps(_mm256_mul_ps(x0, _mm256_sub_ps(one, t)), _mm256_mul_ps(x1, t));
-    const __m256 next = _mm256_sub_ps(blend, _mm256_load_ps(d));
-    const __m256i canStep = _mm256_and_si256(
-        _mm256_and_si256(loadLanes(active), _mm256_cmpgt_epi32(_mm256_set1_epi32(maxSteps), count)),
-        _mm256_cmpgt_epi32(k, zeroI));
-    const __m256i walksOn = _mm256_and_si256(
-        canStep, _mm256_castps_si256(_mm256_cmp_ps(next, _mm256_setzero_ps(), _CMP_GT_OQ)));
-    _mm256_store_si256(reinterpret_cast<__m256i*>(layer), _mm256_blendv_epi8(k, m, walksOn));
-    _mm256_store_ps(gap, _mm256_blendv_ps(g, next, _mm256_castsi256_ps(walksOn)));
-    _mm256_store_si256(reinterpret_cast<__m256i*>(steps), _mm256_sub_epi32(count, walksOn));
-    ended = uint32_t(
-        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_andnot_si256(walksOn, loadLanes(active)))));
-    if (ended) {
-      cut = uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(canStep)));
-      _mm256_store_ps(nextGap, next);
-      _mm256_store_si256(reinterpret_cast<__m256i*>(nextLayer), m);
-    }
+      c[q] = _mm256_i32gather_ps(values, _mm256_add_epi32(layerBase, corner[q]), 4);
+    const __m256 oneMinusX = _mm256_sub_ps(one, tx);
+    const __m256 x0 = _mm256_add_ps(_mm256_mul_ps(c[0], oneMinusX), _mm256_mul_ps(c[1], tx));
+    const __m256 x1 = _mm256_add_ps(_mm256_mul_ps(c[2], oneMinusX), _mm256_mul_ps(c[3], tx));
+    return _mm256_add_ps(_mm256_mul_ps(x0, _mm256_sub_ps(one, ty)), _mm256_mul_ps(x1, ty));
   }
 };
 
-// solveRow with the steps of the rays of a row taken 8 at a time in AVX2 registers, in two
-// registers whose steps overlap (each step waits on its gathers). Per lane these are
-// RayWalk::advance's IEEE operations in the same order (AVX2 without FMA: nothing is
-// contracted) and each ray's walk is its own, so the results are solveRow's bit for bit. A lane
-// whose ray ends finishes it with RayWalk's own code and takes the row's next ray. Needs fewer
-// than 2^31 field samples (32-bit gather offsets).
 __attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size_t& solvedCount,
                                                   size_t& closestCount) {
   const ScalarField& field = *job.field;
   const GridSpec& spec = field.grid;
   const PixelGrid& grid = job.distance->grid;
+  const float* values = field.values.data();
+  const float* distance = job.distance->values.data() + grid.index(0, j);
+  float* zOut = job.z->values.data() + grid.index(0, j);
   const RowSetup row(spec, grid.centre(0, j).y);
-  const int32_t layerSize = int32_t(spec.dims.x * spec.dims.y);
-  VectorLanes groups[2];
-  int i = 0;
-  for (;;) {
-    for (VectorLanes& v : groups)
-      for (uint32_t lanes = v.freeLanes; lanes && i < grid.width; lanes &= lanes - 1) {
-        const int lane = __builtin_ctz(lanes);
-        for (; !v.walks[lane] && i < grid.width; ++i) {
-          if (!startRay(job, row, i, j, v.walks[lane], solvedCount, closestCount))
-            continue;
-          const RayWalk& walk = *v.walks[lane];
-          v.pixel[lane] = grid.index(i, j);
-          v.layer[lane] = walk.k;
-          v.gap[lane] = walk.gk;
-          v.steps[lane] = 0;
-          v.active[lane] = -1;
-          v.d[lane] = walk.d;
-          v.tx[lane] = walk.column.tx;
-          for (int q = 0; q < 4; ++q)
-            v.corner[q][lane] = int32_t(walk.column.corners[q]);
-          v.freeLanes &= ~(1u << lane);
-          ++v.busy;
-        }
-      }
-    if (groups[0].busy + groups[1].busy == 0)
-      break;
-    for (VectorLanes& v : groups)
-      if (v.busy)
-        v.step(field.values.data(), layerSize, row.ty, job.skipScale, job.maxSteps);
-    for (VectorLanes& v : groups) {
-      if (!v.busy)
+  const __m256i layerSize = _mm256_set1_epi32(int32_t(spec.dims.x * spec.dims.y));
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+  const __m256i zeroI = _mm256_setzero_si256(), oneI = _mm256_set1_epi32(1);
+  const __m256 ty = _mm256_set1_ps(row.ty);
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  for (int i0 = 0; i0 < grid.width; i0 += kVectorLanes) {
+    // The group's distances; lanes past the row's end read as NaN (not part of the garment).
+    const int count = std::min(kVectorLanes, grid.width - i0);
+    alignas(32) float dLanes[kVectorLanes];
+    for (int q = 0; q < kVectorLanes; ++q)
+      dLanes[q] = q < count ? distance[i0 + q] : NAN;
+    const __m256 d = _mm256_load_ps(dLanes);
+    const __m256 live = _mm256_cmp_ps(d, d, _CMP_ORD_Q); // d is not NaN
+    const int liveBits = _mm256_movemask_ps(live);
+    if (liveBits == 0)
+      continue;
+    // Column's set-up: the pixel centre x = origin.x + pixel * i (PixelGrid::centre).
+    const __m256i iLanes = _mm256_add_epi32(_mm256_set1_epi32(i0), lane);
+    const __m256 x =
+        _mm256_add_ps(_mm256_set1_ps(grid.origin.x),
+                      _mm256_mul_ps(_mm256_set1_ps(grid.pixel), _mm256_cvtepi32_ps(iLanes)));
+    const __m256 gx = minOf(maxOf(_mm256_div_ps(_mm256_sub_ps(x, _mm256_set1_ps(spec.origin.x)),
+                                                _mm256_set1_ps(spec.voxel)),
+                                  zero),
+                            _mm256_set1_ps(float(spec.dims.x - 1)));
+    const __m256i cx = _mm256_min_epi32(_mm256_cvttps_epi32(_mm256_floor_ps(gx)),
+                                        _mm256_set1_epi32(std::max(spec.dims.x - 2, 0)));
+    ColumnLanes column;
+    column.tx = _mm256_sub_ps(gx, _mm256_cvtepi32_ps(cx));
+    const __m256i lastX = _mm256_set1_epi32(spec.dims.x - 1);
+    const __m256i x0 = _mm256_min_epi32(cx, lastX);
+    const __m256i x1 = _mm256_min_epi32(_mm256_add_epi32(cx, oneI), lastX);
+    const __m256i row0 = _mm256_set1_epi32(int32_t(row.rows[0]));
+    const __m256i row1 = _mm256_set1_epi32(int32_t(row.rows[1]));
+    column.corner[0] = _mm256_add_epi32(x0, row0);
+    column.corner[1] = _mm256_add_epi32(x1, row0);
+    column.corner[2] = _mm256_add_epi32(x0, row1);
+    column.corner[3] = _mm256_add_epi32(x1, row1);
+    // topLayer: dead lanes start at layer 0 (any valid layer: their results are dropped).
+    __m256 start = _mm256_set1_ps(job.zTop);
+    if (job.bodyTop > -INFINITY)
+      start = minOf(start, _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(job.bodyTop),
+                                                                     maxOf(d, zero)),
+                                                       _mm256_set1_ps(2.0f * spec.voxel)),
+                                         _mm256_set1_ps(job.pixel)));
+    start = maxOf(start, _mm256_set1_ps(job.zBottom));
+    const __m256 startLayer = _mm256_ceil_ps(_mm256_mul_ps(
+        _mm256_sub_ps(start, _mm256_set1_ps(job.zBottom)), _mm256_set1_ps(job.invVoxel)));
+    const __m256 clamped = minOf(maxOf(startLayer, zero), _mm256_set1_ps(float(spec.dims.z - 1)));
+    const __m256i top = _mm256_and_si256(_mm256_cvttps_epi32(clamped), _mm256_castps_si256(live));
+    // RayWalk::start: a ray whose first sample is at or below d ends there.
+    __m256i k = top;
+    __m256 gk = _mm256_sub_ps(column.at(values, _mm256_mullo_epi32(k, layerSize), ty), d);
+    const __m256 startEnds = _mm256_and_ps(live, _mm256_cmp_ps(gk, zero, _CMP_LE_OQ));
+    __m256i walking =
+        _mm256_andnot_si256(_mm256_castps_si256(startEnds), _mm256_castps_si256(live));
+    // RayWalk::advance until every lane has ended: a lane walks on while step < maxSteps, k > 0
+    // and the gap at m = max(k - max(1, int(gk * skipScale)), 0) is > 0.
+    __m256i steps = zeroI, m = zeroI, rooted = zeroI;
+    __m256 gm = zero;
+    const __m256 skipScale = _mm256_set1_ps(job.skipScale);
+    const __m256i maxSteps = _mm256_set1_epi32(job.maxSteps);
+    while (!_mm256_testz_si256(walking, walking)) {
+      const __m256i skip =
+          _mm256_max_epi32(_mm256_cvttps_epi32(_mm256_mul_ps(gk, skipScale)), oneI);
+      const __m256i next = _mm256_max_epi32(_mm256_sub_epi32(k, skip), zeroI);
+      const __m256 gNext =
+          _mm256_sub_ps(column.at(values, _mm256_mullo_epi32(next, layerSize), ty), d);
+      const __m256i canStep =
+          _mm256_and_si256(_mm256_and_si256(walking, _mm256_cmpgt_epi32(maxSteps, steps)),
+                           _mm256_cmpgt_epi32(k, zeroI));
+      const __m256i walksOn =
+          _mm256_and_si256(canStep, _mm256_castps_si256(_mm256_cmp_ps(gNext, zero, _CMP_GT_OQ)));
+      // Lanes that end here: rooted where layer `next` reached d, else cut short.
+      const __m256i ends = _mm256_andnot_si256(walksOn, walking);
+      const __m256i reached = _mm256_andnot_si256(walksOn, canStep);
+      m = _mm256_blendv_epi8(m, next, ends);
+      gm = _mm256_blendv_ps(gm, gNext, _mm256_castsi256_ps(ends));
+      rooted = _mm256_or_si256(rooted, reached);
+      k = _mm256_blendv_epi8(k, next, walksOn);
+      gk = _mm256_blendv_ps(gk, gNext, _mm256_castsi256_ps(walksOn));
+      steps = _mm256_sub_epi32(steps, walksOn);
+      walking = walksOn;
+    }
+    // RayWalk::rootBelow where layer m reached d: the root is in cell [m, m + 1] when the layer
+    // above m is above d (gk when that is layer k).
+    const __m256i above = _mm256_add_epi32(m, oneI);
+    const __m256 gAbove = _mm256_blendv_ps(
+        _mm256_sub_ps(
+            column.at(values, _mm256_mullo_epi32(_mm256_min_epi32(above, top), layerSize), ty), d),
+        gk, _mm256_castsi256_ps(_mm256_cmpeq_epi32(above, k)));
+    const __m256 t = _mm256_div_ps(gm, _mm256_sub_ps(gm, gAbove));
+    const __m256 root = _mm256_add_ps(_mm256_cvtepi32_ps(m), minOf(maxOf(t, zero), one));
+    const int rootedBits = _mm256_movemask_ps(_mm256_castsi256_ps(rooted));
+    const int cellBits = rootedBits & _mm256_movemask_ps(_mm256_cmp_ps(gAbove, zero, _CMP_GT_OQ));
+    alignas(32) float layerZ[kVectorLanes], startZ[kVectorLanes], startGap[kVectorLanes];
+    alignas(32) int32_t mLanes[kVectorLanes], kLanes[kVectorLanes], topLanes[kVectorLanes];
+    alignas(32) float gmLanes[kVectorLanes], gkLanes[kVectorLanes];
+    _mm256_store_ps(layerZ, root);
+    _mm256_store_ps(startZ, _mm256_cvtepi32_ps(top));
+    _mm256_store_ps(startGap, gk);
+    const int startBits = _mm256_movemask_ps(startEnds);
+    const bool rare = (liveBits & ~startBits & ~cellBits) != 0;
+    if (rare) {
+      _mm256_store_si256(reinterpret_cast<__m256i*>(mLanes), m);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(kLanes), k);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(topLanes), top);
+      _mm256_store_ps(gmLanes, gm);
+      _mm256_store_ps(gkLanes, gk);
+    }
+    for (int q = 0; q < count; ++q) {
+      if (!(liveBits >> q & 1))
         continue;
-      for (uint32_t lanes = v.ended; lanes; lanes &= lanes - 1) {
-        const int lane = __builtin_ctz(lanes);
-        RayWalk& walk = *v.walks[lane];
-        walk.k = v.layer[lane];
-        walk.gk = v.gap[lane];
-        walk.step = v.steps[lane];
-        RayResult r;
-        if (!(v.cut >> lane & 1u)) // step cap or layer 0 reached: RayWalk::advance's first case
+      RayResult r;
+      if (startBits >> q & 1) {
+        r = {startZ[q], startGap[q] == 0.0f};
+      } else if (cellBits >> q & 1) {
+        r = {layerZ[q], true};
+      } else {
+        RayWalk walk(Column(field, row, grid.centre(i0 + q, j).x), dLanes[q], topLanes[q]);
+        walk.k = kLanes[q];
+        walk.gk = gkLanes[q];
+        if (rootedBits >> q & 1) // the skip bound failed: RayWalk's layer scan
+          r = {walk.rootBelow(mLanes[q], gmLanes[q]), true};
+        else // step cap or layer 0 reached
           r = {closestLayer(walk.column, walk.d, walk.top), false};
-        else // layer m reached d
-          r = {walk.rootBelow(v.nextLayer[lane], v.nextGap[lane]), true};
-        finishRay(job, v.pixel[lane], r, solvedCount, closestCount);
-        v.walks[lane].reset();
-        v.active[lane] = 0;
-        v.freeLanes |= 1u << lane;
-        --v.busy;
       }
+      zOut[i0 + q] = job.zBottom + spec.voxel * r.z;
+      ++(r.solved ? solvedCount : closestCount);
     }
   }
 }
