@@ -277,10 +277,66 @@ namespace {
   return true;
 }
 
-// pushOut on positions[begin, end), except where skip (when given) is non-zero: returns how many
-// moved; `lowest` gets the min of itself and their final distances.
-GS_AVX2_CLONE size_t pushOutRange(const ScalarField& field, glm::vec3* positions, size_t begin,
-                                  size_t end, const uint8_t* skip, float minGap, float& lowest) {
+#if GS_FIELD_SAMPLE_AVX2
+// pushOutRange's first samples 8 vertices at a time (sampleField8: the same bits); the few
+// vertices closer than minGap take pushOutSteps one by one. The running minimum is kept per lane
+// and reduced at the end: a min is exact, so only a tie of -0 and +0 could come out differently.
+__attribute__((target("avx2"))) size_t pushOutRangeAvx2(const ScalarField& field,
+                                                        glm::vec3* positions, size_t begin,
+                                                        size_t end, const uint8_t* skip,
+                                                        float minGap, float& lowest) {
+  const float h = 0.5f * field.grid.voxel;
+  size_t moved = 0;
+  __m256 here = _mm256_set1_ps(lowest);
+  const __m256 gap = _mm256_set1_ps(minGap);
+  const __m256i stride = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+  size_t v = begin;
+  for (; v + 8 <= end; v += 8) {
+    const float* p = &positions[v].x;
+    int live = 0xff;
+    if (skip)
+      for (int q = 0; q < 8; ++q)
+        live &= ~(int(skip[v + size_t(q)] != 0) << q);
+    if (live == 0)
+      continue;
+    const __m256 d =
+        sampleField8(field, _mm256_i32gather_ps(p, stride, 4),
+                     _mm256_i32gather_ps(p + 1, stride, 4), _mm256_i32gather_ps(p + 2, stride, 4));
+    alignas(32) float dLanes[8];
+    _mm256_store_ps(dLanes, d);
+    int close = live & _mm256_movemask_ps(_mm256_cmp_ps(d, gap, _CMP_NGE_UQ)); // !(d >= minGap)
+    for (; close; close &= close - 1) {
+      const int q = __builtin_ctz(unsigned(close));
+      pushOutSteps(field, positions[v + size_t(q)], minGap, h, dLanes[q]);
+      ++moved;
+    }
+    const __m256i liveMask = _mm256_cmpgt_epi32(
+        _mm256_and_si256(_mm256_set1_epi32(live), _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)),
+        _mm256_setzero_si256());
+    here =
+        _mm256_blendv_ps(here, minOf(here, _mm256_load_ps(dLanes)), _mm256_castsi256_ps(liveMask));
+  }
+  alignas(32) float lanes[8];
+  _mm256_store_ps(lanes, here);
+  float low = lanes[0];
+  for (int q = 1; q < 8; ++q)
+    low = std::min(low, lanes[q]);
+  for (; v < end; ++v) {
+    if (skip && skip[v])
+      continue;
+    float d;
+    moved += pushOut(field, positions[v], minGap, h, d);
+    low = std::min(low, d);
+  }
+  lowest = low;
+  return moved;
+}
+#endif
+
+// pushOutRange one vertex at a time (CPUs without AVX2).
+GS_AVX2_CLONE size_t pushOutRangeScalar(const ScalarField& field, glm::vec3* positions,
+                                        size_t begin, size_t end, const uint8_t* skip, float minGap,
+                                        float& lowest) {
   const float h = 0.5f * field.grid.voxel;
   size_t moved = 0;
   float here = lowest;
@@ -293,6 +349,18 @@ GS_AVX2_CLONE size_t pushOutRange(const ScalarField& field, glm::vec3* positions
   }
   lowest = here;
   return moved;
+}
+
+// pushOut on positions[begin, end), except where skip (when given) is non-zero: returns how many
+// moved; `lowest` gets the min of itself and their final distances.
+size_t pushOutRange(const ScalarField& field, glm::vec3* positions, size_t begin, size_t end,
+                    const uint8_t* skip, float minGap, float& lowest) {
+#if GS_FIELD_SAMPLE_AVX2
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2 && field.values.size() < (size_t(1) << 31))
+    return pushOutRangeAvx2(field, positions, begin, end, skip, minGap, lowest);
+#endif
+  return pushOutRangeScalar(field, positions, begin, end, skip, minGap, lowest);
 }
 
 constexpr uint32_t kUnused = ~0u;

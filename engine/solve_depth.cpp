@@ -267,21 +267,12 @@ GS_AVX2_CLONE void solveRow(const RowJob& job, int j, size_t& solvedCount, size_
 // steps, so lockstep wastes little, and every ray's set-up, first sample and root are computed 8
 // at a time instead of one by one (which had cost four times the walk itself). Per lane these
 // are Column's, topLayer's, RayWalk::start's, advance's and rootBelow's IEEE operations in the
-// same order (AVX2 without FMA: nothing is contracted; min and max take their operands in the
-// order that gives std::min / glm::min's result for -0 and NaN too), so the results are
+// same order (AVX2 without FMA: nothing is contracted; min and max are field_sample.h's minOf and
+// maxOf, which match std::min / glm::min for -0 and NaN too), so the results are
 // solveRow's bit for bit. The rare endings that scan layers (a walk cut short, a root below a
 // failed skip bound) are finished by RayWalk's own scalar code. Needs fewer than 2^31 field
 // samples (32-bit gather offsets).
 constexpr int kVectorLanes = 8;
-
-// (y < x) ? y : x, as glm::min(x, y) and std::min(x, y); (x < y) ? y : x, as glm::max(x, y) and
-// std::max(x, y). MINPS / MAXPS return their second operand unless the first wins strictly.
-__attribute__((target("avx2"))) inline __m256 minOf(__m256 x, __m256 y) {
-  return _mm256_min_ps(y, x);
-}
-__attribute__((target("avx2"))) inline __m256 maxOf(__m256 x, __m256 y) {
-  return _mm256_max_ps(y, x);
-}
 
 // The rays of one group of 8 pixels: their four node columns and x weight (Column), as lanes.
 struct ColumnLanes {
