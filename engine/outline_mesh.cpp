@@ -23,6 +23,7 @@
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 
+#include "avx2_clone.h"
 #include "error.h"
 #include "huge_pages.h"
 #include "parallel.h"
@@ -395,6 +396,16 @@ bool chordCrossesRim(const RimLocator& locator, Vec2d a, Vec2d b, uint32_t skipA
       }
     }
   return false;
+}
+
+// used[i] |= keep[i] and used[i + 1] |= keep[i] for the cellsX cells of one row: the pixels
+// that are corners of its kept cells (keep holds 0 / 1). `used` has cellsX + 1 entries and does
+// not overlap keep, so both loops vectorise.
+GS_AVX2_CLONE void orCellRow(const uint8_t* __restrict keep, int cellsX, uint8_t* __restrict used) {
+  for (int i = 0; i < cellsX; ++i)
+    used[i] |= keep[i];
+  for (int i = 0; i < cellsX; ++i)
+    used[i + 1] |= keep[i];
 }
 
 // Even-odd point-in-polygon test.
@@ -773,16 +784,12 @@ void buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelRim& r
   // used[i] = 1 when pixel (i, j) is a corner of a kept cell: cells (i - 1, i) of rows j - 1 and
   // j, OR-ed as whole rows of keep's 0 / 1 bytes (branch-free, where a per-pixel test of the
   // four cells with bounds checks would cost more than the rest of the numbering).
-  auto usedRow = [&](int j, uint8_t* used) {
+  auto usedRow = [&](int j, uint8_t* __restrict used) {
     std::fill(used, used + width, uint8_t(0));
     for (int r = j - 1; r <= j; ++r) {
       if (r < 0 || r >= cellsY)
         continue;
-      const uint8_t* keepRow = keep.data() + cellIndex(0, r);
-      for (int i = 0; i < cellsX; ++i)
-        used[i] |= keepRow[i];
-      for (int i = 0; i < cellsX; ++i)
-        used[i + 1] |= keepRow[i];
+      orCellRow(keep.data() + cellIndex(0, r), cellsX, used);
     }
   };
   parallelForChunks(size_t(height), 16, threads, [&](size_t begin, size_t end) {
