@@ -293,6 +293,7 @@ Panel OutlineGpuSolver::solvePanel(const ClosedOutline& outline, const InferredO
   tensionOptions.threads = options.threads;
   tensionOptions.propagate = options.propagate;
   tensionOptions.propagate.threads = options.threads;
+  tensionOptions.propagate.scale = stats.propagate.scale; // the window's error budget
   tensionOptions.solveDepth = options.solveDepth;
   tensionOptions.solveDepth.threads = options.threads;
   const bool tensionOnGpu = options.tension && tensionOnGpu_;

@@ -290,7 +290,8 @@ int PropagateGpuSolver::plan(float scale, const PropagateGpuOptions& options) {
   if (!stats_ || stats_.size() < 4 * uint64_t(slots))
     stats_ = ctx_.createBuffer(4 * uint64_t(slots), MemoryKind::DeviceLocal, "propagate stats");
 
-  threshold_ = solve.tolerance * scale;
+  scale_ = solve.scale > 0.0f ? solve.scale : scale;
+  threshold_ = solve.tolerance * scale_;
   damping_ = solve.damping;
   coarsestSweeps_ = std::max(1, options.coarsestSweeps);
   nothingToSolve_ = nothingToSolve;
@@ -475,6 +476,7 @@ PropagateStats PropagateGpuSolver::stats() const {
   PropagateStats stats;
   stats.freePixels = freePixels_;
   stats.unconnectedPixels = unconnected_;
+  stats.scale = scale_;
   if (!stats_)
     return stats;
   std::vector<uint32_t> words(kPropagateFirstSlot);

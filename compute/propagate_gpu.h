@@ -94,6 +94,7 @@ private:
   int recordedCycles_ = 0, slotsPerCycle_ = 0, preSmooth_ = 0, postSmooth_ = 0;
   bool singleLevel_ = false, nothingToSolve_ = false;
   float threshold_ = 0.0f, damping_ = 1.0f;
+  float scale_ = 1.0f; // the spread the tolerance is relative to (PropagateOptions::scale)
   int coarsestSweeps_ = 1;
   std::vector<int> cur_;   // per level, the copy holding its current values while recording
   int copyAfterFirst_ = 0; // level 0's copy after the full-multigrid pass

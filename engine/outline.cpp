@@ -320,6 +320,7 @@ Panel OutlineSolver::finishPanel(const ClosedOutline& outline, const InferredOut
     tensionOptions.threads = options.threads;
     tensionOptions.propagate = options.propagate;
     tensionOptions.propagate.threads = options.threads;
+    tensionOptions.propagate.scale = stats.propagate.scale; // the window's error budget
     tensionOptions.solveDepth = solveOptions;
     tensionOptions.workspace = &scratch.workspace;
     tensionOptions.scratch = &scratch.tension;

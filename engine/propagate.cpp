@@ -605,6 +605,7 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
   const float mean = fixedCount ? float(sum / double(fixedCount)) : 0.0f;
   out.mean = mean;
   out.scale = fixedCount && hi > lo ? hi - lo : 1.0f;
+  stats.scale = options.scale > 0.0f ? options.scale : out.scale;
   for (int j = 0; j < grid.height; ++j) {
     const uint8_t* c = classes.data() + grid.index(0, j);
     const float* v = values.values.data() + grid.index(0, j);
@@ -781,7 +782,7 @@ PropagateStats propagatePlainJacobi(Image& values, const std::vector<uint8_t>& c
       inverse[p] = 1.0 / double(level.weight[p]);
   }
   y = x;
-  const double threshold = double(options.tolerance) * double(prepared.scale);
+  const double threshold = double(options.tolerance) * double(stats.scale);
   const double damping = double(options.damping);
   std::vector<double> rowMax(size_t(level.h), 0.0);
   JacobiStop stop;
@@ -836,7 +837,7 @@ PropagateStats propagate(Image& values, const std::vector<uint8_t>& classes,
     writeBack(prepared, classes, values);
     return stats;
   }
-  const float threshold = options.tolerance * prepared.scale;
+  const float threshold = options.tolerance * stats.scale;
 
   // The hierarchy, down to at most 4x4 pixels or until no Free pixel is left.
   std::vector<Level>& levels = solver.levels;

@@ -41,6 +41,12 @@ struct PropagateOptions {
   // skirt's mesh: vertices move by at most 0.02 pixel at 1 mm and 0.08 pixel at 0.5 mm (near
   // grazing rays z amplifies a change of d, and tension re-solves a slightly different set).
   float tolerance = 1e-4f;
+  // The spread the tolerance is relative to; 0: this problem's own (max - min of its fixed values,
+  // 1 when they are all equal). Tension's window (engine/tension.h) passes the first
+  // propagation's: its values are the same distances, so its error budget in metres is that one's,
+  // whereas the window's own, narrower spread had asked for two more cycles (7 against 5 on the
+  // skirt at 1 mm) and half the error.
+  float scale = 0.0f;
   // Cap on the work, in fine-grid sweep equivalents (plain Jacobi: sweeps). Plain Jacobi to
   // convergence (tolerance 1e-4) needs 3.2e5 sweeps on the skirt at 1 mm (606x686 pixels), and
   // about four times that for each halving of the pixel; multigrid stays under 100. Multigrid
@@ -64,6 +70,7 @@ struct PropagateStats {
   int fineSweeps = 0;      // smoothing sweeps on the full-resolution image
   int cycles = 0;          // multigrid cycles (0 for plain Jacobi)
   float lastChange = 0.0f; // largest change of the last sweep (Jacobi) or cycle (multigrid)
+  float scale = 1.0f;      // the spread the tolerance was relative to (see PropagateOptions)
   // Plain Jacobi: the estimated remaining error when converged (see tolerance), else infinity;
   // multigrid: 0.
   double errorEstimate = 0.0;
