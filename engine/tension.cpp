@@ -9,6 +9,8 @@
 #include <cfloat>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "error.h"
@@ -32,9 +34,9 @@ constexpr uint8_t kFree = uint8_t(PixelClass::Free);
 // Row j of step 3: each bridged pixel's distance re-derived from the field at its bridge z (at
 // least 0); the row's first and last bridged column and count. Sampling is most of the work, so
 // the row is a kernel of its own with the sample inlined (engine/field_sample.h).
-GS_AVX2_CLONE void rederiveRow(const ScalarField& field, const PixelGrid& grid,
-                               const std::vector<uint8_t>& bridged, const Image& depth,
-                               Image& distance, int j, int& first, int& last, size_t& count) {
+GS_AVX2_CLONE void rederiveRowScalar(const ScalarField& field, const PixelGrid& grid,
+                                     const std::vector<uint8_t>& bridged, const Image& depth,
+                                     Image& distance, int j, int& first, int& last, size_t& count) {
   for (int i = 0; i < grid.width; ++i) {
     size_t idx = grid.index(i, j);
     if (!bridged[idx])
@@ -46,26 +48,146 @@ GS_AVX2_CLONE void rederiveRow(const ScalarField& field, const PixelGrid& grid,
   }
 }
 
-// Row j of step 4's end, columns i0 .. i1: each Free pixel whose smoothed z (smoothed(i)) moved
-// takes it unless that puts it inside the body. Returns the pixels undone.
-template <typename Smoothed>
-GS_AVX2_CLONE size_t commitRow(const ScalarField& field, const PixelGrid& grid,
-                               const std::vector<uint8_t>& classes, Image& depth, int j, int i0,
-                               int i1, const Smoothed& smoothedAt) {
+// Row j of step 4's end, columns i0 .. i1 (smoothed[i - i0]: the smoothed z): each Free pixel
+// whose smoothed z moved takes it unless that puts it inside the body. Returns the pixels undone.
+GS_AVX2_CLONE size_t commitRowScalar(const ScalarField& field, const PixelGrid& grid,
+                                     const std::vector<uint8_t>& classes, Image& depth, int j,
+                                     int i0, int i1, const float* smoothed) {
   size_t undone = 0;
   for (int i = i0; i <= i1; ++i) {
     size_t idx = grid.index(i, j);
-    const float smoothed = smoothedAt(i);
-    if (classes[idx] != kFree || smoothed == depth.values[idx])
+    const float z = smoothed[i - i0];
+    if (classes[idx] != kFree || z == depth.values[idx])
       continue;
     glm::vec2 p = grid.centre(i, j);
-    if (sampleFieldInline(field, {p.x, p.y, smoothed}) < 0.0f) {
+    if (sampleFieldInline(field, {p.x, p.y, z}) < 0.0f) {
       ++undone;
       continue;
     }
-    depth.values[idx] = smoothed;
+    depth.values[idx] = z;
   }
   return undone;
+}
+
+#if GS_FIELD_SAMPLE_AVX2
+// The two row kernels above with the field sampled 8 pixels at a time (sampleField8: the same
+// bits; results written with masked stores, so each pixel gets what the scalar kernel gives it).
+// Lanes that are not sampled for real sample z = 0 (a finite point: the set-up clamps it into the
+// grid).
+
+// Bits q of the result: byte q of the 8 at p is not zero.
+inline int nonZeroBytes8(const uint8_t* p) {
+  uint64_t word;
+  std::memcpy(&word, p, 8);
+  int bits = 0;
+  for (int q = 0; q < 8; ++q)
+    bits |= int((word >> (8 * q)) & 0xff ? 1 : 0) << q;
+  return bits;
+}
+inline int equalBytes8(const uint8_t* p, uint8_t value) {
+  int bits = 0;
+  for (int q = 0; q < 8; ++q)
+    bits |= int(p[q] == value) << q;
+  return bits;
+}
+
+__attribute__((target("avx2"))) inline __m256i laneMask(int bits) {
+  return _mm256_cmpgt_epi32(
+      _mm256_and_si256(_mm256_set1_epi32(bits), _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)),
+      _mm256_setzero_si256());
+}
+
+// Pixel centres x = origin.x + pixel * i of columns i .. i + 7 (PixelGrid::centre).
+__attribute__((target("avx2"))) inline __m256 centresX(const PixelGrid& grid, int i) {
+  const __m256 columns = _mm256_cvtepi32_ps(
+      _mm256_add_epi32(_mm256_set1_epi32(i), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+  return _mm256_add_ps(_mm256_set1_ps(grid.origin.x),
+                       _mm256_mul_ps(_mm256_set1_ps(grid.pixel), columns));
+}
+
+__attribute__((target("avx2"))) void rederiveRowAvx2(const ScalarField& field,
+                                                     const PixelGrid& grid,
+                                                     const std::vector<uint8_t>& bridged,
+                                                     const Image& depth, Image& distance, int j,
+                                                     int& first, int& last, size_t& count) {
+  const size_t row = grid.index(0, j);
+  const __m256 y = _mm256_set1_ps(grid.centre(0, j).y);
+  int i = 0;
+  for (; i + 8 <= grid.width; i += 8) {
+    const int bits = nonZeroBytes8(bridged.data() + row + size_t(i));
+    if (!bits)
+      continue;
+    first = std::min(first, i + __builtin_ctz(unsigned(bits)));
+    last = std::max(last, i + 31 - __builtin_clz(unsigned(bits)));
+    count += size_t(__builtin_popcount(unsigned(bits)));
+    const __m256i mask = laneMask(bits);
+    const __m256 z = _mm256_and_ps(_mm256_loadu_ps(depth.values.data() + row + size_t(i)),
+                                   _mm256_castsi256_ps(mask));
+    const __m256 d = maxOf(_mm256_setzero_ps(), sampleField8(field, centresX(grid, i), y, z));
+    _mm256_maskstore_ps(distance.values.data() + row + size_t(i), mask, d);
+  }
+  for (; i < grid.width; ++i) {
+    size_t idx = row + size_t(i);
+    if (!bridged[idx])
+      continue;
+    first = std::min(first, i), last = std::max(last, i);
+    ++count;
+    glm::vec2 p = grid.centre(i, j);
+    distance.values[idx] = std::max(0.0f, sampleFieldInline(field, {p.x, p.y, depth.values[idx]}));
+  }
+}
+
+__attribute__((target("avx2"))) size_t
+commitRowAvx2(const ScalarField& field, const PixelGrid& grid, const std::vector<uint8_t>& classes,
+              Image& depth, int j, int i0, int i1, const float* smoothed) {
+  const size_t row = grid.index(0, j);
+  const __m256 y = _mm256_set1_ps(grid.centre(0, j).y);
+  size_t undone = 0;
+  int i = i0;
+  for (; i + 8 <= i1 + 1; i += 8) {
+    const int free = equalBytes8(classes.data() + row + size_t(i), kFree);
+    if (!free)
+      continue;
+    float* out = depth.values.data() + row + size_t(i);
+    const __m256 z = _mm256_loadu_ps(smoothed + (i - i0));
+    const int moved =
+        free & _mm256_movemask_ps(_mm256_cmp_ps(z, _mm256_loadu_ps(out), _CMP_NEQ_UQ));
+    if (!moved)
+      continue;
+    const __m256i mask = laneMask(moved);
+    const __m256 at =
+        sampleField8(field, centresX(grid, i), y, _mm256_and_ps(z, _mm256_castsi256_ps(mask)));
+    const int inside =
+        moved & _mm256_movemask_ps(_mm256_cmp_ps(at, _mm256_setzero_ps(), _CMP_LT_OQ));
+    undone += size_t(__builtin_popcount(unsigned(inside)));
+    _mm256_maskstore_ps(out, laneMask(moved & ~inside), z);
+  }
+  if (i <= i1)
+    undone += commitRowScalar(field, grid, classes, depth, j, i, i1, smoothed + (i - i0));
+  return undone;
+}
+#endif
+
+void rederiveRow(const ScalarField& field, const PixelGrid& grid,
+                 const std::vector<uint8_t>& bridged, const Image& depth, Image& distance, int j,
+                 int& first, int& last, size_t& count) {
+#if GS_FIELD_SAMPLE_AVX2
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2 && field.values.size() < (size_t(1) << 31))
+    return rederiveRowAvx2(field, grid, bridged, depth, distance, j, first, last, count);
+#endif
+  rederiveRowScalar(field, grid, bridged, depth, distance, j, first, last, count);
+}
+
+size_t commitRow(const ScalarField& field, const PixelGrid& grid,
+                 const std::vector<uint8_t>& classes, Image& depth, int j, int i0, int i1,
+                 const float* smoothed) {
+#if GS_FIELD_SAMPLE_AVX2
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2 && field.values.size() < (size_t(1) << 31))
+    return commitRowAvx2(field, grid, classes, depth, j, i0, i1, smoothed);
+#endif
+  return commitRowScalar(field, grid, classes, depth, j, i0, i1, smoothed);
 }
 
 // Step 1 on the body run [s, e] of one row (its edges half a pixel past the end pixels): a pixel
@@ -437,8 +559,7 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
     std::vector<size_t> undone(size_t(height), 0);
     team.forEach(size_t(boxHeight), 8, [&](size_t row) {
       const int j = sj0 + int(row);
-      undone[size_t(j)] = commitRow(field, grid, classes, depth, j, si0, si1,
-                                    [&](int i) { return a[boxIndex(i, j)]; });
+      undone[size_t(j)] = commitRow(field, grid, classes, depth, j, si0, si1, &a[boxIndex(si0, j)]);
     });
     for (size_t u : undone)
       stats.smoothUndone += u;
