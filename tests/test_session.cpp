@@ -69,11 +69,18 @@ TEST_CASE("session: the display mesh is shown first, the full mesh follows and i
   CHECK(view.meshPending == meshing);
   if (meshing)
     CHECK(session.triangleCount() == 0); // no full mesh yet, and no older one counted
+  CHECK(view.drawn != 0);
+  const uint64_t drawn = view.drawn, version = session.garmentVersion();
   session.framePresented();
   session.waitIdle();
   CHECK(!session.busy());
   CHECK(!view.meshPending);
   REQUIRE(view.garment);
+  // The full mesh arriving behind the display mesh changes what the status line counts, not
+  // what is drawn: the window does not upload the layer's mesh again.
+  if (meshing)
+    CHECK(session.garmentVersion() != version);
+  CHECK(view.drawn == drawn);
   CHECK(session.triangleCount() == engineTriangles());
   CHECK(view.garment->exportMesh.positions.size() >= view.garment->mesh.positions.size());
   session.exportGarment(folder.file("skirt.glb"), false, false);
@@ -112,6 +119,7 @@ TEST_CASE("session: without display meshes the garment is shown whole") {
   CHECK(!pollUntilShown(session));
   CHECK(!session.view(0).display);
   REQUIRE(session.view(0).garment);
+  CHECK(session.view(0).drawn != 0);
   CHECK(session.triangleCount() == engineTriangles());
 }
 

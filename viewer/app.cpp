@@ -113,6 +113,8 @@ void App::setSession(Session& session, bool newBody) {
   session_ = &session;
   bodyUploaded_ = false;
   garmentVersion_ = ~uint64_t(0);
+  for (SlotKey& key : slotKeys_)
+    key = {};
   if (!newBody)
     return;
   bounds_ = computeBounds(session.body().mesh);
@@ -798,6 +800,10 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
       const LayerView* view = i < session_->layers().size() && session_->layers()[i].visible
                                   ? &session_->view(i)
                                   : nullptr;
+      const SlotKey key = view ? SlotKey{session_->layers()[i].id, view->drawn} : SlotKey{0, 0};
+      if (key == slotKeys_[i])
+        continue; // the same mesh as uploaded (the full mesh arriving behind its display)
+      slotKeys_[i] = key;
       if (view && view->display) {
         meshVertices(view->display->mesh.positions, view->display->normals, vertices);
         renderer.setMesh(slot, vertices, view->display->mesh.indices);

@@ -146,6 +146,13 @@ private:
   bool quit_ = false;
   bool bodyUploaded_ = false;
   uint64_t garmentVersion_ = ~uint64_t(0);
+  // What each garment slot holds: the layer's id and LayerView::drawn (drawn 0: empty or
+  // hidden); a slot is uploaded again only when its key changes.
+  struct SlotKey {
+    uint64_t layer = ~uint64_t(0), drawn = ~uint64_t(0);
+    bool operator==(const SlotKey&) const = default;
+  };
+  SlotKey slotKeys_[kGarmentSlots];
   uint64_t autosavedEdit_ = 0; // the session's documentVersion() last autosaved (0: none yet)
 };
 

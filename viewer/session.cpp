@@ -503,6 +503,7 @@ void Session::resetRun(size_t begin, size_t end, const ProfileKey& key, const st
       continue;
     LayerView& view = views_.at(layer.id);
     view.profile.reset();
+    redrawn(view);
     view.builtRun = key;
     view.error = drawsProfile(layer) ? error : "";
   }
@@ -644,6 +645,7 @@ void Session::edited(std::string status, bool document) {
         // Nothing to build: an open outline has no garment, now, whatever is still running.
         recycle(view.garment);
         view.display.reset();
+        redrawn(view);
         view.meshPending = false;
         view.builtContent = layer.content;
         view.builtPixel = pixel();
@@ -1036,6 +1038,8 @@ void Session::publish(Result& result) {
       }
       meshes = true;
       any = true;
+      if (!r.ok || !view.display)
+        redrawn(view); // else the display mesh drawn stays as it is
       if (!r.ok) {
         view.error = r.error;
         view.garment.reset();
@@ -1055,6 +1059,7 @@ void Session::publish(Result& result) {
     view.builtBeneath = r.beneath;
     view.error = r.error;
     view.meshPending = r.ok && r.part == Part::Shown;
+    redrawn(view);
     if (r.ok) {
       if (r.part == Part::Whole) {
         if (view.garment)
@@ -1079,8 +1084,11 @@ void Session::publish(Result& result) {
     if (runKey(begin, end) != r.key)
       continue; // superseded by a later edit
     resetRun(begin, end, r.key, r.ok ? "" : r.error);
-    for (size_t g = 0; r.ok && g < r.layers.size() && g < r.garments.size(); ++g)
-      views_.at(r.layers[g]).profile = std::move(r.garments[g]);
+    for (size_t g = 0; r.ok && g < r.layers.size() && g < r.garments.size(); ++g) {
+      LayerView& view = views_.at(r.layers[g]);
+      view.profile = std::move(r.garments[g]);
+      redrawn(view);
+    }
     any = true;
   }
   if (!any) {

@@ -142,6 +142,10 @@ struct LayerView {
   // Profile layers: the key of the profile run (Session::runKey) the garment belongs to.
   std::vector<std::pair<uint64_t, uint64_t>> builtRun;
   std::string error; // why there is no garment
+  // Changes (to a new value, session-wide unique) whenever the mesh the layer draws (display,
+  // else garment, else profile) may have changed; the full mesh arriving behind its display
+  // mesh leaves it alone. The window re-uploads a layer's mesh only when this changed.
+  uint64_t drawn = 0;
 };
 
 // The Vulkan context the GPU path computes on: not the renderer's, so that a session's worker
@@ -424,6 +428,8 @@ private:
   // Drops a layer's garment, its arrays handed to the worker for the next regeneration (a garment
   // faulted in afresh costs more than its meshing on these VMs).
   void recycle(std::optional<OutlineGarment>& garment);
+  // Gives `view` a new LayerView::drawn.
+  void redrawn(LayerView& view) { view.drawn = ++drawnSerial_; }
   void post(std::unique_ptr<Result> result); // to poll(), in order
   void finishIfIdle();
   void workerLoop();
@@ -490,6 +496,7 @@ private:
   std::map<uint64_t, LayerView> views_; // by Layer::id
 
   uint64_t garmentVersion_ = 0;
+  uint64_t drawnSerial_ = 0; // the last LayerView::drawn given out
   uint64_t editVersion_ = 0, publishedEdit_ = 0, documentVersion_ = 0;
   // The profile stroke being drawn (previewProfileStroke), on layer `layer`; `serial` tells one
   // preview from the next in the profile key.
