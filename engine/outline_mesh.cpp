@@ -678,6 +678,20 @@ void buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelRim& r
       const uint8_t* below = j > 0 ? row - cellsX : none.data();
       const uint8_t* above = j + 1 < cellsY ? row + cellsX : none.data();
       for (int i = 0; i < cellsX; ++i) {
+        // Most cells are deep inside: eight in a row whose neighbours are all kept are skipped
+        // at once (keep bytes are 0 or 1, so an AND of the five words is all ones only then).
+        if (i > 0 && i + 9 <= cellsX) {
+          uint64_t w[5];
+          std::memcpy(&w[0], row + i - 1, 8);
+          std::memcpy(&w[1], row + i, 8);
+          std::memcpy(&w[2], row + i + 1, 8);
+          std::memcpy(&w[3], below + i, 8);
+          std::memcpy(&w[4], above + i, 8);
+          if ((w[0] & w[1] & w[2] & w[3] & w[4]) == 0x0101010101010101ull) {
+            i += 7;
+            continue;
+          }
+        }
         if (!row[i])
           continue;
         const bool left = i > 0 && row[i - 1], right = i + 1 < cellsX && row[i + 1];
@@ -840,22 +854,32 @@ void buildPanelMesh(const PixelGrid& grid, const Image& depth, const PanelRim& r
     return uvRect.min + t * (uvRect.max - uvRect.min);
   };
 
+  // A pixel centre's x and its uv's u depend on its column only, y and v on its row only (the
+  // vec2 operations are per component), so they are computed once per column and per row.
+  std::vector<glm::vec2> columnXU(static_cast<size_t>(width));
+  for (int i = 0; i < width; ++i) {
+    const glm::vec2 p = grid.centre(i, 0);
+    columnXU[size_t(i)] = {p.x, uvOf(p).x};
+  }
   parallelForChunks(size_t(height), 16, threads, [&](size_t begin, size_t end) {
     std::vector<uint8_t> used(static_cast<size_t>(width));
     for (size_t jj = begin; jj < end; ++jj) {
       int j = int(jj);
       usedRow(j, used.data());
       uint32_t index = rowVertices[jj];
+      const glm::vec2 rowCentre = grid.centre(0, j);
+      const float y = rowCentre.y, v = uvOf(rowCentre).y;
+      const float* rowDepth = depth.values.data() + grid.index(0, j);
+      uint32_t* rowIndex = vertexIndex.data() + grid.index(0, j);
       for (int i = 0; i < width; ++i) {
-        size_t pixel = grid.index(i, j);
         if (!used[size_t(i)]) {
-          vertexIndex[pixel] = kNone;
+          rowIndex[i] = kNone;
           continue;
         }
-        vertexIndex[pixel] = index;
-        glm::vec2 p = grid.centre(i, j);
-        mesh.positions[index] = glm::vec3(p, depth.values[pixel]);
-        result.uvs[index] = uvOf(p);
+        rowIndex[i] = index;
+        const glm::vec2 xu = columnXU[size_t(i)];
+        mesh.positions[index] = glm::vec3(xu.x, y, rowDepth[i]);
+        result.uvs[index] = glm::vec2(xu.y, v);
         ++index;
       }
     }
