@@ -390,7 +390,10 @@ GS_AVX2_CLONE void preparePanel(const ScalarField& field, float minGap, PanelMes
   extras.moved = pushOutRange(field, panel.mesh.positions.data(), 0, vertexCount, near.data(),
                               minGap, extras.lowest);
   const uint32_t* index = indices.data();
-  for (size_t t = 0; t < corners; t += 3) {
+  // Seam vertices are rim vertices, which only the band's triangles use: the grid's triangles
+  // come first and join grid vertices only (engine/outline_mesh.h).
+  const size_t bandCorners = std::min(corners, panel.stats.gridCells * 6);
+  for (size_t t = bandCorners; t < corners; t += 3) {
     uint32_t a = index[t], b = index[t + 1], c = index[t + 2];
     if ((near[a] | near[b] | near[c]) & kSeamVertex) {
       near[a] |= kNearSeam;
