@@ -34,19 +34,17 @@ struct SolveDepthStats {
 // Returns an Image on distance.grid (allocated here) holding, per pixel with a finite d, the
 // front-most z (largest, nearest the viewer) with field(x, y, z) = d, found by walking down the
 // ray from a start above which no root can lie. Along the ray the trilinear field is linear
-// between node layers, so the CPU walk evaluates it at layers only, skipping (field - d) / voxel
+// between node layers, so the walk evaluates it at layers only, skipping (field - d) / voxel
 // layers at a time (safe: the samples of an exact distance change by at most one voxel per
-// layer), and returns the exact linear root in the first cell that reaches d. (The GPU stage
-// marches with steps of |field - d| and refines the sign change by the Illinois method; both
-// agree within tolerance voxels.) The start is
+// layer), and returns the exact linear root in the first cell that reaches d (the GPU stage,
+// compute/solve_depth_gpu.h, walks the same way, one invocation per ray). The start is
 // d + 2 voxels + 1 pixel above the highest front depth of the view (the body's distance grows at
 // least as fast as the height above its top), clamped to the top of the field's grid; with no
 // body in the view it is the top of the grid. (The CPU walk rounds it up to the next node layer,
 // which is as safe.) A pixel with no such z gets the z minimising
-// |field - d| along the ray inside the grid (CPU: the front-most node layer at or below the start
-// with the smallest |field - d|: the minimum of a piecewise-linear function; GPU: golden-section
-// search around the best march sample). The field is clamped at the grid border as
-// ScalarField::sample does.
+// |field - d| along the ray inside the grid: the front-most node layer at or below the start with
+// the smallest |field - d| (the minimum of a piecewise-linear function). The field is clamped at
+// the grid border as ScalarField::sample does.
 //
 // Throws InputError when distance.grid and view.grid differ in size, or when the field is empty
 // or has fewer than 2 samples along z.
