@@ -277,6 +277,24 @@ namespace {
   return true;
 }
 
+// pushOutRange one vertex at a time (CPUs without AVX2, and the AVX2 kernel's last vertices).
+GS_AVX2_CLONE size_t pushOutRangeScalar(const ScalarField& field, glm::vec3* positions,
+                                        size_t begin, size_t end, const uint8_t* skip, float minGap,
+                                        float& lowest) {
+  const float h = 0.5f * field.grid.voxel;
+  size_t moved = 0;
+  float here = lowest;
+  for (size_t v = begin; v < end; ++v) {
+    if (skip && skip[v])
+      continue;
+    float d;
+    moved += pushOut(field, positions[v], minGap, h, d);
+    here = std::min(here, d);
+  }
+  lowest = here;
+  return moved;
+}
+
 #if GS_FIELD_SAMPLE_AVX2
 // pushOutRange's first samples 8 vertices at a time (sampleField8: the same bits); the few
 // vertices closer than minGap take pushOutSteps one by one. The running minimum is kept per lane
@@ -321,35 +339,11 @@ __attribute__((target("avx2"))) size_t pushOutRangeAvx2(const ScalarField& field
   float low = lanes[0];
   for (int q = 1; q < 8; ++q)
     low = std::min(low, lanes[q]);
-  for (; v < end; ++v) {
-    if (skip && skip[v])
-      continue;
-    float d;
-    moved += pushOut(field, positions[v], minGap, h, d);
-    low = std::min(low, d);
-  }
+  moved += pushOutRangeScalar(field, positions, v, end, skip, minGap, low);
   lowest = low;
   return moved;
 }
 #endif
-
-// pushOutRange one vertex at a time (CPUs without AVX2).
-GS_AVX2_CLONE size_t pushOutRangeScalar(const ScalarField& field, glm::vec3* positions,
-                                        size_t begin, size_t end, const uint8_t* skip, float minGap,
-                                        float& lowest) {
-  const float h = 0.5f * field.grid.voxel;
-  size_t moved = 0;
-  float here = lowest;
-  for (size_t v = begin; v < end; ++v) {
-    if (skip && skip[v])
-      continue;
-    float d;
-    moved += pushOut(field, positions[v], minGap, h, d);
-    here = std::min(here, d);
-  }
-  lowest = here;
-  return moved;
-}
 
 // pushOut on positions[begin, end), except where skip (when given) is non-zero: returns how many
 // moved; `lowest` gets the min of itself and their final distances.

@@ -34,10 +34,12 @@ constexpr uint8_t kFree = uint8_t(PixelClass::Free);
 // Row j of step 3: each bridged pixel's distance re-derived from the field at its bridge z (at
 // least 0); the row's first and last bridged column and count. Sampling is most of the work, so
 // the row is a kernel of its own with the sample inlined (engine/field_sample.h).
+// Columns i0 .. width - 1 (rederiveRow passes 0; its AVX2 kernel its last columns).
 GS_AVX2_CLONE void rederiveRowScalar(const ScalarField& field, const PixelGrid& grid,
                                      const std::vector<uint8_t>& bridged, const Image& depth,
-                                     Image& distance, int j, int& first, int& last, size_t& count) {
-  for (int i = 0; i < grid.width; ++i) {
+                                     Image& distance, int j, int i0, int& first, int& last,
+                                     size_t& count) {
+  for (int i = i0; i < grid.width; ++i) {
     size_t idx = grid.index(i, j);
     if (!bridged[idx])
       continue;
@@ -126,15 +128,7 @@ __attribute__((target("avx2"))) void rederiveRowAvx2(const ScalarField& field,
     const __m256 d = maxOf(_mm256_setzero_ps(), sampleField8(field, centresX(grid, i), y, z));
     _mm256_maskstore_ps(distance.values.data() + row + size_t(i), mask, d);
   }
-  for (; i < grid.width; ++i) {
-    size_t idx = row + size_t(i);
-    if (!bridged[idx])
-      continue;
-    first = std::min(first, i), last = std::max(last, i);
-    ++count;
-    glm::vec2 p = grid.centre(i, j);
-    distance.values[idx] = std::max(0.0f, sampleFieldInline(field, {p.x, p.y, depth.values[idx]}));
-  }
+  rederiveRowScalar(field, grid, bridged, depth, distance, j, i, first, last, count);
 }
 
 __attribute__((target("avx2"))) size_t
@@ -176,7 +170,7 @@ void rederiveRow(const ScalarField& field, const PixelGrid& grid,
   if (avx2 && field.values.size() < (size_t(1) << 31))
     return rederiveRowAvx2(field, grid, bridged, depth, distance, j, first, last, count);
 #endif
-  rederiveRowScalar(field, grid, bridged, depth, distance, j, first, last, count);
+  rederiveRowScalar(field, grid, bridged, depth, distance, j, 0, first, last, count);
 }
 
 size_t commitRow(const ScalarField& field, const PixelGrid& grid,
