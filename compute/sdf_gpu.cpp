@@ -96,6 +96,7 @@
 #include "sdf_jump.spv.h"
 #include "sdf_propagate.spv.h"
 #include "sdf_propagate_plane.spv.h"
+#include "sdf_transpose.spv.h"
 #include "sdf_upsample.spv.h"
 #include "sdf_walk.spv.h"
 #include "sdf_winding.spv.h"
@@ -337,7 +338,15 @@ SdfGpuSolver::SdfGpuSolver(Context& ctx) : ctx_(ctx) {
     for (uint32_t whole = 0; whole < 2; ++whole)
       (whole ? propagatePlaneWhole_ : propagatePlane_)[axis] =
           Program(ctx, desc("sdf_propagate_plane", kSdfPropagatePlaneSpv,
-                            sizeof(kSdfPropagatePlaneSpv), {1, slabs, 1}, {axis, whole}));
+                            sizeof(kSdfPropagatePlaneSpv), {1, slabs, 1}, {axis, whole, 0}));
+  for (uint32_t whole = 0; whole < 2; ++whole)
+    propagatePlaneXMajor_[whole] =
+        Program(ctx, desc("sdf_propagate_plane x-major", kSdfPropagatePlaneSpv,
+                          sizeof(kSdfPropagatePlaneSpv), {1, slabs, 1}, {0, whole, 1}));
+  for (uint32_t toX = 0; toX < 2; ++toX)
+    transpose_[toX] =
+        Program(ctx, desc(toX ? "sdf_transpose to x-major" : "sdf_transpose back", kSdfTransposeSpv,
+                          sizeof(kSdfTransposeSpv), {slabs, slabs}, {toX}));
   for (uint32_t axis = 0; axis < 2; ++axis)
     winding_[axis] =
         Program(ctx, desc("sdf_winding", kSdfWindingSpv, sizeof(kSdfWindingSpv), {slabs}, {axis}));
@@ -516,6 +525,52 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   }
   const Buffer& stateImage = wholeView ? state_[0] : stateImageDummy_;
 
+  // The x plane sweeps run on an x-major copy of the state (sdf_transpose.comp): x-slabs of
+  // planesX whole x-planes, each slab one binding, as one texel buffer of aligned ranges when it
+  // fits (as above). In the z-slab layout the lanes of an x-plane sit a whole x-row apart, so
+  // every 8-lane access touches 8 cache lines (and pages) and a plane's pass strides over the
+  // whole grid; the copy costs one strided access per node each way instead of about four per
+  // node per sweep. Only for plane sweeps on the full grid (on a coarse sub-grid the copy of
+  // every node would cost more than the sweeps), and only when the x-slabs fit the bindings.
+  // The copy holds 8 more bytes per node, kept for the next call like the other buffers.
+  const uint64_t planeNodesX = uint64_t(dims.y) * uint64_t(dims.z);
+  const uint64_t planesX = std::min<uint64_t>((limit - 16) / (planeNodesX * 8), uint64_t(dims.x));
+  const uint32_t slabsX = planesX ? uint32_t((uint64_t(dims.x) + planesX - 1) / planesX) : 0;
+  const bool xMajor =
+      options.xMajorSweeps && !options.jumpFlood && std::clamp(options.coarseLevels, 0, 8) == 0 &&
+      std::clamp(options.planeRounds, 0, 42) > 0 && planesX > 0 && slabsX <= kSdfMaxSlabs;
+  std::vector<uint64_t> slabNodesX;
+  if (xMajor)
+    for (uint32_t s = 0; s < slabsX; ++s)
+      slabNodesX.push_back(std::min<uint64_t>(planesX, uint64_t(dims.x) - s * planesX) *
+                           planeNodesX);
+  const uint64_t slabStrideX = xMajor ? sdfSlabStride(uint32_t(planesX), uint32_t(planeNodesX)) : 0;
+  const bool wholeViewX = xMajor && slabStrideX * slabsX <= ctx_.device().maxTexelBufferElements &&
+                          alignment > 0 && (kSdfSlabAlignNodes * 8) % alignment == 0;
+  if (xMajor && (slabNodesX != cachedSlabNodesX_ || wholeViewX != cachedWholeViewX_)) {
+    stateX_.clear();
+    cachedSlabNodesX_.clear();
+    if (wholeViewX)
+      stateX_.push_back(ctx_.createTexelBuffer(slabStrideX * slabsX * 8, MemoryKind::DeviceLocal,
+                                               "sdf state x-major", VK_FORMAT_R32G32_UINT));
+    else
+      for (uint32_t s = 0; s < slabsX; ++s)
+        stateX_.push_back(ctx_.createBuffer(slabNodesX[s] * 8, MemoryKind::DeviceLocal,
+                                            "sdf state x-major slab " + std::to_string(s)));
+    cachedSlabNodesX_ = slabNodesX;
+    cachedWholeViewX_ = wholeViewX;
+  }
+  std::vector<BufferView> stateXViews;
+  if (xMajor)
+    for (uint32_t s = 0; s < kSdfMaxSlabs; ++s) {
+      const uint32_t slab = s < slabsX ? s : 0;
+      if (wholeViewX)
+        stateXViews.emplace_back(stateX_[0], slab * slabStrideX * 8, slabNodesX[slab] * 8);
+      else
+        stateXViews.emplace_back(stateX_[slab]);
+    }
+  const Buffer& stateXImage = wholeViewX ? stateX_[0] : stateImageDummy_;
+
   SdfPush push{};
   push.originVoxel = glm::vec4(grid.origin, grid.voxel);
   push.dims = glm::uvec4(glm::uvec3(dims), uint32_t(layers));
@@ -526,7 +581,7 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   const glm::uvec3 lineThreads[3] = {glm::uvec3(dims.y, dims.z, 1), glm::uvec3(dims.x, dims.z, 1),
                                      glm::uvec3(dims.x, dims.y, 1)};
 
-  CommandBatch batch(ctx_, 16);
+  CommandBatch batch(ctx_, 24);
   batch.beginStage("clear");
   for (uint32_t s = 0; s < slabs; ++s) {
     push.work = glm::uvec4(0, uint32_t(slabNodes[s]), s, 0);
@@ -605,11 +660,34 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
           batch.barrier();
         }
       // Plane rounds: planes along +-x, +-y, +-z, one dispatch and barrier per plane; sweeps
-      // numbered from 1 for the stamps.
+      // numbered from 1 for the stamps. The x sweeps of each round run on the x-major copy
+      // when there is one: copied there before them and back after.
+      // The first round's sweeps and copies are stages of their own on the full grid (the
+      // bench shows each), later rounds share one.
+      const bool sweepStages = level == 0 && coarseLevels == 0;
+      const glm::uvec3 transposeThreads(uint32_t(dims.y), (uint32_t(dims.x) + 7) / 8,
+                                        uint32_t(dims.z)); // sdf_transpose.comp's kRun = 8
+      bool laterRounds = false;
+      auto stage = [&](int round, const std::string& name) {
+        if (!sweepStages || laterRounds)
+          return;
+        laterRounds = round > 0;
+        batch.endStage();
+        batch.beginStage(round == 0 ? "propagate " + name : std::string("propagate rounds 2+"));
+      };
       for (int round = 0; round < planeRounds; ++round)
         for (int axis = 0; axis < 3; ++axis)
           for (int direction = 0; direction < 2; ++direction) {
             const int sweep = 1 + 6 * round + 2 * axis + direction;
+            const bool onX = xMajor && axis == 0;
+            if (onX && direction == 0) {
+              stage(round, "copy to x-major");
+              push.work = glm::uvec4(uint32_t(planesX), 0, 0, 0);
+              batch.dispatch(transpose_[1], {stateViews, stateXViews}, push, transposeThreads);
+              batch.barrier();
+              push.dims.w = uint32_t(planesX); // the x-major slabs' planes (see the shader)
+            }
+            stage(round, std::string(direction ? "-" : "+") + char('x' + axis));
             const uint32_t planes = (uint32_t(dims[axis]) - 1) / stride + 1;
             glm::uvec3 runs = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
             runs.y = (runs.y + kPlaneRun - 1) / kPlaneRun;
@@ -622,8 +700,19 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
               uint32_t t = (direction == 0 ? s : planes - 1 - s) * stride;
               push.work =
                   glm::uvec4(t, direction == 0 ? t - stride : t + stride, stride, uint32_t(sweep));
-              batch.dispatch(wholeView ? propagatePlaneWhole_[axis] : propagatePlane_[axis],
-                             {{prepared}, stateViews, {stateImage}}, push, runs);
+              if (onX)
+                batch.dispatch(propagatePlaneXMajor_[wholeViewX ? 1 : 0],
+                               {{prepared}, stateXViews, {stateXImage}}, push, runs);
+              else
+                batch.dispatch(wholeView ? propagatePlaneWhole_[axis] : propagatePlane_[axis],
+                               {{prepared}, stateViews, {stateImage}}, push, runs);
+              batch.barrier();
+            }
+            if (onX && direction == 1) {
+              stage(round, "copy back");
+              push.dims.w = uint32_t(layers);
+              push.work = glm::uvec4(uint32_t(planesX), 0, 0, 0);
+              batch.dispatch(transpose_[0], {stateViews, stateXViews}, push, transposeThreads);
               batch.barrier();
             }
           }
@@ -714,6 +803,7 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
     timings->slabs = slabs;
     timings->fallbackNodes = fallbackCount;
     timings->layersPerSlab = uint32_t(layers);
+    timings->xMajorSlabs = xMajor ? slabsX : 0;
     timings->wallMs = msSince(wallStart);
   }
   return field;

@@ -63,6 +63,11 @@ struct SdfGpuOptions {
   // replace the plane sweeps: with line rounds only on the coarse grid, 97.5-99.9% (max 1.0).
   int walkSteps = 0;
   float walkVoxels = 0.0f;
+  // Run the x plane sweeps on an x-major copy of the state (8 more bytes per node), copied
+  // there before them and back after, when the plane sweeps run on the full grid and the copy's
+  // x-slabs fit the bindings (SdfGpuTimings::xMajorSlabs). Same results either way; faster on
+  // lavapipe, where the x-planes of the z-slab layout stride through memory (sdf_gpu.cpp).
+  bool xMajorSweeps = true;
   // Largest storage-buffer binding to use, bytes; 0 = the device's maxStorageBufferRange. Tests
   // set it small to exercise the z-slab split on small grids; 16 bytes of it are kept for padding.
   uint64_t maxBindingBytes = 0;
@@ -77,6 +82,7 @@ struct SdfGpuTimings {
   double wallMs = 0.0;           // the whole call, pipelines included
   uint64_t bandItems = 0, crossingItems = 0;
   uint32_t slabs = 0, layersPerSlab = 0;
+  uint32_t xMajorSlabs = 0; // slabs of the x-major copy; 0 = the x sweeps ran without one
   // Nodes whose three axis votes split (they get the generalized winding number; only the first
   // 65536 do, the rest keep the majority vote).
   uint32_t fallbackNodes = 0;
@@ -100,9 +106,13 @@ private:
   std::vector<Buffer> stateNext_; // ping-pong partner of state_ for jumpFlood, made on first use
   std::vector<uint64_t> cachedSlabNodes_;
   bool cachedWholeView_ = false;
+  std::vector<Buffer> stateX_; // x-major copy for the x plane sweeps (SdfGpuOptions::xMajorSweeps)
+  std::vector<uint64_t> cachedSlabNodesX_;
+  bool cachedWholeViewX_ = false;
   Buffer stateImageDummy_; // bound in place of the whole-state view when there is none
   Program clear_, band_, crossings_, propagate_[3], propagatePlane_[3], propagatePlaneWhole_[3],
-      winding_[2], finalize_, fallback_, walk_, upsample_, jump_;
+      propagatePlaneXMajor_[2], transpose_[2], winding_[2], finalize_, fallback_, walk_, upsample_,
+      jump_;
 };
 
 ScalarField computeSdfGpu(Context& ctx, const TriangleMesh& mesh, const GridSpec& grid,

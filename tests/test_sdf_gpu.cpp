@@ -2,6 +2,7 @@
 // Tolerances are in voxels; "exact" means the brute-force minimum over all triangles of
 // gs::shared::pointTriangleDistanceSquared.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -10,6 +11,7 @@
 
 #include "error.h"
 #include "gpu_test_util.h"
+#include "mannequin.h"
 #include "primitives.h"
 #include "sdf_gpu.h"
 #include "shared/gs_shared.h"
@@ -104,7 +106,10 @@ TEST_CASE("GPU SDF of an icosphere matches the sphere and brute force", "[sdf][g
     ScalarField field = computeSdfGpu(*gpu, mesh, grid, &timings);
     REQUIRE(field.values.size() == grid.sampleCount());
     CHECK(field.grid.dims == grid.dims);
-    CHECK(timings.stages.size() == 6);
+    // clear, band, crossings, propagate (line rounds), copy to x-major, +x, -x, copy back, +y,
+    // -y, +z, -z, winding, finalize
+    CHECK(timings.stages.size() == 14);
+    CHECK(timings.xMajorSlabs == 1);
     // Analytic: the polyhedron is within `facet` of the sphere, so its distance is too.
     size_t over = 0;
     for (int k = 0; k < dims.z; ++k)
@@ -173,6 +178,50 @@ TEST_CASE("GPU SDF split into z-slabs equals the unsplit field", "[sdf][gpu]") {
   // Over the stage's slab count the call refuses with the limits named.
   options.maxBindingBytes = 37 * 41 * 8 * 2 + 16; // 15 slabs > 12
   CHECK_THROWS_AS(computeSdfGpu(*gpu, mesh, grid, options), VulkanError);
+}
+
+// The x plane sweeps on the x-major copy (the default) read, offer and evaluate exactly what they
+// do in the z-slab layout, so the field is the same bit for bit: with one slab of each layout,
+// with ten of each (a tiny binding limit), over two plane rounds (the copy is refreshed each
+// round), and at a limit where the copy would need 13 x-slabs, more than the stage binds, so
+// the sweeps stay in the z-slab layout. On the mannequin, at a size that is a multiple of neither
+// the workgroup, nor the sweeps' run, nor the copy's run.
+TEST_CASE("GPU SDF x sweeps give the same field on the x-major copy", "[sdf][gpu]") {
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  Body body = buildMannequin();
+  const glm::ivec3 dims(37, 41, 29);
+  GridSpec grid = gridAround(body.mesh, dims, 0.3f);
+  const uint64_t planeBytes = uint64_t(dims.y) * dims.z * 8,
+                 layerBytes = uint64_t(dims.x) * dims.y * 8;
+  struct Case {
+    uint64_t maxBindingBytes;
+    int planeRounds;
+    uint32_t slabs, xMajorSlabs;
+  };
+  for (const Case& c : {Case{0, 1, 1, 1}, Case{planeBytes * 4 + 16, 1, 10, 10}, Case{0, 2, 1, 1},
+                        Case{layerBytes * 3 + 16, 1, 10, 0}}) {
+    CAPTURE(c.maxBindingBytes, c.planeRounds);
+    SdfGpuOptions zLayout;
+    zLayout.xMajorSweeps = false;
+    zLayout.planeRounds = c.planeRounds;
+    SdfGpuTimings zTimings, timings;
+    ScalarField reference = computeSdfGpu(*gpu, body.mesh, grid, zLayout, &zTimings);
+    CHECK(zTimings.xMajorSlabs == 0);
+    SdfGpuOptions options;
+    options.planeRounds = c.planeRounds;
+    options.maxBindingBytes = c.maxBindingBytes;
+    ScalarField field = computeSdfGpu(*gpu, body.mesh, grid, options, &timings);
+    CHECK(timings.slabs == c.slabs);
+    CHECK(timings.xMajorSlabs == c.xMajorSlabs);
+    REQUIRE(field.values.size() == reference.values.size());
+    for (size_t i = 0; i < reference.values.size(); ++i) {
+      CAPTURE(i, field.values[i], reference.values[i]);
+      REQUIRE(std::bit_cast<uint32_t>(field.values[i]) ==
+              std::bit_cast<uint32_t>(reference.values[i]));
+    }
+  }
 }
 
 // A sphere with one facet missing: the rays through the hole see one crossing too few, their

@@ -2,14 +2,15 @@
 // its triangle with those of its 3x3 neighbours in the previous plane (exact point-triangle
 // distance) and keeps the closest, so candidates travel in a 45-degree cone per sweep.
 // Bindings: 0 = prepared triangles (engine/prepared_triangle.h, a texel buffer of 5 RGBA32F texels
-// per triangle), 1 = state slabs[].
-// Spec constant 0 = AXIS. pc.params.x = squared band radius: nodes closer than that are exact and
+// per triangle), 1 = state slabs[], 2 = the whole state as texels (WHOLE).
+// Spec constants 0 = AXIS, 1 = WHOLE, 2 = XMAJOR (below). pc.params.x = squared band radius: nodes closer than that are exact and
 // skip the search. pc.work = (t, previous plane, stride, sweep number s >= 1); pc.params.yzw =
 // the window's offer limits (below).
 // Dispatch: one per plane, on the sub-grid of every stride-th node; one thread per run of kRun
 // sub-grid nodes along v (the higher of the two other axes), threads = (ceil(size_u / stride),
 // ceil(ceil(size_v / stride) / kRun)), local 64x1: neighbouring lanes hold neighbouring nodes
-// along u, and v (hence the slab of every row read or written) is workgroup-uniform.
+// along u, and v (hence the slab of every row read or written) is workgroup-uniform; in the
+// x-major layout t decides the slab, uniform too.
 //
 // Offers already made are skipped. Window entry e = 3 * column + row (column, row = 0, 1, 2 for
 // u - stride, u, u + stride and v - stride, v, v + stride) sits at an offset from the node that
@@ -37,6 +38,13 @@ layout(constant_id = 0) const uint AXIS = 0u;
 // 1: every state slab is a range of one buffer, slab s at node s * slabStride, and reads go
 // through stateImage; 0: reads go through the storage buffers.
 layout(constant_id = 1) const uint WHOLE = 0u;
+// 1 (only with AXIS 0): the state is in the x-major layout of sdf_transpose.comp, node (i, j, k)
+// in slab i / P at local index j + ny * (k + nz * (i % P)), P = pc.dims.w for these dispatches.
+// Then a row of an x-plane (along y) is contiguous, as the rows of the y and z planes are in the
+// z-slab layout: in that layout neighbouring lanes of an x-plane sit a whole x-row apart, and
+// these sweeps measured half of the propagation's time at 496x512x210 while doing a third of
+// its work. Same reads, offers and order of evaluation in both layouts: same results.
+layout(constant_id = 2) const uint XMAJOR = 0u;
 layout(local_size_x = 64) in;
 layout(binding = 0) uniform textureBuffer prepared;
 layout(std430, binding = 1) buffer State { uint64_t v[]; } state[kSdfMaxSlabs];
@@ -47,7 +55,7 @@ layout(std430, binding = 1) buffer State { uint64_t v[]; } state[kSdfMaxSlabs];
 layout(binding = 2, rg32ui) uniform readonly uimageBuffer stateImage;
 
 uint slabStride() {
-  return sdfSlabStride(pc.dims.w, pc.dims.x * pc.dims.y);
+  return sdfSlabStride(pc.dims.w, XMAJOR == 1u ? pc.dims.y * pc.dims.z : pc.dims.x * pc.dims.y);
 }
 
 // Low word, or both words, of the state of node `index` of slab `slab`.
@@ -79,8 +87,13 @@ Row planeRow(uint t, int v, uint extentV) {
   Row row;
   row.valid = v >= 0 && uint(v) < extentV;
   uvec3 node = planeNode(t, 0u, row.valid ? uint(v) : 0u);
-  row.slab = sdfSlab(node.z);
-  row.base = sdfLocalIndex(node, row.slab);
+  if (XMAJOR == 1u) { // node = (t, 0, v)
+    row.slab = t / pc.dims.w;
+    row.base = pc.dims.y * (node.z + pc.dims.z * (t - row.slab * pc.dims.w));
+  } else {
+    row.slab = sdfSlab(node.z);
+    row.base = sdfLocalIndex(node, row.slab);
+  }
   return row;
 }
 
@@ -120,7 +133,8 @@ void main() {
   if (u >= extent.x || vBegin >= extent.y)
     return;
   uint vEnd = min(vBegin + kRun * stride, extent.y);
-  uint uStep = AXIS == 0u ? dims.x : 1u; // x planes run along y, the others along x
+  // x planes run along y (contiguous only in the x-major layout), the others along x.
+  uint uStep = AXIS == 0u && XMAJOR == 0u ? dims.x : 1u;
   uint bandBits = floatBitsToUint(pc.params.x);
   uint stamp = min(pc.work.w, kSdfMaxSweeps) << kSdfStampShift;
   uvec3 below =
