@@ -190,9 +190,10 @@ uint32_t pack16(int lo, int hi) {
   return uint32_t(lo) | (uint32_t(hi) << 16);
 }
 
-// Band items (triangle, i0 | j0 << 16, k0 | k1 << 16, i1 | j1 << 16): bricks near the triangle.
+// Band items (triangle, i0 | j0 << 16, k0 | k1 << 16, i1 | j1 << 16): bricks near the triangle,
+// bucketed by the slab they write: slabs of `layers` z-layers (slabAxis 2) or x-planes (0).
 void bandItems(const std::vector<glm::vec3>& tri, const GridSpec& grid, float band, int layers,
-               SlabItems& out) {
+               int slabAxis, SlabItems& out) {
   const glm::ivec3 dims = grid.dims;
   const float voxel = grid.voxel;
   const int brick = int(kSdfBrick);
@@ -207,21 +208,24 @@ void bandItems(const std::vector<glm::vec3>& tri, const GridSpec& grid, float ba
     glm::ivec3 n1 = glm::min(glm::ivec3(glm::floor(hi)), dims - 1);
     if (glm::any(glm::greaterThan(n0, n1)))
       continue;
-    for (int k0 = n0.z; k0 <= n1.z;) {
-      // Bricks never cross a slab boundary.
-      int slab = k0 / layers;
-      int k1 = std::min({k0 + brick, n1.z + 1, (slab + 1) * layers});
+    // The end of the brick from c0 along `axis`: bricks never cross a slab boundary.
+    auto brickEnd = [&](int axis, int c0, int last) {
+      int c1 = std::min(c0 + brick, last + 1);
+      return axis == slabAxis ? std::min(c1, (c0 / layers + 1) * layers) : c1;
+    };
+    for (int k0 = n0.z, k1; k0 <= n1.z; k0 = k1) {
+      k1 = brickEnd(2, k0, n1.z);
       for (int j0 = n0.y; j0 <= n1.y; j0 += brick)
-        for (int i0 = n0.x; i0 <= n1.x; i0 += brick) {
-          int i1 = std::min(i0 + brick, n1.x + 1), j1 = std::min(j0 + brick, n1.y + 1);
+        for (int i0 = n0.x, i1; i0 <= n1.x; i0 = i1) {
+          i1 = brickEnd(0, i0, n1.x);
+          int j1 = std::min(j0 + brick, n1.y + 1);
           glm::vec3 first(i0, j0, k0), last(i1 - 1, j1 - 1, k1 - 1);
           glm::vec3 centre = grid.origin + voxel * 0.5f * (first + last);
           float reach = band + 0.5f * voxel * glm::length(last - first);
           if (shared::pointTriangleDistanceSquared(centre, a, b, c) <= reach * reach)
-            out[size_t(slab)].push_back(
+            out[size_t((slabAxis == 0 ? i0 : k0) / layers)].push_back(
                 glm::uvec4(t, pack16(i0, j0), pack16(k0, k1), pack16(i1, j1)));
         }
-      k0 = k1;
     }
   }
 }
@@ -328,7 +332,9 @@ glm::uvec3 itemThreads(size_t count) {
 SdfGpuSolver::SdfGpuSolver(Context& ctx) : ctx_(ctx) {
   const uint32_t slabs = kSdfMaxSlabs;
   clear_ = Program(ctx, desc("sdf_clear", kSdfClearSpv, sizeof(kSdfClearSpv), {slabs, slabs}));
-  band_ = Program(ctx, desc("sdf_band", kSdfBandSpv, sizeof(kSdfBandSpv), {1, 1, slabs}));
+  for (uint32_t xMajor = 0; xMajor < 2; ++xMajor)
+    band_[xMajor] = Program(ctx, desc(xMajor ? "sdf_band x-major" : "sdf_band", kSdfBandSpv,
+                                      sizeof(kSdfBandSpv), {1, 1, slabs}, {xMajor}));
   crossings_ = Program(
       ctx, desc("sdf_crossings", kSdfCrossingsSpv, sizeof(kSdfCrossingsSpv), {1, 1, slabs}));
   for (uint32_t axis = 0; axis < 3; ++axis)
@@ -393,6 +399,17 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
                       std::to_string(layers) + " layers (binding limit " + std::to_string(limit) +
                       " bytes), over the " + std::to_string(kSdfMaxSlabs) + " this stage binds");
 
+  // The x-major copy's plan (see its buffers below). When nothing runs before the first x sweep
+  // (no line rounds), the clear and the band write the copy directly, the z-slab state needs no
+  // clear (the copy back writes every node of it), and the first copy to x-major is saved.
+  const uint64_t planeNodesX = uint64_t(dims.y) * uint64_t(dims.z);
+  const uint64_t planesX = std::min<uint64_t>((limit - 16) / (planeNodesX * 8), uint64_t(dims.x));
+  const uint32_t slabsX = planesX ? uint32_t((uint64_t(dims.x) + planesX - 1) / planesX) : 0;
+  const bool xMajor =
+      options.xMajorSweeps && !options.jumpFlood && std::clamp(options.coarseLevels, 0, 8) == 0 &&
+      std::clamp(options.planeRounds, 0, 42) > 0 && planesX > 0 && slabsX <= kSdfMaxSlabs;
+  const bool bandXMajor = xMajor && options.lineRounds <= 0;
+
   // Triangles and work items.
   Clock::time_point prepareStart = Clock::now();
   std::vector<glm::vec3> tri(mesh.indices.size());
@@ -411,14 +428,15 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   std::vector<PreparedTriangle> preparedData(sphereData.size());
   for (size_t t = 0; t < preparedData.size(); ++t)
     preparedData[t] = prepareTriangle(tri[3 * t], tri[3 * t + 1], tri[3 * t + 2]);
-  SlabItems band(slabs), crossings(slabs);
-  bandItems(tri, grid, options.bandVoxels * grid.voxel, int(layers), band);
+  SlabItems band(bandXMajor ? slabsX : slabs), crossings(slabs);
+  bandItems(tri, grid, options.bandVoxels * grid.voxel, int(bandXMajor ? planesX : layers),
+            bandXMajor ? 0 : 2, band);
   crossingItems(tri, grid, int(layers), crossings);
   bool seeded = std::any_of(band.begin(), band.end(), [](const auto& v) { return !v.empty(); });
   if (!seeded) { // the mesh lies outside the grid: seed propagation from one node
     glm::ivec3 node = glm::clamp(glm::ivec3(glm::round((tri[0] - grid.origin) / grid.voxel)),
                                  glm::ivec3(0), dims - 1);
-    band[size_t(node.z / int(layers))].push_back(glm::uvec4(
+    band[size_t(bandXMajor ? node.x / int(planesX) : node.z / int(layers))].push_back(glm::uvec4(
         0, pack16(node.x, node.y), pack16(node.z, node.z + 1), pack16(node.x + 1, node.y + 1)));
   }
   auto flatten = [](const SlabItems& items, std::vector<glm::uvec4>& flat,
@@ -533,12 +551,6 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   // node per sweep. Only for plane sweeps on the full grid (on a coarse sub-grid the copy of
   // every node would cost more than the sweeps), and only when the x-slabs fit the bindings.
   // The copy holds 8 more bytes per node, kept for the next call like the other buffers.
-  const uint64_t planeNodesX = uint64_t(dims.y) * uint64_t(dims.z);
-  const uint64_t planesX = std::min<uint64_t>((limit - 16) / (planeNodesX * 8), uint64_t(dims.x));
-  const uint32_t slabsX = planesX ? uint32_t((uint64_t(dims.x) + planesX - 1) / planesX) : 0;
-  const bool xMajor =
-      options.xMajorSweeps && !options.jumpFlood && std::clamp(options.coarseLevels, 0, 8) == 0 &&
-      std::clamp(options.planeRounds, 0, 42) > 0 && planesX > 0 && slabsX <= kSdfMaxSlabs;
   std::vector<uint64_t> slabNodesX;
   if (xMajor)
     for (uint32_t s = 0; s < slabsX; ++s)
@@ -554,8 +566,9 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
       stateX_.push_back(ctx_.createTexelBuffer(slabStrideX * slabsX * 8, MemoryKind::DeviceLocal,
                                                "sdf state x-major", VK_FORMAT_R32G32_UINT));
     else
-      for (uint32_t s = 0; s < slabsX; ++s)
-        stateX_.push_back(ctx_.createBuffer(slabNodesX[s] * 8, MemoryKind::DeviceLocal,
+      for (uint32_t s = 0; s < slabsX; ++s) // padded to 16 bytes as above
+        stateX_.push_back(ctx_.createBuffer((slabNodesX[s] * 8 + 15) / 16 * 16,
+                                            MemoryKind::DeviceLocal,
                                             "sdf state x-major slab " + std::to_string(s)));
     cachedSlabNodesX_ = slabNodesX;
     cachedWholeViewX_ = wholeViewX;
@@ -565,7 +578,8 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
     for (uint32_t s = 0; s < kSdfMaxSlabs; ++s) {
       const uint32_t slab = s < slabsX ? s : 0;
       if (wholeViewX)
-        stateXViews.emplace_back(stateX_[0], slab * slabStrideX * 8, slabNodesX[slab] * 8);
+        stateXViews.emplace_back(stateX_[0], slab * slabStrideX * 8,
+                                 (slabNodesX[slab] * 8 + 15) / 16 * 16);
       else
         stateXViews.emplace_back(stateX_[slab]);
     }
@@ -582,19 +596,29 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
                                      glm::uvec3(dims.x, dims.y, 1)};
 
   CommandBatch batch(ctx_, 24);
+  // With bandXMajor the clear and the band work on the x-major copy (its planes in dims.w).
+  const uint32_t stateSlabs = bandXMajor ? slabsX : slabs;
+  const std::vector<BufferView>& bandViews = bandXMajor ? stateXViews : stateViews;
   batch.beginStage("clear");
-  for (uint32_t s = 0; s < slabs; ++s) {
-    push.work = glm::uvec4(0, uint32_t(slabNodes[s]), s, 0);
-    batch.dispatch(clear_, {stateViews, scratchViews}, push, itemThreads((slabNodes[s] + 7) / 8));
+  for (uint32_t s = 0; s < std::max(slabs, stateSlabs); ++s) {
+    const uint64_t stateNodes = s < stateSlabs ? (bandXMajor ? slabNodesX : slabNodes)[s] : 0;
+    const uint64_t scratchNodes = s < slabs ? slabNodes[s] : 0;
+    push.work = glm::uvec4(0, uint32_t(stateNodes), s, uint32_t(scratchNodes));
+    batch.dispatch(clear_, {bandViews, scratchViews}, push,
+                   itemThreads((std::max(stateNodes, scratchNodes) + 7) / 8));
   }
   batch.endStage();
   batch.barrier();
 
   batch.beginStage("band");
-  for (uint32_t s = 0; s < slabs; ++s) {
+  if (bandXMajor)
+    push.dims.w = uint32_t(planesX);
+  for (uint32_t s = 0; s < stateSlabs; ++s) {
     push.work = glm::uvec4(uint32_t(bandBegin[s]), uint32_t(bandBegin[s + 1] - bandBegin[s]), s, 0);
-    batch.dispatch(band_, {{triangles}, {bandBuffer}, stateViews}, push, itemThreads(push.work.y));
+    batch.dispatch(band_[bandXMajor ? 1 : 0], {{triangles}, {bandBuffer}, bandViews}, push,
+                   itemThreads(push.work.y));
   }
+  push.dims.w = uint32_t(layers);
   batch.endStage();
   batch.beginStage("crossings"); // independent of the band: no barrier between them
   for (uint32_t s = 0; s < slabs; ++s) {
@@ -680,13 +704,14 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
           for (int direction = 0; direction < 2; ++direction) {
             const int sweep = 1 + 6 * round + 2 * axis + direction;
             const bool onX = xMajor && axis == 0;
-            if (onX && direction == 0) {
+            if (onX && direction == 0 && !(bandXMajor && round == 0)) {
               stage(round, "copy to x-major");
               push.work = glm::uvec4(uint32_t(planesX), 0, 0, 0);
               batch.dispatch(transpose_[1], {stateViews, stateXViews}, push, transposeThreads);
               batch.barrier();
-              push.dims.w = uint32_t(planesX); // the x-major slabs' planes (see the shader)
             }
+            if (onX && direction == 0)
+              push.dims.w = uint32_t(planesX); // the x-major slabs' planes (see the shader)
             stage(round, std::string(direction ? "-" : "+") + char('x' + axis));
             const uint32_t planes = (uint32_t(dims[axis]) - 1) / stride + 1;
             glm::uvec3 runs = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;

@@ -106,9 +106,9 @@ TEST_CASE("GPU SDF of an icosphere matches the sphere and brute force", "[sdf][g
     ScalarField field = computeSdfGpu(*gpu, mesh, grid, &timings);
     REQUIRE(field.values.size() == grid.sampleCount());
     CHECK(field.grid.dims == grid.dims);
-    // clear, band, crossings, propagate (line rounds), copy to x-major, +x, -x, copy back, +y,
-    // -y, +z, -z, winding, finalize
-    CHECK(timings.stages.size() == 14);
+    // clear, band (both on the x-major copy), crossings, propagate (line rounds), +x, -x, copy
+    // back, +y, -y, +z, -z, winding, finalize
+    CHECK(timings.stages.size() == 13);
     CHECK(timings.xMajorSlabs == 1);
     // Analytic: the polyhedron is within `facet` of the sphere, so its distance is too.
     size_t over = 0;
@@ -181,11 +181,13 @@ TEST_CASE("GPU SDF split into z-slabs equals the unsplit field", "[sdf][gpu]") {
 }
 
 // The x plane sweeps on the x-major copy (the default) read, offer and evaluate exactly what they
-// do in the z-slab layout, so the field is the same bit for bit: with one slab of each layout,
-// with ten of each (a tiny binding limit), over two plane rounds (the copy is refreshed each
-// round), and at a limit where the copy would need 13 x-slabs, more than the stage binds, so
-// the sweeps stay in the z-slab layout. On the mannequin, at a size that is a multiple of neither
-// the workgroup, nor the sweeps' run, nor the copy's run.
+// do in the z-slab layout, and the band written into the copy holds what it holds in the z-slab
+// layout, so the field is the same bit for bit: with one slab of each layout, with ten of each
+// (a tiny binding limit), over two plane rounds (the copy is refreshed each round), after a
+// line round (then the band stays in the z-slab layout and is copied), and at a limit where the
+// copy would need 13 x-slabs, more than the stage binds, so the sweeps stay in the z-slab layout.
+// On the mannequin, at a size that is a multiple of neither the workgroup, nor the sweeps' run, nor
+// the copy's run.
 TEST_CASE("GPU SDF x sweeps give the same field on the x-major copy", "[sdf][gpu]") {
   test::GpuTestContext gpu;
   if (!gpu)
@@ -197,19 +199,22 @@ TEST_CASE("GPU SDF x sweeps give the same field on the x-major copy", "[sdf][gpu
                  layerBytes = uint64_t(dims.x) * dims.y * 8;
   struct Case {
     uint64_t maxBindingBytes;
-    int planeRounds;
+    int lineRounds, planeRounds;
     uint32_t slabs, xMajorSlabs;
   };
-  for (const Case& c : {Case{0, 1, 1, 1}, Case{planeBytes * 4 + 16, 1, 10, 10}, Case{0, 2, 1, 1},
-                        Case{layerBytes * 3 + 16, 1, 10, 0}}) {
-    CAPTURE(c.maxBindingBytes, c.planeRounds);
+  for (const Case& c : {Case{0, 0, 1, 1, 1}, Case{planeBytes * 4 + 16, 0, 1, 10, 10},
+                        Case{planeBytes * 4 + 16, 0, 2, 10, 10}, Case{0, 1, 1, 1, 1},
+                        Case{layerBytes * 3 + 16, 0, 1, 10, 0}}) {
+    CAPTURE(c.maxBindingBytes, c.lineRounds, c.planeRounds);
     SdfGpuOptions zLayout;
     zLayout.xMajorSweeps = false;
+    zLayout.lineRounds = c.lineRounds;
     zLayout.planeRounds = c.planeRounds;
     SdfGpuTimings zTimings, timings;
     ScalarField reference = computeSdfGpu(*gpu, body.mesh, grid, zLayout, &zTimings);
     CHECK(zTimings.xMajorSlabs == 0);
     SdfGpuOptions options;
+    options.lineRounds = c.lineRounds;
     options.planeRounds = c.planeRounds;
     options.maxBindingBytes = c.maxBindingBytes;
     ScalarField field = computeSdfGpu(*gpu, body.mesh, grid, options, &timings);

@@ -2,7 +2,9 @@
 // every node of the brick to the triangle, kept per node by a 64-bit atomicMin on (distance, id).
 // Bindings: 0 = triangles (3 vec4 per triangle), 1 = band items (uvec4), 2 = state slabs[].
 // Dispatch: one thread per item of one slab (pc.work = first item, count, slab), 2D-folded;
-// pc.params.x = squared band radius (metres^2).
+// pc.params.x = squared band radius (metres^2). Spec constant 0 = XMAJOR: 0 = the z-slab layout
+// (sdf_shared.h), 1 = the x-major layout of sdf_transpose.comp (items bucketed by x-slab,
+// pc.dims.w = x-planes per slab).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
@@ -11,6 +13,7 @@
 #include "sdf_shared.h"
 #include "sdf_common.glsl"
 
+layout(constant_id = 0) const uint XMAJOR = 0u;
 layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer Triangles { vec4 triangles[]; };
 layout(std430, binding = 1) readonly buffer Items { uvec4 items[]; };
@@ -37,7 +40,8 @@ void main() {
         if (d2 > pc.params.x)
           continue; // beyond the band: the set of writes must not depend on the bricking
         uint64_t key = (uint64_t(floatBitsToUint(d2)) << 32) | uint64_t(t);
-        uint index = sdfLocalIndex(node, slab);
+        uint index = XMAJOR == 1u ? j + pc.dims.y * (k + pc.dims.z * (i - slab * pc.dims.w))
+                                  : sdfLocalIndex(node, slab);
         if (key < state[slab].v[index]) // a plain read skips most atomics
           atomicMin(state[slab].v[index], key);
       }

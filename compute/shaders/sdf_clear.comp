@@ -1,7 +1,9 @@
 // Clears one slab: state to kSdfEmpty (no triangle yet) and scratch to 0 (no crossings), 16 bytes
 // per store. A shader, not vkCmdFillBuffer, which lavapipe runs at well under 1 GB/s.
 // Bindings: 0 = state slabs[], 1 = scratch slabs[] (as uvec4; sizes padded to 16 bytes).
-// Dispatch: one thread per 8 nodes of slab pc.work.z (pc.work.y = its node count), 2D-folded.
+// Dispatch: one thread per 8 nodes of slab pc.work.z, 2D-folded; pc.work.y = the state slab's
+// node count, pc.work.w = the scratch slab's (the state may be the x-major copy of
+// sdf_transpose.comp, whose slabs differ; 0 = leave that slab).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "gs_shared.h"
@@ -17,8 +19,7 @@ void main() {
   if (gl_GlobalInvocationID.x >= stride || gl_GlobalInvocationID.y >= gl_NumWorkGroups.y)
     return;
   uint slab = pc.work.z; // uniform over the dispatch
-  uint nodes = pc.work.y;
-  uint stateVectors = (nodes + 1u) / 2u, scratchVectors = (nodes + 3u) / 4u;
+  uint stateVectors = (pc.work.y + 1u) / 2u, scratchVectors = (pc.work.w + 3u) / 4u;
   for (uint i = 4u * n; i < min(4u * n + 4u, stateVectors); ++i)
     state[slab].v[i] = uvec4(0xFFFFFFFFu);
   for (uint i = 2u * n; i < min(2u * n + 2u, scratchVectors); ++i)
