@@ -320,6 +320,38 @@ std::vector<uint32_t> vertexStars(const std::vector<glm::vec3>& tri, uint32_t& o
   return out;
 }
 
+// A field of 8-byte nodes cut into slabs of slabNodes[s] nodes (sdf_shared.h): one storage texel
+// buffer whose slabs are ranges slabStride nodes apart (`whole`: the plane sweeps read it as
+// texels), or one buffer per slab. Sizes padded to 16 bytes for the clear shader's vector stores.
+std::vector<Buffer> createStateSlabs(Context& ctx, const std::vector<uint64_t>& slabNodes,
+                                     uint64_t slabStride, bool whole, const std::string& name) {
+  std::vector<Buffer> buffers;
+  if (whole)
+    buffers.push_back(ctx.createTexelBuffer(slabStride * slabNodes.size() * 8,
+                                            MemoryKind::DeviceLocal, name, VK_FORMAT_R32G32_UINT));
+  else
+    for (size_t s = 0; s < slabNodes.size(); ++s)
+      buffers.push_back(ctx.createBuffer((slabNodes[s] * 8 + 15) / 16 * 16, MemoryKind::DeviceLocal,
+                                         name + " slab " + std::to_string(s)));
+  return buffers;
+}
+
+// kSdfMaxSlabs views of createStateSlabs' slabs for a binding array; entries past the last slab
+// repeat slab 0 (every descriptor must be valid), never accessed.
+std::vector<BufferView> stateSlabViews(const std::vector<Buffer>& buffers,
+                                       const std::vector<uint64_t>& slabNodes, uint64_t slabStride,
+                                       bool whole) {
+  std::vector<BufferView> views;
+  for (uint32_t s = 0; s < kSdfMaxSlabs; ++s) {
+    const size_t slab = s < slabNodes.size() ? s : 0;
+    if (whole)
+      views.emplace_back(buffers[0], slab * slabStride * 8, (slabNodes[slab] * 8 + 15) / 16 * 16);
+    else
+      views.emplace_back(buffers[slab]);
+  }
+  return views;
+}
+
 // Threads for `count` items: a 2D fold, as one axis is limited to 65535 workgroups.
 glm::uvec3 itemThreads(size_t count) {
   const size_t row = size_t(4096) * 64;
@@ -350,9 +382,10 @@ SdfGpuSolver::SdfGpuSolver(Context& ctx) : ctx_(ctx) {
         Program(ctx, desc("sdf_propagate_plane x-major", kSdfPropagatePlaneSpv,
                           sizeof(kSdfPropagatePlaneSpv), {1, slabs, 1}, {0, whole, 1}));
   for (uint32_t toX = 0; toX < 2; ++toX)
-    transpose_[toX] =
-        Program(ctx, desc(toX ? "sdf_transpose to x-major" : "sdf_transpose back", kSdfTransposeSpv,
-                          sizeof(kSdfTransposeSpv), {slabs, slabs}, {toX}));
+    for (uint32_t whole = 0; whole < 2; ++whole)
+      transpose_[toX][whole] = Program(
+          ctx, desc(toX ? "sdf_transpose to x-major" : "sdf_transpose back", kSdfTransposeSpv,
+                    sizeof(kSdfTransposeSpv), {slabs, slabs, 1}, {toX, whole}));
   for (uint32_t axis = 0; axis < 2; ++axis)
     winding_[axis] =
         Program(ctx, desc("sdf_winding", kSdfWindingSpv, sizeof(kSdfWindingSpv), {slabs}, {axis}));
@@ -503,19 +536,11 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
     stateNext_.clear();
     scratch_.clear();
     cachedSlabNodes_.clear();
-    if (wholeView)
-      state_.push_back(ctx_.createTexelBuffer(slabStride * slabs * 8, MemoryKind::DeviceLocal,
-                                              "sdf state", VK_FORMAT_R32G32_UINT));
-    for (uint32_t s = 0; s < slabs; ++s) {
-      // Sizes padded to 16 bytes for the clear shader's vector stores.
-      if (!wholeView)
-        state_.push_back(ctx_.createBuffer((slabNodes[s] * 8 + 15) / 16 * 16,
-                                           MemoryKind::DeviceLocal,
-                                           "sdf state slab " + std::to_string(s)));
+    state_ = createStateSlabs(ctx_, slabNodes, slabStride, wholeView, "sdf state");
+    for (uint32_t s = 0; s < slabs; ++s) // padded to 16 bytes for the clear shader
       scratch_.push_back(ctx_.createBuffer((slabNodes[s] * 4 + 15) / 16 * 16,
                                            MemoryKind::DeviceLocal,
                                            "sdf scratch slab " + std::to_string(s)));
-    }
     cachedSlabNodes_ = slabNodes;
     cachedWholeView_ = wholeView;
   }
@@ -529,14 +554,11 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
                                              "sdf state ping-pong slab " + std::to_string(s)));
   const std::vector<Buffer>& scratch = scratch_;
   // Unused array entries repeat slab 0 (every descriptor must be valid); never accessed.
-  std::vector<BufferView> stateViews, nextViews, scratchViews;
+  const std::vector<BufferView> stateViews =
+      stateSlabViews(state_, slabNodes, slabStride, wholeView);
+  std::vector<BufferView> nextViews, scratchViews;
   for (uint32_t s = 0; s < kSdfMaxSlabs; ++s) {
     const uint32_t slab = s < slabs ? s : 0;
-    if (wholeView)
-      stateViews.emplace_back(state_[0], slab * slabStride * 8,
-                              (slabNodes[slab] * 8 + 15) / 16 * 16);
-    else
-      stateViews.emplace_back(state_[slab]);
     if (options.jumpFlood)
       nextViews.emplace_back(stateNext_[slab]);
     scratchViews.emplace_back(scratch[slab]);
@@ -562,27 +584,13 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   if (xMajor && (slabNodesX != cachedSlabNodesX_ || wholeViewX != cachedWholeViewX_)) {
     stateX_.clear();
     cachedSlabNodesX_.clear();
-    if (wholeViewX)
-      stateX_.push_back(ctx_.createTexelBuffer(slabStrideX * slabsX * 8, MemoryKind::DeviceLocal,
-                                               "sdf state x-major", VK_FORMAT_R32G32_UINT));
-    else
-      for (uint32_t s = 0; s < slabsX; ++s) // padded to 16 bytes as above
-        stateX_.push_back(ctx_.createBuffer((slabNodesX[s] * 8 + 15) / 16 * 16,
-                                            MemoryKind::DeviceLocal,
-                                            "sdf state x-major slab " + std::to_string(s)));
+    stateX_ = createStateSlabs(ctx_, slabNodesX, slabStrideX, wholeViewX, "sdf state x-major");
     cachedSlabNodesX_ = slabNodesX;
     cachedWholeViewX_ = wholeViewX;
   }
-  std::vector<BufferView> stateXViews;
-  if (xMajor)
-    for (uint32_t s = 0; s < kSdfMaxSlabs; ++s) {
-      const uint32_t slab = s < slabsX ? s : 0;
-      if (wholeViewX)
-        stateXViews.emplace_back(stateX_[0], slab * slabStrideX * 8,
-                                 (slabNodesX[slab] * 8 + 15) / 16 * 16);
-      else
-        stateXViews.emplace_back(stateX_[slab]);
-    }
+  const std::vector<BufferView> stateXViews =
+      xMajor ? stateSlabViews(stateX_, slabNodesX, slabStrideX, wholeViewX)
+             : std::vector<BufferView>{};
   const Buffer& stateXImage = wholeViewX ? stateX_[0] : stateImageDummy_;
 
   SdfPush push{};
@@ -706,8 +714,9 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
             const bool onX = xMajor && axis == 0;
             if (onX && direction == 0 && !(bandXMajor && round == 0)) {
               stage(round, "copy to x-major");
-              push.work = glm::uvec4(uint32_t(planesX), 0, 0, 0);
-              batch.dispatch(transpose_[1], {stateViews, stateXViews}, push, transposeThreads);
+              push.work = glm::uvec4(uint32_t(planesX), uint32_t(slabStride), 0, 0);
+              batch.dispatch(transpose_[1][wholeView ? 1 : 0],
+                             {stateViews, stateXViews, {stateImage}}, push, transposeThreads);
               batch.barrier();
             }
             if (onX && direction == 0)
@@ -736,8 +745,9 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
             if (onX && direction == 1) {
               stage(round, "copy back");
               push.dims.w = uint32_t(layers);
-              push.work = glm::uvec4(uint32_t(planesX), 0, 0, 0);
-              batch.dispatch(transpose_[0], {stateViews, stateXViews}, push, transposeThreads);
+              push.work = glm::uvec4(uint32_t(planesX), uint32_t(slabStrideX), 0, 0);
+              batch.dispatch(transpose_[0][wholeViewX ? 1 : 0],
+                             {stateViews, stateXViews, {stateXImage}}, push, transposeThreads);
               batch.barrier();
             }
           }

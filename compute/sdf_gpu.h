@@ -111,8 +111,8 @@ private:
   bool cachedWholeViewX_ = false;
   Buffer stateImageDummy_; // bound in place of the whole-state view when there is none
   Program clear_, band_[2], crossings_, propagate_[3], propagatePlane_[3], propagatePlaneWhole_[3],
-      propagatePlaneXMajor_[2], transpose_[2], winding_[2], finalize_, fallback_, walk_, upsample_,
-      jump_;
+      propagatePlaneXMajor_[2], transpose_[2][2], winding_[2], finalize_, fallback_, walk_,
+      upsample_, jump_;
 };
 
 ScalarField computeSdfGpu(Context& ctx, const TriangleMesh& mesh, const GridSpec& grid,
