@@ -31,6 +31,11 @@
 //       Measured with callgrind at 124x128x53 on the female T-pose body: 3.68 G instructions for
 //       the whole field against 9.52 G before these changes (one line round and the plain
 //       nine-candidate sweep).
+//       The x sweeps run on an x-major copy of the state (sdf_transpose.comp; whole x-planes
+//       contiguous, as z-planes are in the z-slab layout): there the lanes of an x-plane were a
+//       whole x-row apart and the x sweeps took half of the propagation on lavapipe. With no line
+//       round before them, the clear and the band write that copy directly, so one copy back
+//       after the -x sweep is all it costs. Same operations in the same order: same field.
 //    c. Opt-in (SdfGpuOptions::upsample, walkSteps): the new nodes of each finer sub-grid test
 //       the triangles of their coarse cell's corners (sdf_upsample.comp), and after propagation
 //       each node walks greedily over the triangles around the vertex of its triangle nearest to

@@ -17,6 +17,8 @@
 //   scratch (uint32 per node): first the signed ray-crossing deltas of the three axes packed as
 //           dx + dy * 2^10 + dz * 2^20 (each |d| < 512; see sdfUnpackField), then the per-axis
 //           inside votes replacing their field, and last the float result (its bits).
+// The plane sweeps along x work on an x-major copy of the state in slabs of whole x-planes
+// (sdf_transpose.comp states its index formula).
 // Shaders index the slab arrays only with workgroup-uniform slab numbers (lavapipe lacks
 // non-uniform descriptor indexing), which the dispatch rules of each shader guarantee.
 #ifndef GS_SDF_SHARED_H
