@@ -31,6 +31,11 @@
 //       Measured with callgrind at 124x128x53 on the female T-pose body: 3.68 G instructions for
 //       the whole field against 9.52 G before these changes (one line round and the plain
 //       nine-candidate sweep).
+//       The x sweeps run on an x-major copy of the state (sdf_transpose.comp; whole x-planes
+//       contiguous, as z-planes are in the z-slab layout): there the lanes of an x-plane were a
+//       whole x-row apart and the x sweeps took half of the propagation on lavapipe. With no line
+//       round before them, the clear and the band write that copy directly, so one copy back
+//       after the -x sweep is all it costs. Same operations in the same order: same field.
 //    c. Opt-in (SdfGpuOptions::upsample, walkSteps): the new nodes of each finer sub-grid test
 //       the triangles of their coarse cell's corners (sdf_upsample.comp), and after propagation
 //       each node walks greedily over the triangles around the vertex of its triangle nearest to
@@ -96,6 +101,7 @@
 #include "sdf_jump.spv.h"
 #include "sdf_propagate.spv.h"
 #include "sdf_propagate_plane.spv.h"
+#include "sdf_transpose.spv.h"
 #include "sdf_upsample.spv.h"
 #include "sdf_walk.spv.h"
 #include "sdf_winding.spv.h"
@@ -189,9 +195,10 @@ uint32_t pack16(int lo, int hi) {
   return uint32_t(lo) | (uint32_t(hi) << 16);
 }
 
-// Band items (triangle, i0 | j0 << 16, k0 | k1 << 16, i1 | j1 << 16): bricks near the triangle.
+// Band items (triangle, i0 | j0 << 16, k0 | k1 << 16, i1 | j1 << 16): bricks near the triangle,
+// bucketed by the slab they write: slabs of `layers` z-layers (slabAxis 2) or x-planes (0).
 void bandItems(const std::vector<glm::vec3>& tri, const GridSpec& grid, float band, int layers,
-               SlabItems& out) {
+               int slabAxis, SlabItems& out) {
   const glm::ivec3 dims = grid.dims;
   const float voxel = grid.voxel;
   const int brick = int(kSdfBrick);
@@ -206,21 +213,24 @@ void bandItems(const std::vector<glm::vec3>& tri, const GridSpec& grid, float ba
     glm::ivec3 n1 = glm::min(glm::ivec3(glm::floor(hi)), dims - 1);
     if (glm::any(glm::greaterThan(n0, n1)))
       continue;
-    for (int k0 = n0.z; k0 <= n1.z;) {
-      // Bricks never cross a slab boundary.
-      int slab = k0 / layers;
-      int k1 = std::min({k0 + brick, n1.z + 1, (slab + 1) * layers});
+    // The end of the brick from c0 along `axis`: bricks never cross a slab boundary.
+    auto brickEnd = [&](int axis, int c0, int last) {
+      int c1 = std::min(c0 + brick, last + 1);
+      return axis == slabAxis ? std::min(c1, (c0 / layers + 1) * layers) : c1;
+    };
+    for (int k0 = n0.z, k1; k0 <= n1.z; k0 = k1) {
+      k1 = brickEnd(2, k0, n1.z);
       for (int j0 = n0.y; j0 <= n1.y; j0 += brick)
-        for (int i0 = n0.x; i0 <= n1.x; i0 += brick) {
-          int i1 = std::min(i0 + brick, n1.x + 1), j1 = std::min(j0 + brick, n1.y + 1);
+        for (int i0 = n0.x, i1; i0 <= n1.x; i0 = i1) {
+          i1 = brickEnd(0, i0, n1.x);
+          int j1 = std::min(j0 + brick, n1.y + 1);
           glm::vec3 first(i0, j0, k0), last(i1 - 1, j1 - 1, k1 - 1);
           glm::vec3 centre = grid.origin + voxel * 0.5f * (first + last);
           float reach = band + 0.5f * voxel * glm::length(last - first);
           if (shared::pointTriangleDistanceSquared(centre, a, b, c) <= reach * reach)
-            out[size_t(slab)].push_back(
+            out[size_t((slabAxis == 0 ? i0 : k0) / layers)].push_back(
                 glm::uvec4(t, pack16(i0, j0), pack16(k0, k1), pack16(i1, j1)));
         }
-      k0 = k1;
     }
   }
 }
@@ -315,6 +325,38 @@ std::vector<uint32_t> vertexStars(const std::vector<glm::vec3>& tri, uint32_t& o
   return out;
 }
 
+// A field of 8-byte nodes cut into slabs of slabNodes[s] nodes (sdf_shared.h): one storage texel
+// buffer whose slabs are ranges slabStride nodes apart (`whole`: the plane sweeps read it as
+// texels), or one buffer per slab. Sizes padded to 16 bytes for the clear shader's vector stores.
+std::vector<Buffer> createStateSlabs(Context& ctx, const std::vector<uint64_t>& slabNodes,
+                                     uint64_t slabStride, bool whole, const std::string& name) {
+  std::vector<Buffer> buffers;
+  if (whole)
+    buffers.push_back(ctx.createTexelBuffer(slabStride * slabNodes.size() * 8,
+                                            MemoryKind::DeviceLocal, name, VK_FORMAT_R32G32_UINT));
+  else
+    for (size_t s = 0; s < slabNodes.size(); ++s)
+      buffers.push_back(ctx.createBuffer((slabNodes[s] * 8 + 15) / 16 * 16, MemoryKind::DeviceLocal,
+                                         name + " slab " + std::to_string(s)));
+  return buffers;
+}
+
+// kSdfMaxSlabs views of createStateSlabs' slabs for a binding array; entries past the last slab
+// repeat slab 0 (every descriptor must be valid), never accessed.
+std::vector<BufferView> stateSlabViews(const std::vector<Buffer>& buffers,
+                                       const std::vector<uint64_t>& slabNodes, uint64_t slabStride,
+                                       bool whole) {
+  std::vector<BufferView> views;
+  for (uint32_t s = 0; s < kSdfMaxSlabs; ++s) {
+    const size_t slab = s < slabNodes.size() ? s : 0;
+    if (whole)
+      views.emplace_back(buffers[0], slab * slabStride * 8, (slabNodes[slab] * 8 + 15) / 16 * 16);
+    else
+      views.emplace_back(buffers[slab]);
+  }
+  return views;
+}
+
 // Threads for `count` items: a 2D fold, as one axis is limited to 65535 workgroups.
 glm::uvec3 itemThreads(size_t count) {
   const size_t row = size_t(4096) * 64;
@@ -327,7 +369,9 @@ glm::uvec3 itemThreads(size_t count) {
 SdfGpuSolver::SdfGpuSolver(Context& ctx) : ctx_(ctx) {
   const uint32_t slabs = kSdfMaxSlabs;
   clear_ = Program(ctx, desc("sdf_clear", kSdfClearSpv, sizeof(kSdfClearSpv), {slabs, slabs}));
-  band_ = Program(ctx, desc("sdf_band", kSdfBandSpv, sizeof(kSdfBandSpv), {1, 1, slabs}));
+  for (uint32_t xMajor = 0; xMajor < 2; ++xMajor)
+    band_[xMajor] = Program(ctx, desc(xMajor ? "sdf_band x-major" : "sdf_band", kSdfBandSpv,
+                                      sizeof(kSdfBandSpv), {1, 1, slabs}, {xMajor}));
   crossings_ = Program(
       ctx, desc("sdf_crossings", kSdfCrossingsSpv, sizeof(kSdfCrossingsSpv), {1, 1, slabs}));
   for (uint32_t axis = 0; axis < 3; ++axis)
@@ -337,7 +381,16 @@ SdfGpuSolver::SdfGpuSolver(Context& ctx) : ctx_(ctx) {
     for (uint32_t whole = 0; whole < 2; ++whole)
       (whole ? propagatePlaneWhole_ : propagatePlane_)[axis] =
           Program(ctx, desc("sdf_propagate_plane", kSdfPropagatePlaneSpv,
-                            sizeof(kSdfPropagatePlaneSpv), {1, slabs, 1}, {axis, whole}));
+                            sizeof(kSdfPropagatePlaneSpv), {1, slabs, 1}, {axis, whole, 0}));
+  for (uint32_t whole = 0; whole < 2; ++whole)
+    propagatePlaneXMajor_[whole] =
+        Program(ctx, desc("sdf_propagate_plane x-major", kSdfPropagatePlaneSpv,
+                          sizeof(kSdfPropagatePlaneSpv), {1, slabs, 1}, {0, whole, 1}));
+  for (uint32_t toX = 0; toX < 2; ++toX)
+    for (uint32_t whole = 0; whole < 2; ++whole)
+      transpose_[toX][whole] = Program(
+          ctx, desc(toX ? "sdf_transpose to x-major" : "sdf_transpose back", kSdfTransposeSpv,
+                    sizeof(kSdfTransposeSpv), {slabs, slabs, 1}, {toX, whole}));
   for (uint32_t axis = 0; axis < 2; ++axis)
     winding_[axis] =
         Program(ctx, desc("sdf_winding", kSdfWindingSpv, sizeof(kSdfWindingSpv), {slabs}, {axis}));
@@ -384,6 +437,17 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
                       std::to_string(layers) + " layers (binding limit " + std::to_string(limit) +
                       " bytes), over the " + std::to_string(kSdfMaxSlabs) + " this stage binds");
 
+  // The x-major copy's plan (see its buffers below). When nothing runs before the first x sweep
+  // (no line rounds), the clear and the band write the copy directly, the z-slab state needs no
+  // clear (the copy back writes every node of it), and the first copy to x-major is saved.
+  const uint64_t planeNodesX = uint64_t(dims.y) * uint64_t(dims.z);
+  const uint64_t planesX = std::min<uint64_t>((limit - 16) / (planeNodesX * 8), uint64_t(dims.x));
+  const uint32_t slabsX = planesX ? uint32_t((uint64_t(dims.x) + planesX - 1) / planesX) : 0;
+  const bool xMajor =
+      options.xMajorSweeps && !options.jumpFlood && std::clamp(options.coarseLevels, 0, 8) == 0 &&
+      std::clamp(options.planeRounds, 0, 42) > 0 && planesX > 0 && slabsX <= kSdfMaxSlabs;
+  const bool bandXMajor = xMajor && options.lineRounds <= 0;
+
   // Triangles and work items.
   Clock::time_point prepareStart = Clock::now();
   std::vector<glm::vec3> tri(mesh.indices.size());
@@ -402,14 +466,15 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   std::vector<PreparedTriangle> preparedData(sphereData.size());
   for (size_t t = 0; t < preparedData.size(); ++t)
     preparedData[t] = prepareTriangle(tri[3 * t], tri[3 * t + 1], tri[3 * t + 2]);
-  SlabItems band(slabs), crossings(slabs);
-  bandItems(tri, grid, options.bandVoxels * grid.voxel, int(layers), band);
+  SlabItems band(bandXMajor ? slabsX : slabs), crossings(slabs);
+  bandItems(tri, grid, options.bandVoxels * grid.voxel, int(bandXMajor ? planesX : layers),
+            bandXMajor ? 0 : 2, band);
   crossingItems(tri, grid, int(layers), crossings);
   bool seeded = std::any_of(band.begin(), band.end(), [](const auto& v) { return !v.empty(); });
   if (!seeded) { // the mesh lies outside the grid: seed propagation from one node
     glm::ivec3 node = glm::clamp(glm::ivec3(glm::round((tri[0] - grid.origin) / grid.voxel)),
                                  glm::ivec3(0), dims - 1);
-    band[size_t(node.z / int(layers))].push_back(glm::uvec4(
+    band[size_t(bandXMajor ? node.x / int(planesX) : node.z / int(layers))].push_back(glm::uvec4(
         0, pack16(node.x, node.y), pack16(node.z, node.z + 1), pack16(node.x + 1, node.y + 1)));
   }
   auto flatten = [](const SlabItems& items, std::vector<glm::uvec4>& flat,
@@ -476,19 +541,11 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
     stateNext_.clear();
     scratch_.clear();
     cachedSlabNodes_.clear();
-    if (wholeView)
-      state_.push_back(ctx_.createTexelBuffer(slabStride * slabs * 8, MemoryKind::DeviceLocal,
-                                              "sdf state", VK_FORMAT_R32G32_UINT));
-    for (uint32_t s = 0; s < slabs; ++s) {
-      // Sizes padded to 16 bytes for the clear shader's vector stores.
-      if (!wholeView)
-        state_.push_back(ctx_.createBuffer((slabNodes[s] * 8 + 15) / 16 * 16,
-                                           MemoryKind::DeviceLocal,
-                                           "sdf state slab " + std::to_string(s)));
+    state_ = createStateSlabs(ctx_, slabNodes, slabStride, wholeView, "sdf state");
+    for (uint32_t s = 0; s < slabs; ++s) // padded to 16 bytes for the clear shader
       scratch_.push_back(ctx_.createBuffer((slabNodes[s] * 4 + 15) / 16 * 16,
                                            MemoryKind::DeviceLocal,
                                            "sdf scratch slab " + std::to_string(s)));
-    }
     cachedSlabNodes_ = slabNodes;
     cachedWholeView_ = wholeView;
   }
@@ -502,19 +559,44 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
                                              "sdf state ping-pong slab " + std::to_string(s)));
   const std::vector<Buffer>& scratch = scratch_;
   // Unused array entries repeat slab 0 (every descriptor must be valid); never accessed.
-  std::vector<BufferView> stateViews, nextViews, scratchViews;
+  const std::vector<BufferView> stateViews =
+      stateSlabViews(state_, slabNodes, slabStride, wholeView);
+  std::vector<BufferView> nextViews, scratchViews;
   for (uint32_t s = 0; s < kSdfMaxSlabs; ++s) {
     const uint32_t slab = s < slabs ? s : 0;
-    if (wholeView)
-      stateViews.emplace_back(state_[0], slab * slabStride * 8,
-                              (slabNodes[slab] * 8 + 15) / 16 * 16);
-    else
-      stateViews.emplace_back(state_[slab]);
     if (options.jumpFlood)
       nextViews.emplace_back(stateNext_[slab]);
     scratchViews.emplace_back(scratch[slab]);
   }
   const Buffer& stateImage = wholeView ? state_[0] : stateImageDummy_;
+
+  // The x plane sweeps run on an x-major copy of the state (sdf_transpose.comp): x-slabs of
+  // planesX whole x-planes, each slab one binding, as one texel buffer of aligned ranges when it
+  // fits (as above). In the z-slab layout the lanes of an x-plane sit a whole x-row apart, so
+  // every 8-lane access touches 8 cache lines (and pages) and a plane's pass strides over the
+  // whole grid; the copy costs one strided access per node each way instead of about four per
+  // node per sweep. Only for plane sweeps on the full grid (on a coarse sub-grid the copy of
+  // every node would cost more than the sweeps), and only when the x-slabs fit the bindings.
+  // The copy holds 8 more bytes per node, kept for the next call like the other buffers.
+  std::vector<uint64_t> slabNodesX;
+  if (xMajor)
+    for (uint32_t s = 0; s < slabsX; ++s)
+      slabNodesX.push_back(std::min<uint64_t>(planesX, uint64_t(dims.x) - s * planesX) *
+                           planeNodesX);
+  const uint64_t slabStrideX = xMajor ? sdfSlabStride(uint32_t(planesX), uint32_t(planeNodesX)) : 0;
+  const bool wholeViewX = xMajor && slabStrideX * slabsX <= ctx_.device().maxTexelBufferElements &&
+                          alignment > 0 && (kSdfSlabAlignNodes * 8) % alignment == 0;
+  if (xMajor && (slabNodesX != cachedSlabNodesX_ || wholeViewX != cachedWholeViewX_)) {
+    stateX_.clear();
+    cachedSlabNodesX_.clear();
+    stateX_ = createStateSlabs(ctx_, slabNodesX, slabStrideX, wholeViewX, "sdf state x-major");
+    cachedSlabNodesX_ = slabNodesX;
+    cachedWholeViewX_ = wholeViewX;
+  }
+  const std::vector<BufferView> stateXViews =
+      xMajor ? stateSlabViews(stateX_, slabNodesX, slabStrideX, wholeViewX)
+             : std::vector<BufferView>{};
+  const Buffer& stateXImage = wholeViewX ? stateX_[0] : stateImageDummy_;
 
   SdfPush push{};
   push.originVoxel = glm::vec4(grid.origin, grid.voxel);
@@ -526,20 +608,30 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
   const glm::uvec3 lineThreads[3] = {glm::uvec3(dims.y, dims.z, 1), glm::uvec3(dims.x, dims.z, 1),
                                      glm::uvec3(dims.x, dims.y, 1)};
 
-  CommandBatch batch(ctx_, 16);
+  CommandBatch batch(ctx_, 24);
+  // With bandXMajor the clear and the band work on the x-major copy (its planes in dims.w).
+  const uint32_t stateSlabs = bandXMajor ? slabsX : slabs;
+  const std::vector<BufferView>& bandViews = bandXMajor ? stateXViews : stateViews;
   batch.beginStage("clear");
-  for (uint32_t s = 0; s < slabs; ++s) {
-    push.work = glm::uvec4(0, uint32_t(slabNodes[s]), s, 0);
-    batch.dispatch(clear_, {stateViews, scratchViews}, push, itemThreads((slabNodes[s] + 7) / 8));
+  for (uint32_t s = 0; s < std::max(slabs, stateSlabs); ++s) {
+    const uint64_t stateNodes = s < stateSlabs ? (bandXMajor ? slabNodesX : slabNodes)[s] : 0;
+    const uint64_t scratchNodes = s < slabs ? slabNodes[s] : 0;
+    push.work = glm::uvec4(0, uint32_t(stateNodes), s, uint32_t(scratchNodes));
+    batch.dispatch(clear_, {bandViews, scratchViews}, push,
+                   itemThreads((std::max(stateNodes, scratchNodes) + 7) / 8));
   }
   batch.endStage();
   batch.barrier();
 
   batch.beginStage("band");
-  for (uint32_t s = 0; s < slabs; ++s) {
+  if (bandXMajor)
+    push.dims.w = uint32_t(planesX);
+  for (uint32_t s = 0; s < stateSlabs; ++s) {
     push.work = glm::uvec4(uint32_t(bandBegin[s]), uint32_t(bandBegin[s + 1] - bandBegin[s]), s, 0);
-    batch.dispatch(band_, {{triangles}, {bandBuffer}, stateViews}, push, itemThreads(push.work.y));
+    batch.dispatch(band_[bandXMajor ? 1 : 0], {{triangles}, {bandBuffer}, bandViews}, push,
+                   itemThreads(push.work.y));
   }
+  push.dims.w = uint32_t(layers);
   batch.endStage();
   batch.beginStage("crossings"); // independent of the band: no barrier between them
   for (uint32_t s = 0; s < slabs; ++s) {
@@ -605,11 +697,36 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
           batch.barrier();
         }
       // Plane rounds: planes along +-x, +-y, +-z, one dispatch and barrier per plane; sweeps
-      // numbered from 1 for the stamps.
+      // numbered from 1 for the stamps. The x sweeps of each round run on the x-major copy
+      // when there is one: copied there before them and back after.
+      // The first round's sweeps and copies are stages of their own on the full grid (the
+      // bench shows each), later rounds share one.
+      const bool sweepStages = level == 0 && coarseLevels == 0;
+      const glm::uvec3 transposeThreads(uint32_t(dims.y), (uint32_t(dims.x) + 7) / 8,
+                                        uint32_t(dims.z)); // sdf_transpose.comp's kRun = 8
+      bool laterRounds = false;
+      auto stage = [&](int round, const std::string& name) {
+        if (!sweepStages || laterRounds)
+          return;
+        laterRounds = round > 0;
+        batch.endStage();
+        batch.beginStage(round == 0 ? "propagate " + name : std::string("propagate rounds 2+"));
+      };
       for (int round = 0; round < planeRounds; ++round)
         for (int axis = 0; axis < 3; ++axis)
           for (int direction = 0; direction < 2; ++direction) {
             const int sweep = 1 + 6 * round + 2 * axis + direction;
+            const bool onX = xMajor && axis == 0;
+            if (onX && direction == 0 && !(bandXMajor && round == 0)) {
+              stage(round, "copy to x-major");
+              push.work = glm::uvec4(uint32_t(planesX), uint32_t(slabStride), 0, 0);
+              batch.dispatch(transpose_[1][wholeView ? 1 : 0],
+                             {stateViews, stateXViews, {stateImage}}, push, transposeThreads);
+              batch.barrier();
+            }
+            if (onX && direction == 0)
+              push.dims.w = uint32_t(planesX); // the x-major slabs' planes (see the shader)
+            stage(round, std::string(direction ? "-" : "+") + char('x' + axis));
             const uint32_t planes = (uint32_t(dims[axis]) - 1) / stride + 1;
             glm::uvec3 runs = (lineThreads[axis] + glm::uvec3(stride - 1)) / stride;
             runs.y = (runs.y + kPlaneRun - 1) / kPlaneRun;
@@ -622,8 +739,20 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
               uint32_t t = (direction == 0 ? s : planes - 1 - s) * stride;
               push.work =
                   glm::uvec4(t, direction == 0 ? t - stride : t + stride, stride, uint32_t(sweep));
-              batch.dispatch(wholeView ? propagatePlaneWhole_[axis] : propagatePlane_[axis],
-                             {{prepared}, stateViews, {stateImage}}, push, runs);
+              if (onX)
+                batch.dispatch(propagatePlaneXMajor_[wholeViewX ? 1 : 0],
+                               {{prepared}, stateXViews, {stateXImage}}, push, runs);
+              else
+                batch.dispatch(wholeView ? propagatePlaneWhole_[axis] : propagatePlane_[axis],
+                               {{prepared}, stateViews, {stateImage}}, push, runs);
+              batch.barrier();
+            }
+            if (onX && direction == 1) {
+              stage(round, "copy back");
+              push.dims.w = uint32_t(layers);
+              push.work = glm::uvec4(uint32_t(planesX), uint32_t(slabStrideX), 0, 0);
+              batch.dispatch(transpose_[0][wholeViewX ? 1 : 0],
+                             {stateViews, stateXViews, {stateXImage}}, push, transposeThreads);
               batch.barrier();
             }
           }
@@ -714,6 +843,7 @@ ScalarField SdfGpuSolver::compute(const TriangleMesh& mesh, const GridSpec& grid
     timings->slabs = slabs;
     timings->fallbackNodes = fallbackCount;
     timings->layersPerSlab = uint32_t(layers);
+    timings->xMajorSlabs = xMajor ? slabsX : 0;
     timings->wallMs = msSince(wallStart);
   }
   return field;
