@@ -322,6 +322,8 @@ CommandBatch::~CommandBatch() {
 }
 
 void CommandBatch::fill(const Buffer& buffer, uint32_t value, uint64_t offset, uint64_t bytes) {
+  if (inStage_)
+    stageUsed_.back() = 1;
   uint64_t size = bytes ? bytes : buffer.size() - offset;
   if (offset % 4 || size % 4 || offset + size > buffer.size())
     throw VulkanError("fill of \"" + buffer.name() + "\": range [" + std::to_string(offset) + ", " +
@@ -374,6 +376,8 @@ VkDescriptorSet CommandBatch::allocateSet(const Program& program) {
 
 void CommandBatch::dispatch(const Program& program, const Bindings& bindings, const void* push,
                             uint32_t pushBytes, glm::uvec3 threads) {
+  if (inStage_)
+    stageUsed_.back() = 1;
   if (submitted_)
     throw VulkanError("program \"" + program.name() + "\": dispatch into a submitted batch");
   if (pushBytes != program.pushConstantBytes())
@@ -484,6 +488,7 @@ void CommandBatch::beginStage(const std::string& name) {
     vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_,
                         2 * uint32_t(stageNames_.size()));
   stageNames_.push_back(name);
+  stageUsed_.push_back(0);
   inStage_ = true;
 }
 
@@ -530,7 +535,8 @@ std::vector<StageTime> CommandBatch::stageTimes() const {
     double ms = 0.0;
     if (stamps_.size() >= 2 * (i + 1))
       ms = double(stamps_[2 * i + 1] - stamps_[2 * i]) * ctx_.device().timestampPeriodNs * 1e-6;
-    out.push_back({stageNames_[i], ms});
+    if (stageUsed_[i])
+      out.push_back({stageNames_[i], ms});
   }
   return out;
 }

@@ -122,7 +122,8 @@ public:
     dispatch(program, bindings, &push, uint32_t(sizeof(Push)), threads);
   }
   // Brackets the commands recorded until endStage() with GPU timestamps (when the device has
-  // them); stageTimes() reports each stage in recording order after submit().
+  // them); stageTimes() reports each stage that recorded a dispatch or fill, in recording order,
+  // after submit() (a stage left empty by the options is not reported).
   void beginStage(const std::string& name);
   void endStage();
 
@@ -139,6 +140,7 @@ private:
   VkQueryPool queries_ = VK_NULL_HANDLE;
   uint32_t maxStages_ = 0;
   std::vector<std::string> stageNames_;
+  std::vector<uint8_t> stageUsed_; // 1: a dispatch or fill was recorded in the stage
   bool inStage_ = false;
   bool submitted_ = false;
   std::vector<uint64_t> stamps_;

@@ -106,9 +106,10 @@ TEST_CASE("GPU SDF of an icosphere matches the sphere and brute force", "[sdf][g
     ScalarField field = computeSdfGpu(*gpu, mesh, grid, &timings);
     REQUIRE(field.values.size() == grid.sampleCount());
     CHECK(field.grid.dims == grid.dims);
-    // clear, band (both on the x-major copy), crossings, propagate (line rounds), +x, -x, copy
-    // back, +y, -y, +z, -z, winding, finalize
-    CHECK(timings.stages.size() == 13);
+    // clear, band (both on the x-major copy), crossings, +x, -x, copy back, +y, -y, +z, -z,
+    // winding, finalize (the propagation's own stage holds no line rounds by default, and an empty
+    // stage is not reported)
+    CHECK(timings.stages.size() == 12);
     CHECK(timings.xMajorSlabs == 1);
     // Analytic: the polyhedron is within `facet` of the sphere, so its distance is too.
     size_t over = 0;

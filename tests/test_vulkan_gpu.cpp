@@ -106,6 +106,8 @@ TEST_CASE("a dispatch covers a thread count that is not a multiple of the workgr
     batch.fill(values, sentinel);
     batch.endStage();
     batch.barrier();
+    batch.beginStage("nothing"); // records no command: not reported
+    batch.endStage();
     batch.beginStage("sequence");
     FillSequencePush push{count, 3, 5, 0};
     batch.dispatch(program, {{values}}, push, glm::uvec3(count, 1, 1));
