@@ -57,7 +57,7 @@ const char* const kHelp =
     "  --no-autosave       do not autosave\n"
     "  --restore           restore a crashed session at start (else Ctrl+R)\n"
     "  --display-triangles N  draw garments over N triangles from a coarser display mesh,\n"
-    "                      and the body simplified to N/5 (default 100000 on a software\n"
+    "                      and the body simplified to N/5 (default 50000 on a software\n"
     "                      device, 0 = full meshes, the default on a hardware GPU); export\n"
     "                      always writes the full garment\n"
     "  --print-frames      print each drawn frame's time (drawFrame: record, submit, present)\n"
@@ -352,8 +352,11 @@ int run(int argc, char** argv) {
   sessionOptions.garment.panel.pixel = o.pixel;
   sessionOptions.gpuCompute = gpuCompute;
   // A software rasteriser spends a frame on every triangle, and at fine pixels a garment has
-  // several per window pixel; a hardware GPU draws the full mesh at no cost worth saving.
-  sessionOptions.displayTriangles = o.displayTriangles.value_or(hardware ? 0 : 100000);
+  // several per window pixel; a hardware GPU draws the full mesh at no cost worth saving. On
+  // lavapipe 50000 (body 10000) against 100000 took the skirt at 1 mm from 78-107 to 74-77 ms on
+  // screen and the worst frame from 140-153 to 97-112 ms (bench/RESULTS.md, eighth session), with
+  // no difference to see at 800 x 600.
+  sessionOptions.displayTriangles = o.displayTriangles.value_or(hardware ? 0 : 50000);
   sessionOptions.bodyDisplayTriangles = sessionOptions.displayTriangles / 5;
   sessionOptions.onResult = [] { glfwPostEmptyEvent(); }; // wakes glfwWaitEvents (thread-safe)
   if (initial)
