@@ -16,6 +16,7 @@
 
 #include "avx2_clone.h" // GS_AVX2_CLONE, for the kernels that inline this
 #include "grid.h"
+#include "pixel_grid.h"
 #include "shared/gs_shared.h"
 
 namespace gs {
@@ -45,6 +46,22 @@ __attribute__((target("avx2"))) inline __m256 minOf(__m256 x, __m256 y) {
 }
 __attribute__((target("avx2"))) inline __m256 maxOf(__m256 x, __m256 y) {
   return _mm256_max_ps(y, x);
+}
+
+// All ones in lane q where bit q of `bits` is set, else zero (a mask for blends and masked
+// stores).
+__attribute__((target("avx2"))) inline __m256i laneMask(int bits) {
+  return _mm256_cmpgt_epi32(
+      _mm256_and_si256(_mm256_set1_epi32(bits), _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)),
+      _mm256_setzero_si256());
+}
+
+// Pixel centres x = origin.x + pixel * i of columns i .. i + 7 (PixelGrid::centre, bit for bit).
+__attribute__((target("avx2"))) inline __m256 centresX(const PixelGrid& grid, int i) {
+  const __m256 columns = _mm256_cvtepi32_ps(
+      _mm256_add_epi32(_mm256_set1_epi32(i), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+  return _mm256_add_ps(_mm256_set1_ps(grid.origin.x),
+                       _mm256_mul_ps(_mm256_set1_ps(grid.pixel), columns));
 }
 
 // glm::mix(a, b, s) = a * (1 - s) + b * s, lane by lane.

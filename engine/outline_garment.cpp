@@ -328,9 +328,7 @@ __attribute__((target("avx2"))) size_t pushOutRangeAvx2(const ScalarField& field
       pushOutSteps(field, positions[v + size_t(q)], minGap, h, dLanes[q]);
       ++moved;
     }
-    const __m256i liveMask = _mm256_cmpgt_epi32(
-        _mm256_and_si256(_mm256_set1_epi32(live), _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)),
-        _mm256_setzero_si256());
+    const __m256i liveMask = laneMask(live);
     here =
         _mm256_blendv_ps(here, minOf(here, _mm256_load_ps(dLanes)), _mm256_castsi256_ps(liveMask));
   }

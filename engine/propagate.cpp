@@ -533,9 +533,8 @@ PropagateWorkspace& PropagateWorkspace::operator=(const PropagateWorkspace&) {
 namespace {
 
 struct Prepared {
-  Level& level;       // the workspace's finest level
-  float mean = 0.0f;  // of the fixed values, subtracted from every value while solving
-  float scale = 1.0f; // max - min of the fixed values (1 when they are all equal)
+  Level& level;      // the workspace's finest level
+  float mean = 0.0f; // of the fixed values, subtracted from every value while solving
 };
 
 Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
@@ -604,8 +603,8 @@ Prepared prepare(const Image& values, const std::vector<uint8_t>& classes,
   // with their magnitude. Free pixels start at 0, i.e. at the mean.
   const float mean = fixedCount ? float(sum / double(fixedCount)) : 0.0f;
   out.mean = mean;
-  out.scale = fixedCount && hi > lo ? hi - lo : 1.0f;
-  stats.scale = options.scale > 0.0f ? options.scale : out.scale;
+  // The tolerance's spread: the caller's, else max - min of the fixed values (1 when all equal).
+  stats.scale = options.scale > 0.0f ? options.scale : (fixedCount && hi > lo ? hi - lo : 1.0f);
   for (int j = 0; j < grid.height; ++j) {
     const uint8_t* c = classes.data() + grid.index(0, j);
     const float* v = values.values.data() + grid.index(0, j);

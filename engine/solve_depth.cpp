@@ -19,9 +19,9 @@
 // voxel. Unlike a march with a minimum step, no root is ever stepped over, and no refinement
 // iterations are needed.
 //
-// On x86-64 CPUs with AVX2 the steps of a row's rays are taken 8 at a time (solveRowAvx2: the
-// four node values of each lane gathered, blended and compared in one register, two registers
-// in flight), with each lane's IEEE operations those of the one-ray walk: the same bits.
+// On x86-64 CPUs with AVX2 the rays of 8 neighbouring pixels are walked in lockstep in one
+// register (solveRowAvx2: set-up, the four node values of each lane gathered and blended, and the
+// root, 8 at a time), with each lane's IEEE operations those of the one-ray walk: the same bits.
 #include "solve_depth.h"
 
 #include <algorithm>
@@ -306,7 +306,6 @@ __attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size
   const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
   const __m256i zeroI = _mm256_setzero_si256(), oneI = _mm256_set1_epi32(1);
   const __m256 ty = _mm256_set1_ps(row.ty);
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   for (int i0 = 0; i0 < grid.width; i0 += kVectorLanes) {
     // The group's distances; lanes past the row's end read as NaN (not part of the garment).
     const int count = std::min(kVectorLanes, grid.width - i0);
@@ -318,11 +317,8 @@ __attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size
     const int liveBits = _mm256_movemask_ps(live);
     if (liveBits == 0)
       continue;
-    // Column's set-up: the pixel centre x = origin.x + pixel * i (PixelGrid::centre).
-    const __m256i iLanes = _mm256_add_epi32(_mm256_set1_epi32(i0), lane);
-    const __m256 x =
-        _mm256_add_ps(_mm256_set1_ps(grid.origin.x),
-                      _mm256_mul_ps(_mm256_set1_ps(grid.pixel), _mm256_cvtepi32_ps(iLanes)));
+    // Column's set-up.
+    const __m256 x = centresX(grid, i0);
     const __m256 gx = minOf(maxOf(_mm256_div_ps(_mm256_sub_ps(x, _mm256_set1_ps(spec.origin.x)),
                                                 _mm256_set1_ps(spec.voxel)),
                                   zero),

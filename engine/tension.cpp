@@ -93,20 +93,6 @@ inline int equalBytes8(const uint8_t* p, uint8_t value) {
   return bits;
 }
 
-__attribute__((target("avx2"))) inline __m256i laneMask(int bits) {
-  return _mm256_cmpgt_epi32(
-      _mm256_and_si256(_mm256_set1_epi32(bits), _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)),
-      _mm256_setzero_si256());
-}
-
-// Pixel centres x = origin.x + pixel * i of columns i .. i + 7 (PixelGrid::centre).
-__attribute__((target("avx2"))) inline __m256 centresX(const PixelGrid& grid, int i) {
-  const __m256 columns = _mm256_cvtepi32_ps(
-      _mm256_add_epi32(_mm256_set1_epi32(i), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
-  return _mm256_add_ps(_mm256_set1_ps(grid.origin.x),
-                       _mm256_mul_ps(_mm256_set1_ps(grid.pixel), columns));
-}
-
 __attribute__((target("avx2"))) void rederiveRowAvx2(const ScalarField& field,
                                                      const PixelGrid& grid,
                                                      const std::vector<uint8_t>& bridged,
