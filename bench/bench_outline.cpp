@@ -7,9 +7,12 @@
 // and the wall time of the batches less the transfers ("batch"; tension's included).
 // A stage column is the sum of both panels' times for that stage; on the CPU path the front
 // panel's depth and tension run beside the back panel's solve (OutlineSolver::solveGarment), so
-// those columns add up to more than the wall time they take ("regen ms" is the wall time).
+// those columns add up to more than the wall time they take ("regen ms" is the wall time). Under
+// each GPU row, "gpu stages" lists the GPU time of every timestamped stage by name (both panels,
+// tension's included; JSON gpu_stages_ms).
 #include "bench_outline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -203,6 +206,8 @@ int runOutlineBench(const std::vector<std::string>& args) {
           continue;
         std::vector<double> total, infer, pix, prop, depth, tension, mesh, sweeps, onDevice, xfer,
             batch, bridgeMs, windowMs, resolveMs, smoothMs;
+        // GPU stages by name, summed over both panels, per run (first-seen order).
+        std::vector<std::pair<std::string, std::vector<double>>> stageMs;
         OutlineGarment garment;
         // The body view at a new pixel size is made once, like the field.
         if (onGpu)
@@ -245,6 +250,17 @@ int runOutlineBench(const std::vector<std::string>& args) {
                            b.readbackMs + b.tension.transferMs);
             batch.push_back(f.submitMs + f.tension.wallMs - f.tension.transferMs + b.submitMs +
                             b.tension.wallMs - b.tension.transferMs);
+            const size_t run = total.size() - 1;
+            for (const std::vector<gpu::StageTime>* list :
+                 {&f.stages, &f.tension.stages, &b.stages, &b.tension.stages})
+              for (const gpu::StageTime& st : *list) {
+                auto it = std::find_if(stageMs.begin(), stageMs.end(),
+                                       [&](const auto& e) { return e.first == st.name; });
+                if (it == stageMs.end())
+                  it = stageMs.insert(stageMs.end(), {st.name, {}});
+                it->second.resize(run + 1, 0.0);
+                it->second[run] += st.ms;
+              }
           }
         }
         auto gpuFigure = [&](const std::vector<double>& v) {
@@ -275,10 +291,21 @@ int runOutlineBench(const std::vector<std::string>& args) {
           row["gpu_ms"] = median(onDevice);
           row["transfer_ms"] = median(xfer);
           row["batch_ms"] = median(batch);
+          nlohmann::json stages = nlohmann::json::object();
+          for (const auto& [stage, ms] : stageMs)
+            stages[stage] = median(ms);
+          row["gpu_stages_ms"] = stages;
         }
         report.json.push_back(row);
         std::printf("  %s %.1f mm %s: %.1f ms\n", name.c_str(), pixel * 1000.0f, path,
                     median(total));
+        if (onGpu) { // GPU timestamps by stage, both panels
+          std::printf("    gpu stages (ms):");
+          for (auto& [stage, ms] : stageMs)
+            std::printf(" %s %.1f%s", stage.c_str(), median(ms),
+                        &stage == &stageMs.back().first ? "" : ",");
+          std::printf("\n");
+        }
         if (!onGpu) // tension's parts, both panels (engine/tension.h, TensionStats)
           std::printf(
               "    tension: bridges %.2f, re-derived d + window propagation %.2f, re-solve %.2f, "

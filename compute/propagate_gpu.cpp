@@ -6,16 +6,16 @@
 // outline (connectivity labelling, coarse classes, stencil weights; linear, cheap next to the
 // solve) and uploads it; every solve then runs on the device: import, the full-multigrid pass
 // (coarsen the problem, solve the coarsest level, prolong and cycle each level), then up to
-// maxCycles V-cycles, and export. Each sweep ping-pongs between two copies of the values with a
-// barrier after it. The convergence test runs on the device: after every cycle a one-thread pass
-// sums the cycle's level-0 changes (atomicMax slots written by the sweeps and the correction) and
-// sets a flag once the change is under the threshold or has stalled; every later pass reads the
-// flag and returns, so no readback interrupts a batch. The copy holding the result is then
-// known from the number of cycles run (each moves level 0 by preSmooth + postSmooth copies).
-// record() puts every allowed cycle into the caller's batch; run() records about as many as the
-// solve will run (the last solve's count) and reads the flag back between batches, because on
-// lavapipe a pass that returns at once still costs each invocation its start: 16 cycles recorded
-// for 5 run spent a third of the solve on skipped passes.
+// maxCycles V-cycles, and export. Smoothing runs two sweeps per pass (propagate_smooth.comp), each
+// pass ping-ponging between two copies of the values with a barrier after it. The convergence test
+// runs on the device: after every cycle a one-thread pass sums the cycle's level-0 changes
+// (atomicMax slots written by the sweeps and the correction) and sets a flag once the change is
+// under the threshold or has stalled; every later pass reads the flag and returns, so no readback
+// interrupts a batch. The copy holding the result is then known from the number of cycles run (each
+// moves level 0 by its smoothing passes). record() puts every allowed cycle into the caller's
+// batch; run() records about as many as the solve will run (the last solve's count) and reads the
+// flag back between batches, because on lavapipe a pass that returns at once still costs each
+// invocation its start: 16 cycles recorded for 5 run spent a third of the solve on skipped passes.
 //
 // The coarsest level (at most 4x4 unless the hierarchy ended early) is swept to its fixed point
 // inside one workgroup, with barriers between sweeps: one dispatch instead of up to 400.
@@ -312,13 +312,23 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
   auto threadsOf = [&](int l) {
     return glm::uvec3(uint32_t(levels_[size_t(l)].w), uint32_t(levels_[size_t(l)].h), 1);
   };
+  // Restriction and prolongation: an invocation per block of coarse pixels.
+  auto blocksOf = [&](int l) {
+    const uint32_t b = kPropagateTransferBlock;
+    return glm::uvec3((uint32_t(levels_[size_t(l)].w) + b - 1) / b,
+                      (uint32_t(levels_[size_t(l)].h) + b - 1) / b, 1);
+  };
   const Bindings smoothBindings = {{values_}, {inverseWeight_}, {rhs_}, {stats_}};
   const Bindings sweepBindings = {{values_}, {inverseWeight_}, {rhs_}, {stats_}, {values_}};
 
+  // `count` sweeps, two per dispatch (propagate_smooth.comp): each dispatch moves the level to the
+  // other copy once.
   auto smooth = [&](int l, int count, uint32_t firstSlot) {
-    for (int s = 0; s < count; ++s) {
+    for (int s = 0; s < count; s += 2) {
+      const uint32_t sweeps = count - s >= 2 ? 2u : 1u;
       PropagatePush push{};
       push.level = levelVec(l);
+      push.coarse = glm::uvec4(sweeps, 0, 0, 0);
       push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), copyOffset(l, 1 - cur[size_t(l)]),
                                l > 0 ? 1u : 0u,
                                firstSlot == kPropagateNoSlot ? firstSlot : firstSlot + uint32_t(s));
@@ -348,7 +358,7 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     push.select =
         glm::uvec4(copyOffset(l, cur[size_t(l)]), 0, copyOffset(l + 1, cur[size_t(l) + 1]), slot);
     push.params = glm::vec4(0.0f, 0.0f, add ? 1.0f : 0.0f, 0.0f);
-    batch.dispatch(prolong_, {{values_}, {cls_}, {stats_}}, push, threadsOf(l + 1));
+    batch.dispatch(prolong_, {{values_}, {cls_}, {stats_}}, push, blocksOf(l + 1));
     batch.barrier();
   };
   // One V-cycle on level l; `cycle` >= 0 gives level 0's measurements their slots.
@@ -364,11 +374,11 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     PropagatePush push{};
     push.level = levelVec(l);
     push.coarse = levelVec(l + 1);
-    push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), 0,
+    push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), l > 0 ? 1u : 0u,
                              copyOffset(l + 1, cur[size_t(l) + 1]), kPropagateNoSlot);
     batch.dispatch(restrict_,
                    {{values_}, {cls_}, {inverseWeight_}, {rhs_}, {stats_}, {values_}, {rhs_}}, push,
-                   threadsOf(l + 1));
+                   blocksOf(l + 1));
     batch.barrier();
     self(self, l + 1, -1);
     prolong(l, true, slot(preSmooth_));
@@ -429,8 +439,10 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     PropagatePush push{};
     push.level = levelVec(0);
     push.coarse = glm::uvec4(total_, 0, 0, 0);
-    push.select = glm::uvec4(uint32_t(copyAfterFirst_), uint32_t((preSmooth_ + postSmooth_) & 1), 0,
-                             kPropagateNoSlot);
+    // Each smoothing dispatch moves level 0 to the other copy (the correction is in place).
+    const int flipsPerCycle = (preSmooth_ + 1) / 2 + (postSmooth_ + 1) / 2;
+    push.select =
+        glm::uvec4(uint32_t(copyAfterFirst_), uint32_t(flipsPerCycle & 1), 0, kPropagateNoSlot);
     push.params = glm::vec4(0.0f, offset, 0.0f, 0.0f);
     batch.dispatch(export_, {{image}, {cls_}, {values_}, {inverseWeight_}, {stats_}}, push, fine);
     batch.barrier();

@@ -119,8 +119,9 @@ TEST_CASE("propagate gpu: disk and holed annulus match the CPU multigrid within 
 
 TEST_CASE("propagate gpu: cut-off pixels keep the mean; odd smoothing counts; buffer level") {
   // A ring of Fixed pixels around a Free disk, plus a Free blob far from any Fixed pixel (it must
-  // keep the contour mean), solved with 1 + 2 smoothing sweeps (the result copy alternates per
-  // cycle) and through record() on a device buffer.
+  // keep the contour mean), solved with 3 + 2 smoothing sweeps (passes of two sweeps and one of
+  // one, three per cycle, so the copy holding the result alternates per cycle) and through
+  // record() on a device buffer.
   test::GpuTestContext gpu;
   if (!gpu)
     return;
@@ -132,7 +133,7 @@ TEST_CASE("propagate gpu: cut-off pixels keep the mean; odd smoothing counts; bu
     }
   Problem cpu = p, onGpu = p;
   PropagateOptions options;
-  options.preSmooth = 1;
+  options.preSmooth = 3;
   PropagateStats cpuStats = propagate(cpu.image, cpu.classes, options);
   gpu::PropagateGpuSolver solver(*gpu);
   gpu::PropagateGpuOptions gpuOptions;

@@ -3,10 +3,13 @@
 // 3 written as R32F storage texel buffers, 1 and 2 read as uniform texel buffers (R32UI, R32F),
 // 5 = values and 6 = rhs read as R32F uniform texel buffers (on lavapipe a storage-buffer access
 // at a per-lane address runs lane by lane, a texel fetch or image store is one gather or scatter).
-// Dispatch: threads = the coarse level's (w, h). Each invocation loads the 4x4 fine window around
-// its 2x2 block once (the four 3x3 stencils share it; on lavapipe the loads and the loop over
-// neighbours were most of the time) and leaves out neighbours that are Outside by adding 0, so the
-// sums are those of the loop over in-domain neighbours, term for term.
+// Dispatch: threads (ceil(w / kPropagateTransferBlock), ceil(h / kPropagateTransferBlock)) of the
+// coarse level: each invocation serves a block of kPropagateTransferBlock^2 coarse pixels from
+// the fine window around their fine blocks, loaded once (the 3x3 stencils of neighbouring fine
+// pixels share it; on lavapipe the loads are most of the time: a block of 4x4 coarse pixels loads
+// 1.6 values and 1.6 classes per fine pixel where one coarse pixel per invocation loaded 4 each).
+// Neighbours that are Outside are left out by adding 0, so the sums are those of the loop over
+// in-domain neighbours, term for term. Level 0 reads no rhs: it is 0 (select.y = 0).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
@@ -23,55 +26,62 @@ layout(std430, binding = 4) readonly buffer Stats { uint stats[]; };
 layout(binding = 5) uniform textureBuffer values;
 layout(binding = 6) uniform textureBuffer rhs;
 
+const int kBlock = int(kPropagateTransferBlock), kWindow = 2 * kBlock + 2;
+
 void main() {
   uvec2 id = gl_GlobalInvocationID.xy;
-  if (id.x >= pc.coarse.x || id.y >= pc.coarse.y || stats[kPropagateDone] != 0u)
+  const int I0 = int(id.x) * kBlock, J0 = int(id.y) * kBlock;
+  if (I0 >= int(pc.coarse.x) || J0 >= int(pc.coarse.y) || stats[kPropagateDone] != 0u)
     return;
-  uint P = padded(pc.coarse, int(id.x), int(id.y));
-  imageStore(valuesOut, int(pc.select.z + P - pc.coarse.w), vec4(0.0));
-  float result = 0.0;
-  if (texelFetch(cls, int(P)).x == kFree) {
-    // Window pixel (a, b), a, b in 0..3, is fine pixel (2 id.x - 1 + a, 2 id.y - 1 + b), clamped
-    // onto the padding ring past the level's top and right edges (Outside there, never read as a
-    // value).
-    const int w = int(pc.level.x), h = int(pc.level.y);
-    uint at[4][4];
-    uint c[4][4];
-    float v[4][4];
-    [[unroll]] for (int b = 0; b < 4; ++b)
-      [[unroll]] for (int a = 0; a < 4; ++a) {
-        int i = min(2 * int(id.x) - 1 + a, w), j = min(2 * int(id.y) - 1 + b, h);
-        at[b][a] = padded(pc.level, i, j);
-        c[b][a] = texelFetch(cls, int(at[b][a])).x;
-        v[b][a] = texelFetch(values, int(pc.select.x + at[b][a] - pc.level.w)).x;
-      }
-    float sum = 0.0;
-    int count = 0;
-    [[unroll]] for (int dj = 0; dj < 2; ++dj)
-      [[unroll]] for (int di = 0; di < 2; ++di) {
-        const int a = 1 + di, b = 1 + dj;
-        if (2 * int(id.x) + di >= w || 2 * int(id.y) + dj >= h || c[b][a] != kFree)
-          continue;
-        float centre = v[b][a];
-        // The loop order of dy, dx in -1..1: edges (0,-1), (-1,0), (1,0), (0,1), corners
-        // (-1,-1), (1,-1), (-1,1), (1,1).
+  const int w = int(pc.level.x), h = int(pc.level.y);
+  const bool withRhs = pc.select.y != 0u;
+  // Window pixel (a, b) is fine pixel (2 I0 - 1 + a, 2 J0 - 1 + b), clamped onto the padding ring
+  // past the level's top and right edges (Outside there, never read as a value).
+  uint c[kWindow][kWindow];
+  float v[kWindow][kWindow];
+  [[unroll]] for (int b = 0; b < kWindow; ++b)
+    [[unroll]] for (int a = 0; a < kWindow; ++a) {
+      uint at = padded(pc.level, min(2 * I0 - 1 + a, w), min(2 * J0 - 1 + b, h));
+      c[b][a] = texelFetch(cls, int(at)).x;
+      v[b][a] = texelFetch(values, int(pc.select.x + at - pc.level.w)).x;
+    }
+  [[unroll]] for (int y = 0; y < kBlock; ++y)
+    [[unroll]] for (int x = 0; x < kBlock; ++x) {
+      const int I = I0 + x, J = J0 + y;
+      if (I >= int(pc.coarse.x) || J >= int(pc.coarse.y))
+        continue;
+      uint P = padded(pc.coarse, I, J);
+      imageStore(valuesOut, int(pc.select.z + P - pc.coarse.w), vec4(0.0));
+      float result = 0.0;
+      if (texelFetch(cls, int(P)).x == kFree) {
+        float sum = 0.0;
+        int count = 0;
+        [[unroll]] for (int dj = 0; dj < 2; ++dj)
+          [[unroll]] for (int di = 0; di < 2; ++di) {
+            const int a = 1 + 2 * x + di, b = 1 + 2 * y + dj;
+            if (2 * I + di >= w || 2 * J + dj >= h || c[b][a] != kFree)
+              continue;
+            float centre = v[b][a];
+            // The loop order of dy, dx in -1..1: edges (0,-1), (-1,0), (1,0), (0,1), corners
+            // (-1,-1), (1,-1), (-1,1), (1,1).
 #define GS_DIFF(dx, dy) (c[b + (dy)][a + (dx)] != kOutside ? v[b + (dy)][a + (dx)] - centre : 0.0)
-        float edges = 0.0, corners = 0.0;
-        corners += GS_DIFF(-1, -1);
-        edges += GS_DIFF(0, -1);
-        corners += GS_DIFF(1, -1);
-        edges += GS_DIFF(-1, 0);
-        edges += GS_DIFF(1, 0);
-        corners += GS_DIFF(-1, 1);
-        edges += GS_DIFF(0, 1);
-        corners += GS_DIFF(1, 1);
+            float edges = 0.0, corners = 0.0;
+            corners += GS_DIFF(-1, -1);
+            edges += GS_DIFF(0, -1);
+            corners += GS_DIFF(1, -1);
+            edges += GS_DIFF(-1, 0);
+            edges += GS_DIFF(1, 0);
+            corners += GS_DIFF(-1, 1);
+            edges += GS_DIFF(0, 1);
+            corners += GS_DIFF(1, 1);
 #undef GS_DIFF
-        uint p = at[b][a];
-        sum += propagateResidual(edges, corners, texelFetch(inverseWeight, int(p)).x,
-                                 texelFetch(rhs, int(p)).x);
-        ++count;
+            uint p = padded(pc.level, 2 * I + di, 2 * J + dj);
+            sum += propagateResidual(edges, corners, texelFetch(inverseWeight, int(p)).x,
+                                     withRhs ? texelFetch(rhs, int(p)).x : 0.0);
+            ++count;
+          }
+        result = count > 0 ? 4.0 * sum / float(count) : 0.0;
       }
-    result = count > 0 ? 4.0 * sum / float(count) : 0.0;
-  }
-  imageStore(rhsOut, int(P), vec4(result));
+      imageStore(rhsOut, int(P), vec4(result));
+    }
 }

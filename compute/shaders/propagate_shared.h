@@ -25,16 +25,23 @@ GS_CONST(uint, kPropagateLastChange, 6u);     // float bits: change of the last 
 GS_CONST(uint, kPropagateConverged, 7u);      // 1 when the last change fell under the threshold
 GS_CONST(uint, kPropagateFirstSlot, 8u);
 GS_CONST(uint, kPropagateCoarsestThreads, 256u); // local size of propagate_coarsest.comp
-// The block of pixels per invocation of propagate_smooth.comp: columns, rows.
-GS_CONST(uint, kPropagateSmoothCols, 4u);
-GS_CONST(uint, kPropagateSmoothRows, 4u);
+// The block of pixels per invocation of propagate_smooth.comp: columns, rows. On lavapipe, two
+// sweeps of the skirt's 606x686 front panel take 2.2 ms in 8x8 blocks, 2.7 ms in 4x4 ones, and
+// 3.7 ms as two single sweeps in 4x4 blocks.
+GS_CONST(uint, kPropagateSmoothCols, 8u);
+GS_CONST(uint, kPropagateSmoothRows, 8u);
+// The block of coarse pixels per invocation of propagate_restrict.comp and propagate_prolong.comp
+// (each side).
+GS_CONST(uint, kPropagateTransferBlock, 4u);
 
 GS_PUSH_BLOCK(PropagatePush) {
   uvec4 level;  // (w, h, pw, base) of the level written; check: (first slot, slot count, 0, 0)
-  uvec4 coarse; // (w, h, pw, base) of the next coarser level; export: x = values per copy
+  uvec4 coarse; // (w, h, pw, base) of the next coarser level; export: x = values per copy;
+                // smooth: x = sweeps (1 or 2)
   uvec4 select; // x = values offset read, y = values offset written, z = coarse values offset
                 // (smooth: 1 when the level has a right-hand side, 0 on level 0, whose rhs is 0),
-                // w = stats slot for the largest change (kPropagateNoSlot: none);
+                // w = stats slot for the largest change (kPropagateNoSlot: none); restrict: y = 1
+                // when the fine level has a right-hand side;
                 // export: x = level-0 copy after the first cycle, y = copy flip per cycle
   vec4 params;  // x = damping, y = value offset (import, export), z = 1 to add (prolong),
                 // w = sweep cap (coarsest); check: x = threshold
