@@ -219,10 +219,10 @@ int runOutlineBench(const std::vector<std::string>& args) {
           // (within one run the back panel still reuses the front's when their contours agree).
           if (onGpu) {
             gpuSolver->forgetPropagation();
-            garment = gpu::buildOutlineGarmentGpu(*gpuSolver, sketch, nullptr, options, name);
+            // Into the same garment, as the viewer regenerates: its memory is reused.
+            gpu::buildOutlineGarmentGpu(*gpuSolver, sketch, nullptr, options, name, garment);
           } else {
             solver.forgetPropagation();
-            // Into the same garment, as the viewer regenerates: its memory is reused.
             buildOutlineGarment(solver, sketch, nullptr, options, name, garment);
           }
           if (r == 0)

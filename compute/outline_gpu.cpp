@@ -389,11 +389,17 @@ OutlineGarment buildOutlineGarmentGpu(OutlineGpuSolver& solver, const Sketch& sk
                                       const Sketch* backSketch,
                                       const OutlineGarmentOptions& options,
                                       const std::string& source) {
-  // The flow of buildOutlineGarment (engine/outline_garment.cpp) itself, with the GPU solves.
   OutlineGarment garment;
-  buildOutlineGarment(panelSolverOf(solver, solver.garmentScratch()), sketch, backSketch, options,
-                      source, garment);
+  buildOutlineGarmentGpu(solver, sketch, backSketch, options, source, garment);
   return garment;
+}
+
+void buildOutlineGarmentGpu(OutlineGpuSolver& solver, const Sketch& sketch,
+                            const Sketch* backSketch, const OutlineGarmentOptions& options,
+                            const std::string& source, OutlineGarment& out) {
+  // The flow of buildOutlineGarment (engine/outline_garment.cpp) itself, with the GPU solves.
+  buildOutlineGarment(panelSolverOf(solver, solver.garmentScratch()), sketch, backSketch, options,
+                      source, out);
 }
 
 } // namespace gs::gpu

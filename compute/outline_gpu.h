@@ -140,5 +140,10 @@ OutlineGarment buildOutlineGarmentGpu(OutlineGpuSolver& solver, const Sketch& sk
                                       const Sketch* backSketch,
                                       const OutlineGarmentOptions& options,
                                       const std::string& source);
+// The same into `out`, whose storage is reused (as the CPU overload with `out`: bit-identical to
+// the by-value result; after a throw `out` is left in an unspecified state).
+void buildOutlineGarmentGpu(OutlineGpuSolver& solver, const Sketch& sketch,
+                            const Sketch* backSketch, const OutlineGarmentOptions& options,
+                            const std::string& source, OutlineGarment& out);
 
 } // namespace gs::gpu
