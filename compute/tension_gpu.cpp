@@ -38,7 +38,7 @@ Program makeProgram(Context& ctx, uint32_t mode, const char* name, uint32_t oneS
   d.name = name;
   d.spirv = kTensionSpv;
   d.spirvBytes = sizeof(kTensionSpv);
-  d.bindings = {kTensionMaxSlabs, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+  d.bindings = {kTensionMaxSlabs, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
   d.pushConstantBytes = sizeof(TensionPush);
   d.specialization = {mode, oneSlab};
   return Program(ctx, d);
@@ -156,7 +156,7 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
         slabViews,          {classes},  {mask_},          {distance},       {depth},
         {bridged_},         {scratch_}, {counters_},      {windowClasses_}, {windowDistance_},
         {unknownDistance_}, {solved},   {ping},           {pong},           {inverseWeight_},
-        {moveWeight_},      {ping},     {inverseWeight_}, {moveWeight_}};
+        {moveWeight_},      {ping},     {inverseWeight_}, {moveWeight_},    {pong}};
   };
 
   // 1 and 2: erosion and bridges per row; the bridged pixels' d.
@@ -283,15 +283,22 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
       batch.dispatch(setup_, bindings(unknownDistance_, ping_, pong_), boxPush,
                      boxThreads + glm::uvec3(2, 2, 0));
       batch.barrier();
-      for (int iteration = 0; iteration < iterations; ++iteration) {
-        const bool even = iteration % 2 == 0;
+      // Two sweeps per pass (tension.comp), each pass ping -> pong, then the roles swap.
+      const glm::uvec3 blocks((boxPush.window.z + kTensionSmoothBlock - 1) / kTensionSmoothBlock,
+                              (boxPush.window.w + kTensionSmoothBlock - 1) / kTensionSmoothBlock,
+                              1);
+      int passes = 0;
+      for (int done = 0; done < iterations; done += 2, ++passes) {
+        const bool even = passes % 2 == 0;
+        TensionPush passPush = boxPush;
+        passPush.image.w = iterations - done >= 2 ? 2u : 1u;
         batch.dispatch(smooth_,
                        bindings(unknownDistance_, even ? ping_ : pong_, even ? pong_ : ping_),
-                       boxPush, boxThreads);
+                       passPush, blocks);
         batch.barrier();
       }
-      // The last sweep wrote pong after an odd count of sweeps, ping after an even one.
-      const bool inPong = iterations % 2 == 1;
+      // The last pass wrote pong after an odd count of passes, ping after an even one.
+      const bool inPong = passes % 2 == 1;
       batch.dispatch(oneSlab ? undoOneSlab_ : undo_,
                      bindings(unknownDistance_, inPong ? pong_ : ping_, inPong ? ping_ : pong_),
                      boxPush, boxThreads);

@@ -5,13 +5,16 @@
 // (uint per panel pixel), 7 = counters, 8 = window classes, 9 = window d, 10 = window unknown d,
 // 11 = re-solved window z, 12 = ping, 13 = pong, 14 = inverse weight, 15 = move weight; 16, 17
 // and 18 = ping, inverse weight and move weight again as R32F texel buffers, which the smoothing
-// sweep reads (lavapipe gathers a texel fetch, loads a storage buffer lane by lane).
+// sweep reads (lavapipe gathers a texel fetch, loads a storage buffer lane by lane), 19 = pong as
+// an R32F storage texel buffer, which it writes (an image store is one scatter).
 // Dispatch (specialization constant 0 = mode, tension_shared.h): kTensionBridge one thread per
-// row; kTensionBridgedDistance (width, height); window modes (window width, height); smoothing
-// modes (box width, height), kTensionSetup (box width + 2, height + 2) for the ring around the box,
-// kTensionRowNear (box width, bridged rows).
+// row; kTensionBridgedDistance (width, height); window modes (window width, height); kTensionUndo
+// (box width, height), kTensionSmooth (box width, height) / kTensionSmoothBlock rounded up,
+// kTensionSetup (box width + 2, height + 2) for the ring around the box, kTensionRowNear (box
+// width, bridged rows).
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "gs_shared.h"
 #include "tension_shared.h"
 
@@ -73,6 +76,7 @@ layout(std430, binding = 15) buffer MoveWeight {
 layout(binding = 16) uniform textureBuffer pingTexels;
 layout(binding = 17) uniform textureBuffer inverseWeightTexels;
 layout(binding = 18) uniform textureBuffer moveWeightTexels;
+layout(binding = 19, r32f) uniform writeonly imageBuffer pongTexels;
 
 const uint kOutside = 0u, kFixed = 1u, kFree = 2u;
 
@@ -312,20 +316,55 @@ void main() {
   const int i = int(pc.window.x + id.x), j = int(pc.window.y + id.y);
   const uint idx = uint(i) + width * uint(j);
   if (kMode == kTensionSmooth) {
-    // Neighbours off the image read 0 (the CPU's zero padding); the sums in the CPU's order.
-    // (The fetch of a neighbour off the image reads pixel 0 and is discarded.)
-#define GS_AT(di, dj) pingAt(i + (di), j + (dj), int(width), height)
-    const float inv = texelFetch(inverseWeightTexels, int(idx)).x;
-    const float centre = texelFetch(pingTexels, int(idx)).x;
-    if (!(inv > 0.0)) {
-      pong[idx] = centre;
+    // pc.image.w sweeps (1 or 2) of the block of kTensionSmoothBlock^2 box pixels at id * block:
+    // the first on the block grown by one pixel (its ring is the neighbouring blocks' first sweep,
+    // recomputed bit for bit; past the box, the box's ring and beyond, pixels keep their value as
+    // the box's ring does), the second on the block; only that is stored. Neighbours off the image
+    // read 0 (the CPU's zero padding); the sums in the CPU's order. On lavapipe the loads and
+    // stores are the sweep's cost: two sweeps cost one pass of them.
+    const int kBlock = int(kTensionSmoothBlock);
+    const int bx = int(pc.window.x) + kBlock * int(gl_GlobalInvocationID.x);
+    const int by = int(pc.window.y) + kBlock * int(gl_GlobalInvocationID.y);
+    const int boxX1 = int(pc.window.x + pc.window.z), boxY1 = int(pc.window.y + pc.window.w);
+    if (bx >= boxX1 || by >= boxY1)
       return;
-    }
-    float edgeSum = ((GS_AT(0, -1) + GS_AT(-1, 0)) + GS_AT(1, 0)) + GS_AT(0, 1);
-    float cornerSum = ((GS_AT(-1, -1) + GS_AT(1, -1)) + GS_AT(-1, 1)) + GS_AT(1, 1);
-#undef GS_AT
-    pong[idx] = propagateUpdate(centre, edgeSum, cornerSum, inv, 0.0,
-                                texelFetch(moveWeightTexels, int(idx)).x);
+    // v (c, r) is pixel (bx - 2 + c, by - 2 + r); m (c, r) pixel (bx - 1 + c, by - 1 + r).
+    float v[kTensionSmoothBlock + 4][kTensionSmoothBlock + 4];
+    [[unroll]] for (int r = 0; r < kBlock + 4; ++r)
+      [[unroll]] for (int c = 0; c < kBlock + 4; ++c)
+        v[r][c] = pingAt(bx - 2 + c, by - 2 + r, int(width), height);
+    float m[kTensionSmoothBlock + 2][kTensionSmoothBlock + 2];
+    float inv[kTensionSmoothBlock + 2][kTensionSmoothBlock + 2];
+    float move[kTensionSmoothBlock + 2][kTensionSmoothBlock + 2];
+    [[unroll]] for (int r = 0; r < kBlock + 2; ++r)
+      [[unroll]] for (int c = 0; c < kBlock + 2; ++c) {
+        const int i = bx - 1 + c, j = by - 1 + r;
+        const bool inBox = i >= int(pc.window.x) && j >= int(pc.window.y) && i < boxX1 && j < boxY1;
+        const int at = inBox ? i + int(width) * j : 0;
+        inv[r][c] = inBox ? texelFetch(inverseWeightTexels, at).x : 0.0;
+        move[r][c] = texelFetch(moveWeightTexels, at).x;
+        const float edgeSum = ((v[r][c + 1] + v[r + 1][c]) + v[r + 1][c + 2]) + v[r + 2][c + 1];
+        const float cornerSum = ((v[r][c] + v[r][c + 2]) + v[r + 2][c]) + v[r + 2][c + 2];
+        m[r][c] = inv[r][c] > 0.0
+                      ? propagateUpdate(v[r + 1][c + 1], edgeSum, cornerSum, inv[r][c], 0.0,
+                                        move[r][c])
+                      : v[r + 1][c + 1];
+      }
+    const bool twoSweeps = pc.image.w == 2u;
+    [[unroll]] for (int r = 0; r < kBlock; ++r)
+      [[unroll]] for (int c = 0; c < kBlock; ++c) {
+        const int i = bx + c, j = by + r;
+        if (i >= boxX1 || j >= boxY1)
+          continue;
+        float value = m[r + 1][c + 1];
+        if (twoSweeps && inv[r + 1][c + 1] > 0.0) {
+          const float edgeSum = ((m[r][c + 1] + m[r + 1][c]) + m[r + 1][c + 2]) + m[r + 2][c + 1];
+          const float cornerSum = ((m[r][c] + m[r][c + 2]) + m[r + 2][c]) + m[r + 2][c + 2];
+          value = propagateUpdate(m[r + 1][c + 1], edgeSum, cornerSum, inv[r + 1][c + 1], 0.0,
+                                  move[r + 1][c + 1]);
+        }
+        imageStore(pongTexels, i + int(width) * j, vec4(value));
+      }
     return;
   }
   if (kMode == kTensionUndo) {

@@ -20,9 +20,11 @@ GS_CONST(uint, kTensionUnknown, 2u); // per window pixel: the d to re-solve (NaN
 GS_CONST(uint, kTensionMerge, 3u);   // per window pixel: d and re-solved z back to the panel
 GS_CONST(uint, kTensionRowNear, 4u); // per box pixel of the bridged rows: bridged within reach
 GS_CONST(uint, kTensionSetup, 5u);   // per box pixel: smoothing weights; ping = z
-GS_CONST(uint, kTensionSmooth, 6u);  // per box pixel: one Jacobi sweep, ping -> pong
+GS_CONST(uint, kTensionSmooth, 6u);  // per block of box pixels: one or two sweeps, ping -> pong
 GS_CONST(uint, kTensionUndo, 7u);    // per box pixel: smoothed z kept unless inside the body
 GS_CONST(uint, kTensionBridgedDistance, 8u); // per pixel: a bridged pixel's d from its z
+
+GS_CONST(uint, kTensionSmoothBlock, 8u); // box pixels per kTensionSmooth invocation, each side
 
 // Counter words (uint[8]): bridges, bridged pixels, bounding box of the bridged pixels (min i,
 // max i, min j, max j; min starts at 0xFFFFFFFF, max at 0), smoothed pixels undone, unused.
@@ -32,7 +34,8 @@ GS_PUSH_BLOCK(TensionPush) {
   vec4 fieldOriginVoxel; // xyz = field node (0, 0, 0), w = voxel (metres)
   uvec4 fieldDims;       // xyz = samples per axis, w = layersPerSlab
   vec4 grid;             // xy = centre of panel pixel (0, 0), z = pixel (metres), w = erosion
-  uvec4 image;           // x = width, y = height (panel pixels), z = smoothing reach, w = unused
+  uvec4 image;           // x = width, y = height (panel pixels), z = smoothing reach,
+                         // w = sweeps of a kTensionSmooth pass (1 or 2)
   uvec4 window;          // xy = first pixel, zw = size (window modes) or the smoothed box
   vec4 params;           // x = re-solve threshold (metres), y = 1 / smoothingDistance, zw = 0
   uvec4 bridgedRows;     // x = first, y = last row holding bridged pixels, z = window edge
