@@ -113,6 +113,12 @@ ProgramDesc desc(const char* name, const uint32_t* spirv, size_t bytes, uint32_t
   return d;
 }
 
+// Smoothing passes for `sweeps` sweeps: propagate_smooth.comp runs two per pass, the last pass one
+// when the count is odd. Each pass moves the level to the other copy of the values.
+int smoothingPasses(int sweeps) {
+  return (sweeps + 1) / 2;
+}
+
 void checkClasses(const std::vector<uint8_t>& classes, const PixelGrid& grid) {
   if (grid.width < 0 || grid.height < 0)
     throw InputError("propagate: image size " + std::to_string(grid.width) + "x" +
@@ -321,10 +327,10 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
   const Bindings smoothBindings = {{values_}, {inverseWeight_}, {rhs_}, {stats_}};
   const Bindings sweepBindings = {{values_}, {inverseWeight_}, {rhs_}, {stats_}, {values_}};
 
-  // `count` sweeps, two per dispatch (propagate_smooth.comp): each dispatch moves the level to the
-  // other copy once.
+  // `count` sweeps in smoothingPasses(count) dispatches.
   auto smooth = [&](int l, int count, uint32_t firstSlot) {
-    for (int s = 0; s < count; s += 2) {
+    for (int pass = 0; pass < smoothingPasses(count); ++pass) {
+      const int s = 2 * pass; // the pass's first sweep
       const uint32_t sweeps = count - s >= 2 ? 2u : 1u;
       PropagatePush push{};
       push.level = levelVec(l);
@@ -439,8 +445,8 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     PropagatePush push{};
     push.level = levelVec(0);
     push.coarse = glm::uvec4(total_, 0, 0, 0);
-    // Each smoothing dispatch moves level 0 to the other copy (the correction is in place).
-    const int flipsPerCycle = (preSmooth_ + 1) / 2 + (postSmooth_ + 1) / 2;
+    // Each smoothing pass moves level 0 to the other copy (the correction is in place).
+    const int flipsPerCycle = smoothingPasses(preSmooth_) + smoothingPasses(postSmooth_);
     push.select =
         glm::uvec4(uint32_t(copyAfterFirst_), uint32_t(flipsPerCycle & 1), 0, kPropagateNoSlot);
     push.params = glm::vec4(0.0f, offset, 0.0f, 0.0f);

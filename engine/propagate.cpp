@@ -107,8 +107,8 @@ size_t rowGrain(int w) {
 
 // Stencil sums of the edge and corner neighbours of padded index p.
 inline void neighbourSums(const float* x, size_t p, size_t pw, float& edges, float& corners) {
-  edges = (x[p - 1] + x[p + 1]) + (x[p - pw] + x[p + pw]);
-  corners = (x[p - pw - 1] + x[p - pw + 1]) + (x[p + pw - 1] + x[p + pw + 1]);
+  edges = shared::propagateEdgeSum(x[p - 1], x[p + 1], x[p - pw], x[p + pw]);
+  corners = shared::propagateCornerSum(x[p - pw - 1], x[p - pw + 1], x[p + pw - 1], x[p + pw + 1]);
 }
 
 // The weights of the pixels begin .. end - 1 of one row from the classes `c` (padded, pixel p's

@@ -504,8 +504,9 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
         if (!isNear)
           continue;
         const float* m = mask.data();
-        float edges = ((m[q - pwz] + m[q - 1]) + m[q + 1]) + m[q + pwz];
-        float corners = ((m[q - pwz - 1] + m[q - pwz + 1]) + m[q + pwz - 1]) + m[q + pwz + 1];
+        float edges = shared::scanOrderEdgeSum(m[q - pwz], m[q - 1], m[q + 1], m[q + pwz]);
+        float corners = shared::scanOrderCornerSum(m[q - pwz - 1], m[q - pwz + 1], m[q + pwz - 1],
+                                                   m[q + pwz + 1]);
         float inv = shared::propagateInverseWeight(edges, corners);
         if (!(inv > 0.0f))
           continue;
@@ -528,8 +529,9 @@ TensionStats applyTension(const ScalarField& field, const BodyView& view,
         const float* __restrict inv = inverseWeight.data();
         const float* __restrict w = moveWeight.data();
         for (size_t q = first; q < first + size_t(boxWidth); ++q) {
-          float edgeSum = ((x[q - pwz] + x[q - 1]) + x[q + 1]) + x[q + pwz];
-          float cornerSum = ((x[q - pwz - 1] + x[q - pwz + 1]) + x[q + pwz - 1]) + x[q + pwz + 1];
+          float edgeSum = shared::scanOrderEdgeSum(x[q - pwz], x[q - 1], x[q + 1], x[q + pwz]);
+          float cornerSum = shared::scanOrderCornerSum(x[q - pwz - 1], x[q - pwz + 1],
+                                                       x[q + pwz - 1], x[q + pwz + 1]);
           float smoothed = shared::propagateUpdate(x[q], edgeSum, cornerSum, inv[q], 0.0f, w[q]);
           y[q] = selectBits(act[q] != 0, smoothed, x[q]); // vectorises (avx2_clone.h)
         }

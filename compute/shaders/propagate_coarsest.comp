@@ -29,9 +29,10 @@ void main() {
     for (uint q = gl_LocalInvocationID.x; q < n; q += gl_WorkGroupSize.x) {
       uint p = padded(pc.level, int(q % w), int(q / w)), o = p - pc.level.w;
       uint s = src + o;
-      float edges = (values[s - 1u] + values[s + 1u]) + (values[s - pw] + values[s + pw]);
-      float corners =
-          (values[s - pw - 1u] + values[s - pw + 1u]) + (values[s + pw - 1u] + values[s + pw + 1u]);
+      float edges =
+          propagateEdgeSum(values[s - 1u], values[s + 1u], values[s - pw], values[s + pw]);
+      float corners = propagateCornerSum(values[s - pw - 1u], values[s - pw + 1u],
+                                         values[s + pw - 1u], values[s + pw + 1u]);
       float inv = inverseWeight[p];
       float value =
           propagateUpdate(values[s], edges, corners, inv, rhs[p], inv > 0.0 ? pc.params.x : 0.0);

@@ -30,9 +30,9 @@ void main() {
   uint copy = (pc.select.x + pc.select.y * (cycles - 1u)) & 1u;
   uint s = copy * pc.coarse.x + p, pw = pc.level.z;
   image[id.x + pc.level.x * id.y] = values(s) + pc.params.y;
-  float edges = (values(s - 1u) + values(s + 1u)) + (values(s - pw) + values(s + pw));
-  float corners =
-      (values(s - pw - 1u) + values(s - pw + 1u)) + (values(s + pw - 1u) + values(s + pw + 1u));
+  float edges = propagateEdgeSum(values(s - 1u), values(s + 1u), values(s - pw), values(s + pw));
+  float corners = propagateCornerSum(values(s - pw - 1u), values(s - pw + 1u), values(s + pw - 1u),
+                                     values(s + pw + 1u));
   float inv = texelFetch(inverseWeight, int(p)).x;
   float change = abs(propagateUpdate(values(s), edges, corners, inv, 0.0, inv > 0.0 ? 1.0 : 0.0) -
                      values(s));

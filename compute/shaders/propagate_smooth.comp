@@ -59,8 +59,9 @@ void main() {
     uint row = pc.level.w + pw * min(j0 + r, uint(h) + 1u);
     [[unroll]] for (uint c = 0u; c < kCols + 2u; ++c) {
       uint p = row + min(i0 + c, uint(w) + 1u);
-      float edges = (v[r + 1u][c] + v[r + 1u][c + 2u]) + (v[r][c + 1u] + v[r + 2u][c + 1u]);
-      float corners = (v[r][c] + v[r][c + 2u]) + (v[r + 2u][c] + v[r + 2u][c + 2u]);
+      float edges =
+          propagateEdgeSum(v[r + 1u][c], v[r + 1u][c + 2u], v[r][c + 1u], v[r + 2u][c + 1u]);
+      float corners = propagateCornerSum(v[r][c], v[r][c + 2u], v[r + 2u][c], v[r + 2u][c + 2u]);
       float centre = v[r + 1u][c + 1u];
       inv[r][c] = texelFetch(inverseWeight, int(p)).x;
       b[r][c] = withRhs ? texelFetch(rhs, int(p)).x : 0.0;
@@ -84,8 +85,9 @@ void main() {
         break;
       float value = m[r + 1u][t + 1u];
       if (twoSweeps) {
-        float edges = (m[r + 1u][t] + m[r + 1u][t + 2u]) + (m[r][t + 1u] + m[r + 2u][t + 1u]);
-        float corners = (m[r][t] + m[r][t + 2u]) + (m[r + 2u][t] + m[r + 2u][t + 2u]);
+        float edges =
+            propagateEdgeSum(m[r + 1u][t], m[r + 1u][t + 2u], m[r][t + 1u], m[r + 2u][t + 1u]);
+        float corners = propagateCornerSum(m[r][t], m[r][t + 2u], m[r + 2u][t], m[r + 2u][t + 2u]);
         float weight = inv[r + 1u][t + 1u];
         value = propagateUpdate(m[r + 1u][t + 1u], edges, corners, weight, b[r + 1u][t + 1u],
                                 weight > 0.0 ? pc.params.x : 0.0);

@@ -301,8 +301,8 @@ void main() {
     cls[uint(i + (di)) + width * uint(j + (dj))] != kOutside)                                      \
        ? 1.0                                                                                       \
        : 0.0)
-    float edges = ((GS_IN(0, -1) + GS_IN(-1, 0)) + GS_IN(1, 0)) + GS_IN(0, 1);
-    float corners = ((GS_IN(-1, -1) + GS_IN(1, -1)) + GS_IN(-1, 1)) + GS_IN(1, 1);
+    float edges = scanOrderEdgeSum(GS_IN(0, -1), GS_IN(-1, 0), GS_IN(1, 0), GS_IN(0, 1));
+    float corners = scanOrderCornerSum(GS_IN(-1, -1), GS_IN(1, -1), GS_IN(-1, 1), GS_IN(1, 1));
 #undef GS_IN
     float inv = propagateInverseWeight(edges, corners);
     if (!(inv > 0.0))
@@ -343,8 +343,10 @@ void main() {
         const int at = inBox ? i + int(width) * j : 0;
         inv[r][c] = inBox ? texelFetch(inverseWeightTexels, at).x : 0.0;
         move[r][c] = texelFetch(moveWeightTexels, at).x;
-        const float edgeSum = ((v[r][c + 1] + v[r + 1][c]) + v[r + 1][c + 2]) + v[r + 2][c + 1];
-        const float cornerSum = ((v[r][c] + v[r][c + 2]) + v[r + 2][c]) + v[r + 2][c + 2];
+        const float edgeSum =
+            scanOrderEdgeSum(v[r][c + 1], v[r + 1][c], v[r + 1][c + 2], v[r + 2][c + 1]);
+        const float cornerSum =
+            scanOrderCornerSum(v[r][c], v[r][c + 2], v[r + 2][c], v[r + 2][c + 2]);
         m[r][c] = inv[r][c] > 0.0
                       ? propagateUpdate(v[r + 1][c + 1], edgeSum, cornerSum, inv[r][c], 0.0,
                                         move[r][c])
@@ -358,8 +360,10 @@ void main() {
           continue;
         float value = m[r + 1][c + 1];
         if (twoSweeps && inv[r + 1][c + 1] > 0.0) {
-          const float edgeSum = ((m[r][c + 1] + m[r + 1][c]) + m[r + 1][c + 2]) + m[r + 2][c + 1];
-          const float cornerSum = ((m[r][c] + m[r][c + 2]) + m[r + 2][c]) + m[r + 2][c + 2];
+          const float edgeSum =
+              scanOrderEdgeSum(m[r][c + 1], m[r + 1][c], m[r + 1][c + 2], m[r + 2][c + 1]);
+          const float cornerSum =
+              scanOrderCornerSum(m[r][c], m[r][c + 2], m[r + 2][c], m[r + 2][c + 2]);
           value = propagateUpdate(m[r + 1][c + 1], edgeSum, cornerSum, inv[r + 1][c + 1], 0.0,
                                   move[r + 1][c + 1]);
         }

@@ -130,6 +130,25 @@ GS_INLINE float propagateInverseWeight(float edgeNeighbours, float cornerNeighbo
   return w > 0.0f ? 1.0f / w : 0.0f;
 }
 
+// The neighbour sums, in the one order every propagation sweep adds them on the CPU and the GPU
+// (float addition is not associative: one definition keeps both paths' rounding alike). Opposite
+// neighbours in pairs; south is row j - 1.
+GS_INLINE float propagateEdgeSum(float west, float east, float south, float north) {
+  return (west + east) + (south + north);
+}
+GS_INLINE float propagateCornerSum(float southWest, float southEast, float northWest,
+                                   float northEast) {
+  return (southWest + southEast) + (northWest + northEast);
+}
+// Tension's z smoothing and its weights add them in scan order instead (dy, then dx).
+GS_INLINE float scanOrderEdgeSum(float south, float west, float east, float north) {
+  return ((south + west) + east) + north;
+}
+GS_INLINE float scanOrderCornerSum(float southWest, float southEast, float northWest,
+                                   float northEast) {
+  return ((southWest + southEast) + northWest) + northEast;
+}
+
 GS_INLINE float propagateUpdate(float centre, float edgeSum, float cornerSum, float inverseWeight,
                                 float rhs, float damping) {
   float mean =
@@ -144,8 +163,7 @@ GS_INLINE float propagateUpdate(float centre, float edgeSum, float cornerSum, fl
 // multigrid's coarse grids must see (see engine/propagate.cpp, residual).
 GS_INLINE float propagateResidual(float edgeDifferenceSum, float cornerDifferenceSum,
                                   float inverseWeight, float rhs) {
-  return (kPropagateEdgeWeight * edgeDifferenceSum +
-          kPropagateCornerWeight * cornerDifferenceSum) *
+  return (kPropagateEdgeWeight * edgeDifferenceSum + kPropagateCornerWeight * cornerDifferenceSum) *
              inverseWeight +
          rhs;
 }
@@ -199,9 +217,10 @@ GS_INLINE float tensionBridgeZ(float za, float chord, float length, vec2 excess,
   return za + chord * (t * length) + length * (excess.x * t * s * s + excess.y * t * t * s);
 }
 
-// ---- Closest approach of a view ray (engine/infer.h) ---------------------------------------------
-// Offset, in voxels in [-0.5, 0.5], of the vertex of the parabola through three samples one voxel
-// apart whose middle one is the smallest: the smooth distance's minimum between node layers.
+// ---- Closest approach of a view ray (engine/infer.h)
+// --------------------------------------------- Offset, in voxels in [-0.5, 0.5], of the vertex of
+// the parabola through three samples one voxel apart whose middle one is the smallest: the smooth
+// distance's minimum between node layers.
 GS_INLINE float parabolaVertexOffset(float below, float centre, float above) {
   float curvature = below - 2.0f * centre + above;
   return curvature > 0.0f ? clamp(0.5f * (below - above) / curvature, -0.5f, 0.5f) : 0.0f;
