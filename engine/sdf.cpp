@@ -1,6 +1,7 @@
 // Dense signed distance field, CPU reference.
 //
-// Four stages, each linear in the grid size (no per-sample tree or brute-force queries):
+// Four stages, each linear in the grid size (tree queries only for nodes near the surface of
+// meshes much finer than the grid, no brute-force queries):
 //
 // 1. Band. Every triangle visits the nodes in its bounding box grown by `bandVoxels` (and,
 //    along each row, only those within that radius of its plane) and keeps, per node, the
@@ -29,6 +30,12 @@
 //    neighbour's: triangles smaller than a voxel, concave valleys. Nodes between the band and
 //    `refineVoxels` walk greedily over the triangles sharing a vertex with their current one
 //    (each such ring listed once, evaluated four at a time).
+//    Where triangles are much smaller than a voxel (SdfNearField::TriangleTree, or Auto for such
+//    meshes), stages 1 and 3 ask a bounding-box hierarchy instead (engine/triangle_tree.h): the
+//    band marks the nodes near its boxes and queries each for its nearest triangle within the
+//    band radius, and the refinement queries each node for a triangle nearer than its
+//    propagated one, which makes it exact. A per-triangle box would visit tens of nodes for
+//    each one near the surface, and a walk of 16 steps over tiny triangles goes nowhere.
 // 4. Sign. For each axis and both directions along it, the signed crossings of rays through the
 //    node lines with the mesh are counted: each triangle's projection is rasterised onto the
 //    lines it covers, and +1 / -1 (by facing) is added to a per-line delta at the first node past
@@ -47,7 +54,8 @@
 //
 // Error bound: every stored distance is the distance to a point of a real triangle (see
 // PreparedTriangle), so no node is below the exact distance by more than float rounding, and
-// nodes within bandVoxels of the surface are exact to float rounding. Beyond the band the excess
+// nodes within bandVoxels of the surface are exact to float rounding (within refineVoxels with
+// the triangle tree). Beyond that the excess
 // is not bounded a priori; measured against exactUnsignedDistance on the MakeHuman bodies (128^3
 // to 512^3) and a bumpy sphere, all but a few samples in 10^4 are within 0.1 voxel and the worst
 // is about 0.1 voxel (female T-pose, 4000 to 20000 samples at 256^3 and 512^3: 100% within 0.1
@@ -65,12 +73,14 @@
 #include <cstring>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -85,6 +95,8 @@
 #include "parallel.h"
 #include "prepared_triangle.h"
 #include "shared/gs_shared.h"
+#include "triangle_distance.h"
+#include "triangle_tree.h"
 
 namespace gs {
 
@@ -160,119 +172,53 @@ uint32_t spreadBits(uint32_t x) {
 }
 
 // The mesh's triangles in Morton order of their centroids: neighbouring nodes ask for nearby
-// triangles, so this keeps the triangles propagation touches together in cache.
-// order[t] is the mesh's index of triangle t.
-std::vector<Triangle> gatherTriangles(const TriangleMesh& mesh, std::vector<uint32_t>& order) {
+// triangles, so this keeps the triangles propagation touches together in cache, and runs of
+// consecutive triangles are compact enough to box (engine/triangle_tree.h). Ties keep the mesh's
+// order. order[t] is the mesh's index of triangle t. Arrays of a million triangles are tens of
+// megabytes, so they go on huge pages (engine/huge_pages.h: fresh 4 KiB pages cost more here than
+// sorting).
+std::vector<Triangle> gatherTriangles(const TriangleMesh& mesh, std::vector<uint32_t>& order,
+                                      unsigned threads) {
   size_t count = mesh.triangleCount();
-  std::vector<Triangle> source(count);
+  auto centroid = [&](size_t t) {
+    const uint32_t* i = &mesh.indices[3 * t];
+    return (mesh.positions[i[0]] + mesh.positions[i[1]] + mesh.positions[i[2]]) / 3.0f;
+  };
   Bounds bounds;
-  for (size_t t = 0; t < count; ++t) {
-    source[t] = {mesh.positions[mesh.indices[3 * t]], mesh.positions[mesh.indices[3 * t + 1]],
-                 mesh.positions[mesh.indices[3 * t + 2]]};
-    bounds.extend((source[t].a + source[t].b + source[t].c) / 3.0f);
-  }
+  for (size_t t = 0; t < count; ++t)
+    bounds.extend(centroid(t));
   glm::vec3 scale = 1023.0f / glm::max(bounds.extent(), glm::vec3(1e-30f));
-  std::vector<std::pair<uint32_t, uint32_t>> keys(count);
-  for (size_t t = 0; t < count; ++t) {
-    glm::vec3 c = ((source[t].a + source[t].b + source[t].c) / 3.0f - bounds.min) * scale;
+  // (Morton key << 32) | triangle, sorted by the key's 30 bits in three stable 10-bit passes:
+  // the order std::sort gives the pairs.
+  std::vector<uint64_t> keys, sorted;
+  resizeHuge(keys, count);
+  resizeHuge(sorted, count);
+  parallelFor(count, 1 << 14, threads, [&](size_t t) {
+    glm::vec3 c = (centroid(t) - bounds.min) * scale;
     glm::uvec3 q = glm::uvec3(glm::clamp(c, glm::vec3(0.0f), glm::vec3(1023.0f)));
-    keys[t] = {spreadBits(q.x) | (spreadBits(q.y) << 1) | (spreadBits(q.z) << 2), uint32_t(t)};
+    uint64_t key = spreadBits(q.x) | (spreadBits(q.y) << 1) | (spreadBits(q.z) << 2);
+    keys[t] = key << 32 | uint64_t(t);
+  });
+  for (int shift = 32; shift < 62; shift += 10) {
+    std::vector<uint32_t> offsets(1025, 0);
+    for (uint64_t k : keys)
+      ++offsets[((k >> shift) & 1023u) + 1];
+    for (size_t b = 1; b < offsets.size(); ++b)
+      offsets[b] += offsets[b - 1];
+    for (uint64_t k : keys)
+      sorted[offsets[(k >> shift) & 1023u]++] = k;
+    keys.swap(sorted);
   }
-  std::sort(keys.begin(), keys.end());
-  std::vector<Triangle> tris(count);
+  std::vector<Triangle> tris;
+  resizeHuge(tris, count);
   order.resize(count);
-  for (size_t t = 0; t < count; ++t) {
-    order[t] = keys[t].second;
-    tris[t] = source[order[t]];
-  }
+  parallelFor(count, 1 << 14, threads, [&](size_t t) {
+    order[t] = uint32_t(keys[t]);
+    const uint32_t* i = &mesh.indices[3 * size_t(order[t])];
+    tris[t] = {mesh.positions[i[0]], mesh.positions[i[1]], mesh.positions[i[2]]};
+  });
   return tris;
 }
-
-// The distance to a PreparedTriangle (engine/prepared_triangle.h). The scalar and four-lane
-// versions perform the same float operations in the same order and agree bit for bit.
-inline float clamp01(float x) {
-  return std::min(std::max(x, 0.0f), 1.0f);
-}
-
-inline float triangleDistanceSquared(glm::vec3 p, const PreparedTriangle& t) {
-  float apx = p.x - t.a.x, apy = p.y - t.a.y, apz = p.z - t.a.z;
-  float s = apx * t.u.x + apy * t.u.y + apz * t.u.z + t.uBias;
-  float w = apx * t.v.x + apy * t.v.y + apz * t.v.z;
-  bool inside = (s >= 0.0f) & (w >= 0.0f) & (s + w <= 1.0f);
-  float qx = apx - s * t.ab.x - w * t.ac.x;
-  float qy = apy - s * t.ab.y - w * t.ac.y;
-  float qz = apz - s * t.ab.z - w * t.ac.z;
-  float plane = qx * qx + qy * qy + qz * qz;
-  float f = clamp01((apx * t.ab.x + apy * t.ab.y + apz * t.ab.z) * t.invAb2);
-  float ex = apx - f * t.ab.x, ey = apy - f * t.ab.y, ez = apz - f * t.ab.z;
-  float edge = ex * ex + ey * ey + ez * ez;
-  f = clamp01((apx * t.ac.x + apy * t.ac.y + apz * t.ac.z) * t.invAc2);
-  ex = apx - f * t.ac.x, ey = apy - f * t.ac.y, ez = apz - f * t.ac.z;
-  edge = std::min(edge, ex * ex + ey * ey + ez * ez);
-  float bpx = apx - t.ab.x, bpy = apy - t.ab.y, bpz = apz - t.ab.z;
-  float bcx = t.ac.x - t.ab.x, bcy = t.ac.y - t.ab.y, bcz = t.ac.z - t.ab.z;
-  f = clamp01((bpx * bcx + bpy * bcy + bpz * bcz) * t.invBc2);
-  ex = bpx - f * bcx, ey = bpy - f * bcy, ez = bpz - f * bcz;
-  edge = std::min(edge, ex * ex + ey * ey + ez * ez);
-  return inside ? std::min(plane, edge) : edge;
-}
-
-// Squared distances from four points to four triangles (lane l: point l, triangle *t[l]), the
-// same operations as triangleDistanceSquared in SSE2, which every x86-64 CPU has.
-struct Points4 {
-  alignas(16) float x[4], y[4], z[4];
-};
-
-#if defined(__SSE2__)
-inline void triangleDistanceSquared4(const Points4& p, const PreparedTriangle* const t[4],
-                                     float* out) {
-  __m128 r[5][4];
-  for (int row = 0; row < 5; ++row)
-    for (int l = 0; l < 4; ++l)
-      r[row][l] = _mm_load_ps(&t[l]->a.x + 4 * row);
-  for (int row = 0; row < 5; ++row)
-    _MM_TRANSPOSE4_PS(r[row][0], r[row][1], r[row][2], r[row][3]);
-  // r[row][c] now holds component c of that row for the four lanes.
-  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
-  auto dot3 = [](__m128 ax, __m128 ay, __m128 az, __m128 bx, __m128 by, __m128 bz) {
-    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz));
-  };
-  auto clamp = [&](__m128 x) { return _mm_min_ps(_mm_max_ps(x, zero), one); };
-  __m128 abx = r[1][0], aby = r[1][1], abz = r[1][2];
-  __m128 acx = r[2][0], acy = r[2][1], acz = r[2][2];
-  __m128 apx = _mm_sub_ps(_mm_load_ps(p.x), r[0][0]);
-  __m128 apy = _mm_sub_ps(_mm_load_ps(p.y), r[0][1]);
-  __m128 apz = _mm_sub_ps(_mm_load_ps(p.z), r[0][2]);
-  __m128 s = _mm_add_ps(dot3(apx, apy, apz, r[3][0], r[3][1], r[3][2]), r[3][3]);
-  __m128 w = dot3(apx, apy, apz, r[4][0], r[4][1], r[4][2]);
-  __m128 inside = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(s, zero), _mm_cmpge_ps(w, zero)),
-                             _mm_cmple_ps(_mm_add_ps(s, w), one));
-  auto residual = [](__m128 x, __m128 f, __m128 e) { return _mm_sub_ps(x, _mm_mul_ps(f, e)); };
-  __m128 qx = residual(residual(apx, s, abx), w, acx);
-  __m128 qy = residual(residual(apy, s, aby), w, acy);
-  __m128 qz = residual(residual(apz, s, abz), w, acz);
-  __m128 plane = dot3(qx, qy, qz, qx, qy, qz);
-  auto segment = [&](__m128 x, __m128 y, __m128 z, __m128 ex, __m128 ey, __m128 ez, __m128 inv) {
-    __m128 f = clamp(_mm_mul_ps(dot3(x, y, z, ex, ey, ez), inv));
-    __m128 dx = residual(x, f, ex), dy = residual(y, f, ey), dz = residual(z, f, ez);
-    return dot3(dx, dy, dz, dx, dy, dz);
-  };
-  __m128 edge = segment(apx, apy, apz, abx, aby, abz, r[0][3]);
-  edge = _mm_min_ps(edge, segment(apx, apy, apz, acx, acy, acz, r[1][3]));
-  __m128 bpx = _mm_sub_ps(apx, abx), bpy = _mm_sub_ps(apy, aby), bpz = _mm_sub_ps(apz, abz);
-  __m128 bcx = _mm_sub_ps(acx, abx), bcy = _mm_sub_ps(acy, aby), bcz = _mm_sub_ps(acz, abz);
-  edge = _mm_min_ps(edge, segment(bpx, bpy, bpz, bcx, bcy, bcz, r[2][3]));
-  __m128 result =
-      _mm_or_ps(_mm_and_ps(inside, _mm_min_ps(plane, edge)), _mm_andnot_ps(inside, edge));
-  _mm_storeu_ps(out, result);
-}
-#else
-inline void triangleDistanceSquared4(const Points4& p, const PreparedTriangle* const t[4],
-                                     float* out) {
-  for (int l = 0; l < 4; ++l)
-    out[l] = triangleDistanceSquared(glm::vec3(p.x[l], p.y[l], p.z[l]), *t[l]);
-}
-#endif
 
 #if GS_SDF_AVX2
 bool cpuHasAvx2() {
@@ -361,7 +307,6 @@ struct Lattice {
   }
 };
 
-// Inclusive node ranges, empty when lo > hi on any axis.
 // Inclusive node ranges, empty when lo > hi on any axis. `beyond` marks a triangle whose grown
 // box lies past the grid on some axis: its box is flattened onto the grid's boundary layer on
 // that axis, so that a triangle outside the grid still seeds the propagation from the boundary
@@ -372,9 +317,8 @@ struct NodeBox {
   bool empty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
 };
 
-NodeBox nodesNear(const Triangle& t, const Lattice& lat, float radius) {
-  glm::vec3 lo = glm::min(t.a, glm::min(t.b, t.c)) - radius;
-  glm::vec3 hi = glm::max(t.a, glm::max(t.b, t.c)) + radius;
+NodeBox nodesNear(glm::vec3 boxMin, glm::vec3 boxMax, const Lattice& lat, float radius) {
+  glm::vec3 lo = boxMin - radius, hi = boxMax + radius;
   glm::vec3 glo = glm::ceil((lo - lat.origin) / lat.h);
   glm::vec3 ghi = glm::floor((hi - lat.origin) / lat.h);
   glm::vec3 top(float(lat.nx - 1), float(lat.ny - 1), float(lat.nz - 1));
@@ -389,6 +333,11 @@ NodeBox nodesNear(const Triangle& t, const Lattice& lat, float radius) {
     box.hi[a] = int(std::clamp(ghi[a], 0.0f, top[a]));
   }
   return box;
+}
+
+NodeBox nodesNear(const Triangle& t, const Lattice& lat, float radius) {
+  return nodesNear(glm::min(t.a, glm::min(t.b, t.c)), glm::max(t.a, glm::max(t.b, t.c)), lat,
+                   radius);
 }
 
 // Lists, for each slab of `slabSize` consecutive values along `axis`, the items whose inclusive
@@ -507,6 +456,88 @@ bool computeBand(const std::vector<Triangle>& tris, const std::vector<PreparedTr
             }
           }
         }
+    }
+    if (wrote)
+      wroteAny.store(true, std::memory_order_relaxed);
+  });
+  return wroteAny.load();
+}
+
+// Stage 1 by nearest-triangle queries, for meshes whose triangles are much smaller than a voxel
+// (SdfNearField::TriangleTree): there computeBand's per-triangle boxes overlap many times over
+// and visiting them costs far more than finding each node's nearest triangle. Every node within
+// the radius of a triangle lies in the grown box of the tree box of `markLevel` that holds the
+// triangle, so marking those boxes' nodes and querying each marked node with the radius as bound
+// gives every node within the radius its exact distance, as computeBand does. Triangles past the
+// grid seed the boundary nodes they face as in computeBand (nodesNear flattens their boxes onto
+// the boundary layer); those nodes ask for their nearest triangle without bound. Only the
+// triangles of tree boxes that reach past the grid are looked at one by one.
+// `marks` has a byte per node, all zero; it is left nonzero at the marked nodes.
+bool computeBandByTree(const TriangleTree& tree, const std::vector<Triangle>& tris,
+                       const Lattice& lat, float radius, unsigned threads, float* dist,
+                       uint32_t* nearest, uint8_t* marks) {
+  constexpr uint8_t kNear = 1, kBeyond = 2;
+  struct MarkBox {
+    NodeBox nodes;
+    uint8_t mark;
+  };
+  std::vector<MarkBox> boxes;
+  const int markLevel = std::min(1, tree.levelCount() - 1);
+  for (size_t b = 0; b < tree.boxCount(markLevel); ++b) {
+    NodeBox box = nodesNear(tree.boxMin(markLevel, b), tree.boxMax(markLevel, b), lat, radius);
+    if (!box.beyond)
+      boxes.push_back({box, kNear});
+  }
+  const glm::vec3 gridMin = lat.origin + radius;
+  const glm::vec3 gridMax =
+      glm::vec3(lat.x(lat.nx - 1), lat.y(lat.ny - 1), lat.z(lat.nz - 1)) - radius;
+  for (size_t leaf = 0; leaf < tree.boxCount(0); ++leaf) {
+    if (glm::all(glm::lessThanEqual(gridMin, tree.boxMin(0, leaf))) &&
+        glm::all(glm::lessThanEqual(tree.boxMax(0, leaf), gridMax)))
+      continue;
+    for (size_t t = 4 * leaf; t < std::min(tris.size(), 4 * leaf + 4); ++t) {
+      NodeBox box = nodesNear(tris[t], lat, radius);
+      if (box.beyond)
+        boxes.push_back({box, kBeyond});
+    }
+  }
+  constexpr int kSlab = 4;
+  int slabs = (lat.nz + kSlab - 1) / kSlab;
+  SlabBins bins = binBySlab(boxes.size(), slabs, kSlab, [&](size_t b) {
+    const NodeBox& box = boxes[b].nodes;
+    return box.empty() ? std::pair<int, int>(1, 0) : std::pair<int, int>(box.lo.z, box.hi.z);
+  });
+  parallelFor(size_t(slabs), 1, threads, [&](size_t slab) {
+    int kBegin = int(slab) * kSlab, kEnd = std::min(lat.nz, kBegin + kSlab);
+    for (uint32_t b = bins.offsets[slab]; b < bins.offsets[slab + 1]; ++b) {
+      const NodeBox& box = boxes[bins.items[b]].nodes;
+      uint8_t mark = boxes[bins.items[b]].mark;
+      for (int k = std::max(kBegin, box.lo.z); k < std::min(kEnd, box.hi.z + 1); ++k)
+        for (int j = box.lo.y; j <= box.hi.y; ++j) {
+          uint8_t* row = marks + lat.index(0, j, k);
+          for (int i = box.lo.x; i <= box.hi.x; ++i)
+            row[i] = std::max(row[i], mark);
+        }
+    }
+  });
+  const float radius2 = radius * radius;
+  std::atomic<bool> wroteAny{false};
+  parallelFor(size_t(lat.ny) * size_t(lat.nz), 16, threads, [&](size_t line) {
+    int j = int(line % size_t(lat.ny)), k = int(line / size_t(lat.ny));
+    size_t row = line * size_t(lat.nx);
+    bool wrote = false;
+    for (int i = 0; i < lat.nx; ++i) {
+      uint8_t mark = marks[row + size_t(i)];
+      if (mark == 0)
+        continue;
+      float d2 = 0.0f;
+      uint32_t t = tree.nearest(glm::vec3(lat.x(i), lat.y(j), lat.z(k)),
+                                mark == kBeyond ? kInfinity : radius2, d2);
+      if (t == TriangleTree::kNone)
+        continue;
+      dist[row + size_t(i)] = std::sqrt(d2);
+      nearest[row + size_t(i)] = t;
+      wrote = true;
     }
     if (wrote)
       wroteAny.store(true, std::memory_order_relaxed);
@@ -1034,6 +1065,28 @@ void refineNearSurface(const std::vector<PreparedTriangle>& tris, const Triangle
   });
 }
 
+// Stage 3 by nearest-triangle queries (SdfNearField::TriangleTree): each node between the band
+// and refineBelow asks the tree for a triangle nearer than its propagated one, so these nodes
+// become exact too.
+void refineByTree(const TriangleTree& tree, const Lattice& lat, float exactBelow, float refineBelow,
+                  unsigned threads, float* dist, uint32_t* nearest) {
+  parallelFor(size_t(lat.ny) * size_t(lat.nz), 16, threads, [&](size_t line) {
+    int j = int(line % size_t(lat.ny)), k = int(line / size_t(lat.ny));
+    size_t row = line * size_t(lat.nx);
+    for (int i = 0; i < lat.nx; ++i) {
+      float d = dist[row + size_t(i)];
+      if (d <= exactBelow || d >= refineBelow)
+        continue;
+      float d2 = 0.0f;
+      uint32_t t = tree.nearest(glm::vec3(lat.x(i), lat.y(j), lat.z(k)), d * d * kKeep, d2);
+      if (t != TriangleTree::kNone) {
+        dist[row + size_t(i)] = std::sqrt(d2);
+        nearest[row + size_t(i)] = t;
+      }
+    }
+  });
+}
+
 // One row of the sign stage across lines running along y or z: winding[i] += crossings[i], then
 // votes[i] gains one for "inside" seen from -infinity (winding > 0) and one seen from +infinity
 // (winding - total > 0). For SdfSign::ViewAxis (kEitherWinding, one axis only) the votes are set,
@@ -1190,6 +1243,24 @@ void clearBytes(uint8_t* bytes, size_t count, unsigned threads) {
                     [&](size_t begin, size_t end) { std::memset(bytes + begin, 0, end - begin); });
 }
 
+// Whether stages 1 and 3 use the triangle tree. computeBand costs the nodes in its triangles'
+// grown boxes, which overlap more the smaller the triangles are next to a voxel; the tree costs
+// about a hundred distance evaluations per node near the surface whatever the triangles' size.
+// Measured on 2 cores (both modes, whole field): the MakeHuman female at a mean triangle side of
+// 0.29 voxel 43 ms by boxes, 37 by the tree; the mannequin at 0.39 voxel 134 against 141; the
+// female at 0.59 voxel 80 against 104; a 1.13 M-triangle skirt at 0.26 voxel 2.1 s against 1.6 s
+// and at 0.06 voxel 1.2 s against 0.36 s.
+bool useTriangleTree(SdfNearField choice, const std::vector<Triangle>& tris, const Lattice& lat) {
+  if (choice != SdfNearField::Auto)
+    return choice == SdfNearField::TriangleTree;
+  double side = 0.0;
+  for (const Triangle& t : tris) {
+    glm::vec3 extent = glm::max(t.a, glm::max(t.b, t.c)) - glm::min(t.a, glm::min(t.b, t.c));
+    side += double(std::max({extent.x, extent.y, extent.z}));
+  }
+  return side / double(tris.size()) < 0.35 * double(lat.h);
+}
+
 } // namespace
 
 bool sdfWideKernelsAvailable() {
@@ -1216,8 +1287,9 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   unsigned threads = options.threads ? options.threads : defaultThreadCount();
   Lattice lat{grid.dims.x, grid.dims.y, grid.dims.z, grid.origin, grid.voxel, grid.sampleCount()};
   std::vector<uint32_t> order;
-  std::vector<Triangle> tris = gatherTriangles(mesh, order);
-  std::vector<PreparedTriangle> prepared(tris.size());
+  std::vector<Triangle> tris = gatherTriangles(mesh, order, threads);
+  std::vector<PreparedTriangle> prepared;
+  resizeHuge(prepared, tris.size());
   parallelFor(tris.size(), 4096, threads,
               [&](size_t t) { prepared[t] = prepareTriangle(tris[t].a, tris[t].b, tris[t].c); });
 
@@ -1227,9 +1299,21 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   float* dist = field.values.data();
   std::vector<uint32_t> nearest;
   allocateHuge(nearest, lat.count, kNoTriangle, threads);
+  std::vector<uint8_t> changed;
+  allocateHuge(changed, lat.count, uint8_t(0), threads);
 
-  bool seeded =
-      computeBand(tris, prepared, lat, options.bandVoxels * lat.h, threads, dist, nearest.data());
+  const bool byTree = useTriangleTree(options.nearField, tris, lat);
+  std::optional<TriangleTree> tree;
+  bool seeded = false;
+  if (byTree) {
+    tree.emplace(prepared, threads);
+    seeded = computeBandByTree(*tree, tris, lat, options.bandVoxels * lat.h, threads, dist,
+                               nearest.data(), changed.data());
+    clearBytes(changed.data(), lat.count, threads);
+  } else {
+    seeded =
+        computeBand(tris, prepared, lat, options.bandVoxels * lat.h, threads, dist, nearest.data());
+  }
   double bandMs = millisecondsSince(start);
   report(0.2f);
 
@@ -1247,8 +1331,6 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
     }
   }
   int rounds = std::clamp(options.propagationRounds, 1, 63);
-  std::vector<uint8_t> changed;
-  allocateHuge(changed, lat.count, uint8_t(0), threads);
   std::vector<uint8_t> rowChanged(size_t(lat.ny) * size_t(lat.nz), 0);
   Relaxer relax{dist, nearest.data(), changed.data(), prepared.data(), lat.h, 0};
 #if GS_SDF_AVX2
@@ -1271,11 +1353,20 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
     }
     report(0.2f + 0.5f * float(r + 1) / float(rounds));
   }
-  VertexStars stars = buildVertexStars(mesh, order);
+  // The vertex stars serve the refinement's walk and the test for a closed, oriented mesh.
+  const bool viewAxis = options.sign == SdfSign::ViewAxis;
+  VertexStars stars;
+  if (!byTree || !viewAxis)
+    stars = buildVertexStars(mesh, order);
   if (options.refineVoxels > options.bandVoxels) {
-    TriangleRings rings = buildTriangleRings(stars);
-    refineNearSurface(prepared, rings, lat, options.bandVoxels * lat.h,
-                      options.refineVoxels * lat.h, threads, dist, nearest.data());
+    if (byTree) {
+      refineByTree(*tree, lat, options.bandVoxels * lat.h, options.refineVoxels * lat.h, threads,
+                   dist, nearest.data());
+    } else {
+      TriangleRings rings = buildTriangleRings(stars);
+      refineNearSurface(prepared, rings, lat, options.bandVoxels * lat.h,
+                        options.refineVoxels * lat.h, threads, dist, nearest.data());
+    }
   }
   double propagateMs = millisecondsSince(propagateStart);
 
@@ -1287,7 +1378,6 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
   // both say inside, with the same orientation. A closed, consistently oriented mesh needs the x
   // lines only (their prefix sums run along memory): their two votes agree, and equal the other
   // axes'.
-  const bool viewAxis = options.sign == SdfSign::ViewAxis;
   const bool oneAxis = !viewAxis && closedAndOriented(stars);
   const int firstAxis = viewAxis ? 2 : 0, endAxis = viewAxis || !oneAxis ? 3 : 1;
   uint8_t* delta = reinterpret_cast<uint8_t*>(nearest.data());

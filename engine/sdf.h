@@ -8,9 +8,10 @@
 // open garments). Nodes exactly on the surface may be -0.
 //
 // Accuracy (engine/sdf.cpp has the algorithm): samples within bandVoxels of the surface are
-// exact to float rounding and no sample is below the exact distance; elsewhere, measured on the
-// test bodies, 99.9% of samples are within 0.1 voxel of it and none beyond 0.5 voxel, for meshes
-// inside the grid. Parts of the mesh outside the grid only seed its boundary nodes. The result
+// exact to float rounding (within about refineVoxels where SdfNearField picks the triangle tree),
+// and no sample is below the exact distance; elsewhere, measured on the test bodies, 99.9% of
+// samples are within 0.1 voxel of it and none beyond 0.5 voxel, for meshes inside the grid.
+// Parts of the mesh outside the grid only seed its boundary nodes. The result
 // does not depend on the thread count.
 #include <cstdint>
 #include <functional>
@@ -38,12 +39,29 @@ enum class SdfSign {
   ViewAxis,
 };
 
+// How computeSdfCpu finds the exact distances near the surface (engine/sdf.cpp, stages 1 and 3).
+// Both are exact to float rounding within bandVoxels; TriangleTree also at the nodes whose
+// propagated distance is below refineVoxels.
+enum class SdfNearField {
+  // TriangleTree where the mesh's triangles are small next to a voxel (dense scans, garments
+  // meshed at 1 mm over a 10 mm field), TriangleBoxes otherwise.
+  Auto,
+  // Every triangle visits the nodes of its bounding box grown by the band; the refinement walks
+  // from each node's triangle over the triangles around it. Linear in the triangle count times
+  // the nodes per box: best when triangles are about a voxel or larger.
+  TriangleBoxes,
+  // Nodes near the mesh ask a bounding-box hierarchy (engine/triangle_tree.h) for their nearest
+  // triangle, in the band and in the refinement: best when many triangles share a voxel.
+  TriangleTree,
+};
+
 struct SdfOptions {
   unsigned threads = 0; // 0 = all hardware threads
   // Nodes within this many voxels of the surface get the exact distance directly; the rest is
   // propagated from them. At least 1.
   float bandVoxels = 1.5f;
-  // Nodes between bandVoxels and refineVoxels from the surface walk the mesh from their
+  // Nodes between bandVoxels and refineVoxels from the surface look for a nearer triangle than
+  // the propagated one (SdfNearField says how). TriangleBoxes walks the mesh from their
   // propagated triangle to a locally nearest one (fixes near misses in concave regions).
   float refineVoxels = 6.0f;
   // Repetitions of the four propagation passes (1 to 63); more rarely help once refineVoxels
@@ -53,6 +71,7 @@ struct SdfOptions {
   // four-lane SSE2 ones (the same result bit for bit: tests compare the two).
   bool portableKernels = false;
   SdfSign sign = SdfSign::Robust;
+  SdfNearField nearField = SdfNearField::Auto;
   // Optional progress report, fraction in [0, 1]; called from the calling thread only.
   std::function<void(float)> progress;
 };

@@ -202,6 +202,54 @@ TEST_CASE("sdf: bumpy sphere agrees with the brute-force reference", "[sdf]") {
   CHECK(wrongSign == 0);
 }
 
+TEST_CASE("sdf: on a mesh much finer than the grid the triangle tree is exact near the surface",
+          "[sdf]") {
+  // 82k triangles of about 0.13 voxel: Auto picks the triangle tree (the same field as asking
+  // for it), whose band and refinement give the nodes near the surface their exact distances;
+  // farther out the usual goal holds, and the sign is the boxes' (the same sign stage).
+  TriangleMesh mesh = makeBumpySphere(6);
+  GridSpec grid = cubeGrid(24, -0.45f, 0.45f);
+  SdfOptions tree;
+  tree.nearField = SdfNearField::TriangleTree;
+  ScalarField field = computeSdfCpu(mesh, grid, tree);
+  CHECK(computeSdfCpu(mesh, grid).values == field.values);
+  SdfOptions boxes;
+  boxes.nearField = SdfNearField::TriangleBoxes;
+  ScalarField byBoxes = computeSdfCpu(mesh, grid, boxes);
+  for (size_t i = 0; i < field.values.size(); ++i)
+    REQUIRE((field.values[i] < 0.0f) == (byBoxes.values[i] < 0.0f));
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> pick(0, grid.dims.x - 1);
+  int near = 0, far = 0, farWithin = 0;
+  float worstNear = 0.0f, worstFar = 0.0f;
+  for (int s = 0; s < 600; ++s) {
+    int i = pick(rng), j = pick(rng), k = pick(rng);
+    float exact = exactUnsignedDistance(mesh, grid.position(i, j, k));
+    float error = std::abs(std::abs(field.at(i, j, k)) - exact) / grid.voxel;
+    // Refined are the nodes whose propagated distance is below refineVoxels, which is at most
+    // half a voxel above the exact one.
+    if (exact < (tree.refineVoxels - 0.5f) * grid.voxel) {
+      ++near;
+      worstNear = std::max(worstNear, error);
+    } else {
+      ++far;
+      farWithin += error <= 0.1f;
+      worstFar = std::max(worstFar, error);
+    }
+  }
+  CAPTURE(near, far, farWithin);
+  REQUIRE(near > 100);
+  CHECK(worstNear <= 1e-4f);
+  CHECK(double(farWithin) >= 0.99 * far);
+  CHECK(worstFar <= 0.5f);
+  // Nor does the tree's field depend on the thread count.
+  tree.threads = 1;
+  ScalarField one = computeSdfCpu(mesh, grid, tree);
+  tree.threads = 3;
+  CHECK(computeSdfCpu(mesh, grid, tree).values == one.values);
+  CHECK(one.values == field.values);
+}
+
 TEST_CASE("sdf: a small hole does not flip the inside", "[sdf]") {
   // Deleting triangles opens the sphere: rays that leave through the hole count the wrong
   // winding along part of their line, and the vote of the six ray directions (with the exact
@@ -349,14 +397,17 @@ TEST_CASE("sdf: the eight-lane and four-lane propagation kernels agree bit for b
 
 TEST_CASE("sdf: a mesh that crosses the grid boundary", "[sdf]") {
   // The box pokes out of the grid's top in z and its top face lies beyond the last node
-  // layer: faces outside the grid seed the boundary nodes they face.
+  // layer: faces outside the grid seed the boundary nodes they face, by either near field.
   glm::vec3 lo(-0.2f, -0.15f, -0.1f), hi(0.25f, 0.2f, 0.33f);
   TriangleMesh mesh = makeBox(lo, hi);
   GridSpec grid;
   grid.dims = {30, 27, 19};
   grid.voxel = 0.025f;
   grid.origin = glm::vec3(-0.36f, -0.32f, -0.27f); // top node layer at z = 0.18
-  ScalarField field = computeSdfCpu(mesh, grid);
+  SdfOptions options;
+  options.nearField = GENERATE(SdfNearField::TriangleBoxes, SdfNearField::TriangleTree);
+  CAPTURE(int(options.nearField));
+  ScalarField field = computeSdfCpu(mesh, grid, options);
   for (int k = 0; k < grid.dims.z; ++k)
     for (int j = 0; j < grid.dims.y; ++j)
       for (int i = 0; i < grid.dims.x; ++i) {
@@ -377,7 +428,10 @@ TEST_CASE("sdf: a grid away from the mesh still gets distances", "[sdf]") {
   grid.dims = {9, 10, 11};
   grid.origin = glm::vec3(0.5f, 0.4f, -0.2f);
   grid.voxel = 0.02f;
-  ScalarField field = computeSdfCpu(mesh, grid);
+  SdfOptions options;
+  options.nearField = GENERATE(SdfNearField::TriangleBoxes, SdfNearField::TriangleTree);
+  CAPTURE(int(options.nearField));
+  ScalarField field = computeSdfCpu(mesh, grid, options);
   for (int k = 0; k < grid.dims.z; ++k)
     for (int j = 0; j < grid.dims.y; ++j)
       for (int i = 0; i < grid.dims.x; ++i) {
