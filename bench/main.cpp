@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "args.h"
+#include "bench_layers.h"
 #include "bench_marching_cubes.h"
 #include "bench_outline.h"
 #include "bench_profile.h"
@@ -23,7 +24,8 @@ int main(int argc, char** argv) {
       "  outline  outline garments regenerated after a stroke, per stage\n"
       "  marching_cubes  offset surface of a body field: CPU, GPU, VTK flying edges\n"
       "  profile  profile garments regenerated after a stroke, per stage, with the peer\n"
-      "  viewer   the viewer's regeneration latency and frame rate, replayed under Xvfb\n";
+      "  viewer   the viewer's regeneration latency and frame rate, replayed under Xvfb\n"
+      "  layers   the ground a layer is fitted to, rebuilt when a garment beneath changes\n";
   if (args.empty() || args[0] == "--help") {
     std::fputs(usage, args.empty() ? stderr : stdout);
     return args.empty() ? 2 : 0;
@@ -41,6 +43,8 @@ int main(int argc, char** argv) {
       return gs::bench::runProfileBench(args);
     if (name == "viewer")
       return gs::bench::runViewerBench(args);
+    if (name == "layers")
+      return gs::bench::runLayersBench(args);
     std::fprintf(stderr, "garmentsketch-bench: unknown case '%s'\n%s", name.c_str(), usage);
     return 2;
   } catch (const gs::cli::UsageError& e) {

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "error.h"
+#include "huge_pages.h"
 #include "parallel.h"
 #include "shared/gs_shared.h"
 
@@ -48,6 +49,45 @@ struct Triangle {
   bool own[3];        // edge k (v[k] -> v[k+1]) owns centres on it
   int i0, i1, j0, j1; // pixel-centre bounding box, clamped to the grid
 };
+
+int floorPixel(int64_t a) {
+  return int(a >= 0 ? a / kSubpixel : -((-a + kSubpixel - 1) / kSubpixel));
+}
+int ceilPixel(int64_t a) {
+  return -floorPixel(-a);
+}
+
+// Triangle t set up for rasterising, counter-clockwise; false when it is seen edge-on or covers
+// no pixel centre of the grid. Indices are checked by the caller.
+bool setUpTriangle(const TriangleMesh& mesh, const std::vector<Fixed2>& snapped,
+                   const PixelGrid& grid, size_t t, Triangle& tri) {
+  for (int k = 0; k < 3; ++k) {
+    uint32_t index = mesh.indices[3 * t + size_t(k)];
+    tri.v[k] = snapped[index];
+    tri.z[k] = double(mesh.positions[index].z);
+  }
+  tri.area2 = edgeFunction(tri.v[0], tri.v[1], tri.v[2]);
+  if (tri.area2 == 0)
+    return false; // seen edge-on
+  if (tri.area2 < 0) {
+    std::swap(tri.v[1], tri.v[2]);
+    std::swap(tri.z[1], tri.z[2]);
+    tri.area2 = -tri.area2;
+  }
+  int64_t xmin = std::min({tri.v[0].x, tri.v[1].x, tri.v[2].x});
+  int64_t xmax = std::max({tri.v[0].x, tri.v[1].x, tri.v[2].x});
+  int64_t ymin = std::min({tri.v[0].y, tri.v[1].y, tri.v[2].y});
+  int64_t ymax = std::max({tri.v[0].y, tri.v[1].y, tri.v[2].y});
+  tri.i0 = std::max(0, ceilPixel(xmin));
+  tri.i1 = std::min(grid.width - 1, floorPixel(xmax));
+  tri.j0 = std::max(0, ceilPixel(ymin));
+  tri.j1 = std::min(grid.height - 1, floorPixel(ymax));
+  if (tri.i0 > tri.i1 || tri.j0 > tri.j1)
+    return false;
+  for (int k = 0; k < 3; ++k)
+    tri.own[k] = owns(tri.v[k], tri.v[(k + 1) % 3]);
+  return true;
+}
 
 } // namespace
 
@@ -84,72 +124,58 @@ BodyView renderBodyView(const TriangleMesh& mesh, const PixelGrid& grid,
                         const BodyViewOptions& options) {
   validateBodyViewGrid(grid);
 
+  // The view's arrays and the triangle lists are tens of megabytes at fine pixels or for dense
+  // meshes (a garment beneath a layer: engine/layers.h), so they go on huge pages.
+  const unsigned threads = options.threads ? options.threads : defaultThreadCount();
   BodyView view;
   view.grid = grid;
   const size_t count = grid.pixelCount();
-  view.mask.assign(count, 0);
-  view.crossings.assign(count, 0);
+  allocateHuge(view.mask, count, uint8_t(0), threads);
+  allocateHuge(view.crossings, count, uint16_t(0), threads);
   view.front.grid = view.back.grid = grid;
-  view.front.values.assign(count, -INFINITY);
-  view.back.values.assign(count, INFINITY);
+  allocateHuge(view.front.values, count, -INFINITY, threads);
+  allocateHuge(view.back.values, count, INFINITY, threads);
 
   std::vector<Fixed2> snapped = snapBodyVertices(mesh, grid);
 
-  // Set up the triangles and bin them into bands of rows, so each thread owns whole rows.
+  // Bin the triangles into bands of rows, so each thread owns whole rows. Each band sets its
+  // triangles up again rather than keep them: a kept triangle takes a hundred bytes.
   const size_t triangleCount = mesh.triangleCount();
-  std::vector<Triangle> triangles;
-  triangles.reserve(triangleCount);
-  const int bandCount = (grid.height + kBandRows - 1) / kBandRows;
-  std::vector<std::vector<uint32_t>> bands(size_t(std::max(bandCount, 0)));
-  auto floorPixel = [](int64_t a) {
-    return int(a >= 0 ? a / kSubpixel : -((-a + kSubpixel - 1) / kSubpixel));
-  };
-  auto ceilPixel = [&](int64_t a) { return -floorPixel(-a); };
-  for (size_t t = 0; t < triangleCount; ++t) {
-    uint32_t idx[3];
+  for (size_t t = 0; t < triangleCount; ++t)
     for (int k = 0; k < 3; ++k) {
-      idx[k] = mesh.indices[3 * t + size_t(k)];
-      if (idx[k] >= mesh.positions.size())
+      uint32_t index = mesh.indices[3 * t + size_t(k)];
+      if (index >= mesh.positions.size())
         throw InputError("body view: triangle " + std::to_string(t) + " uses vertex " +
-                         std::to_string(idx[k]) + ", but only " +
+                         std::to_string(index) + ", but only " +
                          std::to_string(mesh.positions.size()) + " vertices exist");
     }
-    Triangle tri;
-    for (int k = 0; k < 3; ++k) {
-      tri.v[k] = snapped[idx[k]];
-      tri.z[k] = double(mesh.positions[idx[k]].z);
+  const int bandCount = (grid.height + kBandRows - 1) / kBandRows;
+  std::vector<uint32_t> bandStart(size_t(std::max(bandCount, 0)) + 1, 0), listed;
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<uint32_t> fill(bandStart.begin(), bandStart.end() - 1);
+    for (size_t t = 0; t < triangleCount; ++t) {
+      Triangle tri;
+      if (!setUpTriangle(mesh, snapped, grid, t, tri))
+        continue;
+      for (int b = tri.j0 / kBandRows; b <= tri.j1 / kBandRows; ++b)
+        if (pass == 0)
+          ++bandStart[size_t(b) + 1];
+        else
+          listed[fill[size_t(b)]++] = uint32_t(t);
     }
-    tri.area2 = edgeFunction(tri.v[0], tri.v[1], tri.v[2]);
-    if (tri.area2 == 0)
-      continue; // seen edge-on
-    if (tri.area2 < 0) {
-      std::swap(tri.v[1], tri.v[2]);
-      std::swap(tri.z[1], tri.z[2]);
-      tri.area2 = -tri.area2;
+    if (pass == 0) {
+      for (size_t b = 1; b < bandStart.size(); ++b)
+        bandStart[b] += bandStart[b - 1];
+      resizeHuge(listed, bandStart.back());
     }
-    for (int k = 0; k < 3; ++k)
-      tri.own[k] = owns(tri.v[k], tri.v[(k + 1) % 3]);
-    int64_t xmin = std::min({tri.v[0].x, tri.v[1].x, tri.v[2].x});
-    int64_t xmax = std::max({tri.v[0].x, tri.v[1].x, tri.v[2].x});
-    int64_t ymin = std::min({tri.v[0].y, tri.v[1].y, tri.v[2].y});
-    int64_t ymax = std::max({tri.v[0].y, tri.v[1].y, tri.v[2].y});
-    tri.i0 = std::max(0, ceilPixel(xmin));
-    tri.i1 = std::min(grid.width - 1, floorPixel(xmax));
-    tri.j0 = std::max(0, ceilPixel(ymin));
-    tri.j1 = std::min(grid.height - 1, floorPixel(ymax));
-    if (tri.i0 > tri.i1 || tri.j0 > tri.j1)
-      continue;
-    uint32_t index = uint32_t(triangles.size());
-    triangles.push_back(tri);
-    for (int b = tri.j0 / kBandRows; b <= tri.j1 / kBandRows; ++b)
-      bands[size_t(b)].push_back(index);
   }
 
-  parallelFor(bands.size(), 1, options.threads, [&](size_t b) {
+  parallelFor(size_t(std::max(bandCount, 0)), 1, threads, [&](size_t b) {
     const int rowBegin = int(b) * kBandRows;
     const int rowEnd = std::min(grid.height, rowBegin + kBandRows);
-    for (uint32_t index : bands[b]) {
-      const Triangle& tri = triangles[index];
+    for (uint32_t l = bandStart[b]; l < bandStart[b + 1]; ++l) {
+      Triangle tri;
+      setUpTriangle(mesh, snapped, grid, listed[l], tri);
       const double inverseArea = 1.0 / double(tri.area2);
       for (int j = std::max(tri.j0, rowBegin); j <= std::min(tri.j1, rowEnd - 1); ++j)
         for (int i = tri.i0; i <= tri.i1; ++i) {

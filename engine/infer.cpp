@@ -12,6 +12,8 @@
 #include <glm/geometric.hpp>
 
 #include "error.h"
+#include "huge_pages.h"
+#include "parallel.h"
 #include "shared/gs_shared.h"
 
 namespace gs {
@@ -92,11 +94,24 @@ ScalarField mirrorFieldZ(const ScalarField& field) {
 }
 
 BodyView mirrorViewZ(const BodyView& view) {
-  BodyView out = view;
-  for (size_t k = 0; k < view.front.values.size(); ++k) {
-    out.front.values[k] = -view.back.values[k];
-    out.back.values[k] = -view.front.values[k];
-  }
+  // Tens of megabytes at fine pixels: fresh storage on huge pages (engine/huge_pages.h).
+  BodyView out;
+  out.grid = view.grid;
+  out.front.grid = view.front.grid;
+  out.back.grid = view.back.grid;
+  const size_t count = view.front.values.size();
+  resizeHuge(out.mask, view.mask.size());
+  resizeHuge(out.crossings, view.crossings.size());
+  resizeHuge(out.front.values, count);
+  resizeHuge(out.back.values, count);
+  parallelForChunks(count, size_t(1) << 16, 0, [&](size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) {
+      out.front.values[k] = -view.back.values[k];
+      out.back.values[k] = -view.front.values[k];
+    }
+  });
+  std::copy(view.mask.begin(), view.mask.end(), out.mask.begin());
+  std::copy(view.crossings.begin(), view.crossings.end(), out.crossings.begin());
   return out;
 }
 

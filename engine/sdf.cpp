@@ -1444,6 +1444,7 @@ ScalarField computeSdfCpu(const TriangleMesh& mesh, const GridSpec& grid, const 
     timings->propagateMs = propagateMs;
     timings->signMs = signMs;
     timings->totalMs = millisecondsSince(start);
+    timings->nearField = byTree ? SdfNearField::TriangleTree : SdfNearField::TriangleBoxes;
   }
   return field;
 }

@@ -86,6 +86,7 @@ struct SdfTimings {
   double propagateMs = 0.0;
   double signMs = 0.0;
   double totalMs = 0.0;
+  SdfNearField nearField = SdfNearField::TriangleBoxes; // the one used (Auto's choice)
 };
 
 // Throws InputError naming the fault if the mesh has no triangles, an index count that is not a

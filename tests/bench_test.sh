@@ -18,7 +18,7 @@ json() {
 
 expect 2 "usage: garmentsketch-bench" -- "$exe"
 expect 2 "unknown case 'frobnicate'" -- "$exe" frobnicate
-for case in sdf outline marching_cubes profile viewer; do
+for case in sdf outline marching_cubes profile viewer layers; do
   expect 0 "usage: garmentsketch-bench $case" -- "$exe" "$case" --help
 done
 expect 2 "sdf: --runs: 'x' is not an integer" -- "$exe" sdf --runs x
@@ -42,6 +42,9 @@ json "$tmp/profile.json" path
 expect 0 "skirt" -- "$exe" outline --examples skirt --pixels-mm 4 --runs 1 --no-gpu \
   --no-jacobi --json "$tmp/outline.json"
 json "$tmp/outline.json" path
+expect 0 "solid .* by the tree" -- "$exe" layers --examples skirt --pixels-mm 8 --runs 1 \
+  --json "$tmp/layers.json"
+json "$tmp/layers.json" solid_tree_ms
 
 echo "bench_test: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
