@@ -24,6 +24,7 @@
 #include "huge_pages.h"
 #include "marching_cubes.h"
 #include "parallel.h"
+#include "shared/gs_shared.h"
 #include "shared/marching_cubes_words.h"
 
 namespace gs {
@@ -31,16 +32,12 @@ namespace gs {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-constexpr float kFar = 1e6f; // clip value of a node no stroke of its region reaches
+// The clip value of a node no stroke of its region reaches.
+const float kFar = shared::kProfileFar;
 
 double msSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
-}
-
-float smoothstep(float edge0, float edge1, float x) {
-  float s = std::clamp((x - edge0) / (edge1 - edge0), 0.0f, 1.0f);
-  return s * s * (3.0f - 2.0f * s);
 }
 
 struct AxisFrame {
@@ -64,10 +61,7 @@ float strokeValue(const ProfileStroke& stroke, float t) {
     return stroke.front().d;
   if (it == stroke.end())
     return stroke.back().d;
-  const ProfilePoint& a = *(it - 1);
-  const ProfilePoint& b = *it;
-  float s = (t - a.t) / (b.t - a.t);
-  return a.d + s * (b.d - a.d);
+  return shared::profileStrokeLerp(glm::vec2((it - 1)->t, (it - 1)->d), glm::vec2(it->t, it->d), t);
 }
 
 struct AxisValue {
@@ -82,9 +76,7 @@ AxisValue axisValue(const std::vector<ProfileStroke>& strokes, float t, float le
   AxisValue out;
   for (const ProfileStroke& stroke : strokes) {
     float t0 = stroke.front().t, t1 = stroke.back().t;
-    float beyondEnd = (t - t1) * length;
-    float beforeStart = (joinedStart && t0 <= 0.0f) ? -kFar : (t0 - t) * length;
-    float clip = std::max(beyondEnd, beforeStart);
+    float clip = shared::profileStrokeClip(t, t0, t1, length, joinedStart);
     out.clip = std::min(out.clip, clip);
     if (clip <= margin) {
       float d = strokeValue(stroke, std::clamp(t, t0, t1));
@@ -213,16 +205,11 @@ private:
     }
     AxisValue a =
         axisValue(armStrokes, armAlong / arm->frame.length, arm->frame.length, margin_, true);
-    float w = smoothstep(-blend_, blend_, g);
-    bool hasB = !std::isnan(b.threshold), hasA = !std::isnan(a.threshold);
-    if (hasB && hasA)
-      out.threshold = (1.0f - w) * b.threshold + w * a.threshold;
-    else if (hasB)
-      out.threshold = g < margin_ ? b.threshold : kNaN;
-    else if (hasA)
-      out.threshold = g > -margin_ ? a.threshold : kNaN;
-    else
-      out.threshold = kNaN;
+    bool has = false;
+    float threshold =
+        shared::profileBlend(!std::isnan(b.threshold), b.threshold, !std::isnan(a.threshold),
+                             a.threshold, g, blend_, margin_, has);
+    out.threshold = has ? threshold : kNaN;
     out.clip = g < 0.0f ? b.clip : a.clip;
     return out;
   }
@@ -686,11 +673,7 @@ void ProfileSolver::build(const BodyAxes& axes, const Design& design, const std:
       const float threshold = evaluate.threshold(p);
       if (std::isnan(threshold))
         return kNaN;
-      float measure = d;
-      if (skirt && depth > 0.0f) {
-        float w = smoothstep(0.0f, options.skirtBlend, depth);
-        measure = d + w * (lowest - d);
-      }
+      float measure = skirt ? shared::profileSkirtMeasure(d, lowest, depth, options.skirtBlend) : d;
       float f = measure - threshold;
       for (size_t inner = 0; inner < gi; ++inner) {
         float fi = garments[inner].field.values[n];

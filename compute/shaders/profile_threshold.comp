@@ -14,6 +14,7 @@
 // nodes of one brick row in bricks mode) that are all far or deep skips it.
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#include "gs_shared.h"
 #include "profile_shared.h"
 
 layout(constant_id = 0) const uint kMode = kProfileModeEveryNode;
@@ -49,7 +50,7 @@ layout(std430, binding = 7) readonly buffer Bricks {
   uint bricks[];
 };
 
-const float kFar = 1e6; // clip value of a node no stroke of its region reaches (profile.cpp)
+const float kFar = kProfileFar; // clip value of a node no stroke of its region reaches
 
 // The body axis's start and length, and its direction: loaded once per invocation in main()
 // (a storage-buffer load runs lane by lane on lavapipe), for all of its nodes.
@@ -119,11 +120,6 @@ void writeGarment(uint slab, uint local, float f) {
   }
 }
 
-float smoothstepOf(float edge0, float edge1, float x) {
-  float s = clamp((x - edge0) / (edge1 - edge0), 0.0, 1.0);
-  return s * s * (3.0 - 2.0 * s);
-}
-
 // The value of stroke s at t inside its range (linear interpolation between its points).
 float strokeValue(uint s, float t) {
   uint first = strokes[s].x, count = strokes[s].y;
@@ -134,9 +130,7 @@ float strokeValue(uint s, float t) {
     return points[first].y;
   if (it == count)
     return points[first + count - 1u].y;
-  vec2 a = points[first + it - 1u], b = points[first + it];
-  float f = (t - a.x) / (b.x - a.x);
-  return a.y + f * (b.y - a.y);
+  return profileStrokeLerp(points[first + it - 1u], points[first + it], t);
 }
 
 // The strokes [first, first + count) of one axis at parameter t (profile.cpp axisValue): the
@@ -147,9 +141,7 @@ float axisThreshold(uint first, uint count, float t, float len, bool joinedStart
   has = false;
   for (uint s = first; s < first + count; ++s) {
     float t0 = points[strokes[s].x].x, t1 = points[strokes[s].x + strokes[s].y - 1u].x;
-    float beyondEnd = (t - t1) * len;
-    float beforeStart = (joinedStart && t0 <= 0.0) ? -kFar : (t0 - t) * len;
-    float clip = max(beyondEnd, beforeStart);
+    float clip = profileStrokeClip(t, t0, t1, len, joinedStart);
     if (clip <= margin) {
       float d = strokeValue(s, clamp(t, t0, t1));
       if (!has || !(d <= threshold))
@@ -199,17 +191,7 @@ float threshold(vec3 p, out bool has) {
   bool hasA;
   float a =
       axisThreshold(armStrokes.x, armStrokes.y, armAlong / armStart.w, armStart.w, true, hasA);
-  float w = smoothstepOf(-blend, blend, g);
-  if (hasB && hasA) {
-    has = true;
-    return (1.0 - w) * b + w * a;
-  }
-  if (hasB) {
-    has = g < margin;
-    return b;
-  }
-  has = hasA && g > -margin;
-  return a;
+  return profileBlend(hasB, b, hasA, a, g, blend, margin, has);
 }
 
 // Node (i, j, k): F, and the envelope when later layers need it.
@@ -233,11 +215,7 @@ void evaluateNode(uvec3 id, bool fill) {
     if (!has) {
       f = nanValue();
     } else {
-      float measure = d;
-      if (pc.flags.x != 0u && depth > 0.0) {
-        float w = smoothstepOf(0.0, pc.blend.y, depth);
-        measure = d + w * (lowest - d);
-      }
+      float measure = pc.flags.x != 0u ? profileSkirtMeasure(d, lowest, depth, pc.blend.y) : d;
       f = measure - t;
       if (pc.flags.z != 0u) {
         float e = readEnvelope(slab, local);

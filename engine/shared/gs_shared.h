@@ -217,13 +217,64 @@ GS_INLINE float tensionBridgeZ(float za, float chord, float length, vec2 excess,
   return za + chord * (t * length) + length * (excess.x * t * s * s + excess.y * t * t * s);
 }
 
-// ---- Closest approach of a view ray (engine/infer.h)
-// --------------------------------------------- Offset, in voxels in [-0.5, 0.5], of the vertex of
-// the parabola through three samples one voxel apart whose middle one is the smallest: the smooth
-// distance's minimum between node layers.
+// ---- Closest approach of a view ray (engine/infer.h) -------------------------------------------
+// Offset, in voxels in [-0.5, 0.5], of the vertex of the parabola through three samples one voxel
+// apart whose middle one is the smallest: the smooth distance's minimum between node layers.
 GS_INLINE float parabolaVertexOffset(float below, float centre, float above) {
   float curvature = below - 2.0f * centre + above;
   return curvature > 0.0f ? clamp(0.5f * (below - above) / curvature, -0.5f, 0.5f) : 0.0f;
+}
+
+// ---- Profile strokes (engine/profile.h: engine/profile.cpp, profile_threshold.comp) -----------
+// Metres standing for "no stroke reaches": the clip of a joined start, an arm's g with no arm.
+const float kProfileFar = 1e6f;
+
+// 0 below edge0, 1 above edge1, 3s^2 - 2s^3 between (s the linear ramp).
+GS_INLINE float profileSmoothstep(float edge0, float edge1, float x) {
+  float s = clamp((x - edge0) / (edge1 - edge0), 0.0f, 1.0f);
+  return s * s * (3.0f - 2.0f * s);
+}
+
+// Metres from parameter t to a stroke's range [t0, t1] along an axis `length` long, past its
+// nearer end (negative inside the range). joinedStart: a stroke starting at t = 0 is held inwards
+// (a sleeve's join at the shoulder), so it has no start to be past.
+GS_INLINE float profileStrokeClip(float t, float t0, float t1, float length, bool joinedStart) {
+  float beyondEnd = (t - t1) * length;
+  float beforeStart = (joinedStart && t0 <= 0.0f) ? -kProfileFar : (t0 - t) * length;
+  return max(beyondEnd, beforeStart);
+}
+
+// A stroke's d at t between two of its points a and b, (t, d) each, with a.t <= t < b.t.
+GS_INLINE float profileStrokeLerp(vec2 a, vec2 b, float t) {
+  float s = (t - a.x) / (b.x - a.x);
+  return a.y + s * (b.y - a.y);
+}
+
+// The threshold where the body's (b, when hasB) and an arm's (a, when hasA) meet: blended over
+// |g| < blend, g the arm's signed distance past its shoulder plane and into its cylinder
+// (engine/profile.h); one alone reaches `margin` past g = 0. has: whether the node has one.
+GS_INLINE float profileBlend(bool hasB, float b, bool hasA, float a, float g, float blend,
+                             float margin, GS_OUT(bool) has) {
+  if (hasB && hasA) {
+    has = true;
+    float w = profileSmoothstep(-blend, blend, g);
+    return (1.0f - w) * b + w * a;
+  }
+  if (hasB) {
+    has = g < margin;
+    return b;
+  }
+  has = hasA && g > -margin;
+  return a;
+}
+
+// Skirt mode's measure: below the hips (depth > 0, metres) the body distance d blends into the
+// lower of it and the hip prism's (`lowest`) over skirtBlend.
+GS_INLINE float profileSkirtMeasure(float d, float lowest, float depth, float skirtBlend) {
+  if (!(depth > 0.0f))
+    return d;
+  float w = profileSmoothstep(0.0f, skirtBlend, depth);
+  return d + w * (lowest - d);
 }
 
 #ifdef __cplusplus
