@@ -211,7 +211,7 @@ std::vector<Triangle> gatherTriangles(const TriangleMesh& mesh, std::vector<uint
   }
   std::vector<Triangle> tris;
   resizeHuge(tris, count);
-  order.resize(count);
+  resizeHuge(order, count);
   parallelFor(count, 1 << 14, threads, [&](size_t t) {
     order[t] = uint32_t(keys[t]);
     const uint32_t* i = &mesh.indices[3 * size_t(order[t])];

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "huge_pages.h"
 #include "parallel.h"
 #include "triangle_distance.h"
 
@@ -68,7 +69,10 @@ TriangleTree::TriangleTree(std::span<const PreparedTriangle> triangles, unsigned
         empty.lo[a][l] = kInfinity;
         empty.hi[a][l] = -kInfinity;
       }
-    level.groups.assign((count + kFanout - 1) / kFanout, empty);
+    size_t groups = (count + kFanout - 1) / kFanout;
+    level.groups.reserve(groups);
+    adviseHugePages(level.groups.data(), groups * sizeof(Siblings));
+    level.groups.assign(groups, empty);
   };
   // Leaves from the corners a, a + ab, a + ac, grown by a margin well above the rounding of
   // those sums and of the distance kernel, so that no triangle pokes out of its box.
