@@ -43,8 +43,9 @@ enum class SdfSign {
 // Both are exact to float rounding within bandVoxels; TriangleTree also at the nodes whose
 // propagated distance is below refineVoxels.
 enum class SdfNearField {
-  // TriangleTree where the mesh's triangles are small next to a voxel (dense scans, garments
-  // meshed at 1 mm over a 10 mm field), TriangleBoxes otherwise.
+  // TriangleTree where the mesh's mean triangle side is under 0.35 voxel (dense scans, garments
+  // meshed at 1 mm over a 10 mm field; the crossover measured in engine/sdf.cpp),
+  // TriangleBoxes otherwise.
   Auto,
   // Every triangle visits the nodes of its bounding box grown by the band; the refinement walks
   // from each node's triangle over the triangles around it. Linear in the triangle count times
