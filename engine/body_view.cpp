@@ -138,10 +138,15 @@ BodyView renderBodyView(const TriangleMesh& mesh, const PixelGrid& grid,
 
   std::vector<Fixed2> snapped = snapBodyVertices(mesh, grid);
 
-  // Bin the triangles into bands of rows, so each thread owns whole rows. Each band sets its
-  // triangles up again rather than keep them: a kept triangle takes a hundred bytes.
+  // Bin the triangles into bands of rows, so each thread owns whole rows (a counting sort over
+  // each triangle's first and last band, 0 to -1 for one that covers no pixel centre). Each band
+  // sets its triangles up again rather than keep them: a kept triangle takes a hundred bytes.
   const size_t triangleCount = mesh.triangleCount();
-  for (size_t t = 0; t < triangleCount; ++t)
+  const int bandCount = (grid.height + kBandRows - 1) / kBandRows;
+  std::vector<glm::ivec2> bandsOf;
+  resizeHuge(bandsOf, triangleCount);
+  std::vector<uint32_t> bandStart(size_t(std::max(bandCount, 0)) + 1, 0), listed;
+  for (size_t t = 0; t < triangleCount; ++t) {
     for (int k = 0; k < 3; ++k) {
       uint32_t index = mesh.indices[3 * t + size_t(k)];
       if (index >= mesh.positions.size())
@@ -149,26 +154,20 @@ BodyView renderBodyView(const TriangleMesh& mesh, const PixelGrid& grid,
                          std::to_string(index) + ", but only " +
                          std::to_string(mesh.positions.size()) + " vertices exist");
     }
-  const int bandCount = (grid.height + kBandRows - 1) / kBandRows;
-  std::vector<uint32_t> bandStart(size_t(std::max(bandCount, 0)) + 1, 0), listed;
-  for (int pass = 0; pass < 2; ++pass) {
-    std::vector<uint32_t> fill(bandStart.begin(), bandStart.end() - 1);
-    for (size_t t = 0; t < triangleCount; ++t) {
-      Triangle tri;
-      if (!setUpTriangle(mesh, snapped, grid, t, tri))
-        continue;
-      for (int b = tri.j0 / kBandRows; b <= tri.j1 / kBandRows; ++b)
-        if (pass == 0)
-          ++bandStart[size_t(b) + 1];
-        else
-          listed[fill[size_t(b)]++] = uint32_t(t);
-    }
-    if (pass == 0) {
-      for (size_t b = 1; b < bandStart.size(); ++b)
-        bandStart[b] += bandStart[b - 1];
-      resizeHuge(listed, bandStart.back());
-    }
+    Triangle tri;
+    bandsOf[t] = setUpTriangle(mesh, snapped, grid, t, tri)
+                     ? glm::ivec2(tri.j0 / kBandRows, tri.j1 / kBandRows)
+                     : glm::ivec2(0, -1);
+    for (int b = bandsOf[t].x; b <= bandsOf[t].y; ++b)
+      ++bandStart[size_t(b) + 1];
   }
+  for (size_t b = 1; b < bandStart.size(); ++b)
+    bandStart[b] += bandStart[b - 1];
+  resizeHuge(listed, bandStart.back());
+  std::vector<uint32_t> fill(bandStart.begin(), bandStart.end() - 1);
+  for (size_t t = 0; t < triangleCount; ++t)
+    for (int b = bandsOf[t].x; b <= bandsOf[t].y; ++b)
+      listed[fill[size_t(b)]++] = uint32_t(t);
 
   parallelFor(size_t(std::max(bandCount, 0)), 1, threads, [&](size_t b) {
     const int rowBegin = int(b) * kBandRows;
