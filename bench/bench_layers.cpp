@@ -47,12 +47,7 @@ int runLayersBench(const std::vector<std::string>& args) {
   }
   std::vector<std::string> names =
       given.nameList("--examples").value_or(std::vector<std::string>{"skirt", "dress"});
-  std::vector<float> pixels = {0.002f, 0.001f};
-  if (auto mm = given.floatList("--pixels-mm", 0.5f, 50.0f)) {
-    pixels.clear();
-    for (float v : *mm)
-      pixels.push_back(v * 0.001f);
-  }
+  std::vector<float> pixels = sizesInMetres(given, "--pixels-mm", 0.5f, 50.0f, {0.002f, 0.001f});
   Body body = buildMannequin();
   OutlineSolverOptions solverOptions;
   solverOptions.field.voxel = 0.01f;

@@ -162,12 +162,8 @@ int runOutlineBench(const std::vector<std::string>& args) {
       given.nameList("--examples")
           .value_or(std::vector<std::string>{"skirt", "skirt_added_corners", "pullover", "robe",
                                              "poncho", "scarf", "trousers", "dress"});
-  std::vector<float> pixels = {0.004f, 0.002f, 0.001f, 0.0005f};
-  if (auto mm = given.floatList("--pixels-mm", 0.2f, 50.0f)) {
-    pixels.clear();
-    for (float v : *mm)
-      pixels.push_back(v * 0.001f);
-  }
+  std::vector<float> pixels =
+      sizesInMetres(given, "--pixels-mm", 0.2f, 50.0f, {0.004f, 0.002f, 0.001f, 0.0005f});
   std::string dumpDir = given.valueOr("--dump", "");
   bool jacobi = !given.flag("--no-jacobi");
   // Plain Jacobi runs at pixel sizes >= this: at 2 mm it takes tens of seconds; at 1 mm about

@@ -81,12 +81,8 @@ int runProfileBench(const std::vector<std::string>& args) {
       given.nameList("--examples")
           .value_or(std::vector<std::string>{"long_sleeved_shirt", "t_shirt", "tank_top", "shorts",
                                              "trousers", "dress", "robe", "layered_outfit"});
-  std::vector<float> voxels = {0.02f, 0.01f, 0.005f, 0.0025f};
-  if (auto mm = given.floatList("--voxels-mm", 2.5f, 100.0f)) {
-    voxels.clear();
-    for (float v : *mm)
-      voxels.push_back(v * 0.001f);
-  }
+  std::vector<float> voxels =
+      sizesInMetres(given, "--voxels-mm", 2.5f, 100.0f, {0.02f, 0.01f, 0.005f, 0.0025f});
   bool compareFull = given.flag("--full-grid");
 
   std::unique_ptr<gpu::Context> context;

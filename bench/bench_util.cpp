@@ -48,6 +48,17 @@ void Report::writeJson(const std::string& path) const {
   std::printf("wrote %s\n", path.c_str());
 }
 
+std::vector<float> sizesInMetres(const cli::Args& given, const std::string& name, float lo,
+                                 float hi, std::vector<float> defaults) {
+  auto mm = given.floatList(name, lo, hi);
+  if (!mm)
+    return defaults;
+  std::vector<float> metres;
+  for (float v : *mm)
+    metres.push_back(v * 0.001f);
+  return metres;
+}
+
 std::unique_ptr<gpu::Context> openBenchContext(const std::string& device) {
   gpu::ContextOptions options;
   options.allowSoftware = true;

@@ -56,6 +56,11 @@ struct CaseChoices {
 };
 CaseChoices caseChoices(const cli::Args& given, int defaultRuns);
 
+// The sizes option `name` (millimetres, each in [lo, hi]) in metres, or `defaults` (metres) when
+// it is not given.
+std::vector<float> sizesInMetres(const cli::Args& given, const std::string& name, float lo,
+                                 float hi, std::vector<float> defaults);
+
 // The Vulkan device the bench times the GPU path on (any device, software ones included, since
 // the bench compares paths rather than picks one), and a line saying which; or null after a line
 // saying why the GPU path is skipped. `device` is a name substring or index, empty for the first.
