@@ -17,6 +17,12 @@
 // flag back between batches, because on lavapipe a pass that returns at once still costs each
 // invocation its start: 16 cycles recorded for 5 run spent a third of the solve on skipped passes.
 //
+// Smoothing, restriction and prolongation visit only the 8x8 blocks of a level that hold a Free
+// pixel, from lists the host builds with the hierarchy (propagate_shared.h says why skipping the
+// others is exact): the skirt's front panel at 1 mm has 69% of its blocks listed, the windows of
+// its tension 58%, and the propagation takes 30% less time on lavapipe, with the same result bit
+// for bit.
+//
 // The coarsest level (at most 4x4 unless the hierarchy ended early) is swept to its fixed point
 // inside one workgroup, with barriers between sweeps: one dispatch instead of up to 400.
 //
@@ -141,9 +147,9 @@ PropagateGpuSolver::PropagateGpuSolver(Context& ctx) : ctx_(ctx) {
   member = Program(ctx, desc(name, Spv, sizeof(Spv), bindings))
   GS_PROGRAM(import_, "propagate_import", kPropagateImportSpv, 3);
   GS_PROGRAM(export_, "propagate_export", kPropagateExportSpv, 5);
-  GS_PROGRAM(smooth_, "propagate_smooth", kPropagateSmoothSpv, 5);
-  GS_PROGRAM(restrict_, "propagate_restrict", kPropagateRestrictSpv, 7);
-  GS_PROGRAM(prolong_, "propagate_prolong", kPropagateProlongSpv, 3);
+  GS_PROGRAM(smooth_, "propagate_smooth", kPropagateSmoothSpv, 6);
+  GS_PROGRAM(restrict_, "propagate_restrict", kPropagateRestrictSpv, 8);
+  GS_PROGRAM(prolong_, "propagate_prolong", kPropagateProlongSpv, 4);
   GS_PROGRAM(coarsen_, "propagate_coarsen", kPropagateCoarsenSpv, 2);
   GS_PROGRAM(coarsest_, "propagate_coarsest", kPropagateCoarsestSpv, 4);
   GS_PROGRAM(check_, "propagate_check", kPropagateCheckSpv, 1);
@@ -253,6 +259,27 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
     std::copy(host[l].inverseWeight.begin(), host[l].inverseWeight.end(),
               inverseWeight.begin() + levels_[l].base);
   }
+  // Per level, the blocks that hold a Free pixel, padded to whole workgroups.
+  std::vector<uint32_t> blocks;
+  for (size_t l = 0; l < host.size(); ++l) {
+    const HostLevel& h = host[l];
+    const int b = int(kPropagateBlock);
+    levels_[l].blockList = uint32_t(blocks.size());
+    for (int j0 = 0; j0 < h.h; j0 += b)
+      for (int i0 = 0; i0 < h.w; i0 += b) {
+        bool anyFree = false;
+        for (int j = j0; j < std::min(j0 + b, h.h) && !anyFree; ++j)
+          for (int i = i0; i < std::min(i0 + b, h.w) && !anyFree; ++i)
+            anyFree = h.cls[h.at(i, j)] == kFree;
+        if (anyFree)
+          blocks.push_back(uint32_t(i0 / b) | uint32_t(j0 / b) << 16);
+      }
+    while (blocks.size() % kPropagateListThreads != 0)
+      blocks.push_back(kPropagateNoBlock);
+    levels_[l].blockSlots = uint32_t(blocks.size()) - levels_[l].blockList;
+  }
+  if (blocks.empty())
+    blocks.push_back(kPropagateNoBlock);
   // The smoothing, restriction and prolongation read these (and write the values and rhs) as
   // texels: propagate_smooth.comp says why.
   cls_ = ctx_.createTexelBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate classes",
@@ -263,6 +290,9 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
                                 VK_FORMAT_R32_SFLOAT);
   values_ = ctx_.createTexelBuffer(8 * uint64_t(total_), MemoryKind::DeviceLocal,
                                    "propagate values", VK_FORMAT_R32_SFLOAT);
+  blocks_ = ctx_.createTexelBuffer(4 * uint64_t(blocks.size()), MemoryKind::DeviceLocal,
+                                   "propagate blocks", VK_FORMAT_R32_UINT);
+  ctx_.upload(blocks_, blocks.data(), blocks_.size());
   ctx_.upload(cls_, cls.data(), cls_.size());
   ctx_.upload(inverseWeight_, inverseWeight.data(), inverseWeight_.size());
   classes_ = classes;
@@ -318,14 +348,11 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
   auto threadsOf = [&](int l) {
     return glm::uvec3(uint32_t(levels_[size_t(l)].w), uint32_t(levels_[size_t(l)].h), 1);
   };
-  // Restriction and prolongation: an invocation per block of coarse pixels.
-  auto blocksOf = [&](int l) {
-    const uint32_t b = kPropagateTransferBlock;
-    return glm::uvec3((uint32_t(levels_[size_t(l)].w) + b - 1) / b,
-                      (uint32_t(levels_[size_t(l)].h) + b - 1) / b, 1);
-  };
+  // Smoothing, restriction and prolongation: an invocation per listed block of the (fine) level.
+  auto listed = [&](int l) { return glm::uvec3(levels_[size_t(l)].blockSlots, 1, 1); };
   const Bindings smoothBindings = {{values_}, {inverseWeight_}, {rhs_}, {stats_}};
-  const Bindings sweepBindings = {{values_}, {inverseWeight_}, {rhs_}, {stats_}, {values_}};
+  const Bindings sweepBindings = {{values_}, {inverseWeight_}, {rhs_},
+                                  {stats_},  {values_},        {blocks_}};
 
   // `count` sweeps in smoothingPasses(count) dispatches.
   auto smooth = [&](int l, int count, uint32_t firstSlot) {
@@ -334,16 +361,12 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
       const uint32_t sweeps = count - s >= 2 ? 2u : 1u;
       PropagatePush push{};
       push.level = levelVec(l);
-      push.coarse = glm::uvec4(sweeps, 0, 0, 0);
+      push.coarse = glm::uvec4(sweeps, levels_[size_t(l)].blockList, 0, 0);
       push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), copyOffset(l, 1 - cur[size_t(l)]),
                                l > 0 ? 1u : 0u,
                                firstSlot == kPropagateNoSlot ? firstSlot : firstSlot + uint32_t(s));
       push.params = glm::vec4(damping_, 0.0f, 0.0f, 0.0f);
-      const Level& v = levels_[size_t(l)];
-      batch.dispatch(smooth_, sweepBindings, push,
-                     glm::uvec3((uint32_t(v.w) + kPropagateSmoothCols - 1) / kPropagateSmoothCols,
-                                (uint32_t(v.h) + kPropagateSmoothRows - 1) / kPropagateSmoothRows,
-                                1));
+      batch.dispatch(smooth_, sweepBindings, push, listed(l));
       batch.barrier();
       cur[size_t(l)] = 1 - cur[size_t(l)];
     }
@@ -361,10 +384,10 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     PropagatePush push{};
     push.level = levelVec(l);
     push.coarse = levelVec(l + 1);
-    push.select =
-        glm::uvec4(copyOffset(l, cur[size_t(l)]), 0, copyOffset(l + 1, cur[size_t(l) + 1]), slot);
+    push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), levels_[size_t(l)].blockList,
+                             copyOffset(l + 1, cur[size_t(l) + 1]), slot);
     push.params = glm::vec4(0.0f, 0.0f, add ? 1.0f : 0.0f, 0.0f);
-    batch.dispatch(prolong_, {{values_}, {cls_}, {stats_}}, push, blocksOf(l + 1));
+    batch.dispatch(prolong_, {{values_}, {cls_}, {stats_}, {blocks_}}, push, listed(l));
     batch.barrier();
   };
   // One V-cycle on level l; `cycle` >= 0 gives level 0's measurements their slots.
@@ -381,10 +404,11 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     push.level = levelVec(l);
     push.coarse = levelVec(l + 1);
     push.select = glm::uvec4(copyOffset(l, cur[size_t(l)]), l > 0 ? 1u : 0u,
-                             copyOffset(l + 1, cur[size_t(l) + 1]), kPropagateNoSlot);
-    batch.dispatch(restrict_,
-                   {{values_}, {cls_}, {inverseWeight_}, {rhs_}, {stats_}, {values_}, {rhs_}}, push,
-                   blocksOf(l + 1));
+                             copyOffset(l + 1, cur[size_t(l) + 1]), levels_[size_t(l)].blockList);
+    batch.dispatch(
+        restrict_,
+        {{values_}, {cls_}, {inverseWeight_}, {rhs_}, {stats_}, {values_}, {rhs_}, {blocks_}}, push,
+        listed(l));
     batch.barrier();
     self(self, l + 1, -1);
     prolong(l, true, slot(preSmooth_));
@@ -411,7 +435,7 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     batch.barrier();
     PropagatePush push{};
     push.level = levelVec(0);
-    push.select = glm::uvec4(copyOffset(0, 0), 0, 0, kPropagateNoSlot);
+    push.select = glm::uvec4(copyOffset(0, 0), copyOffset(0, 1), 0, kPropagateNoSlot);
     push.params = glm::vec4(0.0f, offset, 0.0f, 0.0f);
     batch.dispatch(import_, {{image}, {cls_}, {values_}}, push, fine);
     batch.barrier();
@@ -423,13 +447,20 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
       PropagatePush push{};
       push.level = levelVec(l);
       push.coarse = levelVec(l + 1);
-      push.select = glm::uvec4(copyOffset(l, 0), 0, copyOffset(l + 1, 0), kPropagateNoSlot);
+      push.select = glm::uvec4(copyOffset(l, 0), copyOffset(l + 1, 1), copyOffset(l + 1, 0),
+                               kPropagateNoSlot);
       batch.dispatch(coarsen_, {{values_}, {cls_}}, push, threadsOf(l + 1));
       batch.barrier();
     }
     coarsest(L - 1);
     for (int l = L - 2; l >= 0; --l) {
       prolong(l, false, kPropagateNoSlot);
+      // Level l + 1 now holds corrections: its pixels that are not Free are 0 in both copies.
+      const Level& coarse = levels_[size_t(l) + 1];
+      const uint64_t bytes = 4 * uint64_t(coarse.pw) * uint64_t(coarse.h + 2);
+      batch.fill(values_, 0u, 4 * uint64_t(copyOffset(l + 1, 0)), bytes);
+      batch.fill(values_, 0u, 4 * uint64_t(copyOffset(l + 1, 1)), bytes);
+      batch.barrier();
       vCycle(vCycle, l, l == 0 ? 0 : -1);
     }
     if (L > 1)

@@ -71,6 +71,8 @@ private:
   struct Level {
     int w = 0, h = 0, pw = 0;
     uint32_t base = 0; // offset of the padded level in the per-pixel arrays
+    // The level's block list in blocks_ (propagate_shared.h): offset and padded length.
+    uint32_t blockList = 0, blockSlots = 0;
     double cost = 1.0; // pixels over the finest level's
   };
   uint32_t copyOffset(int level, int copy) const;
@@ -89,7 +91,7 @@ private:
   std::vector<Level> levels_;
   uint32_t total_ = 0; // padded pixels over all levels
   size_t freePixels_ = 0, unconnected_ = 0;
-  Buffer cls_, inverseWeight_, rhs_, values_, stats_, image_;
+  Buffer cls_, inverseWeight_, rhs_, values_, stats_, image_, blocks_;
   // Of the last record(): its schedule, to turn the GPU counters into PropagateStats.
   int recordedCycles_ = 0, slotsPerCycle_ = 0, preSmooth_ = 0, postSmooth_ = 0;
   bool singleLevel_ = false, nothingToSolve_ = false;

@@ -1,5 +1,6 @@
 // Full-multigrid set-up: the coarse problem's values are the block means of the fine Fixed values
-// (Fixed or Frozen pixels), else of the fine Free ones, else 0 (engine/propagate.cpp, coarsen).
+// (Fixed or Frozen pixels), else of the fine Free ones, else 0 (engine/propagate.cpp, coarsen),
+// written to both copies of the coarse level.
 // Bindings: 0 = values (R32F storage texel buffer), 1 = cls (R32UI uniform texel buffer).
 // Dispatch: threads = the coarse level's (w, h).
 #version 460
@@ -35,8 +36,9 @@ void main() {
       }
     }
   uint P = padded(pc.coarse, int(id.x), int(id.y));
-  imageStore(values, int(pc.select.z + P - pc.coarse.w),
-             vec4(fixedCount > 0  ? fixedSum / float(fixedCount)
-                  : freeCount > 0 ? freeSum / float(freeCount)
-                                  : 0.0));
+  const vec4 value = vec4(fixedCount > 0  ? fixedSum / float(fixedCount)
+                         : freeCount > 0 ? freeSum / float(freeCount)
+                                         : 0.0);
+  imageStore(values, int(pc.select.z + P - pc.coarse.w), value);
+  imageStore(values, int(pc.select.y + P - pc.coarse.w), value);
 }

@@ -1,5 +1,5 @@
-// Loads the caller's image into level 0: Fixed pixels get value - offset, all others 0 (Free
-// pixels start at the contour mean, which the offset removes).
+// Loads the caller's image into both copies of level 0: Fixed pixels get value - offset, all
+// others 0 (Free pixels start at the contour mean, which the offset removes).
 // Bindings: 0 = image (float, PixelGrid layout), 1 = cls (R32UI uniform texel buffer), 2 = values
 // (R32F storage texel buffer). Dispatch: threads (w, h).
 #version 460
@@ -20,4 +20,5 @@ void main() {
   uint p = padded(pc.level, int(id.x), int(id.y));
   float v = texelFetch(cls, int(p)).x == kFixed ? image[id.x + pc.level.x * id.y] - pc.params.y : 0.0;
   imageStore(values, int(pc.select.x + p - pc.level.w), vec4(v));
+  imageStore(values, int(pc.select.y + p - pc.level.w), vec4(v));
 }

@@ -2,10 +2,11 @@
 // pixels left out; added (correction) or replacing (full multigrid); largest magnitude to a slot.
 // Bindings: 0 = values (R32F storage texel buffer), 1 = cls (R32UI uniform texel buffer), 2 = stats
 // (on lavapipe a storage-buffer access at a per-lane address runs lane by lane, an image load or
-// store is one gather or scatter). Dispatch: threads (ceil(w / kPropagateTransferBlock),
-// ceil(h / kPropagateTransferBlock)) of the coarse level: each invocation serves the fine blocks
-// of a block of kPropagateTransferBlock^2 coarse pixels from the coarse window around it, loaded
-// once (one coarse pixel per invocation loaded each coarse pixel nine times). Outside coarse
+// store is one gather or scatter), 3 = the block lists (R32UI uniform texel buffer). Dispatch:
+// threads = the length of the fine level's padded block list: each invocation serves a listed
+// fine block (an unlisted one has no Free pixel to correct), the fine pixels of a block of
+// kPropagateTransferBlock^2 coarse pixels, from the coarse window around it, loaded once (one
+// coarse pixel per invocation loaded each coarse pixel nine times). Outside coarse
 // pixels add 0 to both sums, so the sums are those of the loop over the others, term for term.
 #version 460
 #extension GL_GOOGLE_include_directive : require
@@ -14,18 +15,19 @@
 #include "propagate_shared.h"
 #include "propagate_common.glsl"
 
-layout(local_size_x = 8, local_size_y = 8) in;
+layout(local_size_x = kPropagateListThreads) in;
 layout(binding = 0, r32f) uniform imageBuffer values;
 layout(binding = 1) uniform utextureBuffer cls;
 layout(std430, binding = 2) buffer Stats { uint stats[]; };
+layout(binding = 3) uniform utextureBuffer blocks;
 
 const int kBlock = int(kPropagateTransferBlock), kWindow = kBlock + 2;
 
 void main() {
-  uvec2 id = gl_GlobalInvocationID.xy;
-  const int I0 = int(id.x) * kBlock, J0 = int(id.y) * kBlock;
-  if (I0 >= int(pc.coarse.x) || J0 >= int(pc.coarse.y) || stats[kPropagateDone] != 0u)
+  uint block = texelFetch(blocks, int(pc.select.y + gl_GlobalInvocationID.x)).x;
+  if (block == kPropagateNoBlock || stats[kPropagateDone] != 0u)
     return;
+  const int I0 = int(block & 0xFFFFu) * kBlock, J0 = int(block >> 16) * kBlock;
   // Coarse window (a, b) is coarse pixel (I0 - 1 + a, J0 - 1 + b), clamped onto the padding ring
   // past the level's top and right edges (Outside there).
   float cv[kWindow][kWindow], cw[kWindow][kWindow];

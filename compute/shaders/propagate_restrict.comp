@@ -2,10 +2,12 @@
 // Bindings: 0 = values, 1 = cls, 2 = inverseWeight, 3 = rhs, 4 = stats (propagate_shared.h); 0 and
 // 3 written as R32F storage texel buffers, 1 and 2 read as uniform texel buffers (R32UI, R32F),
 // 5 = values and 6 = rhs read as R32F uniform texel buffers (on lavapipe a storage-buffer access
-// at a per-lane address runs lane by lane, a texel fetch or image store is one gather or scatter).
-// Dispatch: threads (ceil(w / kPropagateTransferBlock), ceil(h / kPropagateTransferBlock)) of the
-// coarse level: each invocation serves a block of kPropagateTransferBlock^2 coarse pixels from
-// the fine window around their fine blocks, loaded once (the 3x3 stencils of neighbouring fine
+// at a per-lane address runs lane by lane, a texel fetch or image store is one gather or scatter),
+// 7 = the block lists (R32UI uniform texel buffer). Dispatch: threads = the length of the fine
+// level's padded block list: each invocation serves the kPropagateTransferBlock^2 coarse pixels of
+// a listed fine block (an unlisted one has no Free pixel, so its coarse pixels have none either:
+// their values stay 0 and their rhs is never read) from the fine window around it, loaded once
+// (the 3x3 stencils of neighbouring fine
 // pixels share it; on lavapipe the loads are most of the time: a block of 4x4 coarse pixels loads
 // 1.6 values and 1.6 classes per fine pixel where one coarse pixel per invocation loaded 4 each).
 // Neighbours that are Outside are left out by adding 0, so the sums are those of the loop over
@@ -17,7 +19,7 @@
 #include "propagate_shared.h"
 #include "propagate_common.glsl"
 
-layout(local_size_x = 8, local_size_y = 8) in;
+layout(local_size_x = kPropagateListThreads) in;
 layout(binding = 0, r32f) uniform writeonly imageBuffer valuesOut;
 layout(binding = 1) uniform utextureBuffer cls;
 layout(binding = 2) uniform textureBuffer inverseWeight;
@@ -25,14 +27,15 @@ layout(binding = 3, r32f) uniform writeonly imageBuffer rhsOut;
 layout(std430, binding = 4) readonly buffer Stats { uint stats[]; };
 layout(binding = 5) uniform textureBuffer values;
 layout(binding = 6) uniform textureBuffer rhs;
+layout(binding = 7) uniform utextureBuffer blocks;
 
 const int kBlock = int(kPropagateTransferBlock), kWindow = 2 * kBlock + 2;
 
 void main() {
-  uvec2 id = gl_GlobalInvocationID.xy;
-  const int I0 = int(id.x) * kBlock, J0 = int(id.y) * kBlock;
-  if (I0 >= int(pc.coarse.x) || J0 >= int(pc.coarse.y) || stats[kPropagateDone] != 0u)
+  uint block = texelFetch(blocks, int(pc.select.w + gl_GlobalInvocationID.x)).x;
+  if (block == kPropagateNoBlock || stats[kPropagateDone] != 0u)
     return;
+  const int I0 = int(block & 0xFFFFu) * kBlock, J0 = int(block >> 16) * kBlock;
   const int w = int(pc.level.x), h = int(pc.level.y);
   const bool withRhs = pc.select.y != 0u;
   // Window pixel (a, b) is fine pixel (2 I0 - 1 + a, 2 J0 - 1 + b), clamped onto the padding ring

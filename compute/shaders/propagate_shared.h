@@ -8,6 +8,14 @@
 // 3 Fixed at the contour mean: a caller's Free pixel frozen because it cannot be averaged),
 // inverseWeight and rhs (float), and values twice (ping-pong copies at 0 and `total`).
 // stats (uint): the words kPropagate* below, then one float-bits slot per recorded measurement.
+//
+// Blocks: smoothing, restriction and prolongation work on a level in blocks of kPropagateBlock^2
+// pixels, and only on the blocks that hold a Free pixel (the others cannot change), taken from a
+// per-level list (uint: block column | block row << 16, rows in order, padded to a whole
+// workgroup with kPropagateNoBlock). Skipping a block is exact because a pixel that is not Free
+// holds the same value in both copies: import and coarsen write both, and the set-up zeroes a
+// coarse level in both copies once its full-multigrid values are used up, before it holds
+// corrections (whose pixels that are not Free are 0).
 #ifndef GS_PROPAGATE_SHARED_H
 #define GS_PROPAGATE_SHARED_H
 
@@ -25,23 +33,28 @@ GS_CONST(uint, kPropagateLastChange, 6u);     // float bits: change of the last 
 GS_CONST(uint, kPropagateConverged, 7u);      // 1 when the last change fell under the threshold
 GS_CONST(uint, kPropagateFirstSlot, 8u);
 GS_CONST(uint, kPropagateCoarsestThreads, 256u); // local size of propagate_coarsest.comp
-// The block of pixels per invocation of propagate_smooth.comp: columns, rows. On lavapipe, two
-// sweeps of the skirt's 606x686 front panel take 2.2 ms in 8x8 blocks, 2.7 ms in 4x4 ones, and
-// 3.7 ms as two single sweeps in 4x4 blocks.
-GS_CONST(uint, kPropagateSmoothCols, 8u);
-GS_CONST(uint, kPropagateSmoothRows, 8u);
+GS_CONST(uint, kPropagateBlock, 8u);             // pixels per side of a listed block
+GS_CONST(uint, kPropagateListThreads, 64u);      // local size of the passes over block lists
+GS_CONST(uint, kPropagateNoBlock, 0xFFFFFFFFu);  // a list's padding
+// The block of pixels per invocation of propagate_smooth.comp: columns, rows (a listed block). On
+// lavapipe, two sweeps of the skirt's 606x686 front panel take 2.2 ms in 8x8 blocks, 2.7 ms in
+// 4x4 ones, and 3.7 ms as two single sweeps in 4x4 blocks.
+GS_CONST(uint, kPropagateSmoothCols, kPropagateBlock);
+GS_CONST(uint, kPropagateSmoothRows, kPropagateBlock);
 // The block of coarse pixels per invocation of propagate_restrict.comp and propagate_prolong.comp
-// (each side).
-GS_CONST(uint, kPropagateTransferBlock, 4u);
+// (each side): the coarse pixels of a listed block of the finer level.
+GS_CONST(uint, kPropagateTransferBlock, kPropagateBlock / 2u);
 
 GS_PUSH_BLOCK(PropagatePush) {
   uvec4 level;  // (w, h, pw, base) of the level written; check: (first slot, slot count, 0, 0)
   uvec4 coarse; // (w, h, pw, base) of the next coarser level; export: x = values per copy;
-                // smooth: x = sweeps (1 or 2)
+                // smooth: x = sweeps (1 or 2), y = offset of the level's block list
   uvec4 select; // x = values offset read, y = values offset written, z = coarse values offset
                 // (smooth: 1 when the level has a right-hand side, 0 on level 0, whose rhs is 0),
                 // w = stats slot for the largest change (kPropagateNoSlot: none); restrict: y = 1
-                // when the fine level has a right-hand side;
+                // when the fine level has a right-hand side, w = offset of the fine level's block
+                // list; prolong: y = offset of the fine level's block list; import: y = the
+                // second copy's offset; coarsen: y = the coarse level's second copy's offset;
                 // export: x = level-0 copy after the first cycle, y = copy flip per cycle
   vec4 params;  // x = damping, y = value offset (import, export), z = 1 to add (prolong),
                 // w = sweep cap (coarsest); check: x = threshold

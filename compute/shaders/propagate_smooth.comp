@@ -2,9 +2,11 @@
 // (gs_shared.h propagateUpdate) for Free pixels, a copy elsewhere, applied coarse.x times (1 or 2);
 // each sweep's largest change into its stats slot (select.w, then select.w + 1).
 // Bindings: 0 = values (written, R32F storage texel buffer), 1 = inverseWeight, 2 = rhs, 3 = stats,
-// 4 = values (read); 1, 2 and 4 are R32F uniform texel buffers. Dispatch: threads
-// (ceil(w / kPropagateSmoothCols), ceil(h / kPropagateSmoothRows)): each invocation owns a block of
-// kPropagateSmoothCols x kPropagateSmoothRows pixels. It loads the block's window grown by 2 pixels
+// 4 = values (read); 1, 2 and 4 are R32F uniform texel buffers; 5 = the block lists (R32UI uniform
+// texel buffer, propagate_shared.h). Dispatch: threads = the length of the level's padded block
+// list: each invocation owns a listed block of kPropagateSmoothCols x kPropagateSmoothRows pixels
+// (blocks with no Free pixel are not listed: they would only copy). It loads the block's window
+// grown by 2 pixels
 // per side once, computes the first sweep on the block grown by 1 (its ring is the neighbouring
 // blocks' first sweep, computed again here, bit for bit) and the second on the block, and stores
 // only that: two sweeps cost one pass of loads and stores, which on lavapipe are the sweep's cost
@@ -18,7 +20,7 @@
 #include "propagate_common.glsl"
 #include "propagate_shared.h"
 
-layout(local_size_x = 8, local_size_y = 8) in;
+layout(local_size_x = kPropagateListThreads) in;
 layout(binding = 0, r32f) uniform writeonly imageBuffer destination;
 layout(binding = 1) uniform textureBuffer inverseWeight;
 layout(binding = 2) uniform textureBuffer rhs;
@@ -26,6 +28,7 @@ layout(std430, binding = 3) buffer Stats {
   uint stats[];
 };
 layout(binding = 4) uniform textureBuffer source;
+layout(binding = 5) uniform utextureBuffer blocks;
 
 const uint kCols = kPropagateSmoothCols, kRows = kPropagateSmoothRows;
 
@@ -36,10 +39,10 @@ void recordLargest(uint slot, float largest) {
 }
 
 void main() {
-  uvec2 id = gl_GlobalInvocationID.xy;
-  uint i0 = id.x * kCols, j0 = id.y * kRows;
-  if (i0 >= pc.level.x || j0 >= pc.level.y || stats[kPropagateDone] != 0u)
+  uint block = texelFetch(blocks, int(pc.coarse.y + gl_GlobalInvocationID.x)).x;
+  if (block == kPropagateNoBlock || stats[kPropagateDone] != 0u)
     return;
+  uint i0 = (block & 0xFFFFu) * kCols, j0 = (block >> 16) * kRows;
   const int w = int(pc.level.x), h = int(pc.level.y);
   const uint pw = pc.level.z;
   const bool withRhs = pc.select.z != 0u, twoSweeps = pc.coarse.x == 2u;
