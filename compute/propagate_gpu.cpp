@@ -146,7 +146,7 @@ PropagateGpuSolver::PropagateGpuSolver(Context& ctx) : ctx_(ctx) {
 #define GS_PROGRAM(member, name, Spv, bindings)                                                    \
   member = Program(ctx, desc(name, Spv, sizeof(Spv), bindings))
   GS_PROGRAM(import_, "propagate_import", kPropagateImportSpv, 3);
-  GS_PROGRAM(export_, "propagate_export", kPropagateExportSpv, 5);
+  GS_PROGRAM(export_, "propagate_export", kPropagateExportSpv, 6);
   GS_PROGRAM(smooth_, "propagate_smooth", kPropagateSmoothSpv, 6);
   GS_PROGRAM(restrict_, "propagate_restrict", kPropagateRestrictSpv, 8);
   GS_PROGRAM(prolong_, "propagate_prolong", kPropagateProlongSpv, 4);
@@ -259,7 +259,8 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
     std::copy(host[l].inverseWeight.begin(), host[l].inverseWeight.end(),
               inverseWeight.begin() + levels_[l].base);
   }
-  // Per level, the blocks that hold a Free pixel, padded to whole workgroups.
+  // Per level, the blocks that hold a Free pixel (or a Frozen one: only level 0 has those), padded
+  // to whole workgroups.
   std::vector<uint32_t> blocks;
   for (size_t l = 0; l < host.size(); ++l) {
     const HostLevel& h = host[l];
@@ -270,7 +271,7 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
         bool anyFree = false;
         for (int j = j0; j < std::min(j0 + b, h.h) && !anyFree; ++j)
           for (int i = i0; i < std::min(i0 + b, h.w) && !anyFree; ++i)
-            anyFree = h.cls[h.at(i, j)] == kFree;
+            anyFree = h.cls[h.at(i, j)] == kFree || h.cls[h.at(i, j)] == kFrozen;
         if (anyFree)
           blocks.push_back(uint32_t(i0 / b) | uint32_t(j0 / b) << 16);
       }
@@ -478,10 +479,11 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     push.coarse = glm::uvec4(total_, 0, 0, 0);
     // Each smoothing pass moves level 0 to the other copy (the correction is in place).
     const int flipsPerCycle = smoothingPasses(preSmooth_) + smoothingPasses(postSmooth_);
-    push.select =
-        glm::uvec4(uint32_t(copyAfterFirst_), uint32_t(flipsPerCycle & 1), 0, kPropagateNoSlot);
+    push.select = glm::uvec4(uint32_t(copyAfterFirst_), uint32_t(flipsPerCycle & 1),
+                             levels_[0].blockList, kPropagateNoSlot);
     push.params = glm::vec4(0.0f, offset, 0.0f, 0.0f);
-    batch.dispatch(export_, {{image}, {cls_}, {values_}, {inverseWeight_}, {stats_}}, push, fine);
+    batch.dispatch(export_, {{image}, {cls_}, {values_}, {inverseWeight_}, {stats_}, {blocks_}},
+                   push, listed(0));
     batch.barrier();
   }
   batch.endStage();
@@ -599,7 +601,8 @@ PropagateStats PropagateGpuSolver::solve(Image& values, const std::vector<uint8_
 
   Clock::time_point uploadStart = Clock::now();
   if (!image_ || image_.size() != 4 * grid.pixelCount())
-    image_ = ctx_.createBuffer(4 * grid.pixelCount(), MemoryKind::DeviceLocal, "propagate image");
+    image_ = ctx_.createTexelBuffer(4 * grid.pixelCount(), MemoryKind::DeviceLocal,
+                                    "propagate image", VK_FORMAT_R32_SFLOAT);
   ctx_.upload(image_, values.values.data(), image_.size());
   double uploadMs = msSince(uploadStart);
   std::vector<StageTime> stages;

@@ -48,7 +48,8 @@ public:
 
   // Buffer level. prepare() builds the hierarchy from the classes (one PixelClass byte per pixel
   // of `grid`; CPU work: connectivity, coarse classes, weights) and uploads it. record() adds the
-  // whole solve to `batch`, in place on `image` (width * height floats, PixelGrid layout): Fixed
+  // whole solve to `batch`, in place on `image` (width * height floats, PixelGrid layout, made by
+  // Context::createTexelBuffer as R32F: the import and export read and write it as texels): Fixed
   // pixels supply the boundary values, Free pixels are overwritten, others are left alone.
   // `offset` is subtracted from every value while solving and is what Free pixels cut off from
   // every Fixed one keep (pass the contour mean, as solve() does; float rounding then scales with

@@ -127,7 +127,7 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
   ensure(ctx_, counters_, 4 * kTensionCounterWords, "tension counters");
   ensure(ctx_, info_, 16, "tension window view info");
   ensure(ctx_, windowClasses_, 16, "tension window classes");
-  ensure(ctx_, windowDistance_, 16, "tension window distance");
+  ensureTexels(ctx_, windowDistance_, 16, "tension window distance");
   ensure(ctx_, unknownDistance_, 16, "tension unknown distance");
   {
     std::vector<uint32_t> words(view.mask.begin(), view.mask.end());
@@ -194,7 +194,7 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
     const size_t windowCount = window.pixelCount();
     stats.windowPixels = windowCount;
     ensure(ctx_, windowClasses_, 4 * windowCount, "tension window classes");
-    ensure(ctx_, windowDistance_, 4 * windowCount, "tension window distance");
+    ensureTexels(ctx_, windowDistance_, 4 * windowCount, "tension window distance");
     ensure(ctx_, unknownDistance_, 4 * windowCount, "tension unknown distance");
     TensionPush windowPush = push;
     windowPush.window =

@@ -148,7 +148,8 @@ TEST_CASE("propagate gpu: cut-off pixels keep the mean; odd smoothing counts; bu
   // (the value cut-off pixels keep) and the range.
   Problem device = p;
   gpu::Buffer image =
-      gpu->createBuffer(4 * device.image.values.size(), gpu::MemoryKind::DeviceLocal, "test image");
+      gpu->createTexelBuffer(4 * device.image.values.size(), gpu::MemoryKind::DeviceLocal,
+                             "test image", VK_FORMAT_R32_SFLOAT);
   gpu->upload(image, device.image.values.data(), image.size());
   solver.prepare(device.classes, device.image.grid);
   gpu::CommandBatch batch(*gpu, 2);

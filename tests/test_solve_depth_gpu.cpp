@@ -169,8 +169,8 @@ TEST_CASE("solve depth gpu: body view, propagation and depth chained on the devi
   gpu::SolveDepthGpuSolver depthSolver(*gpu);
   depthSolver.setField(field);
   propagateSolver.prepare(classes, grid);
-  gpu::Buffer distance =
-      gpu->createBuffer(4 * grid.pixelCount(), gpu::MemoryKind::DeviceLocal, "test distance");
+  gpu::Buffer distance = gpu->createTexelBuffer(4 * grid.pixelCount(), gpu::MemoryKind::DeviceLocal,
+                                                "test distance", VK_FORMAT_R32_SFLOAT);
   gpu->upload(distance, d.values.data(), distance.size());
   gpu::CommandBatch batch(*gpu, 4);
   viewSolver.record(batch, body, grid);

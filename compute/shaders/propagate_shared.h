@@ -9,8 +9,9 @@
 // inverseWeight and rhs (float), and values twice (ping-pong copies at 0 and `total`).
 // stats (uint): the words kPropagate* below, then one float-bits slot per recorded measurement.
 //
-// Blocks: smoothing, restriction and prolongation work on a level in blocks of kPropagateBlock^2
-// pixels, and only on the blocks that hold a Free pixel (the others cannot change), taken from a
+// Blocks: smoothing, restriction, prolongation and export work on a level in blocks of
+// kPropagateBlock^2 pixels, and only on the blocks that hold a Free pixel (the others cannot
+// change; level 0 lists the blocks with a Frozen pixel too, for the export), taken from a
 // per-level list (uint: block column | block row << 16, rows in order, padded to a whole
 // workgroup with kPropagateNoBlock). Skipping a block is exact because a pixel that is not Free
 // holds the same value in both copies: import and coarsen write both, and the set-up zeroes a
@@ -55,7 +56,8 @@ GS_PUSH_BLOCK(PropagatePush) {
                 // when the fine level has a right-hand side, w = offset of the fine level's block
                 // list; prolong: y = offset of the fine level's block list; import: y = the
                 // second copy's offset; coarsen: y = the coarse level's second copy's offset;
-                // export: x = level-0 copy after the first cycle, y = copy flip per cycle
+                // export: x = level-0 copy after the first cycle, y = copy flip per cycle,
+                // z = offset of level 0's block list
   vec4 params;  // x = damping, y = value offset (import, export), z = 1 to add (prolong),
                 // w = sweep cap (coarsest); check: x = threshold
 }
