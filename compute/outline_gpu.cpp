@@ -109,11 +109,12 @@ void ensure(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name) {
     buffer = ctx.createBuffer(bytes, MemoryKind::DeviceLocal, name);
 }
 
-// The same for a buffer that is also read and written as R32F texels.
-void ensureTexels(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name) {
+// The same for a buffer that is also read or written as texels.
+void ensureTexels(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name,
+                  VkFormat format = VK_FORMAT_R32_SFLOAT) {
   bytes = std::max<uint64_t>(bytes, 16);
   if (!buffer || buffer.size() < bytes)
-    buffer = ctx.createTexelBuffer(bytes, MemoryKind::DeviceLocal, name, VK_FORMAT_R32_SFLOAT);
+    buffer = ctx.createTexelBuffer(bytes, MemoryKind::DeviceLocal, name, format);
 }
 
 } // namespace
@@ -228,7 +229,7 @@ Panel OutlineGpuSolver::solvePanel(const ClosedOutline& outline, const InferredO
 
   start = Clock::now();
   const uint64_t bytes = 4 * uint64_t(std::max<size_t>(count, 1));
-  ensure(ctx_, classes_, bytes, "outline classes");
+  ensureTexels(ctx_, classes_, bytes, "outline classes", VK_FORMAT_R32_UINT);
   ensureTexels(ctx_, contour_, bytes, "outline distance"); // propagated in place: texels
   ensure(ctx_, rimDepth_, bytes, "outline rim depth");
   ensure(ctx_, free_, bytes, "outline free distance");

@@ -1,10 +1,10 @@
 // Tension (Turquin, Cani, Hughes, SBIM 2004, section 5, figure 7) on the GPU. engine/tension.cpp
 // is the reference and argues every rule; this file only orders the stages on the device. Command
 // batches: (1) the per-row erosion and bridges, after which the host reads the counters (no
-// bridge: nothing else to do; else their bounding box sizes the window); (2) the window's classes
-// and d, read back for the host-built multigrid hierarchy and the contour mean; (3) the window's
-// propagation (in the batches propagate_gpu.h run() sizes); (4) the re-solve of the pixels whose d
-// moved, the merge and the smoothing.
+// bridge: nothing else to do; else their bounding box sizes the window); (2) the bridged pixels'
+// d (over their box only), the window's classes and d, read back for the host-built multigrid
+// hierarchy and the contour mean; (3) the window's propagation (in the batches propagate_gpu.h
+// run() sizes); (4) the re-solve of the pixels whose d moved, the merge and the smoothing.
 #include "tension_gpu.h"
 
 #include <algorithm>
@@ -38,7 +38,8 @@ Program makeProgram(Context& ctx, uint32_t mode, const char* name, uint32_t oneS
   d.name = name;
   d.spirv = kTensionSpv;
   d.spirvBytes = sizeof(kTensionSpv);
-  d.bindings = {kTensionMaxSlabs, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+  d.bindings.assign(22, 1u);
+  d.bindings[0] = kTensionMaxSlabs;
   d.pushConstantBytes = sizeof(TensionPush);
   d.specialization = {mode, oneSlab};
   return Program(ctx, d);
@@ -68,11 +69,12 @@ uint32_t windowTopBits(const BodyView& view, int i0, int j0, int w, int h) {
   return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
 }
 
-// The same for a buffer that the smoothing also reads as R32F texels (tension.comp).
-void ensureTexels(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name) {
+// The same for a buffer that is also read as texels (tension.comp).
+void ensureTexels(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name,
+                  VkFormat format = VK_FORMAT_R32_SFLOAT) {
   bytes = std::max<uint64_t>(bytes, 16);
   if (!buffer || buffer.size() < bytes)
-    buffer = ctx.createTexelBuffer(bytes, MemoryKind::DeviceLocal, name, VK_FORMAT_R32_SFLOAT);
+    buffer = ctx.createTexelBuffer(bytes, MemoryKind::DeviceLocal, name, format);
 }
 
 } // namespace
@@ -117,7 +119,7 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
 
   auto start = Clock::now();
   const uint64_t bytes = 4 * uint64_t(std::max<size_t>(count, 1));
-  ensure(ctx_, mask_, bytes, "tension body mask");
+  ensureTexels(ctx_, mask_, bytes, "tension body mask", VK_FORMAT_R32_UINT);
   ensure(ctx_, bridged_, bytes, "tension bridged");
   ensure(ctx_, scratch_, bytes, "tension scratch");
   ensureTexels(ctx_, ping_, bytes, "tension smoothing ping");
@@ -156,7 +158,8 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
         slabViews,          {classes},  {mask_},          {distance},       {depth},
         {bridged_},         {scratch_}, {counters_},      {windowClasses_}, {windowDistance_},
         {unknownDistance_}, {solved},   {ping},           {pong},           {inverseWeight_},
-        {moveWeight_},      {ping},     {inverseWeight_}, {moveWeight_},    {pong}};
+        {moveWeight_},      {ping},     {inverseWeight_}, {moveWeight_},    {pong},
+        {classes},          {distance}};
   };
 
   // 1 and 2: erosion and bridges per row; the bridged pixels' d.
@@ -167,10 +170,6 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
     batch.beginStage("tension bridges");
     batch.dispatch(bridge_, bindings(unknownDistance_, ping_, pong_), push,
                    glm::uvec3(uint32_t(height), 1, 1));
-    batch.barrier();
-    batch.dispatch(oneSlab ? bridgedDistanceOneSlab_ : bridgedDistance_,
-                   bindings(unknownDistance_, ping_, pong_), push,
-                   glm::uvec3(uint32_t(width), uint32_t(height), 1));
     batch.barrier();
     batch.endStage();
     batch.submit();
@@ -203,14 +202,26 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
                                (wi1 < width - 1 ? 4u : 0u) | (wj1 < height - 1 ? 8u : 0u);
     const glm::uvec3 windowThreads(uint32_t(window.width), uint32_t(window.height), 1);
     {
-      CommandBatch batch(ctx_, 1);
+      CommandBatch batch(ctx_, 2);
+      // Step 3's first loop, over the bridged pixels' box only.
+      TensionPush bridgedPush = push;
+      bridgedPush.window = glm::uvec4(uint32_t(bi0), uint32_t(bj0), uint32_t(bi1 - bi0 + 1),
+                                      uint32_t(bj1 - bj0 + 1));
+      batch.beginStage("tension bridges");
+      batch.dispatch(oneSlab ? bridgedDistanceOneSlab_ : bridgedDistance_,
+                     bindings(unknownDistance_, ping_, pong_), bridgedPush,
+                     glm::uvec3(bridgedPush.window.z, bridgedPush.window.w, 1));
+      batch.barrier();
+      batch.endStage();
       batch.beginStage("tension window");
       batch.dispatch(window_, bindings(unknownDistance_, ping_, pong_), windowPush, windowThreads);
       batch.barrier();
       batch.endStage();
       batch.submit();
-      for (const StageTime& s : batch.stageTimes())
-        t.stages.push_back(s), stats.propagateMs += s.ms;
+      const std::vector<StageTime>& stages = batch.stageTimes();
+      t.stages.insert(t.stages.end(), stages.begin(), stages.end());
+      stats.bridgeMs += stages[0].ms;
+      stats.propagateMs += stages[1].ms;
     }
     start = Clock::now();
     std::vector<uint32_t> windowWords(windowCount);

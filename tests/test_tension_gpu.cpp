@@ -40,8 +40,10 @@ Result gpuTension(gpu::Context& ctx, gpu::TensionGpuSolver& tension,
                   gpu::SolveDepthGpuSolver& depthSolver, const BodyView& view, const Panel& panel,
                   const Image& depth, const TensionOptions& options) {
   const size_t count = panel.grid.pixelCount();
-  gpu::Buffer classes = ctx.createBuffer(4 * count, gpu::MemoryKind::DeviceLocal, "classes");
-  gpu::Buffer distance = ctx.createBuffer(4 * count, gpu::MemoryKind::DeviceLocal, "d");
+  gpu::Buffer classes =
+      ctx.createTexelBuffer(4 * count, gpu::MemoryKind::DeviceLocal, "classes", VK_FORMAT_R32_UINT);
+  gpu::Buffer distance =
+      ctx.createTexelBuffer(4 * count, gpu::MemoryKind::DeviceLocal, "d", VK_FORMAT_R32_SFLOAT);
   gpu::Buffer z = ctx.createBuffer(4 * count, gpu::MemoryKind::DeviceLocal, "z");
   std::vector<uint32_t> words(panel.classes.begin(), panel.classes.end());
   ctx.upload(classes, words.data(), 4 * count);

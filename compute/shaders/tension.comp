@@ -1,17 +1,19 @@
 // Tension (Turquin et al. 2004, figure 7) on the GPU, the rules of engine/tension.cpp stage by
 // stage: erosion and Bezier bridges per row, the window set-up around the bridges and the merge of
 // its re-propagated d and re-solved z, and the distance-weighted z smoothing with its undo test.
-// Bindings: 0 = field slabs[], 1 = classes, 2 = body mask, 3 = d, 4 = z, 5 = bridged, 6 = scratch
-// (uint per panel pixel), 7 = counters, 8 = window classes, 9 = window d, 10 = window unknown d,
-// 11 = re-solved window z, 12 = ping, 13 = pong, 14 = inverse weight, 15 = move weight; 16, 17
+// Bindings: 0 = field slabs[], 1 = classes, 2 = body mask (texels), 3 = d, 4 = z, 5 = bridged,
+// 6 = scratch (uint per panel pixel), 7 = counters, 8 = window classes, 9 = window d, 10 = window
+// unknown d, 11 = re-solved window z, 12 = ping, 13 = pong, 14 = inverse weight, 15 = move
+// weight; 16, 17
 // and 18 = ping, inverse weight and move weight again as R32F texel buffers, which the smoothing
 // sweep reads (lavapipe gathers a texel fetch, loads a storage buffer lane by lane), 19 = pong as
-// an R32F storage texel buffer, which it writes (an image store is one scatter).
+// an R32F storage texel buffer, which it writes (an image store is one scatter); 2 = body mask,
+// 20 = classes and 21 = d as texel buffers (R32UI, R32UI, R32F), which the per-row pass reads.
 // Dispatch (specialization constant 0 = mode, tension_shared.h): kTensionBridge one thread per
-// row; kTensionBridgedDistance (width, height); window modes (window width, height); kTensionUndo
-// (box width, height), kTensionSmooth (box width, height) / kTensionSmoothBlock rounded up,
-// kTensionSetup (box width + 2, height + 2) for the ring around the box, kTensionRowNear (box
-// width, bridged rows).
+// row; kTensionBridgedDistance (bridged pixels' box width, height); window modes (window width,
+// height); kTensionUndo (box width, height), kTensionSmooth (box width, height) /
+// kTensionSmoothBlock rounded up, kTensionSetup (box width + 2, height + 2) for the ring around
+// the box, kTensionRowNear (box width, bridged rows).
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
@@ -31,9 +33,7 @@ field[kTensionMaxSlabs];
 layout(std430, binding = 1) readonly buffer Classes {
   uint cls[];
 };
-layout(std430, binding = 2) readonly buffer Mask {
-  uint mask[];
-};
+layout(binding = 2) uniform utextureBuffer maskTexels;
 layout(std430, binding = 3) buffer Distance {
   float dist[];
 };
@@ -77,6 +77,8 @@ layout(binding = 16) uniform textureBuffer pingTexels;
 layout(binding = 17) uniform textureBuffer inverseWeightTexels;
 layout(binding = 18) uniform textureBuffer moveWeightTexels;
 layout(binding = 19, r32f) uniform writeonly imageBuffer pongTexels;
+layout(binding = 20) uniform utextureBuffer clsTexels;
+layout(binding = 21) uniform textureBuffer distTexels;
 
 const uint kOutside = 0u, kFixed = 1u, kFree = 2u;
 
@@ -126,74 +128,80 @@ vec2 centre(int i, int j) {
 }
 
 // Steps 1 and 2 of engine/tension.cpp for row j, sequentially as there (a bridge reads the
-// slope at its left end from z already bridged in this row).
+// slope at its left end from z already bridged in this row). Written as flat loops over the row
+// (a pixel per iteration, the run bounds carried along) rather than loops over runs: the lanes
+// are rows, whose runs differ, and nested loops that diverge run one lane's work at a time.
 void bridgeRow(int j) {
   const int width = int(pc.image.x);
   const uint row = uint(j) * pc.image.x;
   const float pixel = pc.grid.z, erosion = pc.grid.w;
-  for (int i = 0; i < width;) {
-    if (mask[row + uint(i)] == 0u) {
-      scratch[row + uint(i)] = 0u;
-      ++i;
-      continue;
-    }
-    int s = i;
-    while (i < width && mask[row + uint(i)] != 0u)
-      ++i;
-    int e = i - 1;
-    for (int k = s; k <= e; ++k) {
-      float reach = (float(min(k - s, e - k)) + 0.5) * pixel;
-      float d = dist[row + uint(k)];
-      if (!(cls[row + uint(k)] != kOutside && finite(d)))
-        d = 0.0;
-      scratch[row + uint(k)] = reach > erosion * d ? 1u : 0u;
-    }
+  // Erosion: a body-mask pixel is kept where its distance to the ends of its run of mask pixels,
+  // min(k - s, e - k) + 0.5 pixels, exceeds erosion * d. Left to right: k - s into scratch.
+  int s = 0;
+  for (int k = 0; k < width; ++k) {
+    if (texelFetch(maskTexels, int(row + uint(k))).x == 0u)
+      s = k + 1;
+    scratch[row + uint(k)] = uint(k - s); // past the run's end (s = k + 1): never read
   }
+  // Right to left: the decision.
+  int e = width - 1;
+  for (int k = width - 1; k >= 0; --k) {
+    uint kept = 0u;
+    if (texelFetch(maskTexels, int(row + uint(k))).x == 0u) {
+      e = k - 1;
+    } else {
+      float reach = (float(min(int(scratch[row + uint(k)]), e - k)) + 0.5) * pixel;
+      float d = texelFetch(distTexels, int(row + uint(k))).x;
+      if (!(texelFetch(clsTexels, int(row + uint(k))).x != kOutside && finite(d)))
+        d = 0.0;
+      kept = reach > erosion * d ? 1u : 0u;
+    }
+    scratch[row + uint(k)] = kept;
+  }
+  // Bridges: in each run [s, e] of pixels inside the outline, between consecutive kept pixels a
+  // and b at least two apart.
   uint bridges = 0u, pixels = 0u;
   int lo = width, hi = -1;
-  for (int i = 0; i < width;) {
-    if (cls[row + uint(i)] == kOutside) {
-      ++i;
+  s = 0;
+  int last = -1;
+  for (int b = 0; b < width; ++b) {
+    if (texelFetch(clsTexels, int(row + uint(b))).x == kOutside) {
+      s = b + 1;
+      last = -1;
       continue;
     }
-    int s = i;
-    while (i < width && cls[row + uint(i)] != kOutside)
-      ++i;
-    int e = i - 1;
-    int last = -1;
-    for (int k = s; k <= e; ++k) {
-      if (scratch[row + uint(k)] == 0u)
-        continue;
-      if (last >= 0 && k - last >= 2) {
-        const int a = last, b = k;
-        const float za = depth[row + uint(a)], zb = depth[row + uint(b)];
-        const float len = float(b - a) * pixel;
-        const float chord = (zb - za) / len;
-        float sa = a > s ? (za - depth[row + uint(a - 1)]) / pixel : chord;
-        float sb = b < e ? (depth[row + uint(b + 1)] - zb) / pixel : chord;
-        if (!finite(sa))
-          sa = chord;
-        if (!finite(sb))
-          sb = chord;
-        const vec2 excess = tensionBridgeExcess(sa, sb, chord);
-        ++bridges;
-        for (int m = a + 1; m < b; ++m) {
-          uint idx = row + uint(m);
-          if (cls[idx] != kFree)
-            continue;
-          float t = float(m - a) / float(b - a);
-          float z = tensionBridgeZ(za, chord, len, excess, t);
-          float before = depth[idx];
-          z = finite(before) ? (z < before ? before : z) : z;
-          depth[idx] = z;
-          bridged[idx] = 1u;
-          ++pixels;
-          lo = min(lo, m);
-          hi = max(hi, m);
-        }
+    if (scratch[row + uint(b)] == 0u)
+      continue;
+    if (last >= 0 && b - last >= 2) {
+      const int a = last;
+      const bool bInside = b + 1 < width && texelFetch(clsTexels, int(row + uint(b + 1))).x != kOutside; // b < e
+      const float za = depth[row + uint(a)], zb = depth[row + uint(b)];
+      const float len = float(b - a) * pixel;
+      const float chord = (zb - za) / len;
+      float sa = a > s ? (za - depth[row + uint(a - 1)]) / pixel : chord;
+      float sb = bInside ? (depth[row + uint(b + 1)] - zb) / pixel : chord;
+      if (!finite(sa))
+        sa = chord;
+      if (!finite(sb))
+        sb = chord;
+      const vec2 excess = tensionBridgeExcess(sa, sb, chord);
+      ++bridges;
+      for (int m = a + 1; m < b; ++m) {
+        uint idx = row + uint(m);
+        if (texelFetch(clsTexels, int(idx)).x != kFree)
+          continue;
+        float t = float(m - a) / float(b - a);
+        float z = tensionBridgeZ(za, chord, len, excess, t);
+        float before = depth[idx];
+        z = finite(before) ? (z < before ? before : z) : z;
+        depth[idx] = z;
+        bridged[idx] = 1u;
+        ++pixels;
+        lo = min(lo, m);
+        hi = max(hi, m);
       }
-      last = k;
     }
+    last = b;
   }
   if (bridges > 0u)
     atomicAdd(counters[0], bridges);
@@ -217,12 +225,13 @@ void main() {
   const uvec2 id = gl_GlobalInvocationID.xy;
   const uint width = pc.image.x;
   if (kMode == kTensionBridgedDistance) {
-    // Step 3's first loop: a bridged pixel's d from its new z.
-    if (id.x >= width || id.y >= pc.image.y)
+    // Step 3's first loop: a bridged pixel's d from its new z (in the bridged pixels' box).
+    if (id.x >= pc.window.z || id.y >= pc.window.w)
       return;
-    const uint idx = id.x + width * id.y;
+    const uvec2 q = id + pc.window.xy;
+    const uint idx = q.x + width * q.y;
     if (bridged[idx] != 0u)
-      dist[idx] = max(0.0, sampleField(vec3(centre(int(id.x), int(id.y)), depth[idx])));
+      dist[idx] = max(0.0, sampleField(vec3(centre(int(q.x), int(q.y)), depth[idx])));
     return;
   }
   if (kMode == kTensionWindow || kMode == kTensionUnknown || kMode == kTensionMerge) {

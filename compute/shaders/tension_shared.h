@@ -37,6 +37,8 @@ GS_PUSH_BLOCK(TensionPush) {
   uvec4 image;           // x = width, y = height (panel pixels), z = smoothing reach,
                          // w = sweeps of a kTensionSmooth pass (1 or 2)
   uvec4 window;          // xy = first pixel, zw = size (window modes) or the smoothed box
+                         // (kTensionSmooth, kTensionSetup, kTensionUndo, kTensionRowNear) or the
+                         // bridged pixels' box (kTensionBridgedDistance)
   vec4 params;           // x = re-solve threshold (metres), y = 1 / smoothingDistance, zw = 0
   uvec4 bridgedRows;     // x = first, y = last row holding bridged pixels, z = window edge
                          // flags (1 left, 2 bottom, 4 right, 8 top: edges that are not the
