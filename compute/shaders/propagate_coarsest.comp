@@ -7,7 +7,7 @@
 #include "propagate_shared.h"
 #include "propagate_common.glsl"
 
-layout(local_size_x = 256) in;
+layout(local_size_x = kPropagateCoarsestThreads) in;
 layout(std430, binding = 0) coherent buffer Values { float values[]; };
 layout(std430, binding = 1) readonly buffer InverseWeight { float inverseWeight[]; };
 layout(std430, binding = 2) readonly buffer Rhs { float rhs[]; };

@@ -33,7 +33,10 @@ GS_CONST(uint, kPropagateStalled, 5u);        // cycles in a row without a 10% g
 GS_CONST(uint, kPropagateLastChange, 6u);     // float bits: change of the last checked cycle
 GS_CONST(uint, kPropagateConverged, 7u);      // 1 when the last change fell under the threshold
 GS_CONST(uint, kPropagateFirstSlot, 8u);
-GS_CONST(uint, kPropagateCoarsestThreads, 256u); // local size of propagate_coarsest.comp
+// Local size of propagate_coarsest.comp. Coarsest levels are a few dozen pixels; lavapipe runs a
+// workgroup's lanes 8 at a time between barriers, idle ones too: on the skirt at 1 mm its 36
+// solves took 7.6 ms with 256 threads, 3.5-5.7 with 32 or 64.
+GS_CONST(uint, kPropagateCoarsestThreads, 64u);
 GS_CONST(uint, kPropagateBlock, 8u);             // pixels per side of a listed block
 GS_CONST(uint, kPropagateListThreads, 64u);      // local size of the passes over block lists
 GS_CONST(uint, kPropagateNoBlock, 0xFFFFFFFFu);  // a list's padding
