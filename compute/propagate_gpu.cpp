@@ -23,6 +23,10 @@
 // its tension 58%, and the propagation takes 30% less time on lavapipe, with the same result bit
 // for bit.
 //
+// The levels of at most kPropagateTailPixels pixels below level 0 take each V-cycle in one
+// dispatch (propagate_tail.comp): the same arithmetic in one workgroup, with barriers between
+// its steps, instead of four dispatches per level.
+//
 // The coarsest level (at most 4x4 unless the hierarchy ended early) is swept to its fixed point
 // inside one workgroup, with barriers between sweeps: one dispatch instead of up to 400.
 //
@@ -57,6 +61,7 @@
 #include "propagate_prolong.spv.h"
 #include "propagate_restrict.spv.h"
 #include "propagate_smooth.spv.h"
+#include "propagate_tail.spv.h"
 
 namespace gs::gpu {
 
@@ -153,6 +158,7 @@ PropagateGpuSolver::PropagateGpuSolver(Context& ctx) : ctx_(ctx) {
   GS_PROGRAM(coarsen_, "propagate_coarsen", kPropagateCoarsenSpv, 2);
   GS_PROGRAM(coarsest_, "propagate_coarsest", kPropagateCoarsestSpv, 4);
   GS_PROGRAM(check_, "propagate_check", kPropagateCheckSpv, 1);
+  GS_PROGRAM(tail_, "propagate_tail", kPropagateTailSpv, 6);
 #undef GS_PROGRAM
 }
 
@@ -291,6 +297,20 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
                                 VK_FORMAT_R32_SFLOAT);
   values_ = ctx_.createTexelBuffer(8 * uint64_t(total_), MemoryKind::DeviceLocal,
                                    "propagate values", VK_FORMAT_R32_SFLOAT);
+  // The first level below level 0 small enough for one workgroup's V-cycle, if any lies above
+  // the coarsest.
+  tailLevel_ = 0;
+  std::vector<glm::uvec4> table;
+  for (size_t l = 0; l < levels_.size(); ++l) {
+    const Level& v = levels_[l];
+    table.emplace_back(uint32_t(v.w), uint32_t(v.h), uint32_t(v.pw), v.base);
+    if (l >= 1 && tailLevel_ == 0 && size_t(v.w) * size_t(v.h) <= kPropagateTailPixels &&
+        l + 2 <= levels_.size())
+      tailLevel_ = int(l);
+  }
+  levelTable_ =
+      ctx_.createBuffer(16 * uint64_t(table.size()), MemoryKind::DeviceLocal, "propagate levels");
+  ctx_.upload(levelTable_, table.data(), levelTable_.size());
   blocks_ = ctx_.createTexelBuffer(4 * uint64_t(blocks.size()), MemoryKind::DeviceLocal,
                                    "propagate blocks", VK_FORMAT_R32_UINT);
   ctx_.upload(blocks_, blocks.data(), blocks_.size());
@@ -392,9 +412,29 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     batch.barrier();
   };
   // One V-cycle on level l; `cycle` >= 0 gives level 0's measurements their slots.
+  // A V-cycle on level tailLevel_ or coarser, in one dispatch (propagate_tail.comp): it leaves
+  // each level's values in the copy the passes below would (every sweep flips a level's copy).
+  auto tail = [&](int l) {
+    uint32_t mask = 0;
+    for (int k = l; k < L; ++k)
+      mask |= uint32_t(cur[size_t(k)]) << k;
+    PropagatePush push{};
+    push.level = glm::uvec4(uint32_t(l), uint32_t(L), mask, 0);
+    push.coarse = glm::uvec4(uint32_t(preSmooth_), uint32_t(postSmooth_), total_, 0);
+    push.params = glm::vec4(damping_, float(coarsestSweeps_), 0.0f, 0.0f);
+    batch.dispatch(tail_, {{values_}, {cls_}, {inverseWeight_}, {rhs_}, {stats_}, {levelTable_}},
+                   push, glm::uvec3(kPropagateTailThreads, 1, 1));
+    batch.barrier();
+    for (int k = l; k + 1 < L; ++k)
+      cur[size_t(k)] ^= (preSmooth_ + postSmooth_) & 1;
+  };
   auto vCycle = [&](auto& self, int l, int cycle) -> void {
     if (l + 1 == L) {
       coarsest(l);
+      return;
+    }
+    if (tailLevel_ > 0 && l >= tailLevel_) {
+      tail(l);
       return;
     }
     const uint32_t first =

@@ -86,13 +86,15 @@ private:
                     int firstCycle, int lastCycle);
 
   Context& ctx_;
-  Program import_, export_, smooth_, restrict_, prolong_, coarsen_, coarsest_, check_;
+  Program import_, export_, smooth_, restrict_, prolong_, coarsen_, coarsest_, check_, tail_;
   std::vector<uint8_t> classes_; // of the current hierarchy
   PixelGrid grid_;
   std::vector<Level> levels_;
   uint32_t total_ = 0; // padded pixels over all levels
   size_t freePixels_ = 0, unconnected_ = 0;
   Buffer cls_, inverseWeight_, rhs_, values_, stats_, image_, blocks_;
+  Buffer levelTable_; // (w, h, pw, base) per level, for propagate_tail.comp
+  int tailLevel_ = 0; // V-cycles from this level on run in one dispatch; 0: none does
   // Of the last record(): its schedule, to turn the GPU counters into PropagateStats.
   int recordedCycles_ = 0, slotsPerCycle_ = 0, preSmooth_ = 0, postSmooth_ = 0;
   bool singleLevel_ = false, nothingToSolve_ = false;

@@ -37,6 +37,14 @@ GS_CONST(uint, kPropagateFirstSlot, 8u);
 // workgroup's lanes 8 at a time between barriers, idle ones too: on the skirt at 1 mm its 36
 // solves took 7.6 ms with 256 threads, 3.5-5.7 with 32 or 64.
 GS_CONST(uint, kPropagateCoarsestThreads, 64u);
+// V-cycles run their levels of at most kPropagateTailPixels pixels (below level 0) in one
+// dispatch of propagate_tail.comp, a workgroup of kPropagateTailThreads. On lavapipe that is a
+// small gain at this size (the skirt at 1 mm: propagation 2-3% faster, five pairs) and a loss at
+// 2048 (levels of 1.6k pixels cost more in one workgroup than in passes of 8x8 blocks); on a
+// real GPU each pass it saves is a dispatch and a barrier, which cost more than these levels'
+// work.
+GS_CONST(uint, kPropagateTailPixels, 1024u);
+GS_CONST(uint, kPropagateTailThreads, 64u);
 GS_CONST(uint, kPropagateBlock, 8u);             // pixels per side of a listed block
 GS_CONST(uint, kPropagateListThreads, 64u);      // local size of the passes over block lists
 GS_CONST(uint, kPropagateNoBlock, 0xFFFFFFFFu);  // a list's padding
@@ -61,6 +69,8 @@ GS_PUSH_BLOCK(PropagatePush) {
                 // second copy's offset; coarsen: y = the coarse level's second copy's offset;
                 // export: x = level-0 copy after the first cycle, y = copy flip per cycle,
                 // z = offset of level 0's block list
+                // tail: level = (first level, level count, bit l = copy of level l, 0),
+                // coarse = (pre-smoothing sweeps, post-smoothing sweeps, values per copy, 0)
   vec4 params;  // x = damping, y = value offset (import, export), z = 1 to add (prolong),
                 // w = sweep cap (coarsest); check: x = threshold
 }
