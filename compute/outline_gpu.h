@@ -77,8 +77,15 @@ public:
   // buildOutlineGarmentGpu's intermediates, kept between regenerations (as
   // OutlineSolver::garmentScratch()).
   OutlineGarmentScratch& garmentScratch() { return garmentScratch_; }
-  // As OutlineSolver::forgetPropagation.
-  void forgetPropagation() { lastClasses_.clear(); }
+  // As OutlineSolver::forgetPropagation, and the next solves build their multigrid hierarchies
+  // (the panel's and the tension windows') afresh, as after a stroke that changes the outline
+  // (the CPU path builds them on every solve).
+  void forgetPropagation() {
+    lastClasses_.clear();
+    propagateSolver_.forgetHierarchy();
+    tension_.forgetHierarchy();
+    mirroredTension_.forgetHierarchy();
+  }
   // The body's front view over the whole body at pixel size `pixel`, rendered on the GPU on first
   // use (the grid is OutlineSolver::bodyView's).
   const BodyView& bodyView(float pixel);

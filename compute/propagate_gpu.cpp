@@ -130,6 +130,12 @@ int smoothingPasses(int sweeps) {
   return (sweeps + 1) / 2;
 }
 
+// `buffer` made a texel buffer of at least `bytes`, reallocated only when it must grow.
+void growTexels(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name, VkFormat format) {
+  if (!buffer || buffer.size() < bytes)
+    buffer = ctx.createTexelBuffer(bytes, MemoryKind::DeviceLocal, name, format);
+}
+
 void checkClasses(const std::vector<uint8_t>& classes, const PixelGrid& grid) {
   if (grid.width < 0 || grid.height < 0)
     throw InputError("propagate: image size " + std::to_string(grid.width) + "x" +
@@ -289,14 +295,14 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
     blocks.push_back(kPropagateNoBlock);
   // The smoothing, restriction and prolongation read these (and write the values and rhs) as
   // texels: propagate_smooth.comp says why.
-  cls_ = ctx_.createTexelBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate classes",
-                                VK_FORMAT_R32_UINT);
-  inverseWeight_ = ctx_.createTexelBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal,
-                                          "propagate weights", VK_FORMAT_R32_SFLOAT);
-  rhs_ = ctx_.createTexelBuffer(4 * uint64_t(total_), MemoryKind::DeviceLocal, "propagate rhs",
-                                VK_FORMAT_R32_SFLOAT);
-  values_ = ctx_.createTexelBuffer(8 * uint64_t(total_), MemoryKind::DeviceLocal,
-                                   "propagate values", VK_FORMAT_R32_SFLOAT);
+  // Kept from outline to outline, grown only: on lavapipe device memory is host memory, and fresh
+  // pages fault in while the passes first touch them (the skirt at 1 mm regenerated about 60 ms
+  // slower when every outline got new buffers).
+  const uint64_t pixelBytes = 4 * uint64_t(total_);
+  growTexels(ctx_, cls_, pixelBytes, "propagate classes", VK_FORMAT_R32_UINT);
+  growTexels(ctx_, inverseWeight_, pixelBytes, "propagate weights", VK_FORMAT_R32_SFLOAT);
+  growTexels(ctx_, rhs_, pixelBytes, "propagate rhs", VK_FORMAT_R32_SFLOAT);
+  growTexels(ctx_, values_, 2 * pixelBytes, "propagate values", VK_FORMAT_R32_SFLOAT);
   // The first level below level 0 small enough for one workgroup's V-cycle, if any lies above
   // the coarsest.
   tailLevel_ = 0;
@@ -308,14 +314,14 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
         l + 2 <= levels_.size())
       tailLevel_ = int(l);
   }
-  levelTable_ =
-      ctx_.createBuffer(16 * uint64_t(table.size()), MemoryKind::DeviceLocal, "propagate levels");
-  ctx_.upload(levelTable_, table.data(), levelTable_.size());
-  blocks_ = ctx_.createTexelBuffer(4 * uint64_t(blocks.size()), MemoryKind::DeviceLocal,
-                                   "propagate blocks", VK_FORMAT_R32_UINT);
-  ctx_.upload(blocks_, blocks.data(), blocks_.size());
-  ctx_.upload(cls_, cls.data(), cls_.size());
-  ctx_.upload(inverseWeight_, inverseWeight.data(), inverseWeight_.size());
+  if (!levelTable_ || levelTable_.size() < 16 * uint64_t(table.size()))
+    levelTable_ =
+        ctx_.createBuffer(16 * uint64_t(table.size()), MemoryKind::DeviceLocal, "propagate levels");
+  ctx_.upload(levelTable_, table.data(), 16 * uint64_t(table.size()));
+  growTexels(ctx_, blocks_, 4 * uint64_t(blocks.size()), "propagate blocks", VK_FORMAT_R32_UINT);
+  ctx_.upload(blocks_, blocks.data(), 4 * uint64_t(blocks.size()));
+  ctx_.upload(cls_, cls.data(), pixelBytes);
+  ctx_.upload(inverseWeight_, inverseWeight.data(), pixelBytes);
   classes_ = classes;
   grid_ = grid;
 }
@@ -470,8 +476,8 @@ void PropagateGpuSolver::recordPasses(CommandBatch& batch, const Buffer& image, 
     batch.barrier();
   }
   if (setup) {
-    batch.fill(values_, 0u);
-    batch.fill(rhs_, 0u);
+    batch.fill(values_, 0u, 0, 8 * uint64_t(total_));
+    batch.fill(rhs_, 0u, 0, 4 * uint64_t(total_));
     batch.fill(stats_, 0u);
     batch.barrier();
     PropagatePush push{};

@@ -36,7 +36,7 @@ struct PropagateGpuTimings {
 };
 
 // Holds the pipelines, the level hierarchy of the last classes (rebuilt only when the classes or
-// the size change) and its buffers. Not thread-safe; one per thread.
+// the size change) and its buffers (kept and grown only). Not thread-safe; one per thread.
 class PropagateGpuSolver {
 public:
   explicit PropagateGpuSolver(Context& ctx);
@@ -67,6 +67,9 @@ public:
   void run(const Buffer& image, float offset, float scale, const PropagateGpuOptions& options,
            std::vector<StageTime>& stages);
   PropagateStats stats() const;
+  // The next prepare() builds the hierarchy even for the same classes (as a new outline would);
+  // the buffers are kept.
+  void forgetHierarchy() { classes_.clear(); }
 
 private:
   struct Level {

@@ -96,7 +96,9 @@ void SolveDepthGpuSolver::record(CommandBatch& batch, const Buffer& distance, co
   if (slabs_.empty())
     throw InputError("solve depth: record() before setField()");
   const uint64_t pixels = std::max<uint64_t>(grid.pixelCount(), 1);
-  if (!depth_ || depth_.size() != 4 * pixels)
+  // Grown only: a panel and its tension window alternate sizes, and on lavapipe a fresh buffer's
+  // pages fault in while the pass first writes them.
+  if (!depth_ || depth_.size() < 4 * pixels)
     depth_ = ctx_.createBuffer(4 * pixels, MemoryKind::DeviceLocal, "solve depth z");
   const GridSpec& spec = fieldGrid_;
   SolveDepthPush push{};
@@ -166,7 +168,7 @@ Image SolveDepthGpuSolver::solve(const BodyView& view, const Image& distance,
     info_ = ctx_.createBuffer(16, MemoryKind::DeviceLocal, "solve depth view info");
   ctx_.upload(info_, info, sizeof(info));
   const uint64_t pixels = std::max<uint64_t>(grid.pixelCount(), 1);
-  if (!distance_ || distance_.size() != 4 * pixels)
+  if (!distance_ || distance_.size() < 4 * pixels)
     distance_ = ctx_.createBuffer(4 * pixels, MemoryKind::DeviceLocal, "solve depth distance");
   if (grid.pixelCount())
     ctx_.upload(distance_, distance.values.data(), 4 * grid.pixelCount());

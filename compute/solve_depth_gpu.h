@@ -49,7 +49,8 @@ public:
   // refuses, VulkanError when it needs more than 8 slabs). record() adds the solve to `batch`:
   // distance = width * height floats (PixelGrid layout, NaN = skip), viewInfo = the body view's
   // info buffer (BodyViewGpuBuffers::info: the top front depth bounds the rays; 16 bytes of zeros
-  // = no body). The depth image lands in depth(), counts (solved, closest) in counts().
+  // = no body). The depth image lands in depth() (its first width * height floats: the buffer
+  // is kept and only grows), counts (solved, closest) in counts().
   void setField(const ScalarField& field, uint64_t maxBindingBytes = 0);
   void record(CommandBatch& batch, const Buffer& distance, const PixelGrid& grid,
               const Buffer& viewInfo, const SolveDepthOptions& options = {});

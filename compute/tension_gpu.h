@@ -58,6 +58,9 @@ public:
                      const TensionOptions& options, std::vector<uint8_t>& bridged,
                      TensionGpuTimings* timings = nullptr);
 
+  // The next apply() builds its window's propagation hierarchy afresh (as a new outline would).
+  void forgetHierarchy() { windowSolver_.forgetHierarchy(); }
+
 private:
   Context& ctx_;
   Program bridge_, bridgedDistance_, window_, unknown_, merge_, rowNear_, setup_, smooth_, undo_;
