@@ -78,23 +78,9 @@ double msSince(Clock::time_point start) {
 
 constexpr uint8_t kOutside = 0, kFixed = 1, kFree = 2, kFrozen = 3;
 
-// One level's classes, padded by one Outside pixel per side.
-struct HostLevel {
-  int w = 0, h = 0, pw = 0;
-  std::vector<uint8_t> cls;
-  std::vector<float> inverseWeight;
-  size_t at(int i, int j) const { return size_t(i + 1) + size_t(pw) * size_t(j + 1); }
-  void allocate(int width, int height) {
-    w = width;
-    h = height;
-    pw = w + 2;
-    cls.assign(size_t(pw) * size_t(h + 2), kOutside);
-    inverseWeight.assign(cls.size(), 0.0f);
-  }
-};
-
 // As engine/propagate.cpp computeWeights: a Free pixel with no in-domain neighbour cannot be
 // averaged and is fixed at its current value (`frozen` marks it).
+template <typename HostLevel>
 void computeWeights(HostLevel& level, uint8_t frozen) {
   const size_t pw = size_t(level.pw);
   const uint8_t* c = level.cls.data();
@@ -153,6 +139,21 @@ void checkClasses(const std::vector<uint8_t>& classes, const PixelGrid& grid) {
 
 } // namespace
 
+// One level's classes, padded by one Outside pixel per side.
+struct PropagateGpuSolver::HostLevel {
+  int w = 0, h = 0, pw = 0;
+  std::vector<uint8_t> cls;
+  std::vector<float> inverseWeight;
+  size_t at(int i, int j) const { return size_t(i + 1) + size_t(pw) * size_t(j + 1); }
+  void allocate(int width, int height) {
+    w = width;
+    h = height;
+    pw = w + 2;
+    cls.assign(size_t(pw) * size_t(h + 2), kOutside);
+    inverseWeight.assign(cls.size(), 0.0f);
+  }
+};
+
 PropagateGpuSolver::PropagateGpuSolver(Context& ctx) : ctx_(ctx) {
 #define GS_PROGRAM(member, name, Spv, bindings)                                                    \
   member = Program(ctx, desc(name, Spv, sizeof(Spv), bindings))
@@ -168,6 +169,8 @@ PropagateGpuSolver::PropagateGpuSolver(Context& ctx) : ctx_(ctx) {
 #undef GS_PROGRAM
 }
 
+PropagateGpuSolver::~PropagateGpuSolver() = default;
+
 uint32_t PropagateGpuSolver::copyOffset(int level, int copy) const {
   return uint32_t(copy) * total_ + levels_[size_t(level)].base;
 }
@@ -180,10 +183,16 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
   if (grid.width > 65535 || grid.height > 65535)
     throw InputError("propagate: image " + std::to_string(grid.width) + "x" +
                      std::to_string(grid.height) + " has a side over the GPU limit of 65535");
-  std::vector<HostLevel> host(1);
+  if (!host_)
+    host_ = std::make_unique<HostScratch>();
+  std::vector<HostLevel>& host = host_->levels;
+  size_t levelCount = 1;
+  if (host.empty())
+    host.emplace_back();
   HostLevel& fine = host[0];
   fine.allocate(grid.width, grid.height);
-  std::vector<size_t> free;
+  std::vector<size_t>& free = host_->free;
+  free.clear();
   for (int j = 0; j < grid.height; ++j)
     for (int i = 0; i < grid.width; ++i) {
       uint8_t c = classes[grid.index(i, j)];
@@ -194,8 +203,10 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
   // Free pixels 8-connected through Free pixels to a Fixed one; the others are frozen at the mean.
   const long pw = long(fine.pw);
   const long offsets[8] = {-1, 1, -pw, pw, -pw - 1, -pw + 1, pw - 1, pw + 1};
-  std::vector<uint8_t> reached(fine.cls.size(), 0);
-  std::vector<size_t> stack;
+  std::vector<uint8_t>& reached = host_->reached;
+  reached.assign(fine.cls.size(), 0);
+  std::vector<size_t>& stack = host_->stack;
+  stack.clear();
   for (size_t p : free)
     for (long o : offsets)
       if (fine.cls[size_t(long(p) + o)] == kFixed) {
@@ -224,9 +235,11 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
   computeWeights(fine, kFrozen);
 
   // Coarse levels down to at most 4x4 pixels or until no Free pixel is left; fixed dominates.
-  while (std::max(host.back().w, host.back().h) > 4) {
-    const HostLevel& f = host.back();
-    HostLevel coarse;
+  while (std::max(host[levelCount - 1].w, host[levelCount - 1].h) > 4) {
+    if (host.size() == levelCount)
+      host.emplace_back();
+    const HostLevel& f = host[levelCount - 1];
+    HostLevel& coarse = host[levelCount];
     coarse.allocate((f.w + 1) / 2, (f.h + 1) / 2);
     bool anyFree = false;
     for (int J = 0; J < coarse.h; ++J)
@@ -248,13 +261,14 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
       anyFree = anyFree || c == kFree;
     if (!anyFree)
       break;
-    host.push_back(std::move(coarse));
+    ++levelCount;
   }
 
   levels_.clear();
   total_ = 0;
   const double finest = std::max(1.0, double(grid.width) * double(grid.height));
-  for (const HostLevel& h : host) {
+  for (size_t k = 0; k < levelCount; ++k) {
+    const HostLevel& h = host[k];
     Level l;
     l.w = h.w;
     l.h = h.h;
@@ -264,17 +278,20 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
     total_ += uint32_t(h.cls.size());
     levels_.push_back(l);
   }
-  std::vector<uint32_t> cls(total_);
-  std::vector<float> inverseWeight(total_);
-  for (size_t l = 0; l < host.size(); ++l) {
+  std::vector<uint32_t>& cls = host_->cls;
+  std::vector<float>& inverseWeight = host_->inverseWeight;
+  cls.resize(total_);
+  inverseWeight.resize(total_);
+  for (size_t l = 0; l < levelCount; ++l) {
     std::copy(host[l].cls.begin(), host[l].cls.end(), cls.begin() + levels_[l].base);
     std::copy(host[l].inverseWeight.begin(), host[l].inverseWeight.end(),
               inverseWeight.begin() + levels_[l].base);
   }
   // Per level, the blocks that hold a Free pixel (or a Frozen one: only level 0 has those), padded
   // to whole workgroups.
-  std::vector<uint32_t> blocks;
-  for (size_t l = 0; l < host.size(); ++l) {
+  std::vector<uint32_t>& blocks = host_->blocks;
+  blocks.clear();
+  for (size_t l = 0; l < levelCount; ++l) {
     const HostLevel& h = host[l];
     const int b = int(kPropagateBlock);
     levels_[l].blockList = uint32_t(blocks.size());

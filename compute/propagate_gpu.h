@@ -11,6 +11,7 @@
 // (gs_shared.h propagateResidual) instead of in double; the stop test runs on the GPU (passes
 // after it return at once), and the work cap is maxCycles as well as maxSweepEquivalents.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "propagate.h"
@@ -40,6 +41,7 @@ struct PropagateGpuTimings {
 class PropagateGpuSolver {
 public:
   explicit PropagateGpuSolver(Context& ctx);
+  ~PropagateGpuSolver();
 
   // propagate() on the GPU. Throws InputError where the CPU does.
   PropagateStats solve(Image& values, const std::vector<uint8_t>& classes,
@@ -91,6 +93,17 @@ private:
   Context& ctx_;
   Program import_, export_, smooth_, restrict_, prolong_, coarsen_, coarsest_, check_, tail_;
   std::vector<uint8_t> classes_; // of the current hierarchy
+  // prepare()'s host arrays, kept so that a new outline reuses their memory (fresh pages fault in
+  // at about 10 ms per MiB on a busy VM, and the 0.5 mm skirt's hierarchy is 40 MB of them).
+  struct HostLevel;
+  struct HostScratch {
+    std::vector<HostLevel> levels;
+    std::vector<size_t> free, stack;
+    std::vector<uint8_t> reached;
+    std::vector<uint32_t> cls, blocks;
+    std::vector<float> inverseWeight;
+  };
+  std::unique_ptr<HostScratch> host_;
   PixelGrid grid_;
   std::vector<Level> levels_;
   uint32_t total_ = 0; // padded pixels over all levels
