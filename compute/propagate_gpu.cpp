@@ -320,17 +320,9 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
   growTexels(ctx_, inverseWeight_, pixelBytes, "propagate weights", VK_FORMAT_R32_SFLOAT);
   growTexels(ctx_, rhs_, pixelBytes, "propagate rhs", VK_FORMAT_R32_SFLOAT);
   growTexels(ctx_, values_, 2 * pixelBytes, "propagate values", VK_FORMAT_R32_SFLOAT);
-  // The first level below level 0 small enough for one workgroup's V-cycle, if any lies above
-  // the coarsest.
-  tailLevel_ = 0;
   std::vector<glm::uvec4> table;
-  for (size_t l = 0; l < levels_.size(); ++l) {
-    const Level& v = levels_[l];
+  for (const Level& v : levels_)
     table.emplace_back(uint32_t(v.w), uint32_t(v.h), uint32_t(v.pw), v.base);
-    if (l >= 1 && tailLevel_ == 0 && size_t(v.w) * size_t(v.h) <= kPropagateTailPixels &&
-        l + 2 <= levels_.size())
-      tailLevel_ = int(l);
-  }
   if (!levelTable_ || levelTable_.size() < 16 * uint64_t(table.size()))
     levelTable_ =
         ctx_.createBuffer(16 * uint64_t(table.size()), MemoryKind::DeviceLocal, "propagate levels");
@@ -375,6 +367,13 @@ int PropagateGpuSolver::plan(float scale, const PropagateGpuOptions& options) {
   damping_ = solve.damping;
   coarsestSweeps_ = std::max(1, options.coarsestSweeps);
   nothingToSolve_ = nothingToSolve;
+  // The first level below level 0 small enough for one workgroup's V-cycle, if one lies above
+  // the coarsest.
+  tailLevel_ = 0;
+  for (int l = 1; l + 2 <= L && tailLevel_ == 0; ++l)
+    if (double(levels_[size_t(l)].w) * double(levels_[size_t(l)].h) <=
+        double(std::max(0, options.tailPixels)))
+      tailLevel_ = l;
   cur_.assign(size_t(L), 0);
   return cycles;
 }

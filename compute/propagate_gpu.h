@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "propagate.h"
+#include "shaders/propagate_shared.h"
 #include "vk_context.h"
 #include "vk_program.h"
 
@@ -27,6 +28,9 @@ struct PropagateGpuOptions {
   // maxSweepEquivalents.
   int maxCycles = 16;
   int coarsestSweeps = 400; // cap of the plain sweeps on the coarsest level (as the CPU)
+  // V-cycles take the levels below level 0 of at most this many pixels in one dispatch
+  // (propagate_tail.comp; the same result bit for bit); 0: every level in passes of its own.
+  int tailPixels = int(kPropagateTailPixels);
 };
 
 struct PropagateGpuTimings {
@@ -110,7 +114,7 @@ private:
   size_t freePixels_ = 0, unconnected_ = 0;
   Buffer cls_, inverseWeight_, rhs_, values_, stats_, image_, blocks_;
   Buffer levelTable_; // (w, h, pw, base) per level, for propagate_tail.comp
-  int tailLevel_ = 0; // V-cycles from this level on run in one dispatch; 0: none does
+  int tailLevel_ = 0; // V-cycles from this level on run in one dispatch; 0: none does (plan())
   // Of the last record(): its schedule, to turn the GPU counters into PropagateStats.
   int recordedCycles_ = 0, slotsPerCycle_ = 0, preSmooth_ = 0, postSmooth_ = 0;
   bool singleLevel_ = false, nothingToSolve_ = false;

@@ -1,8 +1,10 @@
 // GPU propagation against the CPU reference (engine/propagate.h) on the same problems: a disk and
 // a holed annulus with smooth boundary data, converged results within 1e-3 of the fixed values'
-// range, at most ~100 fine-sweep equivalents; cut-off pixels, the buffer-level entry point.
+// range, at most ~100 fine-sweep equivalents; the coarse levels' one-dispatch V-cycles against
+// the passes, bit for bit; cut-off pixels, the buffer-level entry point.
 // Validation on; no message allowed.
 #include <cmath>
+#include <cstring>
 #include <functional>
 
 #include <catch2/catch.hpp>
@@ -114,6 +116,43 @@ TEST_CASE("propagate gpu: disk and holed annulus match the CPU multigrid within 
     CHECK(gpuStats.fineSweeps == 4 * gpuStats.cycles);
     CHECK(gpuStats.freePixels == cpuStats.freePixels);
     CHECK(gpuStats.residual < 1e-4f * 0.06f);
+  }
+}
+
+TEST_CASE("propagate gpu: the coarse levels' one-dispatch V-cycles equal the passes bit for bit") {
+  test::GpuTestContext gpu;
+  if (!gpu)
+    return;
+  gpu::PropagateGpuSolver solver(*gpu);
+  const Field boundary = [](double x, double y) { return 0.03 + 0.01 * std::sin(2 * x + y); };
+  struct Case {
+    int w, h, pre, post;
+    Region region;
+  };
+  // Odd smoothing counts leave a level's values in the other copy: the tail must say which.
+  for (const Case& c : {Case{131, 117, 2, 2, disk}, Case{250, 253, 2, 2, holedAnnulus},
+                        Case{97, 140, 1, 3, holedAnnulus}, Case{120, 64, 3, 0, disk}}) {
+    CAPTURE(c.w, c.h, c.pre, c.post);
+    const Problem problem = makeProblem(c.w, c.h, c.region, boundary);
+    Problem passes = problem;
+    gpu::PropagateGpuOptions options;
+    options.solve.preSmooth = c.pre;
+    options.solve.postSmooth = c.post;
+    options.tailPixels = 0;
+    PropagateStats passStats = solver.solve(passes.image, passes.classes, options);
+    // From the default size, and from level 1 on (every level below the finest).
+    for (int tail : {gpu::PropagateGpuOptions().tailPixels, 1 << 30}) {
+      CAPTURE(tail);
+      Problem tailed = problem;
+      options.tailPixels = tail;
+      PropagateStats tailStats = solver.solve(tailed.image, tailed.classes, options);
+      CHECK(tailStats.cycles == passStats.cycles);
+      CHECK(tailStats.residual == passStats.residual);
+      size_t differ = 0;
+      for (size_t k = 0; k < problem.image.values.size(); ++k)
+        differ += std::memcmp(&tailed.image.values[k], &passes.image.values[k], 4) != 0;
+      CHECK(differ == 0);
+    }
   }
 }
 
