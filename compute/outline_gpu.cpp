@@ -228,7 +228,8 @@ Panel OutlineGpuSolver::solvePanel(const ClosedOutline& outline, const InferredO
   }
 
   start = Clock::now();
-  const uint64_t bytes = 4 * uint64_t(std::max<size_t>(count, 1));
+  // Whole groups of 4 floats: outline_select.comp reads and writes them as vec4.
+  const uint64_t bytes = 16 * ((uint64_t(std::max<size_t>(count, 1)) + 3) / 4);
   ensureTexels(ctx_, classes_, bytes, "outline classes", VK_FORMAT_R32_UINT);
   ensureTexels(ctx_, contour_, bytes, "outline distance"); // propagated in place: texels
   ensure(ctx_, rimDepth_, bytes, "outline rim depth");

@@ -98,8 +98,10 @@ void SolveDepthGpuSolver::record(CommandBatch& batch, const Buffer& distance, co
   const uint64_t pixels = std::max<uint64_t>(grid.pixelCount(), 1);
   // Grown only: a panel and its tension window alternate sizes, and on lavapipe a fresh buffer's
   // pages fault in while the pass first writes them.
-  if (!depth_ || depth_.size() < 4 * pixels)
-    depth_ = ctx_.createBuffer(4 * pixels, MemoryKind::DeviceLocal, "solve depth z");
+  // Whole groups of 4 floats (outline_select.comp reads them as vec4).
+  const uint64_t depthBytes = 16 * ((pixels + 3) / 4);
+  if (!depth_ || depth_.size() < depthBytes)
+    depth_ = ctx_.createBuffer(depthBytes, MemoryKind::DeviceLocal, "solve depth z");
   const GridSpec& spec = fieldGrid_;
   SolveDepthPush push{};
   push.fieldOriginVoxel = glm::vec4(spec.origin, spec.voxel);

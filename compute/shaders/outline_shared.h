@@ -9,7 +9,8 @@
 
 #include "shared_begin.h"
 
-GS_CONST(uint, kOutlineSelectPerThread, 4u); // pixels per invocation (lavapipe: few threads pay)
+GS_CONST(uint, kOutlineSelectPerThread, 8u); // pixels per invocation, a multiple of 4 (lavapipe:
+                                              // few threads pay)
 GS_CONST(uint, kOutlineSelectFree, 0u);      // out = Free ? a : NaN (the distances to solve)
 GS_CONST(uint, kOutlineSelectFixed, 1u);     // out = Fixed ? b : a (rim depths over solved ones)
 
