@@ -102,21 +102,6 @@ ProgramDesc selectDesc() {
   return d;
 }
 
-// A device-local buffer of at least `bytes`, reallocated only when it must grow.
-void ensure(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name) {
-  bytes = std::max<uint64_t>(bytes, 16);
-  if (!buffer || buffer.size() < bytes)
-    buffer = ctx.createBuffer(bytes, MemoryKind::DeviceLocal, name);
-}
-
-// The same for a buffer that is also read or written as texels.
-void ensureTexels(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name,
-                  VkFormat format = VK_FORMAT_R32_SFLOAT) {
-  bytes = std::max<uint64_t>(bytes, 16);
-  if (!buffer || buffer.size() < bytes)
-    buffer = ctx.createTexelBuffer(bytes, MemoryKind::DeviceLocal, name, format);
-}
-
 } // namespace
 
 OutlineGpuSolver::OutlineGpuSolver(Context& ctx, const TriangleMesh& body, ScalarField field,
@@ -230,12 +215,14 @@ Panel OutlineGpuSolver::solvePanel(const ClosedOutline& outline, const InferredO
   start = Clock::now();
   // Whole groups of 4 floats: outline_select.comp reads and writes them as vec4.
   const uint64_t bytes = 16 * ((uint64_t(std::max<size_t>(count, 1)) + 3) / 4);
-  ensureTexels(ctx_, classes_, bytes, "outline classes", VK_FORMAT_R32_UINT);
-  ensureTexels(ctx_, contour_, bytes, "outline distance"); // propagated in place: texels
-  ensure(ctx_, rimDepth_, bytes, "outline rim depth");
-  ensure(ctx_, free_, bytes, "outline free distance");
-  ensure(ctx_, depth_, bytes, "outline depth");
-  ensure(ctx_, info_, 16, "outline view info");
+  // The classes and d as texel buffers: tension's per-row pass reads both as texels
+  // (tension_gpu.h), and the propagation runs in place on d (propagate_gpu.h).
+  ensureTexelBuffer(ctx_, classes_, bytes, "outline classes", VK_FORMAT_R32_UINT);
+  ensureTexelBuffer(ctx_, contour_, bytes, "outline distance", VK_FORMAT_R32_SFLOAT);
+  ensureDeviceBuffer(ctx_, rimDepth_, bytes, "outline rim depth");
+  ensureDeviceBuffer(ctx_, free_, bytes, "outline free distance");
+  ensureDeviceBuffer(ctx_, depth_, bytes, "outline depth");
+  ensureDeviceBuffer(ctx_, info_, 16, "outline view info");
   {
     std::vector<uint32_t> words(pixels.classes.begin(), pixels.classes.end());
     ctx_.upload(classes_, words.data(), 4 * count);

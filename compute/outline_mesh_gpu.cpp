@@ -81,12 +81,6 @@ double segmentSquareDistance2(Vec2d a, Vec2d b, double x0, double y0) {
   return best;
 }
 
-void ensure(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name) {
-  bytes = std::max<uint64_t>(bytes, 16);
-  if (!buffer || buffer.size() < bytes)
-    buffer = ctx.createBuffer(bytes, MemoryKind::DeviceLocal, name);
-}
-
 } // namespace
 
 OutlineMeshGpu::OutlineMeshGpu(Context& ctx) : ctx_(ctx) {
@@ -218,24 +212,24 @@ PanelGridMesh OutlineMeshGpu::extract(const PixelGrid& grid, const Buffer& depth
 
   start = Clock::now();
   const uint64_t pixels = grid.pixelCount(), cells = uint64_t(cellsX) * uint64_t(cellsY);
-  ensure(ctx_, spanStart_, 4 * spanStart.size(), "outline mesh span starts");
-  ensure(ctx_, spans_, 4 * spans.size(), "outline mesh spans");
-  ensure(ctx_, blocked_, 4 * blocked.size(), "outline mesh blocked cells");
-  ensure(ctx_, keep_, 4 * cells, "outline mesh keep");
-  ensure(ctx_, next_, 4 * pixels, "outline mesh next");
-  ensure(ctx_, seen_, 4 * pixels, "outline mesh seen");
-  ensure(ctx_, reached_, 4 * cells, "outline mesh reached");
-  ensure(ctx_, stack_, 4 * cells, "outline mesh stack");
-  ensure(ctx_, rowFlags_, 4 * uint64_t(cellsY), "outline mesh row flags");
-  ensure(ctx_, info_, 4 * kOutlineMeshInfoWords, "outline mesh info");
-  ensure(ctx_, rowVertices_, 4 * (uint64_t(height) + 1), "outline mesh row vertices");
-  ensure(ctx_, rowCells_, 4 * (uint64_t(cellsY) + 1), "outline mesh row cells");
-  ensure(ctx_, vertexIndex_, 4 * pixels, "outline mesh vertex numbers");
-  ensure(ctx_, positions_, 12 * pixels, "outline mesh positions");
-  ensure(ctx_, uvs_, 8 * pixels, "outline mesh uvs");
-  ensure(ctx_, indices_, 24 * cells, "outline mesh indices");
-  ensure(ctx_, rowBoundary_, 4 * (uint64_t(height) + 1), "outline mesh row boundary");
-  ensure(ctx_, boundaryList_, 4 * pixels, "outline mesh boundary pixels");
+  ensureDeviceBuffer(ctx_, spanStart_, 4 * spanStart.size(), "outline mesh span starts");
+  ensureDeviceBuffer(ctx_, spans_, 4 * spans.size(), "outline mesh spans");
+  ensureDeviceBuffer(ctx_, blocked_, 4 * blocked.size(), "outline mesh blocked cells");
+  ensureDeviceBuffer(ctx_, keep_, 4 * cells, "outline mesh keep");
+  ensureDeviceBuffer(ctx_, next_, 4 * pixels, "outline mesh next");
+  ensureDeviceBuffer(ctx_, seen_, 4 * pixels, "outline mesh seen");
+  ensureDeviceBuffer(ctx_, reached_, 4 * cells, "outline mesh reached");
+  ensureDeviceBuffer(ctx_, stack_, 4 * cells, "outline mesh stack");
+  ensureDeviceBuffer(ctx_, rowFlags_, 4 * uint64_t(cellsY), "outline mesh row flags");
+  ensureDeviceBuffer(ctx_, info_, 4 * kOutlineMeshInfoWords, "outline mesh info");
+  ensureDeviceBuffer(ctx_, rowVertices_, 4 * (uint64_t(height) + 1), "outline mesh row vertices");
+  ensureDeviceBuffer(ctx_, rowCells_, 4 * (uint64_t(cellsY) + 1), "outline mesh row cells");
+  ensureDeviceBuffer(ctx_, vertexIndex_, 4 * pixels, "outline mesh vertex numbers");
+  ensureDeviceBuffer(ctx_, positions_, 12 * pixels, "outline mesh positions");
+  ensureDeviceBuffer(ctx_, uvs_, 8 * pixels, "outline mesh uvs");
+  ensureDeviceBuffer(ctx_, indices_, 24 * cells, "outline mesh indices");
+  ensureDeviceBuffer(ctx_, rowBoundary_, 4 * (uint64_t(height) + 1), "outline mesh row boundary");
+  ensureDeviceBuffer(ctx_, boundaryList_, 4 * pixels, "outline mesh boundary pixels");
   ctx_.upload(spanStart_, spanStart.data(), 4 * spanStart.size());
   if (!spans.empty())
     ctx_.upload(spans_, spans.data(), 4 * spans.size());

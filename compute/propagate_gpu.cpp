@@ -116,12 +116,6 @@ int smoothingPasses(int sweeps) {
   return (sweeps + 1) / 2;
 }
 
-// `buffer` made a texel buffer of at least `bytes`, reallocated only when it must grow.
-void growTexels(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name, VkFormat format) {
-  if (!buffer || buffer.size() < bytes)
-    buffer = ctx.createTexelBuffer(bytes, MemoryKind::DeviceLocal, name, format);
-}
-
 void checkClasses(const std::vector<uint8_t>& classes, const PixelGrid& grid) {
   if (grid.width < 0 || grid.height < 0)
     throw InputError("propagate: image size " + std::to_string(grid.width) + "x" +
@@ -316,10 +310,10 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
   // pages fault in while the passes first touch them (the skirt at 1 mm regenerated about 60 ms
   // slower when every outline got new buffers).
   const uint64_t pixelBytes = 4 * uint64_t(total_);
-  growTexels(ctx_, cls_, pixelBytes, "propagate classes", VK_FORMAT_R32_UINT);
-  growTexels(ctx_, inverseWeight_, pixelBytes, "propagate weights", VK_FORMAT_R32_SFLOAT);
-  growTexels(ctx_, rhs_, pixelBytes, "propagate rhs", VK_FORMAT_R32_SFLOAT);
-  growTexels(ctx_, values_, 2 * pixelBytes, "propagate values", VK_FORMAT_R32_SFLOAT);
+  ensureTexelBuffer(ctx_, cls_, pixelBytes, "propagate classes", VK_FORMAT_R32_UINT);
+  ensureTexelBuffer(ctx_, inverseWeight_, pixelBytes, "propagate weights", VK_FORMAT_R32_SFLOAT);
+  ensureTexelBuffer(ctx_, rhs_, pixelBytes, "propagate rhs", VK_FORMAT_R32_SFLOAT);
+  ensureTexelBuffer(ctx_, values_, 2 * pixelBytes, "propagate values", VK_FORMAT_R32_SFLOAT);
   std::vector<glm::uvec4> table;
   for (const Level& v : levels_)
     table.emplace_back(uint32_t(v.w), uint32_t(v.h), uint32_t(v.pw), v.base);
@@ -327,7 +321,8 @@ void PropagateGpuSolver::prepare(const std::vector<uint8_t>& classes, const Pixe
     levelTable_ =
         ctx_.createBuffer(16 * uint64_t(table.size()), MemoryKind::DeviceLocal, "propagate levels");
   ctx_.upload(levelTable_, table.data(), 16 * uint64_t(table.size()));
-  growTexels(ctx_, blocks_, 4 * uint64_t(blocks.size()), "propagate blocks", VK_FORMAT_R32_UINT);
+  ensureTexelBuffer(ctx_, blocks_, 4 * uint64_t(blocks.size()), "propagate blocks",
+                    VK_FORMAT_R32_UINT);
   ctx_.upload(blocks_, blocks.data(), 4 * uint64_t(blocks.size()));
   ctx_.upload(cls_, cls.data(), pixelBytes);
   ctx_.upload(inverseWeight_, inverseWeight.data(), pixelBytes);

@@ -45,13 +45,6 @@ Program makeProgram(Context& ctx, uint32_t mode, const char* name, uint32_t oneS
   return Program(ctx, d);
 }
 
-// A device-local buffer of at least `bytes`, reallocated only when it must grow.
-void ensure(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name) {
-  bytes = std::max<uint64_t>(bytes, 16);
-  if (!buffer || buffer.size() < bytes)
-    buffer = ctx.createBuffer(bytes, MemoryKind::DeviceLocal, name);
-}
-
 // The order-preserving bits of the highest front depth over the masked pixels of the window
 // (solve_depth_shared.h view info), 0 when none is covered: as outline_gpu.cpp's viewTopBits.
 uint32_t windowTopBits(const BodyView& view, int i0, int j0, int w, int h) {
@@ -67,14 +60,6 @@ uint32_t windowTopBits(const BodyView& view, int i0, int j0, int w, int h) {
   uint32_t u;
   std::memcpy(&u, &top, 4);
   return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
-}
-
-// The same for a buffer that is also read as texels (tension.comp).
-void ensureTexels(Context& ctx, Buffer& buffer, uint64_t bytes, const char* name,
-                  VkFormat format = VK_FORMAT_R32_SFLOAT) {
-  bytes = std::max<uint64_t>(bytes, 16);
-  if (!buffer || buffer.size() < bytes)
-    buffer = ctx.createTexelBuffer(bytes, MemoryKind::DeviceLocal, name, format);
 }
 
 } // namespace
@@ -119,18 +104,18 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
 
   auto start = Clock::now();
   const uint64_t bytes = 4 * uint64_t(std::max<size_t>(count, 1));
-  ensureTexels(ctx_, mask_, bytes, "tension body mask", VK_FORMAT_R32_UINT);
-  ensure(ctx_, bridged_, bytes, "tension bridged");
-  ensure(ctx_, scratch_, bytes, "tension scratch");
-  ensureTexels(ctx_, ping_, bytes, "tension smoothing ping");
-  ensureTexels(ctx_, pong_, bytes, "tension smoothing pong");
-  ensureTexels(ctx_, inverseWeight_, bytes, "tension inverse weight");
-  ensureTexels(ctx_, moveWeight_, bytes, "tension move weight");
-  ensure(ctx_, counters_, 4 * kTensionCounterWords, "tension counters");
-  ensure(ctx_, info_, 16, "tension window view info");
-  ensure(ctx_, windowClasses_, 16, "tension window classes");
-  ensureTexels(ctx_, windowDistance_, 16, "tension window distance");
-  ensure(ctx_, unknownDistance_, 16, "tension unknown distance");
+  ensureTexelBuffer(ctx_, mask_, bytes, "tension body mask", VK_FORMAT_R32_UINT);
+  ensureDeviceBuffer(ctx_, bridged_, bytes, "tension bridged");
+  ensureDeviceBuffer(ctx_, scratch_, bytes, "tension scratch");
+  ensureTexelBuffer(ctx_, ping_, bytes, "tension smoothing ping", VK_FORMAT_R32_SFLOAT);
+  ensureTexelBuffer(ctx_, pong_, bytes, "tension smoothing pong", VK_FORMAT_R32_SFLOAT);
+  ensureTexelBuffer(ctx_, inverseWeight_, bytes, "tension inverse weight", VK_FORMAT_R32_SFLOAT);
+  ensureTexelBuffer(ctx_, moveWeight_, bytes, "tension move weight", VK_FORMAT_R32_SFLOAT);
+  ensureDeviceBuffer(ctx_, counters_, 4 * kTensionCounterWords, "tension counters");
+  ensureDeviceBuffer(ctx_, info_, 16, "tension window view info");
+  ensureDeviceBuffer(ctx_, windowClasses_, 16, "tension window classes");
+  ensureTexelBuffer(ctx_, windowDistance_, 16, "tension window distance", VK_FORMAT_R32_SFLOAT);
+  ensureDeviceBuffer(ctx_, unknownDistance_, 16, "tension unknown distance");
   {
     std::vector<uint32_t> words(view.mask.begin(), view.mask.end());
     ctx_.upload(mask_, words.data(), 4 * count);
@@ -192,9 +177,10 @@ TensionStats TensionGpuSolver::apply(const PixelGrid& grid, const BodyView& view
     const PixelGrid& window = box.grid;
     const size_t windowCount = window.pixelCount();
     stats.windowPixels = windowCount;
-    ensure(ctx_, windowClasses_, 4 * windowCount, "tension window classes");
-    ensureTexels(ctx_, windowDistance_, 4 * windowCount, "tension window distance");
-    ensure(ctx_, unknownDistance_, 4 * windowCount, "tension unknown distance");
+    ensureDeviceBuffer(ctx_, windowClasses_, 4 * windowCount, "tension window classes");
+    ensureTexelBuffer(ctx_, windowDistance_, 4 * windowCount, "tension window distance",
+                      VK_FORMAT_R32_SFLOAT);
+    ensureDeviceBuffer(ctx_, unknownDistance_, 4 * windowCount, "tension unknown distance");
     TensionPush windowPush = push;
     windowPush.window =
         glm::uvec4(uint32_t(wi0), uint32_t(wj0), uint32_t(window.width), uint32_t(window.height));

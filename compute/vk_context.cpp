@@ -675,4 +675,17 @@ void Buffer::release() {
   size_ = 0;
 }
 
+void ensureDeviceBuffer(Context& ctx, Buffer& buffer, uint64_t bytes, const std::string& name) {
+  bytes = std::max<uint64_t>(bytes, 16);
+  if (!buffer || buffer.size() < bytes)
+    buffer = ctx.createBuffer(bytes, MemoryKind::DeviceLocal, name);
+}
+
+void ensureTexelBuffer(Context& ctx, Buffer& buffer, uint64_t bytes, const std::string& name,
+                       VkFormat format) {
+  bytes = std::max<uint64_t>(bytes, 16);
+  if (!buffer || buffer.size() < bytes)
+    buffer = ctx.createTexelBuffer(bytes, MemoryKind::DeviceLocal, name, format);
+}
+
 } // namespace gs::gpu

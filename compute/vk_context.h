@@ -184,4 +184,12 @@ private:
   std::unique_ptr<MessageLog> log_; // stable address: the messenger's user data
 };
 
+// `buffer` made a device-local buffer of at least `bytes` (16 at least), reallocated only when it
+// must grow, so that regeneration after regeneration reuses it (on a software device such as
+// lavapipe device memory is host memory: a fresh buffer's pages fault in under the first pass).
+void ensureDeviceBuffer(Context& ctx, Buffer& buffer, uint64_t bytes, const std::string& name);
+// The same for a texel buffer of `format` (Context::createTexelBuffer).
+void ensureTexelBuffer(Context& ctx, Buffer& buffer, uint64_t bytes, const std::string& name,
+                       VkFormat format);
+
 } // namespace gs::gpu
