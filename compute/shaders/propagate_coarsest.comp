@@ -15,47 +15,14 @@ layout(std430, binding = 3) buffer Stats { uint stats[]; };
 
 shared uint changed; // any pixel changed in this sweep
 
+#include "propagate_sweep.glsl"
+
 void main() {
   if (gl_WorkGroupID.x != 0u || stats[kPropagateDone] != 0u) // uniform: every thread reads it
     return;
-  const uint w = pc.level.x, n = pc.level.x * pc.level.y, pw = pc.level.z;
-  uint src = pc.select.x, dst = pc.select.y;
-  uint sweeps = 0u;
-  for (uint sweep = 0u; sweep < uint(pc.params.w); ++sweep) {
-    barrier(); // everyone has read `changed`
-    if (gl_LocalInvocationID.x == 0u)
-      changed = 0u;
-    barrier();
-    for (uint q = gl_LocalInvocationID.x; q < n; q += gl_WorkGroupSize.x) {
-      uint p = padded(pc.level, int(q % w), int(q / w)), o = p - pc.level.w;
-      uint s = src + o;
-      float edges =
-          propagateEdgeSum(values[s - 1u], values[s + 1u], values[s - pw], values[s + pw]);
-      float corners = propagateCornerSum(values[s - pw - 1u], values[s - pw + 1u],
-                                         values[s + pw - 1u], values[s + pw + 1u]);
-      float inv = inverseWeight[p];
-      float value =
-          propagateUpdate(values[s], edges, corners, inv, rhs[p], inv > 0.0 ? pc.params.x : 0.0);
-      if (value != values[s])
-        changed = 1u;
-      values[dst + o] = value;
-    }
-    memoryBarrierBuffer();
-    memoryBarrierShared();
-    barrier();
-    ++sweeps;
-    uint t = src;
-    src = dst;
-    dst = t;
-    if (changed == 0u)
-      break;
-  }
-  if (src != pc.select.x) { // the result is in the other copy: copy it back
-    for (uint q = gl_LocalInvocationID.x; q < n; q += gl_WorkGroupSize.x) {
-      uint o = padded(pc.level, int(q % w), int(q / w)) - pc.level.w;
-      values[pc.select.x + o] = values[src + o];
-    }
-  }
+  // select.x and .y are the copies' offsets of the level's first padded pixel.
+  uint sweeps = solveCoarsest(pc.level, pc.select.x - pc.level.w, pc.select.y - pc.level.w,
+                              pc.params.x, uint(pc.params.w));
   if (gl_LocalInvocationID.x == 0u)
     atomicAdd(stats[kPropagateCoarsestSweeps], sweeps);
 }

@@ -39,7 +39,6 @@ void main() {
       cw[b][a] = inDomain ? 1.0 : 0.0;
       cv[b][a] = inDomain ? imageLoad(values, int(pc.select.z + q - pc.coarse.w)).x : 0.0;
     }
-  const float weights[4] = float[4](9.0, 3.0, 3.0, 1.0);
   float largest = 0.0;
   [[unroll]] for (int y = 0; y < kBlock; ++y)
     [[unroll]] for (int x = 0; x < kBlock; ++x)
@@ -54,16 +53,8 @@ void main() {
           // The cells (I, J), (I2, J), (I, J2), (I2, J2) of the fine pixel's coarse pixel (I, J),
           // with I2 = I +- 1 toward the fine pixel.
           const int a = 1 + x, b = 1 + y, a2 = di != 0 ? a + 1 : a - 1, b2 = dj != 0 ? b + 1 : b - 1;
-          float sum = 0.0, weight = 0.0;
-          sum += weights[0] * cv[b][a];
-          weight += weights[0] * cw[b][a];
-          sum += weights[1] * cv[b][a2];
-          weight += weights[1] * cw[b][a2];
-          sum += weights[2] * cv[b2][a];
-          weight += weights[2] * cw[b2][a];
-          sum += weights[3] * cv[b2][a2];
-          weight += weights[3] * cw[b2][a2];
-          float value = sum / weight; // the fine pixel's own coarse pixel is never Outside
+          float value = prolongBilinear(vec4(cv[b][a], cv[b][a2], cv[b2][a], cv[b2][a2]),
+                                        vec4(cw[b][a], cw[b][a2], cw[b2][a], cw[b2][a2]));
           int at = int(pc.select.x + p - pc.level.w);
           imageStore(values, at, vec4(pc.params.z > 0.5 ? imageLoad(values, at).x + value : value));
           largest = max(largest, abs(value));

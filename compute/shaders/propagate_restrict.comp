@@ -65,22 +65,13 @@ void main() {
             if (2 * I + di >= w || 2 * J + dj >= h || c[b][a] != kFree)
               continue;
             float centre = v[b][a];
-            // The loop order of dy, dx in -1..1: edges (0,-1), (-1,0), (1,0), (0,1), corners
-            // (-1,-1), (1,-1), (-1,1), (1,1).
 #define GS_DIFF(dx, dy) (c[b + (dy)][a + (dx)] != kOutside ? v[b + (dy)][a + (dx)] - centre : 0.0)
-            float edges = 0.0, corners = 0.0;
-            corners += GS_DIFF(-1, -1);
-            edges += GS_DIFF(0, -1);
-            corners += GS_DIFF(1, -1);
-            edges += GS_DIFF(-1, 0);
-            edges += GS_DIFF(1, 0);
-            corners += GS_DIFF(-1, 1);
-            edges += GS_DIFF(0, 1);
-            corners += GS_DIFF(1, 1);
-#undef GS_DIFF
             uint p = padded(pc.level, 2 * I + di, 2 * J + dj);
-            sum += propagateResidual(edges, corners, texelFetch(inverseWeight, int(p)).x,
-                                     withRhs ? texelFetch(rhs, int(p)).x : 0.0);
+            sum += differenceResidual(GS_DIFF(-1, -1), GS_DIFF(0, -1), GS_DIFF(1, -1),
+                                      GS_DIFF(-1, 0), GS_DIFF(1, 0), GS_DIFF(-1, 1), GS_DIFF(0, 1),
+                                      GS_DIFF(1, 1), texelFetch(inverseWeight, int(p)).x,
+                                      withRhs ? texelFetch(rhs, int(p)).x : 0.0);
+#undef GS_DIFF
             ++count;
           }
         result = count > 0 ? 4.0 * sum / float(count) : 0.0;

@@ -2,8 +2,9 @@
 // restriction above has set, down to the coarsest and back (pre-smoothing, restriction, the
 // coarsest solve, prolongation, post-smoothing per level), each step a loop over the level's
 // pixels with a barrier after it. The arithmetic per pixel is that of propagate_smooth,
-// propagate_restrict, propagate_coarsest and propagate_prolong term for term, so the result is the
-// same bit for bit; what changes is that the coarse levels, a few thousand pixels and fewer, cost
+// propagate_restrict, propagate_coarsest and propagate_prolong (the functions of
+// propagate_common.glsl and propagate_sweep.glsl, which those passes call too), so the result is
+// the same bit for bit; what changes is that the coarse levels, a few thousand pixels and fewer, cost
 // one dispatch instead of four per level (on lavapipe a small dispatch costs about 55 us, more
 // than its work). Every level here has a right-hand side (level 0 never takes this path).
 // Bindings: 0 = values, 1 = cls, 2 = inverseWeight, 3 = rhs, 4 = stats, 5 = the levels' (w, h,
@@ -24,28 +25,7 @@ layout(std430, binding = 5) readonly buffer Levels { uvec4 levels[]; };
 
 shared uint changed; // any pixel changed in this sweep of the coarsest level
 
-const uint kThreads = kPropagateTailThreads;
-
-void sync() {
-  memoryBarrierBuffer();
-  memoryBarrierShared();
-  barrier();
-}
-
-// One sweep of level lv from copy offset src to dst (propagate_smooth.comp's update).
-void sweep(uvec4 lv, uint src, uint dst, float damping) {
-  const uint w = lv.x, n = lv.x * lv.y, pw = lv.z;
-  for (uint q = gl_LocalInvocationID.x; q < n; q += kThreads) {
-    uint p = padded(lv, int(q % w), int(q / w)), s = src + p;
-    float edges = propagateEdgeSum(values[s - 1u], values[s + 1u], values[s - pw], values[s + pw]);
-    float corners = propagateCornerSum(values[s - pw - 1u], values[s - pw + 1u],
-                                       values[s + pw - 1u], values[s + pw + 1u]);
-    float inv = inverseWeight[p];
-    values[dst + p] =
-        propagateUpdate(values[s], edges, corners, inv, rhs[p], inv > 0.0 ? damping : 0.0);
-  }
-  sync();
-}
+#include "propagate_sweep.glsl"
 
 void main() {
   if (gl_WorkGroupID.x != 0u || stats[kPropagateDone] != 0u) // uniform: every thread reads it
@@ -59,12 +39,12 @@ void main() {
     const uvec4 lv = levels[l], cv = levels[l + 1u];
     for (uint s = 0u; s < pre; ++s) {
       uint c = (cur >> l) & 1u;
-      sweep(lv, c * total, (1u - c) * total, damping);
+      sweepLevel(lv, c * total, (1u - c) * total, damping);
       cur ^= 1u << l;
     }
     const uint fine = ((cur >> l) & 1u) * total, coarse = ((cur >> (l + 1u)) & 1u) * total;
     const uint pw = lv.z, n = cv.x * cv.y;
-    for (uint q = gl_LocalInvocationID.x; q < n; q += kThreads) {
+    for (uint q = gl_LocalInvocationID.x; q < n; q += gl_WorkGroupSize.x) {
       const int I = int(q % cv.x), J = int(q / cv.x);
       uint P = padded(cv, I, J);
       values[coarse + P] = 0.0;
@@ -81,73 +61,27 @@ void main() {
             if (cls[p] != kFree)
               continue;
             float centre = values[fine + p];
-            // propagate_restrict.comp's order: edges (0,-1), (-1,0), (1,0), (0,1), corners
-            // (-1,-1), (1,-1), (-1,1), (1,1), added as the loop over dy, dx meets them.
 #define GS_AT(dx, dy) (p + uint(int(dx) + int(pw) * int(dy)))
 #define GS_DIFF(dx, dy)                                                                            \
   (cls[GS_AT(dx, dy)] != kOutside ? values[fine + GS_AT(dx, dy)] - centre : 0.0)
-            float edges = 0.0, corners = 0.0;
-            corners += GS_DIFF(-1, -1);
-            edges += GS_DIFF(0, -1);
-            corners += GS_DIFF(1, -1);
-            edges += GS_DIFF(-1, 0);
-            edges += GS_DIFF(1, 0);
-            corners += GS_DIFF(-1, 1);
-            edges += GS_DIFF(0, 1);
-            corners += GS_DIFF(1, 1);
+            sum += differenceResidual(GS_DIFF(-1, -1), GS_DIFF(0, -1), GS_DIFF(1, -1),
+                                      GS_DIFF(-1, 0), GS_DIFF(1, 0), GS_DIFF(-1, 1), GS_DIFF(0, 1),
+                                      GS_DIFF(1, 1), inverseWeight[p], rhs[p]);
 #undef GS_DIFF
 #undef GS_AT
-            sum += propagateResidual(edges, corners, inverseWeight[p], rhs[p]);
             ++used;
           }
         result = used > 0 ? 4.0 * sum / float(used) : 0.0;
       }
       rhs[P] = result;
     }
-    sync();
+    workgroupSync();
   }
 
-  // The coarsest level: plain sweeps to a fixed point or the cap (propagate_coarsest.comp).
+  // The coarsest level (propagate_coarsest.comp).
   {
-    const uint l = count - 1u;
-    const uvec4 lv = levels[l];
-    const uint w = lv.x, n = lv.x * lv.y, pw = lv.z;
-    const uint home = ((cur >> l) & 1u) * total;
-    uint src = home, dst = total - home;
-    uint sweeps = 0u;
-    for (uint sweep = 0u; sweep < uint(pc.params.y); ++sweep) {
-      barrier(); // everyone has read `changed`
-      if (gl_LocalInvocationID.x == 0u)
-        changed = 0u;
-      barrier();
-      for (uint q = gl_LocalInvocationID.x; q < n; q += kThreads) {
-        uint p = padded(lv, int(q % w), int(q / w)), s = src + p;
-        float edges =
-            propagateEdgeSum(values[s - 1u], values[s + 1u], values[s - pw], values[s + pw]);
-        float corners = propagateCornerSum(values[s - pw - 1u], values[s - pw + 1u],
-                                           values[s + pw - 1u], values[s + pw + 1u]);
-        float inv = inverseWeight[p];
-        float value = propagateUpdate(values[s], edges, corners, inv, rhs[p],
-                                      inv > 0.0 ? damping : 0.0);
-        if (value != values[s])
-          changed = 1u;
-        values[dst + p] = value;
-      }
-      sync();
-      ++sweeps;
-      uint t = src;
-      src = dst;
-      dst = t;
-      if (changed == 0u)
-        break;
-    }
-    if (src != home) { // the result is in the other copy: copy it back
-      for (uint q = gl_LocalInvocationID.x; q < n; q += kThreads) {
-        uint p = padded(lv, int(q % w), int(q / w));
-        values[home + p] = values[src + p];
-      }
-      sync();
-    }
+    const uint l = count - 1u, home = ((cur >> l) & 1u) * total;
+    uint sweeps = solveCoarsest(levels[l], home, total - home, damping, uint(pc.params.y));
     if (gl_LocalInvocationID.x == 0u)
       atomicAdd(stats[kPropagateCoarsestSweeps], sweeps);
   }
@@ -157,7 +91,7 @@ void main() {
     const uvec4 lv = levels[l], cv = levels[l + 1u];
     const uint fine = ((cur >> l) & 1u) * total, coarse = ((cur >> (l + 1u)) & 1u) * total;
     const uint n = lv.x * lv.y;
-    for (uint q = gl_LocalInvocationID.x; q < n; q += kThreads) {
+    for (uint q = gl_LocalInvocationID.x; q < n; q += gl_WorkGroupSize.x) {
       const int i = int(q % lv.x), j = int(q / lv.x);
       uint p = padded(lv, i, j);
       if (cls[p] != kFree)
@@ -168,23 +102,19 @@ void main() {
       const int I2 = (i & 1) != 0 ? I + 1 : I - 1, J2 = (j & 1) != 0 ? J + 1 : J - 1;
       const uint q00 = padded(cv, I, J), q10 = padded(cv, I2, J), q01 = padded(cv, I, J2),
                  q11 = padded(cv, I2, J2);
-#define GS_IN(Q) (cls[Q] != kOutside)
-      float sum = 0.0, weight = 0.0;
-      sum += 9.0 * (GS_IN(q00) ? values[coarse + q00] : 0.0);
-      weight += 9.0 * (GS_IN(q00) ? 1.0 : 0.0);
-      sum += 3.0 * (GS_IN(q10) ? values[coarse + q10] : 0.0);
-      weight += 3.0 * (GS_IN(q10) ? 1.0 : 0.0);
-      sum += 3.0 * (GS_IN(q01) ? values[coarse + q01] : 0.0);
-      weight += 3.0 * (GS_IN(q01) ? 1.0 : 0.0);
-      sum += 1.0 * (GS_IN(q11) ? values[coarse + q11] : 0.0);
-      weight += 1.0 * (GS_IN(q11) ? 1.0 : 0.0);
+#define GS_IN(Q) (cls[Q] != kOutside ? 1.0 : 0.0)
+      const vec4 inDomain = vec4(GS_IN(q00), GS_IN(q10), GS_IN(q01), GS_IN(q11));
 #undef GS_IN
-      values[fine + p] = values[fine + p] + sum / weight;
+      const vec4 value = vec4(inDomain.x > 0.0 ? values[coarse + q00] : 0.0,
+                              inDomain.y > 0.0 ? values[coarse + q10] : 0.0,
+                              inDomain.z > 0.0 ? values[coarse + q01] : 0.0,
+                              inDomain.w > 0.0 ? values[coarse + q11] : 0.0);
+      values[fine + p] = values[fine + p] + prolongBilinear(value, inDomain);
     }
-    sync();
+    workgroupSync();
     for (uint s = 0u; s < post; ++s) {
       uint c = (cur >> l) & 1u;
-      sweep(lv, c * total, (1u - c) * total, damping);
+      sweepLevel(lv, c * total, (1u - c) * total, damping);
       cur ^= 1u << l;
     }
   }
