@@ -4,9 +4,9 @@
 // pixels with a barrier after it. The arithmetic per pixel is that of propagate_smooth,
 // propagate_restrict, propagate_coarsest and propagate_prolong (the functions of
 // propagate_common.glsl and propagate_sweep.glsl, which those passes call too), so the result is
-// the same bit for bit; what changes is that the coarse levels, a few thousand pixels and fewer, cost
-// one dispatch instead of four per level (on lavapipe a small dispatch costs about 55 us, more
-// than its work). Every level here has a right-hand side (level 0 never takes this path).
+// the same bit for bit; what changes is that the coarse levels, a few thousand pixels and fewer,
+// cost one dispatch instead of four per level (on lavapipe a small dispatch costs about 55 us,
+// more than its work). Every level here has a right-hand side (level 0 never takes this path).
 // Bindings: 0 = values, 1 = cls, 2 = inverseWeight, 3 = rhs, 4 = stats, 5 = the levels' (w, h,
 // pw, base) (propagate_shared.h layouts). Dispatch: exactly one workgroup.
 #version 460
