@@ -17,7 +17,9 @@ namespace gs {
 // sizeable part of them. Workers sleep on an atomic between loops (C++20 wait / notify) and claim
 // chunks with a ticket that carries the loop's number, so the caller never waits for a worker that
 // has not started: on a busy machine a descheduled worker costs nothing, the caller just does its
-// chunks.
+// chunks. Both sides spin briefly (kSpinPauses) before they sleep: the next loop, or the last
+// chunk, usually comes within microseconds, and waking a sleeping thread costs tens of them on a
+// VM (the skirt's propagation at 1 mm on 2 vCPUs: 10.5-11.8 ms with the spin, 12.4-13.3 without).
 class ThreadTeam {
 public:
   explicit ThreadTeam(unsigned threads) {
@@ -61,6 +63,8 @@ public:
     generation_.notify_all();
     runChunks(generation);
     // Only chunks already claimed can still be running.
+    for (int spin = 0; spin < kSpinPauses && pending_.load(std::memory_order_acquire) != 0; ++spin)
+      pause();
     for (uint32_t left = pending_.load(std::memory_order_acquire); left != 0;
          left = pending_.load(std::memory_order_acquire))
       pending_.wait(left, std::memory_order_acquire);
@@ -74,6 +78,16 @@ public:
   }
 
 private:
+  // About 80 us on the 2-vCPU AMD EPYC machines (20 ns a pause), a bound on the CPU time a waiting
+  // thread burns before it sleeps.
+  static constexpr int kSpinPauses = 4096;
+  static void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#elif defined(__aarch64__)
+    asm volatile("yield");
+#endif
+  }
   // Claims and runs chunks of loop `generation` until none is left (or a later loop started).
   void runChunks(uint32_t generation) {
     uint64_t ticket = ticket_.load(std::memory_order_acquire);
@@ -95,6 +109,9 @@ private:
   void work() {
     uint32_t seen = 0;
     for (;;) {
+      for (int spin = 0; spin < kSpinPauses && generation_.load(std::memory_order_relaxed) == seen;
+           ++spin)
+        pause();
       generation_.wait(seen, std::memory_order_acquire);
       seen = generation_.load(std::memory_order_acquire);
       if (stop_.load(std::memory_order_relaxed))
