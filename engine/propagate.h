@@ -35,12 +35,14 @@ struct PropagateOptions {
   // change, measured). Plain Jacobi stops when its estimated remaining error, the last sweep's
   // change times rho / (1 - rho) with rho the measured decay rate of the change, falls under
   // tolerance * scale: a single sweep's change is 10^4-10^6 times smaller than the error left.
-  // The default buys multigrid an error of 2-7e-5 of the largest distance on the skirt at 4 to
-  // 0.5 mm pixels (the goal is 1e-3) in 40-56 sweep equivalents; 1e-5 would cost two to four
-  // more cycles (8 sweep equivalents each). Measured effect of 1e-4 against 1e-5 on the
-  // skirt's mesh: vertices move by at most 0.02 pixel at 1 mm and 0.08 pixel at 0.5 mm (near
-  // grazing rays z amplifies a change of d, and tension re-solves a slightly different set).
-  float tolerance = 1e-4f;
+  // The default buys multigrid an error of 0.9-1.4e-4 of the largest distance on the skirt at 2
+  // to 0.5 mm pixels (against multigrid run to the float floor; the goal is 1e-3) in 31-40 sweep
+  // equivalents. Each tenfold tightening costs about two more cycles (8 sweep equivalents each):
+  // 1e-4 gave 4-7e-5 in 39-48. Measured effect on the skirt's mesh: from 1e-4 to this default,
+  // vertices move by at most 0.04 pixel at 1 mm and 0.10 pixel at 0.5 mm; 1e-3 would move them
+  // by up to 0.36 pixel (near grazing rays z amplifies a change of d, and tension re-solves a
+  // slightly different set).
+  float tolerance = 3e-4f;
   // The spread the tolerance is relative to; 0: this problem's own (max - min of its fixed values,
   // 1 when they are all equal). Tension's window (engine/tension.h) passes the first
   // propagation's: its values are the same distances, so its error budget in metres is that one's,
@@ -48,7 +50,7 @@ struct PropagateOptions {
   // skirt at 1 mm) and half the error.
   float scale = 0.0f;
   // Cap on the work, in fine-grid sweep equivalents (plain Jacobi: sweeps). Plain Jacobi to
-  // convergence (tolerance 1e-4) needs 3.2e5 sweeps on the skirt at 1 mm (606x686 pixels), and
+  // convergence (a tolerance of 1e-4) needs 3.2e5 sweeps on the skirt at 1 mm (606x686 pixels), and
   // about four times that for each halving of the pixel; multigrid stays under 100. Multigrid
   // cannot push the change under the float rounding of the values (about 1e-6 of the range): it
   // stops, not converged, after 4 cycles without a 10% gain.
