@@ -480,12 +480,27 @@ void assembleGarment(const ScalarField& field, float minGap, OutlineGarmentScrat
 
   // Normals redone where the weld changed a triangle: each flagged vertex sums all its triangles
   // (the listed ones) in garment order, the front's then the back's, with the final positions.
-  std::unordered_map<uint32_t, glm::vec3> sums;
+  // Each flagged vertex gets a slot in the order it is first met; slot[v] is 0 for the others
+  // (and for every vertex between calls), slot numbers start at 1.
+  std::vector<uint32_t>& slot = scratch.normalSlot;
+  if (slot.size() < total)
+    slot.resize(total, 0);
+  std::vector<uint32_t>& flagged = scratch.flaggedVertices;
+  std::vector<glm::vec3>& sums = scratch.flaggedSums;
+  flagged.clear();
+  sums.clear();
   auto addTriangle = [&](uint32_t a, uint32_t b, uint32_t c, bool na, bool nb, bool nc) {
     glm::vec3 n = glm::cross(positions[b] - positions[a], positions[c] - positions[a]);
-    for (auto [v, flagged] : {std::pair{a, na}, std::pair{b, nb}, std::pair{c, nc}})
-      if (flagged)
-        sums.try_emplace(v, glm::vec3(0.0f)).first->second += n;
+    for (auto [v, isFlagged] : {std::pair{a, na}, std::pair{b, nb}, std::pair{c, nc}}) {
+      if (!isFlagged)
+        continue;
+      if (slot[v] == 0) {
+        flagged.push_back(v);
+        sums.push_back(glm::vec3(0.0f));
+        slot[v] = uint32_t(flagged.size());
+      }
+      sums[slot[v] - 1] += n;
+    }
   };
   for (uint32_t t : fx.seamTriangles) {
     uint32_t a = front.mesh.indices[t], b = front.mesh.indices[t + 1],
@@ -496,9 +511,10 @@ void assembleGarment(const ScalarField& field, float minGap, OutlineGarmentScrat
     uint32_t a = back.mesh.indices[t], b = back.mesh.indices[t + 1], c = back.mesh.indices[t + 2];
     addTriangle(remap[a], remap[b], remap[c], bx.nearSeam[a], bx.nearSeam[b], bx.nearSeam[c]);
   }
-  for (auto& [v, n] : sums) {
-    float length = glm::length(n);
-    normals[v] = length > 0.0f ? n / length : glm::vec3(0.0f);
+  for (size_t k = 0; k < flagged.size(); ++k) {
+    float length = glm::length(sums[k]);
+    normals[flagged[k]] = length > 0.0f ? sums[k] / length : glm::vec3(0.0f);
+    slot[flagged[k]] = 0;
   }
 
   // Triangles: the front's, then the back's through the weld.

@@ -71,6 +71,11 @@ struct OutlineGarmentScratch {
     float lowest = 0.0f;                 // their lowest distance to the body
   } frontExtras, backExtras;
   SeamWeld weld;
+  // The normals redone after the weld: per garment vertex, its slot in the two lists below plus
+  // one (0 between calls), and the flagged vertices with their sums, in the order first met.
+  std::vector<uint32_t> normalSlot;
+  std::vector<uint32_t> flaggedVertices;
+  std::vector<glm::vec3> flaggedSums;
 };
 
 // The panel solves buildOutlineGarment calls, for a solver other than OutlineSolver (the GPU one,
