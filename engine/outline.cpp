@@ -6,6 +6,7 @@
 #include "outline.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -219,11 +220,11 @@ void setPanelRim(const ClosedOutline& outline, const InferredOutline& inferred,
 OutlineSolver::PanelScratch::PanelScratch() = default;
 OutlineSolver::PanelScratch::~PanelScratch() = default;
 
-OutlineSolver::PendingPanel OutlineSolver::propagatePanel(const InferredOutline& inferred,
-                                                          const BodyView& fullView,
-                                                          const PanelOptions& options,
-                                                          const std::string& name, PanelStats stats,
-                                                          BodyView& view) {
+OutlineSolver::PendingPanel OutlineSolver::pixelPanel(const InferredOutline& inferred,
+                                                      const BodyView& fullView,
+                                                      const PanelOptions& options,
+                                                      const std::string& name, PanelStats stats,
+                                                      BodyView& view) {
   const auto totalStart = Clock::now();
   auto start = Clock::now();
   OutlinePixelsOptions pixelOptions;
@@ -253,8 +254,16 @@ OutlineSolver::PendingPanel OutlineSolver::propagatePanel(const InferredOutline&
                      point(lo) + " to " + point(hi) + ", the body " + point(bLo) + " to " +
                      point(bHi));
   }
+  stats.totalMs += msSince(totalStart);
+  pending.stats = stats;
+  return pending;
+}
 
-  start = Clock::now();
+void OutlineSolver::propagatePending(PendingPanel& pending, const PanelOptions& options) {
+  const auto start = Clock::now();
+  OutlinePixels& pixels = pending.pixels;
+  PanelStats& stats = pending.stats;
+  const size_t count = pixels.grid.pixelCount();
   PropagateOptions propagateOptions = options.propagate;
   propagateOptions.threads = options.threads;
   // The back panel of the front outline has the same pixels and, since its rim distances are
@@ -280,8 +289,16 @@ OutlineSolver::PendingPanel OutlineSolver::propagatePanel(const InferredOutline&
     lastPropagateStats_ = stats.propagate;
   }
   stats.propagateMs = msSince(start);
-  stats.totalMs += msSince(totalStart);
-  pending.stats = stats;
+  stats.totalMs += stats.propagateMs;
+}
+
+OutlineSolver::PendingPanel OutlineSolver::propagatePanel(const InferredOutline& inferred,
+                                                          const BodyView& fullView,
+                                                          const PanelOptions& options,
+                                                          const std::string& name, PanelStats stats,
+                                                          BodyView& view) {
+  PendingPanel pending = pixelPanel(inferred, fullView, options, name, stats, view);
+  propagatePending(pending, options);
   return pending;
 }
 
@@ -347,9 +364,17 @@ Panel OutlineSolver::finishPanel(const ClosedOutline& outline, const InferredOut
 OutlineSolver::FrontStart OutlineSolver::startFront(const ClosedOutline& outline,
                                                     const PanelOptions& options,
                                                     const std::string& name) {
+  PanelStats stats;
+  FrontStart front;
+  front.inferred = inferFront(outline, options, name, stats);
+  front.pending = propagatePanel(front.inferred, view_, options, name, stats, frontScratch_.view);
+  return front;
+}
+
+InferredOutline OutlineSolver::inferFront(const ClosedOutline& outline, const PanelOptions& options,
+                                          const std::string& name, PanelStats& stats) {
   const auto start = Clock::now();
   segmentSpans(outline, name);
-  PanelStats stats;
   auto t = Clock::now();
   const BodyView& view = bodyView(options.pixel);
   stats.viewMs = msSince(t);
@@ -357,12 +382,10 @@ OutlineSolver::FrontStart OutlineSolver::startFront(const ClosedOutline& outline
   std::vector<SegmentClass> classes = classifySegments(outline, view, options.classify);
   stats.classifyMs = msSince(t);
   t = Clock::now();
-  FrontStart front;
-  front.inferred = inferOutline(outline, classes, field_, view, options.infer);
+  InferredOutline inferred = inferOutline(outline, classes, field_, view, options.infer);
   stats.inferMs = msSince(t);
   stats.totalMs = msSince(start);
-  front.pending = propagatePanel(front.inferred, view, options, name, stats, frontScratch_.view);
-  return front;
+  return inferred;
 }
 
 Panel OutlineSolver::solveFront(const ClosedOutline& outline, const PanelOptions& options,
@@ -455,6 +478,16 @@ OutlineSolver::BackStart OutlineSolver::startBack(const ClosedOutline& frontOutl
                                                   const ClosedOutline* backOutline,
                                                   const PanelOptions& options,
                                                   const std::string& name) {
+  BackStart back = pixelBack(frontOutline, front, backOutline, options, name);
+  propagatePending(back.pending, options);
+  return back;
+}
+
+OutlineSolver::BackStart OutlineSolver::pixelBack(const ClosedOutline& frontOutline,
+                                                  const Panel& front,
+                                                  const ClosedOutline* backOutline,
+                                                  const PanelOptions& options,
+                                                  const std::string& name) {
   const auto start = Clock::now();
   PanelStats stats;
   auto t = Clock::now();
@@ -464,8 +497,7 @@ OutlineSolver::BackStart OutlineSolver::startBack(const ClosedOutline& frontOutl
   back.inferred = inferBackOutline(frontOutline, front, backOutline, mirroredField_, mirroredView_,
                                    options, name, stats);
   stats.totalMs = msSince(start);
-  back.pending =
-      propagatePanel(back.inferred, mirroredView_, options, name, stats, backScratch_.view);
+  back.pending = pixelPanel(back.inferred, mirroredView_, options, name, stats, backScratch_.view);
   return back;
 }
 
@@ -522,43 +554,67 @@ OutlineSolver::solveGarment(const ClosedOutline& frontOutline,
                             const std::string& backName, std::exception_ptr& backError) {
   backError = nullptr;
   Garment garment;
-  FrontStart front = startFront(frontOutline, options, frontName);
-  // The rest runs one thread per panel: each stage's result does not depend on its thread count.
+  PanelStats frontStats;
+  FrontStart front;
+  front.inferred = inferFront(frontOutline, options, frontName, frontStats);
+  // Each stage's result does not depend on its thread count.
   PanelOptions half = options;
   half.threads = std::max(1u, (options.threads ? options.threads : defaultThreadCount()) / 2);
-  std::exception_ptr frontError;
-  std::thread frontThread([&] {
-    try {
-      garment.front = finishPanel(frontOutline, front.inferred, field_, front.pending, half,
-                                  frontName, frontScratch_);
-    } catch (...) {
-      frontError = std::current_exception();
-    }
-  });
-  // The back's start needs only the front's rim (its inferred outline), not its depth.
-  std::optional<ClosedOutline> back;
-  try {
+
+  // The back panel on a thread of its own. Its start needs only the front's inferred outline; its
+  // propagation waits for the front's (whose result it may reuse: propagatePending).
+  enum : int { kFrontPending, kFrontPropagated, kFrontFailed };
+  std::atomic<int> frontState{kFrontPending};
+  std::exception_ptr backStartError; // backOutline()'s or setPanelRim's: thrown after the front's
+  std::thread backThread([&] {
     Panel frontRim;
-    setPanelRim(frontOutline, front.inferred, frontName, frontRim);
-    back = backOutline();
+    std::optional<ClosedOutline> back;
+    try {
+      setPanelRim(frontOutline, front.inferred, frontName, frontRim);
+      back = backOutline();
+    } catch (...) {
+      backStartError = std::current_exception();
+      return;
+    }
     try {
       const ClosedOutline& outline = back ? *back : frontOutline;
       BackStart started =
-          startBack(frontOutline, frontRim, back ? &*back : nullptr, half, backName);
+          pixelBack(frontOutline, frontRim, back ? &*back : nullptr, half, backName);
+      frontState.wait(kFrontPending, std::memory_order_acquire);
+      if (frontState.load(std::memory_order_acquire) == kFrontFailed)
+        return; // the front's error is thrown
+      propagatePending(started.pending, half);
       garment.back = finishBack(outline, started, half, backName);
     } catch (...) {
       backError = std::current_exception();
     }
+  });
+  auto frontPropagated = [&](int state) {
+    frontState.store(state, std::memory_order_release);
+    frontState.notify_all();
+  };
+  try {
+    front.pending =
+        pixelPanel(front.inferred, view_, options, frontName, frontStats, frontScratch_.view);
+    propagatePending(front.pending, options);
   } catch (...) {
-    frontThread.join();
-    if (frontError)
-      std::rethrow_exception(frontError);
-    throw; // backOutline()'s error (or setPanelRim's), after the front's, as a serial caller meets
-           // it
+    frontPropagated(kFrontFailed);
+    backThread.join();
+    throw;
   }
-  frontThread.join();
+  frontPropagated(kFrontPropagated);
+  std::exception_ptr frontError;
+  try {
+    garment.front = finishPanel(frontOutline, front.inferred, field_, front.pending, half,
+                                frontName, frontScratch_);
+  } catch (...) {
+    frontError = std::current_exception();
+  }
+  backThread.join();
   if (frontError)
     std::rethrow_exception(frontError);
+  if (backStartError)
+    std::rethrow_exception(backStartError); // after the front's, as a serial caller meets it
   if (!backError)
     joinBackDepth(garment.front, garment.back);
   return garment;

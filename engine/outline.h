@@ -175,10 +175,13 @@ public:
   // kept across strokes. Created and used by buildOutlineGarment only; empty until then.
   std::shared_ptr<OutlineGarmentScratch>& garmentScratch() { return garmentScratch_; }
   // solveFront, then backOutline() (the back panel's own outline, or nullopt for the front's),
-  // then solveBack: the same panels, and the same errors in the same order, but once the front
-  // panel is propagated its depth and tension stages run on a thread of their own while the back
-  // panel is solved beside them (each with half of options.threads; no stage's result depends on
-  // its thread count), so that the stages' serial parts overlap. An error of backOutline() is
+  // then solveBack: the same panels, and the same errors in the same order, but the back panel
+  // is solved on a thread of its own beside the front: its outline, inference and pixels while
+  // the front's pixels and propagation run (the back needs only the front's inferred outline),
+  // its propagation once the front's is done (often it is the front's, reused), and then its
+  // depth and tension beside the front's (each with half of options.threads; no stage's result
+  // depends on its thread count), so that the stages' serial parts overlap. An error of
+  // backOutline() is
   // thrown; an error of the back panel's solve is returned in backError instead, with the front
   // panel complete (buildOutlineGarment lets the front mesh's error come first, as a serial caller
   // meets it) and the back panel empty.
@@ -218,19 +221,32 @@ private:
   // Solving the panel of an inferred outline against field and view in the front orientation
   // (for the back: the mirrored ones, with mirrored z in `inferred`), in two halves: the outline
   // pixels, the view cut to them (into `view`) and the propagation (reused when the contour is
-  // the last one's); then the depth, tension and the panel's arrays.
+  // the last one's); then the depth, tension and the panel's arrays. propagatePanel's own halves:
+  // pixelPanel up to the propagation, propagatePending the propagation (it reads and writes the
+  // last propagation's members, so one runs at a time).
   PendingPanel propagatePanel(const InferredOutline& inferred, const BodyView& fullView,
                               const PanelOptions& options, const std::string& name,
                               PanelStats stats, BodyView& view);
+  PendingPanel pixelPanel(const InferredOutline& inferred, const BodyView& fullView,
+                          const PanelOptions& options, const std::string& name, PanelStats stats,
+                          BodyView& view);
+  void propagatePending(PendingPanel& pending, const PanelOptions& options);
   Panel finishPanel(const ClosedOutline& outline, const InferredOutline& inferred,
                     const ScalarField& field, PendingPanel& pending, const PanelOptions& options,
                     const std::string& name, PanelScratch& scratch);
   // solveFront up to the propagation; solveBack's halves (startBack needs the front's rim,
   // rimDistance and pieces only; joinBackDepth its depth) and its last step: back to the body
   // frame, kept behind the front.
+  // inferFront is startFront up to the pixels (the outline inferred: all the back's start
+  // needs); pixelBack is startBack up to the propagation.
   FrontStart startFront(const ClosedOutline& outline, const PanelOptions& options,
                         const std::string& name);
+  InferredOutline inferFront(const ClosedOutline& outline, const PanelOptions& options,
+                             const std::string& name, PanelStats& stats);
   BackStart startBack(const ClosedOutline& frontOutline, const Panel& front,
+                      const ClosedOutline* backOutline, const PanelOptions& options,
+                      const std::string& name);
+  BackStart pixelBack(const ClosedOutline& frontOutline, const Panel& front,
                       const ClosedOutline* backOutline, const PanelOptions& options,
                       const std::string& name);
   Panel finishBack(const ClosedOutline& outline, BackStart& back, const PanelOptions& options,
