@@ -224,7 +224,8 @@ OutlineSolver::PendingPanel OutlineSolver::pixelPanel(const InferredOutline& inf
                                                       const BodyView& fullView,
                                                       const PanelOptions& options,
                                                       const std::string& name, PanelStats stats,
-                                                      BodyView& view) {
+                                                      PanelScratch& scratch) {
+  BodyView& view = scratch.view;
   const auto totalStart = Clock::now();
   auto start = Clock::now();
   OutlinePixelsOptions pixelOptions;
@@ -234,7 +235,7 @@ OutlineSolver::PendingPanel OutlineSolver::pixelPanel(const InferredOutline& inf
   pixelOptions.threads = options.threads;
   PendingPanel pending;
   OutlinePixels& pixels = pending.pixels;
-  pixels = outlinePixels(inferred.points, pixelOptions);
+  pixels = outlinePixels(inferred.points, pixelOptions, &scratch.nearest);
   stats.pixelsMs = msSince(start);
 
   start = Clock::now();
@@ -296,8 +297,8 @@ OutlineSolver::PendingPanel OutlineSolver::propagatePanel(const InferredOutline&
                                                           const BodyView& fullView,
                                                           const PanelOptions& options,
                                                           const std::string& name, PanelStats stats,
-                                                          BodyView& view) {
-  PendingPanel pending = pixelPanel(inferred, fullView, options, name, stats, view);
+                                                          PanelScratch& scratch) {
+  PendingPanel pending = pixelPanel(inferred, fullView, options, name, stats, scratch);
   propagatePending(pending, options);
   return pending;
 }
@@ -367,7 +368,7 @@ OutlineSolver::FrontStart OutlineSolver::startFront(const ClosedOutline& outline
   PanelStats stats;
   FrontStart front;
   front.inferred = inferFront(outline, options, name, stats);
-  front.pending = propagatePanel(front.inferred, view_, options, name, stats, frontScratch_.view);
+  front.pending = propagatePanel(front.inferred, view_, options, name, stats, frontScratch_);
   return front;
 }
 
@@ -497,7 +498,7 @@ OutlineSolver::BackStart OutlineSolver::pixelBack(const ClosedOutline& frontOutl
   back.inferred = inferBackOutline(frontOutline, front, backOutline, mirroredField_, mirroredView_,
                                    options, name, stats);
   stats.totalMs = msSince(start);
-  back.pending = pixelPanel(back.inferred, mirroredView_, options, name, stats, backScratch_.view);
+  back.pending = pixelPanel(back.inferred, mirroredView_, options, name, stats, backScratch_);
   return back;
 }
 
@@ -561,10 +562,18 @@ OutlineSolver::solveGarment(const ClosedOutline& frontOutline,
   PanelOptions half = options;
   half.threads = std::max(1u, (options.threads ? options.threads : defaultThreadCount()) / 2);
 
-  // The back panel on a thread of its own. Its start needs only the front's inferred outline; its
-  // propagation waits for the front's (whose result it may reuse: propagatePending).
+  // The back panel on a thread of its own. Its start needs only the front's inferred outline: its
+  // pixels are found beside the front's, one thread each. The front's propagation then gets all
+  // the threads (beside a third busy thread, a worker of its team preempted inside a chunk would
+  // stall the loop). The back's propagation waits for the front's, whose result it may reuse
+  // (propagatePending).
   enum : int { kFrontPending, kFrontPropagated, kFrontFailed };
   std::atomic<int> frontState{kFrontPending};
+  std::atomic<bool> backPixelsDone{false};
+  auto backPixelsFound = [&] {
+    backPixelsDone.store(true, std::memory_order_release);
+    backPixelsDone.notify_all();
+  };
   std::exception_ptr backStartError; // backOutline()'s or setPanelRim's: thrown after the front's
   std::thread backThread([&] {
     Panel frontRim;
@@ -574,12 +583,14 @@ OutlineSolver::solveGarment(const ClosedOutline& frontOutline,
       back = backOutline();
     } catch (...) {
       backStartError = std::current_exception();
+      backPixelsFound();
       return;
     }
     try {
       const ClosedOutline& outline = back ? *back : frontOutline;
       BackStart started =
           pixelBack(frontOutline, frontRim, back ? &*back : nullptr, half, backName);
+      backPixelsFound();
       frontState.wait(kFrontPending, std::memory_order_acquire);
       if (frontState.load(std::memory_order_acquire) == kFrontFailed)
         return; // the front's error is thrown
@@ -588,14 +599,15 @@ OutlineSolver::solveGarment(const ClosedOutline& frontOutline,
     } catch (...) {
       backError = std::current_exception();
     }
+    backPixelsFound(); // when pixelBack threw
   });
   auto frontPropagated = [&](int state) {
     frontState.store(state, std::memory_order_release);
     frontState.notify_all();
   };
   try {
-    front.pending =
-        pixelPanel(front.inferred, view_, options, frontName, frontStats, frontScratch_.view);
+    front.pending = pixelPanel(front.inferred, view_, half, frontName, frontStats, frontScratch_);
+    backPixelsDone.wait(false, std::memory_order_acquire);
     propagatePending(front.pending, options);
   } catch (...) {
     frontPropagated(kFrontFailed);

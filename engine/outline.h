@@ -201,6 +201,7 @@ private:
     PanelScratch();
     ~PanelScratch();
     BodyView view;
+    std::vector<float> nearest; // outlinePixels' scratch
     Image unknown;
     PropagateWorkspace workspace;
     TensionScratch tension;
@@ -220,16 +221,16 @@ private:
   };
   // Solving the panel of an inferred outline against field and view in the front orientation
   // (for the back: the mirrored ones, with mirrored z in `inferred`), in two halves: the outline
-  // pixels, the view cut to them (into `view`) and the propagation (reused when the contour is
-  // the last one's); then the depth, tension and the panel's arrays. propagatePanel's own halves:
-  // pixelPanel up to the propagation, propagatePending the propagation (it reads and writes the
-  // last propagation's members, so one runs at a time).
+  // pixels, the view cut to them (into scratch.view) and the propagation (reused when the contour
+  // is the last one's); then the depth, tension and the panel's arrays. propagatePanel's own
+  // halves: pixelPanel up to the propagation, propagatePending the propagation (it reads and writes
+  // the last propagation's members, so one runs at a time).
   PendingPanel propagatePanel(const InferredOutline& inferred, const BodyView& fullView,
                               const PanelOptions& options, const std::string& name,
-                              PanelStats stats, BodyView& view);
+                              PanelStats stats, PanelScratch& scratch);
   PendingPanel pixelPanel(const InferredOutline& inferred, const BodyView& fullView,
                           const PanelOptions& options, const std::string& name, PanelStats stats,
-                          BodyView& view);
+                          PanelScratch& scratch);
   void propagatePending(PendingPanel& pending, const PanelOptions& options);
   Panel finishPanel(const ClosedOutline& outline, const InferredOutline& inferred,
                     const ScalarField& field, PendingPanel& pending, const PanelOptions& options,

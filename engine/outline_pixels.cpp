@@ -52,8 +52,8 @@ PixelGrid outlinePixelGrid(std::span<const glm::vec4> points, const OutlinePixel
   return grid;
 }
 
-OutlinePixels outlinePixels(std::span<const glm::vec4> points,
-                            const OutlinePixelsOptions& options) {
+OutlinePixels outlinePixels(std::span<const glm::vec4> points, const OutlinePixelsOptions& options,
+                            std::vector<float>* scratch) {
   if (points.size() < 3)
     throw InputError("outline pixels: the outline has " + std::to_string(points.size()) +
                      " point(s); a closed outline needs at least 3");
@@ -73,7 +73,9 @@ OutlinePixels outlinePixels(std::span<const glm::vec4> points,
 
   // Border: walk each edge in pieces of at most one pixel, testing the squares around each piece
   // (at most 3 x 3 of them), and keep per pixel the nearest point of the edges meeting it.
-  std::vector<float> nearest(count, std::numeric_limits<float>::infinity());
+  std::vector<float> ownNearest;
+  std::vector<float>& nearest = scratch ? *scratch : ownNearest;
+  nearest.assign(count, std::numeric_limits<float>::infinity());
   for (size_t e = 0; e < n; ++e) {
     glm::vec4 A = points[e], B = points[(e + 1) % n];
     glm::vec2 a = inPixels[e], b = inPixels[(e + 1) % n];

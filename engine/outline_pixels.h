@@ -53,7 +53,11 @@ PixelGrid outlinePixelGrid(std::span<const glm::vec4> points, const OutlinePixel
 // Classifies the pixels of outlinePixelGrid(points) by the rule above. `points` is the closed
 // outline with (x, y, z, d) per point (InferredOutline::points), first point not repeated.
 // Throws InputError as outlinePixelGrid does, for fewer than 3 points or a non-finite value.
+// `scratch`, when given, holds a per-pixel work array between calls (its contents are
+// meaningless): a regeneration then faults in no fresh pages for it, at about 10 us a page on the
+// VMs this is measured on (a 0.5 mm panel's array is 1600 pages).
 OutlinePixels outlinePixels(std::span<const glm::vec4> points,
-                            const OutlinePixelsOptions& options = {});
+                            const OutlinePixelsOptions& options = {},
+                            std::vector<float>* scratch = nullptr);
 
 } // namespace gs
