@@ -146,10 +146,12 @@ struct Run {
 };
 
 // Runs the viewer under xvfb-run with validation on, replaying `events`, with `flags` added.
-Run runViewer(const gs::test::TempFolder& tmp, const json& events, const std::string& flags) {
+// The panel (ui.h) is off (--no-panel) unless `panel`: the other tests count the sketch's colours.
+Run runViewer(const gs::test::TempFolder& tmp, const json& events, const std::string& flags,
+              bool panel = false) {
   Run run;
 #ifndef GS_VIEWER_EXE
-  (void)tmp, (void)events, (void)flags;
+  (void)tmp, (void)events, (void)flags, (void)panel;
   WARN("skipped: garmentsketch-viewer was not built (GLFW not found)");
   run.skipped = true;
 #else
@@ -166,8 +168,8 @@ Run runViewer(const gs::test::TempFolder& tmp, const json& events, const std::st
   // window system loads at run time), which no suppression can name. Memory errors still abort.
   std::string command = std::string("ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" ") +
                         "xvfb-run -a -s '-screen 0 1024x768x24' '" + GS_VIEWER_EXE +
-                        "' --validation --window 800x600 --replay '" + eventsPath + "' " + flags +
-                        " > '" + log + "' 2>&1";
+                        "' --validation --window 800x600 --replay '" + eventsPath + "' " +
+                        (panel ? "" : "--no-panel ") + flags + " > '" + log + "' 2>&1";
   run.status = std::system(command.c_str());
   run.output = readText(log);
   if (run.output.find("cannot draw: no Vulkan") != std::string::npos) {
@@ -231,6 +233,46 @@ TEST_CASE("viewer replays the example skirt, undoes it, exports and saves it", "
     CHECK(b.size() * 10 >= a.size() * 8);
     CHECK(b.size() <= a.size());
   }
+}
+
+namespace {
+// A left click on the panel's button labelled `label` (ui.h).
+void clickPanel(json& events, const char* label) {
+  events.push_back({{"type", "press"}, {"button", "left"}, {"panel", label}});
+  events.push_back({{"type", "release"}, {"button", "left"}, {"panel", label}});
+}
+} // namespace
+
+TEST_CASE("viewer panel: its buttons add a layer, undo it, export and refuse to overwrite",
+          "[viewer]") {
+  gs::test::TempFolder tmp;
+  gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
+  std::string glb = tmp.file("skirt.glb"), folded = tmp.file("folded.png");
+  json events = skirtDrags(skirt);
+  // Folded, the panel has no buttons: the click is reported and lands nowhere.
+  clickPanel(events, "+ outline");
+  events.push_back({{"type", "key"}, {"key", "f1"}}); // unfold
+  clickPanel(events, "+ outline");
+  clickPanel(events, "undo");
+  clickPanel(events, "export");
+  clickPanel(events, "export"); // the file exists now: refused (a third would overwrite)
+  events.push_back({{"type", "key"}, {"key", "f1"}}); // fold again
+  events.push_back({{"type", "screenshot"}, {"file", folded}});
+  Run run = runViewer(tmp, events, "--cpu --export '" + glb + "'", true);
+  if (run.skipped)
+    return;
+  INFO(run.output);
+  REQUIRE(run.status == 0); // exit 3 would mean a validation message
+  CHECK(run.output.find("no panel button '+ outline' (folded") != std::string::npos);
+  CHECK(run.output.find("added layer 'outline 2'") != std::string::npos);
+  CHECK(run.output.find("undo: ") != std::string::npos);
+  CHECK(run.output.find("wrote " + glb) != std::string::npos);
+  CHECK(run.output.find(glb + " exists: not overwritten") != std::string::npos);
+  gs::Body exported = gs::loadBody(glb);
+  CHECK(exported.mesh.triangleCount() > 1000);
+  // The panel is drawn in greys: the sketch's classes are the only blue and orange on screen.
+  PixelCounts counts = countPixels(folded);
+  CHECK(counts.garment > counts.total / 50);
 }
 
 TEST_CASE("viewer regenerates on the Vulkan path next to its own drawing", "[viewer]") {

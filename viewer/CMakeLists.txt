@@ -19,6 +19,16 @@ endif()
 if(NOT glfw3_FOUND)
   return()
 endif()
+# The panel (ui.cpp) is Dear ImGui with its Vulkan backend, both in Debian's libimgui-dev
+# (libimgui.a, which needs libstb-dev's libstb).
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
+endif()
+if(NOT IMGUI_FOUND)
+  message(STATUS "libimgui-dev not found: garmentsketch-viewer is not built")
+  return()
+endif()
 file(GLOB viewer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM viewer_sources ${CMAKE_CURRENT_SOURCE_DIR}/session.cpp)
 file(GLOB viewer_shaders CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.vert
@@ -27,5 +37,5 @@ add_executable(garmentsketch-viewer ${viewer_sources})
 target_include_directories(garmentsketch-viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders ${PROJECT_SOURCE_DIR}/compute/shaders)
 target_link_libraries(garmentsketch-viewer PRIVATE garmentsketch_session garmentsketch_compute
-  garmentsketch_engine garmentsketch_warnings glfw nlohmann_json::nlohmann_json)
+  garmentsketch_engine garmentsketch_warnings glfw nlohmann_json::nlohmann_json PkgConfig::IMGUI)
 gs_embed_shaders(garmentsketch-viewer ${viewer_shaders})

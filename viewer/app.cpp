@@ -41,10 +41,6 @@ constexpr float kListScale = 1.3f, kListLine = 14.0f, kListLeft = 8.0f, kListSwa
 constexpr float kListWidth = 300.0f;
 // Profile panels: d from 0 (the body) to kPanelMaxD metres up each panel.
 constexpr float kPanelMaxD = 0.15f;
-// Colours that C cycles a layer through (linear RGB).
-constexpr glm::vec3 kPalette[] = {
-    {0.55f, 0.08f, 0.12f}, {0.07f, 0.13f, 0.30f}, {0.78f, 0.78f, 0.74f}, {0.10f, 0.35f, 0.12f},
-    {0.60f, 0.45f, 0.08f}, {0.30f, 0.10f, 0.40f}, {0.05f, 0.05f, 0.06f}, {0.85f, 0.40f, 0.05f}};
 constexpr float kDotPixels = 9.0f;
 constexpr float kMinStepPixels = 1.0f; // cursor moves shorter than this add no stroke point
 
@@ -174,13 +170,13 @@ float stepSize(const float (&sizes)[N], float current, int step) {
   return current;
 }
 
+} // namespace
+
 std::string millimetres(float metres) {
   char text[32];
   std::snprintf(text, sizeof text, "%.2g mm", double(metres) * 1000.0);
   return text;
 }
-
-} // namespace
 
 std::optional<float> App::takeVoxelRequest() {
   std::optional<float> request = voxelRequest_;
@@ -398,14 +394,14 @@ void App::cycleColour() {
   if (!material)
     material = materialPreset("cotton");
   size_t next = 0;
-  for (size_t i = 0; i < std::size(kPalette); ++i)
-    if (glm::vec3(material->baseColor) == kPalette[i])
-      next = (i + 1) % std::size(kPalette);
-  material->baseColor = glm::vec4(kPalette[next], 1.0f);
+  for (size_t i = 0; i < std::size(kLayerPalette); ++i)
+    if (glm::vec3(material->baseColor) == kLayerPalette[i])
+      next = (i + 1) % std::size(kLayerPalette);
+  material->baseColor = glm::vec4(kLayerPalette[next], 1.0f);
   session_->setMaterial(material);
   char text[96];
-  std::snprintf(text, sizeof text, "colour: %.2f %.2f %.2f (linear)", double(kPalette[next].x),
-                double(kPalette[next].y), double(kPalette[next].z));
+  std::snprintf(text, sizeof text, "colour: %.2f %.2f %.2f (linear)", double(kLayerPalette[next].x),
+                double(kLayerPalette[next].y), double(kLayerPalette[next].z));
   messages_.push_back(text);
 }
 

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "autosave.h"
 #include "camera.h"
 #include "input.h"
@@ -28,6 +30,11 @@ namespace gs::viewer {
 
 enum class Mode { Outline, Orbit, Profile };
 
+// Colours that C cycles a layer through, and the panel's swatches (linear RGB).
+inline constexpr glm::vec3 kLayerPalette[] = {
+    {0.55f, 0.08f, 0.12f}, {0.07f, 0.13f, 0.30f}, {0.78f, 0.78f, 0.74f}, {0.10f, 0.35f, 0.12f},
+    {0.60f, 0.45f, 0.08f}, {0.30f, 0.10f, 0.40f}, {0.05f, 0.05f, 0.06f}, {0.85f, 0.40f, 0.05f}};
+
 struct AppOptions {
   std::string exportPath = "garment.glb";
   std::string savePath = "sketch.json"; // Ctrl+S: the active outline layer as a sketch file
@@ -37,6 +44,9 @@ struct AppOptions {
   std::string screenshotPath = "screenshot.png"; // F12
   Autosave* autosave = nullptr; // written after every edit; Ctrl+R restores a crashed session
 };
+
+// "2 mm", "0.5 mm": a pixel or voxel size for the status line and the panel.
+std::string millimetres(float metres);
 
 class App {
 public:
@@ -73,6 +83,8 @@ public:
   // Session, which main() builds. Cleared by the call.
   std::optional<float> takeVoxelRequest();
   Mode mode() const { return mode_; }
+  BodyMode bodyMode() const { return bodyMode_; }
+  Session& session() const { return *session_; }
   // Ctrl+Q was pressed: the window should close.
   bool quitRequested() const { return quit_; }
   // A screenshot asked for (F12 or a replayed screenshot event) and not yet taken: its file.

@@ -25,6 +25,7 @@
 #include "mannequin.h"
 #include "replay.h"
 #include "session_file.h"
+#include "ui.h"
 #include "vk_context.h"
 
 namespace {
@@ -51,6 +52,7 @@ const char* const kHelp =
     "  --replay EVENTS     play recorded input events (docs/viewer-events.md), then exit\n"
     "  --screenshot PNG    after the replay (or for F12), save the frame there\n"
     "  --keep-open         stay open after the replay\n"
+    "  --no-panel          no panel (its buttons are keys; F1 hides and shows it)\n"
     "  --window WxH        window size in pixels (default 1024x768)\n"
     "  --autosave FILE     autosave the session there after every edit (default\n"
     "                      $XDG_STATE_HOME/garmentsketch/autosave.json; off for --replay)\n"
@@ -76,6 +78,7 @@ struct Options {
   float pixel = 0.002f, voxel = 0.01f;
   int width = 1024, height = 768;
   bool overwrite = false, withBody = false, keepOpen = false, validation = false;
+  bool noPanel = false;
   bool printFrames = false, measure = false;
   std::optional<size_t> displayTriangles;
   std::optional<std::string> autosave;
@@ -137,6 +140,8 @@ Options parseArgs(int argc, char** argv) {
       o.withBody = true;
     } else if (a == "--keep-open") {
       o.keepOpen = true;
+    } else if (a == "--no-panel") {
+      o.noPanel = true;
     } else if (a == "--print-frames") {
       o.printFrames = true;
     } else if (a == "--measure") {
@@ -196,13 +201,28 @@ struct Loop {
     glfwGetWindowSize(window, &w, &h);
     return {float(std::max(w, 1)), float(std::max(h, 1))};
   }
+  // The panel (ui.h) sees each event first; what it does not take goes to the app, and the keys
+  // its buttons send follow the same path as typed ones.
+  Ui* ui = nullptr;
+
   void handle(const InputEvent& e) {
+    dirty = true;
+    if (ui) {
+      std::vector<InputEvent> actions;
+      bool taken = ui->handle(e, windowSize(), *app, actions);
+      for (const InputEvent& a : actions)
+        dispatch(a);
+      if (taken)
+        return;
+    }
+    dispatch(e);
+  }
+  void dispatch(const InputEvent& e) {
     bool writes = e.type == EventType::Key && (e.mods & GLFW_MOD_CONTROL) &&
                   (e.key == GLFW_KEY_E || e.key == GLFW_KEY_S);
     if (writes && beforeWrite)
       beforeWrite();
     app->handle(e, windowSize());
-    dirty = true;
   }
 };
 
@@ -504,7 +524,10 @@ int run(int argc, char** argv) {
   int status = 0;
   {
     Renderer renderer(*ctx, window);
-    Loop loop{&app, window, true, {}};
+    std::unique_ptr<Ui> ui;
+    if (!o.noPanel)
+      ui = std::make_unique<Ui>(*ctx, renderer);
+    Loop loop{&app, window, true, {}, ui.get()};
     loop.beforeWrite = finishPending;
     glfwSetWindowUserPointer(window, &loop);
     installCallbacks(window);
@@ -559,6 +582,14 @@ int run(int argc, char** argv) {
             r.event.position = glm::dvec2(app.layerRowToWindow(r.layer, r.swatch));
           if (r.panelPosition)
             r.event.position = glm::dvec2(app.panelToWindow(r.panel, r.profile, loop.windowSize()));
+          if (!r.panelButton.empty()) {
+            std::optional<glm::vec2> at = ui ? ui->buttonCentre(r.panelButton) : std::nullopt;
+            if (at)
+              r.event.position = glm::dvec2(*at);
+            else
+              std::printf("replay: event %zu: no panel button '%s' (folded, or --no-panel?)\n",
+                          next - 1, r.panelButton.c_str());
+          }
           loop.handle(r.event);
           if (endsBatch(r.event))
             break;
@@ -628,7 +659,15 @@ int run(int argc, char** argv) {
       int fw = 0, fh = 0;
       glfwGetFramebufferSize(window, &fw, &fh);
       glm::uvec2 framebuffer(uint32_t(std::max(fw, 0)), uint32_t(std::max(fh, 0)));
+      if (ui) {
+        std::vector<InputEvent> actions;
+        ui->frame(loop.windowSize(), app, actions);
+        for (const InputEvent& a : actions)
+          loop.dispatch(a);
+      }
       FrameParams params = app.frame(renderer, loop.windowSize(), framebuffer);
+      if (ui)
+        params.recordUi = [&ui](VkCommandBuffer cmd) { ui->record(cmd); };
       std::optional<std::string> shotFile = app.takeScreenshotRequest();
       PreviewImage shot;
       auto frameStart = std::chrono::steady_clock::now();

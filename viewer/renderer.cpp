@@ -525,6 +525,8 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t image, const FrameParams& pa
   if (params.drawOverlay)
     draw(overlay_, Slot::Overlay, params.overlayViewProj, glm::vec4(1.0f));
   draw(overlay_, Slot::Text, params.textViewProj, glm::vec4(1.0f));
+  if (params.recordUi)
+    params.recordUi(cmd);
   vkCmdEndRenderPass(cmd);
 
   if (screenshot) {

@@ -9,6 +9,7 @@
 // be replaced between any two frames and a screenshot is read back from the frame just drawn. On
 // lavapipe the "GPU" is the same two CPU cores, so overlapping frames would buy nothing there.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -53,6 +54,8 @@ struct FrameParams {
       {0.55f, 0.18f, 0.20f, 1.0f}, {0.55f, 0.18f, 0.20f, 1.0f}, {0.55f, 0.18f, 0.20f, 1.0f},
       {0.55f, 0.18f, 0.20f, 1.0f}, {0.55f, 0.18f, 0.20f, 1.0f}};
   glm::vec4 clearColour{0.72f, 0.76f, 0.80f, 1.0f}; // linear RGBA
+  // Records the last draws of the render pass (the panel, ui.h), when set.
+  std::function<void(VkCommandBuffer)> recordUi;
 };
 
 class Renderer {
@@ -74,6 +77,10 @@ public:
   bool drawFrame(const FrameParams& params, PreviewImage* screenshot = nullptr);
   // The swapchain's size in pixels (the framebuffer, which may differ from window coordinates).
   glm::uvec2 extent() const { return {extent_.width, extent_.height}; }
+  // The one render pass every frame is drawn in (kept across swapchain rebuilds), and the
+  // swapchain's image count, for the panel's pipeline (ui.h).
+  VkRenderPass renderPass() const { return renderPass_; }
+  uint32_t imageCount() const { return uint32_t(images_.size()); }
 
 private:
   struct MeshSlot {

@@ -132,6 +132,10 @@ std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string&
         r.layerPosition = true;
         r.layer = p[0].get<size_t>();
         r.swatch = p[1] == "swatch";
+      } else if (e.contains("panel")) {
+        if (!e["panel"].is_string() || e["panel"].get<std::string>().empty())
+          throw InputError(where + ": \"panel\" must be a button's label");
+        r.panelButton = e["panel"].get<std::string>();
       } else if (e.contains("x") || type == "move") {
         ev.position = {number(e, "x", where), number(e, "y", where)};
       } else {
@@ -147,6 +151,7 @@ std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string&
         r.sketchPosition = false;
         r.panelPosition = false;
         r.layerPosition = false;
+        r.panelButton.clear();
         ev.type = type == "press" ? EventType::Press : EventType::Release;
       } else {
         ev.type = EventType::Move;

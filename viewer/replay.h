@@ -26,6 +26,8 @@ struct ReplayEvent {
   bool layerPosition = false;
   size_t layer = 0;
   bool swatch = false;
+  // A "panel" position: the centre of the panel's button labelled so (ui.h, Ui::buttonCentre).
+  std::string panelButton;
 };
 
 // Parses an events file. Throws InputError "<source>: event 4: <fault>" for malformed JSON, a

@@ -1,0 +1,356 @@
+#include "ui.h"
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_vulkan.h>
+#include <imgui.h>
+
+#include "app.h"
+#include "design.h"
+#include "error.h"
+#include "renderer.h"
+#include "session.h"
+#include "vk_context.h"
+
+namespace gs::viewer {
+
+namespace {
+
+constexpr float kPanelWidth = 168.0f; // fits beside the T-posed mannequin at 1024 x 768
+constexpr const char* kPresets[] = {"cotton", "denim", "silk", "wool", "leather"};
+
+void checkVk(VkResult result) {
+  if (result != VK_SUCCESS)
+    throw gpu::VulkanError("viewer panel: an ImGui Vulkan call failed with VkResult " +
+                           std::to_string(int(result)));
+}
+
+InputEvent keyEvent(int key, int mods = 0) {
+  InputEvent e;
+  e.type = EventType::Key;
+  e.key = key;
+  e.mods = mods;
+  return e;
+}
+
+} // namespace
+
+Ui::Ui(gpu::Context& ctx, Renderer& renderer) : ctx_(ctx) {
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr; // no imgui.ini beside the user's files
+  io.ConfigFlags |= ImGuiConfigFlags_NoMouseCursorChange;
+  ImGui::StyleColorsDark();
+  ImGuiStyle& style = ImGui::GetStyle();
+  style.WindowRounding = 4.0f;
+  // The swapchain is sRGB (the shaders write linear colour): the style's sRGB colours to linear.
+  // Greys only: blue and orange are the strokes' classes (silhouettes, borders), and the panel
+  // must not look like part of the sketch.
+  for (ImVec4& c : style.Colors) {
+    float grey = std::pow(0.30f * c.x + 0.55f * c.y + 0.15f * c.z, 2.2f);
+    c = ImVec4(grey, grey, grey, c.w);
+  }
+
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
+  VkDescriptorPoolCreateInfo poolInfo{};
+  poolInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+  poolInfo.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+  poolInfo.maxSets = 1;
+  poolInfo.poolSizeCount = 1;
+  poolInfo.pPoolSizes = &size;
+  GS_VK_CHECK(vkCreateDescriptorPool(ctx.vkDevice(), &poolInfo, nullptr, &pool_));
+
+  ImGui_ImplVulkan_InitInfo info{};
+  info.Instance = ctx.vkInstance();
+  info.PhysicalDevice = ctx.vkPhysicalDevice();
+  info.Device = ctx.vkDevice();
+  info.QueueFamily = ctx.queueFamily();
+  info.Queue = ctx.queue();
+  info.DescriptorPool = pool_;
+  info.Subpass = 0;
+  info.MinImageCount = 2;
+  info.ImageCount = std::max(2u, renderer.imageCount());
+  info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+  info.CheckVkResultFn = checkVk;
+  if (!ImGui_ImplVulkan_Init(&info, renderer.renderPass()))
+    throw gpu::VulkanError("viewer panel: ImGui_ImplVulkan_Init failed");
+
+  // The font texture, uploaded once.
+  VkCommandBufferAllocateInfo allocate{};
+  allocate.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+  allocate.commandPool = ctx.commandPool();
+  allocate.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  allocate.commandBufferCount = 1;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  GS_VK_CHECK(vkAllocateCommandBuffers(ctx.vkDevice(), &allocate, &cmd));
+  VkCommandBufferBeginInfo begin{};
+  begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  GS_VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+  ImGui_ImplVulkan_CreateFontsTexture(cmd);
+  GS_VK_CHECK(vkEndCommandBuffer(cmd));
+  VkSubmitInfo submit{};
+  submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &cmd;
+  GS_VK_CHECK(vkQueueSubmit(ctx.queue(), 1, &submit, VK_NULL_HANDLE));
+  GS_VK_CHECK(vkQueueWaitIdle(ctx.queue()));
+  vkFreeCommandBuffers(ctx.vkDevice(), ctx.commandPool(), 1, &cmd);
+  ImGui_ImplVulkan_DestroyFontUploadObjects();
+}
+
+Ui::~Ui() {
+  vkDeviceWaitIdle(ctx_.vkDevice());
+  ImGui_ImplVulkan_Shutdown();
+  ImGui::DestroyContext();
+  vkDestroyDescriptorPool(ctx_.vkDevice(), pool_, nullptr);
+}
+
+bool Ui::handle(const InputEvent& event, glm::vec2 windowSize, App& app,
+                std::vector<InputEvent>& actions) {
+  const int b = int(event.button);
+  switch (event.type) {
+  case EventType::Move: {
+    cursor_ = glm::vec2(event.position);
+    const bool held = tookPress_[0] || tookPress_[1] || tookPress_[2];
+    if (held)
+      run(windowSize, app, actions, false); // a slider or a colour being dragged
+    return held;
+  }
+  case EventType::Press: {
+    run(windowSize, app, actions, false); // the hover at the cursor, before the press
+    if (!ImGui::GetIO().WantCaptureMouse)
+      return false;
+    down_[b] = true;
+    tookPress_[b] = true;
+    run(windowSize, app, actions, false);
+    return true;
+  }
+  case EventType::Release: {
+    if (!tookPress_[b])
+      return false;
+    down_[b] = false;
+    tookPress_[b] = false;
+    run(windowSize, app, actions, false); // a button fires on its release
+    return true;
+  }
+  case EventType::Scroll: {
+    run(windowSize, app, actions, false);
+    if (!ImGui::GetIO().WantCaptureMouse)
+      return false;
+    wheel_ = float(event.scroll.y);
+    run(windowSize, app, actions, false);
+    wheel_ = 0.0f;
+    return true;
+  }
+  case EventType::Key:
+    if (event.key == GLFW_KEY_F1 && event.mods == 0) {
+      expanded_ = !expanded_;
+      collapse_ = !expanded_;
+      // An unfolded auto-sized window is measured, hidden, in its first frame: settle it now,
+      // so that the next click finds it where it is drawn.
+      for (int i = 0; i < 2; ++i)
+        run(windowSize, app, actions, false);
+      return true;
+    }
+    return false;
+  default:
+    return false;
+  }
+}
+
+void Ui::frame(glm::vec2 windowSize, App& app, std::vector<InputEvent>& actions) {
+  run(windowSize, app, actions, true);
+}
+
+void Ui::record(VkCommandBuffer cmd) {
+  if (drawn_)
+    ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
+}
+
+void Ui::run(glm::vec2 windowSize, App& app, std::vector<InputEvent>& actions, bool draw) {
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(windowSize.x, windowSize.y);
+  io.DeltaTime = 1.0f / 60.0f;
+  io.MousePos = cursor_.x < 0.0f ? ImVec2(-FLT_MAX, -FLT_MAX) : ImVec2(cursor_.x, cursor_.y);
+  for (int i = 0; i < 3; ++i)
+    io.MouseDown[i] = down_[i];
+  io.MouseWheel = wheel_;
+  ImGui_ImplVulkan_NewFrame();
+  ImGui::NewFrame();
+  build(app, actions);
+  if (draw) {
+    ImGui::Render();
+    drawn_ = true;
+  } else {
+    ImGui::EndFrame();
+    drawn_ = false;
+  }
+}
+
+void Ui::keyButton(const char* label, const char* keyName, int key, int mods,
+                   std::vector<InputEvent>& actions, bool enabled) {
+  if (!enabled)
+    ImGui::BeginDisabled();
+  if (ImGui::Button(label))
+    actions.push_back(keyEvent(key, mods));
+  if (!enabled)
+    ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("%s", keyName);
+  ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+  buttons_[label] = glm::vec2(0.5f * (lo.x + hi.x), 0.5f * (lo.y + hi.y));
+}
+
+std::optional<glm::vec2> Ui::buttonCentre(const std::string& label) const {
+  auto it = buttons_.find(label);
+  if (it == buttons_.end())
+    return std::nullopt;
+  return it->second;
+}
+
+void Ui::build(App& app, std::vector<InputEvent>& actions) {
+  Session& session = app.session();
+  buttons_.clear();
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(display.x - kPanelWidth - 6.0f, 6.0f), ImGuiCond_FirstUseEver);
+  if (collapse_) {
+    ImGui::SetNextWindowCollapsed(*collapse_, ImGuiCond_Always);
+    collapse_.reset();
+  }
+  if (!ImGui::Begin("garmentsketch (F1)", nullptr,
+                    ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_AlwaysAutoResize)) {
+    expanded_ = false;
+    ImGui::End();
+    return;
+  }
+  expanded_ = true; // unfolded here by F1 or by its arrow
+  ImGui::PushItemWidth(-1.0f);
+
+  // Mode and view.
+  const Mode mode = app.mode();
+  const char* modeName = mode == Mode::Orbit     ? "orbit"
+                         : mode == Mode::Profile ? "profile"
+                                                 : "outline";
+  ImGui::Text("mode: %s", modeName);
+  keyButton(mode == Mode::Orbit ? "draw" : "orbit", "Tab", GLFW_KEY_TAB, 0, actions);
+  ImGui::SameLine();
+  keyButton("front", "F or Home: reset the view", GLFW_KEY_F, 0, actions);
+  if (mode == Mode::Outline) {
+    ImGui::SameLine();
+    keyButton("back", "V: draw over the back view", GLFW_KEY_V, 0, actions);
+  }
+  const BodyMode body = app.bodyMode();
+  const char* bodyName = body == BodyMode::Solid         ? "body: solid"
+                         : body == BodyMode::Translucent ? "body: translucent"
+                                                         : "body: hidden";
+  keyButton(bodyName, "B", GLFW_KEY_B, 0, actions);
+
+  // Layers, outermost first as they are worn.
+  ImGui::Separator();
+  ImGui::TextUnformatted("layers");
+  const std::vector<Layer>& layers = session.layers();
+  for (size_t k = layers.size(); k-- > 0;) {
+    const Layer& layer = layers[k];
+    ImGui::PushID(int(k));
+    bool visible = layer.visible;
+    if (ImGui::Checkbox("##visible", &visible) && k < 8) {
+      if (k != session.activeIndex())
+        actions.push_back(keyEvent(GLFW_KEY_1 + int(k)));
+      actions.push_back(keyEvent(GLFW_KEY_H));
+    }
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("H: hide or show");
+    ImGui::SameLine();
+    std::string label = layer.name + (layer.kind == LayerKind::Profile ? " (profile)" : "");
+    if (ImGui::Selectable(label.c_str(), k == session.activeIndex()) && k < 8)
+      actions.push_back(keyEvent(GLFW_KEY_1 + int(k)));
+    ImGui::PopID();
+  }
+  keyButton("+ outline", "N: a new outline layer above", GLFW_KEY_N, 0, actions);
+  ImGui::SameLine();
+  keyButton("+ profile", "Shift+N: a new profile layer above", GLFW_KEY_N, GLFW_MOD_SHIFT, actions);
+  keyButton("out", "Shift+PageUp: move outwards", GLFW_KEY_PAGE_UP, GLFW_MOD_SHIFT, actions);
+  ImGui::SameLine();
+  keyButton("in", "Shift+PageDown: move inwards", GLFW_KEY_PAGE_DOWN, GLFW_MOD_SHIFT, actions);
+  ImGui::SameLine();
+  keyButton("rename", "F2, then type; Enter keeps, Escape drops", GLFW_KEY_F2, 0, actions);
+  keyButton("delete", "Delete", GLFW_KEY_DELETE, 0, actions, layers.size() > 1);
+
+  // The active layer's look. The colour is set once the picker lets go (one undoable edit).
+  const Layer& active = session.active();
+  const Material shown = active.material ? *active.material : *materialPreset("cotton");
+  int preset = active.material ? 0 : -1;
+  for (int i = 0; i < int(std::size(kPresets)); ++i)
+    if (active.material && active.material->preset == kPresets[i])
+      preset = i;
+  const char* presetName = preset < 0 ? "default red" : kPresets[preset];
+  if (ImGui::BeginCombo("##material", presetName)) {
+    if (active.kind == LayerKind::Outline && ImGui::Selectable("default red", preset < 0))
+      session.setMaterial(std::nullopt);
+    for (int i = 0; i < int(std::size(kPresets)); ++i)
+      if (ImGui::Selectable(kPresets[i], i == preset))
+        session.setMaterial(materialPreset(kPresets[i]));
+    ImGui::EndCombo();
+  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("material preset (M cycles)");
+  // The colour: the C key's palette, one click one edit.
+  ImGui::TextUnformatted("colour");
+  for (size_t i = 0; i < std::size(kLayerPalette); ++i) {
+    const glm::vec3 c = kLayerPalette[i];
+    ImGui::PushID(int(i) + 100);
+    if (i % 4 != 0)
+      ImGui::SameLine();
+    if (ImGui::ColorButton("##swatch", ImVec4(c.x, c.y, c.z, 1.0f),
+                           ImGuiColorEditFlags_NoTooltip | ImGuiColorEditFlags_NoBorder,
+                           ImVec2(30.0f, 13.0f))) {
+      Material material = shown;
+      material.baseColor = glm::vec4(c, 1.0f);
+      session.setMaterial(material);
+    }
+    ImGui::PopID();
+  }
+
+  // Resolution.
+  ImGui::Separator();
+  ImGui::Text("pixel %s", millimetres(session.pixel()).c_str());
+  ImGui::SameLine();
+  keyButton("-##pixel", "[: a finer pixel", GLFW_KEY_LEFT_BRACKET, 0, actions);
+  ImGui::SameLine();
+  keyButton("+##pixel", "]: a coarser pixel", GLFW_KEY_RIGHT_BRACKET, 0, actions);
+  ImGui::Text("voxel %s", millimetres(session.voxel()).c_str());
+  ImGui::SameLine();
+  keyButton("-##voxel", "Shift+[: a finer voxel (rebuilds the field)", GLFW_KEY_LEFT_BRACKET,
+            GLFW_MOD_SHIFT, actions);
+  ImGui::SameLine();
+  keyButton("+##voxel", "Shift+]: a coarser voxel (rebuilds the field)", GLFW_KEY_RIGHT_BRACKET,
+            GLFW_MOD_SHIFT, actions);
+
+  // History and files.
+  ImGui::Separator();
+  keyButton("undo", "Ctrl+Z", GLFW_KEY_Z, GLFW_MOD_CONTROL, actions, session.canUndo());
+  ImGui::SameLine();
+  keyButton("redo", "Ctrl+Y", GLFW_KEY_Y, GLFW_MOD_CONTROL, actions, session.canRedo());
+  keyButton("export", "Ctrl+E: every visible layer (again to overwrite)", GLFW_KEY_E,
+            GLFW_MOD_CONTROL, actions, session.hasGarment());
+  ImGui::SameLine();
+  keyButton("save", "Ctrl+Shift+S: the session folder (again to overwrite)", GLFW_KEY_S,
+            GLFW_MOD_CONTROL | GLFW_MOD_SHIFT, actions);
+  ImGui::SameLine();
+  keyButton("shot", "F12: a screenshot", GLFW_KEY_F12, 0, actions);
+
+  ImGui::Separator();
+  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + kPanelWidth - 16.0f);
+  ImGui::TextUnformatted(session.status().c_str());
+  ImGui::PopTextWrapPos();
+  ImGui::PopItemWidth();
+  ImGui::End();
+}
+
+} // namespace gs::viewer
