@@ -247,32 +247,34 @@ TEST_CASE("viewer panel: its buttons add a layer, undo it, export and refuse to 
           "[viewer]") {
   gs::test::TempFolder tmp;
   gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
-  std::string glb = tmp.file("skirt.glb"), folded = tmp.file("folded.png");
+  std::string glb = tmp.file("skirt.glb"), shown = tmp.file("shown.png");
   json events = skirtDrags(skirt);
-  // Folded, the panel has no buttons: the click is reported and lands nowhere.
+  // Hidden, the panel has no buttons: the click is reported and lands where the cursor was.
+  events.push_back({{"type", "key"}, {"key", "f1"}}); // hide
   clickPanel(events, "+ outline");
-  events.push_back({{"type", "key"}, {"key", "f1"}}); // unfold
+  events.push_back({{"type", "key"}, {"key", "f1"}}); // show
   clickPanel(events, "+ outline");
   clickPanel(events, "undo");
   clickPanel(events, "export");
   clickPanel(events, "export"); // the file exists now: refused (a third would overwrite)
-  events.push_back({{"type", "key"}, {"key", "f1"}}); // fold again
-  events.push_back({{"type", "screenshot"}, {"file", folded}});
+  events.push_back({{"type", "screenshot"}, {"file", shown}});
   Run run = runViewer(tmp, events, "--cpu --export '" + glb + "'", true);
   if (run.skipped)
     return;
   INFO(run.output);
   REQUIRE(run.status == 0); // exit 3 would mean a validation message
-  CHECK(run.output.find("no panel button '+ outline' (folded") != std::string::npos);
+  CHECK(run.output.find("no panel button '+ outline' (hidden") != std::string::npos);
   CHECK(run.output.find("added layer 'outline 2'") != std::string::npos);
   CHECK(run.output.find("undo: ") != std::string::npos);
   CHECK(run.output.find("wrote " + glb) != std::string::npos);
   CHECK(run.output.find(glb + " exists: not overwritten") != std::string::npos);
   gs::Body exported = gs::loadBody(glb);
   CHECK(exported.mesh.triangleCount() > 1000);
-  // The panel is drawn in greys: the sketch's classes are the only blue and orange on screen.
-  PixelCounts counts = countPixels(folded);
+  // The skirt is on screen beside the panel, its classes drawn as without the panel.
+  PixelCounts counts = countPixels(shown);
   CHECK(counts.garment > counts.total / 50);
+  CHECK(counts.silhouette > 200);
+  CHECK(counts.border > 100);
 }
 
 TEST_CASE("viewer regenerates on the Vulkan path next to its own drawing", "[viewer]") {

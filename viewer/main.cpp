@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -205,6 +206,12 @@ struct Loop {
   // its buttons send follow the same path as typed ones.
   Ui* ui = nullptr;
 
+  // The views' part of the window: all of it but the panel's strip at the right.
+  glm::vec2 viewSize() const {
+    glm::vec2 size = windowSize();
+    return {std::max(size.x - (ui ? ui->width() : 0.0f), 1.0f), size.y};
+  }
+
   void handle(const InputEvent& e) {
     dirty = true;
     if (ui) {
@@ -222,7 +229,7 @@ struct Loop {
                   (e.key == GLFW_KEY_E || e.key == GLFW_KEY_S);
     if (writes && beforeWrite)
       beforeWrite();
-    app->handle(e, windowSize());
+    app->handle(e, viewSize());
   }
 };
 
@@ -531,10 +538,10 @@ int run(int argc, char** argv) {
     loop.beforeWrite = finishPending;
     glfwSetWindowUserPointer(window, &loop);
     installCallbacks(window);
-    glm::vec2 origin = app.frontOrigin(loop.windowSize());
+    glm::vec2 origin = app.frontOrigin(loop.viewSize());
     std::printf("front view: window %.0fx%.0f, pixel (0, 0) at %.6f %.6f m, %.8f m per pixel\n",
                 loop.windowSize().x, loop.windowSize().y, origin.x, origin.y,
-                app.frontScale(loop.windowSize()));
+                app.frontScale(loop.viewSize()));
     std::fflush(stdout);
 
     uint64_t shownGarment = session->garmentVersion();
@@ -577,17 +584,17 @@ int run(int argc, char** argv) {
         while (next < replay.size()) {
           ReplayEvent r = replay[next++];
           if (r.sketchPosition)
-            r.event.position = glm::dvec2(app.sketchToWindow(r.sketch, loop.windowSize()));
+            r.event.position = glm::dvec2(app.sketchToWindow(r.sketch, loop.viewSize()));
           if (r.layerPosition)
             r.event.position = glm::dvec2(app.layerRowToWindow(r.layer, r.swatch));
           if (r.panelPosition)
-            r.event.position = glm::dvec2(app.panelToWindow(r.panel, r.profile, loop.windowSize()));
+            r.event.position = glm::dvec2(app.panelToWindow(r.panel, r.profile, loop.viewSize()));
           if (!r.panelButton.empty()) {
             std::optional<glm::vec2> at = ui ? ui->buttonCentre(r.panelButton) : std::nullopt;
             if (at)
               r.event.position = glm::dvec2(*at);
             else
-              std::printf("replay: event %zu: no panel button '%s' (folded, or --no-panel?)\n",
+              std::printf("replay: event %zu: no panel button '%s' (hidden, or --no-panel?)\n",
                           next - 1, r.panelButton.c_str());
           }
           loop.handle(r.event);
@@ -665,7 +672,12 @@ int run(int argc, char** argv) {
         for (const InputEvent& a : actions)
           loop.dispatch(a);
       }
-      FrameParams params = app.frame(renderer, loop.windowSize(), framebuffer);
+      // The views get the framebuffer's columns left of the panel.
+      const glm::vec2 viewSize = loop.viewSize();
+      framebuffer.x = uint32_t(
+          std::lround(double(framebuffer.x) * double(viewSize.x) / double(loop.windowSize().x)));
+      FrameParams params = app.frame(renderer, viewSize, framebuffer);
+      params.viewportWidth = framebuffer.x;
       if (ui)
         params.recordUi = [&ui](VkCommandBuffer cmd) { ui->record(cmd); };
       std::optional<std::string> shotFile = app.takeScreenshotRequest();
@@ -736,7 +748,7 @@ int run(int argc, char** argv) {
         InputEvent again; // not drawn (minimised): keep the request for the next frame
         again.type = EventType::Screenshot;
         again.file = *shotFile;
-        app.handle(again, loop.windowSize());
+        app.handle(again, loop.viewSize());
       }
       app.setFrameMs(frameMs);
       if (o.printFrames && drawn)

@@ -497,8 +497,10 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t image, const FrameParams& pa
   pass.clearValueCount = 2;
   pass.pClearValues = clears;
   vkCmdBeginRenderPass(cmd, &pass, VK_SUBPASS_CONTENTS_INLINE);
-  VkViewport viewport{0.0f, 0.0f, float(extent_.width), float(extent_.height), 0.0f, 1.0f};
-  VkRect2D scissor{{0, 0}, extent_};
+  const uint32_t viewWidth =
+      params.viewportWidth ? std::min(params.viewportWidth, extent_.width) : extent_.width;
+  VkViewport viewport{0.0f, 0.0f, float(viewWidth), float(extent_.height), 0.0f, 1.0f};
+  VkRect2D scissor{{0, 0}, {viewWidth, extent_.height}};
   vkCmdSetViewport(cmd, 0, 1, &viewport);
   vkCmdSetScissor(cmd, 0, 1, &scissor);
 

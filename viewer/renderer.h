@@ -54,6 +54,9 @@ struct FrameParams {
       {0.55f, 0.18f, 0.20f, 1.0f}, {0.55f, 0.18f, 0.20f, 1.0f}, {0.55f, 0.18f, 0.20f, 1.0f},
       {0.55f, 0.18f, 0.20f, 1.0f}, {0.55f, 0.18f, 0.20f, 1.0f}};
   glm::vec4 clearColour{0.72f, 0.76f, 0.80f, 1.0f}; // linear RGBA
+  // The views are drawn in the framebuffer's first viewportWidth columns (0: all of them); the
+  // panel (ui.h) docks in the rest.
+  uint32_t viewportWidth = 0;
   // Records the last draws of the render pass (the panel, ui.h), when set.
   std::function<void(VkCommandBuffer)> recordUi;
 };

@@ -20,7 +20,7 @@ namespace gs::viewer {
 
 namespace {
 
-constexpr float kPanelWidth = 168.0f; // fits beside the T-posed mannequin at 1024 x 768
+constexpr float kPanelWidth = 176.0f; // window pixels
 constexpr const char* kPresets[] = {"cotton", "denim", "silk", "wool", "leather"};
 
 void checkVk(VkResult result) {
@@ -150,12 +150,10 @@ bool Ui::handle(const InputEvent& event, glm::vec2 windowSize, App& app,
   }
   case EventType::Key:
     if (event.key == GLFW_KEY_F1 && event.mods == 0) {
-      expanded_ = !expanded_;
-      collapse_ = !expanded_;
-      // An unfolded auto-sized window is measured, hidden, in its first frame: settle it now,
-      // so that the next click finds it where it is drawn.
-      for (int i = 0; i < 2; ++i)
-        run(windowSize, app, actions, false);
+      shown_ = !shown_;
+      // A window that appears is laid out in its first frame: settle it now, so that the next
+      // click finds its buttons where they are drawn.
+      run(windowSize, app, actions, false);
       return true;
     }
     return false;
@@ -166,6 +164,10 @@ bool Ui::handle(const InputEvent& event, glm::vec2 windowSize, App& app,
 
 void Ui::frame(glm::vec2 windowSize, App& app, std::vector<InputEvent>& actions) {
   run(windowSize, app, actions, true);
+}
+
+float Ui::width() const {
+  return shown_ ? kPanelWidth : 0.0f;
 }
 
 void Ui::record(VkCommandBuffer cmd) {
@@ -218,18 +220,18 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
   Session& session = app.session();
   buttons_.clear();
   const ImVec2 display = ImGui::GetIO().DisplaySize;
-  ImGui::SetNextWindowPos(ImVec2(display.x - kPanelWidth - 6.0f, 6.0f), ImGuiCond_FirstUseEver);
-  if (collapse_) {
-    ImGui::SetNextWindowCollapsed(*collapse_, ImGuiCond_Always);
-    collapse_.reset();
-  }
-  if (!ImGui::Begin("garmentsketch (F1)", nullptr,
-                    ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_AlwaysAutoResize)) {
-    expanded_ = false;
+  if (!shown_)
+    return;
+  // Docked at the right, the whole height: the views keep the rest of the window (width()).
+  ImGui::SetNextWindowPos(ImVec2(display.x - kPanelWidth, 0.0f), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(kPanelWidth, display.y), ImGuiCond_Always);
+  constexpr ImGuiWindowFlags kDocked = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                       ImGuiWindowFlags_NoCollapse |
+                                       ImGuiWindowFlags_NoFocusOnAppearing;
+  if (!ImGui::Begin("garmentsketch (F1 hides)", nullptr, kDocked)) {
     ImGui::End();
     return;
   }
-  expanded_ = true; // unfolded here by F1 or by its arrow
   ImGui::PushItemWidth(-1.0f);
 
   // Mode and view.

@@ -42,8 +42,7 @@ public:
 
   // Feeds one event. True when the panel takes it: a press or a scroll over the panel, the
   // release of a press it took, a move while one of its widgets is held. Moves are always
-  // followed (the panel's hover); of the keys only F1 is taken (it folds and unfolds the panel,
-  // which starts folded: unfolded it covers part of the views, which do not make room for it). Key
+  // followed (the panel's hover); of the keys only F1 is taken (it hides and shows the panel). Key
   // presses its buttons make are appended to `actions`, for the caller to handle as typed keys.
   bool handle(const InputEvent& event, glm::vec2 windowSize, App& app,
               std::vector<InputEvent>& actions);
@@ -51,8 +50,11 @@ public:
   // record() draws it inside the render pass (FrameParams::recordUi).
   void frame(glm::vec2 windowSize, App& app, std::vector<InputEvent>& actions);
   void record(VkCommandBuffer cmd);
+  // The width, in window coordinates, of the strip at the window's right that the panel docks
+  // in (0 while hidden); the views take the rest.
+  float width() const;
   // The centre, in window coordinates, of the button labelled `label` as last built (replayed
-  // "panel" positions, docs/viewer-events.md); nullopt when the panel is folded or has none.
+  // "panel" positions, docs/viewer-events.md); nullopt when the panel is hidden or has none.
   std::optional<glm::vec2> buttonCentre(const std::string& label) const;
 
 private:
@@ -70,8 +72,7 @@ private:
   float wheel_ = 0.0f;
   bool tookPress_[3] = {false, false, false};
   bool drawn_ = false; // the last run() made draw data
-  bool expanded_ = false;
-  std::optional<bool> collapse_ = true; // folds or unfolds the window at the next build (F1)
+  bool shown_ = true;  // F1 hides and shows the panel
   std::map<std::string, glm::vec2> buttons_;
 };
 
