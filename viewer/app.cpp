@@ -874,7 +874,7 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
     y += textSize("X", kScale).y + kLineGap;
   }
   layerListTop_ = -1.0f;
-  if (session_->layers().size() > 1 || mode_ == Mode::Profile || renaming_) {
+  if (layerListShown_ && (session_->layers().size() > 1 || mode_ == Mode::Profile || renaming_)) {
     layerListTop_ = height + 8.0f;
     buildLayerList(text, textIndices, layerListTop_);
   }

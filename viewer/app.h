@@ -84,6 +84,10 @@ public:
   std::optional<float> takeVoxelRequest();
   Mode mode() const { return mode_; }
   BodyMode bodyMode() const { return bodyMode_; }
+  // The name being typed after F2, if any.
+  const std::optional<std::string>& renaming() const { return renaming_; }
+  // Whether the layer list is drawn at the top left (off while the panel, ui.h, lists them).
+  void setLayerListShown(bool shown) { layerListShown_ = shown; }
   Session& session() const { return *session_; }
   // Ctrl+Q was pressed: the window should close.
   bool quitRequested() const { return quit_; }
@@ -148,6 +152,7 @@ private:
   AxisId selectedArm_ = AxisId::LeftArm; // the arm the arm panel edits when arms are separate
   std::optional<std::string> renaming_;  // F2: the name being typed
   float layerListTop_ = -1.0f;           // the layer list's top as last drawn; < 0: not shown
+  bool layerListShown_ = true;
   int pendingOverwriteKey_ = 0; // Ctrl+<key> was refused for an existing file; again overwrites
   std::optional<std::string> screenshotRequest_;
   std::optional<float> voxelRequest_;

@@ -672,6 +672,7 @@ int run(int argc, char** argv) {
         for (const InputEvent& a : actions)
           loop.dispatch(a);
       }
+      app.setLayerListShown(!ui || ui->width() == 0.0f); // else the panel lists the layers
       // The views get the framebuffer's columns left of the panel.
       const glm::vec2 viewSize = loop.viewSize();
       framebuffer.x = uint32_t(

@@ -274,6 +274,8 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
       actions.push_back(keyEvent(GLFW_KEY_1 + int(k)));
     ImGui::PopID();
   }
+  if (const std::optional<std::string>& typed = app.renaming())
+    ImGui::Text("name: %s_", typed->c_str());
   keyButton("+ outline", "N: a new outline layer above", GLFW_KEY_N, 0, actions);
   ImGui::SameLine();
   keyButton("+ profile", "Shift+N: a new profile layer above", GLFW_KEY_N, GLFW_MOD_SHIFT, actions);
