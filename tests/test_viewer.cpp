@@ -243,7 +243,7 @@ void clickPanel(json& events, const char* label) {
 }
 } // namespace
 
-TEST_CASE("viewer panel: its buttons add a layer, undo it, export and refuse to overwrite",
+TEST_CASE("viewer panel: rename in its name field, add a layer, undo, export, refuse to overwrite",
           "[viewer]") {
   gs::test::TempFolder tmp;
   gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
@@ -253,6 +253,12 @@ TEST_CASE("viewer panel: its buttons add a layer, undo it, export and refuse to 
   events.push_back({{"type", "key"}, {"key", "f1"}}); // hide
   clickPanel(events, "+ outline");
   events.push_back({{"type", "key"}, {"key", "f1"}}); // show
+  // The name field: select all, type (its keys are not shortcuts: N adds no layer), Enter.
+  clickPanel(events, "##name");
+  events.push_back({{"type", "key"}, {"key", "a"}, {"mods", {"ctrl"}}});
+  events.push_back({{"type", "key"}, {"key", "n"}});
+  events.push_back({{"type", "text"}, {"text", "Skirt"}});
+  events.push_back({{"type", "key"}, {"key", "enter"}});
   clickPanel(events, "+ outline");
   clickPanel(events, "undo");
   clickPanel(events, "export");
@@ -264,7 +270,9 @@ TEST_CASE("viewer panel: its buttons add a layer, undo it, export and refuse to 
   INFO(run.output);
   REQUIRE(run.status == 0); // exit 3 would mean a validation message
   CHECK(run.output.find("no panel button '+ outline' (hidden") != std::string::npos);
+  CHECK(run.output.find("renamed 'outline 1' to 'Skirt'") != std::string::npos);
   CHECK(run.output.find("added layer 'outline 2'") != std::string::npos);
+  CHECK(run.output.find("added layer 'outline 3'") == std::string::npos);
   CHECK(run.output.find("undo: ") != std::string::npos);
   CHECK(run.output.find("wrote " + glb) != std::string::npos);
   CHECK(run.output.find(glb + " exists: not overwritten") != std::string::npos);

@@ -344,6 +344,8 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
   case EventType::Drop:
     dropped_.insert(dropped_.end(), event.files.begin(), event.files.end());
     break;
+  case EventType::Text:
+    break; // the views take keys (F2 renames through them); text is the panel's
   }
 }
 

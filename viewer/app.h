@@ -100,6 +100,8 @@ public:
   // Work running in the background (a new body's distance field), shown in the status line;
   // empty when none.
   void setBackgroundNote(std::string note) { backgroundNote_ = std::move(note); }
+  // Adds a message for stdout (the panel's edits that call the session directly).
+  void report(std::string message) { messages_.push_back(std::move(message)); }
   // Messages for stdout (exports, refusals, edits), in order; cleared by the call.
   std::vector<std::string> takeMessages();
 

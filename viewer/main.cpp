@@ -270,6 +270,12 @@ void installCallbacks(GLFWwindow* window) {
     e.mods = mods;
     loopOf(w)->handle(e);
   });
+  glfwSetCharCallback(window, [](GLFWwindow* w, unsigned codepoint) {
+    InputEvent e;
+    e.type = EventType::Text;
+    e.codepoint = codepoint;
+    loopOf(w)->handle(e);
+  });
   glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { loopOf(w)->dirty = true; });
   glfwSetWindowRefreshCallback(window, [](GLFWwindow* w) { loopOf(w)->dirty = true; });
   glfwSetDropCallback(window, [](GLFWwindow* w, int count, const char** paths) {

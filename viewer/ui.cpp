@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <GLFW/glfw3.h>
 #include <backends/imgui_impl_vulkan.h>
@@ -45,6 +47,27 @@ Ui::Ui(gpu::Context& ctx, Renderer& renderer) : ctx_(ctx) {
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr; // no imgui.ini beside the user's files
   io.ConfigFlags |= ImGuiConfigFlags_NoMouseCursorChange;
+  // The keys a text field edits with, as GLFW codes (InputEvent::key).
+  const std::pair<ImGuiKey, int> keys[] = {{ImGuiKey_Tab, GLFW_KEY_TAB},
+                                           {ImGuiKey_LeftArrow, GLFW_KEY_LEFT},
+                                           {ImGuiKey_RightArrow, GLFW_KEY_RIGHT},
+                                           {ImGuiKey_UpArrow, GLFW_KEY_UP},
+                                           {ImGuiKey_DownArrow, GLFW_KEY_DOWN},
+                                           {ImGuiKey_Home, GLFW_KEY_HOME},
+                                           {ImGuiKey_End, GLFW_KEY_END},
+                                           {ImGuiKey_Delete, GLFW_KEY_DELETE},
+                                           {ImGuiKey_Backspace, GLFW_KEY_BACKSPACE},
+                                           {ImGuiKey_Enter, GLFW_KEY_ENTER},
+                                           {ImGuiKey_Escape, GLFW_KEY_ESCAPE},
+                                           {ImGuiKey_KeyPadEnter, GLFW_KEY_KP_ENTER},
+                                           {ImGuiKey_A, GLFW_KEY_A},
+                                           {ImGuiKey_C, GLFW_KEY_C},
+                                           {ImGuiKey_V, GLFW_KEY_V},
+                                           {ImGuiKey_X, GLFW_KEY_X},
+                                           {ImGuiKey_Y, GLFW_KEY_Y},
+                                           {ImGuiKey_Z, GLFW_KEY_Z}};
+  for (auto [imgui, glfw] : keys)
+    io.KeyMap[imgui] = glfw;
   ImGui::StyleColorsDark();
   ImGuiStyle& style = ImGui::GetStyle();
   style.WindowRounding = 4.0f;
@@ -149,6 +172,21 @@ bool Ui::handle(const InputEvent& event, glm::vec2 windowSize, App& app,
     return true;
   }
   case EventType::Key:
+    if (ImGui::GetIO().WantTextInput && event.key >= 0 &&
+        event.key < int(std::size(ImGui::GetIO().KeysDown))) {
+      // A text field has the keyboard: the key goes down for one frame and up for the next
+      // (events are presses only), and no shortcut sees it.
+      ImGuiIO& io = ImGui::GetIO();
+      io.KeyCtrl = (event.mods & GLFW_MOD_CONTROL) != 0;
+      io.KeyShift = (event.mods & GLFW_MOD_SHIFT) != 0;
+      io.KeyAlt = (event.mods & GLFW_MOD_ALT) != 0;
+      io.KeysDown[event.key] = true;
+      run(windowSize, app, actions, false);
+      io.KeysDown[event.key] = false;
+      io.KeyCtrl = io.KeyShift = io.KeyAlt = false;
+      run(windowSize, app, actions, false);
+      return true;
+    }
     if (event.key == GLFW_KEY_F1 && event.mods == 0) {
       shown_ = !shown_;
       // A window that appears is laid out in its first frame: settle it now, so that the next
@@ -157,6 +195,12 @@ bool Ui::handle(const InputEvent& event, glm::vec2 windowSize, App& app,
       return true;
     }
     return false;
+  case EventType::Text:
+    if (!ImGui::GetIO().WantTextInput)
+      return false;
+    ImGui::GetIO().AddInputCharacter(event.codepoint);
+    run(windowSize, app, actions, false);
+    return true;
   default:
     return false;
   }
@@ -205,6 +249,10 @@ void Ui::keyButton(const char* label, const char* keyName, int key, int mods,
     ImGui::EndDisabled();
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("%s", keyName);
+  keepCentre(label);
+}
+
+void Ui::keepCentre(const char* label) {
   ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
   buttons_[label] = glm::vec2(0.5f * (lo.x + hi.x), 0.5f * (lo.y + hi.y));
 }
@@ -274,6 +322,19 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
       actions.push_back(keyEvent(GLFW_KEY_1 + int(k)));
     ImGui::PopID();
   }
+  // The active layer's name, edited in place: Enter (or a click elsewhere) renames it, Escape
+  // drops the edit.
+  if (!nameActive_)
+    std::snprintf(name_, sizeof name_, "%s", session.active().name.c_str());
+  ImGui::InputText("##name", name_, sizeof name_);
+  nameActive_ = ImGui::IsItemActive();
+  keepCentre("##name");
+  if (ImGui::IsItemDeactivatedAfterEdit() && session.active().name != name_) {
+    session.renameLayer(name_);
+    app.report(session.status());
+  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("the active layer's name (or F2, then type)");
   if (const std::optional<std::string>& typed = app.renaming())
     ImGui::Text("name: %s_", typed->c_str());
   keyButton("+ outline", "N: a new outline layer above", GLFW_KEY_N, 0, actions);
@@ -295,11 +356,15 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
       preset = i;
   const char* presetName = preset < 0 ? "default red" : kPresets[preset];
   if (ImGui::BeginCombo("##material", presetName)) {
-    if (active.kind == LayerKind::Outline && ImGui::Selectable("default red", preset < 0))
+    if (active.kind == LayerKind::Outline && ImGui::Selectable("default red", preset < 0)) {
       session.setMaterial(std::nullopt);
+      app.report(session.status());
+    }
     for (int i = 0; i < int(std::size(kPresets)); ++i)
-      if (ImGui::Selectable(kPresets[i], i == preset))
+      if (ImGui::Selectable(kPresets[i], i == preset)) {
         session.setMaterial(materialPreset(kPresets[i]));
+        app.report(session.status());
+      }
     ImGui::EndCombo();
   }
   if (ImGui::IsItemHovered())
@@ -317,6 +382,7 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
       Material material = shown;
       material.baseColor = glm::vec4(c, 1.0f);
       session.setMaterial(material);
+      app.report(session.status());
     }
     ImGui::PopID();
   }

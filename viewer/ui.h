@@ -42,7 +42,8 @@ public:
 
   // Feeds one event. True when the panel takes it: a press or a scroll over the panel, the
   // release of a press it took, a move while one of its widgets is held. Moves are always
-  // followed (the panel's hover); of the keys only F1 is taken (it hides and shows the panel). Key
+  // followed (the panel's hover); a key or a typed character is taken while a text field has the
+  // keyboard, and F1 always (it hides and shows the panel). Key
   // presses its buttons make are appended to `actions`, for the caller to handle as typed keys.
   bool handle(const InputEvent& event, glm::vec2 windowSize, App& app,
               std::vector<InputEvent>& actions);
@@ -53,7 +54,8 @@ public:
   // The width, in window coordinates, of the strip at the window's right that the panel docks
   // in (0 while hidden); the views take the rest.
   float width() const;
-  // The centre, in window coordinates, of the button labelled `label` as last built (replayed
+  // The centre, in window coordinates, of the button labelled `label` (or of the name field,
+  // "##name") as last built (replayed
   // "panel" positions, docs/viewer-events.md); nullopt when the panel is hidden or has none.
   std::optional<glm::vec2> buttonCentre(const std::string& label) const;
 
@@ -61,6 +63,8 @@ private:
   // One ImGui frame: new frame, the panel's widgets, end (and, with `draw`, its draw data).
   void run(glm::vec2 windowSize, App& app, std::vector<InputEvent>& actions, bool draw);
   void build(App& app, std::vector<InputEvent>& actions);
+  // The last item's centre, for buttonCentre(label).
+  void keepCentre(const char* label);
   // A button that sends `key` (with `mods`), its key named in the tooltip; its centre is kept.
   void keyButton(const char* label, const char* keyName, int key, int mods,
                  std::vector<InputEvent>& actions, bool enabled = true);
@@ -73,6 +77,8 @@ private:
   bool tookPress_[3] = {false, false, false};
   bool drawn_ = false; // the last run() made draw data
   bool shown_ = true;  // F1 hides and shows the panel
+  char name_[64] = {}; // the name field's text
+  bool nameActive_ = false;
   std::map<std::string, glm::vec2> buttons_;
 };
 
