@@ -243,7 +243,7 @@ void clickPanel(json& events, const char* label) {
 }
 } // namespace
 
-TEST_CASE("viewer panel: rename in its name field, add a layer, undo, export, refuse to overwrite",
+TEST_CASE("viewer panel: name field, add a layer, undo, colour picker, export, no overwrite",
           "[viewer]") {
   gs::test::TempFolder tmp;
   gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
@@ -261,6 +261,14 @@ TEST_CASE("viewer panel: rename in its name field, add a layer, undo, export, re
   events.push_back({{"type", "key"}, {"key", "enter"}});
   clickPanel(events, "+ outline");
   clickPanel(events, "undo");
+  // The colour picker: opened from the current colour, a hue and a shade picked (where ImGui
+  // 1.86 lays the popup out in an 800 x 600 window), closed by a click outside it, which starts
+  // no stroke: one edit.
+  clickPanel(events, "##current");
+  for (auto [x, y] : {std::pair{780, 420}, std::pair{700, 300}, std::pair{100, 500}}) {
+    events.push_back({{"type", "press"}, {"button", "left"}, {"x", x}, {"y", y}});
+    events.push_back({{"type", "release"}, {"button", "left"}, {"x", x}, {"y", y}});
+  }
   clickPanel(events, "export");
   clickPanel(events, "export"); // the file exists now: refused (a third would overwrite)
   events.push_back({{"type", "screenshot"}, {"file", shown}});
@@ -273,14 +281,16 @@ TEST_CASE("viewer panel: rename in its name field, add a layer, undo, export, re
   CHECK(run.output.find("renamed 'outline 1' to 'Skirt'") != std::string::npos);
   CHECK(run.output.find("added layer 'outline 2'") != std::string::npos);
   CHECK(run.output.find("added layer 'outline 3'") == std::string::npos);
+  CHECK(run.output.find("material of 'Skirt': cotton") != std::string::npos);
+  CHECK(run.output.find("stroke 4") == std::string::npos);
   CHECK(run.output.find("undo: ") != std::string::npos);
   CHECK(run.output.find("wrote " + glb) != std::string::npos);
   CHECK(run.output.find(glb + " exists: not overwritten") != std::string::npos);
   gs::Body exported = gs::loadBody(glb);
   CHECK(exported.mesh.triangleCount() > 1000);
-  // The skirt is on screen beside the panel, its classes drawn as without the panel.
+  // The skirt's outline is on screen beside the panel, its classes drawn as without the panel
+  // (the garment itself is in the picked colour now).
   PixelCounts counts = countPixels(shown);
-  CHECK(counts.garment > counts.total / 50);
   CHECK(counts.silhouette > 200);
   CHECK(counts.border > 100);
 }

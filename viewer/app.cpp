@@ -33,7 +33,6 @@ constexpr glm::vec4 kPanelRadiusColour{0.90f, 0.70f, 0.55f, 0.18f}; // the body,
 constexpr glm::vec4 kPanelRadiusEdge{0.90f, 0.70f, 0.55f, 0.45f};
 constexpr glm::vec4 kPanelGuideColour{1.0f, 1.0f, 1.0f, 0.18f};
 constexpr glm::vec4 kProfileStrokeColour{1.0f, 0.85f, 0.10f, 1.0f}; // the active layer's
-constexpr glm::vec4 kDefaultGarmentColour{0.55f, 0.18f, 0.20f, 1.0f};
 constexpr float kLinePixels = 3.0f;
 // The layer list at the top left: rows kListLine pixels apart from kListLeft, a kListSwatch
 // square of the layer's colour (a click hides or shows it), then the text (a click selects it).

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "autosave.h"
 #include "camera.h"
@@ -30,6 +31,8 @@ namespace gs::viewer {
 
 enum class Mode { Outline, Orbit, Profile };
 
+// An outline layer's colour without a material (the outline command's default red; linear).
+inline constexpr glm::vec4 kDefaultGarmentColour{0.55f, 0.18f, 0.20f, 1.0f};
 // Colours that C cycles a layer through, and the panel's swatches (linear RGB).
 inline constexpr glm::vec3 kLayerPalette[] = {
     {0.55f, 0.08f, 0.12f}, {0.07f, 0.13f, 0.30f}, {0.78f, 0.78f, 0.74f}, {0.10f, 0.35f, 0.12f},

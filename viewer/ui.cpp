@@ -369,8 +369,36 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
   }
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("material preset (M cycles)");
-  // The colour: the C key's palette, one click one edit.
+  // The colour: the C key's palette, one click one edit; or any colour from the picker, one
+  // edit when it closes.
   ImGui::TextUnformatted("colour");
+  ImGui::SameLine();
+  // The layer's colour as drawn: its material's, or the outline command's default red.
+  const glm::vec3 current =
+      active.material ? glm::vec3(active.material->baseColor) : glm::vec3(kDefaultGarmentColour);
+  if (ImGui::ColorButton("##current", ImVec4(current.x, current.y, current.z, 1.0f),
+                         ImGuiColorEditFlags_NoTooltip, ImVec2(30.0f, 13.0f))) {
+    picked_ = current;
+    ImGui::OpenPopup("picker");
+  }
+  keepCentre("##current");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("any colour (linear RGB)");
+  if (ImGui::BeginPopup("picker")) {
+    picking_ = true;
+    ImGui::ColorPicker3("##picker", &picked_.x,
+                        ImGuiColorEditFlags_Float | ImGuiColorEditFlags_NoSidePreview |
+                            ImGuiColorEditFlags_PickerHueBar | ImGuiColorEditFlags_InputRGB);
+    ImGui::EndPopup();
+  } else if (picking_) {
+    picking_ = false;
+    if (picked_ != current) {
+      Material material = shown;
+      material.baseColor = glm::vec4(picked_, 1.0f);
+      session.setMaterial(material);
+      app.report(session.status());
+    }
+  }
   for (size_t i = 0; i < std::size(kLayerPalette); ++i) {
     const glm::vec3 c = kLayerPalette[i];
     ImGui::PushID(int(i) + 100);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 #include <vulkan/vulkan.h>
 
 #include "input.h"
@@ -79,6 +80,8 @@ private:
   bool shown_ = true;  // F1 hides and shows the panel
   char name_[64] = {}; // the name field's text
   bool nameActive_ = false;
+  glm::vec3 picked_{0.0f}; // the colour picker's colour while it is open
+  bool picking_ = false;
   std::map<std::string, glm::vec2> buttons_;
 };
 
