@@ -248,6 +248,7 @@ TEST_CASE("viewer panel: name field, add a layer, undo, colour picker, export, n
   gs::test::TempFolder tmp;
   gs::Sketch skirt = gs::readSketch(std::string(GS_SOURCE_DIR) + "/examples/skirt.json");
   std::string glb = tmp.file("skirt.glb"), shown = tmp.file("shown.png");
+  std::string picking = tmp.file("picking.png");
   json events = skirtDrags(skirt);
   // Hidden, the panel has no buttons: the click is reported and lands where the cursor was.
   events.push_back({{"type", "key"}, {"key", "f1"}}); // hide
@@ -266,6 +267,8 @@ TEST_CASE("viewer panel: name field, add a layer, undo, colour picker, export, n
   // no stroke: one edit.
   clickPanel(events, "##current");
   for (auto [x, y] : {std::pair{780, 420}, std::pair{700, 300}, std::pair{100, 500}}) {
+    if (x == 100) // the picker still open: the garment is drawn in the colour picked
+      events.push_back({{"type", "screenshot"}, {"file", picking}});
     events.push_back({{"type", "press"}, {"button", "left"}, {"x", x}, {"y", y}});
     events.push_back({{"type", "release"}, {"button", "left"}, {"x", x}, {"y", y}});
   }
@@ -288,6 +291,8 @@ TEST_CASE("viewer panel: name field, add a layer, undo, colour picker, export, n
   CHECK(run.output.find(glb + " exists: not overwritten") != std::string::npos);
   gs::Body exported = gs::loadBody(glb);
   CHECK(exported.mesh.triangleCount() > 1000);
+  // While the picker was open the skirt was drawn pink, not in its default red.
+  CHECK(countPixels(picking).garment < countPixels(picking).total / 500);
   // The skirt's outline is on screen beside the panel, its classes drawn as without the panel
   // (the garment itself is in the picked colour now).
   PixelCounts counts = countPixels(shown);

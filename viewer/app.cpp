@@ -822,6 +822,8 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
     const Layer& layer = session_->layers()[i];
     params.garmentColours[i] = layer.material ? layer.material->baseColor : kDefaultGarmentColour;
   }
+  if (colourPreview_ && session_->activeIndex() < kGarmentSlots)
+    params.garmentColours[session_->activeIndex()] = glm::vec4(*colourPreview_, 1.0f);
   if (bodyMode_ == BodyMode::Translucent)
     params.bodyColour.w = 0.35f;
   float aspect = float(framebuffer.x) / float(std::max(framebuffer.y, 1u));

@@ -89,6 +89,9 @@ public:
   BodyMode bodyMode() const { return bodyMode_; }
   // The name being typed after F2, if any.
   const std::optional<std::string>& renaming() const { return renaming_; }
+  // The active layer drawn in this colour instead of its own while the panel's colour picker is
+  // open (nullopt: its own); not an edit.
+  void setColourPreview(std::optional<glm::vec3> colour) { colourPreview_ = colour; }
   // Whether the layer list is drawn at the top left (off while the panel, ui.h, lists them).
   void setLayerListShown(bool shown) { layerListShown_ = shown; }
   Session& session() const { return *session_; }
@@ -158,6 +161,7 @@ private:
   std::optional<std::string> renaming_;  // F2: the name being typed
   float layerListTop_ = -1.0f;           // the layer list's top as last drawn; < 0: not shown
   bool layerListShown_ = true;
+  std::optional<glm::vec3> colourPreview_;
   int pendingOverwriteKey_ = 0; // Ctrl+<key> was refused for an existing file; again overwrites
   std::optional<std::string> screenshotRequest_;
   std::optional<float> voxelRequest_;

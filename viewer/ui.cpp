@@ -268,8 +268,13 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
   Session& session = app.session();
   buttons_.clear();
   const ImVec2 display = ImGui::GetIO().DisplaySize;
-  if (!shown_)
+  if (!shown_) {
+    if (picking_) { // hidden while picking: the colour is dropped
+      picking_ = false;
+      app.setColourPreview(std::nullopt);
+    }
     return;
+  }
   // Docked at the right, the whole height: the views keep the rest of the window (width()).
   ImGui::SetNextWindowPos(ImVec2(display.x - kPanelWidth, 0.0f), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(kPanelWidth, display.y), ImGuiCond_Always);
@@ -389,9 +394,11 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
     ImGui::ColorPicker3("##picker", &picked_.x,
                         ImGuiColorEditFlags_Float | ImGuiColorEditFlags_NoSidePreview |
                             ImGuiColorEditFlags_PickerHueBar | ImGuiColorEditFlags_InputRGB);
+    app.setColourPreview(picked_); // the garment follows the picker
     ImGui::EndPopup();
   } else if (picking_) {
     picking_ = false;
+    app.setColourPreview(std::nullopt);
     if (picked_ != current) {
       Material material = shown;
       material.baseColor = glm::vec4(picked_, 1.0f);
