@@ -293,16 +293,6 @@ void OutlineSolver::propagatePending(PendingPanel& pending, const PanelOptions& 
   stats.totalMs += stats.propagateMs;
 }
 
-OutlineSolver::PendingPanel OutlineSolver::propagatePanel(const InferredOutline& inferred,
-                                                          const BodyView& fullView,
-                                                          const PanelOptions& options,
-                                                          const std::string& name, PanelStats stats,
-                                                          PanelScratch& scratch) {
-  PendingPanel pending = pixelPanel(inferred, fullView, options, name, stats, scratch);
-  propagatePending(pending, options);
-  return pending;
-}
-
 Panel OutlineSolver::finishPanel(const ClosedOutline& outline, const InferredOutline& inferred,
                                  const ScalarField& field, PendingPanel& pending,
                                  const PanelOptions& options, const std::string& name,
@@ -362,16 +352,6 @@ Panel OutlineSolver::finishPanel(const ClosedOutline& outline, const InferredOut
   return panel;
 }
 
-OutlineSolver::FrontStart OutlineSolver::startFront(const ClosedOutline& outline,
-                                                    const PanelOptions& options,
-                                                    const std::string& name) {
-  PanelStats stats;
-  FrontStart front;
-  front.inferred = inferFront(outline, options, name, stats);
-  front.pending = propagatePanel(front.inferred, view_, options, name, stats, frontScratch_);
-  return front;
-}
-
 InferredOutline OutlineSolver::inferFront(const ClosedOutline& outline, const PanelOptions& options,
                                           const std::string& name, PanelStats& stats) {
   const auto start = Clock::now();
@@ -391,8 +371,11 @@ InferredOutline OutlineSolver::inferFront(const ClosedOutline& outline, const Pa
 
 Panel OutlineSolver::solveFront(const ClosedOutline& outline, const PanelOptions& options,
                                 const std::string& name) {
-  FrontStart front = startFront(outline, options, name);
-  return finishPanel(outline, front.inferred, field_, front.pending, options, name, frontScratch_);
+  PanelStats stats;
+  const InferredOutline inferred = inferFront(outline, options, name, stats);
+  PendingPanel pending = pixelPanel(inferred, view_, options, name, stats, frontScratch_);
+  propagatePending(pending, options);
+  return finishPanel(outline, inferred, field_, pending, options, name, frontScratch_);
 }
 
 InferredOutline inferBackOutline(const ClosedOutline& frontOutline, const Panel& front,
@@ -474,27 +457,17 @@ InferredOutline inferBackOutline(const ClosedOutline& frontOutline, const Panel&
   return inferred;
 }
 
-OutlineSolver::BackStart OutlineSolver::startBack(const ClosedOutline& frontOutline,
-                                                  const Panel& front,
-                                                  const ClosedOutline* backOutline,
-                                                  const PanelOptions& options,
-                                                  const std::string& name) {
-  BackStart back = pixelBack(frontOutline, front, backOutline, options, name);
-  propagatePending(back.pending, options);
-  return back;
-}
-
-OutlineSolver::BackStart OutlineSolver::pixelBack(const ClosedOutline& frontOutline,
-                                                  const Panel& front,
-                                                  const ClosedOutline* backOutline,
-                                                  const PanelOptions& options,
-                                                  const std::string& name) {
+OutlineSolver::PanelStart OutlineSolver::pixelBack(const ClosedOutline& frontOutline,
+                                                   const Panel& front,
+                                                   const ClosedOutline* backOutline,
+                                                   const PanelOptions& options,
+                                                   const std::string& name) {
   const auto start = Clock::now();
   PanelStats stats;
   auto t = Clock::now();
   bodyView(options.pixel);
   stats.viewMs = msSince(t);
-  BackStart back;
+  PanelStart back;
   back.inferred = inferBackOutline(frontOutline, front, backOutline, mirroredField_, mirroredView_,
                                    options, name, stats);
   stats.totalMs = msSince(start);
@@ -502,7 +475,7 @@ OutlineSolver::BackStart OutlineSolver::pixelBack(const ClosedOutline& frontOutl
   return back;
 }
 
-Panel OutlineSolver::finishBack(const ClosedOutline& outline, BackStart& back,
+Panel OutlineSolver::finishBack(const ClosedOutline& outline, PanelStart& back,
                                 const PanelOptions& options, const std::string& name) {
   Panel panel = finishPanel(outline, back.inferred, mirroredField_, back.pending, options, name,
                             backScratch_);
@@ -542,7 +515,8 @@ void joinBackDepth(const Panel& front, Panel& panel) {
 Panel OutlineSolver::solveBack(const ClosedOutline& frontOutline, const Panel& front,
                                const ClosedOutline* backOutline, const PanelOptions& options,
                                const std::string& name) {
-  BackStart back = startBack(frontOutline, front, backOutline, options, name);
+  PanelStart back = pixelBack(frontOutline, front, backOutline, options, name);
+  propagatePending(back.pending, options);
   Panel panel = finishBack(backOutline ? *backOutline : frontOutline, back, options, name);
   joinBackDepth(front, panel);
   return panel;
@@ -556,7 +530,7 @@ OutlineSolver::solveGarment(const ClosedOutline& frontOutline,
   backError = nullptr;
   Garment garment;
   PanelStats frontStats;
-  FrontStart front;
+  PanelStart front;
   front.inferred = inferFront(frontOutline, options, frontName, frontStats);
   // Each stage's result does not depend on its thread count.
   PanelOptions half = options;
@@ -588,7 +562,7 @@ OutlineSolver::solveGarment(const ClosedOutline& frontOutline,
     }
     try {
       const ClosedOutline& outline = back ? *back : frontOutline;
-      BackStart started =
+      PanelStart started =
           pixelBack(frontOutline, frontRim, back ? &*back : nullptr, half, backName);
       backPixelsFound();
       frontState.wait(kFrontPending, std::memory_order_acquire);

@@ -181,10 +181,9 @@ public:
   // its propagation once the front's is done (often it is the front's, reused), and then its
   // depth and tension beside the front's (each with half of options.threads; no stage's result
   // depends on its thread count), so that the stages' serial parts overlap. An error of
-  // backOutline() is
-  // thrown; an error of the back panel's solve is returned in backError instead, with the front
-  // panel complete (buildOutlineGarment lets the front mesh's error come first, as a serial caller
-  // meets it) and the back panel empty.
+  // backOutline() is thrown; an error of the back panel's solve is returned in backError instead,
+  // with the front panel complete (buildOutlineGarment lets the front mesh's error come first, as
+  // a serial caller meets it) and the back panel empty.
   Garment solveGarment(const ClosedOutline& front,
                        const std::function<std::optional<ClosedOutline>()>& backOutline,
                        const PanelOptions& options, const std::string& frontName,
@@ -211,23 +210,17 @@ private:
     OutlinePixels pixels;
     PanelStats stats;
   };
-  struct FrontStart {
-    InferredOutline inferred;
-    PendingPanel pending;
-  };
-  struct BackStart {
+  // A panel's inferred outline and its pixels, propagated or not yet.
+  struct PanelStart {
     InferredOutline inferred;
     PendingPanel pending;
   };
   // Solving the panel of an inferred outline against field and view in the front orientation
-  // (for the back: the mirrored ones, with mirrored z in `inferred`), in two halves: the outline
-  // pixels, the view cut to them (into scratch.view) and the propagation (reused when the contour
-  // is the last one's); then the depth, tension and the panel's arrays. propagatePanel's own
-  // halves: pixelPanel up to the propagation, propagatePending the propagation (it reads and writes
-  // the last propagation's members, so one runs at a time).
-  PendingPanel propagatePanel(const InferredOutline& inferred, const BodyView& fullView,
-                              const PanelOptions& options, const std::string& name,
-                              PanelStats stats, PanelScratch& scratch);
+  // (for the back: the mirrored ones, with mirrored z in `inferred`), in three steps: pixelPanel
+  // finds the outline pixels and cuts the view to them (into scratch.view); propagatePending
+  // propagates (or reuses the last propagation when the contour is the last one's: it reads and
+  // writes those members, so one runs at a time); finishPanel solves the depth, applies tension
+  // and fills the panel's arrays.
   PendingPanel pixelPanel(const InferredOutline& inferred, const BodyView& fullView,
                           const PanelOptions& options, const std::string& name, PanelStats stats,
                           PanelScratch& scratch);
@@ -235,22 +228,15 @@ private:
   Panel finishPanel(const ClosedOutline& outline, const InferredOutline& inferred,
                     const ScalarField& field, PendingPanel& pending, const PanelOptions& options,
                     const std::string& name, PanelScratch& scratch);
-  // solveFront up to the propagation; solveBack's halves (startBack needs the front's rim,
-  // rimDistance and pieces only; joinBackDepth its depth) and its last step: back to the body
-  // frame, kept behind the front.
-  // inferFront is startFront up to the pixels (the outline inferred: all the back's start
-  // needs); pixelBack is startBack up to the propagation.
-  FrontStart startFront(const ClosedOutline& outline, const PanelOptions& options,
-                        const std::string& name);
+  // solveFront up to its pixels: the front outline classified and inferred (all the back's start
+  // needs). pixelBack: solveBack up to its propagation (it needs the front's rim, rimDistance and
+  // pieces only; joinBackDepth its depth); finishBack its last steps, back to the body frame.
   InferredOutline inferFront(const ClosedOutline& outline, const PanelOptions& options,
                              const std::string& name, PanelStats& stats);
-  BackStart startBack(const ClosedOutline& frontOutline, const Panel& front,
-                      const ClosedOutline* backOutline, const PanelOptions& options,
-                      const std::string& name);
-  BackStart pixelBack(const ClosedOutline& frontOutline, const Panel& front,
-                      const ClosedOutline* backOutline, const PanelOptions& options,
-                      const std::string& name);
-  Panel finishBack(const ClosedOutline& outline, BackStart& back, const PanelOptions& options,
+  PanelStart pixelBack(const ClosedOutline& frontOutline, const Panel& front,
+                       const ClosedOutline* backOutline, const PanelOptions& options,
+                       const std::string& name);
+  Panel finishBack(const ClosedOutline& outline, PanelStart& back, const PanelOptions& options,
                    const std::string& name);
 
   TriangleMesh body_;
