@@ -38,6 +38,8 @@ struct Material {
   float roughness = 0.9f;
 };
 
+// The presets materialPreset knows, in the order the viewer offers them.
+inline constexpr const char* kMaterialPresets[] = {"cotton", "denim", "silk", "wool", "leather"};
 // The glTF PBR values of a preset, with its default colour; nullopt for an unknown name.
 std::optional<Material> materialPreset(const std::string& name);
 

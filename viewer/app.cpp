@@ -376,16 +376,16 @@ void App::renameKey(int key, bool shift) {
 
 void App::cycleMaterial() {
   // Outline layers: the default red, then each preset in turn; profile layers: the presets.
-  static const char* const kPresets[] = {"cotton", "denim", "silk", "wool", "leather"};
   const std::optional<Material>& current = session_->active().material;
   size_t next = 0;
   if (current) {
-    next = std::size(kPresets);
-    for (size_t i = 0; i < std::size(kPresets); ++i)
-      if (current->preset == kPresets[i])
+    next = std::size(kMaterialPresets);
+    for (size_t i = 0; i < std::size(kMaterialPresets); ++i)
+      if (current->preset == kMaterialPresets[i])
         next = i + 1;
   }
-  session_->setMaterial(next < std::size(kPresets) ? materialPreset(kPresets[next]) : std::nullopt);
+  session_->setMaterial(next < std::size(kMaterialPresets) ? materialPreset(kMaterialPresets[next])
+                                                           : std::nullopt);
   const std::optional<Material>& now = session_->active().material;
   messages_.push_back("material: " + (now ? now->preset : std::string("default")));
 }

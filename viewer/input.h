@@ -17,7 +17,7 @@ enum class EventType {
   Key,        // `key` pressed with `mods`
   Screenshot, // replay only: save the next drawn frame to `file`
   Drop,       // `files` dropped on the window: a body (.glb, .gltf, .obj) or a sketch (.json)
-  Text,       // the character `codepoint` typed (after its Key), for the panel's text fields
+  Text,       // `text` typed (after its keys), for the panel's text fields
 };
 
 enum class MouseButton { Left = 0, Right = 1, Middle = 2 };
@@ -27,9 +27,9 @@ struct InputEvent {
   glm::dvec2 position{0.0}; // Move: window coordinates (pixels, origin top left, y down)
   MouseButton button = MouseButton::Left;
   glm::dvec2 scroll{0.0};
-  int key = 0;            // a GLFW_KEY_* code
-  int mods = 0;           // GLFW_MOD_* bits
-  unsigned codepoint = 0; // Text: a Unicode code point
+  int key = 0;      // a GLFW_KEY_* code
+  int mods = 0;     // GLFW_MOD_* bits
+  std::string text; // Text: UTF-8
   std::string file;
   std::vector<std::string> files;
 };

@@ -224,6 +224,15 @@ struct Loop {
     }
     dispatch(e);
   }
+  // The panel built for the frame about to be drawn; the keys its buttons send are handled.
+  void panelFrame() {
+    if (!ui)
+      return;
+    std::vector<InputEvent> actions;
+    ui->frame(windowSize(), *app, actions);
+    for (const InputEvent& a : actions)
+      dispatch(a);
+  }
   void dispatch(const InputEvent& e) {
     bool writes = e.type == EventType::Key && (e.mods & GLFW_MOD_CONTROL) &&
                   (e.key == GLFW_KEY_E || e.key == GLFW_KEY_S);
@@ -235,6 +244,27 @@ struct Loop {
 
 Loop* loopOf(GLFWwindow* window) {
   return static_cast<Loop*>(glfwGetWindowUserPointer(window));
+}
+
+// A code point GLFW reports typed, as UTF-8 (InputEvent::text).
+std::string utf8(unsigned c) {
+  std::string s;
+  if (c < 0x80) {
+    s += char(c);
+  } else if (c < 0x800) {
+    s += char(0xc0 | c >> 6);
+    s += char(0x80 | (c & 0x3f));
+  } else if (c < 0x10000) {
+    s += char(0xe0 | c >> 12);
+    s += char(0x80 | (c >> 6 & 0x3f));
+    s += char(0x80 | (c & 0x3f));
+  } else {
+    s += char(0xf0 | c >> 18);
+    s += char(0x80 | (c >> 12 & 0x3f));
+    s += char(0x80 | (c >> 6 & 0x3f));
+    s += char(0x80 | (c & 0x3f));
+  }
+  return s;
 }
 
 void installCallbacks(GLFWwindow* window) {
@@ -273,7 +303,7 @@ void installCallbacks(GLFWwindow* window) {
   glfwSetCharCallback(window, [](GLFWwindow* w, unsigned codepoint) {
     InputEvent e;
     e.type = EventType::Text;
-    e.codepoint = codepoint;
+    e.text = utf8(codepoint);
     loopOf(w)->handle(e);
   });
   glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { loopOf(w)->dirty = true; });
@@ -672,12 +702,7 @@ int run(int argc, char** argv) {
       int fw = 0, fh = 0;
       glfwGetFramebufferSize(window, &fw, &fh);
       glm::uvec2 framebuffer(uint32_t(std::max(fw, 0)), uint32_t(std::max(fh, 0)));
-      if (ui) {
-        std::vector<InputEvent> actions;
-        ui->frame(loop.windowSize(), app, actions);
-        for (const InputEvent& a : actions)
-          loop.dispatch(a);
-      }
+      loop.panelFrame();
       app.setLayerListShown(!ui || ui->width() == 0.0f); // else the panel lists the layers
       // The views get the framebuffer's columns left of the panel.
       const glm::vec2 viewSize = loop.viewSize();

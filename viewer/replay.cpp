@@ -13,31 +13,6 @@
 namespace gs::viewer {
 namespace {
 
-// The code points of UTF-8 text; empty when it is not valid UTF-8.
-std::vector<unsigned> utf8CodePoints(const std::string& text) {
-  std::vector<unsigned> points;
-  for (size_t i = 0; i < text.size();) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    const int extra = c < 0x80           ? 0
-                      : (c >> 5) == 0x6  ? 1
-                      : (c >> 4) == 0xe  ? 2
-                      : (c >> 3) == 0x1e ? 3
-                                         : -1;
-    if (extra < 0 || i + size_t(extra) >= text.size())
-      return {};
-    unsigned point = extra == 0 ? c : c & (0x3fu >> extra);
-    for (int k = 1; k <= extra; ++k) {
-      const unsigned char next = static_cast<unsigned char>(text[i + size_t(k)]);
-      if ((next >> 6) != 0x2)
-        return {};
-      point = point << 6 | (next & 0x3fu);
-    }
-    points.push_back(point);
-    i += size_t(extra) + 1;
-  }
-  return points;
-}
-
 using nlohmann::json;
 
 double number(const json& e, const char* key, const std::string& where) {
@@ -206,19 +181,11 @@ std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string&
         }
       }
     } else if (type == "text") {
-      // One Text event per character, as typing produces (after each character's key, which a
-      // replay sends as "key" events when it matters).
-      if (!e.contains("text") || !e["text"].is_string())
-        throw InputError(where + ": a text event needs \"text\", a string");
-      std::vector<unsigned> codepoints = utf8CodePoints(e["text"].get<std::string>());
-      if (codepoints.empty())
-        throw InputError(where + ": \"text\" is empty or not UTF-8");
+      // Valid UTF-8: the JSON parser refuses anything else.
+      if (!e.contains("text") || !e["text"].is_string() || e["text"].get<std::string>().empty())
+        throw InputError(where + ": a text event needs \"text\", a non-empty string");
       ev.type = EventType::Text;
-      for (size_t k = 0; k + 1 < codepoints.size(); ++k) {
-        ev.codepoint = codepoints[k];
-        result.push_back(r);
-      }
-      ev.codepoint = codepoints.back();
+      ev.text = e["text"].get<std::string>();
     } else if (type == "drop") {
       ev.type = EventType::Drop;
       if (!e.contains("files") || !e["files"].is_array() || e["files"].empty())

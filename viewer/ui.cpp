@@ -23,7 +23,6 @@ namespace gs::viewer {
 namespace {
 
 constexpr float kPanelWidth = 176.0f; // window pixels
-constexpr const char* kPresets[] = {"cotton", "denim", "silk", "wool", "leather"};
 
 void checkVk(VkResult result) {
   if (result != VK_SUCCESS)
@@ -104,26 +103,7 @@ Ui::Ui(gpu::Context& ctx, Renderer& renderer) : ctx_(ctx) {
     throw gpu::VulkanError("viewer panel: ImGui_ImplVulkan_Init failed");
 
   // The font texture, uploaded once.
-  VkCommandBufferAllocateInfo allocate{};
-  allocate.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
-  allocate.commandPool = ctx.commandPool();
-  allocate.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  allocate.commandBufferCount = 1;
-  VkCommandBuffer cmd = VK_NULL_HANDLE;
-  GS_VK_CHECK(vkAllocateCommandBuffers(ctx.vkDevice(), &allocate, &cmd));
-  VkCommandBufferBeginInfo begin{};
-  begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  GS_VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
-  ImGui_ImplVulkan_CreateFontsTexture(cmd);
-  GS_VK_CHECK(vkEndCommandBuffer(cmd));
-  VkSubmitInfo submit{};
-  submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
-  submit.commandBufferCount = 1;
-  submit.pCommandBuffers = &cmd;
-  GS_VK_CHECK(vkQueueSubmit(ctx.queue(), 1, &submit, VK_NULL_HANDLE));
-  GS_VK_CHECK(vkQueueWaitIdle(ctx.queue()));
-  vkFreeCommandBuffers(ctx.vkDevice(), ctx.commandPool(), 1, &cmd);
+  ctx.submitNow([](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
   ImGui_ImplVulkan_DestroyFontUploadObjects();
 }
 
@@ -140,7 +120,7 @@ bool Ui::handle(const InputEvent& event, glm::vec2 windowSize, App& app,
   switch (event.type) {
   case EventType::Move: {
     cursor_ = glm::vec2(event.position);
-    const bool held = tookPress_[0] || tookPress_[1] || tookPress_[2];
+    const bool held = down_[0] || down_[1] || down_[2];
     if (held)
       run(windowSize, app, actions, false); // a slider or a colour being dragged
     return held;
@@ -150,15 +130,13 @@ bool Ui::handle(const InputEvent& event, glm::vec2 windowSize, App& app,
     if (!ImGui::GetIO().WantCaptureMouse)
       return false;
     down_[b] = true;
-    tookPress_[b] = true;
     run(windowSize, app, actions, false);
     return true;
   }
   case EventType::Release: {
-    if (!tookPress_[b])
+    if (!down_[b])
       return false;
     down_[b] = false;
-    tookPress_[b] = false;
     run(windowSize, app, actions, false); // a button fires on its release
     return true;
   }
@@ -198,7 +176,7 @@ bool Ui::handle(const InputEvent& event, glm::vec2 windowSize, App& app,
   case EventType::Text:
     if (!ImGui::GetIO().WantTextInput)
       return false;
-    ImGui::GetIO().AddInputCharacter(event.codepoint);
+    ImGui::GetIO().AddInputCharactersUTF8(event.text.c_str());
     run(windowSize, app, actions, false);
     return true;
   default:
@@ -356,18 +334,18 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
   const Layer& active = session.active();
   const Material shown = active.material ? *active.material : *materialPreset("cotton");
   int preset = active.material ? 0 : -1;
-  for (int i = 0; i < int(std::size(kPresets)); ++i)
-    if (active.material && active.material->preset == kPresets[i])
+  for (int i = 0; i < int(std::size(kMaterialPresets)); ++i)
+    if (active.material && active.material->preset == kMaterialPresets[i])
       preset = i;
-  const char* presetName = preset < 0 ? "default red" : kPresets[preset];
+  const char* presetName = preset < 0 ? "default red" : kMaterialPresets[preset];
   if (ImGui::BeginCombo("##material", presetName)) {
     if (active.kind == LayerKind::Outline && ImGui::Selectable("default red", preset < 0)) {
       session.setMaterial(std::nullopt);
       app.report(session.status());
     }
-    for (int i = 0; i < int(std::size(kPresets)); ++i)
-      if (ImGui::Selectable(kPresets[i], i == preset)) {
-        session.setMaterial(materialPreset(kPresets[i]));
+    for (int i = 0; i < int(std::size(kMaterialPresets)); ++i)
+      if (ImGui::Selectable(kMaterialPresets[i], i == preset)) {
+        session.setMaterial(materialPreset(kMaterialPresets[i]));
         app.report(session.status());
       }
     ImGui::EndCombo();
@@ -375,7 +353,13 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("material preset (M cycles)");
   // The colour: the C key's palette, one click one edit; or any colour from the picker, one
-  // edit when it closes.
+  // edit when it closes. The default red becomes cotton in that colour, as with C.
+  auto setColour = [&](glm::vec3 colour) {
+    Material material = shown;
+    material.baseColor = glm::vec4(colour, 1.0f);
+    session.setMaterial(material);
+    app.report(session.status());
+  };
   ImGui::TextUnformatted("colour");
   ImGui::SameLine();
   // The layer's colour as drawn: its material's, or the outline command's default red.
@@ -399,12 +383,8 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
   } else if (picking_) {
     picking_ = false;
     app.setColourPreview(std::nullopt);
-    if (picked_ != current) {
-      Material material = shown;
-      material.baseColor = glm::vec4(picked_, 1.0f);
-      session.setMaterial(material);
-      app.report(session.status());
-    }
+    if (picked_ != current)
+      setColour(picked_);
   }
   for (size_t i = 0; i < std::size(kLayerPalette); ++i) {
     const glm::vec3 c = kLayerPalette[i];
@@ -413,12 +393,8 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
       ImGui::SameLine();
     if (ImGui::ColorButton("##swatch", ImVec4(c.x, c.y, c.z, 1.0f),
                            ImGuiColorEditFlags_NoTooltip | ImGuiColorEditFlags_NoBorder,
-                           ImVec2(30.0f, 13.0f))) {
-      Material material = shown;
-      material.baseColor = glm::vec4(c, 1.0f);
-      session.setMaterial(material);
-      app.report(session.status());
-    }
+                           ImVec2(30.0f, 13.0f)))
+      setColour(c);
     ImGui::PopID();
   }
 

@@ -73,9 +73,8 @@ private:
   gpu::Context& ctx_;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
   glm::vec2 cursor_{-1.0f};
-  bool down_[3] = {false, false, false};
+  bool down_[3] = {false, false, false}; // the buttons pressed on the panel, until released
   float wheel_ = 0.0f;
-  bool tookPress_[3] = {false, false, false};
   bool drawn_ = false; // the last run() made draw data
   bool shown_ = true;  // F1 hides and shows the panel
   char name_[64] = {}; // the name field's text
