@@ -10,7 +10,7 @@ packages=(
   build-essential cmake pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslang-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-  catch2 libglfw3-dev libimgui-dev libmeshoptimizer-dev xvfb xauth xdotool
+  catch2 libglfw3-dev libimgui-dev fonts-dejavu-core libmeshoptimizer-dev xvfb xauth xdotool
 )
 # Node.js and npm run Khronos's glTF Validator in CI (scripts/validate-gltf.sh); a machine that
 # already has them (from Debian or elsewhere) keeps its own.

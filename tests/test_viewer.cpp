@@ -254,11 +254,12 @@ TEST_CASE("viewer panel: name field, add a layer, undo, colour picker, export, n
   events.push_back({{"type", "key"}, {"key", "f1"}}); // hide
   clickPanel(events, "+ outline");
   events.push_back({{"type", "key"}, {"key", "f1"}}); // show
-  // The name field: select all, type (its keys are not shortcuts: N adds no layer), Enter.
+  // The name field: select all, type (its keys are not shortcuts: N adds no layer), Enter. The
+  // name goes past ASCII: the panel's font has it, the overlay lines draw '?' for it.
   clickPanel(events, "##name");
   events.push_back({{"type", "key"}, {"key", "a"}, {"mods", {"ctrl"}}});
   events.push_back({{"type", "key"}, {"key", "n"}});
-  events.push_back({{"type", "text"}, {"text", "Skirt"}});
+  events.push_back({{"type", "text"}, {"text", "Jupe plissée – été"}});
   events.push_back({{"type", "key"}, {"key", "enter"}});
   clickPanel(events, "+ outline");
   clickPanel(events, "undo");
@@ -281,10 +282,10 @@ TEST_CASE("viewer panel: name field, add a layer, undo, colour picker, export, n
   INFO(run.output);
   REQUIRE(run.status == 0); // exit 3 would mean a validation message
   CHECK(run.output.find("no panel button '+ outline' (hidden") != std::string::npos);
-  CHECK(run.output.find("renamed 'outline 1' to 'Skirt'") != std::string::npos);
+  CHECK(run.output.find("renamed 'outline 1' to 'Jupe plissée – été'") != std::string::npos);
   CHECK(run.output.find("added layer 'outline 2'") != std::string::npos);
   CHECK(run.output.find("added layer 'outline 3'") == std::string::npos);
-  CHECK(run.output.find("material of 'Skirt': cotton") != std::string::npos);
+  CHECK(run.output.find("material of 'Jupe plissée – été': cotton") != std::string::npos);
   CHECK(run.output.find("stroke 4") == std::string::npos);
   CHECK(run.output.find("undo: ") != std::string::npos);
   CHECK(run.output.find("wrote " + glb) != std::string::npos);

@@ -568,8 +568,11 @@ int run(int argc, char** argv) {
   {
     Renderer renderer(*ctx, window);
     std::unique_ptr<Ui> ui;
-    if (!o.noPanel)
-      ui = std::make_unique<Ui>(*ctx, renderer);
+    if (!o.noPanel) {
+      float scaleX = 1.0f, scaleY = 1.0f;
+      glfwGetWindowContentScale(window, &scaleX, &scaleY);
+      ui = std::make_unique<Ui>(*ctx, renderer, std::max(scaleX, scaleY));
+    }
     Loop loop{&app, window, true, {}, ui.get()};
     loop.beforeWrite = finishPending;
     glfwSetWindowUserPointer(window, &loop);

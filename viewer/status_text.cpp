@@ -20,6 +20,27 @@ struct FontVertex {
 };
 static_assert(sizeof(FontVertex) == 16); // stb_easy_font's vertex layout
 
+// stb_easy_font's glyphs are ASCII 32..126 only, and it indexes its tables by the byte: the text
+// as such characters, NUL-terminated. A UTF-8 character past ASCII (a layer's name may have them)
+// becomes one '?'; other control characters than newline become spaces.
+std::vector<char> easyFontChars(const std::string& text) {
+  std::vector<char> chars;
+  chars.reserve(text.size() + 1);
+  for (char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0xC0)
+      chars.push_back('?'); // a multi-byte character's first byte
+    else if (byte >= 0x80)
+      continue; // its continuation bytes (or a stray one)
+    else if (byte == '\n' || (byte >= 32 && byte < 127))
+      chars.push_back(c);
+    else
+      chars.push_back(' ');
+  }
+  chars.push_back('\0');
+  return chars;
+}
+
 } // namespace
 
 void appendText(const std::string& text, glm::vec2 origin, float scale, glm::vec4 colour,
@@ -29,8 +50,7 @@ void appendText(const std::string& text, glm::vec2 origin, float scale, glm::vec
   // At most 35 quads per character is far above any glyph's count (stb_easy_font's docs give
   // an average of about 10), so the buffer cannot overflow silently for this text.
   std::vector<FontVertex> quads(text.size() * 35 * 4);
-  std::vector<char> chars(text.begin(), text.end());
-  chars.push_back('\0');
+  std::vector<char> chars = easyFontChars(text);
   int count = stb_easy_font_print(0.0f, 0.0f, chars.data(), nullptr, quads.data(),
                                   int(quads.size() * sizeof(FontVertex)));
   for (int q = 0; q < count; ++q) {
@@ -46,8 +66,7 @@ void appendText(const std::string& text, glm::vec2 origin, float scale, glm::vec
 }
 
 glm::vec2 textSize(const std::string& text, float scale) {
-  std::vector<char> chars(text.begin(), text.end());
-  chars.push_back('\0');
+  std::vector<char> chars = easyFontChars(text);
   return {scale * float(stb_easy_font_width(chars.data())),
           scale * float(stb_easy_font_height(chars.data()))};
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The status line's text as overlay triangles in window pixels (origin top left, y down), built
-// from stb_easy_font's quads (no texture, no font file; ASCII 32..126).
+// from stb_easy_font's quads (no texture, no font file; ASCII 32..126: each character past
+// ASCII is drawn as one '?').
 #include <string>
 #include <vector>
 

@@ -1,5 +1,6 @@
 #include "ui.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -22,7 +23,28 @@ namespace gs::viewer {
 
 namespace {
 
-constexpr float kPanelWidth = 176.0f; // window pixels
+constexpr float kPanelWidth = 176.0f; // window pixels at a UI scale of 1
+constexpr float kFontSize = 13.0f;    // pixels at a UI scale of 1
+
+// The panel's font: DejaVu Sans (Debian's fonts-dejavu-core, which scripts/install-deps.sh
+// installs) where it is, for the characters a layer's name may have beyond ASCII; else ImGui's
+// built-in font, ASCII only (other characters show as '?', and the name is kept as typed).
+constexpr const char* kFontFile = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+// Latin with its supplements and extensions, Greek, Cyrillic, punctuation and currency signs.
+constexpr ImWchar kGlyphRanges[] = {0x0020, 0x024F, 0x0370, 0x03FF, 0x0400, 0x052F, 0x1E00,
+                                    0x1EFF, 0x2000, 0x206F, 0x20A0, 0x20CF, 0};
+
+void addFont(ImGuiIO& io, float scale) {
+  if (FILE* f = std::fopen(kFontFile, "rb")) {
+    std::fclose(f);
+    if (io.Fonts->AddFontFromFileTTF(kFontFile, std::round(kFontSize * scale), nullptr,
+                                     kGlyphRanges))
+      return;
+  }
+  ImFontConfig config;
+  config.SizePixels = std::round(kFontSize * scale);
+  io.Fonts->AddFontDefault(&config);
+}
 
 void checkVk(VkResult result) {
   if (result != VK_SUCCESS)
@@ -40,7 +62,8 @@ InputEvent keyEvent(int key, int mods = 0) {
 
 } // namespace
 
-Ui::Ui(gpu::Context& ctx, Renderer& renderer) : ctx_(ctx) {
+Ui::Ui(gpu::Context& ctx, Renderer& renderer, float scale)
+    : ctx_(ctx), scale_(std::clamp(std::isfinite(scale) ? scale : 1.0f, 1.0f, 4.0f)) {
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();
@@ -70,6 +93,8 @@ Ui::Ui(gpu::Context& ctx, Renderer& renderer) : ctx_(ctx) {
   ImGui::StyleColorsDark();
   ImGuiStyle& style = ImGui::GetStyle();
   style.WindowRounding = 4.0f;
+  style.ScaleAllSizes(scale_);
+  addFont(io, scale_);
   // The swapchain is sRGB (the shaders write linear colour): the style's sRGB colours to linear.
   // Greys only: blue and orange are the strokes' classes (silhouettes, borders), and the panel
   // must not look like part of the sketch.
@@ -189,7 +214,7 @@ void Ui::frame(glm::vec2 windowSize, App& app, std::vector<InputEvent>& actions)
 }
 
 float Ui::width() const {
-  return shown_ ? kPanelWidth : 0.0f;
+  return shown_ ? std::round(kPanelWidth * scale_) : 0.0f;
 }
 
 void Ui::record(VkCommandBuffer cmd) {
@@ -254,8 +279,9 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
     return;
   }
   // Docked at the right, the whole height: the views keep the rest of the window (width()).
-  ImGui::SetNextWindowPos(ImVec2(display.x - kPanelWidth, 0.0f), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(kPanelWidth, display.y), ImGuiCond_Always);
+  const float panelWidth = width();
+  ImGui::SetNextWindowPos(ImVec2(display.x - panelWidth, 0.0f), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(panelWidth, display.y), ImGuiCond_Always);
   constexpr ImGuiWindowFlags kDocked = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
                                        ImGuiWindowFlags_NoCollapse |
                                        ImGuiWindowFlags_NoFocusOnAppearing;
@@ -427,7 +453,7 @@ void Ui::build(App& app, std::vector<InputEvent>& actions) {
   keyButton("shot", "F12: a screenshot", GLFW_KEY_F12, 0, actions);
 
   ImGui::Separator();
-  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + kPanelWidth - 16.0f);
+  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + width() - 16.0f * scale_);
   ImGui::TextUnformatted(session.status().c_str());
   ImGui::PopTextWrapPos();
   ImGui::PopItemWidth();

@@ -35,8 +35,10 @@ class Renderer;
 class Ui {
 public:
   // Creates the ImGui context and its Vulkan objects for `renderer`'s render pass (the font
-  // texture uploaded at once). Throws VulkanError naming the failed call.
-  Ui(gpu::Context& ctx, Renderer& renderer);
+  // texture uploaded at once). `scale` is the window's content scale (glfwGetWindowContentScale:
+  // the system's UI scale), which sizes the font, the widgets and the panel's width; it is kept
+  // in [1, 4]. Throws VulkanError naming the failed call.
+  Ui(gpu::Context& ctx, Renderer& renderer, float scale = 1.0f);
   ~Ui();
   Ui(const Ui&) = delete;
   Ui& operator=(const Ui&) = delete;
@@ -71,6 +73,7 @@ private:
                  std::vector<InputEvent>& actions, bool enabled = true);
 
   gpu::Context& ctx_;
+  float scale_ = 1.0f;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
   glm::vec2 cursor_{-1.0f};
   bool down_[3] = {false, false, false}; // the buttons pressed on the panel, until released
