@@ -283,6 +283,52 @@ ProfileStroke makeFunctionOfT(const std::vector<ProfilePoint>& drawn, const std:
   return stroke;
 }
 
+namespace {
+
+// The stroke's d at t, linear between its points (front().t <= t <= back().t).
+float strokeValueAt(const ProfileStroke& stroke, float t) {
+  auto above = std::lower_bound(stroke.begin(), stroke.end(), t,
+                                [](const ProfilePoint& p, float value) { return p.t < value; });
+  if (above == stroke.begin())
+    return above->d;
+  if (above == stroke.end())
+    return stroke.back().d;
+  const ProfilePoint& a = *(above - 1);
+  const ProfilePoint& b = *above;
+  return a.d + (b.d - a.d) * ((t - a.t) / (b.t - a.t));
+}
+
+} // namespace
+
+void redrawStrokes(std::vector<ProfileStroke>& strokes, const ProfileStroke& drawn) {
+  const float t0 = drawn.front().t, t1 = drawn.back().t;
+  std::vector<ProfileStroke> kept;
+  kept.reserve(strokes.size() + 3);
+  for (ProfileStroke& stroke : strokes) {
+    if (stroke.back().t <= t0 || stroke.front().t >= t1) {
+      kept.push_back(std::move(stroke));
+      continue;
+    }
+    if (stroke.front().t < t0) {
+      ProfileStroke below;
+      for (const ProfilePoint& p : stroke)
+        if (p.t < t0)
+          below.push_back(p);
+      below.push_back({t0, strokeValueAt(stroke, t0)});
+      kept.push_back(std::move(below));
+    }
+    if (stroke.back().t > t1) {
+      ProfileStroke past{{t1, strokeValueAt(stroke, t1)}};
+      for (const ProfilePoint& p : stroke)
+        if (p.t > t1)
+          past.push_back(p);
+      kept.push_back(std::move(past));
+    }
+  }
+  kept.push_back(drawn);
+  strokes = std::move(kept);
+}
+
 Design parseDesign(const std::string& text, const std::string& source) {
   json root =
       json_input::parse(text, source, DesignLimits::kMaxFileBytes, DesignLimits::kMaxNesting);

@@ -75,6 +75,14 @@ struct DesignLimits {
 // fewer than 2 points with distinct t remain.
 ProfileStroke makeFunctionOfT(const std::vector<ProfilePoint>& drawn, const std::string& where);
 
+// Oversketching: `drawn` (a function of t, as makeFunctionOfT makes it) redraws the strokes of one
+// axis over its own range [t0, t1] and is appended to them. A stroke that overlaps (t0, t1) is cut
+// there: its parts below t0 and above t1 stay, each ending at t0 or t1 with the stroke's value
+// interpolated there, so the range it covered beside the new stroke stays covered; a stroke
+// wholly inside the range goes. Strokes beside the range (touching it at an end included) stay
+// as they are. The result holds at most two more strokes than before.
+void redrawStrokes(std::vector<ProfileStroke>& strokes, const ProfileStroke& drawn);
+
 // Parses and validates a design. `source` starts every message: "shirt.json: garment 1 'jacket':
 // arms stroke 0, point 3: t = 1.2 is outside [0, 1]".
 Design parseDesign(const std::string& text, const std::string& source);

@@ -84,6 +84,50 @@ TEST_CASE("a stroke that goes backwards is made a function of t") {
                     Catch::Contains("s does not advance in t"));
 }
 
+TEST_CASE("a redrawn stroke replaces the strokes over its range and keeps the rest") {
+  auto near = [](float a, float b) { return std::abs(a - b) < 1e-6f; };
+  // One stroke from t = 0.2 to 0.8, d rising 1 cm per 0.1 of t; redrawn over [0.4, 0.6].
+  std::vector<ProfileStroke> strokes = {{{0.2f, 0.01f}, {0.5f, 0.04f}, {0.8f, 0.07f}}};
+  const ProfileStroke tighter = {{0.4f, 0.005f}, {0.6f, 0.005f}};
+  redrawStrokes(strokes, tighter);
+  REQUIRE(strokes.size() == 3);
+  // Below the range: the old points there, ending at t0 with the old value interpolated.
+  REQUIRE(strokes[0].size() == 2);
+  CHECK(strokes[0][0].t == 0.2f);
+  CHECK(strokes[0][1].t == 0.4f);
+  CHECK(near(strokes[0][1].d, 0.03f));
+  // Past it: from t1 with the old value there, then the old points past t1.
+  REQUIRE(strokes[1].size() == 2);
+  CHECK(strokes[1][0].t == 0.6f);
+  CHECK(near(strokes[1][0].d, 0.05f));
+  CHECK(strokes[1][1].t == 0.8f);
+  // The new stroke, as drawn, last; every stroke still a function of t.
+  CHECK(strokes[2].size() == 2);
+  CHECK(strokes[2][0].d == 0.005f);
+  for (const ProfileStroke& s : strokes)
+    for (size_t i = 1; i < s.size(); ++i)
+      CHECK(s[i].t > s[i - 1].t);
+
+  // Redrawn over more than the whole range: only the new stroke is left.
+  redrawStrokes(strokes, {{0.1f, 0.02f}, {0.9f, 0.02f}});
+  REQUIRE(strokes.size() == 1);
+  CHECK(strokes[0].front().t == 0.1f);
+  // A stroke beside the range, touching its end, stays as it is; one wholly inside goes; one
+  // overlapping its start keeps only its part below.
+  strokes = {{{0.0f, 0.01f}, {0.3f, 0.01f}},
+             {{0.35f, 0.02f}, {0.45f, 0.02f}},
+             {{0.2f, 0.03f}, {0.4f, 0.05f}}};
+  redrawStrokes(strokes, {{0.3f, 0.0f}, {0.5f, 0.0f}});
+  REQUIRE(strokes.size() == 3);
+  CHECK(strokes[0].size() == 2);
+  CHECK(strokes[0].back().t == 0.3f);
+  CHECK(strokes[1].size() == 2);
+  CHECK(strokes[1].front().t == 0.2f);
+  CHECK(strokes[1].back().t == 0.3f);
+  CHECK(near(strokes[1].back().d, 0.04f));
+  CHECK(strokes[2].front().t == 0.3f);
+}
+
 TEST_CASE("bad designs are refused, each naming what and where") {
   auto g = [](const std::string& strokes, const std::string& more = "") {
     return designWith(R"({"name": "g", )" + more + R"("strokes": )" + strokes + "}");

@@ -163,6 +163,33 @@ TEST_CASE("session: a profile stroke being drawn regenerates live, not as an edi
   session.waitIdle();
   REQUIRE(session.view(profile).profile);
   CHECK(session.view(profile).profile->mesh.triangleCount() == preview);
+
+  // Redrawn over the waist, tighter: the stroke is cut around the new one (the garment's extent
+  // along the axis stays), previewed and then kept as one undoable edit.
+  const std::vector<ProfilePoint> waist = {{0.58f, 0.008f}, {0.66f, 0.008f}};
+  REQUIRE(session.previewProfileStroke(AxisId::Body, waist));
+  session.waitIdle();
+  CHECK(session.layers()[profile].profile[int(AxisId::Body)].size() == 1); // a preview only
+  REQUIRE(session.addProfileStroke(AxisId::Body, waist));
+  CHECK(session.status().find("body redrawn over t = 0.58..0.66 (3 strokes)") != std::string::npos);
+  const std::vector<ProfileStroke>& body = session.layers()[profile].profile[int(AxisId::Body)];
+  REQUIRE(body.size() == 3);
+  CHECK(body[0].front().t == 0.46f);
+  CHECK(body[0].back().t == 0.58f);
+  CHECK(body[1].front().t == 0.66f);
+  CHECK(body[1].back().t == 0.845f);
+  session.waitIdle();
+  REQUIRE(session.view(profile).profile);
+  const TriangleMesh& redrawn = session.view(profile).profile->mesh;
+  CHECK(redrawn.triangleCount() > 0);
+  // Added instead (Shift in the viewer): beside the strokes, the larger d winning.
+  REQUIRE(session.addProfileStroke(AxisId::Body, {{0.7f, 0.001f}, {0.75f, 0.001f}},
+                                   ProfileStrokeMode::Add));
+  CHECK(session.layers()[profile].profile[int(AxisId::Body)].size() == 4);
+  session.undo();
+  session.undo();
+  REQUIRE(session.layers()[profile].profile[int(AxisId::Body)].size() == 1);
+  CHECK(session.layers()[profile].profile[int(AxisId::Body)][0].size() == drawn.size());
 }
 
 TEST_CASE("session: a profile layer above an outline layer between profile layers encloses it") {

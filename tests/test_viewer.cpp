@@ -104,10 +104,16 @@ std::vector<std::string> meshNodeNames(const json& gltf) {
 }
 
 // A left-button drag through profile points (t, d) of a profile-mode panel ("body" or "arm").
-void profileDrag(json& events, const char* panel, std::vector<std::pair<float, float>> points) {
-  for (size_t i = 0; i < points.size(); ++i)
+// With `shift` the press holds Shift: the stroke is added beside the axis's strokes instead of
+// redrawing them over its range.
+void profileDrag(json& events, const char* panel, std::vector<std::pair<float, float>> points,
+                 bool shift = false) {
+  for (size_t i = 0; i < points.size(); ++i) {
     events.push_back({{"type", i == 0 ? "press" : "move"},
                       {"profile", {panel, points[i].first, points[i].second}}});
+    if (i == 0 && shift)
+      events.back()["mods"] = {"shift"};
+  }
   events.push_back({{"type", "release"}, {"button", "left"}});
 }
 
@@ -488,11 +494,12 @@ TEST_CASE("viewer draws a profile garment in its panels and exports it", "[viewe
   profileDrag(events, "arm", line(0.0f, 0.02f, 0.45f, 0.02f));
   events.push_back({{"type", "screenshot"}, {"file", drawn}});
   events.push_back(key("e"));
-  // Skirt mode, then the arms separated: a longer right sleeve drawn for the right arm only.
+  // Skirt mode, then the arms separated: a longer right sleeve drawn for the right arm only,
+  // with Shift (added beside the linked one, which a plain drag over it would have replaced).
   events.push_back({{"type", "key"}, {"key", "k"}});
   events.push_back({{"type", "key"}, {"key", "l"}});
   events.push_back({{"type", "key"}, {"key", "a"}});
-  profileDrag(events, "arm", line(0.0f, 0.02f, 0.7f, 0.02f));
+  profileDrag(events, "arm", line(0.0f, 0.02f, 0.7f, 0.02f), true);
   std::string dir = tmp.file("session");
   events.push_back({{"type", "key"}, {"key", "s"}, {"mods", {"ctrl", "shift"}}});
   // Clicks on the layer list: the (empty) outline layer's name selects it, the profile layer's

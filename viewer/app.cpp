@@ -272,7 +272,8 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
       if (std::abs(p.t - last.t) >= stepT || std::abs(p.d - last.d) >= stepD) {
         profileStroke_.push_back(p);
         // The garment follows the pen: the worker builds the newest preview it is given.
-        session_->previewProfileStroke(panelAxis(panelDrawing_), profileStroke_);
+        session_->previewProfileStroke(panelAxis(panelDrawing_), profileStroke_,
+                                       profileStrokeMode_);
       }
     } else if (buttons_[int(MouseButton::Right)] || buttons_[int(MouseButton::Middle)]) {
       if (mode_ == Mode::Outline)
@@ -296,6 +297,8 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
         if (panelRect(panel, windowSize).contains(glm::vec2(cursor_))) {
           panelDrawing_ = panel;
           profileStroke_.assign(1, panelPoint(panel, glm::vec2(cursor_), windowSize));
+          profileStrokeMode_ =
+              (event.mods & GLFW_MOD_SHIFT) ? ProfileStrokeMode::Add : ProfileStrokeMode::Redraw;
         }
     }
     break;
@@ -320,7 +323,7 @@ void App::handle(const InputEvent& event, glm::vec2 windowSize) {
       panelDrawing_ = -1;
       if (profileStroke_.size() >= 2) {
         pendingOverwriteKey_ = 0;
-        session_->addProfileStroke(panelAxis(panel), profileStroke_);
+        session_->addProfileStroke(panelAxis(panel), profileStroke_, profileStrokeMode_);
         messages_.push_back("profile stroke: " + session_->status());
       } else {
         session_->endProfilePreview();

@@ -157,6 +157,8 @@ private:
   Polyline2 stroke_;      // body (x, y) metres
   int panelDrawing_ = -1; // the panel a profile stroke is being drawn in, or -1
   std::vector<ProfilePoint> profileStroke_;
+  // Redraw for a plain drag, Add with Shift held at the press (Session::addProfileStroke).
+  ProfileStrokeMode profileStrokeMode_ = ProfileStrokeMode::Redraw;
   AxisId selectedArm_ = AxisId::LeftArm; // the arm the arm panel edits when arms are separate
   std::optional<std::string> renaming_;  // F2: the name being typed
   float layerListTop_ = -1.0f;           // the layer list's top as last drawn; < 0: not shown

@@ -36,6 +36,27 @@ MouseButton button(const json& e, const std::string& where) {
   throw InputError(where + ": unknown button \"" + name + "\" (left, right or middle)");
 }
 
+// The event's "mods" (a key's, or a button's held while it is pressed) as GLFW_MOD_* bits.
+int modifiers(const json& e, const std::string& where) {
+  if (!e.contains("mods"))
+    return 0;
+  if (!e["mods"].is_array())
+    throw InputError(where + ": \"mods\" must be an array of names");
+  int mods = 0;
+  for (const json& m : e["mods"]) {
+    std::string mod = m.is_string() ? m.get<std::string>() : "";
+    if (mod == "ctrl")
+      mods |= GLFW_MOD_CONTROL;
+    else if (mod == "shift")
+      mods |= GLFW_MOD_SHIFT;
+    else if (mod == "alt")
+      mods |= GLFW_MOD_ALT;
+    else
+      throw InputError(where + ": unknown modifier (ctrl, shift or alt)");
+  }
+  return mods;
+}
+
 } // namespace
 
 int keyFromName(const std::string& name) {
@@ -102,8 +123,10 @@ std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string&
     ReplayEvent r;
     InputEvent& ev = r.event;
     if (type == "move" || type == "press" || type == "release") {
-      if (type != "move")
+      if (type != "move") {
         ev.button = button(e, where);
+        ev.mods = modifiers(e, where);
+      }
       if (e.contains("sketch")) {
         const json& p = e["sketch"];
         if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
@@ -165,21 +188,7 @@ std::vector<ReplayEvent> parseReplay(const std::string& text, const std::string&
       ev.key = keyFromName(name);
       if (ev.key < 0)
         throw InputError(where + ": unknown key \"" + name + "\"");
-      if (e.contains("mods")) {
-        if (!e["mods"].is_array())
-          throw InputError(where + ": \"mods\" must be an array of names");
-        for (const json& m : e["mods"]) {
-          std::string mod = m.is_string() ? m.get<std::string>() : "";
-          if (mod == "ctrl")
-            ev.mods |= GLFW_MOD_CONTROL;
-          else if (mod == "shift")
-            ev.mods |= GLFW_MOD_SHIFT;
-          else if (mod == "alt")
-            ev.mods |= GLFW_MOD_ALT;
-          else
-            throw InputError(where + ": unknown modifier (ctrl, shift or alt)");
-        }
-      }
+      ev.mods = modifiers(e, where);
     } else if (type == "text") {
       // Valid UTF-8: the JSON parser refuses anything else.
       if (!e.contains("text") || !e["text"].is_string() || e["text"].get<std::string>().empty())

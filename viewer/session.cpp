@@ -195,46 +195,74 @@ void Session::replaceStrokes(std::vector<Polyline2> strokes, std::string status,
   edited(std::move(status));
 }
 
-std::optional<ProfileStroke> Session::profileStrokeOf(AxisId axis,
-                                                      const std::vector<ProfilePoint>& drawn) {
-  if (active().kind != LayerKind::Profile) {
-    status_ = "'" + active().name + "' is an outline layer: draw over the front view";
-    return std::nullopt;
+bool Session::strokesWith(AxisId axis, const std::vector<ProfilePoint>& drawn,
+                          ProfileStrokeMode mode, std::vector<ProfileStroke> (&strokes)[kAxisCount],
+                          bool& redrew) {
+  const Layer& layer = active();
+  if (layer.kind != LayerKind::Profile) {
+    status_ = "'" + layer.name + "' is an outline layer: draw over the front view";
+    return false;
   }
   if (!axes_) {
     status_ = "no profile garments on this body: " + axesError_;
-    return std::nullopt;
+    return false;
   }
   if (axis != AxisId::Body && !axes_->hasArms()) {
     status_ = "the body has no arm axes (" + axes_->source + "): no sleeves";
-    return std::nullopt;
+    return false;
   }
-  // The design file's limits (engine/design.h), so that every session can be saved and read back.
-  if (active().profile[int(axis)].size() >= DesignLimits::kMaxStrokesPerAxis) {
-    status_ = "at most " + std::to_string(DesignLimits::kMaxStrokesPerAxis) + " strokes on the " +
-              axisName(axis) + " axis";
-    return std::nullopt;
-  }
+  ProfileStroke stroke;
   try {
     if (drawn.size() > DesignLimits::kMaxPointsPerStroke)
       throw InputError(std::string(axisName(axis)) + " stroke: more than " +
                        std::to_string(DesignLimits::kMaxPointsPerStroke) + " points");
-    return makeFunctionOfT(drawn, std::string(axisName(axis)) + " stroke");
+    stroke = makeFunctionOfT(drawn, std::string(axisName(axis)) + " stroke");
   } catch (const InputError& e) {
     status_ = e.what();
-    return std::nullopt;
+    return false;
   }
+  for (int a = 0; a < kAxisCount; ++a)
+    strokes[a] = layer.profile[a];
+  redrew = false;
+  auto join = [&](AxisId to) {
+    std::vector<ProfileStroke>& axisStrokes = strokes[int(to)];
+    if (mode == ProfileStrokeMode::Redraw) {
+      for (const ProfileStroke& old : axisStrokes) // as redrawStrokes tells overlap
+        redrew = redrew || (old.back().t > stroke.front().t && old.front().t < stroke.back().t);
+      redrawStrokes(axisStrokes, stroke);
+    } else {
+      axisStrokes.push_back(stroke);
+    }
+  };
+  if (axis != AxisId::Body && layer.armsLinked) {
+    join(AxisId::LeftArm);
+    join(AxisId::RightArm);
+  } else {
+    join(axis);
+  }
+  // The design file's limits (engine/design.h), so that every session can be saved and read back.
+  for (int a = 0; a < kAxisCount; ++a)
+    if (strokes[a].size() > DesignLimits::kMaxStrokesPerAxis) {
+      status_ = "at most " + std::to_string(DesignLimits::kMaxStrokesPerAxis) + " strokes on the " +
+                axisName(AxisId(a)) + " axis";
+      return false;
+    }
+  return true;
 }
 
-bool Session::previewProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn) {
+bool Session::previewProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn,
+                                   ProfileStrokeMode mode) {
   std::string status = status_;
-  std::optional<ProfileStroke> stroke = profileStrokeOf(axis, drawn);
-  if (!stroke) {
+  ProfilePreview preview;
+  bool redrew = false;
+  if (!strokesWith(axis, drawn, mode, preview.strokes, redrew)) {
     status_ = status; // a stroke just begun is no fault yet
     return false;
   }
-  preview_ = ProfilePreview{active().id, axis, std::move(*stroke), ++previewSerial_};
-  edited(std::string("drawing a ") + axisName(axis) + " stroke", false);
+  preview.layer = active().id;
+  preview.serial = ++previewSerial_;
+  preview_ = std::move(preview);
+  edited(std::string(redrew ? "redrawing the " : "drawing a ") + axisName(axis) + " stroke", false);
   return true;
 }
 
@@ -245,29 +273,33 @@ void Session::endProfilePreview() {
   edited("stroke given up", false);
 }
 
-bool Session::addProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn) {
+bool Session::addProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn,
+                               ProfileStrokeMode mode) {
   bool previewed = preview_.has_value();
   preview_.reset();
-  std::optional<ProfileStroke> made = profileStrokeOf(axis, drawn);
-  if (!made) {
+  std::vector<ProfileStroke> strokes[kAxisCount];
+  bool redrew = false;
+  if (!strokesWith(axis, drawn, mode, strokes, redrew)) {
     if (previewed)
       edited(status_, false); // the garments without the preview
     return false;
   }
-  ProfileStroke stroke = std::move(*made);
   beginEdit();
   Layer& layer = activeLayer();
-  if (axis != AxisId::Body && layer.armsLinked) {
-    layer.profile[int(AxisId::LeftArm)].push_back(stroke);
-    layer.profile[int(AxisId::RightArm)].push_back(stroke);
-  } else {
-    layer.profile[int(axis)].push_back(std::move(stroke));
-  }
+  for (int a = 0; a < kAxisCount; ++a)
+    layer.profile[a] = std::move(strokes[a]);
   changed(layer);
-  edited(std::string(axis == AxisId::Body ? "body"
-                     : layer.armsLinked   ? "arms"
-                                          : axisName(axis)) +
-         " stroke " + std::to_string(layer.profile[int(axis)].size()));
+  const std::string axisLabel = axis == AxisId::Body ? "body"
+                                : layer.armsLinked   ? "arms"
+                                                     : axisName(axis);
+  const ProfileStroke& stroke = layer.profile[int(axis)].back();
+  char range[64];
+  std::snprintf(range, sizeof range, " over t = %.2f..%.2f", double(stroke.front().t),
+                double(stroke.back().t));
+  const size_t count = layer.profile[int(axis)].size();
+  edited(redrew ? axisLabel + " redrawn" + range + " (" + std::to_string(count) +
+                      (count == 1 ? " stroke)" : " strokes)")
+                : axisLabel + " stroke " + std::to_string(count));
   return true;
 }
 
@@ -593,15 +625,9 @@ Design Session::runDesign(size_t begin, size_t end) const {
     if (!drawsProfile(layer))
       continue;
     GarmentDesign garment = layerGarment(layer);
-    if (preview_ && preview_->layer == layer.id) {
-      // As addProfileStroke will add it.
-      if (preview_->axis != AxisId::Body && layer.armsLinked) {
-        garment.strokes[int(AxisId::LeftArm)].push_back(preview_->stroke);
-        garment.strokes[int(AxisId::RightArm)].push_back(preview_->stroke);
-      } else {
-        garment.strokes[int(preview_->axis)].push_back(preview_->stroke);
-      }
-    }
+    if (preview_ && preview_->layer == layer.id) // as addProfileStroke will make them
+      for (int a = 0; a < kAxisCount; ++a)
+        garment.strokes[a] = preview_->strokes[a];
     design.garments.push_back(std::move(garment));
   }
   return design;

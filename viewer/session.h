@@ -91,6 +91,12 @@ using Clock = std::chrono::steady_clock;
 constexpr float kLayerGap = 0.003f;
 
 enum class LayerKind { Outline, Profile };
+
+// How a profile stroke joins the strokes already on its axis (Session::addProfileStroke).
+enum class ProfileStrokeMode {
+  Redraw, // replaces them over its range (the viewer's plain drag)
+  Add,    // beside them; where they overlap the larger d wins (a Shift drag)
+};
 constexpr size_t kMaxLayers = 8; // the renderer's garment slots
 
 // One garment of the document: what undo restores and session files save.
@@ -260,18 +266,23 @@ public:
                       std::vector<Polyline2> backStrokes = {});
 
   // Profile edits on the active layer. A stroke drawn in the panel of `axis` (Body, or an arm:
-  // both arms when the layer's arms are linked), made a function of t by makeFunctionOfT.
-  // Returns false, with the reason in status(), when it is not one (fewer than 2 distinct t)
-  // or the active layer is not a profile layer.
+  // both arms when the layer's arms are linked), made a function of t by makeFunctionOfT; by
+  // default it redraws the layer's strokes on that axis over its range (redrawStrokes,
+  // engine/design.h), with ProfileStrokeMode::Add it is added beside them (where strokes overlap
+  // the larger d wins). Returns false, with the reason in status(), when it is not one (fewer
+  // than 2 distinct t), the axis would get more strokes than a design file holds, or the active
+  // layer is not a profile layer.
   // A previewed stroke (below) ends here: it becomes the layer's stroke.
-  bool addProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn);
+  bool addProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn,
+                        ProfileStrokeMode mode = ProfileStrokeMode::Redraw);
   // While a profile stroke is drawn: the profile layers regenerate as if `drawn`, the stroke so
   // far, were added (the same checks as addProfileStroke; false, and nothing changes, while it
   // fails them, e.g. with fewer than 2 distinct t). Not an edit: no history, no autosave. The
   // layers above the stroke's layer are not refitted to the preview, only to the finished stroke
   // (refitting an outline layer rebuilds its ground, too slow to follow the pen). Ended by
   // addProfileStroke or endProfilePreview (a stroke given up).
-  bool previewProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn);
+  bool previewProfileStroke(AxisId axis, const std::vector<ProfilePoint>& drawn,
+                            ProfileStrokeMode mode = ProfileStrokeMode::Redraw);
   void endProfilePreview();
   void setLowerMode(LowerMode mode);
   void setArmsLinked(bool linked);
@@ -415,7 +426,10 @@ private:
   void edited(std::string status, bool document = true);
   // The checks of addProfileStroke and the stroke made a function of t; nullopt (the reason in
   // status_) when they fail.
-  std::optional<ProfileStroke> profileStrokeOf(AxisId axis, const std::vector<ProfilePoint>& drawn);
+  // The active layer's profile strokes with `drawn` joined to those of `axis` (and of the other
+  // arm when linked) by `mode`, into `strokes`; false with status() saying why when it is refused.
+  bool strokesWith(AxisId axis, const std::vector<ProfilePoint>& drawn, ProfileStrokeMode mode,
+                   std::vector<ProfileStroke> (&strokes)[kAxisCount], bool& redrew);
   // A profile layer with strokes, or with the stroke being drawn on it: one garment of the design.
   bool drawsProfile(const Layer& layer) const;
   // Runs the engine for `job` into `result`; with `deferred`, the garments that no later layer
@@ -502,8 +516,7 @@ private:
   // preview from the next in the profile key.
   struct ProfilePreview {
     uint64_t layer = 0;
-    AxisId axis = AxisId::Body;
-    ProfileStroke stroke;
+    std::vector<ProfileStroke> strokes[kAxisCount]; // the layer's, the stroke so far joined
     uint64_t serial = 0;
   };
   std::optional<ProfilePreview> preview_;
