@@ -101,7 +101,7 @@ ProfileGpuSolver::ProfileGpuSolver(Context& ctx, const ScalarField& bodyDistance
 
 void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const std::string& source,
                              std::vector<ProfileGarment>& garments, ProfileGpuTimings* timings,
-                             const ScalarField* over) {
+                             const ScalarField* over, uint64_t overVersion) {
   Clock::time_point buildStart = Clock::now();
   const GridSpec& grid = field_.grid;
   const ProfileOptions& options = options_;
@@ -116,15 +116,17 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
       over ? profileBandOver(design, field_, *over, source) : profileBand(design, grid.voxel);
 
   Clock::time_point start = Clock::now();
-  if (over) {
-    // The envelope starts as the ground (same grid and cap as the body field, so the same slab
-    // layout), re-sent each build: the last build overwrote it, and the caller may have changed
-    // the ground in place.
-    uploadFieldSlabs(ctx_, *over, kProfileMaxSlabs, maxBindingBytes_, "profile envelope",
-                     envelope_);
-    if (envelope_.layersPerSlab != body_.layersPerSlab ||
-        envelope_.buffers.size() != body_.buffers.size())
+  if (over && (overVersion == 0 || overVersion != groundVersion_ || ground_.empty())) {
+    // The ground on the device (same grid and cap as the body field, so the same slab layout),
+    // kept for the builds with its version; each build copies it into the envelope, which the
+    // build overwrites.
+    groundVersion_ = 0;
+    uploadFieldSlabs(ctx_, *over, kProfileMaxSlabs, maxBindingBytes_, "profile ground", ground_);
+    if (ground_.layersPerSlab != body_.layersPerSlab ||
+        ground_.buffers.size() != body_.buffers.size())
       throw VulkanError("profile: the ground's slabs differ from the body field's");
+    groundVersion_ = overVersion;
+    time.groundSent = true;
   }
   if (band.anySkirt) {
     float hipY = axes.body.at(axes.hipT).y;
@@ -226,7 +228,17 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
     push.strokes = glm::uvec4(ranges[gi][0], ranges[gi][1]);
     push.strokesRight = glm::uvec4(ranges[gi][2], gi + 1 < design.garments.size() ? 1u : 0u, 0u);
     push.box = glm::uvec4(glm::uvec3(boxLo), uint32_t(activeBricks.size()));
-    CommandBatch batch(ctx_, 2);
+    CommandBatch batch(ctx_, 3);
+    if (over && gi == 0) {
+      // The envelope starts as the ground: a copy on the device (the threshold's stencils reach
+      // past the work bound's box, so the whole field).
+      batch.beginStage("ground copy");
+      for (size_t slab = 0; slab < ground_.buffers.size(); ++slab)
+        batch.copy(ground_.buffers[slab], envelope_.buffers[slab], 0, 0,
+                   ground_.buffers[slab].size());
+      batch.barrier();
+      batch.endStage();
+    }
     Bindings b = {body_.views(kProfileMaxSlabs),
                   {prism_},
                   {params_},
@@ -264,7 +276,8 @@ void ProfileGpuSolver::build(const BodyAxes& axes, const Design& design, const s
     batch.submit();
     for (const StageTime& t : batch.stageTimes()) {
       time.stages.push_back(t);
-      time.thresholdMs += t.ms;
+      if (t.name != "ground copy")
+        time.thresholdMs += t.ms;
     }
 
     MarchingCubesOptions mc;

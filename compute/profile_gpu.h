@@ -27,6 +27,7 @@ struct ProfileGpuTimings {
   double wallMs = 0.0;           // the whole build
   uint32_t activeBricks = 0;     // the work bound's bricks evaluated (0 unbounded)
   uint32_t haloBricks = 0;       // their neighbours, given the cheap values
+  bool groundSent = false;       // `over` was uploaded (not the device copy of its version reused)
 };
 
 // Holds the body field on the device (uploaded once), the pipelines, the garment and envelope
@@ -39,11 +40,13 @@ public:
                    const ProfileOptions& options = {}, uint64_t maxBindingBytes = 0);
 
   // ProfileSolver::build on the device, `over` (the ground of garments beneath the design)
-  // included: uploaded each call. Each garment's `field` is left empty (grid set, no values):
-  // the field stays on the device. Throws InputError as ProfileSolver::build does.
+  // included. `overVersion` names the ground's contents: a call with the same nonzero version as
+  // the last upload reuses the device copy (a 1 cm field of the mannequin is 22 MB to send);
+  // 0 uploads it every call. Each garment's `field` is left empty (grid set, no values): the
+  // field stays on the device. Throws InputError as ProfileSolver::build does.
   void build(const BodyAxes& axes, const Design& design, const std::string& source,
              std::vector<ProfileGarment>& garments, ProfileGpuTimings* timings = nullptr,
-             const ScalarField* over = nullptr);
+             const ScalarField* over = nullptr, uint64_t overVersion = 0);
 
 private:
   Context& ctx_;
@@ -52,6 +55,8 @@ private:
   uint64_t maxBindingBytes_ = 0;
   Program threshold_, bricks_; // the threshold shader's modes (profile_shared.h)
   FieldSlabs body_, garment_, envelope_;
+  FieldSlabs ground_;          // the last `over` uploaded, copied into the envelope each build
+  uint64_t groundVersion_ = 0; // its overVersion (0: none kept)
   Buffer prism_, params_, strokes_, points_, activeBricks_;
   std::vector<float> prismHost_; // the prism uploaded, for the work bound
   ProfileFieldSummary summary_;  // for the work bound (empty unbounded)

@@ -332,6 +332,19 @@ void CommandBatch::fill(const Buffer& buffer, uint32_t value, uint64_t offset, u
   vkCmdFillBuffer(cmd_, buffer.handle(), offset, size, value);
 }
 
+void CommandBatch::copy(const Buffer& src, const Buffer& dst, uint64_t srcOffset,
+                        uint64_t dstOffset, uint64_t bytes) {
+  if (inStage_)
+    stageUsed_.back() = 1;
+  if (bytes == 0 || srcOffset + bytes > src.size() || dstOffset + bytes > dst.size())
+    throw VulkanError("copy of " + std::to_string(bytes) + " bytes from \"" + src.name() +
+                      "\" at " + std::to_string(srcOffset) + " to \"" + dst.name() + "\" at " +
+                      std::to_string(dstOffset) + ": past a buffer's size (" +
+                      std::to_string(src.size()) + ", " + std::to_string(dst.size()) + ")");
+  VkBufferCopy region{srcOffset, dstOffset, bytes};
+  vkCmdCopyBuffer(cmd_, src.handle(), dst.handle(), 1, &region);
+}
+
 void CommandBatch::barrier() {
   auto memory = vkStruct<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
   memory.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;

@@ -109,6 +109,10 @@ public:
 
   // Fills buffer[offset, offset + bytes) (bytes 0 = to the end) with a repeated 32-bit value.
   void fill(const Buffer& buffer, uint32_t value, uint64_t offset = 0, uint64_t bytes = 0);
+  // Copies src[srcOffset, srcOffset + bytes) to dst at dstOffset (device to device). Throws
+  // VulkanError for a range past either buffer's size or a zero size.
+  void copy(const Buffer& src, const Buffer& dst, uint64_t srcOffset, uint64_t dstOffset,
+            uint64_t bytes);
   // A full compute+transfer memory barrier: every write recorded before is visible after.
   void barrier();
   // Dispatches enough workgroups to cover `threads` (each axis rounded up to the local size).
@@ -122,8 +126,8 @@ public:
     dispatch(program, bindings, &push, uint32_t(sizeof(Push)), threads);
   }
   // Brackets the commands recorded until endStage() with GPU timestamps (when the device has
-  // them); stageTimes() reports each stage that recorded a dispatch or fill, in recording order,
-  // after submit() (a stage left empty by the options is not reported).
+  // them); stageTimes() reports each stage that recorded a dispatch, fill or copy, in recording
+  // order, after submit() (a stage left empty by the options is not reported).
   void beginStage(const std::string& name);
   void endStage();
 

@@ -152,6 +152,8 @@ TEST_CASE("GPU profile garments over a ground match the CPU's", "[profile_gpu]")
     std::vector<ProfileGarment> cpu =
         buildProfileGarments(field, axes, e->design, e->name, {}, nullptr, &ground);
     std::vector<ProfileGarment> without = buildProfileGarments(field, axes, e->design, e->name);
+    std::vector<ProfileGarment> overBody =
+        buildProfileGarments(field, axes, e->design, e->name, {}, nullptr, &field);
     // The ground changes the garments (the check below is not of the body's garments again).
     CHECK(cpu[0].mesh.positions.size() != without[0].mesh.positions.size());
     for (bool bound : {true, false})
@@ -166,6 +168,21 @@ TEST_CASE("GPU profile garments over a ground match the CPU's", "[profile_gpu]")
         // The same solver without the ground again: the body's garments.
         solver.build(axes, e->design, e->name, onGpu);
         requireSame(e->name, without, onGpu);
+        // A versioned ground is sent once: a build with the version of the last one sent reuses
+        // the device copy, and the envelope the build before overwrote starts from it again; a
+        // new version is sent.
+        if (!bound && maxBytes)
+          continue; // the other three set-ups cover the slabs and the bound
+        gpu::ProfileGpuTimings timings;
+        solver.build(axes, e->design, e->name, onGpu, &timings, &ground, 7);
+        CHECK(timings.groundSent);
+        requireSame(e->name + " v7", cpu, onGpu);
+        solver.build(axes, e->design, e->name, onGpu, &timings, &ground, 7);
+        CHECK(!timings.groundSent);
+        requireSame(e->name + " v7 again", cpu, onGpu);
+        solver.build(axes, e->design, e->name, onGpu, &timings, &field, 8);
+        CHECK(timings.groundSent);
+        requireSame(e->name + " v8", overBody, onGpu);
       }
   }
 }

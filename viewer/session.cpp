@@ -839,6 +839,7 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
         auto groundStart = Clock::now();
         built.ground = groundField(bodyField, solidsOf(over), task.design.gap);
         built.groundKey = groundKey;
+        built.groundVersion = ++groundVersions_;
         result.groundMs +=
             std::chrono::duration<double, std::milli>(Clock::now() - groundStart).count();
       }
@@ -847,8 +848,8 @@ void Session::regenerate(Job& job, Result& result, Result* deferred) {
         if (!profileGpuSolver_)
           profileGpuSolver_ =
               std::make_unique<gpu::ProfileGpuSolver>(*compute_->context, gpuSolver_->field());
-        profileGpuSolver_->build(*axes_, task.design, "profile layers", r.garments, nullptr,
-                                 ground);
+        profileGpuSolver_->build(*axes_, task.design, "profile layers", r.garments, nullptr, ground,
+                                 built.groundVersion);
       } else {
         if (!profileSolver_)
           profileSolver_ = std::make_unique<ProfileSolver>(cpuSolver_->field());

@@ -494,8 +494,10 @@ private:
     ProfileKey key;
     BeneathKey groundKey;
     std::optional<ScalarField> ground;
+    uint64_t groundVersion = 0; // unique in the session: the GPU solver keeps the last uploaded
   };
   std::map<uint64_t, BuiltRun> builtRuns_;
+  uint64_t groundVersions_ = 0; // the last BuiltRun::groundVersion given out
   struct GroundSolver {
     BeneathKey beneath;
     float pixel = 0.0f;
