@@ -123,6 +123,31 @@ TEST_CASE("session: without display meshes the garment is shown whole") {
   CHECK(session.triangleCount() == engineTriangles());
 }
 
+TEST_CASE("session: the worker's warm-up garment leaves no trace") {
+  // The box garment built before the first job (SessionOptions::warmUp) is neither shown nor
+  // kept: the skirt drawn at once (its job waits for the warm-up) and after it is the engine's,
+  // shown and exported whole, with no other layer or garment.
+  SessionOptions options = smallOptions();
+  options.warmUp = true;
+  Session session(buildMannequin(), options, nullptr);
+  drawSkirt(session);
+  pollUntilShown(session);
+  session.waitIdle();
+  session.poll();
+  CHECK(session.layers().size() == 1);
+  REQUIRE(session.view(0).garment);
+  CHECK(session.triangleCount() == engineTriangles());
+  session.undo();
+  session.waitIdle();
+  session.poll();
+  CHECK(!session.hasGarment());
+  session.redo();
+  pollUntilShown(session);
+  session.waitIdle();
+  session.poll();
+  CHECK(session.triangleCount() == engineTriangles());
+}
+
 TEST_CASE("session: a profile stroke being drawn regenerates live, not as an edit") {
   SessionOptions options = smallOptions();
   options.solver.field.voxel = 0.02f;

@@ -422,6 +422,7 @@ int run(int argc, char** argv) {
   sessionOptions.displayTriangles = o.displayTriangles.value_or(hardware ? 0 : 50000);
   sessionOptions.bodyDisplayTriangles = sessionOptions.displayTriangles / 5;
   sessionOptions.onResult = [] { glfwPostEmptyEvent(); }; // wakes glfwWaitEvents (thread-safe)
+  sessionOptions.warmUp = true;
   if (initial)
     sessionOptions.settings = initial->settings;
   // A live window opens at once: its first session gets a coarse field (a few milliseconds), and

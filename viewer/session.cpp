@@ -1256,7 +1256,67 @@ void Session::post(std::unique_ptr<Result> result) {
     options_.onResult();
 }
 
+void Session::warmUp() {
+  // The box, from the body's extent in a slab at 55% of its height (its hips), widened by 15 cm
+  // on each side, from 25% to 62% of the height: about as many pixels as the example skirt.
+  const Bounds bounds = computeBounds(body_.mesh);
+  const float height = bounds.max.y - bounds.min.y, centre = 0.5f * (bounds.min.x + bounds.max.x);
+  const float slab = bounds.min.y + 0.55f * height;
+  float left = INFINITY, right = -INFINITY;
+  for (const glm::vec3& p : body_.mesh.positions)
+    if (std::abs(p.y - slab) < 0.01f * height && std::abs(p.x - centre) < 0.25f * height) {
+      left = std::min(left, p.x);
+      right = std::max(right, p.x);
+    }
+  if (!(left < right))
+    return;
+  left -= 0.15f;
+  right += 0.15f;
+  const float bottom = bounds.min.y + 0.25f * height, top = bounds.min.y + 0.62f * height;
+  const glm::vec2 corners[] = {{left, top}, {right, top}, {right, bottom}, {left, bottom}};
+  Layer box;
+  box.name = "warm-up";
+  for (int side = 0; side < 4; ++side) {
+    const glm::vec2 a = corners[side], b = corners[(side + 1) % 4];
+    const int steps = std::max(2, int(glm::length(b - a) / 0.005f));
+    Polyline2 stroke;
+    for (int k = 0; k <= steps; ++k)
+      stroke.push_back(a + (b - a) * (float(k) / float(steps)));
+    box.strokes.push_back(std::move(stroke));
+  }
+  Outline outline(outlineOptions(options_.settings));
+  outline.replay(box.strokes);
+  std::optional<ClosedOutline> closed = outline.closedOutline();
+  if (!closed)
+    return;
+  Job job;
+  job.garment = options_.garment;
+  OutlineTask task;
+  task.layer = ~uint64_t(0); // never a layer's id
+  task.stale = true;
+  task.sketch = layerSketch(box, options_.settings);
+  task.outline = std::move(*closed);
+  job.outlines.push_back(std::move(task));
+  std::unique_ptr<Result> result, deferred;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    result = takeSpare();
+    deferred = takeSpare();
+  }
+  regenerate(job, *result, deferred.get()); // an outline's fault is kept in the result: ignored
+  if (deferred->outlineCount > 0)
+    meshDeferred(job.garment, *deferred);
+  // The full mesh's storage back where the first job's outline is solved (recycle's entry).
+  if (!deferred->outlines.empty() && !result->outlines.empty())
+    std::swap(result->outlines[0].garment, deferred->outlines[0].garment);
+  std::lock_guard<std::mutex> lock(mutex_);
+  spare_.push_back(std::move(deferred));
+  spare_.push_back(std::move(result)); // taken first
+}
+
 void Session::workerLoop() {
+  if (options_.warmUp)
+    warmUp();
   for (;;) {
     Job job;
     std::unique_ptr<Result> result, deferred;

@@ -82,6 +82,11 @@ struct SessionOptions {
   size_t bodyDisplayTriangles = 0;
   // Called on the worker thread when a result is ready for poll() (e.g. glfwPostEmptyEvent).
   std::function<void()> onResult;
+  // Before its first job the worker builds a throwaway garment (Session::warmUp), so that the
+  // first outline that closes does not pay for the body's views at the pixel and for faulting
+  // in the solver's memory (at 1 mm on this 2-core VM the first skirt took 0.4 s, the next
+  // ones 40-60 ms). Needs `background`.
+  bool warmUp = false;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -447,6 +452,10 @@ private:
   void post(std::unique_ptr<Result> result); // to poll(), in order
   void finishIfIdle();
   void workerLoop();
+  // SessionOptions::warmUp's garment: a box over the body's hips and thighs (borders across the
+  // body, silhouettes beside it), regenerated and meshed as a layer's would be, into a spare
+  // result whose storage the first job then takes; any failure is ignored.
+  void warmUp();
 
   Body body_;
   std::vector<glm::vec3> bodyNormals_;
