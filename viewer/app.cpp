@@ -149,6 +149,26 @@ std::vector<std::string> App::takeMessages() {
 
 namespace {
 
+// `line` broken at its `separator`s into lines at most `width` pixels wide at `scale` (a piece
+// wider than that keeps a line of its own).
+std::vector<std::string> wrapAt(const std::string& line, const std::string& separator, float width,
+                                float scale) {
+  std::vector<std::string> lines;
+  size_t start = 0;
+  while (start <= line.size()) {
+    size_t end = line.find(separator, start);
+    std::string piece = line.substr(start, end == std::string::npos ? end : end - start);
+    if (!lines.empty() && textSize(lines.back() + separator + piece, scale).x <= width)
+      lines.back() += separator + piece;
+    else
+      lines.push_back(std::move(piece));
+    if (end == std::string::npos)
+      break;
+    start = end + separator.size();
+  }
+  return lines;
+}
+
 // The sizes [ and ] step through (metres): the sketch plane's pixel, and with Shift the distance
 // field's voxel.
 constexpr float kPixelSizes[] = {0.0005f, 0.001f, 0.0015f, 0.002f, 0.003f, 0.004f, 0.006f, 0.008f};
@@ -183,7 +203,7 @@ std::optional<float> App::takeVoxelRequest() {
   return request;
 }
 
-std::string App::statusLine() const {
+std::string App::statusLine(bool edit) const {
   std::string line = mode_ == Mode::Orbit     ? "orbit mode"
                      : mode_ == Mode::Profile ? "profile mode"
                      : front_.back            ? "outline mode, back view"
@@ -202,7 +222,7 @@ std::string App::statusLine() const {
     line += layer.mode == LowerMode::Skirt ? " | skirt" : " | pants";
     line += layer.armsLinked ? ", arms linked" : std::string(", arms separate");
   }
-  if (!session_->status().empty())
+  if (edit && !session_->status().empty())
     line += " | " + session_->status();
   if (!backgroundNote_.empty())
     line += " | " + backgroundNote_;
@@ -218,7 +238,7 @@ glm::vec2 App::panelToWindow(int panel, glm::vec2 td, glm::vec2 windowSize) cons
 App::PanelRect App::panelRect(int panel, glm::vec2 windowSize) const {
   // The right half of the window below the status band: the body panel above the arm panel,
   // each with a title line above it.
-  constexpr float kTop = 70.0f, kTitle = 22.0f, kMargin = 14.0f;
+  constexpr float kTop = 70.0f, kTitle = 36.0f, kMargin = 14.0f; // kTitle: two lines
   float height = std::max((windowSize.y - kTop - 2.0f * kTitle - kMargin) * 0.5f, 20.0f);
   PanelRect r;
   r.min.x = std::floor(windowSize.x * 0.5f);
@@ -652,7 +672,18 @@ void App::buildPanels(std::vector<DrawVertex>& vertices, std::vector<uint32_t>& 
     char range[48];
     std::snprintf(range, sizeof range, "; up: d 0 to %.0f cm", double(kPanelMaxD) * 100.0);
     title += range;
-    appendText(title, {r.min.x, r.min.y - 16.0f}, 1.2f, glm::vec4(1.0f), vertices, indices);
+    // Wrapped to the panel's width (panelRect leaves room for two lines), the last line just
+    // above the panel.
+    std::vector<std::string> titleLines;
+    for (const std::string& part : wrapAt(title, "; ", size.x, 1.2f))
+      for (std::string& line : wrapAt(part, " ", size.x, 1.2f))
+        titleLines.push_back(std::move(line));
+    const float titleLine = textSize("X", 1.2f).y + 2.0f;
+    float titleY = r.min.y - 16.0f - float(titleLines.size() - 1) * titleLine;
+    for (const std::string& line : titleLines) {
+      appendText(line, {r.min.x, titleY}, 1.2f, glm::vec4(1.0f), vertices, indices);
+      titleY += titleLine;
+    }
     addRect(r.min, r.max, 0.0f, kPanelColour, vertices, indices);
     // The body's radius around the axis, faint, scaled so that its largest value fills 80% of
     // the panel (orientation only: its scale is not d's).
@@ -867,12 +898,18 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
             "material  ^Z/^Y  ^E export  ^S+Shift session"
           : "Tab mode  F front  B body  N/Shift+N add layer  Del  PgUp/PgDn  H  F2 rename  M/C  "
             "^Z/^Y  ^E export  ^S save";
-  std::string lines[2] = {statusLine() + frameText, help};
   constexpr float kScale = 1.5f, kMargin = 6.0f, kLineGap = 4.0f;
+  // Wrapped to the view's width (the panel, when shown, takes the window's right).
+  const float textWidth = std::max(windowSize.x - 2.0f * kMargin, 1.0f);
+  std::vector<std::string> lines =
+      wrapAt(statusLine(!panelShown_) + frameText, " | ", textWidth, kScale);
+  if (!panelShown_)
+    for (std::string& line : wrapAt(help, "  ", textWidth, kScale))
+      lines.push_back(std::move(line));
   float width = 0.0f, y = kMargin;
   for (const std::string& line : lines)
     width = std::max(width, textSize(line, kScale).x);
-  float height = 2.0f * (textSize("X", kScale).y + kLineGap) + kMargin;
+  float height = float(lines.size()) * (textSize("X", kScale).y + kLineGap) + kMargin;
   Polyline2 band = {{0.0f, 0.5f * height}, {width + 2.0f * kMargin, 0.5f * height}};
   addPolyline(band, height, 0.0f, glm::vec4(0.0f, 0.0f, 0.0f, 0.45f), text, textIndices);
   for (const std::string& line : lines) {
@@ -880,7 +917,7 @@ FrameParams App::frame(Renderer& renderer, glm::vec2 windowSize, glm::uvec2 fram
     y += textSize("X", kScale).y + kLineGap;
   }
   layerListTop_ = -1.0f;
-  if (layerListShown_ && (session_->layers().size() > 1 || mode_ == Mode::Profile || renaming_)) {
+  if (!panelShown_ && (session_->layers().size() > 1 || mode_ == Mode::Profile || renaming_)) {
     layerListTop_ = height + 8.0f;
     buildLayerList(text, textIndices, layerListTop_);
   }

@@ -92,15 +92,17 @@ public:
   // The active layer drawn in this colour instead of its own while the panel's colour picker is
   // open (nullopt: its own); not an edit.
   void setColourPreview(std::optional<glm::vec3> colour) { colourPreview_ = colour; }
-  // Whether the layer list is drawn at the top left (off while the panel, ui.h, lists them).
-  void setLayerListShown(bool shown) { layerListShown_ = shown; }
+  // Whether the panel (ui.h) is shown: it lists the layers, the keys and the last edit's status,
+  // so the overlay then draws no layer list, no key help and only the status line's state part.
+  void setPanelShown(bool shown) { panelShown_ = shown; }
   Session& session() const { return *session_; }
   // Ctrl+Q was pressed: the window should close.
   bool quitRequested() const { return quit_; }
   // A screenshot asked for (F12 or a replayed screenshot event) and not yet taken: its file.
   std::optional<std::string> takeScreenshotRequest();
-  // One line for the title bar: the mode, the last edit and the regeneration.
-  std::string statusLine() const;
+  // One line for the title bar: the mode, the last edit and the regeneration (with `edit` false,
+  // the mode, sizes and layer only).
+  std::string statusLine(bool edit = true) const;
   // The last frame's time, shown in the status line.
   void setFrameMs(double ms) { frameMs_ = ms; }
   // Work running in the background (a new body's distance field), shown in the status line;
@@ -162,7 +164,7 @@ private:
   AxisId selectedArm_ = AxisId::LeftArm; // the arm the arm panel edits when arms are separate
   std::optional<std::string> renaming_;  // F2: the name being typed
   float layerListTop_ = -1.0f;           // the layer list's top as last drawn; < 0: not shown
-  bool layerListShown_ = true;
+  bool panelShown_ = false;
   std::optional<glm::vec3> colourPreview_;
   int pendingOverwriteKey_ = 0; // Ctrl+<key> was refused for an existing file; again overwrites
   std::optional<std::string> screenshotRequest_;

@@ -707,7 +707,7 @@ int run(int argc, char** argv) {
       glfwGetFramebufferSize(window, &fw, &fh);
       glm::uvec2 framebuffer(uint32_t(std::max(fw, 0)), uint32_t(std::max(fh, 0)));
       loop.panelFrame();
-      app.setLayerListShown(!ui || ui->width() == 0.0f); // else the panel lists the layers
+      app.setPanelShown(ui && ui->width() > 0.0f);
       // The views get the framebuffer's columns left of the panel.
       const glm::vec2 viewSize = loop.viewSize();
       framebuffer.x = uint32_t(
