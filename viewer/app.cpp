@@ -237,8 +237,8 @@ glm::vec2 App::panelToWindow(int panel, glm::vec2 td, glm::vec2 windowSize) cons
 
 App::PanelRect App::panelRect(int panel, glm::vec2 windowSize) const {
   // The right half of the window below the status band: the body panel above the arm panel,
-  // each with a title line above it.
-  constexpr float kTop = 70.0f, kTitle = 36.0f, kMargin = 14.0f; // kTitle: two lines
+  // each with its title above it (room for two lines).
+  constexpr float kTop = 70.0f, kTitle = 36.0f, kMargin = 14.0f;
   float height = std::max((windowSize.y - kTop - 2.0f * kTitle - kMargin) * 0.5f, 20.0f);
   PanelRect r;
   r.min.x = std::floor(windowSize.x * 0.5f);
