@@ -431,8 +431,12 @@ int run(int argc, char** argv) {
   constexpr float kStartVoxel = 0.03f;
   const bool fieldLater = !o.replay && o.voxel < kStartVoxel;
   SessionOptions firstOptions = sessionOptions;
-  if (fieldLater)
+  if (fieldLater) {
     firstOptions.solver.field.voxel = kStartVoxel;
+    // Replaced once the field it waits for is built: a warm-up would only compete with that
+    // build for the cores (and hold up the switch, which waits for the old worker).
+    firstOptions.warmUp = false;
+  }
   std::unique_ptr<Session> session = openSession(std::move(body), firstOptions, compute);
 
   AppOptions appOptions;
