@@ -300,15 +300,17 @@ float strokeValueAt(const ProfileStroke& stroke, float t) {
 
 } // namespace
 
-void redrawStrokes(std::vector<ProfileStroke>& strokes, const ProfileStroke& drawn) {
+bool redrawStrokes(std::vector<ProfileStroke>& strokes, const ProfileStroke& drawn) {
   const float t0 = drawn.front().t, t1 = drawn.back().t;
   std::vector<ProfileStroke> kept;
   kept.reserve(strokes.size() + 3);
+  bool redrew = false;
   for (ProfileStroke& stroke : strokes) {
     if (stroke.back().t <= t0 || stroke.front().t >= t1) {
       kept.push_back(std::move(stroke));
       continue;
     }
+    redrew = true;
     if (stroke.front().t < t0) {
       ProfileStroke below;
       for (const ProfilePoint& p : stroke)
@@ -327,6 +329,7 @@ void redrawStrokes(std::vector<ProfileStroke>& strokes, const ProfileStroke& dra
   }
   kept.push_back(drawn);
   strokes = std::move(kept);
+  return redrew;
 }
 
 Design parseDesign(const std::string& text, const std::string& source) {

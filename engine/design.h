@@ -80,8 +80,9 @@ ProfileStroke makeFunctionOfT(const std::vector<ProfilePoint>& drawn, const std:
 // there: its parts below t0 and above t1 stay, each ending at t0 or t1 with the stroke's value
 // interpolated there, so the range it covered beside the new stroke stays covered; a stroke
 // wholly inside the range goes. Strokes beside the range (touching it at an end included) stay
-// as they are. The result holds at most two more strokes than before.
-void redrawStrokes(std::vector<ProfileStroke>& strokes, const ProfileStroke& drawn);
+// as they are. The result holds at most two more strokes than before. Returns whether a stroke
+// was cut or dropped (false: `drawn` was only added).
+bool redrawStrokes(std::vector<ProfileStroke>& strokes, const ProfileStroke& drawn);
 
 // Parses and validates a design. `source` starts every message: "shirt.json: garment 1 'jacket':
 // arms stroke 0, point 3: t = 1.2 is outside [0, 1]".

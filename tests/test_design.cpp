@@ -89,7 +89,7 @@ TEST_CASE("a redrawn stroke replaces the strokes over its range and keeps the re
   // One stroke from t = 0.2 to 0.8, d rising 1 cm per 0.1 of t; redrawn over [0.4, 0.6].
   std::vector<ProfileStroke> strokes = {{{0.2f, 0.01f}, {0.5f, 0.04f}, {0.8f, 0.07f}}};
   const ProfileStroke tighter = {{0.4f, 0.005f}, {0.6f, 0.005f}};
-  redrawStrokes(strokes, tighter);
+  CHECK(redrawStrokes(strokes, tighter));
   REQUIRE(strokes.size() == 3);
   // Below the range: the old points there, ending at t0 with the old value interpolated.
   REQUIRE(strokes[0].size() == 2);
@@ -109,7 +109,7 @@ TEST_CASE("a redrawn stroke replaces the strokes over its range and keeps the re
       CHECK(s[i].t > s[i - 1].t);
 
   // Redrawn over more than the whole range: only the new stroke is left.
-  redrawStrokes(strokes, {{0.1f, 0.02f}, {0.9f, 0.02f}});
+  CHECK(redrawStrokes(strokes, {{0.1f, 0.02f}, {0.9f, 0.02f}}));
   REQUIRE(strokes.size() == 1);
   CHECK(strokes[0].front().t == 0.1f);
   // A stroke beside the range, touching its end, stays as it is; one wholly inside goes; one
@@ -117,7 +117,10 @@ TEST_CASE("a redrawn stroke replaces the strokes over its range and keeps the re
   strokes = {{{0.0f, 0.01f}, {0.3f, 0.01f}},
              {{0.35f, 0.02f}, {0.45f, 0.02f}},
              {{0.2f, 0.03f}, {0.4f, 0.05f}}};
-  redrawStrokes(strokes, {{0.3f, 0.0f}, {0.5f, 0.0f}});
+  CHECK(redrawStrokes(strokes, {{0.3f, 0.0f}, {0.5f, 0.0f}}));
+  std::vector<ProfileStroke> beside = {{{0.0f, 0.01f}, {0.3f, 0.01f}}};
+  CHECK(!redrawStrokes(beside, {{0.3f, 0.0f}, {0.5f, 0.0f}})); // touching only: added
+  CHECK(beside.size() == 2);
   REQUIRE(strokes.size() == 3);
   CHECK(strokes[0].size() == 2);
   CHECK(strokes[0].back().t == 0.3f);

@@ -227,9 +227,7 @@ bool Session::strokesWith(AxisId axis, const std::vector<ProfilePoint>& drawn,
   auto join = [&](AxisId to) {
     std::vector<ProfileStroke>& axisStrokes = strokes[int(to)];
     if (mode == ProfileStrokeMode::Redraw) {
-      for (const ProfileStroke& old : axisStrokes) // as redrawStrokes tells overlap
-        redrew = redrew || (old.back().t > stroke.front().t && old.front().t < stroke.back().t);
-      redrawStrokes(axisStrokes, stroke);
+      redrew = redrawStrokes(axisStrokes, stroke) || redrew;
     } else {
       axisStrokes.push_back(stroke);
     }
