@@ -19,6 +19,8 @@
 
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_internal.h>
 
 #include "app.h"
 #include "body_io.h"
@@ -246,27 +248,6 @@ Loop* loopOf(GLFWwindow* window) {
   return static_cast<Loop*>(glfwGetWindowUserPointer(window));
 }
 
-// A code point GLFW reports typed, as UTF-8 (InputEvent::text).
-std::string utf8(unsigned c) {
-  std::string s;
-  if (c < 0x80) {
-    s += char(c);
-  } else if (c < 0x800) {
-    s += char(0xc0 | c >> 6);
-    s += char(0x80 | (c & 0x3f));
-  } else if (c < 0x10000) {
-    s += char(0xe0 | c >> 12);
-    s += char(0x80 | (c >> 6 & 0x3f));
-    s += char(0x80 | (c & 0x3f));
-  } else {
-    s += char(0xf0 | c >> 18);
-    s += char(0x80 | (c >> 12 & 0x3f));
-    s += char(0x80 | (c >> 6 & 0x3f));
-    s += char(0x80 | (c & 0x3f));
-  }
-  return s;
-}
-
 void installCallbacks(GLFWwindow* window) {
   glfwSetCursorPosCallback(window, [](GLFWwindow* w, double x, double y) {
     InputEvent e;
@@ -303,7 +284,8 @@ void installCallbacks(GLFWwindow* window) {
   glfwSetCharCallback(window, [](GLFWwindow* w, unsigned codepoint) {
     InputEvent e;
     e.type = EventType::Text;
-    e.text = utf8(codepoint);
+    char text[5];
+    e.text = ImTextCharToUtf8(text, codepoint); // as UTF-8 (InputEvent::text)
     loopOf(w)->handle(e);
   });
   glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { loopOf(w)->dirty = true; });
