@@ -293,31 +293,42 @@ struct ColumnLanes {
   }
 };
 
-__attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size_t& solvedCount,
-                                                  size_t& closestCount) {
-  const ScalarField& field = *job.field;
-  const GridSpec& spec = field.grid;
-  const PixelGrid& grid = job.distance->grid;
-  const float* values = field.values.data();
-  const float* distance = job.distance->values.data() + grid.index(0, j);
-  float* zOut = job.z->values.data() + grid.index(0, j);
-  const RowSetup row(spec, grid.centre(0, j).y);
-  const __m256i layerSize = _mm256_set1_epi32(int32_t(spec.dims.x * spec.dims.y));
-  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
-  const __m256i zeroI = _mm256_setzero_si256(), oneI = _mm256_set1_epi32(1);
-  const __m256 ty = _mm256_set1_ps(row.ty);
-  for (int i0 = 0; i0 < grid.width; i0 += kVectorLanes) {
-    // The group's distances; lanes past the row's end read as NaN (not part of the garment).
-    const int count = std::min(kVectorLanes, grid.width - i0);
-    alignas(32) float dLanes[kVectorLanes];
+// The walk of one group of 8 rays (solveRowAvx2), split into its set-up, single steps and ending,
+// so that two groups can be walked side by side: each step waits on its gathers and on the
+// previous step's value, and an independent group fills those waits.
+struct GroupWalk {
+  const RowJob* job = nullptr;
+  const RowSetup* row = nullptr;
+  int j = 0, i0 = 0, count = 0, liveBits = 0;
+  alignas(32) float dLanes[kVectorLanes];
+  __m256 d{}, ty{}, gk{}, gm{}, startEnds{};
+  __m256i layerSize{}, top{}, k{}, m{}, steps{}, rooted{}, walking{};
+  ColumnLanes column{};
+
+  // Column's, topLayer's and RayWalk::start's set-up of the pixels (first .. first + 7, row) of
+  // row `rowSetup` (lanes past the row's end read as NaN, not part of the garment). False when
+  // none has a d.
+  __attribute__((target("avx2"))) bool begin(const RowJob& rowJob, const RowSetup& rowSetup,
+                                             int rowIndex, int first) {
+    job = &rowJob;
+    row = &rowSetup;
+    j = rowIndex;
+    i0 = first;
+    const ScalarField& field = *job->field;
+    const GridSpec& spec = field.grid;
+    const PixelGrid& grid = job->distance->grid;
+    const float* distance = job->distance->values.data() + grid.index(0, j);
+    count = std::min(kVectorLanes, grid.width - i0);
     for (int q = 0; q < kVectorLanes; ++q)
       dLanes[q] = q < count ? distance[i0 + q] : NAN;
-    const __m256 d = _mm256_load_ps(dLanes);
+    d = _mm256_load_ps(dLanes);
     const __m256 live = _mm256_cmp_ps(d, d, _CMP_ORD_Q); // d is not NaN
-    const int liveBits = _mm256_movemask_ps(live);
+    liveBits = _mm256_movemask_ps(live);
+    walking = _mm256_setzero_si256();
     if (liveBits == 0)
-      continue;
-    // Column's set-up.
+      return false;
+    const __m256 zero = _mm256_setzero_ps();
+    const __m256i oneI = _mm256_set1_epi32(1);
     const __m256 x = centresX(grid, i0);
     const __m256 gx = minOf(maxOf(_mm256_div_ps(_mm256_sub_ps(x, _mm256_set1_ps(spec.origin.x)),
                                                 _mm256_set1_ps(spec.voxel)),
@@ -325,69 +336,85 @@ __attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size
                             _mm256_set1_ps(float(spec.dims.x - 1)));
     const __m256i cx = _mm256_min_epi32(_mm256_cvttps_epi32(_mm256_floor_ps(gx)),
                                         _mm256_set1_epi32(std::max(spec.dims.x - 2, 0)));
-    ColumnLanes column;
     column.tx = _mm256_sub_ps(gx, _mm256_cvtepi32_ps(cx));
     const __m256i lastX = _mm256_set1_epi32(spec.dims.x - 1);
     const __m256i x0 = _mm256_min_epi32(cx, lastX);
     const __m256i x1 = _mm256_min_epi32(_mm256_add_epi32(cx, oneI), lastX);
-    const __m256i row0 = _mm256_set1_epi32(int32_t(row.rows[0]));
-    const __m256i row1 = _mm256_set1_epi32(int32_t(row.rows[1]));
+    const __m256i row0 = _mm256_set1_epi32(int32_t(row->rows[0]));
+    const __m256i row1 = _mm256_set1_epi32(int32_t(row->rows[1]));
     column.corner[0] = _mm256_add_epi32(x0, row0);
     column.corner[1] = _mm256_add_epi32(x1, row0);
     column.corner[2] = _mm256_add_epi32(x0, row1);
     column.corner[3] = _mm256_add_epi32(x1, row1);
+    ty = _mm256_set1_ps(row->ty);
+    layerSize = _mm256_set1_epi32(int32_t(spec.dims.x * spec.dims.y));
     // topLayer: dead lanes start at layer 0 (any valid layer: their results are dropped).
-    __m256 start = _mm256_set1_ps(job.zTop);
-    if (job.bodyTop > -INFINITY)
-      start = minOf(start, _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(job.bodyTop),
+    __m256 start = _mm256_set1_ps(job->zTop);
+    if (job->bodyTop > -INFINITY)
+      start = minOf(start, _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(job->bodyTop),
                                                                      maxOf(d, zero)),
                                                        _mm256_set1_ps(2.0f * spec.voxel)),
-                                         _mm256_set1_ps(job.pixel)));
-    start = maxOf(start, _mm256_set1_ps(job.zBottom));
+                                         _mm256_set1_ps(job->pixel)));
+    start = maxOf(start, _mm256_set1_ps(job->zBottom));
     const __m256 startLayer = _mm256_ceil_ps(_mm256_mul_ps(
-        _mm256_sub_ps(start, _mm256_set1_ps(job.zBottom)), _mm256_set1_ps(job.invVoxel)));
+        _mm256_sub_ps(start, _mm256_set1_ps(job->zBottom)), _mm256_set1_ps(job->invVoxel)));
     const __m256 clamped = minOf(maxOf(startLayer, zero), _mm256_set1_ps(float(spec.dims.z - 1)));
-    const __m256i top = _mm256_and_si256(_mm256_cvttps_epi32(clamped), _mm256_castps_si256(live));
+    top = _mm256_and_si256(_mm256_cvttps_epi32(clamped), _mm256_castps_si256(live));
     // RayWalk::start: a ray whose first sample is at or below d ends there.
-    __m256i k = top;
-    __m256 gk = _mm256_sub_ps(column.at(values, _mm256_mullo_epi32(k, layerSize), ty), d);
-    const __m256 startEnds = _mm256_and_ps(live, _mm256_cmp_ps(gk, zero, _CMP_LE_OQ));
-    __m256i walking =
-        _mm256_andnot_si256(_mm256_castps_si256(startEnds), _mm256_castps_si256(live));
-    // RayWalk::advance until every lane has ended: a lane walks on while step < maxSteps, k > 0
-    // and the gap at m = max(k - max(1, int(gk * skipScale)), 0) is > 0.
-    __m256i steps = zeroI, m = zeroI, rooted = zeroI;
-    __m256 gm = zero;
-    const __m256 skipScale = _mm256_set1_ps(job.skipScale);
-    const __m256i maxSteps = _mm256_set1_epi32(job.maxSteps);
-    while (!_mm256_testz_si256(walking, walking)) {
-      const __m256i skip =
-          _mm256_max_epi32(_mm256_cvttps_epi32(_mm256_mul_ps(gk, skipScale)), oneI);
-      const __m256i next = _mm256_max_epi32(_mm256_sub_epi32(k, skip), zeroI);
-      const __m256 gNext =
-          _mm256_sub_ps(column.at(values, _mm256_mullo_epi32(next, layerSize), ty), d);
-      const __m256i canStep =
-          _mm256_and_si256(_mm256_and_si256(walking, _mm256_cmpgt_epi32(maxSteps, steps)),
-                           _mm256_cmpgt_epi32(k, zeroI));
-      const __m256i walksOn =
-          _mm256_and_si256(canStep, _mm256_castps_si256(_mm256_cmp_ps(gNext, zero, _CMP_GT_OQ)));
-      // Lanes that end here: rooted where layer `next` reached d, else cut short.
-      const __m256i ends = _mm256_andnot_si256(walksOn, walking);
-      const __m256i reached = _mm256_andnot_si256(walksOn, canStep);
-      m = _mm256_blendv_epi8(m, next, ends);
-      gm = _mm256_blendv_ps(gm, gNext, _mm256_castsi256_ps(ends));
-      rooted = _mm256_or_si256(rooted, reached);
-      k = _mm256_blendv_epi8(k, next, walksOn);
-      gk = _mm256_blendv_ps(gk, gNext, _mm256_castsi256_ps(walksOn));
-      steps = _mm256_sub_epi32(steps, walksOn);
-      walking = walksOn;
-    }
-    // RayWalk::rootBelow where layer m reached d: the root is in cell [m, m + 1] when the layer
-    // above m is above d (gk when that is layer k).
+    k = top;
+    gk = _mm256_sub_ps(column.at(field.values.data(), _mm256_mullo_epi32(k, layerSize), ty), d);
+    startEnds = _mm256_and_ps(live, _mm256_cmp_ps(gk, zero, _CMP_LE_OQ));
+    walking = _mm256_andnot_si256(_mm256_castps_si256(startEnds), _mm256_castps_si256(live));
+    steps = m = rooted = _mm256_setzero_si256();
+    gm = zero;
+    return true;
+  }
+
+  __attribute__((target("avx2"))) bool walks() const {
+    return !_mm256_testz_si256(walking, walking);
+  }
+
+  // One RayWalk::advance of every walking lane: a lane walks on while step < maxSteps, k > 0 and
+  // the gap at m = max(k - max(1, int(gk * skipScale)), 0) is > 0.
+  __attribute__((target("avx2"))) void step() {
+    const __m256 zero = _mm256_setzero_ps();
+    const __m256i zeroI = _mm256_setzero_si256(), oneI = _mm256_set1_epi32(1);
+    const __m256i skip = _mm256_max_epi32(
+        _mm256_cvttps_epi32(_mm256_mul_ps(gk, _mm256_set1_ps(job->skipScale))), oneI);
+    const __m256i next = _mm256_max_epi32(_mm256_sub_epi32(k, skip), zeroI);
+    const __m256 gNext = _mm256_sub_ps(
+        column.at(job->field->values.data(), _mm256_mullo_epi32(next, layerSize), ty), d);
+    const __m256i canStep = _mm256_and_si256(
+        _mm256_and_si256(walking, _mm256_cmpgt_epi32(_mm256_set1_epi32(job->maxSteps), steps)),
+        _mm256_cmpgt_epi32(k, zeroI));
+    const __m256i walksOn =
+        _mm256_and_si256(canStep, _mm256_castps_si256(_mm256_cmp_ps(gNext, zero, _CMP_GT_OQ)));
+    // Lanes that end here: rooted where layer `next` reached d, else cut short.
+    const __m256i ends = _mm256_andnot_si256(walksOn, walking);
+    const __m256i reached = _mm256_andnot_si256(walksOn, canStep);
+    m = _mm256_blendv_epi8(m, next, ends);
+    gm = _mm256_blendv_ps(gm, gNext, _mm256_castsi256_ps(ends));
+    rooted = _mm256_or_si256(rooted, reached);
+    k = _mm256_blendv_epi8(k, next, walksOn);
+    gk = _mm256_blendv_ps(gk, gNext, _mm256_castsi256_ps(walksOn));
+    steps = _mm256_sub_epi32(steps, walksOn);
+    walking = walksOn;
+  }
+
+  // RayWalk::rootBelow where layer m reached d (the root is in cell [m, m + 1] when the layer
+  // above m is above d: gk when that is layer k); the rare endings by RayWalk's scalar code. The
+  // z of each live lane into the row, and the counts.
+  __attribute__((target("avx2"))) void finish(size_t& solvedCount, size_t& closestCount) const {
+    const ScalarField& field = *job->field;
+    const GridSpec& spec = field.grid;
+    const PixelGrid& grid = job->distance->grid;
+    const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+    const __m256i oneI = _mm256_set1_epi32(1);
     const __m256i above = _mm256_add_epi32(m, oneI);
     const __m256 gAbove = _mm256_blendv_ps(
-        _mm256_sub_ps(
-            column.at(values, _mm256_mullo_epi32(_mm256_min_epi32(above, top), layerSize), ty), d),
+        _mm256_sub_ps(column.at(field.values.data(),
+                                _mm256_mullo_epi32(_mm256_min_epi32(above, top), layerSize), ty),
+                      d),
         gk, _mm256_castsi256_ps(_mm256_cmpeq_epi32(above, k)));
     const __m256 t = _mm256_div_ps(gm, _mm256_sub_ps(gm, gAbove));
     const __m256 root = _mm256_add_ps(_mm256_cvtepi32_ps(m), minOf(maxOf(t, zero), one));
@@ -408,6 +435,7 @@ __attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size
       _mm256_store_ps(gmLanes, gm);
       _mm256_store_ps(gkLanes, gk);
     }
+    float* zOut = job->z->values.data() + grid.index(0, j);
     for (int q = 0; q < count; ++q) {
       if (!(liveBits >> q & 1))
         continue;
@@ -417,7 +445,7 @@ __attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size
       } else if (cellBits >> q & 1) {
         r = {layerZ[q], true};
       } else {
-        RayWalk walk(Column(field, row, grid.centre(i0 + q, j).x), dLanes[q], topLanes[q]);
+        RayWalk walk(Column(field, *row, grid.centre(i0 + q, j).x), dLanes[q], topLanes[q]);
         walk.k = kLanes[q];
         walk.gk = gkLanes[q];
         if (rootedBits >> q & 1) // the skip bound failed: RayWalk's layer scan
@@ -425,9 +453,39 @@ __attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size
         else // step cap or layer 0 reached
           r = {closestLayer(walk.column, walk.d, walk.top), false};
       }
-      zOut[i0 + q] = job.zBottom + spec.voxel * r.z;
+      zOut[i0 + q] = job->zBottom + spec.voxel * r.z;
       ++(r.solved ? solvedCount : closestCount);
     }
+  }
+};
+
+// Groups of 8 rays walked side by side (GroupWalk): the skirt's solve at 1 mm took 14.8 ms with
+// one, 12.7 with two, 12.5 with three and 12.3 with four (both panels, 2 vCPUs).
+constexpr int kGroupsInFlight = 2;
+
+// Row j: its groups of 8 rays walked kGroupsInFlight at a time.
+__attribute__((target("avx2"))) void solveRowAvx2(const RowJob& job, int j, size_t& solvedCount,
+                                                  size_t& closestCount) {
+  const PixelGrid& grid = job.distance->grid;
+  const RowSetup row(job.field->grid, grid.centre(0, j).y);
+  GroupWalk walks[kGroupsInFlight];
+  bool started[kGroupsInFlight] = {};
+  for (int i0 = 0; i0 < grid.width; i0 += kGroupsInFlight * kVectorLanes) {
+    for (int g = 0; g < kGroupsInFlight; ++g) {
+      const int first = i0 + g * kVectorLanes;
+      started[g] = first < grid.width && walks[g].begin(job, row, j, first);
+    }
+    for (bool any = true; any;) {
+      any = false;
+      for (int g = 0; g < kGroupsInFlight; ++g)
+        if (walks[g].walks()) {
+          walks[g].step();
+          any = true;
+        }
+    }
+    for (int g = 0; g < kGroupsInFlight; ++g)
+      if (started[g])
+        walks[g].finish(solvedCount, closestCount);
   }
 }
 #endif

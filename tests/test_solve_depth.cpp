@@ -335,29 +335,32 @@ TEST_CASE("solve depth: each ray's depth is its own, whatever the rest of its ro
 }
 
 TEST_CASE("solve depth: the 8-ray vector walk gives the one-ray walk's bits") {
-  // Where the CPU has AVX2 the rays of a row are stepped 8 at a time (vectorWalk, the default);
-  // that must not change a bit. Over two spheres (front-most roots, rays past their sides that
-  // take the closest depth), a field that is not a distance (the layer skipping overshoots and
-  // the walk falls back to its layer scan) and a step cap of 2 (walks cut off early), with
-  // distances varying per pixel, NaN pixels, and rows whose length is not a multiple of 8.
-  auto [grid, view, distance] = rowCase(61, 23, 0.0081f, {-0.25f, -0.09f}, [](int i, int j) {
-    return (i * 5 + j) % 13 == 0 ? NAN : -0.004f + 0.003f * float((i * 7 + j * 3) % 17);
-  });
-  for (const ScalarField& field : rowTestFields())
-    for (int maxSteps : {4096, 2}) {
-      SolveDepthOptions vector, scalar;
-      vector.maxSteps = scalar.maxSteps = maxSteps;
-      scalar.vectorWalk = false;
-      SolveDepthStats vectorStats, scalarStats;
-      Image a = solveDepth(field, view, distance, vector, &vectorStats);
-      Image b = solveDepth(field, view, distance, scalar, &scalarStats);
-      CHECK(scalarStats.solved > 0);
-      CHECK(scalarStats.closest > 0);
-      CHECK(vectorStats.solved == scalarStats.solved);
-      CHECK(vectorStats.closest == scalarStats.closest);
-      for (size_t k = 0; k < grid.pixelCount(); ++k) {
-        CAPTURE(maxSteps, k, a.values[k], b.values[k]);
-        REQUIRE(std::bit_cast<uint32_t>(a.values[k]) == std::bit_cast<uint32_t>(b.values[k]));
+  // Where the CPU has AVX2 the rays of a row are stepped 8 at a time, two groups of 8 side by side
+  // (vectorWalk, the default); that must not change a bit. Over two spheres (front-most roots,
+  // rays past their sides that take the closest depth), a field that is not a distance (the layer
+  // skipping overshoots and the walk falls back to its layer scan) and a step cap of 2 (walks cut
+  // off early), with distances varying per pixel, NaN pixels, and rows whose last 16 pixels are
+  // two groups, the second partial (61 = 3 * 16 + 13), or a single partial group (53).
+  for (int width : {61, 53}) {
+    auto [grid, view, distance] = rowCase(width, 23, 0.0081f, {-0.25f, -0.09f}, [](int i, int j) {
+      return (i * 5 + j) % 13 == 0 ? NAN : -0.004f + 0.003f * float((i * 7 + j * 3) % 17);
+    });
+    for (const ScalarField& field : rowTestFields())
+      for (int maxSteps : {4096, 2}) {
+        SolveDepthOptions vector, scalar;
+        vector.maxSteps = scalar.maxSteps = maxSteps;
+        scalar.vectorWalk = false;
+        SolveDepthStats vectorStats, scalarStats;
+        Image a = solveDepth(field, view, distance, vector, &vectorStats);
+        Image b = solveDepth(field, view, distance, scalar, &scalarStats);
+        CHECK(scalarStats.solved > 0);
+        CHECK(scalarStats.closest > 0);
+        CHECK(vectorStats.solved == scalarStats.solved);
+        CHECK(vectorStats.closest == scalarStats.closest);
+        for (size_t k = 0; k < grid.pixelCount(); ++k) {
+          CAPTURE(width, maxSteps, k, a.values[k], b.values[k]);
+          REQUIRE(std::bit_cast<uint32_t>(a.values[k]) == std::bit_cast<uint32_t>(b.values[k]));
+        }
       }
-    }
+  }
 }
