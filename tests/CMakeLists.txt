@@ -18,7 +18,8 @@ foreach(src ${test_sources})
   target_compile_definitions(${name} PRIVATE
     GS_SHARED_BODIES="${GS_SHARED_BODIES}" GS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "VK_LOADER_DEBUG=none")
+  # A hang (a deadlock) fails after 15 minutes rather than CTest's default 25.
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "VK_LOADER_DEBUG=none" TIMEOUT 900)
 endforeach()
 
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:garmentsketch>
