@@ -305,9 +305,9 @@ struct GroupWalk {
   __m256i layerSize{}, top{}, k{}, m{}, steps{}, rooted{}, walking{};
   ColumnLanes column{};
 
-  // Column's, topLayer's and RayWalk::start's set-up of the pixels (first .. first + 7, row) of
-  // row `rowSetup` (lanes past the row's end read as NaN, not part of the garment). False when
-  // none has a d.
+  // Column's, topLayer's and RayWalk::start's set-up of pixels first .. first + 7 of row
+  // rowIndex, whose y half is rowSetup (lanes past the row's end read as NaN, not part of the
+  // garment). False when none of them has a d.
   __attribute__((target("avx2"))) bool begin(const RowJob& rowJob, const RowSetup& rowSetup,
                                              int rowIndex, int first) {
     job = &rowJob;
