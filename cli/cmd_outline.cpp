@@ -109,6 +109,7 @@ int runOutline(const std::vector<std::string>& argv) {
                                      args.valueOr("--body", "")};
   inputs.insert(inputs.end(), overFiles.begin(), overFiles.end());
   checkOutputPaths({*out, args.valueOr("--obj", ""), args.valueOr("--png", "")}, inputs);
+  checkGarmentOutputs(args, *out);
   Sketch sketch = readSketch(*sketchFile);
   std::optional<Sketch> backSketch;
   if (auto back = args.value("--back"))

@@ -71,6 +71,7 @@ int runProfile(const std::vector<std::string>& argv) {
   std::vector<std::string> inputs = {*designFile, args.valueOr("--body", "")};
   inputs.insert(inputs.end(), overFiles.begin(), overFiles.end());
   checkOutputPaths({*out, args.valueOr("--obj", ""), args.valueOr("--png", "")}, inputs);
+  checkGarmentOutputs(args, *out);
   ComputePath path = chooseComputePath(args);
   Design design = readDesign(*designFile);
   Body body = loadBodyOrMannequin(args);

@@ -52,6 +52,10 @@ bool runGpuStage(ComputePath& path, const char* stage, const std::function<void(
 OptionSpec bodyOption();
 Body loadBodyOrMannequin(const Args& args);
 
+// Checks the paths writeGarmentFiles will write, before any work (checkOutputFile): `out` a
+// .glb or .gltf, --obj an .obj, --png a .png, each in a folder that exists.
+void checkGarmentOutputs(const Args& args, const std::string& out);
+
 // Writes a command's garments: the glTF `out` (with the body when --with-body), the same scene
 // as OBJ with --obj, and with --png a shaded front and side view that always shows the body.
 // Prints "wrote <path>" for each file.

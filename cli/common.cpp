@@ -7,6 +7,7 @@
 #include "body_io.h"
 #include "commands.h"
 #include "error.h"
+#include "file_util.h"
 #include "mannequin.h"
 #include "outline_garment.h"
 #include "preview.h"
@@ -84,6 +85,14 @@ Body loadBodyOrMannequin(const Args& args) {
   Body body = buildMannequin();
   body.name = "mannequin";
   return body;
+}
+
+void checkGarmentOutputs(const Args& args, const std::string& out) {
+  checkOutputFile(out, "glTF", {".glb", ".gltf"});
+  if (auto obj = args.value("--obj"))
+    checkOutputFile(*obj, "OBJ", {".obj"});
+  if (auto png = args.value("--png"))
+    checkOutputFile(*png, "PNG", {".png"});
 }
 
 void writeGarmentFiles(const Args& args, ExportScene scene, const Body& body,

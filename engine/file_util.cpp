@@ -1,5 +1,7 @@
 #include "file_util.h"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -69,6 +71,29 @@ void checkOutputPaths(const std::vector<std::string>& outputs,
         throw InputError(outputs[o] + ": names the same file as the output " + outputs[other] +
                          "; each output needs its own path");
   }
+}
+
+void checkOutputFile(const std::string& path, const std::string& kind,
+                     const std::vector<std::string>& extensions) {
+  fs::path target(path);
+  if (fs::is_directory(target))
+    throw InputError(path + ": is a folder, not a file");
+  std::string extension = target.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  if (std::find(extensions.begin(), extensions.end(), extension) == extensions.end()) {
+    std::string need;
+    for (size_t k = 0; k < extensions.size(); ++k)
+      need.append(k == 0 ? "" : k + 1 == extensions.size() ? " or " : ", ").append(extensions[k]);
+    throw InputError(path + ": " +
+                     (extension.empty()
+                          ? "no file extension"
+                          : "unsupported " + kind + " extension '" + extension + "'") +
+                     " (need " + need + " for the " + kind + " file)");
+  }
+  fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  if (!fs::is_directory(folder))
+    throw InputError(path + ": folder " + folder.string() + " does not exist");
 }
 
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {

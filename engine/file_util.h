@@ -34,4 +34,13 @@ bool sameFile(const std::string& a, const std::string& b);
 void checkOutputPaths(const std::vector<std::string>& outputs,
                       const std::vector<std::string>& inputs);
 
+// Checks before any work that `path` can take a new `kind` file ("glTF", "OBJ", "PNG"): it is not
+// a folder, its extension is one of `extensions` (lower case with the dot, matched in any case),
+// and its folder exists. Throws InputError "<path>: is a folder, not a file", "<path>: unsupported
+// <kind> extension '.x' (need .a or .b for the <kind> file)" (or "no file extension (need ...)")
+// or "<path>: folder <folder> does not exist": faults that writeFileAtomically and the savers
+// would otherwise meet only after the work.
+void checkOutputFile(const std::string& path, const std::string& kind,
+                     const std::vector<std::string>& extensions);
+
 } // namespace gs

@@ -161,6 +161,26 @@ ln -s "$tmp/m.glb" "$tmp/link.glb"
 expect 1 "link.glb: is the input file .*m.glb; refusing to overwrite an input" -- "$exe" sdf --body "$tmp/m.glb" --out "$tmp/link.glb"
 expect 1 "refusing to overwrite an input" -- "$exe" profile --design "$src/examples/profile/t_shirt.json" --body "$tmp/m.glb" --out "$tmp/m.glb"
 expect 1 "names the same file as the output .*p2.glb; each output needs its own path" -- "$exe" profile --design "$src/examples/profile/t_shirt.json" --out "$tmp/p2.glb" --obj "$tmp/p2.glb"
+# Output paths the savers cannot take are refused before any work (no body report, no garment).
+mkdir "$tmp/folder.glb"
+for bad in "--out $tmp/g.md:g.md: unsupported glTF extension '.md' \(need .glb or .gltf for the glTF file\)" \
+  "--out $tmp/no/g.glb:g.glb: folder .*/no does not exist" \
+  "--out $tmp/folder.glb:folder.glb: is a folder, not a file" \
+  "--out $tmp/g.glb --obj $tmp/g.stl:g.stl: unsupported OBJ extension '.stl' \(need .obj for the OBJ file\)" \
+  "--out $tmp/g.glb --png $tmp/g:/g: no file extension \(need .png for the PNG file\)"; do
+  for command in "outline --sketch $src/examples/skirt.json" "profile --design $src/examples/profile/t_shirt.json"; do
+    # shellcheck disable=SC2086 # the options split at spaces on purpose
+    out=$("$exe" $command ${bad%%:*} 2>&1)
+    rc=$?
+    if [ "$rc" -eq 1 ] && grep -qE -- "${bad#*:}" <<<"$out" && ! grep -q "^body:" <<<"$out"; then
+      passed=$((passed + 1))
+    else
+      failed=$((failed + 1))
+      echo "FAIL: $command ${bad%%:*} -> exit $rc (want 1, refused before the work), output:"
+      echo "$out" | head -5
+    fi
+  done
+done
 cmp -s "$src/examples/skirt.json" "$tmp/in.json" && [ ! -e "$tmp/g.glb" ] && [ ! -e "$tmp/p2.glb" ] && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: an input changed or an output was written after a refusal"; }
 
 # Sizes whose buffers cannot fit are refused before allocation, naming the memory and what fits.

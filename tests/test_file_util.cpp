@@ -92,6 +92,28 @@ TEST_CASE("writeFileAtomically names a missing folder and a folder as target", "
              Catch::Contains("is a folder, not a file"));
 }
 
+TEST_CASE("checkOutputFile refuses a path the savers cannot take, before any work", "[file_util]") {
+  TempFolder tmp;
+  const std::vector<std::string> gltf = {".glb", ".gltf"};
+  CHECK_NOTHROW(gs::checkOutputFile(tmp.file("out.glb"), "glTF", gltf));
+  CHECK_NOTHROW(gs::checkOutputFile(tmp.file("OUT.GLTF"), "glTF", gltf)); // any case
+  CHECK_THAT(messageOf([&] { gs::checkOutputFile(tmp.file("out.md"), "glTF", gltf); }),
+             Catch::Contains("out.md: unsupported glTF extension '.md' (need .glb or .gltf for "
+                             "the glTF file)"));
+  CHECK_THAT(messageOf([&] { gs::checkOutputFile(tmp.file("out"), "glTF", gltf); }),
+             Catch::Contains("out: no file extension (need .glb or .gltf for the glTF file)"));
+  CHECK_THAT(messageOf([&] {
+               gs::checkOutputFile(tmp.file("a.png"), "PNG", {".png", ".apng", ".mng"});
+               gs::checkOutputFile(tmp.file("a.jpg"), "PNG", {".png", ".apng", ".mng"});
+             }),
+             Catch::Contains("(need .png, .apng or .mng for the PNG file)"));
+  CHECK_THAT(messageOf([&] { gs::checkOutputFile(tmp.file("no/such/out.glb"), "glTF", gltf); }),
+             Catch::Contains("out.glb: folder") && Catch::Contains("does not exist"));
+  fs::create_directories(tmp.path / "folder.glb");
+  CHECK_THAT(messageOf([&] { gs::checkOutputFile(tmp.file("folder.glb"), "glTF", gltf); }),
+             Catch::Contains("folder.glb: is a folder, not a file"));
+}
+
 TEST_CASE("sameFile sees through dots, links and missing files", "[file_util]") {
   TempFolder tmp;
   fs::create_directories(tmp.path / "sub");
