@@ -29,6 +29,7 @@ int runSdf(const std::vector<std::string>& argv) {
     throw UsageError("sdf: --out FIELD.nrrd is required");
   std::string bodyFile = args.valueOr("--body", "");
   checkOutputPaths({*out}, {bodyFile});
+  checkOutputFile(*out, "NRRD", {".nrrd"});
   GridOptions gridOptions = gridOptionsFromArgs(args);
   Body body = loadBodyOrMannequin(args);
   ComputePath path = chooseComputePath(args);

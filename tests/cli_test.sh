@@ -161,6 +161,8 @@ ln -s "$tmp/m.glb" "$tmp/link.glb"
 expect 1 "link.glb: is the input file .*m.glb; refusing to overwrite an input" -- "$exe" sdf --body "$tmp/m.glb" --out "$tmp/link.glb"
 expect 1 "refusing to overwrite an input" -- "$exe" profile --design "$src/examples/profile/t_shirt.json" --body "$tmp/m.glb" --out "$tmp/m.glb"
 expect 1 "names the same file as the output .*p2.glb; each output needs its own path" -- "$exe" profile --design "$src/examples/profile/t_shirt.json" --out "$tmp/p2.glb" --obj "$tmp/p2.glb"
+expect 1 "x.txt: unsupported NRRD extension '.txt' \(need .nrrd for the NRRD file\)" -- "$exe" sdf --res 24 --cpu --out "$tmp/x.txt"
+expect 1 "x.nrrd: folder .*/no does not exist" -- "$exe" sdf --res 24 --cpu --out "$tmp/no/x.nrrd"
 # Output paths the savers cannot take are refused before any work (no body report, no garment).
 mkdir "$tmp/folder.glb"
 for bad in "--out $tmp/g.md:g.md: unsupported glTF extension '.md' \(need .glb or .gltf for the glTF file\)" \
