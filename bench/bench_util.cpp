@@ -90,6 +90,8 @@ CaseChoices caseChoices(const cli::Args& given, int defaultRuns) {
   CaseChoices c;
   c.runs = given.intValue("--runs", 1, 1000).value_or(defaultRuns);
   c.jsonFile = given.valueOr("--json", "");
+  if (!c.jsonFile.empty()) // named before the benchmark's minutes, not after them
+    checkOutputFile(c.jsonFile, "JSON", {".json"});
   c.device = given.valueOr("--device", "");
   c.cpu = !given.flag("--no-cpu");
   c.gpu = !given.flag("--no-gpu");

@@ -15,6 +15,7 @@
 
 #include "bench_util.h"
 #include "error.h"
+#include "file_util.h"
 #include "sketch.h"
 
 namespace gs::bench {
@@ -95,6 +96,8 @@ int runViewerBench(const std::vector<std::string>& args) {
     pixelsMm.push_back(double(mm));
   int edits = given.intValue("--edits", 1, 100).value_or(5);
   std::string jsonFile = given.valueOr("--json", ""), window = given.valueOr("--window", "800x600");
+  if (!jsonFile.empty()) // named before the benchmark, not after it
+    checkOutputFile(jsonFile, "JSON", {".json"});
   {
     int w = 0, h = 0;
     char tail = 0;

@@ -27,6 +27,9 @@ expect 2 "unknown option '--bogus' \(see garmentsketch-bench profile --help\)" -
 expect 2 "profile: --voxels-mm: 1 is outside \[2.5, 100\]" -- "$exe" profile --voxels-mm 1
 expect 2 "viewer: --window: '80' is not WIDTHxHEIGHT" -- "$exe" viewer --window 80
 expect 2 "viewer: --cpu and --gpu exclude each other" -- "$exe" viewer --cpu --gpu
+# A --json the run could not write is refused before the benchmark, not after it.
+expect 1 "x.json: folder .*/no does not exist" -- "$exe" outline --examples skirt --pixels-mm 4 --runs 1 --json "$tmp/no/x.json"
+expect 1 "x.txt: unsupported JSON extension '.txt'" -- "$exe" viewer --json "$tmp/x.txt"
 expect 2 "marching_cubes: --runs is given twice" -- "$exe" marching_cubes --runs 1 --runs 2
 expect 1 "nothing.glb" -- "$exe" sdf --body "$tmp/nothing.glb" --sizes 24 --no-gpu --no-peer
 
