@@ -1,14 +1,13 @@
 // Body file dispatch and the helpers the glTF and OBJ readers share.
 #include "body_io.h"
 
-#include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
 #include "error.h"
+#include "file_util.h"
 
 namespace gs {
 
@@ -40,9 +39,7 @@ std::string readWholeFile(const std::string& path) {
 }
 
 Body loadBody(const std::string& path) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string extension = lowerExtension(path);
   if (extension == ".gltf" || extension == ".glb")
     return loadGltf(path);
   if (extension == ".obj")

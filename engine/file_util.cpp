@@ -73,14 +73,19 @@ void checkOutputPaths(const std::vector<std::string>& outputs,
   }
 }
 
+std::string lowerExtension(const std::string& path) {
+  std::string extension = fs::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return extension;
+}
+
 void checkOutputFile(const std::string& path, const std::string& kind,
                      const std::vector<std::string>& extensions) {
   fs::path target(path);
   if (fs::is_directory(target))
     throw InputError(path + ": is a folder, not a file");
-  std::string extension = target.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string extension = lowerExtension(path);
   if (std::find(extensions.begin(), extensions.end(), extension) == extensions.end()) {
     std::string need;
     for (size_t k = 0; k < extensions.size(); ++k)

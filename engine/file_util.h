@@ -34,6 +34,9 @@ bool sameFile(const std::string& a, const std::string& b);
 void checkOutputPaths(const std::vector<std::string>& outputs,
                       const std::vector<std::string>& inputs);
 
+// The extension of path's file name in lower case, with its dot ("" when it has none).
+std::string lowerExtension(const std::string& path);
+
 // Checks before any work that `path` can take a new `kind` file ("glTF", "OBJ", "PNG"): it is not
 // a folder, its extension is one of `extensions` (lower case with the dot, matched in any case),
 // and its folder exists. Throws InputError "<path>: is a folder, not a file", "<path>: unsupported

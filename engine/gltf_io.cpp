@@ -938,9 +938,7 @@ Body loadGltf(const std::string& path) {
   // The first bytes decide, so a text glTF named .glb still loads; but a .glb that is neither
   // is reported as a broken GLB, not as malformed JSON.
   bool binary = bytes.size() >= 4 && readU32(bytes, 0) == kGlbMagic;
-  std::string extension = fs::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string extension = lowerExtension(path);
   size_t firstText = bytes.find_first_not_of(" \t\r\n");
   bool looksLikeJson = firstText != std::string::npos && bytes[firstText] == '{';
   if (!binary && extension == ".glb" && !looksLikeJson)
@@ -1137,12 +1135,8 @@ void saveGltf(const ExportScene& scene, const std::string& path) {
   for (size_t m = 0; m < scene.meshes.size(); ++m)
     detail::checkExportMesh(scene.meshes[m], m, path);
   detail::checkExportJoints(scene.joints, path);
-  std::string extension = fs::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  if (extension != ".glb" && extension != ".gltf")
-    throw InputError(path + ": unsupported glTF extension '" + extension +
-                     "' (need .glb or .gltf)");
+  checkOutputFile(path, "glTF", {".glb", ".gltf"});
+  const std::string extension = lowerExtension(path);
   GltfWriter writer;
   Json root = writer.build(scene);
   std::string& binary = writer.binary();

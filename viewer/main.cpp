@@ -25,6 +25,7 @@
 #include "app.h"
 #include "body_io.h"
 #include "error.h"
+#include "file_util.h"
 #include "mannequin.h"
 #include "replay.h"
 #include "session_file.h"
@@ -522,9 +523,7 @@ int run(int argc, char** argv) {
   };
 
   auto openDropped = [&](const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext)
-      c = char(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lowerExtension(path);
     try {
       if (isSessionFile(path)) {
         Document doc = readSession(path);
