@@ -86,12 +86,17 @@ cli::CommandSpec caseSpec(std::string name, std::string summary, std::vector<cli
   return {std::move(name), std::move(summary), std::move(own), "garmentsketch-bench"};
 }
 
+std::string jsonFileOf(const cli::Args& given) {
+  std::string file = given.valueOr("--json", "");
+  if (!file.empty())
+    checkOutputFile(file, "JSON", {".json"});
+  return file;
+}
+
 CaseChoices caseChoices(const cli::Args& given, int defaultRuns) {
   CaseChoices c;
   c.runs = given.intValue("--runs", 1, 1000).value_or(defaultRuns);
-  c.jsonFile = given.valueOr("--json", "");
-  if (!c.jsonFile.empty()) // named before the benchmark's minutes, not after them
-    checkOutputFile(c.jsonFile, "JSON", {".json"});
+  c.jsonFile = jsonFileOf(given);
   c.device = given.valueOr("--device", "");
   c.cpu = !given.flag("--no-cpu");
   c.gpu = !given.flag("--no-gpu");

@@ -55,6 +55,9 @@ struct CaseChoices {
   bool cpu = true, gpu = true, peer = true;
 };
 CaseChoices caseChoices(const cli::Args& given, int defaultRuns);
+// --json FILE ("" when absent), checked before the benchmark runs (checkOutputFile: a .json in a
+// folder that exists), not after its minutes.
+std::string jsonFileOf(const cli::Args& given);
 
 // The sizes option `name` (millimetres, each in [lo, hi]) in metres, or `defaults` (metres) when
 // it is not given.

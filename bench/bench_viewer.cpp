@@ -15,7 +15,6 @@
 
 #include "bench_util.h"
 #include "error.h"
-#include "file_util.h"
 #include "sketch.h"
 
 namespace gs::bench {
@@ -95,9 +94,7 @@ int runViewerBench(const std::vector<std::string>& args) {
   for (float mm : given.floatList("--pixels-mm", 0.2f, 50.0f).value_or(std::vector<float>{1.0f}))
     pixelsMm.push_back(double(mm));
   int edits = given.intValue("--edits", 1, 100).value_or(5);
-  std::string jsonFile = given.valueOr("--json", ""), window = given.valueOr("--window", "800x600");
-  if (!jsonFile.empty()) // named before the benchmark, not after it
-    checkOutputFile(jsonFile, "JSON", {".json"});
+  std::string jsonFile = jsonFileOf(given), window = given.valueOr("--window", "800x600");
   {
     int w = 0, h = 0;
     char tail = 0;

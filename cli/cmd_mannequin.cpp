@@ -71,8 +71,7 @@ int runMannequin(const std::vector<std::string>& argv) {
   mesh.roughness = 0.6f;
   scene.meshes.push_back(std::move(mesh));
   scene.joints = body.joints;
-  std::string extension = out->size() >= 4 ? out->substr(out->size() - 4) : "";
-  if (extension == ".obj")
+  if (lowerExtension(*out) == ".obj")
     saveObj(scene, *out);
   else
     saveGltf(scene, *out);

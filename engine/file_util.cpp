@@ -80,10 +80,25 @@ std::string lowerExtension(const std::string& path) {
   return extension;
 }
 
-void checkOutputFile(const std::string& path, const std::string& kind,
-                     const std::vector<std::string>& extensions) {
+namespace {
+
+// The folder a new file at `path` goes into; throws when path is a folder or that folder is
+// missing (see checkOutputFile).
+fs::path outputFolder(const std::string& path) {
   fs::path target(path);
   if (fs::is_directory(target))
+    throw InputError(path + ": is a folder, not a file");
+  fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  if (!fs::is_directory(folder))
+    throw InputError(path + ": folder " + folder.string() + " does not exist");
+  return folder;
+}
+
+} // namespace
+
+void checkOutputFile(const std::string& path, const std::string& kind,
+                     const std::vector<std::string>& extensions) {
+  if (fs::is_directory(path))
     throw InputError(path + ": is a folder, not a file");
   const std::string extension = lowerExtension(path);
   if (std::find(extensions.begin(), extensions.end(), extension) == extensions.end()) {
@@ -96,18 +111,12 @@ void checkOutputFile(const std::string& path, const std::string& kind,
                           : "unsupported " + kind + " extension '" + extension + "'") +
                      " (need " + need + " for the " + kind + " file)");
   }
-  fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  if (!fs::is_directory(folder))
-    throw InputError(path + ": folder " + folder.string() + " does not exist");
+  outputFolder(path);
 }
 
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   fs::path target(path);
-  if (fs::is_directory(target))
-    throw InputError(path + ": is a folder, not a file");
-  fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  if (!fs::is_directory(folder))
-    throw InputError(path + ": folder " + folder.string() + " does not exist");
+  const fs::path folder = outputFolder(path);
   // Built with append: GCC 12 warns falsely (-Wrestrict) on a chain of string operator+.
   std::string tempName(".");
   tempName.append(target.filename().string()).append(".tmp").append(std::to_string(::getpid()));

@@ -22,6 +22,7 @@
 #endif
 
 #include "error.h"
+#include "file_util.h"
 #include "layers.h"
 #include "outline_gpu.h"
 #include "profile_gpu.h"
@@ -1408,8 +1409,7 @@ void Session::exportGarment(const std::string& path, bool overwrite, bool withBo
   }
   if (withBody)
     scene.meshes.push_back(bodyExportMesh(body_));
-  std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".obj" || ext == ".OBJ")
+  if (lowerExtension(path) == ".obj")
     saveObj(scene, path);
   else
     saveGltf(scene, path);
